@@ -1,0 +1,277 @@
+//! Comparing orientation methods along a path (assignment 3.5).
+//!
+//! For every method, over the same samples:
+//!
+//! * **rotation step**: the angle of `q_k⁻¹ q_{k+1}` between consecutive samples; the
+//!   largest one and where it happens;
+//! * **total rotation**: the sum of the steps, in degrees (how much the object turns in all);
+//! * **twist against the RMF**: the signed angle about the tangent from the rotation-
+//!   minimizing frame's up to the method's up. The RMF does not roll by itself, so this is the
+//!   roll a method adds;
+//! * **flips**: places where the twist jumps by more than the flip threshold (default 90°)
+//!   between two consecutive samples: the object turns over about its nose in one step;
+//! * **nose error**: the largest angle between the model's nose and the tangent (0 for every
+//!   method by construction: a check);
+//! * **fallbacks**: samples where the method's own rule gave no up vector.
+//!
+//! And, for the assignment's two methods, the angle between A's and B's orientations along
+//! the path.
+
+use glam::{DQuat, DVec3};
+use serde::Serialize;
+
+use crate::frames::{FrameOptions, Method, Orientation, Orienter};
+use crate::path::Path;
+
+/// The default flip threshold, degrees of twist between consecutive samples.
+pub const DEFAULT_FLIP_THRESHOLD_DEG: f64 = 90.0;
+
+/// A place on the path.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Place {
+    /// Global parameter.
+    pub u: f64,
+    /// 1-based segment.
+    pub segment: usize,
+    /// Local parameter in the segment.
+    pub t: f64,
+    /// Arc length from the start.
+    pub s: f64,
+}
+
+impl Place {
+    /// The place of parameter `u` on `path`.
+    pub fn on(path: &Path, u: f64) -> Place {
+        let at = path.locate(u);
+        Place {
+            u,
+            segment: at.segment,
+            t: at.t,
+            s: path.length_at(u),
+        }
+    }
+}
+
+/// A jump between two consecutive samples.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Jump {
+    /// Size of the jump, degrees.
+    pub degrees: f64,
+    /// The sample before the jump.
+    pub from: Place,
+    /// The sample after the jump.
+    pub to: Place,
+}
+
+/// The metrics of one method.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MethodReport {
+    /// The method.
+    pub method: Method,
+    /// The largest rotation between consecutive samples.
+    pub max_step: Option<Jump>,
+    /// Sum of the rotation steps, degrees.
+    pub total_rotation_deg: f64,
+    /// Largest |twist| against the RMF, degrees, and where.
+    pub max_twist_deg: f64,
+    /// Where the largest twist is.
+    pub max_twist_at: Place,
+    /// Mean |twist| against the RMF over the samples, degrees.
+    pub mean_twist_deg: f64,
+    /// Largest angle between nose and tangent, degrees.
+    pub max_nose_error_deg: f64,
+    /// Samples that used a fallback.
+    pub fallbacks: usize,
+    /// Where the method flips.
+    pub flips: Vec<Jump>,
+}
+
+/// The angle between two methods' orientations along the path.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PairReport {
+    /// First method.
+    pub a: Method,
+    /// Second method.
+    pub b: Method,
+    /// Largest angle between their orientations, degrees.
+    pub max_deg: f64,
+    /// Where.
+    pub max_at: Place,
+    /// Mean angle, degrees.
+    pub mean_deg: f64,
+}
+
+/// The full comparison.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Comparison {
+    /// Number of samples compared.
+    pub samples: usize,
+    /// Path length.
+    pub length: f64,
+    /// The flip threshold used, degrees.
+    pub flip_threshold_deg: f64,
+    /// One report per method.
+    pub methods: Vec<MethodReport>,
+    /// Method A (axis-angle) against method B (Frenet).
+    pub axis_angle_vs_frenet: PairReport,
+}
+
+/// The rotation angle of `a⁻¹ b` in radians, in `[0, π]`.
+pub fn angle_between(a: DQuat, b: DQuat) -> f64 {
+    let d = a.conjugate() * b;
+    2.0 * d.xyz().length().atan2(d.w.abs())
+}
+
+/// Signed angle from `a` to `b` about unit `axis`, radians in `(-π, π]`.
+fn signed_angle(a: DVec3, b: DVec3, axis: DVec3) -> f64 {
+    a.cross(b).dot(axis).atan2(a.dot(b))
+}
+
+fn wrap(angle: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let a = angle.rem_euclid(two_pi);
+    if a > std::f64::consts::PI { a - two_pi } else { a }
+}
+
+/// Compares every method of [`Method::ALL`] at the parameters `us` (increasing).
+pub fn compare(path: &Path, us: &[f64], options: &FrameOptions, flip_threshold_deg: f64) -> Comparison {
+    let run = |m: Method| {
+        let mut o = Orienter::new(path, m, options);
+        let v = o.orient_all(us);
+        (v, o.fallbacks())
+    };
+    let (rmf, _) = run(Method::Rmf);
+    let places: Vec<Place> = us.iter().map(|&u| Place::on(path, u)).collect();
+    let mut reports = Vec::new();
+    let mut by_method = Vec::new();
+    for m in Method::ALL {
+        let (o, fallbacks) = if m == Method::Rmf { (rmf.clone(), 0) } else { run(m) };
+        reports.push(report(path, m, &o, fallbacks, &rmf, &places, flip_threshold_deg));
+        by_method.push((m, o));
+    }
+    let find = |m: Method| &by_method.iter().find(|(k, _)| *k == m).expect("all methods").1;
+    let axis_angle_vs_frenet = pair(Method::AxisAngle, find(Method::AxisAngle), Method::Frenet, find(Method::Frenet), &places);
+    Comparison {
+        samples: us.len(),
+        length: path.length(),
+        flip_threshold_deg,
+        methods: reports,
+        axis_angle_vs_frenet,
+    }
+}
+
+fn report(
+    path: &Path,
+    method: Method,
+    o: &[Orientation],
+    fallbacks: usize,
+    rmf: &[Orientation],
+    places: &[Place],
+    flip_threshold_deg: f64,
+) -> MethodReport {
+    let mut max_step: Option<Jump> = None;
+    let mut total = 0.0;
+    let mut flips = Vec::new();
+    let twist: Vec<f64> = o
+        .iter()
+        .zip(rmf)
+        .map(|(a, r)| signed_angle(r.frame.up, a.frame.up, a.frame.forward))
+        .collect();
+    for k in 1..o.len() {
+        let step = angle_between(o[k - 1].rotation, o[k].rotation).to_degrees();
+        total += step;
+        let jump = Jump {
+            degrees: step,
+            from: places[k - 1],
+            to: places[k],
+        };
+        if max_step.is_none_or(|m| step > m.degrees) {
+            max_step = Some(jump);
+        }
+        let dtwist = wrap(twist[k] - twist[k - 1]).abs().to_degrees();
+        if dtwist > flip_threshold_deg {
+            flips.push(Jump {
+                degrees: dtwist,
+                ..jump
+            });
+        }
+    }
+    let (mut max_twist, mut max_twist_at) = (0.0, places.first().copied().unwrap_or(Place::on(path, 0.0)));
+    for (tw, p) in twist.iter().zip(places) {
+        if tw.abs() > max_twist {
+            max_twist = tw.abs();
+            max_twist_at = *p;
+        }
+    }
+    let mean_twist = twist.iter().map(|t| t.abs()).sum::<f64>() / twist.len().max(1) as f64;
+    let max_nose_error = o
+        .iter()
+        .zip(places)
+        .filter_map(|(a, p)| {
+            let tangent = path.curve().unit_tangent(p.u)?;
+            Some(crate::frames::angle_between(a.rotation * DVec3::Z, tangent))
+        })
+        .fold(0.0, f64::max);
+    MethodReport {
+        method,
+        max_step,
+        total_rotation_deg: total,
+        max_twist_deg: max_twist.to_degrees(),
+        max_twist_at,
+        mean_twist_deg: mean_twist.to_degrees(),
+        max_nose_error_deg: max_nose_error.to_degrees(),
+        fallbacks,
+        flips,
+    }
+}
+
+fn pair(a: Method, oa: &[Orientation], b: Method, ob: &[Orientation], places: &[Place]) -> PairReport {
+    let mut max = 0.0;
+    let mut max_at = places[0];
+    let mut sum = 0.0;
+    for ((x, y), p) in oa.iter().zip(ob).zip(places) {
+        let d = angle_between(x.rotation, y.rotation);
+        sum += d;
+        if d > max {
+            max = d;
+            max_at = *p;
+        }
+    }
+    PairReport {
+        a,
+        b,
+        max_deg: max.to_degrees(),
+        max_at,
+        mean_deg: (sum / places.len().max(1) as f64).to_degrees(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::builtin::spiral;
+
+    #[test]
+    fn quaternion_angle() {
+        let a = DQuat::from_rotation_y(0.3);
+        let b = DQuat::from_rotation_y(1.0);
+        assert!((angle_between(a, b) - 0.7).abs() < 1e-14);
+        assert!((angle_between(a, -b) - 0.7).abs() < 1e-14);
+    }
+
+    #[test]
+    fn spiral_comparison_is_sane() {
+        let path = Path::new(spiral());
+        let us = path.curve().uniform_params(10);
+        let c = compare(&path, &us, &FrameOptions::default(), DEFAULT_FLIP_THRESHOLD_DEG);
+        assert_eq!(c.methods.len(), Method::ALL.len());
+        for m in &c.methods {
+            assert!(m.max_nose_error_deg < 1e-6, "{:?}", m);
+        }
+        let rmf = c.methods.iter().find(|m| m.method == Method::Rmf).unwrap();
+        assert_eq!(rmf.max_twist_deg, 0.0);
+        assert!(rmf.flips.is_empty());
+        // methods A and B differ on the spiral (A leaves the roll to chance)
+        assert!(c.axis_angle_vs_frenet.max_deg > 1.0);
+    }
+}

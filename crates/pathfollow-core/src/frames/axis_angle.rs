@@ -1,0 +1,116 @@
+//! Method A of the assignment (1.4, equations 1.5 and 1.6): rotation as axis and angle.
+//!
+//! The model's nose `s` (for the canonical pose `s = +Z`) is turned onto the tangent `e`
+//! about the axis `os = s × e` by the angle `φ` with `cos φ = s·e / (|s| |e|)`. The rotation
+//! takes the shortest way, so the roll about the tangent is whatever that swing leaves:
+//! it is not controlled, and it jumps where the tangent passes close to `-s`.
+
+use glam::{DQuat, DVec3};
+
+/// A rotation as the assignment writes it: an angle about an axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisAngle {
+    /// Unit rotation axis. For parallel vectors (no rotation) it is `+Y`.
+    pub axis: DVec3,
+    /// Rotation angle in radians, in `[0, π]`.
+    pub angle: f64,
+    /// True where `e` points against `s` and the axis had to be chosen (see
+    /// [`AxisAngle::between`]).
+    pub is_antiparallel: bool,
+}
+
+impl AxisAngle {
+    /// The rotation that turns direction `s` onto direction `e` by the shortest way.
+    ///
+    /// The angle is the assignment's `acos(s·e / |s||e|)`, computed as
+    /// `atan2(|s × e|, s·e)`: the same angle, but exact near 0 and π, where `acos` of a
+    /// rounded cosine loses half the digits, and never outside its domain (the clamp the
+    /// assignment needs for `acos` is built in).
+    ///
+    /// * `e` parallel to `s`: the identity (angle 0).
+    /// * `e` against `s`: a half turn about the axis perpendicular to `s` nearest to `+Y`
+    ///   (the canonical up), so a model flying backwards along `-Z` stays upright: for
+    ///   `s = +Z` that is a half turn about `+Y`.
+    /// * A zero `s` or `e` gives the identity.
+    pub fn between(s: DVec3, e: DVec3) -> AxisAngle {
+        let (Some(s), Some(e)) = (s.try_normalize(), e.try_normalize()) else {
+            return AxisAngle::IDENTITY;
+        };
+        let cross = s.cross(e);
+        let sin = cross.length();
+        let cos = s.dot(e);
+        let angle = sin.atan2(cos);
+        if sin > 1e-12 {
+            return AxisAngle {
+                axis: cross / sin,
+                angle,
+                is_antiparallel: false,
+            };
+        }
+        if cos > 0.0 {
+            return AxisAngle::IDENTITY;
+        }
+        let axis = crate::frames::Frame::from_forward_up(s, DVec3::Y)
+            .map_or_else(|| crate::frames::any_perpendicular(s), |f| f.up);
+        AxisAngle {
+            axis,
+            angle: std::f64::consts::PI,
+            is_antiparallel: true,
+        }
+    }
+
+    /// No rotation.
+    pub const IDENTITY: AxisAngle = AxisAngle {
+        axis: DVec3::Y,
+        angle: 0.0,
+        is_antiparallel: false,
+    };
+
+    /// The unit quaternion of this rotation.
+    pub fn rotation(&self) -> DQuat {
+        DQuat::from_axis_angle(self.axis, self.angle)
+    }
+
+    /// The arguments of OpenGL's `glRotatef(angle, x, y, z)`: the angle in **degrees**
+    /// (`acos` gives radians, glRotate wants degrees) and the axis.
+    pub fn gl_rotate(&self) -> (f64, DVec3) {
+        (self.angle.to_degrees(), self.axis)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn turns_nose_onto_tangent() {
+        let e = DVec3::new(5.0, 5.0, 5.0);
+        let a = AxisAngle::between(DVec3::Z, e);
+        // worked by hand: axis z × (1,1,1)/√3 = (-1, 1, 0)/√3 → unit (-1, 1, 0)/√2,
+        // cos φ = 1/√3 → φ = 54.7356°
+        assert!(a.axis.abs_diff_eq(DVec3::new(-1.0, 1.0, 0.0).normalize(), 1e-15));
+        let (deg, _) = a.gl_rotate();
+        assert!((deg - (1.0f64 / 3.0f64.sqrt()).acos().to_degrees()).abs() < 1e-12);
+        assert!((a.rotation() * DVec3::Z).abs_diff_eq(e.normalize(), 1e-15));
+    }
+
+    #[test]
+    fn parallel_and_antiparallel() {
+        let a = AxisAngle::between(DVec3::Z, DVec3::new(0.0, 0.0, 3.0));
+        assert_eq!(a, AxisAngle::IDENTITY);
+        let b = AxisAngle::between(DVec3::Z, -DVec3::Z);
+        assert!(b.is_antiparallel);
+        assert_eq!(b.axis, DVec3::Y);
+        let q = b.rotation();
+        assert!((q * DVec3::Z).abs_diff_eq(-DVec3::Z, 1e-15));
+        assert!((q * DVec3::Y).abs_diff_eq(DVec3::Y, 1e-15));
+        assert_eq!(AxisAngle::between(DVec3::ZERO, DVec3::X), AxisAngle::IDENTITY);
+    }
+
+    #[test]
+    fn tiny_angles_keep_their_digits() {
+        let e = DVec3::new(1e-10, 0.0, 1.0);
+        let a = AxisAngle::between(DVec3::Z, e);
+        assert!((a.angle - 1e-10).abs() < 1e-22);
+    }
+}

@@ -1,0 +1,194 @@
+//! The `banked` frame: the `world-up` frame rolled into turns as an aircraft banks in a
+//! coordinated turn.
+//!
+//! Moving at speed `v` along a curve of curvature vector `κ N`, the object needs the
+//! centripetal acceleration `v² κ N`. In a coordinated turn lift provides it together with
+//! gravity `g`, which tilts the up vector towards the centre of the turn by
+//!
+//! ```text
+//! φ = atan(v² κ_lat / g),    κ_lat = κ N · left
+//! ```
+//!
+//! where `left` is the world-up frame's left axis, so only the sideways part of the turn
+//! banks (pulling up or diving does not). The raw angle is smoothed by a moving average over
+//! the distance travelled in [`BankOptions::smoothing`] seconds (applied twice, a triangular
+//! window), then limited softly to [`BankOptions::max_roll`] by `φ_max tanh(φ / φ_max)`.
+//! Positive angles lower the left wing (see [`Frame::rolled`](super::Frame::rolled)).
+//!
+//! The profile is computed once on a grid of 32 samples a segment and interpolated linearly
+//! in `u`.
+
+use glam::DVec3;
+
+use super::world_up::WorldUp;
+use crate::path::Path;
+
+const SAMPLES_PER_SEGMENT: usize = 32;
+
+/// Parameters of the bank model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BankOptions {
+    /// Speed along the path, in path units per second. `None`: the path's length covered in
+    /// 10 seconds.
+    pub speed: Option<f64>,
+    /// Gravity, in path units per second squared. Default 9.81 (metres).
+    pub gravity: f64,
+    /// Largest roll angle, radians. Default 60°.
+    pub max_roll: f64,
+    /// Smoothing window, in seconds of travel. Default 0.5 s; 0 disables smoothing.
+    pub smoothing: f64,
+}
+
+impl Default for BankOptions {
+    fn default() -> Self {
+        Self {
+            speed: None,
+            gravity: 9.81,
+            max_roll: 60f64.to_radians(),
+            smoothing: 0.5,
+        }
+    }
+}
+
+impl BankOptions {
+    /// The speed in use on `path`.
+    pub fn speed_on(&self, path: &Path) -> f64 {
+        self.speed.unwrap_or(path.length() / 10.0)
+    }
+}
+
+/// Roll angle as a function of `u`, sampled uniformly in `u`.
+#[derive(Debug, Clone)]
+pub(crate) struct BankProfile {
+    per_unit: f64,
+    roll: Vec<f64>,
+}
+
+impl BankProfile {
+    pub(crate) fn new(path: &Path, world_up: DVec3, options: &BankOptions) -> Self {
+        let curve = path.curve();
+        let n = curve.segment_count() * SAMPLES_PER_SEGMENT;
+        let per_unit = SAMPLES_PER_SEGMENT as f64;
+        let v = options.speed_on(path);
+        let g = options.gravity;
+        let k = curve.direction_scale();
+        let mut world = WorldUp::new(path, world_up);
+        let mut s = Vec::with_capacity(n + 1);
+        let mut raw = Vec::with_capacity(n + 1);
+        for i in 0..=n {
+            let u = i as f64 / per_unit;
+            let p = curve.eval(u);
+            let forward = curve.unit_tangent(u).unwrap_or(DVec3::Z);
+            let (frame, _) = world.frame(forward);
+            let (d1, d2) = (p.d1 * k, p.d2 * k);
+            let speed2 = d1.length_squared();
+            // κN = (p'' - T (T·p'')) / |p'|^2, in world units: the scale k comes back once
+            let kappa = if speed2 > 1e-24 {
+                (d2 - forward * forward.dot(d2)) * (k / speed2)
+            } else {
+                DVec3::ZERO
+            };
+            let lateral = v * v * kappa.dot(frame.left());
+            let phi = if g > 0.0 && lateral.is_finite() {
+                lateral.atan2(g)
+            } else {
+                0.0
+            };
+            s.push(path.length_at(u));
+            raw.push(phi);
+        }
+        let window = v * options.smoothing;
+        let period = curve.is_closed().then(|| path.length());
+        let mut roll = raw;
+        if window > 0.0 && window.is_finite() {
+            roll = moving_average(&s, &roll, window, period);
+            roll = moving_average(&s, &roll, window, period);
+        }
+        let max = options.max_roll.abs();
+        for r in &mut roll {
+            *r = if max > 0.0 { max * (*r / max).tanh() } else { 0.0 };
+        }
+        Self { per_unit, roll }
+    }
+
+    /// The roll angle at `u`, radians.
+    pub(crate) fn roll_at(&self, u: f64) -> f64 {
+        let x = (u * self.per_unit).max(0.0);
+        let last = self.roll.len() - 1;
+        let i = (x.floor() as usize).min(last.saturating_sub(1));
+        let f = (x - i as f64).clamp(0.0, 1.0);
+        if last == 0 {
+            return self.roll[0];
+        }
+        self.roll[i] * (1.0 - f) + self.roll[i + 1] * f
+    }
+}
+
+/// Moving average of samples `y` at increasing positions `s` over a centred window of width
+/// `w`, using the trapezoid integral of `y`. Open ends average over the part of the window
+/// that lies on the path; with `period` the samples wrap around.
+fn moving_average(s: &[f64], y: &[f64], w: f64, period: Option<f64>) -> Vec<f64> {
+    // Extend periodic data by one period on each side (the last sample repeats the first).
+    let (xs, ys): (Vec<f64>, Vec<f64>) = match period {
+        Some(l) if l > 0.0 => {
+            let mut xs = Vec::with_capacity(s.len() * 3);
+            let mut ys = Vec::with_capacity(s.len() * 3);
+            for shift in [-l, 0.0, l] {
+                for (a, b) in s.iter().zip(y) {
+                    xs.push(a + shift);
+                    ys.push(*b);
+                }
+            }
+            (xs, ys)
+        }
+        _ => (s.to_vec(), y.to_vec()),
+    };
+    let mut cumulative = vec![0.0; xs.len()];
+    for i in 1..xs.len() {
+        cumulative[i] = cumulative[i - 1] + 0.5 * (ys[i] + ys[i - 1]) * (xs[i] - xs[i - 1]);
+    }
+    let integral = |x: f64| -> f64 {
+        let j = xs.partition_point(|&v| v <= x);
+        if j == 0 {
+            return cumulative[0];
+        }
+        if j >= xs.len() {
+            return cumulative[xs.len() - 1];
+        }
+        let (x0, x1) = (xs[j - 1], xs[j]);
+        let f = if x1 > x0 { (x - x0) / (x1 - x0) } else { 0.0 };
+        let y_at = ys[j - 1] + (ys[j] - ys[j - 1]) * f;
+        cumulative[j - 1] + 0.5 * (ys[j - 1] + y_at) * (x - x0)
+    };
+    let (lo_end, hi_end) = (xs[0], xs[xs.len() - 1]);
+    s.iter()
+        .zip(y)
+        .map(|(&x, &yv)| {
+            let a = (x - 0.5 * w).max(lo_end);
+            let b = (x + 0.5 * w).min(hi_end);
+            if b - a > 0.0 {
+                (integral(b) - integral(a)) / (b - a)
+            } else {
+                yv
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn moving_average_keeps_constants_and_lines() {
+        let s: Vec<f64> = (0..50).map(|i| (i as f64).powf(1.3)).collect();
+        let c = moving_average(&s, &vec![2.0; 50], 5.0, None);
+        assert!(c.iter().all(|v| (v - 2.0).abs() < 1e-12));
+        // a linear function is reproduced away from the ends
+        let y: Vec<f64> = s.iter().map(|x| 3.0 * x + 1.0).collect();
+        let l = moving_average(&s, &y, 4.0, None);
+        for i in 10..40 {
+            assert!((l[i] - y[i]).abs() < 1e-9, "{i}: {} vs {}", l[i], y[i]);
+        }
+    }
+}

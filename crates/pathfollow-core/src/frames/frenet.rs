@@ -1,0 +1,76 @@
+//! Method B of the assignment (1.6, equations 1.7 to 1.9): the frame of the curve's own
+//! derivatives, as a direction cosine matrix.
+//!
+//! ```text
+//! w = p'            (tangent: the nose)
+//! u = p' × p''      (the text's "normal", the Frenet binormal: the up)
+//! v = w × u         (the text's "binormal")
+//! ```
+//!
+//! The assignment's `R = [w u v]` maps its model's x, y, z to `w, u, v`; our canonical model
+//! has its nose on `+Z` and up on `+Y`, so the axes are reordered: `+Z -> w`, `+Y -> u` and
+//! `+X -> u × w = -v` (a proper rotation).
+//!
+//! `u` has no direction where `p' × p''` vanishes: straight pieces (four collinear control
+//! points) and inflections. There the previous up vector is carried over, made normal to the
+//! new tangent, and the sample counts as a fallback; before any good sample the first
+//! well-defined binormal further along the path is used, and on a path with none at all the
+//! world up. The frame is never NaN.
+
+use glam::DVec3;
+
+use super::{Frame, any_perpendicular};
+use crate::path::Path;
+
+/// `|p' × p''|` at or below this fraction of `|p'| · max(|p'|, |p''|)` has no usable
+/// direction: the angle between `p'` and `p''` is below 1e-9 rad, or the radius of
+/// curvature is above 1e9 times the parameter speed.
+pub const DEGENERATE_BINORMAL: f64 = 1e-9;
+
+/// The unit binormal `p' × p''` at `u`, or `None` where it is degenerate.
+pub fn binormal(path: &Path, u: f64) -> Option<DVec3> {
+    let k = path.curve().direction_scale();
+    let p = path.eval(u);
+    let (d1, d2) = (p.d1 * k, p.d2 * k);
+    let b = d1.cross(d2);
+    let len = b.length();
+    let d1_len = d1.length();
+    (len > DEGENERATE_BINORMAL * d1_len * d1_len.max(d2.length()) && len > 0.0).then(|| b / len)
+}
+
+/// The first well-defined binormal along the path, searched at steps of 1/64 in `u`.
+pub(crate) fn first_binormal(path: &Path) -> Option<DVec3> {
+    let steps = path.curve().segment_count() * 64;
+    (0..=steps).find_map(|i| binormal(path, path.u_max() * i as f64 / steps as f64))
+}
+
+/// The state that `frenet` carries between samples: the last up vector.
+#[derive(Debug, Clone)]
+pub(crate) struct Frenet {
+    previous_up: Option<DVec3>,
+    start_up: DVec3,
+}
+
+impl Frenet {
+    pub(crate) fn new(path: &Path, world_up: DVec3) -> Self {
+        Self {
+            previous_up: None,
+            start_up: first_binormal(path).unwrap_or(world_up),
+        }
+    }
+
+    /// The frame at `u` with nose `forward`, and whether it is a fallback.
+    pub(crate) fn frame(&mut self, path: &Path, u: f64, forward: DVec3) -> (Frame, bool) {
+        if let Some(frame) = binormal(path, u).and_then(|b| Frame::from_forward_up(forward, b)) {
+            self.previous_up = Some(frame.up);
+            return (frame, false);
+        }
+        let carried = self.previous_up.unwrap_or(self.start_up);
+        let frame = Frame::from_forward_up(forward, carried).unwrap_or(Frame {
+            forward,
+            up: any_perpendicular(forward),
+        });
+        self.previous_up = Some(frame.up);
+        (frame, true)
+    }
+}

@@ -1,0 +1,40 @@
+//! # pathfollow-core
+//!
+//! The math of moving an object along a path and orienting it well, with no I/O and no
+//! graphics:
+//!
+//! * [`curve`]: the approximating uniform cubic B-spline of the assignment, open or closed,
+//!   with position and first and second derivatives;
+//! * [`path`]: the curve with its arc length `s(u)` and inverse `u(s)`, for constant-speed
+//!   motion;
+//! * [`frames`]: the orientation methods (axis-angle, Frenet, rotation-minimizing,
+//!   world-up, banked) and the shared conventions: right-handed, canonical model pose nose
+//!   `+Z` and up `+Y`, orientations take that pose to the world, quaternions `(x, y, z, w)`;
+//! * [`axes`]: mapping a model whose nose and up are other axes onto the canonical pose;
+//! * [`compare`]: the metrics that compare methods along a path (assignment 3.5);
+//! * [`builtin`]: the assignment's spiral.
+//!
+//! ```
+//! use pathfollow_core::{builtin, frames::{FrameOptions, Method, Orienter}, path::Path};
+//!
+//! let path = Path::new(builtin::spiral());
+//! let mut rmf = Orienter::new(&path, Method::Rmf, &FrameOptions::default());
+//! for u in path.equal_arc_params(5) {
+//!     let o = rmf.orient(u);
+//!     // the nose (+Z of the model) points along the tangent
+//!     let nose = o.rotation * glam::DVec3::Z;
+//!     let tangent = path.curve().unit_tangent(u).unwrap();
+//!     assert!(pathfollow_core::frames::angle_between(nose, tangent) < 1e-12);
+//! }
+//! ```
+
+pub mod axes;
+pub mod builtin;
+pub mod compare;
+pub mod curve;
+pub mod frames;
+pub mod path;
+
+pub use curve::{CurveError, CurvePoint, SegmentParam, UniformCubicBSpline};
+pub use frames::{Frame, FrameOptions, Method, Orientation, Orienter};
+pub use path::Path;

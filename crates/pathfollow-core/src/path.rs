@@ -1,0 +1,364 @@
+//! A curve together with its arc-length parameterisation.
+//!
+//! # Arc length
+//!
+//! `s(u) = ∫_0^u |p'(v)| dv`. The integrand is the square root of a quartic per segment:
+//! smooth, except near cusps where `p'` vanishes. The table is built by adaptive 8-point
+//! Gauss-Legendre quadrature: each interval is halved until the two halves agree with the
+//! whole to `1e-12` of the segment's length per unit parameter (so the total is accurate
+//! well beyond `1e-9` of the length), and the accepted break points are kept.
+//! Between break points `s(u)` is one more 8-point rule on `[u_j, u]`.
+//!
+//! The inverse `u(s)` brackets `s` between two break points and runs Newton's method
+//! (`u <- u - (s(u) - s) / |p'(u)|`), falling back to bisection whenever a step would leave
+//! the bracket or the speed vanishes, so it always converges.
+
+use glam::DVec3;
+
+use crate::curve::{CurvePoint, SegmentParam, UniformCubicBSpline};
+
+/// 8-point Gauss-Legendre nodes on `[-1, 1]` (positive half) and their weights.
+const GL8_NODES: [f64; 4] = [
+    0.183_434_642_495_649_8,
+    0.525_532_409_916_329,
+    0.796_666_477_413_626_7,
+    0.960_289_856_497_536_3,
+];
+const GL8_WEIGHTS: [f64; 4] = [
+    0.362_683_783_378_362,
+    0.313_706_645_877_887_3,
+    0.222_381_034_453_374_5,
+    0.101_228_536_290_376_3,
+];
+
+/// Relative tolerance of one quadrature interval (per unit parameter, relative to the
+/// segment's length).
+const INTERVAL_TOLERANCE: f64 = 1e-12;
+/// Depth limit of the adaptive halving (reached only next to cusps).
+const MAX_DEPTH: u32 = 40;
+
+/// A curve with its arc-length table: the object that the frame methods and sampling use.
+#[derive(Debug, Clone)]
+pub struct Path {
+    curve: UniformCubicBSpline,
+    knots_u: Vec<f64>,
+    knots_s: Vec<f64>,
+}
+
+impl Path {
+    /// Builds the arc-length table of `curve`.
+    pub fn new(curve: UniformCubicBSpline) -> Self {
+        let mut knots_u = vec![0.0];
+        let mut knots_s = vec![0.0];
+        let k = curve.direction_scale();
+        for seg in 0..curve.segment_count() {
+            let (a, b) = (seg as f64, seg as f64 + 1.0);
+            let whole = gl8_scaled(&curve, a, b);
+            let tol = INTERVAL_TOLERANCE * whole.max(f64::MIN_POSITIVE);
+            let m = 0.5 * (a + b);
+            for (lo, hi) in [(a, m), (m, b)] {
+                let estimate = gl8_scaled(&curve, lo, hi);
+                adapt(&curve, lo, hi, estimate, tol, 0, &mut |u, ds| {
+                    let s = knots_s.last().copied().unwrap_or(0.0) + ds / k;
+                    knots_u.push(u);
+                    knots_s.push(s);
+                });
+            }
+        }
+        Self {
+            curve,
+            knots_u,
+            knots_s,
+        }
+    }
+
+    /// The curve.
+    pub fn curve(&self) -> &UniformCubicBSpline {
+        &self.curve
+    }
+
+    /// Total arc length, in the control points' units.
+    pub fn length(&self) -> f64 {
+        *self.knots_s.last().expect("table has a start")
+    }
+
+    /// The largest global parameter.
+    pub fn u_max(&self) -> f64 {
+        self.curve.u_max()
+    }
+
+    /// Speed `|p'(u)|` in units per unit parameter.
+    pub fn speed(&self, u: f64) -> f64 {
+        let k = self.curve.direction_scale();
+        (self.curve.derivative(u) * k).length() / k
+    }
+
+    /// Position and derivatives at `u` (see [`UniformCubicBSpline::eval`]).
+    pub fn eval(&self, u: f64) -> CurvePoint {
+        self.curve.eval(u)
+    }
+
+    /// Segment and local `t` of `u` (see [`UniformCubicBSpline::locate`]).
+    pub fn locate(&self, u: f64) -> SegmentParam {
+        self.curve.locate(u)
+    }
+
+    /// `p(u)`.
+    pub fn position(&self, u: f64) -> DVec3 {
+        self.curve.position(u)
+    }
+
+    /// Arc length from the start to `u` (clamped to the curve).
+    pub fn length_at(&self, u: f64) -> f64 {
+        let u = self.curve.clamp_u(u);
+        let j = self.knots_u.partition_point(|&x| x <= u).saturating_sub(1);
+        let j = j.min(self.knots_u.len() - 2);
+        self.length_in_interval(j, u)
+    }
+
+    fn length_in_interval(&self, j: usize, u: f64) -> f64 {
+        let k = self.curve.direction_scale();
+        self.knots_s[j] + gl8_scaled(&self.curve, self.knots_u[j], u) / k
+    }
+
+    /// The global parameter `u` at arc length `s` from the start (clamped to the length).
+    /// Where the curve stands still (a stretch of zero length), the first such `u`.
+    pub fn param_at(&self, s: f64) -> f64 {
+        let s = if s > 0.0 { s.min(self.length()) } else { 0.0 };
+        let j = self.knots_s.partition_point(|&x| x < s).saturating_sub(1);
+        self.param_in_interval(j.min(self.knots_u.len() - 2), s)
+    }
+
+    /// Newton's method with a bisection guard on knot interval `j`, which brackets `s`.
+    fn param_in_interval(&self, j: usize, s: f64) -> f64 {
+        let (mut lo, mut hi) = (self.knots_u[j], self.knots_u[j + 1]);
+        let (s_lo, s_hi) = (self.knots_s[j], self.knots_s[j + 1]);
+        if s_hi <= s_lo {
+            return lo;
+        }
+        let tol = 1e-14 * self.length().max(f64::MIN_POSITIVE);
+        let mut u = lo + (hi - lo) * ((s - s_lo) / (s_hi - s_lo)).clamp(0.0, 1.0);
+        for _ in 0..60 {
+            let f = self.length_in_interval(j, u) - s;
+            if f.abs() <= tol {
+                break;
+            }
+            if f > 0.0 {
+                hi = u;
+            } else {
+                lo = u;
+            }
+            let speed = self.speed(u);
+            let newton = u - f / speed;
+            u = if speed > 0.0 && newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if hi - lo <= 4.0 * f64::EPSILON * hi.abs().max(1.0) {
+                break;
+            }
+        }
+        u
+    }
+
+    /// Parameters of `count` points equally spaced in arc length from the start to the end
+    /// (both included; one point is the start). On a curve of zero length they are equally
+    /// spaced in `u` instead.
+    pub fn equal_arc_params(&self, count: usize) -> Vec<f64> {
+        match count {
+            0 => Vec::new(),
+            1 => vec![0.0],
+            _ => {
+                let len = self.length();
+                let denom = (count - 1) as f64;
+                if len <= 0.0 {
+                    return (0..count).map(|i| self.u_max() * i as f64 / denom).collect();
+                }
+                let mut us = self.params_at_sorted_lengths((0..count).map(|i| len * i as f64 / denom));
+                *us.last_mut().expect("count >= 2") = self.u_max();
+                us
+            }
+        }
+    }
+
+    /// Parameters at arc lengths `0, step, 2 step, ...` up to the length.
+    pub fn arc_step_params(&self, step: f64) -> Vec<f64> {
+        if !(step > 0.0) || !step.is_finite() {
+            return Vec::new();
+        }
+        let len = self.length();
+        let count = (len / step * (1.0 + 1e-12)).floor() as usize + 1;
+        self.params_at_sorted_lengths((0..count).map(|i| (i as f64 * step).min(len)))
+    }
+
+    /// `u(s)` for lengths in increasing order: walks the table once instead of searching it.
+    pub fn params_at_sorted_lengths(&self, lengths: impl IntoIterator<Item = f64>) -> Vec<f64> {
+        let last = self.knots_u.len() - 2;
+        let mut j = 0;
+        lengths
+            .into_iter()
+            .map(|s| {
+                let s = if s > 0.0 { s.min(self.length()) } else { 0.0 };
+                while j < last && self.knots_s[j + 1] < s {
+                    j += 1;
+                }
+                if self.knots_s[j] > s {
+                    // not sorted after all: fall back to a search
+                    j = self
+                        .knots_s
+                        .partition_point(|&x| x < s)
+                        .saturating_sub(1)
+                        .min(last);
+                }
+                self.param_in_interval(j, s)
+            })
+            .collect()
+    }
+}
+
+/// `∫_a^b |k p'(u)| du` by the 8-point Gauss-Legendre rule (`k` the direction scale).
+fn gl8_scaled(curve: &UniformCubicBSpline, a: f64, b: f64) -> f64 {
+    let k = curve.direction_scale();
+    let half = 0.5 * (b - a);
+    let mid = 0.5 * (a + b);
+    let mut sum = 0.0;
+    for (x, w) in GL8_NODES.iter().zip(GL8_WEIGHTS) {
+        let f1 = (curve.derivative(mid - half * x) * k).length();
+        let f2 = (curve.derivative(mid + half * x) * k).length();
+        sum += w * (f1 + f2);
+    }
+    sum * half
+}
+
+/// Adaptive halving of `[a, b]`; reports each accepted interval's end and (scaled) length.
+fn adapt(
+    curve: &UniformCubicBSpline,
+    a: f64,
+    b: f64,
+    whole: f64,
+    tol_per_unit: f64,
+    depth: u32,
+    accept: &mut impl FnMut(f64, f64),
+) {
+    let m = 0.5 * (a + b);
+    let left = gl8_scaled(curve, a, m);
+    let right = gl8_scaled(curve, m, b);
+    if depth >= MAX_DEPTH || (left + right - whole).abs() <= tol_per_unit * (b - a) {
+        accept(m, left);
+        accept(b, right);
+        return;
+    }
+    adapt(curve, a, m, left, tol_per_unit, depth + 1, accept);
+    adapt(curve, m, b, right, tol_per_unit, depth + 1, accept);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::builtin::spiral;
+
+    #[test]
+    fn gauss_legendre_is_exact_for_degree_15() {
+        let w: f64 = GL8_WEIGHTS.iter().sum::<f64>() * 2.0;
+        assert!((w - 2.0).abs() < 1e-15);
+        // ∫_{-1}^{1} x^14 dx = 2/15
+        let s: f64 = GL8_NODES
+            .iter()
+            .zip(GL8_WEIGHTS)
+            .map(|(x, w)| 2.0 * w * x.powi(14))
+            .sum();
+        assert!((s - 2.0 / 15.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn straight_line_length_is_exact() {
+        let d = DVec3::new(3.0, 4.0, 12.0); // |d| = 13
+        let pts: Vec<_> = (0..8).map(|k| k as f64 * d).collect();
+        let path = Path::new(UniformCubicBSpline::new(pts, false).unwrap());
+        assert!((path.length() - 13.0 * 5.0).abs() < 1e-12);
+        assert!((path.length_at(2.5) - 13.0 * 2.5).abs() < 1e-12);
+        assert!((path.param_at(13.0 * 1.25) - 1.25).abs() < 1e-12);
+    }
+
+    /// Composite 8-point Gauss-Legendre on a very fine uniform grid, as an independent
+    /// reference for the adaptive table.
+    fn brute_force_length(curve: &UniformCubicBSpline, u: f64) -> f64 {
+        let n = 4000;
+        let k = curve.direction_scale();
+        (0..n)
+            .map(|i| {
+                let a = u * i as f64 / n as f64;
+                let b = u * (i + 1) as f64 / n as f64;
+                gl8_scaled(curve, a, b) / k
+            })
+            .sum()
+    }
+
+    #[test]
+    fn spiral_length_matches_brute_force() {
+        let path = Path::new(spiral());
+        let reference = brute_force_length(path.curve(), path.u_max());
+        assert!((path.length() - reference).abs() <= 1e-11 * reference);
+        for u in [0.25, 3.0, 4.75, 8.5] {
+            let r = brute_force_length(path.curve(), u);
+            assert!((path.length_at(u) - r).abs() <= 1e-11 * reference, "s({u})");
+        }
+    }
+
+    #[test]
+    fn cusp_length_is_accurate() {
+        // Three equal points make p' vanish at a cusp; the table must still be accurate.
+        let pts = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(2.0, 1.0, 0.0),
+            DVec3::new(2.0, 1.0, 0.0),
+            DVec3::new(2.0, 1.0, 0.0),
+            DVec3::new(3.0, 3.0, 1.0),
+            DVec3::new(4.0, 3.0, 1.0),
+        ];
+        let path = Path::new(UniformCubicBSpline::new(pts, false).unwrap());
+        let reference = brute_force_length(path.curve(), path.u_max());
+        assert!((path.length() - reference).abs() <= 1e-9 * reference);
+        for s in [0.1, 1.0, 2.0, path.length() * 0.5, path.length() - 1e-3] {
+            let u = path.param_at(s);
+            assert!((path.length_at(u) - s).abs() < 1e-10, "s = {s}");
+        }
+    }
+
+    #[test]
+    fn inverse_round_trips() {
+        let path = Path::new(spiral());
+        for i in 0..=200 {
+            let s = path.length() * i as f64 / 200.0;
+            let u = path.param_at(s);
+            assert!((path.length_at(u) - s).abs() < 1e-10 * path.length());
+        }
+        assert_eq!(path.param_at(-5.0), 0.0);
+        assert_eq!(path.param_at(1e9), path.u_max());
+    }
+
+    #[test]
+    fn equal_arc_params_are_equally_spaced() {
+        let path = Path::new(spiral());
+        let us = path.equal_arc_params(101);
+        assert_eq!(us.len(), 101);
+        assert_eq!(us[0], 0.0);
+        assert_eq!(us[100], path.u_max());
+        let step = path.length() / 100.0;
+        for (i, &u) in us.iter().enumerate() {
+            assert!((path.length_at(u) - step * i as f64).abs() < 1e-9 * path.length());
+        }
+        let stepped = path.arc_step_params(step);
+        assert_eq!(stepped.len(), 101);
+    }
+
+    #[test]
+    fn zero_length_curve_is_finite() {
+        let path = Path::new(UniformCubicBSpline::new(vec![DVec3::ONE; 5], false).unwrap());
+        assert_eq!(path.length(), 0.0);
+        assert_eq!(path.param_at(1.0), 0.0);
+        assert_eq!(path.equal_arc_params(3), vec![0.0, 1.0, 2.0]);
+    }
+}
