@@ -272,7 +272,8 @@ impl UniformCubicBSpline {
     }
 
     /// Writes `p(u)` at `per_segment` equal steps of `t` in every segment (t = k/N,
-    /// k = 0..N-1) and, for an open curve, the end point `t = 1` of the last segment.
+    /// k = 0..N-1) and the end point `t = 1` of the last segment (on a closed curve the
+    /// start again, so that the loop is drawn closed).
     ///
     /// This is the fast path for dense sampling: no parameter lookups, one Horner
     /// evaluation a point.
@@ -288,9 +289,7 @@ impl UniformCubicBSpline {
                 out.push(horner_position(c, k as f64 * step));
             }
         }
-        if !self.closed {
-            out.push(horner_position(self.coeffs.last().expect("has segments"), 1.0));
-        }
+        out.push(horner_position(self.coeffs.last().expect("has segments"), 1.0));
     }
 
     /// Like [`positions_uniform_into`](Self::positions_uniform_into) for position and both
@@ -312,9 +311,7 @@ impl UniformCubicBSpline {
                 out.push(point(c, k as f64 * step));
             }
         }
-        if !self.closed {
-            out.push(point(self.coeffs.last().expect("has segments"), 1.0));
-        }
+        out.push(point(self.coeffs.last().expect("has segments"), 1.0));
     }
 
     /// The global parameters that [`positions_uniform_into`](Self::positions_uniform_into)
@@ -326,9 +323,7 @@ impl UniformCubicBSpline {
                 us.push(s as f64 + k as f64 / per_segment as f64);
             }
         }
-        if !self.closed || per_segment == 0 {
-            us.push(self.u_max());
-        }
+        us.push(self.u_max());
         us
     }
 

@@ -1,0 +1,331 @@
+//! Wavefront OBJ models, read with `tobj`.
+//!
+//! Polygons are triangulated (fans), negative (relative) indices and `v/vt/vn` faces are
+//! understood, `g`, `o`, `s` and `usemtl` lines are accepted, and all objects of a file are
+//! merged into one model. Normals are computed (area-weighted, smooth) for objects that have
+//! none. Before `tobj` sees a file, a check pass gives every error a line number: faces that
+//! name vertices that don't exist, vertices that aren't three finite numbers. Material
+//! libraries (`mtllib`) are read only from the model's own folder, never outside it; their
+//! contents are not used.
+
+use std::io::BufReader;
+use std::path::{Path, PathBuf};
+
+use glam::{DQuat, DVec3, Vec3};
+
+use crate::error::{InputError, quote, read_text};
+
+/// A triangle mesh in the model's own coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Unit vertex normals, one per position.
+    pub normals: Vec<Vec3>,
+    /// Three indices a triangle, counter-clockwise seen from outside where the file says so.
+    pub indices: Vec<u32>,
+    /// `v` lines in the file (for [`Model::builtin_plane`], the mesh's own count).
+    pub file_vertices: usize,
+    /// Objects merged into this model.
+    pub objects: usize,
+}
+
+impl Model {
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// The axis-aligned bounding box of the positions.
+    pub fn bounding_box(&self) -> (Vec3, Vec3) {
+        self.positions.iter().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        )
+    }
+
+    /// The largest extent of the bounding box.
+    pub fn size(&self) -> f32 {
+        let (lo, hi) = self.bounding_box();
+        (hi - lo).max_element()
+    }
+
+    /// The model moved so that its bounding box is centred on the origin and scaled
+    /// uniformly so that its largest extent is `size`. A model of no extent is only centred.
+    pub fn centred_and_scaled(&self, size: f32) -> Model {
+        let (lo, hi) = self.bounding_box();
+        let centre = 0.5 * (lo + hi);
+        let extent = (hi - lo).max_element();
+        let k = if extent > 0.0 { size / extent } else { 1.0 };
+        Model {
+            positions: self.positions.iter().map(|&p| (p - centre) * k).collect(),
+            ..self.clone()
+        }
+    }
+
+    /// The model rotated by `rotation` (normals too), e.g. onto the canonical pose with
+    /// [`ModelAxes::to_canonical`](pathfollow_core::axes::ModelAxes::to_canonical). Always
+    /// computed from these coordinates, never from an earlier frame's (assignment 1.5).
+    pub fn rotated(&self, rotation: DQuat) -> Model {
+        let q = rotation.as_quat();
+        Model {
+            positions: self.positions.iter().map(|&p| q * p).collect(),
+            normals: self.normals.iter().map(|&n| q * n).collect(),
+            ..self.clone()
+        }
+    }
+
+    /// World positions of the vertices for one frame: `rotation * p + translation`.
+    pub fn placed_positions(&self, rotation: DQuat, translation: DVec3) -> Vec<DVec3> {
+        self.positions
+            .iter()
+            .map(|&p| rotation * p.as_dvec3() + translation)
+            .collect()
+    }
+
+    /// Reads an OBJ file.
+    pub fn read_obj(path: &Path) -> Result<Model, InputError> {
+        let file = path.display().to_string();
+        let text = read_text(path, &file)?;
+        let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Self::parse_obj(&text, &file, Some(&folder))
+    }
+
+    /// Parses OBJ text; `file` names it in errors; material libraries are looked up in
+    /// `folder` only (none when `None`).
+    pub fn parse_obj(text: &str, file: &str, folder: Option<&Path>) -> Result<Model, InputError> {
+        let counts = check_obj(text, file)?;
+        let options = tobj::LoadOptions {
+            single_index: true,
+            triangulate: true,
+            ignore_points: true,
+            ignore_lines: true,
+        };
+        let folder: Option<PathBuf> = folder.and_then(|f| {
+            let f = if f.as_os_str().is_empty() { Path::new(".") } else { f };
+            f.canonicalize().ok()
+        });
+        let mut reader = BufReader::new(text.as_bytes());
+        let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |name| {
+            load_material_inside(folder.as_deref(), name)
+        })
+        .map_err(|e| InputError::file(file, format!("not a valid OBJ model: {e}")))?;
+        let mut model = Model {
+            positions: Vec::new(),
+            normals: Vec::new(),
+            indices: Vec::new(),
+            file_vertices: counts.vertices,
+            objects: models.len(),
+        };
+        for m in &models {
+            let mesh = &m.mesh;
+            let base = model.positions.len() as u32;
+            let positions: Vec<Vec3> = mesh.positions.chunks_exact(3).map(Vec3::from_slice).collect();
+            let count = positions.len();
+            let indices: Vec<u32> = mesh.indices.clone();
+            if indices.iter().any(|&i| i as usize >= count) {
+                return Err(InputError::file(file, "a face refers to a vertex that does not exist"));
+            }
+            let normals = if mesh.normals.len() == mesh.positions.len() && !mesh.normals.is_empty() {
+                mesh.normals
+                    .chunks_exact(3)
+                    .map(|n| Vec3::from_slice(n).normalize_or(Vec3::Y))
+                    .collect()
+            } else {
+                smooth_normals(&positions, &indices)
+            };
+            model.positions.extend(positions);
+            model.normals.extend(normals);
+            model.indices.extend(indices.iter().map(|i| i + base));
+        }
+        if model.indices.is_empty() {
+            return Err(InputError::file(file, "no faces: a model needs at least one polygon"));
+        }
+        Ok(model)
+    }
+}
+
+/// Area-weighted vertex normals: the sum of the (unnormalized) normals of the triangles
+/// around each vertex, normalized; `+Y` where that sum vanishes.
+pub fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
+    let mut sums = vec![Vec3::ZERO; positions.len()];
+    for tri in indices.chunks_exact(3) {
+        let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| i as usize);
+        let n = (positions[b] - positions[a]).cross(positions[c] - positions[a]);
+        for i in [a, b, c] {
+            sums[i] += n;
+        }
+    }
+    sums.into_iter().map(|n| n.normalize_or(Vec3::Y)).collect()
+}
+
+fn load_material_inside(folder: Option<&Path>, name: &Path) -> tobj::MTLLoadResult {
+    let folder = folder.ok_or(tobj::LoadError::OpenFileFailed)?;
+    let candidate = folder
+        .join(name)
+        .canonicalize()
+        .map_err(|_| tobj::LoadError::OpenFileFailed)?;
+    if !candidate.starts_with(folder) {
+        return Err(tobj::LoadError::OpenFileFailed);
+    }
+    tobj::load_mtl(candidate)
+}
+
+#[derive(Debug, Default)]
+struct ObjCounts {
+    vertices: usize,
+}
+
+/// The check pass: every `v` holds at least three finite numbers, every face at least three
+/// corners whose indices name existing `v`, `vt` and `vn` entries (indices refer to entries
+/// defined before the face, as OBJ readers expect).
+fn check_obj(text: &str, file: &str) -> Result<ObjCounts, InputError> {
+    let (mut v, mut vt, mut vn) = (0usize, 0usize, 0usize);
+    for (i, raw) in text.lines().enumerate() {
+        let line_no = i + 1;
+        let content = raw.split('#').next().unwrap_or("").trim();
+        let mut words = content.split_whitespace();
+        let Some(keyword) = words.next() else { continue };
+        let err = |message: String| InputError::line(file, line_no, message);
+        match keyword {
+            "v" | "vn" | "vt" => {
+                let numbers: Vec<&str> = words.collect();
+                let needed = if keyword == "vt" { 1 } else { 3 };
+                if numbers.len() < needed {
+                    return Err(err(format!(
+                        "expected {needed} numbers after {keyword:?}, found {}: {}",
+                        numbers.len(),
+                        quote(content)
+                    )));
+                }
+                if let Some(bad) = numbers.iter().find(|w| !w.parse::<f64>().is_ok_and(f64::is_finite)) {
+                    return Err(err(format!("expected a finite number, found {} in {}", quote(bad), quote(content))));
+                }
+                match keyword {
+                    "v" => v += 1,
+                    "vt" => vt += 1,
+                    _ => vn += 1,
+                }
+            }
+            "f" => {
+                let corners: Vec<&str> = words.collect();
+                if corners.len() < 3 {
+                    return Err(err(format!(
+                        "a face needs at least 3 vertices, found {}: {}",
+                        corners.len(),
+                        quote(content)
+                    )));
+                }
+                for corner in corners {
+                    let mut parts = corner.split('/');
+                    for (kind, count) in [("vertex", v), ("texture coordinate", vt), ("normal", vn)] {
+                        // `kind` is singular; check_index makes the plural
+                        match parts.next() {
+                            None => break,
+                            Some("") if kind != "vertex" => continue,
+                            Some(index) => check_index(index, kind, count, corner).map_err(&err)?,
+                        }
+                    }
+                    if parts.next().is_some() {
+                        return Err(err(format!("expected v, v/vt, v//vn or v/vt/vn, found {}", quote(corner))));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(ObjCounts { vertices: v })
+}
+
+fn check_index(index: &str, kind: &str, count: usize, corner: &str) -> Result<(), String> {
+    let Ok(i) = index.parse::<i64>() else {
+        return Err(format!("expected a {kind} index, found {}", quote(corner)));
+    };
+    let defined = count as i64;
+    let ok = (1..=defined).contains(&i) || (-defined..=-1).contains(&i);
+    if ok {
+        return Ok(());
+    }
+    let kinds = match (kind, count) {
+        (_, 1) => kind.to_owned(),
+        ("vertex", _) => "vertices".to_owned(),
+        _ => format!("{kind}s"),
+    };
+    let verb = if count == 1 { "is" } else { "are" };
+    Err(if i == 0 {
+        format!("{kind} index 0 in {}: OBJ indices start at 1", quote(corner))
+    } else {
+        format!("face refers to {kind} {i}, but only {count} {kinds} {verb} defined before it")
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Model, String> {
+        Model::parse_obj(text, "m.obj", None).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn triangulates_and_merges() {
+        let m = parse(
+            "o a\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n\
+             o b\ng part\ns off\nusemtl red\nv 0 0 1\nv 1 0 1\nv 0 1 1\nf -3 -2 -1\n",
+        )
+        .unwrap();
+        assert_eq!(m.triangle_count(), 3);
+        assert_eq!(m.objects, 2);
+        assert_eq!(m.file_vertices, 7);
+        assert_eq!(m.positions.len(), 7);
+        // normals computed: the square lies in z = 0, wound counter-clockwise about +z
+        assert!(m.normals[0].abs_diff_eq(Vec3::Z, 1e-6));
+    }
+
+    #[test]
+    fn reads_slashed_faces_and_given_normals() {
+        let m = parse(
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 -1\n\
+             f 1/1/1 2/2/1 3/3/1\nf 1//1 3//1 2//1\n",
+        )
+        .unwrap();
+        assert_eq!(m.triangle_count(), 2);
+        assert!(m.normals.iter().all(|n| n.abs_diff_eq(-Vec3::Z, 1e-6)));
+    }
+
+    #[test]
+    fn errors_carry_line_numbers() {
+        assert_eq!(
+            parse("v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 4\n").unwrap_err(),
+            "m.obj:5: face refers to vertex 4, but only 3 vertices are defined before it"
+        );
+        assert_eq!(
+            parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n").unwrap_err(),
+            "m.obj:4: face refers to vertex -4, but only 3 vertices are defined before it"
+        );
+        assert_eq!(
+            parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n").unwrap_err(),
+            "m.obj:4: vertex index 0 in \"0\": OBJ indices start at 1"
+        );
+        assert_eq!(parse("v 0 0\n").unwrap_err(), "m.obj:1: expected 3 numbers after \"v\", found 2: \"v 0 0\"");
+        assert_eq!(
+            parse("v 0 nan 0\n").unwrap_err(),
+            "m.obj:1: expected a finite number, found \"nan\" in \"v 0 nan 0\""
+        );
+        assert_eq!(parse("v 0 0 0\nv 1 1 1\nf 1 2\n").unwrap_err(), "m.obj:3: a face needs at least 3 vertices, found 2: \"f 1 2\"");
+        assert_eq!(parse("v 0 0 0\n# only points\n").unwrap_err(), "m.obj: no faces: a model needs at least one polygon");
+        assert_eq!(
+            parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/2 2 3\n").unwrap_err(),
+            "m.obj:4: face refers to texture coordinate 2, but only 0 texture coordinates are defined before it"
+        );
+    }
+
+    #[test]
+    fn centring_and_scaling() {
+        let m = parse("v 0 0 0\nv 4 0 0\nv 0 2 0\nf 1 2 3\n").unwrap();
+        let c = m.centred_and_scaled(1.0);
+        let (lo, hi) = c.bounding_box();
+        assert!(lo.abs_diff_eq(Vec3::new(-0.5, -0.25, 0.0), 1e-6));
+        assert!(hi.abs_diff_eq(Vec3::new(0.5, 0.25, 0.0), 1e-6));
+    }
+}
