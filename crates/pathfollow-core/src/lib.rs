@@ -11,6 +11,7 @@
 //!   world-up, banked) and the shared conventions: right-handed, canonical model pose nose
 //!   `+Z` and up `+Y`, orientations take that pose to the world, quaternions `(x, y, z, w)`;
 //! * [`axes`]: mapping a model whose nose and up are other axes onto the canonical pose;
+//! * [`analysis`]: where a path is degenerate (cusps, straight pieces, inflections);
 //! * [`compare`]: the metrics that compare methods along a path (assignment 3.5);
 //! * [`builtin`]: the assignment's spiral.
 //!
@@ -28,6 +29,7 @@
 //! }
 //! ```
 
+pub mod analysis;
 pub mod axes;
 pub mod builtin;
 pub mod compare;

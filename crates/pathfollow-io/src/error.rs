@@ -7,12 +7,12 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum InputError {
     /// The file cannot be read.
-    #[error("{file}: {source}")]
+    #[error("{file}: cannot read: {cause}")]
     Read {
         /// The file, as the user named it.
         file: String,
         /// Why.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// A line of the file is wrong.
     #[error("{file}:{line}: {message}")]
@@ -64,9 +64,9 @@ pub(crate) fn quote(line: &str) -> String {
 /// Reads a file as UTF-8 text (a leading byte-order mark removed); invalid UTF-8 is an error
 /// naming the line.
 pub(crate) fn read_text(path: &std::path::Path, file: &str) -> Result<String, InputError> {
-    let bytes = std::fs::read(path).map_err(|source| InputError::Read {
+    let bytes = std::fs::read(path).map_err(|cause| InputError::Read {
         file: file.to_owned(),
-        source,
+        cause,
     })?;
     text_from_bytes(bytes, file)
 }

@@ -1,1 +1,65 @@
-fn main() {}
+//! `pathfollow`: the command line. Parses arguments, runs a command, and turns errors into
+//! one line on standard error and an exit status: 0 success, 2 bad input or usage, 1
+//! anything else.
+
+mod cli;
+mod commands;
+mod input;
+mod output;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+use pathfollow_core::CurveError;
+use pathfollow_io::InputError;
+
+use cli::{Cli, Command, CompareArgs, CompareFormat, FrameArgs, PathArgs};
+
+/// A usage error found after parsing (exit status 2).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    let result = match &cli.command {
+        Some(Command::Sample(a)) => commands::sample::run(a),
+        Some(Command::Compare(a)) => commands::compare::run(a),
+        Some(Command::Info(a)) => commands::info::run(a),
+        None => commands::compare::run(&default_compare()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("pathfollow: {e:#}");
+            let bad_input = e
+                .chain()
+                .any(|c| c.is::<InputError>() || c.is::<UsageError>() || c.is::<CurveError>());
+            ExitCode::from(if bad_input { 2 } else { 1 })
+        }
+    }
+}
+
+/// What the bare `pathfollow` runs: the comparison on the built-in spiral.
+fn default_compare() -> CompareArgs {
+    CompareArgs {
+        path: PathArgs { path: None, closed: false },
+        per_segment: 10,
+        flip_threshold: pathfollow_core::compare::DEFAULT_FLIP_THRESHOLD_DEG,
+        frames: FrameArgs {
+            world_up: pathfollow_core::axes::SignedAxis::PosY,
+            speed: None,
+            gravity: 9.81,
+            max_roll: 60.0,
+            bank_smoothing: 0.5,
+        },
+        format: CompareFormat::Table,
+        out: None,
+    }
+}

@@ -41,6 +41,7 @@ use glam::{DMat3, DQuat, DVec3};
 use crate::path::Path;
 
 pub use banked::BankOptions;
+pub use frenet::{DEGENERATE_BINORMAL, binormal as frenet_binormal};
 
 /// An orientation method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]

@@ -1,0 +1,249 @@
+//! The command line: its arguments as clap types. Each command's work is in `commands/`.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use pathfollow_core::axes::SignedAxis;
+use pathfollow_core::frames::{BankOptions, FrameOptions, Method};
+
+const AFTER_HELP: &str = "\
+Examples:
+  pathfollow                                   compare the orientation methods on the built-in spiral
+  pathfollow sample --per-segment 4            positions, derivatives and rmf orientations as CSV
+  pathfollow sample --path heart.txt --closed --count 100 --method frenet --format json
+  pathfollow compare --path spiral.txt         which method flips, and where
+  pathfollow info --path spiral.txt            length, bounding box, degenerate places
+  pathfollow info --model f16.obj --format json
+
+Without --path every command uses the assignment's spiral. Exit status: 0 success,
+2 bad input or usage, 1 anything else.";
+
+/// Moves a model along a uniform cubic B-spline and orients it: axis-angle (method A),
+/// Frenet/DCM (method B), rotation-minimizing, world-up and banked frames.
+#[derive(Debug, Parser)]
+#[command(name = "pathfollow", version, after_help = AFTER_HELP)]
+pub struct Cli {
+    /// What to do; without one, `compare` on the built-in spiral.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Sample the curve: position, derivatives and orientation, as CSV or JSON.
+    #[command(after_help = SAMPLE_HELP)]
+    Sample(SampleArgs),
+    /// Compare the orientation methods along the path (assignment 3.5).
+    #[command(after_help = COMPARE_HELP)]
+    Compare(CompareArgs),
+    /// Describe a path or a model: sizes, length, bounding box, degenerate places.
+    #[command(after_help = INFO_HELP)]
+    Info(InfoArgs),
+}
+
+const SAMPLE_HELP: &str = "\
+Columns: segment,t,u,s,x,y,z,dx,dy,dz,ddx,ddy,ddz,qx,qy,qz,qw
+  segment 1-based, t in [0,1], u = segment - 1 + t, s the arc length from the start,
+  (x,y,z) = p, (dx,dy,dz) = p' and (ddx,ddy,ddz) = p'' with respect to t, and q the
+  rotation (x, y, z, w) that takes the model's own coordinates to the world: the canonical
+  pose (nose +Z, up +Y) to the world, after --forward/--up mapped the model onto it.
+
+Examples:
+  pathfollow sample                                  10 samples a segment on the spiral
+  pathfollow sample --path spiral.txt --count 50     50 samples equally spaced in arc length
+  pathfollow sample --arc-step 0.5 --method frenet --out frames.csv
+  pathfollow sample --method banked --speed 12 --format json";
+
+const COMPARE_HELP: &str = "\
+For every method: the largest rotation between consecutive samples and where, the total
+rotation, the twist about the tangent against the rotation-minimizing frame, the nose's
+error against the tangent, fallbacks, and the places where the method flips (its twist
+jumps by more than --flip-threshold degrees between two samples). Then method A
+(axis-angle) against method B (frenet).
+
+Examples:
+  pathfollow compare
+  pathfollow compare --path near-degenerate.txt --per-segment 50
+  pathfollow compare --format json > report.json";
+
+const INFO_HELP: &str = "\
+Examples:
+  pathfollow info                                 the built-in spiral
+  pathfollow info --path heart.txt --closed
+  pathfollow info --model f16.obj --format json";
+
+/// Where the path comes from.
+#[derive(Debug, Args, Clone)]
+pub struct PathArgs {
+    /// Control-point file (one `x y z` a line); default: the assignment's spiral.
+    #[arg(long, value_name = "FILE")]
+    pub path: Option<PathBuf>,
+    /// Wrap the control polygon into a closed C2 loop (n points, n segments).
+    #[arg(long)]
+    pub closed: bool,
+}
+
+/// Options of the orientation methods.
+#[derive(Debug, Args, Clone)]
+pub struct FrameArgs {
+    /// World up axis of world-up and banked, and the first up of rmf.
+    #[arg(long, value_name = "AXIS", default_value = "+Y", allow_hyphen_values = true)]
+    pub world_up: SignedAxis,
+    /// Speed of banked, path units per second [default: the path's length in 10 s].
+    #[arg(long, value_name = "V", value_parser = positive_number)]
+    pub speed: Option<f64>,
+    /// Gravity of banked, path units per second squared.
+    #[arg(long, value_name = "G", default_value_t = 9.81, value_parser = positive_number)]
+    pub gravity: f64,
+    /// Largest bank angle of banked, degrees.
+    #[arg(long, value_name = "DEG", default_value_t = 60.0, value_parser = angle_0_90)]
+    pub max_roll: f64,
+    /// Smoothing window of banked, seconds of travel (0: none).
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.5, value_parser = non_negative_number)]
+    pub bank_smoothing: f64,
+}
+
+impl FrameArgs {
+    /// The engine's options.
+    pub fn options(&self) -> FrameOptions {
+        FrameOptions {
+            world_up: self.world_up.vector(),
+            bank: BankOptions {
+                speed: self.speed,
+                gravity: self.gravity,
+                max_roll: self.max_roll.to_radians(),
+                smoothing: self.bank_smoothing,
+            },
+        }
+    }
+}
+
+/// Arguments of `sample`.
+#[derive(Debug, Args)]
+pub struct SampleArgs {
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// Samples per segment at t = k/N, k = 0..N-1, plus t = 1 of the last segment.
+    #[arg(long, value_name = "N", group = "spacing", value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
+    pub per_segment: Option<u32>,
+    /// N samples equally spaced in arc length from start to end.
+    #[arg(long, value_name = "N", group = "spacing", value_parser = clap::value_parser!(u32).range(1..=100_000_000))]
+    pub count: Option<u32>,
+    /// One sample every L units of arc length from the start.
+    #[arg(long, value_name = "L", group = "spacing", value_parser = positive_number)]
+    pub arc_step: Option<f64>,
+    /// Orientation method.
+    #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method)]
+    pub method: Method,
+    /// The model's nose axis in its own coordinates.
+    #[arg(long, value_name = "AXIS", default_value = "+Z", allow_hyphen_values = true)]
+    pub forward: SignedAxis,
+    /// The model's up axis in its own coordinates.
+    #[arg(long, value_name = "AXIS", default_value = "+Y", allow_hyphen_values = true)]
+    pub up: SignedAxis,
+    #[command(flatten)]
+    pub frames: FrameArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = SampleFormat::Csv)]
+    pub format: SampleFormat,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+/// Formats of `sample`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SampleFormat {
+    /// Comma-separated, with a header row.
+    Csv,
+    /// One JSON object with a `samples` array.
+    Json,
+}
+
+/// Arguments of `compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// Samples per segment.
+    #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub per_segment: u32,
+    /// Twist jump between consecutive samples, in degrees, that counts as a flip.
+    #[arg(long, value_name = "DEG", default_value_t = pathfollow_core::compare::DEFAULT_FLIP_THRESHOLD_DEG, value_parser = angle_0_180)]
+    pub flip_threshold: f64,
+    #[command(flatten)]
+    pub frames: FrameArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = CompareFormat::Table)]
+    pub format: CompareFormat,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+/// Formats of `compare`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CompareFormat {
+    /// A readable table.
+    Table,
+    /// JSON.
+    Json,
+    /// One CSV row per method.
+    Csv,
+}
+
+/// Arguments of `info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// Describe this OBJ model instead of a path.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["path", "closed"])]
+    pub model: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = InfoFormat::Text)]
+    pub format: InfoFormat,
+}
+
+/// Formats of `info`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum InfoFormat {
+    /// Readable text.
+    Text,
+    /// JSON.
+    Json,
+}
+
+fn parse_method(s: &str) -> Result<Method, String> {
+    s.parse()
+}
+
+fn number(s: &str) -> Result<f64, String> {
+    let v: f64 = s.trim().parse().map_err(|_| format!("expected a number, found {s:?}"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("expected a finite number, found {s:?}"))
+    }
+}
+
+fn positive_number(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v > 0.0 { Ok(v) } else { Err(format!("expected a number greater than 0, found {s:?}")) }
+}
+
+fn non_negative_number(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v >= 0.0 { Ok(v) } else { Err(format!("expected a number of at least 0, found {s:?}")) }
+}
+
+fn angle_0_90(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if (0.0..=90.0).contains(&v) { Ok(v) } else { Err(format!("expected an angle from 0 to 90 degrees, found {s:?}")) }
+}
+
+fn angle_0_180(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v > 0.0 && v <= 180.0 { Ok(v) } else { Err(format!("expected an angle above 0 and at most 180 degrees, found {s:?}")) }
+}

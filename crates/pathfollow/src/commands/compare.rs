@@ -1,0 +1,120 @@
+//! `pathfollow compare`: the metrics of assignment 3.5 for every method, as a table, JSON or
+//! CSV.
+
+use std::fmt::Write as _;
+
+use anyhow::Result;
+use pathfollow_core::compare::{Comparison, Jump, compare};
+
+use crate::cli::{CompareArgs, CompareFormat};
+use crate::input::load_path;
+use crate::output::{number, write_output};
+
+pub fn run(args: &CompareArgs) -> Result<()> {
+    let loaded = load_path(&args.path)?;
+    let path = &loaded.path;
+    let us = path.curve().uniform_params(args.per_segment as usize);
+    let c = compare(path, &us, &args.frames.options(), args.flip_threshold);
+    let text = match args.format {
+        CompareFormat::Table => table(&c, &loaded.name, path.curve().segment_count(), args.per_segment),
+        CompareFormat::Json => {
+            let mut doc = serde_json::to_value(&c)?;
+            doc["path"] = loaded.name.clone().into();
+            doc["per_segment"] = args.per_segment.into();
+            let mut s = serde_json::to_string_pretty(&doc)?;
+            s.push('\n');
+            s
+        }
+        CompareFormat::Csv => csv(&c),
+    };
+    let inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
+    write_output(args.out.as_deref(), &inputs, text.as_bytes())
+}
+
+fn at(j: &Jump) -> String {
+    format!(
+        "u {:.3}..{:.3} (segment {}, t {:.2})",
+        j.from.u, j.to.u, j.to.segment, j.to.t
+    )
+}
+
+/// The readable report.
+pub fn table(c: &Comparison, name: &str, segments: usize, per_segment: u32) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Orientation methods on {name}: {segments} segments, {} samples ({per_segment} a segment), length {:.4}",
+        c.samples, c.length
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "{:<11} {:>9} {:>8} {:>10} {:>10} {:>10} {:>9} {:>9} {:>6}",
+        "method", "max step", "at u", "total rot", "max twist", "mean twist", "nose err", "fallbacks", "flips"
+    );
+    for m in &c.methods {
+        let (step, step_u) = m.max_step.map_or((0.0, 0.0), |j| (j.degrees, j.to.u));
+        let _ = writeln!(
+            s,
+            "{:<11} {:>8.2}° {:>8.3} {:>9.1}° {:>9.2}° {:>9.2}° {:>8.1e}° {:>9} {:>6}",
+            m.method.name(),
+            step,
+            step_u,
+            m.total_rotation_deg,
+            m.max_twist_deg,
+            m.mean_twist_deg,
+            m.max_nose_error_deg,
+            m.fallbacks,
+            m.flips.len()
+        );
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "twist: roll about the tangent against the rotation-minimizing frame (rmf), which does not roll by itself."
+    );
+    let ab = &c.axis_angle_vs_frenet;
+    let _ = writeln!(
+        s,
+        "A ({}) against B ({}): largest difference {:.2}° at u {:.3} (segment {}, t {:.2}), mean {:.2}°.",
+        ab.a, ab.b, ab.max_deg, ab.max_at.u, ab.max_at.segment, ab.max_at.t, ab.mean_deg
+    );
+    let flipping: Vec<_> = c.methods.iter().filter(|m| !m.flips.is_empty()).collect();
+    if flipping.is_empty() {
+        let _ = writeln!(s, "No method flips (no twist jump above {}°).", c.flip_threshold_deg);
+    } else {
+        let _ = writeln!(s, "Flips (twist jumps above {}° between two samples):", c.flip_threshold_deg);
+        for m in flipping {
+            for j in &m.flips {
+                let _ = writeln!(s, "  {:<11} {:>7.2}° at {}", m.method.name(), j.degrees, at(j));
+            }
+        }
+    }
+    s
+}
+
+fn csv(c: &Comparison) -> String {
+    let mut s = String::from(
+        "method,max_step_deg,max_step_u,total_rotation_deg,max_twist_deg,max_twist_u,mean_twist_deg,max_nose_error_deg,fallbacks,flips,flip_u\n",
+    );
+    for m in &c.methods {
+        let (step, step_u) = m.max_step.map_or((0.0, 0.0), |j| (j.degrees, j.to.u));
+        let flip_u: Vec<String> = m.flips.iter().map(|j| number(j.to.u)).collect();
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            m.method.name(),
+            number(step),
+            number(step_u),
+            number(m.total_rotation_deg),
+            number(m.max_twist_deg),
+            number(m.max_twist_at.u),
+            number(m.mean_twist_deg),
+            number(m.max_nose_error_deg),
+            m.fallbacks,
+            m.flips.len(),
+            flip_u.join(" ")
+        );
+    }
+    s
+}

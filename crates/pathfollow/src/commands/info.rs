@@ -1,0 +1,124 @@
+//! `pathfollow info`: what a path or a model is made of.
+
+use std::fmt::Write as _;
+
+use anyhow::Result;
+use glam::{DVec3, Vec3};
+use pathfollow_core::analysis::{control_bounding_box, frenet_undefined_ranges, weakest_binormal, zero_tangent_params};
+use pathfollow_io::Model;
+use serde_json::json;
+
+use crate::cli::{InfoArgs, InfoFormat};
+use crate::input::load_path;
+
+pub fn run(args: &InfoArgs) -> Result<()> {
+    let text = match &args.model {
+        Some(file) => model_info(&Model::read_obj(file)?, &file.display().to_string(), args.format)?,
+        None => path_info(args)?,
+    };
+    print!("{text}");
+    Ok(())
+}
+
+fn v3(v: DVec3) -> serde_json::Value {
+    json!([v.x, v.y, v.z])
+}
+
+fn f3(v: Vec3) -> serde_json::Value {
+    json!([v.x, v.y, v.z])
+}
+
+fn path_info(args: &InfoArgs) -> Result<String> {
+    let loaded = load_path(&args.path)?;
+    let path = &loaded.path;
+    let curve = path.curve();
+    let (lo, hi) = curve.bounding_box();
+    let (clo, chi) = control_bounding_box(curve.control_points());
+    let repeated = loaded.points.as_ref().map(|p| p.repeated(curve.is_closed())).unwrap_or_default();
+    let zeros = zero_tangent_params(path);
+    let straight = frenet_undefined_ranges(path);
+    let (weakest, weakest_u) = weakest_binormal(path);
+    let mut degenerate = Vec::new();
+    for r in &repeated {
+        degenerate.push(json!({"kind": "repeated-point", "index": r.index, "line": r.line, "repeats_line": r.previous_line}));
+    }
+    for &u in &zeros {
+        let at = curve.locate(u);
+        degenerate.push(json!({"kind": "zero-tangent", "u": u, "segment": at.segment, "t": at.t}));
+    }
+    for &(a, b) in &straight {
+        degenerate.push(json!({"kind": "frenet-undefined", "from_u": a, "to_u": b}));
+    }
+    if args.format == InfoFormat::Json {
+        let doc = json!({
+            "kind": "path",
+            "path": loaded.name,
+            "closed": curve.is_closed(),
+            "points": curve.control_points().len(),
+            "segments": curve.segment_count(),
+            "length": path.length(),
+            "bbox_min": v3(lo),
+            "bbox_max": v3(hi),
+            "control_bbox_min": v3(clo),
+            "control_bbox_max": v3(chi),
+            "degenerate": degenerate,
+            "weakest_binormal": {"cross_length": weakest, "u": weakest_u},
+        });
+        return Ok(serde_json::to_string_pretty(&doc)? + "\n");
+    }
+    let mut s = String::new();
+    let kind = if curve.is_closed() { "closed loop" } else { "open curve" };
+    let _ = writeln!(s, "path:            {}", loaded.name);
+    let _ = writeln!(s, "control points:  {} ({kind})", curve.control_points().len());
+    let _ = writeln!(s, "segments:        {}", curve.segment_count());
+    let _ = writeln!(s, "length:          {}", path.length());
+    let _ = writeln!(s, "bounding box:    {lo} to {hi} (the curve)");
+    let _ = writeln!(s, "control polygon: {clo} to {chi}");
+    let at = curve.locate(weakest_u);
+    let _ = writeln!(
+        s,
+        "smallest |p' x p''|: {weakest:.6} at u {weakest_u:.4} (segment {}, t {:.3})",
+        at.segment, at.t
+    );
+    if repeated.is_empty() && zeros.is_empty() && straight.is_empty() {
+        let _ = writeln!(s, "degenerate places: none");
+    } else {
+        let _ = writeln!(s, "degenerate places:");
+        for r in &repeated {
+            let _ = writeln!(s, "  line {}: point repeats line {}", r.line, r.previous_line);
+        }
+        for &u in &zeros {
+            let at = curve.locate(u);
+            let _ = writeln!(s, "  u {u:.6} (segment {}, t {:.4}): the tangent vanishes (cusp)", at.segment, at.t);
+        }
+        for &(a, b) in &straight {
+            let _ = writeln!(s, "  u {a:.4} to {b:.4}: p' x p'' vanishes, the Frenet frame is undefined (frenet falls back)");
+        }
+    }
+    Ok(s)
+}
+
+fn model_info(m: &Model, name: &str, format: InfoFormat) -> Result<String> {
+    let (lo, hi) = m.bounding_box();
+    if format == InfoFormat::Json {
+        let doc = json!({
+            "kind": "model",
+            "model": name,
+            "vertices": m.file_vertices,
+            "triangles": m.triangle_count(),
+            "objects": m.objects,
+            "mesh_vertices": m.positions.len(),
+            "bbox_min": f3(lo),
+            "bbox_max": f3(hi),
+        });
+        return Ok(serde_json::to_string_pretty(&doc)? + "\n");
+    }
+    let mut s = String::new();
+    let _ = writeln!(s, "model:        {name}");
+    let _ = writeln!(s, "vertices:     {} ({} in the mesh)", m.file_vertices, m.positions.len());
+    let _ = writeln!(s, "triangles:    {}", m.triangle_count());
+    let _ = writeln!(s, "objects:      {}", m.objects);
+    let _ = writeln!(s, "bounding box: {lo} to {hi}");
+    let _ = writeln!(s, "size:         {} (largest extent)", m.size());
+    Ok(s)
+}

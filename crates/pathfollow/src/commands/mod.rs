@@ -1,0 +1,5 @@
+//! One module a command.
+
+pub mod compare;
+pub mod info;
+pub mod sample;

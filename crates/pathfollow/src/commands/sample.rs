@@ -1,0 +1,118 @@
+//! `pathfollow sample`: the curve and the orientation at chosen parameters, as CSV or JSON.
+
+use std::fmt::Write as _;
+
+use anyhow::Result;
+use pathfollow_core::axes::ModelAxes;
+use pathfollow_core::{Orienter, SegmentParam};
+
+use crate::UsageError;
+use crate::cli::{SampleArgs, SampleFormat};
+use crate::input::load_path;
+use crate::output::{number, write_output};
+
+/// The CSV header, also the JSON field names.
+pub const COLUMNS: [&str; 17] = [
+    "segment", "t", "u", "s", "x", "y", "z", "dx", "dy", "dz", "ddx", "ddy", "ddz", "qx", "qy", "qz", "qw",
+];
+
+/// One output row.
+struct Row {
+    at: SegmentParam,
+    u: f64,
+    values: [f64; 14],
+}
+
+pub fn run(args: &SampleArgs) -> Result<()> {
+    let axes = ModelAxes::new(args.forward, args.up).map_err(|e| UsageError(e.to_string()))?;
+    let loaded = load_path(&args.path)?;
+    let path = &loaded.path;
+    let curve = path.curve();
+    // (segment, t) pairs: exact t = k/N for --per-segment, located from u otherwise
+    let params: Vec<(SegmentParam, f64)> = if let Some(n) = args.count {
+        path.equal_arc_params(n as usize).into_iter().map(|u| (curve.locate(u), u)).collect()
+    } else if let Some(step) = args.arc_step {
+        path.arc_step_params(step).into_iter().map(|u| (curve.locate(u), u)).collect()
+    } else {
+        let n = args.per_segment.unwrap_or(10) as usize;
+        let mut v = Vec::with_capacity(curve.segment_count() * n + 1);
+        for segment in 1..=curve.segment_count() {
+            for k in 0..n {
+                let at = SegmentParam { segment, t: k as f64 / n as f64 };
+                v.push((at, curve.global_u(at)));
+            }
+        }
+        let last = SegmentParam { segment: curve.segment_count(), t: 1.0 };
+        v.push((last, curve.u_max()));
+        v
+    };
+    let to_canonical = axes.to_canonical();
+    let mut orienter = Orienter::new(path, args.method, &args.frames.options());
+    let rows: Vec<Row> = params
+        .iter()
+        .map(|&(at, u)| {
+            let p = curve.eval_segment(at.segment, at.t);
+            let q = orienter.orient(u).rotation * to_canonical;
+            let s = path.length_at(u);
+            Row {
+                at,
+                u,
+                values: [
+                    s, p.position.x, p.position.y, p.position.z, p.d1.x, p.d1.y, p.d1.z, p.d2.x, p.d2.y,
+                    p.d2.z, q.x, q.y, q.z, q.w,
+                ],
+            }
+        })
+        .collect();
+    let text = match args.format {
+        SampleFormat::Csv => csv(&rows),
+        SampleFormat::Json => json(&rows, &loaded.name, args, path.length(), orienter.fallbacks())?,
+    };
+    let inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
+    write_output(args.out.as_deref(), &inputs, text.as_bytes())
+}
+
+fn csv(rows: &[Row]) -> String {
+    let mut out = String::with_capacity(rows.len() * 200 + 100);
+    out.push_str(&COLUMNS.join(","));
+    out.push('\n');
+    for r in rows {
+        let _ = write!(out, "{},{},{}", r.at.segment, number(r.at.t), number(r.u));
+        for v in &r.values {
+            out.push(',');
+            out.push_str(&number(*v));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn json(rows: &[Row], name: &str, args: &SampleArgs, length: f64, fallbacks: usize) -> Result<String> {
+    let samples: Vec<serde_json::Value> = rows
+        .iter()
+        .map(|r| {
+            let mut m = serde_json::Map::new();
+            m.insert("segment".into(), r.at.segment.into());
+            m.insert("t".into(), r.at.t.into());
+            m.insert("u".into(), r.u.into());
+            for (k, v) in COLUMNS[3..].iter().zip(&r.values) {
+                m.insert((*k).into(), (*v).into());
+            }
+            serde_json::Value::Object(m)
+        })
+        .collect();
+    let doc = serde_json::json!({
+        "path": name,
+        "closed": args.path.closed,
+        "method": args.method,
+        "forward": args.forward.name(),
+        "up": args.up.name(),
+        "length": length,
+        "fallbacks": fallbacks,
+        "columns": COLUMNS,
+        "samples": samples,
+    });
+    let mut text = serde_json::to_string_pretty(&doc)?;
+    text.push('\n');
+    Ok(text)
+}
