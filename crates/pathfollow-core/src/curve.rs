@@ -251,24 +251,33 @@ impl UniformCubicBSpline {
     /// The unit tangent direction at `u`, or `None` where the curve has no direction at all
     /// (every control point equal).
     ///
-    /// Where `p'` vanishes (a cusp from repeated control points) the direction is the limit
-    /// from the side the curve is heading to: `p'` just after `u`, or just before at the end.
+    /// Where `p'` vanishes (a cusp, or a stretch that stands still because of repeated
+    /// control points) the direction is the one the curve leaves in: `p'` at the first place
+    /// after `u` where it moves (wrapping round a closed curve), or, at the end of an open
+    /// curve, the one it arrived in.
     pub fn unit_tangent(&self, u: f64) -> Option<DVec3> {
         let k = self.direction_scale;
-        let d = self.derivative(u) * k;
-        if d.length_squared() > 1e-24 {
-            return Some(d.normalize());
+        let moving = |x: f64| {
+            let d = self.derivative(x) * k;
+            (d.length_squared() > 1e-24 && d.is_finite()).then(|| d.normalize())
+        };
+        if let Some(t) = moving(u) {
+            return Some(t);
         }
         let u = self.clamp_u(u);
-        let h = 1e-6;
-        // The velocity just after `u`, or just before it at the end: the heading either way.
-        let probe = if u + h <= self.u_max() { u + h } else { u - h };
-        let d = self.derivative(probe) * k;
-        if d.length_squared() > 0.0 && d.is_finite() {
-            return Some(d.normalize());
-        }
-        let d2 = self.second_derivative(u) * k;
-        (d2.length_squared() > 0.0).then(|| d2.normalize())
+        let u_max = self.u_max();
+        let step = 1.0 / 64.0;
+        let probes = self.segment_count() * 64;
+        let ahead = std::iter::once(1e-6)
+            .chain((1..=probes).map(|j| j as f64 * step))
+            .map(|d| u + d)
+            .map(|x| if self.closed { x % u_max } else { x })
+            .take_while(|&x| x <= u_max);
+        let behind = std::iter::once(1e-6)
+            .chain((1..=probes).map(|j| j as f64 * step))
+            .map(|d| u - d)
+            .take_while(|&x| x >= 0.0);
+        ahead.chain(behind).find_map(moving)
     }
 
     /// Writes `p(u)` at `per_segment` equal steps of `t` in every segment (t = k/N,

@@ -12,7 +12,8 @@
 //! where `left` is the world-up frame's left axis, so only the sideways part of the turn
 //! banks (pulling up or diving does not). The raw angle is smoothed by a moving average over
 //! the distance travelled in [`BankOptions::smoothing`] seconds (applied twice, a triangular
-//! window), then limited softly to [`BankOptions::max_roll`] by `φ_max tanh(φ / φ_max)`.
+//! window), then limited softly to [`BankOptions::max_roll`]: unchanged up to 3/4 of the
+//! limit, compressed by a `tanh` above it so that it approaches the limit smoothly.
 //! Positive angles lower the left wing (see [`Frame::rolled`](super::Frame::rolled)).
 //!
 //! The profile is computed once on a grid of 32 samples a segment and interpolated linearly
@@ -88,7 +89,7 @@ impl BankProfile {
             } else {
                 DVec3::ZERO
             };
-            let lateral = v * v * kappa.dot(frame.left());
+            let lateral = v * (v * kappa.dot(frame.left())); // this order keeps tiny units from underflowing
             let phi = if g > 0.0 && lateral.is_finite() {
                 lateral.atan2(g)
             } else {
@@ -106,7 +107,7 @@ impl BankProfile {
         }
         let max = options.max_roll.abs();
         for r in &mut roll {
-            *r = if max > 0.0 { max * (*r / max).tanh() } else { 0.0 };
+            *r = soft_limit(*r, max);
         }
         Self { per_unit, roll }
     }
@@ -122,6 +123,24 @@ impl BankProfile {
         }
         self.roll[i] * (1.0 - f) + self.roll[i + 1] * f
     }
+}
+
+/// The share of the limit below which angles pass unchanged.
+const KNEE: f64 = 0.75;
+
+/// Limits `angle` to `[-max, max]` smoothly: unchanged up to `KNEE * max`, then compressed by
+/// a `tanh` that meets the identity with slope 1 (C1) and approaches `max`.
+fn soft_limit(angle: f64, max: f64) -> f64 {
+    if max <= 0.0 {
+        return 0.0;
+    }
+    let knee = KNEE * max;
+    let a = angle.abs();
+    if a <= knee {
+        return angle;
+    }
+    let room = max - knee;
+    angle.signum() * (knee + room * ((a - knee) / room).tanh())
 }
 
 /// Moving average of samples `y` at increasing positions `s` over a centred window of width
@@ -178,6 +197,21 @@ fn moving_average(s: &[f64], y: &[f64], w: f64, period: Option<f64>) -> Vec<f64>
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn soft_limit_is_identity_below_the_knee_and_bounded_above() {
+        let max = 1.0;
+        assert_eq!(soft_limit(0.5, max), 0.5);
+        assert_eq!(soft_limit(-0.75, max), -0.75);
+        for a in [0.8, 1.0, 2.0, 10.0, 1e6] {
+            let l = soft_limit(a, max);
+            assert!(l <= max && l > 0.75 && l <= a, "{a} -> {l}");
+            assert_eq!(soft_limit(-a, max), -l);
+        }
+        // slope 1 at the knee
+        let h = 1e-7;
+        assert!(((soft_limit(0.75 + h, max) - 0.75) / h - 1.0).abs() < 1e-6);
+    }
 
     #[test]
     fn moving_average_keeps_constants_and_lines() {
