@@ -45,23 +45,11 @@ pub fn zero_tangent_params(path: &Path) -> Vec<f64> {
 }
 
 fn quadratic_roots_unit(a: f64, b: f64, c: f64) -> Vec<f64> {
-    let scale = a.abs().max(b.abs()).max(c.abs());
-    if scale == 0.0 {
-        return Vec::new();
-    }
-    let (a, b, c) = (a / scale, b / scale, c / scale);
-    let roots = if a.abs() < 1e-12 {
-        if b.abs() < 1e-12 { vec![] } else { vec![-c / b] }
-    } else {
-        let disc = b * b - 4.0 * a * c;
-        if disc < -1e-12 {
-            vec![]
-        } else {
-            let q = -0.5 * (b + b.signum() * disc.max(0.0).sqrt());
-            if q == 0.0 { vec![0.0] } else { vec![q / a, c / q] }
-        }
-    };
-    roots.into_iter().filter(|t| (-1e-12..=1.0 + 1e-12).contains(t)).map(|t| t.clamp(0.0, 1.0)).collect()
+    crate::curve::quadratic_roots(a, b, c)
+        .into_iter()
+        .filter(|t| (-1e-12..=1.0 + 1e-12).contains(t))
+        .map(|t| t.clamp(0.0, 1.0))
+        .collect()
 }
 
 /// Ranges `[from, to]` of `u` (sampled at [`FRENET_PROBES_PER_SEGMENT`] a segment) where the
@@ -94,7 +82,10 @@ pub fn weakest_binormal(path: &Path) -> (f64, f64) {
             let p = curve.eval(u);
             ((p.d1 * k).cross(p.d2 * k).length() / (k * k), u)
         })
-        .fold((f64::INFINITY, 0.0), |best, x| if x.0 < best.0 { x } else { best })
+        .fold(
+            (f64::INFINITY, 0.0),
+            |best, x| if x.0 < best.0 { x } else { best },
+        )
 }
 
 /// The bounding box of the control points.

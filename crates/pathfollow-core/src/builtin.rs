@@ -22,7 +22,10 @@ pub const SPIRAL_POINTS: [[f64; 3]; 12] = [
 
 /// The spiral's control points as vectors.
 pub fn spiral_points() -> Vec<DVec3> {
-    SPIRAL_POINTS.iter().map(|&p| DVec3::from_array(p)).collect()
+    SPIRAL_POINTS
+        .iter()
+        .map(|&p| DVec3::from_array(p))
+        .collect()
 }
 
 /// The assignment's spiral as an open curve (9 segments).

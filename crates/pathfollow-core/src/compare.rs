@@ -130,11 +130,20 @@ fn signed_angle(a: DVec3, b: DVec3, axis: DVec3) -> f64 {
 fn wrap(angle: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;
     let a = angle.rem_euclid(two_pi);
-    if a > std::f64::consts::PI { a - two_pi } else { a }
+    if a > std::f64::consts::PI {
+        a - two_pi
+    } else {
+        a
+    }
 }
 
 /// Compares every method of [`Method::ALL`] at the parameters `us` (increasing).
-pub fn compare(path: &Path, us: &[f64], options: &FrameOptions, flip_threshold_deg: f64) -> Comparison {
+pub fn compare(
+    path: &Path,
+    us: &[f64],
+    options: &FrameOptions,
+    flip_threshold_deg: f64,
+) -> Comparison {
     let run = |m: Method| {
         let mut o = Orienter::new(path, m, options);
         let v = o.orient_all(us);
@@ -145,12 +154,36 @@ pub fn compare(path: &Path, us: &[f64], options: &FrameOptions, flip_threshold_d
     let mut reports = Vec::new();
     let mut by_method = Vec::new();
     for m in Method::ALL {
-        let (o, fallbacks) = if m == Method::Rmf { (rmf.clone(), 0) } else { run(m) };
-        reports.push(report(path, m, &o, fallbacks, &rmf, &places, flip_threshold_deg));
+        let (o, fallbacks) = if m == Method::Rmf {
+            (rmf.clone(), 0)
+        } else {
+            run(m)
+        };
+        reports.push(report(
+            path,
+            m,
+            &o,
+            fallbacks,
+            &rmf,
+            &places,
+            flip_threshold_deg,
+        ));
         by_method.push((m, o));
     }
-    let find = |m: Method| &by_method.iter().find(|(k, _)| *k == m).expect("all methods").1;
-    let axis_angle_vs_frenet = pair(Method::AxisAngle, find(Method::AxisAngle), Method::Frenet, find(Method::Frenet), &places);
+    let find = |m: Method| {
+        &by_method
+            .iter()
+            .find(|(k, _)| *k == m)
+            .expect("all methods")
+            .1
+    };
+    let axis_angle_vs_frenet = pair(
+        Method::AxisAngle,
+        find(Method::AxisAngle),
+        Method::Frenet,
+        find(Method::Frenet),
+        &places,
+    );
     Comparison {
         samples: us.len(),
         length: path.length(),
@@ -196,7 +229,8 @@ fn report(
             });
         }
     }
-    let (mut max_twist, mut max_twist_at) = (0.0, places.first().copied().unwrap_or(Place::on(path, 0.0)));
+    let (mut max_twist, mut max_twist_at) =
+        (0.0, places.first().copied().unwrap_or(Place::on(path, 0.0)));
     for (tw, p) in twist.iter().zip(places) {
         if tw.abs() > max_twist {
             max_twist = tw.abs();
@@ -225,7 +259,13 @@ fn report(
     }
 }
 
-fn pair(a: Method, oa: &[Orientation], b: Method, ob: &[Orientation], places: &[Place]) -> PairReport {
+fn pair(
+    a: Method,
+    oa: &[Orientation],
+    b: Method,
+    ob: &[Orientation],
+    places: &[Place],
+) -> PairReport {
     let mut max = 0.0;
     let mut max_at = places[0];
     let mut sum = 0.0;
@@ -263,7 +303,12 @@ mod tests {
     fn spiral_comparison_is_sane() {
         let path = Path::new(spiral());
         let us = path.curve().uniform_params(10);
-        let c = compare(&path, &us, &FrameOptions::default(), DEFAULT_FLIP_THRESHOLD_DEG);
+        let c = compare(
+            &path,
+            &us,
+            &FrameOptions::default(),
+            DEFAULT_FLIP_THRESHOLD_DEG,
+        );
         assert_eq!(c.methods.len(), Method::ALL.len());
         for m in &c.methods {
             assert!(m.max_nose_error_deg < 1e-6, "{:?}", m);

@@ -66,7 +66,9 @@ pub enum CurveError {
         index: usize,
     },
     /// A coordinate is too large for the curve math to stay finite.
-    #[error("control point {index} has a coordinate of magnitude {value:e}, larger than the {MAX_ABS_COORDINATE:e} supported")]
+    #[error(
+        "control point {index} has a coordinate of magnitude {value:e}, larger than the {MAX_ABS_COORDINATE:e} supported"
+    )]
     TooLarge {
         /// 0-based index of the point.
         index: usize,
@@ -298,7 +300,10 @@ impl UniformCubicBSpline {
                 out.push(horner_position(c, k as f64 * step));
             }
         }
-        out.push(horner_position(self.coeffs.last().expect("has segments"), 1.0));
+        out.push(horner_position(
+            self.coeffs.last().expect("has segments"),
+            1.0,
+        ));
     }
 
     /// Like [`positions_uniform_into`](Self::positions_uniform_into) for position and both
@@ -350,10 +355,14 @@ impl UniformCubicBSpline {
             };
             include(0.0);
             include(1.0);
+            // d/dt (c3 t^3 + c2 t^2 + c1 t + c0) = 3 c3 t^2 + 2 c2 t + c1, per axis
+            let (a, b, cc) = (
+                (3.0 * c[3]).to_array(),
+                (2.0 * c[2]).to_array(),
+                c[1].to_array(),
+            );
             for axis in 0..3 {
-                // d/dt (c3 t^3 + c2 t^2 + c1 t + c0) = 3 c3 t^2 + 2 c2 t + c1
-                let (a, b, cc) = (3.0 * c[3][axis], 2.0 * c[2][axis], c[1][axis]);
-                for t in quadratic_roots(a, b, cc) {
+                for t in quadratic_roots(a[axis], b[axis], cc[axis]) {
                     if (0.0..=1.0).contains(&t) {
                         include(t);
                     }
@@ -391,8 +400,9 @@ fn horner_d2(c: &[DVec3; 4], t: f64) -> DVec3 {
     c[3] * (6.0 * t) + c[2] * 2.0
 }
 
-/// Real roots of `a t^2 + b t + c` (any that exist; a linear or constant equation too).
-fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<f64> {
+/// Real roots of `a t^2 + b t + c` (a linear equation too). Coefficients are normalized
+/// first; a discriminant that is negative by rounding only (a double root) counts as zero.
+pub(crate) fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<f64> {
     let scale = a.abs().max(b.abs()).max(c.abs());
     if scale == 0.0 {
         return Vec::new();
@@ -406,16 +416,15 @@ fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<f64> {
         };
     }
     let disc = b * b - 4.0 * a * c;
-    if disc < 0.0 {
+    if disc < -1e-12 {
         return Vec::new();
     }
     // Numerically stable form: q = -(b + sign(b) sqrt(disc)) / 2, roots q/a and c/q.
-    let q = -0.5 * (b + b.signum() * disc.sqrt());
-    let mut roots = vec![q / a];
-    if q != 0.0 {
-        roots.push(c / q);
+    let q = -0.5 * (b + b.signum() * disc.max(0.0).sqrt());
+    if q == 0.0 {
+        return vec![0.0];
     }
-    roots
+    vec![q / a, c / q]
 }
 
 /// The power of two closest below `1 / x` (so that `x * k` is in `[0.5, 1)`), 1 for `x = 0`.
@@ -446,7 +455,11 @@ mod tests {
         // p'' = r0 - 2 r1 + r2 at t = 0.
         let c = spiral();
         let p = c.eval_segment(1, 0.0);
-        assert!(close(p.position, DVec3::new(10.0 / 6.0, 50.0 / 6.0, 5.0), 1e-12));
+        assert!(close(
+            p.position,
+            DVec3::new(10.0 / 6.0, 50.0 / 6.0, 5.0),
+            1e-12
+        ));
         assert!(close(p.d1, DVec3::new(5.0, 5.0, 5.0), 1e-12));
         assert!(close(p.d2, DVec3::new(10.0, -10.0, 0.0), 1e-12));
         // t = 1 of segment 1 by hand: (r1 + 4 r2 + r3)/6, (r3 - r1)/2, r1 - 2 r2 + r3.
@@ -552,7 +565,9 @@ mod tests {
     fn rejects_bad_point_sets() {
         let p = DVec3::ONE;
         assert_eq!(
-            UniformCubicBSpline::new(vec![p; 3], false).unwrap_err().to_string(),
+            UniformCubicBSpline::new(vec![p; 3], false)
+                .unwrap_err()
+                .to_string(),
             "found 3 control points, need at least 4: n points make n-3 segments"
         );
         let mut pts = vec![p; 5];

@@ -173,9 +173,12 @@ impl Path {
                 let len = self.length();
                 let denom = (count - 1) as f64;
                 if len <= 0.0 {
-                    return (0..count).map(|i| self.u_max() * i as f64 / denom).collect();
+                    return (0..count)
+                        .map(|i| self.u_max() * i as f64 / denom)
+                        .collect();
                 }
-                let mut us = self.params_at_sorted_lengths((0..count).map(|i| len * i as f64 / denom));
+                let mut us =
+                    self.params_at_sorted_lengths((0..count).map(|i| len * i as f64 / denom));
                 *us.last_mut().expect("count >= 2") = self.u_max();
                 us
             }
@@ -184,7 +187,7 @@ impl Path {
 
     /// Parameters at arc lengths `0, step, 2 step, ...` up to the length.
     pub fn arc_step_params(&self, step: f64) -> Vec<f64> {
-        if !(step > 0.0) || !step.is_finite() {
+        if step.is_nan() || step <= 0.0 || step.is_infinite() {
             return Vec::new();
         }
         let len = self.length();

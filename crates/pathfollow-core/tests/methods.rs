@@ -28,8 +28,16 @@ fn frenet_up_is_the_binormal() {
     // worked by hand at u = 1.5: p' = (0, -7.5, 5), p'' = (-10, 0, 0),
     // p' x p'' = (0, -50, -75)
     let o = f.orient(1.5);
-    assert!(o.frame.up.abs_diff_eq(DVec3::new(0.0, -50.0, -75.0).normalize(), 1e-12));
-    assert!(o.frame.forward.abs_diff_eq(DVec3::new(0.0, -7.5, 5.0).normalize(), 1e-12));
+    assert!(
+        o.frame
+            .up
+            .abs_diff_eq(DVec3::new(0.0, -50.0, -75.0).normalize(), 1e-12)
+    );
+    assert!(
+        o.frame
+            .forward
+            .abs_diff_eq(DVec3::new(0.0, -7.5, 5.0).normalize(), 1e-12)
+    );
     assert!(!o.fallback);
 }
 
@@ -37,7 +45,15 @@ fn frenet_up_is_the_binormal() {
 fn frenet_carries_its_up_over_straight_pieces() {
     // bend, straight (four collinear points), bend
     let p = path(
-        &[[0.0, 0.0, -3.0], [0.0, 2.0, -1.0], [0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 2.0], [0.0, 0.0, 3.0], [1.0, 1.0, 5.0]],
+        &[
+            [0.0, 0.0, -3.0],
+            [0.0, 2.0, -1.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, 2.0],
+            [0.0, 0.0, 3.0],
+            [1.0, 1.0, 5.0],
+        ],
         false,
     );
     let mut f = Orienter::new(&p, Method::Frenet, &FrameOptions::default());
@@ -77,11 +93,26 @@ fn world_up_flies_a_loop_without_flipping() {
     let mut w = Orienter::new(&p, Method::WorldUp, &FrameOptions::default());
     let us = p.curve().uniform_params(40);
     let os = w.orient_all(&us);
-    let largest_step = os.windows(2).map(|w| rotation_angle(w[0].rotation, w[1].rotation)).fold(0.0, f64::max);
-    assert!(largest_step.to_degrees() < 20.0, "largest step {}°", largest_step.to_degrees());
+    let largest_step = os
+        .windows(2)
+        .map(|w| rotation_angle(w[0].rotation, w[1].rotation))
+        .fold(0.0, f64::max);
+    assert!(
+        largest_step.to_degrees() < 20.0,
+        "largest step {}°",
+        largest_step.to_degrees()
+    );
     // at the top of the loop the object is upside down, as in a real loop
-    let (i_top, _) = us.iter().enumerate().map(|(i, &u)| (i, p.position(u).y)).fold((0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
-    assert!(os[i_top].frame.up.y < -0.9, "up at the top: {}", os[i_top].frame.up);
+    let (i_top, _) = us
+        .iter()
+        .enumerate()
+        .map(|(i, &u)| (i, p.position(u).y))
+        .fold((0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
+    assert!(
+        os[i_top].frame.up.y < -0.9,
+        "up at the top: {}",
+        os[i_top].frame.up
+    );
 }
 
 #[test]
@@ -102,10 +133,18 @@ fn banked_rolls_into_a_turn_by_the_coordinated_angle() {
             let kappa = e.d1.cross(e.d2).length() / e.d1.length().powi(3);
             let want = (20.0f64 * 20.0 * kappa / 9.81).atan();
             let roll = angle_between(ow.frame.up, ob.frame.up);
-            assert!((roll - want).abs() < 0.02, "roll {} want {}", roll.to_degrees(), want.to_degrees());
+            assert!(
+                (roll - want).abs() < 0.02,
+                "roll {} want {}",
+                roll.to_degrees(),
+                want.to_degrees()
+            );
             // towards the centre of the turn (the origin)
             let to_centre = -p.position(u).normalize();
-            assert!(ob.frame.up.dot(to_centre) > 0.0, "banks into the turn (ccw {ccw})");
+            assert!(
+                ob.frame.up.dot(to_centre) > 0.0,
+                "banks into the turn (ccw {ccw})"
+            );
         }
     }
 }
@@ -132,10 +171,17 @@ fn rmf_minimizes_rotation() {
     let us = p.curve().uniform_params(20);
     let total = |m: Method| {
         let os = Orienter::new(&p, m, &FrameOptions::default()).orient_all(&us);
-        os.windows(2).map(|w| rotation_angle(w[0].rotation, w[1].rotation)).sum::<f64>()
+        os.windows(2)
+            .map(|w| rotation_angle(w[0].rotation, w[1].rotation))
+            .sum::<f64>()
     };
     let rmf = total(Method::Rmf);
-    for m in [Method::AxisAngle, Method::Frenet, Method::WorldUp, Method::Banked] {
+    for m in [
+        Method::AxisAngle,
+        Method::Frenet,
+        Method::WorldUp,
+        Method::Banked,
+    ] {
         assert!(rmf < total(m), "{m}");
     }
 }

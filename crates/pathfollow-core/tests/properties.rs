@@ -12,17 +12,23 @@ fn point(range: f64) -> impl Strategy<Value = DVec3> {
 /// Random control points of three kinds: general, nearly straight, with repeats.
 fn control_points() -> impl Strategy<Value = (Vec<DVec3>, bool)> {
     let general = prop::collection::vec(point(100.0), 4..12);
-    let nearly_straight = (point(10.0), point(10.0), prop::collection::vec(point(1e-6), 4..10)).prop_map(
-        |(origin, direction, noise)| {
+    let nearly_straight = (
+        point(10.0),
+        point(10.0),
+        prop::collection::vec(point(1e-6), 4..10),
+    )
+        .prop_map(|(origin, direction, noise)| {
             noise
                 .iter()
                 .enumerate()
                 .map(|(i, n)| origin + direction * i as f64 + *n)
                 .collect::<Vec<_>>()
-        },
-    );
-    let repeated = (prop::collection::vec(point(50.0), 4..9), prop::collection::vec(0usize..3, 4..9)).prop_map(
-        |(pts, repeats)| {
+        });
+    let repeated = (
+        prop::collection::vec(point(50.0), 4..9),
+        prop::collection::vec(0usize..3, 4..9),
+    )
+        .prop_map(|(pts, repeats)| {
             let mut out = Vec::new();
             for (p, r) in pts.iter().zip(repeats.iter().cycle()) {
                 for _ in 0..=*r {
@@ -30,9 +36,11 @@ fn control_points() -> impl Strategy<Value = (Vec<DVec3>, bool)> {
                 }
             }
             out
-        },
-    );
-    (prop_oneof![general, nearly_straight, repeated], any::<bool>())
+        });
+    (
+        prop_oneof![general, nearly_straight, repeated],
+        any::<bool>(),
+    )
 }
 
 fn rotation_is_proper(m: DMat3) -> bool {
@@ -133,10 +141,16 @@ fn a_single_repeated_point_stays_finite() {
 #[test]
 fn extreme_coordinates_stay_finite() {
     for scale in [1e-300, 1e-150, 1e-8, 1e8, 1e148] {
-        let pts: Vec<DVec3> = pathfollow_core::builtin::spiral_points().iter().map(|p| *p * scale).collect();
+        let pts: Vec<DVec3> = pathfollow_core::builtin::spiral_points()
+            .iter()
+            .map(|p| *p * scale)
+            .collect();
         let path = Path::new(UniformCubicBSpline::new(pts, false).unwrap());
         let reference = Path::new(pathfollow_core::builtin::spiral());
-        assert!(((path.length() / scale) / reference.length() - 1.0).abs() < 1e-12, "{scale}");
+        assert!(
+            ((path.length() / scale) / reference.length() - 1.0).abs() < 1e-12,
+            "{scale}"
+        );
         for method in Method::ALL {
             let mut options = FrameOptions::default();
             options.bank.gravity = 9.81 * scale;
@@ -146,7 +160,10 @@ fn extreme_coordinates_stay_finite() {
                 let (x, y) = (a.orient(u), b.orient(u));
                 assert!(x.rotation.is_finite(), "{method} at scale {scale}");
                 // frames do not depend on the units
-                assert!(x.rotation.abs_diff_eq(y.rotation, 1e-9), "{method} at scale {scale}, u {u}");
+                assert!(
+                    x.rotation.abs_diff_eq(y.rotation, 1e-9),
+                    "{method} at scale {scale}, u {u}"
+                );
             }
         }
     }

@@ -6,7 +6,12 @@ use pathfollow_core::{Path, UniformCubicBSpline};
 use serde_json::Value;
 
 fn v(x: &Value) -> DVec3 {
-    let a: Vec<f64> = x.as_array().unwrap().iter().map(|c| c.as_f64().unwrap()).collect();
+    let a: Vec<f64> = x
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_f64().unwrap())
+        .collect();
     DVec3::new(a[0], a[1], a[2])
 }
 
@@ -21,7 +26,11 @@ fn positions_derivatives_and_lengths_match_scipy() {
         let points: Vec<DVec3> = case["points"].as_array().unwrap().iter().map(v).collect();
         let closed = case["closed"].as_bool().unwrap();
         let curve = UniformCubicBSpline::new(points, closed).unwrap();
-        assert_eq!(curve.segment_count() as u64, case["segments"].as_u64().unwrap(), "{name}");
+        assert_eq!(
+            curve.segment_count() as u64,
+            case["segments"].as_u64().unwrap(),
+            "{name}"
+        );
         for s in case["samples"].as_array().unwrap() {
             let segment = s["segment"].as_u64().unwrap() as usize;
             let t = s["t"].as_f64().unwrap();
@@ -29,7 +38,10 @@ fn positions_derivatives_and_lengths_match_scipy() {
             for (got, key) in [(p.position, "p"), (p.d1, "d1"), (p.d2, "d2")] {
                 let want = v(&s[key]);
                 let err = (got - want).abs().max_element();
-                assert!(err <= 1e-12, "{name} segment {segment} t {t} {key}: {got} vs {want}");
+                assert!(
+                    err <= 1e-12,
+                    "{name} segment {segment} t {t} {key}: {got} vs {want}"
+                );
             }
         }
         let path = Path::new(curve);
@@ -40,10 +52,19 @@ fn positions_derivatives_and_lengths_match_scipy() {
             path.length()
         );
         let mut cumulative = 0.0;
-        for (i, l) in case["segment_lengths"].as_array().unwrap().iter().enumerate() {
+        for (i, l) in case["segment_lengths"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .enumerate()
+        {
             cumulative += l.as_f64().unwrap();
             let got = path.length_at((i + 1) as f64);
-            assert!((got - cumulative).abs() <= 1e-9 * want, "{name}: s({}) = {got} vs {cumulative}", i + 1);
+            assert!(
+                (got - cumulative).abs() <= 1e-9 * want,
+                "{name}: s({}) = {got} vs {cumulative}",
+                i + 1
+            );
         }
     }
 }

@@ -102,7 +102,11 @@ impl Model {
             ignore_lines: true,
         };
         let folder: Option<PathBuf> = folder.and_then(|f| {
-            let f = if f.as_os_str().is_empty() { Path::new(".") } else { f };
+            let f = if f.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                f
+            };
             f.canonicalize().ok()
         });
         let mut reader = BufReader::new(text.as_bytes());
@@ -120,13 +124,21 @@ impl Model {
         for m in &models {
             let mesh = &m.mesh;
             let base = model.positions.len() as u32;
-            let positions: Vec<Vec3> = mesh.positions.chunks_exact(3).map(Vec3::from_slice).collect();
+            let positions: Vec<Vec3> = mesh
+                .positions
+                .chunks_exact(3)
+                .map(Vec3::from_slice)
+                .collect();
             let count = positions.len();
             let indices: Vec<u32> = mesh.indices.clone();
             if indices.iter().any(|&i| i as usize >= count) {
-                return Err(InputError::file(file, "a face refers to a vertex that does not exist"));
+                return Err(InputError::file(
+                    file,
+                    "a face refers to a vertex that does not exist",
+                ));
             }
-            let normals = if mesh.normals.len() == mesh.positions.len() && !mesh.normals.is_empty() {
+            let normals = if mesh.normals.len() == mesh.positions.len() && !mesh.normals.is_empty()
+            {
                 mesh.normals
                     .chunks_exact(3)
                     .map(|n| Vec3::from_slice(n).normalize_or(Vec3::Y))
@@ -139,7 +151,10 @@ impl Model {
             model.indices.extend(indices.iter().map(|i| i + base));
         }
         if model.indices.is_empty() {
-            return Err(InputError::file(file, "no faces: a model needs at least one polygon"));
+            return Err(InputError::file(
+                file,
+                "no faces: a model needs at least one polygon",
+            ));
         }
         Ok(model)
     }
@@ -185,7 +200,9 @@ fn check_obj(text: &str, file: &str) -> Result<ObjCounts, InputError> {
         let line_no = i + 1;
         let content = raw.split('#').next().unwrap_or("").trim();
         let mut words = content.split_whitespace();
-        let Some(keyword) = words.next() else { continue };
+        let Some(keyword) = words.next() else {
+            continue;
+        };
         let err = |message: String| InputError::line(file, line_no, message);
         match keyword {
             "v" | "vn" | "vt" => {
@@ -198,8 +215,15 @@ fn check_obj(text: &str, file: &str) -> Result<ObjCounts, InputError> {
                         quote(content)
                     )));
                 }
-                if let Some(bad) = numbers.iter().find(|w| !w.parse::<f64>().is_ok_and(f64::is_finite)) {
-                    return Err(err(format!("expected a finite number, found {} in {}", quote(bad), quote(content))));
+                if let Some(bad) = numbers
+                    .iter()
+                    .find(|w| !w.parse::<f64>().is_ok_and(f64::is_finite))
+                {
+                    return Err(err(format!(
+                        "expected a finite number, found {} in {}",
+                        quote(bad),
+                        quote(content)
+                    )));
                 }
                 match keyword {
                     "v" => v += 1,
@@ -218,7 +242,8 @@ fn check_obj(text: &str, file: &str) -> Result<ObjCounts, InputError> {
                 }
                 for corner in corners {
                     let mut parts = corner.split('/');
-                    for (kind, count) in [("vertex", v), ("texture coordinate", vt), ("normal", vn)] {
+                    for (kind, count) in [("vertex", v), ("texture coordinate", vt), ("normal", vn)]
+                    {
                         // `kind` is singular; check_index makes the plural
                         match parts.next() {
                             None => break,
@@ -227,7 +252,10 @@ fn check_obj(text: &str, file: &str) -> Result<ObjCounts, InputError> {
                         }
                     }
                     if parts.next().is_some() {
-                        return Err(err(format!("expected v, v/vt, v//vn or v/vt/vn, found {}", quote(corner))));
+                        return Err(err(format!(
+                            "expected v, v/vt, v//vn or v/vt/vn, found {}",
+                            quote(corner)
+                        )));
                     }
                 }
             }
@@ -253,7 +281,10 @@ fn check_index(index: &str, kind: &str, count: usize, corner: &str) -> Result<()
     };
     let verb = if count == 1 { "is" } else { "are" };
     Err(if i == 0 {
-        format!("{kind} index 0 in {}: OBJ indices start at 1", quote(corner))
+        format!(
+            "{kind} index 0 in {}: OBJ indices start at 1",
+            quote(corner)
+        )
     } else {
         format!("face refers to {kind} {i}, but only {count} {kinds} {verb} defined before it")
     })
@@ -307,17 +338,49 @@ mod tests {
             parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n").unwrap_err(),
             "m.obj:4: vertex index 0 in \"0\": OBJ indices start at 1"
         );
-        assert_eq!(parse("v 0 0\n").unwrap_err(), "m.obj:1: expected 3 numbers after \"v\", found 2: \"v 0 0\"");
+        assert_eq!(
+            parse("v 0 0\n").unwrap_err(),
+            "m.obj:1: expected 3 numbers after \"v\", found 2: \"v 0 0\""
+        );
         assert_eq!(
             parse("v 0 nan 0\n").unwrap_err(),
             "m.obj:1: expected a finite number, found \"nan\" in \"v 0 nan 0\""
         );
-        assert_eq!(parse("v 0 0 0\nv 1 1 1\nf 1 2\n").unwrap_err(), "m.obj:3: a face needs at least 3 vertices, found 2: \"f 1 2\"");
-        assert_eq!(parse("v 0 0 0\n# only points\n").unwrap_err(), "m.obj: no faces: a model needs at least one polygon");
+        assert_eq!(
+            parse("v 0 0 0\nv 1 1 1\nf 1 2\n").unwrap_err(),
+            "m.obj:3: a face needs at least 3 vertices, found 2: \"f 1 2\""
+        );
+        assert_eq!(
+            parse("v 0 0 0\n# only points\n").unwrap_err(),
+            "m.obj: no faces: a model needs at least one polygon"
+        );
         assert_eq!(
             parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/2 2 3\n").unwrap_err(),
             "m.obj:4: face refers to texture coordinate 2, but only 0 texture coordinates are defined before it"
         );
+    }
+
+    #[test]
+    fn material_libraries_are_read_only_inside_the_model_folder() {
+        let dir = tempfile::tempdir().unwrap();
+        let inner = dir.path().join("models");
+        std::fs::create_dir(&inner).unwrap();
+        let mtl = b"newmtl red\nKd 1 0 0\n";
+        std::fs::write(dir.path().join("outside.mtl"), mtl).unwrap();
+        std::fs::write(inner.join("inside.mtl"), mtl).unwrap();
+        let folder = inner.canonicalize().unwrap();
+        let (materials, _) = load_material_inside(Some(&folder), Path::new("inside.mtl")).unwrap();
+        assert_eq!(materials[0].diffuse, Some([1.0, 0.0, 0.0]));
+        for name in ["../outside.mtl", "/etc/passwd"] {
+            assert!(
+                load_material_inside(Some(&folder), Path::new(name)).is_err(),
+                "{name}"
+            );
+        }
+        // and a model naming the outside file still loads
+        let obj = "mtllib ../outside.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        let m = Model::parse_obj(obj, "m.obj", Some(&inner)).unwrap();
+        assert_eq!(m.triangle_count(), 1);
     }
 
     #[test]

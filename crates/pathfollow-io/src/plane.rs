@@ -56,14 +56,21 @@ impl MeshBuilder {
         for pair in stations.windows(2) {
             let (r0, r1) = (ring(&pair[0]), ring(&pair[1]));
             // inside: a point on the axis between the two stations
-            let inside = Vec3::new(0.0, 0.5 * (pair[0].3 + pair[1].3), 0.5 * (pair[0].0 + pair[1].0));
+            let inside = Vec3::new(
+                0.0,
+                0.5 * (pair[0].3 + pair[1].3),
+                0.5 * (pair[0].0 + pair[1].0),
+            );
             for k in 0..SIDES {
                 let j = (k + 1) % SIDES;
                 self.quad(r0[k], r0[j], r1[j], r1[k], inside);
             }
         }
         // caps at the ends where the station has a size
-        for (station, next) in [(stations[0], stations[1]), (stations[stations.len() - 1], stations[stations.len() - 2])] {
+        for (station, next) in [
+            (stations[0], stations[1]),
+            (stations[stations.len() - 1], stations[stations.len() - 2]),
+        ] {
             let r = ring(&station);
             let centre = Vec3::new(0.0, station.3, station.0);
             let inside = Vec3::new(0.0, next.3, next.0);
@@ -177,7 +184,10 @@ mod tests {
     fn plane_is_in_the_canonical_pose() {
         let m = builtin_plane();
         let (lo, hi) = m.bounding_box();
-        assert!((hi.z - 0.5).abs() < 1e-6 && (lo.z + 0.5).abs() < 1e-6, "nose +Z, one unit long");
+        assert!(
+            (hi.z - 0.5).abs() < 1e-6 && (lo.z + 0.5).abs() < 1e-6,
+            "nose +Z, one unit long"
+        );
         assert!((hi.x + lo.x).abs() < 1e-6, "symmetric left/right");
         assert!(hi.x > 0.45, "wings span along X");
         assert!(hi.y > 0.2 && lo.y > -0.1, "the fin points up, +Y");

@@ -72,7 +72,11 @@ impl ControlPoints {
                 return Err(InputError::line(
                     file,
                     line_no,
-                    format!("expected a number, found {} in {}", quote(bad.0), quote(content)),
+                    format!(
+                        "expected a number, found {} in {}",
+                        quote(bad.0),
+                        quote(content)
+                    ),
                 ));
             }
             let values: Vec<f64> = parsed.into_iter().flatten().collect();
@@ -87,14 +91,20 @@ impl ControlPoints {
                 return Err(InputError::line(
                     file,
                     line_no,
-                    format!("expected 3 numbers, found {}: {}", values.len(), quote(content)),
+                    format!(
+                        "expected 3 numbers, found {}: {}",
+                        values.len(),
+                        quote(content)
+                    ),
                 ));
             }
             if let Some(v) = values.iter().find(|v| v.abs() > MAX_ABS_COORDINATE) {
                 return Err(InputError::line(
                     file,
                     line_no,
-                    format!("coordinate {v:e} is too large: at most {MAX_ABS_COORDINATE:e} is supported"),
+                    format!(
+                        "coordinate {v:e} is too large: at most {MAX_ABS_COORDINATE:e} is supported"
+                    ),
                 ));
             }
             points.push(DVec3::new(values[0], values[1], values[2]));
@@ -207,9 +217,17 @@ mod tests {
             parse("1 2 3\n1 inf 2\n").unwrap_err(),
             "p.txt:2: expected a finite number, found \"inf\""
         );
-        assert!(parse("1 2 3\n1 2 1e300\n").unwrap_err().starts_with("p.txt:2: coordinate 1e300 is too large"));
+        assert!(
+            parse("1 2 3\n1 2 1e300\n")
+                .unwrap_err()
+                .starts_with("p.txt:2: coordinate 1e300 is too large")
+        );
         // a header is only allowed before the first point
-        assert!(parse("1 2 3\nx y z\n").unwrap_err().starts_with("p.txt:2: expected a number"));
+        assert!(
+            parse("1 2 3\nx y z\n")
+                .unwrap_err()
+                .starts_with("p.txt:2: expected a number")
+        );
     }
 
     #[test]
@@ -221,7 +239,11 @@ mod tests {
         );
         assert!(p.to_curve(true).is_ok());
         assert_eq!(
-            parse("# nothing\n").unwrap().to_curve(false).unwrap_err().to_string(),
+            parse("# nothing\n")
+                .unwrap()
+                .to_curve(false)
+                .unwrap_err()
+                .to_string(),
             "p.txt: no control points: found 0 control points, need at least 4: n points make n-3 segments"
         );
     }
@@ -230,7 +252,14 @@ mod tests {
     fn reports_repeated_points() {
         let p = parse("0 0 0\n1 1 1\n1 1 1\n2 0 0\n0 0 0\n").unwrap();
         let r = p.repeated(false);
-        assert_eq!(r, vec![RepeatedPoint { index: 2, line: 3, previous_line: 2 }]);
+        assert_eq!(
+            r,
+            vec![RepeatedPoint {
+                index: 2,
+                line: 3,
+                previous_line: 2
+            }]
+        );
         assert_eq!(p.repeated(true).len(), 2);
     }
 }

@@ -88,7 +88,12 @@ pub struct PathArgs {
 #[derive(Debug, Args, Clone)]
 pub struct FrameArgs {
     /// World up axis of world-up and banked, and the first up of rmf.
-    #[arg(long, value_name = "AXIS", default_value = "+Y", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "AXIS",
+        default_value = "+Y",
+        allow_hyphen_values = true
+    )]
     pub world_up: SignedAxis,
     /// Speed of banked, path units per second [default: the path's length in 10 s].
     #[arg(long, value_name = "V", value_parser = positive_number)]
@@ -137,10 +142,20 @@ pub struct SampleArgs {
     #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method)]
     pub method: Method,
     /// The model's nose axis in its own coordinates.
-    #[arg(long, value_name = "AXIS", default_value = "+Z", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "AXIS",
+        default_value = "+Z",
+        allow_hyphen_values = true
+    )]
     pub forward: SignedAxis,
     /// The model's up axis in its own coordinates.
-    #[arg(long, value_name = "AXIS", default_value = "+Y", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "AXIS",
+        default_value = "+Y",
+        allow_hyphen_values = true
+    )]
     pub up: SignedAxis,
     #[command(flatten)]
     pub frames: FrameArgs,
@@ -220,7 +235,10 @@ fn parse_method(s: &str) -> Result<Method, String> {
 }
 
 fn number(s: &str) -> Result<f64, String> {
-    let v: f64 = s.trim().parse().map_err(|_| format!("expected a number, found {s:?}"))?;
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("expected a number, found {s:?}"))?;
     if v.is_finite() {
         Ok(v)
     } else {
@@ -230,20 +248,40 @@ fn number(s: &str) -> Result<f64, String> {
 
 fn positive_number(s: &str) -> Result<f64, String> {
     let v = number(s)?;
-    if v > 0.0 { Ok(v) } else { Err(format!("expected a number greater than 0, found {s:?}")) }
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("expected a number greater than 0, found {s:?}"))
+    }
 }
 
 fn non_negative_number(s: &str) -> Result<f64, String> {
     let v = number(s)?;
-    if v >= 0.0 { Ok(v) } else { Err(format!("expected a number of at least 0, found {s:?}")) }
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("expected a number of at least 0, found {s:?}"))
+    }
 }
 
 fn angle_0_90(s: &str) -> Result<f64, String> {
     let v = number(s)?;
-    if (0.0..=90.0).contains(&v) { Ok(v) } else { Err(format!("expected an angle from 0 to 90 degrees, found {s:?}")) }
+    if (0.0..=90.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!(
+            "expected an angle from 0 to 90 degrees, found {s:?}"
+        ))
+    }
 }
 
 fn angle_0_180(s: &str) -> Result<f64, String> {
     let v = number(s)?;
-    if v > 0.0 && v <= 180.0 { Ok(v) } else { Err(format!("expected an angle above 0 and at most 180 degrees, found {s:?}")) }
+    if v > 0.0 && v <= 180.0 {
+        Ok(v)
+    } else {
+        Err(format!(
+            "expected an angle above 0 and at most 180 degrees, found {s:?}"
+        ))
+    }
 }

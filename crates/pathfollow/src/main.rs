@@ -49,7 +49,10 @@ fn main() -> ExitCode {
 /// What the bare `pathfollow` runs: the comparison on the built-in spiral.
 fn default_compare() -> CompareArgs {
     CompareArgs {
-        path: PathArgs { path: None, closed: false },
+        path: PathArgs {
+            path: None,
+            closed: false,
+        },
         per_segment: 10,
         flip_threshold: pathfollow_core::compare::DEFAULT_FLIP_THRESHOLD_DEG,
         frames: FrameArgs {

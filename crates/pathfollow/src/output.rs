@@ -29,7 +29,13 @@ pub fn write_output(out: Option<&Path>, inputs: &[&Path], contents: &[u8]) -> Re
         .prefix(".pathfollow-")
         .suffix(".tmp")
         .tempfile_in(&folder)
-        .with_context(|| format!("{}: cannot create a file in {}", out.display(), folder.display()))?;
+        .with_context(|| {
+            format!(
+                "{}: cannot create a file in {}",
+                out.display(),
+                folder.display()
+            )
+        })?;
     tmp.write_all(contents)
         .and_then(|()| tmp.as_file().sync_all())
         .with_context(|| format!("{}: cannot write", out.display()))?;
@@ -62,7 +68,11 @@ pub fn number(v: f64) -> String {
         return "0".to_owned();
     }
     let a = v.abs();
-    if (1e-5..1e16).contains(&a) { format!("{v}") } else { format!("{v:e}") }
+    if (1e-5..1e16).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
 }
 
 #[cfg(test)]
@@ -71,7 +81,15 @@ mod tests {
 
     #[test]
     fn numbers_round_trip() {
-        for v in [1.0 / 3.0, 5.0, -2.5e-7, 1e300, 123456789.123, 0.1 + 0.2, f64::MIN_POSITIVE] {
+        for v in [
+            1.0 / 3.0,
+            5.0,
+            -2.5e-7,
+            1e300,
+            123456789.123,
+            0.1 + 0.2,
+            f64::MIN_POSITIVE,
+        ] {
             assert_eq!(number(v).parse::<f64>().unwrap(), v, "{}", number(v));
         }
         assert_eq!(number(-0.0), "0");

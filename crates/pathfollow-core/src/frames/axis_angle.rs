@@ -88,7 +88,10 @@ mod tests {
         let a = AxisAngle::between(DVec3::Z, e);
         // worked by hand: axis z × (1,1,1)/√3 = (-1, 1, 0)/√3 → unit (-1, 1, 0)/√2,
         // cos φ = 1/√3 → φ = 54.7356°
-        assert!(a.axis.abs_diff_eq(DVec3::new(-1.0, 1.0, 0.0).normalize(), 1e-15));
+        assert!(
+            a.axis
+                .abs_diff_eq(DVec3::new(-1.0, 1.0, 0.0).normalize(), 1e-15)
+        );
         let (deg, _) = a.gl_rotate();
         assert!((deg - (1.0f64 / 3.0f64.sqrt()).acos().to_degrees()).abs() < 1e-12);
         assert!((a.rotation() * DVec3::Z).abs_diff_eq(e.normalize(), 1e-15));
@@ -104,7 +107,10 @@ mod tests {
         let q = b.rotation();
         assert!((q * DVec3::Z).abs_diff_eq(-DVec3::Z, 1e-15));
         assert!((q * DVec3::Y).abs_diff_eq(DVec3::Y, 1e-15));
-        assert_eq!(AxisAngle::between(DVec3::ZERO, DVec3::X), AxisAngle::IDENTITY);
+        assert_eq!(
+            AxisAngle::between(DVec3::ZERO, DVec3::X),
+            AxisAngle::IDENTITY
+        );
     }
 
     #[test]

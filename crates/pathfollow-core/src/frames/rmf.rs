@@ -236,7 +236,10 @@ mod tests {
         let mut fine = RmfTable::with_turn_limit(&path, DVec3::Y, MAX_TURN_PER_STEP / 8.0);
         assert!(fine.grid_len() > coarse.grid_len() * 4);
         let diff = max_up_difference(&path, &mut coarse, &mut fine);
-        assert!(diff < 1e-7, "refining the grid moved the frame by {diff} rad");
+        assert!(
+            diff < 1e-7,
+            "refining the grid moved the frame by {diff} rad"
+        );
     }
 
     #[test]
@@ -276,7 +279,15 @@ mod tests {
         let t1 = path.curve().unit_tangent(path.u_max()).unwrap();
         let start = table.frame(&path, 0.0, t0);
         let end = table.frame(&path, path.u_max(), t1);
-        assert!(start.up.abs_diff_eq(end.up, 1e-12), "{} vs {}", start.up, end.up);
-        assert!(table.grid.last().unwrap().twist.abs() > 1e-3, "test loop should twist");
+        assert!(
+            start.up.abs_diff_eq(end.up, 1e-12),
+            "{} vs {}",
+            start.up,
+            end.up
+        );
+        assert!(
+            table.grid.last().unwrap().twist.abs() > 1e-3,
+            "test loop should twist"
+        );
     }
 }

@@ -34,13 +34,9 @@ impl WorldUp {
     pub(crate) fn frame(&mut self, forward: DVec3) -> (Frame, bool) {
         let reference = self.previous_up.unwrap_or(self.start_up);
         let (frame, fallback) = match Frame::from_forward_up(forward, self.world_up) {
-            Some(f) if f.up.dot(reference) < 0.0 && self.previous_up.is_some() => (
-                Frame {
-                    forward,
-                    up: -f.up,
-                },
-                false,
-            ),
+            Some(f) if f.up.dot(reference) < 0.0 && self.previous_up.is_some() => {
+                (Frame { forward, up: -f.up }, false)
+            }
             Some(f) => (f, false),
             None => (
                 Frame::from_forward_up(forward, reference).unwrap_or(Frame {

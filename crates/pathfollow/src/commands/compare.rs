@@ -16,7 +16,12 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let us = path.curve().uniform_params(args.per_segment as usize);
     let c = compare(path, &us, &args.frames.options(), args.flip_threshold);
     let text = match args.format {
-        CompareFormat::Table => table(&c, &loaded.name, path.curve().segment_count(), args.per_segment),
+        CompareFormat::Table => table(
+            &c,
+            &loaded.name,
+            path.curve().segment_count(),
+            args.per_segment,
+        ),
         CompareFormat::Json => {
             let mut doc = serde_json::to_value(&c)?;
             doc["path"] = loaded.name.clone().into();
@@ -50,7 +55,15 @@ pub fn table(c: &Comparison, name: &str, segments: usize, per_segment: u32) -> S
     let _ = writeln!(
         s,
         "{:<11} {:>9} {:>8} {:>10} {:>10} {:>10} {:>9} {:>9} {:>6}",
-        "method", "max step", "at u", "total rot", "max twist", "mean twist", "nose err", "fallbacks", "flips"
+        "method",
+        "max step",
+        "at u",
+        "total rot",
+        "max twist",
+        "mean twist",
+        "nose err",
+        "fallbacks",
+        "flips"
     );
     for m in &c.methods {
         let (step, step_u) = m.max_step.map_or((0.0, 0.0), |j| (j.degrees, j.to.u));
@@ -81,12 +94,26 @@ pub fn table(c: &Comparison, name: &str, segments: usize, per_segment: u32) -> S
     );
     let flipping: Vec<_> = c.methods.iter().filter(|m| !m.flips.is_empty()).collect();
     if flipping.is_empty() {
-        let _ = writeln!(s, "No method flips (no twist jump above {}°).", c.flip_threshold_deg);
+        let _ = writeln!(
+            s,
+            "No method flips (no twist jump above {}°).",
+            c.flip_threshold_deg
+        );
     } else {
-        let _ = writeln!(s, "Flips (twist jumps above {}° between two samples):", c.flip_threshold_deg);
+        let _ = writeln!(
+            s,
+            "Flips (twist jumps above {}° between two samples):",
+            c.flip_threshold_deg
+        );
         for m in flipping {
             for j in &m.flips {
-                let _ = writeln!(s, "  {:<11} {:>7.2}° at {}", m.method.name(), j.degrees, at(j));
+                let _ = writeln!(
+                    s,
+                    "  {:<11} {:>7.2}° at {}",
+                    m.method.name(),
+                    j.degrees,
+                    at(j)
+                );
             }
         }
     }

@@ -4,7 +4,9 @@ use std::fmt::Write as _;
 
 use anyhow::Result;
 use glam::{DVec3, Vec3};
-use pathfollow_core::analysis::{control_bounding_box, frenet_undefined_ranges, weakest_binormal, zero_tangent_params};
+use pathfollow_core::analysis::{
+    control_bounding_box, frenet_undefined_ranges, weakest_binormal, zero_tangent_params,
+};
 use pathfollow_io::Model;
 use serde_json::json;
 
@@ -13,7 +15,11 @@ use crate::input::load_path;
 
 pub fn run(args: &InfoArgs) -> Result<()> {
     let text = match &args.model {
-        Some(file) => model_info(&Model::read_obj(file)?, &file.display().to_string(), args.format)?,
+        Some(file) => model_info(
+            &Model::read_obj(file)?,
+            &file.display().to_string(),
+            args.format,
+        )?,
         None => path_info(args)?,
     };
     print!("{text}");
@@ -34,7 +40,11 @@ fn path_info(args: &InfoArgs) -> Result<String> {
     let curve = path.curve();
     let (lo, hi) = curve.bounding_box();
     let (clo, chi) = control_bounding_box(curve.control_points());
-    let repeated = loaded.points.as_ref().map(|p| p.repeated(curve.is_closed())).unwrap_or_default();
+    let repeated = loaded
+        .points
+        .as_ref()
+        .map(|p| p.repeated(curve.is_closed()))
+        .unwrap_or_default();
     let zeros = zero_tangent_params(path);
     let straight = frenet_undefined_ranges(path);
     let (weakest, weakest_u) = weakest_binormal(path);
@@ -67,9 +77,17 @@ fn path_info(args: &InfoArgs) -> Result<String> {
         return Ok(serde_json::to_string_pretty(&doc)? + "\n");
     }
     let mut s = String::new();
-    let kind = if curve.is_closed() { "closed loop" } else { "open curve" };
+    let kind = if curve.is_closed() {
+        "closed loop"
+    } else {
+        "open curve"
+    };
     let _ = writeln!(s, "path:            {}", loaded.name);
-    let _ = writeln!(s, "control points:  {} ({kind})", curve.control_points().len());
+    let _ = writeln!(
+        s,
+        "control points:  {} ({kind})",
+        curve.control_points().len()
+    );
     let _ = writeln!(s, "segments:        {}", curve.segment_count());
     let _ = writeln!(s, "length:          {}", path.length());
     let _ = writeln!(s, "bounding box:    {lo} to {hi} (the curve)");
@@ -85,14 +103,25 @@ fn path_info(args: &InfoArgs) -> Result<String> {
     } else {
         let _ = writeln!(s, "degenerate places:");
         for r in &repeated {
-            let _ = writeln!(s, "  line {}: point repeats line {}", r.line, r.previous_line);
+            let _ = writeln!(
+                s,
+                "  line {}: point repeats line {}",
+                r.line, r.previous_line
+            );
         }
         for &u in &zeros {
             let at = curve.locate(u);
-            let _ = writeln!(s, "  u {u:.6} (segment {}, t {:.4}): the tangent vanishes (cusp)", at.segment, at.t);
+            let _ = writeln!(
+                s,
+                "  u {u:.6} (segment {}, t {:.4}): the tangent vanishes (cusp)",
+                at.segment, at.t
+            );
         }
         for &(a, b) in &straight {
-            let _ = writeln!(s, "  u {a:.4} to {b:.4}: p' x p'' vanishes, the Frenet frame is undefined (frenet falls back)");
+            let _ = writeln!(
+                s,
+                "  u {a:.4} to {b:.4}: p' x p'' vanishes, the Frenet frame is undefined (frenet falls back)"
+            );
         }
     }
     Ok(s)
@@ -115,7 +144,12 @@ fn model_info(m: &Model, name: &str, format: InfoFormat) -> Result<String> {
     }
     let mut s = String::new();
     let _ = writeln!(s, "model:        {name}");
-    let _ = writeln!(s, "vertices:     {} ({} in the mesh)", m.file_vertices, m.positions.len());
+    let _ = writeln!(
+        s,
+        "vertices:     {} ({} in the mesh)",
+        m.file_vertices,
+        m.positions.len()
+    );
     let _ = writeln!(s, "triangles:    {}", m.triangle_count());
     let _ = writeln!(s, "objects:      {}", m.objects);
     let _ = writeln!(s, "bounding box: {lo} to {hi}");

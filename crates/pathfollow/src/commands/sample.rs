@@ -13,7 +13,8 @@ use crate::output::{number, write_output};
 
 /// The CSV header, also the JSON field names.
 pub const COLUMNS: [&str; 17] = [
-    "segment", "t", "u", "s", "x", "y", "z", "dx", "dy", "dz", "ddx", "ddy", "ddz", "qx", "qy", "qz", "qw",
+    "segment", "t", "u", "s", "x", "y", "z", "dx", "dy", "dz", "ddx", "ddy", "ddz", "qx", "qy",
+    "qz", "qw",
 ];
 
 /// One output row.
@@ -30,19 +31,31 @@ pub fn run(args: &SampleArgs) -> Result<()> {
     let curve = path.curve();
     // (segment, t) pairs: exact t = k/N for --per-segment, located from u otherwise
     let params: Vec<(SegmentParam, f64)> = if let Some(n) = args.count {
-        path.equal_arc_params(n as usize).into_iter().map(|u| (curve.locate(u), u)).collect()
+        path.equal_arc_params(n as usize)
+            .into_iter()
+            .map(|u| (curve.locate(u), u))
+            .collect()
     } else if let Some(step) = args.arc_step {
-        path.arc_step_params(step).into_iter().map(|u| (curve.locate(u), u)).collect()
+        path.arc_step_params(step)
+            .into_iter()
+            .map(|u| (curve.locate(u), u))
+            .collect()
     } else {
         let n = args.per_segment.unwrap_or(10) as usize;
         let mut v = Vec::with_capacity(curve.segment_count() * n + 1);
         for segment in 1..=curve.segment_count() {
             for k in 0..n {
-                let at = SegmentParam { segment, t: k as f64 / n as f64 };
+                let at = SegmentParam {
+                    segment,
+                    t: k as f64 / n as f64,
+                };
                 v.push((at, curve.global_u(at)));
             }
         }
-        let last = SegmentParam { segment: curve.segment_count(), t: 1.0 };
+        let last = SegmentParam {
+            segment: curve.segment_count(),
+            t: 1.0,
+        };
         v.push((last, curve.u_max()));
         v
     };
@@ -58,15 +71,33 @@ pub fn run(args: &SampleArgs) -> Result<()> {
                 at,
                 u,
                 values: [
-                    s, p.position.x, p.position.y, p.position.z, p.d1.x, p.d1.y, p.d1.z, p.d2.x, p.d2.y,
-                    p.d2.z, q.x, q.y, q.z, q.w,
+                    s,
+                    p.position.x,
+                    p.position.y,
+                    p.position.z,
+                    p.d1.x,
+                    p.d1.y,
+                    p.d1.z,
+                    p.d2.x,
+                    p.d2.y,
+                    p.d2.z,
+                    q.x,
+                    q.y,
+                    q.z,
+                    q.w,
                 ],
             }
         })
         .collect();
     let text = match args.format {
         SampleFormat::Csv => csv(&rows),
-        SampleFormat::Json => json(&rows, &loaded.name, args, path.length(), orienter.fallbacks())?,
+        SampleFormat::Json => json(
+            &rows,
+            &loaded.name,
+            args,
+            path.length(),
+            orienter.fallbacks(),
+        )?,
     };
     let inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
     write_output(args.out.as_deref(), &inputs, text.as_bytes())
@@ -87,7 +118,13 @@ fn csv(rows: &[Row]) -> String {
     out
 }
 
-fn json(rows: &[Row], name: &str, args: &SampleArgs, length: f64, fallbacks: usize) -> Result<String> {
+fn json(
+    rows: &[Row],
+    name: &str,
+    args: &SampleArgs,
+    length: f64,
+    fallbacks: usize,
+) -> Result<String> {
     let samples: Vec<serde_json::Value> = rows
         .iter()
         .map(|r| {

@@ -1,0 +1,502 @@
+//! The command line as a user drives it: outputs, errors, exit statuses, atomic writes.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use glam::{DQuat, DVec3};
+
+fn pathfollow(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pathfollow"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+/// The course's test data beside the project, or `None` (with a visible note) without it.
+fn testdata() -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/testdata");
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        eprintln!("SKIPPED: ../shared/testdata is not there; the course-file checks did not run");
+        None
+    }
+}
+
+fn write(dir: &Path, name: &str, text: &[u8]) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Asserts a bad-input failure: exit status 2, exactly one line on stderr equal to
+/// `pathfollow: {message}`, nothing on stdout, no panic.
+fn assert_bad_input(o: &Output, message: &str) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "stderr: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(err.lines().count(), 1, "one line: {err}");
+    assert_eq!(err.trim_end(), format!("pathfollow: {message}"));
+    assert!(o.stdout.is_empty());
+}
+
+struct Row(Vec<f64>);
+
+fn parse_csv(text: &str) -> (Vec<String>, Vec<Row>) {
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let rows = lines
+        .map(|l| Row(l.split(',').map(|v| v.parse().unwrap()).collect()))
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn sample_default_is_the_spiral_with_rmf() {
+    let o = pathfollow(&["sample"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = parse_csv(&stdout(&o));
+    assert_eq!(
+        header.join(","),
+        "segment,t,u,s,x,y,z,dx,dy,dz,ddx,ddy,ddz,qx,qy,qz,qw"
+    );
+    assert_eq!(rows.len(), 9 * 10 + 1);
+    // the assignment's reference values at p_1(0)
+    let r = &rows[0].0;
+    assert_eq!(&r[..4], &[1.0, 0.0, 0.0, 0.0]);
+    let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12);
+    assert!(close(&r[4..7], &[10.0 / 6.0, 50.0 / 6.0, 5.0]));
+    assert!(close(&r[7..10], &[5.0, 5.0, 5.0]));
+    assert!(close(&r[10..13], &[10.0, -10.0, 0.0]));
+    // last row is t = 1 of segment 9
+    let last = &rows[rows.len() - 1].0;
+    assert_eq!(&last[..3], &[9.0, 1.0, 9.0]);
+    let mut previous_s = -1.0;
+    for Row(r) in &rows {
+        let q = DQuat::from_xyzw(r[13], r[14], r[15], r[16]);
+        assert!((q.length() - 1.0).abs() < 1e-12);
+        let nose = q * DVec3::Z;
+        let tangent = DVec3::new(r[7], r[8], r[9]).normalize();
+        assert!(nose.abs_diff_eq(tangent, 1e-9), "nose along the tangent");
+        assert!(r[3] > previous_s, "s increases");
+        previous_s = r[3];
+        // u = segment - 1 + t
+        assert!((r[2] - (r[0] - 1.0 + r[1])).abs() < 1e-15);
+    }
+}
+
+#[test]
+fn sample_count_and_arc_step_are_equal_in_arc_length() {
+    let o = pathfollow(&["sample", "--count", "21"]);
+    assert!(o.status.success());
+    let (_, rows) = parse_csv(&stdout(&o));
+    assert_eq!(rows.len(), 21);
+    let length = rows[20].0[3];
+    for (i, Row(r)) in rows.iter().enumerate() {
+        assert!((r[3] - length * i as f64 / 20.0).abs() < 1e-9 * length);
+    }
+    let o = pathfollow(&["sample", "--arc-step", "10"]);
+    let (_, rows) = parse_csv(&stdout(&o));
+    assert_eq!(rows.len(), (length / 10.0).floor() as usize + 1);
+    assert!(
+        rows.iter()
+            .enumerate()
+            .all(|(i, Row(r))| (r[3] - 10.0 * i as f64).abs() < 1e-9)
+    );
+}
+
+#[test]
+fn sample_json_and_axes() {
+    let o = pathfollow(&[
+        "sample",
+        "--per-segment",
+        "2",
+        "--method",
+        "frenet",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success());
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(doc["method"], "frenet");
+    let samples = doc["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 19);
+    assert_eq!(samples[0]["x"].as_f64().unwrap(), 10.0 / 6.0);
+    // a model whose nose is +X: its +X goes along the tangent
+    let o = pathfollow(&[
+        "sample",
+        "--per-segment",
+        "1",
+        "--forward",
+        "+X",
+        "--up",
+        "+Y",
+    ]);
+    let (_, rows) = parse_csv(&stdout(&o));
+    for Row(r) in &rows {
+        let q = DQuat::from_xyzw(r[13], r[14], r[15], r[16]);
+        let tangent = DVec3::new(r[7], r[8], r[9]).normalize();
+        assert!((q * DVec3::X).abs_diff_eq(tangent, 1e-9));
+    }
+}
+
+#[test]
+fn every_method_and_closed_paths() {
+    for m in ["axis-angle", "frenet", "rmf", "world-up", "banked"] {
+        for closed in [false, true] {
+            let mut args = vec!["sample", "--method", m, "--per-segment", "3"];
+            if closed {
+                args.push("--closed");
+            }
+            let o = pathfollow(&args);
+            assert!(o.status.success(), "{m}: {}", stderr(&o));
+            let (_, rows) = parse_csv(&stdout(&o));
+            let segments = if closed { 12 } else { 9 };
+            assert_eq!(rows.len(), segments * 3 + 1, "{m}");
+        }
+    }
+}
+
+#[test]
+fn out_is_written_atomically_and_never_over_an_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.csv");
+    let o = pathfollow(&["sample", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success() && o.stdout.is_empty());
+    assert!(
+        std::fs::read_to_string(&out)
+            .unwrap()
+            .starts_with("segment,t,u")
+    );
+
+    // a failing run leaves the old file as it was and no temporary files
+    let bad = write(dir.path(), "bad.txt", b"1 2 3\n");
+    let before = std::fs::read(&out).unwrap();
+    let o = pathfollow(&[
+        "sample",
+        "--path",
+        bad.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(std::fs::read(&out).unwrap(), before);
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 2, "{names:?}");
+
+    // writing over the input is refused, and the input is untouched
+    let spiral = write(
+        dir.path(),
+        "spiral.txt",
+        b"0 0 0\n0 10 5\n10 10 10\n10 0 15\n",
+    );
+    let o = pathfollow(&[
+        "sample",
+        "--path",
+        spiral.to_str().unwrap(),
+        "--out",
+        spiral.to_str().unwrap(),
+    ]);
+    assert_bad_input(
+        &o,
+        &format!(
+            "{}: refusing to write the output over an input file",
+            spiral.display()
+        ),
+    );
+    assert_eq!(
+        std::fs::read(&spiral).unwrap(),
+        b"0 0 0\n0 10 5\n10 10 10\n10 0 15\n"
+    );
+
+    // an output folder that does not exist: exit 1, a clear message
+    let o = pathfollow(&[
+        "sample",
+        "--out",
+        dir.path().join("no/such/dir/x.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("cannot create a file in"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn bad_control_point_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let cases: Vec<(&str, &[u8], String)> = vec![
+        (
+            "short-line.txt",
+            b"0 0 0\n0 10 5\n10 10 10\n10 0 15\n0 0 20\n0 10 25\n0 10\n",
+            "short-line.txt:7: expected 3 numbers, found 2: \"0 10\"".into(),
+        ),
+        ("nan.txt", b"0 0 0\n1 nan 1\n2 2 2\n3 3 3\n", "nan.txt:2: expected a finite number, found \"nan\"".into()),
+        ("inf.txt", b"0 0 0\n1 1 1\n2 -inf 2\n3 3 3\n", "inf.txt:3: expected a finite number, found \"-inf\"".into()),
+        ("word.txt", b"0 0 0\n1 one 1\n", "word.txt:2: expected a number, found \"one\" in \"1 one 1\"".into()),
+        (
+            "three.txt",
+            b"0 0 0\n1 1 1\n2 2 2\n",
+            "three.txt: found 3 control points, need at least 4: n points make n-3 segments".into(),
+        ),
+        (
+            "empty.txt",
+            b"",
+            "empty.txt: no control points: found 0 control points, need at least 4: n points make n-3 segments".into(),
+        ),
+        (
+            "huge.txt",
+            b"0 0 0\n1 1 1\n2 2 2\n3 3 1e200\n",
+            "huge.txt:4: coordinate 1e200 is too large: at most 1e150 is supported".into(),
+        ),
+        ("binary.txt", b"0 0 0\n1 1 \xff\n", "binary.txt:2: not UTF-8 text".into()),
+    ];
+    for (name, text, message) in cases {
+        let p = write(d, name, text);
+        for command in ["sample", "compare", "info"] {
+            let o = pathfollow(&[command, "--path", p.to_str().unwrap()]);
+            assert_bad_input(&o, &message.replace(name, p.to_str().unwrap()));
+        }
+    }
+    let o = pathfollow(&["info", "--path", d.join("missing.txt").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("missing.txt: cannot read: "),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn repeated_points_are_accepted_and_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "rep.txt",
+        b"0 0 0\n1 0 0\n1 0 0\n1 0 0\n2 1 0\n3 3 1\n",
+    );
+    let o = pathfollow(&[
+        "sample",
+        "--path",
+        p.to_str().unwrap(),
+        "--method",
+        "frenet",
+    ]);
+    assert!(o.status.success());
+    assert!(
+        stderr(&o).contains("rep.txt:3: note: point repeats the one on line 2"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!stdout(&o).contains("NaN"));
+    let o = pathfollow(&["info", "--path", p.to_str().unwrap(), "--format", "json"]);
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let kinds: Vec<&str> = doc["degenerate"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["kind"].as_str().unwrap())
+        .collect();
+    assert!(
+        kinds.contains(&"repeated-point") && kinds.contains(&"zero-tangent"),
+        "{kinds:?}"
+    );
+}
+
+#[test]
+fn bad_models() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let cases: Vec<(&str, &[u8], &str)> = vec![
+        (
+            "idx.obj",
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n",
+            "idx.obj:4: face refers to vertex 9, but only 3 vertices are defined before it",
+        ),
+        (
+            "nofaces.obj",
+            b"# nothing but points\nv 0 0 0\n",
+            "nofaces.obj: no faces: a model needs at least one polygon",
+        ),
+        (
+            "badv.obj",
+            b"v 0 0\n",
+            "badv.obj:1: expected 3 numbers after \"v\", found 2: \"v 0 0\"",
+        ),
+    ];
+    for (name, text, message) in cases {
+        let p = write(d, name, text);
+        let o = pathfollow(&["info", "--model", p.to_str().unwrap()]);
+        assert_bad_input(&o, &message.replace(name, p.to_str().unwrap()));
+    }
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    for args in [
+        &["sample", "--method", "spin"][..],
+        &["sample", "--count", "0"],
+        &["sample", "--count", "3", "--per-segment", "3"],
+        &["sample", "--forward", "+Z", "--up", "-Z"],
+        &["sample", "--format", "xml"],
+        &["compare", "--flip-threshold", "500"],
+        &["frobnicate"],
+    ] {
+        let o = pathfollow(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"));
+    }
+}
+
+#[test]
+fn help_has_examples() {
+    for command in [
+        &["--help"][..],
+        &["sample", "--help"],
+        &["compare", "--help"],
+        &["info", "--help"],
+    ] {
+        let o = pathfollow(command);
+        assert!(o.status.success());
+        assert!(stdout(&o).contains("Examples:"), "{command:?}");
+    }
+}
+
+#[test]
+fn compare_reports_in_three_formats() {
+    let o = pathfollow(&["compare"]);
+    assert!(o.status.success());
+    let table = stdout(&o);
+    for m in ["axis-angle", "frenet", "rmf", "world-up", "banked"] {
+        assert!(table.contains(m), "{m}");
+    }
+    assert!(table.contains("A (axis-angle) against B (frenet)"));
+    let bare = pathfollow(&[]);
+    assert_eq!(stdout(&bare), table, "the bare command runs the comparison");
+
+    let o = pathfollow(&["compare", "--format", "json"]);
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(doc["methods"].as_array().unwrap().len(), 5);
+    assert_eq!(doc["samples"], 91);
+    let o = pathfollow(&["compare", "--format", "csv"]);
+    let text = stdout(&o);
+    assert_eq!(text.lines().count(), 6);
+    assert!(text.starts_with("method,max_step_deg,"));
+}
+
+#[test]
+fn frenet_flips_at_the_inflection_of_the_near_degenerate_path() {
+    let Some(data) = testdata() else { return };
+    let p = data.join("paths/near-degenerate.txt");
+    let o = pathfollow(&["compare", "--path", p.to_str().unwrap(), "--format", "json"]);
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for m in doc["methods"].as_array().unwrap() {
+        let flips = m["flips"].as_array().unwrap().len();
+        match m["method"].as_str().unwrap() {
+            "frenet" => assert_eq!(flips, 1, "the binormal turns over at the inflection"),
+            other => assert_eq!(flips, 0, "{other}"),
+        }
+    }
+    let o = pathfollow(&["info", "--path", p.to_str().unwrap(), "--format", "json"]);
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let weakest = doc["weakest_binormal"]["cross_length"].as_f64().unwrap();
+    assert!(
+        (weakest - 0.005).abs() < 1e-3,
+        "the README says about 0.005: {weakest}"
+    );
+}
+
+#[test]
+fn course_files_load() {
+    let Some(data) = testdata() else { return };
+    let expected = [
+        ("f16.obj", 2344, 4592),
+        ("aircraft747.obj", 2986, 5706),
+        ("porsche.obj", 4099, 7322),
+        ("bird.obj", 699, 1394),
+        ("teapot.obj", 3644, 6320),
+        ("teddy.obj", 1598, 3192),
+        ("kocka.obj", 8, 12),
+        ("tetrahedron.obj", 4, 4),
+    ];
+    for (name, vertices, triangles) in expected {
+        let o = pathfollow(&[
+            "info",
+            "--model",
+            data.join("models").join(name).to_str().unwrap(),
+            "--format",
+            "json",
+        ]);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        assert_eq!(doc["vertices"], vertices, "{name}");
+        assert_eq!(doc["triangles"], triangles, "{name}");
+    }
+    let spiral = pathfollow(&[
+        "sample",
+        "--path",
+        data.join("paths/spiral.txt").to_str().unwrap(),
+    ]);
+    let no_newline = pathfollow(&[
+        "sample",
+        "--path",
+        data.join("paths/spiral-no-final-newline.txt")
+            .to_str()
+            .unwrap(),
+    ]);
+    let builtin = pathfollow(&["sample"]);
+    assert_eq!(
+        spiral.stdout, builtin.stdout,
+        "the file and the built-in spiral agree"
+    );
+    assert_eq!(no_newline.stdout, builtin.stdout);
+    let heart = pathfollow(&[
+        "info",
+        "--path",
+        data.join("paths/heart.txt").to_str().unwrap(),
+        "--closed",
+        "--format",
+        "json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&heart)).unwrap();
+    assert_eq!(doc["points"], 9);
+    assert_eq!(doc["segments"], 9);
+}
+
+#[test]
+fn info_path_json_has_the_promised_keys() {
+    let o = pathfollow(&["info", "--format", "json"]);
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for key in [
+        "points",
+        "segments",
+        "length",
+        "bbox_min",
+        "bbox_max",
+        "degenerate",
+    ] {
+        assert!(!doc[key].is_null(), "{key}");
+    }
+    assert_eq!(doc["points"], 12);
+    assert_eq!(doc["segments"], 9);
+    let text = stdout(&pathfollow(&["info"]));
+    assert!(text.contains("segments:        9"), "{text}");
+}
