@@ -1,1 +1,118 @@
-fn main() {}
+//! Engine throughput on a random 10,000-segment curve: positions, derivatives, arc-length
+//! sampling and every frame method. `bench/run.sh` runs this together with the SciPy and
+//! tinyspline references and prints the ratios.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
+use glam::DVec3;
+use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::{Path, UniformCubicBSpline};
+use rand::{Rng, SeedableRng, rngs::StdRng};
+
+const SEGMENTS: usize = 10_000;
+
+fn random_curve() -> UniformCubicBSpline {
+    let mut rng = StdRng::seed_from_u64(7);
+    let pts = (0..SEGMENTS + 3)
+        .map(|_| {
+            DVec3::new(
+                rng.gen_range(-100.0..100.0),
+                rng.gen_range(-100.0..100.0),
+                rng.gen_range(-100.0..100.0),
+            )
+        })
+        .collect();
+    UniformCubicBSpline::new(pts, false).unwrap()
+}
+
+fn curve_benches(c: &mut Criterion) {
+    let curve = random_curve();
+    let mut g = c.benchmark_group("curve");
+    let per_segment = 100;
+    let n = (SEGMENTS * per_segment + 1) as u64;
+    g.throughput(Throughput::Elements(n));
+    let mut positions = Vec::new();
+    g.bench_function("positions", |b| {
+        b.iter(|| {
+            curve.positions_uniform_into(per_segment, &mut positions);
+            black_box(&positions);
+        })
+    });
+    let mut points = Vec::new();
+    g.bench_function("positions_and_derivatives", |b| {
+        b.iter(|| {
+            curve.eval_uniform_into(per_segment, &mut points);
+            black_box(&points);
+        })
+    });
+    let us = curve.uniform_params(per_segment);
+    g.bench_function("position_at_u", |b| {
+        b.iter(|| {
+            let mut acc = DVec3::ZERO;
+            for &u in &us {
+                acc += curve.position(u);
+            }
+            black_box(acc)
+        })
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("arc_length");
+    g.throughput(Throughput::Elements(SEGMENTS as u64));
+    g.bench_function("table", |b| {
+        b.iter_batched(
+            || curve.clone(),
+            |c| black_box(Path::new(c)),
+            BatchSize::LargeInput,
+        )
+    });
+    let path = Path::new(curve.clone());
+    let count = 100_000;
+    g.throughput(Throughput::Elements(count as u64));
+    g.bench_function("equal_arc_params", |b| {
+        b.iter(|| black_box(path.equal_arc_params(count)))
+    });
+    g.finish();
+}
+
+fn frame_benches(c: &mut Criterion) {
+    let path = Path::new(random_curve());
+    let options = FrameOptions::default();
+    let us = path.curve().uniform_params(10);
+    let mut g = c.benchmark_group("frames");
+    g.throughput(Throughput::Elements(us.len() as u64));
+    for method in Method::ALL {
+        // end to end: preparing the method (rmf and banked build tables) and orienting
+        g.bench_function(format!("{method}"), |b| {
+            b.iter(|| {
+                let mut o = Orienter::new(&path, method, &options);
+                let mut acc = 0.0;
+                for &u in &us {
+                    acc += o.orient(u).rotation.w;
+                }
+                black_box(acc)
+            })
+        });
+    }
+    // rmf queries on a prepared table: the per-frame cost once the table exists
+    let mut prepared = Orienter::new(&path, Method::Rmf, &options);
+    g.bench_function("rmf_query", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &u in &us {
+                acc += prepared.orient(u).rotation.w;
+            }
+            black_box(acc)
+        })
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(10).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
+    targets = curve_benches, frame_benches
+}
+criterion_main!(benches);

@@ -195,7 +195,8 @@ impl UniformCubicBSpline {
     pub fn locate(&self, u: f64) -> SegmentParam {
         let u = self.clamp_u(u);
         let last = self.segment_count() - 1;
-        let index = (u.floor() as usize).min(last);
+        // u >= 0 here, so truncation is floor (and avoids a libm call on baseline x86-64)
+        let index = (u as usize).min(last);
         SegmentParam {
             segment: index + 1,
             t: u - index as f64,
@@ -250,6 +251,17 @@ impl UniformCubicBSpline {
         self.eval(self.global_u(SegmentParam { segment, t }))
     }
 
+    /// The secant of segment `segment` (0-based) between local parameters `t0` and `t1`:
+    /// the vector `S` with `p(t1) - p(t0) = (t1 - t0) S`, computed as
+    /// `c1 + c2 (t0 + t1) + c3 (t0² + t0 t1 + t1²)` from the power form, so it has full
+    /// precision however close `t1` is to `t0` (where it becomes `p'(t0)`), unlike a
+    /// difference of two positions.
+    #[inline]
+    pub fn secant(&self, segment: usize, t0: f64, t1: f64) -> DVec3 {
+        let c = &self.coeffs[segment.min(self.coeffs.len() - 1)];
+        c[1] + c[2] * (t0 + t1) + c[3] * (t0 * t0 + t0 * t1 + t1 * t1)
+    }
+
     /// The unit tangent direction at `u`, or `None` where the curve has no direction at all
     /// (every control point equal).
     ///
@@ -257,15 +269,25 @@ impl UniformCubicBSpline {
     /// control points) the direction is the one the curve leaves in: `p'` at the first place
     /// after `u` where it moves (wrapping round a closed curve), or, at the end of an open
     /// curve, the one it arrived in.
+    #[inline]
     pub fn unit_tangent(&self, u: f64) -> Option<DVec3> {
+        let d = self.derivative(u) * self.direction_scale;
+        let len2 = d.length_squared();
+        if len2 > 1e-24 && len2.is_finite() {
+            return Some(d / len2.sqrt());
+        }
+        self.heading_where_stationary(u)
+    }
+
+    /// [`unit_tangent`](Self::unit_tangent) where `p'(u)` vanishes: the direction of the
+    /// first place after `u` where the curve moves, or the last before it.
+    #[cold]
+    fn heading_where_stationary(&self, u: f64) -> Option<DVec3> {
         let k = self.direction_scale;
         let moving = |x: f64| {
             let d = self.derivative(x) * k;
             (d.length_squared() > 1e-24 && d.is_finite()).then(|| d.normalize())
         };
-        if let Some(t) = moving(u) {
-            return Some(t);
-        }
         let u = self.clamp_u(u);
         let u_max = self.u_max();
         let step = 1.0 / 64.0;
@@ -531,6 +553,20 @@ mod tests {
         assert!(close(a.position, b.position, 1e-12));
         assert!(close(a.d1, b.d1, 1e-12));
         assert!(close(a.d2, b.d2, 1e-12));
+    }
+
+    #[test]
+    fn secant_is_the_chord_over_the_step() {
+        let c = spiral();
+        for (seg, t0, t1) in [(0, 0.1, 0.7), (4, 0.0, 1.0), (8, 0.5, 0.25)] {
+            let chord = c.eval_segment(seg + 1, t1).position - c.eval_segment(seg + 1, t0).position;
+            assert!(close(c.secant(seg, t0, t1) * (t1 - t0), chord, 1e-12));
+        }
+        assert!(close(
+            c.secant(2, 0.3, 0.3),
+            c.eval_segment(3, 0.3).d1,
+            1e-12
+        ));
     }
 
     #[test]

@@ -165,6 +165,13 @@ pub fn builtin_plane() -> Model {
     m.build()
 }
 
+impl Model {
+    /// pathfollow's default model, see [`builtin_plane`].
+    pub fn builtin_plane() -> Model {
+        builtin_plane()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,12 +206,5 @@ mod tests {
             let n = (b - a).cross(c - a).normalize();
             assert!(n.dot(m.normals[tri[0] as usize]) > 0.999, "triangle {t}");
         }
-    }
-}
-
-impl Model {
-    /// pathfollow's default model, see [`builtin_plane`].
-    pub fn builtin_plane() -> Model {
-        builtin_plane()
     }
 }

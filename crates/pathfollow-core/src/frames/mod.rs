@@ -151,9 +151,11 @@ impl Frame {
         DMat3::from_cols(self.left(), self.up, self.forward)
     }
 
-    /// The unit quaternion of [`matrix`](Self::matrix).
+    /// The unit quaternion of [`matrix`](Self::matrix) (unit to rounding, as the frame is
+    /// orthonormal).
+    #[inline]
     pub fn rotation(&self) -> DQuat {
-        DQuat::from_mat3(&self.matrix()).normalize()
+        DQuat::from_mat3(&self.matrix())
     }
 
     /// This frame rolled by `angle` radians about its forward axis. Positive angles tilt the
@@ -295,7 +297,10 @@ impl<'p> Orienter<'p> {
                 let (frame, fb) = f.frame(self.path, u, forward);
                 (frame, None, fb)
             }
-            State::Rmf(table) => (table.frame(self.path, u, forward), None, false),
+            State::Rmf(table) => {
+                let (frame, q) = table.frame(self.path, u, forward);
+                (frame, Some(q), false)
+            }
             State::WorldUp(w) => {
                 let (frame, fb) = w.frame(forward);
                 (frame, None, fb)
@@ -305,12 +310,11 @@ impl<'p> Orienter<'p> {
                 (frame.rolled(profile.roll_at(u)), None, fb)
             }
         };
-        let mut rotation = rotation.unwrap_or_else(|| frame.rotation());
-        match self.previous {
-            Some(prev) if prev.rotation.dot(rotation) < 0.0 => rotation = -rotation,
-            None if rotation.w < 0.0 => rotation = -rotation,
-            _ => {}
-        }
+        let rotation = rotation.unwrap_or_else(|| frame.rotation());
+        // the sign continuous with the previous sample's (w >= 0 for the first), branch-free:
+        // the sign changes unpredictably on curvy paths
+        let reference = self.previous.map_or(DQuat::IDENTITY, |p| p.rotation);
+        let rotation = rotation * 1f64.copysign(reference.dot(rotation));
         let fallback = fallback || no_tangent;
         if fallback {
             self.fallbacks += 1;
