@@ -116,6 +116,29 @@ impl Path {
         self.length_in_interval(j, u)
     }
 
+    /// `s(u)` for parameters in increasing order: walks the table once instead of searching
+    /// it for each.
+    pub fn lengths_at_sorted(&self, us: impl IntoIterator<Item = f64>) -> Vec<f64> {
+        let last = self.knots_u.len() - 2;
+        let mut j = 0;
+        us.into_iter()
+            .map(|u| {
+                let u = self.curve.clamp_u(u);
+                while j < last && self.knots_u[j + 1] <= u {
+                    j += 1;
+                }
+                if self.knots_u[j] > u {
+                    j = self
+                        .knots_u
+                        .partition_point(|&x| x <= u)
+                        .saturating_sub(1)
+                        .min(last);
+                }
+                self.length_in_interval(j, u)
+            })
+            .collect()
+    }
+
     fn length_in_interval(&self, j: usize, u: f64) -> f64 {
         let k = self.curve.direction_scale();
         self.knots_s[j] + gl8_scaled(&self.curve, self.knots_u[j], u) / k
@@ -352,6 +375,10 @@ mod tests {
         let step = path.length() / 100.0;
         for (i, &u) in us.iter().enumerate() {
             assert!((path.length_at(u) - step * i as f64).abs() < 1e-9 * path.length());
+        }
+        let walked = path.lengths_at_sorted(us.iter().copied());
+        for (&u, s) in us.iter().zip(&walked) {
+            assert_eq!(*s, path.length_at(u));
         }
         let stepped = path.arc_step_params(step);
         assert_eq!(stepped.len(), 101);

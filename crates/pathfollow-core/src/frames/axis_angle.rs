@@ -28,7 +28,7 @@ impl AxisAngle {
     /// assignment needs for `acos` is built in).
     ///
     /// * `e` parallel to `s`: the identity (angle 0).
-    /// * `e` against `s`: a half turn about the axis perpendicular to `s` nearest to `+Y`
+    /// * `e` exactly against `s`: a half turn about the axis perpendicular to `s` nearest to `+Y`
     ///   (the canonical up), so a model flying backwards along `-Z` stays upright: for
     ///   `s = +Z` that is a half turn about `+Y`.
     /// * A zero `s` or `e` gives the identity.
@@ -40,7 +40,7 @@ impl AxisAngle {
         let sin = cross.length();
         let cos = s.dot(e);
         let angle = sin.atan2(cos);
-        if sin > 1e-12 {
+        if sin > 1e-150 {
             return AxisAngle {
                 axis: cross / sin,
                 angle,
@@ -57,6 +57,29 @@ impl AxisAngle {
             angle: std::f64::consts::PI,
             is_antiparallel: true,
         }
+    }
+
+    /// The same rotation as [`between`](Self::between), straight as a unit quaternion and
+    /// without trigonometry, by the half-angle construction: for unit `s` and `e`,
+    /// `q ∝ (s × e, 1 + s·e)`. Where `s·e < -1/2`, `1 + s·e` is computed as
+    /// `|s × e|² / (1 - s·e)` (equal for unit vectors) to avoid cancellation. Returns the
+    /// quaternion and whether `e` points against `s` (then the half turn of `between`).
+    #[inline]
+    pub fn shortest_arc(s: DVec3, e: DVec3) -> (DQuat, bool) {
+        let cross = s.cross(e);
+        let cos = s.dot(e);
+        let sin2 = cross.length_squared();
+        if sin2 <= 1e-300 && cos < 0.0 {
+            let a = AxisAngle::between(s, e);
+            return (DQuat::from_xyzw(a.axis.x, a.axis.y, a.axis.z, 0.0), true);
+        }
+        let w = if cos > -0.5 {
+            1.0 + cos
+        } else {
+            sin2 / (1.0 - cos)
+        };
+        let q = DQuat::from_xyzw(cross.x, cross.y, cross.z, w);
+        (q * (1.0 / q.length()), false)
     }
 
     /// No rotation.
@@ -111,6 +134,30 @@ mod tests {
             AxisAngle::between(DVec3::ZERO, DVec3::X),
             AxisAngle::IDENTITY
         );
+    }
+
+    #[test]
+    fn shortest_arc_agrees_with_axis_angle() {
+        let s = DVec3::Z;
+        for e in [
+            DVec3::new(1.0, 2.0, 3.0),
+            DVec3::new(0.3, -0.2, -5.0),
+            DVec3::new(1e-7, 0.0, -1.0),
+            DVec3::new(0.0, 1e-13, -1.0),
+            DVec3::X,
+            DVec3::Z,
+            -DVec3::Z,
+        ] {
+            let e = e.normalize();
+            let a = AxisAngle::between(s, e);
+            let (q, anti) = AxisAngle::shortest_arc(s, e);
+            assert_eq!(anti, a.is_antiparallel, "{e}");
+            assert!(
+                q.abs_diff_eq(a.rotation(), 1e-12) || q.abs_diff_eq(-a.rotation(), 1e-12),
+                "{e}"
+            );
+            assert!((q * s).abs_diff_eq(e, 1e-15), "{e}: {}", q * s);
+        }
     }
 
     #[test]

@@ -74,7 +74,7 @@ impl BankProfile {
         let g = options.gravity;
         let k = curve.direction_scale();
         let mut world = WorldUp::new(path, world_up);
-        let mut s = Vec::with_capacity(n + 1);
+        let s = path.lengths_at_sorted((0..=n).map(|i| i as f64 / per_unit));
         let mut raw = Vec::with_capacity(n + 1);
         for i in 0..=n {
             let u = i as f64 / per_unit;
@@ -95,7 +95,6 @@ impl BankProfile {
             } else {
                 0.0
             };
-            s.push(path.length_at(u));
             raw.push(phi);
         }
         let window = v * options.smoothing;
@@ -166,8 +165,13 @@ fn moving_average(s: &[f64], y: &[f64], w: f64, period: Option<f64>) -> Vec<f64>
     for i in 1..xs.len() {
         cumulative[i] = cumulative[i - 1] + 0.5 * (ys[i] + ys[i - 1]) * (xs[i] - xs[i - 1]);
     }
-    let integral = |x: f64| -> f64 {
-        let j = xs.partition_point(|&v| v <= x);
+    // ∫ y up to x, by the trapezoid rule, with a cursor that only moves forward: the window
+    // ends increase with the samples, so each cursor walks the data once
+    let integral = |x: f64, cursor: &mut usize| -> f64 {
+        while *cursor < xs.len() && xs[*cursor] <= x {
+            *cursor += 1;
+        }
+        let j = *cursor;
         if j == 0 {
             return cumulative[0];
         }
@@ -180,13 +184,14 @@ fn moving_average(s: &[f64], y: &[f64], w: f64, period: Option<f64>) -> Vec<f64>
         cumulative[j - 1] + 0.5 * (ys[j - 1] + y_at) * (x - x0)
     };
     let (lo_end, hi_end) = (xs[0], xs[xs.len() - 1]);
+    let (mut lo_cursor, mut hi_cursor) = (0, 0);
     s.iter()
         .zip(y)
         .map(|(&x, &yv)| {
             let a = (x - 0.5 * w).max(lo_end);
             let b = (x + 0.5 * w).min(hi_end);
             if b - a > 0.0 {
-                (integral(b) - integral(a)) / (b - a)
+                (integral(b, &mut hi_cursor) - integral(a, &mut lo_cursor)) / (b - a)
             } else {
                 yv
             }

@@ -287,11 +287,15 @@ impl<'p> Orienter<'p> {
         };
         let (frame, rotation, fallback) = match &mut self.state {
             State::AxisAngle => {
-                let a = axis_angle::AxisAngle::between(DVec3::Z, forward);
-                let q = a.rotation();
-                let up = Frame::from_forward_up(forward, q * DVec3::Y)
-                    .map_or_else(|| any_perpendicular(forward), |f| f.up);
-                (Frame { forward, up }, Some(q), a.is_antiparallel)
+                let (q, antiparallel) = axis_angle::AxisAngle::shortest_arc(DVec3::Z, forward);
+                (
+                    Frame {
+                        forward,
+                        up: q * DVec3::Y,
+                    },
+                    Some(q),
+                    antiparallel,
+                )
             }
             State::Frenet(f) => {
                 let (frame, fb) = f.frame(self.path, u, forward);

@@ -275,12 +275,13 @@ fn closing_twist(path: &Path, grid_u: &[f64], tangents: &[DVec3], ups: &mut [DVe
     if length <= 0.0 || theta == 0.0 {
         return vec![0.0; grid_u.len()];
     }
-    grid_u
+    let lengths = path.lengths_at_sorted(grid_u.iter().copied());
+    lengths
         .iter()
         .zip(tangents)
         .zip(ups.iter_mut())
-        .map(|((&u, &t), up)| {
-            let angle = theta * path.length_at(u) / length;
+        .map(|((&s, &t), up)| {
+            let angle = theta * s / length;
             let (s, c) = angle.sin_cos();
             *up = (*up * c + t.cross(*up) * s).normalize();
             angle
