@@ -45,6 +45,13 @@ impl ControlPoints {
         Self::parse(&text, &file)
     }
 
+    /// Parses the bytes of a control-point file (UTF-8, optional byte-order mark); `file`
+    /// names it in errors.
+    pub fn parse_bytes(bytes: Vec<u8>, file: &str) -> Result<Self, InputError> {
+        let text = crate::error::text_from_bytes(bytes, file)?;
+        Self::parse(&text, file)
+    }
+
     /// Parses the text of a control-point file; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Self, InputError> {
         let mut points = Vec::new();

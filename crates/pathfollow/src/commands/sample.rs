@@ -146,7 +146,6 @@ fn json(
         "up": args.up.name(),
         "length": length,
         "fallbacks": fallbacks,
-        "columns": COLUMNS,
         "samples": samples,
     });
     let mut text = serde_json::to_string_pretty(&doc)?;

@@ -1,0 +1,15 @@
+//! Any bytes as an OBJ model: loading must never panic; a loaded model's indices name
+//! existing vertices and every normal is finite.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use pathfollow_io::Model;
+
+fuzz_target!(|data: &[u8]| {
+    let text = String::from_utf8_lossy(data);
+    if let Ok(m) = Model::parse_obj(&text, "fuzz.obj", None) {
+        assert!(m.indices.iter().all(|&i| (i as usize) < m.positions.len()));
+        assert!(m.normals.iter().all(|n| n.is_finite()));
+        assert_eq!(m.positions.len(), m.normals.len());
+    }
+});
