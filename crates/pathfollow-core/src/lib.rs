@@ -13,6 +13,7 @@
 //! * [`axes`]: mapping a model whose nose and up are other axes onto the canonical pose;
 //! * [`analysis`]: where a path is degenerate (cusps, straight pieces, inflections);
 //! * [`compare`]: the metrics that compare methods along a path (assignment 3.5);
+//! * [`track`]: motion over time (even steps of `u`, or constant speed);
 //! * [`builtin`]: the assignment's spiral.
 //!
 //! ```
@@ -36,6 +37,7 @@ pub mod compare;
 pub mod curve;
 pub mod frames;
 pub mod path;
+pub mod track;
 
 pub use curve::{CurveError, CurvePoint, SegmentParam, UniformCubicBSpline};
 pub use frames::{Frame, FrameOptions, Method, Orientation, Orienter};
