@@ -56,7 +56,10 @@ pub fn key_times(duration: f64, fps: f64) -> Vec<f64> {
         return vec![0.0];
     }
     let steps = (duration * fps * (1.0 + 1e-12)).floor() as usize;
-    let mut times: Vec<f64> = (0..=steps).map(|k| k as f64 / fps).filter(|&t| t < duration).collect();
+    let mut times: Vec<f64> = (0..=steps)
+        .map(|k| k as f64 / fps)
+        .filter(|&t| t < duration)
+        .collect();
     times.push(duration);
     times
 }
@@ -64,14 +67,21 @@ pub fn key_times(duration: f64, fps: f64) -> Vec<f64> {
 /// The curve parameters at `times` (seconds, increasing) of an animation of `duration`
 /// seconds that runs once over the whole path.
 pub fn params_at_times(path: &Path, timing: Timing, times: &[f64], duration: f64) -> Vec<f64> {
-    let fraction = |t: f64| if duration > 0.0 { (t / duration).clamp(0.0, 1.0) } else { 0.0 };
+    let fraction = |t: f64| {
+        if duration > 0.0 {
+            (t / duration).clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    };
     match timing {
         Timing::Param => times.iter().map(|&t| path.u_max() * fraction(t)).collect(),
         Timing::Speed => {
             if path.length() <= 0.0 {
                 return times.iter().map(|&t| path.u_max() * fraction(t)).collect();
             }
-            let mut us = path.params_at_sorted_lengths(times.iter().map(|&t| path.length() * fraction(t)));
+            let mut us =
+                path.params_at_sorted_lengths(times.iter().map(|&t| path.length() * fraction(t)));
             if let (Some(last), Some(&t)) = (us.last_mut(), times.last()) {
                 if fraction(t) >= 1.0 {
                     *last = path.u_max();
@@ -103,7 +113,13 @@ mod tests {
         let path = Path::new(spiral());
         let times = key_times(9.0, 2.0);
         let by_param = params_at_times(&path, Timing::Param, &times, 9.0);
-        assert!(by_param.iter().zip(&times).all(|(u, t)| (u - t).abs() < 1e-12), "one segment a second");
+        assert!(
+            by_param
+                .iter()
+                .zip(&times)
+                .all(|(u, t)| (u - t).abs() < 1e-12),
+            "one segment a second"
+        );
         let by_speed = params_at_times(&path, Timing::Speed, &times, 9.0);
         for (u, t) in by_speed.iter().zip(&times) {
             assert!((path.length_at(*u) - path.length() * t / 9.0).abs() < 1e-9);

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use pathfollow_core::axes::SignedAxis;
 use pathfollow_core::frames::{BankOptions, FrameOptions, Method};
+use pathfollow_core::track::Timing;
 
 const AFTER_HELP: &str = "\
 Examples:
@@ -14,6 +15,7 @@ Examples:
   pathfollow compare --path spiral.txt         which method flips, and where
   pathfollow info --path spiral.txt            length, bounding box, degenerate places
   pathfollow info --model f16.obj --format json
+  pathfollow export --model f16.obj --all-methods --with-path --out anim.glb
 
 Without --path every command uses the assignment's spiral. Exit status: 0 success,
 2 bad input or usage, 1 anything else.";
@@ -40,6 +42,9 @@ pub enum Command {
     /// Describe a path or a model: sizes, length, bounding box, degenerate places.
     #[command(after_help = INFO_HELP)]
     Info(InfoArgs),
+    /// Export the animation as glTF 2.0 (.glb or .gltf) for Blender, three.js, game engines.
+    #[command(after_help = EXPORT_HELP)]
+    Export(ExportArgs),
 }
 
 const SAMPLE_HELP: &str = "\
@@ -66,6 +71,18 @@ Examples:
   pathfollow compare
   pathfollow compare --path near-degenerate.txt --per-segment 50
   pathfollow compare --format json > report.json";
+
+const EXPORT_HELP: &str = "\
+The node `object` carries the animation: its translation is the curve point and its
+rotation the orientation, exactly as `pathfollow sample` reports them (linear keys every
+1/fps seconds from 0 to the duration). Its child `model` holds the mesh, centred and scaled
+to --model-size of the path's size unless --keep-model-size. glTF is +Y up like
+pathfollow; Blender's importer turns it into its Z-up scene by itself.
+
+Examples:
+  pathfollow export --out spiral.glb
+  pathfollow export --model f16.obj --path heart.txt --closed --timing speed --out heart.glb
+  pathfollow export --all-methods --with-path --duration 20 --fps 60 --out compare.gltf";
 
 const INFO_HELP: &str = "\
 Examples:
@@ -208,6 +225,61 @@ pub enum CompareFormat {
     Csv,
 }
 
+/// Arguments of `export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// OBJ model; default: pathfollow's plane.
+    #[arg(long, value_name = "OBJ")]
+    pub model: Option<PathBuf>,
+    /// Orientation method of the animation (with --all-methods: the one the model rests in).
+    #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method)]
+    pub method: Method,
+    /// Add one animation clip per orientation method, named after it.
+    #[arg(long)]
+    pub all_methods: bool,
+    /// The model's nose axis in its own coordinates.
+    #[arg(
+        long,
+        value_name = "AXIS",
+        default_value = "+Z",
+        allow_hyphen_values = true
+    )]
+    pub forward: SignedAxis,
+    /// The model's up axis in its own coordinates.
+    #[arg(
+        long,
+        value_name = "AXIS",
+        default_value = "+Y",
+        allow_hyphen_values = true
+    )]
+    pub up: SignedAxis,
+    /// Length of the animation, seconds.
+    #[arg(long, value_name = "S", default_value_t = 10.0, value_parser = duration)]
+    pub duration: f64,
+    /// Keys per second.
+    #[arg(long, value_name = "F", default_value_t = 30.0, value_parser = fps)]
+    pub fps: f64,
+    /// param: every segment takes the same time (even steps of u); speed: constant speed.
+    #[arg(long, value_name = "T", default_value = "speed", value_parser = parse_timing)]
+    pub timing: Timing,
+    /// Add the curve and its tangent segments as lines.
+    #[arg(long)]
+    pub with_path: bool,
+    /// Model size as a fraction of the diagonal of the path's bounding box.
+    #[arg(long, value_name = "F", default_value_t = 0.08, value_parser = positive_number, conflicts_with = "keep_model_size")]
+    pub model_size: f64,
+    /// Keep the model's own coordinates (no centring, no scaling).
+    #[arg(long)]
+    pub keep_model_size: bool,
+    #[command(flatten)]
+    pub frames: FrameArgs,
+    /// The file to write: .glb (one binary file) or .gltf (JSON, buffer embedded).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+}
+
 /// Arguments of `info`.
 #[derive(Debug, Args)]
 pub struct InfoArgs {
@@ -232,6 +304,28 @@ pub enum InfoFormat {
 
 fn parse_method(s: &str) -> Result<Method, String> {
     s.parse()
+}
+
+fn parse_timing(s: &str) -> Result<Timing, String> {
+    s.parse()
+}
+
+fn duration(s: &str) -> Result<f64, String> {
+    let v = positive_number(s)?;
+    if v <= 3600.0 {
+        Ok(v)
+    } else {
+        Err(format!("expected at most 3600 seconds, found {s:?}"))
+    }
+}
+
+fn fps(s: &str) -> Result<f64, String> {
+    let v = positive_number(s)?;
+    if v <= 240.0 {
+        Ok(v)
+    } else {
+        Err(format!("expected at most 240 keys a second, found {s:?}"))
+    }
 }
 
 fn number(s: &str) -> Result<f64, String> {

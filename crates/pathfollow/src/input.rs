@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use pathfollow_core::{Path, builtin};
-use pathfollow_io::ControlPoints;
+use pathfollow_io::{ControlPoints, Model};
 
 use crate::cli::PathArgs;
 
@@ -44,4 +44,29 @@ pub fn load_path(args: &PathArgs) -> Result<LoadedPath> {
         name: points.file.clone(),
         points: Some(points),
     })
+}
+
+/// Reads `--model` (or takes the built-in plane). With `relative_size`, the model is centred
+/// on its bounding box and scaled so that its largest extent is that fraction of the
+/// diagonal of the path's bounding box.
+pub fn load_model(
+    file: Option<&std::path::Path>,
+    path: &Path,
+    relative_size: Option<f64>,
+) -> Result<Model> {
+    let model = match file {
+        Some(f) => Model::read_obj(f)?,
+        None => Model::builtin_plane(),
+    };
+    let Some(fraction) = relative_size else {
+        return Ok(model);
+    };
+    let (lo, hi) = path.curve().bounding_box();
+    let diagonal = (hi - lo).length();
+    let size = if diagonal > 0.0 {
+        fraction * diagonal
+    } else {
+        fraction
+    };
+    Ok(model.centred_and_scaled(size as f32))
 }

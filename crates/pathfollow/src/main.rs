@@ -32,6 +32,7 @@ fn main() -> ExitCode {
         Some(Command::Sample(a)) => commands::sample::run(a),
         Some(Command::Compare(a)) => commands::compare::run(a),
         Some(Command::Info(a)) => commands::info::run(a),
+        Some(Command::Export(a)) => commands::export::run(a),
         None => commands::compare::run(&default_compare()),
     };
     match result {

@@ -39,10 +39,34 @@ pub fn write_output(out: Option<&Path>, inputs: &[&Path], contents: &[u8]) -> Re
     tmp.write_all(contents)
         .and_then(|()| tmp.as_file().sync_all())
         .with_context(|| format!("{}: cannot write", out.display()))?;
+    // a temporary file is private (0600): give the result the permissions of the file it
+    // replaces, or those of an ordinary new file
+    let permissions = match std::fs::metadata(out) {
+        Ok(m) => Some(m.permissions()),
+        Err(_) => new_file_permissions(),
+    };
+    if let Some(p) = permissions {
+        tmp.as_file()
+            .set_permissions(p)
+            .with_context(|| format!("{}: cannot set permissions", out.display()))?;
+    }
     tmp.persist(out)
         .map_err(|e| e.error)
         .with_context(|| format!("{}: cannot write", out.display()))?;
     Ok(())
+}
+
+/// The permissions of an ordinary new file: `rw-r--r--` on Unix; elsewhere nothing to fix.
+fn new_file_permissions() -> Option<std::fs::Permissions> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        Some(std::fs::Permissions::from_mode(0o644))
+    }
+    #[cfg(not(unix))]
+    {
+        None
+    }
 }
 
 fn refuse_overwriting_inputs(out: &Path, inputs: &[&Path]) -> Result<()> {

@@ -1,5 +1,6 @@
 //! One module a command.
 
 pub mod compare;
+pub mod export;
 pub mod info;
 pub mod sample;

@@ -1,0 +1,503 @@
+//! # pathfollow-export
+//!
+//! The animation of a model along a path as glTF 2.0, for Blender, three.js and game engines.
+//!
+//! ## What the file holds
+//!
+//! * node `object`: animated. Its `translation` is the curve point `p(u)` and its `rotation`
+//!   the orientation, exactly as `pathfollow sample` reports them: the canonical pose (nose
+//!   `+Z`, up `+Y`) to the world, after the model's own axes were mapped onto it. One
+//!   animation per method, named after it, each with a LINEAR translation and a LINEAR
+//!   rotation channel keyed every `1/fps` seconds from 0 to the duration; consecutive
+//!   quaternions lie on the same hemisphere.
+//! * node `model`, a child of `object` with no transform of its own: the mesh (positions,
+//!   normals, indices). The model's centring and scaling are in its vertices.
+//! * node `path` (optional): the curve as a line strip and the tangent segments of the
+//!   assignment's 3.3 as lines.
+//!
+//! glTF is `+Y` up and right-handed, as pathfollow's canonical pose, so coordinates are
+//! written as they are. Floats are `f32`, as glTF requires for these accessors.
+//!
+//! The JSON is built with the `gltf` crate's `json` types, never by hand.
+
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+
+use base64::Engine as _;
+use glam::{DQuat, DVec3};
+use gltf::json::{self, validation::Checked::Valid, validation::USize64};
+use pathfollow_core::Path;
+use pathfollow_core::axes::ModelAxes;
+use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::track::{Timing, key_times, params_at_times};
+use pathfollow_io::Model;
+use thiserror::Error;
+
+/// What to export.
+#[derive(Debug, Clone)]
+pub struct ExportOptions {
+    /// The orientation methods, one animation clip each; the first is the one the `object`
+    /// node rests in.
+    pub methods: Vec<Method>,
+    /// Options of the methods.
+    pub frames: FrameOptions,
+    /// The model's own nose and up axes.
+    pub axes: ModelAxes,
+    /// Length of the animation, seconds.
+    pub duration: f64,
+    /// Keys per second.
+    pub fps: f64,
+    /// Even steps of `u`, or constant speed.
+    pub timing: Timing,
+    /// Add the curve and its tangents as lines.
+    pub with_path: bool,
+    /// Tangent segments of `with_path`: this many per segment, each `p'(u)` times
+    /// `tangent_scale` long (the assignment's "arbitrary factor").
+    pub tangents_per_segment: usize,
+    /// See `tangents_per_segment`.
+    pub tangent_scale: f64,
+}
+
+impl Default for ExportOptions {
+    fn default() -> Self {
+        Self {
+            methods: vec![Method::Rmf],
+            frames: FrameOptions::default(),
+            axes: ModelAxes::default(),
+            duration: 10.0,
+            fps: 30.0,
+            timing: Timing::default(),
+            with_path: false,
+            tangents_per_segment: 4,
+            tangent_scale: 0.15,
+        }
+    }
+}
+
+/// Why an export cannot be made.
+#[derive(Debug, Error)]
+pub enum ExportError {
+    /// The options make no animation.
+    #[error("{0}")]
+    Options(String),
+    /// The container could not be encoded.
+    #[error("cannot encode the glTF container: {0}")]
+    Encode(String),
+}
+
+/// The two containers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Container {
+    /// `.glb`: one binary file.
+    Glb,
+    /// `.gltf`: JSON with the buffer embedded as a base64 data URI.
+    Gltf,
+}
+
+impl Container {
+    /// The container a file name asks for (`.glb` or `.gltf`, any case).
+    pub fn from_file_name(name: &std::path::Path) -> Option<Container> {
+        match name.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "glb" => Some(Container::Glb),
+            "gltf" => Some(Container::Gltf),
+            _ => None,
+        }
+    }
+}
+
+/// The sampled motion of one method: key times and, at each, position and orientation.
+#[derive(Debug, Clone)]
+pub struct Clip {
+    /// The method.
+    pub method: Method,
+    /// Key times, seconds.
+    pub times: Vec<f64>,
+    /// Curve points.
+    pub translations: Vec<DVec3>,
+    /// Orientations (model coordinates to world), hemisphere-continuous.
+    pub rotations: Vec<DQuat>,
+}
+
+/// Samples every method's clip: the engine's positions and orientations at the key times.
+pub fn sample_clips(path: &Path, options: &ExportOptions) -> Vec<Clip> {
+    let times = key_times(options.duration, options.fps);
+    let us = params_at_times(path, options.timing, &times, options.duration);
+    let to_canonical = options.axes.to_canonical();
+    options
+        .methods
+        .iter()
+        .map(|&method| {
+            let mut orienter = Orienter::new(path, method, &options.frames);
+            let mut previous = DQuat::IDENTITY;
+            let rotations = us
+                .iter()
+                .map(|&u| {
+                    let q = orienter.orient(u).rotation * to_canonical;
+                    // the model's axis map can turn the sign over: keep it continuous
+                    previous = q * 1f64.copysign(q.dot(previous));
+                    previous
+                })
+                .collect();
+            Clip {
+                method,
+                times: times.clone(),
+                translations: us.iter().map(|&u| path.position(u)).collect(),
+                rotations,
+            }
+        })
+        .collect()
+}
+
+/// Builds the glTF file of `model` (already centred and scaled) moving along `path`.
+pub fn export(
+    path: &Path,
+    model: &Model,
+    options: &ExportOptions,
+    container: Container,
+) -> Result<Vec<u8>, ExportError> {
+    if options.methods.is_empty() {
+        return Err(ExportError::Options(
+            "no orientation method to export".into(),
+        ));
+    }
+    let clips = sample_clips(path, options);
+    let mut b = Builder::default();
+
+    // the model
+    let positions: Vec<[f32; 3]> = model.positions.iter().map(|p| p.to_array()).collect();
+    let normals: Vec<[f32; 3]> = model.normals.iter().map(|n| n.to_array()).collect();
+    let pos = b.vec3(&positions, Some(json::buffer::Target::ArrayBuffer), true);
+    let nor = b.vec3(&normals, Some(json::buffer::Target::ArrayBuffer), false);
+    let idx = b.indices(&model.indices);
+    let model_material = b.material("model", [0.78, 0.80, 0.84, 1.0], true);
+    let mesh = b.root.push(json::Mesh {
+        name: Some("model".into()),
+        primitives: vec![json::mesh::Primitive {
+            attributes: BTreeMap::from([
+                (Valid(json::mesh::Semantic::Positions), pos),
+                (Valid(json::mesh::Semantic::Normals), nor),
+            ]),
+            indices: Some(idx),
+            material: Some(model_material),
+            mode: Valid(json::mesh::Mode::Triangles),
+            targets: None,
+            extensions: None,
+            extras: Default::default(),
+        }],
+        weights: None,
+        extensions: None,
+        extras: Default::default(),
+    });
+    let model_node = b.root.push(json::Node {
+        name: Some("model".into()),
+        mesh: Some(mesh),
+        ..Default::default()
+    });
+    let first = &clips[0];
+    let object = b.root.push(json::Node {
+        name: Some("object".into()),
+        children: Some(vec![model_node]),
+        translation: Some(f32x3(first.translations[0])),
+        rotation: Some(json::scene::UnitQuaternion(f32_quat(first.rotations[0]))),
+        ..Default::default()
+    });
+    let mut scene_nodes = vec![object];
+    if options.with_path {
+        scene_nodes.push(b.path_node(path, options));
+    }
+
+    // one animation per method
+    for clip in &clips {
+        let times: Vec<f32> = clip.times.iter().map(|&t| t as f32).collect();
+        let input = b.scalars(&times);
+        let translations: Vec<[f32; 3]> = clip.translations.iter().map(|&p| f32x3(p)).collect();
+        let rotations: Vec<[f32; 4]> = clip.rotations.iter().map(|&q| f32_quat(q)).collect();
+        let t_out = b.vec3(&translations, None, false);
+        let r_out = b.vec4(&rotations);
+        let sampler = |output| json::animation::Sampler {
+            input,
+            interpolation: Valid(json::animation::Interpolation::Linear),
+            output,
+            extensions: None,
+            extras: Default::default(),
+        };
+        let channel = |i: u32, property| json::animation::Channel {
+            sampler: json::Index::new(i),
+            target: json::animation::Target {
+                node: object,
+                path: Valid(property),
+                extensions: None,
+                extras: Default::default(),
+            },
+            extensions: None,
+            extras: Default::default(),
+        };
+        b.root.push(json::Animation {
+            name: Some(clip.method.name().into()),
+            samplers: vec![sampler(t_out), sampler(r_out)],
+            channels: vec![
+                channel(0, json::animation::Property::Translation),
+                channel(1, json::animation::Property::Rotation),
+            ],
+            extensions: None,
+            extras: Default::default(),
+        });
+    }
+
+    let scene = b.root.push(json::Scene {
+        name: Some("pathfollow".into()),
+        nodes: scene_nodes,
+        extensions: None,
+        extras: Default::default(),
+    });
+    b.root.scene = Some(scene);
+    b.root.asset = json::Asset {
+        generator: Some(format!("pathfollow {}", env!("CARGO_PKG_VERSION"))),
+        ..Default::default()
+    };
+    b.finish(container)
+}
+
+fn f32x3(v: DVec3) -> [f32; 3] {
+    v.as_vec3().to_array()
+}
+
+/// A unit quaternion in `f32`, normalized after the conversion.
+fn f32_quat(q: DQuat) -> [f32; 4] {
+    q.as_quat().normalize().to_array()
+}
+
+/// Collects the binary buffer, its views and accessors, and the rest of the document.
+#[derive(Default)]
+struct Builder {
+    root: json::Root,
+    bin: Vec<u8>,
+}
+
+impl Builder {
+    /// Appends `bytes` as a new buffer view (4-byte aligned) and returns it.
+    fn view(
+        &mut self,
+        bytes: &[u8],
+        target: Option<json::buffer::Target>,
+    ) -> json::Index<json::buffer::View> {
+        while self.bin.len() % 4 != 0 {
+            self.bin.push(0);
+        }
+        let offset = self.bin.len();
+        self.bin.extend_from_slice(bytes);
+        self.root.push(json::buffer::View {
+            buffer: json::Index::new(0),
+            byte_length: USize64(bytes.len() as u64),
+            byte_offset: Some(USize64(offset as u64)),
+            byte_stride: None,
+            target: target.map(Valid),
+            name: None,
+            extensions: None,
+            extras: Default::default(),
+        })
+    }
+
+    fn accessor(
+        &mut self,
+        view: json::Index<json::buffer::View>,
+        count: usize,
+        component: json::accessor::ComponentType,
+        type_: json::accessor::Type,
+        min_max: Option<(Vec<f32>, Vec<f32>)>,
+    ) -> json::Index<json::Accessor> {
+        let (min, max) = match min_max {
+            Some((lo, hi)) => (Some(json::Value::from(lo)), Some(json::Value::from(hi))),
+            None => (None, None),
+        };
+        self.root.push(json::Accessor {
+            buffer_view: Some(view),
+            byte_offset: None,
+            count: USize64(count as u64),
+            component_type: Valid(json::accessor::GenericComponentType(component)),
+            type_: Valid(type_),
+            min,
+            max,
+            name: None,
+            normalized: false,
+            sparse: None,
+            extensions: None,
+            extras: Default::default(),
+        })
+    }
+
+    fn vec3(
+        &mut self,
+        data: &[[f32; 3]],
+        target: Option<json::buffer::Target>,
+        min_max: bool,
+    ) -> json::Index<json::Accessor> {
+        let bytes: Vec<u8> = data
+            .iter()
+            .flatten()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
+        let view = self.view(&bytes, target);
+        let bounds = min_max.then(|| bounds(data.iter().map(|v| v.as_slice()), 3));
+        self.accessor(
+            view,
+            data.len(),
+            json::accessor::ComponentType::F32,
+            json::accessor::Type::Vec3,
+            bounds,
+        )
+    }
+
+    fn vec4(&mut self, data: &[[f32; 4]]) -> json::Index<json::Accessor> {
+        let bytes: Vec<u8> = data
+            .iter()
+            .flatten()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
+        let view = self.view(&bytes, None);
+        self.accessor(
+            view,
+            data.len(),
+            json::accessor::ComponentType::F32,
+            json::accessor::Type::Vec4,
+            None,
+        )
+    }
+
+    /// Animation key times, with the min and max the specification asks for.
+    fn scalars(&mut self, data: &[f32]) -> json::Index<json::Accessor> {
+        let bytes: Vec<u8> = data.iter().flat_map(|v| v.to_le_bytes()).collect();
+        let view = self.view(&bytes, None);
+        let bounds = bounds(data.iter().map(std::slice::from_ref), 1);
+        self.accessor(
+            view,
+            data.len(),
+            json::accessor::ComponentType::F32,
+            json::accessor::Type::Scalar,
+            Some(bounds),
+        )
+    }
+
+    fn indices(&mut self, data: &[u32]) -> json::Index<json::Accessor> {
+        let bytes: Vec<u8> = data.iter().flat_map(|v| v.to_le_bytes()).collect();
+        let view = self.view(&bytes, Some(json::buffer::Target::ElementArrayBuffer));
+        self.accessor(
+            view,
+            data.len(),
+            json::accessor::ComponentType::U32,
+            json::accessor::Type::Scalar,
+            None,
+        )
+    }
+
+    fn material(
+        &mut self,
+        name: &str,
+        color: [f32; 4],
+        double_sided: bool,
+    ) -> json::Index<json::Material> {
+        self.root.push(json::Material {
+            name: Some(name.into()),
+            double_sided,
+            pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+                base_color_factor: json::material::PbrBaseColorFactor(color),
+                metallic_factor: json::material::StrengthFactor(0.1),
+                roughness_factor: json::material::StrengthFactor(0.6),
+                ..Default::default()
+            },
+            ..Default::default()
+        })
+    }
+
+    /// The curve (a line strip, 32 points a segment) and its tangent segments (lines).
+    fn path_node(&mut self, path: &Path, options: &ExportOptions) -> json::Index<json::Node> {
+        let curve = path.curve();
+        let mut points = Vec::new();
+        curve.positions_uniform_into(32, &mut points);
+        let strip: Vec<[f32; 3]> = points.iter().map(|&p| f32x3(p)).collect();
+        let mut lines = Vec::new();
+        for u in curve.uniform_params(options.tangents_per_segment.max(1)) {
+            let e = curve.eval(u);
+            lines.push(f32x3(e.position));
+            lines.push(f32x3(e.position + e.d1 * options.tangent_scale));
+        }
+        let strip_acc = self.vec3(&strip, Some(json::buffer::Target::ArrayBuffer), true);
+        let lines_acc = self.vec3(&lines, Some(json::buffer::Target::ArrayBuffer), true);
+        let curve_material = self.material("curve", [0.95, 0.75, 0.15, 1.0], false);
+        let tangent_material = self.material("tangents", [0.2, 0.75, 0.95, 1.0], false);
+        let primitive = |positions, material, mode| json::mesh::Primitive {
+            attributes: BTreeMap::from([(Valid(json::mesh::Semantic::Positions), positions)]),
+            indices: None,
+            material: Some(material),
+            mode: Valid(mode),
+            targets: None,
+            extensions: None,
+            extras: Default::default(),
+        };
+        let mesh = self.root.push(json::Mesh {
+            name: Some("path".into()),
+            primitives: vec![
+                primitive(strip_acc, curve_material, json::mesh::Mode::LineStrip),
+                primitive(lines_acc, tangent_material, json::mesh::Mode::Lines),
+            ],
+            weights: None,
+            extensions: None,
+            extras: Default::default(),
+        });
+        self.root.push(json::Node {
+            name: Some("path".into()),
+            mesh: Some(mesh),
+            ..Default::default()
+        })
+    }
+
+    fn finish(mut self, container: Container) -> Result<Vec<u8>, ExportError> {
+        while self.bin.len() % 4 != 0 {
+            self.bin.push(0);
+        }
+        let uri = match container {
+            Container::Glb => None,
+            Container::Gltf => Some(format!(
+                "data:application/octet-stream;base64,{}",
+                base64::engine::general_purpose::STANDARD.encode(&self.bin)
+            )),
+        };
+        self.root.buffers = vec![json::Buffer {
+            byte_length: USize64(self.bin.len() as u64),
+            name: None,
+            uri,
+            extensions: None,
+            extras: Default::default(),
+        }];
+        let text = json::serialize::to_string(&self.root)
+            .map_err(|e| ExportError::Encode(e.to_string()))?;
+        match container {
+            Container::Gltf => Ok(text.into_bytes()),
+            Container::Glb => {
+                let glb = gltf::Glb {
+                    header: gltf::binary::Header {
+                        magic: *b"glTF",
+                        version: 2,
+                        length: 0, // to_vec computes it
+                    },
+                    json: Cow::Owned(text.into_bytes()),
+                    bin: Some(Cow::Owned(self.bin)),
+                };
+                glb.to_vec().map_err(|e| ExportError::Encode(e.to_string()))
+            }
+        }
+    }
+}
+
+/// Component-wise min and max of `n`-component items.
+fn bounds<'a>(items: impl Iterator<Item = &'a [f32]>, n: usize) -> (Vec<f32>, Vec<f32>) {
+    let mut lo = vec![f32::INFINITY; n];
+    let mut hi = vec![f32::NEG_INFINITY; n];
+    for item in items {
+        for k in 0..n {
+            lo[k] = lo[k].min(item[k]);
+            hi[k] = hi[k].max(item[k]);
+        }
+    }
+    (lo, hi)
+}

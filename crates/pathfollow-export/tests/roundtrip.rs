@@ -1,0 +1,168 @@
+//! Export, read the file back with the `gltf` crate, and check the animation against the
+//! engine at every key time.
+
+use glam::{DQuat, DVec3};
+use pathfollow_core::axes::{ModelAxes, SignedAxis};
+use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::track::{Timing, key_times, params_at_times};
+use pathfollow_core::{Path, UniformCubicBSpline, builtin};
+use pathfollow_export::{Container, ExportOptions, export};
+use pathfollow_io::Model;
+
+struct ReadBack {
+    doc: gltf::Document,
+    buffers: Vec<gltf::buffer::Data>,
+}
+
+fn read(bytes: &[u8]) -> ReadBack {
+    let (doc, buffers, _) = gltf::import_slice(bytes).expect("a valid glTF file");
+    ReadBack { doc, buffers }
+}
+
+/// Checks every clip of the file against the engine, computed here independently.
+fn check_against_engine(path: &Path, file: &ReadBack, options: &ExportOptions) {
+    let times = key_times(options.duration, options.fps);
+    let us = params_at_times(path, options.timing, &times, options.duration);
+    let animations: Vec<_> = file.doc.animations().collect();
+    assert_eq!(animations.len(), options.methods.len());
+    let to_canonical = options.axes.to_canonical();
+    for (animation, &method) in animations.iter().zip(&options.methods) {
+        assert_eq!(animation.name(), Some(method.name()));
+        let mut orienter = Orienter::new(path, method, &options.frames);
+        let mut translations = None;
+        let mut rotations = None;
+        let mut inputs = None;
+        for channel in animation.channels() {
+            assert_eq!(channel.target().node().name(), Some("object"));
+            assert_eq!(
+                channel.sampler().interpolation(),
+                gltf::animation::Interpolation::Linear
+            );
+            let reader = channel.reader(|b| Some(&file.buffers[b.index()]));
+            inputs = Some(reader.read_inputs().unwrap().collect::<Vec<f32>>());
+            match reader.read_outputs().unwrap() {
+                gltf::animation::util::ReadOutputs::Translations(t) => {
+                    translations = Some(t.collect::<Vec<_>>())
+                }
+                gltf::animation::util::ReadOutputs::Rotations(r) => {
+                    rotations = Some(r.into_f32().collect::<Vec<_>>())
+                }
+                _ => panic!("only translation and rotation channels"),
+            }
+        }
+        let (inputs, translations, rotations) =
+            (inputs.unwrap(), translations.unwrap(), rotations.unwrap());
+        assert_eq!(inputs.len(), times.len());
+        assert!(
+            inputs.windows(2).all(|w| w[0] < w[1]),
+            "key times strictly increasing"
+        );
+        for (k, &u) in us.iter().enumerate() {
+            assert!((inputs[k] as f64 - times[k]).abs() < 1e-6);
+            let want_p = path.position(u);
+            let got_p = DVec3::from_array(translations[k].map(f64::from));
+            assert!(
+                (got_p - want_p).length() <= 1e-6 * want_p.length().max(1.0),
+                "{method} key {k}: {got_p} vs {want_p}"
+            );
+            let want_q = orienter.orient(u).rotation * to_canonical;
+            let [x, y, z, w] = rotations[k].map(f64::from);
+            let got_q = DQuat::from_xyzw(x, y, z, w);
+            let angle = pathfollow_core::compare::angle_between(got_q, want_q);
+            assert!(angle < 1e-6, "{method} key {k}: {angle} rad off");
+            if k > 0 {
+                let [px, py, pz, pw] = rotations[k - 1].map(f64::from);
+                assert!(
+                    DQuat::from_xyzw(px, py, pz, pw).dot(got_q) >= 0.0,
+                    "same hemisphere"
+                );
+            }
+        }
+    }
+}
+
+fn options(methods: Vec<Method>) -> ExportOptions {
+    ExportOptions {
+        methods,
+        duration: 4.0,
+        fps: 12.5,
+        ..ExportOptions::default()
+    }
+}
+
+#[test]
+fn glb_with_every_method_matches_the_engine() {
+    let path = Path::new(builtin::spiral());
+    let model = Model::builtin_plane().centred_and_scaled(3.0);
+    for timing in [Timing::Param, Timing::Speed] {
+        let mut o = options(Method::ALL.to_vec());
+        o.timing = timing;
+        o.with_path = true;
+        let bytes = export(&path, &model, &o, Container::Glb).unwrap();
+        assert_eq!(&bytes[..4], b"glTF");
+        let file = read(&bytes);
+        check_against_engine(&path, &file, &o);
+        // the model hangs under the animated node, with the mesh as given
+        let object = file
+            .doc
+            .nodes()
+            .find(|n| n.name() == Some("object"))
+            .unwrap();
+        let child = object.children().next().unwrap();
+        assert_eq!(child.name(), Some("model"));
+        let (t, r, s) = child.transform().decomposed();
+        assert_eq!(
+            (t, r, s),
+            ([0.0; 3], [0.0, 0.0, 0.0, 1.0], [1.0; 3]),
+            "no transform of its own"
+        );
+        let primitive = child.mesh().unwrap().primitives().next().unwrap();
+        let reader = primitive.reader(|b| Some(&file.buffers[b.index()]));
+        assert_eq!(
+            reader.read_positions().unwrap().count(),
+            model.positions.len()
+        );
+        assert_eq!(
+            reader.read_indices().unwrap().into_u32().count(),
+            model.indices.len()
+        );
+        // with_path: a line strip and lines
+        let path_node = file.doc.nodes().find(|n| n.name() == Some("path")).unwrap();
+        let modes: Vec<_> = path_node
+            .mesh()
+            .unwrap()
+            .primitives()
+            .map(|p| p.mode())
+            .collect();
+        assert_eq!(
+            modes,
+            vec![gltf::mesh::Mode::LineStrip, gltf::mesh::Mode::Lines]
+        );
+    }
+}
+
+#[test]
+fn gltf_with_embedded_buffer_closed_path_and_model_axes() {
+    let pts = (0..7)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / 7.0;
+            DVec3::new(30.0 * a.cos(), 4.0 * (2.0 * a).sin(), 30.0 * a.sin())
+        })
+        .collect();
+    let path = Path::new(UniformCubicBSpline::new(pts, true).unwrap());
+    let model = Model::builtin_plane().centred_and_scaled(5.0);
+    let mut o = options(vec![Method::Banked, Method::Frenet]);
+    o.axes = ModelAxes::new(SignedAxis::PosX, SignedAxis::PosZ).unwrap();
+    o.frames = FrameOptions::default();
+    let bytes = export(&path, &model, &o, Container::Gltf).unwrap();
+    let text = std::str::from_utf8(&bytes).unwrap();
+    assert!(text.contains("data:application/octet-stream;base64,"));
+    check_against_engine(&path, &read(&bytes), &o);
+}
+
+#[test]
+fn no_methods_is_an_error() {
+    let path = Path::new(builtin::spiral());
+    let o = options(vec![]);
+    assert!(export(&path, &Model::builtin_plane(), &o, Container::Glb).is_err());
+}

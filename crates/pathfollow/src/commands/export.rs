@@ -1,0 +1,45 @@
+//! `pathfollow export`: the animation as glTF 2.0.
+
+use anyhow::Result;
+use pathfollow_core::axes::ModelAxes;
+use pathfollow_core::frames::Method;
+use pathfollow_export::{Container, ExportOptions, export};
+
+use crate::UsageError;
+use crate::cli::ExportArgs;
+use crate::input::{load_model, load_path};
+use crate::output::write_output;
+
+pub fn run(args: &ExportArgs) -> Result<()> {
+    let container = Container::from_file_name(&args.out).ok_or_else(|| {
+        UsageError(format!(
+            "{}: the output must end in .glb (binary) or .gltf (JSON)",
+            args.out.display()
+        ))
+    })?;
+    let axes = ModelAxes::new(args.forward, args.up).map_err(|e| UsageError(e.to_string()))?;
+    let loaded = load_path(&args.path)?;
+    let model = load_model(
+        args.model.as_deref(),
+        &loaded.path,
+        (!args.keep_model_size).then_some(args.model_size),
+    )?;
+    let mut methods = vec![args.method];
+    if args.all_methods {
+        methods.extend(Method::ALL.into_iter().filter(|&m| m != args.method));
+    }
+    let options = ExportOptions {
+        methods,
+        frames: args.frames.options(),
+        axes,
+        duration: args.duration,
+        fps: args.fps,
+        timing: args.timing,
+        with_path: args.with_path,
+        ..ExportOptions::default()
+    };
+    let bytes = export(&loaded.path, &model, &options, container)?;
+    let mut inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
+    inputs.extend(args.model.as_deref());
+    write_output(Some(&args.out), &inputs, &bytes)
+}
