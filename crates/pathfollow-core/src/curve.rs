@@ -274,7 +274,7 @@ impl UniformCubicBSpline {
         let d = self.derivative(u) * self.direction_scale;
         let len2 = d.length_squared();
         if len2 > 1e-24 && len2.is_finite() {
-            return Some(d / len2.sqrt());
+            return Some(d * (1.0 / len2.sqrt()));
         }
         self.heading_where_stationary(u)
     }

@@ -65,39 +65,60 @@ pub(crate) struct RmfTable {
     hint: Cell<usize>,
 }
 
-/// The double reflection with the chord given as a unit direction `n1` (the first mirror's
-/// normal). Returns the carried up vector and, when the second mirror is defined, its unit
-/// normal `n2`, so that the step's rotation is the quaternion `n2 n1`.
+/// The rotation of one double-reflection step, as a unit quaternion.
 ///
-/// The second mirror's normal is `t1 - tL`, where `tL ≈ -t0` is the first reflection of
-/// `t0`: it is well defined except where the tangent turns right round (`t1 = -t0`, a
-/// cusp), and then the second reflection is skipped.
+/// Reflecting in the plane with normal `v1` (the chord) and then in the plane with normal
+/// `v2 = t1 - tL` (`tL` the first reflection of `t0`) is the rotation by the quaternion
+/// `n2 n1 = (n2 × n1, -n2·n1)` of the unit normals; this returns its negative,
+/// `(v1 × v2, v1·v2) / (|v1| |v2|)`, the same rotation, whose `w` is near `+1` for small
+/// steps. The rotation takes `t0` onto `t1`, and carries the up vector exactly as the two
+/// reflections do. `v1` need not be a unit vector.
+///
+/// `None` where the second mirror is undefined: the tangent turns right round (`t1 = -tL`),
+/// at a cusp.
 #[inline]
-fn reflect_twice(n1: DVec3, t0: DVec3, r: DVec3, t1: DVec3) -> (DVec3, Option<DVec3>) {
-    let rl = r - n1 * (2.0 * n1.dot(r));
-    let tl = t0 - n1 * (2.0 * n1.dot(t0));
-    let v2 = t1 - tl;
+fn step_rotation(v1: DVec3, t0: DVec3, t1: DVec3) -> Option<DQuat> {
+    // v2 scaled by c1 = |v1|², which the normalization below divides out again: this keeps
+    // the division of the reflection formula off the critical path
+    let c1 = v1.length_squared();
+    let v2 = (t1 - t0) * c1 + v1 * (2.0 * v1.dot(t0));
     let c2 = v2.length_squared();
-    if c2 > 1e-24 {
-        let n2 = v2 / c2.sqrt();
-        (rl - n2 * (2.0 * n2.dot(rl)), Some(n2))
-    } else {
-        (rl, None)
+    if !(c2 > 1e-24 * c1 * c1 && c1 > 0.0 && (c1 * c2).is_finite()) {
+        return None;
     }
+    let axis = v1.cross(v2);
+    let q = DQuat::from_xyzw(axis.x, axis.y, axis.z, v1.dot(v2));
+    Some(q * (1.0 / (c1 * c2).sqrt()))
 }
 
-/// The unit chord direction of the cell from `u0` to `u` (both in segment `seg`, 0-based),
-/// from the curve's secant; the tangent `t0` where the curve stands still.
+/// `q` brought back to unit length by one Newton step for `1/|q|`, `q (3 - |q|²) / 2`:
+/// exact to rounding for the nearly unit products of unit quaternions, and without the
+/// square root and division of a normalization on the grid's loop-carried chain.
 #[inline]
-fn chord_direction(path: &Path, seg: usize, u0: f64, u: f64, t0: DVec3) -> DVec3 {
+fn renormalize(q: DQuat) -> DQuat {
+    q * (1.5 - 0.5 * q.length_squared())
+}
+
+/// The chord direction of the cell from `u0` to `u` (both in segment `seg`, 0-based), from
+/// the curve's secant (any length, scaled by the direction scale); the tangent `t0` where
+/// the curve stands still.
+#[inline]
+fn chord(path: &Path, seg: usize, u0: f64, u: f64, t0: DVec3) -> DVec3 {
     let base = seg as f64;
     let s = path.curve().secant(seg, u0 - base, u - base) * path.curve().direction_scale();
     let len2 = s.length_squared();
     if len2 > 1e-24 && len2.is_finite() {
-        s / len2.sqrt()
+        s
     } else {
         t0
     }
+}
+
+/// The up vector carried by the explicit reflections, where [`step_rotation`] has none:
+/// only the first mirror, then made normal to `t1`.
+fn carried_up_at_cusp(v1: DVec3, r0: DVec3, t1: DVec3) -> DVec3 {
+    let rl = r0 - v1 * (2.0 * v1.dot(r0) / v1.length_squared());
+    (rl - t1 * t1.dot(rl)).normalize_or(r0)
 }
 
 impl RmfTable {
@@ -107,45 +128,46 @@ impl RmfTable {
 
     pub(crate) fn with_turn_limit(path: &Path, world_up: DVec3, max_turn: f64) -> Self {
         let curve = path.curve();
-        let mut grid_u = Vec::with_capacity(curve.segment_count() * 24 + 1);
-        let mut ups = Vec::with_capacity(grid_u.capacity());
-        let mut tangents = Vec::with_capacity(grid_u.capacity());
+        let mut grid_u = Vec::with_capacity(curve.segment_count() * 48 + 1);
+        let mut rotation = Vec::with_capacity(grid_u.capacity());
         let mut segment_start = Vec::with_capacity(curve.segment_count() + 1);
         let mut u0 = 0.0;
-        let mut t = curve.unit_tangent(0.0).unwrap_or(DVec3::Z);
-        let mut r = super::initial_up(path, world_up);
+        let mut t0 = curve.unit_tangent(0.0).unwrap_or(DVec3::Z);
+        let mut q = Frame {
+            forward: t0,
+            up: super::initial_up(path, world_up),
+        }
+        .rotation();
         grid_u.push(0.0);
-        tangents.push(t);
-        ups.push(r);
+        rotation.push(q);
+        let mut cell_ends = Vec::with_capacity(MAX_STEPS_PER_SEGMENT);
         for seg in 0..curve.segment_count() {
             segment_start.push(grid_u.len() - 1);
-            for u in segment_grid(path, seg as f64, max_turn) {
-                let t1 = curve.unit_tangent(u).unwrap_or(t);
-                let n1 = chord_direction(path, seg, u0, u, t);
-                let (r1, _) = reflect_twice(n1, t, r, t1);
-                r = (r1 - t1 * t1.dot(r1)).normalize_or(r);
-                (u0, t) = (u, t1);
+            segment_grid(path, seg as f64, max_turn, &mut cell_ends);
+            for &u in &cell_ends {
+                let t1 = curve.unit_tangent(u).unwrap_or(t0);
+                let v1 = chord(path, seg, u0, u, t0);
+                q = match step_rotation(v1, t0, t1) {
+                    Some(step) => renormalize(step * q),
+                    None => Frame {
+                        forward: t1,
+                        up: carried_up_at_cusp(v1, q * DVec3::Y, t1),
+                    }
+                    .rotation(),
+                };
+                // keep the sign continuous along the grid
+                q = q * 1f64.copysign(q.dot(*rotation.last().expect("grid has a start")));
+                (u0, t0) = (u, t1);
                 grid_u.push(u);
-                tangents.push(t);
-                ups.push(r);
+                rotation.push(q);
             }
         }
         segment_start.push(grid_u.len() - 1);
         let twist = if curve.is_closed() {
-            closing_twist(path, &grid_u, &tangents, &mut ups)
+            closing_twist(path, &grid_u, &mut rotation)
         } else {
             Vec::new()
         };
-        let mut previous = DQuat::IDENTITY;
-        let rotation = tangents
-            .iter()
-            .zip(&ups)
-            .map(|(&forward, &up)| {
-                let q = Frame { forward, up }.rotation();
-                previous = q * 1f64.copysign(q.dot(previous));
-                previous
-            })
-            .collect();
         Self {
             grid_u,
             rotation,
@@ -179,13 +201,9 @@ impl RmfTable {
         j
     }
 
-    /// The frame at `u` whose nose is the unit tangent `forward`, with its rotation.
-    ///
-    /// The two reflections of the step from the grid point below `u` compose to a rotation:
-    /// reflecting in the planes with unit normals `n1` then `n2` is the rotation by the
-    /// quaternion `n2 n1 = (n2 × n1, -n2·n1)`, so the rotation at `u` is that quaternion
-    /// times the grid point's, with no matrix-to-quaternion conversion. (Where the second
-    /// reflection is skipped, at a cusp, the frame is converted instead.)
+    /// The frame at `u` whose nose is the unit tangent `forward`, with its rotation: one
+    /// double-reflection step from the grid point below `u`, as a quaternion
+    /// ([`step_rotation`]) applied to the grid point's rotation.
     #[inline]
     pub(crate) fn frame(&self, path: &Path, u: f64, forward: DVec3) -> (Frame, DQuat) {
         let curve = path.curve();
@@ -193,33 +211,29 @@ impl RmfTable {
         let j = self.cell(u);
         let u0 = self.grid_u[j];
         let q0 = self.rotation[j];
-        let (t0, r0) = (q0 * DVec3::Z, q0 * DVec3::Y);
+        let t0 = q0 * DVec3::Z;
         let seg = (u0 as usize).min(curve.segment_count() - 1);
-        let n1 = chord_direction(path, seg, u0, u, t0);
-        let (mut up, mut rotation) = match reflect_twice(n1, t0, r0, forward) {
-            // The reflections map t0 onto `forward` and are orthogonal, so `up` is a unit
-            // vector normal to `forward` up to rounding.
-            (up, Some(n2)) => {
-                let cross = n2.cross(n1);
-                (
-                    up,
-                    DQuat::from_xyzw(cross.x, cross.y, cross.z, -n2.dot(n1)) * q0,
-                )
+        let v1 = chord(path, seg, u0, u, t0);
+        let mut rotation = match step_rotation(v1, t0, forward) {
+            Some(step) => step * q0,
+            None => Frame {
+                forward,
+                up: carried_up_at_cusp(v1, q0 * DVec3::Y, forward),
             }
-            (up, None) => {
-                let up = (up - forward * forward.dot(up)).normalize_or(r0);
-                (up, Frame { forward, up }.rotation())
-            }
+            .rotation(),
         };
         if !self.twist.is_empty() {
             let (w0, w1) = (self.twist[j], self.twist[j + 1]);
             let f = ((u - u0) / (self.grid_u[j + 1] - u0)).clamp(0.0, 1.0);
-            let angle = f * (w1 - w0);
-            let (s, c) = angle.sin_cos();
-            up = up * c + forward.cross(up) * s;
-            rotation = DQuat::from_axis_angle(forward, angle) * rotation;
+            rotation = DQuat::from_axis_angle(forward, f * (w1 - w0)) * rotation;
         }
-        (Frame { forward, up }, rotation)
+        (
+            Frame {
+                forward,
+                up: rotation * DVec3::Y,
+            },
+            rotation,
+        )
     }
 
     #[cfg(test)]
@@ -236,21 +250,23 @@ impl RmfTable {
 /// The grid parameters in `(start, start + 1]`: the segment is cut into [`TURN_PROBES`]
 /// intervals, and each interval into as many equal steps as keep the tangent's turn per step
 /// below `max_turn` (at least one; [`MIN_STEPS_PER_SEGMENT`] for the whole segment).
-fn segment_grid(path: &Path, start: f64, max_turn: f64) -> Vec<f64> {
+fn segment_grid(path: &Path, start: f64, max_turn: f64, out: &mut Vec<f64>) {
     let curve = path.curve();
     let probe = |i: usize| start + i as f64 / TURN_PROBES as f64;
     let mut previous = curve.unit_tangent(start);
-    let mut out = Vec::with_capacity(TURN_PROBES * 2);
+    out.clear();
     let min_per_interval = MIN_STEPS_PER_SEGMENT.div_ceil(TURN_PROBES);
     let max_per_interval = MAX_STEPS_PER_SEGMENT / TURN_PROBES;
     for i in 0..TURN_PROBES {
         let next = curve.unit_tangent(probe(i + 1));
         let turn = match (previous, next) {
-            (Some(a), Some(b)) => super::angle_between(a, b),
+            (Some(a), Some(b)) => turn_angle(a, b),
             _ => 0.0,
         };
         previous = next;
-        let steps = ((turn / max_turn).ceil() as usize).clamp(min_per_interval, max_per_interval);
+        let needed = turn / max_turn;
+        let steps = ((needed as usize) + usize::from(needed.fract() > 0.0))
+            .clamp(min_per_interval, max_per_interval);
         let (a, b) = (probe(i), probe(i + 1));
         out.extend((1..=steps).map(|k| {
             if k == steps {
@@ -260,17 +276,29 @@ fn segment_grid(path: &Path, start: f64, max_turn: f64) -> Vec<f64> {
             }
         }));
     }
-    out
 }
 
-/// Spreads the leftover twist of a closed loop linearly in arc length: turns every grid up
-/// about its tangent and returns the angle at each grid point.
-fn closing_twist(path: &Path, grid_u: &[f64], tangents: &[DVec3], ups: &mut [DVec3]) -> Vec<f64> {
-    let (first, last) = (ups[0], ups[ups.len() - 1]);
+/// The angle between unit vectors for step counting: from the chord `c = |a - b|` as
+/// `2 asin(c/2) ≈ c (1 + c²/24)` (good to 3e-4 rad below 0.5), exactly beyond.
+#[inline]
+fn turn_angle(a: DVec3, b: DVec3) -> f64 {
+    let c = (a - b).length();
+    if c < 0.5 {
+        c * (1.0 + c * c / 24.0)
+    } else {
+        super::angle_between(a, b)
+    }
+}
+
+/// Spreads the leftover twist of a closed loop linearly in arc length: turns every grid
+/// rotation about its tangent and returns the angle at each grid point.
+fn closing_twist(path: &Path, grid_u: &[f64], rotation: &mut [DQuat]) -> Vec<f64> {
+    let (first, last) = (rotation[0], rotation[rotation.len() - 1]);
     // signed angle from the transported up back to the starting up, about the tangent
-    let t = tangents[0];
-    let r_end = (last - t * t.dot(last)).normalize_or(first);
-    let theta = r_end.cross(first).dot(t).atan2(r_end.dot(first));
+    let t = first * DVec3::Z;
+    let (r0, r_end) = (first * DVec3::Y, last * DVec3::Y);
+    let r_end = (r_end - t * t.dot(r_end)).normalize_or(r0);
+    let theta = r_end.cross(r0).dot(t).atan2(r_end.dot(r0));
     let length = path.length();
     if length <= 0.0 || theta == 0.0 {
         return vec![0.0; grid_u.len()];
@@ -278,12 +306,10 @@ fn closing_twist(path: &Path, grid_u: &[f64], tangents: &[DVec3], ups: &mut [DVe
     let lengths = path.lengths_at_sorted(grid_u.iter().copied());
     lengths
         .iter()
-        .zip(tangents)
-        .zip(ups.iter_mut())
-        .map(|((&s, &t), up)| {
+        .zip(rotation.iter_mut())
+        .map(|(&s, q)| {
             let angle = theta * s / length;
-            let (s, c) = angle.sin_cos();
-            *up = (*up * c + t.cross(*up) * s).normalize();
+            *q = (DQuat::from_axis_angle(*q * DVec3::Z, angle) * *q).normalize();
             angle
         })
         .collect()
