@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use pathfollow_core::axes::SignedAxis;
+use pathfollow_core::axes::{ModelAxes, SignedAxis};
 use pathfollow_core::frames::{BankOptions, FrameOptions, Method};
 use pathfollow_core::track::Timing;
 
@@ -101,6 +101,34 @@ pub struct PathArgs {
     pub closed: bool,
 }
 
+/// The model's own axes.
+#[derive(Debug, Args, Clone)]
+pub struct AxesArgs {
+    /// The model's nose axis in its own coordinates.
+    #[arg(
+        long,
+        value_name = "AXIS",
+        default_value = "+Z",
+        allow_hyphen_values = true
+    )]
+    pub forward: SignedAxis,
+    /// The model's up axis in its own coordinates.
+    #[arg(
+        long,
+        value_name = "AXIS",
+        default_value = "+Y",
+        allow_hyphen_values = true
+    )]
+    pub up: SignedAxis,
+}
+
+impl AxesArgs {
+    /// The axes, checked to be perpendicular.
+    pub fn model_axes(&self) -> Result<ModelAxes, crate::UsageError> {
+        ModelAxes::new(self.forward, self.up).map_err(|e| crate::UsageError(e.to_string()))
+    }
+}
+
 /// Options of the orientation methods.
 #[derive(Debug, Args, Clone)]
 pub struct FrameArgs {
@@ -158,22 +186,8 @@ pub struct SampleArgs {
     /// Orientation method.
     #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method)]
     pub method: Method,
-    /// The model's nose axis in its own coordinates.
-    #[arg(
-        long,
-        value_name = "AXIS",
-        default_value = "+Z",
-        allow_hyphen_values = true
-    )]
-    pub forward: SignedAxis,
-    /// The model's up axis in its own coordinates.
-    #[arg(
-        long,
-        value_name = "AXIS",
-        default_value = "+Y",
-        allow_hyphen_values = true
-    )]
-    pub up: SignedAxis,
+    #[command(flatten)]
+    pub axes: AxesArgs,
     #[command(flatten)]
     pub frames: FrameArgs,
     /// Output format.
@@ -239,22 +253,8 @@ pub struct ExportArgs {
     /// Add one animation clip per orientation method, named after it.
     #[arg(long)]
     pub all_methods: bool,
-    /// The model's nose axis in its own coordinates.
-    #[arg(
-        long,
-        value_name = "AXIS",
-        default_value = "+Z",
-        allow_hyphen_values = true
-    )]
-    pub forward: SignedAxis,
-    /// The model's up axis in its own coordinates.
-    #[arg(
-        long,
-        value_name = "AXIS",
-        default_value = "+Y",
-        allow_hyphen_values = true
-    )]
-    pub up: SignedAxis,
+    #[command(flatten)]
+    pub axes: AxesArgs,
     /// Length of the animation, seconds.
     #[arg(long, value_name = "S", default_value_t = 10.0, value_parser = duration)]
     pub duration: f64,

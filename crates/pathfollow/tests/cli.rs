@@ -373,6 +373,7 @@ fn help_has_examples() {
         &["sample", "--help"],
         &["compare", "--help"],
         &["info", "--help"],
+        &["export", "--help"],
     ] {
         let o = pathfollow(command);
         assert!(o.status.success());

@@ -1,7 +1,6 @@
 //! `pathfollow export`: the animation as glTF 2.0.
 
 use anyhow::Result;
-use pathfollow_core::axes::ModelAxes;
 use pathfollow_core::frames::Method;
 use pathfollow_export::{Container, ExportOptions, export};
 
@@ -17,7 +16,7 @@ pub fn run(args: &ExportArgs) -> Result<()> {
             args.out.display()
         ))
     })?;
-    let axes = ModelAxes::new(args.forward, args.up).map_err(|e| UsageError(e.to_string()))?;
+    let axes = args.axes.model_axes()?;
     let loaded = load_path(&args.path)?;
     let model = load_model(
         args.model.as_deref(),

@@ -3,10 +3,8 @@
 use std::fmt::Write as _;
 
 use anyhow::Result;
-use pathfollow_core::axes::ModelAxes;
 use pathfollow_core::{Orienter, SegmentParam};
 
-use crate::UsageError;
 use crate::cli::{SampleArgs, SampleFormat};
 use crate::input::load_path;
 use crate::output::{number, write_output};
@@ -25,7 +23,7 @@ struct Row {
 }
 
 pub fn run(args: &SampleArgs) -> Result<()> {
-    let axes = ModelAxes::new(args.forward, args.up).map_err(|e| UsageError(e.to_string()))?;
+    let axes = args.axes.model_axes()?;
     let loaded = load_path(&args.path)?;
     let path = &loaded.path;
     let curve = path.curve();
@@ -142,8 +140,8 @@ fn json(
         "path": name,
         "closed": args.path.closed,
         "method": args.method,
-        "forward": args.forward.name(),
-        "up": args.up.name(),
+        "forward": args.axes.forward.name(),
+        "up": args.axes.up.name(),
         "length": length,
         "fallbacks": fallbacks,
         "samples": samples,
