@@ -218,6 +218,20 @@ impl Path {
         self.params_at_sorted_lengths((0..count).map(|i| (i as f64 * step).min(len)))
     }
 
+    /// The tangent segments of the assignment's 3.3: at `per_segment` equal steps of `t` in
+    /// every segment (and the end), a segment from `p(u)` to `p(u) + scale · p'(u)` (the
+    /// assignment's "arbitrary factor" is `scale`; `p'` is per unit parameter).
+    pub fn tangent_segments(&self, per_segment: usize, scale: f64) -> Vec<(DVec3, DVec3)> {
+        self.curve
+            .uniform_params(per_segment.max(1))
+            .into_iter()
+            .map(|u| {
+                let e = self.curve.eval(u);
+                (e.position, e.position + e.d1 * scale)
+            })
+            .collect()
+    }
+
     /// `u(s)` for lengths in increasing order: walks the table once instead of searching it.
     pub fn params_at_sorted_lengths(&self, lengths: impl IntoIterator<Item = f64>) -> Vec<f64> {
         let last = self.knots_u.len() - 2;

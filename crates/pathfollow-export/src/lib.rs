@@ -415,12 +415,11 @@ impl Builder {
         let mut points = Vec::new();
         curve.positions_uniform_into(32, &mut points);
         let strip: Vec<[f32; 3]> = points.iter().map(|&p| f32x3(p)).collect();
-        let mut lines = Vec::new();
-        for u in curve.uniform_params(options.tangents_per_segment.max(1)) {
-            let e = curve.eval(u);
-            lines.push(f32x3(e.position));
-            lines.push(f32x3(e.position + e.d1 * options.tangent_scale));
-        }
+        let lines: Vec<[f32; 3]> = path
+            .tangent_segments(options.tangents_per_segment, options.tangent_scale)
+            .into_iter()
+            .flat_map(|(a, b)| [f32x3(a), f32x3(b)])
+            .collect();
         let strip_acc = self.vec3(&strip, Some(json::buffer::Target::ArrayBuffer), true);
         let lines_acc = self.vec3(&lines, Some(json::buffer::Target::ArrayBuffer), true);
         let curve_material = self.material("curve", [0.95, 0.75, 0.15, 1.0], false);

@@ -45,6 +45,9 @@ pub enum Command {
     /// Export the animation as glTF 2.0 (.glb or .gltf) for Blender, three.js, game engines.
     #[command(after_help = EXPORT_HELP)]
     Export(ExportArgs),
+    /// Render pictures headless: one PNG, a numbered PNG sequence, or an animated GIF.
+    #[command(after_help = RENDER_HELP)]
+    Render(RenderArgs),
 }
 
 const SAMPLE_HELP: &str = "\
@@ -83,6 +86,19 @@ Examples:
   pathfollow export --out spiral.glb
   pathfollow export --model f16.obj --path heart.txt --closed --timing speed --out heart.glb
   pathfollow export --all-methods --with-path --duration 20 --fps 60 --out compare.gltf";
+
+const RENDER_HELP: &str = "\
+What --out ends in chooses the output: NAME.png is one picture of the object at --at U (the
+global parameter; default the middle of the path); a name with %04d (NAME%04d.png) is a
+numbered sequence and NAME.gif an animated GIF, both of --frames N pictures or --duration
+times --fps. The default camera frames the whole path and the object; --view X,Y,Z sets the
+direction it looks from. The same inputs give the same pixels.
+
+Examples:
+  pathfollow render --out spiral.png
+  pathfollow render --model f16.obj --method frenet --at 4.5 --size 1280x720 --out frenet.png
+  pathfollow render --compare --duration 6 --fps 15 --out compare.gif
+  pathfollow render --frames 120 --out frames/f%04d.png";
 
 const INFO_HELP: &str = "\
 Examples:
@@ -280,6 +296,63 @@ pub struct ExportArgs {
     pub out: PathBuf,
 }
 
+/// Arguments of `render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// OBJ model; default: pathfollow's plane.
+    #[arg(long, value_name = "OBJ")]
+    pub model: Option<PathBuf>,
+    /// Orientation method.
+    #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method, conflicts_with = "compare")]
+    pub method: Method,
+    /// Every method at once: ghost copies of the model in one colour a method
+    /// (axis-angle red, frenet yellow, rmf green, world-up blue, banked violet).
+    #[arg(long)]
+    pub compare: bool,
+    #[command(flatten)]
+    pub axes: AxesArgs,
+    /// The global parameter of a single picture [default: the middle of the path].
+    #[arg(long, value_name = "U", value_parser = number_arg)]
+    pub at: Option<f64>,
+    /// Pictures of an animation (GIF or sequence) [default: duration x fps].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub frames: Option<u32>,
+    /// Length of an animation, seconds.
+    #[arg(long, value_name = "S", default_value_t = 6.0, value_parser = duration)]
+    pub duration: f64,
+    /// Pictures a second of an animation.
+    #[arg(long, value_name = "F", default_value_t = 15.0, value_parser = fps)]
+    pub fps: f64,
+    /// param: every segment takes the same time; speed: constant speed along the arc.
+    #[arg(long, value_name = "T", default_value = "speed", value_parser = parse_timing)]
+    pub timing: Timing,
+    /// Picture size, WIDTHxHEIGHT pixels.
+    #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Direction from the scene's centre to the camera, X,Y,Z.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vector, allow_hyphen_values = true)]
+    pub view: Option<[f64; 3]>,
+    /// Tangent segments per curve segment (0: none).
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub tangents: usize,
+    /// Leave out the control polygon.
+    #[arg(long)]
+    pub no_control_polygon: bool,
+    /// Leave out the ground grid and world axes.
+    #[arg(long)]
+    pub no_grid: bool,
+    /// Model size as a fraction of the diagonal of the path's bounding box.
+    #[arg(long, value_name = "F", default_value_t = 0.14, value_parser = positive_number)]
+    pub model_size: f64,
+    #[command(flatten)]
+    pub frames_options: FrameArgs,
+    /// The file to write: .png, NAME%04d.png or .gif.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+}
+
 /// Arguments of `info`.
 #[derive(Debug, Args)]
 pub struct InfoArgs {
@@ -304,6 +377,39 @@ pub enum InfoFormat {
 
 fn parse_method(s: &str) -> Result<Method, String> {
     s.parse()
+}
+
+fn number_arg(s: &str) -> Result<f64, String> {
+    number(s)
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let err = || format!("expected WIDTHxHEIGHT such as 640x480, found {s:?}");
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(err)?;
+    let (w, h): (u32, u32) = (
+        w.trim().parse().map_err(|_| err())?,
+        h.trim().parse().map_err(|_| err())?,
+    );
+    if (1..=8192).contains(&w) && (1..=8192).contains(&h) {
+        Ok((w, h))
+    } else {
+        Err(format!("expected 1 to 8192 pixels a side, found {s:?}"))
+    }
+}
+
+fn parse_vector(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != 3 {
+        return Err(format!("expected three numbers X,Y,Z, found {s:?}"));
+    }
+    let mut v = [0.0; 3];
+    for (slot, p) in v.iter_mut().zip(parts) {
+        *slot = number(p)?;
+    }
+    if v == [0.0; 3] {
+        return Err("expected a direction, found the zero vector".into());
+    }
+    Ok(v)
 }
 
 fn parse_timing(s: &str) -> Result<Timing, String> {

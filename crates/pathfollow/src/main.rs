@@ -33,6 +33,7 @@ fn main() -> ExitCode {
         Some(Command::Compare(a)) => commands::compare::run(a),
         Some(Command::Info(a)) => commands::info::run(a),
         Some(Command::Export(a)) => commands::export::run(a),
+        Some(Command::Render(a)) => commands::render::run(a),
         None => commands::compare::run(&default_compare()),
     };
     match result {

@@ -3,4 +3,5 @@
 pub mod compare;
 pub mod export;
 pub mod info;
+pub mod render;
 pub mod sample;

@@ -1,0 +1,55 @@
+// Lit, shaded triangle meshes. Normals are turned towards the viewer per fragment, so that
+// models light correctly whichever way their faces wind.
+
+struct Globals {
+    view_proj: mat4x4<f32>,
+    eye: vec4<f32>,
+    viewport: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> g: Globals;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) m0: vec4<f32>,
+    @location(3) m1: vec4<f32>,
+    @location(4) m2: vec4<f32>,
+    @location(5) m3: vec4<f32>,
+    @location(6) color: vec4<f32>,
+};
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) color: vec4<f32>,
+};
+
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
+    let world = model * vec4<f32>(v.position, 1.0);
+    var out: VertexOut;
+    out.clip = g.view_proj * world;
+    out.world = world.xyz;
+    out.normal = (model * vec4<f32>(v.normal, 0.0)).xyz;
+    out.color = v.color;
+    return out;
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    var n = normalize(in.normal);
+    let view = normalize(g.eye.xyz - in.world);
+    if (dot(n, view) < 0.0) {
+        n = -n;
+    }
+    let key = normalize(vec3<f32>(0.35, 1.0, 0.45));
+    let diffuse = max(dot(n, key), 0.0);
+    let fill = max(dot(n, view), 0.0);
+    let h = normalize(key + view);
+    let specular = pow(max(dot(n, h), 0.0), 40.0) * 0.25;
+    let light = 0.22 + 0.55 * diffuse + 0.30 * fill;
+    return vec4<f32>(in.color.rgb * light + vec3<f32>(specular), in.color.a);
+}

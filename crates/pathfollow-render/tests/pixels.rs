@@ -1,0 +1,222 @@
+//! Facts in the pixels of headless renders (llvmpipe or lavapipe here, any adapter
+//! elsewhere). Without an adapter the tests say so and skip, except where
+//! PATHFOLLOW_REQUIRE_RENDERER is set (CI), where they fail.
+
+use pathfollow_core::frames::Method;
+use pathfollow_core::{Path, builtin};
+use pathfollow_io::Model;
+use pathfollow_render::scene::{Line, colors};
+use pathfollow_render::{Picture, Renderer, Scene, SceneBuilder, SceneOptions};
+
+fn renderer() -> Option<Renderer> {
+    match Renderer::new() {
+        Ok(r) => Some(r),
+        Err(e) if std::env::var_os("PATHFOLLOW_REQUIRE_RENDERER").is_none() => {
+            eprintln!("SKIPPED: no graphics adapter, the render tests did not run: {e}");
+            None
+        }
+        Err(e) => panic!("a graphics adapter is required here: {e}"),
+    }
+}
+
+fn bare(methods: Vec<Method>) -> SceneOptions {
+    SceneOptions {
+        methods,
+        control_polygon: false,
+        tangents_per_segment: 0,
+        grid: false,
+        frame_axes: false,
+        ..SceneOptions::default()
+    }
+}
+
+fn differs(p: &Picture, x: u32, y: u32, bg: [u8; 4]) -> bool {
+    let c = p.pixel(x, y);
+    (0..3).any(|k| (c[k] as i32 - bg[k] as i32).abs() > 12)
+}
+
+fn background() -> [u8; 4] {
+    colors::BACKGROUND.map(|c| (c * 255.0).round() as u8)
+}
+
+/// Whether a pixel has the model's warm colour (lit or in shade), unlike the blue curve.
+fn is_model(c: [u8; 4]) -> bool {
+    let (r, g, b) = (c[0] as i32, c[1] as i32, c[2] as i32);
+    r > g + 10 && r > b + 50
+}
+
+/// Centroid and count of the model's pixels.
+fn model_pixels(p: &Picture) -> (f64, f64, usize) {
+    let (mut sx, mut sy, mut n) = (0.0, 0.0, 0usize);
+    for y in 0..p.height {
+        for x in 0..p.width {
+            if is_model(p.pixel(x, y)) {
+                sx += x as f64 + 0.5;
+                sy += y as f64 + 0.5;
+                n += 1;
+            }
+        }
+    }
+    (sx / n.max(1) as f64, sy / n.max(1) as f64, n)
+}
+
+#[test]
+fn the_model_sits_where_the_camera_projects_the_curve_point() {
+    let Some(mut r) = renderer() else { return };
+    let path = Path::new(builtin::spiral());
+    let model = Model::builtin_plane().centred_and_scaled(6.0);
+    let mut b = SceneBuilder::new(&path, &model, bare(vec![Method::Rmf]));
+    let (w, h) = (400, 300);
+    let camera = b.default_camera(w as f64 / h as f64);
+    for u in [1.0, 4.5, 7.25] {
+        let picture = r.render(&b.scene_at(u, camera), w, h).unwrap();
+        let (cx, cy, n) = model_pixels(&picture);
+        assert!(n > 50, "the model shows at u {u}: {n} pixels");
+        let (px, py) = camera.project(path.position(u), w, h).unwrap();
+        // the plane's centroid lies close to its centre, the curve point
+        let spread = (n as f64).sqrt();
+        assert!(
+            (cx - px).hypot(cy - py) < 0.5 * spread + 3.0,
+            "u {u}: silhouette centroid ({cx:.1}, {cy:.1}), projected point ({px:.1}, {py:.1})"
+        );
+    }
+}
+
+#[test]
+fn a_line_runs_along_its_projection_with_its_width() {
+    let Some(mut r) = renderer() else { return };
+    let path = Path::new(builtin::spiral());
+    let u = 3.3;
+    let e = path.eval(u);
+    let (a, b) = (e.position, e.position + e.d1 * 0.8);
+    let model = Model::builtin_plane();
+    let builder = SceneBuilder::new(&path, &model, bare(vec![Method::Rmf]));
+    let (w, h) = (320, 240);
+    let camera = builder.default_camera(w as f64 / h as f64);
+    let scene = Scene {
+        meshes: vec![],
+        lines: vec![Line {
+            a,
+            b,
+            color: colors::TANGENT,
+            width: 3.0,
+        }],
+        background: colors::BACKGROUND,
+        camera,
+    };
+    let picture = r.render(&scene, w, h).unwrap();
+    let (pa, pb) = (
+        camera.project(a, w, h).unwrap(),
+        camera.project(b, w, h).unwrap(),
+    );
+    let (dx, dy) = (pb.0 - pa.0, pb.1 - pa.1);
+    let len = dx.hypot(dy);
+    assert!(
+        len > 20.0,
+        "the segment is long enough on screen to test: {len}"
+    );
+    let bg = background();
+    let mut on = 0;
+    let mut covered = [false; 10];
+    for y in 0..h {
+        for x in 0..w {
+            if !differs(&picture, x, y, bg) {
+                continue;
+            }
+            on += 1;
+            let (qx, qy) = (x as f64 + 0.5 - pa.0, y as f64 + 0.5 - pa.1);
+            let along = (qx * dx + qy * dy) / len;
+            let across = (qx * dy - qy * dx).abs() / len;
+            assert!(
+                across <= 3.0,
+                "pixel ({x}, {y}) is {across:.1} px off the line"
+            );
+            assert!(
+                (-3.0..=len + 3.0).contains(&along),
+                "pixel ({x}, {y}) beyond the ends"
+            );
+            if (0.0..len).contains(&along) {
+                covered[((along / len) * 10.0) as usize] = true;
+            }
+        }
+    }
+    assert!(
+        on as f64 > len * 2.0,
+        "a 3 px wide line: {on} pixels for {len:.0} px"
+    );
+    assert!(
+        covered.iter().all(|&c| c),
+        "the whole length is drawn: {covered:?}"
+    );
+}
+
+#[test]
+fn another_method_changes_the_picture_and_renders_repeat_exactly() {
+    let Some(mut r) = renderer() else { return };
+    let path = Path::new(builtin::spiral());
+    let model = Model::builtin_plane().centred_and_scaled(6.0);
+    let (w, h) = (320, 240);
+    let mut pictures = Vec::new();
+    for m in [Method::Rmf, Method::Frenet, Method::Rmf] {
+        let mut b = SceneBuilder::new(&path, &model, bare(vec![m]));
+        let camera = b.default_camera(w as f64 / h as f64);
+        pictures.push(r.render(&b.scene_at(2.3, camera), w, h).unwrap());
+    }
+    assert_ne!(
+        pictures[0], pictures[1],
+        "rmf and frenet orient the model differently at u 2.3"
+    );
+    assert_eq!(
+        pictures[0], pictures[2],
+        "the same inputs give the same pixels"
+    );
+}
+
+#[test]
+fn size_and_colours_are_as_asked() {
+    let Some(mut r) = renderer() else { return };
+    let path = Path::new(builtin::spiral());
+    let model = Model::builtin_plane().centred_and_scaled(5.0);
+    let mut b = SceneBuilder::new(&path, &model, SceneOptions::default());
+    let (w, h) = (257, 131);
+    let camera = b.default_camera(w as f64 / h as f64);
+    let p = r.render(&b.scene_at(4.0, camera), w, h).unwrap();
+    assert_eq!((p.width, p.height, p.rgba.len()), (257, 131, 257 * 131 * 4));
+    assert_eq!(p.pixel(0, 0), background(), "background in the corner");
+    let target = colors::CURVE.map(|c| (c * 255.0).round() as i32);
+    let curve_pixels = p
+        .rgba
+        .chunks(4)
+        .filter(|c| (0..3).all(|k| (c[k] as i32 - target[k]).abs() < 10))
+        .count();
+    assert!(
+        curve_pixels > 80,
+        "the curve is drawn in its colour: {curve_pixels} pixels"
+    );
+    // compare mode: the ghost copies carry the method colours (in light and in shade: the
+    // hue is compared, not the brightness)
+    let mut b = SceneBuilder::new(&path, &model, bare(Method::ALL.to_vec()));
+    let (w, h) = (480, 360);
+    let camera = b.default_camera(w as f64 / h as f64);
+    let p = r.render(&b.scene_at(4.0, camera), w, h).unwrap();
+    let direction = |c: [f32; 3]| {
+        let n = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+        c.map(|v| v / n)
+    };
+    let shown = colors::METHODS
+        .iter()
+        .filter(|m| {
+            let want = direction([m[0], m[1], m[2]]);
+            p.rgba
+                .chunks(4)
+                .filter(|c| {
+                    let got = direction([c[0] as f32, c[1] as f32, c[2] as f32]);
+                    let bright = c[0].max(c[1]).max(c[2]) > 40;
+                    bright && want.iter().zip(&got).map(|(a, b)| a * b).sum::<f32>() > 0.998
+                })
+                .count()
+                > 10
+        })
+        .count();
+    assert!(shown >= 3, "at least three method colours show: {shown}");
+}

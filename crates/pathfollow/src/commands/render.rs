@@ -1,0 +1,197 @@
+//! `pathfollow render`: headless pictures of the scene: one PNG, a PNG sequence or a GIF.
+
+use anyhow::{Context, Result};
+use glam::DVec3;
+use pathfollow_core::frames::Method;
+use pathfollow_core::track::{key_times, params_at_times};
+use pathfollow_render::encode::{GifWriter, png};
+use pathfollow_render::{Renderer, SceneBuilder, SceneOptions};
+
+use crate::UsageError;
+use crate::cli::RenderArgs;
+use crate::input::{load_model, load_path};
+use crate::output::write_output;
+
+/// What `--out` asks for.
+enum Output {
+    Png,
+    Sequence,
+    Gif,
+}
+
+fn output_kind(out: &std::path::Path) -> Result<Output> {
+    let name = out.to_string_lossy();
+    let ext = out
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("png") if name.contains('%') => {
+            if sequence_name(&name, 0).is_none() {
+                return Err(UsageError(format!("{name}: a sequence name holds one %d or %0Nd, e.g. frame%04d.png")).into());
+            }
+            Ok(Output::Sequence)
+        }
+        Some("png") => Ok(Output::Png),
+        Some("gif") => Ok(Output::Gif),
+        Some("mp4") => Err(UsageError(format!(
+            "{name}: MP4 output is not available yet; write a GIF (.gif) or a PNG sequence (frame%04d.png) and encode it with ffmpeg"
+        ))
+        .into()),
+        _ => Err(UsageError(format!("{name}: the output must end in .png, %04d.png or .gif")).into()),
+    }
+}
+
+/// `frame%04d.png` with `index` filled in (`%d` and `%0Nd` are understood).
+fn sequence_name(pattern: &str, index: usize) -> Option<String> {
+    let start = pattern.find('%')?;
+    let rest = &pattern[start + 1..];
+    let end = rest.find('d')?;
+    let spec = &rest[..end];
+    let width: usize = if spec.is_empty() {
+        0
+    } else {
+        spec.strip_prefix('0').unwrap_or(spec).parse().ok()?
+    };
+    if rest[end + 1..].contains('%') {
+        return None;
+    }
+    Some(format!(
+        "{}{:0width$}{}",
+        &pattern[..start],
+        index,
+        &rest[end + 1..]
+    ))
+}
+
+pub fn run(args: &RenderArgs) -> Result<()> {
+    let kind = output_kind(&args.out)?;
+    let loaded = load_path(&args.path)?;
+    let path = &loaded.path;
+    let model = load_model(args.model.as_deref(), path, Some(args.model_size))?;
+    let options = SceneOptions {
+        methods: if args.compare {
+            Method::ALL.to_vec()
+        } else {
+            vec![args.method]
+        },
+        frames: args.frames_options.options(),
+        axes: args.axes.model_axes()?,
+        control_polygon: !args.no_control_polygon,
+        tangents_per_segment: args.tangents,
+        grid: !args.no_grid,
+        view_from: args.view.map(DVec3::from_array),
+        ..SceneOptions::default()
+    };
+    let (width, height) = args.size;
+    let mut builder = SceneBuilder::new(path, &model, options);
+    let camera = builder.default_camera(f64::from(width) / f64::from(height));
+    let mut renderer = Renderer::new()?;
+    let mut inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
+    inputs.extend(args.model.as_deref());
+
+    if let Output::Png = kind {
+        if args.frames.is_some() {
+            return Err(UsageError(
+                "--frames makes an animation: write a .gif or a NAME%04d.png sequence".into(),
+            )
+            .into());
+        }
+        let u = args.at.unwrap_or(0.5 * path.u_max());
+        if !(0.0..=path.u_max()).contains(&u) {
+            return Err(UsageError(format!(
+                "--at {u} is outside the path: u runs from 0 to {}",
+                path.u_max()
+            ))
+            .into());
+        }
+        let picture = renderer.render(&builder.scene_at(u, camera), width, height)?;
+        let bytes = png(&picture).map_err(anyhow::Error::msg)?;
+        return write_output(Some(&args.out), &inputs, &bytes);
+    }
+
+    // an animation: the object runs once along the path
+    let count = args.frames.map_or_else(
+        || (args.duration * args.fps).round().max(1.0) as usize,
+        |n| n as usize,
+    );
+    let duration = count as f64 / args.fps;
+    let times: Vec<f64> = (0..count).map(|k| k as f64 / args.fps).collect();
+    let times = if count == 1 {
+        key_times(0.0, args.fps)
+    } else {
+        times
+    };
+    // the last picture shows the end of the path
+    let span = if count > 1 {
+        duration * (count - 1) as f64 / count as f64
+    } else {
+        duration
+    };
+    let us = params_at_times(path, args.timing, &times, span);
+    let bar = progress_bar(count);
+    let name = args.out.to_string_lossy().into_owned();
+    let mut gif = match kind {
+        Output::Gif => Some(
+            GifWriter::new(width as u16, height as u16, args.fps).map_err(anyhow::Error::msg)?,
+        ),
+        _ => None,
+    };
+    if gif.is_some() && (width > 65535 || height > 65535) {
+        return Err(UsageError("a GIF is at most 65535 pixels a side".into()).into());
+    }
+    for (k, &u) in us.iter().enumerate() {
+        let picture = renderer.render(&builder.scene_at(u, camera), width, height)?;
+        match &mut gif {
+            Some(g) => g.add(&picture).map_err(anyhow::Error::msg)?,
+            None => {
+                let file = sequence_name(&name, k).expect("checked above");
+                let bytes = png(&picture).map_err(anyhow::Error::msg)?;
+                write_output(Some(std::path::Path::new(&file)), &inputs, &bytes)?;
+            }
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    if let Some(g) = gif {
+        let bytes = g
+            .finish()
+            .map_err(anyhow::Error::msg)
+            .context("cannot encode the GIF")?;
+        write_output(Some(&args.out), &inputs, &bytes)?;
+    }
+    Ok(())
+}
+
+/// A progress bar on standard error for renders of many pictures (hidden when it is not a
+/// terminal).
+fn progress_bar(count: usize) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(count as u64);
+    if count < 10 {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "rendering {bar:40} {pos}/{len} pictures, {eta} left",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sequence_name;
+
+    #[test]
+    fn sequence_names() {
+        assert_eq!(sequence_name("f%04d.png", 7).as_deref(), Some("f0007.png"));
+        assert_eq!(
+            sequence_name("out/f%d.png", 12).as_deref(),
+            Some("out/f12.png")
+        );
+        assert_eq!(sequence_name("f%4d.png", 3).as_deref(), Some("f0003.png"));
+        assert_eq!(sequence_name("f%s.png", 3), None);
+        assert_eq!(sequence_name("f%d%d.png", 3), None);
+    }
+}
