@@ -115,15 +115,7 @@ struct Targets {
 impl Renderer {
     /// Finds an adapter (any backend, software ones included) and builds the pipelines.
     pub fn new() -> Result<Renderer, RenderError> {
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            force_fallback_adapter: false,
-            compatible_surface: None,
-            ..Default::default()
-        }))
-        .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
+        let adapter = find_adapter()?;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("pathfollow"),
             required_limits:
@@ -488,6 +480,36 @@ impl Renderer {
             rgba,
         })
     }
+}
+
+/// An adapter of the native backends (Vulkan, Metal, DX12) first and OpenGL only where
+/// none works: starting GL as well costs time and, on Linux without a display, makes EGL
+/// print Wayland complaints. `WGPU_BACKEND` (e.g. `gl`, `vulkan`) overrides the choice.
+fn find_adapter() -> Result<wgpu::Adapter, RenderError> {
+    let from_env = std::env::var_os("WGPU_BACKEND").is_some();
+    let attempts: &[wgpu::Backends] = if from_env {
+        &[wgpu::Backends::all()]
+    } else {
+        &[wgpu::Backends::PRIMARY, wgpu::Backends::GL]
+    };
+    let mut last_error = String::from("no backend tried");
+    for &backends in attempts {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        if !from_env {
+            desc.backends = backends;
+        }
+        let instance = wgpu::Instance::new(desc);
+        match pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            ..Default::default()
+        })) {
+            Ok(adapter) => return Ok(adapter),
+            Err(e) => last_error = e.to_string(),
+        }
+    }
+    Err(RenderError::NoAdapter(last_error))
 }
 
 fn to_f32(m: DMat4) -> Mat4 {

@@ -21,6 +21,7 @@ use cli::{Cli, Command, CompareArgs, CompareFormat, FrameArgs, PathArgs};
 pub struct UsageError(pub String);
 
 fn main() -> ExitCode {
+    quiet_wayland_probe();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
@@ -45,6 +46,20 @@ fn main() -> ExitCode {
                 .any(|c| c.is::<InputError>() || c.is::<UsageError>() || c.is::<CurveError>());
             ExitCode::from(if bad_input { 2 } else { 1 })
         }
+    }
+}
+
+/// On Linux servers without a display, Mesa's Vulkan drivers probe for Wayland and print
+/// "XDG_RUNTIME_DIR is invalid or not set" twice, although pathfollow draws offscreen.
+/// Where neither a Wayland display nor that variable is set, point it at the temporary
+/// folder, where the probe then finds no Wayland socket and fails quietly.
+fn quiet_wayland_probe() {
+    if cfg!(target_os = "linux")
+        && std::env::var_os("XDG_RUNTIME_DIR").is_none()
+        && std::env::var_os("WAYLAND_DISPLAY").is_none()
+    {
+        // SAFETY: called first thing in main, before any other thread exists.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
     }
 }
 
