@@ -1,5 +1,6 @@
 //! Pictures to files: PNG, and animated GIF (each frame quantized to its own 256-colour
-//! palette by the `gif` crate's NeuQuant).
+//! palette by the `gif` crate's NeuQuant at sampling speed 25 of 30: nearly three times
+//! faster than its default 10, with no difference that shows on these flat-shaded scenes).
 
 use crate::gpu::Picture;
 
@@ -41,7 +42,7 @@ impl GifWriter {
     pub fn add(&mut self, picture: &Picture) -> Result<(), String> {
         let mut rgba = picture.rgba.clone();
         let mut frame =
-            gif::Frame::from_rgba_speed(picture.width as u16, picture.height as u16, &mut rgba, 10);
+            gif::Frame::from_rgba_speed(picture.width as u16, picture.height as u16, &mut rgba, 25);
         frame.delay = self.delay_cs;
         self.encoder.write_frame(&frame).map_err(|e| e.to_string())
     }
