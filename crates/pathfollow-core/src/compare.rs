@@ -193,6 +193,45 @@ pub fn compare(
     }
 }
 
+/// Per-sample curves of one method for plotting: the twist against the RMF and the
+/// rotation step from the previous sample (0 at the first), both in degrees.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// The method.
+    pub method: Method,
+    /// Twist about the tangent against the RMF at each sample, degrees.
+    pub twist_deg: Vec<f64>,
+    /// Rotation since the previous sample, degrees.
+    pub step_deg: Vec<f64>,
+}
+
+/// [`Series`] of every method of [`Method::ALL`] at the parameters `us` (increasing).
+pub fn series(path: &Path, us: &[f64], options: &FrameOptions) -> Vec<Series> {
+    let rmf = Orienter::new(path, Method::Rmf, options).orient_all(us);
+    Method::ALL
+        .iter()
+        .map(|&method| {
+            let o = Orienter::new(path, method, options).orient_all(us);
+            let twist_deg = o
+                .iter()
+                .zip(&rmf)
+                .map(|(a, r)| signed_angle(r.frame.up, a.frame.up, a.frame.forward).to_degrees())
+                .collect();
+            let step_deg = std::iter::once(0.0)
+                .chain(
+                    o.windows(2)
+                        .map(|w| angle_between(w[0].rotation, w[1].rotation).to_degrees()),
+                )
+                .collect();
+            Series {
+                method,
+                twist_deg,
+                step_deg,
+            }
+        })
+        .collect()
+}
+
 fn report(
     path: &Path,
     method: Method,
@@ -290,6 +329,28 @@ fn pair(
 mod tests {
     use super::*;
     use crate::builtin::spiral;
+
+    #[test]
+    fn series_agree_with_the_report() {
+        let path = Path::new(spiral());
+        let us = path.curve().uniform_params(10);
+        let c = compare(
+            &path,
+            &us,
+            &FrameOptions::default(),
+            DEFAULT_FLIP_THRESHOLD_DEG,
+        );
+        for (s, m) in series(&path, &us, &FrameOptions::default())
+            .iter()
+            .zip(&c.methods)
+        {
+            assert_eq!(s.method, m.method);
+            let max_twist = s.twist_deg.iter().fold(0.0f64, |a, t| a.max(t.abs()));
+            assert!((max_twist - m.max_twist_deg).abs() < 1e-9);
+            let total: f64 = s.step_deg.iter().sum();
+            assert!((total - m.total_rotation_deg).abs() < 1e-9);
+        }
+    }
 
     #[test]
     fn quaternion_angle() {

@@ -94,7 +94,7 @@ impl Picture {
 pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
-    adapter_info: wgpu::AdapterInfo,
+    adapter: String,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     mesh_pipeline: wgpu::RenderPipeline,
@@ -107,6 +107,7 @@ struct Targets {
     height: u32,
     msaa: wgpu::TextureView,
     resolve: wgpu::Texture,
+    resolve_view: wgpu::TextureView,
     depth: wgpu::TextureView,
     readback: wgpu::Buffer,
     padded_row: u32,
@@ -123,6 +124,17 @@ impl Renderer {
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
+        let info = adapter.get_info();
+        Ok(Renderer::with_device(
+            device,
+            queue,
+            format!("{} ({:?})", info.name, info.backend),
+        ))
+    }
+
+    /// A renderer on a device that already exists (the viewer's, shared with egui).
+    /// `adapter` names the adapter for [`Renderer::adapter`].
+    pub fn with_device(device: wgpu::Device, queue: wgpu::Queue, adapter: String) -> Renderer {
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
             size: std::mem::size_of::<Globals>() as u64,
@@ -217,8 +229,8 @@ impl Renderer {
             };
         let mesh_pipeline = pipeline(&mesh_module, &mesh_buffers, "meshes");
         let line_pipeline = pipeline(&line_module, &line_buffers, "lines");
-        Ok(Renderer {
-            adapter_info: adapter.get_info(),
+        Renderer {
+            adapter,
             device,
             queue,
             globals,
@@ -226,15 +238,12 @@ impl Renderer {
             mesh_pipeline,
             line_pipeline,
             targets: None,
-        })
+        }
     }
 
     /// The adapter in words, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Gl)".
-    pub fn adapter(&self) -> String {
-        format!(
-            "{} ({:?})",
-            self.adapter_info.name, self.adapter_info.backend
-        )
+    pub fn adapter(&self) -> &str {
+        &self.adapter
     }
 
     fn targets(&mut self, width: u32, height: u32) -> Result<&Targets, RenderError> {
@@ -274,7 +283,9 @@ impl Renderer {
                 "resolve",
                 COLOR_FORMAT,
                 1,
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::COPY_SRC
+                    | wgpu::TextureUsages::TEXTURE_BINDING,
             );
             let depth = texture(
                 "depth",
@@ -295,6 +306,7 @@ impl Renderer {
                 height,
                 msaa: msaa.create_view(&Default::default()),
                 depth: depth.create_view(&Default::default()),
+                resolve_view: resolve.create_view(&Default::default()),
                 resolve,
                 readback,
                 padded_row,
@@ -310,6 +322,33 @@ impl Renderer {
         width: u32,
         height: u32,
     ) -> Result<Picture, RenderError> {
+        self.draw(scene, width, height, true)?;
+        self.read_back(width, height)
+    }
+
+    /// Draws `scene` into the renderer's own `width x height` texture, for the viewer to
+    /// show ([`Renderer::texture_view`]) without reading it back.
+    pub fn draw_to_texture(
+        &mut self,
+        scene: &Scene,
+        width: u32,
+        height: u32,
+    ) -> Result<(), RenderError> {
+        self.draw(scene, width, height, false)
+    }
+
+    /// The texture the last draw went to (RGBA8; egui samples it in the viewer).
+    pub fn texture_view(&self) -> Option<&wgpu::TextureView> {
+        self.targets.as_ref().map(|t| &t.resolve_view)
+    }
+
+    fn draw(
+        &mut self,
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        copy_out: bool,
+    ) -> Result<(), RenderError> {
         self.targets(width, height)?;
         let aspect = f64::from(width) / f64::from(height);
         let view_proj: Mat4 = scene.camera.view_projection(aspect).as_mat4();
@@ -388,14 +427,13 @@ impl Renderer {
             label: Some("frame"),
         });
         {
-            let resolve_view = targets.resolve.create_view(&Default::default());
             let [r, g, b, a] = scene.background.map(f64::from);
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                     view: &targets.msaa,
                     depth_slice: None,
-                    resolve_target: Some(&resolve_view),
+                    resolve_target: Some(&targets.resolve_view),
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
                         store: wgpu::StoreOp::Discard,
@@ -427,28 +465,36 @@ impl Renderer {
                 pass.draw(0..6, 0..lines.len() as u32);
             }
         }
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &targets.resolve,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &targets.readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(targets.padded_row),
-                    rows_per_image: Some(height),
+        if copy_out {
+            encoder.copy_texture_to_buffer(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &targets.resolve,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
                 },
-            },
-            wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-        );
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &targets.readback,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(targets.padded_row),
+                        rows_per_image: Some(height),
+                    },
+                },
+                wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+            );
+        }
         self.queue.submit([encoder.finish()]);
+        Ok(())
+    }
+
+    fn read_back(&mut self, width: u32, height: u32) -> Result<Picture, RenderError> {
+        let device = &self.device;
+        let targets = self.targets.as_ref().expect("drawn before");
         let slice = targets.readback.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {

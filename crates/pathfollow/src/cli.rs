@@ -9,7 +9,8 @@ use pathfollow_core::track::Timing;
 
 const AFTER_HELP: &str = "\
 Examples:
-  pathfollow                                   compare the orientation methods on the built-in spiral
+  pathfollow                                   the viewer (no display: renders pathfollow.gif)
+  pathfollow compare                           compare the orientation methods on the built-in spiral
   pathfollow sample --per-segment 4            positions, derivatives and rmf orientations as CSV
   pathfollow sample --path heart.txt --closed --count 100 --method frenet --format json
   pathfollow compare --path spiral.txt         which method flips, and where
@@ -25,7 +26,8 @@ Without --path every command uses the assignment's spiral. Exit status: 0 succes
 #[derive(Debug, Parser)]
 #[command(name = "pathfollow", version, after_help = AFTER_HELP)]
 pub struct Cli {
-    /// What to do; without one, `compare` on the built-in spiral.
+    /// What to do; without one, the viewer (where there is no display: a GIF of the
+    /// default animation in the current folder).
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -48,6 +50,9 @@ pub enum Command {
     /// Render pictures headless: one PNG, a numbered PNG sequence, or an animated GIF.
     #[command(after_help = RENDER_HELP)]
     Render(RenderArgs),
+    /// Open the interactive viewer (what the bare `pathfollow` does where there is a display).
+    #[command(after_help = VIEW_HELP)]
+    View(ViewArgs),
 }
 
 const SAMPLE_HELP: &str = "\
@@ -86,6 +91,18 @@ Examples:
   pathfollow export --out spiral.glb
   pathfollow export --model f16.obj --path heart.txt --closed --timing speed --out heart.glb
   pathfollow export --all-methods --with-path --duration 20 --fps 60 --out compare.gltf";
+
+const VIEW_HELP: &str = "\
+Controls: left drag orbits, right or middle drag pans, the wheel zooms, a double click
+focuses on the object, F frames everything, space plays and pauses. The side panel has
+playback (once, loop, ping-pong; constant speed or even t), the method and compare mode,
+the chase camera, files (or drop them on the window; they reload when they change), the
+readout and live plots of each method's twist against the RMF and rotation step.
+
+Examples:
+  pathfollow view
+  pathfollow view --path heart.txt --closed --model f16.obj
+  pathfollow view --quit-after 5";
 
 const RENDER_HELP: &str = "\
 What --out ends in chooses the output: NAME.png is one picture of the object at --at U (the
@@ -294,6 +311,19 @@ pub struct ExportArgs {
     /// The file to write: .glb (one binary file) or .gltf (JSON, buffer embedded).
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
+}
+
+/// Arguments of `view`.
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// OBJ model; default: pathfollow's plane.
+    #[arg(long, value_name = "OBJ")]
+    pub model: Option<PathBuf>,
+    /// Close the window after this many seconds.
+    #[arg(long, value_name = "SECONDS", value_parser = positive_number)]
+    pub quit_after: Option<f64>,
 }
 
 /// Arguments of `render`.

@@ -6,6 +6,7 @@ mod cli;
 mod commands;
 mod input;
 mod output;
+mod viewer;
 
 use std::process::ExitCode;
 
@@ -13,7 +14,7 @@ use clap::Parser;
 use pathfollow_core::CurveError;
 use pathfollow_io::InputError;
 
-use cli::{Cli, Command, CompareArgs, CompareFormat, FrameArgs, PathArgs};
+use cli::{Cli, Command};
 
 /// A usage error found after parsing (exit status 2).
 #[derive(Debug, thiserror::Error)]
@@ -35,7 +36,8 @@ fn main() -> ExitCode {
         Some(Command::Info(a)) => commands::info::run(a),
         Some(Command::Export(a)) => commands::export::run(a),
         Some(Command::Render(a)) => commands::render::run(a),
-        None => commands::compare::run(&default_compare()),
+        Some(Command::View(a)) => commands::view::run(a),
+        None => commands::view::bare(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -60,26 +62,5 @@ fn quiet_wayland_probe() {
     {
         // SAFETY: called first thing in main, before any other thread exists.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
-    }
-}
-
-/// What the bare `pathfollow` runs: the comparison on the built-in spiral.
-fn default_compare() -> CompareArgs {
-    CompareArgs {
-        path: PathArgs {
-            path: None,
-            closed: false,
-        },
-        per_segment: 10,
-        flip_threshold: pathfollow_core::compare::DEFAULT_FLIP_THRESHOLD_DEG,
-        frames: FrameArgs {
-            world_up: pathfollow_core::axes::SignedAxis::PosY,
-            speed: None,
-            gravity: 9.81,
-            max_roll: 60.0,
-            bank_smoothing: 0.5,
-        },
-        format: CompareFormat::Table,
-        out: None,
     }
 }

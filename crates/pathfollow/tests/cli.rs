@@ -390,8 +390,6 @@ fn compare_reports_in_three_formats() {
         assert!(table.contains(m), "{m}");
     }
     assert!(table.contains("A (axis-angle) against B (frenet)"));
-    let bare = pathfollow(&[]);
-    assert_eq!(stdout(&bare), table, "the bare command runs the comparison");
 
     let o = pathfollow(&["compare", "--format", "json"]);
     let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
@@ -401,6 +399,30 @@ fn compare_reports_in_three_formats() {
     let text = stdout(&o);
     assert_eq!(text.lines().count(), 6);
     assert!(text.starts_with("method,max_step_deg,"));
+}
+
+#[test]
+fn bare_command_without_a_display_renders_the_default_animation() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_pathfollow"))
+        .current_dir(dir.path())
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    if err.contains("no graphics adapter")
+        && std::env::var_os("PATHFOLLOW_REQUIRE_RENDERER").is_none()
+    {
+        eprintln!("SKIPPED: no graphics adapter, the headless default animation was not tried");
+        return;
+    }
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert_eq!(err.lines().count(), 1, "says so in one line: {err}");
+    assert!(err.contains("no display"), "{err}");
+    assert_eq!(stdout(&o), "pathfollow.gif\n", "prints the file's name");
+    let bytes = std::fs::read(dir.path().join("pathfollow.gif")).unwrap();
+    assert_eq!(&bytes[..6], b"GIF89a");
 }
 
 #[test]

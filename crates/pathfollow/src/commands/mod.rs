@@ -5,3 +5,4 @@ pub mod export;
 pub mod info;
 pub mod render;
 pub mod sample;
+pub mod view;
