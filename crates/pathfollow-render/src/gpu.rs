@@ -11,8 +11,8 @@ use wgpu::util::DeviceExt;
 
 use crate::scene::{Color, Scene};
 
-/// Multisample count of the colour and depth targets.
-const SAMPLES: u32 = 4;
+/// Multisample count of the colour and depth targets, unless chosen otherwise.
+pub const DEFAULT_SAMPLES: u32 = 4;
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -95,6 +95,7 @@ pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
     adapter: String,
+    samples: u32,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     mesh_pipeline: wgpu::RenderPipeline,
@@ -105,7 +106,8 @@ pub struct Renderer {
 struct Targets {
     width: u32,
     height: u32,
-    msaa: wgpu::TextureView,
+    /// The multisampled colour target, `None` without multisampling.
+    msaa: Option<wgpu::TextureView>,
     resolve: wgpu::Texture,
     resolve_view: wgpu::TextureView,
     depth: wgpu::TextureView,
@@ -135,6 +137,18 @@ impl Renderer {
     /// A renderer on a device that already exists (the viewer's, shared with egui).
     /// `adapter` names the adapter for [`Renderer::adapter`].
     pub fn with_device(device: wgpu::Device, queue: wgpu::Queue, adapter: String) -> Renderer {
+        Renderer::with_device_and_samples(device, queue, adapter, DEFAULT_SAMPLES)
+    }
+
+    /// Like [`Renderer::with_device`] with `samples` (1 or 4) samples a pixel: 1 turns
+    /// antialiasing off, for speed on software rasterizers.
+    pub fn with_device_and_samples(
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+        adapter: String,
+        samples: u32,
+    ) -> Renderer {
+        let samples = if samples > 1 { 4 } else { 1 };
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
             size: std::mem::size_of::<Globals>() as u64,
@@ -210,7 +224,7 @@ impl Renderer {
                         bias: Default::default(),
                     }),
                     multisample: wgpu::MultisampleState {
-                        count: SAMPLES,
+                        count: samples,
                         ..Default::default()
                     },
                     fragment: Some(wgpu::FragmentState {
@@ -231,6 +245,7 @@ impl Renderer {
         let line_pipeline = pipeline(&line_module, &line_buffers, "lines");
         Renderer {
             adapter,
+            samples,
             device,
             queue,
             globals,
@@ -273,12 +288,16 @@ impl Renderer {
                     view_formats: &[],
                 })
             };
-            let msaa = texture(
-                "msaa",
-                COLOR_FORMAT,
-                SAMPLES,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-            );
+            let samples = self.samples;
+            let msaa = (samples > 1).then(|| {
+                texture(
+                    "msaa",
+                    COLOR_FORMAT,
+                    samples,
+                    wgpu::TextureUsages::RENDER_ATTACHMENT,
+                )
+                .create_view(&Default::default())
+            });
             let resolve = texture(
                 "resolve",
                 COLOR_FORMAT,
@@ -290,7 +309,7 @@ impl Renderer {
             let depth = texture(
                 "depth",
                 DEPTH_FORMAT,
-                SAMPLES,
+                samples,
                 wgpu::TextureUsages::RENDER_ATTACHMENT,
             );
             let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
@@ -304,7 +323,7 @@ impl Renderer {
             self.targets = Some(Targets {
                 width,
                 height,
-                msaa: msaa.create_view(&Default::default()),
+                msaa,
                 depth: depth.create_view(&Default::default()),
                 resolve_view: resolve.create_view(&Default::default()),
                 resolve,
@@ -431,9 +450,9 @@ impl Renderer {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &targets.msaa,
+                    view: targets.msaa.as_ref().unwrap_or(&targets.resolve_view),
                     depth_slice: None,
-                    resolve_target: Some(&targets.resolve_view),
+                    resolve_target: targets.msaa.as_ref().map(|_| &targets.resolve_view),
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
                         store: wgpu::StoreOp::Discard,

@@ -324,6 +324,9 @@ pub struct ViewArgs {
     /// Close the window after this many seconds.
     #[arg(long, value_name = "SECONDS", value_parser = positive_number)]
     pub quit_after: Option<f64>,
+    /// Start with antialiasing off (faster on software rasterizers such as llvmpipe).
+    #[arg(long)]
+    pub no_antialiasing: bool,
 }
 
 /// Arguments of `render`.

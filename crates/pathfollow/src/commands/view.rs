@@ -24,6 +24,7 @@ pub fn run(args: &ViewArgs) -> Result<()> {
         closed: args.path.closed,
         model: args.model.clone(),
         quit_after: args.quit_after,
+        no_antialiasing: args.no_antialiasing,
     })
 }
 

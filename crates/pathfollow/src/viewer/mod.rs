@@ -38,6 +38,8 @@ pub struct ViewerOptions {
     pub model: Option<PathBuf>,
     /// Close the window after this many seconds (for tests).
     pub quit_after: Option<f64>,
+    /// Start without antialiasing (faster on software rasterizers).
+    pub no_antialiasing: bool,
 }
 
 /// Whether a window can open here (Linux needs an X11 or Wayland display).
@@ -164,6 +166,7 @@ struct Viewer {
     control_polygon: bool,
     tangents: usize,
     grid: bool,
+    antialiasing: bool,
     // drawing
     renderer: Option<Renderer>,
     texture: Option<(egui::TextureId, [u32; 2])>,
@@ -178,6 +181,7 @@ impl Viewer {
             Ok(l) => (Some(l), None),
             Err(e) => (None, Some(format!("{e:#}"))),
         };
+        let antialiasing = !options.no_antialiasing;
         Viewer {
             path_text: options
                 .path
@@ -207,6 +211,7 @@ impl Viewer {
             control_polygon: true,
             tangents: 4,
             grid: true,
+            antialiasing,
             renderer: None,
             texture: None,
             started: Instant::now(),
@@ -306,6 +311,14 @@ impl Viewer {
         ui.horizontal(|ui| {
             ui.checkbox(&mut self.control_polygon, "control polygon");
             ui.checkbox(&mut self.grid, "grid");
+            if ui
+                .checkbox(&mut self.antialiasing, "antialiasing")
+                .changed()
+            {
+                // a new renderer with the other sample count, and its texture registered anew
+                self.renderer = None;
+                self.texture = None;
+            }
         });
         ui.add(egui::Slider::new(&mut self.tangents, 0..=16).text("tangents a segment"));
         ui.separator();
@@ -409,12 +422,14 @@ impl Viewer {
             ui.label("this viewer needs the wgpu renderer");
             return;
         };
+        let samples = if self.antialiasing { 4 } else { 1 };
         let renderer = self.renderer.get_or_insert_with(|| {
             let info = render_state.adapter.get_info();
-            Renderer::with_device(
+            Renderer::with_device_and_samples(
                 render_state.device.clone(),
                 render_state.queue.clone(),
                 format!("{} ({:?})", info.name, info.backend),
+                samples,
             )
         });
         let Some(l) = &self.loaded else {
