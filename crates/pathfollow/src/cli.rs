@@ -327,6 +327,15 @@ pub struct ViewArgs {
     /// Start with antialiasing off (faster on software rasterizers such as llvmpipe).
     #[arg(long)]
     pub no_antialiasing: bool,
+    /// The orientation method to start with.
+    #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method)]
+    pub method: Method,
+    /// Start in compare mode (every method at once).
+    #[arg(long)]
+    pub compare: bool,
+    /// Start with the chase camera.
+    #[arg(long)]
+    pub chase: bool,
 }
 
 /// Arguments of `render`.

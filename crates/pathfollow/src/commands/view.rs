@@ -25,6 +25,9 @@ pub fn run(args: &ViewArgs) -> Result<()> {
         model: args.model.clone(),
         quit_after: args.quit_after,
         no_antialiasing: args.no_antialiasing,
+        method: args.method,
+        compare: args.compare,
+        chase: args.chase,
     })
 }
 

@@ -28,7 +28,7 @@ use camera::OrbitCamera;
 const MODEL_SIZE: f64 = 0.14;
 
 /// What to open and how long to stay.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct ViewerOptions {
     /// Control-point file; the built-in spiral without one.
     pub path: Option<PathBuf>,
@@ -40,6 +40,27 @@ pub struct ViewerOptions {
     pub quit_after: Option<f64>,
     /// Start without antialiasing (faster on software rasterizers).
     pub no_antialiasing: bool,
+    /// The method to start with.
+    pub method: Method,
+    /// Start in compare mode.
+    pub compare: bool,
+    /// Start with the chase camera.
+    pub chase: bool,
+}
+
+impl Default for ViewerOptions {
+    fn default() -> Self {
+        Self {
+            path: None,
+            closed: false,
+            model: None,
+            quit_after: None,
+            no_antialiasing: false,
+            method: Method::Rmf,
+            compare: false,
+            chase: false,
+        }
+    }
 }
 
 /// Whether a window can open here (Linux needs an X11 or Wayland display).
@@ -182,6 +203,7 @@ impl Viewer {
             Err(e) => (None, Some(format!("{e:#}"))),
         };
         let antialiasing = !options.no_antialiasing;
+        let (method, compare, chase) = (options.method, options.compare, options.chase);
         Viewer {
             path_text: options
                 .path
@@ -198,8 +220,8 @@ impl Viewer {
             loaded,
             error,
             last_check: Instant::now(),
-            method: Method::Rmf,
-            compare: false,
+            method,
+            compare,
             timing: Timing::Speed,
             mode: PlayMode::Loop,
             playing: true,
@@ -207,7 +229,7 @@ impl Viewer {
             progress: 0.0,
             direction: 1.0,
             orbit: None,
-            chase: false,
+            chase,
             control_polygon: true,
             tangents: 4,
             grid: true,
@@ -303,7 +325,7 @@ impl Viewer {
         if self.compare {
             ui.horizontal_wrapped(|ui| {
                 for (m, c) in Method::ALL.iter().zip(colors::METHODS) {
-                    ui.colored_label(color32(c), format!("■ {}", m.name()));
+                    ui.colored_label(color32(c), m.name());
                 }
             });
         }
