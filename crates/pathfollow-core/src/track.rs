@@ -82,10 +82,10 @@ pub fn params_at_times(path: &Path, timing: Timing, times: &[f64], duration: f64
             }
             let mut us =
                 path.params_at_sorted_lengths(times.iter().map(|&t| path.length() * fraction(t)));
-            if let (Some(last), Some(&t)) = (us.last_mut(), times.last()) {
-                if fraction(t) >= 1.0 {
-                    *last = path.u_max();
-                }
+            if let (Some(last), Some(&t)) = (us.last_mut(), times.last())
+                && fraction(t) >= 1.0
+            {
+                *last = path.u_max();
             }
             us
         }
