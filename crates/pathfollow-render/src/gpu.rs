@@ -9,7 +9,9 @@ use glam::{DMat4, Mat4};
 use thiserror::Error;
 use wgpu::util::DeviceExt;
 
-use crate::scene::{Color, Scene};
+use std::sync::{Arc, Weak};
+
+use crate::scene::{Color, MeshData, Scene};
 
 /// Multisample count of the colour and depth targets, unless chosen otherwise.
 pub const DEFAULT_SAMPLES: u32 = 4;
@@ -66,6 +68,47 @@ struct LineRaw {
     width: f32,
 }
 
+/// The GPU buffers of one shared mesh, kept while the mesh lives.
+struct CachedMesh {
+    mesh: Weak<MeshData>,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    count: u32,
+}
+
+fn upload_mesh(device: &wgpu::Device, mesh: &Arc<MeshData>) -> CachedMesh {
+    let vertices: Vec<MeshVertex> = mesh
+        .positions
+        .iter()
+        .zip(&mesh.normals)
+        .map(|(p, n)| MeshVertex {
+            position: p.to_array(),
+            normal: n.to_array(),
+        })
+        .collect();
+    let init = |label, contents: &[u8], usage| {
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents,
+            usage,
+        })
+    };
+    CachedMesh {
+        mesh: Arc::downgrade(mesh),
+        vertices: init(
+            "vertices",
+            bytemuck::cast_slice(&vertices),
+            wgpu::BufferUsages::VERTEX,
+        ),
+        indices: init(
+            "indices",
+            bytemuck::cast_slice(&mesh.indices),
+            wgpu::BufferUsages::INDEX,
+        ),
+        count: mesh.indices.len() as u32,
+    }
+}
+
 /// An RGBA8 picture, rows top to bottom.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Picture {
@@ -101,6 +144,7 @@ pub struct Renderer {
     mesh_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
     targets: Option<Targets>,
+    mesh_cache: Vec<CachedMesh>,
 }
 
 struct Targets {
@@ -253,6 +297,7 @@ impl Renderer {
             mesh_pipeline,
             line_pipeline,
             targets: None,
+            mesh_cache: Vec::new(),
         }
     }
 
@@ -378,50 +423,38 @@ impl Renderer {
         };
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        // the meshes' vertex and index buffers, made once per shared mesh
+        self.mesh_cache.retain(|c| c.mesh.strong_count() > 0);
+        for m in &scene.meshes {
+            if !self
+                .mesh_cache
+                .iter()
+                .any(|c| std::ptr::eq(c.mesh.as_ptr(), Arc::as_ptr(&m.mesh)))
+            {
+                self.mesh_cache.push(upload_mesh(&self.device, &m.mesh));
+            }
+        }
         let device = &self.device;
-        let meshes: Vec<(wgpu::Buffer, wgpu::Buffer, wgpu::Buffer, u32)> = scene
+        let meshes: Vec<(usize, wgpu::Buffer)> = scene
             .meshes
             .iter()
-            .filter(|m| !m.indices.is_empty())
+            .filter(|m| !m.mesh.indices.is_empty())
             .map(|m| {
-                let vertices: Vec<MeshVertex> = m
-                    .positions
+                let cached = self
+                    .mesh_cache
                     .iter()
-                    .zip(&m.normals)
-                    .map(|(p, n)| MeshVertex {
-                        position: p.to_array(),
-                        normal: n.to_array(),
-                    })
-                    .collect();
+                    .position(|c| std::ptr::eq(c.mesh.as_ptr(), Arc::as_ptr(&m.mesh)))
+                    .expect("uploaded above");
                 let instance = MeshInstanceRaw {
                     model: to_f32(m.transform).to_cols_array_2d(),
                     color: m.color,
                 };
-                let init = |label, contents: &[u8], usage| {
-                    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some(label),
-                        contents,
-                        usage,
-                    })
-                };
-                (
-                    init(
-                        "vertices",
-                        bytemuck::cast_slice(&vertices),
-                        wgpu::BufferUsages::VERTEX,
-                    ),
-                    init(
-                        "instance",
-                        bytemuck::bytes_of(&instance),
-                        wgpu::BufferUsages::VERTEX,
-                    ),
-                    init(
-                        "indices",
-                        bytemuck::cast_slice(&m.indices),
-                        wgpu::BufferUsages::INDEX,
-                    ),
-                    m.indices.len() as u32,
-                )
+                let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("instance"),
+                    contents: bytemuck::bytes_of(&instance),
+                    usage: wgpu::BufferUsages::VERTEX,
+                });
+                (cached, buffer)
             })
             .collect();
         let lines: Vec<LineRaw> = scene
@@ -472,11 +505,12 @@ impl Renderer {
             });
             pass.set_bind_group(0, &self.bind_group, &[]);
             pass.set_pipeline(&self.mesh_pipeline);
-            for (vertices, instance, indices, count) in &meshes {
-                pass.set_vertex_buffer(0, vertices.slice(..));
+            for (cached, instance) in &meshes {
+                let c = &self.mesh_cache[*cached];
+                pass.set_vertex_buffer(0, c.vertices.slice(..));
                 pass.set_vertex_buffer(1, instance.slice(..));
-                pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..*count, 0, 0..1);
+                pass.set_index_buffer(c.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..c.count, 0, 0..1);
             }
             if let Some(buffer) = &line_buffer {
                 pass.set_pipeline(&self.line_pipeline);

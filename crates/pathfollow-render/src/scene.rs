@@ -3,6 +3,8 @@
 //! polygon, tangent segments (assignment 3.3), the model at `u` with its frame axes, a ground
 //! grid and the world axes.
 
+use std::sync::Arc;
+
 use glam::{DMat4, DQuat, DVec3, Vec3};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
@@ -45,15 +47,34 @@ pub mod colors {
     ];
 }
 
-/// A triangle mesh placed in the world.
-#[derive(Debug, Clone)]
-pub struct MeshInstance {
+/// A triangle mesh in model space, shared between the instances that show it (and the
+/// frames of an animation: the renderer keeps its GPU buffers while the `Arc` lives).
+#[derive(Debug, Clone, Default)]
+pub struct MeshData {
     /// Model-space positions.
     pub positions: Vec<Vec3>,
     /// Model-space unit normals.
     pub normals: Vec<Vec3>,
     /// Triangles.
     pub indices: Vec<u32>,
+}
+
+impl MeshData {
+    /// The mesh of a model.
+    pub fn of(model: &Model) -> Arc<MeshData> {
+        Arc::new(MeshData {
+            positions: model.positions.clone(),
+            normals: model.normals.clone(),
+            indices: model.indices.clone(),
+        })
+    }
+}
+
+/// A triangle mesh placed in the world.
+#[derive(Debug, Clone)]
+pub struct MeshInstance {
+    /// The mesh.
+    pub mesh: Arc<MeshData>,
     /// Model to world.
     pub transform: DMat4,
     /// Colour.
@@ -132,6 +153,7 @@ impl Default for SceneOptions {
 pub struct SceneBuilder<'p> {
     path: &'p Path,
     model: &'p Model,
+    mesh: Arc<MeshData>,
     options: SceneOptions,
     orienters: Vec<Orienter<'p>>,
     static_lines: Vec<Line>,
@@ -142,6 +164,17 @@ impl<'p> SceneBuilder<'p> {
     /// Prepares the static parts (curve, polygon, tangents, grid) once. `model` is already
     /// centred and scaled.
     pub fn new(path: &'p Path, model: &'p Model, options: SceneOptions) -> Self {
+        Self::with_mesh(path, model, MeshData::of(model), options)
+    }
+
+    /// Like [`SceneBuilder::new`] with the model's mesh already shared (`mesh` must be
+    /// `model`'s), so that a renderer drawing many builders' scenes reuses its buffers.
+    pub fn with_mesh(
+        path: &'p Path,
+        model: &'p Model,
+        mesh: Arc<MeshData>,
+        options: SceneOptions,
+    ) -> Self {
         let curve = path.curve();
         let (mut lo, mut hi) = curve.bounding_box();
         if options.control_polygon {
@@ -211,6 +244,7 @@ impl<'p> SceneBuilder<'p> {
         Self {
             path,
             model,
+            mesh,
             options,
             orienters,
             static_lines: lines,
@@ -252,9 +286,7 @@ impl<'p> SceneBuilder<'p> {
                 colors::MODEL
             };
             meshes.push(MeshInstance {
-                positions: self.model.positions.clone(),
-                normals: self.model.normals.clone(),
-                indices: self.model.indices.clone(),
+                mesh: self.mesh.clone(),
                 transform: DMat4::from_rotation_translation(q, position),
                 color,
             });

@@ -19,7 +19,7 @@ use pathfollow_core::frames::{FrameOptions, Method, Orienter};
 use pathfollow_core::track::Timing;
 use pathfollow_core::{Path, UniformCubicBSpline, builtin};
 use pathfollow_io::{ControlPoints, Model};
-use pathfollow_render::scene::colors;
+use pathfollow_render::scene::{MeshData, colors};
 use pathfollow_render::{Renderer, SceneBuilder, SceneOptions};
 
 use camera::OrbitCamera;
@@ -122,6 +122,8 @@ enum PlayMode {
 struct Loaded {
     path: Path,
     model: Model,
+    /// The model's mesh, shared with the renderer's buffer cache from frame to frame.
+    mesh: std::sync::Arc<MeshData>,
     plots: Vec<Series>,
     plot_u: Vec<f64>,
     fallbacks: Vec<(Method, usize)>,
@@ -156,6 +158,7 @@ fn load(options: &ViewerOptions) -> Result<Loaded> {
         })
         .collect();
     Ok(Loaded {
+        mesh: MeshData::of(&model),
         path,
         model,
         plots,
@@ -469,7 +472,7 @@ impl Viewer {
             grid: self.grid,
             ..SceneOptions::default()
         };
-        let mut builder = SceneBuilder::new(&l.path, &l.model, options);
+        let mut builder = SceneBuilder::with_mesh(&l.path, &l.model, l.mesh.clone(), options);
         let aspect = f64::from(w) / f64::from(h);
         let orbit = *self
             .orbit
