@@ -47,7 +47,7 @@ pub enum Command {
     /// Export the animation as glTF 2.0 (.glb or .gltf) for Blender, three.js, game engines.
     #[command(after_help = EXPORT_HELP)]
     Export(ExportArgs),
-    /// Render pictures headless: one PNG, a numbered PNG sequence, or an animated GIF.
+    /// Render pictures headless: one PNG, a numbered PNG sequence, an animated GIF or an MP4.
     #[command(after_help = RENDER_HELP)]
     Render(RenderArgs),
     /// Open the interactive viewer (what the bare `pathfollow` does where there is a display).
@@ -107,15 +107,16 @@ Examples:
 const RENDER_HELP: &str = "\
 What --out ends in chooses the output: NAME.png is one picture of the object at --at U (the
 global parameter; default the middle of the path); a name with %04d (NAME%04d.png) is a
-numbered sequence and NAME.gif an animated GIF, both of --frames N pictures or --duration
-times --fps. The default camera frames the whole path and the object; --view X,Y,Z sets the
+numbered sequence, NAME.gif an animated GIF and NAME.mp4 an H.264 video (even width and
+height), all of --frames N pictures or --duration times --fps. The default camera frames the whole path and the object; --view X,Y,Z sets the
 direction it looks from. The same inputs give the same pixels.
 
 Examples:
   pathfollow render --out spiral.png
   pathfollow render --model f16.obj --method frenet --at 4.5 --size 1280x720 --out frenet.png
   pathfollow render --compare --duration 6 --fps 15 --out compare.gif
-  pathfollow render --frames 120 --out frames/f%04d.png";
+  pathfollow render --frames 120 --out frames/f%04d.png
+  pathfollow render --model f16.obj --duration 10 --fps 30 --size 1280x720 --out flight.mp4";
 
 const INFO_HELP: &str = "\
 Examples:
@@ -390,7 +391,7 @@ pub struct RenderArgs {
     pub model_size: f64,
     #[command(flatten)]
     pub frames_options: FrameArgs,
-    /// The file to write: .png, NAME%04d.png or .gif.
+    /// The file to write: .png, NAME%04d.png, .gif or .mp4.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
 }

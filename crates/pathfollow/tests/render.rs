@@ -102,14 +102,51 @@ fn gif_and_sequence() {
 }
 
 #[test]
+fn mp4_of_the_asked_frames() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("a.mp4");
+    let Some(o) = render(&[
+        "render",
+        "--size",
+        "160x120",
+        "--frames",
+        "6",
+        "--fps",
+        "12",
+        "--out",
+        out.to_str().unwrap(),
+    ]) else {
+        return;
+    };
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&out).unwrap();
+    assert_eq!(&bytes[4..8], b"ftyp");
+    let size = bytes.len() as u64;
+    let reader = mp4::Mp4Reader::read_header(std::io::Cursor::new(bytes), size).unwrap();
+    let track = reader.tracks().get(&1).unwrap();
+    assert_eq!(
+        (track.width(), track.height(), track.sample_count()),
+        (160, 120, 6)
+    );
+    assert!(
+        (track.frame_rate() - 12.0).abs() < 0.01,
+        "{}",
+        track.frame_rate()
+    );
+}
+
+#[test]
 fn render_errors_are_clear() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     for (args, message) in [
-        (vec!["--out", "a.mp4"], "MP4 output is not available yet"),
+        (
+            vec!["--size", "321x240", "--frames", "2", "--out", "a.mp4"],
+            "an MP4 needs an even width and height",
+        ),
         (
             vec!["--out", "a.bmp"],
-            "the output must end in .png, %04d.png or .gif",
+            "the output must end in .png, %04d.png, .gif or .mp4",
         ),
         (
             vec!["--at", "12", "--out", "a.png"],

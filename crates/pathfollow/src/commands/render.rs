@@ -4,7 +4,7 @@ use anyhow::{Context, Result};
 use glam::DVec3;
 use pathfollow_core::frames::Method;
 use pathfollow_core::track::{key_times, params_at_times};
-use pathfollow_render::encode::{GifWriter, png};
+use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
 use pathfollow_render::{Renderer, SceneBuilder, SceneOptions};
 
 use crate::UsageError;
@@ -17,6 +17,7 @@ enum Output {
     Png,
     Sequence,
     Gif,
+    Mp4,
 }
 
 fn output_kind(out: &std::path::Path) -> Result<Output> {
@@ -28,17 +29,20 @@ fn output_kind(out: &std::path::Path) -> Result<Output> {
     match ext.as_deref() {
         Some("png") if name.contains('%') => {
             if sequence_name(&name, 0).is_none() {
-                return Err(UsageError(format!("{name}: a sequence name holds one %d or %0Nd, e.g. frame%04d.png")).into());
+                return Err(UsageError(format!(
+                    "{name}: a sequence name holds one %d or %0Nd, e.g. frame%04d.png"
+                ))
+                .into());
             }
             Ok(Output::Sequence)
         }
         Some("png") => Ok(Output::Png),
         Some("gif") => Ok(Output::Gif),
-        Some("mp4") => Err(UsageError(format!(
-            "{name}: MP4 output is not available yet; write a GIF (.gif) or a PNG sequence (frame%04d.png) and encode it with ffmpeg"
+        Some("mp4") => Ok(Output::Mp4),
+        _ => Err(UsageError(format!(
+            "{name}: the output must end in .png, %04d.png, .gif or .mp4"
         ))
         .into()),
-        _ => Err(UsageError(format!("{name}: the output must end in .png, %04d.png or .gif")).into()),
     }
 }
 
@@ -137,14 +141,19 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         ),
         _ => None,
     };
-    if gif.is_some() && (width > 65535 || height > 65535) {
-        return Err(UsageError("a GIF is at most 65535 pixels a side".into()).into());
-    }
+    let mut mp4 = match kind {
+        Output::Mp4 => Some(
+            Mp4Writer::new(width, height, args.fps)
+                .map_err(|e| UsageError(format!("{name}: {e}")))?,
+        ),
+        _ => None,
+    };
     for (k, &u) in us.iter().enumerate() {
         let picture = renderer.render(&builder.scene_at(u, camera), width, height)?;
-        match &mut gif {
-            Some(g) => g.add(&picture).map_err(anyhow::Error::msg)?,
-            None => {
+        match (&mut gif, &mut mp4) {
+            (Some(g), _) => g.add(&picture).map_err(anyhow::Error::msg)?,
+            (_, Some(m)) => m.add(&picture).map_err(anyhow::Error::msg)?,
+            _ => {
                 let file = sequence_name(&name, k).expect("checked above");
                 let bytes = png(&picture).map_err(anyhow::Error::msg)?;
                 write_output(Some(std::path::Path::new(&file)), &inputs, &bytes)?;
@@ -158,6 +167,13 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             .finish()
             .map_err(anyhow::Error::msg)
             .context("cannot encode the GIF")?;
+        write_output(Some(&args.out), &inputs, &bytes)?;
+    }
+    if let Some(m) = mp4 {
+        let bytes = m
+            .finish()
+            .map_err(anyhow::Error::msg)
+            .context("cannot encode the MP4")?;
         write_output(Some(&args.out), &inputs, &bytes)?;
     }
     Ok(())
