@@ -374,12 +374,16 @@ pub struct RenderArgs {
     /// Picture size, WIDTHxHEIGHT pixels.
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
     pub size: (u32, u32),
-    /// Direction from the scene's centre to the camera, X,Y,Z.
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vector, allow_hyphen_values = true)]
+    /// Direction from the scene's centre to the camera, X,Y,Z; the camera frames the whole
+    /// path and the object from there.
+    #[arg(long, visible_alias = "camera", value_name = "X,Y,Z", value_parser = parse_vector, allow_hyphen_values = true)]
     pub view: Option<[f64; 3]>,
     /// Tangent segments per curve segment (0: none).
     #[arg(long, value_name = "N", default_value_t = 4)]
     pub tangents: usize,
+    /// Length of the tangent segments as a multiple of p' (the assignment's factor).
+    #[arg(long, value_name = "K", default_value_t = 0.4, value_parser = positive_number)]
+    pub tangent_scale: f64,
     /// Leave out the control polygon.
     #[arg(long)]
     pub no_control_polygon: bool,

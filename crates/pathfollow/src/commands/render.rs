@@ -83,6 +83,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         axes: args.axes.model_axes()?,
         control_polygon: !args.no_control_polygon,
         tangents_per_segment: args.tangents,
+        tangent_scale: args.tangent_scale,
         grid: !args.no_grid,
         view_from: args.view.map(DVec3::from_array),
         ..SceneOptions::default()

@@ -4,7 +4,8 @@
 //! twist against the RMF and the rotation step along the path.
 //!
 //! Controls: left drag orbits, right or middle drag pans, the wheel zooms, a double click
-//! focuses on the object, F frames everything, space plays and pauses.
+//! focuses on the object, F frames everything, space plays and pauses. Files open from
+//! the panel (typed, or through the system's file dialog) or by dropping them on the window.
 
 mod camera;
 
@@ -189,6 +190,7 @@ struct Viewer {
     chase: bool,
     control_polygon: bool,
     tangents: usize,
+    tangent_scale: f64,
     grid: bool,
     antialiasing: bool,
     // drawing
@@ -235,6 +237,7 @@ impl Viewer {
             chase,
             control_polygon: true,
             tangents: 4,
+            tangent_scale: SceneOptions::default().tangent_scale,
             grid: true,
             antialiasing,
             renderer: None,
@@ -346,11 +349,39 @@ impl Viewer {
             }
         });
         ui.add(egui::Slider::new(&mut self.tangents, 0..=16).text("tangents a segment"));
+        ui.add(
+            egui::Slider::new(&mut self.tangent_scale, 0.02..=2.0)
+                .logarithmic(true)
+                .text("tangent length (x p')"),
+        );
         ui.separator();
         ui.label("path file (empty: the built-in spiral)");
-        ui.text_edit_singleline(&mut self.path_text);
+        ui.horizontal(|ui| {
+            ui.text_edit_singleline(&mut self.path_text);
+            if ui.button("browse").clicked()
+                && let Some(f) = rfd::FileDialog::new()
+                    .set_title("control points")
+                    .pick_file()
+            {
+                self.path_text = f.display().to_string();
+                self.options.path = Some(f);
+                self.reload();
+            }
+        });
         ui.label("model file (empty: the built-in plane)");
-        ui.text_edit_singleline(&mut self.model_text);
+        ui.horizontal(|ui| {
+            ui.text_edit_singleline(&mut self.model_text);
+            if ui.button("browse").clicked()
+                && let Some(f) = rfd::FileDialog::new()
+                    .set_title("OBJ model")
+                    .add_filter("Wavefront OBJ", &["obj", "OBJ"])
+                    .pick_file()
+            {
+                self.model_text = f.display().to_string();
+                self.options.model = Some(f);
+                self.reload();
+            }
+        });
         ui.horizontal(|ui| {
             ui.checkbox(&mut self.options.closed, "closed");
             if ui.button("open").clicked() {
@@ -469,6 +500,7 @@ impl Viewer {
             },
             control_polygon: self.control_polygon,
             tangents_per_segment: self.tangents,
+            tangent_scale: self.tangent_scale,
             grid: self.grid,
             ..SceneOptions::default()
         };
