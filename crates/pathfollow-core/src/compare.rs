@@ -212,24 +212,31 @@ pub fn series(path: &Path, us: &[f64], options: &FrameOptions) -> Vec<Series> {
         .iter()
         .map(|&method| {
             let o = Orienter::new(path, method, options).orient_all(us);
-            let twist_deg = o
-                .iter()
-                .zip(&rmf)
-                .map(|(a, r)| signed_angle(r.frame.up, a.frame.up, a.frame.forward).to_degrees())
-                .collect();
-            let step_deg = std::iter::once(0.0)
-                .chain(
-                    o.windows(2)
-                        .map(|w| angle_between(w[0].rotation, w[1].rotation).to_degrees()),
-                )
-                .collect();
+            let (twist, steps) = twist_and_steps(&o, &rmf);
             Series {
                 method,
-                twist_deg,
-                step_deg,
+                twist_deg: twist.into_iter().map(f64::to_degrees).collect(),
+                step_deg: steps.into_iter().map(f64::to_degrees).collect(),
             }
         })
         .collect()
+}
+
+/// The twist against the RMF at each sample and the rotation since the previous sample (0
+/// at the first), both in radians: what [`Series`] and [`MethodReport`] are made of.
+fn twist_and_steps(o: &[Orientation], rmf: &[Orientation]) -> (Vec<f64>, Vec<f64>) {
+    let twist = o
+        .iter()
+        .zip(rmf)
+        .map(|(a, r)| signed_angle(r.frame.up, a.frame.up, a.frame.forward))
+        .collect();
+    let steps = std::iter::once(0.0)
+        .chain(
+            o.windows(2)
+                .map(|w| angle_between(w[0].rotation, w[1].rotation)),
+        )
+        .collect();
+    (twist, steps)
 }
 
 fn report(
@@ -244,13 +251,9 @@ fn report(
     let mut max_step: Option<Jump> = None;
     let mut total = 0.0;
     let mut flips = Vec::new();
-    let twist: Vec<f64> = o
-        .iter()
-        .zip(rmf)
-        .map(|(a, r)| signed_angle(r.frame.up, a.frame.up, a.frame.forward))
-        .collect();
+    let (twist, steps) = twist_and_steps(o, rmf);
     for k in 1..o.len() {
-        let step = angle_between(o[k - 1].rotation, o[k].rotation).to_degrees();
+        let step = steps[k].to_degrees();
         total += step;
         let jump = Jump {
             degrees: step,
