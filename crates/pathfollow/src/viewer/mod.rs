@@ -193,6 +193,9 @@ struct Viewer {
     tangent_scale: f64,
     grid: bool,
     antialiasing: bool,
+    /// The 3D view's resolution as a fraction of the window's pixels; decided on the first
+    /// frame: 1 on a GPU, 1/2 on a software rasterizer (llvmpipe), where every pixel costs.
+    resolution: Option<f32>,
     // drawing
     renderer: Option<Renderer>,
     texture: Option<(egui::TextureId, [u32; 2])>,
@@ -240,6 +243,7 @@ impl Viewer {
             tangent_scale: SceneOptions::default().tangent_scale,
             grid: true,
             antialiasing,
+            resolution: None,
             renderer: None,
             texture: None,
             started: Instant::now(),
@@ -349,6 +353,9 @@ impl Viewer {
             }
         });
         ui.add(egui::Slider::new(&mut self.tangents, 0..=16).text("tangents a segment"));
+        if let Some(r) = &mut self.resolution {
+            ui.add(egui::Slider::new(r, 0.25..=1.0).text("3D resolution"));
+        }
         ui.add(
             egui::Slider::new(&mut self.tangent_scale, 0.02..=2.0)
                 .logarithmic(true)
@@ -469,15 +476,22 @@ impl Viewer {
 
     fn view(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let size = ui.available_size();
-        let ppp = ui.ctx().pixels_per_point();
-        let (w, h) = (
-            ((size.x * ppp) as u32).max(16),
-            ((size.y * ppp) as u32).max(16),
-        );
         let Some(render_state) = frame.wgpu_render_state() else {
             ui.label("this viewer needs the wgpu renderer");
             return;
         };
+        let resolution = *self.resolution.get_or_insert_with(|| {
+            if render_state.adapter.get_info().device_type == eframe::wgpu::DeviceType::Cpu {
+                0.5
+            } else {
+                1.0
+            }
+        });
+        let ppp = ui.ctx().pixels_per_point() * resolution;
+        let (w, h) = (
+            ((size.x * ppp) as u32).max(16),
+            ((size.y * ppp) as u32).max(16),
+        );
         let samples = if self.antialiasing { 4 } else { 1 };
         let renderer = self.renderer.get_or_insert_with(|| {
             let info = render_state.adapter.get_info();
@@ -523,7 +537,11 @@ impl Viewer {
         } else {
             orbit.camera()
         };
-        let scene = builder.scene_at(u, cam);
+        let mut scene = builder.scene_at(u, cam);
+        // widths are in the texture's pixels: keep them as wide on screen
+        for line in &mut scene.lines {
+            line.width = (line.width * resolution).max(1.0);
+        }
         if let Err(e) = renderer.draw_to_texture(&scene, w, h) {
             self.error = Some(e.to_string());
             return;
