@@ -63,6 +63,20 @@ impl Model {
         }
     }
 
+    /// The model centred and scaled so that its largest extent is `fraction` of the diagonal
+    /// of the curve's bounding box (`fraction` itself on a path of no extent): the size of
+    /// the object relative to the path it follows.
+    pub fn sized_for_path(&self, path: &pathfollow_core::Path, fraction: f64) -> Model {
+        let (lo, hi) = path.curve().bounding_box();
+        let diagonal = (hi - lo).length();
+        let size = if diagonal > 0.0 {
+            fraction * diagonal
+        } else {
+            fraction
+        };
+        self.centred_and_scaled(size as f32)
+    }
+
     /// The model rotated by `rotation` (normals too), e.g. onto the canonical pose with
     /// [`ModelAxes::to_canonical`](pathfollow_core::axes::ModelAxes::to_canonical). Always
     /// computed from these coordinates, never from an earlier frame's (assignment 1.5).
@@ -381,6 +395,19 @@ mod tests {
         let obj = "mtllib ../outside.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
         let m = Model::parse_obj(obj, "m.obj", Some(&inner)).unwrap();
         assert_eq!(m.triangle_count(), 1);
+    }
+
+    #[test]
+    fn sized_for_a_path() {
+        let m = parse("v 0 0 0\nv 4 0 0\nv 0 2 0\nf 1 2 3\n").unwrap();
+        let pts: Vec<glam::DVec3> = (0..5)
+            .map(|k| glam::DVec3::new(3.0 * k as f64, 4.0 * k as f64, 0.0))
+            .collect();
+        let path = pathfollow_core::Path::new(
+            pathfollow_core::UniformCubicBSpline::new(pts, false).unwrap(),
+        );
+        // the curve runs from (3, 4) to (9, 12): diagonal 10
+        assert!((m.sized_for_path(&path, 0.1).size() - 1.0).abs() < 1e-6);
     }
 
     #[test]

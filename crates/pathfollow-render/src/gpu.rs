@@ -225,8 +225,16 @@ impl Renderer {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let mesh_module = device.create_shader_module(wgpu::include_wgsl!("shaders/mesh.wgsl"));
-        let line_module = device.create_shader_module(wgpu::include_wgsl!("shaders/line.wgsl"));
+        let shader = |label, body: &str| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Wgsl(
+                    format!("{}\n{body}", include_str!("shaders/globals.wgsl")).into(),
+                ),
+            })
+        };
+        let mesh_module = shader("mesh.wgsl", include_str!("shaders/mesh.wgsl"));
+        let line_module = shader("line.wgsl", include_str!("shaders/line.wgsl"));
         let mesh_buffers = [
             Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<MeshVertex>() as u64,

@@ -391,7 +391,7 @@ pub struct RenderArgs {
     #[arg(long)]
     pub no_grid: bool,
     /// Model size as a fraction of the diagonal of the path's bounding box.
-    #[arg(long, value_name = "F", default_value_t = 0.14, value_parser = positive_number)]
+    #[arg(long, value_name = "F", default_value_t = crate::viewer::MODEL_SIZE, value_parser = positive_number)]
     pub model_size: f64,
     #[command(flatten)]
     pub frames_options: FrameArgs,

@@ -58,15 +58,8 @@ pub fn load_model(
         Some(f) => Model::read_obj(f)?,
         None => Model::builtin_plane(),
     };
-    let Some(fraction) = relative_size else {
-        return Ok(model);
-    };
-    let (lo, hi) = path.curve().bounding_box();
-    let diagonal = (hi - lo).length();
-    let size = if diagonal > 0.0 {
-        fraction * diagonal
-    } else {
-        fraction
-    };
-    Ok(model.centred_and_scaled(size as f32))
+    Ok(match relative_size {
+        Some(fraction) => model.sized_for_path(path, fraction),
+        None => model,
+    })
 }

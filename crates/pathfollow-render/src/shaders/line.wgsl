@@ -1,13 +1,7 @@
 // Lines of a constant width in pixels: each segment is a screen-space quad, extended by half
 // its width at both ends so that the segments of a polyline overlap at the joins.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    eye: vec4<f32>,
-    viewport: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> g: Globals;
+// (`Globals` and `g` come from globals.wgsl.)
 
 struct LineIn {
     @location(0) a: vec3<f32>,

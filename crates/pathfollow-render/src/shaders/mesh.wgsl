@@ -1,13 +1,7 @@
 // Lit, shaded triangle meshes. Normals are turned towards the viewer per fragment, so that
 // models light correctly whichever way their faces wind.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    eye: vec4<f32>,
-    viewport: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> g: Globals;
+// (`Globals` and `g` come from globals.wgsl.)
 
 struct VertexIn {
     @location(0) position: vec3<f32>,

@@ -163,18 +163,20 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         bar.inc(1);
     }
     bar.finish_and_clear();
-    if let Some(g) = gif {
-        let bytes = g
-            .finish()
-            .map_err(anyhow::Error::msg)
-            .context("cannot encode the GIF")?;
-        write_output(Some(&args.out), &inputs, &bytes)?;
-    }
-    if let Some(m) = mp4 {
-        let bytes = m
-            .finish()
-            .map_err(anyhow::Error::msg)
-            .context("cannot encode the MP4")?;
+    let encoded = match (gif, mp4) {
+        (Some(g), _) => Some(
+            g.finish()
+                .map_err(anyhow::Error::msg)
+                .context("cannot encode the GIF")?,
+        ),
+        (_, Some(m)) => Some(
+            m.finish()
+                .map_err(anyhow::Error::msg)
+                .context("cannot encode the MP4")?,
+        ),
+        _ => None,
+    };
+    if let Some(bytes) = encoded {
         write_output(Some(&args.out), &inputs, &bytes)?;
     }
     Ok(())

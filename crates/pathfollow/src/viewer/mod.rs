@@ -25,8 +25,8 @@ use pathfollow_render::{Renderer, SceneBuilder, SceneOptions};
 
 use camera::OrbitCamera;
 
-/// Model size as a fraction of the diagonal of the path's bounding box.
-const MODEL_SIZE: f64 = 0.14;
+/// Model size as a fraction of the diagonal of the path's bounding box, as `render`'s.
+pub const MODEL_SIZE: f64 = 0.14;
 
 /// What to open and how long to stay.
 #[derive(Debug, Clone)]
@@ -146,8 +146,7 @@ fn load(options: &ViewerOptions) -> Result<Loaded> {
         Some(file) => Model::read_obj(file)?,
         None => Model::builtin_plane(),
     };
-    let (lo, hi) = path.curve().bounding_box();
-    let model = model.centred_and_scaled((MODEL_SIZE * (hi - lo).length().max(1e-9)) as f32);
+    let model = model.sized_for_path(&path, MODEL_SIZE);
     let plot_u = path.curve().uniform_params(24);
     let plots = series(&path, &plot_u, &FrameOptions::default());
     let fallbacks = Method::ALL
