@@ -105,6 +105,18 @@ impl Model {
         Self::parse_obj(&text, &file, Some(&folder))
     }
 
+    /// Parses the bytes of an OBJ file (UTF-8, optional byte-order mark), such as standard
+    /// input; `file` names it in errors; material libraries are looked up in `folder` only
+    /// (none when `None`).
+    pub fn parse_obj_bytes(
+        bytes: Vec<u8>,
+        file: &str,
+        folder: Option<&Path>,
+    ) -> Result<Model, InputError> {
+        let text = crate::error::text_from_bytes(bytes, file)?;
+        Self::parse_obj(&text, file, folder)
+    }
+
     /// Parses OBJ text; `file` names it in errors; material libraries are looked up in
     /// `folder` only (none when `None`).
     pub fn parse_obj(text: &str, file: &str, folder: Option<&Path>) -> Result<Model, InputError> {

@@ -127,7 +127,8 @@ Examples:
 /// Where the path comes from.
 #[derive(Debug, Args, Clone)]
 pub struct PathArgs {
-    /// Control-point file (one `x y z` a line); default: the assignment's spiral.
+    /// Control-point file (one `x y z` a line; `-`: standard input); default: the
+    /// assignment's spiral.
     #[arg(long, value_name = "FILE")]
     pub path: Option<PathBuf>,
     /// Wrap the control polygon into a closed C2 loop (n points, n segments).
@@ -227,7 +228,7 @@ pub struct SampleArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = SampleFormat::Csv)]
     pub format: SampleFormat,
-    /// Write to this file (atomically) instead of standard output.
+    /// Write to this file instead of standard output (`-`: standard output).
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
 }
@@ -257,7 +258,7 @@ pub struct CompareArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = CompareFormat::Table)]
     pub format: CompareFormat,
-    /// Write to this file (atomically) instead of standard output.
+    /// Write to this file instead of standard output (`-`: standard output).
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
 }
@@ -278,7 +279,7 @@ pub enum CompareFormat {
 pub struct ExportArgs {
     #[command(flatten)]
     pub path: PathArgs,
-    /// OBJ model; default: pathfollow's plane.
+    /// OBJ model (`-`: standard input); default: pathfollow's plane.
     #[arg(long, value_name = "OBJ")]
     pub model: Option<PathBuf>,
     /// Orientation method of the animation (with --all-methods: the one the model rests in).
@@ -319,7 +320,7 @@ pub struct ExportArgs {
 pub struct ViewArgs {
     #[command(flatten)]
     pub path: PathArgs,
-    /// OBJ model; default: pathfollow's plane.
+    /// OBJ model (`-`: standard input); default: pathfollow's plane.
     #[arg(long, value_name = "OBJ")]
     pub model: Option<PathBuf>,
     /// Close the window after this many seconds.
@@ -344,7 +345,7 @@ pub struct ViewArgs {
 pub struct RenderArgs {
     #[command(flatten)]
     pub path: PathArgs,
-    /// OBJ model; default: pathfollow's plane.
+    /// OBJ model (`-`: standard input); default: pathfollow's plane.
     #[arg(long, value_name = "OBJ")]
     pub model: Option<PathBuf>,
     /// Orientation method.
@@ -405,12 +406,15 @@ pub struct RenderArgs {
 pub struct InfoArgs {
     #[command(flatten)]
     pub path: PathArgs,
-    /// Describe this OBJ model instead of a path.
+    /// Describe this OBJ model (`-`: standard input) instead of a path.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["path", "closed"])]
     pub model: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = InfoFormat::Text)]
     pub format: InfoFormat,
+    /// Write to this file instead of standard output (`-`: standard output).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 /// Formats of `info`.

@@ -1,10 +1,47 @@
 //! Loading what a command works on, with the built-in defaults.
 
+use std::io::Read as _;
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use anyhow::Result;
 use pathfollow_core::{Path, builtin};
-use pathfollow_io::{ControlPoints, Model};
+use pathfollow_io::{ControlPoints, InputError, Model};
 
+use crate::UsageError;
 use crate::cli::PathArgs;
+use crate::output::is_standard_stream;
+
+/// How standard input is named in messages (`<stdin>:7: expected 3 numbers`).
+pub const STDIN_NAME: &str = "<stdin>";
+
+/// How to name an input file to the user: as given, or `<stdin>` for `-`.
+pub fn display_name(file: &std::path::Path) -> String {
+    if is_standard_stream(file) {
+        STDIN_NAME.to_owned()
+    } else {
+        file.display().to_string()
+    }
+}
+
+/// Reads all of standard input, once a run: `--path -` and `--model -` cannot both have it.
+fn read_stdin() -> Result<Vec<u8>> {
+    static TAKEN: AtomicBool = AtomicBool::new(false);
+    if TAKEN.swap(true, Ordering::SeqCst) {
+        return Err(UsageError(
+            "only one of --path and --model can read standard input (-)".to_owned(),
+        )
+        .into());
+    }
+    let mut bytes = Vec::new();
+    std::io::stdin()
+        .lock()
+        .read_to_end(&mut bytes)
+        .map_err(|cause| InputError::Read {
+            file: STDIN_NAME.to_owned(),
+            cause,
+        })?;
+    Ok(bytes)
+}
 
 /// A loaded path and where it came from.
 pub struct LoadedPath {
@@ -16,7 +53,7 @@ pub struct LoadedPath {
     pub name: String,
 }
 
-/// Reads `--path` (or takes the built-in spiral) and builds the curve. Repeated points are
+/// Reads `--path` (standard input for `-`, or takes the built-in spiral) and builds the curve. Repeated points are
 /// reported on standard error: they are allowed, but the tangent vanishes near them.
 pub fn load_path(args: &PathArgs) -> Result<LoadedPath> {
     let Some(file) = &args.path else {
@@ -31,7 +68,11 @@ pub fn load_path(args: &PathArgs) -> Result<LoadedPath> {
             name: "the built-in spiral".to_owned(),
         });
     };
-    let points = ControlPoints::read(file)?;
+    let points = if is_standard_stream(file) {
+        ControlPoints::parse_bytes(read_stdin()?, STDIN_NAME)?
+    } else {
+        ControlPoints::read(file)?
+    };
     let curve = points.to_curve(args.closed)?;
     for r in points.repeated(args.closed) {
         eprintln!(
@@ -46,20 +87,28 @@ pub fn load_path(args: &PathArgs) -> Result<LoadedPath> {
     })
 }
 
-/// Reads `--model` (or takes the built-in plane). With `relative_size`, the model is centred
-/// on its bounding box and scaled so that its largest extent is that fraction of the
-/// diagonal of the path's bounding box.
+/// Reads `--model` (standard input for `-`, or takes the built-in plane). With
+/// `relative_size`, the model is centred on its bounding box and scaled so that its largest
+/// extent is that fraction of the diagonal of the path's bounding box.
 pub fn load_model(
     file: Option<&std::path::Path>,
     path: &Path,
     relative_size: Option<f64>,
 ) -> Result<Model> {
-    let model = match file {
-        Some(f) => Model::read_obj(f)?,
-        None => Model::builtin_plane(),
-    };
+    let model = read_model(file)?;
     Ok(match relative_size {
         Some(fraction) => model.sized_for_path(path, fraction),
         None => model,
+    })
+}
+
+/// Reads `--model` as it is in its file (standard input for `-`), or the built-in plane.
+pub fn read_model(file: Option<&std::path::Path>) -> Result<Model> {
+    Ok(match file {
+        Some(f) if is_standard_stream(f) => {
+            Model::parse_obj_bytes(read_stdin()?, STDIN_NAME, None)?
+        }
+        Some(f) => Model::read_obj(f)?,
+        None => Model::builtin_plane(),
     })
 }

@@ -1,71 +1,293 @@
-//! Where results go: standard output, or a file written atomically (a temporary file in the
-//! same folder, renamed over the target only when complete), so a failed run leaves no
-//! half-written file.
+//! Where results go, the same way for every command that writes.
+//!
+//! `--out NAME` is resolved once, by [`OutputFile::create`]:
+//! - `-`, or no `--out` where a command allows it: standard output.
+//! - a regular file, or a name that does not exist yet: the result is written to a
+//!   temporary file in the same folder and renamed over the name only when it is complete,
+//!   so a failed or interrupted run leaves no half-written file. A file that is replaced
+//!   keeps its permissions; a new one gets `0666` less the umask, like any file a program
+//!   creates.
+//! - a symbolic link: the link is followed (through every link in a chain) and its target
+//!   is written as above; the link itself stays.
+//! - anything that is not a regular file (a FIFO, a character or block device, a socket, a
+//!   terminal): it is opened and written into directly; nothing is created, renamed or
+//!   removed beside it.
+//!
+//! Writing over one of the run's input files is refused (exit status 2). A write error
+//! names the file and the cause in one line (`out.csv: cannot write: No space left on
+//! device`). A reader that closes standard output early (`| head`) is not an error.
+//!
+//! Results stream: an [`OutputFile`] is a buffered [`Write`], so a command writes rows as it
+//! computes them and memory does not grow with the size of the output.
 
-use std::io::Write;
+use std::fs::{File, OpenOptions};
+use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 use crate::UsageError;
 
-/// Writes `contents` to `out`, or to standard output when `out` is `None`. `inputs` are the
-/// files this run reads: writing over one of them is refused.
-pub fn write_output(out: Option<&Path>, inputs: &[&Path], contents: &[u8]) -> Result<()> {
-    let Some(out) = out else {
-        let mut stdout = std::io::stdout().lock();
-        return match stdout.write_all(contents).and_then(|()| stdout.flush()) {
-            // a closed pipe (`| head`) is the reader's choice, not a failure
-            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-            other => other.context("cannot write to standard output"),
+/// The name that stands for standard input (`--path -`, `--model -`) or output (`--out -`).
+pub const STANDARD_STREAM: &str = "-";
+
+/// Whether `name` is `-`, standard input or output.
+pub fn is_standard_stream(name: &Path) -> bool {
+    name.as_os_str() == STANDARD_STREAM
+}
+
+/// Size of the write buffer.
+const BUFFER_BYTES: usize = 256 * 1024;
+
+/// Symbolic links followed at most before giving up (as the kernel's `ELOOP` limit).
+const MAX_LINKS: usize = 40;
+
+/// One output, open for writing. Write to it, then call [`OutputFile::finish`]; dropping it
+/// unfinished discards what a temporary file received.
+pub struct OutputFile {
+    /// How to name the output to the user.
+    name: String,
+    /// `None` only once `finish` took it.
+    sink: Option<Sink>,
+}
+
+enum Sink {
+    /// Standard output; `closed` once the reader went away.
+    Stdout { out: io::Stdout, closed: bool },
+    /// A temporary file renamed over `target` by `finish`.
+    Replace {
+        out: BufWriter<tempfile::NamedTempFile>,
+        target: PathBuf,
+        /// The permissions of the file being replaced, which the result keeps.
+        keep: Option<std::fs::Permissions>,
+    },
+    /// A FIFO, a device or anything else that is written into.
+    Direct(BufWriter<File>),
+}
+
+impl OutputFile {
+    /// Opens `out` (standard output for `None` or `-`) by the rules of this module. `inputs`
+    /// are the files this run reads: writing over one of them is refused.
+    pub fn create(out: Option<&Path>, inputs: &[&Path]) -> Result<OutputFile> {
+        let Some(out) = out.filter(|o| !is_standard_stream(o)) else {
+            return Ok(OutputFile {
+                name: "standard output".to_owned(),
+                sink: Some(Sink::Stdout {
+                    out: io::stdout(),
+                    closed: false,
+                }),
+            });
         };
-    };
-    refuse_overwriting_inputs(out, inputs)?;
-    let folder = match out.parent() {
+        let name = out.display().to_string();
+        refuse_overwriting_inputs(out, inputs)?;
+        // the kernel follows the links, /proc's magic ones (/dev/stdout) included
+        let sink = match std::fs::metadata(out) {
+            Ok(m) if m.is_dir() => {
+                return Err(UsageError(format!("{name}: is a folder, not a file")).into());
+            }
+            Ok(m) if !m.is_file() => {
+                let file = OpenOptions::new()
+                    .write(true)
+                    .open(out)
+                    .map_err(|e| cannot(&name, "open", &e))?;
+                Sink::Direct(BufWriter::with_capacity(BUFFER_BYTES, file))
+            }
+            Ok(m) => {
+                // replace the file the links end at, in its own folder
+                let target = out.canonicalize().map_err(|e| cannot(&name, "open", &e))?;
+                Sink::Replace {
+                    out: BufWriter::with_capacity(BUFFER_BYTES, temporary_beside(&target, &name)?),
+                    target,
+                    keep: Some(m.permissions()),
+                }
+            }
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {
+                // a new file, or the missing end of a chain of links, which is created
+                let target = follow_links(out).map_err(|e| cannot(&name, "follow the link", &e))?;
+                Sink::Replace {
+                    out: BufWriter::with_capacity(BUFFER_BYTES, temporary_beside(&target, &name)?),
+                    target,
+                    keep: None,
+                }
+            }
+            Err(e) => return Err(cannot(&name, "open", &e)),
+        };
+        Ok(OutputFile {
+            name,
+            sink: Some(sink),
+        })
+    }
+
+    /// How to name the output in messages: the name the user gave, or "standard output".
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Flushes everything and, for a regular file, renames the temporary file over the
+    /// name. Errors name the file and the cause.
+    pub fn finish(mut self) -> Result<()> {
+        let name = std::mem::take(&mut self.name);
+        let Some(sink) = self.sink.take() else {
+            return Ok(());
+        };
+        match sink {
+            Sink::Stdout { mut out, closed } => {
+                if closed {
+                    return Ok(());
+                }
+                match out.flush() {
+                    Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Ok(()),
+                    other => other.map_err(|e| cannot(&name, "write", &e)),
+                }
+            }
+            Sink::Direct(mut out) => out.flush().map_err(|e| cannot(&name, "write", &e)),
+            Sink::Replace { out, target, keep } => {
+                let tmp = out
+                    .into_inner()
+                    .map_err(|e| cannot(&name, "write", e.error()))?;
+                tmp.as_file()
+                    .sync_all()
+                    .map_err(|e| cannot(&name, "write", &e))?;
+                if let Some(permissions) = keep {
+                    tmp.as_file()
+                        .set_permissions(permissions)
+                        .map_err(|e| cannot(&name, "set the permissions of", &e))?;
+                }
+                // hold the registry while renaming, so that an interrupt either sees the
+                // temporary file (and removes it) or the finished output
+                let mut pending = lock_pending();
+                let tmp_path = tmp.path().to_path_buf();
+                let result = tmp
+                    .persist(&target)
+                    .map_err(|e| cannot(&name, "write", &e.error));
+                pending.retain(|p| p != &tmp_path);
+                result.map(|_| ())
+            }
+        }
+    }
+}
+
+impl Write for OutputFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let Some(sink) = &mut self.sink else {
+            return Err(io::Error::other("the output is finished"));
+        };
+        match sink {
+            Sink::Stdout { closed: true, .. } => Ok(buf.len()),
+            Sink::Stdout { out, closed } => match out.write(buf) {
+                // a closed pipe (`| head`) is the reader's choice: drop the rest quietly
+                Err(e) if e.kind() == io::ErrorKind::BrokenPipe => {
+                    *closed = true;
+                    Ok(buf.len())
+                }
+                other => other,
+            },
+            Sink::Replace { out, .. } => out.write(buf),
+            Sink::Direct(out) => out.write(buf),
+        }
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        let Some(sink) = &mut self.sink else {
+            return Ok(());
+        };
+        match sink {
+            Sink::Stdout { closed: true, .. } => Ok(()),
+            Sink::Stdout { out, closed } => match out.flush() {
+                Err(e) if e.kind() == io::ErrorKind::BrokenPipe => {
+                    *closed = true;
+                    Ok(())
+                }
+                other => other,
+            },
+            Sink::Replace { out, .. } => out.flush(),
+            Sink::Direct(out) => out.flush(),
+        }
+    }
+}
+
+impl Drop for OutputFile {
+    fn drop(&mut self) {
+        // an unfinished temporary file is removed by tempfile; forget it here
+        if let Some(Sink::Replace { out, .. }) = &self.sink {
+            let path = out.get_ref().path().to_path_buf();
+            lock_pending().retain(|p| p != &path);
+        }
+    }
+}
+
+/// Writes `contents` to `out` (standard output for `None` or `-`) by the rules of this
+/// module: the whole of a small result at once.
+pub fn write_output(out: Option<&Path>, inputs: &[&Path], contents: &[u8]) -> Result<()> {
+    let mut file = OutputFile::create(out, inputs)?;
+    file.write_all(contents)
+        .map_err(|e| cannot(file.name(), "write", &e))?;
+    file.finish()
+}
+
+/// The error of a failed write to `file`, in the module's one-line form.
+pub fn write_error(file: &OutputFile, e: &io::Error) -> anyhow::Error {
+    cannot(file.name(), "write", e)
+}
+
+/// `NAME: cannot VERB: CAUSE`, the cause without the "(os error N)" tail.
+fn cannot(name: &str, verb: &str, e: &io::Error) -> anyhow::Error {
+    anyhow::anyhow!("{name}: cannot {verb}: {}", strip_os_error(e))
+}
+
+/// Where a chain of symbolic links ends (the name itself when it is no link). The end may
+/// not exist yet: a dangling link creates its target.
+fn follow_links(name: &Path) -> io::Result<PathBuf> {
+    let mut at = name.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        match std::fs::symlink_metadata(&at) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let to = std::fs::read_link(&at)?;
+                at = match at.parent() {
+                    Some(folder) if to.is_relative() => folder.join(to),
+                    _ => to,
+                };
+            }
+            _ => return Ok(at),
+        }
+    }
+    Err(io::Error::other("too many levels of symbolic links"))
+}
+
+/// A temporary file in the folder of `target`, created `0666` less the umask and
+/// registered so that an interrupt removes it.
+fn temporary_beside(target: &Path, name: &str) -> Result<tempfile::NamedTempFile> {
+    let folder = match target.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".pathfollow-")
-        .suffix(".tmp")
-        .tempfile_in(&folder)
-        .with_context(|| {
-            format!(
-                "{}: cannot create a file in {}",
-                out.display(),
-                folder.display()
-            )
-        })?;
-    tmp.write_all(contents)
-        .and_then(|()| tmp.as_file().sync_all())
-        .with_context(|| format!("{}: cannot write", out.display()))?;
-    // a temporary file is private (0600): give the result the permissions of the file it
-    // replaces, or those of an ordinary new file
-    let permissions = match std::fs::metadata(out) {
-        Ok(m) => Some(m.permissions()),
-        Err(_) => new_file_permissions(),
-    };
-    if let Some(p) = permissions {
-        tmp.as_file()
-            .set_permissions(p)
-            .with_context(|| format!("{}: cannot set permissions", out.display()))?;
-    }
-    tmp.persist(out)
-        .map_err(|e| e.error)
-        .with_context(|| format!("{}: cannot write", out.display()))?;
-    Ok(())
-}
-
-/// The permissions of an ordinary new file: `rw-r--r--` on Unix; elsewhere nothing to fix.
-fn new_file_permissions() -> Option<std::fs::Permissions> {
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".pathfollow-").suffix(".tmp");
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
-        Some(std::fs::Permissions::from_mode(0o644))
+        // the kernel takes the umask off, as for any new file
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
     }
-    #[cfg(not(unix))]
-    {
-        None
+    install_interrupt_handler();
+    let mut pending = lock_pending();
+    let tmp = builder.tempfile_in(&folder).map_err(|e| {
+        anyhow::anyhow!(
+            "{name}: cannot create a file in {}: {}",
+            folder.display(),
+            strip_os_error(&e)
+        )
+    })?;
+    pending.push(tmp.path().to_path_buf());
+    Ok(tmp)
+}
+
+fn strip_os_error(e: &io::Error) -> String {
+    let cause = e.to_string();
+    match cause.rfind(" (os error ") {
+        Some(i) => cause[..i].to_owned(),
+        None => cause,
     }
 }
 
@@ -73,7 +295,7 @@ fn refuse_overwriting_inputs(out: &Path, inputs: &[&Path]) -> Result<()> {
     let Ok(target) = out.canonicalize() else {
         return Ok(()); // does not exist yet, so it is no input
     };
-    for input in inputs {
+    for input in inputs.iter().filter(|i| !is_standard_stream(i)) {
         if input.canonicalize().is_ok_and(|i| i == target) {
             return Err(UsageError(format!(
                 "{}: refusing to write the output over an input file",
@@ -83,6 +305,34 @@ fn refuse_overwriting_inputs(out: &Path, inputs: &[&Path]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Temporary files not yet renamed: an interrupt (Ctrl-C, SIGTERM) removes them before the
+/// process ends, so that it leaves nothing behind.
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn lock_pending() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    PENDING
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Exit status of a run ended by an interrupt (128 + SIGINT, as shells report it).
+const INTERRUPTED: i32 = 130;
+
+fn install_interrupt_handler() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // where a handler cannot be installed, an interrupt leaves the temporary file (but
+        // never a half-written output)
+        let _ = ctrlc::set_handler(|| {
+            for p in lock_pending().drain(..) {
+                let _ = std::fs::remove_file(p);
+            }
+            eprintln!("pathfollow: interrupted; no output was written");
+            std::process::exit(INTERRUPTED);
+        });
+    });
 }
 
 /// A number in its shortest round-trip form: plain for ordinary magnitudes, exponent form
@@ -119,5 +369,133 @@ mod tests {
         assert_eq!(number(-0.0), "0");
         assert_eq!(number(5.0), "5");
         assert_eq!(number(1e-300), "1e-300");
+    }
+
+    fn names_in(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn a_new_file_is_written_whole_and_nothing_else_stays() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("a.csv");
+        write_output(Some(&out), &[], b"hello\n").unwrap();
+        assert_eq!(std::fs::read(&out).unwrap(), b"hello\n");
+        assert_eq!(names_in(dir.path()), ["a.csv"]);
+    }
+
+    #[test]
+    fn an_unfinished_output_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("a.csv");
+        std::fs::write(&out, b"old").unwrap();
+        let mut f = OutputFile::create(Some(&out), &[]).unwrap();
+        f.write_all(b"half of it").unwrap();
+        let names = names_in(dir.path());
+        assert_eq!(names.len(), 2, "the temporary file beside it");
+        let tmp = dir
+            .path()
+            .join(names.iter().find(|n| *n != "a.csv").unwrap());
+        assert!(lock_pending().contains(&tmp), "registered for interrupts");
+        drop(f);
+        assert_eq!(names_in(dir.path()), ["a.csv"]);
+        assert_eq!(std::fs::read(&out).unwrap(), b"old");
+        assert!(!lock_pending().contains(&tmp));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symlink_is_written_through_and_stays_a_link() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("target.csv");
+        std::fs::write(&target, b"old").unwrap();
+        // a chain of two links, one of them relative
+        let link1 = dir.path().join("link1.csv");
+        std::os::unix::fs::symlink("target.csv", &link1).unwrap();
+        let link2 = dir.path().join("link2.csv");
+        std::os::unix::fs::symlink(&link1, &link2).unwrap();
+        write_output(Some(&link2), &[], b"new").unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+        for l in [&link1, &link2] {
+            assert!(
+                std::fs::symlink_metadata(l)
+                    .unwrap()
+                    .file_type()
+                    .is_symlink()
+            );
+        }
+        // a dangling link creates its target
+        let dangling = dir.path().join("dangling.csv");
+        std::os::unix::fs::symlink("made.csv", &dangling).unwrap();
+        write_output(Some(&dangling), &[], b"made").unwrap();
+        assert_eq!(std::fs::read(dir.path().join("made.csv")).unwrap(), b"made");
+        assert!(
+            std::fs::symlink_metadata(&dangling)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_replaced_file_keeps_its_mode() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("a.csv");
+        std::fs::write(&out, b"old").unwrap();
+        std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o640)).unwrap();
+        write_output(Some(&out), &[], b"new").unwrap();
+        let mode = std::fs::metadata(&out).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o640);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_fifo_is_written_into_and_stays_a_fifo() {
+        use std::io::Read;
+        use std::os::unix::fs::FileTypeExt;
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("pipe");
+        let status = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || {
+                let mut s = String::new();
+                File::open(&fifo).unwrap().read_to_string(&mut s).unwrap();
+                s
+            })
+        };
+        write_output(Some(&fifo), &[], b"through the pipe\n").unwrap();
+        assert_eq!(reader.join().unwrap(), "through the pipe\n");
+        let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+        assert!(kind.is_fifo());
+        assert_eq!(names_in(dir.path()), ["pipe"]);
+    }
+
+    #[test]
+    fn a_folder_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = write_output(Some(dir.path()), &[], b"x").unwrap_err();
+        assert!(e.is::<UsageError>(), "{e}");
+        assert!(e.to_string().ends_with(": is a folder, not a file"), "{e}");
+    }
+
+    #[test]
+    fn os_error_tails_are_left_out() {
+        let e = io::Error::from_raw_os_error(28);
+        assert_eq!(
+            cannot("x.csv", "write", &e).to_string(),
+            "x.csv: cannot write: No space left on device"
+        );
     }
 }

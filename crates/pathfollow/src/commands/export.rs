@@ -7,9 +7,15 @@ use pathfollow_export::{Container, ExportOptions, export};
 use crate::UsageError;
 use crate::cli::ExportArgs;
 use crate::input::{load_model, load_path};
-use crate::output::write_output;
+use crate::output::{is_standard_stream, write_output};
 
 pub fn run(args: &ExportArgs) -> Result<()> {
+    if is_standard_stream(&args.out) {
+        return Err(UsageError(
+            "--out -: export cannot write to standard output, its format comes from the name: give a NAME.glb or NAME.gltf".to_owned(),
+        )
+        .into());
+    }
     let container = Container::from_file_name(&args.out).ok_or_else(|| {
         UsageError(format!(
             "{}: the output must end in .glb (binary) or .gltf (JSON)",

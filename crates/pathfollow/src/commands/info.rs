@@ -11,19 +11,21 @@ use pathfollow_io::Model;
 use serde_json::json;
 
 use crate::cli::{InfoArgs, InfoFormat};
-use crate::input::load_path;
+use crate::input::{load_path, read_model};
+use crate::output::write_output;
 
 pub fn run(args: &InfoArgs) -> Result<()> {
     let text = match &args.model {
         Some(file) => model_info(
-            &Model::read_obj(file)?,
-            &file.display().to_string(),
+            &read_model(Some(file))?,
+            &crate::input::display_name(file),
             args.format,
         )?,
         None => path_info(args)?,
     };
-    print!("{text}");
-    Ok(())
+    let mut inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
+    inputs.extend(args.model.as_deref());
+    write_output(args.out.as_deref(), &inputs, text.as_bytes())
 }
 
 fn v3(v: DVec3) -> serde_json::Value {

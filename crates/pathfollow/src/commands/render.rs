@@ -10,7 +10,7 @@ use pathfollow_render::{Renderer, SceneBuilder, SceneOptions};
 use crate::UsageError;
 use crate::cli::RenderArgs;
 use crate::input::{load_model, load_path};
-use crate::output::write_output;
+use crate::output::{is_standard_stream, write_output};
 
 /// What `--out` asks for.
 enum Output {
@@ -21,6 +21,12 @@ enum Output {
 }
 
 fn output_kind(out: &std::path::Path) -> Result<Output> {
+    if is_standard_stream(out) {
+        return Err(UsageError(
+            "--out -: render cannot write to standard output, its format comes from the name: give a NAME.png, NAME%04d.png, NAME.gif or NAME.mp4".to_owned(),
+        )
+        .into());
+    }
     let name = out.to_string_lossy();
     let ext = out
         .extension()

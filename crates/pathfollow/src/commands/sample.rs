@@ -1,13 +1,13 @@
 //! `pathfollow sample`: the curve and the orientation at chosen parameters, as CSV or JSON.
 
-use std::fmt::Write as _;
+use std::io::Write as _;
 
 use anyhow::Result;
 use pathfollow_core::{Orienter, SegmentParam};
 
 use crate::cli::{SampleArgs, SampleFormat};
 use crate::input::load_path;
-use crate::output::{number, write_output};
+use crate::output::{OutputFile, number, write_error};
 
 /// The CSV header, also the JSON field names.
 pub const COLUMNS: [&str; 17] = [
@@ -59,61 +59,73 @@ pub fn run(args: &SampleArgs) -> Result<()> {
     };
     let to_canonical = axes.to_canonical();
     let mut orienter = Orienter::new(path, args.method, &args.frames.options());
-    let rows: Vec<Row> = params
-        .iter()
-        .map(|&(at, u)| {
-            let p = curve.eval_segment(at.segment, at.t);
-            let q = orienter.orient(u).rotation * to_canonical;
-            let s = path.length_at(u);
-            Row {
-                at,
-                u,
-                values: [
-                    s,
-                    p.position.x,
-                    p.position.y,
-                    p.position.z,
-                    p.d1.x,
-                    p.d1.y,
-                    p.d1.z,
-                    p.d2.x,
-                    p.d2.y,
-                    p.d2.z,
-                    q.x,
-                    q.y,
-                    q.z,
-                    q.w,
-                ],
-            }
-        })
-        .collect();
-    let text = match args.format {
-        SampleFormat::Csv => csv(&rows),
-        SampleFormat::Json => json(
-            &rows,
-            &loaded.name,
-            args,
-            path.length(),
-            orienter.fallbacks(),
-        )?,
+    let mut row_at = |at: SegmentParam, u: f64| {
+        let p = curve.eval_segment(at.segment, at.t);
+        let q = orienter.orient(u).rotation * to_canonical;
+        let s = path.length_at(u);
+        Row {
+            at,
+            u,
+            values: [
+                s,
+                p.position.x,
+                p.position.y,
+                p.position.z,
+                p.d1.x,
+                p.d1.y,
+                p.d1.z,
+                p.d2.x,
+                p.d2.y,
+                p.d2.z,
+                q.x,
+                q.y,
+                q.z,
+                q.w,
+            ],
+        }
     };
     let inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
-    write_output(args.out.as_deref(), &inputs, text.as_bytes())
+    let mut out = OutputFile::create(args.out.as_deref(), &inputs)?;
+    match args.format {
+        SampleFormat::Csv => {
+            // rows go out as they are computed: memory does not grow with their number
+            let mut write = || -> std::io::Result<()> {
+                writeln!(out, "{}", COLUMNS.join(","))?;
+                let mut line = String::with_capacity(400);
+                for &(at, u) in &params {
+                    line.clear();
+                    csv_row(&mut line, &row_at(at, u));
+                    out.write_all(line.as_bytes())?;
+                }
+                Ok(())
+            };
+            write().map_err(|e| write_error(&out, &e))?;
+        }
+        SampleFormat::Json => {
+            let rows: Vec<Row> = params.iter().map(|&(at, u)| row_at(at, u)).collect();
+            let text = json(
+                &rows,
+                &loaded.name,
+                args,
+                path.length(),
+                orienter.fallbacks(),
+            )?;
+            out.write_all(text.as_bytes())
+                .map_err(|e| write_error(&out, &e))?;
+        }
+    }
+    out.finish()
 }
 
-fn csv(rows: &[Row]) -> String {
-    let mut out = String::with_capacity(rows.len() * 200 + 100);
-    out.push_str(&COLUMNS.join(","));
-    out.push('\n');
-    for r in rows {
-        let _ = write!(out, "{},{},{}", r.at.segment, number(r.at.t), number(r.u));
-        for v in &r.values {
-            out.push(',');
-            out.push_str(&number(*v));
-        }
-        out.push('\n');
+/// One CSV row, with its line end, appended to `line`.
+fn csv_row(line: &mut String, r: &Row) {
+    use std::fmt::Write as _;
+    let _ = write!(line, "{},{},{}", r.at.segment, number(r.at.t), number(r.u));
+    for v in &r.values {
+        line.push(',');
+        line.push_str(&number(*v));
     }
-    out
+    line.push('\n');
 }
 
 fn json(
