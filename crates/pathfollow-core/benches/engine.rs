@@ -1,3 +1,5 @@
+//! Criterion benchmarks of the engine: curve evaluation, arc length, every orientation method.
+#![allow(missing_docs)] // criterion_group! makes an undocumented function
 //! Engine throughput on a random 10,000-segment curve: positions, derivatives, arc-length
 //! sampling and every frame method. `bench/run.sh` runs this together with the SciPy and
 //! tinyspline references and prints the ratios.

@@ -8,7 +8,7 @@ use crate::frames::frenet_binormal;
 use crate::path::Path;
 
 /// Samples a segment used to find where the Frenet frame is undefined.
-pub const FRENET_PROBES_PER_SEGMENT: usize = 64;
+pub const FRENET_PROBES_PER_SEGMENT: usize = crate::numerics::PROBES_PER_SEGMENT;
 
 /// Parameters where `p'(u) = 0`, found exactly: per segment, the roots in `[0, 1]` of each
 /// coordinate's quadratic `p'`, kept where the whole vector vanishes (to `1e-9` of the
@@ -45,7 +45,7 @@ pub fn zero_tangent_params(path: &Path) -> Vec<f64> {
 }
 
 fn quadratic_roots_unit(a: f64, b: f64, c: f64) -> Vec<f64> {
-    crate::curve::quadratic_roots(a, b, c)
+    crate::numerics::quadratic_roots(a, b, c)
         .into_iter()
         .filter(|t| (-1e-12..=1.0 + 1e-12).contains(t))
         .map(|t| t.clamp(0.0, 1.0))
@@ -54,6 +54,7 @@ fn quadratic_roots_unit(a: f64, b: f64, c: f64) -> Vec<f64> {
 
 /// Ranges `[from, to]` of `u` (sampled at [`FRENET_PROBES_PER_SEGMENT`] a segment) where the
 /// Frenet binormal is undefined; an isolated sample gives `from == to`.
+#[must_use]
 pub fn frenet_undefined_ranges(path: &Path) -> Vec<(f64, f64)> {
     let n = path.curve().segment_count() * FRENET_PROBES_PER_SEGMENT;
     let mut out: Vec<(f64, f64)> = Vec::new();
@@ -72,6 +73,7 @@ pub fn frenet_undefined_ranges(path: &Path) -> Vec<(f64, f64)> {
 
 /// The smallest `|p' × p''|` over the Frenet probes (in the path's units squared per unit
 /// parameter cubed) and where: how close the Frenet frame comes to being undefined.
+#[must_use]
 pub fn weakest_binormal(path: &Path) -> (f64, f64) {
     let curve = path.curve();
     let n = curve.segment_count() * FRENET_PROBES_PER_SEGMENT;
@@ -89,6 +91,7 @@ pub fn weakest_binormal(path: &Path) -> (f64, f64) {
 }
 
 /// The bounding box of the control points.
+#[must_use]
 pub fn control_bounding_box(points: &[DVec3]) -> (DVec3, DVec3) {
     points.iter().fold(
         (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),

@@ -36,6 +36,7 @@ impl SignedAxis {
     ];
 
     /// The unit vector.
+    #[must_use]
     pub fn vector(self) -> DVec3 {
         match self {
             SignedAxis::PosX => DVec3::X,
@@ -48,6 +49,7 @@ impl SignedAxis {
     }
 
     /// The name, as written on the command line.
+    #[must_use]
     pub fn name(self) -> &'static str {
         ["+X", "-X", "+Y", "-Y", "+Z", "-Z"][self as usize]
     }
@@ -108,11 +110,13 @@ impl ModelAxes {
     }
 
     /// The forward (nose) axis.
+    #[must_use]
     pub fn forward(&self) -> SignedAxis {
         self.forward
     }
 
     /// The up axis.
+    #[must_use]
     pub fn up(&self) -> SignedAxis {
         self.up
     }
@@ -120,6 +124,7 @@ impl ModelAxes {
     /// The rotation from the model's own coordinates to the canonical pose: it takes the
     /// model's forward axis to `+Z` and its up axis to `+Y` (identity for the defaults).
     /// Model-to-world is then `orientation * to_canonical()`.
+    #[must_use]
     pub fn to_canonical(&self) -> DQuat {
         let f = self.forward.vector();
         let u = self.up.vector();

@@ -21,6 +21,7 @@ pub const SPIRAL_POINTS: [[f64; 3]; 12] = [
 ];
 
 /// The spiral's control points as vectors.
+#[must_use]
 pub fn spiral_points() -> Vec<DVec3> {
     SPIRAL_POINTS
         .iter()
@@ -29,6 +30,13 @@ pub fn spiral_points() -> Vec<DVec3> {
 }
 
 /// The assignment's spiral as an open curve (9 segments).
+#[must_use]
 pub fn spiral() -> UniformCubicBSpline {
-    UniformCubicBSpline::new(spiral_points(), false).expect("the built-in spiral is valid")
+    spiral_curve(false)
+}
+
+/// The assignment's spiral, open (9 segments) or wrapped into a closed loop (12 segments).
+#[must_use]
+pub fn spiral_curve(closed: bool) -> UniformCubicBSpline {
+    UniformCubicBSpline::new(spiral_points(), closed).expect("the built-in spiral is valid")
 }

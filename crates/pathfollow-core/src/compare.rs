@@ -17,10 +17,11 @@
 //! And, for the assignment's two methods, the angle between A's and B's orientations along
 //! the path.
 
-use glam::{DQuat, DVec3};
+use glam::DVec3;
 use serde::Serialize;
 
 use crate::frames::{FrameOptions, Method, Orientation, Orienter};
+use crate::numerics::{angle_between_vectors, rotation_angle_between, signed_angle_about};
 use crate::path::Path;
 
 /// The default flip threshold, degrees of twist between consecutive samples.
@@ -41,6 +42,7 @@ pub struct Place {
 
 impl Place {
     /// The place of parameter `u` on `path`.
+    #[must_use]
     pub fn on(path: &Path, u: f64) -> Place {
         let at = path.locate(u);
         Place {
@@ -116,17 +118,6 @@ pub struct Comparison {
     pub axis_angle_vs_frenet: PairReport,
 }
 
-/// The rotation angle of `a⁻¹ b` in radians, in `[0, π]`.
-pub fn angle_between(a: DQuat, b: DQuat) -> f64 {
-    let d = a.conjugate() * b;
-    2.0 * d.xyz().length().atan2(d.w.abs())
-}
-
-/// Signed angle from `a` to `b` about unit `axis`, radians in `(-π, π]`.
-fn signed_angle(a: DVec3, b: DVec3, axis: DVec3) -> f64 {
-    a.cross(b).dot(axis).atan2(a.dot(b))
-}
-
 fn wrap(angle: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;
     let a = angle.rem_euclid(two_pi);
@@ -137,13 +128,40 @@ fn wrap(angle: f64) -> f64 {
     }
 }
 
-/// Compares every method of [`Method::ALL`] at the parameters `us` (increasing).
+/// Compares every method of [`Method::ALL`] at the parameters `us` (increasing), with
+/// `flip_threshold_deg` the twist jump between two samples that counts as a flip
+/// ([`DEFAULT_FLIP_THRESHOLD_DEG`] is the command line's default).
+///
+/// # Panics
+///
+/// If `us` is empty: a comparison needs at least one sample.
+///
+/// # Examples
+///
+/// The assignment's 3.5 on its spiral: method A (axis-angle) against method B (Frenet).
+///
+/// ```
+/// use pathfollow_core::{Method, Path, builtin, compare::compare, frames::FrameOptions};
+///
+/// let path = Path::new(builtin::spiral());
+/// let us = path.curve().uniform_params(10); // 10 samples a segment
+/// let c = compare(&path, &us, &FrameOptions::default(), 90.0);
+/// assert_eq!(c.samples, us.len());
+/// let rmf = c.methods.iter().find(|m| m.method == Method::Rmf).unwrap();
+/// assert!(rmf.max_twist_deg < 1e-9, "the RMF does not twist against itself");
+/// assert!(c.axis_angle_vs_frenet.max_deg > 0.0, "A and B differ");
+/// ```
+#[must_use]
 pub fn compare(
     path: &Path,
     us: &[f64],
     options: &FrameOptions,
     flip_threshold_deg: f64,
 ) -> Comparison {
+    assert!(
+        !us.is_empty(),
+        "compare needs at least one parameter u to sample"
+    );
     let run = |m: Method| {
         let mut o = Orienter::new(path, m, options);
         let v = o.orient_all(us);
@@ -206,6 +224,7 @@ pub struct Series {
 }
 
 /// [`Series`] of every method of [`Method::ALL`] at the parameters `us` (increasing).
+#[must_use]
 pub fn series(path: &Path, us: &[f64], options: &FrameOptions) -> Vec<Series> {
     let rmf = Orienter::new(path, Method::Rmf, options).orient_all(us);
     Method::ALL
@@ -228,12 +247,12 @@ fn twist_and_steps(o: &[Orientation], rmf: &[Orientation]) -> (Vec<f64>, Vec<f64
     let twist = o
         .iter()
         .zip(rmf)
-        .map(|(a, r)| signed_angle(r.frame.up, a.frame.up, a.frame.forward))
+        .map(|(a, r)| signed_angle_about(r.frame.up, a.frame.up, a.frame.forward))
         .collect();
     let steps = std::iter::once(0.0)
         .chain(
             o.windows(2)
-                .map(|w| angle_between(w[0].rotation, w[1].rotation)),
+                .map(|w| rotation_angle_between(w[0].rotation, w[1].rotation)),
         )
         .collect();
     (twist, steps)
@@ -285,7 +304,7 @@ fn report(
         .zip(places)
         .filter_map(|(a, p)| {
             let tangent = path.curve().unit_tangent(p.u)?;
-            Some(crate::frames::angle_between(a.rotation * DVec3::Z, tangent))
+            Some(angle_between_vectors(a.rotation * DVec3::Z, tangent))
         })
         .fold(0.0, f64::max);
     MethodReport {
@@ -312,7 +331,7 @@ fn pair(
     let mut max_at = places[0];
     let mut sum = 0.0;
     for ((x, y), p) in oa.iter().zip(ob).zip(places) {
-        let d = angle_between(x.rotation, y.rotation);
+        let d = rotation_angle_between(x.rotation, y.rotation);
         sum += d;
         if d > max {
             max = d;
@@ -353,14 +372,6 @@ mod tests {
             let total: f64 = s.step_deg.iter().sum();
             assert!((total - m.total_rotation_deg).abs() < 1e-9);
         }
-    }
-
-    #[test]
-    fn quaternion_angle() {
-        let a = DQuat::from_rotation_y(0.3);
-        let b = DQuat::from_rotation_y(1.0);
-        assert!((angle_between(a, b) - 0.7).abs() < 1e-14);
-        assert!((angle_between(a, -b) - 0.7).abs() < 1e-14);
     }
 
     #[test]

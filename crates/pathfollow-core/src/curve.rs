@@ -35,6 +35,8 @@
 use glam::DVec3;
 use thiserror::Error;
 
+use crate::numerics::{PROBES_PER_SEGMENT, TINY_SQUARED_LENGTH, quadratic_roots};
+
 /// The largest absolute control-point coordinate accepted.
 ///
 /// Products of two coordinates (cross products) and squared lengths must stay finite in
@@ -112,6 +114,33 @@ impl UniformCubicBSpline {
     /// Builds the curve. An open curve needs at least 4 points, a closed one at least 3.
     /// Every coordinate must be finite and at most [`MAX_ABS_COORDINATE`] in magnitude.
     /// Repeated points are allowed (the tangent may vanish there).
+    ///
+    /// # Errors
+    ///
+    /// [`CurveError`] for too few points or a coordinate that is not finite or too large.
+    ///
+    /// # Examples
+    ///
+    /// The assignment's formula: `p1(0) = (r0 + 4 r1 + r2) / 6`.
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use pathfollow_core::UniformCubicBSpline;
+    ///
+    /// let points = vec![
+    ///     DVec3::new(0.0, 0.0, 0.0),
+    ///     DVec3::new(0.0, 10.0, 5.0),
+    ///     DVec3::new(10.0, 10.0, 10.0),
+    ///     DVec3::new(10.0, 0.0, 15.0),
+    ///     DVec3::new(0.0, 0.0, 20.0),
+    /// ];
+    /// let curve = UniformCubicBSpline::new(points.clone(), false)?;
+    /// assert_eq!(curve.segment_count(), 2); // n - 3 for an open curve
+    /// let start = (points[0] + 4.0 * points[1] + points[2]) / 6.0;
+    /// assert!(curve.position(0.0).distance(start) < 1e-12);
+    /// assert!(UniformCubicBSpline::new(points[..3].to_vec(), false).is_err());
+    /// # Ok::<(), pathfollow_core::CurveError>(())
+    /// ```
     pub fn new(points: Vec<DVec3>, closed: bool) -> Result<Self, CurveError> {
         let needed = if closed { 3 } else { 4 };
         if points.len() < needed {
@@ -150,21 +179,25 @@ impl UniformCubicBSpline {
     }
 
     /// The control points as given.
+    #[must_use]
     pub fn control_points(&self) -> &[DVec3] {
         &self.points
     }
 
     /// Whether the control polygon wraps around.
+    #[must_use]
     pub fn is_closed(&self) -> bool {
         self.closed
     }
 
     /// Number of segments: `n - 3` open, `n` closed.
+    #[must_use]
     pub fn segment_count(&self) -> usize {
         self.coeffs.len()
     }
 
     /// The largest global parameter, equal to [`segment_count`](Self::segment_count).
+    #[must_use]
     pub fn u_max(&self) -> f64 {
         self.coeffs.len() as f64
     }
@@ -173,11 +206,13 @@ impl UniformCubicBSpline {
     ///
     /// Multiplying derivatives by it is exact and keeps cross products and squared lengths of
     /// directions away from overflow and underflow, whatever the units of the file.
+    #[must_use]
     pub fn direction_scale(&self) -> f64 {
         self.direction_scale
     }
 
     /// The four control points of segment `segment` (1-based).
+    #[must_use]
     pub fn segment_control_points(&self, segment: usize) -> [DVec3; 4] {
         let n = self.points.len();
         let s = segment.clamp(1, self.segment_count()) - 1;
@@ -185,6 +220,7 @@ impl UniformCubicBSpline {
     }
 
     /// Clamps `u` to `[0, u_max]` (NaN becomes 0).
+    #[must_use]
     pub fn clamp_u(&self, u: f64) -> f64 {
         if u > 0.0 { u.min(self.u_max()) } else { 0.0 }
     }
@@ -192,6 +228,7 @@ impl UniformCubicBSpline {
     /// Splits a global parameter into segment and local `t`. `u` is clamped to the curve.
     /// Interior integers go to the start of the next segment (`t = 0`); `u = u_max` is
     /// `t = 1` of the last segment.
+    #[must_use]
     pub fn locate(&self, u: f64) -> SegmentParam {
         let u = self.clamp_u(u);
         let last = self.segment_count() - 1;
@@ -204,6 +241,7 @@ impl UniformCubicBSpline {
     }
 
     /// The global parameter of a (segment, t) pair.
+    #[must_use]
     pub fn global_u(&self, at: SegmentParam) -> f64 {
         (at.segment as f64 - 1.0) + at.t
     }
@@ -216,6 +254,7 @@ impl UniformCubicBSpline {
 
     /// `p(u)`.
     #[inline]
+    #[must_use]
     pub fn position(&self, u: f64) -> DVec3 {
         let (c, t) = self.coeffs_at(u);
         horner_position(c, t)
@@ -223,6 +262,7 @@ impl UniformCubicBSpline {
 
     /// `p'(u)`, the tangent of (1.3)/(1.4).
     #[inline]
+    #[must_use]
     pub fn derivative(&self, u: f64) -> DVec3 {
         let (c, t) = self.coeffs_at(u);
         horner_d1(c, t)
@@ -230,6 +270,7 @@ impl UniformCubicBSpline {
 
     /// `p''(u)`.
     #[inline]
+    #[must_use]
     pub fn second_derivative(&self, u: f64) -> DVec3 {
         let (c, t) = self.coeffs_at(u);
         horner_d2(c, t)
@@ -237,6 +278,7 @@ impl UniformCubicBSpline {
 
     /// Position, first and second derivative at `u`.
     #[inline]
+    #[must_use]
     pub fn eval(&self, u: f64) -> CurvePoint {
         let (c, t) = self.coeffs_at(u);
         CurvePoint {
@@ -247,6 +289,7 @@ impl UniformCubicBSpline {
     }
 
     /// Position and derivatives of segment `segment` (1-based) at local `t` in `[0, 1]`.
+    #[must_use]
     pub fn eval_segment(&self, segment: usize, t: f64) -> CurvePoint {
         self.eval(self.global_u(SegmentParam { segment, t }))
     }
@@ -257,6 +300,7 @@ impl UniformCubicBSpline {
     /// precision however close `t1` is to `t0` (where it becomes `p'(t0)`), unlike a
     /// difference of two positions.
     #[inline]
+    #[must_use]
     pub fn secant(&self, segment: usize, t0: f64, t1: f64) -> DVec3 {
         let c = &self.coeffs[segment.min(self.coeffs.len() - 1)];
         c[1] + c[2] * (t0 + t1) + c[3] * (t0 * t0 + t0 * t1 + t1 * t1)
@@ -270,10 +314,11 @@ impl UniformCubicBSpline {
     /// after `u` where it moves (wrapping round a closed curve), or, at the end of an open
     /// curve, the one it arrived in.
     #[inline]
+    #[must_use]
     pub fn unit_tangent(&self, u: f64) -> Option<DVec3> {
         let d = self.derivative(u) * self.direction_scale;
         let len2 = d.length_squared();
-        if len2 > 1e-24 && len2.is_finite() {
+        if len2 > TINY_SQUARED_LENGTH && len2.is_finite() {
             return Some(d * (1.0 / len2.sqrt()));
         }
         self.heading_where_stationary(u)
@@ -286,12 +331,12 @@ impl UniformCubicBSpline {
         let k = self.direction_scale;
         let moving = |x: f64| {
             let d = self.derivative(x) * k;
-            (d.length_squared() > 1e-24 && d.is_finite()).then(|| d.normalize())
+            (d.length_squared() > TINY_SQUARED_LENGTH && d.is_finite()).then(|| d.normalize())
         };
         let u = self.clamp_u(u);
         let u_max = self.u_max();
-        let step = 1.0 / 64.0;
-        let probes = self.segment_count() * 64;
+        let step = 1.0 / PROBES_PER_SEGMENT as f64;
+        let probes = self.segment_count() * PROBES_PER_SEGMENT;
         let ahead = std::iter::once(1e-6)
             .chain((1..=probes).map(|j| j as f64 * step))
             .map(|d| u + d)
@@ -352,6 +397,7 @@ impl UniformCubicBSpline {
 
     /// The global parameters that [`positions_uniform_into`](Self::positions_uniform_into)
     /// samples, in order.
+    #[must_use]
     pub fn uniform_params(&self, per_segment: usize) -> Vec<f64> {
         let mut us = Vec::with_capacity(self.coeffs.len() * per_segment.max(1) + 1);
         for s in 0..self.coeffs.len() {
@@ -366,6 +412,7 @@ impl UniformCubicBSpline {
     /// The axis-aligned bounding box of the curve itself (not of its control polygon),
     /// exact: per segment and axis, the cubic's extremes lie at the ends or at the roots of
     /// its derivative.
+    #[must_use]
     pub fn bounding_box(&self) -> (DVec3, DVec3) {
         let mut lo = DVec3::splat(f64::INFINITY);
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
@@ -420,33 +467,6 @@ fn horner_d1(c: &[DVec3; 4], t: f64) -> DVec3 {
 #[inline(always)]
 fn horner_d2(c: &[DVec3; 4], t: f64) -> DVec3 {
     c[3] * (6.0 * t) + c[2] * 2.0
-}
-
-/// Real roots of `a t^2 + b t + c` (a linear equation too). Coefficients are normalized
-/// first; a discriminant that is negative by rounding only (a double root) counts as zero.
-pub(crate) fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<f64> {
-    let scale = a.abs().max(b.abs()).max(c.abs());
-    if scale == 0.0 {
-        return Vec::new();
-    }
-    let (a, b, c) = (a / scale, b / scale, c / scale);
-    if a.abs() < 1e-14 {
-        return if b.abs() > 1e-14 {
-            vec![-c / b]
-        } else {
-            Vec::new()
-        };
-    }
-    let disc = b * b - 4.0 * a * c;
-    if disc < -1e-12 {
-        return Vec::new();
-    }
-    // Numerically stable form: q = -(b + sign(b) sqrt(disc)) / 2, roots q/a and c/q.
-    let q = -0.5 * (b + b.signum() * disc.max(0.0).sqrt());
-    if q == 0.0 {
-        return vec![0.0];
-    }
-    vec![q / a, c / q]
 }
 
 /// The power of two closest below `1 / x` (so that `x * k` is in `[0.5, 1)`), 1 for `x = 0`.

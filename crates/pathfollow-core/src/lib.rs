@@ -10,10 +10,14 @@
 //! * [`frames`]: the orientation methods (axis-angle, Frenet, rotation-minimizing,
 //!   world-up, banked) and the shared conventions: right-handed, canonical model pose nose
 //!   `+Z` and up `+Y`, orientations take that pose to the world, quaternions `(x, y, z, w)`;
+//! * [`mesh`]: the triangle mesh of the object (read by `pathfollow-io`, drawn by
+//!   `pathfollow-render`, exported by `pathfollow-export`);
 //! * [`axes`]: mapping a model whose nose and up are other axes onto the canonical pose;
 //! * [`analysis`]: where a path is degenerate (cusps, straight pieces, inflections);
 //! * [`compare`]: the metrics that compare methods along a path (assignment 3.5);
 //! * [`track`]: motion over time (even steps of `u`, or constant speed);
+//! * [`numerics`]: the numerics they share (stable quadratic roots, Gauss-Legendre,
+//!   angles, quaternion sign continuity, thresholds);
 //! * [`builtin`]: the assignment's spiral.
 //!
 //! ```
@@ -26,7 +30,7 @@
 //!     // the nose (+Z of the model) points along the tangent
 //!     let nose = o.rotation * glam::DVec3::Z;
 //!     let tangent = path.curve().unit_tangent(u).unwrap();
-//!     assert!(pathfollow_core::frames::angle_between(nose, tangent) < 1e-12);
+//!     assert!(pathfollow_core::numerics::angle_between_vectors(nose, tangent) < 1e-12);
 //! }
 //! ```
 
@@ -36,6 +40,8 @@ pub mod builtin;
 pub mod compare;
 pub mod curve;
 pub mod frames;
+pub mod mesh;
+pub mod numerics;
 pub mod path;
 pub mod track;
 

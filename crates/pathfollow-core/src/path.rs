@@ -16,26 +16,23 @@
 use glam::DVec3;
 
 use crate::curve::{CurvePoint, SegmentParam, UniformCubicBSpline};
-
-/// 8-point Gauss-Legendre nodes on `[-1, 1]` (positive half) and their weights.
-const GL8_NODES: [f64; 4] = [
-    0.183_434_642_495_649_8,
-    0.525_532_409_916_329,
-    0.796_666_477_413_626_7,
-    0.960_289_856_497_536_3,
-];
-const GL8_WEIGHTS: [f64; 4] = [
-    0.362_683_783_378_362,
-    0.313_706_645_877_887_3,
-    0.222_381_034_453_374_5,
-    0.101_228_536_290_376_3,
-];
+use crate::numerics::GAUSS_LEGENDRE_8;
 
 /// Relative tolerance of one quadrature interval (per unit parameter, relative to the
 /// segment's length).
 const INTERVAL_TOLERANCE: f64 = 1e-12;
 /// Depth limit of the adaptive halving (reached only next to cusps).
 const MAX_DEPTH: u32 = 40;
+
+/// Tangent segments drawn a curve segment by default (assignment 3.3).
+pub const DEFAULT_TANGENTS_PER_SEGMENT: usize = 4;
+
+/// The default length of a tangent segment as a multiple of `p'` (the assignment's scale
+/// factor of 3.3).
+pub const DEFAULT_TANGENT_SCALE: f64 = 0.4;
+
+/// Samples a segment where a command samples the curve at even steps of `t` by default.
+pub const DEFAULT_SAMPLES_PER_SEGMENT: usize = 10;
 
 /// A curve with its arc-length table: the object that the frame methods and sampling use.
 #[derive(Debug, Clone)]
@@ -46,7 +43,18 @@ pub struct Path {
 }
 
 impl Path {
-    /// Builds the arc-length table of `curve`.
+    /// Builds the arc-length table of `curve` (adaptive Gauss-Legendre, see the module
+    /// page): time and memory grow linearly with the number of segments.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use pathfollow_core::{Path, builtin};
+    ///
+    /// let path = Path::new(builtin::spiral());
+    /// assert!((path.length_at(path.u_max()) - path.length()).abs() < 1e-9);
+    /// ```
+    #[must_use]
     pub fn new(curve: UniformCubicBSpline) -> Self {
         let mut knots_u = vec![0.0];
         let mut knots_s = vec![0.0];
@@ -73,42 +81,50 @@ impl Path {
     }
 
     /// The curve.
+    #[must_use]
     pub fn curve(&self) -> &UniformCubicBSpline {
         &self.curve
     }
 
     /// Total arc length, in the control points' units.
+    #[must_use]
     pub fn length(&self) -> f64 {
         *self.knots_s.last().expect("table has a start")
     }
 
     /// The largest global parameter.
+    #[must_use]
     pub fn u_max(&self) -> f64 {
         self.curve.u_max()
     }
 
     /// Speed `|p'(u)|` in units per unit parameter.
+    #[must_use]
     pub fn speed(&self, u: f64) -> f64 {
         let k = self.curve.direction_scale();
         (self.curve.derivative(u) * k).length() / k
     }
 
     /// Position and derivatives at `u` (see [`UniformCubicBSpline::eval`]).
+    #[must_use]
     pub fn eval(&self, u: f64) -> CurvePoint {
         self.curve.eval(u)
     }
 
     /// Segment and local `t` of `u` (see [`UniformCubicBSpline::locate`]).
+    #[must_use]
     pub fn locate(&self, u: f64) -> SegmentParam {
         self.curve.locate(u)
     }
 
     /// `p(u)`.
+    #[must_use]
     pub fn position(&self, u: f64) -> DVec3 {
         self.curve.position(u)
     }
 
     /// Arc length from the start to `u` (clamped to the curve).
+    #[must_use]
     pub fn length_at(&self, u: f64) -> f64 {
         let u = self.curve.clamp_u(u);
         let j = self.knots_u.partition_point(|&x| x <= u).saturating_sub(1);
@@ -146,6 +162,21 @@ impl Path {
 
     /// The global parameter `u` at arc length `s` from the start (clamped to the length).
     /// Where the curve stands still (a stretch of zero length), the first such `u`.
+    ///
+    /// # Examples
+    ///
+    /// Constant speed: the parameter a quarter of the way along, and back.
+    ///
+    /// ```
+    /// use pathfollow_core::{Path, builtin};
+    ///
+    /// let path = Path::new(builtin::spiral());
+    /// let s = 0.25 * path.length();
+    /// let u = path.param_at(s);
+    /// assert!((path.length_at(u) - s).abs() < 1e-9);
+    /// assert_eq!(path.param_at(-1.0), 0.0); // clamped
+    /// ```
+    #[must_use]
     pub fn param_at(&self, s: f64) -> f64 {
         let s = if s > 0.0 { s.min(self.length()) } else { 0.0 };
         let j = self.knots_s.partition_point(|&x| x < s).saturating_sub(1);
@@ -188,6 +219,7 @@ impl Path {
     /// Parameters of `count` points equally spaced in arc length from the start to the end
     /// (both included; one point is the start). On a curve of zero length they are equally
     /// spaced in `u` instead.
+    #[must_use]
     pub fn equal_arc_params(&self, count: usize) -> Vec<f64> {
         match count {
             0 => Vec::new(),
@@ -209,6 +241,7 @@ impl Path {
     }
 
     /// Parameters at arc lengths `0, step, 2 step, ...` up to the length.
+    #[must_use]
     pub fn arc_step_params(&self, step: f64) -> Vec<f64> {
         if step.is_nan() || step <= 0.0 || step.is_infinite() {
             return Vec::new();
@@ -221,6 +254,7 @@ impl Path {
     /// The tangent segments of the assignment's 3.3: at `per_segment` equal steps of `t` in
     /// every segment (and the end), a segment from `p(u)` to `p(u) + scale · p'(u)` (the
     /// assignment's "arbitrary factor" is `scale`; `p'` is per unit parameter).
+    #[must_use]
     pub fn tangent_segments(&self, per_segment: usize, scale: f64) -> Vec<(DVec3, DVec3)> {
         self.curve
             .uniform_params(per_segment.max(1))
@@ -263,7 +297,7 @@ fn gl8_scaled(curve: &UniformCubicBSpline, a: f64, b: f64) -> f64 {
     let half = 0.5 * (b - a);
     let mid = 0.5 * (a + b);
     let mut sum = 0.0;
-    for (x, w) in GL8_NODES.iter().zip(GL8_WEIGHTS) {
+    for &(x, w) in &GAUSS_LEGENDRE_8 {
         let f1 = (curve.derivative(mid - half * x) * k).length();
         let f2 = (curve.derivative(mid + half * x) * k).length();
         sum += w * (f1 + f2);
@@ -297,19 +331,6 @@ fn adapt(
 mod tests {
     use super::*;
     use crate::builtin::spiral;
-
-    #[test]
-    fn gauss_legendre_is_exact_for_degree_15() {
-        let w: f64 = GL8_WEIGHTS.iter().sum::<f64>() * 2.0;
-        assert!((w - 2.0).abs() < 1e-15);
-        // ∫_{-1}^{1} x^14 dx = 2/15
-        let s: f64 = GL8_NODES
-            .iter()
-            .zip(GL8_WEIGHTS)
-            .map(|(x, w)| 2.0 * w * x.powi(14))
-            .sum();
-        assert!((s - 2.0 / 15.0).abs() < 1e-15);
-    }
 
     #[test]
     fn straight_line_length_is_exact() {

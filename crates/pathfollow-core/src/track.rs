@@ -24,6 +24,7 @@ pub enum Timing {
 
 impl Timing {
     /// The name on the command line.
+    #[must_use]
     pub fn name(self) -> &'static str {
         match self {
             Timing::Param => "param",
@@ -51,6 +52,7 @@ impl FromStr for Timing {
 
 /// Key times of an animation: every `1/fps` seconds from 0, and the duration itself as the
 /// last key (so the object reaches the end of the path). Strictly increasing.
+#[must_use]
 pub fn key_times(duration: f64, fps: f64) -> Vec<f64> {
     if !(duration > 0.0 && fps > 0.0 && duration.is_finite() && fps.is_finite()) {
         return vec![0.0];
@@ -66,6 +68,7 @@ pub fn key_times(duration: f64, fps: f64) -> Vec<f64> {
 
 /// The curve parameters at `times` (seconds, increasing) of an animation of `duration`
 /// seconds that runs once over the whole path.
+#[must_use]
 pub fn params_at_times(path: &Path, timing: Timing, times: &[f64], duration: f64) -> Vec<f64> {
     let fraction = |t: f64| {
         if duration > 0.0 {

@@ -1,8 +1,9 @@
 //! What each orientation method promises, checked on paths where the answer is known.
 
 use glam::DVec3;
-use pathfollow_core::compare::angle_between as rotation_angle;
-use pathfollow_core::frames::{FrameOptions, Method, Orienter, angle_between};
+use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::numerics::angle_between_vectors as angle_between;
+use pathfollow_core::numerics::rotation_angle_between as rotation_angle;
 use pathfollow_core::{Path, UniformCubicBSpline, builtin};
 
 fn path(points: &[[f64; 3]], closed: bool) -> Path {

@@ -1,7 +1,8 @@
 //! Property tests over random control points, including nearly straight and repeated ones.
 
 use glam::{DMat3, DVec3};
-use pathfollow_core::frames::{FrameOptions, Method, Orienter, angle_between};
+use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::numerics::angle_between_vectors as angle_between;
 use pathfollow_core::{Path, UniformCubicBSpline};
 use proptest::prelude::*;
 

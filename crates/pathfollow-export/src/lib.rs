@@ -29,8 +29,8 @@ use gltf::json::{self, validation::Checked::Valid, validation::USize64};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
 use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::mesh::Mesh;
 use pathfollow_core::track::{Timing, key_times, params_at_times};
-use pathfollow_io::Model;
 use thiserror::Error;
 
 /// What to export.
@@ -58,14 +58,20 @@ pub struct ExportOptions {
     pub tangent_scale: f64,
 }
 
+/// The default length of the animation, seconds.
+pub const DEFAULT_DURATION_S: f64 = 10.0;
+
+/// The default keys a second.
+pub const DEFAULT_KEYS_PER_SECOND: f64 = 30.0;
+
 impl Default for ExportOptions {
     fn default() -> Self {
         Self {
             methods: vec![Method::Rmf],
             frames: FrameOptions::default(),
             axes: ModelAxes::default(),
-            duration: 10.0,
-            fps: 30.0,
+            duration: DEFAULT_DURATION_S,
+            fps: DEFAULT_KEYS_PER_SECOND,
             timing: Timing::default(),
             with_path: false,
             tangents_per_segment: 4,
@@ -96,6 +102,7 @@ pub enum Container {
 
 impl Container {
     /// The container a file name asks for (`.glb` or `.gltf`, any case).
+    #[must_use]
     pub fn from_file_name(name: &std::path::Path) -> Option<Container> {
         match name.extension()?.to_str()?.to_ascii_lowercase().as_str() {
             "glb" => Some(Container::Glb),
@@ -119,6 +126,7 @@ pub struct Clip {
 }
 
 /// Samples every method's clip: the engine's positions and orientations at the key times.
+#[must_use]
 pub fn sample_clips(path: &Path, options: &ExportOptions) -> Vec<Clip> {
     let times = key_times(options.duration, options.fps);
     let us = params_at_times(path, options.timing, &times, options.duration);
@@ -134,7 +142,7 @@ pub fn sample_clips(path: &Path, options: &ExportOptions) -> Vec<Clip> {
                 .map(|&u| {
                     let q = orienter.orient(u).rotation * to_canonical;
                     // the model's axis map can turn the sign over: keep it continuous
-                    previous = q * 1f64.copysign(q.dot(previous));
+                    previous = pathfollow_core::numerics::same_hemisphere(q, previous);
                     previous
                 })
                 .collect();
@@ -148,10 +156,10 @@ pub fn sample_clips(path: &Path, options: &ExportOptions) -> Vec<Clip> {
         .collect()
 }
 
-/// Builds the glTF file of `model` (already centred and scaled) moving along `path`.
+/// Builds the glTF file of the `model` mesh (already centred and scaled) moving along `path`.
 pub fn export(
     path: &Path,
-    model: &Model,
+    model: &Mesh,
     options: &ExportOptions,
     container: Container,
 ) -> Result<Vec<u8>, ExportError> {

@@ -68,7 +68,7 @@ fn check_against_engine(path: &Path, file: &ReadBack, options: &ExportOptions) {
             let want_q = orienter.orient(u).rotation * to_canonical;
             let [x, y, z, w] = rotations[k].map(f64::from);
             let got_q = DQuat::from_xyzw(x, y, z, w);
-            let angle = pathfollow_core::compare::angle_between(got_q, want_q);
+            let angle = pathfollow_core::numerics::rotation_angle_between(got_q, want_q);
             assert!(angle < 1e-6, "{method} key {k}: {angle} rad off");
             if k > 0 {
                 let [px, py, pz, pw] = rotations[k - 1].map(f64::from);
@@ -93,7 +93,7 @@ fn options(methods: Vec<Method>) -> ExportOptions {
 #[test]
 fn glb_with_every_method_matches_the_engine() {
     let path = Path::new(builtin::spiral());
-    let model = Model::builtin_plane().centred_and_scaled(3.0);
+    let model = Model::builtin_plane().mesh.centred_and_scaled(3.0);
     for timing in [Timing::Param, Timing::Speed] {
         let mut o = options(Method::ALL.to_vec());
         o.timing = timing;
@@ -150,7 +150,7 @@ fn gltf_with_embedded_buffer_closed_path_and_model_axes() {
         })
         .collect();
     let path = Path::new(UniformCubicBSpline::new(pts, true).unwrap());
-    let model = Model::builtin_plane().centred_and_scaled(5.0);
+    let model = Model::builtin_plane().mesh.centred_and_scaled(5.0);
     let mut o = options(vec![Method::Banked, Method::Frenet]);
     o.axes = ModelAxes::new(SignedAxis::PosX, SignedAxis::PosZ).unwrap();
     o.frames = FrameOptions::default();
@@ -164,5 +164,5 @@ fn gltf_with_embedded_buffer_closed_path_and_model_axes() {
 fn no_methods_is_an_error() {
     let path = Path::new(builtin::spiral());
     let o = options(vec![]);
-    assert!(export(&path, &Model::builtin_plane(), &o, Container::Glb).is_err());
+    assert!(export(&path, &Model::builtin_plane().mesh, &o, Container::Glb).is_err());
 }

@@ -11,19 +11,16 @@
 use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
-use glam::{DQuat, DVec3, Vec3};
+use glam::Vec3;
+use pathfollow_core::mesh::{Mesh, smooth_normals};
 
 use crate::error::{InputError, quote, read_text};
 
-/// A triangle mesh in the model's own coordinates.
+/// A model read from a file: its mesh and what the file held.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
-    /// Vertex positions.
-    pub positions: Vec<Vec3>,
-    /// Unit vertex normals, one per position.
-    pub normals: Vec<Vec3>,
-    /// Three indices a triangle, counter-clockwise seen from outside where the file says so.
-    pub indices: Vec<u32>,
+    /// The triangles, in the model's own coordinates.
+    pub mesh: Mesh,
     /// `v` lines in the file (for [`Model::builtin_plane`], the mesh's own count).
     pub file_vertices: usize,
     /// Objects merged into this model.
@@ -31,72 +28,6 @@ pub struct Model {
 }
 
 impl Model {
-    /// Number of triangles.
-    pub fn triangle_count(&self) -> usize {
-        self.indices.len() / 3
-    }
-
-    /// The axis-aligned bounding box of the positions.
-    pub fn bounding_box(&self) -> (Vec3, Vec3) {
-        self.positions.iter().fold(
-            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-            |(lo, hi), &p| (lo.min(p), hi.max(p)),
-        )
-    }
-
-    /// The largest extent of the bounding box.
-    pub fn size(&self) -> f32 {
-        let (lo, hi) = self.bounding_box();
-        (hi - lo).max_element()
-    }
-
-    /// The model moved so that its bounding box is centred on the origin and scaled
-    /// uniformly so that its largest extent is `size`. A model of no extent is only centred.
-    pub fn centred_and_scaled(&self, size: f32) -> Model {
-        let (lo, hi) = self.bounding_box();
-        let centre = 0.5 * (lo + hi);
-        let extent = (hi - lo).max_element();
-        let k = if extent > 0.0 { size / extent } else { 1.0 };
-        Model {
-            positions: self.positions.iter().map(|&p| (p - centre) * k).collect(),
-            ..self.clone()
-        }
-    }
-
-    /// The model centred and scaled so that its largest extent is `fraction` of the diagonal
-    /// of the curve's bounding box (`fraction` itself on a path of no extent): the size of
-    /// the object relative to the path it follows.
-    pub fn sized_for_path(&self, path: &pathfollow_core::Path, fraction: f64) -> Model {
-        let (lo, hi) = path.curve().bounding_box();
-        let diagonal = (hi - lo).length();
-        let size = if diagonal > 0.0 {
-            fraction * diagonal
-        } else {
-            fraction
-        };
-        self.centred_and_scaled(size as f32)
-    }
-
-    /// The model rotated by `rotation` (normals too), e.g. onto the canonical pose with
-    /// [`ModelAxes::to_canonical`](pathfollow_core::axes::ModelAxes::to_canonical). Always
-    /// computed from these coordinates, never from an earlier frame's (assignment 1.5).
-    pub fn rotated(&self, rotation: DQuat) -> Model {
-        let q = rotation.as_quat();
-        Model {
-            positions: self.positions.iter().map(|&p| q * p).collect(),
-            normals: self.normals.iter().map(|&n| q * n).collect(),
-            ..self.clone()
-        }
-    }
-
-    /// World positions of the vertices for one frame: `rotation * p + translation`.
-    pub fn placed_positions(&self, rotation: DQuat, translation: DVec3) -> Vec<DVec3> {
-        self.positions
-            .iter()
-            .map(|&p| rotation * p.as_dvec3() + translation)
-            .collect()
-    }
-
     /// Reads an OBJ file.
     pub fn read_obj(path: &Path) -> Result<Model, InputError> {
         let file = path.display().to_string();
@@ -141,15 +72,13 @@ impl Model {
         })
         .map_err(|e| InputError::file(file, format!("not a valid OBJ model: {e}")))?;
         let mut model = Model {
-            positions: Vec::new(),
-            normals: Vec::new(),
-            indices: Vec::new(),
+            mesh: Mesh::default(),
             file_vertices: counts.vertices,
             objects: models.len(),
         };
         for m in &models {
             let mesh = &m.mesh;
-            let base = model.positions.len() as u32;
+            let base = model.mesh.positions.len() as u32;
             let positions: Vec<Vec3> = mesh
                 .positions
                 .chunks_exact(3)
@@ -172,11 +101,11 @@ impl Model {
             } else {
                 smooth_normals(&positions, &indices)
             };
-            model.positions.extend(positions);
-            model.normals.extend(normals);
-            model.indices.extend(indices.iter().map(|i| i + base));
+            model.mesh.positions.extend(positions);
+            model.mesh.normals.extend(normals);
+            model.mesh.indices.extend(indices.iter().map(|i| i + base));
         }
-        if model.indices.is_empty() {
+        if model.mesh.indices.is_empty() {
             return Err(InputError::file(
                 file,
                 "no faces: a model needs at least one polygon",
@@ -184,20 +113,6 @@ impl Model {
         }
         Ok(model)
     }
-}
-
-/// Area-weighted vertex normals: the sum of the (unnormalized) normals of the triangles
-/// around each vertex, normalized; `+Y` where that sum vanishes.
-pub fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
-    let mut sums = vec![Vec3::ZERO; positions.len()];
-    for tri in indices.chunks_exact(3) {
-        let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| i as usize);
-        let n = (positions[b] - positions[a]).cross(positions[c] - positions[a]);
-        for i in [a, b, c] {
-            sums[i] += n;
-        }
-    }
-    sums.into_iter().map(|n| n.normalize_or(Vec3::Y)).collect()
 }
 
 fn load_material_inside(folder: Option<&Path>, name: &Path) -> tobj::MTLLoadResult {
@@ -331,12 +246,12 @@ mod tests {
              o b\ng part\ns off\nusemtl red\nv 0 0 1\nv 1 0 1\nv 0 1 1\nf -3 -2 -1\n",
         )
         .unwrap();
-        assert_eq!(m.triangle_count(), 3);
+        assert_eq!(m.mesh.triangle_count(), 3);
         assert_eq!(m.objects, 2);
         assert_eq!(m.file_vertices, 7);
-        assert_eq!(m.positions.len(), 7);
+        assert_eq!(m.mesh.positions.len(), 7);
         // normals computed: the square lies in z = 0, wound counter-clockwise about +z
-        assert!(m.normals[0].abs_diff_eq(Vec3::Z, 1e-6));
+        assert!(m.mesh.normals[0].abs_diff_eq(Vec3::Z, 1e-6));
     }
 
     #[test]
@@ -346,8 +261,8 @@ mod tests {
              f 1/1/1 2/2/1 3/3/1\nf 1//1 3//1 2//1\n",
         )
         .unwrap();
-        assert_eq!(m.triangle_count(), 2);
-        assert!(m.normals.iter().all(|n| n.abs_diff_eq(-Vec3::Z, 1e-6)));
+        assert_eq!(m.mesh.triangle_count(), 2);
+        assert!(m.mesh.normals.iter().all(|n| n.abs_diff_eq(-Vec3::Z, 1e-6)));
     }
 
     #[test]
@@ -406,7 +321,7 @@ mod tests {
         // and a model naming the outside file still loads
         let obj = "mtllib ../outside.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
         let m = Model::parse_obj(obj, "m.obj", Some(&inner)).unwrap();
-        assert_eq!(m.triangle_count(), 1);
+        assert_eq!(m.mesh.triangle_count(), 1);
     }
 
     #[test]
@@ -419,13 +334,13 @@ mod tests {
             pathfollow_core::UniformCubicBSpline::new(pts, false).unwrap(),
         );
         // the curve runs from (3, 4) to (9, 12): diagonal 10
-        assert!((m.sized_for_path(&path, 0.1).size() - 1.0).abs() < 1e-6);
+        assert!((m.mesh.sized_for_path(&path, 0.1).size() - 1.0).abs() < 1e-6);
     }
 
     #[test]
     fn centring_and_scaling() {
         let m = parse("v 0 0 0\nv 4 0 0\nv 0 2 0\nf 1 2 3\n").unwrap();
-        let c = m.centred_and_scaled(1.0);
+        let c = m.mesh.centred_and_scaled(1.0);
         let (lo, hi) = c.bounding_box();
         assert!(lo.abs_diff_eq(Vec3::new(-0.5, -0.25, 0.0), 1e-6));
         assert!(hi.abs_diff_eq(Vec3::new(0.5, 0.25, 0.0), 1e-6));

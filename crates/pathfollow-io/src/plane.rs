@@ -7,6 +7,8 @@
 
 use glam::Vec3;
 
+use pathfollow_core::mesh::Mesh;
+
 use crate::model::Model;
 
 /// Collects triangles with flat normals.
@@ -98,15 +100,18 @@ impl MeshBuilder {
     fn build(self) -> Model {
         Model {
             file_vertices: self.positions.len(),
-            positions: self.positions,
-            normals: self.normals,
-            indices: self.indices,
+            mesh: Mesh {
+                positions: self.positions,
+                normals: self.normals,
+                indices: self.indices,
+            },
             objects: 1,
         }
     }
 }
 
 /// The built-in plane (about 250 triangles).
+#[must_use]
 pub fn builtin_plane() -> Model {
     let mut m = MeshBuilder::default();
     // fuselage: (z, half width, half height, centre y)
@@ -167,6 +172,7 @@ pub fn builtin_plane() -> Model {
 
 impl Model {
     /// pathfollow's default model, see [`builtin_plane`].
+    #[must_use]
     pub fn builtin_plane() -> Model {
         builtin_plane()
     }
@@ -178,10 +184,11 @@ mod tests {
 
     /// Signed volume by the divergence theorem: positive when faces wind outwards.
     fn signed_volume(m: &Model) -> f32 {
-        m.indices
+        m.mesh
+            .indices
             .chunks_exact(3)
             .map(|t| {
-                let [a, b, c] = [t[0], t[1], t[2]].map(|i| m.positions[i as usize]);
+                let [a, b, c] = [t[0], t[1], t[2]].map(|i| m.mesh.positions[i as usize]);
                 a.dot(b.cross(c)) / 6.0
             })
             .sum()
@@ -190,7 +197,7 @@ mod tests {
     #[test]
     fn plane_is_in_the_canonical_pose() {
         let m = builtin_plane();
-        let (lo, hi) = m.bounding_box();
+        let (lo, hi) = m.mesh.bounding_box();
         assert!(
             (hi.z - 0.5).abs() < 1e-6 && (lo.z + 0.5).abs() < 1e-6,
             "nose +Z, one unit long"
@@ -199,12 +206,15 @@ mod tests {
         assert!(hi.x > 0.45, "wings span along X");
         assert!(hi.y > 0.2 && lo.y > -0.1, "the fin points up, +Y");
         assert!(signed_volume(&m) > 0.0);
-        assert!(m.triangle_count() > 100 && m.triangle_count() < 1000);
+        assert!(m.mesh.triangle_count() > 100 && m.mesh.triangle_count() < 1000);
         // every face normal points away from the part it belongs to: check with the normals
-        for (t, tri) in m.indices.chunks_exact(3).enumerate() {
-            let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| m.positions[i as usize]);
+        for (t, tri) in m.mesh.indices.chunks_exact(3).enumerate() {
+            let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| m.mesh.positions[i as usize]);
             let n = (b - a).cross(c - a).normalize();
-            assert!(n.dot(m.normals[tri[0] as usize]) > 0.999, "triangle {t}");
+            assert!(
+                n.dot(m.mesh.normals[tri[0] as usize]) > 0.999,
+                "triangle {t}"
+            );
         }
     }
 }

@@ -126,6 +126,7 @@ impl ControlPoints {
 
     /// Points equal to their predecessor (and, for a closed curve, a last point equal to the
     /// first).
+    #[must_use]
     pub fn repeated(&self, closed: bool) -> Vec<RepeatedPoint> {
         let n = self.points.len();
         let mut out: Vec<RepeatedPoint> = (1..n)

@@ -19,6 +19,7 @@ impl Camera {
     /// A camera that sees the whole bounding box `[lo, hi]` from direction `from` (pointing
     /// from the box centre towards the eye) at aspect `width/height`: as close as it can be
     /// with all eight corners inside the picture and a margin of 5%.
+    #[must_use]
     pub fn framing(lo: DVec3, hi: DVec3, from: DVec3, aspect: f64) -> Camera {
         let centre = 0.5 * (lo + hi);
         let fov_y = 40f64.to_radians();
@@ -62,6 +63,7 @@ impl Camera {
     }
 
     /// World to clip space (wgpu's depth range 0..1), as `f64`.
+    #[must_use]
     pub fn view_projection(&self, aspect: f64) -> DMat4 {
         let (near, far) = self.depth_range();
         DMat4::perspective_rh(self.fov_y, aspect, near, far)
@@ -70,6 +72,7 @@ impl Camera {
 
     /// Where a world point lands in an image of `width x height` pixels (x right, y down,
     /// pixel centres at half-integers), or `None` behind the camera.
+    #[must_use]
     pub fn project(&self, p: DVec3, width: u32, height: u32) -> Option<(f64, f64)> {
         let clip =
             self.view_projection(width as f64 / height as f64) * DVec4::new(p.x, p.y, p.z, 1.0);

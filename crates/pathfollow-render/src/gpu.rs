@@ -11,7 +11,9 @@ use wgpu::util::DeviceExt;
 
 use std::sync::{Arc, Weak};
 
-use crate::scene::{Color, MeshData, Scene};
+use pathfollow_core::mesh::Mesh;
+
+use crate::scene::{Color, Scene};
 
 /// Multisample count of the colour and depth targets, unless chosen otherwise.
 pub const DEFAULT_SAMPLES: u32 = 4;
@@ -70,13 +72,23 @@ struct LineRaw {
 
 /// The GPU buffers of one shared mesh, kept while the mesh lives.
 struct CachedMesh {
-    mesh: Weak<MeshData>,
+    mesh: Weak<Mesh>,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     count: u32,
 }
 
-fn upload_mesh(device: &wgpu::Device, mesh: &Arc<MeshData>) -> CachedMesh {
+/// The buffers of one frame: per mesh instance its cached mesh (an index into the cache)
+/// and its instance buffer; the lines' buffer and their count.
+struct FrameBuffers {
+    meshes: Vec<(usize, wgpu::Buffer)>,
+    lines: Option<(wgpu::Buffer, u32)>,
+}
+
+/// Vertices of the quad that draws one line (two triangles), see `shaders/line.wgsl`.
+const QUAD_VERTICES: u32 = 6;
+
+fn upload_mesh(device: &wgpu::Device, mesh: &Arc<Mesh>) -> CachedMesh {
     let vertices: Vec<MeshVertex> = mesh
         .positions
         .iter()
@@ -122,6 +134,7 @@ pub struct Picture {
 
 impl Picture {
     /// The pixel at `(x, y)`.
+    #[must_use]
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
         let i = ((y * self.width + x) * 4) as usize;
         [
@@ -180,12 +193,14 @@ impl Renderer {
 
     /// A renderer on a device that already exists (the viewer's, shared with egui).
     /// `adapter` names the adapter for [`Renderer::adapter`].
+    #[must_use]
     pub fn with_device(device: wgpu::Device, queue: wgpu::Queue, adapter: String) -> Renderer {
         Renderer::with_device_and_samples(device, queue, adapter, DEFAULT_SAMPLES)
     }
 
     /// Like [`Renderer::with_device`] with `samples` (1 or 4) samples a pixel: 1 turns
     /// antialiasing off, for speed on software rasterizers.
+    #[must_use]
     pub fn with_device_and_samples(
         device: wgpu::Device,
         queue: wgpu::Queue,
@@ -310,6 +325,7 @@ impl Renderer {
     }
 
     /// The adapter in words, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Gl)".
+    #[must_use]
     pub fn adapter(&self) -> &str {
         &self.adapter
     }
@@ -410,10 +426,13 @@ impl Renderer {
     }
 
     /// The texture the last draw went to (RGBA8; egui samples it in the viewer).
+    #[must_use]
     pub fn texture_view(&self) -> Option<&wgpu::TextureView> {
         self.targets.as_ref().map(|t| &t.resolve_view)
     }
 
+    /// One frame: upload what the scene needs, record its render pass (and, with
+    /// `copy_out`, the copy into the read-back buffer), submit.
     fn draw(
         &mut self,
         scene: &Scene,
@@ -422,6 +441,24 @@ impl Renderer {
         copy_out: bool,
     ) -> Result<(), RenderError> {
         self.targets(width, height)?;
+        let buffers = self.upload(scene, width, height);
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            });
+        self.record_pass(&mut encoder, scene.background, &buffers);
+        if copy_out {
+            self.record_copy_out(&mut encoder, width, height);
+        }
+        self.queue.submit([encoder.finish()]);
+        Ok(())
+    }
+
+    /// Writes the globals and makes the frame's buffers: each shared mesh's vertices and
+    /// indices once (cached while its `Arc` lives), one instance buffer a mesh instance, one
+    /// buffer of all lines.
+    fn upload(&mut self, scene: &Scene, width: u32, height: u32) -> FrameBuffers {
         let aspect = f64::from(width) / f64::from(height);
         let view_proj: Mat4 = scene.camera.view_projection(aspect).as_mat4();
         let globals = Globals {
@@ -431,28 +468,18 @@ impl Renderer {
         };
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
-        // the meshes' vertex and index buffers, made once per shared mesh
         self.mesh_cache.retain(|c| c.mesh.strong_count() > 0);
         for m in &scene.meshes {
-            if !self
-                .mesh_cache
-                .iter()
-                .any(|c| std::ptr::eq(c.mesh.as_ptr(), Arc::as_ptr(&m.mesh)))
-            {
+            if self.cached_mesh(&m.mesh).is_none() {
                 self.mesh_cache.push(upload_mesh(&self.device, &m.mesh));
             }
         }
         let device = &self.device;
-        let meshes: Vec<(usize, wgpu::Buffer)> = scene
+        let meshes = scene
             .meshes
             .iter()
             .filter(|m| !m.mesh.indices.is_empty())
             .map(|m| {
-                let cached = self
-                    .mesh_cache
-                    .iter()
-                    .position(|c| std::ptr::eq(c.mesh.as_ptr(), Arc::as_ptr(&m.mesh)))
-                    .expect("uploaded above");
                 let instance = MeshInstanceRaw {
                     model: to_f32(m.transform).to_cols_array_2d(),
                     color: m.color,
@@ -462,7 +489,7 @@ impl Renderer {
                     contents: bytemuck::bytes_of(&instance),
                     usage: wgpu::BufferUsages::VERTEX,
                 });
-                (cached, buffer)
+                (self.cached_mesh(&m.mesh).expect("uploaded above"), buffer)
             })
             .collect();
         let lines: Vec<LineRaw> = scene
@@ -482,75 +509,93 @@ impl Renderer {
                 usage: wgpu::BufferUsages::VERTEX,
             })
         });
-        let targets = self.targets.as_ref().expect("made above");
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("frame"),
-        });
-        {
-            let [r, g, b, a] = scene.background.map(f64::from);
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("scene"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: targets.msaa.as_ref().unwrap_or(&targets.resolve_view),
-                    depth_slice: None,
-                    resolve_target: targets.msaa.as_ref().map(|_| &targets.resolve_view),
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
-                        store: wgpu::StoreOp::Discard,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &targets.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
+        FrameBuffers {
+            meshes,
+            lines: line_buffer.map(|b| (b, lines.len() as u32)),
+        }
+    }
+
+    /// The index in the mesh cache of `mesh`'s buffers, if they are there.
+    fn cached_mesh(&self, mesh: &Arc<Mesh>) -> Option<usize> {
+        self.mesh_cache
+            .iter()
+            .position(|c| std::ptr::eq(c.mesh.as_ptr(), Arc::as_ptr(mesh)))
+    }
+
+    /// The scene's render pass: clear to `background`, the lit meshes, then the lines (each
+    /// a screen-space quad of [`QUAD_VERTICES`] vertices, instanced).
+    fn record_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        background: Color,
+        buffers: &FrameBuffers,
+    ) {
+        let targets = self.targets.as_ref().expect("made before the pass");
+        let [r, g, b, a] = background.map(f64::from);
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("scene"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: targets.msaa.as_ref().unwrap_or(&targets.resolve_view),
+                depth_slice: None,
+                resolve_target: targets.msaa.as_ref().map(|_| &targets.resolve_view),
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
+                    store: wgpu::StoreOp::Discard,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
                 }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_bind_group(0, &self.bind_group, &[]);
-            pass.set_pipeline(&self.mesh_pipeline);
-            for (cached, instance) in &meshes {
-                let c = &self.mesh_cache[*cached];
-                pass.set_vertex_buffer(0, c.vertices.slice(..));
-                pass.set_vertex_buffer(1, instance.slice(..));
-                pass.set_index_buffer(c.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..c.count, 0, 0..1);
-            }
-            if let Some(buffer) = &line_buffer {
-                pass.set_pipeline(&self.line_pipeline);
-                pass.set_vertex_buffer(0, buffer.slice(..));
-                pass.draw(0..6, 0..lines.len() as u32);
-            }
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_pipeline(&self.mesh_pipeline);
+        for (cached, instance) in &buffers.meshes {
+            let c = &self.mesh_cache[*cached];
+            pass.set_vertex_buffer(0, c.vertices.slice(..));
+            pass.set_vertex_buffer(1, instance.slice(..));
+            pass.set_index_buffer(c.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..c.count, 0, 0..1);
         }
-        if copy_out {
-            encoder.copy_texture_to_buffer(
-                wgpu::TexelCopyTextureInfo {
-                    texture: &targets.resolve,
-                    mip_level: 0,
-                    origin: wgpu::Origin3d::ZERO,
-                    aspect: wgpu::TextureAspect::All,
-                },
-                wgpu::TexelCopyBufferInfo {
-                    buffer: &targets.readback,
-                    layout: wgpu::TexelCopyBufferLayout {
-                        offset: 0,
-                        bytes_per_row: Some(targets.padded_row),
-                        rows_per_image: Some(height),
-                    },
-                },
-                wgpu::Extent3d {
-                    width,
-                    height,
-                    depth_or_array_layers: 1,
-                },
-            );
+        if let Some((buffer, count)) = &buffers.lines {
+            pass.set_pipeline(&self.line_pipeline);
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            pass.draw(0..QUAD_VERTICES, 0..*count);
         }
-        self.queue.submit([encoder.finish()]);
-        Ok(())
+    }
+
+    /// Copies the resolved picture into the read-back buffer (rows padded to wgpu's
+    /// alignment).
+    fn record_copy_out(&self, encoder: &mut wgpu::CommandEncoder, width: u32, height: u32) {
+        let targets = self.targets.as_ref().expect("made before the copy");
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &targets.resolve,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &targets.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(targets.padded_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
     }
 
     fn read_back(&mut self, width: u32, height: u32) -> Result<Picture, RenderError> {

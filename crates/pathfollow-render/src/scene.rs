@@ -5,13 +5,54 @@
 
 use std::sync::Arc;
 
-use glam::{DMat4, DQuat, DVec3, Vec3};
+use glam::{DMat4, DQuat, DVec3};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
 use pathfollow_core::frames::{FrameOptions, Method, Orienter};
-use pathfollow_io::Model;
+use pathfollow_core::mesh::Mesh;
 
 use crate::camera::Camera;
+
+/// Line widths in pixels.
+pub mod widths {
+    /// The curve.
+    pub const CURVE: f32 = 3.0;
+    /// The control polygon.
+    pub const CONTROL_POLYGON: f32 = 1.0;
+    /// The crosses that mark the control points.
+    pub const CONTROL_POINT: f32 = 2.0;
+    /// Tangent segments.
+    pub const TANGENT: f32 = 1.5;
+    /// The frame axes at the object.
+    pub const FRAME_AXES: f32 = 2.5;
+    /// The ground grid.
+    pub const GRID: f32 = 1.0;
+    /// The world axes at the origin.
+    pub const WORLD_AXES: f32 = 2.0;
+}
+
+/// Straight pieces a curve segment is drawn with.
+pub const CURVE_PIECES_PER_SEGMENT: usize = 48;
+
+/// The margin kept around the path for the model, as a fraction of the model's size: the
+/// model's centre is on the path, so it reaches at most half its size (and a little for a
+/// diagonal) beyond it.
+const MODEL_REACH: f64 = 0.75;
+
+/// Half the arm of a control point's cross, as a fraction of the scene's diagonal.
+const CONTROL_CROSS: f64 = 0.006;
+
+/// Length of the frame axes at the object, as a fraction of the model's size.
+const FRAME_AXIS_LENGTH: f64 = 0.8;
+
+/// About how many ground grid lines a side (the spacing is rounded to 1, 2 or 5 times a
+/// power of ten).
+const GRID_LINES: f64 = 10.0;
+
+/// Where the default camera looks from, for a scene longer along `x` than `z` and the
+/// other way round: from the long side, a little from above.
+const VIEW_ALONG_Z: DVec3 = DVec3::new(0.35, 0.6, 1.0);
+const VIEW_ALONG_X: DVec3 = DVec3::new(1.0, 0.6, 0.35);
 
 /// An RGBA colour, components in `0..=1` (sRGB).
 pub type Color = [f32; 4];
@@ -47,34 +88,12 @@ pub mod colors {
     ];
 }
 
-/// A triangle mesh in model space, shared between the instances that show it (and the
-/// frames of an animation: the renderer keeps its GPU buffers while the `Arc` lives).
-#[derive(Debug, Clone, Default)]
-pub struct MeshData {
-    /// Model-space positions.
-    pub positions: Vec<Vec3>,
-    /// Model-space unit normals.
-    pub normals: Vec<Vec3>,
-    /// Triangles.
-    pub indices: Vec<u32>,
-}
-
-impl MeshData {
-    /// The mesh of a model.
-    pub fn of(model: &Model) -> Arc<MeshData> {
-        Arc::new(MeshData {
-            positions: model.positions.clone(),
-            normals: model.normals.clone(),
-            indices: model.indices.clone(),
-        })
-    }
-}
-
 /// A triangle mesh placed in the world.
 #[derive(Debug, Clone)]
 pub struct MeshInstance {
-    /// The mesh.
-    pub mesh: Arc<MeshData>,
+    /// The mesh, shared between the instances that show it and the frames of an animation:
+    /// the renderer keeps its GPU buffers while the `Arc` lives.
+    pub mesh: Arc<Mesh>,
     /// Model to world.
     pub transform: DMat4,
     /// Colour.
@@ -139,8 +158,8 @@ impl Default for SceneOptions {
             frames: FrameOptions::default(),
             axes: ModelAxes::default(),
             control_polygon: true,
-            tangents_per_segment: 4,
-            tangent_scale: 0.4,
+            tangents_per_segment: pathfollow_core::path::DEFAULT_TANGENTS_PER_SEGMENT,
+            tangent_scale: pathfollow_core::path::DEFAULT_TANGENT_SCALE,
             grid: true,
             frame_axes: true,
             view_from: None,
@@ -152,8 +171,9 @@ impl Default for SceneOptions {
 /// an animation so that each method's state carries along.
 pub struct SceneBuilder<'p> {
     path: &'p Path,
-    model: &'p Model,
-    mesh: Arc<MeshData>,
+    mesh: Arc<Mesh>,
+    /// The mesh's largest extent.
+    model_size: f64,
     options: SceneOptions,
     orienters: Vec<Orienter<'p>>,
     static_lines: Vec<Line>,
@@ -161,20 +181,11 @@ pub struct SceneBuilder<'p> {
 }
 
 impl<'p> SceneBuilder<'p> {
-    /// Prepares the static parts (curve, polygon, tangents, grid) once. `model` is already
-    /// centred and scaled.
-    pub fn new(path: &'p Path, model: &'p Model, options: SceneOptions) -> Self {
-        Self::with_mesh(path, model, MeshData::of(model), options)
-    }
-
-    /// Like [`SceneBuilder::new`] with the model's mesh already shared (`mesh` must be
-    /// `model`'s), so that a renderer drawing many builders' scenes reuses its buffers.
-    pub fn with_mesh(
-        path: &'p Path,
-        model: &'p Model,
-        mesh: Arc<MeshData>,
-        options: SceneOptions,
-    ) -> Self {
+    /// Prepares the static parts (curve, polygon, tangents, grid) once. `mesh` is already
+    /// centred and scaled; sharing it (`Arc`) lets a renderer that draws many builders'
+    /// scenes reuse its buffers.
+    #[must_use]
+    pub fn new(path: &'p Path, mesh: Arc<Mesh>, options: SceneOptions) -> Self {
         let curve = path.curve();
         let (mut lo, mut hi) = curve.bounding_box();
         if options.control_polygon {
@@ -184,17 +195,18 @@ impl<'p> SceneBuilder<'p> {
             }
         }
         // room for the model anywhere along the path
-        let reach = f64::from(model.size()) * 0.75;
+        let model_size = f64::from(mesh.size());
+        let reach = model_size * MODEL_REACH;
         lo -= DVec3::splat(reach);
         hi += DVec3::splat(reach);
         let mut lines = Vec::new();
         let mut points = Vec::new();
-        curve.positions_uniform_into(48, &mut points);
+        curve.positions_uniform_into(CURVE_PIECES_PER_SEGMENT, &mut points);
         lines.extend(points.windows(2).map(|w| Line {
             a: w[0],
             b: w[1],
             color: colors::CURVE,
-            width: 3.0,
+            width: widths::CURVE,
         }));
         if options.control_polygon {
             let cp = curve.control_points();
@@ -206,17 +218,17 @@ impl<'p> SceneBuilder<'p> {
                 a: w[0],
                 b: w[1],
                 color: colors::CONTROL,
-                width: 1.0,
+                width: widths::CONTROL_POLYGON,
             }));
             // control points as small crosses
-            let r = (hi - lo).length() * 0.006;
+            let r = (hi - lo).length() * CONTROL_CROSS;
             for p in cp {
                 for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
                     lines.push(Line {
                         a: *p - axis * r,
                         b: *p + axis * r,
                         color: colors::CONTROL,
-                        width: 2.0,
+                        width: widths::CONTROL_POINT,
                     });
                 }
             }
@@ -229,7 +241,7 @@ impl<'p> SceneBuilder<'p> {
                         a,
                         b,
                         color: colors::TANGENT,
-                        width: 1.5,
+                        width: widths::TANGENT,
                     }),
             );
         }
@@ -243,8 +255,8 @@ impl<'p> SceneBuilder<'p> {
             .collect();
         Self {
             path,
-            model,
             mesh,
+            model_size,
             options,
             orienters,
             static_lines: lines,
@@ -253,18 +265,20 @@ impl<'p> SceneBuilder<'p> {
     }
 
     /// The bounding box the default camera frames.
+    #[must_use]
     pub fn bounds(&self) -> (DVec3, DVec3) {
         self.bounds
     }
 
     /// The default camera for an image of this aspect ratio.
+    #[must_use]
     pub fn default_camera(&self, aspect: f64) -> Camera {
         let (lo, hi) = self.bounds;
         let extent = hi - lo;
         let side = if extent.z > extent.x {
-            DVec3::new(1.0, 0.6, 0.35)
+            VIEW_ALONG_X
         } else {
-            DVec3::new(0.35, 0.6, 1.0)
+            VIEW_ALONG_Z
         };
         Camera::framing(lo, hi, self.options.view_from.unwrap_or(side), aspect)
     }
@@ -276,7 +290,7 @@ impl<'p> SceneBuilder<'p> {
         let mut meshes = Vec::new();
         let mut lines = self.static_lines.clone();
         let compare = self.orienters.len() > 1;
-        let size = f64::from(self.model.size());
+        let size = self.model_size;
         for o in &mut self.orienters {
             let method = o.method();
             let q: DQuat = o.orient(u).rotation * to_canonical;
@@ -295,9 +309,9 @@ impl<'p> SceneBuilder<'p> {
                 for (k, axis) in [DVec3::X, DVec3::Y, DVec3::Z].into_iter().enumerate() {
                     lines.push(Line {
                         a: position,
-                        b: position + frame * axis * (size * 0.8),
+                        b: position + frame * axis * (size * FRAME_AXIS_LENGTH),
                         color: colors::AXES[k],
-                        width: 2.5,
+                        width: widths::FRAME_AXES,
                     });
                 }
             }
@@ -315,7 +329,7 @@ impl<'p> SceneBuilder<'p> {
 /// the world axes at the origin.
 fn ground_grid(lo: DVec3, hi: DVec3) -> Vec<Line> {
     let extent = (hi - lo).max_element().max(1e-9);
-    let raw = extent / 10.0;
+    let raw = extent / GRID_LINES;
     let magnitude = 10f64.powf(raw.log10().floor());
     let step = [1.0, 2.0, 5.0, 10.0]
         .into_iter()
@@ -330,7 +344,7 @@ fn ground_grid(lo: DVec3, hi: DVec3) -> Vec<Line> {
         a,
         b,
         color: colors::GRID,
-        width: 1.0,
+        width: widths::GRID,
     };
     let mut x = x0;
     while x <= x1 + step * 1e-9 {
@@ -348,7 +362,7 @@ fn ground_grid(lo: DVec3, hi: DVec3) -> Vec<Line> {
             a: DVec3::ZERO,
             b: axis * length,
             color: colors::AXES[k],
-            width: 2.0,
+            width: widths::WORLD_AXES,
         });
     }
     lines

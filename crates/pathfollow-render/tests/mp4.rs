@@ -18,12 +18,12 @@ fn mp4_reads_back_and_decodes_to_the_picture() {
         Err(e) => panic!("{e}"),
     };
     let path = Path::new(builtin::spiral());
-    let model = Model::builtin_plane().centred_and_scaled(6.0);
+    let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);
     let options = SceneOptions {
         methods: vec![Method::Rmf],
         ..SceneOptions::default()
     };
-    let mut b = SceneBuilder::new(&path, &model, options);
+    let mut b = SceneBuilder::new(&path, std::sync::Arc::new(model.clone()), options);
     let (w, h) = (320, 240);
     let camera = b.default_camera(f64::from(w) / f64::from(h));
     let pictures: Vec<_> = (0..5)

@@ -64,8 +64,12 @@ fn model_pixels(p: &Picture) -> (f64, f64, usize) {
 fn the_model_sits_where_the_camera_projects_the_curve_point() {
     let Some(mut r) = renderer() else { return };
     let path = Path::new(builtin::spiral());
-    let model = Model::builtin_plane().centred_and_scaled(6.0);
-    let mut b = SceneBuilder::new(&path, &model, bare(vec![Method::Rmf]));
+    let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);
+    let mut b = SceneBuilder::new(
+        &path,
+        std::sync::Arc::new(model.clone()),
+        bare(vec![Method::Rmf]),
+    );
     let (w, h) = (400, 300);
     let camera = b.default_camera(w as f64 / h as f64);
     for u in [1.0, 4.5, 7.25] {
@@ -89,8 +93,12 @@ fn a_line_runs_along_its_projection_with_its_width() {
     let u = 3.3;
     let e = path.eval(u);
     let (a, b) = (e.position, e.position + e.d1 * 0.8);
-    let model = Model::builtin_plane();
-    let builder = SceneBuilder::new(&path, &model, bare(vec![Method::Rmf]));
+    let model = Model::builtin_plane().mesh;
+    let builder = SceneBuilder::new(
+        &path,
+        std::sync::Arc::new(model.clone()),
+        bare(vec![Method::Rmf]),
+    );
     let (w, h) = (320, 240);
     let camera = builder.default_camera(w as f64 / h as f64);
     let scene = Scene {
@@ -154,11 +162,11 @@ fn a_line_runs_along_its_projection_with_its_width() {
 fn another_method_changes_the_picture_and_renders_repeat_exactly() {
     let Some(mut r) = renderer() else { return };
     let path = Path::new(builtin::spiral());
-    let model = Model::builtin_plane().centred_and_scaled(6.0);
+    let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);
     let (w, h) = (320, 240);
     let mut pictures = Vec::new();
     for m in [Method::Rmf, Method::Frenet, Method::Rmf] {
-        let mut b = SceneBuilder::new(&path, &model, bare(vec![m]));
+        let mut b = SceneBuilder::new(&path, std::sync::Arc::new(model.clone()), bare(vec![m]));
         let camera = b.default_camera(w as f64 / h as f64);
         pictures.push(r.render(&b.scene_at(2.3, camera), w, h).unwrap());
     }
@@ -176,8 +184,12 @@ fn another_method_changes_the_picture_and_renders_repeat_exactly() {
 fn size_and_colours_are_as_asked() {
     let Some(mut r) = renderer() else { return };
     let path = Path::new(builtin::spiral());
-    let model = Model::builtin_plane().centred_and_scaled(5.0);
-    let mut b = SceneBuilder::new(&path, &model, SceneOptions::default());
+    let model = Model::builtin_plane().mesh.centred_and_scaled(5.0);
+    let mut b = SceneBuilder::new(
+        &path,
+        std::sync::Arc::new(model.clone()),
+        SceneOptions::default(),
+    );
     let (w, h) = (257, 131);
     let camera = b.default_camera(w as f64 / h as f64);
     let p = r.render(&b.scene_at(4.0, camera), w, h).unwrap();
@@ -195,7 +207,11 @@ fn size_and_colours_are_as_asked() {
     );
     // compare mode: the ghost copies carry the method colours (in light and in shade: the
     // hue is compared, not the brightness)
-    let mut b = SceneBuilder::new(&path, &model, bare(Method::ALL.to_vec()));
+    let mut b = SceneBuilder::new(
+        &path,
+        std::sync::Arc::new(model.clone()),
+        bare(Method::ALL.to_vec()),
+    );
     let (w, h) = (480, 360);
     let camera = b.default_camera(w as f64 / h as f64);
     let p = r.render(&b.scene_at(4.0, camera), w, h).unwrap();

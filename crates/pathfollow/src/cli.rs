@@ -25,7 +25,7 @@ Without --path every command uses the assignment's spiral. Exit status: 0 succes
 /// Frenet/DCM (method B), rotation-minimizing, world-up and banked frames.
 #[derive(Debug, Parser)]
 #[command(name = "pathfollow", version, after_help = AFTER_HELP)]
-pub struct Cli {
+pub(crate) struct Cli {
     /// What to do; without one, the viewer (where there is no display: a GIF of the
     /// default animation in the current folder).
     #[command(subcommand)]
@@ -34,7 +34,7 @@ pub struct Cli {
 
 /// The commands.
 #[derive(Debug, Subcommand)]
-pub enum Command {
+pub(crate) enum Command {
     /// Sample the curve: position, derivatives and orientation, as CSV or JSON.
     #[command(after_help = SAMPLE_HELP)]
     Sample(SampleArgs),
@@ -126,7 +126,7 @@ Examples:
 
 /// Where the path comes from.
 #[derive(Debug, Args, Clone)]
-pub struct PathArgs {
+pub(crate) struct PathArgs {
     /// Control-point file (one `x y z` a line; `-`: standard input); default: the
     /// assignment's spiral.
     #[arg(long, value_name = "FILE")]
@@ -138,7 +138,7 @@ pub struct PathArgs {
 
 /// The model's own axes.
 #[derive(Debug, Args, Clone)]
-pub struct AxesArgs {
+pub(crate) struct AxesArgs {
     /// The model's nose axis in its own coordinates.
     #[arg(
         long,
@@ -159,14 +159,14 @@ pub struct AxesArgs {
 
 impl AxesArgs {
     /// The axes, checked to be perpendicular.
-    pub fn model_axes(&self) -> Result<ModelAxes, crate::UsageError> {
+    pub(crate) fn model_axes(&self) -> Result<ModelAxes, crate::UsageError> {
         ModelAxes::new(self.forward, self.up).map_err(|e| crate::UsageError(e.to_string()))
     }
 }
 
 /// Options of the orientation methods.
 #[derive(Debug, Args, Clone)]
-pub struct FrameArgs {
+pub(crate) struct FrameArgs {
     /// World up axis of world-up and banked, and the first up of rmf.
     #[arg(
         long,
@@ -179,19 +179,19 @@ pub struct FrameArgs {
     #[arg(long, value_name = "V", value_parser = positive_number)]
     pub speed: Option<f64>,
     /// Gravity of banked, path units per second squared.
-    #[arg(long, value_name = "G", default_value_t = 9.81, value_parser = positive_number)]
+    #[arg(long, value_name = "G", default_value_t = pathfollow_core::frames::DEFAULT_GRAVITY, value_parser = positive_number)]
     pub gravity: f64,
     /// Largest bank angle of banked, degrees.
-    #[arg(long, value_name = "DEG", default_value_t = 60.0, value_parser = angle_0_90)]
+    #[arg(long, value_name = "DEG", default_value_t = pathfollow_core::frames::DEFAULT_MAX_ROLL_DEG, value_parser = angle_0_90)]
     pub max_roll: f64,
     /// Smoothing window of banked, seconds of travel (0: none).
-    #[arg(long, value_name = "SECONDS", default_value_t = 0.5, value_parser = non_negative_number)]
+    #[arg(long, value_name = "SECONDS", default_value_t = pathfollow_core::frames::DEFAULT_SMOOTHING_S, value_parser = non_negative_number)]
     pub bank_smoothing: f64,
 }
 
 impl FrameArgs {
     /// The engine's options.
-    pub fn options(&self) -> FrameOptions {
+    pub(crate) fn options(&self) -> FrameOptions {
         FrameOptions {
             world_up: self.world_up.vector(),
             bank: BankOptions {
@@ -206,7 +206,7 @@ impl FrameArgs {
 
 /// Arguments of `sample`.
 #[derive(Debug, Args)]
-pub struct SampleArgs {
+pub(crate) struct SampleArgs {
     #[command(flatten)]
     pub path: PathArgs,
     /// Samples per segment at t = k/N, k = 0..N-1, plus t = 1 of the last segment.
@@ -235,7 +235,7 @@ pub struct SampleArgs {
 
 /// Formats of `sample`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum SampleFormat {
+pub(crate) enum SampleFormat {
     /// Comma-separated, with a header row.
     Csv,
     /// One JSON object with a `samples` array.
@@ -244,11 +244,11 @@ pub enum SampleFormat {
 
 /// Arguments of `compare`.
 #[derive(Debug, Args)]
-pub struct CompareArgs {
+pub(crate) struct CompareArgs {
     #[command(flatten)]
     pub path: PathArgs,
     /// Samples per segment.
-    #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    #[arg(long, value_name = "N", default_value_t = pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT as u32, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub per_segment: u32,
     /// Twist jump between consecutive samples, in degrees, that counts as a flip.
     #[arg(long, value_name = "DEG", default_value_t = pathfollow_core::compare::DEFAULT_FLIP_THRESHOLD_DEG, value_parser = angle_0_180)]
@@ -265,7 +265,7 @@ pub struct CompareArgs {
 
 /// Formats of `compare`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum CompareFormat {
+pub(crate) enum CompareFormat {
     /// A readable table.
     Table,
     /// JSON.
@@ -276,7 +276,7 @@ pub enum CompareFormat {
 
 /// Arguments of `export`.
 #[derive(Debug, Args)]
-pub struct ExportArgs {
+pub(crate) struct ExportArgs {
     #[command(flatten)]
     pub path: PathArgs,
     /// OBJ model (`-`: standard input); default: pathfollow's plane.
@@ -291,10 +291,10 @@ pub struct ExportArgs {
     #[command(flatten)]
     pub axes: AxesArgs,
     /// Length of the animation, seconds.
-    #[arg(long, value_name = "S", default_value_t = 10.0, value_parser = duration)]
+    #[arg(long, value_name = "S", default_value_t = pathfollow_export::DEFAULT_DURATION_S, value_parser = duration)]
     pub duration: f64,
     /// Keys per second.
-    #[arg(long, value_name = "F", default_value_t = 30.0, value_parser = fps)]
+    #[arg(long, value_name = "F", default_value_t = pathfollow_export::DEFAULT_KEYS_PER_SECOND, value_parser = fps)]
     pub fps: f64,
     /// param: every segment takes the same time (even steps of u); speed: constant speed.
     #[arg(long, value_name = "T", default_value = "speed", value_parser = parse_timing)]
@@ -303,7 +303,7 @@ pub struct ExportArgs {
     #[arg(long)]
     pub with_path: bool,
     /// Model size as a fraction of the diagonal of the path's bounding box.
-    #[arg(long, value_name = "F", default_value_t = 0.08, value_parser = positive_number, conflicts_with = "keep_model_size")]
+    #[arg(long, value_name = "F", default_value_t = pathfollow_core::mesh::DEFAULT_MODEL_SIZE, value_parser = positive_number, conflicts_with = "keep_model_size")]
     pub model_size: f64,
     /// Keep the model's own coordinates (no centring, no scaling).
     #[arg(long)]
@@ -317,7 +317,7 @@ pub struct ExportArgs {
 
 /// Arguments of `view`.
 #[derive(Debug, Args)]
-pub struct ViewArgs {
+pub(crate) struct ViewArgs {
     #[command(flatten)]
     pub path: PathArgs,
     /// OBJ model (`-`: standard input); default: pathfollow's plane.
@@ -342,7 +342,7 @@ pub struct ViewArgs {
 
 /// Arguments of `render`.
 #[derive(Debug, Args)]
-pub struct RenderArgs {
+pub(crate) struct RenderArgs {
     #[command(flatten)]
     pub path: PathArgs,
     /// OBJ model (`-`: standard input); default: pathfollow's plane.
@@ -380,10 +380,10 @@ pub struct RenderArgs {
     #[arg(long, visible_alias = "camera", value_name = "X,Y,Z", value_parser = parse_vector, allow_hyphen_values = true)]
     pub view: Option<[f64; 3]>,
     /// Tangent segments per curve segment (0: none).
-    #[arg(long, value_name = "N", default_value_t = 4)]
+    #[arg(long, value_name = "N", default_value_t = pathfollow_core::path::DEFAULT_TANGENTS_PER_SEGMENT)]
     pub tangents: usize,
     /// Length of the tangent segments as a multiple of p' (the assignment's factor).
-    #[arg(long, value_name = "K", default_value_t = 0.4, value_parser = positive_number)]
+    #[arg(long, value_name = "K", default_value_t = pathfollow_core::path::DEFAULT_TANGENT_SCALE, value_parser = positive_number)]
     pub tangent_scale: f64,
     /// Leave out the control polygon.
     #[arg(long)]
@@ -392,7 +392,7 @@ pub struct RenderArgs {
     #[arg(long)]
     pub no_grid: bool,
     /// Model size as a fraction of the diagonal of the path's bounding box.
-    #[arg(long, value_name = "F", default_value_t = crate::viewer::MODEL_SIZE, value_parser = positive_number)]
+    #[arg(long, value_name = "F", default_value_t = pathfollow_core::mesh::DEFAULT_MODEL_SIZE, value_parser = positive_number)]
     pub model_size: f64,
     #[command(flatten)]
     pub frames_options: FrameArgs,
@@ -403,7 +403,7 @@ pub struct RenderArgs {
 
 /// Arguments of `info`.
 #[derive(Debug, Args)]
-pub struct InfoArgs {
+pub(crate) struct InfoArgs {
     #[command(flatten)]
     pub path: PathArgs,
     /// Describe this OBJ model (`-`: standard input) instead of a path.
@@ -419,7 +419,7 @@ pub struct InfoArgs {
 
 /// Formats of `info`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum InfoFormat {
+pub(crate) enum InfoFormat {
     /// Readable text.
     Text,
     /// JSON.

@@ -4,6 +4,7 @@ use std::io::Read as _;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::Result;
+use pathfollow_core::mesh::Mesh;
 use pathfollow_core::{Path, builtin};
 use pathfollow_io::{ControlPoints, InputError, Model};
 
@@ -12,10 +13,10 @@ use crate::cli::PathArgs;
 use crate::output::is_standard_stream;
 
 /// How standard input is named in messages (`<stdin>:7: expected 3 numbers`).
-pub const STDIN_NAME: &str = "<stdin>";
+pub(crate) const STDIN_NAME: &str = "<stdin>";
 
 /// How to name an input file to the user: as given, or `<stdin>` for `-`.
-pub fn display_name(file: &std::path::Path) -> String {
+pub(crate) fn display_name(file: &std::path::Path) -> String {
     if is_standard_stream(file) {
         STDIN_NAME.to_owned()
     } else {
@@ -44,7 +45,7 @@ fn read_stdin() -> Result<Vec<u8>> {
 }
 
 /// A loaded path and where it came from.
-pub struct LoadedPath {
+pub(crate) struct LoadedPath {
     /// The curve with its arc-length table.
     pub path: Path,
     /// The control points with their lines; `None` for the built-in spiral.
@@ -55,13 +56,9 @@ pub struct LoadedPath {
 
 /// Reads `--path` (standard input for `-`, or takes the built-in spiral) and builds the curve. Repeated points are
 /// reported on standard error: they are allowed, but the tangent vanishes near them.
-pub fn load_path(args: &PathArgs) -> Result<LoadedPath> {
+pub(crate) fn load_path(args: &PathArgs) -> Result<LoadedPath> {
     let Some(file) = &args.path else {
-        let curve = if args.closed {
-            pathfollow_core::UniformCubicBSpline::new(builtin::spiral_points(), true)?
-        } else {
-            builtin::spiral()
-        };
+        let curve = builtin::spiral_curve(args.closed);
         return Ok(LoadedPath {
             path: Path::new(curve),
             points: None,
@@ -90,20 +87,20 @@ pub fn load_path(args: &PathArgs) -> Result<LoadedPath> {
 /// Reads `--model` (standard input for `-`, or takes the built-in plane). With
 /// `relative_size`, the model is centred on its bounding box and scaled so that its largest
 /// extent is that fraction of the diagonal of the path's bounding box.
-pub fn load_model(
+pub(crate) fn load_model(
     file: Option<&std::path::Path>,
     path: &Path,
     relative_size: Option<f64>,
-) -> Result<Model> {
+) -> Result<Mesh> {
     let model = read_model(file)?;
     Ok(match relative_size {
-        Some(fraction) => model.sized_for_path(path, fraction),
-        None => model,
+        Some(fraction) => model.mesh.sized_for_path(path, fraction),
+        None => model.mesh,
     })
 }
 
 /// Reads `--model` as it is in its file (standard input for `-`), or the built-in plane.
-pub fn read_model(file: Option<&std::path::Path>) -> Result<Model> {
+pub(crate) fn read_model(file: Option<&std::path::Path>) -> Result<Model> {
     Ok(match file {
         Some(f) if is_standard_stream(f) => {
             Model::parse_obj_bytes(read_stdin()?, STDIN_NAME, None)?

@@ -30,10 +30,10 @@ use anyhow::Result;
 use crate::UsageError;
 
 /// The name that stands for standard input (`--path -`, `--model -`) or output (`--out -`).
-pub const STANDARD_STREAM: &str = "-";
+pub(crate) const STANDARD_STREAM: &str = "-";
 
 /// Whether `name` is `-`, standard input or output.
-pub fn is_standard_stream(name: &Path) -> bool {
+pub(crate) fn is_standard_stream(name: &Path) -> bool {
     name.as_os_str() == STANDARD_STREAM
 }
 
@@ -45,7 +45,7 @@ const MAX_LINKS: usize = 40;
 
 /// One output, open for writing. Write to it, then call [`OutputFile::finish`]; dropping it
 /// unfinished discards what a temporary file received.
-pub struct OutputFile {
+pub(crate) struct OutputFile {
     /// How to name the output to the user.
     name: String,
     /// `None` only once `finish` took it.
@@ -69,7 +69,7 @@ enum Sink {
 impl OutputFile {
     /// Opens `out` (standard output for `None` or `-`) by the rules of this module. `inputs`
     /// are the files this run reads: writing over one of them is refused.
-    pub fn create(out: Option<&Path>, inputs: &[&Path]) -> Result<OutputFile> {
+    pub(crate) fn create(out: Option<&Path>, inputs: &[&Path]) -> Result<OutputFile> {
         let Some(out) = out.filter(|o| !is_standard_stream(o)) else {
             return Ok(OutputFile {
                 name: "standard output".to_owned(),
@@ -120,13 +120,13 @@ impl OutputFile {
     }
 
     /// How to name the output in messages: the name the user gave, or "standard output".
-    pub fn name(&self) -> &str {
+    pub(crate) fn name(&self) -> &str {
         &self.name
     }
 
     /// Flushes everything and, for a regular file, renames the temporary file over the
     /// name. Errors name the file and the cause.
-    pub fn finish(mut self) -> Result<()> {
+    pub(crate) fn finish(mut self) -> Result<()> {
         let name = std::mem::take(&mut self.name);
         let Some(sink) = self.sink.take() else {
             return Ok(());
@@ -219,7 +219,7 @@ impl Drop for OutputFile {
 
 /// Writes `contents` to `out` (standard output for `None` or `-`) by the rules of this
 /// module: the whole of a small result at once.
-pub fn write_output(out: Option<&Path>, inputs: &[&Path], contents: &[u8]) -> Result<()> {
+pub(crate) fn write_output(out: Option<&Path>, inputs: &[&Path], contents: &[u8]) -> Result<()> {
     let mut file = OutputFile::create(out, inputs)?;
     file.write_all(contents)
         .map_err(|e| cannot(file.name(), "write", &e))?;
@@ -227,7 +227,7 @@ pub fn write_output(out: Option<&Path>, inputs: &[&Path], contents: &[u8]) -> Re
 }
 
 /// The error of a failed write to `file`, in the module's one-line form.
-pub fn write_error(file: &OutputFile, e: &io::Error) -> anyhow::Error {
+pub(crate) fn write_error(file: &OutputFile, e: &io::Error) -> anyhow::Error {
     cannot(file.name(), "write", e)
 }
 
@@ -337,7 +337,7 @@ fn install_interrupt_handler() {
 
 /// A number in its shortest round-trip form: plain for ordinary magnitudes, exponent form
 /// for very large and very small ones; `-0` is written `0`.
-pub fn number(v: f64) -> String {
+pub(crate) fn number(v: f64) -> String {
     if v == 0.0 {
         return "0".to_owned();
     }

@@ -32,6 +32,21 @@ impl AxisAngle {
     ///   (the canonical up), so a model flying backwards along `-Z` stays upright: for
     ///   `s = +Z` that is a half turn about `+Y`.
     /// * A zero `s` or `e` gives the identity.
+    ///
+    /// # Examples
+    ///
+    /// Method A for a tangent along `+X`: a quarter turn about `+Y`, `s × e`.
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use pathfollow_core::frames::axis_angle::AxisAngle;
+    ///
+    /// let r = AxisAngle::between(DVec3::Z, DVec3::new(2.0, 0.0, 0.0));
+    /// assert!(r.axis.distance(DVec3::Y) < 1e-15);
+    /// assert!((r.angle - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    /// assert!((r.rotation() * DVec3::Z).distance(DVec3::X) < 1e-15);
+    /// ```
+    #[must_use]
     pub fn between(s: DVec3, e: DVec3) -> AxisAngle {
         let (Some(s), Some(e)) = (s.try_normalize(), e.try_normalize()) else {
             return AxisAngle::IDENTITY;
@@ -64,8 +79,26 @@ impl AxisAngle {
     /// `q ∝ (s × e, 1 + s·e)`. Where `s·e < -1/2`, `1 + s·e` is computed as
     /// `|s × e|² / (1 - s·e)` (equal for unit vectors) to avoid cancellation. Returns the
     /// quaternion and whether `e` points against `s` (then the half turn of `between`).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use pathfollow_core::frames::axis_angle::AxisAngle;
+    ///
+    /// let e = DVec3::new(1.0, 2.0, -2.0) / 3.0;
+    /// let (q, antiparallel) = AxisAngle::shortest_arc(DVec3::Z, e);
+    /// assert!(!antiparallel);
+    /// assert!((q * DVec3::Z).distance(e) < 1e-15);
+    /// assert!((q.angle_between(AxisAngle::between(DVec3::Z, e).rotation())) < 1e-7);
+    /// ```
     #[inline]
+    #[must_use]
     pub fn shortest_arc(s: DVec3, e: DVec3) -> (DQuat, bool) {
+        debug_assert!(
+            s.is_normalized() && e.is_normalized(),
+            "shortest_arc takes unit vectors, got {s} and {e}"
+        );
         let cross = s.cross(e);
         let cos = s.dot(e);
         let sin2 = cross.length_squared();
@@ -90,12 +123,14 @@ impl AxisAngle {
     };
 
     /// The unit quaternion of this rotation.
+    #[must_use]
     pub fn rotation(&self) -> DQuat {
         DQuat::from_axis_angle(self.axis, self.angle)
     }
 
     /// The arguments of OpenGL's `glRotatef(angle, x, y, z)`: the angle in **degrees**
     /// (`acos` gives radians, glRotate wants degrees) and the axis.
+    #[must_use]
     pub fn gl_rotate(&self) -> (f64, DVec3) {
         (self.angle.to_degrees(), self.axis)
     }

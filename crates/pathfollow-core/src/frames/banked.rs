@@ -40,19 +40,29 @@ pub struct BankOptions {
     pub smoothing: f64,
 }
 
+/// Standard gravity, m/s² (path units per second squared when the path is in metres).
+pub const DEFAULT_GRAVITY: f64 = 9.81;
+
+/// The default largest bank angle, degrees.
+pub const DEFAULT_MAX_ROLL_DEG: f64 = 60.0;
+
+/// The default smoothing window of the bank angle, seconds of travel.
+pub const DEFAULT_SMOOTHING_S: f64 = 0.5;
+
 impl Default for BankOptions {
     fn default() -> Self {
         Self {
             speed: None,
-            gravity: 9.81,
-            max_roll: 60f64.to_radians(),
-            smoothing: 0.5,
+            gravity: DEFAULT_GRAVITY,
+            max_roll: DEFAULT_MAX_ROLL_DEG.to_radians(),
+            smoothing: DEFAULT_SMOOTHING_S,
         }
     }
 }
 
 impl BankOptions {
     /// The speed in use on `path`.
+    #[must_use]
     pub fn speed_on(&self, path: &Path) -> f64 {
         self.speed.unwrap_or(path.length() / 10.0)
     }
@@ -84,7 +94,7 @@ impl BankProfile {
             let (d1, d2) = (p.d1 * k, p.d2 * k);
             let speed2 = d1.length_squared();
             // κN = (p'' - T (T·p'')) / |p'|^2, in world units: the scale k comes back once
-            let kappa = if speed2 > 1e-24 {
+            let kappa = if speed2 > crate::numerics::TINY_SQUARED_LENGTH {
                 (d2 - forward * forward.dot(d2)) * (k / speed2)
             } else {
                 DVec3::ZERO

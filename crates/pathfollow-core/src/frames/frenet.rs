@@ -28,6 +28,7 @@ use crate::path::Path;
 pub const DEGENERATE_BINORMAL: f64 = 1e-9;
 
 /// The unit binormal `p' × p''` at `u`, or `None` where it is degenerate.
+#[must_use]
 pub fn binormal(path: &Path, u: f64) -> Option<DVec3> {
     let k = path.curve().direction_scale();
     let p = path.eval(u);
@@ -38,9 +39,10 @@ pub fn binormal(path: &Path, u: f64) -> Option<DVec3> {
     (len > DEGENERATE_BINORMAL * d1_len * d1_len.max(d2.length()) && len > 0.0).then(|| b / len)
 }
 
-/// The first well-defined binormal along the path, searched at steps of 1/64 in `u`.
+/// The first well-defined binormal along the path, searched at
+/// [`PROBES_PER_SEGMENT`](crate::numerics::PROBES_PER_SEGMENT) a segment.
 pub(crate) fn first_binormal(path: &Path) -> Option<DVec3> {
-    let steps = path.curve().segment_count() * 64;
+    let steps = path.curve().segment_count() * crate::numerics::PROBES_PER_SEGMENT;
     (0..=steps).find_map(|i| binormal(path, path.u_max() * i as f64 / steps as f64))
 }
 

@@ -40,7 +40,7 @@ use glam::{DMat3, DQuat, DVec3};
 
 use crate::path::Path;
 
-pub use banked::BankOptions;
+pub use banked::{BankOptions, DEFAULT_GRAVITY, DEFAULT_MAX_ROLL_DEG, DEFAULT_SMOOTHING_S};
 pub use frenet::{DEGENERATE_BINORMAL, binormal as frenet_binormal};
 
 /// An orientation method.
@@ -70,6 +70,7 @@ impl Method {
     ];
 
     /// The name used on the command line and in reports.
+    #[must_use]
     pub fn name(self) -> &'static str {
         match self {
             Method::AxisAngle => "axis-angle",
@@ -119,7 +120,12 @@ impl Frame {
 
     /// The frame with this forward and the up closest to `up_hint` (Gram-Schmidt), or
     /// `None` when `up_hint` is (nearly) along `forward`. `forward` must be a unit vector.
+    #[must_use]
     pub fn from_forward_up(forward: DVec3, up_hint: DVec3) -> Option<Frame> {
+        debug_assert!(
+            (forward.length_squared() - 1.0).abs() < 1e-9,
+            "forward must be a unit vector, got {forward}"
+        );
         let up = up_hint - forward * forward.dot(up_hint);
         let len = up.length();
         (len > 1e-9 * up_hint.length() && len > 0.0).then(|| Frame {
@@ -129,6 +135,7 @@ impl Frame {
     }
 
     /// The frame of a rotation (canonical pose to world).
+    #[must_use]
     pub fn from_rotation(q: DQuat) -> Frame {
         Frame {
             forward: q * DVec3::Z,
@@ -137,16 +144,19 @@ impl Frame {
     }
 
     /// Where the model's `+X` points: `up × forward`, the model's left.
+    #[must_use]
     pub fn left(&self) -> DVec3 {
         self.up.cross(self.forward)
     }
 
     /// The model's right: `forward × up`.
+    #[must_use]
     pub fn right(&self) -> DVec3 {
         self.forward.cross(self.up)
     }
 
     /// The rotation matrix with columns `[left, up, forward]` (images of model X, Y, Z).
+    #[must_use]
     pub fn matrix(&self) -> DMat3 {
         DMat3::from_cols(self.left(), self.up, self.forward)
     }
@@ -154,6 +164,7 @@ impl Frame {
     /// The unit quaternion of [`matrix`](Self::matrix) (unit to rounding, as the frame is
     /// orthonormal).
     #[inline]
+    #[must_use]
     pub fn rotation(&self) -> DQuat {
         DQuat::from_mat3(&self.matrix())
     }
@@ -161,6 +172,7 @@ impl Frame {
     /// This frame rolled by `angle` radians about its forward axis. Positive angles tilt the
     /// up vector towards the left, lowering the left wing: a rotation by `-angle` about
     /// `forward` in the right-hand sense.
+    #[must_use]
     pub fn rolled(&self, angle: f64) -> Frame {
         let (s, c) = angle.sin_cos();
         Frame {
@@ -170,15 +182,14 @@ impl Frame {
     }
 }
 
-/// The angle between two vectors in radians, `atan2(|a × b|, a·b)`: accurate for small
-/// and nearly opposite angles, where `acos` of the dot product loses half its digits.
-pub fn angle_between(a: DVec3, b: DVec3) -> f64 {
-    a.cross(b).length().atan2(a.dot(b))
-}
-
 /// Any unit vector perpendicular to unit `v`: the world axis least aligned with it, made
 /// orthogonal.
+#[must_use]
 pub fn any_perpendicular(v: DVec3) -> DVec3 {
+    debug_assert!(
+        (v.length_squared() - 1.0).abs() < 1e-9,
+        "any_perpendicular takes a unit vector, got {v}"
+    );
     let a = v.abs();
     let axis = if a.x <= a.y && a.x <= a.z {
         DVec3::X
@@ -247,6 +258,7 @@ enum State {
 
 impl<'p> Orienter<'p> {
     /// Prepares `method` on `path` (for `rmf` and `banked` this builds their tables).
+    #[must_use]
     pub fn new(path: &'p Path, method: Method, options: &FrameOptions) -> Self {
         let world_up = options.world_up.try_normalize().unwrap_or(DVec3::Y);
         let state = match method {
@@ -269,16 +281,37 @@ impl<'p> Orienter<'p> {
     }
 
     /// The method.
+    #[must_use]
     pub fn method(&self) -> Method {
         self.method
     }
 
     /// How many samples so far used a fallback.
+    #[must_use]
     pub fn fallbacks(&self) -> usize {
         self.fallbacks
     }
 
-    /// The orientation at global parameter `u`.
+    /// The orientation at global parameter `u` (clamped to `[0, segments]`): the rotation
+    /// that takes the canonical pose (nose `+Z`, up `+Y`) to the world, and its frame.
+    ///
+    /// # Examples
+    ///
+    /// Method B (Frenet) at `u = 1.5` on the assignment's spiral: the up vector is the
+    /// binormal `p' × p''`, normalized.
+    ///
+    /// ```
+    /// use pathfollow_core::{FrameOptions, Method, Orienter, Path, builtin};
+    ///
+    /// let path = Path::new(builtin::spiral());
+    /// let mut frenet = Orienter::new(&path, Method::Frenet, &FrameOptions::default());
+    /// let o = frenet.orient(1.5);
+    /// let p = path.curve().eval(1.5);
+    /// let binormal = p.d1.cross(p.d2).normalize();
+    /// assert!(o.frame.up.distance(binormal) < 1e-12);
+    /// assert!((o.rotation * glam::DVec3::Y).distance(binormal) < 1e-12);
+    /// assert!(!o.fallback);
+    /// ```
     pub fn orient(&mut self, u: f64) -> Orientation {
         let previous_forward = self.previous.map(|o| o.frame.forward);
         let (forward, no_tangent) = match self.path.curve().unit_tangent(u) {
@@ -315,10 +348,9 @@ impl<'p> Orienter<'p> {
             }
         };
         let rotation = rotation.unwrap_or_else(|| frame.rotation());
-        // the sign continuous with the previous sample's (w >= 0 for the first), branch-free:
-        // the sign changes unpredictably on curvy paths
+        // the sign continuous with the previous sample's (w >= 0 for the first)
         let reference = self.previous.map_or(DQuat::IDENTITY, |p| p.rotation);
-        let rotation = rotation * 1f64.copysign(reference.dot(rotation));
+        let rotation = crate::numerics::same_hemisphere(rotation, reference);
         let fallback = fallback || no_tangent;
         if fallback {
             self.fallbacks += 1;

@@ -37,12 +37,13 @@ use std::cell::Cell;
 use glam::{DQuat, DVec3};
 
 use super::Frame;
+use crate::numerics::{TINY_SQUARED_LENGTH, same_hemisphere};
 use crate::path::Path;
 
 /// The largest turn of the tangent, in radians, between two grid points.
-pub const MAX_TURN_PER_STEP: f64 = 0.05;
+pub(super) const MAX_TURN_PER_STEP: f64 = 0.05;
 /// The fewest grid steps per segment.
-pub const MIN_STEPS_PER_SEGMENT: usize = 8;
+pub(super) const MIN_STEPS_PER_SEGMENT: usize = 8;
 /// The most grid steps per segment (reached only at cusps).
 const MAX_STEPS_PER_SEGMENT: usize = 4096;
 /// Intervals per segment over which the tangent's turn is measured.
@@ -83,7 +84,7 @@ fn step_rotation(v1: DVec3, t0: DVec3, t1: DVec3) -> Option<DQuat> {
     let c1 = v1.length_squared();
     let v2 = (t1 - t0) * c1 + v1 * (2.0 * v1.dot(t0));
     let c2 = v2.length_squared();
-    if !(c2 > 1e-24 * c1 * c1 && c1 > 0.0 && (c1 * c2).is_finite()) {
+    if !(c2 > TINY_SQUARED_LENGTH * c1 * c1 && c1 > 0.0 && (c1 * c2).is_finite()) {
         return None;
     }
     let axis = v1.cross(v2);
@@ -107,7 +108,7 @@ fn chord(path: &Path, seg: usize, u0: f64, u: f64, t0: DVec3) -> DVec3 {
     let base = seg as f64;
     let s = path.curve().secant(seg, u0 - base, u - base) * path.curve().direction_scale();
     let len2 = s.length_squared();
-    if len2 > 1e-24 && len2.is_finite() {
+    if len2 > TINY_SQUARED_LENGTH && len2.is_finite() {
         s
     } else {
         t0
@@ -156,7 +157,7 @@ impl RmfTable {
                     .rotation(),
                 };
                 // keep the sign continuous along the grid
-                q = q * 1f64.copysign(q.dot(*rotation.last().expect("grid has a start")));
+                q = same_hemisphere(q, *rotation.last().expect("grid has a start"));
                 (u0, t0) = (u, t1);
                 grid_u.push(u);
                 rotation.push(q);
@@ -286,7 +287,7 @@ fn turn_angle(a: DVec3, b: DVec3) -> f64 {
     if c < 0.5 {
         c * (1.0 + c * c / 24.0)
     } else {
-        super::angle_between(a, b)
+        crate::numerics::angle_between_vectors(a, b)
     }
 }
 
@@ -328,7 +329,7 @@ mod tests {
                 let t = path.curve().unit_tangent(u).unwrap();
                 let (fa, _) = a.frame(path, u, t);
                 let (fb, _) = b.frame(path, u, t);
-                super::super::angle_between(fa.up, fb.up)
+                crate::numerics::angle_between_vectors(fa.up, fb.up)
             })
             .fold(0.0, f64::max)
     }

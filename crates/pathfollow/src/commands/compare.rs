@@ -10,7 +10,7 @@ use crate::cli::{CompareArgs, CompareFormat};
 use crate::input::load_path;
 use crate::output::{number, write_output};
 
-pub fn run(args: &CompareArgs) -> Result<()> {
+pub(crate) fn run(args: &CompareArgs) -> Result<()> {
     let loaded = load_path(&args.path)?;
     let path = &loaded.path;
     let us = path.curve().uniform_params(args.per_segment as usize);
@@ -44,7 +44,7 @@ fn at(j: &Jump) -> String {
 }
 
 /// The readable report.
-pub fn table(c: &Comparison, name: &str, segments: usize, per_segment: u32) -> String {
+pub(crate) fn table(c: &Comparison, name: &str, segments: usize, per_segment: u32) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,

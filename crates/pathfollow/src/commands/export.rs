@@ -9,7 +9,7 @@ use crate::cli::ExportArgs;
 use crate::input::{load_model, load_path};
 use crate::output::{is_standard_stream, write_output};
 
-pub fn run(args: &ExportArgs) -> Result<()> {
+pub(crate) fn run(args: &ExportArgs) -> Result<()> {
     if is_standard_stream(&args.out) {
         return Err(UsageError(
             "--out -: export cannot write to standard output, its format comes from the name: give a NAME.glb or NAME.gltf".to_owned(),

@@ -14,7 +14,7 @@ use crate::cli::{InfoArgs, InfoFormat};
 use crate::input::{load_path, read_model};
 use crate::output::write_output;
 
-pub fn run(args: &InfoArgs) -> Result<()> {
+pub(crate) fn run(args: &InfoArgs) -> Result<()> {
     let text = match &args.model {
         Some(file) => model_info(
             &read_model(Some(file))?,
@@ -130,15 +130,15 @@ fn path_info(args: &InfoArgs) -> Result<String> {
 }
 
 fn model_info(m: &Model, name: &str, format: InfoFormat) -> Result<String> {
-    let (lo, hi) = m.bounding_box();
+    let (lo, hi) = m.mesh.bounding_box();
     if format == InfoFormat::Json {
         let doc = json!({
             "kind": "model",
             "model": name,
             "vertices": m.file_vertices,
-            "triangles": m.triangle_count(),
+            "triangles": m.mesh.triangle_count(),
             "objects": m.objects,
-            "mesh_vertices": m.positions.len(),
+            "mesh_vertices": m.mesh.positions.len(),
             "bbox_min": f3(lo),
             "bbox_max": f3(hi),
         });
@@ -150,11 +150,11 @@ fn model_info(m: &Model, name: &str, format: InfoFormat) -> Result<String> {
         s,
         "vertices:     {} ({} in the mesh)",
         m.file_vertices,
-        m.positions.len()
+        m.mesh.positions.len()
     );
-    let _ = writeln!(s, "triangles:    {}", m.triangle_count());
+    let _ = writeln!(s, "triangles:    {}", m.mesh.triangle_count());
     let _ = writeln!(s, "objects:      {}", m.objects);
     let _ = writeln!(s, "bounding box: {lo} to {hi}");
-    let _ = writeln!(s, "size:         {} (largest extent)", m.size());
+    let _ = writeln!(s, "size:         {} (largest extent)", m.mesh.size());
     Ok(s)
 }

@@ -1,8 +1,8 @@
 //! One module a command.
 
-pub mod compare;
-pub mod export;
-pub mod info;
-pub mod render;
-pub mod sample;
-pub mod view;
+pub(crate) mod compare;
+pub(crate) mod export;
+pub(crate) mod info;
+pub(crate) mod render;
+pub(crate) mod sample;
+pub(crate) mod view;

@@ -1,11 +1,11 @@
 //! `pathfollow render`: headless pictures of the scene: one PNG, a PNG sequence or a GIF.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use glam::DVec3;
 use pathfollow_core::frames::Method;
 use pathfollow_core::track::{key_times, params_at_times};
 use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
-use pathfollow_render::{Renderer, SceneBuilder, SceneOptions};
+use pathfollow_render::{Picture, Renderer, SceneBuilder, SceneOptions};
 
 use crate::UsageError;
 use crate::cli::RenderArgs;
@@ -74,7 +74,7 @@ fn sequence_name(pattern: &str, index: usize) -> Option<String> {
     ))
 }
 
-pub fn run(args: &RenderArgs) -> Result<()> {
+pub(crate) fn run(args: &RenderArgs) -> Result<()> {
     let kind = output_kind(&args.out)?;
     let loaded = load_path(&args.path)?;
     let path = &loaded.path;
@@ -95,7 +95,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         ..SceneOptions::default()
     };
     let (width, height) = args.size;
-    let mut builder = SceneBuilder::new(path, &model, options);
+    let mut builder = SceneBuilder::new(path, std::sync::Arc::new(model), options);
     let camera = builder.default_camera(f64::from(width) / f64::from(height));
     let mut renderer = Renderer::new()?;
     let mut inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
@@ -117,8 +117,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             .into());
         }
         let picture = renderer.render(&builder.scene_at(u, camera), width, height)?;
-        let bytes = png(&picture).map_err(anyhow::Error::msg)?;
-        return write_output(Some(&args.out), &inputs, &bytes);
+        return write_output(Some(&args.out), &inputs, &png(&picture)?);
     }
 
     // an animation: the object runs once along the path
@@ -142,50 +141,60 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let us = params_at_times(path, args.timing, &times, span);
     let bar = progress_bar(count);
     let name = args.out.to_string_lossy().into_owned();
-    let mut gif = match kind {
-        Output::Gif => Some(
-            GifWriter::new(width as u16, height as u16, args.fps).map_err(anyhow::Error::msg)?,
-        ),
-        _ => None,
-    };
-    let mut mp4 = match kind {
-        Output::Mp4 => Some(
+    let mut animation = match kind {
+        Output::Gif => Animation::Gif(GifWriter::new(width as u16, height as u16, args.fps)?),
+        // an odd size is the user's to fix: bad input
+        Output::Mp4 => Animation::Mp4(
             Mp4Writer::new(width, height, args.fps)
                 .map_err(|e| UsageError(format!("{name}: {e}")))?,
         ),
-        _ => None,
+        Output::Sequence => Animation::Sequence { pattern: name },
+        Output::Png => unreachable!("one picture is written above"),
     };
     for (k, &u) in us.iter().enumerate() {
         let picture = renderer.render(&builder.scene_at(u, camera), width, height)?;
-        match (&mut gif, &mut mp4) {
-            (Some(g), _) => g.add(&picture).map_err(anyhow::Error::msg)?,
-            (_, Some(m)) => m.add(&picture).map_err(anyhow::Error::msg)?,
-            _ => {
-                let file = sequence_name(&name, k).expect("checked above");
-                let bytes = png(&picture).map_err(anyhow::Error::msg)?;
-                write_output(Some(std::path::Path::new(&file)), &inputs, &bytes)?;
-            }
-        }
+        animation.add(k, &picture, &inputs)?;
         bar.inc(1);
     }
     bar.finish_and_clear();
-    let encoded = match (gif, mp4) {
-        (Some(g), _) => Some(
-            g.finish()
-                .map_err(anyhow::Error::msg)
-                .context("cannot encode the GIF")?,
-        ),
-        (_, Some(m)) => Some(
-            m.finish()
-                .map_err(anyhow::Error::msg)
-                .context("cannot encode the MP4")?,
-        ),
-        _ => None,
-    };
-    if let Some(bytes) = encoded {
+    if let Some(bytes) = animation.finish()? {
         write_output(Some(&args.out), &inputs, &bytes)?;
     }
     Ok(())
+}
+
+/// An animation being written: its pictures go into an encoder, or each to its own PNG.
+enum Animation {
+    Gif(GifWriter),
+    Mp4(Mp4Writer),
+    /// Numbered PNG files, written as they come.
+    Sequence {
+        pattern: String,
+    },
+}
+
+impl Animation {
+    /// Adds picture number `index`.
+    fn add(&mut self, index: usize, picture: &Picture, inputs: &[&std::path::Path]) -> Result<()> {
+        match self {
+            Animation::Gif(g) => g.add(picture)?,
+            Animation::Mp4(m) => m.add(picture)?,
+            Animation::Sequence { pattern } => {
+                let file = sequence_name(pattern, index).expect("checked by output_kind");
+                write_output(Some(std::path::Path::new(&file)), inputs, &png(picture)?)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The encoded file of a GIF or MP4; `None` for a sequence, whose files are written.
+    fn finish(self) -> Result<Option<Vec<u8>>> {
+        Ok(match self {
+            Animation::Gif(g) => Some(g.finish()?),
+            Animation::Mp4(m) => Some(m.finish()?),
+            Animation::Sequence { .. } => None,
+        })
+    }
 }
 
 /// A progress bar on standard error for renders of many pictures (hidden when it is not a

@@ -10,7 +10,7 @@ use crate::input::load_path;
 use crate::output::{OutputFile, number, write_error};
 
 /// The CSV header, also the JSON field names.
-pub const COLUMNS: [&str; 17] = [
+pub(crate) const COLUMNS: [&str; 17] = [
     "segment", "t", "u", "s", "x", "y", "z", "dx", "dy", "dz", "ddx", "ddy", "ddz", "qx", "qy",
     "qz", "qw",
 ];
@@ -22,7 +22,7 @@ struct Row {
     values: [f64; 14],
 }
 
-pub fn run(args: &SampleArgs) -> Result<()> {
+pub(crate) fn run(args: &SampleArgs) -> Result<()> {
     let axes = args.axes.model_axes()?;
     let loaded = load_path(&args.path)?;
     let path = &loaded.path;
@@ -39,7 +39,11 @@ pub fn run(args: &SampleArgs) -> Result<()> {
             .map(|u| (curve.locate(u), u))
             .collect()
     } else {
-        let n = args.per_segment.unwrap_or(10) as usize;
+        let n = args
+            .per_segment
+            .map_or(pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT, |n| {
+                n as usize
+            });
         let mut v = Vec::with_capacity(curve.segment_count() * n + 1);
         for segment in 1..=curve.segment_count() {
             for k in 0..n {

@@ -8,7 +8,7 @@ use crate::cli::{Cli, Command, ViewArgs};
 use crate::commands::render;
 use crate::viewer::{ViewerOptions, display_available, run as run_viewer};
 
-pub fn run(args: &ViewArgs) -> Result<()> {
+pub(crate) fn run(args: &ViewArgs) -> Result<()> {
     if !display_available() {
         anyhow::bail!(
             "no display: set DISPLAY or WAYLAND_DISPLAY to open the viewer, or use `pathfollow render`"
@@ -27,11 +27,11 @@ pub fn run(args: &ViewArgs) -> Result<()> {
 }
 
 /// The file the bare command writes where there is no display.
-pub const HEADLESS_FILE: &str = "pathfollow.gif";
+pub(crate) const HEADLESS_FILE: &str = "pathfollow.gif";
 
 /// The bare `pathfollow`: the viewer with the built-in scene; without a display it says so
 /// in one line, renders the default animation to `pathfollow.gif` here and names the file.
-pub fn bare() -> Result<()> {
+pub(crate) fn bare() -> Result<()> {
     if display_available() {
         return run_viewer(ViewerOptions::default());
     }

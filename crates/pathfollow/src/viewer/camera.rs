@@ -6,7 +6,7 @@ use pathfollow_render::Camera;
 
 /// Orbits `target` at `distance`, `yaw` about world `+Y` and `pitch` above the horizon.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct OrbitCamera {
+pub(super) struct OrbitCamera {
     /// The point looked at and orbited.
     pub target: DVec3,
     /// Radians about `+Y`.
@@ -19,7 +19,7 @@ pub struct OrbitCamera {
 
 impl OrbitCamera {
     /// The orbit that puts the eye where `camera` has it.
-    pub fn from_camera(camera: &Camera) -> OrbitCamera {
+    pub(super) fn from_camera(camera: &Camera) -> OrbitCamera {
         let d = camera.eye - camera.target;
         let distance = d.length().max(1e-9);
         OrbitCamera {
@@ -31,7 +31,7 @@ impl OrbitCamera {
     }
 
     /// The look-at camera of this orbit.
-    pub fn camera(&self) -> Camera {
+    pub(super) fn camera(&self) -> Camera {
         let (sy, cy) = self.yaw.sin_cos();
         let (sp, cp) = self.pitch.sin_cos();
         let dir = DVec3::new(sy * cp, sp, cy * cp);
@@ -44,13 +44,13 @@ impl OrbitCamera {
     }
 
     /// Left drag: turn by `dx, dy` pixels.
-    pub fn orbit(&mut self, dx: f64, dy: f64) {
+    pub(super) fn orbit(&mut self, dx: f64, dy: f64) {
         self.yaw -= dx * 0.008;
         self.pitch = (self.pitch + dy * 0.008).clamp(-89f64.to_radians(), 89f64.to_radians());
     }
 
     /// Right or middle drag: move the target in the view plane, `height` pixels tall.
-    pub fn pan(&mut self, dx: f64, dy: f64, height: f64) {
+    pub(super) fn pan(&mut self, dx: f64, dy: f64, height: f64) {
         let c = self.camera();
         let forward = (c.target - c.eye).normalize();
         let right = forward.cross(DVec3::Y).normalize_or(DVec3::X);
@@ -60,14 +60,14 @@ impl OrbitCamera {
     }
 
     /// Wheel: zoom by `steps` (positive: closer).
-    pub fn zoom(&mut self, steps: f64) {
+    pub(super) fn zoom(&mut self, steps: f64) {
         self.distance = (self.distance * (-steps * 0.0015).exp()).max(1e-6);
     }
 }
 
 /// A camera behind and above the object, looking past it along its nose; `size` is the
 /// model's size.
-pub fn chase(position: DVec3, frame: &Frame, size: f64) -> Camera {
+pub(super) fn chase(position: DVec3, frame: &Frame, size: f64) -> Camera {
     Camera {
         eye: position - frame.forward * (size * 3.0) + frame.up * (size * 1.0),
         target: position + frame.forward * size,

@@ -10,27 +10,44 @@
 mod camera;
 
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::{Instant, SystemTime};
 
 use anyhow::Result;
 use eframe::egui;
 use glam::DVec3;
+use pathfollow_core::Path;
 use pathfollow_core::compare::{Series, series};
 use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::mesh::{DEFAULT_MODEL_SIZE, Mesh};
 use pathfollow_core::track::Timing;
-use pathfollow_core::{Path, UniformCubicBSpline, builtin};
-use pathfollow_io::{ControlPoints, Model};
-use pathfollow_render::scene::{MeshData, colors};
+use pathfollow_render::scene::colors;
 use pathfollow_render::{Renderer, SceneBuilder, SceneOptions};
 
 use camera::OrbitCamera;
 
-/// Model size as a fraction of the diagonal of the path's bounding box, as `render`'s.
-pub const MODEL_SIZE: f64 = 0.14;
+use crate::cli::PathArgs;
+use crate::input::{load_model, load_path};
+
+/// Samples a segment of the plots of twist and rotation step.
+const PLOT_SAMPLES_PER_SEGMENT: usize = 24;
+
+/// Seconds the object takes along the whole path at first.
+const SECONDS_PER_RUN: f64 = 10.0;
+
+/// How often files are checked for changes, seconds.
+const WATCH_INTERVAL_S: f64 = 0.5;
+
+/// The 3D view's resolution as a fraction of the window's pixels on a software rasterizer
+/// (every pixel costs CPU time there); 1 on a GPU.
+const SOFTWARE_RESOLUTION: f32 = 0.5;
+
+/// A double click puts the camera this many model sizes from the object.
+const FOCUS_DISTANCE: f64 = 4.0;
 
 /// What to open and how long to stay.
 #[derive(Debug, Clone)]
-pub struct ViewerOptions {
+pub(crate) struct ViewerOptions {
     /// Control-point file; the built-in spiral without one.
     pub path: Option<PathBuf>,
     /// Wrap the control polygon.
@@ -65,7 +82,7 @@ impl Default for ViewerOptions {
 }
 
 /// Whether a window can open here (Linux needs an X11 or Wayland display).
-pub fn display_available() -> bool {
+pub(crate) fn display_available() -> bool {
     if cfg!(target_os = "linux") {
         std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some()
     } else {
@@ -74,7 +91,7 @@ pub fn display_available() -> bool {
 }
 
 /// Opens the window and runs until it is closed.
-pub fn run(options: ViewerOptions) -> Result<()> {
+pub(crate) fn run(options: ViewerOptions) -> Result<()> {
     let native = eframe::NativeOptions {
         renderer: eframe::Renderer::Wgpu,
         viewport: egui::ViewportBuilder::default()
@@ -122,9 +139,9 @@ enum PlayMode {
 /// What was loaded last with success.
 struct Loaded {
     path: Path,
-    model: Model,
-    /// The model's mesh, shared with the renderer's buffer cache from frame to frame.
-    mesh: std::sync::Arc<MeshData>,
+    /// The model's mesh (centred and scaled), shared with the renderer's buffer cache from
+    /// frame to frame.
+    mesh: Arc<Mesh>,
     plots: Vec<Series>,
     plot_u: Vec<f64>,
     fallbacks: Vec<(Method, usize)>,
@@ -135,19 +152,19 @@ fn modified(file: &Option<PathBuf>) -> Option<SystemTime> {
         .and_then(|f| std::fs::metadata(f).and_then(|m| m.modified()).ok())
 }
 
+/// Loads through the same code as the commands (the same checks and notes).
 fn load(options: &ViewerOptions) -> Result<Loaded> {
-    let curve = match &options.path {
-        Some(file) => ControlPoints::read(file)?.to_curve(options.closed)?,
-        None if options.closed => UniformCubicBSpline::new(builtin::spiral_points(), true)?,
-        None => builtin::spiral(),
-    };
-    let path = Path::new(curve);
-    let model = match &options.model {
-        Some(file) => Model::read_obj(file)?,
-        None => Model::builtin_plane(),
-    };
-    let model = model.sized_for_path(&path, MODEL_SIZE);
-    let plot_u = path.curve().uniform_params(24);
+    let path = load_path(&PathArgs {
+        path: options.path.clone(),
+        closed: options.closed,
+    })?
+    .path;
+    let mesh = Arc::new(load_model(
+        options.model.as_deref(),
+        &path,
+        Some(DEFAULT_MODEL_SIZE),
+    )?);
+    let plot_u = path.curve().uniform_params(PLOT_SAMPLES_PER_SEGMENT);
     let plots = series(&path, &plot_u, &FrameOptions::default());
     let fallbacks = Method::ALL
         .iter()
@@ -158,9 +175,8 @@ fn load(options: &ViewerOptions) -> Result<Loaded> {
         })
         .collect();
     Ok(Loaded {
-        mesh: MeshData::of(&model),
+        mesh,
         path,
-        model,
         plots,
         plot_u,
         fallbacks,
@@ -232,13 +248,13 @@ impl Viewer {
             timing: Timing::Speed,
             mode: PlayMode::Loop,
             playing: true,
-            seconds_per_run: 10.0,
+            seconds_per_run: SECONDS_PER_RUN,
             progress: 0.0,
             direction: 1.0,
             orbit: None,
             chase,
             control_polygon: true,
-            tangents: 4,
+            tangents: SceneOptions::default().tangents_per_segment,
             tangent_scale: SceneOptions::default().tangent_scale,
             grid: true,
             antialiasing,
@@ -265,7 +281,7 @@ impl Viewer {
     }
 
     fn watch_files(&mut self) {
-        if self.last_check.elapsed().as_secs_f64() < 0.5 {
+        if self.last_check.elapsed().as_secs_f64() < WATCH_INTERVAL_S {
             return;
         }
         self.last_check = Instant::now();
@@ -481,7 +497,7 @@ impl Viewer {
         };
         let resolution = *self.resolution.get_or_insert_with(|| {
             if render_state.adapter.get_info().device_type == eframe::wgpu::DeviceType::Cpu {
-                0.5
+                SOFTWARE_RESOLUTION
             } else {
                 1.0
             }
@@ -517,7 +533,7 @@ impl Viewer {
             grid: self.grid,
             ..SceneOptions::default()
         };
-        let mut builder = SceneBuilder::with_mesh(&l.path, &l.model, l.mesh.clone(), options);
+        let mut builder = SceneBuilder::new(&l.path, l.mesh.clone(), options);
         let aspect = f64::from(w) / f64::from(h);
         let orbit = *self
             .orbit
@@ -531,7 +547,7 @@ impl Viewer {
             camera::chase(
                 l.path.position(u),
                 &o.orient(u).frame,
-                f64::from(l.model.size()),
+                f64::from(l.mesh.size()),
             )
         } else {
             orbit.camera()
@@ -588,7 +604,7 @@ impl Viewer {
         }
         if response.double_clicked() {
             orbit.target = l.path.position(u);
-            orbit.distance = f64::from(l.model.size()) * 4.0;
+            orbit.distance = f64::from(l.mesh.size()) * FOCUS_DISTANCE;
         }
     }
 }

@@ -7,19 +7,19 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// A `pathfollow` command with `args`, not yet run.
-pub fn command(args: &[&str]) -> Command {
+pub(crate) fn command(args: &[&str]) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_pathfollow"));
     c.args(args);
     c
 }
 
 /// Runs `pathfollow` with `args` and waits for it.
-pub fn pathfollow(args: &[&str]) -> Output {
+pub(crate) fn pathfollow(args: &[&str]) -> Output {
     command(args).output().expect("pathfollow runs")
 }
 
 /// Runs `pathfollow` with `args` and `input` on its standard input.
-pub fn pathfollow_with_stdin(args: &[&str], input: &[u8]) -> Output {
+pub(crate) fn pathfollow_with_stdin(args: &[&str], input: &[u8]) -> Output {
     use std::io::Write;
     let mut child = command(args)
         .stdin(std::process::Stdio::piped())
@@ -38,22 +38,22 @@ pub fn pathfollow_with_stdin(args: &[&str], input: &[u8]) -> Output {
 }
 
 /// What the run printed on standard output.
-pub fn stdout(o: &Output) -> String {
+pub(crate) fn stdout(o: &Output) -> String {
     String::from_utf8(o.stdout.clone()).expect("UTF-8 on standard output")
 }
 
 /// What the run printed on standard error.
-pub fn stderr(o: &Output) -> String {
+pub(crate) fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// The repository's root folder.
-pub fn root() -> PathBuf {
+pub(crate) fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 /// The course's test data beside the project, or `None` (with a visible note) without it.
-pub fn testdata() -> Option<PathBuf> {
+pub(crate) fn testdata() -> Option<PathBuf> {
     let dir = root().join("../shared/testdata");
     if dir.is_dir() {
         Some(dir)
@@ -64,14 +64,14 @@ pub fn testdata() -> Option<PathBuf> {
 }
 
 /// Writes `text` to `dir/name` and gives the file's path.
-pub fn write(dir: &Path, name: &str, text: &[u8]) -> PathBuf {
+pub(crate) fn write(dir: &Path, name: &str, text: &[u8]) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
     p
 }
 
 /// The names in `dir`, sorted.
-pub fn names_in(dir: &Path) -> Vec<String> {
+pub(crate) fn names_in(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -82,7 +82,7 @@ pub fn names_in(dir: &Path) -> Vec<String> {
 
 /// Asserts a bad-input failure: exit status 2, exactly one line on stderr equal to
 /// `pathfollow: {message}`, nothing on stdout, no panic.
-pub fn assert_bad_input(o: &Output, message: &str) {
+pub(crate) fn assert_bad_input(o: &Output, message: &str) {
     let err = stderr(o);
     assert_eq!(o.status.code(), Some(2), "stderr: {err}");
     assert!(!err.contains("panicked"), "{err}");
@@ -93,7 +93,7 @@ pub fn assert_bad_input(o: &Output, message: &str) {
 
 /// Runs a command that needs a graphics adapter; `None` (with a visible note) where the
 /// machine has none, unless PATHFOLLOW_REQUIRE_RENDERER is set (CI), where it must work.
-pub fn with_renderer(args: &[&str]) -> Option<Output> {
+pub(crate) fn with_renderer(args: &[&str]) -> Option<Output> {
     let o = pathfollow(args);
     let err = stderr(&o);
     if err.contains("no graphics adapter")

@@ -1,0 +1,125 @@
+//! The triangle mesh of the object that follows the path: one type for the file reader
+//! (`pathfollow-io` fills it from OBJ), the renderer and the glTF export.
+//!
+//! Coordinates are the model's own, `f32` as GPUs and glTF want them; placing the mesh in
+//! the world (orientation and position along the path) is done in `f64` by its users.
+
+use glam::{DQuat, Vec3};
+
+use crate::path::Path;
+
+/// The size of the object relative to its path by default: its largest extent is this
+/// fraction of the diagonal of the curve's bounding box (see [`Mesh::sized_for_path`]).
+/// The viewer, `render` and `export` all use it, so the object looks the same in each.
+pub const DEFAULT_MODEL_SIZE: f64 = 0.14;
+
+/// A triangle mesh in the model's own coordinates.
+///
+/// # Examples
+///
+/// ```
+/// use glam::Vec3;
+/// use pathfollow_core::mesh::Mesh;
+///
+/// let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
+/// let indices = vec![0, 1, 2];
+/// let normals = pathfollow_core::mesh::smooth_normals(&positions, &indices);
+/// let mesh = Mesh { positions, normals, indices };
+/// assert_eq!(mesh.triangle_count(), 1);
+/// assert_eq!(mesh.normals[0], Vec3::Z); // counter-clockwise seen from +Z
+/// assert_eq!(mesh.centred_and_scaled(2.0).bounding_box(), (Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0)));
+/// ```
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Mesh {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Unit vertex normals, one per position.
+    pub normals: Vec<Vec3>,
+    /// Three indices a triangle, counter-clockwise seen from outside where the file says so.
+    pub indices: Vec<u32>,
+}
+
+impl Mesh {
+    /// Number of triangles.
+    #[must_use]
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// The axis-aligned bounding box of the positions (`+∞` to `-∞` for no positions).
+    #[must_use]
+    pub fn bounding_box(&self) -> (Vec3, Vec3) {
+        self.positions.iter().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        )
+    }
+
+    /// The largest extent of the bounding box.
+    #[must_use]
+    pub fn size(&self) -> f32 {
+        let (lo, hi) = self.bounding_box();
+        (hi - lo).max_element()
+    }
+
+    /// The mesh moved so that its bounding box is centred on the origin and scaled
+    /// uniformly so that its largest extent is `size`. A mesh of no extent is only centred.
+    #[must_use]
+    pub fn centred_and_scaled(&self, size: f32) -> Mesh {
+        let (lo, hi) = self.bounding_box();
+        let centre = 0.5 * (lo + hi);
+        let extent = (hi - lo).max_element();
+        let k = if extent > 0.0 { size / extent } else { 1.0 };
+        Mesh {
+            positions: self.positions.iter().map(|&p| (p - centre) * k).collect(),
+            ..self.clone()
+        }
+    }
+
+    /// The mesh centred and scaled so that its largest extent is `fraction` of the diagonal
+    /// of the curve's bounding box (`fraction` itself on a path of no extent): the size of
+    /// the object relative to the path it follows.
+    #[must_use]
+    pub fn sized_for_path(&self, path: &Path, fraction: f64) -> Mesh {
+        let (lo, hi) = path.curve().bounding_box();
+        let diagonal = (hi - lo).length();
+        let size = if diagonal > 0.0 {
+            fraction * diagonal
+        } else {
+            fraction
+        };
+        self.centred_and_scaled(size as f32)
+    }
+
+    /// The mesh rotated by `rotation` (normals too), e.g. onto the canonical pose with
+    /// [`ModelAxes::to_canonical`](crate::axes::ModelAxes::to_canonical). Always computed
+    /// from these coordinates, never from an earlier frame's (assignment 1.5).
+    #[must_use]
+    pub fn rotated(&self, rotation: DQuat) -> Mesh {
+        let q = rotation.as_quat();
+        Mesh {
+            positions: self.positions.iter().map(|&p| q * p).collect(),
+            normals: self.normals.iter().map(|&n| q * n).collect(),
+            indices: self.indices.clone(),
+        }
+    }
+}
+
+/// Area-weighted vertex normals: the sum of the (unnormalized) normals of the triangles
+/// around each vertex, normalized; `+Y` where that sum vanishes.
+///
+/// # Panics
+///
+/// If an index is not below `positions.len()`.
+#[must_use]
+pub fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
+    let mut sums = vec![Vec3::ZERO; positions.len()];
+    for tri in indices.chunks_exact(3) {
+        let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| i as usize);
+        let n = (positions[b] - positions[a]).cross(positions[c] - positions[a]);
+        for i in [a, b, c] {
+            sums[i] += n;
+        }
+    }
+    sums.into_iter().map(|n| n.normalize_or(Vec3::Y)).collect()
+}

@@ -1,0 +1,189 @@
+//! Numerics shared by the curve, the arc length and the frames (as kurbo's `common.rs`):
+//! the stable quadratic formula, the Gauss-Legendre table, angles between vectors and
+//! rotations, quaternion sign continuity, and the thresholds that say when a vector is
+//! zero.
+
+use glam::{DQuat, DVec3};
+
+/// A squared length below which a direction vector counts as zero (a length below
+/// `1e-12`). Direction math runs on vectors rescaled by a power of two to order one
+/// ([`UniformCubicBSpline::direction_scale`](crate::UniformCubicBSpline::direction_scale)),
+/// so this is a relative threshold, the same for a path in millimetres or light years.
+pub const TINY_SQUARED_LENGTH: f64 = 1e-24;
+
+/// Probes a segment where a search walks the curve for a place that is well defined
+/// (the first binormal, the heading at a stationary point, the stretches where the Frenet
+/// frame is undefined): steps of `1/64` in `u`.
+pub const PROBES_PER_SEGMENT: usize = 64;
+
+/// The 8-point Gauss-Legendre rule on `[-1, 1]`: the positive nodes `x_i` (the others are
+/// `-x_i`) and their weights `w_i`; `∫_{-1}^{1} f ≈ Σ w_i (f(x_i) + f(-x_i))`, exact for
+/// polynomials of degree 15. Values from Abramowitz and Stegun, *Handbook of Mathematical
+/// Functions*, Table 25.4
+/// (<https://personal.math.ubc.ca/~cbm/aands/page_916.htm>), to double precision.
+pub const GAUSS_LEGENDRE_8: [(f64, f64); 4] = [
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+];
+
+/// Real roots of `a t² + b t + c` (a linear equation too, when `a` vanishes), in no
+/// particular order; a double root appears twice.
+///
+/// Coefficients are normalized by the largest first; a discriminant that is negative by
+/// rounding only (a double root) counts as zero. The roots come from the stable form
+/// `q = -(b + sign(b) √(b² - 4ac)) / 2`, `t = q / a` and `t = c / q`, which never
+/// subtracts nearly equal numbers (Press et al., *Numerical Recipes*, 3rd ed., §5.6;
+/// Goldberg, [What every computer scientist should know about floating-point
+/// arithmetic](https://doi.org/10.1145/103162.103163), 1991, §1.4).
+///
+/// # Examples
+///
+/// ```
+/// use pathfollow_core::numerics::quadratic_roots;
+///
+/// let mut r = quadratic_roots(1.0, -3.0, 2.0); // (t - 1)(t - 2)
+/// r.sort_by(f64::total_cmp);
+/// assert!((r[0] - 1.0).abs() < 1e-15 && (r[1] - 2.0).abs() < 1e-15);
+/// assert_eq!(quadratic_roots(0.0, 2.0, -1.0), [0.5]);
+/// assert!(quadratic_roots(1.0, 0.0, 1.0).is_empty());
+/// ```
+#[must_use]
+pub fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<f64> {
+    let scale = a.abs().max(b.abs()).max(c.abs());
+    if scale == 0.0 {
+        return Vec::new();
+    }
+    let (a, b, c) = (a / scale, b / scale, c / scale);
+    if a.abs() < 1e-14 {
+        return if b.abs() > 1e-14 {
+            vec![-c / b]
+        } else {
+            Vec::new()
+        };
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < -1e-12 {
+        return Vec::new();
+    }
+    let q = -0.5 * (b + b.signum() * disc.max(0.0).sqrt());
+    if q == 0.0 {
+        return vec![0.0];
+    }
+    vec![q / a, c / q]
+}
+
+/// The angle between two vectors in radians, in `[0, π]`: `atan2(|a × b|, a·b)`, accurate
+/// for small and nearly opposite angles, where `acos` of the dot product loses half its
+/// digits. Neither vector needs to be a unit vector.
+///
+/// # Examples
+///
+/// ```
+/// use glam::DVec3;
+/// use pathfollow_core::numerics::angle_between_vectors;
+///
+/// let a = angle_between_vectors(DVec3::X, DVec3::new(1.0, 1.0, 0.0));
+/// assert!((a - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+/// ```
+#[must_use]
+pub fn angle_between_vectors(a: DVec3, b: DVec3) -> f64 {
+    a.cross(b).length().atan2(a.dot(b))
+}
+
+/// The angle of the rotation `a⁻¹ b` in radians, in `[0, π]`: how far apart two
+/// orientations are, whichever sign either unit quaternion has.
+///
+/// # Examples
+///
+/// ```
+/// use glam::{DQuat, DVec3};
+/// use pathfollow_core::numerics::rotation_angle_between;
+///
+/// let a = DQuat::from_axis_angle(DVec3::Y, 0.2);
+/// let b = DQuat::from_axis_angle(DVec3::Y, 0.9);
+/// assert!((rotation_angle_between(a, b) - 0.7).abs() < 1e-14);
+/// assert!((rotation_angle_between(a, -b) - 0.7).abs() < 1e-14);
+/// ```
+#[must_use]
+pub fn rotation_angle_between(a: DQuat, b: DQuat) -> f64 {
+    let d = a.conjugate() * b;
+    2.0 * d.xyz().length().atan2(d.w.abs())
+}
+
+/// The signed angle from `a` to `b` about the unit `axis`, radians in `(-π, π]`: positive
+/// where turning `a` towards `b` is a right-handed turn about `axis`. Meant for `a` and `b`
+/// perpendicular to `axis` (the parts along it are ignored).
+///
+/// # Examples
+///
+/// ```
+/// use glam::DVec3;
+/// use pathfollow_core::numerics::signed_angle_about;
+///
+/// let quarter = std::f64::consts::FRAC_PI_2;
+/// assert!((signed_angle_about(DVec3::X, DVec3::Y, DVec3::Z) - quarter).abs() < 1e-15);
+/// assert!((signed_angle_about(DVec3::Y, DVec3::X, DVec3::Z) + quarter).abs() < 1e-15);
+/// ```
+#[must_use]
+pub fn signed_angle_about(a: DVec3, b: DVec3, axis: DVec3) -> f64 {
+    debug_assert!(
+        (axis.length_squared() - 1.0).abs() < 1e-9,
+        "the axis must be a unit vector, got {axis}"
+    );
+    a.cross(b).dot(axis).atan2(a.dot(b))
+}
+
+/// `q` or `-q` (the same rotation), whichever lies on the hemisphere of `reference`
+/// (`q · reference >= 0`): consecutive keys of an animation must agree in sign for
+/// interpolation to take the short way. Branch-free, as the sign changes unpredictably on
+/// curvy paths.
+///
+/// # Examples
+///
+/// ```
+/// use glam::{DQuat, DVec3};
+/// use pathfollow_core::numerics::same_hemisphere;
+///
+/// let q = DQuat::from_axis_angle(DVec3::Z, 0.3);
+/// assert_eq!(same_hemisphere(-q, q), q);
+/// assert_eq!(same_hemisphere(q, q), q);
+/// ```
+#[must_use]
+#[inline]
+pub fn same_hemisphere(q: DQuat, reference: DQuat) -> DQuat {
+    q * 1f64.copysign(reference.dot(q))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gauss_legendre_is_exact_for_degree_15() {
+        let w: f64 = GAUSS_LEGENDRE_8.iter().map(|(_, w)| w).sum::<f64>() * 2.0;
+        assert!((w - 2.0).abs() < 1e-15);
+        // ∫_{-1}^{1} x^14 dx = 2/15
+        let s: f64 = GAUSS_LEGENDRE_8
+            .iter()
+            .map(|(x, w)| 2.0 * w * x.powi(14))
+            .sum();
+        assert!((s - 2.0 / 15.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn quadratic_roots_are_stable() {
+        // roots 1e-8 and 1e8: the naive formula loses the small one entirely
+        let mut r = quadratic_roots(1.0, -(1e8 + 1e-8), 1.0);
+        r.sort_by(f64::total_cmp);
+        assert!((r[0] - 1e-8).abs() < 1e-22, "{r:?}");
+        assert!((r[1] - 1e8).abs() < 1e-6, "{r:?}");
+        // a double root, negative discriminant by rounding
+        let r = quadratic_roots(1.0, -0.2, 0.01);
+        assert_eq!(r.len(), 2);
+        assert!(r.iter().all(|t| (t - 0.1).abs() < 1e-8), "{r:?}");
+        assert!(quadratic_roots(0.0, 0.0, 1.0).is_empty());
+        assert!(quadratic_roots(0.0, 0.0, 0.0).is_empty());
+    }
+}
