@@ -8,8 +8,8 @@ use pathfollow_io::Model;
 fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
     if let Ok(m) = Model::parse_obj(&text, "fuzz.obj", None) {
-        assert!(m.indices.iter().all(|&i| (i as usize) < m.positions.len()));
-        assert!(m.normals.iter().all(|n| n.is_finite()));
-        assert_eq!(m.positions.len(), m.normals.len());
+        assert!(m.mesh.indices.iter().all(|&i| (i as usize) < m.mesh.positions.len()));
+        assert!(m.mesh.normals.iter().all(|n| n.is_finite()));
+        assert_eq!(m.mesh.positions.len(), m.mesh.normals.len());
     }
 });

@@ -4,7 +4,7 @@
 //!
 //! `s(u) = ∫_0^u |p'(v)| dv`. The integrand is the square root of a quartic per segment:
 //! smooth, except near cusps where `p'` vanishes. The table is built by adaptive 8-point
-//! Gauss-Legendre quadrature: each interval is halved until the two halves agree with the
+//! Gauss-Legendre quadrature ([`GAUSS_LEGENDRE_8`], Abramowitz and Stegun Table 25.4): each interval is halved until the two halves agree with the
 //! whole to `1e-12` of the segment's length per unit parameter (so the total is accurate
 //! well beyond `1e-9` of the length), and the accepted break points are kept.
 //! Between break points `s(u)` is one more 8-point rule on `[u_j, u]`.

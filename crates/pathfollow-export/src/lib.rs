@@ -19,6 +19,21 @@
 //! written as they are. Floats are `f32`, as glTF requires for these accessors.
 //!
 //! The JSON is built with the `gltf` crate's `json` types, never by hand.
+//!
+//! ```
+//! use pathfollow_core::{Path, builtin, mesh::Mesh};
+//! use pathfollow_export::{Container, ExportOptions, export};
+//!
+//! let path = Path::new(builtin::spiral());
+//! let mesh = Mesh {
+//!     positions: vec![[0.0, 0.0, 1.0].into(), [-0.5, 0.0, -0.5].into(), [0.5, 0.0, -0.5].into()],
+//!     normals: vec![glam::Vec3::Y; 3],
+//!     indices: vec![0, 1, 2],
+//! };
+//! let glb = export(&path, &mesh, &ExportOptions::default(), Container::Glb)?;
+//! assert_eq!(&glb[..4], b"glTF");
+//! # Ok::<(), pathfollow_export::ExportError>(())
+//! ```
 
 use std::borrow::Cow;
 use std::collections::BTreeMap;

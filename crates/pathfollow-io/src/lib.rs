@@ -6,6 +6,21 @@
 //! * [`points`]: control-point files (the course's formats and the ones seen in the wild);
 //! * [`model`]: Wavefront OBJ models through `tobj`, merged, triangulated, with normals;
 //! * [`plane`]: pathfollow's own default model, a low-poly plane in the canonical pose.
+//!
+//! ```
+//! use pathfollow_io::{ControlPoints, InputError, Model};
+//!
+//! let points = ControlPoints::parse("0 0 0\n0 10 5\n10 10 10\n10 0 15\n", "spiral.txt")?;
+//! let curve = points.to_curve(false)?; // one segment
+//! assert_eq!(curve.segment_count(), 1);
+//!
+//! let e = ControlPoints::parse("0 0 0\n1 2\n", "bad.txt").unwrap_err();
+//! assert_eq!(e.to_string(), "bad.txt:2: expected 3 numbers, found 2: \"1 2\"");
+//!
+//! let model = Model::parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "tri.obj", None)?;
+//! assert_eq!(model.mesh.triangle_count(), 1);
+//! # Ok::<(), InputError>(())
+//! ```
 
 pub mod error;
 pub mod model;

@@ -8,7 +8,30 @@
 //! * [`scene`]: what to draw, on the CPU, and [`scene::SceneBuilder`] for pathfollow scenes;
 //! * [`camera`]: the look-at camera and the default one that frames the scene;
 //! * [`gpu`]: the wgpu [`gpu::Renderer`], offscreen, read back as RGBA pixels;
-//! * [`encode`]: PNG and animated GIF files.
+//! * [`encode`]: PNG, animated GIF and H.264 MP4 files.
+//!
+//! ```no_run
+//! use std::sync::Arc;
+//! use pathfollow_core::{Path, builtin, mesh::Mesh};
+//! use pathfollow_render::{Renderer, SceneBuilder, SceneOptions, encode};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let path = Path::new(builtin::spiral());
+//! // any mesh in the canonical pose (nose +Z, up +Y), here a triangle
+//! let mesh = Mesh {
+//!     positions: vec![[0.0, 0.0, 1.0].into(), [-0.5, 0.0, -0.5].into(), [0.5, 0.0, -0.5].into()],
+//!     normals: vec![glam::Vec3::Y; 3],
+//!     indices: vec![0, 1, 2],
+//! }
+//! .sized_for_path(&path, pathfollow_core::mesh::DEFAULT_MODEL_SIZE);
+//! let mut builder = SceneBuilder::new(&path, Arc::new(mesh), SceneOptions::default());
+//! let camera = builder.default_camera(640.0 / 480.0);
+//! let mut renderer = Renderer::new()?; // headless: any adapter, llvmpipe included
+//! let picture = renderer.render(&builder.scene_at(4.5, camera), 640, 480)?;
+//! std::fs::write("spiral.png", encode::png(&picture)?)?;
+//! # Ok(())
+//! # }
+//! ```
 
 pub mod camera;
 pub mod encode;

@@ -1,21 +1,18 @@
 //! MP4 output: the file reads back with the `mp4` crate (one H.264 track, every picture a
 //! sample, the size asked) and its first picture decodes (OpenH264) to what was rendered.
 
+mod common;
+
 use pathfollow_core::frames::Method;
 use pathfollow_core::{Path, builtin};
 use pathfollow_io::Model;
 use pathfollow_render::encode::Mp4Writer;
-use pathfollow_render::{Renderer, SceneBuilder, SceneOptions};
+use pathfollow_render::{SceneBuilder, SceneOptions};
 
 #[test]
 fn mp4_reads_back_and_decodes_to_the_picture() {
-    let mut r = match Renderer::new() {
-        Ok(r) => r,
-        Err(e) if std::env::var_os("PATHFOLLOW_REQUIRE_RENDERER").is_none() => {
-            eprintln!("SKIPPED: no graphics adapter, the MP4 test did not run: {e}");
-            return;
-        }
-        Err(e) => panic!("{e}"),
+    let Some(mut r) = common::renderer() else {
+        return;
     };
     let path = Path::new(builtin::spiral());
     let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);

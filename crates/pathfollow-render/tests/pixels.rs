@@ -2,22 +2,14 @@
 //! elsewhere). Without an adapter the tests say so and skip, except where
 //! PATHFOLLOW_REQUIRE_RENDERER is set (CI), where they fail.
 
+mod common;
+
+use common::renderer;
 use pathfollow_core::frames::Method;
 use pathfollow_core::{Path, builtin};
 use pathfollow_io::Model;
 use pathfollow_render::scene::{Line, colors};
-use pathfollow_render::{Picture, Renderer, Scene, SceneBuilder, SceneOptions};
-
-fn renderer() -> Option<Renderer> {
-    match Renderer::new() {
-        Ok(r) => Some(r),
-        Err(e) if std::env::var_os("PATHFOLLOW_REQUIRE_RENDERER").is_none() => {
-            eprintln!("SKIPPED: no graphics adapter, the render tests did not run: {e}");
-            None
-        }
-        Err(e) => panic!("a graphics adapter is required here: {e}"),
-    }
-}
+use pathfollow_render::{Picture, Scene, SceneBuilder, SceneOptions};
 
 fn bare(methods: Vec<Method>) -> SceneOptions {
     SceneOptions {

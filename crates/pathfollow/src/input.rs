@@ -15,6 +15,15 @@ use crate::output::is_standard_stream;
 /// How standard input is named in messages (`<stdin>:7: expected 3 numbers`).
 pub(crate) const STDIN_NAME: &str = "<stdin>";
 
+/// The files a run reads (`--path`, `--model`), which no output may be written over: built
+/// here for every command.
+pub(crate) fn input_files<'a>(
+    path: &'a PathArgs,
+    model: Option<&'a std::path::Path>,
+) -> Vec<&'a std::path::Path> {
+    path.path.as_deref().into_iter().chain(model).collect()
+}
+
 /// How to name an input file to the user: as given, or `<stdin>` for `-`.
 pub(crate) fn display_name(file: &std::path::Path) -> String {
     if is_standard_stream(file) {

@@ -1,6 +1,14 @@
-//! `pathfollow`: the command line. Parses arguments, runs a command, and turns errors into
-//! one line on standard error and an exit status: 0 success, 2 bad input or usage, 1
-//! anything else.
+//! `pathfollow`: the viewer and the command line. Parses arguments once into clap types
+//! (`cli.rs`), runs a command (`commands/`), and turns errors into one line on standard
+//! error and an exit status: 0 success, 2 bad input or usage, 1 anything else.
+//!
+//! ```text
+//! pathfollow                                    the viewer (no display: pathfollow.gif)
+//! pathfollow compare --path spiral.txt          methods A and B and the others, side by side
+//! pathfollow sample --count 100 --out s.csv     positions, derivatives, orientations
+//! pathfollow render --compare --out c.gif       pictures without a window
+//! pathfollow export --all-methods --out a.glb   glTF for Blender, three.js, engines
+//! ```
 
 mod cli;
 mod commands;

@@ -1,52 +1,10 @@
 //! The command line as a user drives it: outputs, errors, exit statuses, atomic writes.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+
+use common::{assert_bad_input, command, pathfollow, stderr, stdout, testdata, write};
 
 use glam::{DQuat, DVec3};
-
-fn pathfollow(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pathfollow"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).unwrap()
-}
-
-/// The course's test data beside the project, or `None` (with a visible note) without it.
-fn testdata() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/testdata");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("SKIPPED: ../shared/testdata is not there; the course-file checks did not run");
-        None
-    }
-}
-
-fn write(dir: &Path, name: &str, text: &[u8]) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
-/// Asserts a bad-input failure: exit status 2, exactly one line on stderr equal to
-/// `pathfollow: {message}`, nothing on stdout, no panic.
-fn assert_bad_input(o: &Output, message: &str) {
-    let err = stderr(o);
-    assert_eq!(o.status.code(), Some(2), "stderr: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    assert_eq!(err.lines().count(), 1, "one line: {err}");
-    assert_eq!(err.trim_end(), format!("pathfollow: {message}"));
-    assert!(o.stdout.is_empty());
-}
 
 struct Row(Vec<f64>);
 
@@ -404,7 +362,7 @@ fn compare_reports_in_three_formats() {
 #[test]
 fn bare_command_without_a_display_renders_the_default_animation() {
     let dir = tempfile::tempdir().unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_pathfollow"))
+    let o = command(&[])
         .current_dir(dir.path())
         .env_remove("DISPLAY")
         .env_remove("WAYLAND_DISPLAY")

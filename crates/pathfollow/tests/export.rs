@@ -2,19 +2,12 @@
 //! errors and no warnings, for every combination of options; clear failures that leave no
 //! partial file.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn pathfollow(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pathfollow"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use common::{pathfollow, root};
 
 /// `node tools/validate-gltf.mjs`, when node and the validator (`npm ci --prefix tools`) are
 /// there. CI sets PATHFOLLOW_REQUIRE_GLTF_VALIDATOR=1, so that it cannot be skipped there.
@@ -39,100 +32,65 @@ fn validator() -> Option<Command> {
     None
 }
 
-#[test]
-fn every_option_combination_validates_cleanly() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    // a model with quads, no normals and a second object, besides the built-in plane
-    let quads = d.join("box.obj");
-    std::fs::write(
-        &quads,
-        "o box\nv -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n\
-         f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n\
-         o fin\nv 0 1 0\nv 0 2 -1\nv 0 1 -1\nf -3 -2 -1\n",
-    )
-    .unwrap();
-    let heart = d.join("loop.txt");
-    std::fs::write(
-        &heart,
-        "1.7 -5.4 -0.2\n-0.6 -6.1 0.3\n-8.0 1.7 -0.1\n-3.9 5.4 0.3\n-2.3 0.7 -1.0\n1.5 4.8 2.0\n",
-    )
-    .unwrap();
-    let mut files = Vec::new();
-    let mut n = 0;
-    for ext in ["glb", "gltf"] {
-        for with_path in [false, true] {
-            for all_methods in [false, true] {
-                for timing in ["param", "speed"] {
-                    for (model, path, closed) in
-                        [(None, None, false), (Some(&quads), Some(&heart), true)]
-                    {
-                        n += 1;
-                        let out = d.join(format!("anim{n}.{ext}"));
-                        let mut args = vec![
-                            "export".to_owned(),
-                            "--out".into(),
-                            out.display().to_string(),
-                        ];
-                        args.extend([
-                            "--timing".into(),
-                            timing.into(),
-                            "--duration".into(),
-                            "3".into(),
-                        ]);
-                        if with_path {
-                            args.push("--with-path".into());
-                        }
-                        if all_methods {
-                            args.push("--all-methods".into());
-                        } else {
-                            args.extend(["--method".into(), "frenet".into()]);
-                        }
-                        if let Some(m) = model {
-                            args.extend([
-                                "--model".into(),
-                                m.display().to_string(),
-                                "--forward".into(),
-                                "-Z".into(),
-                            ]);
-                        }
-                        if let Some(p) = path {
-                            args.extend(["--path".into(), p.display().to_string()]);
-                        }
-                        if closed {
-                            args.push("--closed".into());
-                        }
-                        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
-                        let o = pathfollow(&refs);
-                        assert!(
-                            o.status.success(),
-                            "{args:?}: {}",
-                            String::from_utf8_lossy(&o.stderr)
-                        );
-                        files.push(out);
-                    }
-                }
-            }
-        }
+/// A model with quads, no normals and a second object, and a loop path: the inputs the
+/// export test varies besides the built-ins.
+fn fixtures(d: &Path) -> (PathBuf, PathBuf) {
+    let quads = common::write(
+        d,
+        "box.obj",
+        b"o box\nv -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n\
+          f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n\
+          o fin\nv 0 1 0\nv 0 2 -1\nv 0 1 -1\nf -3 -2 -1\n",
+    );
+    let heart = common::write(
+        d,
+        "loop.txt",
+        b"1.7 -5.4 -0.2\n-0.6 -6.1 0.3\n-8.0 1.7 -0.1\n-3.9 5.4 0.3\n-2.3 0.7 -1.0\n1.5 4.8 2.0\n",
+    );
+    (quads, heart)
+}
+
+/// The arguments of one export: to `out`, with these options; `files` is a model and a
+/// closed path, or the built-ins.
+fn export_args(
+    out: &Path,
+    timing: &str,
+    with_path: bool,
+    all_methods: bool,
+    files: Option<(&Path, &Path)>,
+) -> Vec<String> {
+    let mut args: Vec<String> = ["export", "--out"].map(String::from).to_vec();
+    args.push(out.display().to_string());
+    args.extend(["--timing", timing, "--duration", "3"].map(String::from));
+    if with_path {
+        args.push("--with-path".into());
     }
-    if let Some(data) = course_plane() {
-        let out = d.join("f16.glb");
-        let o = pathfollow(&[
-            "export",
-            "--model",
-            data.to_str().unwrap(),
-            "--all-methods",
-            "--with-path",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert!(o.status.success());
-        files.push(out);
+    if all_methods {
+        args.push("--all-methods".into());
+    } else {
+        args.extend(["--method", "frenet"].map(String::from));
     }
+    if let Some((model, path)) = files {
+        args.extend(["--model".to_owned(), model.display().to_string()]);
+        args.extend(["--forward", "-Z", "--closed", "--path"].map(String::from));
+        args.push(path.display().to_string());
+    }
+    args
+}
+
+/// Runs an export and asserts it worked.
+fn assert_exports(args: &[String]) {
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = pathfollow(&refs);
+    assert!(o.status.success(), "{args:?}: {}", common::stderr(&o));
+}
+
+/// Every file has no validator error and no warning (where the validator is there).
+fn assert_validate_cleanly(files: &[PathBuf]) {
     let Some(mut validate) = validator() else {
         return;
     };
-    let o = validate.args(&files).output().unwrap();
+    let o = validate.args(files).output().unwrap();
     let report = String::from_utf8(o.stdout).unwrap();
     let lines: Vec<serde_json::Value> = report
         .lines()
@@ -145,14 +103,54 @@ fn every_option_combination_validates_cleanly() {
     }
 }
 
-fn course_plane() -> Option<PathBuf> {
-    let f = root().join("../shared/testdata/models/f16.obj");
-    if f.is_file() {
-        Some(f)
-    } else {
-        eprintln!("SKIPPED: ../shared/testdata is not there; f16.obj was not exported");
-        None
+#[test]
+fn every_option_combination_validates_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (quads, heart) = fixtures(d);
+    let mut files = Vec::new();
+    for ext in ["glb", "gltf"] {
+        for with_path in [false, true] {
+            for all_methods in [false, true] {
+                for timing in ["param", "speed"] {
+                    for inputs in [None, Some((quads.as_path(), heart.as_path()))] {
+                        let out = d.join(format!("anim{}.{ext}", files.len()));
+                        assert_exports(&export_args(&out, timing, with_path, all_methods, inputs));
+                        files.push(out);
+                    }
+                }
+            }
+        }
     }
+    assert_eq!(files.len(), 32);
+    assert_validate_cleanly(&files);
+}
+
+/// The course's F-16, where the course's files are there.
+fn course_plane() -> Option<PathBuf> {
+    Some(common::testdata()?.join("models/f16.obj"))
+}
+
+#[test]
+fn the_course_plane_with_every_method_validates_cleanly() {
+    let Some(data) = course_plane() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("f16.glb");
+    assert_exports(
+        &[
+            "export",
+            "--model",
+            data.to_str().unwrap(),
+            "--all-methods",
+            "--with-path",
+            "--out",
+            out.to_str().unwrap(),
+        ]
+        .map(String::from),
+    );
+    assert_validate_cleanly(&[out]);
 }
 
 #[test]

@@ -22,6 +22,11 @@ fn sample_stdout(extra: &[&str]) -> Vec<u8> {
     o.stdout
 }
 
+/// What `p` itself is (a link is not followed).
+fn kind(p: &Path) -> std::fs::FileType {
+    std::fs::symlink_metadata(p).unwrap().file_type()
+}
+
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
@@ -35,12 +40,7 @@ fn a_symlink_is_written_through() {
     std::os::unix::fs::symlink(&target, &link).unwrap();
     let o = pathfollow(&["sample", "--out", s(&link)]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        std::fs::symlink_metadata(&link)
-            .unwrap()
-            .file_type()
-            .is_symlink()
-    );
+    assert!(kind(&link).is_symlink());
     assert_eq!(std::fs::read(&target).unwrap(), sample_stdout(&[]));
     assert_eq!(names_in(dir.path()), ["link.csv", "target.csv"]);
 }
@@ -75,12 +75,7 @@ fn a_fifo_is_written_into_with_a_reader_waiting() {
     let got = reader.join().unwrap();
     let expected = pathfollow(&["compare", "--format", "csv"]).stdout;
     assert_eq!(got, expected);
-    assert!(
-        std::fs::symlink_metadata(&fifo)
-            .unwrap()
-            .file_type()
-            .is_fifo()
-    );
+    assert!(kind(&fifo).is_fifo());
     assert_eq!(names_in(dir.path()), ["pipe"]);
 }
 
@@ -117,12 +112,7 @@ fn devices_are_written_into_never_replaced() {
     else {
         return;
     };
-    let is_device = |p: &Path| {
-        std::fs::symlink_metadata(p)
-            .unwrap()
-            .file_type()
-            .is_char_device()
-    };
+    let is_device = |p: &Path| kind(p).is_char_device();
 
     let o = pathfollow(&["sample", "--out", s(&null)]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -335,12 +325,7 @@ fn a_link_to_the_runs_own_standard_output_is_written_into() {
     let o = pathfollow(&["sample", "--out", s(&link)]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(o.stdout, sample_stdout(&[]));
-    assert!(
-        std::fs::symlink_metadata(&link)
-            .unwrap()
-            .file_type()
-            .is_symlink()
-    );
+    assert!(kind(&link).is_symlink());
     assert_eq!(names_in(dir.path()), ["stdout"]);
 }
 
@@ -360,12 +345,7 @@ fn render_outputs_follow_the_same_rules() {
     };
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(std::fs::read(&target).unwrap().starts_with(b"\x89PNG"));
-    assert!(
-        std::fs::symlink_metadata(&link)
-            .unwrap()
-            .file_type()
-            .is_symlink()
-    );
+    assert!(kind(&link).is_symlink());
 
     let frame_target = write(d, "first.png", b"old");
     std::os::unix::fs::symlink(&frame_target, d.join("f0.png")).unwrap();
@@ -401,12 +381,7 @@ fn render_outputs_follow_the_same_rules() {
             s(&null),
         ]);
         assert!(o.status.success(), "{}", stderr(&o));
-        assert!(
-            std::fs::symlink_metadata(&null)
-                .unwrap()
-                .file_type()
-                .is_char_device()
-        );
+        assert!(kind(&null).is_char_device());
     }
     let mut names = names_in(d);
     names.retain(|n| n != "null.gif");

@@ -1,27 +1,8 @@
 //! `pathfollow render` as a user runs it: the files it writes and its errors.
 
-use std::process::{Command, Output};
+mod common;
 
-fn pathfollow(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pathfollow"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-/// Runs a render; `None` (with a visible note) where the machine has no graphics adapter,
-/// unless PATHFOLLOW_REQUIRE_RENDERER is set (CI).
-fn render(args: &[&str]) -> Option<Output> {
-    let o = pathfollow(args);
-    let err = String::from_utf8_lossy(&o.stderr);
-    if err.contains("no graphics adapter")
-        && std::env::var_os("PATHFOLLOW_REQUIRE_RENDERER").is_none()
-    {
-        eprintln!("SKIPPED: no graphics adapter, the render command was not tried: {err}");
-        return None;
-    }
-    Some(o)
-}
+use common::{pathfollow, with_renderer as render};
 
 #[test]
 fn one_png_of_the_asked_size() {

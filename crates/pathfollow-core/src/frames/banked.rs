@@ -9,6 +9,10 @@
 //! φ = atan(v² κ_lat / g),    κ_lat = κ N · left
 //! ```
 //!
+//! (the bank angle of a coordinated, level turn: the lift balances gravity vertically and
+//! supplies the centripetal force sideways, `tan φ = v² / (g r)`; see e.g. the FAA's
+//! *Pilot's Handbook of Aeronautical Knowledge*, FAA-H-8083-25C, chapter 5,
+//! Aerodynamics of Flight, "Forces in Turns", <https://www.faa.gov/regulations_policies/handbooks_manuals/aviation/phak>)
 //! where `left` is the world-up frame's left axis, so only the sideways part of the turn
 //! banks (pulling up or diving does not). The raw angle is smoothed by a moving average over
 //! the distance travelled in [`BankOptions::smoothing`] seconds (applied twice, a triangular

@@ -17,7 +17,7 @@
 //! |---|---|---|
 //! | `axis-angle` | shortest rotation of the nose onto the tangent | the assignment's 1.4 |
 //! | `frenet` | up along the binormal `p' × p''` | the assignment's 1.6 (DCM) |
-//! | `rmf` | rotation-minimizing frame by double reflection | Wang, Jüttler, Zheng, Liu 2008 |
+//! | `rmf` | rotation-minimizing frame by double reflection | [Wang, Jüttler, Zheng, Liu 2008](https://doi.org/10.1145/1330511.1330513) |
 //! | `world-up` | up as close to a fixed world axis as the tangent allows | cameras, vehicles |
 //! | `banked` | `world-up` rolled into turns like an aircraft | coordinated turn, `tan φ = v²κ/g` |
 //!

@@ -1,6 +1,6 @@
 //! Rotation-minimizing frames by the double-reflection method of W. Wang, B. Jüttler,
 //! D. Zheng and Y. Liu, "Computation of rotation minimizing frames", ACM Transactions on
-//! Graphics 27(1), 2008.
+//! Graphics 27(1), article 2, 2008, <https://doi.org/10.1145/1330511.1330513>.
 //!
 //! A rotation-minimizing frame turns about the tangent as little as possible: its up vector
 //! is parallel-transported along the curve, so the object never rolls by itself. One step

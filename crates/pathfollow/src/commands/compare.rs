@@ -7,7 +7,7 @@ use anyhow::Result;
 use pathfollow_core::compare::{Comparison, Jump, compare};
 
 use crate::cli::{CompareArgs, CompareFormat};
-use crate::input::load_path;
+use crate::input::{input_files, load_path};
 use crate::output::{number, write_output};
 
 pub(crate) fn run(args: &CompareArgs) -> Result<()> {
@@ -32,7 +32,7 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
         }
         CompareFormat::Csv => csv(&c),
     };
-    let inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
+    let inputs = input_files(&args.path, None);
     write_output(args.out.as_deref(), &inputs, text.as_bytes())
 }
 

@@ -6,7 +6,7 @@ use pathfollow_export::{Container, ExportOptions, export};
 
 use crate::UsageError;
 use crate::cli::ExportArgs;
-use crate::input::{load_model, load_path};
+use crate::input::{input_files, load_model, load_path};
 use crate::output::{is_standard_stream, write_output};
 
 pub(crate) fn run(args: &ExportArgs) -> Result<()> {
@@ -44,7 +44,6 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
         ..ExportOptions::default()
     };
     let bytes = export(&loaded.path, &model, &options, container)?;
-    let mut inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
-    inputs.extend(args.model.as_deref());
+    let inputs = input_files(&args.path, args.model.as_deref());
     write_output(Some(&args.out), &inputs, &bytes)
 }

@@ -11,7 +11,7 @@ use pathfollow_io::Model;
 use serde_json::json;
 
 use crate::cli::{InfoArgs, InfoFormat};
-use crate::input::{load_path, read_model};
+use crate::input::{input_files, load_path, read_model};
 use crate::output::write_output;
 
 pub(crate) fn run(args: &InfoArgs) -> Result<()> {
@@ -23,8 +23,7 @@ pub(crate) fn run(args: &InfoArgs) -> Result<()> {
         )?,
         None => path_info(args)?,
     };
-    let mut inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
-    inputs.extend(args.model.as_deref());
+    let inputs = input_files(&args.path, args.model.as_deref());
     write_output(args.out.as_deref(), &inputs, text.as_bytes())
 }
 

@@ -9,7 +9,7 @@ use pathfollow_render::{Picture, Renderer, SceneBuilder, SceneOptions};
 
 use crate::UsageError;
 use crate::cli::RenderArgs;
-use crate::input::{load_model, load_path};
+use crate::input::{input_files, load_model, load_path};
 use crate::output::{is_standard_stream, write_output};
 
 /// What `--out` asks for.
@@ -98,8 +98,7 @@ pub(crate) fn run(args: &RenderArgs) -> Result<()> {
     let mut builder = SceneBuilder::new(path, std::sync::Arc::new(model), options);
     let camera = builder.default_camera(f64::from(width) / f64::from(height));
     let mut renderer = Renderer::new()?;
-    let mut inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
-    inputs.extend(args.model.as_deref());
+    let inputs = input_files(&args.path, args.model.as_deref());
 
     if let Output::Png = kind {
         if args.frames.is_some() {
@@ -144,10 +143,10 @@ pub(crate) fn run(args: &RenderArgs) -> Result<()> {
     let mut animation = match kind {
         Output::Gif => Animation::Gif(GifWriter::new(width as u16, height as u16, args.fps)?),
         // an odd size is the user's to fix: bad input
-        Output::Mp4 => Animation::Mp4(
+        Output::Mp4 => Animation::Mp4(Box::new(
             Mp4Writer::new(width, height, args.fps)
                 .map_err(|e| UsageError(format!("{name}: {e}")))?,
-        ),
+        )),
         Output::Sequence => Animation::Sequence { pattern: name },
         Output::Png => unreachable!("one picture is written above"),
     };
@@ -166,7 +165,8 @@ pub(crate) fn run(args: &RenderArgs) -> Result<()> {
 /// An animation being written: its pictures go into an encoder, or each to its own PNG.
 enum Animation {
     Gif(GifWriter),
-    Mp4(Mp4Writer),
+    /// Boxed: the MP4 muxer's state is large.
+    Mp4(Box<Mp4Writer>),
     /// Numbered PNG files, written as they come.
     Sequence {
         pattern: String,
@@ -191,7 +191,7 @@ impl Animation {
     fn finish(self) -> Result<Option<Vec<u8>>> {
         Ok(match self {
             Animation::Gif(g) => Some(g.finish()?),
-            Animation::Mp4(m) => Some(m.finish()?),
+            Animation::Mp4(m) => Some((*m).finish()?),
             Animation::Sequence { .. } => None,
         })
     }

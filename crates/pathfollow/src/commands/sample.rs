@@ -6,7 +6,7 @@ use anyhow::Result;
 use pathfollow_core::{Orienter, SegmentParam};
 
 use crate::cli::{SampleArgs, SampleFormat};
-use crate::input::load_path;
+use crate::input::{input_files, load_path};
 use crate::output::{OutputFile, number, write_error};
 
 /// The CSV header, also the JSON field names.
@@ -88,7 +88,7 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
             ],
         }
     };
-    let inputs: Vec<&std::path::Path> = args.path.path.iter().map(|p| p.as_path()).collect();
+    let inputs = input_files(&args.path, None);
     let mut out = OutputFile::create(args.out.as_deref(), &inputs)?;
     match args.format {
         SampleFormat::Csv => {

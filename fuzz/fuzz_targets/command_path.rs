@@ -1,0 +1,105 @@
+//! The whole path of a command, without a GPU: arbitrary control-point bytes and OBJ bytes
+//! (the input split at the first NUL byte) go through what `sample`, `compare`, `export`
+//! and a render's scene build do with them: parse, build the curve and its arc length,
+//! orient with every method at per-segment, equal-arc and arc-step samples, compare the
+//! methods, export glTF (binary and JSON, with the path and every method) and build the
+//! scene at several u for one method and for all. Nothing may panic, and what comes out
+//! is finite.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use pathfollow_core::Path;
+use pathfollow_core::compare::compare;
+use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::mesh::DEFAULT_MODEL_SIZE;
+use pathfollow_export::{Container, ExportOptions, export};
+use pathfollow_io::{ControlPoints, Model};
+use pathfollow_render::{SceneBuilder, SceneOptions};
+
+fuzz_target!(|data: &[u8]| {
+    if data.len() > 4096 {
+        return;
+    }
+    let (points_bytes, obj_bytes) = match data.iter().position(|&b| b == 0) {
+        Some(i) => (&data[..i], Some(&data[i + 1..])),
+        None => (data, None),
+    };
+    let closed = data.last().is_some_and(|b| b & 1 == 1);
+    let Ok(points) = ControlPoints::parse_bytes(points_bytes.to_vec(), "fuzz.txt") else {
+        return;
+    };
+    let _ = points.repeated(closed);
+    let Ok(curve) = points.to_curve(closed) else {
+        return;
+    };
+    if curve.segment_count() > 32 {
+        return;
+    }
+    let path = Path::new(curve);
+    assert!(path.length().is_finite());
+    let model = match obj_bytes {
+        Some(b) => match Model::parse_obj_bytes(b.to_vec(), "fuzz.obj", None) {
+            Ok(m) => m,
+            Err(_) => return,
+        },
+        None => Model::builtin_plane(),
+    };
+    if model.mesh.triangle_count() > 2000 {
+        return;
+    }
+    let mesh = model.mesh.sized_for_path(&path, DEFAULT_MODEL_SIZE);
+    let options = FrameOptions::default();
+
+    // sample: --per-segment, --count, --arc-step
+    let curve = path.curve();
+    let mut params = curve.uniform_params(3);
+    params.extend(path.equal_arc_params(7));
+    if path.length() > 0.0 {
+        params.extend(path.arc_step_params(path.length() / 5.0));
+    }
+    for method in Method::ALL {
+        let mut o = Orienter::new(&path, method, &options);
+        for &u in &params {
+            let at = curve.locate(u);
+            let p = curve.eval_segment(at.segment, at.t);
+            assert!(p.position.is_finite() && p.d1.is_finite() && p.d2.is_finite());
+            assert!(o.orient(u).rotation.is_finite(), "{method} at {u}");
+            assert!(path.length_at(u).is_finite());
+        }
+    }
+
+    // compare
+    let c = compare(&path, &curve.uniform_params(4), &options, 90.0);
+    for m in &c.methods {
+        assert!(m.total_rotation_deg.is_finite() && m.max_twist_deg.is_finite());
+    }
+
+    // export, both containers, every method, with the path
+    for container in [Container::Glb, Container::Gltf] {
+        let o = ExportOptions {
+            methods: Method::ALL.to_vec(),
+            duration: 1.0,
+            fps: 8.0,
+            with_path: true,
+            ..ExportOptions::default()
+        };
+        let bytes = export(&path, &mesh, &o, container).expect("a valid path and mesh export");
+        assert!(!bytes.is_empty());
+    }
+
+    // a render's scene, one method and compare mode
+    let mesh = std::sync::Arc::new(mesh);
+    for methods in [vec![Method::Rmf], Method::ALL.to_vec()] {
+        let scene_options = SceneOptions {
+            methods,
+            ..SceneOptions::default()
+        };
+        let mut b = SceneBuilder::new(&path, mesh.clone(), scene_options);
+        let camera = b.default_camera(4.0 / 3.0);
+        for u in [0.0, 0.5 * path.u_max(), path.u_max()] {
+            let scene = b.scene_at(u, camera);
+            assert!(scene.lines.iter().all(|l| l.a.is_finite() && l.b.is_finite()));
+            assert!(scene.meshes.iter().all(|m| m.transform.is_finite()));
+        }
+    }
+});
