@@ -13,6 +13,8 @@
 //! (`u <- u - (s(u) - s) / |p'(u)|`), falling back to bisection whenever a step would leave
 //! the bracket or the speed vanishes, so it always converges.
 
+use std::sync::Arc;
+
 use glam::DVec3;
 
 use crate::curve::{CurvePoint, SegmentParam, UniformCubicBSpline};
@@ -35,8 +37,17 @@ pub const DEFAULT_TANGENT_SCALE: f64 = 0.4;
 pub const DEFAULT_SAMPLES_PER_SEGMENT: usize = 10;
 
 /// A curve with its arc-length table: the object that the frame methods and sampling use.
+///
+/// A `Path` is shared, not copied: cloning it is cheap (a reference count), so an
+/// [`Orienter`](crate::Orienter), a scene builder or a viewer can each hold one without
+/// borrowing.
 #[derive(Debug, Clone)]
 pub struct Path {
+    data: Arc<PathData>,
+}
+
+#[derive(Debug)]
+struct PathData {
     curve: UniformCubicBSpline,
     knots_u: Vec<f64>,
     knots_s: Vec<f64>,
@@ -74,77 +85,84 @@ impl Path {
             }
         }
         Self {
-            curve,
-            knots_u,
-            knots_s,
+            data: Arc::new(PathData {
+                curve,
+                knots_u,
+                knots_s,
+            }),
         }
     }
 
     /// The curve.
     #[must_use]
     pub fn curve(&self) -> &UniformCubicBSpline {
-        &self.curve
+        &self.data.curve
     }
 
     /// Total arc length, in the control points' units.
     #[must_use]
     pub fn length(&self) -> f64 {
-        *self.knots_s.last().expect("table has a start")
+        *self.data.knots_s.last().expect("table has a start")
     }
 
     /// The largest global parameter.
     #[must_use]
     pub fn u_max(&self) -> f64 {
-        self.curve.u_max()
+        self.data.curve.u_max()
     }
 
     /// Speed `|p'(u)|` in units per unit parameter.
     #[must_use]
     pub fn speed(&self, u: f64) -> f64 {
-        let k = self.curve.direction_scale();
-        (self.curve.derivative(u) * k).length() / k
+        let k = self.data.curve.direction_scale();
+        (self.data.curve.derivative(u) * k).length() / k
     }
 
     /// Position and derivatives at `u` (see [`UniformCubicBSpline::eval`]).
     #[must_use]
     pub fn eval(&self, u: f64) -> CurvePoint {
-        self.curve.eval(u)
+        self.data.curve.eval(u)
     }
 
     /// Segment and local `t` of `u` (see [`UniformCubicBSpline::locate`]).
     #[must_use]
     pub fn locate(&self, u: f64) -> SegmentParam {
-        self.curve.locate(u)
+        self.data.curve.locate(u)
     }
 
     /// `p(u)`.
     #[must_use]
     pub fn position(&self, u: f64) -> DVec3 {
-        self.curve.position(u)
+        self.data.curve.position(u)
     }
 
     /// Arc length from the start to `u` (clamped to the curve).
     #[must_use]
     pub fn length_at(&self, u: f64) -> f64 {
-        let u = self.curve.clamp_u(u);
-        let j = self.knots_u.partition_point(|&x| x <= u).saturating_sub(1);
-        let j = j.min(self.knots_u.len() - 2);
+        let u = self.data.curve.clamp_u(u);
+        let j = self
+            .data
+            .knots_u
+            .partition_point(|&x| x <= u)
+            .saturating_sub(1);
+        let j = j.min(self.data.knots_u.len() - 2);
         self.length_in_interval(j, u)
     }
 
     /// `s(u)` for parameters in increasing order: walks the table once instead of searching
     /// it for each.
     pub fn lengths_at_sorted(&self, us: impl IntoIterator<Item = f64>) -> Vec<f64> {
-        let last = self.knots_u.len() - 2;
+        let last = self.data.knots_u.len() - 2;
         let mut j = 0;
         us.into_iter()
             .map(|u| {
-                let u = self.curve.clamp_u(u);
-                while j < last && self.knots_u[j + 1] <= u {
+                let u = self.data.curve.clamp_u(u);
+                while j < last && self.data.knots_u[j + 1] <= u {
                     j += 1;
                 }
-                if self.knots_u[j] > u {
+                if self.data.knots_u[j] > u {
                     j = self
+                        .data
                         .knots_u
                         .partition_point(|&x| x <= u)
                         .saturating_sub(1)
@@ -156,8 +174,8 @@ impl Path {
     }
 
     fn length_in_interval(&self, j: usize, u: f64) -> f64 {
-        let k = self.curve.direction_scale();
-        self.knots_s[j] + gl8_scaled(&self.curve, self.knots_u[j], u) / k
+        let k = self.data.curve.direction_scale();
+        self.data.knots_s[j] + gl8_scaled(&self.data.curve, self.data.knots_u[j], u) / k
     }
 
     /// The global parameter `u` at arc length `s` from the start (clamped to the length).
@@ -179,14 +197,18 @@ impl Path {
     #[must_use]
     pub fn param_at(&self, s: f64) -> f64 {
         let s = if s > 0.0 { s.min(self.length()) } else { 0.0 };
-        let j = self.knots_s.partition_point(|&x| x < s).saturating_sub(1);
-        self.param_in_interval(j.min(self.knots_u.len() - 2), s)
+        let j = self
+            .data
+            .knots_s
+            .partition_point(|&x| x < s)
+            .saturating_sub(1);
+        self.param_in_interval(j.min(self.data.knots_u.len() - 2), s)
     }
 
     /// Newton's method with a bisection guard on knot interval `j`, which brackets `s`.
     fn param_in_interval(&self, j: usize, s: f64) -> f64 {
-        let (mut lo, mut hi) = (self.knots_u[j], self.knots_u[j + 1]);
-        let (s_lo, s_hi) = (self.knots_s[j], self.knots_s[j + 1]);
+        let (mut lo, mut hi) = (self.data.knots_u[j], self.data.knots_u[j + 1]);
+        let (s_lo, s_hi) = (self.data.knots_s[j], self.data.knots_s[j + 1]);
         if s_hi <= s_lo {
             return lo;
         }
@@ -256,11 +278,12 @@ impl Path {
     /// assignment's "arbitrary factor" is `scale`; `p'` is per unit parameter).
     #[must_use]
     pub fn tangent_segments(&self, per_segment: usize, scale: f64) -> Vec<(DVec3, DVec3)> {
-        self.curve
+        self.data
+            .curve
             .uniform_params(per_segment.max(1))
             .into_iter()
             .map(|u| {
-                let e = self.curve.eval(u);
+                let e = self.data.curve.eval(u);
                 (e.position, e.position + e.d1 * scale)
             })
             .collect()
@@ -268,18 +291,19 @@ impl Path {
 
     /// `u(s)` for lengths in increasing order: walks the table once instead of searching it.
     pub fn params_at_sorted_lengths(&self, lengths: impl IntoIterator<Item = f64>) -> Vec<f64> {
-        let last = self.knots_u.len() - 2;
+        let last = self.data.knots_u.len() - 2;
         let mut j = 0;
         lengths
             .into_iter()
             .map(|s| {
                 let s = if s > 0.0 { s.min(self.length()) } else { 0.0 };
-                while j < last && self.knots_s[j + 1] < s {
+                while j < last && self.data.knots_s[j + 1] < s {
                     j += 1;
                 }
-                if self.knots_s[j] > s {
+                if self.data.knots_s[j] > s {
                     // not sorted after all: fall back to a search
                     j = self
+                        .data
                         .knots_s
                         .partition_point(|&x| x < s)
                         .saturating_sub(1)

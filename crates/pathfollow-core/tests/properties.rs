@@ -169,3 +169,99 @@ fn extreme_coordinates_stay_finite() {
         }
     }
 }
+
+/// Control points of a vertical loop in the `x y` plane entered and left along `+X`, with
+/// straight pieces before and after (four collinear points each): world-up goes over the
+/// top, frenet has straight stretches and inflections.
+fn vertical_loop() -> impl Strategy<Value = (Vec<DVec3>, bool)> {
+    (1.0..20.0f64, 0.0..0.5f64, point(100.0)).prop_map(|(r, lean, origin)| {
+        let mut pts: Vec<DVec3> = (0..4)
+            .map(|i| origin + DVec3::new(-r * (4 - i) as f64, -r, 0.0))
+            .collect();
+        for k in 0..10 {
+            let a = -std::f64::consts::FRAC_PI_2 + std::f64::consts::TAU * k as f64 / 9.0;
+            pts.push(origin + DVec3::new(r * a.cos(), r * a.sin(), lean * r * k as f64 / 9.0));
+        }
+        pts.extend((1..5).map(|i| origin + DVec3::new(r * i as f64, -r, lean * r)));
+        (pts, false)
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// One frame at every u: walked forwards, backwards, in a random order or asked once,
+    /// every method gives the same orientation, bit for bit.
+    #[test]
+    fn the_frame_at_u_does_not_depend_on_what_was_asked_before(
+        (points, closed) in prop_oneof![control_points(), vertical_loop()],
+        order in prop::collection::vec(any::<u32>(), 64),
+    ) {
+        let path = Path::new(UniformCubicBSpline::new(points, closed).unwrap());
+        let mut us = path.curve().uniform_params(7);
+        us.push(path.u_max() * 0.123_456);
+        let options = FrameOptions::default();
+        for method in Method::ALL {
+            let walk = |us: &[f64]| {
+                let mut o = Orienter::new(&path, method, &options);
+                us.iter().map(|&u| (u.to_bits(), o.orient(u).rotation)).collect::<Vec<_>>()
+            };
+            let mut forwards = walk(&us);
+            forwards.sort_by_key(|(u, _)| *u);
+            let mut reversed: Vec<f64> = us.clone();
+            reversed.reverse();
+            let mut backwards = walk(&reversed);
+            backwards.sort_by_key(|(u, _)| *u);
+            let mut shuffled = us.clone();
+            for (i, k) in order.iter().enumerate() {
+                let n = shuffled.len();
+                shuffled.swap(i % n, *k as usize % n);
+            }
+            let mut random = walk(&shuffled);
+            random.sort_by_key(|(u, _)| *u);
+            prop_assert_eq!(&forwards, &backwards, "{} backwards", method);
+            prop_assert_eq!(&forwards, &random, "{} in a random order", method);
+            for (u, q) in &forwards {
+                let single = Orienter::new(&path, method, &options).orient(f64::from_bits(*u)).rotation;
+                prop_assert_eq!(*q, single, "{} asked once at {}", method, f64::from_bits(*u));
+            }
+        }
+    }
+}
+
+/// On a loop that goes over the top (leaning a little), world-up comes over inverted, asked
+/// once or walked, and nearby u have quaternions of the same sign.
+#[test]
+fn world_up_over_the_top_of_a_loop_is_the_same_asked_once_or_walked() {
+    let mut pts: Vec<DVec3> = (0..4)
+        .map(|i| DVec3::new(-4.0 + i as f64, -1.0, 0.0))
+        .collect();
+    for k in 0..10 {
+        let a = -std::f64::consts::FRAC_PI_2 + std::f64::consts::TAU * k as f64 / 9.0;
+        pts.push(DVec3::new(a.cos(), a.sin(), 0.001 * k as f64));
+    }
+    pts.extend((1..5).map(|i| DVec3::new(i as f64, -1.0, 0.01)));
+    let path = Path::new(UniformCubicBSpline::new(pts, false).unwrap());
+    let options = FrameOptions::default();
+    let mut walked = Orienter::new(&path, Method::WorldUp, &options);
+    let us = path.curve().uniform_params(50);
+    let along = walked.orient_all(&us);
+    // over the top the model is upside down: up points down
+    let top = us
+        .iter()
+        .zip(&along)
+        .max_by(|a, b| path.position(*a.0).y.total_cmp(&path.position(*b.0).y))
+        .unwrap();
+    assert!(
+        top.1.frame.up.y < -0.5,
+        "inverted over the top: {:?}",
+        top.1.frame.up
+    );
+    let jump = Orienter::new(&path, Method::WorldUp, &options);
+    for (u, o) in us.iter().zip(&along) {
+        assert_eq!(jump.at(*u).rotation, o.rotation, "at {u}");
+    }
+    for w in along.windows(2) {
+        assert!(w[0].rotation.dot(w[1].rotation) > 0.0);
+    }
+}

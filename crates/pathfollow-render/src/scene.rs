@@ -169,23 +169,23 @@ impl Default for SceneOptions {
 
 /// Builds pathfollow scenes for one path and model; keeps the orienters between frames of
 /// an animation so that each method's state carries along.
-pub struct SceneBuilder<'p> {
-    path: &'p Path,
+pub struct SceneBuilder {
+    path: Path,
     mesh: Arc<Mesh>,
     /// The mesh's largest extent.
     model_size: f64,
     options: SceneOptions,
-    orienters: Vec<Orienter<'p>>,
+    orienters: Vec<Orienter>,
     static_lines: Vec<Line>,
     bounds: (DVec3, DVec3),
 }
 
-impl<'p> SceneBuilder<'p> {
+impl SceneBuilder {
     /// Prepares the static parts (curve, polygon, tangents, grid) once. `mesh` is already
     /// centred and scaled; sharing it (`Arc`) lets a renderer that draws many builders'
     /// scenes reuse its buffers.
     #[must_use]
-    pub fn new(path: &'p Path, mesh: Arc<Mesh>, options: SceneOptions) -> Self {
+    pub fn new(path: &Path, mesh: Arc<Mesh>, options: SceneOptions) -> Self {
         let curve = path.curve();
         let (mut lo, mut hi) = curve.bounding_box();
         if options.control_polygon {
@@ -254,7 +254,7 @@ impl<'p> SceneBuilder<'p> {
             .map(|&m| Orienter::new(path, m, &options.frames))
             .collect();
         Self {
-            path,
+            path: path.clone(),
             mesh,
             model_size,
             options,

@@ -25,7 +25,7 @@
 
 use glam::DVec3;
 
-use super::world_up::WorldUp;
+use super::Frame;
 use crate::path::Path;
 
 const SAMPLES_PER_SEGMENT: usize = 32;
@@ -80,21 +80,26 @@ pub(crate) struct BankProfile {
 }
 
 impl BankProfile {
-    pub(crate) fn new(path: &Path, world_up: DVec3, options: &BankOptions) -> Self {
+    /// The profile on `path`; `world_frame(u)` is the world-up frame the roll turns (its
+    /// left axis decides which way a turn banks).
+    pub(crate) fn new(
+        path: &Path,
+        world_frame: impl Fn(f64) -> Frame,
+        options: &BankOptions,
+    ) -> Self {
         let curve = path.curve();
         let n = curve.segment_count() * SAMPLES_PER_SEGMENT;
         let per_unit = SAMPLES_PER_SEGMENT as f64;
         let v = options.speed_on(path);
         let g = options.gravity;
         let k = curve.direction_scale();
-        let mut world = WorldUp::new(path, world_up);
         let s = path.lengths_at_sorted((0..=n).map(|i| i as f64 / per_unit));
         let mut raw = Vec::with_capacity(n + 1);
         for i in 0..=n {
             let u = i as f64 / per_unit;
             let p = curve.eval(u);
             let forward = curve.unit_tangent(u).unwrap_or(DVec3::Z);
-            let (frame, _) = world.frame(forward);
+            let frame = world_frame(u);
             let (d1, d2) = (p.d1 * k, p.d2 * k);
             let speed2 = d1.length_squared();
             // κN = (p'' - T (T·p'')) / |p'|^2, in world units: the scale k comes back once

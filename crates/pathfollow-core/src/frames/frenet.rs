@@ -12,10 +12,12 @@
 //! `+X -> u × w = -v` (a proper rotation).
 //!
 //! `u` has no direction where `p' × p''` vanishes: straight pieces (four collinear control
-//! points) and inflections. There the previous up vector is carried over, made normal to the
+//! points) and inflections. There the up vector before is carried over, made normal to the
 //! new tangent, and the sample counts as a fallback; before any good sample the first
 //! well-defined binormal further along the path is used, and on a path with none at all the
-//! world up. The frame is never NaN.
+//! world up. The frame is never NaN. "Before" means on the [`Orienter`](super::Orienter)'s
+//! grid, never the previous call, so the frame at `u` does not depend on what was asked
+//! before.
 
 use glam::DVec3;
 
@@ -46,33 +48,16 @@ pub(crate) fn first_binormal(path: &Path) -> Option<DVec3> {
     (0..=steps).find_map(|i| binormal(path, path.u_max() * i as f64 / steps as f64))
 }
 
-/// The state that `frenet` carries between samples: the last up vector.
-#[derive(Debug, Clone)]
-pub(crate) struct Frenet {
-    previous_up: Option<DVec3>,
-    start_up: DVec3,
-}
-
-impl Frenet {
-    pub(crate) fn new(path: &Path, world_up: DVec3) -> Self {
-        Self {
-            previous_up: None,
-            start_up: first_binormal(path).unwrap_or(world_up),
-        }
+/// The Frenet frame at `u` with nose `forward`, and whether it is a fallback: where the
+/// binormal is undefined, `carried` (the up of the frame before, on the orienter's grid)
+/// made normal to the tangent.
+pub(crate) fn frame(path: &Path, u: f64, forward: DVec3, carried: DVec3) -> (Frame, bool) {
+    if let Some(frame) = binormal(path, u).and_then(|b| Frame::from_forward_up(forward, b)) {
+        return (frame, false);
     }
-
-    /// The frame at `u` with nose `forward`, and whether it is a fallback.
-    pub(crate) fn frame(&mut self, path: &Path, u: f64, forward: DVec3) -> (Frame, bool) {
-        if let Some(frame) = binormal(path, u).and_then(|b| Frame::from_forward_up(forward, b)) {
-            self.previous_up = Some(frame.up);
-            return (frame, false);
-        }
-        let carried = self.previous_up.unwrap_or(self.start_up);
-        let frame = Frame::from_forward_up(forward, carried).unwrap_or(Frame {
-            forward,
-            up: any_perpendicular(forward),
-        });
-        self.previous_up = Some(frame.up);
-        (frame, true)
-    }
+    let frame = Frame::from_forward_up(forward, carried).unwrap_or(Frame {
+        forward,
+        up: any_perpendicular(forward),
+    });
+    (frame, true)
 }

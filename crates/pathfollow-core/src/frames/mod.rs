@@ -24,8 +24,9 @@
 //! Every method keeps the nose exactly along the unit tangent. Methods that must choose an
 //! up vector where theirs is undefined say so through [`Orientation::fallback`].
 //!
-//! Use an [`Orienter`] to walk a path: it holds what a method carries from one sample to the
-//! next (previous up vectors), and the precomputed tables of `rmf` and `banked`.
+//! Use an [`Orienter`] for one method on one path: the orientation at any `u`, the same
+//! whichever `u` were asked before (what a method carries along the path is decided once,
+//! on a grid).
 
 pub mod axis_angle;
 mod banked;
@@ -204,9 +205,10 @@ pub fn any_perpendicular(v: DVec3) -> DVec3 {
 /// The orientation of the model at one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Orientation {
-    /// Canonical pose to world, unit length. Along one [`Orienter`] the sign is kept
-    /// continuous (consecutive quaternions have a non-negative dot product; the first has
-    /// `w >= 0`), as interpolation and animation formats want.
+    /// Canonical pose to world, unit length. The sign is continuous along the path (decided
+    /// on the [`Orienter`]'s grid; `w >= 0` at the start), as interpolation and animation
+    /// formats want: nearby `u` give quaternions with a positive dot product, except across
+    /// a method's own flip.
     pub rotation: DQuat,
     /// The frame axes of the rotation.
     pub frame: Frame,
@@ -234,50 +236,134 @@ impl Default for FrameOptions {
     }
 }
 
-/// Walks one path with one method, carrying the method's state between samples.
+/// One method prepared on one path: the orientation at any `u`.
 ///
-/// Ask for samples in increasing `u` for the methods that carry state (`frenet`'s and
-/// `world-up`'s fallbacks); the others are pure functions of `u` after construction.
+/// The orientation at `u` is a function of the path, the method, its options and `u`
+/// alone: the same to the last bit whether a caller walks from 0 in any steps, jumps
+/// straight to `u`, or goes backwards. What a method carries along the path (`frenet`'s up
+/// across straight stretches and inflections, `world-up`'s sign over the top of a loop,
+/// every method's quaternion sign) is decided once, at construction, on a grid of the path
+/// (four cells a segment, each halved while the frame turns by more than 0.25 rad across
+/// it); the frame at `u` is one step from the grid point before it. `rmf` and `banked`
+/// have tables of their own on similar grids. Construction costs time and memory linear in
+/// the number of segments; a query is `O(1)` plus a short search inside one cell.
+///
+/// An `Orienter` holds a [`Path`] (a shared handle, cheap to clone), so it borrows nothing
+/// and can live as long as its owner wants.
 #[derive(Debug, Clone)]
-pub struct Orienter<'p> {
-    path: &'p Path,
+pub struct Orienter {
+    path: Path,
     method: Method,
     state: State,
-    previous: Option<Orientation>,
+    /// The grid of what the method carries; `None` for `rmf`, whose table is its own.
+    carried: Option<Carried>,
     fallbacks: usize,
 }
 
 #[derive(Debug, Clone)]
 enum State {
     AxisAngle,
-    Frenet(frenet::Frenet),
+    Frenet,
     Rmf(Box<rmf::RmfTable>),
-    WorldUp(world_up::WorldUp),
-    Banked(world_up::WorldUp, Box<banked::BankProfile>),
+    WorldUp {
+        world_up: DVec3,
+    },
+    Banked {
+        world_up: DVec3,
+        profile: Box<banked::BankProfile>,
+    },
 }
 
-impl<'p> Orienter<'p> {
-    /// Prepares `method` on `path` (for `rmf` and `banked` this builds their tables).
+/// Base cells a segment of the carried grid.
+const CARRIED_CELLS_PER_SEGMENT: usize = 4;
+
+/// A cell of the carried grid is halved while the frame (for `world-up` and `banked`: the
+/// tangent) turns by more than this across it, radians, so that the continuation (up sign,
+/// carried up, quaternion sign) is decided where the frame moves little.
+const CARRIED_MAX_TURN: f64 = 0.25;
+
+/// Halvings of a base cell at most (a cell of `1/(4·2^12)` of a segment): where the frame
+/// still turns faster (a Frenet flip at an inflection is a jump), the jump stays in it.
+const CARRIED_MAX_DEPTH: u32 = 12;
+
+/// One grid point of what a method carries.
+#[derive(Debug, Clone, Copy)]
+struct Knot {
+    u: f64,
+    /// The orientation there, sign-continuous along the grid.
+    rotation: DQuat,
+    /// The vector the method continues from: `frenet`'s and `world-up`'s up (`banked`'s
+    /// before its roll).
+    carried: DVec3,
+}
+
+/// What a method carries along the path, decided on a grid.
+#[derive(Debug, Clone)]
+struct Carried {
+    /// `knots[cell_first[c]]` is the knot at the start of base cell `c`, and
+    /// `knots[cell_first[c + 1]]` the one at its end.
+    cell_first: Vec<u32>,
+    knots: Vec<Knot>,
+}
+
+/// One step of a method: the frame at `u` from the knot before.
+struct Step {
+    frame: Frame,
+    /// The rotation where the method makes it directly (else from the frame).
+    rotation: Option<DQuat>,
+    carried: DVec3,
+    fallback: bool,
+}
+
+impl Orienter {
+    /// Prepares `method` on `path`: for `rmf` and `banked` this builds their tables, for
+    /// every method but `rmf` the grid of what it carries.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use pathfollow_core::{FrameOptions, Method, Orienter, Path, builtin};
+    ///
+    /// let path = Path::new(builtin::spiral());
+    /// let mut walked = Orienter::new(&path, Method::WorldUp, &FrameOptions::default());
+    /// let along: Vec<_> = (0..=90).map(|i| walked.orient(i as f64 * 0.1)).collect();
+    /// // straight to u = 4.5, or backwards: the same orientation
+    /// let jump = Orienter::new(&path, Method::WorldUp, &FrameOptions::default());
+    /// assert_eq!(jump.at(4.5).rotation, along[45].rotation);
+    /// ```
     #[must_use]
-    pub fn new(path: &'p Path, method: Method, options: &FrameOptions) -> Self {
+    pub fn new(path: &Path, method: Method, options: &FrameOptions) -> Self {
         let world_up = options.world_up.try_normalize().unwrap_or(DVec3::Y);
         let state = match method {
             Method::AxisAngle => State::AxisAngle,
-            Method::Frenet => State::Frenet(frenet::Frenet::new(path, world_up)),
+            Method::Frenet => State::Frenet,
             Method::Rmf => State::Rmf(Box::new(rmf::RmfTable::new(path, world_up))),
-            Method::WorldUp => State::WorldUp(world_up::WorldUp::new(path, world_up)),
-            Method::Banked => State::Banked(
-                world_up::WorldUp::new(path, world_up),
-                Box::new(banked::BankProfile::new(path, world_up, &options.bank)),
-            ),
+            Method::WorldUp | Method::Banked => State::WorldUp { world_up },
         };
-        Self {
-            path,
+        let start = match method {
+            Method::Frenet => frenet::first_binormal(path).unwrap_or(world_up),
+            _ => initial_up(path, world_up),
+        };
+        let mut orienter = Self {
+            path: path.clone(),
             method,
             state,
-            previous: None,
+            carried: None,
             fallbacks: 0,
+        };
+        if method == Method::Rmf {
+            return orienter;
         }
+        orienter.carried = Some(orienter.carry(start));
+        if method == Method::Banked {
+            // the roll turns the world-up frame of this very grid
+            let profile = banked::BankProfile::new(path, |u| orienter.at(u).frame, &options.bank);
+            orienter.state = State::Banked {
+                world_up,
+                profile: Box::new(profile),
+            };
+        }
+        orienter
     }
 
     /// The method.
@@ -286,14 +372,21 @@ impl<'p> Orienter<'p> {
         self.method
     }
 
-    /// How many samples so far used a fallback.
+    /// The path.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// How many calls of [`orient`](Self::orient) so far gave a fallback.
     #[must_use]
     pub fn fallbacks(&self) -> usize {
         self.fallbacks
     }
 
     /// The orientation at global parameter `u` (clamped to `[0, segments]`): the rotation
-    /// that takes the canonical pose (nose `+Z`, up `+Y`) to the world, and its frame.
+    /// that takes the canonical pose (nose `+Z`, up `+Y`) to the world, and its frame. As
+    /// [`at`](Self::at), and counts the fallbacks of a walk.
     ///
     /// # Examples
     ///
@@ -313,60 +406,196 @@ impl<'p> Orienter<'p> {
     /// assert!(!o.fallback);
     /// ```
     pub fn orient(&mut self, u: f64) -> Orientation {
-        let previous_forward = self.previous.map(|o| o.frame.forward);
-        let (forward, no_tangent) = match self.path.curve().unit_tangent(u) {
-            Some(t) => (t, false),
-            None => (previous_forward.unwrap_or(DVec3::Z), true),
-        };
-        let (frame, rotation, fallback) = match &mut self.state {
-            State::AxisAngle => {
-                let (q, antiparallel) = axis_angle::AxisAngle::shortest_arc(DVec3::Z, forward);
-                (
-                    Frame {
-                        forward,
-                        up: q * DVec3::Y,
-                    },
-                    Some(q),
-                    antiparallel,
-                )
-            }
-            State::Frenet(f) => {
-                let (frame, fb) = f.frame(self.path, u, forward);
-                (frame, None, fb)
-            }
-            State::Rmf(table) => {
-                let (frame, q) = table.frame(self.path, u, forward);
-                (frame, Some(q), false)
-            }
-            State::WorldUp(w) => {
-                let (frame, fb) = w.frame(forward);
-                (frame, None, fb)
-            }
-            State::Banked(w, profile) => {
-                let (frame, fb) = w.frame(forward);
-                (frame.rolled(profile.roll_at(u)), None, fb)
-            }
-        };
-        let rotation = rotation.unwrap_or_else(|| frame.rotation());
-        // the sign continuous with the previous sample's (w >= 0 for the first)
-        let reference = self.previous.map_or(DQuat::IDENTITY, |p| p.rotation);
-        let rotation = crate::numerics::same_hemisphere(rotation, reference);
-        let fallback = fallback || no_tangent;
-        if fallback {
+        let o = self.at(u);
+        if o.fallback {
             self.fallbacks += 1;
         }
-        let o = Orientation {
-            rotation,
-            frame,
-            fallback,
-        };
-        self.previous = Some(o);
         o
+    }
+
+    /// The orientation at global parameter `u` (clamped to `[0, segments]`; not a number
+    /// counts as 0). A pure function of `u` for this orienter.
+    #[must_use]
+    pub fn at(&self, u: f64) -> Orientation {
+        let u = if u >= 0.0 {
+            u.min(self.path.u_max())
+        } else {
+            0.0
+        };
+        if let State::Rmf(table) = &self.state {
+            let (forward, no_tangent) = match self.path.curve().unit_tangent(u) {
+                Some(t) => (t, false),
+                None => (DVec3::Z, true),
+            };
+            let (frame, rotation) = table.frame(&self.path, u, forward);
+            return Orientation {
+                rotation,
+                frame,
+                fallback: no_tangent,
+            };
+        }
+        let carried = self
+            .carried
+            .as_ref()
+            .expect("built for every method but rmf");
+        let knot = carried.knot_before(u);
+        let step = self.step(u, &knot, false);
+        Orientation {
+            rotation: crate::numerics::same_hemisphere(
+                step.rotation.unwrap_or_else(|| step.frame.rotation()),
+                knot.rotation,
+            ),
+            frame: step.frame,
+            fallback: step.fallback,
+        }
     }
 
     /// Orientations at every `u` of `us`, in order.
     pub fn orient_all(&mut self, us: &[f64]) -> Vec<Orientation> {
         us.iter().map(|&u| self.orient(u)).collect()
+    }
+
+    /// The method's frame at `u`, continuing from `knot` (`first`: `knot` is the path's
+    /// start, and carries only the first up).
+    fn step(&self, u: f64, knot: &Knot, first: bool) -> Step {
+        let (forward, no_tangent) = match self.path.curve().unit_tangent(u) {
+            Some(t) => (t, false),
+            None => (knot.rotation * DVec3::Z, true),
+        };
+        let world_up_step = |world_up: DVec3| {
+            // the up before, carried along the turn of the tangent since (the shortest
+            // rotation from the knot's tangent to this one): the sign is decided against it
+            let reference = if first {
+                knot.carried
+            } else {
+                let (turn, _) =
+                    axis_angle::AxisAngle::shortest_arc(knot.rotation * DVec3::Z, forward);
+                turn * knot.carried
+            };
+            let (frame, fallback) = world_up::frame(forward, world_up, reference, first);
+            (frame, fallback || no_tangent)
+        };
+        match &self.state {
+            State::AxisAngle => {
+                let (q, antiparallel) = axis_angle::AxisAngle::shortest_arc(DVec3::Z, forward);
+                let frame = Frame {
+                    forward,
+                    up: q * DVec3::Y,
+                };
+                Step {
+                    frame,
+                    rotation: Some(q),
+                    carried: frame.up,
+                    fallback: antiparallel || no_tangent,
+                }
+            }
+            State::Frenet => {
+                let (frame, fallback) = frenet::frame(&self.path, u, forward, knot.carried);
+                Step {
+                    frame,
+                    rotation: None,
+                    carried: frame.up,
+                    fallback: fallback || no_tangent,
+                }
+            }
+            State::WorldUp { world_up } => {
+                let (frame, fallback) = world_up_step(*world_up);
+                Step {
+                    frame,
+                    rotation: None,
+                    carried: frame.up,
+                    fallback,
+                }
+            }
+            State::Banked { world_up, profile } => {
+                let (frame, fallback) = world_up_step(*world_up);
+                Step {
+                    frame: frame.rolled(profile.roll_at(u)),
+                    rotation: None,
+                    carried: frame.up,
+                    fallback,
+                }
+            }
+            State::Rmf(_) => unreachable!("rmf has its own table"),
+        }
+    }
+
+    /// Walks the grid once from the path's start (`start`: the first up) and keeps what the
+    /// method carries at each knot.
+    fn carry(&self, start: DVec3) -> Carried {
+        let cells = self.path.curve().segment_count() * CARRIED_CELLS_PER_SEGMENT;
+        let origin = Knot {
+            u: 0.0,
+            rotation: DQuat::IDENTITY,
+            carried: start,
+        };
+        let first = self.step(0.0, &origin, true);
+        let mut knots = vec![Knot {
+            u: 0.0,
+            rotation: crate::numerics::same_hemisphere(
+                first.rotation.unwrap_or_else(|| first.frame.rotation()),
+                DQuat::IDENTITY,
+            ),
+            carried: first.carried,
+        }];
+        let mut cell_first = Vec::with_capacity(cells + 1);
+        cell_first.push(0);
+        let u_max = self.path.u_max();
+        for c in 0..cells {
+            let b = if c + 1 == cells {
+                u_max
+            } else {
+                (c + 1) as f64 / CARRIED_CELLS_PER_SEGMENT as f64
+            };
+            let a = *knots.last().expect("starts with one");
+            self.refine(a, b, 0, &mut knots);
+            cell_first.push((knots.len() - 1) as u32);
+        }
+        Carried { cell_first, knots }
+    }
+
+    /// The knot at `b` continued from `a`, halving `[a, b]` while the frame turns by more
+    /// than [`CARRIED_MAX_TURN`] across it; pushes the knots in order, `b`'s last.
+    fn refine(&self, a: Knot, b: f64, depth: u32, knots: &mut Vec<Knot>) {
+        let step = self.step(b, &a, false);
+        let knot = Knot {
+            u: b,
+            rotation: crate::numerics::same_hemisphere(
+                step.rotation.unwrap_or_else(|| step.frame.rotation()),
+                a.rotation,
+            ),
+            carried: step.carried,
+        };
+        // world-up decides its sign against the up carried along the tangent, so only the
+        // tangent's turn refines its grid (refining on its roll would follow the swing of
+        // the projected up near the vertical into a half roll); the others refine on the
+        // whole frame's turn
+        let small = match self.method {
+            Method::WorldUp | Method::Banked => {
+                (a.rotation * DVec3::Z).dot(step.frame.forward) >= CARRIED_MAX_TURN.cos()
+            }
+            _ => a.rotation.dot(knot.rotation).abs() >= (0.5 * CARRIED_MAX_TURN).cos(),
+        };
+        if depth >= CARRIED_MAX_DEPTH || small {
+            knots.push(knot);
+            return;
+        }
+        let m = 0.5 * (a.u + b);
+        self.refine(a, m, depth + 1, knots);
+        let mid = *knots.last().expect("just pushed");
+        self.refine(mid, b, depth + 1, knots);
+    }
+}
+
+impl Carried {
+    /// The last knot at or before `u` (in `[0, u_max]`).
+    fn knot_before(&self, u: f64) -> Knot {
+        let cells = self.cell_first.len() - 1;
+        let c = ((u * CARRIED_CELLS_PER_SEGMENT as f64) as usize).min(cells - 1);
+        let (lo, hi) = (self.cell_first[c] as usize, self.cell_first[c + 1] as usize);
+        let cell = &self.knots[lo..=hi];
+        let i = cell.partition_point(|k| k.u <= u).saturating_sub(1);
+        cell[i]
     }
 }
 
