@@ -66,6 +66,7 @@ Examples:
   pathfollow sample                                  10 samples a segment on the spiral
   pathfollow sample --path spiral.txt --count 50     50 samples equally spaced in arc length
   pathfollow sample --arc-step 0.5 --method frenet --out frames.csv
+  pathfollow sample --at 4.5,0,9 --method world-up   rows at these u, in this order
   pathfollow sample --method banked --speed 12 --format json";
 
 const COMPARE_HELP: &str = "\
@@ -218,6 +219,10 @@ pub(crate) struct SampleArgs {
     /// One sample every L units of arc length from the start.
     #[arg(long, value_name = "L", group = "spacing", value_parser = positive_number)]
     pub arc_step: Option<f64>,
+    /// Samples at these global parameters u, in the order given (repeats allowed), each in
+    /// [0, segments].
+    #[arg(long, value_name = "U[,U...]", group = "spacing", value_delimiter = ',', value_parser = number_arg, allow_hyphen_values = true)]
+    pub at: Vec<f64>,
     /// Orientation method.
     #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method)]
     pub method: Method,

@@ -481,3 +481,48 @@ fn info_path_json_has_the_promised_keys() {
     let text = stdout(&pathfollow(&["info"]));
     assert!(text.contains("segments:        9"), "{text}");
 }
+
+/// `sample --at` gives, at each u asked (in the order asked, repeats and all), exactly the
+/// row a walk from the start gives there: for every method, on a closed loop whose world-up
+/// frame goes over the top.
+#[test]
+fn sample_at_matches_the_walked_rows() {
+    for method in ["axis-angle", "frenet", "rmf", "world-up", "banked"] {
+        for closed in [false, true] {
+            let mut walk_args = vec!["sample", "--count", "41", "--method", method];
+            if closed {
+                walk_args.push("--closed");
+            }
+            let walked = stdout(&pathfollow(&walk_args));
+            let rows: Vec<&str> = walked.lines().skip(1).collect();
+            // backwards, with the first row twice at the end
+            let mut picked: Vec<&str> = rows.iter().rev().step_by(3).copied().collect();
+            picked.push(rows[0]);
+            let us: Vec<&str> = picked.iter().map(|r| r.split(',').nth(2).unwrap()).collect();
+            let list = us.join(",");
+            let mut at_args = vec!["sample", "--at", &list, "--method", method];
+            if closed {
+                at_args.push("--closed");
+            }
+            let o = pathfollow(&at_args);
+            assert!(o.status.success(), "{}", stderr(&o));
+            let text = stdout(&o);
+            let got: Vec<&str> = text.lines().skip(1).collect();
+            assert_eq!(got, picked, "{method} closed={closed}");
+        }
+    }
+}
+
+#[test]
+fn sample_at_rejects_what_is_not_on_the_path() {
+    assert_bad_input(
+        &pathfollow(&["sample", "--at", "1,9.5"]),
+        "--at 9.5: outside the path: u runs from 0 to 9",
+    );
+    let o = pathfollow(&["sample", "--at", "1,x"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("expected a number, found \"x\""));
+    let o = pathfollow(&["sample", "--at", "1", "--per-segment", "3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("cannot be used with"));
+}

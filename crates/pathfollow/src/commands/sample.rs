@@ -5,6 +5,7 @@ use std::io::Write as _;
 use anyhow::Result;
 use pathfollow_core::{Orienter, SegmentParam};
 
+use crate::UsageError;
 use crate::cli::{SampleArgs, SampleFormat};
 use crate::input::{input_files, load_path};
 use crate::output::{OutputFile, number, write_error};
@@ -28,7 +29,17 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
     let path = &loaded.path;
     let curve = path.curve();
     // (segment, t) pairs: exact t = k/N for --per-segment, located from u otherwise
-    let params: Vec<(SegmentParam, f64)> = if let Some(n) = args.count {
+    let params: Vec<(SegmentParam, f64)> = if !args.at.is_empty() {
+        if let Some(u) = args.at.iter().find(|u| !(0.0..=path.u_max()).contains(*u)) {
+            return Err(UsageError(format!(
+                "--at {}: outside the path: u runs from 0 to {}",
+                number(*u),
+                path.u_max()
+            ))
+            .into());
+        }
+        args.at.iter().map(|&u| (curve.locate(u), u)).collect()
+    } else if let Some(n) = args.count {
         path.equal_arc_params(n as usize)
             .into_iter()
             .map(|u| (curve.locate(u), u))
