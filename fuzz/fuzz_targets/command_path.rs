@@ -37,6 +37,8 @@ fuzz_target!(|data: &[u8]| {
     }
     let path = Path::new(curve);
     assert!(path.length().is_finite());
+    // what the commands refuse before drawing or exporting (single precision)
+    let drawable = pathfollow_core::mesh::fits_single_precision(&path);
     let model = match obj_bytes {
         Some(b) => match Model::parse_obj_bytes(b.to_vec(), "fuzz.obj", None) {
             Ok(m) => m,
@@ -74,6 +76,9 @@ fuzz_target!(|data: &[u8]| {
         assert!(m.total_rotation_deg.is_finite() && m.max_twist_deg.is_finite());
     }
 
+    if !drawable {
+        return;
+    }
     // export, both containers, every method, with the path
     for container in [Container::Glb, Container::Gltf] {
         let o = ExportOptions {

@@ -211,8 +211,9 @@ pub fn compare(
     }
 }
 
-/// Per-sample curves of one method for plotting: the twist against the RMF and the
-/// rotation step from the previous sample (0 at the first), both in degrees.
+/// Per-sample curves of one method for plotting and for colouring the curve: the twist
+/// against the RMF, the rotation step from the previous sample (0 at the first) and that
+/// step per unit of arc length, all in degrees.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
     /// The method.
@@ -221,24 +222,195 @@ pub struct Series {
     pub twist_deg: Vec<f64>,
     /// Rotation since the previous sample, degrees.
     pub step_deg: Vec<f64>,
+    /// Rotation since the previous sample per unit of arc length travelled, degrees per
+    /// path unit (0 at the first sample and where the curve stands still).
+    pub step_per_length_deg: Vec<f64>,
+}
+
+/// What the curve can be coloured by, so that it shows where the methods part.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Measure {
+    /// The angle between method A (axis-angle) and method B (Frenet), degrees.
+    Ab,
+    /// A method's twist about the tangent against the RMF, degrees.
+    Twist,
+    /// A method's rotation per unit of arc length, degrees per path unit.
+    Step,
+}
+
+impl Measure {
+    /// The name used on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Measure::Ab => "ab",
+            Measure::Twist => "twist",
+            Measure::Step => "step",
+        }
+    }
+
+    /// What the values are, for a legend.
+    #[must_use]
+    pub fn description(self) -> &'static str {
+        match self {
+            Measure::Ab => "A against B, degrees",
+            Measure::Twist => "twist against rmf, degrees",
+            Measure::Step => "rotation per unit length, degrees",
+        }
+    }
+}
+
+impl std::str::FromStr for Measure {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "ab" => Ok(Measure::Ab),
+            "twist" => Ok(Measure::Twist),
+            "step" => Ok(Measure::Step),
+            _ => Err(format!("expected ab, twist or step, found {s:?}")),
+        }
+    }
+}
+
+/// Every method's [`Series`] and the angle between A and B at the same samples: the one
+/// computation behind the viewer's plots and the coloured curve (and the same formulas as
+/// [`compare`]'s report).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Along {
+    /// The samples, global parameter `u` (increasing).
+    pub us: Vec<f64>,
+    /// One series per method of [`Method::ALL`], in that order.
+    pub series: Vec<Series>,
+    /// The angle between method A (axis-angle) and method B (Frenet) at each sample,
+    /// degrees.
+    pub ab_deg: Vec<f64>,
+}
+
+impl Along {
+    /// Every method at the parameters `us` (increasing).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use pathfollow_core::compare::{Along, Measure};
+    /// use pathfollow_core::{FrameOptions, Method, Path, builtin};
+    ///
+    /// let path = Path::new(builtin::spiral());
+    /// let along = Along::new(&path, &path.curve().uniform_params(8), &FrameOptions::default());
+    /// assert!(along.values(Measure::Twist, Method::Rmf).iter().all(|t| t.abs() < 1e-9));
+    /// let (lo, hi) = along.range(Measure::Ab);
+    /// assert!(lo >= 0.0 && hi > lo);
+    /// ```
+    #[must_use]
+    pub fn new(path: &Path, us: &[f64], options: &FrameOptions) -> Along {
+        let orientations: Vec<Vec<Orientation>> = Method::ALL
+            .iter()
+            .map(|&m| Orienter::new(path, m, options).orient_all(us))
+            .collect();
+        let of = |m: Method| &orientations[Method::ALL.iter().position(|&k| k == m).expect("all")];
+        let rmf = of(Method::Rmf);
+        let lengths: Vec<f64> = us.iter().map(|&u| path.length_at(u)).collect();
+        let series = Method::ALL
+            .iter()
+            .map(|&method| {
+                let (twist, steps) = twist_and_steps(of(method), rmf);
+                let per_length = steps
+                    .iter()
+                    .enumerate()
+                    .map(|(i, step)| {
+                        let ds = if i == 0 {
+                            0.0
+                        } else {
+                            lengths[i] - lengths[i - 1]
+                        };
+                        if ds > 0.0 {
+                            step.to_degrees() / ds
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+                Series {
+                    method,
+                    twist_deg: twist.into_iter().map(f64::to_degrees).collect(),
+                    step_deg: steps.into_iter().map(f64::to_degrees).collect(),
+                    step_per_length_deg: per_length,
+                }
+            })
+            .collect();
+        let ab_deg = angles_between(of(Method::AxisAngle), of(Method::Frenet))
+            .map(f64::to_degrees)
+            .collect();
+        Along {
+            us: us.to_vec(),
+            series,
+            ab_deg,
+        }
+    }
+
+    /// The series of `method`.
+    #[must_use]
+    pub fn of(&self, method: Method) -> &Series {
+        self.series
+            .iter()
+            .find(|s| s.method == method)
+            .expect("every method has a series")
+    }
+
+    /// The values of `measure` at the samples: for [`Measure::Ab`] the same whatever
+    /// `method`, for the others `method`'s own.
+    #[must_use]
+    pub fn values(&self, measure: Measure, method: Method) -> &[f64] {
+        match measure {
+            Measure::Ab => &self.ab_deg,
+            Measure::Twist => &self.of(method).twist_deg,
+            Measure::Step => &self.of(method).step_per_length_deg,
+        }
+    }
+
+    /// The range a colour scale of `measure` spans, the same for every method so that
+    /// views of different methods compare: `[0, max]` for A against B and for the step,
+    /// `[-m, m]` with `m` the largest |twist| of any method for the twist (at least 1° wide).
+    #[must_use]
+    pub fn range(&self, measure: Measure) -> (f64, f64) {
+        let max_of = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let hi = match measure {
+            Measure::Ab => max_of(&self.ab_deg),
+            Measure::Twist => self
+                .series
+                .iter()
+                .map(|s| max_of(&s.twist_deg))
+                .fold(0.0, f64::max),
+            Measure::Step => self
+                .series
+                .iter()
+                .map(|s| max_of(&s.step_per_length_deg))
+                .fold(0.0, f64::max),
+        }
+        .max(1.0);
+        match measure {
+            Measure::Twist => (-hi, hi),
+            _ => (0.0, hi),
+        }
+    }
+}
+
+/// The rotation angle between `a[i]` and `b[i]` at each sample, radians.
+fn angles_between<'a>(
+    a: &'a [Orientation],
+    b: &'a [Orientation],
+) -> impl Iterator<Item = f64> + 'a {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| rotation_angle_between(x.rotation, y.rotation))
 }
 
 /// [`Series`] of every method of [`Method::ALL`] at the parameters `us` (increasing).
 #[must_use]
 pub fn series(path: &Path, us: &[f64], options: &FrameOptions) -> Vec<Series> {
-    let rmf = Orienter::new(path, Method::Rmf, options).orient_all(us);
-    Method::ALL
-        .iter()
-        .map(|&method| {
-            let o = Orienter::new(path, method, options).orient_all(us);
-            let (twist, steps) = twist_and_steps(&o, &rmf);
-            Series {
-                method,
-                twist_deg: twist.into_iter().map(f64::to_degrees).collect(),
-                step_deg: steps.into_iter().map(f64::to_degrees).collect(),
-            }
-        })
-        .collect()
+    Along::new(path, us, options).series
 }
 
 /// The twist against the RMF at each sample and the rotation since the previous sample (0
@@ -330,8 +502,7 @@ fn pair(
     let mut max = 0.0;
     let mut max_at = places[0];
     let mut sum = 0.0;
-    for ((x, y), p) in oa.iter().zip(ob).zip(places) {
-        let d = rotation_angle_between(x.rotation, y.rotation);
+    for (d, p) in angles_between(oa, ob).zip(places) {
         sum += d;
         if d > max {
             max = d;

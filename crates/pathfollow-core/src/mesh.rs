@@ -13,6 +13,28 @@ use crate::path::Path;
 /// The viewer, `render` and `export` all use it, so the object looks the same in each.
 pub const DEFAULT_MODEL_SIZE: f64 = 0.14;
 
+/// The largest extent of a scene that single precision (GPUs, glTF) can carry with room to
+/// spare: `f32` holds 3.4e38, and products of coordinates must stay finite too.
+pub const MAX_SINGLE_PRECISION_EXTENT: f64 = 1e30;
+
+/// The smallest nonzero extent single precision carries without losing the shape (`f32`'s
+/// normal numbers reach down to 1.2e-38).
+pub const MIN_SINGLE_PRECISION_EXTENT: f64 = 1e-30;
+
+/// Whether the path (and an object sized for it) can be drawn and exported in single
+/// precision: its bounding box's diagonal is 0 or within
+/// [`MIN_SINGLE_PRECISION_EXTENT`]..=[`MAX_SINGLE_PRECISION_EXTENT`], and every coordinate
+/// at most the largest. The engine's own `f64` math goes much further (to 1e150).
+#[must_use]
+pub fn fits_single_precision(path: &Path) -> bool {
+    let (lo, hi) = path.curve().bounding_box();
+    let diagonal = (hi - lo).length();
+    let far = lo.abs().max(hi.abs()).max_element();
+    far <= MAX_SINGLE_PRECISION_EXTENT
+        && (diagonal == 0.0
+            || (MIN_SINGLE_PRECISION_EXTENT..=MAX_SINGLE_PRECISION_EXTENT).contains(&diagonal))
+}
+
 /// A triangle mesh in the model's own coordinates.
 ///
 /// # Examples

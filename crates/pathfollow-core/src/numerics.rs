@@ -173,6 +173,32 @@ mod tests {
     }
 
     #[test]
+    fn symmetric_eigen_decomposes() {
+        let mut seed = 12345u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..200 {
+            let (a, b, c, d, e, f) = (rnd(), rnd(), rnd(), rnd(), rnd(), rnd());
+            let m = glam::DMat3::from_cols(
+                DVec3::new(a * 10.0, b, c),
+                DVec3::new(b, d * 5.0, e),
+                DVec3::new(c, e, f),
+            );
+            let pairs = symmetric_eigen(m);
+            for (l, v) in pairs {
+                assert!((m * v - v * l).length() < 1e-10, "{m:?} {l} {v}");
+                assert!((v.length() - 1.0).abs() < 1e-12);
+            }
+            assert!(pairs[0].0 >= pairs[1].0 && pairs[1].0 >= pairs[2].0);
+            assert!((pairs[0].1.cross(pairs[1].1) - pairs[2].1).length() < 1e-12);
+        }
+    }
+
+    #[test]
     fn quadratic_roots_are_stable() {
         // roots 1e-8 and 1e8: the naive formula loses the small one entirely
         let mut r = quadratic_roots(1.0, -(1e8 + 1e-8), 1.0);
@@ -186,4 +212,66 @@ mod tests {
         assert!(quadratic_roots(0.0, 0.0, 1.0).is_empty());
         assert!(quadratic_roots(0.0, 0.0, 0.0).is_empty());
     }
+}
+
+/// Eigenvalues and unit eigenvectors of the symmetric 3×3 matrix `m`, largest eigenvalue
+/// first, by the cyclic Jacobi method (Golub and Van Loan, *Matrix Computations*, 4th ed.,
+/// §8.5): plane rotations zero the off-diagonal entries one by one until they vanish to
+/// rounding. The eigenvectors are orthonormal and right-handed (`v0 × v1 = v2`).
+///
+/// # Examples
+///
+/// ```
+/// use glam::{DMat3, DVec3};
+/// use pathfollow_core::numerics::symmetric_eigen;
+///
+/// let m = DMat3::from_cols(DVec3::new(2.0, 1.0, 0.0), DVec3::new(1.0, 2.0, 0.0), DVec3::Z);
+/// let [(l0, v0), (l1, _), (l2, _)] = symmetric_eigen(m);
+/// assert!((l0 - 3.0).abs() < 1e-12 && (l1 - 1.0).abs() < 1e-12 && (l2 - 1.0).abs() < 1e-12);
+/// assert!((m * v0 - v0 * l0).length() < 1e-12);
+/// ```
+#[must_use]
+#[allow(clippy::needless_range_loop)] // the rotation reads two rows of `a` at each index
+pub fn symmetric_eigen(m: glam::DMat3) -> [(f64, DVec3); 3] {
+    let mut a = m.to_cols_array_2d(); // a[col][row], symmetric
+    let mut v = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]; // columns
+    for _sweep in 0..32 {
+        let off = a[0][1].abs() + a[0][2].abs() + a[1][2].abs();
+        let scale = a[0][0].abs() + a[1][1].abs() + a[2][2].abs();
+        if off <= f64::EPSILON * scale * 1e-3 || off == 0.0 {
+            break;
+        }
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            if a[p][q] == 0.0 {
+                continue;
+            }
+            // the rotation that zeroes a[p][q]: tan 2θ = 2 a_pq / (a_qq - a_pp)
+            let theta = 0.5 * (2.0 * a[p][q]).atan2(a[q][q] - a[p][p]);
+            let (s, c) = theta.sin_cos();
+            for k in 0..3 {
+                let (akp, akq) = (a[p][k], a[q][k]);
+                a[p][k] = c * akp - s * akq;
+                a[q][k] = s * akp + c * akq;
+            }
+            for k in 0..3 {
+                let (apk, aqk) = (a[k][p], a[k][q]);
+                a[k][p] = c * apk - s * aqk;
+                a[k][q] = s * apk + c * aqk;
+            }
+            for col in &mut v {
+                let (vp, vq) = (col[p], col[q]);
+                col[p] = c * vp - s * vq;
+                col[q] = s * vp + c * vq;
+            }
+        }
+    }
+    // v holds the rotation's rows: the eigenvectors are its rows, read by columns
+    let mut pairs: Vec<(f64, DVec3)> = (0..3)
+        .map(|i| (a[i][i], DVec3::new(v[0][i], v[1][i], v[2][i]).normalize()))
+        .collect();
+    pairs.sort_by(|x, y| y.0.total_cmp(&x.0));
+    let (l0, v0) = pairs[0];
+    let (l1, v1) = pairs[1];
+    let v1 = (v1 - v0 * v0.dot(v1)).normalize();
+    [(l0, v0), (l1, v1), (pairs[2].0, v0.cross(v1))]
 }

@@ -8,6 +8,8 @@
 //! * [`scene`]: what to draw, on the CPU, and [`scene::SceneBuilder`] for pathfollow scenes;
 //! * [`camera`]: the look-at camera and the default one that frames the scene;
 //! * [`gpu`]: the wgpu [`gpu::Renderer`], offscreen, read back as RGBA pixels;
+//! * [`overlay`]: 2D drawing into pictures: text with a bundled font, the colour bar and
+//!   flip labels, the grid of side-by-side views of the methods;
 //! * [`encode`]: PNG, animated GIF and H.264 MP4 files.
 //!
 //! ```no_run
@@ -36,6 +38,7 @@
 pub mod camera;
 pub mod encode;
 pub mod gpu;
+pub mod overlay;
 pub mod scene;
 
 pub use camera::Camera;

@@ -8,8 +8,10 @@ use std::sync::Arc;
 use glam::{DMat4, DQuat, DVec3};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
+use pathfollow_core::compare::{Along, DEFAULT_FLIP_THRESHOLD_DEG, Measure, compare};
 use pathfollow_core::frames::{FrameOptions, Method, Orienter};
 use pathfollow_core::mesh::Mesh;
+use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
 
 use crate::camera::Camera;
 
@@ -25,6 +27,8 @@ pub mod widths {
     pub const TANGENT: f32 = 1.5;
     /// The frame axes at the object.
     pub const FRAME_AXES: f32 = 2.5;
+    /// The crosses that mark flips.
+    pub const FLIP_MARK: f32 = 2.5;
     /// The ground grid.
     pub const GRID: f32 = 1.0;
     /// The world axes at the origin.
@@ -49,10 +53,22 @@ const FRAME_AXIS_LENGTH: f64 = 0.8;
 /// power of ten).
 const GRID_LINES: f64 = 10.0;
 
-/// Where the default camera looks from, for a scene longer along `x` than `z` and the
-/// other way round: from the long side, a little from above.
-const VIEW_ALONG_Z: DVec3 = DVec3::new(0.35, 0.6, 1.0);
-const VIEW_ALONG_X: DVec3 = DVec3::new(1.0, 0.6, 0.35);
+/// The default view direction in the path's principal axes (long axis, middle, normal of
+/// the best plane) for a flat path: mostly along the normal, so that its shape shows, turned
+/// towards the other two so that it is seen at an angle (about 37° from the normal).
+const VIEW_FLAT: [f64; 3] = [0.52, 0.30, 0.80];
+
+/// The same for a path that fills space (a coil): 40° from its long axis, so that the turns
+/// of a coil open into loops instead of reading as a wave (seen from the side) or piling
+/// into one circle (seen end-on).
+const VIEW_SOLID: [f64; 3] = [0.77, 0.30, 0.56];
+
+/// A path is flat below this ratio of its smallest to its middle principal variance, and
+/// solid above the second; in between the view turns smoothly from one to the other.
+const FLATNESS: (f64, f64) = (0.15, 0.5);
+
+/// Half the arm of the cross that marks a flip, as a fraction of the scene's diagonal.
+const FLIP_MARK: f64 = 0.012;
 
 /// An RGBA colour, components in `0..=1` (sRGB).
 pub type Color = [f32; 4];
@@ -146,9 +162,12 @@ pub struct SceneOptions {
     pub grid: bool,
     /// Show the frame axes at the object.
     pub frame_axes: bool,
-    /// Direction from the scene's centre to the camera; `None`: from the side, across the
-    /// longer horizontal extent of the scene, a little from above.
+    /// Direction from the scene's centre to the camera; `None`: chosen from the path's
+    /// shape ([`view_from_shape`]).
     pub view_from: Option<DVec3>,
+    /// Colour the curve by where the methods part (with a colour bar, and the flips of the
+    /// shown methods marked with their `u`); `None`: the curve in its own colour.
+    pub curve_colour: Option<Measure>,
 }
 
 impl Default for SceneOptions {
@@ -163,12 +182,13 @@ impl Default for SceneOptions {
             grid: true,
             frame_axes: true,
             view_from: None,
+            curve_colour: None,
         }
     }
 }
 
-/// Builds pathfollow scenes for one path and model; keeps the orienters between frames of
-/// an animation so that each method's state carries along.
+/// Builds pathfollow scenes for one path and model: the static lines, the orienters and the
+/// annotations once, then the scene at any `u` (a function of `u` alone, in any order).
 pub struct SceneBuilder {
     path: Path,
     mesh: Arc<Mesh>,
@@ -178,6 +198,123 @@ pub struct SceneBuilder {
     orienters: Vec<Orienter>,
     static_lines: Vec<Line>,
     bounds: (DVec3, DVec3),
+    view_from_shape: DVec3,
+    annotations: Annotations,
+}
+
+/// The colour scale of a coloured curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ColourBar {
+    /// What the colours show.
+    pub measure: Measure,
+    /// The values at the ends of the scale, degrees (per path unit for the step).
+    pub range: (f64, f64),
+}
+
+/// A labelled place in the world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mark {
+    /// Where, world coordinates.
+    pub at: DVec3,
+    /// The label.
+    pub text: String,
+    /// Its colour.
+    pub color: Color,
+}
+
+/// What a scene shows in 2D over its picture.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Annotations {
+    /// The colour scale of the curve, where it is coloured.
+    pub colour_bar: Option<ColourBar>,
+    /// Labelled places (the flips).
+    pub marks: Vec<Mark>,
+}
+
+/// The methods whose flips a view marks: both of A and B for the angle between them, else
+/// the view's own.
+fn flipping_methods(measure: Measure, methods: &[Method]) -> Vec<Method> {
+    match measure {
+        Measure::Ab => vec![Method::AxisAngle, Method::Frenet],
+        _ => methods.to_vec(),
+    }
+}
+
+/// The colour of `method` (compare mode, labels, plots).
+#[must_use]
+pub fn method_colour(method: Method) -> Color {
+    colors::METHODS[Method::ALL.iter().position(|&m| m == method).unwrap_or(0)]
+}
+
+/// The colour of `t` in `[0, 1]` on the scale of `measure`: a diverging blue, grey, red
+/// scale for the signed twist, and a sequential one from grey-blue through yellow to red
+/// for the others (0 the curve's calm end). Values outside are clamped.
+#[must_use]
+pub fn colour_map(measure: Measure, t: f64) -> Color {
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    } as f32;
+    let stops: &[[f32; 3]] = match measure {
+        Measure::Twist => &[
+            [0.13, 0.40, 0.85],
+            [0.55, 0.70, 0.92],
+            [0.80, 0.80, 0.82],
+            [0.95, 0.62, 0.45],
+            [0.80, 0.12, 0.12],
+        ],
+        _ => &[
+            [0.45, 0.55, 0.75],
+            [0.30, 0.70, 0.60],
+            [0.90, 0.80, 0.20],
+            [0.95, 0.50, 0.10],
+            [0.80, 0.10, 0.10],
+        ],
+    };
+    let x = t * (stops.len() - 1) as f32;
+    let i = (x.floor() as usize).min(stops.len() - 2);
+    let f = x - i as f32;
+    let (a, b) = (stops[i], stops[i + 1]);
+    [
+        a[0] + (b[0] - a[0]) * f,
+        a[1] + (b[1] - a[1]) * f,
+        a[2] + (b[2] - a[2]) * f,
+        1.0,
+    ]
+}
+
+/// The default direction from the scene's centre to the camera, from the path's principal
+/// axes: [`VIEW_FLAT`] for a flat path, [`VIEW_SOLID`] for one that fills space, signs
+/// chosen so that the camera looks from above.
+#[must_use]
+pub fn view_from_shape(path: &Path) -> DVec3 {
+    let [
+        (_, long),
+        (middle_variance, middle),
+        (least_variance, normal),
+    ] = pathfollow_core::analysis::principal_axes(path);
+    let flatness = if middle_variance > 0.0 {
+        least_variance / middle_variance
+    } else {
+        0.0
+    };
+    let w = ((flatness - FLATNESS.0) / (FLATNESS.1 - FLATNESS.0)).clamp(0.0, 1.0);
+    let w = w * w * (3.0 - 2.0 * w); // smoothstep
+    let [a, b, c] = [0, 1, 2].map(|i| VIEW_FLAT[i] + (VIEW_SOLID[i] - VIEW_FLAT[i]) * w);
+    // each axis's sign is free: take the combination highest above the path
+    let mut best = DVec3::new(0.35, 0.6, 1.0);
+    let mut best_y = f64::NEG_INFINITY;
+    for signs in 0..8 {
+        let sign = |bit: i32| if signs & bit == 0 { 1.0 } else { -1.0 };
+        let d =
+            (long * (a * sign(1)) + middle * (b * sign(2)) + normal * (c * sign(4))).normalize();
+        if d.is_finite() && d.y > best_y + 1e-12 {
+            best_y = d.y;
+            best = d;
+        }
+    }
+    best
 }
 
 impl SceneBuilder {
@@ -248,6 +385,60 @@ impl SceneBuilder {
         if options.grid {
             lines.extend(ground_grid(lo, hi));
         }
+        let mut marks = Vec::new();
+        let mut colour_bar = None;
+        if let Some(measure) = options.curve_colour {
+            let along = Along::new(
+                path,
+                &curve.uniform_params(CURVE_PIECES_PER_SEGMENT),
+                &options.frames,
+            );
+            let method = options.methods.first().copied().unwrap_or(Method::Rmf);
+            let values = along.values(measure, method);
+            let (vlo, vhi) = along.range(measure);
+            // the curve's pieces are the first lines, one between each pair of samples
+            for (line, v) in lines.iter_mut().zip(values.windows(2)) {
+                line.color = colour_map(measure, (0.5 * (v[0] + v[1]) - vlo) / (vhi - vlo));
+            }
+            colour_bar = Some(ColourBar {
+                measure,
+                range: (vlo, vhi),
+            });
+            let (flipping, r) = (
+                flipping_methods(measure, &options.methods),
+                (hi - lo).length() * FLIP_MARK,
+            );
+            let report = compare(
+                path,
+                &curve.uniform_params(DEFAULT_SAMPLES_PER_SEGMENT),
+                &options.frames,
+                DEFAULT_FLIP_THRESHOLD_DEG,
+            );
+            for m in report
+                .methods
+                .iter()
+                .filter(|m| flipping.contains(&m.method))
+            {
+                let color = method_colour(m.method);
+                for j in &m.flips {
+                    let at = path.position(j.to.u);
+                    for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
+                        lines.push(Line {
+                            a: at - axis * r,
+                            b: at + axis * r,
+                            color,
+                            width: widths::FLIP_MARK,
+                        });
+                    }
+                    marks.push(Mark {
+                        at,
+                        text: format!("{} flips, u {:.2}", m.method.name(), j.to.u),
+                        color,
+                    });
+                }
+            }
+        }
+        let view_from_shape = view_from_shape(path);
         let orienters = options
             .methods
             .iter()
@@ -261,7 +452,41 @@ impl SceneBuilder {
             orienters,
             static_lines: lines,
             bounds: (lo, hi),
+            view_from_shape,
+            annotations: Annotations { colour_bar, marks },
         }
+    }
+
+    /// What is drawn over the picture in 2D: the colour bar of the curve and the labels of
+    /// the flips (see [`crate::overlay`]).
+    #[must_use]
+    pub fn annotations(&self) -> &Annotations {
+        &self.annotations
+    }
+
+    /// The methods this builder shows.
+    #[must_use]
+    pub fn methods(&self) -> &[Method] {
+        &self.options.methods
+    }
+
+    /// The path.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The model's largest extent, world units.
+    #[must_use]
+    pub fn model_size(&self) -> f64 {
+        self.model_size
+    }
+
+    /// The orientation of the model at `u` by the first method shown (canonical pose to
+    /// world, before the model's axis map).
+    #[must_use]
+    pub fn orientation_at(&self, u: f64) -> pathfollow_core::Orientation {
+        self.orienters[0].at(u)
     }
 
     /// The bounding box the default camera frames.
@@ -274,28 +499,27 @@ impl SceneBuilder {
     #[must_use]
     pub fn default_camera(&self, aspect: f64) -> Camera {
         let (lo, hi) = self.bounds;
-        let extent = hi - lo;
-        let side = if extent.z > extent.x {
-            VIEW_ALONG_X
-        } else {
-            VIEW_ALONG_Z
-        };
-        Camera::framing(lo, hi, self.options.view_from.unwrap_or(side), aspect)
+        Camera::framing(
+            lo,
+            hi,
+            self.options.view_from.unwrap_or(self.view_from_shape),
+            aspect,
+        )
     }
 
     /// The scene with the object at `u`, seen by `camera`.
-    pub fn scene_at(&mut self, u: f64, camera: Camera) -> Scene {
+    pub fn scene_at(&self, u: f64, camera: Camera) -> Scene {
         let position = self.path.position(u);
         let to_canonical = self.options.axes.to_canonical();
         let mut meshes = Vec::new();
         let mut lines = self.static_lines.clone();
         let compare = self.orienters.len() > 1;
         let size = self.model_size;
-        for o in &mut self.orienters {
+        for o in &self.orienters {
             let method = o.method();
-            let q: DQuat = o.orient(u).rotation * to_canonical;
+            let q: DQuat = o.at(u).rotation * to_canonical;
             let color = if compare {
-                colors::METHODS[Method::ALL.iter().position(|&m| m == method).unwrap_or(0)]
+                method_colour(method)
             } else {
                 colors::MODEL
             };

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use pathfollow_core::axes::{ModelAxes, SignedAxis};
+use pathfollow_core::compare::Measure;
 use pathfollow_core::frames::{BankOptions, FrameOptions, Method};
 use pathfollow_core::track::Timing;
 
@@ -115,7 +116,9 @@ direction it looks from. The same inputs give the same pixels.
 Examples:
   pathfollow render --out spiral.png
   pathfollow render --model f16.obj --method frenet --at 4.5 --size 1280x720 --out frenet.png
-  pathfollow render --compare --duration 6 --fps 15 --out compare.gif
+  pathfollow render --compare --duration 6 --fps 15 --out compare.gif     every method side by side
+  pathfollow render --compare --methods axis-angle,frenet --curve-colour ab --out ab.png
+  pathfollow render --overlay --out ghosts.png                          ghost copies in one view
   pathfollow render --frames 120 --out frames/f%04d.png
   pathfollow render --model f16.obj --duration 10 --fps 30 --size 1280x720 --out flight.mp4";
 
@@ -356,10 +359,22 @@ pub(crate) struct RenderArgs {
     /// Orientation method.
     #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method, conflicts_with = "compare")]
     pub method: Method,
-    /// Every method at once: ghost copies of the model in one colour a method
+    /// One view per method side by side (of --methods), each labelled in its colour
     /// (axis-angle red, frenet yellow, rmf green, world-up blue, banked violet).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "overlay")]
     pub compare: bool,
+    /// One view with a ghost copy of the model per method (of --methods), in the method
+    /// colours.
+    #[arg(long, conflicts_with = "method")]
+    pub overlay: bool,
+    /// The methods of --compare and --overlay, in order [default: all five].
+    #[arg(long, value_name = "M,M...", value_delimiter = ',', value_parser = parse_method)]
+    pub methods: Option<Vec<Method>>,
+    /// Colour the curve by where the methods part: ab (the angle between A and B), twist
+    /// (each view's method against rmf), step (rotation per unit length), none; with a colour
+    /// bar, and the flips marked with their u.
+    #[arg(long, value_name = "C", default_value = "none", value_parser = parse_curve_colour)]
+    pub curve_colour: CurveColour,
     #[command(flatten)]
     pub axes: AxesArgs,
     /// The global parameter of a single picture [default: the middle of the path].
@@ -429,6 +444,19 @@ pub(crate) enum InfoFormat {
     Text,
     /// JSON.
     Json,
+}
+
+/// What `--curve-colour` asks for: a measure, or none.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct CurveColour(pub(crate) Option<Measure>);
+
+fn parse_curve_colour(s: &str) -> Result<CurveColour, String> {
+    if s == "none" {
+        return Ok(CurveColour(None));
+    }
+    s.parse()
+        .map(|m| CurveColour(Some(m)))
+        .map_err(|_| format!("expected none, ab, twist or step, found {s:?}"))
 }
 
 fn parse_method(s: &str) -> Result<Method, String> {

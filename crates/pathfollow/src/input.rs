@@ -15,6 +15,22 @@ use crate::output::is_standard_stream;
 /// How standard input is named in messages (`<stdin>:7: expected 3 numbers`).
 pub(crate) const STDIN_NAME: &str = "<stdin>";
 
+/// Refuses a path that single precision cannot draw or export (the renderer, the viewer and
+/// glTF work in `f32`): bad input, naming the file.
+pub(crate) fn require_single_precision(loaded: &LoadedPath) -> Result<()> {
+    if pathfollow_core::mesh::fits_single_precision(&loaded.path) {
+        return Ok(());
+    }
+    Err(UsageError(format!(
+        "{}: the path's size is outside what can be drawn or exported in single precision \
+         (coordinates and extent from {:e} to {:e}): scale the control points",
+        loaded.name,
+        pathfollow_core::mesh::MIN_SINGLE_PRECISION_EXTENT,
+        pathfollow_core::mesh::MAX_SINGLE_PRECISION_EXTENT
+    ))
+    .into())
+}
+
 /// The files a run reads (`--path`, `--model`), which no output may be written over: built
 /// here for every command.
 pub(crate) fn input_files<'a>(

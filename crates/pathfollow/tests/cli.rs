@@ -498,7 +498,10 @@ fn sample_at_matches_the_walked_rows() {
             // backwards, with the first row twice at the end
             let mut picked: Vec<&str> = rows.iter().rev().step_by(3).copied().collect();
             picked.push(rows[0]);
-            let us: Vec<&str> = picked.iter().map(|r| r.split(',').nth(2).unwrap()).collect();
+            let us: Vec<&str> = picked
+                .iter()
+                .map(|r| r.split(',').nth(2).unwrap())
+                .collect();
             let list = us.join(",");
             let mut at_args = vec!["sample", "--at", &list, "--method", method];
             if closed {
@@ -525,4 +528,38 @@ fn sample_at_rejects_what_is_not_on_the_path() {
     let o = pathfollow(&["sample", "--at", "1", "--per-segment", "3"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("cannot be used with"));
+}
+
+/// The engine takes coordinates up to 1e150, but pictures and glTF are single precision:
+/// render and export refuse what f32 cannot carry, as bad input naming the file, and sample
+/// still works.
+#[test]
+fn paths_too_large_for_single_precision_are_refused_where_drawn_or_exported() {
+    let dir = tempfile::tempdir().unwrap();
+    let huge = write(
+        dir.path(),
+        "huge.txt",
+        b"0 0 0\n0 1e99 5\n10 10 10\n10 0 15\n",
+    );
+    let message = format!(
+        "{}: the path's size is outside what can be drawn or exported in single precision (coordinates and extent from 1e-30 to 1e30): scale the control points",
+        huge.display()
+    );
+    for command in ["render", "export"] {
+        let out = dir.path().join(format!(
+            "x.{}",
+            if command == "render" { "png" } else { "glb" }
+        ));
+        let o = pathfollow(&[
+            command,
+            "--path",
+            huge.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_bad_input(&o, &message);
+        assert!(!out.exists());
+    }
+    let o = pathfollow(&["sample", "--path", huge.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
 }

@@ -6,7 +6,7 @@ use pathfollow_export::{Container, ExportOptions, export};
 
 use crate::UsageError;
 use crate::cli::ExportArgs;
-use crate::input::{input_files, load_model, load_path};
+use crate::input::{input_files, load_model, load_path, require_single_precision};
 use crate::output::{is_standard_stream, write_output};
 
 pub(crate) fn run(args: &ExportArgs) -> Result<()> {
@@ -24,6 +24,7 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
     })?;
     let axes = args.axes.model_axes()?;
     let loaded = load_path(&args.path)?;
+    require_single_precision(&loaded)?;
     let model = load_model(
         args.model.as_deref(),
         &loaded.path,

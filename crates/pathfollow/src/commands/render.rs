@@ -5,11 +5,12 @@ use glam::DVec3;
 use pathfollow_core::frames::Method;
 use pathfollow_core::track::{key_times, params_at_times};
 use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
-use pathfollow_render::{Picture, Renderer, SceneBuilder, SceneOptions};
+use pathfollow_render::overlay::{Grid, draw_annotations};
+use pathfollow_render::{Camera, Picture, Renderer, SceneBuilder, SceneOptions};
 
 use crate::UsageError;
 use crate::cli::RenderArgs;
-use crate::input::{input_files, load_model, load_path};
+use crate::input::{input_files, load_model, load_path, require_single_precision};
 use crate::output::{is_standard_stream, write_output};
 
 /// What `--out` asks for.
@@ -77,14 +78,11 @@ fn sequence_name(pattern: &str, index: usize) -> Option<String> {
 pub(crate) fn run(args: &RenderArgs) -> Result<()> {
     let kind = output_kind(&args.out)?;
     let loaded = load_path(&args.path)?;
+    require_single_precision(&loaded)?;
     let path = &loaded.path;
     let model = load_model(args.model.as_deref(), path, Some(args.model_size))?;
-    let options = SceneOptions {
-        methods: if args.compare {
-            Method::ALL.to_vec()
-        } else {
-            vec![args.method]
-        },
+    let base = SceneOptions {
+        methods: vec![args.method],
         frames: args.frames_options.options(),
         axes: args.axes.model_axes()?,
         control_polygon: !args.no_control_polygon,
@@ -92,11 +90,19 @@ pub(crate) fn run(args: &RenderArgs) -> Result<()> {
         tangent_scale: args.tangent_scale,
         grid: !args.no_grid,
         view_from: args.view.map(DVec3::from_array),
+        curve_colour: args.curve_colour.0,
         ..SceneOptions::default()
     };
+    let methods = args.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
+    let layout = if args.compare {
+        Layout::Grid(methods)
+    } else if args.overlay {
+        Layout::Overlay(methods)
+    } else {
+        Layout::Single(args.method)
+    };
     let (width, height) = args.size;
-    let mut builder = SceneBuilder::new(path, std::sync::Arc::new(model), options);
-    let camera = builder.default_camera(f64::from(width) / f64::from(height));
+    let views = Views::new(path, std::sync::Arc::new(model), &base, layout, args.size);
     let mut renderer = Renderer::new()?;
     let inputs = input_files(&args.path, args.model.as_deref());
 
@@ -115,7 +121,7 @@ pub(crate) fn run(args: &RenderArgs) -> Result<()> {
             ))
             .into());
         }
-        let picture = renderer.render(&builder.scene_at(u, camera), width, height)?;
+        let picture = views.picture_at(&mut renderer, u)?;
         return write_output(Some(&args.out), &inputs, &png(&picture)?);
     }
 
@@ -151,7 +157,7 @@ pub(crate) fn run(args: &RenderArgs) -> Result<()> {
         Output::Png => unreachable!("one picture is written above"),
     };
     for (k, &u) in us.iter().enumerate() {
-        let picture = renderer.render(&builder.scene_at(u, camera), width, height)?;
+        let picture = views.picture_at(&mut renderer, u)?;
         animation.add(k, &picture, &inputs)?;
         bar.inc(1);
     }
@@ -160,6 +166,81 @@ pub(crate) fn run(args: &RenderArgs) -> Result<()> {
         write_output(Some(&args.out), &inputs, &bytes)?;
     }
     Ok(())
+}
+
+/// How the methods are shown.
+enum Layout {
+    /// One method's view.
+    Single(Method),
+    /// One view per method, side by side.
+    Grid(Vec<Method>),
+    /// One view with a ghost copy of the model per method.
+    Overlay(Vec<Method>),
+}
+
+/// The views of a render: one scene builder each, with its camera, and the grid that puts
+/// several side by side.
+struct Views {
+    builders: Vec<(SceneBuilder, Camera)>,
+    grid: Option<Grid>,
+    size: (u32, u32),
+}
+
+impl Views {
+    fn new(
+        path: &pathfollow_core::Path,
+        mesh: std::sync::Arc<pathfollow_core::mesh::Mesh>,
+        base: &SceneOptions,
+        layout: Layout,
+        size: (u32, u32),
+    ) -> Views {
+        let (width, height) = size;
+        let (groups, grid): (Vec<Vec<Method>>, Option<Grid>) = match layout {
+            Layout::Single(m) => (vec![vec![m]], None),
+            Layout::Overlay(ms) => (vec![ms], None),
+            Layout::Grid(ms) => {
+                let grid = Grid::for_views(ms.len(), width, height);
+                (ms.into_iter().map(|m| vec![m]).collect(), Some(grid))
+            }
+        };
+        let (w, h) = grid.map_or(size, |g| (g.cell_width, g.cell_height));
+        let builders = groups
+            .into_iter()
+            .map(|methods| {
+                let options = SceneOptions {
+                    methods,
+                    ..base.clone()
+                };
+                let builder = SceneBuilder::new(path, mesh.clone(), options);
+                let camera = builder.default_camera(f64::from(w) / f64::from(h));
+                (builder, camera)
+            })
+            .collect();
+        Views {
+            builders,
+            grid,
+            size,
+        }
+    }
+
+    /// The picture of every view at `u`: exactly what a single render of each method at the
+    /// cell's size gives, labelled and put side by side in a grid.
+    fn picture_at(&self, renderer: &mut Renderer, u: f64) -> Result<Picture> {
+        let (w, h) = self
+            .grid
+            .map_or(self.size, |g| (g.cell_width, g.cell_height));
+        let mut pictures = Vec::with_capacity(self.builders.len());
+        for (builder, camera) in &self.builders {
+            let mut picture = renderer.render(&builder.scene_at(u, *camera), w, h)?;
+            draw_annotations(&mut picture, builder.annotations(), camera);
+            pictures.push((builder.methods()[0], picture));
+        }
+        let Some(grid) = self.grid else {
+            return Ok(pictures.pop().expect("one view").1);
+        };
+        let bar = self.builders[0].0.annotations().colour_bar;
+        Ok(grid.compose(&pictures, self.size.0, self.size.1, bar.as_ref()))
+    }
 }
 
 /// An animation being written: its pictures go into an encoder, or each to its own PNG.

@@ -27,7 +27,7 @@ use pathfollow_render::{Renderer, SceneBuilder, SceneOptions};
 use camera::OrbitCamera;
 
 use crate::cli::PathArgs;
-use crate::input::{load_model, load_path};
+use crate::input::{load_model, load_path, require_single_precision};
 
 /// Samples a segment of the plots of twist and rotation step.
 const PLOT_SAMPLES_PER_SEGMENT: usize = 24;
@@ -154,11 +154,12 @@ fn modified(file: &Option<PathBuf>) -> Option<SystemTime> {
 
 /// Loads through the same code as the commands (the same checks and notes).
 fn load(options: &ViewerOptions) -> Result<Loaded> {
-    let path = load_path(&PathArgs {
+    let loaded = load_path(&PathArgs {
         path: options.path.clone(),
         closed: options.closed,
-    })?
-    .path;
+    })?;
+    require_single_precision(&loaded)?;
+    let path = loaded.path;
     let mesh = Arc::new(load_model(
         options.model.as_deref(),
         &path,
@@ -533,7 +534,7 @@ impl Viewer {
             grid: self.grid,
             ..SceneOptions::default()
         };
-        let mut builder = SceneBuilder::new(&l.path, l.mesh.clone(), options);
+        let builder = SceneBuilder::new(&l.path, l.mesh.clone(), options);
         let aspect = f64::from(w) / f64::from(h);
         let orbit = *self
             .orbit
