@@ -99,6 +99,40 @@ pub fn control_bounding_box(points: &[DVec3]) -> (DVec3, DVec3) {
     )
 }
 
+/// Samples a segment of [`principal_axes`], and at most this many in all.
+const PRINCIPAL_SAMPLES_PER_SEGMENT: usize = 16;
+const PRINCIPAL_MAX_SAMPLES: usize = 1 << 16;
+
+/// The principal axes of the curve: the eigenvectors of the covariance of points spread
+/// evenly in `u` along it, with their variances (squared path units), largest first. The
+/// first axis is the direction the path extends most along; the last is the normal of the
+/// plane that fits it best (the plane's normal for a planar path).
+///
+/// # Examples
+///
+/// ```
+/// use pathfollow_core::{Path, analysis::principal_axes, builtin};
+///
+/// // the assignment's spiral climbs along +Z
+/// let [(_, axis), _, _] = principal_axes(&Path::new(builtin::spiral()));
+/// assert!(axis.z.abs() > 0.9);
+/// ```
+#[must_use]
+pub fn principal_axes(path: &Path) -> [(f64, DVec3); 3] {
+    let n = (path.curve().segment_count() * PRINCIPAL_SAMPLES_PER_SEGMENT)
+        .clamp(2, PRINCIPAL_MAX_SAMPLES);
+    let points: Vec<DVec3> = (0..=n)
+        .map(|i| path.position(path.u_max() * i as f64 / n as f64))
+        .collect();
+    let mean = points.iter().copied().sum::<DVec3>() / points.len() as f64;
+    let mut cov = glam::DMat3::ZERO;
+    for p in &points {
+        let d = *p - mean;
+        cov += glam::DMat3::from_cols(d * d.x, d * d.y, d * d.z);
+    }
+    crate::numerics::symmetric_eigen(cov * (1.0 / points.len() as f64))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,38 +166,4 @@ mod tests {
         let path = Path::new(UniformCubicBSpline::new(pts, false).unwrap());
         assert_eq!(frenet_undefined_ranges(&path), vec![(0.0, 3.0)]);
     }
-}
-
-/// Samples a segment of [`principal_axes`], and at most this many in all.
-const PRINCIPAL_SAMPLES_PER_SEGMENT: usize = 16;
-const PRINCIPAL_MAX_SAMPLES: usize = 1 << 16;
-
-/// The principal axes of the curve: the eigenvectors of the covariance of points spread
-/// evenly in `u` along it, with their variances (squared path units), largest first. The
-/// first axis is the direction the path extends most along; the last is the normal of the
-/// plane that fits it best (the plane's normal for a planar path).
-///
-/// # Examples
-///
-/// ```
-/// use pathfollow_core::{Path, analysis::principal_axes, builtin};
-///
-/// // the assignment's spiral climbs along +Z
-/// let [(_, axis), _, _] = principal_axes(&Path::new(builtin::spiral()));
-/// assert!(axis.z.abs() > 0.9);
-/// ```
-#[must_use]
-pub fn principal_axes(path: &Path) -> [(f64, DVec3); 3] {
-    let n = (path.curve().segment_count() * PRINCIPAL_SAMPLES_PER_SEGMENT)
-        .clamp(2, PRINCIPAL_MAX_SAMPLES);
-    let points: Vec<DVec3> = (0..=n)
-        .map(|i| path.position(path.u_max() * i as f64 / n as f64))
-        .collect();
-    let mean = points.iter().copied().sum::<DVec3>() / points.len() as f64;
-    let mut cov = glam::DMat3::ZERO;
-    for p in &points {
-        let d = *p - mean;
-        cov += glam::DMat3::from_cols(d * d.x, d * d.y, d * d.z);
-    }
-    crate::numerics::symmetric_eigen(cov * (1.0 / points.len() as f64))
 }

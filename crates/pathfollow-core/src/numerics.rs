@@ -156,64 +156,6 @@ pub fn same_hemisphere(q: DQuat, reference: DQuat) -> DQuat {
     q * 1f64.copysign(reference.dot(q))
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn gauss_legendre_is_exact_for_degree_15() {
-        let w: f64 = GAUSS_LEGENDRE_8.iter().map(|(_, w)| w).sum::<f64>() * 2.0;
-        assert!((w - 2.0).abs() < 1e-15);
-        // ∫_{-1}^{1} x^14 dx = 2/15
-        let s: f64 = GAUSS_LEGENDRE_8
-            .iter()
-            .map(|(x, w)| 2.0 * w * x.powi(14))
-            .sum();
-        assert!((s - 2.0 / 15.0).abs() < 1e-15);
-    }
-
-    #[test]
-    fn symmetric_eigen_decomposes() {
-        let mut seed = 12345u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
-        for _ in 0..200 {
-            let (a, b, c, d, e, f) = (rnd(), rnd(), rnd(), rnd(), rnd(), rnd());
-            let m = glam::DMat3::from_cols(
-                DVec3::new(a * 10.0, b, c),
-                DVec3::new(b, d * 5.0, e),
-                DVec3::new(c, e, f),
-            );
-            let pairs = symmetric_eigen(m);
-            for (l, v) in pairs {
-                assert!((m * v - v * l).length() < 1e-10, "{m:?} {l} {v}");
-                assert!((v.length() - 1.0).abs() < 1e-12);
-            }
-            assert!(pairs[0].0 >= pairs[1].0 && pairs[1].0 >= pairs[2].0);
-            assert!((pairs[0].1.cross(pairs[1].1) - pairs[2].1).length() < 1e-12);
-        }
-    }
-
-    #[test]
-    fn quadratic_roots_are_stable() {
-        // roots 1e-8 and 1e8: the naive formula loses the small one entirely
-        let mut r = quadratic_roots(1.0, -(1e8 + 1e-8), 1.0);
-        r.sort_by(f64::total_cmp);
-        assert!((r[0] - 1e-8).abs() < 1e-22, "{r:?}");
-        assert!((r[1] - 1e8).abs() < 1e-6, "{r:?}");
-        // a double root, negative discriminant by rounding
-        let r = quadratic_roots(1.0, -0.2, 0.01);
-        assert_eq!(r.len(), 2);
-        assert!(r.iter().all(|t| (t - 0.1).abs() < 1e-8), "{r:?}");
-        assert!(quadratic_roots(0.0, 0.0, 1.0).is_empty());
-        assert!(quadratic_roots(0.0, 0.0, 0.0).is_empty());
-    }
-}
-
 /// Eigenvalues and unit eigenvectors of the symmetric 3×3 matrix `m`, largest eigenvalue
 /// first, by the cyclic Jacobi method (Golub and Van Loan, *Matrix Computations*, 4th ed.,
 /// §8.5): plane rotations zero the off-diagonal entries one by one until they vanish to
@@ -274,4 +216,62 @@ pub fn symmetric_eigen(m: glam::DMat3) -> [(f64, DVec3); 3] {
     let (l1, v1) = pairs[1];
     let v1 = (v1 - v0 * v0.dot(v1)).normalize();
     [(l0, v0), (l1, v1), (pairs[2].0, v0.cross(v1))]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gauss_legendre_is_exact_for_degree_15() {
+        let w: f64 = GAUSS_LEGENDRE_8.iter().map(|(_, w)| w).sum::<f64>() * 2.0;
+        assert!((w - 2.0).abs() < 1e-15);
+        // ∫_{-1}^{1} x^14 dx = 2/15
+        let s: f64 = GAUSS_LEGENDRE_8
+            .iter()
+            .map(|(x, w)| 2.0 * w * x.powi(14))
+            .sum();
+        assert!((s - 2.0 / 15.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn symmetric_eigen_decomposes() {
+        let mut seed = 12345u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..200 {
+            let (a, b, c, d, e, f) = (rnd(), rnd(), rnd(), rnd(), rnd(), rnd());
+            let m = glam::DMat3::from_cols(
+                DVec3::new(a * 10.0, b, c),
+                DVec3::new(b, d * 5.0, e),
+                DVec3::new(c, e, f),
+            );
+            let pairs = symmetric_eigen(m);
+            for (l, v) in pairs {
+                assert!((m * v - v * l).length() < 1e-10, "{m:?} {l} {v}");
+                assert!((v.length() - 1.0).abs() < 1e-12);
+            }
+            assert!(pairs[0].0 >= pairs[1].0 && pairs[1].0 >= pairs[2].0);
+            assert!((pairs[0].1.cross(pairs[1].1) - pairs[2].1).length() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn quadratic_roots_are_stable() {
+        // roots 1e-8 and 1e8: the naive formula loses the small one entirely
+        let mut r = quadratic_roots(1.0, -(1e8 + 1e-8), 1.0);
+        r.sort_by(f64::total_cmp);
+        assert!((r[0] - 1e-8).abs() < 1e-22, "{r:?}");
+        assert!((r[1] - 1e8).abs() < 1e-6, "{r:?}");
+        // a double root, negative discriminant by rounding
+        let r = quadratic_roots(1.0, -0.2, 0.01);
+        assert_eq!(r.len(), 2);
+        assert!(r.iter().all(|t| (t - 0.1).abs() < 1e-8), "{r:?}");
+        assert!(quadratic_roots(0.0, 0.0, 1.0).is_empty());
+        assert!(quadratic_roots(0.0, 0.0, 0.0).is_empty());
+    }
 }

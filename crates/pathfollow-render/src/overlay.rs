@@ -75,10 +75,9 @@ fn blend(picture: &mut Picture, x: i64, y: i64, color: Color, alpha: f32) {
     }
     let i = ((y as usize) * picture.width as usize + x as usize) * 4;
     let a = alpha.clamp(0.0, 1.0) * color[3];
-    for k in 0..3 {
-        let old = f32::from(picture.rgba[i + k]);
-        let new = color[k] * 255.0;
-        picture.rgba[i + k] = (old + (new - old) * a).round() as u8;
+    for (channel, &c) in picture.rgba[i..i + 3].iter_mut().zip(&color[..3]) {
+        let old = f32::from(*channel);
+        *channel = (old + (c * 255.0 - old) * a).round() as u8;
     }
 }
 

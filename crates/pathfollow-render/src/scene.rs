@@ -508,6 +508,7 @@ impl SceneBuilder {
     }
 
     /// The scene with the object at `u`, seen by `camera`.
+    #[must_use]
     pub fn scene_at(&self, u: f64, camera: Camera) -> Scene {
         let position = self.path.position(u);
         let to_canonical = self.options.axes.to_canonical();

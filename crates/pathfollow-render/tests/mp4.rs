@@ -20,7 +20,7 @@ fn mp4_reads_back_and_decodes_to_the_picture() {
         methods: vec![Method::Rmf],
         ..SceneOptions::default()
     };
-    let mut b = SceneBuilder::new(&path, std::sync::Arc::new(model.clone()), options);
+    let b = SceneBuilder::new(&path, std::sync::Arc::new(model.clone()), options);
     let (w, h) = (320, 240);
     let camera = b.default_camera(f64::from(w) / f64::from(h));
     let pictures: Vec<_> = (0..5)

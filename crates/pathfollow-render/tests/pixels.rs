@@ -57,7 +57,7 @@ fn the_model_sits_where_the_camera_projects_the_curve_point() {
     let Some(mut r) = renderer() else { return };
     let path = Path::new(builtin::spiral());
     let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);
-    let mut b = SceneBuilder::new(
+    let b = SceneBuilder::new(
         &path,
         std::sync::Arc::new(model.clone()),
         bare(vec![Method::Rmf]),
@@ -158,7 +158,7 @@ fn another_method_changes_the_picture_and_renders_repeat_exactly() {
     let (w, h) = (320, 240);
     let mut pictures = Vec::new();
     for m in [Method::Rmf, Method::Frenet, Method::Rmf] {
-        let mut b = SceneBuilder::new(&path, std::sync::Arc::new(model.clone()), bare(vec![m]));
+        let b = SceneBuilder::new(&path, std::sync::Arc::new(model.clone()), bare(vec![m]));
         let camera = b.default_camera(w as f64 / h as f64);
         pictures.push(r.render(&b.scene_at(2.3, camera), w, h).unwrap());
     }
@@ -177,7 +177,7 @@ fn size_and_colours_are_as_asked() {
     let Some(mut r) = renderer() else { return };
     let path = Path::new(builtin::spiral());
     let model = Model::builtin_plane().mesh.centred_and_scaled(5.0);
-    let mut b = SceneBuilder::new(
+    let b = SceneBuilder::new(
         &path,
         std::sync::Arc::new(model.clone()),
         SceneOptions::default(),
@@ -199,7 +199,7 @@ fn size_and_colours_are_as_asked() {
     );
     // compare mode: the ghost copies carry the method colours (in light and in shade: the
     // hue is compared, not the brightness)
-    let mut b = SceneBuilder::new(
+    let b = SceneBuilder::new(
         &path,
         std::sync::Arc::new(model.clone()),
         bare(Method::ALL.to_vec()),
