@@ -13,7 +13,7 @@ use std::sync::{Arc, Weak};
 
 use pathfollow_core::mesh::Mesh;
 
-use crate::scene::{Color, Scene};
+use crate::scene::{Color, Line, Scene};
 
 /// Multisample count of the colour and depth targets, unless chosen otherwise.
 pub const DEFAULT_SAMPLES: u32 = 4;
@@ -82,7 +82,37 @@ struct CachedMesh {
 /// and its instance buffer; the lines' buffer and their count.
 struct FrameBuffers {
     meshes: Vec<(usize, wgpu::Buffer)>,
-    lines: Option<(wgpu::Buffer, u32)>,
+    /// This frame's own lines and their count.
+    dynamic: Option<(wgpu::Buffer, u32)>,
+}
+
+/// The uploaded static lines of a scene.
+struct CachedLines {
+    lines: std::sync::Weak<Vec<Line>>,
+    buffer: wgpu::Buffer,
+    count: u32,
+}
+
+/// A vertex buffer of `lines` (one instance a line) and their count; `None` for none.
+fn line_buffer(device: &wgpu::Device, lines: &[Line]) -> Option<(wgpu::Buffer, u32)> {
+    if lines.is_empty() {
+        return None;
+    }
+    let raw: Vec<LineRaw> = lines
+        .iter()
+        .map(|l| LineRaw {
+            a: l.a.as_vec3().to_array(),
+            b: l.b.as_vec3().to_array(),
+            color: l.color,
+            width: l.width,
+        })
+        .collect();
+    let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("lines"),
+        contents: bytemuck::cast_slice(&raw),
+        usage: wgpu::BufferUsages::VERTEX,
+    });
+    Some((buffer, lines.len() as u32))
 }
 
 /// Vertices of the quad that draws one line (two triangles), see `shaders/line.wgsl`.
@@ -158,6 +188,8 @@ pub struct Renderer {
     line_pipeline: wgpu::RenderPipeline,
     targets: Option<Targets>,
     mesh_cache: Vec<CachedMesh>,
+    /// The GPU buffer of the last scene's static lines, while their `Arc` lives.
+    static_lines: Option<CachedLines>,
 }
 
 struct Targets {
@@ -321,6 +353,7 @@ impl Renderer {
             line_pipeline,
             targets: None,
             mesh_cache: Vec::new(),
+            static_lines: None,
         }
     }
 
@@ -464,7 +497,7 @@ impl Renderer {
         let globals = Globals {
             view_proj: view_proj.to_cols_array_2d(),
             eye: scene.camera.eye.as_vec3().extend(1.0).to_array(),
-            viewport: [width as f32, height as f32, 0.0, 0.0],
+            viewport: [width as f32, height as f32, scene.line_width_scale, 0.0],
         };
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
@@ -492,27 +525,20 @@ impl Renderer {
                 (self.cached_mesh(&m.mesh).expect("uploaded above"), buffer)
             })
             .collect();
-        let lines: Vec<LineRaw> = scene
-            .lines
-            .iter()
-            .map(|l| LineRaw {
-                a: l.a.as_vec3().to_array(),
-                b: l.b.as_vec3().to_array(),
-                color: l.color,
-                width: l.width,
-            })
-            .collect();
-        let line_buffer = (!lines.is_empty()).then(|| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("lines"),
-                contents: bytemuck::cast_slice(&lines),
-                usage: wgpu::BufferUsages::VERTEX,
-            })
-        });
-        FrameBuffers {
-            meshes,
-            lines: line_buffer.map(|b| (b, lines.len() as u32)),
+        let fresh = self
+            .static_lines
+            .as_ref()
+            .is_none_or(|c| !std::ptr::eq(c.lines.as_ptr(), Arc::as_ptr(&scene.static_lines)));
+        if fresh {
+            self.static_lines =
+                line_buffer(device, &scene.static_lines).map(|(buffer, count)| CachedLines {
+                    lines: Arc::downgrade(&scene.static_lines),
+                    buffer,
+                    count,
+                });
         }
+        let dynamic = line_buffer(device, &scene.lines);
+        FrameBuffers { meshes, dynamic }
     }
 
     /// The index in the mesh cache of `mesh`'s buffers, if they are there.
@@ -564,10 +590,14 @@ impl Renderer {
             pass.set_index_buffer(c.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..c.count, 0, 0..1);
         }
-        if let Some((buffer, count)) = &buffers.lines {
-            pass.set_pipeline(&self.line_pipeline);
+        pass.set_pipeline(&self.line_pipeline);
+        let cached = self.static_lines.as_ref().map(|c| (&c.buffer, c.count));
+        for (buffer, count) in cached
+            .into_iter()
+            .chain(buffers.dynamic.as_ref().map(|(b, n)| (b, *n)))
+        {
             pass.set_vertex_buffer(0, buffer.slice(..));
-            pass.draw(0..QUAD_VERTICES, 0..*count);
+            pass.draw(0..QUAD_VERTICES, 0..count);
         }
     }
 

@@ -134,8 +134,15 @@ pub struct Line {
 pub struct Scene {
     /// Meshes.
     pub meshes: Vec<MeshInstance>,
-    /// Lines.
+    /// The lines that stay from frame to frame (curve, polygon, tangents, grid), shared: the
+    /// renderer keeps their GPU buffer while the `Arc` lives, so a frame does not pay for
+    /// the path's length again.
+    pub static_lines: Arc<Vec<Line>>,
+    /// The lines of this frame (the frame axes at the object), drawn after the static ones.
     pub lines: Vec<Line>,
+    /// Factor on every line width (at least 1 pixel after it): the viewer draws at a lower
+    /// resolution than the screen and keeps lines as wide as they look.
+    pub line_width_scale: f32,
     /// Background colour.
     pub background: Color,
     /// The camera.
@@ -196,7 +203,7 @@ pub struct SceneBuilder {
     model_size: f64,
     options: SceneOptions,
     orienters: Vec<Orienter>,
-    static_lines: Vec<Line>,
+    static_lines: Arc<Vec<Line>>,
     bounds: (DVec3, DVec3),
     view_from_shape: DVec3,
     annotations: Annotations,
@@ -450,7 +457,7 @@ impl SceneBuilder {
             model_size,
             options,
             orienters,
-            static_lines: lines,
+            static_lines: Arc::new(lines),
             bounds: (lo, hi),
             view_from_shape,
             annotations: Annotations { colour_bar, marks },
@@ -513,7 +520,7 @@ impl SceneBuilder {
         let position = self.path.position(u);
         let to_canonical = self.options.axes.to_canonical();
         let mut meshes = Vec::new();
-        let mut lines = self.static_lines.clone();
+        let mut lines = Vec::new();
         let compare = self.orienters.len() > 1;
         let size = self.model_size;
         for o in &self.orienters {
@@ -543,7 +550,9 @@ impl SceneBuilder {
         }
         Scene {
             meshes,
+            static_lines: self.static_lines.clone(),
             lines,
+            line_width_scale: 1.0,
             background: colors::BACKGROUND,
             camera,
         }

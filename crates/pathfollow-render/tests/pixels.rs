@@ -95,12 +95,14 @@ fn a_line_runs_along_its_projection_with_its_width() {
     let camera = builder.default_camera(w as f64 / h as f64);
     let scene = Scene {
         meshes: vec![],
-        lines: vec![Line {
+        static_lines: std::sync::Arc::new(vec![Line {
             a,
             b,
             color: colors::TANGENT,
             width: 3.0,
-        }],
+        }]),
+        lines: vec![],
+        line_width_scale: 1.0,
         background: colors::BACKGROUND,
         camera,
     };

@@ -346,6 +346,15 @@ pub(crate) struct ViewArgs {
     /// Start with the chase camera.
     #[arg(long)]
     pub chase: bool,
+    /// Start paused with the object at this global parameter.
+    #[arg(long, value_name = "U", value_parser = number_arg)]
+    pub at: Option<f64>,
+    /// Start with the curve coloured: ab, twist, step or none (see `render --help`).
+    #[arg(long, value_name = "C", default_value = "none", value_parser = parse_curve_colour)]
+    pub curve_colour: CurveColour,
+    /// With --quit-after: save a PNG of the window to this file before closing.
+    #[arg(long, value_name = "FILE", requires = "quit_after")]
+    pub screenshot: Option<PathBuf>,
 }
 
 /// Arguments of `render`.

@@ -1,33 +1,48 @@
-//! The viewer opens a real window, draws frames and exits cleanly with --quit-after. It
-//! needs a display: PATHFOLLOW_TEST_DISPLAY names one (CI starts Xvfb for it); without one
-//! the test says so and skips, unless PATHFOLLOW_REQUIRE_DISPLAY is set.
+//! The viewer opens a real window, draws frames and exits cleanly with --quit-after; in
+//! compare mode it shows one labelled view per method (checked in a screenshot of the
+//! window). It needs a display: PATHFOLLOW_TEST_DISPLAY names one (CI starts Xvfb for it);
+//! without one the test says so and skips, unless PATHFOLLOW_REQUIRE_DISPLAY is set.
 
-use std::process::Command;
+mod common;
 
-#[test]
-fn viewer_opens_draws_and_quits() {
+use common::{command, stderr};
+
+/// The display to open the viewer on, or `None` (with a visible note) without one.
+fn display() -> Option<String> {
     let display = std::env::var("PATHFOLLOW_TEST_DISPLAY")
         .ok()
         .or_else(|| std::env::var("DISPLAY").ok());
-    let Some(display) = display else {
+    if display.is_none() {
         if std::env::var_os("PATHFOLLOW_REQUIRE_DISPLAY").is_some() {
             panic!("a display is required: set PATHFOLLOW_TEST_DISPLAY (e.g. Xvfb :99)");
         }
         eprintln!(
             "SKIPPED: no display (PATHFOLLOW_TEST_DISPLAY or DISPLAY); the viewer was not opened"
         );
-        return;
-    };
+    }
+    display
+}
+
+/// Runs `pathfollow view ARGS` on `display`; what it printed.
+fn view(display: &str, args: &[&str]) -> std::process::Output {
+    let mut all = vec!["view"];
+    all.extend_from_slice(args);
     let started = std::time::Instant::now();
-    let o = Command::new(env!("CARGO_BIN_EXE_pathfollow"))
-        .args(["view", "--quit-after", "3"])
-        .env("DISPLAY", &display)
+    let o = command(&all)
+        .env("DISPLAY", display)
         .env_remove("WAYLAND_DISPLAY")
         .output()
         .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{err}");
-    assert!(started.elapsed().as_secs_f64() < 60.0, "it quit");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(started.elapsed().as_secs_f64() < 90.0, "it quit");
+    o
+}
+
+#[test]
+fn viewer_opens_draws_and_quits() {
+    let Some(display) = display() else { return };
+    let o = view(&display, &["--quit-after", "3"]);
+    let err = stderr(&o);
     // "pathfollow view: drew N frames in S s (F frames/s) on ADAPTER"
     let line = err
         .lines()
@@ -35,4 +50,53 @@ fn viewer_opens_draws_and_quits() {
         .unwrap_or_else(|| panic!("{err}"));
     let frames: u64 = line.split_whitespace().nth(3).unwrap().parse().unwrap();
     assert!(frames >= 5, "{line}");
+}
+
+#[test]
+fn compare_mode_shows_five_labelled_views() {
+    let Some(display) = display() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let shot = dir.path().join("compare.png");
+    view(
+        &display,
+        &[
+            "--compare",
+            "--at",
+            "4.5",
+            "--quit-after",
+            "3",
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ],
+    );
+    let img = image::open(&shot).unwrap().to_rgba8();
+    let (w, h) = img.dimensions();
+    // the views fill the window left of the panel: 3 columns and 2 rows, each label in its
+    // cell's top-left corner, in the method's colour
+    let colours: [(&str, [u8; 3], (u32, u32)); 5] = [
+        ("axis-angle", [229, 76, 63], (0, 0)),
+        ("frenet", [242, 178, 25], (1, 0)),
+        ("rmf", [63, 178, 89], (2, 0)),
+        ("world-up", [76, 127, 242], (0, 1)),
+        ("banked", [178, 89, 216], (1, 1)),
+    ];
+    // the panel starts where the scene's light background ends on the first row
+    let views_width = (0..w)
+        .rev()
+        .find(|&x| {
+            let p = img.get_pixel(x, h / 4);
+            p[0] > 230 && p[1] > 230
+        })
+        .unwrap()
+        + 1;
+    let (cell_w, cell_h) = (views_width / 3, h / 2);
+    for (method, rgb, (cx, cy)) in colours {
+        let found = (0..cell_w / 2).any(|x| {
+            (0..cell_h / 8).any(|y| {
+                let p = img.get_pixel(cx * cell_w + x, cy * cell_h + y);
+                (0..3).all(|k| (i32::from(p[k]) - i32::from(rgb[k])).abs() <= 12)
+            })
+        });
+        assert!(found, "the {method} view is labelled in its colour");
+    }
 }

@@ -4,6 +4,7 @@
 struct Globals {
     view_proj: mat4x4<f32>,
     eye: vec4<f32>,
+    // x, y: the target size in pixels; z: the factor on every line width
     viewport: vec4<f32>,
 };
 

@@ -40,7 +40,7 @@ fn vs_main(@builtin(vertex_index) index: u32, line: LineIn) -> VertexOut {
     dir = normalize(dir);
     let normal = vec2<f32>(-dir.y, dir.x);
     let c = mix(ca, cb, t);
-    let offset = (normal * side + dir * (t * 2.0 - 1.0)) * (line.width * 0.5);
+    let offset = (normal * side + dir * (t * 2.0 - 1.0)) * (max(line.width * g.viewport.z, 1.0) * 0.5);
     out.clip = vec4<f32>(c.xy + offset / half * c.w, c.z, c.w);
     return out;
 }

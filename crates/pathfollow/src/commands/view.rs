@@ -23,6 +23,9 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
         method: args.method,
         compare: args.compare,
         chase: args.chase,
+        at: args.at,
+        curve_colour: args.curve_colour.0,
+        screenshot: args.screenshot.clone(),
     })
 }
 

@@ -1,49 +1,38 @@
-//! The interactive viewer: an eframe/egui window with the 3D view (drawn by
-//! `pathfollow-render` on egui's own wgpu device, shown as a texture) and a side panel:
-//! playback, method and compare mode, files, the readout, and live plots per method of the
-//! twist against the RMF and the rotation step along the path.
+//! The interactive viewer: an eframe/egui window with the 3D views and a side panel. It is
+//! laid out as parts that each draw themselves (as egui's demo app gives each window a
+//! `ui`): [`playback`] (play, scrub, timing), [`settings`] (method, compare views, curve
+//! colour, camera, what the scene shows), [`files`] (typed, dialog, dropped, reloaded when
+//! they change), [`readout`] (where the object is, the live plots) and [`views`] (the 3D
+//! views, one per method in compare mode, with linked cameras). What a frame needs is made
+//! once per load or change of settings, never per frame.
 //!
 //! Controls: left drag orbits, right or middle drag pans, the wheel zooms, a double click
 //! focuses on the object, F frames everything, space plays and pauses. Files open from
 //! the panel (typed, or through the system's file dialog) or by dropping them on the window.
 
 mod camera;
+mod files;
+mod playback;
+mod readout;
+mod settings;
+mod views;
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::time::{Instant, SystemTime};
+use std::time::Instant;
 
 use anyhow::Result;
 use eframe::egui;
-use glam::DVec3;
 use pathfollow_core::Path;
-use pathfollow_core::compare::{Series, series};
+use pathfollow_core::compare::Along;
 use pathfollow_core::frames::{FrameOptions, Method, Orienter};
 use pathfollow_core::mesh::{DEFAULT_MODEL_SIZE, Mesh};
-use pathfollow_core::track::Timing;
-use pathfollow_render::scene::colors;
-use pathfollow_render::{Renderer, SceneBuilder, SceneOptions};
-
-use camera::OrbitCamera;
 
 use crate::cli::PathArgs;
 use crate::input::{load_model, load_path, require_single_precision};
 
 /// Samples a segment of the plots of twist and rotation step.
 const PLOT_SAMPLES_PER_SEGMENT: usize = 24;
-
-/// Seconds the object takes along the whole path at first.
-const SECONDS_PER_RUN: f64 = 10.0;
-
-/// How often files are checked for changes, seconds.
-const WATCH_INTERVAL_S: f64 = 0.5;
-
-/// The 3D view's resolution as a fraction of the window's pixels on a software rasterizer
-/// (every pixel costs CPU time there); 1 on a GPU.
-const SOFTWARE_RESOLUTION: f32 = 0.5;
-
-/// A double click puts the camera this many model sizes from the object.
-const FOCUS_DISTANCE: f64 = 4.0;
 
 /// What to open and how long to stay.
 #[derive(Debug, Clone)]
@@ -64,6 +53,12 @@ pub(crate) struct ViewerOptions {
     pub compare: bool,
     /// Start with the chase camera.
     pub chase: bool,
+    /// Start with the object at this global parameter, paused.
+    pub at: Option<f64>,
+    /// Start with the curve coloured by this measure.
+    pub curve_colour: Option<pathfollow_core::compare::Measure>,
+    /// At `quit_after`, save a PNG of the window here before closing.
+    pub screenshot: Option<PathBuf>,
 }
 
 impl Default for ViewerOptions {
@@ -77,6 +72,9 @@ impl Default for ViewerOptions {
             method: Method::Rmf,
             compare: false,
             chase: false,
+            at: None,
+            curve_colour: None,
+            screenshot: None,
         }
     }
 }
@@ -128,488 +126,172 @@ struct Stats {
     adapter: String,
 }
 
-/// Playback modes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum PlayMode {
-    Once,
-    Loop,
-    PingPong,
-}
-
-/// What was loaded last with success.
+/// What was loaded last with success: the path and the model, and what the panel shows
+/// of them, computed once per load.
 struct Loaded {
     path: Path,
-    /// The model's mesh (centred and scaled), shared with the renderer's buffer cache from
-    /// frame to frame.
+    /// The model's mesh (centred and scaled), shared with the views' renderers.
     mesh: Arc<Mesh>,
-    plots: Vec<Series>,
-    plot_u: Vec<f64>,
+    plots: readout::Plots,
+    /// Samples of the plots.
+    samples: usize,
+    /// Fallbacks per method at the plot samples.
     fallbacks: Vec<(Method, usize)>,
-}
-
-fn modified(file: &Option<PathBuf>) -> Option<SystemTime> {
-    file.as_ref()
-        .and_then(|f| std::fs::metadata(f).and_then(|m| m.modified()).ok())
+    /// Counts up with every load, so that the views know to build their scenes again.
+    generation: u64,
 }
 
 /// Loads through the same code as the commands (the same checks and notes).
-fn load(options: &ViewerOptions) -> Result<Loaded> {
+fn load(files: &files::Files, generation: u64) -> Result<Loaded> {
     let loaded = load_path(&PathArgs {
-        path: options.path.clone(),
-        closed: options.closed,
+        path: files.path.clone(),
+        closed: files.closed,
     })?;
     require_single_precision(&loaded)?;
     let path = loaded.path;
     let mesh = Arc::new(load_model(
-        options.model.as_deref(),
+        files.model.as_deref(),
         &path,
         Some(DEFAULT_MODEL_SIZE),
     )?);
-    let plot_u = path.curve().uniform_params(PLOT_SAMPLES_PER_SEGMENT);
-    let plots = series(&path, &plot_u, &FrameOptions::default());
+    let us = path.curve().uniform_params(PLOT_SAMPLES_PER_SEGMENT);
+    let along = Along::new(&path, &us, &FrameOptions::default());
     let fallbacks = Method::ALL
         .iter()
         .map(|&m| {
             let mut o = Orienter::new(&path, m, &FrameOptions::default());
-            o.orient_all(&plot_u);
+            o.orient_all(&us);
             (m, o.fallbacks())
         })
         .collect();
     Ok(Loaded {
+        plots: readout::Plots::new(&along),
+        samples: us.len(),
         mesh,
         path,
-        plots,
-        plot_u,
         fallbacks,
+        generation,
     })
 }
 
+/// The viewer: its parts, and what was loaded.
 struct Viewer {
-    options: ViewerOptions,
+    files: files::Files,
     loaded: Option<Loaded>,
+    /// The last load error (the last good scene stays).
     error: Option<String>,
-    stamps: (Option<SystemTime>, Option<SystemTime>),
-    last_check: Instant,
-    path_text: String,
-    model_text: String,
-    // playback
-    method: Method,
-    compare: bool,
-    timing: Timing,
-    mode: PlayMode,
-    playing: bool,
-    seconds_per_run: f64,
-    progress: f64,
-    direction: f64,
-    // view
-    orbit: Option<OrbitCamera>,
-    chase: bool,
-    control_polygon: bool,
-    tangents: usize,
-    tangent_scale: f64,
-    grid: bool,
-    antialiasing: bool,
-    /// The 3D view's resolution as a fraction of the window's pixels; decided on the first
-    /// frame: 1 on a GPU, 1/2 on a software rasterizer (llvmpipe), where every pixel costs.
-    resolution: Option<f32>,
-    // drawing
-    renderer: Option<Renderer>,
-    texture: Option<(egui::TextureId, [u32; 2])>,
+    loads: u64,
+    playback: playback::Playback,
+    settings: settings::Settings,
+    views: views::Views,
+    quit_after: Option<f64>,
+    /// Where to save the window's picture before quitting, and the picture once it came.
+    screenshot: Option<(PathBuf, ScreenshotSlot)>,
     started: Instant,
     frame_time: f64,
-    stats: std::sync::Arc<std::sync::Mutex<Stats>>,
+    stats: Arc<std::sync::Mutex<Stats>>,
 }
 
 impl Viewer {
-    fn new(options: ViewerOptions, stats: std::sync::Arc<std::sync::Mutex<Stats>>) -> Viewer {
-        let (loaded, error) = match load(&options) {
-            Ok(l) => (Some(l), None),
-            Err(e) => (None, Some(format!("{e:#}"))),
-        };
-        let antialiasing = !options.no_antialiasing;
-        let (method, compare, chase) = (options.method, options.compare, options.chase);
-        Viewer {
-            path_text: options
-                .path
-                .as_ref()
-                .map(|p| p.display().to_string())
-                .unwrap_or_default(),
-            model_text: options
-                .model
-                .as_ref()
-                .map(|p| p.display().to_string())
-                .unwrap_or_default(),
-            stamps: (modified(&options.path), modified(&options.model)),
-            options,
-            loaded,
-            error,
-            last_check: Instant::now(),
-            method,
-            compare,
-            timing: Timing::Speed,
-            mode: PlayMode::Loop,
-            playing: true,
-            seconds_per_run: SECONDS_PER_RUN,
-            progress: 0.0,
-            direction: 1.0,
-            orbit: None,
-            chase,
-            control_polygon: true,
-            tangents: SceneOptions::default().tangents_per_segment,
-            tangent_scale: SceneOptions::default().tangent_scale,
-            grid: true,
-            antialiasing,
-            resolution: None,
-            renderer: None,
-            texture: None,
+    fn new(options: ViewerOptions, stats: Arc<std::sync::Mutex<Stats>>) -> Viewer {
+        let mut settings = settings::Settings::new(
+            options.method,
+            options.compare,
+            options.chase,
+            !options.no_antialiasing,
+        );
+        settings.curve_colour = options.curve_colour;
+        let mut viewer = Viewer {
+            files: files::Files::new(options.path, options.closed, options.model),
+            loaded: None,
+            error: None,
+            loads: 0,
+            playback: playback::Playback::default(),
+            settings,
+            views: views::Views::default(),
+            quit_after: options.quit_after,
+            screenshot: options.screenshot.map(|f| (f, ScreenshotSlot::default())),
             started: Instant::now(),
             frame_time: 0.0,
             stats,
+        };
+        viewer.reload();
+        if let (Some(u), Some(l)) = (options.at, &viewer.loaded) {
+            viewer.playback.start_at(&l.path, u);
+            viewer.playback.playing = false;
         }
+        viewer
     }
 
     /// Loads again; on failure the last good scene stays and the error shows.
     fn reload(&mut self) {
-        match load(&self.options) {
+        self.loads += 1;
+        match load(&self.files, self.loads) {
             Ok(l) => {
                 self.loaded = Some(l);
                 self.error = None;
-                self.orbit = None;
             }
             Err(e) => self.error = Some(format!("{e:#}")),
         }
-        self.stamps = (modified(&self.options.path), modified(&self.options.model));
-    }
-
-    fn watch_files(&mut self) {
-        if self.last_check.elapsed().as_secs_f64() < WATCH_INTERVAL_S {
-            return;
-        }
-        self.last_check = Instant::now();
-        let now = (modified(&self.options.path), modified(&self.options.model));
-        if now != self.stamps {
-            self.reload();
-        }
-    }
-
-    fn advance(&mut self, dt: f64) {
-        if !self.playing {
-            return;
-        }
-        self.progress += self.direction * dt / self.seconds_per_run.max(0.1);
-        if self.progress > 1.0 || self.progress < 0.0 {
-            match self.mode {
-                PlayMode::Once => {
-                    self.progress = self.progress.clamp(0.0, 1.0);
-                    self.playing = false;
-                }
-                PlayMode::Loop => self.progress = self.progress.rem_euclid(1.0),
-                PlayMode::PingPong => {
-                    self.direction = -self.direction;
-                    self.progress = self.progress.clamp(0.0, 1.0);
-                }
-            }
-        }
-    }
-
-    fn u(&self, path: &Path) -> f64 {
-        match self.timing {
-            Timing::Param => self.progress * path.u_max(),
-            Timing::Speed => path.param_at(self.progress * path.length()),
-        }
+        self.files.loaded();
     }
 
     fn side_panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("pathfollow");
-        ui.horizontal(|ui| {
-            if ui
-                .button(if self.playing { "pause" } else { "play" })
-                .clicked()
-            {
-                self.playing = !self.playing;
-            }
-            ui.radio_value(&mut self.mode, PlayMode::Once, "once");
-            ui.radio_value(&mut self.mode, PlayMode::Loop, "loop");
-            ui.radio_value(&mut self.mode, PlayMode::PingPong, "ping-pong");
-        });
-        ui.add(egui::Slider::new(&mut self.progress, 0.0..=1.0).text("along the path"));
-        ui.add(egui::Slider::new(&mut self.seconds_per_run, 1.0..=60.0).text("seconds a run"));
-        ui.horizontal(|ui| {
-            ui.label("timing");
-            ui.radio_value(&mut self.timing, Timing::Speed, "constant speed");
-            ui.radio_value(&mut self.timing, Timing::Param, "even t (assignment)");
-        });
+        self.playback.ui(ui);
         ui.separator();
-        egui::ComboBox::from_label("method")
-            .selected_text(self.method.name())
-            .show_ui(ui, |ui| {
-                for m in Method::ALL {
-                    ui.selectable_value(&mut self.method, m, m.name());
-                }
-            });
-        ui.checkbox(&mut self.compare, "compare: every method at once");
-        if self.compare {
-            ui.horizontal_wrapped(|ui| {
-                for (m, c) in Method::ALL.iter().zip(colors::METHODS) {
-                    ui.colored_label(color32(c), m.name());
-                }
-            });
-        }
-        ui.checkbox(&mut self.chase, "chase camera");
-        ui.horizontal(|ui| {
-            ui.checkbox(&mut self.control_polygon, "control polygon");
-            ui.checkbox(&mut self.grid, "grid");
-            if ui
-                .checkbox(&mut self.antialiasing, "antialiasing")
-                .changed()
-            {
-                // a new renderer with the other sample count, and its texture registered anew
-                self.renderer = None;
-                self.texture = None;
-            }
-        });
-        ui.add(egui::Slider::new(&mut self.tangents, 0..=16).text("tangents a segment"));
-        if let Some(r) = &mut self.resolution {
-            ui.add(egui::Slider::new(r, 0.25..=1.0).text("3D resolution"));
-        }
-        ui.add(
-            egui::Slider::new(&mut self.tangent_scale, 0.02..=2.0)
-                .logarithmic(true)
-                .text("tangent length (x p')"),
-        );
+        self.settings.ui(ui);
         ui.separator();
-        ui.label("path file (empty: the built-in spiral)");
-        ui.horizontal(|ui| {
-            ui.text_edit_singleline(&mut self.path_text);
-            if ui.button("browse").clicked()
-                && let Some(f) = rfd::FileDialog::new()
-                    .set_title("control points")
-                    .pick_file()
-            {
-                self.path_text = f.display().to_string();
-                self.options.path = Some(f);
-                self.reload();
-            }
-        });
-        ui.label("model file (empty: the built-in plane)");
-        ui.horizontal(|ui| {
-            ui.text_edit_singleline(&mut self.model_text);
-            if ui.button("browse").clicked()
-                && let Some(f) = rfd::FileDialog::new()
-                    .set_title("OBJ model")
-                    .add_filter("Wavefront OBJ", &["obj", "OBJ"])
-                    .pick_file()
-            {
-                self.model_text = f.display().to_string();
-                self.options.model = Some(f);
-                self.reload();
-            }
-        });
-        ui.horizontal(|ui| {
-            ui.checkbox(&mut self.options.closed, "closed");
-            if ui.button("open").clicked() {
-                let opt = |s: &str| (!s.trim().is_empty()).then(|| PathBuf::from(s.trim()));
-                self.options.path = opt(&self.path_text);
-                self.options.model = opt(&self.model_text);
-                self.reload();
-            }
-        });
-        ui.small(
-            "or drop a control-point file or an .obj on the window; files reload when they change",
-        );
-        if let Some(e) = &self.error {
+        if self.files.ui(ui) {
+            self.reload();
+        }
+        for e in [&self.error, &self.views.error].into_iter().flatten() {
             ui.colored_label(egui::Color32::from_rgb(200, 40, 40), e);
         }
-        ui.separator();
-        self.readout(ui);
-        ui.separator();
-        self.plots(ui);
-    }
-
-    fn readout(&self, ui: &mut egui::Ui) {
         let Some(l) = &self.loaded else { return };
-        let u = self.u(&l.path);
-        let at = l.path.locate(u);
-        let e = l.path.eval(u);
-        let mut o = Orienter::new(&l.path, self.method, &FrameOptions::default());
-        let frame = o.orient(u).frame;
-        let v = |v: DVec3| format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z);
-        egui::Grid::new("readout").num_columns(2).show(ui, |ui| {
-            let mut row = |k: &str, val: String| {
-                ui.label(k);
-                ui.monospace(val);
-                ui.end_row();
-            };
-            row("segment, t", format!("{}, {:.4}", at.segment, at.t));
-            row("u, s", format!("{u:.4}, {:.3}", l.path.length_at(u)));
-            row("position", v(e.position));
-            row("tangent p'", v(e.d1));
-            row("forward", v(frame.forward));
-            row("up", v(frame.up));
-            row("left", v(frame.left()));
-            let fb = l
-                .fallbacks
-                .iter()
-                .find(|(m, _)| *m == self.method)
-                .map_or(0, |f| f.1);
-            row("fallbacks", format!("{fb} of {} samples", l.plot_u.len()));
-            row(
-                "frame time",
-                format!(
-                    "{:.1} ms ({:.0} frames/s)",
-                    self.frame_time * 1e3,
-                    1.0 / self.frame_time.max(1e-9)
-                ),
-            );
-        });
-    }
-
-    fn plots(&self, ui: &mut egui::Ui) {
-        let Some(l) = &self.loaded else { return };
-        let u_now = self.u(&l.path);
-        for (title, pick) in [
-            ("twist against rmf, degrees", 0usize),
-            ("rotation step, degrees", 1usize),
-        ] {
-            ui.label(title);
-            egui_plot::Plot::new(title)
-                .height(120.0)
-                .allow_scroll(false)
-                .show(ui, |p| {
-                    for (s, c) in l.plots.iter().zip(colors::METHODS) {
-                        if !self.compare && s.method != self.method && s.method != Method::Rmf {
-                            continue;
-                        }
-                        let ys = if pick == 0 { &s.twist_deg } else { &s.step_deg };
-                        let points: Vec<[f64; 2]> =
-                            l.plot_u.iter().zip(ys).map(|(&u, &y)| [u, y]).collect();
-                        p.line(egui_plot::Line::new(s.method.name(), points).color(color32(c)));
-                    }
-                    p.vline(egui_plot::VLine::new("now", u_now).color(egui::Color32::GRAY));
-                });
-        }
-    }
-
-    fn view(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
-        let size = ui.available_size();
-        let Some(render_state) = frame.wgpu_render_state() else {
-            ui.label("this viewer needs the wgpu renderer");
-            return;
-        };
-        let resolution = *self.resolution.get_or_insert_with(|| {
-            if render_state.adapter.get_info().device_type == eframe::wgpu::DeviceType::Cpu {
-                SOFTWARE_RESOLUTION
-            } else {
-                1.0
-            }
-        });
-        let ppp = ui.ctx().pixels_per_point() * resolution;
-        let (w, h) = (
-            ((size.x * ppp) as u32).max(16),
-            ((size.y * ppp) as u32).max(16),
-        );
-        let samples = if self.antialiasing { 4 } else { 1 };
-        let renderer = self.renderer.get_or_insert_with(|| {
-            let info = render_state.adapter.get_info();
-            Renderer::with_device_and_samples(
-                render_state.device.clone(),
-                render_state.queue.clone(),
-                format!("{} ({:?})", info.name, info.backend),
-                samples,
-            )
-        });
-        let Some(l) = &self.loaded else {
-            ui.centered_and_justified(|ui| ui.label("nothing loaded"));
-            return;
-        };
-        let options = SceneOptions {
-            methods: if self.compare {
-                Method::ALL.to_vec()
-            } else {
-                vec![self.method]
+        ui.separator();
+        let u = self.playback.u(&l.path);
+        let method = self.settings.method;
+        let frame = Orienter::new(&l.path, method, &FrameOptions::default())
+            .at(u)
+            .frame;
+        let fallbacks = l
+            .fallbacks
+            .iter()
+            .find(|(m, _)| *m == method)
+            .map_or(0, |f| f.1);
+        readout::readout(
+            ui,
+            &readout::Moment {
+                path: &l.path,
+                u,
+                frame,
+                fallbacks,
+                samples: l.samples,
+                frame_time: self.frame_time,
             },
-            control_polygon: self.control_polygon,
-            tangents_per_segment: self.tangents,
-            tangent_scale: self.tangent_scale,
-            grid: self.grid,
-            ..SceneOptions::default()
-        };
-        let builder = SceneBuilder::new(&l.path, l.mesh.clone(), options);
-        let aspect = f64::from(w) / f64::from(h);
-        let orbit = *self
-            .orbit
-            .get_or_insert_with(|| OrbitCamera::from_camera(&builder.default_camera(aspect)));
-        let u = match self.timing {
-            Timing::Param => self.progress * l.path.u_max(),
-            Timing::Speed => l.path.param_at(self.progress * l.path.length()),
-        };
-        let cam = if self.chase {
-            let mut o = Orienter::new(&l.path, self.method, &FrameOptions::default());
-            camera::chase(
-                l.path.position(u),
-                &o.orient(u).frame,
-                f64::from(l.mesh.size()),
-            )
-        } else {
-            orbit.camera()
-        };
-        let mut scene = builder.scene_at(u, cam);
-        // widths are in the texture's pixels: keep them as wide on screen
-        for line in &mut scene.lines {
-            line.width = (line.width * resolution).max(1.0);
-        }
-        if let Err(e) = renderer.draw_to_texture(&scene, w, h) {
-            self.error = Some(e.to_string());
-            return;
-        }
-        let view = renderer.texture_view().expect("just drawn");
-        let mut egui_renderer = render_state.renderer.write();
-        let id = match self.texture {
-            Some((id, dims)) if dims == [w, h] => id,
-            Some((id, _)) => {
-                egui_renderer.update_egui_texture_from_wgpu_texture(
-                    &render_state.device,
-                    view,
-                    eframe::wgpu::FilterMode::Linear,
-                    id,
-                );
-                id
-            }
-            None => egui_renderer.register_native_texture(
-                &render_state.device,
-                view,
-                eframe::wgpu::FilterMode::Linear,
-            ),
-        };
-        drop(egui_renderer);
-        self.texture = Some((id, [w, h]));
-        let response = ui.add(
-            egui::Image::new(egui::load::SizedTexture::new(id, size))
-                .sense(egui::Sense::click_and_drag()),
         );
-        let orbit = self.orbit.as_mut().expect("set above");
-        let d = response.drag_delta();
-        if response.dragged_by(egui::PointerButton::Primary) {
-            orbit.orbit(f64::from(d.x), f64::from(d.y));
-        }
-        if response.dragged_by(egui::PointerButton::Secondary)
-            || response.dragged_by(egui::PointerButton::Middle)
-        {
-            orbit.pan(f64::from(d.x), f64::from(d.y), f64::from(size.y));
-        }
-        if response.hovered() {
-            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-            if scroll != 0.0 {
-                orbit.zoom(f64::from(scroll));
-            }
-        }
-        if response.double_clicked() {
-            orbit.target = l.path.position(u);
-            orbit.distance = f64::from(l.mesh.size()) * FOCUS_DISTANCE;
-        }
+        ui.separator();
+        l.plots.ui(ui, u, method, self.settings.compare);
     }
 }
 
+/// The window's picture: `None` before it is asked for, `Some(None)` while it comes.
+type ScreenshotSlot = Arc<std::sync::Mutex<Option<Option<Arc<egui::ColorImage>>>>>;
+
+/// Saves the window's picture as PNG, through the same output rules as every command.
+fn save_screenshot(file: &std::path::Path, image: &egui::ColorImage) -> Result<()> {
+    let [w, h] = image.size;
+    let picture = pathfollow_render::Picture {
+        width: w as u32,
+        height: h as u32,
+        rgba: image.pixels.iter().flat_map(|c| c.to_array()).collect(),
+    };
+    let bytes = pathfollow_render::encode::png(&picture)?;
+    crate::output::write_output(Some(file), &[], &bytes)
+}
+
+/// An egui colour of a scene colour.
 fn color32(c: [f32; 4]) -> egui::Color32 {
     egui::Color32::from_rgb(
         (c[0] * 255.0) as u8,
@@ -626,7 +308,9 @@ impl eframe::App for Viewer {
         } else {
             0.9 * self.frame_time + 0.1 * dt
         };
-        self.watch_files();
+        if self.files.changed() {
+            self.reload();
+        }
         let (space, f_key, dropped) = ui.input(|i| {
             (
                 i.key_pressed(egui::Key::Space) && !i.focused,
@@ -640,27 +324,15 @@ impl eframe::App for Viewer {
             )
         });
         if space {
-            self.playing = !self.playing;
+            self.playback.playing = !self.playback.playing;
         }
         if f_key && !ui.ctx().egui_wants_keyboard_input() {
-            self.orbit = None; // framed anew on the next draw
+            self.views.reset_camera();
         }
-        if !dropped.is_empty() {
-            for file in dropped {
-                let is_model = file
-                    .extension()
-                    .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
-                if is_model {
-                    self.model_text = file.display().to_string();
-                    self.options.model = Some(file);
-                } else {
-                    self.path_text = file.display().to_string();
-                    self.options.path = Some(file);
-                }
-            }
+        if self.files.dropped(dropped) {
             self.reload();
         }
-        self.advance(dt);
+        self.playback.advance(dt);
         egui::Panel::right("controls")
             .resizable(true)
             .default_size(340.0)
@@ -669,17 +341,56 @@ impl eframe::App for Viewer {
             });
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
-            .show(ui, |ui| self.view(ui, frame));
+            .show(ui, |ui| match &self.loaded {
+                Some(l) => {
+                    let u = self.playback.u(&l.path);
+                    self.views.ui(
+                        ui,
+                        frame,
+                        (&l.path, &l.mesh, l.generation),
+                        &mut self.settings,
+                        u,
+                    );
+                }
+                None => {
+                    ui.centered_and_justified(|ui| ui.label("nothing loaded"));
+                }
+            });
         let elapsed = self.started.elapsed().as_secs_f64();
         if let Ok(mut s) = self.stats.lock() {
             s.frames += 1;
             s.seconds = elapsed;
-            if let Some(r) = &self.renderer {
-                s.adapter = r.adapter().to_owned();
+            if let Some(a) = frame.wgpu_render_state().map(|r| r.adapter.get_info()) {
+                s.adapter = format!("{} ({:?})", a.name, a.backend);
             }
         }
-        if self.options.quit_after.is_some_and(|q| elapsed >= q) {
-            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+        if self.quit_after.is_some_and(|q| elapsed >= q) {
+            match &self.screenshot {
+                None => ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close),
+                Some((file, slot)) => {
+                    let taken = slot.lock().ok().and_then(|mut s| s.take());
+                    match taken {
+                        Some(Some(image)) => {
+                            if let Err(e) = save_screenshot(file, &image) {
+                                eprintln!("pathfollow: {e:#}");
+                            }
+                            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+                        }
+                        Some(None) => {} // asked, not yet there
+                        None => {
+                            if let Ok(mut s) = slot.lock() {
+                                *s = Some(None);
+                            }
+                            let slot = slot.clone();
+                            ui.ctx().request_screenshot(move |image| {
+                                if let Ok(mut s) = slot.lock() {
+                                    *s = Some(Some(image));
+                                }
+                            });
+                        }
+                    }
+                }
+            }
         }
         ui.ctx().request_repaint();
     }

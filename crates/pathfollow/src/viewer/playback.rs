@@ -1,0 +1,103 @@
+//! Playback: where along the path the object is, and how it moves on.
+
+use eframe::egui;
+use pathfollow_core::Path;
+use pathfollow_core::track::Timing;
+
+/// Seconds the object takes along the whole path at first.
+const SECONDS_PER_RUN: f64 = 10.0;
+
+/// Playback modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum PlayMode {
+    Once,
+    Loop,
+    PingPong,
+}
+
+/// Play, pause, the scrubber and the timing.
+#[derive(Debug, Clone)]
+pub(super) struct Playback {
+    pub(super) timing: Timing,
+    mode: PlayMode,
+    pub(super) playing: bool,
+    seconds_per_run: f64,
+    /// How far along, 0..1 of the run.
+    progress: f64,
+    direction: f64,
+}
+
+impl Default for Playback {
+    fn default() -> Self {
+        Self {
+            timing: Timing::Speed,
+            mode: PlayMode::Loop,
+            playing: true,
+            seconds_per_run: SECONDS_PER_RUN,
+            progress: 0.0,
+            direction: 1.0,
+        }
+    }
+}
+
+impl Playback {
+    /// Starts at `u` (a fraction of the path by the timing in use).
+    pub(super) fn start_at(&mut self, path: &Path, u: f64) {
+        let u = u.clamp(0.0, path.u_max());
+        self.progress = match self.timing {
+            Timing::Param => u / path.u_max().max(1e-300),
+            Timing::Speed => path.length_at(u) / path.length().max(1e-300),
+        };
+    }
+
+    /// Moves on by `dt` seconds.
+    pub(super) fn advance(&mut self, dt: f64) {
+        if !self.playing {
+            return;
+        }
+        self.progress += self.direction * dt / self.seconds_per_run.max(0.1);
+        if self.progress > 1.0 || self.progress < 0.0 {
+            match self.mode {
+                PlayMode::Once => {
+                    self.progress = self.progress.clamp(0.0, 1.0);
+                    self.playing = false;
+                }
+                PlayMode::Loop => self.progress = self.progress.rem_euclid(1.0),
+                PlayMode::PingPong => {
+                    self.direction = -self.direction;
+                    self.progress = self.progress.clamp(0.0, 1.0);
+                }
+            }
+        }
+    }
+
+    /// The global parameter now on `path`.
+    pub(super) fn u(&self, path: &Path) -> f64 {
+        match self.timing {
+            Timing::Param => self.progress * path.u_max(),
+            Timing::Speed => path.param_at(self.progress * path.length()),
+        }
+    }
+
+    /// Its part of the panel.
+    pub(super) fn ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            if ui
+                .button(if self.playing { "pause" } else { "play" })
+                .clicked()
+            {
+                self.playing = !self.playing;
+            }
+            ui.radio_value(&mut self.mode, PlayMode::Once, "once");
+            ui.radio_value(&mut self.mode, PlayMode::Loop, "loop");
+            ui.radio_value(&mut self.mode, PlayMode::PingPong, "ping-pong");
+        });
+        ui.add(egui::Slider::new(&mut self.progress, 0.0..=1.0).text("along the path"));
+        ui.add(egui::Slider::new(&mut self.seconds_per_run, 1.0..=60.0).text("seconds a run"));
+        ui.horizontal(|ui| {
+            ui.label("timing");
+            ui.radio_value(&mut self.timing, Timing::Speed, "constant speed");
+            ui.radio_value(&mut self.timing, Timing::Param, "even t (assignment)");
+        });
+    }
+}

@@ -1,0 +1,143 @@
+//! The panel's options of what the views show: the method or the comparison, the curve's
+//! colour, the camera, the parts of the scene.
+
+use eframe::egui;
+use pathfollow_core::compare::Measure;
+use pathfollow_core::frames::Method;
+use pathfollow_render::SceneOptions;
+use pathfollow_render::scene::method_colour;
+
+use super::color32;
+
+/// What the user chose to see.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Settings {
+    pub(super) method: Method,
+    /// One view per method side by side.
+    pub(super) compare: bool,
+    /// In compare mode: one view with a ghost copy per method instead.
+    pub(super) overlay: bool,
+    pub(super) chase: bool,
+    pub(super) control_polygon: bool,
+    pub(super) grid: bool,
+    pub(super) tangents: usize,
+    pub(super) tangent_scale: f64,
+    pub(super) curve_colour: Option<Measure>,
+    pub(super) antialiasing: bool,
+    /// The 3D views' resolution as a fraction of the window's pixels; decided on the first
+    /// frame (see `views.rs`).
+    pub(super) resolution: Option<f32>,
+}
+
+impl Settings {
+    /// The settings the viewer starts with.
+    pub(super) fn new(method: Method, compare: bool, chase: bool, antialiasing: bool) -> Self {
+        let scene = SceneOptions::default();
+        Self {
+            method,
+            compare,
+            overlay: false,
+            chase,
+            control_polygon: true,
+            grid: true,
+            tangents: scene.tangents_per_segment,
+            tangent_scale: scene.tangent_scale,
+            curve_colour: None,
+            antialiasing,
+            resolution: None,
+        }
+    }
+
+    /// The groups of methods, one a view: every method apart in compare mode, all in one
+    /// view with the overlay, else the chosen one.
+    pub(super) fn views(&self) -> Vec<Vec<Method>> {
+        match (self.compare, self.overlay) {
+            (true, false) => Method::ALL.iter().map(|&m| vec![m]).collect(),
+            (true, true) => vec![Method::ALL.to_vec()],
+            _ => vec![vec![self.method]],
+        }
+    }
+
+    /// The scene options of a view of `methods`.
+    pub(super) fn scene_options(&self, methods: Vec<Method>) -> SceneOptions {
+        SceneOptions {
+            methods,
+            control_polygon: self.control_polygon,
+            tangents_per_segment: self.tangents,
+            tangent_scale: self.tangent_scale,
+            grid: self.grid,
+            curve_colour: self.curve_colour,
+            ..SceneOptions::default()
+        }
+    }
+
+    /// What the scene builders are made from: when it changes they are built again (and
+    /// only then; never every frame).
+    pub(super) fn scene_key(&self) -> SceneKey {
+        SceneKey {
+            views: self.views(),
+            control_polygon: self.control_polygon,
+            grid: self.grid,
+            tangents: self.tangents,
+            tangent_scale: self.tangent_scale.to_bits(),
+            curve_colour: self.curve_colour,
+        }
+    }
+
+    /// Their part of the panel.
+    pub(super) fn ui(&mut self, ui: &mut egui::Ui) {
+        ui.add_enabled_ui(!self.compare || self.overlay, |ui| {
+            egui::ComboBox::from_label("method")
+                .selected_text(self.method.name())
+                .show_ui(ui, |ui| {
+                    for m in Method::ALL {
+                        ui.selectable_value(&mut self.method, m, m.name());
+                    }
+                });
+        });
+        ui.checkbox(&mut self.compare, "compare: one view per method");
+        if self.compare {
+            ui.checkbox(&mut self.overlay, "overlay: ghost copies in one view");
+            ui.horizontal_wrapped(|ui| {
+                for m in Method::ALL {
+                    ui.colored_label(color32(method_colour(m)), m.name());
+                }
+            });
+        }
+        egui::ComboBox::from_label("curve colour")
+            .selected_text(self.curve_colour.map_or("none", Measure::name))
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut self.curve_colour, None, "none");
+                for m in [Measure::Ab, Measure::Twist, Measure::Step] {
+                    ui.selectable_value(&mut self.curve_colour, Some(m), m.name())
+                        .on_hover_text(m.description());
+                }
+            });
+        ui.checkbox(&mut self.chase, "chase camera");
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut self.control_polygon, "control polygon");
+            ui.checkbox(&mut self.grid, "grid");
+            ui.checkbox(&mut self.antialiasing, "antialiasing");
+        });
+        ui.add(egui::Slider::new(&mut self.tangents, 0..=16).text("tangents a segment"));
+        ui.add(
+            egui::Slider::new(&mut self.tangent_scale, 0.02..=2.0)
+                .logarithmic(true)
+                .text("tangent length (x p')"),
+        );
+        if let Some(r) = &mut self.resolution {
+            ui.add(egui::Slider::new(r, 0.25..=1.0).text("3D resolution"));
+        }
+    }
+}
+
+/// The settings a scene builder depends on.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct SceneKey {
+    views: Vec<Vec<Method>>,
+    control_polygon: bool,
+    grid: bool,
+    tangents: usize,
+    tangent_scale: u64,
+    curve_colour: Option<Measure>,
+}

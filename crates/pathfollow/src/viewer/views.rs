@@ -1,0 +1,327 @@
+//! The 3D views: one per method in compare mode (a grid, as `render --compare` lays it
+//! out), else one; their cameras are linked (an orbit, pan or zoom in any view moves them
+//! all, and the chase camera rides each view's own object). Each view is drawn by
+//! `pathfollow-render` on egui's own wgpu device into a texture that egui shows.
+
+use std::sync::Arc;
+
+use eframe::egui;
+use pathfollow_core::Path;
+use pathfollow_core::mesh::Mesh;
+use pathfollow_render::overlay::Grid;
+use pathfollow_render::scene::{Annotations, colors, colour_map, method_colour};
+use pathfollow_render::{Camera, Renderer, SceneBuilder};
+
+use super::camera::{OrbitCamera, chase};
+use super::color32;
+use super::settings::{SceneKey, Settings};
+
+/// The 3D views' resolution as a fraction of the window's pixels on a software rasterizer
+/// (every pixel costs CPU time there); 1 on a GPU.
+const SOFTWARE_RESOLUTION: f32 = 0.5;
+
+/// A double click puts the camera this many model sizes from the object.
+const FOCUS_DISTANCE: f64 = 4.0;
+
+/// One view: its scene builder, and the renderer with the texture egui shows.
+struct View {
+    builder: SceneBuilder,
+    target: Option<(Renderer, egui::TextureId, [u32; 2])>,
+}
+
+/// The views and their shared camera.
+#[derive(Default)]
+pub(super) struct Views {
+    /// What the builders were made from, and for which load.
+    key: Option<(SceneKey, u64)>,
+    views: Vec<View>,
+    orbit: Option<OrbitCamera>,
+    samples: u32,
+    /// The last draw error, shown in the panel.
+    pub(super) error: Option<String>,
+}
+
+impl Views {
+    /// Frames everything again on the next draw.
+    pub(super) fn reset_camera(&mut self) {
+        self.orbit = None;
+    }
+
+    /// Builds the scene builders again where the settings or the loaded scene changed (and
+    /// only then: a frame reuses them, so its cost does not grow with the path).
+    fn prepare(&mut self, path: &Path, mesh: &Arc<Mesh>, generation: u64, settings: &Settings) {
+        let key = (settings.scene_key(), generation);
+        if self.key.as_ref() == Some(&key) {
+            return;
+        }
+        // keep the renderers (and their textures) of the views that stay
+        let mut targets: Vec<_> = self.views.drain(..).map(|v| v.target).collect();
+        targets.resize_with(settings.views().len(), || None);
+        self.views = settings
+            .views()
+            .into_iter()
+            .zip(targets)
+            .map(|(methods, target)| View {
+                builder: SceneBuilder::new(path, mesh.clone(), settings.scene_options(methods)),
+                target,
+            })
+            .collect();
+        if self.key.as_ref().is_some_and(|(_, g)| *g != generation) {
+            self.orbit = None; // a new scene: frame it
+        }
+        self.key = Some(key);
+    }
+
+    /// Draws the views into the available space at `u`.
+    pub(super) fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        frame: &mut eframe::Frame,
+        scene: (&Path, &Arc<Mesh>, u64),
+        settings: &mut Settings,
+        u: f64,
+    ) {
+        let Some(render_state) = frame.wgpu_render_state() else {
+            ui.label("this viewer needs the wgpu renderer");
+            return;
+        };
+        let (path, mesh, generation) = scene;
+        self.prepare(path, mesh, generation, settings);
+        let resolution = *settings.resolution.get_or_insert_with(|| {
+            if render_state.adapter.get_info().device_type == eframe::wgpu::DeviceType::Cpu {
+                SOFTWARE_RESOLUTION
+            } else {
+                1.0
+            }
+        });
+        let samples = if settings.antialiasing { 4 } else { 1 };
+        if samples != self.samples {
+            // new renderers with the other sample count, their textures registered anew
+            for v in &mut self.views {
+                v.target = None;
+            }
+            self.samples = samples;
+        }
+        let area = ui.available_rect_before_wrap();
+        let compare = self.views.len() > 1;
+        let grid = Grid::for_views(self.views.len(), area.width() as u32, area.height() as u32);
+        let cell = egui::vec2(grid.cell_width as f32, grid.cell_height as f32);
+        let ppp = ui.ctx().pixels_per_point() * resolution;
+        let (w, h) = (
+            ((cell.x * ppp) as u32).max(16),
+            ((cell.y * ppp) as u32).max(16),
+        );
+        let aspect = f64::from(w) / f64::from(h);
+        let orbit = *self.orbit.get_or_insert_with(|| {
+            OrbitCamera::from_camera(&self.views[0].builder.default_camera(aspect))
+        });
+        let mut responses = Vec::new();
+        for (i, view) in self.views.iter_mut().enumerate() {
+            let (x0, y0) = grid.origin(i);
+            let rect = egui::Rect::from_min_size(area.min + egui::vec2(x0 as f32, y0 as f32), cell);
+            let camera = if settings.chase {
+                let o = view.builder.orientation_at(u);
+                chase(path.position(u), &o.frame, view.builder.model_size())
+            } else {
+                orbit.camera()
+            };
+            let mut scene = view.builder.scene_at(u, camera);
+            scene.line_width_scale = resolution;
+            let target = view.target.get_or_insert_with(|| {
+                let info = render_state.adapter.get_info();
+                let renderer = Renderer::with_device_and_samples(
+                    render_state.device.clone(),
+                    render_state.queue.clone(),
+                    format!("{} ({:?})", info.name, info.backend),
+                    samples,
+                );
+                (renderer, egui::TextureId::default(), [0, 0])
+            });
+            if let Err(e) = target.0.draw_to_texture(&scene, w, h) {
+                self.error = Some(e.to_string());
+                return;
+            }
+            let texture = target.0.texture_view().expect("just drawn");
+            let mut egui_renderer = render_state.renderer.write();
+            if target.2 == [0, 0] {
+                target.1 = egui_renderer.register_native_texture(
+                    &render_state.device,
+                    texture,
+                    eframe::wgpu::FilterMode::Linear,
+                );
+            } else if target.2 != [w, h] {
+                egui_renderer.update_egui_texture_from_wgpu_texture(
+                    &render_state.device,
+                    texture,
+                    eframe::wgpu::FilterMode::Linear,
+                    target.1,
+                );
+            }
+            drop(egui_renderer);
+            target.2 = [w, h];
+            let response = ui.put(
+                rect,
+                egui::Image::new(egui::load::SizedTexture::new(target.1, cell))
+                    .sense(egui::Sense::click_and_drag()),
+            );
+            annotate(ui, rect, view.builder.annotations(), &camera, (w, h));
+            if compare {
+                let m = view.builder.methods()[0];
+                label(
+                    ui,
+                    rect.min + egui::vec2(8.0, 4.0),
+                    m.name(),
+                    color32(method_colour(m)),
+                );
+            }
+            responses.push(response);
+        }
+        if compare && self.views.len() < grid.cells() {
+            let (x0, y0) = grid.origin(self.views.len());
+            let rect = egui::Rect::from_min_size(area.min + egui::vec2(x0 as f32, y0 as f32), cell);
+            legend(ui, rect, &self.views, self.views[0].builder.annotations());
+        }
+        if compare {
+            // thin borders between the cells
+            let stroke = egui::Stroke::new(1.0, egui::Color32::from_gray(170));
+            for c in 1..grid.cols {
+                let x = area.min.x + (c * grid.cell_width) as f32;
+                ui.painter().vline(x, area.y_range(), stroke);
+            }
+            for r in 1..grid.rows {
+                let y = area.min.y + (r * grid.cell_height) as f32;
+                ui.painter().hline(area.x_range(), y, stroke);
+            }
+        }
+        ui.allocate_rect(area, egui::Sense::hover());
+        // one camera for all the views: whichever view the pointer moves, all follow
+        let orbit = self.orbit.as_mut().expect("set above");
+        for response in responses {
+            let d = response.drag_delta();
+            if response.dragged_by(egui::PointerButton::Primary) {
+                orbit.orbit(f64::from(d.x), f64::from(d.y));
+            }
+            if response.dragged_by(egui::PointerButton::Secondary)
+                || response.dragged_by(egui::PointerButton::Middle)
+            {
+                orbit.pan(f64::from(d.x), f64::from(d.y), f64::from(cell.y));
+            }
+            if response.hovered() {
+                let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+                if scroll != 0.0 {
+                    orbit.zoom(f64::from(scroll));
+                }
+            }
+            if response.double_clicked() {
+                orbit.target = path.position(u);
+                orbit.distance = f64::from(mesh.size()) * FOCUS_DISTANCE;
+            }
+        }
+    }
+}
+
+/// Text with a thin dark shadow, so that light colours read on the light background.
+fn label(ui: &egui::Ui, at: egui::Pos2, text: &str, color: egui::Color32) {
+    let font = egui::FontId::proportional(16.0);
+    let painter = ui.painter();
+    painter.text(
+        at + egui::vec2(1.0, 1.0),
+        egui::Align2::LEFT_TOP,
+        text,
+        font.clone(),
+        egui::Color32::from_black_alpha(90),
+    );
+    painter.text(at, egui::Align2::LEFT_TOP, text, font, color);
+}
+
+/// The scene's annotations over its view: the flip labels and the colour bar.
+fn annotate(ui: &egui::Ui, rect: egui::Rect, a: &Annotations, camera: &Camera, (w, h): (u32, u32)) {
+    let scale = egui::vec2(rect.width() / w as f32, rect.height() / h as f32);
+    for mark in &a.marks {
+        if let Some((x, y)) = camera.project(mark.at, w, h) {
+            let at = rect.min + egui::vec2(x as f32 * scale.x + 10.0, y as f32 * scale.y + 4.0);
+            if rect.contains(at) {
+                label(ui, at, &mark.text, color32(mark.color));
+            }
+        }
+    }
+    if let Some(bar) = &a.colour_bar {
+        let at = egui::pos2(rect.min.x + 10.0, rect.max.y - 40.0);
+        colour_bar(ui, at, (rect.width() * 0.35).clamp(80.0, 280.0), bar);
+    }
+}
+
+/// A colour bar at `at` (top-left of its text), `width` points wide.
+fn colour_bar(
+    ui: &egui::Ui,
+    at: egui::Pos2,
+    width: f32,
+    bar: &pathfollow_render::scene::ColourBar,
+) {
+    let painter = ui.painter();
+    let font = egui::FontId::proportional(12.0);
+    let dark = egui::Color32::from_gray(40);
+    painter.text(
+        at,
+        egui::Align2::LEFT_TOP,
+        bar.measure.description(),
+        font.clone(),
+        dark,
+    );
+    let top = at.y + 15.0;
+    let steps = 48;
+    for i in 0..steps {
+        let x = at.x + width * i as f32 / steps as f32;
+        let r = egui::Rect::from_min_max(
+            egui::pos2(x, top),
+            egui::pos2(x + width / steps as f32 + 0.5, top + 8.0),
+        );
+        painter.rect_filled(
+            r,
+            0.0,
+            color32(colour_map(bar.measure, (i as f64 + 0.5) / steps as f64)),
+        );
+    }
+    let (lo, hi) = bar.range;
+    painter.text(
+        egui::pos2(at.x, top + 9.0),
+        egui::Align2::LEFT_TOP,
+        format!("{lo:.1}"),
+        font.clone(),
+        dark,
+    );
+    painter.text(
+        egui::pos2(at.x + width, top + 9.0),
+        egui::Align2::RIGHT_TOP,
+        format!("{hi:.1}"),
+        font,
+        dark,
+    );
+}
+
+/// The spare cell of the grid: the methods in their colours, and the colour bar.
+fn legend(ui: &egui::Ui, rect: egui::Rect, views: &[View], a: &Annotations) {
+    ui.painter()
+        .rect_filled(rect, 0.0, color32(colors::BACKGROUND));
+    let mut at = rect.min + egui::vec2(12.0, 10.0);
+    label(ui, at, "methods", egui::Color32::from_gray(40));
+    for v in views {
+        at.y += 22.0;
+        let m = v.builder.methods()[0];
+        let c = color32(method_colour(m));
+        ui.painter().rect_filled(
+            egui::Rect::from_min_size(at + egui::vec2(0.0, 4.0), egui::vec2(12.0, 12.0)),
+            2.0,
+            c,
+        );
+        label(ui, at + egui::vec2(18.0, 0.0), m.name(), c);
+    }
+    if let Some(bar) = &a.colour_bar {
+        colour_bar(
+            ui,
+            at + egui::vec2(0.0, 34.0),
+            (rect.width() - 30.0).clamp(60.0, 280.0),
+            bar,
+        );
+    }
+}
