@@ -65,6 +65,26 @@ pub fn draw_label(picture: &mut Picture, x: f32, y: f32, size: f32, color: Color
     draw_text(picture, x, y, size, color, text);
 }
 
+/// Draws a label that must read over the scene's lines (a flip's): on a halo of the
+/// background colour, in a darker shade of `color`.
+fn draw_mark_label(picture: &mut Picture, x: f32, y: f32, size: f32, color: Color, text: &str) {
+    let halo = colors::BACKGROUND;
+    for (dx, dy) in [
+        (-2.0, 0.0),
+        (2.0, 0.0),
+        (0.0, -2.0),
+        (0.0, 2.0),
+        (-1.5, -1.5),
+        (1.5, 1.5),
+        (-1.5, 1.5),
+        (1.5, -1.5),
+    ] {
+        draw_text(picture, x + dx, y + dy, size, halo, text);
+    }
+    let dark = [color[0] * 0.72, color[1] * 0.72, color[2] * 0.72, 1.0];
+    draw_text(picture, x, y, size, dark, text);
+}
+
 /// Colours lighter than this (relative luminance) get an outline on the light background.
 const LIGHT: f32 = 0.55;
 
@@ -102,10 +122,10 @@ pub fn draw_annotations(picture: &mut Picture, annotations: &Annotations, camera
     let size = text_size(picture.height);
     for mark in &annotations.marks {
         if let Some((x, y)) = camera.project(mark.at, picture.width, picture.height) {
-            draw_text(
+            draw_mark_label(
                 picture,
-                x as f32 + 0.6 * size,
-                y as f32 - 1.4 * size,
+                x as f32 + 0.8 * size,
+                y as f32 + 0.4 * size,
                 size,
                 mark.color,
                 &mark.text,

@@ -137,6 +137,8 @@ struct Loaded {
     samples: usize,
     /// Fallbacks per method at the plot samples.
     fallbacks: Vec<(Method, usize)>,
+    /// One orienter per method of [`Method::ALL`], for the readout.
+    orienters: Vec<Orienter>,
     /// Counts up with every load, so that the views know to build their scenes again.
     generation: u64,
 }
@@ -156,12 +158,15 @@ fn load(files: &files::Files, generation: u64) -> Result<Loaded> {
     )?);
     let us = path.curve().uniform_params(PLOT_SAMPLES_PER_SEGMENT);
     let along = Along::new(&path, &us, &FrameOptions::default());
-    let fallbacks = Method::ALL
+    let mut orienters: Vec<Orienter> = Method::ALL
         .iter()
-        .map(|&m| {
-            let mut o = Orienter::new(&path, m, &FrameOptions::default());
+        .map(|&m| Orienter::new(&path, m, &FrameOptions::default()))
+        .collect();
+    let fallbacks = orienters
+        .iter_mut()
+        .map(|o| {
             o.orient_all(&us);
-            (m, o.fallbacks())
+            (o.method(), o.fallbacks())
         })
         .collect();
     Ok(Loaded {
@@ -170,6 +175,7 @@ fn load(files: &files::Files, generation: u64) -> Result<Loaded> {
         mesh,
         path,
         fallbacks,
+        orienters,
         generation,
     })
 }
@@ -252,7 +258,11 @@ impl Viewer {
         ui.separator();
         let u = self.playback.u(&l.path);
         let method = self.settings.method;
-        let frame = Orienter::new(&l.path, method, &FrameOptions::default())
+        let frame = l
+            .orienters
+            .iter()
+            .find(|o| o.method() == method)
+            .expect("one orienter a method")
             .at(u)
             .frame;
         let fallbacks = l

@@ -1,0 +1,92 @@
+//! The viewer's CPU work a frame against the path's length: for 100, 10,000 and 100,000
+//! segments (random walks), the scene of every compare view at a new u (its static lines
+//! are shared, not rebuilt), each view's orientation for the chase camera and readout, and
+//! the u of constant-speed playback. The scene builders are made once, outside the
+//! measurement, as the viewer makes them once per load. Flat is the goal: the time should
+//! not grow with the path. (Drawing on the GPU is not in it: that is the rasterizer's.)
+#![allow(missing_docs)] // criterion_group! makes an undocumented function
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use glam::DVec3;
+use pathfollow_core::frames::Method;
+use pathfollow_core::mesh::Mesh;
+use pathfollow_core::{Path, UniformCubicBSpline};
+use pathfollow_render::{SceneBuilder, SceneOptions};
+
+/// A random walk of `segments + 3` control points (a fixed seed).
+fn random_walk(segments: usize) -> Path {
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let mut p = DVec3::ZERO;
+    let points = (0..segments + 3)
+        .map(|_| {
+            p += DVec3::new(next(), next(), next()) * 2.0;
+            p
+        })
+        .collect();
+    Path::new(UniformCubicBSpline::new(points, false).expect("enough points"))
+}
+
+fn triangle() -> Arc<Mesh> {
+    Arc::new(Mesh {
+        positions: vec![
+            [0.0, 0.0, 1.0].into(),
+            [-0.5, 0.0, -0.5].into(),
+            [0.5, 0.0, -0.5].into(),
+        ],
+        normals: vec![glam::Vec3::Y; 3],
+        indices: vec![0, 1, 2],
+    })
+}
+
+fn viewer_frame(c: &mut Criterion) {
+    let mut group = c.benchmark_group("viewer frame, 5 compare views");
+    for segments in [100usize, 10_000, 100_000] {
+        let path = random_walk(segments);
+        let mesh = triangle();
+        let builders: Vec<SceneBuilder> = Method::ALL
+            .iter()
+            .map(|&m| {
+                SceneBuilder::new(
+                    &path,
+                    mesh.clone(),
+                    SceneOptions {
+                        methods: vec![m],
+                        ..SceneOptions::default()
+                    },
+                )
+            })
+            .collect();
+        let camera = builders[0].default_camera(16.0 / 9.0);
+        let mut progress = 0.0f64;
+        group.bench_function(BenchmarkId::from_parameter(segments), |b| {
+            b.iter(|| {
+                progress = (progress + 0.618_034) % 1.0;
+                let u = path.param_at(progress * path.length());
+                let mut lines = 0;
+                for builder in &builders {
+                    let scene = builder.scene_at(u, camera);
+                    let o = builder.orientation_at(u);
+                    lines += scene.lines.len() + usize::from(o.fallback);
+                }
+                std::hint::black_box(lines)
+            });
+        });
+    }
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
+    targets = viewer_frame
+}
+criterion_main!(benches);
