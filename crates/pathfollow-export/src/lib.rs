@@ -43,10 +43,14 @@ use glam::{DQuat, DVec3};
 use gltf::json::{self, validation::Checked::Valid, validation::USize64};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
+use pathfollow_core::compare::{Along, Measure};
 use pathfollow_core::frames::{FrameOptions, Method, Orienter};
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::track::{Timing, key_times, params_at_times};
 use thiserror::Error;
+
+/// Straight pieces a segment of the exported curve.
+const EXPORT_CURVE_PIECES: usize = 32;
 
 /// What to export.
 #[derive(Debug, Clone)]
@@ -71,6 +75,10 @@ pub struct ExportOptions {
     pub tangents_per_segment: usize,
     /// See `tangents_per_segment`.
     pub tangent_scale: f64,
+    /// Colour the curve of `with_path` by where the methods part (vertex colours,
+    /// `COLOR_0`), on the same scale as the renderer's; twist and step are the first
+    /// method's. `None`: the curve in one colour.
+    pub curve_colour: Option<Measure>,
 }
 
 /// The default length of the animation, seconds.
@@ -91,6 +99,7 @@ impl Default for ExportOptions {
             with_path: false,
             tangents_per_segment: 4,
             tangent_scale: 0.15,
+            curve_colour: None,
         }
     }
 }
@@ -387,6 +396,23 @@ impl Builder {
         )
     }
 
+    /// A vertex attribute of four floats a vertex (colours).
+    fn vec4_attribute(&mut self, data: &[[f32; 4]]) -> json::Index<json::Accessor> {
+        let bytes: Vec<u8> = data
+            .iter()
+            .flatten()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
+        let view = self.view(&bytes, Some(json::buffer::Target::ArrayBuffer));
+        self.accessor(
+            view,
+            data.len(),
+            json::accessor::ComponentType::F32,
+            json::accessor::Type::Vec4,
+            None,
+        )
+    }
+
     /// Animation key times, with the min and max the specification asks for.
     fn scalars(&mut self, data: &[f32]) -> json::Index<json::Accessor> {
         let bytes: Vec<u8> = data.iter().flat_map(|v| v.to_le_bytes()).collect();
@@ -432,11 +458,12 @@ impl Builder {
         })
     }
 
-    /// The curve (a line strip, 32 points a segment) and its tangent segments (lines).
+    /// The curve (a line strip, [`EXPORT_CURVE_PIECES`] a segment) and its tangent
+    /// segments (lines).
     fn path_node(&mut self, path: &Path, options: &ExportOptions) -> json::Index<json::Node> {
         let curve = path.curve();
         let mut points = Vec::new();
-        curve.positions_uniform_into(32, &mut points);
+        curve.positions_uniform_into(EXPORT_CURVE_PIECES, &mut points);
         let strip: Vec<[f32; 3]> = points.iter().map(|&p| f32x3(p)).collect();
         let lines: Vec<[f32; 3]> = path
             .tangent_segments(options.tangents_per_segment, options.tangent_scale)
@@ -444,11 +471,36 @@ impl Builder {
             .flat_map(|(a, b)| [f32x3(a), f32x3(b)])
             .collect();
         let strip_acc = self.vec3(&strip, Some(json::buffer::Target::ArrayBuffer), true);
+        // vertex colours of the curve, on the renderer's scale (the material stays white so
+        // that they show as they are)
+        let colours = options.curve_colour.map(|measure| {
+            let along = Along::new(
+                path,
+                &curve.uniform_params(EXPORT_CURVE_PIECES),
+                &options.frames,
+            );
+            let method = options.methods.first().copied().unwrap_or(Method::Rmf);
+            let (lo, hi) = along.range(measure);
+            let colours: Vec<[f32; 4]> = along
+                .values(measure, method)
+                .iter()
+                .map(|v| measure.colour((v - lo) / (hi - lo)))
+                .collect();
+            self.vec4_attribute(&colours)
+        });
         let lines_acc = self.vec3(&lines, Some(json::buffer::Target::ArrayBuffer), true);
-        let curve_material = self.material("curve", [0.95, 0.75, 0.15, 1.0], false);
+        let curve_colour = if colours.is_some() {
+            [1.0, 1.0, 1.0, 1.0]
+        } else {
+            [0.95, 0.75, 0.15, 1.0]
+        };
+        let curve_material = self.material("curve", curve_colour, false);
         let tangent_material = self.material("tangents", [0.2, 0.75, 0.95, 1.0], false);
-        let primitive = |positions, material, mode| json::mesh::Primitive {
-            attributes: BTreeMap::from([(Valid(json::mesh::Semantic::Positions), positions)]),
+        let primitive = |positions, colours: Option<_>, material, mode| json::mesh::Primitive {
+            attributes: BTreeMap::from_iter(
+                std::iter::once((Valid(json::mesh::Semantic::Positions), positions))
+                    .chain(colours.map(|c| (Valid(json::mesh::Semantic::Colors(0)), c))),
+            ),
             indices: None,
             material: Some(material),
             mode: Valid(mode),
@@ -459,8 +511,13 @@ impl Builder {
         let mesh = self.root.push(json::Mesh {
             name: Some("path".into()),
             primitives: vec![
-                primitive(strip_acc, curve_material, json::mesh::Mode::LineStrip),
-                primitive(lines_acc, tangent_material, json::mesh::Mode::Lines),
+                primitive(
+                    strip_acc,
+                    colours,
+                    curve_material,
+                    json::mesh::Mode::LineStrip,
+                ),
+                primitive(lines_acc, None, tangent_material, json::mesh::Mode::Lines),
             ],
             weights: None,
             extensions: None,

@@ -310,6 +310,10 @@ pub(crate) struct ExportArgs {
     /// Add the curve and its tangent segments as lines.
     #[arg(long)]
     pub with_path: bool,
+    /// With --with-path: colour the curve (vertex colours) by ab, twist, step or none, as
+    /// `render --curve-colour` does.
+    #[arg(long, value_name = "C", default_value = "none", value_parser = parse_curve_colour, requires = "with_path")]
+    pub curve_colour: CurveColour,
     /// Model size as a fraction of the diagonal of the path's bounding box.
     #[arg(long, value_name = "F", default_value_t = pathfollow_core::mesh::DEFAULT_MODEL_SIZE, value_parser = positive_number, conflicts_with = "keep_model_size")]
     pub model_size: f64,

@@ -227,3 +227,49 @@ fn failures_are_clear_and_leave_no_file() {
         "only the two inputs: no partial output"
     );
 }
+
+/// `--curve-colour` gives the exported curve vertex colours (`COLOR_0`, one a vertex of
+/// the line strip) that vary along it, and the files still validate cleanly.
+#[test]
+fn the_coloured_curve_has_vertex_colours_and_validates() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut files = Vec::new();
+    for measure in ["ab", "twist", "step"] {
+        let out = dir.path().join(format!("{measure}.gltf"));
+        let args = [
+            "export",
+            "--with-path",
+            "--curve-colour",
+            measure,
+            "--method",
+            "frenet",
+            "--out",
+            out.to_str().unwrap(),
+        ]
+        .map(String::from);
+        assert_exports(&args);
+        let doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        let path_mesh = doc["meshes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["name"] == "path")
+            .unwrap();
+        let strip = &path_mesh["primitives"][0];
+        let colours = &doc["accessors"][strip["attributes"]["COLOR_0"].as_u64().unwrap() as usize];
+        let positions =
+            &doc["accessors"][strip["attributes"]["POSITION"].as_u64().unwrap() as usize];
+        assert_eq!(colours["type"], "VEC4", "{measure}");
+        assert_eq!(colours["count"], positions["count"], "{measure}");
+        files.push(out);
+    }
+    let plain = dir.path().join("plain.gltf");
+    assert_exports(&["export", "--with-path", "--out", plain.to_str().unwrap()].map(String::from));
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&plain).unwrap()).unwrap();
+    assert!(doc["meshes"].to_string().contains("POSITION"));
+    assert!(!doc["meshes"].to_string().contains("COLOR_0"));
+    files.push(plain);
+    assert_validate_cleanly(&files);
+}

@@ -42,6 +42,7 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
         fps: args.fps,
         timing: args.timing,
         with_path: args.with_path,
+        curve_colour: args.curve_colour.0,
         ..ExportOptions::default()
     };
     let bytes = export(&loaded.path, &model, &options, container)?;
