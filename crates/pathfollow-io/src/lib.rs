@@ -5,7 +5,9 @@
 //!
 //! * [`points`]: control-point files (the course's formats and the ones seen in the wild);
 //! * [`model`]: Wavefront OBJ models through `tobj`, merged, triangulated, with normals;
-//! * [`plane`]: pathfollow's own default model, a low-poly plane in the canonical pose.
+//! * [`plane`]: pathfollow's own default model, a low-poly plane in the canonical pose;
+//! * [`scene`]: a path and a model from what the user gave, with the notes and checks that
+//!   the command line, the desktop viewer and the web page share.
 //!
 //! ```
 //! use pathfollow_io::{ControlPoints, InputError, Model};
@@ -26,6 +28,7 @@ pub mod error;
 pub mod model;
 pub mod plane;
 pub mod points;
+pub mod scene;
 
 pub use error::InputError;
 pub use model::Model;

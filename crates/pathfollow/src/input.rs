@@ -5,8 +5,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::Result;
 use pathfollow_core::mesh::Mesh;
-use pathfollow_core::{Path, builtin};
-use pathfollow_io::{ControlPoints, InputError, Model};
+use pathfollow_core::Path;
+use pathfollow_io::scene::NamedBytes;
+use pathfollow_io::{InputError, Model};
 
 use crate::UsageError;
 use crate::cli::PathArgs;
@@ -18,17 +19,7 @@ pub(crate) const STDIN_NAME: &str = "<stdin>";
 /// Refuses a path that single precision cannot draw or export (the renderer, the viewer and
 /// glTF work in `f32`): bad input, naming the file.
 pub(crate) fn require_single_precision(loaded: &LoadedPath) -> Result<()> {
-    if pathfollow_core::mesh::fits_single_precision(&loaded.path) {
-        return Ok(());
-    }
-    Err(UsageError(format!(
-        "{}: the path's size is outside what can be drawn or exported in single precision \
-         (coordinates and extent from {:e} to {:e}): scale the control points",
-        loaded.name,
-        pathfollow_core::mesh::MIN_SINGLE_PRECISION_EXTENT,
-        pathfollow_core::mesh::MAX_SINGLE_PRECISION_EXTENT
-    ))
-    .into())
+    Ok(pathfollow_io::scene::require_single_precision(loaded)?)
 }
 
 /// The files a run reads (`--path`, `--model`), which no output may be written over: built
@@ -69,44 +60,34 @@ fn read_stdin() -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// A loaded path and where it came from.
-pub(crate) struct LoadedPath {
-    /// The curve with its arc-length table.
-    pub path: Path,
-    /// The control points with their lines; `None` for the built-in spiral.
-    pub points: Option<ControlPoints>,
-    /// How to name the path to the user.
-    pub name: String,
+pub(crate) use pathfollow_io::scene::LoadedPath;
+
+/// Reads `--path` (standard input for `-`, or takes the built-in spiral) and builds the
+/// curve. Repeated points are reported on standard error: they are allowed, but the tangent
+/// vanishes near them.
+pub(crate) fn load_path(args: &PathArgs) -> Result<LoadedPath> {
+    let file = args.path.as_deref().map(read_input).transpose()?;
+    let loaded = pathfollow_io::scene::load_path(file.as_ref(), args.closed)?;
+    for note in &loaded.notes {
+        eprintln!("pathfollow: {note}");
+    }
+    Ok(loaded)
 }
 
-/// Reads `--path` (standard input for `-`, or takes the built-in spiral) and builds the curve. Repeated points are
-/// reported on standard error: they are allowed, but the tangent vanishes near them.
-pub(crate) fn load_path(args: &PathArgs) -> Result<LoadedPath> {
-    let Some(file) = &args.path else {
-        let curve = builtin::spiral_curve(args.closed);
-        return Ok(LoadedPath {
-            path: Path::new(curve),
-            points: None,
-            name: "the built-in spiral".to_owned(),
+/// The bytes of an input file (standard input for `-`), named as the user named it.
+fn read_input(file: &std::path::Path) -> Result<NamedBytes> {
+    if is_standard_stream(file) {
+        return Ok(NamedBytes {
+            name: STDIN_NAME.to_owned(),
+            bytes: read_stdin()?,
         });
-    };
-    let points = if is_standard_stream(file) {
-        ControlPoints::parse_bytes(read_stdin()?, STDIN_NAME)?
-    } else {
-        ControlPoints::read(file)?
-    };
-    let curve = points.to_curve(args.closed)?;
-    for r in points.repeated(args.closed) {
-        eprintln!(
-            "pathfollow: {}:{}: note: point repeats the one on line {}; the tangent vanishes near there",
-            points.file, r.line, r.previous_line
-        );
     }
-    Ok(LoadedPath {
-        path: Path::new(curve),
-        name: points.file.clone(),
-        points: Some(points),
-    })
+    let name = file.display().to_string();
+    let bytes = std::fs::read(file).map_err(|cause| InputError::Read {
+        file: name.clone(),
+        cause,
+    })?;
+    Ok(NamedBytes { name, bytes })
 }
 
 /// Reads `--model` (standard input for `-`, or takes the built-in plane). With
@@ -117,20 +98,22 @@ pub(crate) fn load_model(
     path: &Path,
     relative_size: Option<f64>,
 ) -> Result<Mesh> {
-    let model = read_model(file)?;
-    Ok(match relative_size {
-        Some(fraction) => model.mesh.sized_for_path(path, fraction),
-        None => model.mesh,
-    })
+    Ok(pathfollow_io::scene::sized_mesh(
+        read_model(file)?,
+        path,
+        relative_size,
+    ))
 }
 
 /// Reads `--model` as it is in its file (standard input for `-`), or the built-in plane.
+/// Material libraries are read from the model's own folder only (none from standard input).
 pub(crate) fn read_model(file: Option<&std::path::Path>) -> Result<Model> {
-    Ok(match file {
-        Some(f) if is_standard_stream(f) => {
-            Model::parse_obj_bytes(read_stdin()?, STDIN_NAME, None)?
-        }
-        Some(f) => Model::read_obj(f)?,
-        None => Model::builtin_plane(),
-    })
+    let bytes = file.map(read_input).transpose()?;
+    let folder = file
+        .filter(|f| !is_standard_stream(f))
+        .map(|f| f.parent().map(std::path::Path::to_path_buf).unwrap_or_default());
+    Ok(pathfollow_io::scene::load_model(
+        bytes.as_ref(),
+        folder.as_deref(),
+    )?)
 }

@@ -1,0 +1,127 @@
+//! A scene from what the user gave: a path (control points, or the assignment's spiral) and
+//! a model (OBJ, or pathfollow's plane), with the notes and checks every front end shares:
+//! the command line, the desktop viewer and the web page all load through here.
+
+use pathfollow_core::mesh::{
+    MAX_SINGLE_PRECISION_EXTENT, MIN_SINGLE_PRECISION_EXTENT, Mesh, fits_single_precision,
+};
+use pathfollow_core::{Path, builtin};
+
+use crate::{ControlPoints, InputError, Model};
+
+/// A file's name (as the user named it) and its bytes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NamedBytes {
+    /// How to name the file in messages.
+    pub name: String,
+    /// What it holds.
+    pub bytes: Vec<u8>,
+}
+
+/// A loaded path and where it came from.
+#[derive(Debug, Clone)]
+pub struct LoadedPath {
+    /// The curve with its arc-length table.
+    pub path: Path,
+    /// The control points with their lines; `None` for the built-in spiral.
+    pub points: Option<ControlPoints>,
+    /// How to name the path to the user.
+    pub name: String,
+    /// Notes for the user (`FILE:LINE: note: ...`): allowed, but worth knowing.
+    pub notes: Vec<String>,
+}
+
+/// The path of `file` (the assignment's spiral for `None`), open or `closed`. Repeated
+/// points are allowed and give a note each: the tangent vanishes near them.
+///
+/// # Errors
+///
+/// [`InputError`] naming the file and the line for what is not a control-point file, too
+/// few points or coordinates out of range.
+///
+/// # Examples
+///
+/// ```
+/// use pathfollow_io::scene::{NamedBytes, load_path};
+///
+/// let file = NamedBytes { name: "p.txt".into(), bytes: b"0 0 0\n1 0 0\n1 0 0\n2 1 0\n3 0 0\n".to_vec() };
+/// let loaded = load_path(Some(&file), false)?;
+/// assert_eq!(loaded.path.curve().segment_count(), 2);
+/// assert_eq!(loaded.notes, ["p.txt:3: note: point repeats the one on line 2; the tangent vanishes near there"]);
+/// assert_eq!(load_path(None, false)?.name, "the built-in spiral");
+/// # Ok::<(), pathfollow_io::InputError>(())
+/// ```
+pub fn load_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, InputError> {
+    let Some(file) = file else {
+        return Ok(LoadedPath {
+            path: Path::new(builtin::spiral_curve(closed)),
+            points: None,
+            name: "the built-in spiral".to_owned(),
+            notes: Vec::new(),
+        });
+    };
+    let points = ControlPoints::parse_bytes(file.bytes.clone(), &file.name)?;
+    let curve = points.to_curve(closed)?;
+    let notes = points
+        .repeated(closed)
+        .iter()
+        .map(|r| {
+            format!(
+                "{}:{}: note: point repeats the one on line {}; the tangent vanishes near there",
+                points.file, r.line, r.previous_line
+            )
+        })
+        .collect();
+    Ok(LoadedPath {
+        path: Path::new(curve),
+        name: points.file.clone(),
+        points: Some(points),
+        notes,
+    })
+}
+
+/// The model of `file` (pathfollow's plane for `None`), as it is in its file.
+/// `folder` is where material libraries may be read from (none when `None`).
+///
+/// # Errors
+///
+/// [`InputError`] naming the file and the line.
+pub fn load_model(
+    file: Option<&NamedBytes>,
+    folder: Option<&std::path::Path>,
+) -> Result<Model, InputError> {
+    match file {
+        Some(f) => Model::parse_obj_bytes(f.bytes.clone(), &f.name, folder),
+        None => Ok(Model::builtin_plane()),
+    }
+}
+
+/// `model`'s mesh sized for `path` (`Some(fraction)` of its bounding-box diagonal), or as it
+/// is (`None`).
+#[must_use]
+pub fn sized_mesh(model: Model, path: &Path, relative_size: Option<f64>) -> Mesh {
+    match relative_size {
+        Some(fraction) => model.mesh.sized_for_path(path, fraction),
+        None => model.mesh,
+    }
+}
+
+/// Refuses a path that single precision cannot draw or export (renderers and glTF work in
+/// `f32`; the engine's own `f64` math goes much further).
+///
+/// # Errors
+///
+/// [`InputError::File`] naming the path.
+pub fn require_single_precision(loaded: &LoadedPath) -> Result<(), InputError> {
+    if fits_single_precision(&loaded.path) {
+        return Ok(());
+    }
+    Err(InputError::File {
+        file: loaded.name.clone(),
+        message: format!(
+            "the path's size is outside what can be drawn or exported in single precision \
+             (coordinates and extent from {MIN_SINGLE_PRECISION_EXTENT:e} to \
+             {MAX_SINGLE_PRECISION_EXTENT:e}): scale the control points"
+        ),
+    })
+}
