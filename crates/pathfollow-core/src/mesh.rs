@@ -91,7 +91,12 @@ impl Mesh {
         let (lo, hi) = self.bounding_box();
         let centre = 0.5 * (lo + hi);
         let extent = (hi - lo).max_element();
-        let k = if extent > 0.0 { size / extent } else { 1.0 };
+        // a mesh of no extent (or one so small that the factor overflows) is only centred
+        let k = if extent > 0.0 && (size / extent).is_finite() {
+            size / extent
+        } else {
+            1.0
+        };
         Mesh {
             positions: self.positions.iter().map(|&p| (p - centre) * k).collect(),
             ..self.clone()

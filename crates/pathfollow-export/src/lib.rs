@@ -35,6 +35,8 @@
 //! # Ok::<(), pathfollow_export::ExportError>(())
 //! ```
 
+pub mod samples;
+
 use std::borrow::Cow;
 use std::collections::BTreeMap;
 

@@ -132,6 +132,10 @@ struct ObjCounts {
     vertices: usize,
 }
 
+/// The largest coordinate a model may have: single precision holds 3.4e38, and centring and
+/// scaling must not overflow it.
+pub const MAX_MODEL_COORDINATE: f64 = 1e30;
+
 /// The check pass: every `v` holds at least three finite numbers, every face at least three
 /// corners whose indices name existing `v`, `vt` and `vn` entries (indices refer to entries
 /// defined before the face, as OBJ readers expect).
@@ -163,6 +167,17 @@ fn check_obj(text: &str, file: &str) -> Result<ObjCounts, InputError> {
                     return Err(err(format!(
                         "expected a finite number, found {} in {}",
                         quote(bad),
+                        quote(content)
+                    )));
+                }
+                // meshes are single precision (GPUs, glTF): what f32 cannot hold is refused
+                if let Some(big) = numbers.iter().find(|w| {
+                    w.parse::<f64>()
+                        .is_ok_and(|x| x.abs() > MAX_MODEL_COORDINATE)
+                }) {
+                    return Err(err(format!(
+                        "expected a coordinate of at most {MAX_MODEL_COORDINATE:e} in magnitude (single precision), found {} in {}",
+                        quote(big),
                         quote(content)
                     )));
                 }
@@ -286,6 +301,10 @@ mod tests {
         assert_eq!(
             parse("v 0 nan 0\n").unwrap_err(),
             "m.obj:1: expected a finite number, found \"nan\" in \"v 0 nan 0\""
+        );
+        assert_eq!(
+            parse("v 0 1e48 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap_err(),
+            "m.obj:1: expected a coordinate of at most 1e30 in magnitude (single precision), found \"1e48\" in \"v 0 1e48 0\""
         );
         assert_eq!(
             parse("v 0 0 0\nv 1 1 1\nf 1 2\n").unwrap_err(),

@@ -16,9 +16,11 @@ pub enum EncodeError {
     #[error("cannot encode the GIF: {0}")]
     Gif(#[from] gif::EncodingError),
     /// The H.264 encoder failed.
+    #[cfg(feature = "mp4")]
     #[error("cannot encode the H.264 video: {0}")]
     H264(#[from] openh264::Error),
     /// The MP4 muxer failed.
+    #[cfg(feature = "mp4")]
     #[error("cannot write the MP4: {0}")]
     Mp4(#[from] mp4::Error),
     /// An MP4 of an odd width or height (H.264's 4:2:0 colour needs even sizes).
@@ -48,22 +50,30 @@ const GIF_QUANTIZER_SPEED: i32 = 25;
 /// GIF frame delays are hundredths of a second, at least 2 (browsers slow shorter ones).
 const GIF_MIN_DELAY_CS: f64 = 2.0;
 
+#[cfg(feature = "mp4")]
 /// The H.264 bit rate, bits a second: 4 a pixel of one picture, at least 500 kbit/s.
 const MP4_BITS_PER_PIXEL: u32 = 4;
+#[cfg(feature = "mp4")]
 const MP4_MIN_BITRATE: u32 = 500_000;
 
+#[cfg(feature = "mp4")]
 /// The MP4 movie header's clock, ticks a second (the video track runs on [`TIMESCALE`]).
 const MOVIE_TIMESCALE: u32 = 1000;
 
+#[cfg(feature = "mp4")]
 /// The `minor_version` of the `ftyp` box, as ffmpeg writes it for `isom`.
 const MP4_MINOR_VERSION: u32 = 512;
 
+#[cfg(feature = "mp4")]
 /// H.264 NAL unit types (ITU-T H.264 Table 7-1): an IDR slice, the sequence and the
 /// picture parameter sets.
 const NAL_IDR: u8 = 5;
+#[cfg(feature = "mp4")]
 const NAL_SPS: u8 = 7;
+#[cfg(feature = "mp4")]
 const NAL_PPS: u8 = 8;
 
+#[cfg(feature = "mp4")]
 /// The NAL unit type: the low five bits of its first byte.
 fn nal_type(unit: &[u8]) -> u8 {
     unit[0] & 0x1f
@@ -134,6 +144,7 @@ impl GifWriter {
     }
 }
 
+#[cfg(feature = "mp4")]
 /// Builds an H.264 MP4 frame by frame: OpenH264 (built from source by the `openh264`
 /// crate, nothing to install) encodes, the `mp4` crate muxes. Width and height must be even.
 pub struct Mp4Writer {
@@ -145,9 +156,11 @@ pub struct Mp4Writer {
     frames: u64,
 }
 
+#[cfg(feature = "mp4")]
 /// The 90 kHz clock of MP4 video tracks.
 const TIMESCALE: u32 = 90_000;
 
+#[cfg(feature = "mp4")]
 impl Mp4Writer {
     /// An MP4 of `width x height` (both even) at `fps` pictures a second.
     ///
@@ -243,6 +256,7 @@ impl Mp4Writer {
     }
 }
 
+#[cfg(feature = "mp4")]
 fn start_mp4(
     width: u32,
     height: u32,

@@ -1,5 +1,6 @@
 //! MP4 output: the file reads back with the `mp4` crate (one H.264 track, every picture a
 //! sample, the size asked) and its first picture decodes (OpenH264) to what was rendered.
+#![cfg(feature = "mp4")]
 
 mod common;
 

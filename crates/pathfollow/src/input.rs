@@ -4,8 +4,8 @@ use std::io::Read as _;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::Result;
-use pathfollow_core::mesh::Mesh;
 use pathfollow_core::Path;
+use pathfollow_core::mesh::Mesh;
 use pathfollow_io::scene::NamedBytes;
 use pathfollow_io::{InputError, Model};
 
@@ -109,9 +109,11 @@ pub(crate) fn load_model(
 /// Material libraries are read from the model's own folder only (none from standard input).
 pub(crate) fn read_model(file: Option<&std::path::Path>) -> Result<Model> {
     let bytes = file.map(read_input).transpose()?;
-    let folder = file
-        .filter(|f| !is_standard_stream(f))
-        .map(|f| f.parent().map(std::path::Path::to_path_buf).unwrap_or_default());
+    let folder = file.filter(|f| !is_standard_stream(f)).map(|f| {
+        f.parent()
+            .map(std::path::Path::to_path_buf)
+            .unwrap_or_default()
+    });
     Ok(pathfollow_io::scene::load_model(
         bytes.as_ref(),
         folder.as_deref(),

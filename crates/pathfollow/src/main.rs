@@ -14,7 +14,6 @@ mod cli;
 mod commands;
 mod input;
 mod output;
-mod viewer;
 
 use std::process::ExitCode;
 

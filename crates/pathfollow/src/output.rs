@@ -335,41 +335,11 @@ fn install_interrupt_handler() {
     });
 }
 
-/// A number in its shortest round-trip form: plain for ordinary magnitudes, exponent form
-/// for very large and very small ones; `-0` is written `0`.
-pub(crate) fn number(v: f64) -> String {
-    if v == 0.0 {
-        return "0".to_owned();
-    }
-    let a = v.abs();
-    if (1e-5..1e16).contains(&a) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
+pub(crate) use pathfollow_export::samples::number;
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn numbers_round_trip() {
-        for v in [
-            1.0 / 3.0,
-            5.0,
-            -2.5e-7,
-            1e300,
-            123456789.123,
-            0.1 + 0.2,
-            f64::MIN_POSITIVE,
-        ] {
-            assert_eq!(number(v).parse::<f64>().unwrap(), v, "{}", number(v));
-        }
-        assert_eq!(number(-0.0), "0");
-        assert_eq!(number(5.0), "5");
-        assert_eq!(number(1e-300), "1e-300");
-    }
 
     fn names_in(dir: &Path) -> Vec<String> {
         let mut v: Vec<String> = std::fs::read_dir(dir)

@@ -10,18 +10,8 @@ use crate::cli::{SampleArgs, SampleFormat};
 use crate::input::{input_files, load_path};
 use crate::output::{OutputFile, number, write_error};
 
-/// The CSV header, also the JSON field names.
-pub(crate) const COLUMNS: [&str; 17] = [
-    "segment", "t", "u", "s", "x", "y", "z", "dx", "dy", "dz", "ddx", "ddy", "ddz", "qx", "qy",
-    "qz", "qw",
-];
-
-/// One output row.
-struct Row {
-    at: SegmentParam,
-    u: f64,
-    values: [f64; 14],
-}
+pub(crate) use pathfollow_export::samples::COLUMNS;
+use pathfollow_export::samples::{Sample as Row, csv_row, per_segment_params, sample};
 
 pub(crate) fn run(args: &SampleArgs) -> Result<()> {
     let axes = args.axes.model_axes()?;
@@ -50,55 +40,16 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
             .map(|u| (curve.locate(u), u))
             .collect()
     } else {
-        let n = args
-            .per_segment
-            .map_or(pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT, |n| {
-                n as usize
-            });
-        let mut v = Vec::with_capacity(curve.segment_count() * n + 1);
-        for segment in 1..=curve.segment_count() {
-            for k in 0..n {
-                let at = SegmentParam {
-                    segment,
-                    t: k as f64 / n as f64,
-                };
-                v.push((at, curve.global_u(at)));
-            }
-        }
-        let last = SegmentParam {
-            segment: curve.segment_count(),
-            t: 1.0,
-        };
-        v.push((last, curve.u_max()));
-        v
+        per_segment_params(
+            path,
+            args.per_segment
+                .map_or(pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT, |n| {
+                    n as usize
+                }),
+        )
     };
-    let to_canonical = axes.to_canonical();
-    let mut orienter = Orienter::new(path, args.method, &args.frames.options());
-    let mut row_at = |at: SegmentParam, u: f64| {
-        let p = curve.eval_segment(at.segment, at.t);
-        let q = orienter.orient(u).rotation * to_canonical;
-        let s = path.length_at(u);
-        Row {
-            at,
-            u,
-            values: [
-                s,
-                p.position.x,
-                p.position.y,
-                p.position.z,
-                p.d1.x,
-                p.d1.y,
-                p.d1.z,
-                p.d2.x,
-                p.d2.y,
-                p.d2.z,
-                q.x,
-                q.y,
-                q.z,
-                q.w,
-            ],
-        }
-    };
+    let orienter = Orienter::new(path, args.method, &args.frames.options());
+    let row_at = |at: SegmentParam, u: f64| sample(path, &orienter, &axes, at, u);
     let inputs = input_files(&args.path, None);
     let mut out = OutputFile::create(args.out.as_deref(), &inputs)?;
     match args.format {
@@ -123,24 +74,16 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
                 &loaded.name,
                 args,
                 path.length(),
-                orienter.fallbacks(),
+                params
+                    .iter()
+                    .filter(|(_, u)| orienter.at(*u).fallback)
+                    .count(),
             )?;
             out.write_all(text.as_bytes())
                 .map_err(|e| write_error(&out, &e))?;
         }
     }
     out.finish()
-}
-
-/// One CSV row, with its line end, appended to `line`.
-fn csv_row(line: &mut String, r: &Row) {
-    use std::fmt::Write as _;
-    let _ = write!(line, "{},{},{}", r.at.segment, number(r.at.t), number(r.u));
-    for v in &r.values {
-        line.push(',');
-        line.push_str(&number(*v));
-    }
-    line.push('\n');
 }
 
 fn json(

@@ -6,7 +6,9 @@ use clap::Parser;
 
 use crate::cli::{Cli, Command, ViewArgs};
 use crate::commands::render;
-use crate::viewer::{ViewerOptions, display_available, run as run_viewer};
+use pathfollow_viewer::{Source, ViewerOptions, display_available};
+
+use crate::output::write_output;
 
 pub(crate) fn run(args: &ViewArgs) -> Result<()> {
     if !display_available() {
@@ -15,9 +17,9 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
         );
     }
     run_viewer(ViewerOptions {
-        path: args.path.path.clone(),
+        path: args.path.path.clone().map(Source::File),
         closed: args.path.closed,
-        model: args.model.clone(),
+        model: args.model.clone().map(Source::File),
         quit_after: args.quit_after,
         no_antialiasing: args.no_antialiasing,
         method: args.method,
@@ -25,8 +27,32 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
         chase: args.chase,
         at: args.at,
         curve_colour: args.curve_colour.0,
-        screenshot: args.screenshot.clone(),
+        screenshot: args.screenshot.is_some(),
     })
+    .and_then(|png| match (&args.screenshot, png) {
+        (Some(file), Some(png)) => write_output(Some(file), &[], &png),
+        (Some(file), None) => Err(anyhow::anyhow!(
+            "{}: the window's picture did not come",
+            file.display()
+        )),
+        _ => Ok(()),
+    })
+}
+
+/// Runs the viewer and says how many frames it drew; the window's picture where one was
+/// asked for.
+fn run_viewer(options: ViewerOptions) -> Result<Option<Vec<u8>>> {
+    let outcome = pathfollow_viewer::run(options)?;
+    if outcome.frames > 0 {
+        eprintln!(
+            "pathfollow view: drew {} frames in {:.1} s ({:.1} frames/s) on {}",
+            outcome.frames,
+            outcome.seconds,
+            outcome.frames as f64 / outcome.seconds.max(1e-9),
+            outcome.adapter
+        );
+    }
+    Ok(outcome.screenshot)
 }
 
 /// The file the bare command writes where there is no display.
@@ -36,7 +62,7 @@ pub(crate) const HEADLESS_FILE: &str = "pathfollow.gif";
 /// in one line, renders the default animation to `pathfollow.gif` here and names the file.
 pub(crate) fn bare() -> Result<()> {
     if display_available() {
-        return run_viewer(ViewerOptions::default());
+        return run_viewer(ViewerOptions::default()).map(|_| ());
     }
     eprintln!("pathfollow: no display, so no viewer: rendering the default animation instead");
     // exactly what `pathfollow render --duration 8 --fps 15 --out pathfollow.gif` does

@@ -1,0 +1,318 @@
+//! The web page: eframe's web runner on a canvas, the scene from the page's address
+//! (`path=URL`, `model=URL`, fetched from the same site; `closed=1`, `method=M`,
+//! `compare=1`, `u=U`), files from the browser's picker or dropped on the page, downloads
+//! of the animation (`.glb`) and the samples (`.csv`) computed in the page, and the status
+//! line in the element `pathfollow-status` for people and programs.
+
+use std::sync::{Arc, Mutex};
+
+use eframe::egui;
+use pathfollow_core::Orienter;
+use pathfollow_core::compare::Measure;
+use pathfollow_core::frames::Method;
+use pathfollow_io::scene::NamedBytes;
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+
+use crate::files::{Delivery, Role, Source};
+use crate::{Report, Viewer, ViewerOptions};
+
+/// The id of the status element the page must hold.
+pub const STATUS_ID: &str = "pathfollow-status";
+
+/// The page's address parameters.
+#[derive(Debug, Clone, Default, PartialEq)]
+struct Query {
+    path: Option<String>,
+    model: Option<String>,
+    closed: bool,
+    method: Option<Method>,
+    compare: bool,
+    u: Option<f64>,
+    curve_colour: Option<Measure>,
+}
+
+fn query() -> Query {
+    let Some(search) = web_sys::window().and_then(|w| w.location().search().ok()) else {
+        return Query::default();
+    };
+    let Ok(params) = web_sys::UrlSearchParams::new_with_str(&search) else {
+        return Query::default();
+    };
+    let get = |k: &str| params.get(k).filter(|v| !v.is_empty());
+    let yes = |k: &str| get(k).is_some_and(|v| v == "1" || v == "true");
+    Query {
+        path: get("path"),
+        model: get("model"),
+        closed: yes("closed"),
+        method: get("method").and_then(|m| m.parse().ok()),
+        compare: yes("compare"),
+        u: get("u")
+            .and_then(|u| u.parse().ok())
+            .filter(|u: &f64| u.is_finite()),
+        curve_colour: get("curve").and_then(|c| c.parse().ok()),
+    }
+}
+
+/// Fetches `url` (relative to the page) as bytes, named by the address as given.
+async fn fetch(url: &str) -> Result<NamedBytes, String> {
+    let window = web_sys::window().ok_or("no window")?;
+    let response = wasm_bindgen_futures::JsFuture::from(window.fetch_with_str(url))
+        .await
+        .map_err(|e| format!("{url}: cannot fetch: {e:?}"))?;
+    let response: web_sys::Response = response.dyn_into().map_err(|_| "not a response")?;
+    if !response.ok() {
+        return Err(format!("{url}: cannot fetch: HTTP {}", response.status()));
+    }
+    let buffer = wasm_bindgen_futures::JsFuture::from(
+        response
+            .array_buffer()
+            .map_err(|e| format!("{url}: cannot read: {e:?}"))?,
+    )
+    .await
+    .map_err(|e| format!("{url}: cannot read: {e:?}"))?;
+    Ok(NamedBytes {
+        name: url.to_owned(),
+        bytes: js_sys::Uint8Array::new(&buffer).to_vec(),
+    })
+}
+
+/// Opens the browser's file picker; the chosen file arrives through `delivery` as `role`.
+pub fn pick_file(delivery: Delivery, role: Role) {
+    wasm_bindgen_futures::spawn_local(async move {
+        let mut dialog = rfd::AsyncFileDialog::new();
+        if role == Role::Model {
+            dialog = dialog.add_filter("Wavefront OBJ", &["obj", "OBJ"]);
+        }
+        if let Some(file) = dialog.pick_file().await {
+            let bytes = file.read().await;
+            if let Ok(mut d) = delivery.lock() {
+                d.push((
+                    role,
+                    NamedBytes {
+                        name: file.file_name(),
+                        bytes,
+                    },
+                ));
+            }
+        }
+    });
+}
+
+/// The id of the page's file input: files given to it load as dropped ones do.
+pub const FILE_INPUT_ID: &str = "pathfollow-file";
+
+/// Wires the page's file input (if it has one) to `delivery`: each file chosen there loads
+/// by its name (`.obj`: the model, else the control points).
+fn wire_file_input(delivery: Delivery) {
+    let Some(input) = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.get_element_by_id(FILE_INPUT_ID))
+        .and_then(|e| e.dyn_into::<web_sys::HtmlInputElement>().ok())
+    else {
+        return;
+    };
+    let target = input.clone();
+    let on_change = Closure::<dyn FnMut()>::new(move || {
+        let Some(files) = target.files() else { return };
+        for i in 0..files.length() {
+            let Some(file) = files.get(i) else { continue };
+            let delivery = delivery.clone();
+            wasm_bindgen_futures::spawn_local(async move {
+                let Ok(buffer) = wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await
+                else {
+                    return;
+                };
+                let bytes = js_sys::Uint8Array::new(&buffer).to_vec();
+                if let Ok(mut d) = delivery.lock() {
+                    d.push((
+                        Role::ByName,
+                        NamedBytes {
+                            name: file.name(),
+                            bytes,
+                        },
+                    ));
+                }
+            });
+        }
+    });
+    input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
+    on_change.forget(); // lives as long as the page
+}
+
+/// Sets the status element's text.
+fn set_status(text: &str) {
+    if let Some(e) = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.get_element_by_id(STATUS_ID))
+    {
+        e.set_text_content(Some(text));
+    }
+}
+
+/// Offers `bytes` as a download named `name`.
+fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), JsValue> {
+    let array = js_sys::Uint8Array::from(bytes);
+    let parts = js_sys::Array::of1(&array);
+    let options = web_sys::BlobPropertyBag::new();
+    options.set_type(mime);
+    let blob = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob)?;
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let a: web_sys::HtmlAnchorElement = document.create_element("a")?.dyn_into()?;
+    a.set_href(&url);
+    a.set_download(name);
+    a.click();
+    web_sys::Url::revoke_object_url(&url)
+}
+
+/// The downloads part of the panel: the animation as `.glb` and the samples as CSV, of the
+/// scene and settings shown.
+pub(crate) fn downloads_ui(ui: &mut egui::Ui, viewer: &Viewer) {
+    let Some((path, mesh, method, curve_colour)) = viewer.current() else {
+        return;
+    };
+    ui.horizontal(|ui| {
+        if ui.button("download .glb").clicked() {
+            let methods = if viewer.settings.compare {
+                Method::ALL.to_vec()
+            } else {
+                vec![method]
+            };
+            let options = pathfollow_export::ExportOptions {
+                methods,
+                with_path: true,
+                curve_colour,
+                ..pathfollow_export::ExportOptions::default()
+            };
+            match pathfollow_export::export(path, mesh, &options, pathfollow_export::Container::Glb)
+            {
+                Ok(bytes) => {
+                    let _ = download("pathfollow.glb", "model/gltf-binary", &bytes);
+                }
+                Err(e) => log::warn(&format!("cannot export: {e}")),
+            }
+        }
+        if ui.button("download samples .csv").clicked() {
+            let orienter = Orienter::new(path, method, &Default::default());
+            let axes = Default::default();
+            let params = pathfollow_export::samples::per_segment_params(
+                path,
+                pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT,
+            );
+            let csv =
+                pathfollow_export::samples::csv(params.iter().map(|&(at, u)| {
+                    pathfollow_export::samples::sample(path, &orienter, &axes, at, u)
+                }));
+            let _ = download(
+                &format!("pathfollow-{}.csv", method.name()),
+                "text/csv",
+                csv.as_bytes(),
+            );
+        }
+    });
+}
+
+mod log {
+    pub(super) fn warn(message: &str) {
+        web_sys::console::warn_1(&message.into());
+    }
+}
+
+/// The web app: the viewer, and the page's status element kept up to date.
+struct WebApp {
+    viewer: Viewer,
+    report: Arc<Mutex<Report>>,
+    shown: String,
+    /// The address's `u=`, applied once the fetched scene is there.
+    start_u: Option<f64>,
+}
+
+impl eframe::App for WebApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.viewer.ui(ui, frame);
+        // frames drawn, for benchmarks and tests: `window.pathfollowFrames`
+        if let (Some(window), Ok(r)) = (web_sys::window(), self.report.lock()) {
+            let _ = js_sys::Reflect::set(
+                &window,
+                &JsValue::from_str("pathfollowFrames"),
+                &JsValue::from_f64(r.frames as f64),
+            );
+        }
+        if let Some(u) = self.start_u.take() {
+            self.viewer.set_u(u);
+        }
+        let status = self
+            .report
+            .lock()
+            .map(|r| r.status.clone())
+            .unwrap_or_default();
+        if status != self.shown {
+            set_status(&status);
+            self.shown = status;
+        }
+    }
+}
+
+/// Starts the viewer on the canvas with id `canvas_id`, the scene from the page's address.
+///
+/// # Errors
+///
+/// Where the canvas is missing or the graphics cannot start (the status says so too).
+pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
+    let q = query();
+    set_status("loading");
+    let mut options = ViewerOptions {
+        closed: q.closed,
+        method: q.method.unwrap_or(Method::Rmf),
+        compare: q.compare,
+        curve_colour: q.curve_colour,
+        ..ViewerOptions::default()
+    };
+    let mut failed = Vec::new();
+    for (url, slot) in [(&q.path, &mut options.path), (&q.model, &mut options.model)] {
+        if let Some(url) = url {
+            match fetch(url).await {
+                Ok(bytes) => *slot = Some(Source::Bytes(bytes)),
+                Err(e) => failed.push(e),
+            }
+        }
+    }
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let canvas: web_sys::HtmlCanvasElement = document
+        .get_element_by_id(canvas_id)
+        .ok_or("no canvas")?
+        .dyn_into()?;
+    let report = Arc::new(Mutex::new(Report::default()));
+    let app_report = report.clone();
+    let start_u = q.u;
+    let web_options = eframe::WebOptions::default();
+    let result = eframe::WebRunner::new()
+        .start(
+            canvas,
+            web_options,
+            Box::new(move |_cc| {
+                let mut viewer = Viewer::new(options, app_report.clone());
+                wire_file_input(viewer.files_mut().delivery());
+                if let Some(e) = failed.first() {
+                    viewer.error = Some(e.clone());
+                    viewer.publish_status();
+                }
+                Ok(Box::new(WebApp {
+                    viewer,
+                    report: app_report,
+                    shown: String::new(),
+                    start_u,
+                }))
+            }),
+        )
+        .await;
+    if let Err(e) = &result {
+        set_status(&format!("error: the viewer cannot start: {e:?}"));
+    }
+    result
+}

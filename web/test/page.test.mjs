@@ -1,0 +1,202 @@
+// The web page as a user sees it, in Debian's Chromium driven by playwright-core: it reaches
+// `ready`, draws the curve and the model, loads a path= address and a file given to its file
+// input, reports a bad file with its name and line, draws another picture for another
+// method, shows the compare views, and logs no console errors. Screenshots go to
+// web/test/out/ to be looked at. Run by `npm test --prefix web` after `bash web/build.sh`.
+//
+// WebGL2 runs on SwiftShader (--disable-gpu); WebGPU would need the GPU process, so the
+// page falls back to WebGL2, which is what this test checks.
+
+import { createServer } from "node:http";
+import { readFile, mkdir, writeFile } from "node:fs/promises";
+import { extname, join, normalize } from "node:path";
+import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
+import { PNG } from "pngjs";
+
+const here = fileURLToPath(new URL(".", import.meta.url));
+const dist = join(here, "..", "dist");
+const fixtures = join(here, "fixtures");
+const out = join(here, "out");
+
+const types = {
+  ".html": "text/html",
+  ".js": "text/javascript",
+  ".wasm": "application/wasm",
+  ".txt": "text/plain",
+  ".obj": "text/plain",
+};
+
+/// A static server on 127.0.0.1: web/dist at /, the fixtures at /fixtures/.
+function serve() {
+  const server = createServer(async (req, res) => {
+    const url = new URL(req.url, "http://x");
+    let file = url.pathname === "/" ? "/index.html" : url.pathname;
+    const root = file.startsWith("/fixtures/") ? fixtures : dist;
+    if (file.startsWith("/fixtures/")) file = file.slice("/fixtures".length);
+    const full = normalize(join(root, file));
+    if (!full.startsWith(root)) {
+      res.writeHead(403).end();
+      return;
+    }
+    try {
+      const body = await readFile(full);
+      res.writeHead(200, { "content-type": types[extname(full)] ?? "application/octet-stream" });
+      res.end(body);
+    } catch {
+      res.writeHead(404).end("not found");
+    }
+  });
+  return new Promise((resolve) => server.listen(0, "127.0.0.1", () => resolve(server)));
+}
+
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? "ok  " : "FAIL"} ${what}`);
+  if (!ok) failures += 1;
+}
+
+const server = await serve();
+const base = `http://127.0.0.1:${server.address().port}`;
+const browser = await chromium.launch({
+  executablePath: process.env.PATHFOLLOW_CHROMIUM ?? "/usr/bin/chromium",
+  args: [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+  ],
+});
+await mkdir(out, { recursive: true });
+
+/// Opens `query` in a new 1280x720 page; the page, its console errors and its status once
+/// it is `ready` or `error` (or the last one after the timeout).
+async function open(query) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  const errors = [];
+  page.on("console", (m) => {
+    if (m.type() === "error") errors.push(m.text());
+  });
+  page.on("pageerror", (e) => errors.push(String(e)));
+  await page.goto(`${base}/${query}`);
+  const status = await waitStatus(page, /^(ready|error)/, 120000);
+  return { page, errors, status };
+}
+
+async function waitStatus(page, pattern, timeout = 60000) {
+  const start = Date.now();
+  let text = "";
+  while (Date.now() - start < timeout) {
+    text = (await page.textContent("#pathfollow-status", { timeout: timeout })) ?? "";
+    if (pattern.test(text)) return text;
+    await page.waitForTimeout(100);
+  }
+  return text;
+}
+
+/// A screenshot, saved as `name`.png and decoded.
+async function picture(page, name) {
+  // two frames after the status: the views are drawn
+  await page.waitForTimeout(1500);
+  const png = await page.screenshot();
+  await writeFile(join(out, `${name}.png`), png);
+  return PNG.sync.read(png);
+}
+
+/// Pixels of `img` within `tolerance` of `rgb`, in the rectangle `[x0, x1) × [y0, y1)`.
+function count(img, rgb, tolerance, [x0, y0, x1, y1] = [0, 0, img.width, img.height]) {
+  let n = 0;
+  for (let y = y0; y < y1; y++) {
+    for (let x = x0; x < x1; x++) {
+      const i = (y * img.width + x) * 4;
+      if (rgb.every((c, k) => Math.abs(img.data[i + k] - c) <= tolerance)) n += 1;
+    }
+  }
+  return n;
+}
+
+// colours as the renderer draws them: the curve (colors::CURVE) and the model (colors::MODEL)
+// on the scene's background, the method colours of the labels
+const CURVE = [26, 82, 199];
+const METHODS = {
+  "axis-angle": [229, 76, 63],
+  frenet: [242, 178, 25],
+  rmf: [63, 178, 89],
+  "world-up": [76, 127, 242],
+  banked: [178, 89, 216],
+};
+
+try {
+  // 1. the built-in scene: ready, the curve drawn
+  const first = await open("?u=4.5");
+  check(first.status === "ready: 12 control points, 9 segments, rmf", `ready (${first.status})`);
+  const rmf = await picture(first.page, "spiral-rmf");
+  const views = [0, 0, 900, 720]; // the panel is on the right
+  const curvePixels = count(rmf, CURVE, 30, views);
+  check(curvePixels > 300, `the curve is drawn in its colour (${curvePixels} pixels)`);
+  // the model: pixels neither background, nor curve blue, nor grey, near the middle of the views
+  let warm = 0;
+  for (let y = 100; y < 620; y++) {
+    for (let x = 100; x < 800; x++) {
+      const i = (y * rmf.width + x) * 4;
+      const [r, g, b] = [rmf.data[i], rmf.data[i + 1], rmf.data[i + 2]];
+      if (r > g + 40 && r > b + 40) warm += 1;
+    }
+  }
+  check(warm > 30, `the model and its red frame axis show (${warm} warm pixels)`);
+
+  // 2. another method: another picture at the same u
+  const frenet = await open("?u=4.5&method=frenet");
+  check(frenet.status === "ready: 12 control points, 9 segments, frenet", `method=frenet (${frenet.status})`);
+  const fpic = await picture(frenet.page, "spiral-frenet");
+  let differing = 0;
+  for (let i = 0; i < Math.min(fpic.data.length, rmf.data.length); i += 4) {
+    const x = (i / 4) % rmf.width;
+    if (x < 900 && Math.abs(fpic.data[i] - rmf.data[i]) + Math.abs(fpic.data[i + 1] - rmf.data[i + 1]) > 40) differing += 1;
+  }
+  check(differing > 100, `frenet draws another picture than rmf (${differing} pixels differ)`);
+  await frenet.page.close(); // a page left open keeps drawing, and SwiftShader shares the CPU
+
+  // 3. a path= address, closed, fetched from the same site
+  const loop = await open("?path=fixtures/loop.txt&closed=1&model=fixtures/dart.obj");
+  check(loop.status === "ready: 6 control points, 6 segments, rmf", `path= and model= load (${loop.status})`);
+  await picture(loop.page, "loop");
+  await loop.page.close();
+
+  // 4. a file given to the page's file input, then a bad one: the last good scene stays
+  const { page } = first;
+  await page.setInputFiles("#pathfollow-file", join(fixtures, "loop.txt"));
+  const given = await waitStatus(page, /^ready: 6 control points/);
+  check(given === "ready: 6 control points, 3 segments, rmf", `a file from the file input loads (${given})`);
+  await page.setInputFiles("#pathfollow-file", join(fixtures, "bad.txt"));
+  const bad = await waitStatus(page, /^error/);
+  check(bad === 'error: bad.txt:2: expected 3 numbers, found 2: "1 2"', `a bad file says its name and line (${bad})`);
+  await picture(page, "after-bad-file");
+  await page.close();
+
+  // 5. compare mode: five views, each labelled in its colour
+  const compare = await open("?compare=1&u=4.5");
+  check(compare.status === "ready: 12 control points, 9 segments, compare", `compare=1 (${compare.status})`);
+  const cpic = await picture(compare.page, "compare");
+  for (const [name, rgb] of Object.entries(METHODS)) {
+    const n = count(cpic, rgb, 14, [0, 0, 900, 720]);
+    check(n > 15, `the ${name} view is labelled in its colour (${n} pixels)`);
+  }
+  for (const r of [first, frenet, loop, compare]) {
+    check(r.errors.length === 0, `no console errors (${r.errors.join(" | ")})`);
+  }
+} finally {
+  await browser.close();
+  server.close();
+}
+if (failures > 0) {
+  console.log(`${failures} checks failed`);
+  process.exit(1);
+}
+console.log("all checks passed");
