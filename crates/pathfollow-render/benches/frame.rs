@@ -3,7 +3,8 @@
 //! are shared, not rebuilt), each view's orientation for the chase camera and readout, and
 //! the u of constant-speed playback. The scene builders are made once, outside the
 //! measurement, as the viewer makes them once per load. Flat is the goal: the time should
-//! not grow with the path. (Drawing on the GPU is not in it: that is the rasterizer's.)
+//! not grow with the path. (Drawing on the GPU is not in it: that is the rasterizer's.) The
+//! second group measures what the viewer did before, a fresh builder every frame.
 #![allow(missing_docs)] // criterion_group! makes an undocumented function
 
 use std::sync::Arc;
@@ -82,6 +83,35 @@ fn viewer_frame(c: &mut Criterion) {
         });
     }
     group.finish();
+    // what the viewer did before: a fresh scene builder (static lines, orienters) every
+    // frame, for comparison in the same run
+    let mut before = c.benchmark_group("viewer frame, rebuilt every frame (before)");
+    for segments in [100usize, 10_000] {
+        let path = random_walk(segments);
+        let mesh = triangle();
+        let mut progress = 0.0f64;
+        before.bench_function(BenchmarkId::from_parameter(segments), |b| {
+            b.iter(|| {
+                progress = (progress + 0.618_034) % 1.0;
+                let u = path.param_at(progress * path.length());
+                let mut lines = 0;
+                for &m in &Method::ALL {
+                    let builder = SceneBuilder::new(
+                        &path,
+                        mesh.clone(),
+                        SceneOptions {
+                            methods: vec![m],
+                            ..SceneOptions::default()
+                        },
+                    );
+                    let camera = builder.default_camera(16.0 / 9.0);
+                    lines += builder.scene_at(u, camera).static_lines.len();
+                }
+                std::hint::black_box(lines)
+            });
+        });
+    }
+    before.finish();
 }
 
 criterion_group! {
