@@ -151,6 +151,40 @@ try {
   }
   check(warm > 30, `the model and its red frame axis show (${warm} warm pixels)`);
 
+  // downloads: the panel's buttons (where the panel puts them at this size) give a .glb
+  // and the samples as CSV, computed in the page
+  for (const [label, x, name, checkFile] of [
+    ["download .glb", 997, "pathfollow.glb", (b) => b.subarray(0, 4).toString() === "glTF" && b.length > 10000],
+    ["download samples .csv", 1128, "pathfollow-rmf.csv", (b) => {
+      const lines = b.toString().trim().split("\n");
+      return lines[0] === "segment,t,u,s,x,y,z,dx,dy,dz,ddx,ddy,ddz,qx,qy,qz,qw" && lines.length === 92;
+    }],
+  ]) {
+    const wait = first.page.waitForEvent("download", { timeout: 20000 }).catch(() => null);
+    await first.page.mouse.click(x, 425);
+    const d = await wait;
+    let ok = false;
+    let got = "no download";
+    if (d) {
+      const file = join(out, d.suggestedFilename());
+      await d.saveAs(file);
+      const bytes = await readFile(file);
+      got = `${d.suggestedFilename()}, ${bytes.length} bytes`;
+      ok = d.suggestedFilename() === name && checkFile(bytes);
+    }
+    check(ok, `${label} (${got})`);
+  }
+  // the page's samples are the command line's, byte for byte (where a build is there)
+  const cli = join(here, "..", "..", "target", "debug", "pathfollow");
+  try {
+    const { execFileSync } = await import("node:child_process");
+    const expected = execFileSync(cli, ["sample"]);
+    const got = await readFile(join(out, "pathfollow-rmf.csv"));
+    check(Buffer.compare(expected, got) === 0, "the CSV equals `pathfollow sample`'s");
+  } catch (e) {
+    console.log(`SKIPPED: no ${cli} to compare the CSV with (${e.code ?? e})`);
+  }
+
   // 2. another method: another picture at the same u
   const frenet = await open("?u=4.5&method=frenet");
   check(frenet.status === "ready: 12 control points, 9 segments, frenet", `method=frenet (${frenet.status})`);
