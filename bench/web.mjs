@@ -12,10 +12,12 @@ const { chromium } = require("playwright-core");
 const dist = join(fileURLToPath(new URL(".", import.meta.url)), "..", "web", "dist");
 const types = { ".html": "text/html", ".js": "text/javascript", ".wasm": "application/wasm" };
 const server = createServer(async (req, res) => {
-  const file = normalize(join(dist, req.url === "/" ? "index.html" : new URL(req.url, "http://x").pathname));
+  const pathname = new URL(req.url, "http://x").pathname;
+  const file = normalize(join(dist, pathname === "/" ? "index.html" : pathname));
   try {
+    const body = await readFile(file);
     res.writeHead(200, { "content-type": types[extname(file)] ?? "application/octet-stream" });
-    res.end(await readFile(file));
+    res.end(body);
   } catch {
     res.writeHead(404).end();
   }
@@ -29,7 +31,7 @@ const browser = await chromium.launch({
 });
 const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
 const t0 = Date.now();
-await page.goto(`http://127.0.0.1:${server.address().port}/`);
+await page.goto(`http://127.0.0.1:${server.address().port}/${process.env.PATHFOLLOW_QUERY ?? ""}`);
 await page.waitForFunction(() => (window.pathfollowFrames ?? 0) >= 1, null, { timeout: 120000, polling: 10 });
 const firstFrame = (Date.now() - t0) / 1000;
 const f0 = await page.evaluate(() => window.pathfollowFrames);

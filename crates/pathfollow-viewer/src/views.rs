@@ -88,7 +88,7 @@ impl Views {
         let (path, mesh, generation) = scene;
         self.prepare(path, mesh, generation, settings);
         let resolution = *settings.resolution.get_or_insert_with(|| {
-            if render_state.adapter.get_info().device_type == eframe::wgpu::DeviceType::Cpu {
+            if is_software(&render_state.adapter.get_info()) {
                 SOFTWARE_RESOLUTION
             } else {
                 1.0
@@ -218,6 +218,16 @@ impl Views {
             }
         }
     }
+}
+
+/// Whether the adapter rasterizes on the CPU: Mesa's llvmpipe and lavapipe say so, WebGL on
+/// SwiftShader in a browser only by its name.
+fn is_software(info: &eframe::wgpu::AdapterInfo) -> bool {
+    let name = info.name.to_ascii_lowercase();
+    info.device_type == eframe::wgpu::DeviceType::Cpu
+        || ["swiftshader", "llvmpipe", "lavapipe", "software"]
+            .iter()
+            .any(|s| name.contains(s))
 }
 
 /// Text with a thin dark shadow, so that light colours read on the light background.

@@ -30,6 +30,8 @@ struct Query {
     compare: bool,
     u: Option<f64>,
     curve_colour: Option<Measure>,
+    /// `aa=0`: start without antialiasing.
+    no_antialiasing: bool,
 }
 
 fn query() -> Query {
@@ -51,6 +53,7 @@ fn query() -> Query {
             .and_then(|u| u.parse().ok())
             .filter(|u: &f64| u.is_finite()),
         curve_colour: get("curve").and_then(|c| c.parse().ok()),
+        no_antialiasing: get("aa").is_some_and(|v| v == "0"),
     }
 }
 
@@ -269,6 +272,7 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
         method: q.method.unwrap_or(Method::Rmf),
         compare: q.compare,
         curve_colour: q.curve_colour,
+        no_antialiasing: q.no_antialiasing,
         ..ViewerOptions::default()
     };
     let mut failed = Vec::new();
