@@ -261,7 +261,7 @@ pub fn colour_map(measure: Measure, t: f64) -> Color {
 }
 
 /// The default direction from the scene's centre to the camera, from the path's principal
-/// axes: [`VIEW_FLAT`] for a flat path, [`VIEW_SOLID`] for one that fills space, signs
+/// axes: `VIEW_FLAT` for a flat path, `VIEW_SOLID` for one that fills space, signs
 /// chosen so that the camera looks from above.
 #[must_use]
 pub fn view_from_shape(path: &Path) -> DVec3 {

@@ -5,10 +5,10 @@
 //! platform really differs (files, the window, downloads).
 //!
 //! It is laid out as parts that each draw themselves (as egui's demo app gives each window a
-//! `ui`): [`playback`] (play, scrub, timing), [`settings`] (method, compare views, curve
+//! `ui`): `playback` (play, scrub, timing), `settings` (method, compare views, curve
 //! colour, camera, what the scene shows), [`files`] (typed, dialog, dropped, reloaded when
-//! they change on the desktop; picked, dropped or fetched in the browser), [`readout`]
-//! (where the object is, the live plots) and [`views`] (the 3D views, one per method in
+//! they change on the desktop; picked, dropped or fetched in the browser), `readout`
+//! (where the object is, the live plots) and `views` (the 3D views, one per method in
 //! compare mode, with linked cameras, drawn by `pathfollow-render` on egui's own wgpu
 //! device). What a frame needs is made once per load or change of settings, never per
 //! frame.
