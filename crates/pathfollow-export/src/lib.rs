@@ -247,7 +247,7 @@ pub fn export(
         let translations: Vec<[f32; 3]> = clip.translations.iter().map(|&p| f32x3(p)).collect();
         let rotations: Vec<[f32; 4]> = clip.rotations.iter().map(|&q| f32_quat(q)).collect();
         let t_out = b.vec3(&translations, None, false);
-        let r_out = b.vec4(&rotations);
+        let r_out = b.vec4(&rotations, None);
         let sampler = |output| json::animation::Sampler {
             input,
             interpolation: Valid(json::animation::Interpolation::Linear),
@@ -382,30 +382,18 @@ impl Builder {
         )
     }
 
-    fn vec4(&mut self, data: &[[f32; 4]]) -> json::Index<json::Accessor> {
+    /// Four floats an element: rotations (no target) or vertex colours (`ArrayBuffer`).
+    fn vec4(
+        &mut self,
+        data: &[[f32; 4]],
+        target: Option<json::buffer::Target>,
+    ) -> json::Index<json::Accessor> {
         let bytes: Vec<u8> = data
             .iter()
             .flatten()
             .flat_map(|v| v.to_le_bytes())
             .collect();
-        let view = self.view(&bytes, None);
-        self.accessor(
-            view,
-            data.len(),
-            json::accessor::ComponentType::F32,
-            json::accessor::Type::Vec4,
-            None,
-        )
-    }
-
-    /// A vertex attribute of four floats a vertex (colours).
-    fn vec4_attribute(&mut self, data: &[[f32; 4]]) -> json::Index<json::Accessor> {
-        let bytes: Vec<u8> = data
-            .iter()
-            .flatten()
-            .flat_map(|v| v.to_le_bytes())
-            .collect();
-        let view = self.view(&bytes, Some(json::buffer::Target::ArrayBuffer));
+        let view = self.view(&bytes, target);
         self.accessor(
             view,
             data.len(),
@@ -488,7 +476,7 @@ impl Builder {
                 .iter()
                 .map(|v| measure.colour((v - lo) / (hi - lo)))
                 .collect();
-            self.vec4_attribute(&colours)
+            self.vec4(&colours, Some(json::buffer::Target::ArrayBuffer))
         });
         let lines_acc = self.vec3(&lines, Some(json::buffer::Target::ArrayBuffer), true);
         let curve_colour = if colours.is_some() {
