@@ -99,7 +99,7 @@ fuzz_target!(|data: &[u8]| {
             methods,
             ..SceneOptions::default()
         };
-        let mut b = SceneBuilder::new(&path, mesh.clone(), scene_options);
+        let b = SceneBuilder::new(&path, mesh.clone(), scene_options);
         let camera = b.default_camera(4.0 / 3.0);
         for u in [0.0, 0.5 * path.u_max(), path.u_max()] {
             let scene = b.scene_at(u, camera);
