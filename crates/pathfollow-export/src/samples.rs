@@ -85,16 +85,13 @@ pub fn per_segment_params(path: &Path, n: usize) -> Vec<(SegmentParam, f64)> {
 
 /// Appends `sample` as one CSV row, with its line end.
 pub fn csv_row(line: &mut String, sample: &Sample) {
-    let _ = write!(
-        line,
-        "{},{},{}",
-        sample.at.segment,
-        number(sample.at.t),
-        number(sample.u)
-    );
+    let _ = write!(line, "{},", sample.at.segment);
+    write_number(line, sample.at.t);
+    line.push(',');
+    write_number(line, sample.u);
     for v in &sample.values {
         line.push(',');
-        line.push_str(&number(*v));
+        write_number(line, *v);
     }
     line.push('\n');
 }
@@ -124,14 +121,20 @@ pub fn csv(samples: impl IntoIterator<Item = Sample>) -> String {
 /// ```
 #[must_use]
 pub fn number(v: f64) -> String {
+    let mut s = String::new();
+    write_number(&mut s, v);
+    s
+}
+
+/// Appends [`number`]`(v)` to `out`, without a `String` of its own (rows of many numbers
+/// are written this way).
+pub fn write_number(out: &mut String, v: f64) {
     if v == 0.0 {
-        return "0".to_owned();
-    }
-    let a = v.abs();
-    if (1e-5..1e16).contains(&a) {
-        format!("{v}")
+        out.push('0');
+    } else if (1e-5..1e16).contains(&v.abs()) {
+        let _ = write!(out, "{v}");
     } else {
-        format!("{v:e}")
+        let _ = write!(out, "{v:e}");
     }
 }
 
