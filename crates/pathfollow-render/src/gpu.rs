@@ -82,6 +82,8 @@ struct CachedMesh {
 /// and its instance buffer; the lines' buffer and their count.
 struct FrameBuffers {
     meshes: Vec<(usize, wgpu::Buffer)>,
+    /// The static lines: an index into the line cache.
+    lines: Option<usize>,
     /// This frame's own lines and their count.
     dynamic: Option<(wgpu::Buffer, u32)>,
 }
@@ -186,10 +188,14 @@ pub struct Renderer {
     bind_group: wgpu::BindGroup,
     mesh_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
-    targets: Option<Targets>,
+    /// Render targets, one per slot (the viewer draws each of its views into its own).
+    targets: Vec<Option<Targets>>,
+    /// The slot the draw in progress goes to.
+    slot: usize,
     mesh_cache: Vec<CachedMesh>,
-    /// The GPU buffer of the last scene's static lines, while their `Arc` lives.
-    static_lines: Option<CachedLines>,
+    /// The GPU buffers of scenes' static lines, while their `Arc` lives: views that share
+    /// their lines share one buffer.
+    line_cache: Vec<CachedLines>,
 }
 
 struct Targets {
@@ -351,9 +357,10 @@ impl Renderer {
             bind_group,
             mesh_pipeline,
             line_pipeline,
-            targets: None,
+            targets: Vec::new(),
+            slot: 0,
             mesh_cache: Vec::new(),
-            static_lines: None,
+            line_cache: Vec::new(),
         }
     }
 
@@ -363,13 +370,16 @@ impl Renderer {
         &self.adapter
     }
 
+    /// The render targets of the current slot, made (or made anew) at `width x height`.
     fn targets(&mut self, width: u32, height: u32) -> Result<&Targets, RenderError> {
         let max = self.device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::Size(width, height, max));
         }
-        if self
-            .targets
+        if self.targets.len() <= self.slot {
+            self.targets.resize_with(self.slot + 1, || None);
+        }
+        if self.targets[self.slot]
             .as_ref()
             .is_none_or(|t| t.width != width || t.height != height)
         {
@@ -422,7 +432,7 @@ impl Renderer {
                 usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
                 mapped_at_creation: false,
             });
-            self.targets = Some(Targets {
+            self.targets[self.slot] = Some(Targets {
                 width,
                 height,
                 msaa,
@@ -433,7 +443,14 @@ impl Renderer {
                 padded_row,
             });
         }
-        Ok(self.targets.as_ref().expect("just made"))
+        Ok(self.target())
+    }
+
+    /// The targets of the current slot (made by [`targets`](Self::targets) first).
+    fn target(&self) -> &Targets {
+        self.targets[self.slot]
+            .as_ref()
+            .expect("made before they are used")
     }
 
     /// Draws `scene` into a `width x height` picture.
@@ -443,6 +460,7 @@ impl Renderer {
         width: u32,
         height: u32,
     ) -> Result<Picture, RenderError> {
+        self.slot = 0;
         self.draw(scene, width, height, true)?;
         self.read_back(width, height)
     }
@@ -455,13 +473,35 @@ impl Renderer {
         width: u32,
         height: u32,
     ) -> Result<(), RenderError> {
+        self.draw_to_texture_in(0, scene, width, height)
+    }
+
+    /// Like [`draw_to_texture`](Self::draw_to_texture), into texture `slot`: several views
+    /// drawn by one renderer share its mesh and line buffers.
+    pub fn draw_to_texture_in(
+        &mut self,
+        slot: usize,
+        scene: &Scene,
+        width: u32,
+        height: u32,
+    ) -> Result<(), RenderError> {
+        self.slot = slot;
         self.draw(scene, width, height, false)
     }
 
-    /// The texture the last draw went to (RGBA8; egui samples it in the viewer).
+    /// The texture of slot 0 (RGBA8; egui samples it in the viewer).
     #[must_use]
     pub fn texture_view(&self) -> Option<&wgpu::TextureView> {
-        self.targets.as_ref().map(|t| &t.resolve_view)
+        self.texture_view_in(0)
+    }
+
+    /// The texture of `slot`, once something was drawn there.
+    #[must_use]
+    pub fn texture_view_in(&self, slot: usize) -> Option<&wgpu::TextureView> {
+        self.targets
+            .get(slot)
+            .and_then(Option::as_ref)
+            .map(|t| &t.resolve_view)
     }
 
     /// One frame: upload what the scene needs, record its render pass (and, with
@@ -525,20 +565,29 @@ impl Renderer {
                 (self.cached_mesh(&m.mesh).expect("uploaded above"), buffer)
             })
             .collect();
-        let fresh = self
-            .static_lines
-            .as_ref()
-            .is_none_or(|c| !std::ptr::eq(c.lines.as_ptr(), Arc::as_ptr(&scene.static_lines)));
-        if fresh {
-            self.static_lines =
-                line_buffer(device, &scene.static_lines).map(|(buffer, count)| CachedLines {
-                    lines: Arc::downgrade(&scene.static_lines),
-                    buffer,
-                    count,
-                });
+        self.line_cache.retain(|c| c.lines.strong_count() > 0);
+        if self.cached_lines(&scene.static_lines).is_none()
+            && let Some((buffer, count)) = line_buffer(device, &scene.static_lines)
+        {
+            self.line_cache.push(CachedLines {
+                lines: Arc::downgrade(&scene.static_lines),
+                buffer,
+                count,
+            });
         }
         let dynamic = line_buffer(device, &scene.lines);
-        FrameBuffers { meshes, dynamic }
+        FrameBuffers {
+            meshes,
+            lines: self.cached_lines(&scene.static_lines),
+            dynamic,
+        }
+    }
+
+    /// The index in the line cache of `lines`' buffer, if it is there.
+    fn cached_lines(&self, lines: &Arc<Vec<Line>>) -> Option<usize> {
+        self.line_cache
+            .iter()
+            .position(|c| std::ptr::eq(c.lines.as_ptr(), Arc::as_ptr(lines)))
     }
 
     /// The index in the mesh cache of `mesh`'s buffers, if they are there.
@@ -556,7 +605,7 @@ impl Renderer {
         background: Color,
         buffers: &FrameBuffers,
     ) {
-        let targets = self.targets.as_ref().expect("made before the pass");
+        let targets = self.target();
         let [r, g, b, a] = background.map(f64::from);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("scene"),
@@ -591,7 +640,9 @@ impl Renderer {
             pass.draw_indexed(0..c.count, 0, 0..1);
         }
         pass.set_pipeline(&self.line_pipeline);
-        let cached = self.static_lines.as_ref().map(|c| (&c.buffer, c.count));
+        let cached = buffers
+            .lines
+            .map(|i| (&self.line_cache[i].buffer, self.line_cache[i].count));
         for (buffer, count) in cached
             .into_iter()
             .chain(buffers.dynamic.as_ref().map(|(b, n)| (b, *n)))
@@ -604,7 +655,7 @@ impl Renderer {
     /// Copies the resolved picture into the read-back buffer (rows padded to wgpu's
     /// alignment).
     fn record_copy_out(&self, encoder: &mut wgpu::CommandEncoder, width: u32, height: u32) {
-        let targets = self.targets.as_ref().expect("made before the copy");
+        let targets = self.target();
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &targets.resolve,
@@ -630,7 +681,7 @@ impl Renderer {
 
     fn read_back(&mut self, width: u32, height: u32) -> Result<Picture, RenderError> {
         let device = &self.device;
-        let targets = self.targets.as_ref().expect("drawn before");
+        let targets = self.target();
         let slice = targets.readback.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {

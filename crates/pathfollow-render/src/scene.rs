@@ -433,6 +433,50 @@ impl SceneBuilder {
         }
     }
 
+    /// One builder per entry of `views`, views of the same path and mesh (compare mode):
+    /// where the static parts do not depend on a view's methods (the same options apart
+    /// from the methods, and a curve in its own colour or coloured by A against B), they are
+    /// made once and shared, lines and GPU buffer and all.
+    #[must_use]
+    pub fn for_views(path: &Path, mesh: &Arc<Mesh>, views: Vec<SceneOptions>) -> Vec<Self> {
+        let mut out: Vec<Self> = Vec::with_capacity(views.len());
+        for options in views {
+            let shared = out.first().filter(|first| {
+                let a = &first.options;
+                matches!(options.curve_colour, None | Some(Measure::Ab))
+                    && (a.frames, a.control_polygon, a.tangents_per_segment, a.grid)
+                        == (
+                            options.frames,
+                            options.control_polygon,
+                            options.tangents_per_segment,
+                            options.grid,
+                        )
+                    && a.tangent_scale.to_bits() == options.tangent_scale.to_bits()
+                    && a.curve_colour == options.curve_colour
+            });
+            let builder = match shared {
+                Some(first) => Self {
+                    orienters: options
+                        .methods
+                        .iter()
+                        .map(|&m| Orienter::new(path, m, &options.frames))
+                        .collect(),
+                    options,
+                    path: first.path.clone(),
+                    mesh: first.mesh.clone(),
+                    model_size: first.model_size,
+                    static_lines: first.static_lines.clone(),
+                    bounds: first.bounds,
+                    view_from_shape: first.view_from_shape,
+                    annotations: first.annotations.clone(),
+                },
+                None => Self::new(path, mesh.clone(), options),
+            };
+            out.push(builder);
+        }
+        out
+    }
+
     /// What is drawn over the picture in 2D: the colour bar of the curve and the labels of
     /// the flips (see [`crate::overlay`]).
     #[must_use]

@@ -23,10 +23,11 @@ const SOFTWARE_RESOLUTION: f32 = 0.5;
 /// A double click puts the camera this many model sizes from the object.
 const FOCUS_DISTANCE: f64 = 4.0;
 
-/// One view: its scene builder, and the renderer with the texture egui shows.
+/// One view: its scene builder, and the texture egui shows (the id and the size it was
+/// registered at; slot `i` of the renderer for view `i`).
 struct View {
     builder: SceneBuilder,
-    target: Option<(Renderer, egui::TextureId, [u32; 2])>,
+    texture: Option<(egui::TextureId, [u32; 2])>,
 }
 
 /// The views and their shared camera.
@@ -35,6 +36,9 @@ pub(super) struct Views {
     /// What the builders were made from, and for which load.
     key: Option<(SceneKey, u64)>,
     views: Vec<View>,
+    /// One renderer draws every view, each into a texture slot of its own, so that views
+    /// share the model's and the path's GPU buffers.
+    renderer: Option<Renderer>,
     orbit: Option<OrbitCamera>,
     samples: u32,
     /// The last draw error, shown in the panel.
@@ -54,17 +58,18 @@ impl Views {
         if self.key.as_ref() == Some(&key) {
             return;
         }
-        // keep the renderers (and their textures) of the views that stay
-        let mut targets: Vec<_> = self.views.drain(..).map(|v| v.target).collect();
-        targets.resize_with(settings.views().len(), || None);
-        self.views = settings
+        // keep the textures of the views that stay
+        let mut textures: Vec<_> = self.views.drain(..).map(|v| v.texture).collect();
+        textures.resize(settings.views().len(), None);
+        let options = settings
             .views()
             .into_iter()
-            .zip(targets)
-            .map(|(methods, target)| View {
-                builder: SceneBuilder::new(path, mesh.clone(), settings.scene_options(methods)),
-                target,
-            })
+            .map(|methods| settings.scene_options(methods))
+            .collect();
+        self.views = SceneBuilder::for_views(path, mesh, options)
+            .into_iter()
+            .zip(textures)
+            .map(|(builder, texture)| View { builder, texture })
             .collect();
         if self.key.as_ref().is_some_and(|(_, g)| *g != generation) {
             self.orbit = None; // a new scene: frame it
@@ -96,9 +101,10 @@ impl Views {
         });
         let samples = if settings.antialiasing { 4 } else { 1 };
         if samples != self.samples {
-            // new renderers with the other sample count, their textures registered anew
+            // a new renderer with the other sample count, its textures registered anew
+            self.renderer = None;
             for v in &mut self.views {
-                v.target = None;
+                v.texture = None;
             }
             self.samples = samples;
         }
@@ -127,41 +133,44 @@ impl Views {
             };
             let mut scene = view.builder.scene_at(u, camera);
             scene.line_width_scale = resolution;
-            let target = view.target.get_or_insert_with(|| {
+            let renderer = self.renderer.get_or_insert_with(|| {
                 let info = render_state.adapter.get_info();
-                let renderer = Renderer::with_device_and_samples(
+                Renderer::with_device_and_samples(
                     render_state.device.clone(),
                     render_state.queue.clone(),
                     format!("{} ({:?})", info.name, info.backend),
                     samples,
-                );
-                (renderer, egui::TextureId::default(), [0, 0])
+                )
             });
-            if let Err(e) = target.0.draw_to_texture(&scene, w, h) {
+            if let Err(e) = renderer.draw_to_texture_in(i, &scene, w, h) {
                 self.error = Some(e.to_string());
                 return;
             }
-            let texture = target.0.texture_view().expect("just drawn");
+            let texture = renderer.texture_view_in(i).expect("just drawn");
             let mut egui_renderer = render_state.renderer.write();
-            if target.2 == [0, 0] {
-                target.1 = egui_renderer.register_native_texture(
+            let id = match view.texture {
+                None => egui_renderer.register_native_texture(
                     &render_state.device,
                     texture,
                     eframe::wgpu::FilterMode::Linear,
-                );
-            } else if target.2 != [w, h] {
-                egui_renderer.update_egui_texture_from_wgpu_texture(
-                    &render_state.device,
-                    texture,
-                    eframe::wgpu::FilterMode::Linear,
-                    target.1,
-                );
-            }
+                ),
+                Some((id, size)) => {
+                    if size != [w, h] {
+                        egui_renderer.update_egui_texture_from_wgpu_texture(
+                            &render_state.device,
+                            texture,
+                            eframe::wgpu::FilterMode::Linear,
+                            id,
+                        );
+                    }
+                    id
+                }
+            };
             drop(egui_renderer);
-            target.2 = [w, h];
+            view.texture = Some((id, [w, h]));
             let response = ui.put(
                 rect,
-                egui::Image::new(egui::load::SizedTexture::new(target.1, cell))
+                egui::Image::new(egui::load::SizedTexture::new(id, cell))
                     .sense(egui::Sense::click_and_drag()),
             );
             annotate(ui, rect, view.builder.annotations(), &camera, (w, h));

@@ -204,14 +204,16 @@ impl Views {
             }
         };
         let (w, h) = grid.map_or(size, |g| (g.cell_width, g.cell_height));
-        let builders = groups
+        let options = groups
             .into_iter()
-            .map(|methods| {
-                let options = SceneOptions {
-                    methods,
-                    ..base.clone()
-                };
-                let builder = SceneBuilder::new(path, mesh.clone(), options);
+            .map(|methods| SceneOptions {
+                methods,
+                ..base.clone()
+            })
+            .collect();
+        let builders = SceneBuilder::for_views(path, &mesh, options)
+            .into_iter()
+            .map(|builder| {
                 let camera = builder.default_camera(f64::from(w) / f64::from(h));
                 (builder, camera)
             })
