@@ -7,48 +7,14 @@
 // WebGL2 runs on SwiftShader (--disable-gpu); WebGPU would need the GPU process, so the
 // page falls back to WebGL2, which is what this test checks.
 
-import { createServer } from "node:http";
 import { readFile, mkdir, writeFile } from "node:fs/promises";
-import { extname, join, normalize } from "node:path";
+import { join } from "node:path";
 import { fileURLToPath } from "node:url";
-import { chromium } from "playwright-core";
 import { PNG } from "pngjs";
+import { fixtures, launch, serve } from "./serve.mjs";
 
 const here = fileURLToPath(new URL(".", import.meta.url));
-const dist = join(here, "..", "dist");
-const fixtures = join(here, "fixtures");
 const out = join(here, "out");
-
-const types = {
-  ".html": "text/html",
-  ".js": "text/javascript",
-  ".wasm": "application/wasm",
-  ".txt": "text/plain",
-  ".obj": "text/plain",
-};
-
-/// A static server on 127.0.0.1: web/dist at /, the fixtures at /fixtures/.
-function serve() {
-  const server = createServer(async (req, res) => {
-    const url = new URL(req.url, "http://x");
-    let file = url.pathname === "/" ? "/index.html" : url.pathname;
-    const root = file.startsWith("/fixtures/") ? fixtures : dist;
-    if (file.startsWith("/fixtures/")) file = file.slice("/fixtures".length);
-    const full = normalize(join(root, file));
-    if (!full.startsWith(root)) {
-      res.writeHead(403).end();
-      return;
-    }
-    try {
-      const body = await readFile(full);
-      res.writeHead(200, { "content-type": types[extname(full)] ?? "application/octet-stream" });
-      res.end(body);
-    } catch {
-      res.writeHead(404).end("not found");
-    }
-  });
-  return new Promise((resolve) => server.listen(0, "127.0.0.1", () => resolve(server)));
-}
 
 let failures = 0;
 function check(ok, what) {
@@ -56,23 +22,8 @@ function check(ok, what) {
   if (!ok) failures += 1;
 }
 
-const server = await serve();
-const base = `http://127.0.0.1:${server.address().port}`;
-const browser = await chromium.launch({
-  executablePath: process.env.PATHFOLLOW_CHROMIUM ?? "/usr/bin/chromium",
-  args: [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-  ],
-});
+const { base, server } = await serve();
+const browser = await launch();
 await mkdir(out, { recursive: true });
 
 /// Opens `query` in a new 1280x720 page; the page, its console errors and its status once

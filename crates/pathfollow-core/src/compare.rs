@@ -225,6 +225,8 @@ pub struct Series {
     /// Rotation since the previous sample per unit of arc length travelled, degrees per
     /// path unit (0 at the first sample and where the curve stands still).
     pub step_per_length_deg: Vec<f64>,
+    /// Samples where the method used a fallback.
+    pub fallbacks: usize,
 }
 
 /// What the curve can be coloured by, so that it shows where the methods part.
@@ -344,16 +346,20 @@ impl Along {
     /// ```
     #[must_use]
     pub fn new(path: &Path, us: &[f64], options: &FrameOptions) -> Along {
-        let orientations: Vec<Vec<Orientation>> = Method::ALL
+        let (orientations, fallbacks): (Vec<Vec<Orientation>>, Vec<usize>) = Method::ALL
             .iter()
-            .map(|&m| Orienter::new(path, m, options).orient_all(us))
-            .collect();
+            .map(|&m| {
+                let mut o = Orienter::new(path, m, options);
+                (o.orient_all(us), o.fallbacks())
+            })
+            .unzip();
         let of = |m: Method| &orientations[Method::ALL.iter().position(|&k| k == m).expect("all")];
         let rmf = of(Method::Rmf);
         let lengths: Vec<f64> = us.iter().map(|&u| path.length_at(u)).collect();
         let series = Method::ALL
             .iter()
-            .map(|&method| {
+            .zip(fallbacks)
+            .map(|(&method, fallbacks)| {
                 let (twist, steps) = twist_and_steps(of(method), rmf);
                 let per_length = steps
                     .iter()
@@ -376,6 +382,7 @@ impl Along {
                     twist_deg: twist.into_iter().map(f64::to_degrees).collect(),
                     step_deg: steps.into_iter().map(f64::to_degrees).collect(),
                     step_per_length_deg: per_length,
+                    fallbacks,
                 }
             })
             .collect();

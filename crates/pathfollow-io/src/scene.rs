@@ -18,6 +18,21 @@ pub struct NamedBytes {
     pub bytes: Vec<u8>,
 }
 
+impl NamedBytes {
+    /// Reads the file `path`, named as the user gave it.
+    ///
+    /// # Errors
+    ///
+    /// [`InputError::Read`] naming the file and why it cannot be read.
+    pub fn read_file(path: &std::path::Path) -> Result<NamedBytes, InputError> {
+        let name = path.display().to_string();
+        match std::fs::read(path) {
+            Ok(bytes) => Ok(NamedBytes { name, bytes }),
+            Err(cause) => Err(InputError::Read { file: name, cause }),
+        }
+    }
+}
+
 /// A loaded path and where it came from.
 #[derive(Debug, Clone)]
 pub struct LoadedPath {

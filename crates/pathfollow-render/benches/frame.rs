@@ -48,24 +48,25 @@ fn triangle() -> Arc<Mesh> {
     })
 }
 
+/// The scene builder of one compare view.
+fn view(path: &Path, mesh: &Arc<Mesh>, method: Method) -> SceneBuilder {
+    SceneBuilder::new(
+        path,
+        mesh.clone(),
+        SceneOptions {
+            methods: vec![method],
+            ..SceneOptions::default()
+        },
+    )
+}
+
 fn viewer_frame(c: &mut Criterion) {
     let mut group = c.benchmark_group("viewer frame, 5 compare views");
     for segments in [100usize, 10_000, 100_000] {
         let path = random_walk(segments);
         let mesh = triangle();
-        let builders: Vec<SceneBuilder> = Method::ALL
-            .iter()
-            .map(|&m| {
-                SceneBuilder::new(
-                    &path,
-                    mesh.clone(),
-                    SceneOptions {
-                        methods: vec![m],
-                        ..SceneOptions::default()
-                    },
-                )
-            })
-            .collect();
+        let builders: Vec<SceneBuilder> =
+            Method::ALL.iter().map(|&m| view(&path, &mesh, m)).collect();
         let camera = builders[0].default_camera(16.0 / 9.0);
         let mut progress = 0.0f64;
         group.bench_function(BenchmarkId::from_parameter(segments), |b| {
@@ -96,14 +97,7 @@ fn viewer_frame(c: &mut Criterion) {
                 let u = path.param_at(progress * path.length());
                 let mut lines = 0;
                 for &m in &Method::ALL {
-                    let builder = SceneBuilder::new(
-                        &path,
-                        mesh.clone(),
-                        SceneOptions {
-                            methods: vec![m],
-                            ..SceneOptions::default()
-                        },
-                    );
+                    let builder = view(&path, &mesh, m);
                     let camera = builder.default_camera(16.0 / 9.0);
                     lines += builder.scene_at(u, camera).static_lines.len();
                 }

@@ -30,14 +30,7 @@ impl Source {
     pub fn read(&self) -> Result<NamedBytes, InputError> {
         match self {
             Source::Bytes(b) => Ok(b.clone()),
-            Source::File(f) => {
-                let name = f.display().to_string();
-                let bytes = std::fs::read(f).map_err(|cause| InputError::Read {
-                    file: name.clone(),
-                    cause,
-                })?;
-                Ok(NamedBytes { name, bytes })
-            }
+            Source::File(f) => NamedBytes::read_file(f),
         }
     }
 
@@ -235,31 +228,30 @@ impl Files {
     #[cfg(not(target_arch = "wasm32"))]
     fn desktop_ui(&mut self, ui: &mut egui::Ui) -> bool {
         let mut reload = false;
-        ui.label("path file (empty: the built-in spiral)");
-        ui.horizontal(|ui| {
-            ui.text_edit_singleline(&mut self.path_text);
-            if ui.button("browse").clicked()
-                && let Some(f) = rfd::FileDialog::new()
-                    .set_title("control points")
-                    .pick_file()
-            {
-                self.set(Role::Path, Source::File(f));
-                reload = true;
-            }
-        });
-        ui.label("model file (empty: the built-in plane)");
-        ui.horizontal(|ui| {
-            ui.text_edit_singleline(&mut self.model_text);
-            if ui.button("browse").clicked()
-                && let Some(f) = rfd::FileDialog::new()
-                    .set_title("OBJ model")
-                    .add_filter("Wavefront OBJ", &["obj", "OBJ"])
-                    .pick_file()
-            {
-                self.set(Role::Model, Source::File(f));
-                reload = true;
-            }
-        });
+        for role in [Role::Path, Role::Model] {
+            let (label, title) = match role {
+                Role::Model => ("model file (empty: the built-in plane)", "OBJ model"),
+                _ => ("path file (empty: the built-in spiral)", "control points"),
+            };
+            ui.label(label);
+            ui.horizontal(|ui| {
+                let text = match role {
+                    Role::Model => &mut self.model_text,
+                    _ => &mut self.path_text,
+                };
+                ui.text_edit_singleline(text);
+                let mut dialog = rfd::FileDialog::new().set_title(title);
+                if role == Role::Model {
+                    dialog = dialog.add_filter("Wavefront OBJ", &["obj", "OBJ"]);
+                }
+                if ui.button("browse").clicked()
+                    && let Some(f) = dialog.pick_file()
+                {
+                    self.set(role, Source::File(f));
+                    reload = true;
+                }
+            });
+        }
         if ui.button("open the typed files").clicked() {
             let name =
                 |s: &str| (!s.trim().is_empty()).then(|| Source::File(PathBuf::from(s.trim())));

@@ -154,16 +154,14 @@ fn load(files: &files::Files, generation: u64) -> Result<(Loaded, Vec<String>)> 
     ));
     let us = path.curve().uniform_params(PLOT_SAMPLES_PER_SEGMENT);
     let along = Along::new(&path, &us, &FrameOptions::default());
-    let mut orienters: Vec<Orienter> = Method::ALL
+    let orienters: Vec<Orienter> = Method::ALL
         .iter()
         .map(|&m| Orienter::new(&path, m, &FrameOptions::default()))
         .collect();
-    let fallbacks = orienters
-        .iter_mut()
-        .map(|o| {
-            o.orient_all(&us);
-            (o.method(), o.fallbacks())
-        })
+    let fallbacks = along
+        .series
+        .iter()
+        .map(|s| (s.method, s.fallbacks))
         .collect();
     let loaded_scene = Loaded {
         plots: readout::Plots::new(&along),

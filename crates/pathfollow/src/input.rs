@@ -16,11 +16,7 @@ use crate::output::is_standard_stream;
 /// How standard input is named in messages (`<stdin>:7: expected 3 numbers`).
 pub(crate) const STDIN_NAME: &str = "<stdin>";
 
-/// Refuses a path that single precision cannot draw or export (the renderer, the viewer and
-/// glTF work in `f32`): bad input, naming the file.
-pub(crate) fn require_single_precision(loaded: &LoadedPath) -> Result<()> {
-    Ok(pathfollow_io::scene::require_single_precision(loaded)?)
-}
+pub(crate) use pathfollow_io::scene::require_single_precision;
 
 /// The files a run reads (`--path`, `--model`), which no output may be written over: built
 /// here for every command.
@@ -82,12 +78,7 @@ fn read_input(file: &std::path::Path) -> Result<NamedBytes> {
             bytes: read_stdin()?,
         });
     }
-    let name = file.display().to_string();
-    let bytes = std::fs::read(file).map_err(|cause| InputError::Read {
-        file: name.clone(),
-        cause,
-    })?;
-    Ok(NamedBytes { name, bytes })
+    Ok(NamedBytes::read_file(file)?)
 }
 
 /// Reads `--model` (standard input for `-`, or takes the built-in plane). With
