@@ -219,6 +219,39 @@ impl UniformCubicBSpline {
         [0, 1, 2, 3].map(|k| self.points[(s + k) % n])
     }
 
+    /// The cubic Bézier control points of segment `segment` (1-based): the same cubic in
+    /// Bernstein form, `p(t) = Σ b_k B_k³(t)`. From the B-spline control points
+    /// `r0..r3` (Farin, *Curves and Surfaces for CAGD*, 5th ed., §8.3):
+    /// `b0 = (r0 + 4 r1 + r2) / 6`, `b1 = (2 r1 + r2) / 3`, `b2 = (r1 + 2 r2) / 3`,
+    /// `b3 = (r1 + 4 r2 + r3) / 6`. The segment lies in their convex hull, and their second
+    /// differences bound `|p''|`, which is what a flattening needs.
+    #[must_use]
+    pub fn segment_bezier(&self, segment: usize) -> [DVec3; 4] {
+        let [r0, r1, r2, r3] = self.segment_control_points(segment);
+        [
+            (r0 + 4.0 * r1 + r2) / 6.0,
+            (2.0 * r1 + r2) / 3.0,
+            (r1 + 2.0 * r2) / 3.0,
+            (r1 + 4.0 * r2 + r3) / 6.0,
+        ]
+    }
+
+    /// `p` at local parameter `t` in `[0, 1]` of segment `segment` (0-based), without
+    /// locating a global parameter: one Horner evaluation.
+    #[inline]
+    #[must_use]
+    pub fn segment_position(&self, segment: usize, t: f64) -> DVec3 {
+        horner_position(&self.coeffs[segment.min(self.coeffs.len() - 1)], t)
+    }
+
+    /// `p'` at local parameter `t` of segment `segment` (0-based), like
+    /// [`segment_position`](Self::segment_position).
+    #[inline]
+    #[must_use]
+    pub fn segment_derivative(&self, segment: usize, t: f64) -> DVec3 {
+        horner_d1(&self.coeffs[segment.min(self.coeffs.len() - 1)], t)
+    }
+
     /// Clamps `u` to `[0, u_max]` (NaN becomes 0).
     #[must_use]
     pub fn clamp_u(&self, u: f64) -> f64 {
@@ -481,6 +514,33 @@ fn power_of_two_reciprocal(x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bezier_form_is_the_same_cubic() {
+        let points: Vec<DVec3> = (0..7)
+            .map(|i| {
+                let x = f64::from(i);
+                DVec3::new(x.sin() * 3.0, x * x * 0.1, (x * 1.7).cos())
+            })
+            .collect();
+        for closed in [false, true] {
+            let curve = UniformCubicBSpline::new(points.clone(), closed).unwrap();
+            for s in 0..curve.segment_count() {
+                let [b0, b1, b2, b3] = curve.segment_bezier(s + 1);
+                for k in 0..=10 {
+                    let t = f64::from(k) / 10.0;
+                    let m = 1.0 - t;
+                    let bernstein = b0 * (m * m * m)
+                        + b1 * (3.0 * m * m * t)
+                        + b2 * (3.0 * m * t * t)
+                        + b3 * (t * t * t);
+                    let exact = curve.position(s as f64 + t);
+                    assert!(bernstein.distance(exact) < 1e-12, "{closed} {s} {t}");
+                    assert!(curve.segment_position(s, t).distance(exact) < 1e-12);
+                }
+            }
+        }
+    }
 
     fn spiral() -> UniformCubicBSpline {
         crate::builtin::spiral()

@@ -320,10 +320,14 @@ fn gl8_scaled(curve: &UniformCubicBSpline, a: f64, b: f64) -> f64 {
     let k = curve.direction_scale();
     let half = 0.5 * (b - a);
     let mid = 0.5 * (a + b);
+    // [a, b] lies in one segment: its nodes are evaluated there without locating each one
+    // (the same local t that locating gives, so the same bits)
+    let seg = (a.max(0.0) as usize).min(curve.segment_count() - 1);
+    let base = seg as f64;
     let mut sum = 0.0;
     for &(x, w) in &GAUSS_LEGENDRE_8 {
-        let f1 = (curve.derivative(mid - half * x) * k).length();
-        let f2 = (curve.derivative(mid + half * x) * k).length();
+        let f1 = (curve.segment_derivative(seg, (mid - half * x) - base) * k).length();
+        let f2 = (curve.segment_derivative(seg, (mid + half * x) - base) * k).length();
         sum += w * (f1 + f2);
     }
     sum * half

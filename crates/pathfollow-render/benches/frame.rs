@@ -75,7 +75,7 @@ fn viewer_frame(c: &mut Criterion) {
                 let u = path.param_at(progress * path.length());
                 let mut lines = 0;
                 for builder in &builders {
-                    let scene = builder.scene_at(u, camera);
+                    let scene = builder.scene_at(u, camera, 1280, 720);
                     let o = builder.orientation_at(u);
                     lines += scene.lines.len() + usize::from(o.fallback);
                 }
@@ -99,7 +99,7 @@ fn viewer_frame(c: &mut Criterion) {
                 for &m in &Method::ALL {
                     let builder = view(&path, &mesh, m);
                     let camera = builder.default_camera(16.0 / 9.0);
-                    lines += builder.scene_at(u, camera).static_lines.len();
+                    lines += builder.scene_at(u, camera, 1280, 720).static_lines.len();
                 }
                 std::hint::black_box(lines)
             });

@@ -7,6 +7,8 @@
 //!
 //! * [`scene`]: what to draw, on the CPU, and [`scene::SceneBuilder`] for pathfollow scenes;
 //! * [`camera`]: the look-at camera and the default one that frames the scene;
+//! * [`lod`]: the path's lines for one camera and picture size: the curve flattened to a
+//!   quarter pixel, what is off screen skipped, what would crowd thinned out;
 //! * [`gpu`]: the wgpu [`gpu::Renderer`], offscreen, read back as RGBA pixels;
 //! * [`overlay`]: 2D drawing into pictures: text with a bundled font, the colour bar and
 //!   flip labels, the grid of side-by-side views of the methods;
@@ -29,7 +31,7 @@
 //! let mut builder = SceneBuilder::new(&path, Arc::new(mesh), SceneOptions::default());
 //! let camera = builder.default_camera(640.0 / 480.0);
 //! let mut renderer = Renderer::new()?; // headless: any adapter, llvmpipe included
-//! let picture = renderer.render(&builder.scene_at(4.5, camera), 640, 480)?;
+//! let picture = renderer.render(&builder.scene_at(4.5, camera, 640, 480), 640, 480)?;
 //! std::fs::write("spiral.png", encode::png(&picture)?)?;
 //! # Ok(())
 //! # }
@@ -38,6 +40,7 @@
 pub mod camera;
 pub mod encode;
 pub mod gpu;
+pub mod lod;
 pub mod overlay;
 pub mod scene;
 

@@ -1,9 +1,10 @@
 //! What to draw, on the CPU: meshes with a transform and a colour, and lines with a colour
 //! and a width in pixels. [`SceneBuilder`] makes the pathfollow scene: the curve, control
 //! polygon, tangent segments (assignment 3.3), the model at `u` with its frame axes, a ground
-//! grid and the world axes.
+//! grid and the world axes. The path's lines are made for each camera and picture size
+//! ([`crate::lod`]) and kept while they stay the same.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use glam::{DMat4, DQuat, DVec3};
 use pathfollow_core::Path;
@@ -14,6 +15,7 @@ use pathfollow_core::mesh::Mesh;
 use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
 
 use crate::camera::Camera;
+use crate::lod::{PathLineOptions, ScreenMap, SegmentTree, path_lines};
 
 /// Line widths in pixels.
 pub mod widths {
@@ -35,8 +37,9 @@ pub mod widths {
     pub const WORLD_AXES: f32 = 2.0;
 }
 
-/// Straight pieces a curve segment is drawn with.
-pub const CURVE_PIECES_PER_SEGMENT: usize = 48;
+/// How many views' path lines a builder keeps (the linked views of compare mode share one;
+/// chase cameras have one each).
+const VIEWS_KEPT: usize = 8;
 
 /// The margin kept around the path for the model, as a fraction of the model's size: the
 /// model's centre is on the path, so it reaches at most half its size (and a little for a
@@ -134,9 +137,9 @@ pub struct Line {
 pub struct Scene {
     /// Meshes.
     pub meshes: Vec<MeshInstance>,
-    /// The lines that stay from frame to frame (curve, polygon, tangents, grid), shared: the
-    /// renderer keeps their GPU buffer while the `Arc` lives, so a frame does not pay for
-    /// the path's length again.
+    /// The lines that stay while the camera and the picture size do (curve, polygon,
+    /// tangents, grid), shared: the renderer keeps their GPU buffer while the `Arc` lives,
+    /// so a frame does not pay for the path again.
     pub static_lines: Arc<Vec<Line>>,
     /// The lines of this frame (the frame axes at the object), drawn after the static ones.
     pub lines: Vec<Line>,
@@ -163,6 +166,10 @@ pub struct SceneOptions {
     pub control_polygon: bool,
     /// Tangent segments per segment (0: none).
     pub tangents_per_segment: usize,
+    /// Thin out control polygon vertices, control point marks and tangent segments that
+    /// would stand closer than a few pixels on screen ([`crate::lod`]); `false` draws every
+    /// one.
+    pub thin: bool,
     /// Length factor of the tangent segments: `p'` times this.
     pub tangent_scale: f64,
     /// Show the ground grid and the world axes.
@@ -185,6 +192,7 @@ impl Default for SceneOptions {
             axes: ModelAxes::default(),
             control_polygon: true,
             tangents_per_segment: pathfollow_core::path::DEFAULT_TANGENTS_PER_SEGMENT,
+            thin: true,
             tangent_scale: pathfollow_core::path::DEFAULT_TANGENT_SCALE,
             grid: true,
             frame_axes: true,
@@ -203,10 +211,101 @@ pub struct SceneBuilder {
     model_size: f64,
     options: SceneOptions,
     orienters: Vec<Orienter>,
-    static_lines: Arc<Vec<Line>>,
+    lines: Arc<PathLines>,
     bounds: (DVec3, DVec3),
     view_from_shape: DVec3,
     annotations: Annotations,
+}
+
+/// The lines of the path as cameras see it, shared by the views whose lines are the same:
+/// what they are made from, the lines that do not depend on the camera, and the lines of
+/// the last few cameras and picture sizes.
+struct PathLines {
+    path: Path,
+    tree: SegmentTree,
+    options: PathLineOptions,
+    colour: Option<CurveColour>,
+    /// The grid, the world axes and the flip marks.
+    fixed: Vec<Line>,
+    /// Most recently used first.
+    kept: Mutex<Vec<(ViewKey, Arc<Vec<Line>>)>>,
+}
+
+/// A camera and a picture size, bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct ViewKey([u64; 11]);
+
+impl ViewKey {
+    fn new(camera: &Camera, width: u32, height: u32) -> ViewKey {
+        let mut key = [0u64; 11];
+        let values = [camera.eye, camera.target, camera.up]
+            .into_iter()
+            .flat_map(|v| v.to_array())
+            .chain([camera.fov_y]);
+        for (slot, v) in key.iter_mut().zip(values) {
+            *slot = v.to_bits();
+        }
+        key[10] = (u64::from(width) << 32) | u64::from(height);
+        ViewKey(key)
+    }
+}
+
+/// The values of a measure along the curve, at `per_segment` equal steps of every segment,
+/// and the colour scale's range.
+struct CurveColour {
+    measure: Measure,
+    per_segment: usize,
+    values: Vec<f64>,
+    range: (f64, f64),
+}
+
+impl CurveColour {
+    /// The colour at `u`, the values interpolated linearly between their samples.
+    fn at(&self, u: f64) -> Color {
+        let x = (u * self.per_segment as f64).max(0.0);
+        let i = (x as usize).min(self.values.len().saturating_sub(2));
+        let f = (x - i as f64).clamp(0.0, 1.0);
+        let v = match self.values.get(i + 1) {
+            Some(next) => self.values[i] + (next - self.values[i]) * f,
+            None => self.values.first().copied().unwrap_or(0.0),
+        };
+        let (lo, hi) = self.range;
+        colour_map(self.measure, (v - lo) / (hi - lo))
+    }
+}
+
+impl PathLines {
+    /// The lines `camera` sees in a picture of `width x height`, made once while they are
+    /// among the last few asked for.
+    fn for_view(&self, camera: &Camera, width: u32, height: u32) -> Arc<Vec<Line>> {
+        let key = ViewKey::new(camera, width, height);
+        let mut kept = self
+            .kept
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some(i) = kept.iter().position(|(k, _)| *k == key) {
+            let entry = kept.remove(i);
+            let lines = entry.1.clone();
+            kept.insert(0, entry);
+            return lines;
+        }
+        let screen = ScreenMap::new(camera, width, height);
+        let mut lines = Vec::new();
+        let colour = self.colour.as_ref().map(|c| move |u: f64| c.at(u));
+        path_lines(
+            &self.path,
+            &self.tree,
+            &screen,
+            &self.options,
+            colour.as_ref().map(|f| f as &dyn Fn(f64) -> Color),
+            &mut lines,
+        );
+        lines.extend_from_slice(&self.fixed);
+        let lines = Arc::new(lines);
+        kept.insert(0, (key, lines.clone()));
+        kept.truncate(VIEWS_KEPT);
+        lines
+    }
 }
 
 /// The colour scale of a coloured curve.
@@ -312,84 +411,32 @@ impl SceneBuilder {
         let reach = model_size * MODEL_REACH;
         lo -= DVec3::splat(reach);
         hi += DVec3::splat(reach);
-        let mut lines = Vec::new();
-        let mut points = Vec::new();
-        curve.positions_uniform_into(CURVE_PIECES_PER_SEGMENT, &mut points);
-        lines.extend(points.windows(2).map(|w| Line {
-            a: w[0],
-            b: w[1],
-            color: colors::CURVE,
-            width: widths::CURVE,
-        }));
-        if options.control_polygon {
-            let cp = curve.control_points();
-            let mut polygon: Vec<DVec3> = cp.to_vec();
-            if curve.is_closed() {
-                polygon.push(cp[0]);
-            }
-            lines.extend(polygon.windows(2).map(|w| Line {
-                a: w[0],
-                b: w[1],
-                color: colors::CONTROL,
-                width: widths::CONTROL_POLYGON,
-            }));
-            // control points as small crosses
-            let r = (hi - lo).length() * CONTROL_CROSS;
-            for p in cp {
-                for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
-                    lines.push(Line {
-                        a: *p - axis * r,
-                        b: *p + axis * r,
-                        color: colors::CONTROL,
-                        width: widths::CONTROL_POINT,
-                    });
-                }
-            }
-        }
-        if options.tangents_per_segment > 0 {
-            lines.extend(
-                path.tangent_segments(options.tangents_per_segment, options.tangent_scale)
-                    .into_iter()
-                    .map(|(a, b)| Line {
-                        a,
-                        b,
-                        color: colors::TANGENT,
-                        width: widths::TANGENT,
-                    }),
-            );
-        }
+        let mut fixed = Vec::new();
         if options.grid {
-            lines.extend(ground_grid(lo, hi));
+            fixed.extend(ground_grid(lo, hi));
         }
         let mut marks = Vec::new();
         let mut colour_bar = None;
+        let mut colour = None;
         if let Some(measure) = options.curve_colour {
-            let along = Along::new(
-                path,
-                &curve.uniform_params(CURVE_PIECES_PER_SEGMENT),
-                &options.frames,
-            );
+            // one set of samples for the colours and the flips: compare's, so that the
+            // flips marked are the report's
+            let us = curve.uniform_params(DEFAULT_SAMPLES_PER_SEGMENT);
+            let along = Along::new(path, &us, &options.frames);
             let method = options.methods.first().copied().unwrap_or(Method::Rmf);
-            let values = along.values(measure, method);
-            let (vlo, vhi) = along.range(measure);
-            // the curve's pieces are the first lines, one between each pair of samples
-            for (line, v) in lines.iter_mut().zip(values.windows(2)) {
-                line.color = colour_map(measure, (0.5 * (v[0] + v[1]) - vlo) / (vhi - vlo));
-            }
-            colour_bar = Some(ColourBar {
+            let range = along.range(measure);
+            colour = Some(CurveColour {
                 measure,
-                range: (vlo, vhi),
+                per_segment: DEFAULT_SAMPLES_PER_SEGMENT,
+                values: along.values(measure, method).to_vec(),
+                range,
             });
+            colour_bar = Some(ColourBar { measure, range });
             let (flipping, r) = (
                 flipping_methods(measure, &options.methods),
                 (hi - lo).length() * FLIP_MARK,
             );
-            let report = compare(
-                path,
-                &curve.uniform_params(DEFAULT_SAMPLES_PER_SEGMENT),
-                &options.frames,
-                DEFAULT_FLIP_THRESHOLD_DEG,
-            );
+            let report = compare(path, &us, &options.frames, DEFAULT_FLIP_THRESHOLD_DEG);
             for m in report
                 .methods
                 .iter()
@@ -399,7 +446,7 @@ impl SceneBuilder {
                 for j in &m.flips {
                     let at = path.position(j.to.u);
                     for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
-                        lines.push(Line {
+                        fixed.push(Line {
                             a: at - axis * r,
                             b: at + axis * r,
                             color,
@@ -414,6 +461,20 @@ impl SceneBuilder {
                 }
             }
         }
+        let lines = Arc::new(PathLines {
+            path: path.clone(),
+            tree: SegmentTree::new(curve),
+            options: PathLineOptions {
+                control_polygon: options.control_polygon,
+                cross_half: (hi - lo).length() * CONTROL_CROSS,
+                tangents_per_segment: options.tangents_per_segment,
+                tangent_scale: options.tangent_scale,
+                thin: options.thin,
+            },
+            colour,
+            fixed,
+            kept: Mutex::new(Vec::new()),
+        });
         let view_from_shape = view_from_shape(path);
         let orienters = options
             .methods
@@ -426,7 +487,7 @@ impl SceneBuilder {
             model_size,
             options,
             orienters,
-            static_lines: Arc::new(lines),
+            lines,
             bounds: (lo, hi),
             view_from_shape,
             annotations: Annotations { colour_bar, marks },
@@ -444,13 +505,19 @@ impl SceneBuilder {
             let shared = out.first().filter(|first| {
                 let a = &first.options;
                 matches!(options.curve_colour, None | Some(Measure::Ab))
-                    && (a.frames, a.control_polygon, a.tangents_per_segment, a.grid)
-                        == (
-                            options.frames,
-                            options.control_polygon,
-                            options.tangents_per_segment,
-                            options.grid,
-                        )
+                    && (
+                        a.frames,
+                        a.control_polygon,
+                        a.tangents_per_segment,
+                        a.grid,
+                        a.thin,
+                    ) == (
+                        options.frames,
+                        options.control_polygon,
+                        options.tangents_per_segment,
+                        options.grid,
+                        options.thin,
+                    )
                     && a.tangent_scale.to_bits() == options.tangent_scale.to_bits()
                     && a.curve_colour == options.curve_colour
             });
@@ -465,7 +532,7 @@ impl SceneBuilder {
                     path: first.path.clone(),
                     mesh: first.mesh.clone(),
                     model_size: first.model_size,
-                    static_lines: first.static_lines.clone(),
+                    lines: first.lines.clone(),
                     bounds: first.bounds,
                     view_from_shape: first.view_from_shape,
                     annotations: first.annotations.clone(),
@@ -527,9 +594,11 @@ impl SceneBuilder {
         )
     }
 
-    /// The scene with the object at `u`, seen by `camera`.
+    /// The scene with the object at `u`, seen by `camera` in a picture of `width x height`
+    /// pixels (the size the path's lines are made for: the renderer's target, not the
+    /// window).
     #[must_use]
-    pub fn scene_at(&self, u: f64, camera: Camera) -> Scene {
+    pub fn scene_at(&self, u: f64, camera: Camera, width: u32, height: u32) -> Scene {
         let position = self.path.position(u);
         let to_canonical = self.options.axes.to_canonical();
         let mut meshes = Vec::new();
@@ -563,7 +632,7 @@ impl SceneBuilder {
         }
         Scene {
             meshes,
-            static_lines: self.static_lines.clone(),
+            static_lines: self.lines.for_view(&camera, width, height),
             lines,
             line_width_scale: 1.0,
             background: colors::BACKGROUND,

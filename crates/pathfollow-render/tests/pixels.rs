@@ -65,7 +65,7 @@ fn the_model_sits_where_the_camera_projects_the_curve_point() {
     let (w, h) = (400, 300);
     let camera = b.default_camera(w as f64 / h as f64);
     for u in [1.0, 4.5, 7.25] {
-        let picture = r.render(&b.scene_at(u, camera), w, h).unwrap();
+        let picture = r.render(&b.scene_at(u, camera, w, h), w, h).unwrap();
         let (cx, cy, n) = model_pixels(&picture);
         assert!(n > 50, "the model shows at u {u}: {n} pixels");
         let (px, py) = camera.project(path.position(u), w, h).unwrap();
@@ -162,7 +162,7 @@ fn another_method_changes_the_picture_and_renders_repeat_exactly() {
     for m in [Method::Rmf, Method::Frenet, Method::Rmf] {
         let b = SceneBuilder::new(&path, std::sync::Arc::new(model.clone()), bare(vec![m]));
         let camera = b.default_camera(w as f64 / h as f64);
-        pictures.push(r.render(&b.scene_at(2.3, camera), w, h).unwrap());
+        pictures.push(r.render(&b.scene_at(2.3, camera, w, h), w, h).unwrap());
     }
     assert_ne!(
         pictures[0], pictures[1],
@@ -186,7 +186,7 @@ fn size_and_colours_are_as_asked() {
     );
     let (w, h) = (257, 131);
     let camera = b.default_camera(w as f64 / h as f64);
-    let p = r.render(&b.scene_at(4.0, camera), w, h).unwrap();
+    let p = r.render(&b.scene_at(4.0, camera, w, h), w, h).unwrap();
     assert_eq!((p.width, p.height, p.rgba.len()), (257, 131, 257 * 131 * 4));
     assert_eq!(p.pixel(0, 0), background(), "background in the corner");
     let target = colors::CURVE.map(|c| (c * 255.0).round() as i32);
@@ -208,7 +208,7 @@ fn size_and_colours_are_as_asked() {
     );
     let (w, h) = (480, 360);
     let camera = b.default_camera(w as f64 / h as f64);
-    let p = r.render(&b.scene_at(4.0, camera), w, h).unwrap();
+    let p = r.render(&b.scene_at(4.0, camera, w, h), w, h).unwrap();
     let direction = |c: [f32; 3]| {
         let n = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
         c.map(|v| v / n)

@@ -19,6 +19,8 @@ pub(super) struct Settings {
     pub(super) overlay: bool,
     pub(super) chase: bool,
     pub(super) control_polygon: bool,
+    /// Thin out control points, polygon vertices and tangents that crowd on screen.
+    pub(super) thin: bool,
     pub(super) grid: bool,
     pub(super) tangents: usize,
     pub(super) tangent_scale: f64,
@@ -39,6 +41,7 @@ impl Settings {
             overlay: false,
             chase,
             control_polygon: true,
+            thin: scene.thin,
             grid: true,
             tangents: scene.tangents_per_segment,
             tangent_scale: scene.tangent_scale,
@@ -63,6 +66,7 @@ impl Settings {
         SceneOptions {
             methods,
             control_polygon: self.control_polygon,
+            thin: self.thin,
             tangents_per_segment: self.tangents,
             tangent_scale: self.tangent_scale,
             grid: self.grid,
@@ -77,6 +81,7 @@ impl Settings {
         SceneKey {
             views: self.views(),
             control_polygon: self.control_polygon,
+            thin: self.thin,
             grid: self.grid,
             tangents: self.tangents,
             tangent_scale: self.tangent_scale.to_bits(),
@@ -119,6 +124,8 @@ impl Settings {
             ui.checkbox(&mut self.grid, "grid");
             ui.checkbox(&mut self.antialiasing, "antialiasing");
         });
+        ui.checkbox(&mut self.thin, "thin out crowded points and tangents")
+            .on_hover_text("draw at most one control point or tangent a few pixels across");
         ui.add(egui::Slider::new(&mut self.tangents, 0..=16).text("tangents a segment"));
         ui.add(
             egui::Slider::new(&mut self.tangent_scale, 0.02..=2.0)
@@ -136,6 +143,7 @@ impl Settings {
 pub(super) struct SceneKey {
     views: Vec<Vec<Method>>,
     control_polygon: bool,
+    thin: bool,
     grid: bool,
     tangents: usize,
     tangent_scale: u64,

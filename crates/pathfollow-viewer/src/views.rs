@@ -131,7 +131,7 @@ impl Views {
             } else {
                 orbit.camera()
             };
-            let mut scene = view.builder.scene_at(u, camera);
+            let mut scene = view.builder.scene_at(u, camera, w, h);
             scene.line_width_scale = resolution;
             let renderer = self.renderer.get_or_insert_with(|| {
                 let info = render_state.adapter.get_info();

@@ -421,6 +421,10 @@ pub(crate) struct RenderArgs {
     /// Leave out the control polygon.
     #[arg(long)]
     pub no_control_polygon: bool,
+    /// Draw every control point, control polygon vertex and tangent segment, also where
+    /// they stand closer than a few pixels (by default those are thinned out).
+    #[arg(long)]
+    pub every_line: bool,
     /// Leave out the ground grid and world axes.
     #[arg(long)]
     pub no_grid: bool,

@@ -87,6 +87,7 @@ pub(crate) fn run(args: &RenderArgs) -> Result<()> {
         axes: args.axes.model_axes()?,
         control_polygon: !args.no_control_polygon,
         tangents_per_segment: args.tangents,
+        thin: !args.every_line,
         tangent_scale: args.tangent_scale,
         grid: !args.no_grid,
         view_from: args.view.map(DVec3::from_array),
@@ -233,7 +234,7 @@ impl Views {
             .map_or(self.size, |g| (g.cell_width, g.cell_height));
         let mut pictures = Vec::with_capacity(self.builders.len());
         for (builder, camera) in &self.builders {
-            let mut picture = renderer.render(&builder.scene_at(u, *camera), w, h)?;
+            let mut picture = renderer.render(&builder.scene_at(u, *camera, w, h), w, h)?;
             draw_annotations(&mut picture, builder.annotations(), camera);
             pictures.push((builder.methods()[0], picture));
         }
