@@ -162,52 +162,165 @@ pub fn compare(
         !us.is_empty(),
         "compare needs at least one parameter u to sample"
     );
-    let run = |m: Method| {
-        let mut o = Orienter::new(path, m, options);
-        let v = o.orient_all(us);
-        (v, o.fallbacks())
-    };
-    let (rmf, _) = run(Method::Rmf);
-    let places: Vec<Place> = us.iter().map(|&u| Place::on(path, u)).collect();
-    let mut reports = Vec::new();
-    let mut by_method = Vec::new();
-    for m in Method::ALL {
-        let (o, fallbacks) = if m == Method::Rmf {
-            (rmf.clone(), 0)
-        } else {
-            run(m)
-        };
-        reports.push(report(
-            path,
-            m,
-            &o,
-            fallbacks,
-            &rmf,
-            &places,
-            flip_threshold_deg,
-        ));
-        by_method.push((m, o));
-    }
-    let find = |m: Method| {
-        &by_method
-            .iter()
-            .find(|(k, _)| *k == m)
-            .expect("all methods")
-            .1
-    };
-    let axis_angle_vs_frenet = pair(
-        Method::AxisAngle,
-        find(Method::AxisAngle),
-        Method::Frenet,
-        find(Method::Frenet),
-        &places,
+    let index = |m: Method| Method::ALL.iter().position(|&k| k == m).expect("all");
+    let (rmf, a, b) = (
+        index(Method::Rmf),
+        index(Method::AxisAngle),
+        index(Method::Frenet),
     );
+    let mut orienters: Vec<Orienter> = Method::ALL
+        .iter()
+        .map(|&m| Orienter::new(path, m, options))
+        .collect();
+    let mut runs: Vec<RunningReport> = Method::ALL.iter().map(|&m| RunningReport::new(m)).collect();
+    let mut ab = RunningPair::default();
+    // a block of samples at a time: memory stays the same however many samples there are
+    for block in us.chunks(COMPARE_BLOCK) {
+        let places: Vec<Place> = block.iter().map(|&u| Place::on(path, u)).collect();
+        let orientations: Vec<Vec<Orientation>> =
+            orienters.iter_mut().map(|o| o.orient_all(block)).collect();
+        for (k, place) in places.iter().enumerate() {
+            let reference = &orientations[rmf][k];
+            for (run, o) in runs.iter_mut().zip(&orientations) {
+                run.push(path, &o[k], reference, *place, flip_threshold_deg);
+            }
+            ab.push(&orientations[a][k], &orientations[b][k], *place);
+        }
+    }
+    let reports = runs
+        .into_iter()
+        .zip(&orienters)
+        .map(|(run, o)| run.finish(path, o.fallbacks()))
+        .collect();
     Comparison {
         samples: us.len(),
         length: path.length(),
         flip_threshold_deg,
         methods: reports,
-        axis_angle_vs_frenet,
+        axis_angle_vs_frenet: ab.finish(Method::AxisAngle, Method::Frenet, us.len()),
+    }
+}
+
+/// Samples [`compare`] orients at a time.
+const COMPARE_BLOCK: usize = 4096;
+
+/// A [`MethodReport`] being gathered sample by sample, in order.
+struct RunningReport {
+    method: Method,
+    max_step: Option<Jump>,
+    total_deg: f64,
+    flips: Vec<Jump>,
+    max_twist: f64,
+    max_twist_at: Option<Place>,
+    twist_sum: f64,
+    max_nose_error: f64,
+    samples: usize,
+    /// The last sample: its orientation, twist (radians) and place.
+    previous: Option<(Orientation, f64, Place)>,
+}
+
+impl RunningReport {
+    fn new(method: Method) -> Self {
+        Self {
+            method,
+            max_step: None,
+            total_deg: 0.0,
+            flips: Vec::new(),
+            max_twist: 0.0,
+            max_twist_at: None,
+            twist_sum: 0.0,
+            max_nose_error: 0.0,
+            samples: 0,
+            previous: None,
+        }
+    }
+
+    /// The next sample: the method's orientation `o` and the RMF's `rmf` at `place`.
+    fn push(
+        &mut self,
+        path: &Path,
+        o: &Orientation,
+        rmf: &Orientation,
+        place: Place,
+        flip_threshold_deg: f64,
+    ) {
+        let twist = signed_angle_about(rmf.frame.up, o.frame.up, o.frame.forward);
+        if let Some((before, twist_before, from)) = self.previous {
+            let step = rotation_angle_between(before.rotation, o.rotation).to_degrees();
+            self.total_deg += step;
+            let jump = Jump {
+                degrees: step,
+                from,
+                to: place,
+            };
+            if self.max_step.is_none_or(|m| step > m.degrees) {
+                self.max_step = Some(jump);
+            }
+            let dtwist = wrap(twist - twist_before).abs().to_degrees();
+            if dtwist > flip_threshold_deg {
+                self.flips.push(Jump {
+                    degrees: dtwist,
+                    ..jump
+                });
+            }
+        }
+        self.max_twist_at.get_or_insert(place);
+        if twist.abs() > self.max_twist {
+            self.max_twist = twist.abs();
+            self.max_twist_at = Some(place);
+        }
+        self.twist_sum += twist.abs();
+        if let Some(tangent) = path.curve().unit_tangent(place.u) {
+            self.max_nose_error = self
+                .max_nose_error
+                .max(angle_between_vectors(o.rotation * DVec3::Z, tangent));
+        }
+        self.samples += 1;
+        self.previous = Some((*o, twist, place));
+    }
+
+    fn finish(self, path: &Path, fallbacks: usize) -> MethodReport {
+        MethodReport {
+            method: self.method,
+            max_step: self.max_step,
+            total_rotation_deg: self.total_deg,
+            max_twist_deg: self.max_twist.to_degrees(),
+            max_twist_at: self.max_twist_at.unwrap_or(Place::on(path, 0.0)),
+            mean_twist_deg: (self.twist_sum / self.samples.max(1) as f64).to_degrees(),
+            max_nose_error_deg: self.max_nose_error.to_degrees(),
+            fallbacks,
+            flips: self.flips,
+        }
+    }
+}
+
+/// A [`PairReport`] being gathered sample by sample.
+#[derive(Default)]
+struct RunningPair {
+    max: f64,
+    max_at: Option<Place>,
+    sum: f64,
+}
+
+impl RunningPair {
+    fn push(&mut self, a: &Orientation, b: &Orientation, place: Place) {
+        let d = rotation_angle_between(a.rotation, b.rotation);
+        self.max_at.get_or_insert(place);
+        self.sum += d;
+        if d > self.max {
+            self.max = d;
+            self.max_at = Some(place);
+        }
+    }
+
+    fn finish(self, a: Method, b: Method, samples: usize) -> PairReport {
+        PairReport {
+            a,
+            b,
+            max_deg: self.max.to_degrees(),
+            max_at: self.max_at.expect("at least one sample"),
+            mean_deg: (self.sum / samples.max(1) as f64).to_degrees(),
+        }
     }
 }
 
@@ -474,94 +587,6 @@ fn twist_and_steps(o: &[Orientation], rmf: &[Orientation]) -> (Vec<f64>, Vec<f64
         )
         .collect();
     (twist, steps)
-}
-
-fn report(
-    path: &Path,
-    method: Method,
-    o: &[Orientation],
-    fallbacks: usize,
-    rmf: &[Orientation],
-    places: &[Place],
-    flip_threshold_deg: f64,
-) -> MethodReport {
-    let mut max_step: Option<Jump> = None;
-    let mut total = 0.0;
-    let mut flips = Vec::new();
-    let (twist, steps) = twist_and_steps(o, rmf);
-    for k in 1..o.len() {
-        let step = steps[k].to_degrees();
-        total += step;
-        let jump = Jump {
-            degrees: step,
-            from: places[k - 1],
-            to: places[k],
-        };
-        if max_step.is_none_or(|m| step > m.degrees) {
-            max_step = Some(jump);
-        }
-        let dtwist = wrap(twist[k] - twist[k - 1]).abs().to_degrees();
-        if dtwist > flip_threshold_deg {
-            flips.push(Jump {
-                degrees: dtwist,
-                ..jump
-            });
-        }
-    }
-    let (mut max_twist, mut max_twist_at) =
-        (0.0, places.first().copied().unwrap_or(Place::on(path, 0.0)));
-    for (tw, p) in twist.iter().zip(places) {
-        if tw.abs() > max_twist {
-            max_twist = tw.abs();
-            max_twist_at = *p;
-        }
-    }
-    let mean_twist = twist.iter().map(|t| t.abs()).sum::<f64>() / twist.len().max(1) as f64;
-    let max_nose_error = o
-        .iter()
-        .zip(places)
-        .filter_map(|(a, p)| {
-            let tangent = path.curve().unit_tangent(p.u)?;
-            Some(angle_between_vectors(a.rotation * DVec3::Z, tangent))
-        })
-        .fold(0.0, f64::max);
-    MethodReport {
-        method,
-        max_step,
-        total_rotation_deg: total,
-        max_twist_deg: max_twist.to_degrees(),
-        max_twist_at,
-        mean_twist_deg: mean_twist.to_degrees(),
-        max_nose_error_deg: max_nose_error.to_degrees(),
-        fallbacks,
-        flips,
-    }
-}
-
-fn pair(
-    a: Method,
-    oa: &[Orientation],
-    b: Method,
-    ob: &[Orientation],
-    places: &[Place],
-) -> PairReport {
-    let mut max = 0.0;
-    let mut max_at = places[0];
-    let mut sum = 0.0;
-    for (d, p) in angles_between(oa, ob).zip(places) {
-        sum += d;
-        if d > max {
-            max = d;
-            max_at = *p;
-        }
-    }
-    PairReport {
-        a,
-        b,
-        max_deg: max.to_degrees(),
-        max_at,
-        mean_deg: (sum / places.len().max(1) as f64).to_degrees(),
-    }
 }
 
 #[cfg(test)]

@@ -85,7 +85,8 @@ pub fn per_segment_params(path: &Path, n: usize) -> Vec<(SegmentParam, f64)> {
 
 /// Appends `sample` as one CSV row, with its line end.
 pub fn csv_row(line: &mut String, sample: &Sample) {
-    let _ = write!(line, "{},", sample.at.segment);
+    line.push_str(itoa::Buffer::new().format(sample.at.segment));
+    line.push(',');
     write_number(line, sample.at.t);
     line.push(',');
     write_number(line, sample.u);
@@ -128,14 +129,116 @@ pub fn number(v: f64) -> String {
 
 /// Appends [`number`]`(v)` to `out`, without a `String` of its own (rows of many numbers
 /// are written this way).
+///
+/// The shortest digits come from Żmij (Victor Zverovich's algorithm, the `zmij` crate that
+/// serde_json uses too), several times faster than the standard library's formatting, laid
+/// out exactly as `{v}` and `{v:e}` lay out the same digits: plain for
+/// `1e-5 <= |v| < 1e16`, else `d.ddde±x`. The two differ only where the double lies
+/// exactly halfway between two shortest candidates: Żmij takes the even one, the standard
+/// library the one above. Such
+/// a tie needs a double with few binary places ([`may_tie`]), so those few go to the
+/// standard library and every number is written as it always was.
 pub fn write_number(out: &mut String, v: f64) {
     if v == 0.0 {
         out.push('0');
-    } else if (1e-5..1e16).contains(&v.abs()) {
-        let _ = write!(out, "{v}");
-    } else {
-        let _ = write!(out, "{v:e}");
+        return;
     }
+    let plain = (1e-5..1e16).contains(&v.abs());
+    let standard = |out: &mut String| {
+        let _ = if plain {
+            write!(out, "{v}")
+        } else {
+            write!(out, "{v:e}")
+        };
+    };
+    if !v.is_finite() || v.abs() >= 9e15 {
+        // from 2^53 up a tie can fall on whole digits; and near 1e16 the layouts part
+        standard(out);
+        return;
+    }
+    let fraction_bits = binary_places(v);
+    let mut buffer = zmij::Buffer::new();
+    let text = buffer.format_finite(v);
+    if plain {
+        // Żmij writes plain what has its decimal point from 4 places after the first digit
+        // to 16 before it: the same range
+        if may_tie(fraction_bits, 21) {
+            standard(out);
+        } else {
+            // the same digits in the same places: only Żmij's `.0` after a whole number goes
+            out.push_str(text.strip_suffix(".0").unwrap_or(text));
+        }
+        return;
+    }
+    let (negative, text) = match text.strip_prefix('-') {
+        Some(rest) => (true, rest),
+        None => (false, text),
+    };
+    let mut digits = [b'0'; 24];
+    let (count, point) = shortest_digits(text, &mut digits);
+    // the last digit's place is 10^-(count - point): a tie needs one binary place more
+    if i64::from(fraction_bits) == i64::from(count as i32 - point) + 1 {
+        standard(out);
+        return;
+    }
+    let digits = std::str::from_utf8(&digits[..count]).expect("ASCII digits");
+    if negative {
+        out.push('-');
+    }
+    let (first, rest) = digits.split_at(1);
+    out.push_str(first);
+    if !rest.is_empty() {
+        out.push('.');
+        out.push_str(rest);
+    }
+    let _ = write!(out, "e{}", point - 1);
+}
+
+/// The number of binary places of `v` after the point: `v = m 2^-places` with `m` odd
+/// (negative for a whole number with trailing zero bits).
+fn binary_places(v: f64) -> i32 {
+    let bits = v.to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1 << 52) - 1);
+    let (m, q) = if exponent == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1 << 52), exponent - 1075)
+    };
+    -(q + m.trailing_zeros() as i32)
+}
+
+/// Whether a plain number with `places` binary places can lie halfway between two
+/// shortest decimals of at most `max_decimals` decimal places: the halfway point of the
+/// `k`th decimal place has exactly `k + 1` binary places, and a whole number below 2^53 is
+/// written exactly.
+fn may_tie(places: i32, max_decimals: i32) -> bool {
+    (1..=max_decimals + 1).contains(&places)
+}
+
+/// The significant digits of Żmij's output for a positive finite number (`1.5e300`,
+/// `123.45`, `0.0012`, `5.0`), written into `digits`, and the place of the decimal point:
+/// returns `(count, point)` with the value `0.DIGITS × 10^point`.
+fn shortest_digits(text: &str, digits: &mut [u8; 24]) -> (usize, i32) {
+    let (mantissa, exponent) = match text.split_once('e') {
+        Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
+        None => (text, 0),
+    };
+    let whole = mantissa.find('.').unwrap_or(mantissa.len());
+    let mut count = 0;
+    let mut leading = 0;
+    for b in mantissa.bytes().filter(u8::is_ascii_digit) {
+        if count == 0 && b == b'0' {
+            leading += 1;
+        } else if count < digits.len() {
+            digits[count] = b;
+            count += 1;
+        }
+    }
+    while count > 1 && digits[count - 1] == b'0' {
+        count -= 1;
+    }
+    (count, whole as i32 - leading + exponent)
 }
 
 #[cfg(test)]
@@ -156,5 +259,65 @@ mod tests {
             assert_eq!(number(v).parse::<f64>().unwrap(), v, "{}", number(v));
         }
         assert_eq!(number(5.0), "5");
+    }
+
+    /// What the standard library writes, the form the files had before Żmij.
+    fn standard(v: f64) -> String {
+        if v == 0.0 {
+            "0".into()
+        } else if (1e-5..1e16).contains(&v.abs()) {
+            format!("{v}")
+        } else {
+            format!("{v:e}")
+        }
+    }
+
+    #[test]
+    fn numbers_are_written_as_the_standard_library_writes_them() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut checked = 0;
+        let edges = [
+            1e-5,
+            1e16,
+            f64::from_bits(1e16f64.to_bits() - 1),
+            1e15,
+            0.1,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+            123_456.0,
+            1e21,
+            -1e-7,
+            2f64.powi(53),
+        ];
+        for i in 0..400_000 {
+            let bits = next();
+            let v = match i % 5 {
+                // any bit pattern
+                0 => f64::from_bits(bits),
+                // ordinary magnitudes, as coordinates and quaternions are
+                1 => (bits >> 11) as f64 / (1u64 << 53) as f64 * 200.0 - 100.0,
+                // few digits: ties and short forms
+                2 => ((bits % 2_000_001) as f64 - 1e6) / 1000.0,
+                // few binary places, many decimal ones: where halfway cases live
+                3 => (bits >> 11) as f64 / f64::powi(2.0, (bits % 23) as i32 + 1),
+                _ => {
+                    edges[(bits % edges.len() as u64) as usize]
+                        * if bits & 1 << 40 != 0 { -1.0 } else { 1.0 }
+                }
+            };
+            if !v.is_finite() {
+                continue;
+            }
+            assert_eq!(number(v), standard(v), "bits {:#x}", v.to_bits());
+            checked += 1;
+        }
+        assert!(checked > 390_000, "{checked}");
     }
 }

@@ -13,6 +13,9 @@ use crate::output::{OutputFile, number, write_error};
 pub(crate) use pathfollow_export::samples::COLUMNS;
 use pathfollow_export::samples::{Sample as Row, csv_row, per_segment_params, sample};
 
+/// Bytes of CSV rows written at a time.
+const ROW_BLOCK: usize = 64 * 1024;
+
 pub(crate) fn run(args: &SampleArgs) -> Result<()> {
     let axes = args.axes.model_axes()?;
     let loaded = load_path(&args.path)?;
@@ -57,12 +60,16 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
             // rows go out as they are computed: memory does not grow with their number
             let mut write = || -> std::io::Result<()> {
                 writeln!(out, "{}", COLUMNS.join(","))?;
-                let mut line = String::with_capacity(400);
+                // rows gathered into blocks of about 64 KiB, each written in one call
+                let mut block = String::with_capacity(ROW_BLOCK + 1024);
                 for &(at, u) in &params {
-                    line.clear();
-                    csv_row(&mut line, &row_at(at, u));
-                    out.write_all(line.as_bytes())?;
+                    csv_row(&mut block, &row_at(at, u));
+                    if block.len() >= ROW_BLOCK {
+                        out.write_all(block.as_bytes())?;
+                        block.clear();
+                    }
                 }
+                out.write_all(block.as_bytes())?;
                 Ok(())
             };
             write().map_err(|e| write_error(&out, &e))?;

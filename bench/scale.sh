@@ -1,0 +1,132 @@
+#!/usr/bin/env bash
+# Scale: how the commands grow with the path, the model and the output (issue 9), each
+# figure next to its reference measured in the same run. Inputs are made here: random-walk
+# control points of 100, 10,000 and 100,000 points, a smooth 100,000-point torus knot and a
+# UV sphere of about a million triangles. Needs python3 with numpy; takes a few minutes.
+#
+#   bash bench/scale.sh            # everything
+#   bash bench/scale.sh render     # one part: render, sample, compare, model
+set -euo pipefail
+cd "$(dirname "$0")/.."
+part=${1:-all}
+cargo build --release -q -p pathfollow
+bin=$PWD/target/release/pathfollow
+work=target/bench-scale
+mkdir -p "$work"
+python3 -m pip install --quiet --disable-pip-version-check numpy
+
+python3 - "$work" <<'PY'
+import math, os, random, sys
+work = sys.argv[1]
+def walk(n, name):
+    path = os.path.join(work, name)
+    if os.path.exists(path):
+        return
+    rng = random.Random(1)
+    x = y = z = 0.0
+    with open(path, "w") as f:
+        for _ in range(n):
+            x += rng.uniform(-1, 1); y += rng.uniform(-1, 1); z += rng.uniform(-1, 1)
+            f.write(f"{x:.6f} {y:.6f} {z:.6f}\n")
+for n, name in [(100, "walk100.txt"), (10_000, "walk10k.txt"), (100_003, "walk100k.txt")]:
+    walk(n, name)
+knot = os.path.join(work, "knot100k.txt")
+if not os.path.exists(knot):
+    with open(knot, "w") as f:
+        n = 100_000
+        for i in range(n):
+            t = 2 * math.pi * i / n
+            r = math.cos(11 * t) + 2.5
+            f.write(f"{r*math.cos(3*t):.6f} {r*math.sin(3*t):.6f} {-math.sin(11*t):.6f}\n")
+sphere = os.path.join(work, "sphere1m.obj")
+if not os.path.exists(sphere):
+    n = 708  # 2 n (n - 1) triangles: 1,001,112
+    with open(sphere, "w") as f:
+        for i in range(n + 1):
+            th = math.pi * i / n
+            for j in range(n):
+                ph = 2 * math.pi * j / n
+                f.write(f"v {math.sin(th)*math.cos(ph):.6f} {math.cos(th):.6f} {math.sin(th)*math.sin(ph):.6f}\n")
+        for i in range(n):
+            for j in range(n):
+                a, b = i * n + j + 1, i * n + (j + 1) % n + 1
+                c, d = a + n, b + n
+                if i > 0:
+                    f.write(f"f {a} {c} {b}\n")
+                if i < n - 1:
+                    f.write(f"f {b} {c} {d}\n")
+PY
+
+# seconds and peak memory (MB) of one run, the best of three
+measure() {
+    local best="" mem=""
+    for _ in 1 2 3; do
+        /usr/bin/time -f "%e %M" -o "$work/time.txt" "$@" >/dev/null 2>"$work/err.txt" || {
+            cat "$work/err.txt" >&2
+            return 1
+        }
+        read -r s kb <"$work/time.txt"
+        if [ -z "$best" ] || python3 -c "import sys; sys.exit(0 if $s < $best else 1)"; then
+            best=$s
+            mem=$((kb / 1024))
+        fi
+    done
+    echo "$best $mem"
+}
+
+row() { printf '%-58s %8s s %7s MB\n' "$1" "$2" "$3"; }
+
+if [ "$part" = all ] || [ "$part" = render ]; then
+    echo "== render --at 5, 640x480 (one picture)"
+    read -r t100 m100 < <(measure "$bin" render --path "$work/walk100.txt" --at 5 --out "$work/r100.png")
+    row "random walk, 100 points" "$t100" "$m100"
+    for name in walk10k walk100k; do
+        read -r t m < <(measure "$bin" render --path "$work/$name.txt" --at 5 --out "$work/r-$name.png")
+        row "random walk, $name" "$t" "$m"
+        python3 -c "print(f'  {$t / $t100:.1f}x the 100-point picture')"
+    done
+    read -r t m < <(measure "$bin" render --path "$work/knot100k.txt" --closed --at 5 --out "$work/r-knot.png")
+    row "torus knot, 100,000 points" "$t" "$m"
+    python3 -c "print(f'  {$t / $t100:.1f}x the 100-point picture')"
+    read -r t m < <(measure "$bin" render --path "$work/walk100k.txt" --compare --at 5 --size 960x600 --out "$work/r-compare.png")
+    row "random walk 100k, --compare (5 views, 960x600)" "$t" "$m"
+fi
+
+if [ "$part" = all ] || [ "$part" = sample ]; then
+    echo "== sample --per-segment 10 on the 100k walk: 1,000,001 CSV rows of 17 numbers"
+    read -r t m < <(measure "$bin" sample --path "$work/walk100k.txt" --per-segment 10 --out "$work/s.csv")
+    row "pathfollow sample (shortest round-trip numbers)" "$t" "$m"
+    read -r ts ms < <(measure "$bin" sample --path "$work/walk100k.txt" --at 5)
+    row "  of which loading and preparing the path (sample --at 5)" "$ts" "$ms"
+    numpy=$(python3 - "$work/np.csv" <<'PY'
+import sys, time
+import numpy as np
+rows = np.random.default_rng(1).standard_normal((1_000_001, 17)) * 50
+start = time.perf_counter()
+np.savetxt(sys.argv[1], rows, fmt="%.17g", delimiter=",")
+print(f"{time.perf_counter() - start:.2f}")
+PY
+)
+    row "numpy savetxt, the same number of numbers (%.17g)" "$numpy" "-"
+    python3 -c "print(f'  pathfollow is {$numpy / $t:.1f}x numpy (whole run against savetxt alone)')"
+fi
+
+if [ "$part" = all ] || [ "$part" = compare ]; then
+    echo "== compare on the 100k walk: memory against the number of samples"
+    for n in 1 10 40; do
+        read -r t m < <(measure "$bin" compare --path "$work/walk100k.txt" --per-segment "$n")
+        row "compare --per-segment $n ($((n * 100000 + 1)) samples)" "$t" "$m"
+    done
+    read -r t m < <(measure "$bin" export --path "$work/walk100k.txt" --with-path --out "$work/walk.glb")
+    row "export --with-path (glb)" "$t" "$m"
+fi
+
+if [ "$part" = all ] || [ "$part" = model ]; then
+    echo "== the million-triangle sphere"
+    size=$(stat -c %s "$work/sphere1m.obj")
+    read -r t m < <(measure "$bin" info --model "$work/sphere1m.obj")
+    row "info --model (load, check, measure)" "$t" "$m"
+    python3 -c "print(f'  {$size / 1e6 / $t:.0f} MB/s of OBJ ({$size / 1e6:.1f} MB)')"
+    read -r t m < <(measure "$bin" render --model "$work/sphere1m.obj" --at 5 --out "$work/r-sphere.png")
+    row "render --at 5 with it" "$t" "$m"
+fi
