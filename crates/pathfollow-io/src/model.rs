@@ -51,7 +51,6 @@ impl Model {
     /// Parses OBJ text; `file` names it in errors; material libraries are looked up in
     /// `folder` only (none when `None`).
     pub fn parse_obj(text: &str, file: &str, folder: Option<&Path>) -> Result<Model, InputError> {
-        let counts = check_obj(text, file)?;
         let options = tobj::LoadOptions {
             single_index: true,
             triangulate: true,
@@ -66,11 +65,27 @@ impl Model {
             };
             f.canonicalize().ok()
         });
-        let mut reader = BufReader::new(text.as_bytes());
-        let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |name| {
-            load_material_inside(folder.as_deref(), name)
-        })
-        .map_err(|e| InputError::file(file, format!("not a valid OBJ model: {e}")))?;
+        let read = || {
+            let mut reader = BufReader::new(text.as_bytes());
+            tobj::load_obj_buf(&mut reader, &options, |name| {
+                load_material_inside(folder.as_deref(), name)
+            })
+        };
+        // the check pass (line numbers for every error) and tobj's reading side by side: on
+        // two cores a big model loads in the time of the slower of the two
+        #[cfg(not(target_arch = "wasm32"))]
+        let (counts, read) = std::thread::scope(|scope| {
+            let reading = scope.spawn(read);
+            let counts = check_obj(text, file);
+            (counts, reading.join())
+        });
+        #[cfg(not(target_arch = "wasm32"))]
+        let read = read.unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        #[cfg(target_arch = "wasm32")]
+        let (counts, read) = (check_obj(text, file), read());
+        let counts = counts?;
+        let (models, _materials) =
+            read.map_err(|e| InputError::file(file, format!("not a valid OBJ model: {e}")))?;
         let mut model = Model {
             mesh: Mesh::default(),
             file_vertices: counts.vertices,
@@ -143,7 +158,7 @@ fn check_obj(text: &str, file: &str) -> Result<ObjCounts, InputError> {
     let (mut v, mut vt, mut vn) = (0usize, 0usize, 0usize);
     for (i, raw) in text.lines().enumerate() {
         let line_no = i + 1;
-        let content = raw.split('#').next().unwrap_or("").trim();
+        let content = raw.find('#').map_or(raw, |k| &raw[..k]).trim();
         let mut words = content.split_whitespace();
         let Some(keyword) = words.next() else {
             continue;
@@ -151,30 +166,39 @@ fn check_obj(text: &str, file: &str) -> Result<ObjCounts, InputError> {
         let err = |message: String| InputError::line(file, line_no, message);
         match keyword {
             "v" | "vn" | "vt" => {
-                let numbers: Vec<&str> = words.collect();
                 let needed = if keyword == "vt" { 1 } else { 3 };
-                if numbers.len() < needed {
+                // one look at each number: how many, the first that is not a finite
+                // number, the first too large for single precision
+                let (mut count, mut bad, mut big) = (0, None, None);
+                for w in words {
+                    count += 1;
+                    match w.parse::<f64>() {
+                        Ok(x) if x.is_finite() => {
+                            // meshes are single precision (GPUs, glTF): what f32 cannot
+                            // hold is refused
+                            if x.abs() > MAX_MODEL_COORDINATE && big.is_none() {
+                                big = Some(w);
+                            }
+                        }
+                        _ => {
+                            bad.get_or_insert(w);
+                        }
+                    }
+                }
+                if count < needed {
                     return Err(err(format!(
-                        "expected {needed} numbers after {keyword:?}, found {}: {}",
-                        numbers.len(),
+                        "expected {needed} numbers after {keyword:?}, found {count}: {}",
                         quote(content)
                     )));
                 }
-                if let Some(bad) = numbers
-                    .iter()
-                    .find(|w| !w.parse::<f64>().is_ok_and(f64::is_finite))
-                {
+                if let Some(bad) = bad {
                     return Err(err(format!(
                         "expected a finite number, found {} in {}",
                         quote(bad),
                         quote(content)
                     )));
                 }
-                // meshes are single precision (GPUs, glTF): what f32 cannot hold is refused
-                if let Some(big) = numbers.iter().find(|w| {
-                    w.parse::<f64>()
-                        .is_ok_and(|x| x.abs() > MAX_MODEL_COORDINATE)
-                }) {
+                if let Some(big) = big {
                     return Err(err(format!(
                         "expected a coordinate of at most {MAX_MODEL_COORDINATE:e} in magnitude (single precision), found {} in {}",
                         quote(big),
@@ -188,15 +212,14 @@ fn check_obj(text: &str, file: &str) -> Result<ObjCounts, InputError> {
                 }
             }
             "f" => {
-                let corners: Vec<&str> = words.collect();
-                if corners.len() < 3 {
+                let corners = words.clone().count();
+                if corners < 3 {
                     return Err(err(format!(
-                        "a face needs at least 3 vertices, found {}: {}",
-                        corners.len(),
+                        "a face needs at least 3 vertices, found {corners}: {}",
                         quote(content)
                     )));
                 }
-                for corner in corners {
+                for corner in words {
                     let mut parts = corner.split('/');
                     for (kind, count) in [("vertex", v), ("texture coordinate", vt), ("normal", vn)]
                     {

@@ -4,7 +4,10 @@
 //! the u of constant-speed playback. The scene builders are made once, outside the
 //! measurement, as the viewer makes them once per load. Flat is the goal: the time should
 //! not grow with the path. (Drawing on the GPU is not in it: that is the rasterizer's.) The
-//! second group measures what the viewer did before, a fresh builder every frame.
+//! second group measures what the viewer did before, a fresh builder every frame. The third
+//! measures what orbiting costs: the path's lines made anew for a camera that moved
+//! ([`pathfollow_render::lod`]), at 1280x720, and prints how many lines that gives against
+//! the 48 pieces a segment of the fixed tessellation before it.
 #![allow(missing_docs)] // criterion_group! makes an undocumented function
 
 use std::sync::Arc;
@@ -108,9 +111,42 @@ fn viewer_frame(c: &mut Criterion) {
     before.finish();
 }
 
+fn orbit_frame(c: &mut Criterion) {
+    let mut group = c.benchmark_group("path lines for a moved camera, 1280x720");
+    for segments in [100usize, 10_000, 100_000] {
+        let path = random_walk(segments);
+        let builder = view(&path, &triangle(), Method::Rmf);
+        let camera = builder.default_camera(16.0 / 9.0);
+        let lines = builder.scene_at(0.0, camera, 1280, 720).static_lines.len();
+        eprintln!(
+            "{segments} segments: {lines} lines for the default camera (fixed tessellation: {} curve pieces alone)",
+            48 * segments
+        );
+        let mut angle = 0.0f64;
+        group.bench_function(BenchmarkId::from_parameter(segments), |b| {
+            b.iter(|| {
+                angle += 0.01;
+                let offset = camera.eye - camera.target;
+                let (s, c) = angle.sin_cos();
+                let moved = pathfollow_render::Camera {
+                    eye: camera.target
+                        + DVec3::new(
+                            offset.x * c - offset.z * s,
+                            offset.y,
+                            offset.x * s + offset.z * c,
+                        ),
+                    ..camera
+                };
+                std::hint::black_box(builder.scene_at(0.0, moved, 1280, 720).static_lines.len())
+            });
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
-    targets = viewer_frame
+    targets = viewer_frame, orbit_frame
 }
 criterion_main!(benches);

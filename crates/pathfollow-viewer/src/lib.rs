@@ -53,8 +53,12 @@ use pathfollow_core::mesh::{DEFAULT_MODEL_SIZE, Mesh};
 
 pub use files::Source;
 
-/// Samples a segment of the plots of twist and rotation step.
+/// Samples a segment of the plots of twist and rotation step, at most.
 const PLOT_SAMPLES_PER_SEGMENT: usize = 24;
+
+/// Samples of the plots in all, about, where the path is long: one a segment at least
+/// (the plots show 2000 of them; what a load costs must not grow 24 times the path).
+const PLOT_SAMPLES: usize = 50_000;
 
 /// What to open and how to start.
 #[derive(Debug, Clone)]
@@ -152,7 +156,9 @@ fn load(files: &files::Files, generation: u64) -> Result<(Loaded, Vec<String>)> 
         &path,
         Some(DEFAULT_MODEL_SIZE),
     ));
-    let us = path.curve().uniform_params(PLOT_SAMPLES_PER_SEGMENT);
+    let segments = path.curve().segment_count();
+    let per_segment = (PLOT_SAMPLES / segments).clamp(1, PLOT_SAMPLES_PER_SEGMENT);
+    let us = path.curve().uniform_params(per_segment);
     let along = Along::new(&path, &us, &FrameOptions::default());
     let orienters: Vec<Orienter> = Method::ALL
         .iter()
