@@ -135,9 +135,9 @@ pub fn number(v: f64) -> String {
 /// out exactly as `{v}` and `{v:e}` lay out the same digits: plain for
 /// `1e-5 <= |v| < 1e16`, else `d.ddde±x`. The two differ only where the double lies
 /// exactly halfway between two shortest candidates: Żmij takes the even one, the standard
-/// library the one above. Such
-/// a tie needs a double with few binary places ([`may_tie`]), so those few go to the
-/// standard library and every number is written as it always was.
+/// library the one above. Such a tie needs a double with few binary places (see
+/// `may_tie`), so those few go to the standard library and every number is written as it
+/// always was.
 pub fn write_number(out: &mut String, v: f64) {
     if v == 0.0 {
         out.push('0');
