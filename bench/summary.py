@@ -14,6 +14,7 @@ COMPARE = {
     "curve/position_at_u": ("scipy_positions_per_s", "SciPy BSpline positions"),
     "curve/positions_and_derivatives": ("scipy_positions_and_derivatives_per_s", "SciPy BSpline p, p', p''"),
     "frames/rmf_query": ("tinyspline_rmf_frames_per_s", "tinyspline RMF"),
+    "frames/rmf_batch": ("tinyspline_rmf_frames_per_s", "tinyspline RMF"),
     "frames/rmf": ("tinyspline_rmf_frames_per_s", "tinyspline RMF"),
     "frames/axis-angle": ("tinyspline_rmf_frames_per_s", "tinyspline RMF"),
     "frames/frenet": ("tinyspline_rmf_frames_per_s", "tinyspline RMF"),

@@ -109,6 +109,15 @@ fn frame_benches(c: &mut Criterion) {
             black_box(acc)
         })
     });
+    // the batch query on the same table: rotations only, cells walked in order
+    let mut rotations = Vec::with_capacity(us.len());
+    g.bench_function("rmf_batch", |b| {
+        b.iter(|| {
+            rotations.clear();
+            prepared.rotations_into(&us, &mut rotations);
+            black_box(rotations.last().map(|q| q.w))
+        })
+    });
     g.finish();
 }
 

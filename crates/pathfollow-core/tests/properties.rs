@@ -225,6 +225,15 @@ proptest! {
                 let single = Orienter::new(&path, method, &options).orient(f64::from_bits(*u)).rotation;
                 prop_assert_eq!(*q, single, "{} asked once at {}", method, f64::from_bits(*u));
             }
+            // the batch query, in order and shuffled, gives the same rotations
+            let o = Orienter::new(&path, method, &options);
+            for order in [&us, &shuffled] {
+                let mut batch = Vec::new();
+                o.rotations_into(order, &mut batch);
+                let mut batch: Vec<_> = order.iter().map(|u| u.to_bits()).zip(batch).collect();
+                batch.sort_by_key(|(u, _)| *u);
+                prop_assert_eq!(&forwards, &batch, "{} in a batch", method);
+            }
         }
     }
 }

@@ -455,6 +455,32 @@ impl Orienter {
         us.iter().map(|&u| self.orient(u)).collect()
     }
 
+    /// The rotations (canonical pose to world) at every `u` of `us`, appended to `out` in
+    /// order: bit for bit [`at`](Self::at)`(u).rotation`, the fast way to orient many
+    /// samples (keyframes, a sampled table). It skips the frame axes, and for `rmf` walks
+    /// the table's cells while `us` increase instead of searching them (any order is
+    /// right; increasing is fastest).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use pathfollow_core::{FrameOptions, Method, Orienter, Path, builtin};
+    ///
+    /// let path = Path::new(builtin::spiral());
+    /// let rmf = Orienter::new(&path, Method::Rmf, &FrameOptions::default());
+    /// let us = path.curve().uniform_params(100);
+    /// let mut rotations = Vec::new();
+    /// rmf.rotations_into(&us, &mut rotations);
+    /// assert_eq!(rotations.len(), us.len());
+    /// assert_eq!(rotations[123], rmf.at(us[123]).rotation);
+    /// ```
+    pub fn rotations_into(&self, us: &[f64], out: &mut Vec<glam::DQuat>) {
+        match &self.state {
+            State::Rmf(table) => table.rotations_into(&self.path, us, out),
+            _ => out.extend(us.iter().map(|&u| self.at(u).rotation)),
+        }
+    }
+
     /// The method's frame at `u`, continuing from `knot` (`first`: `knot` is the path's
     /// start, and carries only the first up).
     fn step(&self, u: f64, knot: &Knot, first: bool) -> Step {

@@ -194,12 +194,19 @@ impl RmfTable {
                 j += 1;
             }
         }
+        let j = self.search(u);
+        self.hint.set(j);
+        j
+    }
+
+    /// The cell holding `u`, searched among the cells of `u`'s segment.
+    fn search(&self, u: f64) -> usize {
+        let us = &self.grid_u;
+        let last = us.len() - 2;
         let segments = self.segment_start.len() - 1;
         let seg = (u.max(0.0) as usize).min(segments - 1);
         let (lo, hi) = (self.segment_start[seg], self.segment_start[seg + 1]);
-        let j = (lo + us[lo..hi].partition_point(|&x| x <= u).saturating_sub(1)).min(last);
-        self.hint.set(j);
-        j
+        (lo + us[lo..hi].partition_point(|&x| x <= u).saturating_sub(1)).min(last)
     }
 
     /// The frame at `u` whose nose is the unit tangent `forward`, with its rotation: one
@@ -207,9 +214,56 @@ impl RmfTable {
     /// ([`step_rotation`]) applied to the grid point's rotation.
     #[inline]
     pub(crate) fn frame(&self, path: &Path, u: f64, forward: DVec3) -> (Frame, DQuat) {
+        let u = path.curve().clamp_u(u);
+        let rotation = self.rotation_in_cell(path, u, forward, self.cell(u));
+        (
+            Frame {
+                forward,
+                up: rotation * DVec3::Y,
+            },
+            rotation,
+        )
+    }
+
+    /// The rotations at every `u` of `us`, noses along the unit tangent (`+Z` where the
+    /// curve has none), into `out`: bit for bit [`frame`](Self::frame)'s with the tangent
+    /// of [`unit_tangent`](crate::UniformCubicBSpline::unit_tangent), without the frame
+    /// axes; the cell is found by walking on from the last one while `u` increases, and the
+    /// tangent is evaluated in the cell's segment without locating `u` again.
+    pub(crate) fn rotations_into(&self, path: &Path, us: &[f64], out: &mut Vec<DQuat>) {
         let curve = path.curve();
-        let u = curve.clamp_u(u);
-        let j = self.cell(u);
+        let k = curve.direction_scale();
+        let grid = &self.grid_u;
+        let last = grid.len() - 2;
+        let last_segment = curve.segment_count() - 1;
+        let mut j = 0;
+        out.reserve(us.len());
+        for &u in us {
+            let u = curve.clamp_u(u);
+            if grid[j] <= u {
+                while j < last && grid[j + 1] <= u {
+                    j += 1;
+                }
+            } else {
+                j = self.search(u);
+            }
+            // the segment and local t that locating u gives (u lies in the cell's segment)
+            let segment = (u as usize).min(last_segment);
+            let d = curve.segment_derivative(segment, u - segment as f64) * k;
+            let len2 = d.length_squared();
+            let forward = if len2 > TINY_SQUARED_LENGTH && len2.is_finite() {
+                d * (1.0 / len2.sqrt())
+            } else {
+                curve.unit_tangent(u).unwrap_or(DVec3::Z)
+            };
+            out.push(self.rotation_in_cell(path, u, forward, j));
+        }
+    }
+
+    /// The rotation at `u` in grid cell `j` (the one holding `u`).
+    #[inline]
+    fn rotation_in_cell(&self, path: &Path, u: f64, forward: DVec3, j: usize) -> DQuat {
+        let curve = path.curve();
         let u0 = self.grid_u[j];
         let q0 = self.rotation[j];
         let t0 = q0 * DVec3::Z;
@@ -228,13 +282,7 @@ impl RmfTable {
             let f = ((u - u0) / (self.grid_u[j + 1] - u0)).clamp(0.0, 1.0);
             rotation = DQuat::from_axis_angle(forward, f * (w1 - w0)) * rotation;
         }
-        (
-            Frame {
-                forward,
-                up: rotation * DVec3::Y,
-            },
-            rotation,
-        )
+        rotation
     }
 
     #[cfg(test)]
