@@ -115,6 +115,9 @@ pub enum ExportError {
     /// The container could not be encoded.
     #[error("cannot encode the glTF container: {0}")]
     Encode(String),
+    /// Writing the file failed.
+    #[error("cannot write: {0}")]
+    Write(#[source] std::io::Error),
 }
 
 /// The two containers.
@@ -183,12 +186,34 @@ pub fn sample_clips(path: &Path, options: &ExportOptions) -> Vec<Clip> {
 }
 
 /// Builds the glTF file of the `model` mesh (already centred and scaled) moving along `path`.
+///
+/// # Errors
+///
+/// [`ExportError::Options`] where the options make no animation (no method).
 pub fn export(
     path: &Path,
     model: &Mesh,
     options: &ExportOptions,
     container: Container,
 ) -> Result<Vec<u8>, ExportError> {
+    let mut bytes = Vec::new();
+    export_to(path, model, options, container, &mut bytes)?;
+    Ok(bytes)
+}
+
+/// [`export`] into `out`: the document, then the binary chunk straight from the one buffer
+/// the accessors were written into (no copy of the file is made on the way).
+///
+/// # Errors
+///
+/// As [`export`], and [`ExportError::Write`] where writing to `out` fails.
+pub fn export_to(
+    path: &Path,
+    model: &Mesh,
+    options: &ExportOptions,
+    container: Container,
+    out: &mut dyn std::io::Write,
+) -> Result<(), ExportError> {
     if options.methods.is_empty() {
         return Err(ExportError::Options(
             "no orientation method to export".into(),
@@ -289,7 +314,7 @@ pub fn export(
         generator: Some(format!("pathfollow {}", env!("CARGO_PKG_VERSION"))),
         ..Default::default()
     };
-    b.finish(container)
+    b.finish(container, out)
 }
 
 fn f32x3(v: DVec3) -> [f32; 3] {
@@ -320,9 +345,18 @@ impl Builder {
         }
         let offset = self.bin.len();
         self.bin.extend_from_slice(bytes);
+        self.view_at(offset, target)
+    }
+
+    /// The buffer view of the bytes from `offset` (4-byte aligned) to the buffer's end.
+    fn view_at(
+        &mut self,
+        offset: usize,
+        target: Option<json::buffer::Target>,
+    ) -> json::Index<json::buffer::View> {
         self.root.push(json::buffer::View {
             buffer: json::Index::new(0),
-            byte_length: USize64(bytes.len() as u64),
+            byte_length: USize64((self.bin.len() - offset) as u64),
             byte_offset: Some(USize64(offset as u64)),
             byte_stride: None,
             target: target.map(Valid),
@@ -366,19 +400,40 @@ impl Builder {
         target: Option<json::buffer::Target>,
         min_max: bool,
     ) -> json::Index<json::Accessor> {
-        let bytes: Vec<u8> = data
-            .iter()
-            .flatten()
-            .flat_map(|v| v.to_le_bytes())
-            .collect();
-        let view = self.view(&bytes, target);
-        let bounds = min_max.then(|| bounds(data.iter().map(|v| v.as_slice()), 3));
+        self.vec3_from(data.iter().copied(), data.len(), target, min_max)
+    }
+
+    /// [`vec3`](Self::vec3) of `count` items made as they are written into the buffer.
+    fn vec3_from(
+        &mut self,
+        data: impl Iterator<Item = [f32; 3]>,
+        count: usize,
+        target: Option<json::buffer::Target>,
+        min_max: bool,
+    ) -> json::Index<json::Accessor> {
+        while !self.bin.len().is_multiple_of(4) {
+            self.bin.push(0);
+        }
+        let offset = self.bin.len();
+        self.bin.reserve(count * 12);
+        let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+        let mut written = 0;
+        for item in data {
+            for (k, v) in item.into_iter().enumerate() {
+                lo[k] = lo[k].min(v);
+                hi[k] = hi[k].max(v);
+                self.bin.extend_from_slice(&v.to_le_bytes());
+            }
+            written += 1;
+        }
+        debug_assert_eq!(written, count, "as many items as announced");
+        let view = self.view_at(offset, target);
         self.accessor(
             view,
-            data.len(),
+            written,
             json::accessor::ComponentType::F32,
             json::accessor::Type::Vec3,
-            bounds,
+            min_max.then(|| (lo.to_vec(), hi.to_vec())),
         )
     }
 
@@ -452,15 +507,24 @@ impl Builder {
     /// segments (lines).
     fn path_node(&mut self, path: &Path, options: &ExportOptions) -> json::Index<json::Node> {
         let curve = path.curve();
-        let mut points = Vec::new();
-        curve.positions_uniform_into(EXPORT_CURVE_PIECES, &mut points);
-        let strip: Vec<[f32; 3]> = points.iter().map(|&p| f32x3(p)).collect();
+        // the points of `positions_uniform_into`, straight into the buffer
+        let step = 1.0 / EXPORT_CURVE_PIECES as f64;
+        let segments = curve.segment_count();
+        let strip = (0..segments)
+            .flat_map(|s| (0..EXPORT_CURVE_PIECES).map(move |k| (s, k as f64 * step)))
+            .chain(std::iter::once((segments - 1, 1.0)))
+            .map(|(s, t)| f32x3(curve.segment_position(s, t)));
+        let strip_acc = self.vec3_from(
+            strip,
+            segments * EXPORT_CURVE_PIECES + 1,
+            Some(json::buffer::Target::ArrayBuffer),
+            true,
+        );
         let lines: Vec<[f32; 3]> = path
             .tangent_segments(options.tangents_per_segment, options.tangent_scale)
             .into_iter()
             .flat_map(|(a, b)| [f32x3(a), f32x3(b)])
             .collect();
-        let strip_acc = self.vec3(&strip, Some(json::buffer::Target::ArrayBuffer), true);
         // vertex colours of the curve, on the renderer's scale (the material stays white so
         // that they show as they are)
         let colours = options.curve_colour.map(|measure| {
@@ -520,7 +584,11 @@ impl Builder {
         })
     }
 
-    fn finish(mut self, container: Container) -> Result<Vec<u8>, ExportError> {
+    fn finish(
+        mut self,
+        container: Container,
+        out: &mut dyn std::io::Write,
+    ) -> Result<(), ExportError> {
         while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
@@ -541,18 +609,21 @@ impl Builder {
         let text = json::serialize::to_string(&self.root)
             .map_err(|e| ExportError::Encode(e.to_string()))?;
         match container {
-            Container::Gltf => Ok(text.into_bytes()),
+            Container::Gltf => out.write_all(text.as_bytes()).map_err(ExportError::Write),
             Container::Glb => {
                 let glb = gltf::Glb {
                     header: gltf::binary::Header {
                         magic: *b"glTF",
                         version: 2,
-                        length: 0, // to_vec computes it
+                        length: 0, // to_writer computes it
                     },
                     json: Cow::Owned(text.into_bytes()),
-                    bin: Some(Cow::Owned(self.bin)),
+                    bin: Some(Cow::Borrowed(&self.bin)),
                 };
-                glb.to_vec().map_err(|e| ExportError::Encode(e.to_string()))
+                glb.to_writer(out).map_err(|e| match e {
+                    gltf::Error::Io(e) => ExportError::Write(e),
+                    e => ExportError::Encode(e.to_string()),
+                })
             }
         }
     }

@@ -2,12 +2,12 @@
 
 use anyhow::Result;
 use pathfollow_core::frames::Method;
-use pathfollow_export::{Container, ExportOptions, export};
+use pathfollow_export::{Container, ExportError, ExportOptions, export_to};
 
 use crate::UsageError;
 use crate::cli::ExportArgs;
 use crate::input::{input_files, load_model, load_path, require_single_precision};
-use crate::output::{is_standard_stream, write_output};
+use crate::output::{OutputFile, is_standard_stream, write_error};
 
 pub(crate) fn run(args: &ExportArgs) -> Result<()> {
     if is_standard_stream(&args.out) {
@@ -45,7 +45,11 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
         curve_colour: args.curve_colour.0,
         ..ExportOptions::default()
     };
-    let bytes = export(&loaded.path, &model, &options, container)?;
     let inputs = input_files(&args.path, args.model.as_deref());
-    write_output(Some(&args.out), &inputs, &bytes)
+    let mut out = OutputFile::create(Some(&args.out), &inputs)?;
+    match export_to(&loaded.path, &model, &options, container, &mut out) {
+        Ok(()) => out.finish(),
+        Err(ExportError::Write(e)) => Err(write_error(&out, &e)),
+        Err(e) => Err(e.into()),
+    }
 }
