@@ -8,3 +8,6 @@ mkdir -p target
 python3 bench/reference.py > target/bench-reference.json
 cargo bench -p pathfollow-core --bench engine -- --noplot
 python3 bench/summary.py target/bench-reference.json target/criterion
+# rotation-minimizing frames at equal accuracy against tinyspline (needs the release binary)
+cargo build --release -q -p pathfollow
+python3 bench/rmf_accuracy.py target/release/pathfollow target/criterion target/bench-reference.json
