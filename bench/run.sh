@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The engine benchmarks (criterion, one core) with their references measured in the same
-# run, and the ratios. Takes a few minutes.
+# run, the ratios, and the RMF at equal accuracy against tinyspline. Takes a few minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python3 -m pip install --quiet --disable-pip-version-check scipy numpy tinyspline
