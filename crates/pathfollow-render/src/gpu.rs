@@ -364,6 +364,13 @@ impl Renderer {
         }
     }
 
+    /// The device and queue this renderer draws with (shared handles), for drawing with wgpu
+    /// beside it.
+    #[must_use]
+    pub fn device_and_queue(&self) -> (wgpu::Device, wgpu::Queue) {
+        (self.device.clone(), self.queue.clone())
+    }
+
     /// The adapter in words, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Gl)".
     #[must_use]
     pub fn adapter(&self) -> &str {
