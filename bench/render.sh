@@ -9,22 +9,8 @@ cargo build --release -q
 bin=target/release/pathfollow
 work=target/bench-render
 mkdir -p "$work"
-# a UV sphere of 160 x 160 quads: 51,200 triangles
-python3 - "$work/sphere50k.obj" <<'PY'
-import math, sys
-n = 160
-with open(sys.argv[1], "w") as f:
-    for i in range(n + 1):
-        th = math.pi * i / n
-        for j in range(n):
-            ph = 2 * math.pi * j / n
-            f.write(f"v {math.sin(th)*math.cos(ph):.6f} {math.cos(th):.6f} {math.sin(th)*math.sin(ph):.6f}\n")
-    for i in range(n):
-        for j in range(n):
-            a, b = i * n + j + 1, i * n + (j + 1) % n + 1
-            c, d = a + n, b + n
-            f.write(f"f {a} {c} {b}\nf {b} {c} {d}\n")
-PY
+# a UV sphere of 50,880 triangles
+[ -f "$work/sphere50k.obj" ] || python3 bench/sphere.py 160 "$work/sphere50k.obj"
 frames=60
 models=("$work/sphere50k.obj")
 [ -f ../shared/testdata/models/f16.obj ] && models=(../shared/testdata/models/f16.obj "${models[@]}")

@@ -38,24 +38,9 @@ if not os.path.exists(knot):
             t = 2 * math.pi * i / n
             r = math.cos(11 * t) + 2.5
             f.write(f"{r*math.cos(3*t):.6f} {r*math.sin(3*t):.6f} {-math.sin(11*t):.6f}\n")
-sphere = os.path.join(work, "sphere1m.obj")
-if not os.path.exists(sphere):
-    n = 708  # 2 n (n - 1) triangles: 1,001,112
-    with open(sphere, "w") as f:
-        for i in range(n + 1):
-            th = math.pi * i / n
-            for j in range(n):
-                ph = 2 * math.pi * j / n
-                f.write(f"v {math.sin(th)*math.cos(ph):.6f} {math.cos(th):.6f} {math.sin(th)*math.sin(ph):.6f}\n")
-        for i in range(n):
-            for j in range(n):
-                a, b = i * n + j + 1, i * n + (j + 1) % n + 1
-                c, d = a + n, b + n
-                if i > 0:
-                    f.write(f"f {a} {c} {b}\n")
-                if i < n - 1:
-                    f.write(f"f {b} {c} {d}\n")
 PY
+# a UV sphere of 1,001,112 triangles
+[ -f "$work/sphere1m.obj" ] || python3 bench/sphere.py 708 "$work/sphere1m.obj"
 
 # seconds and peak memory (MB) of one run, the best of three
 measure() {
