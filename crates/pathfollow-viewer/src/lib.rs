@@ -27,6 +27,7 @@
 //! # fn main() {}
 //! ```
 
+mod blit;
 mod camera;
 pub mod files;
 mod playback;

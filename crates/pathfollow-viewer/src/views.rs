@@ -1,7 +1,8 @@
 //! The 3D views: one per method in compare mode (a grid, as `render --compare` lays it
 //! out), else one; their cameras are linked (an orbit, pan or zoom in any view moves them
 //! all, and the chase camera rides each view's own object). Each view is drawn by
-//! `pathfollow-render` on egui's own wgpu device into a texture that egui shows.
+//! `pathfollow-render` on egui's own wgpu device into a texture, which a paint callback
+//! copies into the window ([`super::blit`]).
 
 use std::sync::Arc;
 
@@ -12,6 +13,7 @@ use pathfollow_render::overlay::Grid;
 use pathfollow_render::scene::{Annotations, colors, colour_map, method_colour};
 use pathfollow_render::{Camera, Renderer, SceneBuilder};
 
+use super::blit::Blit;
 use super::camera::{OrbitCamera, chase};
 use super::color32;
 use super::settings::{SceneKey, Settings};
@@ -23,11 +25,11 @@ const SOFTWARE_RESOLUTION: f32 = 0.5;
 /// A double click puts the camera this many model sizes from the object.
 const FOCUS_DISTANCE: f64 = 4.0;
 
-/// One view: its scene builder, and the texture egui shows (the id and the size it was
-/// registered at; slot `i` of the renderer for view `i`).
+/// One view: its scene builder, and what shows its texture (slot `i` of the renderer for
+/// view `i`): the copy's binding of it and the size it was bound at.
 struct View {
     builder: SceneBuilder,
-    texture: Option<(egui::TextureId, [u32; 2])>,
+    texture: Option<(eframe::wgpu::BindGroup, [u32; 2])>,
 }
 
 /// The views and their shared camera.
@@ -39,6 +41,8 @@ pub(super) struct Views {
     /// One renderer draws every view, each into a texture slot of its own, so that views
     /// share the model's and the path's GPU buffers.
     renderer: Option<Renderer>,
+    /// The copy of the views' pictures into the window.
+    blit: Option<Blit>,
     orbit: Option<OrbitCamera>,
     samples: u32,
     /// The last draw error, shown in the panel.
@@ -147,32 +151,20 @@ impl Views {
                 return;
             }
             let texture = renderer.texture_view_in(i).expect("just drawn");
-            let mut egui_renderer = render_state.renderer.write();
-            let id = match view.texture {
-                None => egui_renderer.register_native_texture(
-                    &render_state.device,
-                    texture,
-                    eframe::wgpu::FilterMode::Linear,
-                ),
-                Some((id, size)) => {
-                    if size != [w, h] {
-                        egui_renderer.update_egui_texture_from_wgpu_texture(
-                            &render_state.device,
-                            texture,
-                            eframe::wgpu::FilterMode::Linear,
-                            id,
-                        );
-                    }
-                    id
-                }
-            };
-            drop(egui_renderer);
-            view.texture = Some((id, [w, h]));
-            let response = ui.put(
-                rect,
-                egui::Image::new(egui::load::SizedTexture::new(id, cell))
-                    .sense(egui::Sense::click_and_drag()),
-            );
+            let device = &render_state.device;
+            let blit = self
+                .blit
+                .get_or_insert_with(|| Blit::new(device, render_state.target_format));
+            if view
+                .texture
+                .as_ref()
+                .is_none_or(|(_, size)| *size != [w, h])
+            {
+                view.texture = Some((blit.bind(device, texture), [w, h]));
+            }
+            let (bound, _) = view.texture.as_ref().expect("bound above");
+            ui.painter().add(blit.paint(rect, bound));
+            let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
             annotate(ui, rect, view.builder.annotations(), &camera, (w, h));
             if compare {
                 let m = view.builder.methods()[0];
