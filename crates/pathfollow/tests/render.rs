@@ -161,3 +161,67 @@ fn render_errors_are_clear() {
     }
     assert_eq!(std::fs::read_dir(d).unwrap().count(), 0, "no file written");
 }
+
+/// A long path whose control points stand closer than a pixel on screen: by default the
+/// marks and polygon are thinned out (fewer grey pixels, the curve shows), `--every-line`
+/// draws every one of them (more grey), and both pictures hold the curve in its blue.
+#[test]
+fn long_paths_are_thinned_unless_every_line_is_asked_for() {
+    let dir = tempfile::tempdir().unwrap();
+    // a dense helix: 3,000 control points, 20 turns
+    let text: String = (0..3000)
+        .map(|i| {
+            let t = i as f64 / 3000.0 * 20.0 * std::f64::consts::TAU;
+            format!(
+                "{} {} {}\n",
+                10.0 * t.cos(),
+                i as f64 * 0.01,
+                10.0 * t.sin()
+            )
+        })
+        .collect();
+    let path = common::write(dir.path(), "helix.txt", text.as_bytes());
+    let count = |every_line: bool| -> Option<(usize, usize)> {
+        let out = dir.path().join(format!("h{every_line}.png"));
+        let mut args = vec![
+            "render",
+            "--path",
+            path.to_str().unwrap(),
+            "--at",
+            "5",
+            "--size",
+            "480x360",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        if every_line {
+            args.push("--every-line");
+        }
+        let o = render(&args)?;
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let img = image::open(&out).unwrap().to_rgba8();
+        let near = |p: &image::Rgba<u8>, c: [u8; 3]| {
+            (0..3).all(|k| (i32::from(p[k]) - i32::from(c[k])).abs() <= 12)
+        };
+        // the control colour (0.55, 0.55, 0.60) and the curve's (0.10, 0.32, 0.78)
+        let grey = img.pixels().filter(|p| near(p, [140, 140, 153])).count();
+        let blue = img.pixels().filter(|p| near(p, [26, 82, 199])).count();
+        Some((grey, blue))
+    };
+    let Some((thinned_grey, thinned_blue)) = count(false) else {
+        return;
+    };
+    let (every_grey, every_blue) = count(true).expect("a renderer");
+    assert!(
+        every_grey > thinned_grey * 3 / 2,
+        "--every-line draws more of the control polygon: {every_grey} grey pixels against {thinned_grey}"
+    );
+    assert!(
+        thinned_blue > 500 && every_blue > 0,
+        "the curve shows: {thinned_blue}, {every_blue}"
+    );
+    assert!(
+        thinned_blue > every_blue,
+        "thinning uncovers the curve: {thinned_blue} against {every_blue}"
+    );
+}
