@@ -5,8 +5,9 @@
 //! - A [`SegmentTree`] holds the bounding box of every segment's control points (a segment
 //!   lies in their convex hull) and of every run of `2^k` segments. Walking it from the root
 //!   for a camera skips every box outside the view frustum and collapses every box whose
-//!   picture is at most [`CURVE_TOLERANCE_PX`] across into one straight piece: the walk
-//!   visits at most the segments that are seen and larger than the tolerance.
+//!   picture is at most [`CURVE_TOLERANCE_PX`] across (corner to corner) into one straight
+//!   piece: the walk visits at most the segments that are seen and larger than the
+//!   tolerance.
 //! - A segment that is seen is flattened from an error bound in screen space: its Bézier
 //!   control points `b0..b3` projected to pixels give `|q''| <= 6 max(|b0 - 2 b1 + b2|,
 //!   |b1 - 2 b2 + b3|)`, and `n` equal pieces of a curve stand at most `max|q''| / (8 n²)`
@@ -185,7 +186,7 @@ impl ScreenMap {
         }
         if outside.iter().any(|&o| o) {
             Seen::Hidden
-        } else if measurable && (hi - lo).max_element() <= CURVE_TOLERANCE_PX {
+        } else if measurable && (hi - lo).length() <= CURVE_TOLERANCE_PX {
             Seen::Tiny
         } else {
             Seen::Large { measurable }
@@ -574,12 +575,33 @@ mod tests {
         let curve = path.curve();
         let mut checked = 0;
         for piece in walk(&tree, &screen) {
-            let Piece::Segment {
-                segment,
-                measurable: true,
-            } = piece
-            else {
-                continue;
+            let segment = match piece {
+                Piece::Segment {
+                    segment,
+                    measurable: true,
+                } => segment,
+                Piece::Segment { .. } => continue,
+                Piece::Tiny { first, end } => {
+                    // one chord for the whole run
+                    let a = screen.project(curve.segment_position(first, 0.0)).unwrap();
+                    let b = screen
+                        .project(curve.segment_position(end - 1, 1.0))
+                        .unwrap();
+                    for s in first..end {
+                        for k in 0..=16 {
+                            let q = screen
+                                .project(curve.segment_position(s, f64::from(k) / 16.0))
+                                .unwrap();
+                            let d = distance_to_segment(q, a, b);
+                            assert!(
+                                d <= CURVE_TOLERANCE_PX,
+                                "tiny run {first}..{end}: {d} px off"
+                            );
+                            checked += 1;
+                        }
+                    }
+                    continue;
+                }
             };
             let n = pieces_for(curve, segment, &screen);
             let polyline: Vec<DVec2> = (0..=n)
@@ -611,13 +633,14 @@ mod tests {
         let spiral = Path::new(builtin::spiral());
         let walk = walk_path(300, 7);
         for path in [&spiral, &walk] {
-            let mut checked = [0; 3];
+            let mut checked = [0; 4];
             let (lo, hi) = path.curve().bounding_box();
             let centre = 0.5 * (lo + hi);
             let radius = 0.5 * (hi - lo).length();
             for from in [DVec3::new(0.5, 0.6, 1.0), DVec3::new(-1.0, 0.2, 0.1)] {
-                // far (all of it seen) and close (strong perspective, parts behind)
-                for (k, distance) in [3.0, 0.6, 0.15].into_iter().enumerate() {
+                // far (all of it seen), close (strong perspective, parts behind), and so far
+                // that runs of segments collapse below the tolerance
+                for (k, distance) in [3.0, 0.6, 0.15, 3000.0].into_iter().enumerate() {
                     let camera = Camera {
                         eye: centre + from.normalize() * radius * distance,
                         target: centre,
@@ -628,7 +651,7 @@ mod tests {
                 }
             }
             assert!(
-                checked.iter().all(|&c| c > 1000),
+                checked.iter().all(|&c| c > 100),
                 "{checked:?} points checked"
             );
         }
