@@ -158,27 +158,47 @@ pub fn compare(
     options: &FrameOptions,
     flip_threshold_deg: f64,
 ) -> Comparison {
+    let orienters: Vec<Orienter> = Method::ALL
+        .iter()
+        .map(|&m| Orienter::new(path, m, options))
+        .collect();
+    let orienters: Vec<&Orienter> = orienters.iter().collect();
+    compare_with(path, us, &orienters, flip_threshold_deg)
+}
+
+/// [`compare`] with orienters already made, one per method of [`Method::ALL`] in that
+/// order (a viewer that holds them does not make them again).
+///
+/// # Panics
+///
+/// If `us` is empty, or `orienters` are not those of [`Method::ALL`] in order.
+#[must_use]
+pub fn compare_with(
+    path: &Path,
+    us: &[f64],
+    orienters: &[&Orienter],
+    flip_threshold_deg: f64,
+) -> Comparison {
     assert!(
         !us.is_empty(),
         "compare needs at least one parameter u to sample"
     );
+    assert_every_method(orienters);
     let index = |m: Method| Method::ALL.iter().position(|&k| k == m).expect("all");
     let (rmf, a, b) = (
         index(Method::Rmf),
         index(Method::AxisAngle),
         index(Method::Frenet),
     );
-    let mut orienters: Vec<Orienter> = Method::ALL
-        .iter()
-        .map(|&m| Orienter::new(path, m, options))
-        .collect();
     let mut runs: Vec<RunningReport> = Method::ALL.iter().map(|&m| RunningReport::new(m)).collect();
     let mut ab = RunningPair::default();
     // a block of samples at a time: memory stays the same however many samples there are
     for block in us.chunks(COMPARE_BLOCK) {
         let places: Vec<Place> = block.iter().map(|&u| Place::on(path, u)).collect();
-        let orientations: Vec<Vec<Orientation>> =
-            orienters.iter_mut().map(|o| o.orient_all(block)).collect();
+        let orientations: Vec<Vec<Orientation>> = orienters
+            .iter()
+            .map(|o| block.iter().map(|&u| o.at(u)).collect())
+            .collect();
         for (k, place) in places.iter().enumerate() {
             let reference = &orientations[rmf][k];
             for (run, o) in runs.iter_mut().zip(&orientations) {
@@ -187,11 +207,7 @@ pub fn compare(
             ab.push(&orientations[a][k], &orientations[b][k], *place);
         }
     }
-    let reports = runs
-        .into_iter()
-        .zip(&orienters)
-        .map(|(run, o)| run.finish(path, o.fallbacks()))
-        .collect();
+    let reports = runs.into_iter().map(|run| run.finish(path)).collect();
     Comparison {
         samples: us.len(),
         length: path.length(),
@@ -214,6 +230,7 @@ struct RunningReport {
     max_twist_at: Option<Place>,
     twist_sum: f64,
     max_nose_error: f64,
+    fallbacks: usize,
     samples: usize,
     /// The last sample: its orientation, twist (radians) and place.
     previous: Option<(Orientation, f64, Place)>,
@@ -230,6 +247,7 @@ impl RunningReport {
             max_twist_at: None,
             twist_sum: 0.0,
             max_nose_error: 0.0,
+            fallbacks: 0,
             samples: 0,
             previous: None,
         }
@@ -276,10 +294,11 @@ impl RunningReport {
                 .max(angle_between_vectors(o.rotation * DVec3::Z, tangent));
         }
         self.samples += 1;
+        self.fallbacks += usize::from(o.fallback);
         self.previous = Some((*o, twist, place));
     }
 
-    fn finish(self, path: &Path, fallbacks: usize) -> MethodReport {
+    fn finish(self, path: &Path) -> MethodReport {
         MethodReport {
             method: self.method,
             max_step: self.max_step,
@@ -288,7 +307,7 @@ impl RunningReport {
             max_twist_at: self.max_twist_at.unwrap_or(Place::on(path, 0.0)),
             mean_twist_deg: (self.twist_sum / self.samples.max(1) as f64).to_degrees(),
             max_nose_error_deg: self.max_nose_error.to_degrees(),
-            fallbacks,
+            fallbacks: self.fallbacks,
             flips: self.flips,
         }
     }
@@ -459,11 +478,29 @@ impl Along {
     /// ```
     #[must_use]
     pub fn new(path: &Path, us: &[f64], options: &FrameOptions) -> Along {
-        let (orientations, fallbacks): (Vec<Vec<Orientation>>, Vec<usize>) = Method::ALL
+        let orienters: Vec<Orienter> = Method::ALL
             .iter()
-            .map(|&m| {
-                let mut o = Orienter::new(path, m, options);
-                (o.orient_all(us), o.fallbacks())
+            .map(|&m| Orienter::new(path, m, options))
+            .collect();
+        let orienters: Vec<&Orienter> = orienters.iter().collect();
+        Along::with(path, us, &orienters)
+    }
+
+    /// [`new`](Self::new) with orienters already made, one per method of [`Method::ALL`]
+    /// in that order.
+    ///
+    /// # Panics
+    ///
+    /// If `orienters` are not those of [`Method::ALL`] in order.
+    #[must_use]
+    pub fn with(path: &Path, us: &[f64], orienters: &[&Orienter]) -> Along {
+        assert_every_method(orienters);
+        let (orientations, fallbacks): (Vec<Vec<Orientation>>, Vec<usize>) = orienters
+            .iter()
+            .map(|o| {
+                let v: Vec<Orientation> = us.iter().map(|&u| o.at(u)).collect();
+                let fallbacks = v.iter().filter(|x| x.fallback).count();
+                (v, fallbacks)
             })
             .unzip();
         let of = |m: Method| &orientations[Method::ALL.iter().position(|&k| k == m).expect("all")];
@@ -554,6 +591,14 @@ impl Along {
             _ => (0.0, hi),
         }
     }
+}
+
+/// That `orienters` hold one orienter per method of [`Method::ALL`], in that order.
+fn assert_every_method(orienters: &[&Orienter]) {
+    assert!(
+        orienters.iter().map(|o| o.method()).eq(Method::ALL),
+        "one orienter per method of Method::ALL, in that order"
+    );
 }
 
 /// The rotation angle between `a[i]` and `b[i]` at each sample, radians.

@@ -9,7 +9,7 @@ use std::sync::{Arc, Mutex};
 use glam::{DMat4, DQuat, DVec3};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
-use pathfollow_core::compare::{Along, DEFAULT_FLIP_THRESHOLD_DEG, Measure, compare};
+use pathfollow_core::compare::{Along, DEFAULT_FLIP_THRESHOLD_DEG, Measure, compare_with};
 use pathfollow_core::frames::{FrameOptions, Method, Orienter};
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
@@ -210,7 +210,7 @@ pub struct SceneBuilder {
     /// The mesh's largest extent.
     model_size: f64,
     options: SceneOptions,
-    orienters: Vec<Orienter>,
+    orienters: Vec<Arc<Orienter>>,
     lines: Arc<PathLines>,
     bounds: (DVec3, DVec3),
     view_from_shape: DVec3,
@@ -398,6 +398,17 @@ impl SceneBuilder {
     /// scenes reuse its buffers.
     #[must_use]
     pub fn new(path: &Path, mesh: Arc<Mesh>, options: SceneOptions) -> Self {
+        Self::build(path, mesh, options, &mut Vec::new())
+    }
+
+    /// [`new`](Self::new), taking the orienters it needs from `pool` where they are there
+    /// (the same path, method and options) and adding those it makes.
+    fn build(
+        path: &Path,
+        mesh: Arc<Mesh>,
+        options: SceneOptions,
+        pool: &mut Vec<Arc<Orienter>>,
+    ) -> Self {
         let curve = path.curve();
         let (mut lo, mut hi) = curve.bounding_box();
         if options.control_polygon {
@@ -422,7 +433,12 @@ impl SceneBuilder {
             // one set of samples for the colours and the flips: compare's, so that the
             // flips marked are the report's
             let us = curve.uniform_params(DEFAULT_SAMPLES_PER_SEGMENT);
-            let along = Along::new(path, &us, &options.frames);
+            let all: Vec<Arc<Orienter>> = Method::ALL
+                .iter()
+                .map(|&m| orienter(path, m, &options.frames, pool))
+                .collect();
+            let all: Vec<&Orienter> = all.iter().map(|o| &**o).collect();
+            let along = Along::with(path, &us, &all);
             let method = options.methods.first().copied().unwrap_or(Method::Rmf);
             let range = along.range(measure);
             colour = Some(CurveColour {
@@ -436,7 +452,7 @@ impl SceneBuilder {
                 flipping_methods(measure, &options.methods),
                 (hi - lo).length() * FLIP_MARK,
             );
-            let report = compare(path, &us, &options.frames, DEFAULT_FLIP_THRESHOLD_DEG);
+            let report = compare_with(path, &us, &all, DEFAULT_FLIP_THRESHOLD_DEG);
             for m in report
                 .methods
                 .iter()
@@ -479,7 +495,7 @@ impl SceneBuilder {
         let orienters = options
             .methods
             .iter()
-            .map(|&m| Orienter::new(path, m, &options.frames))
+            .map(|&m| orienter(path, m, &options.frames, pool))
             .collect();
         Self {
             path: path.clone(),
@@ -500,6 +516,21 @@ impl SceneBuilder {
     /// made once and shared, lines and GPU buffer and all.
     #[must_use]
     pub fn for_views(path: &Path, mesh: &Arc<Mesh>, views: Vec<SceneOptions>) -> Vec<Self> {
+        Self::for_views_sharing(path, mesh, views, &[])
+    }
+
+    /// [`for_views`](Self::for_views) with orienters that already exist (the viewer's, for
+    /// its readout): a view uses one of them where its path, method and options are the
+    /// view's, and the views share the orienters they make among themselves, so that no
+    /// method is prepared twice on the path.
+    #[must_use]
+    pub fn for_views_sharing(
+        path: &Path,
+        mesh: &Arc<Mesh>,
+        views: Vec<SceneOptions>,
+        orienters: &[Arc<Orienter>],
+    ) -> Vec<Self> {
+        let mut pool = orienters.to_vec();
         let mut out: Vec<Self> = Vec::with_capacity(views.len());
         for options in views {
             let shared = out.first().filter(|first| {
@@ -526,7 +557,7 @@ impl SceneBuilder {
                     orienters: options
                         .methods
                         .iter()
-                        .map(|&m| Orienter::new(path, m, &options.frames))
+                        .map(|&m| orienter(path, m, &options.frames, &mut pool))
                         .collect(),
                     options,
                     path: first.path.clone(),
@@ -537,7 +568,7 @@ impl SceneBuilder {
                     view_from_shape: first.view_from_shape,
                     annotations: first.annotations.clone(),
                 },
-                None => Self::new(path, mesh.clone(), options),
+                None => Self::build(path, mesh.clone(), options, &mut pool),
             };
             out.push(builder);
         }
@@ -639,6 +670,24 @@ impl SceneBuilder {
             camera,
         }
     }
+}
+
+/// The orienter of `method` on `path` with `frames` from `pool`, or a new one, added to it.
+fn orienter(
+    path: &Path,
+    method: Method,
+    frames: &FrameOptions,
+    pool: &mut Vec<Arc<Orienter>>,
+) -> Arc<Orienter> {
+    if let Some(o) = pool
+        .iter()
+        .find(|o| o.method() == method && o.options() == frames && o.path().is_same(path))
+    {
+        return o.clone();
+    }
+    let o = Arc::new(Orienter::new(path, method, frames));
+    pool.push(o.clone());
+    o
 }
 
 /// A ground grid under the box `[lo, hi]` (at its lowest `y`), spaced by a round number, and

@@ -135,8 +135,9 @@ struct Loaded {
     samples: usize,
     /// Fallbacks per method at the plot samples.
     fallbacks: Vec<(Method, usize)>,
-    /// One orienter per method of [`Method::ALL`], for the readout.
-    orienters: Vec<Orienter>,
+    /// One orienter per method of [`Method::ALL`], for the readout, the plots and the views
+    /// (shared: each method is prepared on the path once a load).
+    orienters: Vec<Arc<Orienter>>,
     /// Control points of the path.
     points: usize,
     /// Counts up with every load, so that the views know to build their scenes again.
@@ -160,11 +161,15 @@ fn load(files: &files::Files, generation: u64) -> Result<(Loaded, Vec<String>)> 
     let segments = path.curve().segment_count();
     let per_segment = (PLOT_SAMPLES / segments).clamp(1, PLOT_SAMPLES_PER_SEGMENT);
     let us = path.curve().uniform_params(per_segment);
-    let along = Along::new(&path, &us, &FrameOptions::default());
-    let orienters: Vec<Orienter> = Method::ALL
+    let orienters: Vec<Arc<Orienter>> = Method::ALL
         .iter()
-        .map(|&m| Orienter::new(&path, m, &FrameOptions::default()))
+        .map(|&m| Arc::new(Orienter::new(&path, m, &FrameOptions::default())))
         .collect();
+    let along = Along::with(
+        &path,
+        &us,
+        &orienters.iter().map(|o| &**o).collect::<Vec<_>>(),
+    );
     let fallbacks = along
         .series
         .iter()
@@ -471,7 +476,7 @@ impl eframe::App for Viewer {
                     self.views.ui(
                         ui,
                         frame,
-                        (&l.path, &l.mesh, l.generation),
+                        (&l.path, &l.mesh, &l.orienters, l.generation),
                         &mut self.settings,
                         u,
                     );

@@ -7,8 +7,8 @@
 use std::sync::Arc;
 
 use eframe::egui;
-use pathfollow_core::Path;
 use pathfollow_core::mesh::Mesh;
+use pathfollow_core::{Orienter, Path};
 use pathfollow_render::overlay::Grid;
 use pathfollow_render::scene::{Annotations, colors, colour_map, method_colour};
 use pathfollow_render::{Camera, Renderer, SceneBuilder};
@@ -24,6 +24,10 @@ const SOFTWARE_RESOLUTION: f32 = 0.5;
 
 /// A double click puts the camera this many model sizes from the object.
 const FOCUS_DISTANCE: f64 = 4.0;
+
+/// What the views show: the path, the model, the loaded orienters (one per method, shared
+/// with the views) and the load they came from.
+pub(super) type ViewScene<'a> = (&'a Path, &'a Arc<Mesh>, &'a [Arc<Orienter>], u64);
 
 /// One view: its scene builder, and what shows its texture (slot `i` of the renderer for
 /// view `i`): the copy's binding of it and the size it was bound at.
@@ -57,7 +61,7 @@ impl Views {
 
     /// Builds the scene builders again where the settings or the loaded scene changed (and
     /// only then: a frame reuses them, so its cost does not grow with the path).
-    fn prepare(&mut self, path: &Path, mesh: &Arc<Mesh>, generation: u64, settings: &Settings) {
+    fn prepare(&mut self, (path, mesh, orienters, generation): ViewScene<'_>, settings: &Settings) {
         let key = (settings.scene_key(), generation);
         if self.key.as_ref() == Some(&key) {
             return;
@@ -70,7 +74,7 @@ impl Views {
             .into_iter()
             .map(|methods| settings.scene_options(methods))
             .collect();
-        self.views = SceneBuilder::for_views(path, mesh, options)
+        self.views = SceneBuilder::for_views_sharing(path, mesh, options, orienters)
             .into_iter()
             .zip(textures)
             .map(|(builder, texture)| View { builder, texture })
@@ -86,7 +90,7 @@ impl Views {
         &mut self,
         ui: &mut egui::Ui,
         frame: &mut eframe::Frame,
-        scene: (&Path, &Arc<Mesh>, u64),
+        scene: ViewScene<'_>,
         settings: &mut Settings,
         u: f64,
     ) {
@@ -94,8 +98,8 @@ impl Views {
             ui.label("this viewer needs the wgpu renderer");
             return;
         };
-        let (path, mesh, generation) = scene;
-        self.prepare(path, mesh, generation, settings);
+        let (path, mesh) = (scene.0, scene.1);
+        self.prepare(scene, settings);
         let resolution = *settings.resolution.get_or_insert_with(|| {
             if is_software(&render_state.adapter.get_info()) {
                 SOFTWARE_RESOLUTION

@@ -254,6 +254,8 @@ impl Default for FrameOptions {
 pub struct Orienter {
     path: Path,
     method: Method,
+    /// The options it was made with.
+    options: FrameOptions,
     state: State,
     /// The grid of what the method carries; `None` for `rmf`, whose table is its own.
     carried: Option<Carried>,
@@ -347,6 +349,7 @@ impl Orienter {
         let mut orienter = Self {
             path: path.clone(),
             method,
+            options: *options,
             state,
             carried: None,
             fallbacks: 0,
@@ -376,6 +379,12 @@ impl Orienter {
     #[must_use]
     pub fn path(&self) -> &Path {
         &self.path
+    }
+
+    /// The options it was made with.
+    #[must_use]
+    pub fn options(&self) -> &FrameOptions {
+        &self.options
     }
 
     /// How many calls of [`orient`](Self::orient) so far gave a fallback.
@@ -641,6 +650,12 @@ pub(crate) fn initial_up(path: &Path, world_up: DVec3) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_orienter_can_be_shared_between_threads() {
+        fn shared<T: Send + Sync>() {}
+        shared::<Orienter>();
+    }
 
     #[test]
     fn method_names_round_trip() {

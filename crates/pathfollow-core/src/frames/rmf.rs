@@ -32,7 +32,7 @@
 //! arc length (the up at arc length `s` is turned by `θ s / L`) so that the loop closes
 //! exactly.
 
-use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use glam::{DQuat, DVec3};
 
@@ -63,7 +63,29 @@ pub(crate) struct RmfTable {
     /// Index of the grid point at the start of each segment, and of the last one.
     segment_start: Vec<usize>,
     /// The cell of the last query: increasing queries walk on from it.
-    hint: Cell<usize>,
+    hint: Hint,
+}
+
+/// The cell of the last query: a hint only (any value gives the same answers), kept in an
+/// atomic so that one table can serve several threads (relaxed loads and stores: plain
+/// moves on common hardware).
+#[derive(Debug, Default)]
+struct Hint(AtomicUsize);
+
+impl Clone for Hint {
+    fn clone(&self) -> Self {
+        Hint(AtomicUsize::new(self.get()))
+    }
+}
+
+impl Hint {
+    fn get(&self) -> usize {
+        self.0.load(Ordering::Relaxed)
+    }
+
+    fn set(&self, j: usize) {
+        self.0.store(j, Ordering::Relaxed);
+    }
 }
 
 /// The rotation of one double-reflection step, as a unit quaternion.
@@ -174,7 +196,7 @@ impl RmfTable {
             rotation,
             twist,
             segment_start,
-            hint: Cell::new(0),
+            hint: Hint::default(),
         }
     }
 
