@@ -186,7 +186,7 @@ impl ScreenMap {
         }
         if outside.iter().any(|&o| o) {
             Seen::Hidden
-        } else if measurable && (hi - lo).length() <= CURVE_TOLERANCE_PX {
+        } else if measurable && (hi - lo).length() <= CURVE_TOLERANCE_PX / 2.0 {
             Seen::Tiny
         } else {
             Seen::Large { measurable }
@@ -267,7 +267,8 @@ fn walk(tree: &SegmentTree, screen: &ScreenMap) -> Vec<Piece> {
     pieces
 }
 
-/// The straight pieces that keep segment `segment` within [`CURVE_TOLERANCE_PX`] on screen.
+/// The straight pieces that keep segment `segment` within half of [`CURVE_TOLERANCE_PX`] on
+/// screen.
 fn pieces_for(curve: &UniformCubicBSpline, segment: usize, screen: &ScreenMap) -> usize {
     let clip = curve.segment_bezier(segment + 1).map(|b| screen.clip(b));
     let q = clip.map(|c| screen.pixel(c));
@@ -278,7 +279,8 @@ fn pieces_for(curve: &UniformCubicBSpline, segment: usize, screen: &ScreenMap) -
         (lo.min(c.w), hi.max(c.w))
     });
     let perspective = (w_max / w_min).powi(2);
-    let n = (0.75 * second * perspective / CURVE_TOLERANCE_PX)
+    // half the tolerance: merging may use the other half
+    let n = (0.75 * second * perspective / (CURVE_TOLERANCE_PX / 2.0))
         .sqrt()
         .ceil();
     if n.is_finite() {
@@ -318,10 +320,45 @@ pub fn path_lines(
     let curve = path.curve();
     let pieces = walk(tree, screen);
     let colour_at = |u: f64| colour.map_or(colors::CURVE, |f| f(u));
-    // the end of the last piece and the segment it ends before: the next piece starts there
-    let mut carried: Option<(usize, DVec3)> = None;
-    for &piece in &pieces {
-        let (segment, n, end) = match piece {
+    for run in curve_polylines(curve, &pieces, screen, colour.is_none()) {
+        for w in run.windows(2) {
+            let ((u0, a), (u1, b)) = (w[0], w[1]);
+            out.push(Line {
+                a,
+                b,
+                color: colour_at(0.5 * (u0 + u1)),
+                width: widths::CURVE,
+            });
+        }
+    }
+    if options.control_polygon {
+        control_polygon(curve, &pieces, screen, options, out);
+    }
+    if options.tangents_per_segment > 0 {
+        tangents(path, &pieces, screen, options, out);
+    }
+}
+
+/// The most vertices one straight piece of the merged curve may stand for (a bound on
+/// the merge's work, which checks each of them against the chord).
+const MAX_MERGED: usize = 64;
+
+/// The drawn curve: polylines of `(u, point)` vertices, one per stretch of seen pieces in a
+/// row (a hidden part breaks it). Seen segments are flattened and tiny runs collapsed to
+/// half the tolerance; with `merge`, vertices a straight piece can stand for within the
+/// other half are dropped ([`merge_collinear`]), so that a smooth curve of many tiny
+/// segments is drawn with pieces as long as its bending allows, not one per segment.
+fn curve_polylines(
+    curve: &UniformCubicBSpline,
+    pieces: &[Piece],
+    screen: &ScreenMap,
+    merge: bool,
+) -> Vec<Vec<(f64, DVec3)>> {
+    let mut runs: Vec<Vec<(f64, DVec3)>> = Vec::new();
+    // the segment the current run ends before
+    let mut run_end: Option<usize> = None;
+    for &piece in pieces {
+        let (first, n, end) = match piece {
             Piece::Segment {
                 segment,
                 measurable,
@@ -333,40 +370,72 @@ pub fn path_lines(
                 };
                 (segment, n, segment + 1)
             }
+            // a tiny run is one piece from its start to its end
             Piece::Tiny { first, end } => (first, 1, end),
         };
-        // a tiny run is one piece from its start to its end
-        let span = (end - segment) as f64;
-        let at = |k: usize| {
-            if k == n {
+        if run_end != Some(first) {
+            runs.push(vec![(first as f64, curve.segment_position(first, 0.0))]);
+        }
+        let run = runs.last_mut().expect("a run");
+        let span = (end - first) as f64;
+        for k in 1..=n {
+            let point = if k == n {
                 curve.segment_position(end - 1, 1.0)
             } else {
-                curve.segment_position(segment, k as f64 / n as f64)
-            }
-        };
-        let mut a = match carried {
-            Some((at_segment, p)) if at_segment == segment => p,
-            _ => at(0),
-        };
-        for k in 1..=n {
-            let b = at(k);
-            let u_mid = segment as f64 + span * (k as f64 - 0.5) / n as f64;
-            out.push(Line {
-                a,
-                b,
-                color: colour_at(u_mid),
-                width: widths::CURVE,
-            });
-            a = b;
+                curve.segment_position(first, k as f64 / n as f64)
+            };
+            run.push((first as f64 + span * k as f64 / n as f64, point));
         }
-        carried = Some((end, a));
+        run_end = Some(end);
     }
-    if options.control_polygon {
-        control_polygon(curve, &pieces, screen, options, out);
+    if merge {
+        for run in &mut runs {
+            *run = merge_collinear(run, screen);
+        }
     }
-    if options.tangents_per_segment > 0 {
-        tangents(path, &pieces, screen, options, out);
+    runs
+}
+
+/// `run` without the vertices that a straight piece between its neighbours kept stands
+/// for within half the tolerance on screen (greedy: each piece reaches as far as it can,
+/// over at most [`MAX_MERGED`] vertices). A vertex that cannot be projected is kept.
+fn merge_collinear(run: &[(f64, DVec3)], screen: &ScreenMap) -> Vec<(f64, DVec3)> {
+    let pixels: Vec<Option<DVec2>> = run.iter().map(|&(_, p)| screen.project(p)).collect();
+    let tolerance = CURVE_TOLERANCE_PX / 2.0;
+    let mut kept = vec![run[0]];
+    let mut anchor = 0;
+    let mut i = 1;
+    while i < run.len() {
+        // can the piece from the anchor reach vertex i?
+        let reaches = i - anchor <= MAX_MERGED
+            && match (pixels[anchor], pixels[i]) {
+                (Some(a), Some(b)) => (anchor + 1..i)
+                    .all(|j| pixels[j].is_some_and(|q| distance_to_segment(q, a, b) <= tolerance)),
+                _ => i == anchor + 1,
+            };
+        if reaches {
+            i += 1;
+        } else {
+            // the piece ends at the vertex before, and the next starts there
+            anchor = i - 1;
+            kept.push(run[anchor]);
+        }
     }
+    if anchor + 1 < run.len() {
+        kept.push(run[run.len() - 1]);
+    }
+    kept
+}
+
+/// The distance from `p` to the segment `a`-`b`, pixels.
+fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let d = b - a;
+    let t = if d.length_squared() > 0.0 {
+        ((p - a).dot(d) / d.length_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + d * t)
 }
 
 /// The control polygon and the control points' crosses of the seen pieces.
@@ -555,77 +624,86 @@ mod tests {
         }
     }
 
-    /// The distance from `p` to the segment `a`-`b`, pixels.
-    fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-        let d = b - a;
-        let t = if d.length_squared() > 0.0 {
-            ((p - a).dot(d) / d.length_squared()).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        p.distance(a + d * t)
-    }
-
-    /// Every densely sampled point of every segment that shows whole in the picture lies
-    /// within the tolerance of the drawn polyline of that segment; returns how many points
-    /// were checked.
+    /// Every densely sampled point of the curve lies within the tolerance of the drawn
+    /// piece over its `u` (half of it before merging: flattening and collapsing have that
+    /// half, merging the other); returns how many points were checked.
     fn assert_within_tolerance(path: &Path, camera: &Camera, width: u32, height: u32) -> usize {
         let screen = ScreenMap::new(camera, width, height);
         let tree = SegmentTree::new(path.curve());
         let curve = path.curve();
-        let mut checked = 0;
-        for piece in walk(&tree, &screen) {
-            let segment = match piece {
+        let pieces = walk(&tree, &screen);
+        // segments reaching behind the camera have no screen bound (a fixed count of pieces)
+        let unmeasured: Vec<usize> = pieces
+            .iter()
+            .filter_map(|p| match p {
                 Piece::Segment {
                     segment,
-                    measurable: true,
-                } => segment,
-                Piece::Segment { .. } => continue,
-                Piece::Tiny { first, end } => {
-                    // one chord for the whole run
-                    let a = screen.project(curve.segment_position(first, 0.0)).unwrap();
-                    let b = screen
-                        .project(curve.segment_position(end - 1, 1.0))
-                        .unwrap();
-                    for s in first..end {
-                        for k in 0..=16 {
-                            let q = screen
-                                .project(curve.segment_position(s, f64::from(k) / 16.0))
-                                .unwrap();
-                            let d = distance_to_segment(q, a, b);
-                            assert!(
-                                d <= CURVE_TOLERANCE_PX,
-                                "tiny run {first}..{end}: {d} px off"
-                            );
-                            checked += 1;
-                        }
+                    measurable: false,
+                } => Some(*segment),
+                _ => None,
+            })
+            .collect();
+        let mut checked = 0;
+        for (merge, tolerance) in [
+            (false, CURVE_TOLERANCE_PX / 2.0),
+            (true, CURVE_TOLERANCE_PX),
+        ] {
+            for run in curve_polylines(curve, &pieces, &screen, merge) {
+                for w in run.windows(2) {
+                    let ((u0, p0), (u1, p1)) = (w[0], w[1]);
+                    let (Some(a), Some(b)) = (screen.project(p0), screen.project(p1)) else {
+                        continue;
+                    };
+                    if unmeasured
+                        .iter()
+                        .any(|&s| (s as f64) < u1 && u0 < (s + 1) as f64)
+                    {
+                        continue;
                     }
-                    continue;
+                    let samples = 64 * ((u1 - u0).ceil() as usize).max(1);
+                    for k in 0..=samples {
+                        let u = u0 + (u1 - u0) * k as f64 / samples as f64;
+                        let Some(q) = screen.project(curve.position(u)) else {
+                            continue;
+                        };
+                        let d = distance_to_segment(q, a, b);
+                        assert!(
+                            d <= tolerance,
+                            "u {u} (piece {u0}..{u1}, merged {merge}): {d} px off the drawn curve"
+                        );
+                        checked += 1;
+                    }
                 }
-            };
-            let n = pieces_for(curve, segment, &screen);
-            let polyline: Vec<DVec2> = (0..=n)
-                .map(|k| {
-                    screen
-                        .project(curve.segment_position(segment, k as f64 / n as f64))
-                        .unwrap()
-                })
-                .collect();
-            let dense = 64 * n;
-            for k in 0..=dense {
-                let t = k as f64 / dense as f64;
-                let q = screen.project(curve.segment_position(segment, t)).unwrap();
-                // the piece this t falls in
-                let i = ((t * n as f64) as usize).min(n - 1);
-                let d = distance_to_segment(q, polyline[i], polyline[i + 1]);
-                assert!(
-                    d <= CURVE_TOLERANCE_PX,
-                    "segment {segment} t {t}: {d} px off the drawn curve ({n} pieces)"
-                );
-                checked += 1;
             }
         }
         checked
+    }
+
+    /// On a smooth path of many tiny segments, merging draws far fewer pieces.
+    #[test]
+    fn tiny_segments_of_a_smooth_curve_merge_into_long_pieces() {
+        let points: Vec<DVec3> = (0..20_000)
+            .map(|i| {
+                let t = f64::from(i) / 20_000.0 * std::f64::consts::TAU;
+                DVec3::new(t.cos(), t.sin(), 0.3 * (3.0 * t).sin())
+            })
+            .collect();
+        let path = Path::new(UniformCubicBSpline::new(points, true).unwrap());
+        let camera = framing(&path, 640, 480);
+        let screen = ScreenMap::new(&camera, 640, 480);
+        let pieces = walk(&SegmentTree::new(path.curve()), &screen);
+        let count = |merge: bool| -> usize {
+            curve_polylines(path.curve(), &pieces, &screen, merge)
+                .iter()
+                .map(|r| r.len() - 1)
+                .sum()
+        };
+        let (unmerged, merged) = (count(false), count(true));
+        assert!(
+            merged * 5 < unmerged,
+            "{merged} pieces merged against {unmerged}"
+        );
+        assert_within_tolerance(&path, &camera, 640, 480);
     }
 
     #[test]
