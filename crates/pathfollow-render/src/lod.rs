@@ -5,16 +5,22 @@
 //! - A [`SegmentTree`] holds the bounding box of every segment's control points (a segment
 //!   lies in their convex hull) and of every run of `2^k` segments. Walking it from the root
 //!   for a camera skips every box outside the view frustum and collapses every box whose
-//!   picture is at most [`CURVE_TOLERANCE_PX`] across (corner to corner) into one straight
-//!   piece: the walk visits at most the segments that are seen and larger than the
-//!   tolerance.
-//! - A segment that is seen is flattened from an error bound in screen space: its Bézier
+//!   picture is at most half of [`CURVE_TOLERANCE_PX`] across (corner to corner) into one
+//!   straight piece: the walk visits at most the segments that are seen and larger than
+//!   that.
+//! - A segment that is seen is flattened to half the tolerance from an error bound in
+//!   screen space: its Bézier
 //!   control points `b0..b3` projected to pixels give `|q''| <= 6 max(|b0 - 2 b1 + b2|,
 //!   |b1 - 2 b2 + b3|)`, and `n` equal pieces of a curve stand at most `max|q''| / (8 n²)`
 //!   from it, so `n = ⌈√(0.75 d / tol)⌉` (the perspective divide is allowed for by the ratio
 //!   of the largest to the smallest `w` of the control points, squared). A segment that
 //!   reaches behind the camera cannot be measured on screen and gets
 //!   [`UNMEASURED_PIECES_PER_SEGMENT`] pieces, which the GPU clips.
+//! - Vertices that a straight piece between their neighbours stands for within the other
+//!   half of the tolerance are merged away (a plain curve only; a coloured one keeps its
+//!   pieces for their colours), so that a smooth curve of many tiny segments is drawn with
+//!   pieces as long as its bending allows. The drawn curve stays within
+//!   [`CURVE_TOLERANCE_PX`] of the exact one on screen.
 //! - The control polygon keeps a vertex only where it stands at least
 //!   [`POLYGON_SPACING_PX`] from the last one kept; control point marks and tangent segments
 //!   keep at most one a cell of [`MARK_SPACING_PX`] and [`TANGENT_SPACING_PX`] pixels.
