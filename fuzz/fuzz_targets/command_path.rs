@@ -94,17 +94,29 @@ fuzz_target!(|data: &[u8]| {
 
     // a render's scene, one method and compare mode
     let mesh = std::sync::Arc::new(mesh);
-    for methods in [vec![Method::Rmf], Method::ALL.to_vec()] {
+    for (methods, thin) in [(vec![Method::Rmf], true), (Method::ALL.to_vec(), false)] {
         let scene_options = SceneOptions {
             methods,
+            thin,
             ..SceneOptions::default()
         };
         let b = SceneBuilder::new(&path, mesh.clone(), scene_options);
-        let camera = b.default_camera(4.0 / 3.0);
-        for u in [0.0, 0.5 * path.u_max(), path.u_max()] {
-            let scene = b.scene_at(u, camera);
-            assert!(scene.lines.iter().all(|l| l.a.is_finite() && l.b.is_finite()));
-            assert!(scene.meshes.iter().all(|m| m.transform.is_finite()));
+        let framing = b.default_camera(4.0 / 3.0);
+        // the default view, and one from inside the path (parts behind the camera)
+        let inside = pathfollow_render::Camera {
+            eye: path.position(0.0),
+            target: path.position(path.u_max()),
+            ..framing
+        };
+        for camera in [framing, inside] {
+            for u in [0.0, 0.5 * path.u_max(), path.u_max()] {
+                let scene = b.scene_at(u, camera, 64, 48);
+                let finite =
+                    |l: &pathfollow_render::scene::Line| l.a.is_finite() && l.b.is_finite();
+                assert!(scene.lines.iter().all(finite));
+                assert!(scene.static_lines.iter().all(finite));
+                assert!(scene.meshes.iter().all(|m| m.transform.is_finite()));
+            }
         }
     }
 });
