@@ -37,7 +37,6 @@
 
 pub mod samples;
 
-use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use base64::Engine as _;
@@ -326,37 +325,78 @@ fn f32_quat(q: DQuat) -> [f32; 4] {
     q.as_quat().normalize().to_array()
 }
 
-/// Collects the binary buffer, its views and accessors, and the rest of the document.
-#[derive(Default)]
-struct Builder {
-    root: json::Root,
-    bin: Vec<u8>,
+/// Writes a part of the binary buffer as the file is written.
+type WriteLater<'a> = Box<dyn Fn(&mut dyn std::io::Write) -> std::io::Result<()> + 'a>;
+
+/// A part of the binary buffer: bytes made at once, or bytes of a known length made only
+/// as the file is written (the curve's points, the part that grows with the path).
+enum Part<'a> {
+    Bytes(Vec<u8>),
+    Later { len: usize, write: WriteLater<'a> },
 }
 
-impl Builder {
+/// Collects the binary buffer, its views and accessors, and the rest of the document.
+#[derive(Default)]
+struct Builder<'a> {
+    root: json::Root,
+    /// The binary buffer in order.
+    parts: Vec<Part<'a>>,
+    /// Its length so far, bytes.
+    len: usize,
+}
+
+impl<'a> Builder<'a> {
+    /// Appends bytes to the buffer.
+    fn push_bytes(&mut self, bytes: &[u8]) {
+        match self.parts.last_mut() {
+            Some(Part::Bytes(v)) => v.extend_from_slice(bytes),
+            _ => self.parts.push(Part::Bytes(bytes.to_vec())),
+        }
+        self.len += bytes.len();
+    }
+
+    /// Pads the buffer to a multiple of 4 bytes (where every view starts).
+    fn align(&mut self) {
+        let padding = (4 - self.len % 4) % 4;
+        self.push_bytes(&[0; 3][..padding]);
+    }
+
     /// Appends `bytes` as a new buffer view (4-byte aligned) and returns it.
     fn view(
         &mut self,
         bytes: &[u8],
         target: Option<json::buffer::Target>,
     ) -> json::Index<json::buffer::View> {
-        while !self.bin.len().is_multiple_of(4) {
-            self.bin.push(0);
-        }
-        let offset = self.bin.len();
-        self.bin.extend_from_slice(bytes);
-        self.view_at(offset, target)
+        self.align();
+        let offset = self.len;
+        self.push_bytes(bytes);
+        self.view_at(offset, bytes.len(), target)
     }
 
-    /// The buffer view of the bytes from `offset` (4-byte aligned) to the buffer's end.
+    /// A new buffer view of `len` bytes that `write` makes as the file is written.
+    fn view_later(
+        &mut self,
+        len: usize,
+        write: WriteLater<'a>,
+        target: Option<json::buffer::Target>,
+    ) -> json::Index<json::buffer::View> {
+        self.align();
+        let offset = self.len;
+        self.parts.push(Part::Later { len, write });
+        self.len += len;
+        self.view_at(offset, len, target)
+    }
+
+    /// The buffer view of `len` bytes from `offset` (4-byte aligned).
     fn view_at(
         &mut self,
         offset: usize,
+        len: usize,
         target: Option<json::buffer::Target>,
     ) -> json::Index<json::buffer::View> {
         self.root.push(json::buffer::View {
             buffer: json::Index::new(0),
-            byte_length: USize64((self.bin.len() - offset) as u64),
+            byte_length: USize64(len as u64),
             byte_offset: Some(USize64(offset as u64)),
             byte_stride: None,
             target: target.map(Valid),
@@ -400,40 +440,61 @@ impl Builder {
         target: Option<json::buffer::Target>,
         min_max: bool,
     ) -> json::Index<json::Accessor> {
-        self.vec3_from(data.iter().copied(), data.len(), target, min_max)
+        let bytes: Vec<u8> = data
+            .iter()
+            .flatten()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
+        let view = self.view(&bytes, target);
+        let bounds = min_max.then(|| bounds(data.iter().map(|v| v.as_slice()), 3));
+        self.accessor(
+            view,
+            data.len(),
+            json::accessor::ComponentType::F32,
+            json::accessor::Type::Vec3,
+            bounds,
+        )
     }
 
-    /// [`vec3`](Self::vec3) of `count` items made as they are written into the buffer.
-    fn vec3_from(
+    /// [`vec3`](Self::vec3) of the items `data()` makes, made twice instead of held: once
+    /// now for their count and bounds, once as the file is written.
+    fn vec3_later<I>(
         &mut self,
-        data: impl Iterator<Item = [f32; 3]>,
-        count: usize,
+        data: impl Fn() -> I + 'a,
         target: Option<json::buffer::Target>,
-        min_max: bool,
-    ) -> json::Index<json::Accessor> {
-        while !self.bin.len().is_multiple_of(4) {
-            self.bin.push(0);
-        }
-        let offset = self.bin.len();
-        self.bin.reserve(count * 12);
+    ) -> json::Index<json::Accessor>
+    where
+        I: Iterator<Item = [f32; 3]>,
+    {
         let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-        let mut written = 0;
-        for item in data {
+        let mut count = 0;
+        for item in data() {
             for (k, v) in item.into_iter().enumerate() {
                 lo[k] = lo[k].min(v);
                 hi[k] = hi[k].max(v);
-                self.bin.extend_from_slice(&v.to_le_bytes());
             }
-            written += 1;
+            count += 1;
         }
-        debug_assert_eq!(written, count, "as many items as announced");
-        let view = self.view_at(offset, target);
+        let write = Box::new(move |out: &mut dyn std::io::Write| {
+            let mut block = Vec::with_capacity(WRITE_BLOCK + 12);
+            for item in data() {
+                for v in item {
+                    block.extend_from_slice(&v.to_le_bytes());
+                }
+                if block.len() >= WRITE_BLOCK {
+                    out.write_all(&block)?;
+                    block.clear();
+                }
+            }
+            out.write_all(&block)
+        });
+        let view = self.view_later(count * 12, write, target);
         self.accessor(
             view,
-            written,
+            count,
             json::accessor::ComponentType::F32,
             json::accessor::Type::Vec3,
-            min_max.then(|| (lo.to_vec(), hi.to_vec())),
+            Some((lo.to_vec(), hi.to_vec())),
         )
     }
 
@@ -505,21 +566,18 @@ impl Builder {
 
     /// The curve (a line strip, [`EXPORT_CURVE_PIECES`] a segment) and its tangent
     /// segments (lines).
-    fn path_node(&mut self, path: &Path, options: &ExportOptions) -> json::Index<json::Node> {
+    fn path_node(&mut self, path: &'a Path, options: &ExportOptions) -> json::Index<json::Node> {
         let curve = path.curve();
-        // the points of `positions_uniform_into`, straight into the buffer
+        // the points of `positions_uniform_into`, made as the file is written
         let step = 1.0 / EXPORT_CURVE_PIECES as f64;
         let segments = curve.segment_count();
-        let strip = (0..segments)
-            .flat_map(|s| (0..EXPORT_CURVE_PIECES).map(move |k| (s, k as f64 * step)))
-            .chain(std::iter::once((segments - 1, 1.0)))
-            .map(|(s, t)| f32x3(curve.segment_position(s, t)));
-        let strip_acc = self.vec3_from(
-            strip,
-            segments * EXPORT_CURVE_PIECES + 1,
-            Some(json::buffer::Target::ArrayBuffer),
-            true,
-        );
+        let strip = move || {
+            (0..segments)
+                .flat_map(move |s| (0..EXPORT_CURVE_PIECES).map(move |k| (s, k as f64 * step)))
+                .chain(std::iter::once((segments - 1, 1.0)))
+                .map(|(s, t)| f32x3(curve.segment_position(s, t)))
+        };
+        let strip_acc = self.vec3_later(strip, Some(json::buffer::Target::ArrayBuffer));
         let lines: Vec<[f32; 3]> = path
             .tangent_segments(options.tangents_per_segment, options.tangent_scale)
             .into_iter()
@@ -589,20 +647,22 @@ impl Builder {
         container: Container,
         out: &mut dyn std::io::Write,
     ) -> Result<(), ExportError> {
-        while !self.bin.len().is_multiple_of(4) {
-            self.bin.push(0);
-        }
-        let uri = match container {
-            Container::Glb => None,
-            Container::Gltf => Some(format!(
+        self.align();
+        let bin_len = self.len;
+        let mut embedded = None;
+        if container == Container::Gltf {
+            // a data URI holds the whole buffer
+            let mut bin = Vec::with_capacity(bin_len);
+            self.write_parts(&mut bin).map_err(ExportError::Write)?;
+            embedded = Some(format!(
                 "data:application/octet-stream;base64,{}",
-                base64::engine::general_purpose::STANDARD.encode(&self.bin)
-            )),
-        };
+                base64::engine::general_purpose::STANDARD.encode(&bin)
+            ));
+        }
         self.root.buffers = vec![json::Buffer {
-            byte_length: USize64(self.bin.len() as u64),
+            byte_length: USize64(bin_len as u64),
             name: None,
-            uri,
+            uri: embedded,
             extensions: None,
             extras: Default::default(),
         }];
@@ -610,24 +670,76 @@ impl Builder {
             .map_err(|e| ExportError::Encode(e.to_string()))?;
         match container {
             Container::Gltf => out.write_all(text.as_bytes()).map_err(ExportError::Write),
-            Container::Glb => {
-                let glb = gltf::Glb {
-                    header: gltf::binary::Header {
-                        magic: *b"glTF",
-                        version: 2,
-                        length: 0, // to_writer computes it
-                    },
-                    json: Cow::Owned(text.into_bytes()),
-                    bin: Some(Cow::Borrowed(&self.bin)),
-                };
-                glb.to_writer(out).map_err(|e| match e {
-                    gltf::Error::Io(e) => ExportError::Write(e),
-                    e => ExportError::Encode(e.to_string()),
-                })
-            }
+            Container::Glb => self.write_glb(text.as_bytes(), out),
         }
     }
+
+    /// The binary buffer, part after part, into `out`.
+    fn write_parts(&self, out: &mut dyn std::io::Write) -> std::io::Result<()> {
+        for part in &self.parts {
+            match part {
+                Part::Bytes(bytes) => out.write_all(bytes)?,
+                Part::Later { len, write } => {
+                    let mut counted = Counted { out, bytes: 0 };
+                    write(&mut counted)?;
+                    if counted.bytes != *len {
+                        return Err(std::io::Error::other(format!(
+                            "a buffer view made {} bytes where {len} were announced",
+                            counted.bytes
+                        )));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The GLB container (glTF 2.0, section 4.4): a 12-byte header, the JSON chunk padded
+    /// with spaces to 4 bytes, the BIN chunk, the buffer itself written part by part.
+    fn write_glb(&self, json: &[u8], out: &mut dyn std::io::Write) -> Result<(), ExportError> {
+        let json_padded = json.len().div_ceil(4) * 4;
+        let total = 12 + 8 + json_padded + 8 + self.len;
+        let total = u32::try_from(total).map_err(|_| {
+            ExportError::Encode(format!(
+                "the GLB would be {total} bytes; the format holds at most 4 GiB"
+            ))
+        })?;
+        let mut write = || -> std::io::Result<()> {
+            out.write_all(b"glTF")?;
+            out.write_all(&2u32.to_le_bytes())?;
+            out.write_all(&total.to_le_bytes())?;
+            out.write_all(&(json_padded as u32).to_le_bytes())?;
+            out.write_all(b"JSON")?;
+            out.write_all(json)?;
+            out.write_all(&b"   "[..json_padded - json.len()])?;
+            out.write_all(&(self.len as u32).to_le_bytes())?;
+            out.write_all(b"BIN\0")?;
+            self.write_parts(out)
+        };
+        write().map_err(ExportError::Write)
+    }
 }
+
+/// A writer that counts what goes through it.
+struct Counted<'w> {
+    out: &'w mut dyn std::io::Write,
+    bytes: usize,
+}
+
+impl std::io::Write for Counted<'_> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.out.write(buf)?;
+        self.bytes += n;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.out.flush()
+    }
+}
+
+/// Bytes of the curve's points written at a time.
+const WRITE_BLOCK: usize = 64 * 1024;
 
 /// Component-wise min and max of `n`-component items.
 fn bounds<'a>(items: impl Iterator<Item = &'a [f32]>, n: usize) -> (Vec<f32>, Vec<f32>) {
