@@ -118,6 +118,12 @@ pub struct Comparison {
     pub axis_angle_vs_frenet: PairReport,
 }
 
+/// The size of the twist's jump from `before` to `after` (radians, the shorter way round),
+/// degrees: what [`compare`] and [`Series`] call a flip above the threshold.
+fn twist_jump_deg(before: f64, after: f64) -> f64 {
+    wrap(after - before).abs().to_degrees()
+}
+
 fn wrap(angle: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;
     let a = angle.rem_euclid(two_pi);
@@ -274,7 +280,7 @@ impl RunningReport {
             if self.max_step.is_none_or(|m| step > m.degrees) {
                 self.max_step = Some(jump);
             }
-            let dtwist = wrap(twist - twist_before).abs().to_degrees();
+            let dtwist = twist_jump_deg(twist_before, twist);
             if dtwist > flip_threshold_deg {
                 self.flips.push(Jump {
                     degrees: dtwist,
@@ -354,6 +360,9 @@ pub struct Series {
     pub twist_deg: Vec<f64>,
     /// Rotation since the previous sample, degrees.
     pub step_deg: Vec<f64>,
+    /// How far the twist jumped since the previous sample (0 at the first), degrees: a
+    /// flip where it exceeds the threshold, as in [`compare`].
+    pub twist_jump_deg: Vec<f64>,
     /// Rotation since the previous sample per unit of arc length travelled, degrees per
     /// path unit (0 at the first sample and where the curve stands still).
     pub step_per_length_deg: Vec<f64>,
@@ -527,8 +536,12 @@ impl Along {
                         }
                     })
                     .collect();
+                let jumps = std::iter::once(0.0)
+                    .chain(twist.windows(2).map(|w| twist_jump_deg(w[0], w[1])))
+                    .collect();
                 Series {
                     method,
+                    twist_jump_deg: jumps,
                     twist_deg: twist.into_iter().map(f64::to_degrees).collect(),
                     step_deg: steps.into_iter().map(f64::to_degrees).collect(),
                     step_per_length_deg: per_length,
@@ -544,6 +557,22 @@ impl Along {
             series,
             ab_deg,
         }
+    }
+
+    /// The samples where `method` flips: its twist jumped by more than
+    /// `flip_threshold_deg` since the sample before (the jumps [`compare`]'s report lists,
+    /// at the same samples).
+    pub fn flips(
+        &self,
+        method: Method,
+        flip_threshold_deg: f64,
+    ) -> impl Iterator<Item = usize> + '_ {
+        self.of(method)
+            .twist_jump_deg
+            .iter()
+            .enumerate()
+            .filter(move |(_, jump)| **jump > flip_threshold_deg)
+            .map(|(k, _)| k)
     }
 
     /// The series of `method`.
@@ -649,16 +678,30 @@ mod tests {
             &FrameOptions::default(),
             DEFAULT_FLIP_THRESHOLD_DEG,
         );
-        for (s, m) in series(&path, &us, &FrameOptions::default())
-            .iter()
-            .zip(&c.methods)
-        {
-            assert_eq!(s.method, m.method);
+        let along = Along::new(&path, &us, &FrameOptions::default());
+        // the same flips as the report's, at the default threshold and at a low one
+        let mut flips = 0;
+        for threshold in [DEFAULT_FLIP_THRESHOLD_DEG, 5.0] {
+            let report = compare(&path, &us, &FrameOptions::default(), threshold);
+            for (s, m) in along.series.iter().zip(&report.methods) {
+                let from_along: Vec<f64> =
+                    along.flips(s.method, threshold).map(|k| us[k]).collect();
+                let reported: Vec<f64> = m.flips.iter().map(|j| j.to.u).collect();
+                assert_eq!(from_along, reported, "{} at {threshold}°", s.method);
+                flips += reported.len();
+            }
+        }
+        for (s, m) in along.series.iter().zip(&c.methods) {
             let max_twist = s.twist_deg.iter().fold(0.0f64, |a, t| a.max(t.abs()));
             assert!((max_twist - m.max_twist_deg).abs() < 1e-9);
             let total: f64 = s.step_deg.iter().sum();
             assert!((total - m.total_rotation_deg).abs() < 1e-9);
         }
+        assert!(
+            flips > 0,
+            "some method jumps by 5° between samples on the spiral"
+        );
+        assert_eq!(series(&path, &us, &FrameOptions::default()), along.series);
     }
 
     #[test]

@@ -349,7 +349,16 @@ impl UniformCubicBSpline {
     #[inline]
     #[must_use]
     pub fn unit_tangent(&self, u: f64) -> Option<DVec3> {
-        let d = self.derivative(u) * self.direction_scale;
+        let at = self.locate(u);
+        self.unit_tangent_at(at.segment - 1, at.t, u)
+    }
+
+    /// [`unit_tangent`](Self::unit_tangent) at `u`, which lies at local `t` of segment
+    /// `segment` (0-based) as [`locate`](Self::locate) puts it: for callers that know the
+    /// segment already (the RMF's batch query).
+    #[inline]
+    pub(crate) fn unit_tangent_at(&self, segment: usize, t: f64, u: f64) -> Option<DVec3> {
+        let d = self.segment_derivative(segment, t) * self.direction_scale;
         let len2 = d.length_squared();
         if len2 > TINY_SQUARED_LENGTH && len2.is_finite() {
             return Some(d * (1.0 / len2.sqrt()));

@@ -9,7 +9,7 @@ use std::sync::{Arc, Mutex};
 use glam::{DMat4, DQuat, DVec3};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
-use pathfollow_core::compare::{Along, DEFAULT_FLIP_THRESHOLD_DEG, Measure, compare_with};
+use pathfollow_core::compare::{Along, DEFAULT_FLIP_THRESHOLD_DEG, Measure};
 use pathfollow_core::frames::{FrameOptions, Method, Orienter};
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
@@ -431,7 +431,7 @@ impl SceneBuilder {
         let mut colour = None;
         if let Some(measure) = options.curve_colour {
             // one set of samples for the colours and the flips: compare's, so that the
-            // flips marked are the report's
+            // flips marked are the report's (`Along::flips`)
             let us = curve.uniform_params(DEFAULT_SAMPLES_PER_SEGMENT);
             let all: Vec<Arc<Orienter>> = Method::ALL
                 .iter()
@@ -452,15 +452,14 @@ impl SceneBuilder {
                 flipping_methods(measure, &options.methods),
                 (hi - lo).length() * FLIP_MARK,
             );
-            let report = compare_with(path, &us, &all, DEFAULT_FLIP_THRESHOLD_DEG);
-            for m in report
-                .methods
-                .iter()
-                .filter(|m| flipping.contains(&m.method))
-            {
-                let color = method_colour(m.method);
-                for j in &m.flips {
-                    let at = path.position(j.to.u);
+            // the flips of compare's report, from the same samples already oriented
+            for method in Method::ALL.into_iter().filter(|m| flipping.contains(m)) {
+                let color = method_colour(method);
+                for u in along
+                    .flips(method, DEFAULT_FLIP_THRESHOLD_DEG)
+                    .map(|k| us[k])
+                {
+                    let at = path.position(u);
                     for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
                         fixed.push(Line {
                             a: at - axis * r,
@@ -471,7 +470,7 @@ impl SceneBuilder {
                     }
                     marks.push(Mark {
                         at,
-                        text: format!("{} flips, u {:.2}", m.method.name(), j.to.u),
+                        text: format!("{} flips, u {u:.2}", method.name()),
                         color,
                     });
                 }

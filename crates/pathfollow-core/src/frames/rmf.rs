@@ -254,7 +254,6 @@ impl RmfTable {
     /// tangent is evaluated in the cell's segment without locating `u` again.
     pub(crate) fn rotations_into(&self, path: &Path, us: &[f64], out: &mut Vec<DQuat>) {
         let curve = path.curve();
-        let k = curve.direction_scale();
         let grid = &self.grid_u;
         let last = grid.len() - 2;
         let last_segment = curve.segment_count() - 1;
@@ -271,13 +270,9 @@ impl RmfTable {
             }
             // the segment and local t that locating u gives (u lies in the cell's segment)
             let segment = (u as usize).min(last_segment);
-            let d = curve.segment_derivative(segment, u - segment as f64) * k;
-            let len2 = d.length_squared();
-            let forward = if len2 > TINY_SQUARED_LENGTH && len2.is_finite() {
-                d * (1.0 / len2.sqrt())
-            } else {
-                curve.unit_tangent(u).unwrap_or(DVec3::Z)
-            };
+            let forward = curve
+                .unit_tangent_at(segment, u - segment as f64, u)
+                .unwrap_or(DVec3::Z);
             out.push(self.rotation_in_cell(path, u, forward, j));
         }
     }
