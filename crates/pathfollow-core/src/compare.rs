@@ -172,14 +172,8 @@ pub fn compare(
     compare_with(path, us, &orienters, flip_threshold_deg)
 }
 
-/// [`compare`] with orienters already made, one per method of [`Method::ALL`] in that
-/// order (a viewer that holds them does not make them again).
-///
-/// # Panics
-///
-/// If `us` is empty, or `orienters` are not those of [`Method::ALL`] in order.
-#[must_use]
-pub fn compare_with(
+/// [`compare`] with its orienters made, one per method of [`Method::ALL`] in that order.
+fn compare_with(
     path: &Path,
     us: &[f64],
     orienters: &[&Orienter],

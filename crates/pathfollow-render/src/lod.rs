@@ -751,14 +751,32 @@ mod tests {
         )
     }
 
+    /// The path's lines in a `width x height` picture of the default framing, and its screen.
+    fn draw(
+        path: &Path,
+        width: u32,
+        height: u32,
+        options: &PathLineOptions,
+    ) -> (Vec<Line>, ScreenMap) {
+        let tree = SegmentTree::new(path.curve());
+        let screen = ScreenMap::new(&framing(path, width, height), width, height);
+        let mut lines = Vec::new();
+        path_lines(path, &tree, &screen, options, None, &mut lines);
+        (lines, screen)
+    }
+
+    /// The default options with nothing thinned out.
+    fn every_line() -> PathLineOptions {
+        PathLineOptions {
+            thin: false,
+            ..options()
+        }
+    }
+
     #[test]
     fn a_long_path_draws_what_the_picture_holds() {
         let path = walk_path(100_000, 3);
-        let tree = SegmentTree::new(path.curve());
-        let camera = framing(&path, 640, 480);
-        let mut lines = Vec::new();
-        let screen = ScreenMap::new(&camera, 640, 480);
-        path_lines(&path, &tree, &screen, &options(), None, &mut lines);
+        let (lines, screen) = draw(&path, 640, 480, &options());
         // the old fixed tessellation drew 48 pieces a segment, 4.8 million curve lines
         let curve_lines = lines.iter().filter(|l| l.color == colors::CURVE).count();
         assert!(curve_lines < 600_000, "{curve_lines} curve lines");
@@ -792,22 +810,13 @@ mod tests {
     #[test]
     fn nothing_thinned_draws_every_control_point_and_tangent() {
         let path = walk_path(2_000, 5);
-        let tree = SegmentTree::new(path.curve());
-        let camera = framing(&path, 320, 240);
-        let screen = ScreenMap::new(&camera, 320, 240);
-        let mut all = Vec::new();
-        let dense = PathLineOptions {
-            thin: false,
-            ..options()
-        };
-        path_lines(&path, &tree, &screen, &dense, None, &mut all);
+        let (all, _) = draw(&path, 320, 240, &every_line());
         let count = |lines: &[Line], width: f32| lines.iter().filter(|l| l.width == width).count();
         assert_eq!(count(&all, widths::CONTROL_POINT), 3 * 2_000);
         assert_eq!(count(&all, widths::CONTROL_POLYGON), 1_999);
         let expected_tangents = path.tangent_segments(4, 0.4).len();
         assert_eq!(count(&all, widths::TANGENT), expected_tangents);
-        let mut thinned = Vec::new();
-        path_lines(&path, &tree, &screen, &options(), None, &mut thinned);
+        let (thinned, _) = draw(&path, 320, 240, &options());
         assert!(count(&thinned, widths::CONTROL_POINT) < count(&all, widths::CONTROL_POINT));
         assert!(count(&thinned, widths::TANGENT) < expected_tangents);
         assert!(count(&thinned, widths::CONTROL_POLYGON) < 1_999);
@@ -816,15 +825,7 @@ mod tests {
     #[test]
     fn a_closed_polygon_closes_once() {
         let path = Path::new(builtin::spiral_curve(true));
-        let tree = SegmentTree::new(path.curve());
-        let camera = framing(&path, 640, 480);
-        let screen = ScreenMap::new(&camera, 640, 480);
-        let mut lines = Vec::new();
-        let dense = PathLineOptions {
-            thin: false,
-            ..options()
-        };
-        path_lines(&path, &tree, &screen, &dense, None, &mut lines);
+        let (lines, _) = draw(&path, 640, 480, &every_line());
         let points = path.curve().control_points();
         let edges: Vec<&Line> = lines
             .iter()
