@@ -531,14 +531,12 @@ fn control_polygon(
                     _ => continue,
                 }
             }
-            for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
-                out.push(Line {
-                    a: p - axis * options.cross_half,
-                    b: p + axis * options.cross_half,
-                    color: colors::CONTROL,
-                    width: widths::CONTROL_POINT,
-                });
-            }
+            out.extend(Line::cross(
+                p,
+                options.cross_half,
+                colors::CONTROL,
+                widths::CONTROL_POINT,
+            ));
         }
     }
 }

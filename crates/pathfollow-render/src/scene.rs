@@ -132,6 +132,20 @@ pub struct Line {
     pub width: f32,
 }
 
+impl Line {
+    /// Three lines along the world axes through `at`, each `2 half` long: the cross that
+    /// marks a point (control points, flips).
+    #[must_use]
+    pub fn cross(at: DVec3, half: f64, color: Color, width: f32) -> [Line; 3] {
+        [DVec3::X, DVec3::Y, DVec3::Z].map(|axis| Line {
+            a: at - axis * half,
+            b: at + axis * half,
+            color,
+            width,
+        })
+    }
+}
+
 /// Everything one picture shows.
 #[derive(Debug, Clone)]
 pub struct Scene {
@@ -460,14 +474,7 @@ impl SceneBuilder {
                     .map(|k| us[k])
                 {
                     let at = path.position(u);
-                    for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
-                        fixed.push(Line {
-                            a: at - axis * r,
-                            b: at + axis * r,
-                            color,
-                            width: widths::FLIP_MARK,
-                        });
-                    }
+                    fixed.extend(Line::cross(at, r, color, widths::FLIP_MARK));
                     marks.push(Mark {
                         at,
                         text: format!("{} flips, u {u:.2}", method.name()),
