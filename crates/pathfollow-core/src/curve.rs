@@ -32,6 +32,8 @@
 //! Each segment is stored as the coefficients of its power form and evaluated by Horner's
 //! rule, which makes evaluation a handful of fused multiply-adds.
 
+use std::sync::OnceLock;
+
 use glam::DVec3;
 use thiserror::Error;
 
@@ -108,6 +110,8 @@ pub struct UniformCubicBSpline {
     /// Per segment: `p(t) = ((c[3] t + c[2]) t + c[1]) t + c[0]`.
     coeffs: Vec<[DVec3; 4]>,
     direction_scale: f64,
+    /// The curve's bounding box, found on first use.
+    bounding_box: OnceLock<(DVec3, DVec3)>,
 }
 
 impl UniformCubicBSpline {
@@ -175,6 +179,7 @@ impl UniformCubicBSpline {
             closed,
             coeffs,
             direction_scale: power_of_two_reciprocal(max_abs),
+            bounding_box: OnceLock::new(),
         })
     }
 
@@ -453,9 +458,13 @@ impl UniformCubicBSpline {
 
     /// The axis-aligned bounding box of the curve itself (not of its control polygon),
     /// exact: per segment and axis, the cubic's extremes lie at the ends or at the roots of
-    /// its derivative.
+    /// its derivative. Found once (in time linear in the segments), then kept.
     #[must_use]
     pub fn bounding_box(&self) -> (DVec3, DVec3) {
+        *self.bounding_box.get_or_init(|| self.find_bounding_box())
+    }
+
+    fn find_bounding_box(&self) -> (DVec3, DVec3) {
         let mut lo = DVec3::splat(f64::INFINITY);
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
         for c in &self.coeffs {

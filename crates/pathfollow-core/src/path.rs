@@ -13,7 +13,7 @@
 //! (`u <- u - (s(u) - s) / |p'(u)|`), falling back to bisection whenever a step would leave
 //! the bracket or the speed vanishes, so it always converges.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use glam::DVec3;
 
@@ -49,13 +49,43 @@ pub struct Path {
 #[derive(Debug)]
 struct PathData {
     curve: UniformCubicBSpline,
+    arc: OnceLock<ArcTable>,
+}
+
+/// The break points of the adaptive quadrature and the arc length at each.
+#[derive(Debug)]
+struct ArcTable {
     knots_u: Vec<f64>,
     knots_s: Vec<f64>,
 }
 
+impl ArcTable {
+    fn new(curve: &UniformCubicBSpline) -> Self {
+        let mut knots_u = vec![0.0];
+        let mut knots_s = vec![0.0];
+        let k = curve.direction_scale();
+        for seg in 0..curve.segment_count() {
+            let (a, b) = (seg as f64, seg as f64 + 1.0);
+            let whole = gl8_scaled(curve, a, b);
+            let tol = INTERVAL_TOLERANCE * whole.max(f64::MIN_POSITIVE);
+            let m = 0.5 * (a + b);
+            for (lo, hi) in [(a, m), (m, b)] {
+                let estimate = gl8_scaled(curve, lo, hi);
+                adapt(curve, lo, hi, estimate, tol, 0, &mut |u, ds| {
+                    let s = knots_s.last().copied().unwrap_or(0.0) + ds / k;
+                    knots_u.push(u);
+                    knots_s.push(s);
+                });
+            }
+        }
+        Self { knots_u, knots_s }
+    }
+}
+
 impl Path {
-    /// Builds the arc-length table of `curve` (adaptive Gauss-Legendre, see the module
-    /// page): time and memory grow linearly with the number of segments.
+    /// A path on `curve`; its arc-length table (adaptive Gauss-Legendre, see the module page)
+    /// is built the first time a length or an arc-length parameter is asked for: time and
+    /// memory grow linearly with the number of segments.
     ///
     /// # Examples
     ///
@@ -67,30 +97,20 @@ impl Path {
     /// ```
     #[must_use]
     pub fn new(curve: UniformCubicBSpline) -> Self {
-        let mut knots_u = vec![0.0];
-        let mut knots_s = vec![0.0];
-        let k = curve.direction_scale();
-        for seg in 0..curve.segment_count() {
-            let (a, b) = (seg as f64, seg as f64 + 1.0);
-            let whole = gl8_scaled(&curve, a, b);
-            let tol = INTERVAL_TOLERANCE * whole.max(f64::MIN_POSITIVE);
-            let m = 0.5 * (a + b);
-            for (lo, hi) in [(a, m), (m, b)] {
-                let estimate = gl8_scaled(&curve, lo, hi);
-                adapt(&curve, lo, hi, estimate, tol, 0, &mut |u, ds| {
-                    let s = knots_s.last().copied().unwrap_or(0.0) + ds / k;
-                    knots_u.push(u);
-                    knots_s.push(s);
-                });
-            }
-        }
         Self {
             data: Arc::new(PathData {
                 curve,
-                knots_u,
-                knots_s,
+                arc: OnceLock::new(),
             }),
         }
+    }
+
+    /// The arc-length table, built on first use.
+    #[inline]
+    fn arc(&self) -> &ArcTable {
+        self.data
+            .arc
+            .get_or_init(|| ArcTable::new(&self.data.curve))
     }
 
     /// Whether `other` is this very path (a clone of the same handle), not merely an equal
@@ -109,7 +129,7 @@ impl Path {
     /// Total arc length, in the control points' units.
     #[must_use]
     pub fn length(&self) -> f64 {
-        *self.data.knots_s.last().expect("table has a start")
+        *self.arc().knots_s.last().expect("table has a start")
     }
 
     /// The largest global parameter.
@@ -146,30 +166,27 @@ impl Path {
     /// Arc length from the start to `u` (clamped to the curve).
     #[must_use]
     pub fn length_at(&self, u: f64) -> f64 {
+        let arc = self.arc();
         let u = self.data.curve.clamp_u(u);
-        let j = self
-            .data
-            .knots_u
-            .partition_point(|&x| x <= u)
-            .saturating_sub(1);
-        let j = j.min(self.data.knots_u.len() - 2);
+        let j = arc.knots_u.partition_point(|&x| x <= u).saturating_sub(1);
+        let j = j.min(arc.knots_u.len() - 2);
         self.length_in_interval(j, u)
     }
 
     /// `s(u)` for parameters in increasing order: walks the table once instead of searching
     /// it for each.
     pub fn lengths_at_sorted(&self, us: impl IntoIterator<Item = f64>) -> Vec<f64> {
-        let last = self.data.knots_u.len() - 2;
+        let arc = self.arc();
+        let last = arc.knots_u.len() - 2;
         let mut j = 0;
         us.into_iter()
             .map(|u| {
                 let u = self.data.curve.clamp_u(u);
-                while j < last && self.data.knots_u[j + 1] <= u {
+                while j < last && arc.knots_u[j + 1] <= u {
                     j += 1;
                 }
-                if self.data.knots_u[j] > u {
-                    j = self
-                        .data
+                if arc.knots_u[j] > u {
+                    j = arc
                         .knots_u
                         .partition_point(|&x| x <= u)
                         .saturating_sub(1)
@@ -181,8 +198,9 @@ impl Path {
     }
 
     fn length_in_interval(&self, j: usize, u: f64) -> f64 {
+        let arc = self.arc();
         let k = self.data.curve.direction_scale();
-        self.data.knots_s[j] + gl8_scaled(&self.data.curve, self.data.knots_u[j], u) / k
+        arc.knots_s[j] + gl8_scaled(&self.data.curve, arc.knots_u[j], u) / k
     }
 
     /// The global parameter `u` at arc length `s` from the start (clamped to the length).
@@ -203,19 +221,17 @@ impl Path {
     /// ```
     #[must_use]
     pub fn param_at(&self, s: f64) -> f64 {
+        let arc = self.arc();
         let s = if s > 0.0 { s.min(self.length()) } else { 0.0 };
-        let j = self
-            .data
-            .knots_s
-            .partition_point(|&x| x < s)
-            .saturating_sub(1);
-        self.param_in_interval(j.min(self.data.knots_u.len() - 2), s)
+        let j = arc.knots_s.partition_point(|&x| x < s).saturating_sub(1);
+        self.param_in_interval(j.min(arc.knots_u.len() - 2), s)
     }
 
     /// Newton's method with a bisection guard on knot interval `j`, which brackets `s`.
     fn param_in_interval(&self, j: usize, s: f64) -> f64 {
-        let (mut lo, mut hi) = (self.data.knots_u[j], self.data.knots_u[j + 1]);
-        let (s_lo, s_hi) = (self.data.knots_s[j], self.data.knots_s[j + 1]);
+        let arc = self.arc();
+        let (mut lo, mut hi) = (arc.knots_u[j], arc.knots_u[j + 1]);
+        let (s_lo, s_hi) = (arc.knots_s[j], arc.knots_s[j + 1]);
         if s_hi <= s_lo {
             return lo;
         }
@@ -298,19 +314,19 @@ impl Path {
 
     /// `u(s)` for lengths in increasing order: walks the table once instead of searching it.
     pub fn params_at_sorted_lengths(&self, lengths: impl IntoIterator<Item = f64>) -> Vec<f64> {
-        let last = self.data.knots_u.len() - 2;
+        let arc = self.arc();
+        let last = arc.knots_u.len() - 2;
         let mut j = 0;
         lengths
             .into_iter()
             .map(|s| {
                 let s = if s > 0.0 { s.min(self.length()) } else { 0.0 };
-                while j < last && self.data.knots_s[j + 1] < s {
+                while j < last && arc.knots_s[j + 1] < s {
                     j += 1;
                 }
-                if self.data.knots_s[j] > s {
+                if arc.knots_s[j] > s {
                     // not sorted after all: fall back to a search
-                    j = self
-                        .data
+                    j = arc
                         .knots_s
                         .partition_point(|&x| x < s)
                         .saturating_sub(1)

@@ -318,8 +318,9 @@ struct Step {
 }
 
 impl Orienter {
-    /// Prepares `method` on `path`: for `rmf` and `banked` this builds their tables, for
-    /// every method but `rmf` the grid of what it carries.
+    /// Prepares `method` on `path`: for `banked` this builds its bank profile, for every
+    /// method but `rmf` the grid of what it carries; `rmf`'s table is propagated as queries
+    /// reach along the path (on a closed path, here, for the closing twist).
     ///
     /// # Examples
     ///

@@ -25,6 +25,10 @@
 //! between probes an eighth of a segment apart, and at least [`MIN_STEPS_PER_SEGMENT`]
 //! steps a segment), and the frame at `u` is one more double reflection from the grid point
 //! below `u` (exact at grid points).
+//! On an open path the grid is propagated in chunks of segments as far along the path as the
+//! queries so far have reached (a picture at one `u` of a 100,000-segment path costs the grid
+//! up to `u`), always in order from the start, so every frame is the same bits whichever `u`
+//! came first.
 //!
 //! The first up vector is the world up made normal to the first tangent (see
 //! [`initial_up`](super::initial_up)). On a closed curve the transported frame comes back
@@ -32,6 +36,8 @@
 //! arc length (the up at arc length `s` is turned by `θ s / L`) so that the loop closes
 //! exactly.
 
+use std::ops::Range;
+use std::sync::OnceLock;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use glam::{DQuat, DVec3};
@@ -49,19 +55,56 @@ const MAX_STEPS_PER_SEGMENT: usize = 4096;
 /// Intervals per segment over which the tangent's turn is measured.
 const TURN_PROBES: usize = 8;
 
-/// The propagated frames of one path, stored lean (40 bytes a grid point) because queries
-/// stream through the table: the grid point's position is recomputed from the curve and its
-/// tangent and up are read off its rotation.
+/// Segments in one chunk of the table. On an open path the table is propagated a chunk at a
+/// time, as far along the path as queries have reached, so that one picture at `u` of a
+/// long path costs the grid up to `u`, not the whole path's (a closed path needs its whole
+/// loop at once, for the closing twist).
+const SEGMENTS_PER_CHUNK: usize = 256;
+
+/// The propagated frames of one path, in chunks of [`SEGMENTS_PER_CHUNK`] segments made when
+/// first needed and always in order along the path: chunk `k` starts from the state chunk
+/// `k - 1` ended in, so every frame is the same, bit for bit, whichever `u` was asked for
+/// first (and the same as propagating the whole path in one go).
 #[derive(Debug, Clone)]
 pub(crate) struct RmfTable {
-    /// Grid parameters, increasing, from 0 to `u_max`.
+    /// Where the propagation starts: `u = 0` with the first up.
+    start: Carry,
+    /// The largest turn of the tangent per grid step, radians.
+    max_turn: f64,
+    segment_count: usize,
+    /// Segments a chunk ([`SEGMENTS_PER_CHUNK`]; tests vary it).
+    chunk_segments: usize,
+    chunks: Vec<OnceLock<Chunk>>,
+}
+
+/// Where the propagation stands at a grid point: what the next step starts from.
+#[derive(Debug, Clone, Copy)]
+struct Carry {
+    u: f64,
+    /// The unit tangent the step starts from (the last one the curve had, where it has none).
+    tangent: DVec3,
+    /// The frame as a rotation, sign continuous along the grid.
+    rotation: DQuat,
+}
+
+/// The grid of one chunk, stored lean (40 bytes a grid point) because queries stream through
+/// it: the grid point's position is recomputed from the curve and its tangent and up are
+/// read off its rotation.
+#[derive(Debug, Clone)]
+struct Chunk {
+    /// The chunk's first segment (0-based).
+    first_segment: usize,
+    /// Grid parameters, increasing, from the start of the chunk's first segment to the end
+    /// of its last (the first is the previous chunk's last).
     grid_u: Vec<f64>,
     /// The frame at each grid point as a rotation, sign continuous along the grid.
     rotation: Vec<DQuat>,
     /// Closing-twist correction at each grid point, radians; empty on open curves.
     twist: Vec<f64>,
-    /// Index of the grid point at the start of each segment, and of the last one.
+    /// Index of the grid point at the start of each of the chunk's segments, and of the last.
     segment_start: Vec<usize>,
+    /// Where the propagation stands at the chunk's end.
+    end: Carry,
     /// The cell of the last query: increasing queries walk on from it.
     hint: Hint,
 }
@@ -150,21 +193,203 @@ impl RmfTable {
     }
 
     pub(crate) fn with_turn_limit(path: &Path, world_up: DVec3, max_turn: f64) -> Self {
+        Self::with_chunks(path, world_up, max_turn, SEGMENTS_PER_CHUNK)
+    }
+
+    fn with_chunks(path: &Path, world_up: DVec3, max_turn: f64, chunk_segments: usize) -> Self {
         let curve = path.curve();
-        let mut grid_u = Vec::with_capacity(curve.segment_count() * 48 + 1);
-        let mut rotation = Vec::with_capacity(grid_u.capacity());
-        let mut segment_start = Vec::with_capacity(curve.segment_count() + 1);
-        let mut u0 = 0.0;
-        let mut t0 = curve.unit_tangent(0.0).unwrap_or(DVec3::Z);
-        let mut q = Frame {
-            forward: t0,
+        let tangent = curve.unit_tangent(0.0).unwrap_or(DVec3::Z);
+        let rotation = Frame {
+            forward: tangent,
             up: super::initial_up(path, world_up),
         }
         .rotation();
-        grid_u.push(0.0);
+        let segment_count = curve.segment_count();
+        let mut table = Self {
+            start: Carry {
+                u: 0.0,
+                tangent,
+                rotation,
+            },
+            max_turn,
+            segment_count,
+            chunk_segments,
+            chunks: (0..segment_count.div_ceil(chunk_segments))
+                .map(|_| OnceLock::new())
+                .collect(),
+        };
+        if curve.is_closed() {
+            table.close_loop(path);
+        }
+        table
+    }
+
+    /// The chunk holding the segment of `u`.
+    #[inline]
+    fn chunk_index(&self, u: f64) -> usize {
+        (u.max(0.0) as usize).min(self.segment_count - 1) / self.chunk_segments
+    }
+
+    /// Chunk `k`, propagated first (with every chunk before it not yet made) if need be.
+    #[inline]
+    fn chunk(&self, path: &Path, k: usize) -> &Chunk {
+        if let Some(chunk) = self.chunks[k].get() {
+            return chunk;
+        }
+        self.propagate_to(path, k)
+    }
+
+    #[cold]
+    fn propagate_to(&self, path: &Path, k: usize) -> &Chunk {
+        let mut first = k;
+        while first > 0 && self.chunks[first - 1].get().is_none() {
+            first -= 1;
+        }
+        for m in first..=k {
+            self.chunks[m].get_or_init(|| {
+                let start = match m {
+                    0 => self.start,
+                    _ => self.chunks[m - 1].get().expect("made in order").end,
+                };
+                let segments = m * self.chunk_segments
+                    ..((m + 1) * self.chunk_segments).min(self.segment_count);
+                Chunk::propagate(path, segments, start, self.max_turn)
+            });
+        }
+        self.chunks[k].get().expect("just made")
+    }
+
+    /// The frame at `u` whose nose is the unit tangent `forward`, with its rotation: one
+    /// double-reflection step from the grid point below `u`, as a quaternion
+    /// ([`step_rotation`]) applied to the grid point's rotation.
+    #[inline]
+    pub(crate) fn frame(&self, path: &Path, u: f64, forward: DVec3) -> (Frame, DQuat) {
+        let u = path.curve().clamp_u(u);
+        let chunk = self.chunk(path, self.chunk_index(u));
+        let rotation = chunk.rotation_in_cell(path, u, forward, chunk.cell(u));
+        (
+            Frame {
+                forward,
+                up: rotation * DVec3::Y,
+            },
+            rotation,
+        )
+    }
+
+    /// The rotations at every `u` of `us`, noses along the unit tangent (`+Z` where the
+    /// curve has none), into `out`: bit for bit [`frame`](Self::frame)'s with the tangent
+    /// of [`unit_tangent`](crate::UniformCubicBSpline::unit_tangent), without the frame
+    /// axes; the cell is found by walking on from the last one while `u` increases, and the
+    /// tangent is evaluated in the cell's segment without locating `u` again.
+    pub(crate) fn rotations_into(&self, path: &Path, us: &[f64], out: &mut Vec<DQuat>) {
+        let curve = path.curve();
+        let last_segment = curve.segment_count() - 1;
+        let (mut k, mut j) = (usize::MAX, 0);
+        let mut chunk = self.chunk(path, 0);
+        out.reserve(us.len());
+        for &u in us {
+            let u = curve.clamp_u(u);
+            let grid = &chunk.grid_u;
+            if self.chunk_index(u) != k {
+                k = self.chunk_index(u);
+                chunk = self.chunk(path, k);
+                j = chunk.search(u);
+            } else if grid[j] <= u {
+                let last = grid.len() - 2;
+                while j < last && grid[j + 1] <= u {
+                    j += 1;
+                }
+            } else {
+                j = chunk.search(u);
+            }
+            // the segment and local t that locating u gives (u lies in the cell's segment)
+            let segment = (u as usize).min(last_segment);
+            let forward = curve
+                .unit_tangent_at(segment, u - segment as f64, u)
+                .unwrap_or(DVec3::Z);
+            out.push(chunk.rotation_in_cell(path, u, forward, j));
+        }
+    }
+
+    /// Spreads the leftover twist of a closed loop linearly in arc length: propagates every
+    /// chunk, then turns every grid rotation about its tangent and keeps the angle at each
+    /// grid point.
+    fn close_loop(&mut self, path: &Path) {
+        let last = self.chunk(path, self.chunks.len() - 1).end.rotation;
+        let first = self.start.rotation;
+        // signed angle from the transported up back to the starting up, about the tangent
+        let t = first * DVec3::Z;
+        let (r0, r_end) = (first * DVec3::Y, last * DVec3::Y);
+        let r_end = (r_end - t * t.dot(r_end)).normalize_or(r0);
+        let theta = r_end.cross(r0).dot(t).atan2(r_end.dot(r0));
+        let length = path.length();
+        let chunks = self.chunks.iter_mut().filter_map(OnceLock::get_mut);
+        if length <= 0.0 || theta == 0.0 {
+            for chunk in chunks {
+                chunk.twist = vec![0.0; chunk.grid_u.len()];
+            }
+            return;
+        }
+        let chunks: Vec<&mut Chunk> = chunks.collect();
+        let lengths = path.lengths_at_sorted(chunks.iter().flat_map(|c| c.grid_u.iter().copied()));
+        let mut lengths = lengths.into_iter();
+        for chunk in chunks {
+            chunk.twist = chunk
+                .rotation
+                .iter_mut()
+                .zip(lengths.by_ref())
+                .map(|(q, s)| {
+                    let angle = theta * s / length;
+                    *q = (DQuat::from_axis_angle(*q * DVec3::Z, angle) * *q).normalize();
+                    angle
+                })
+                .collect();
+        }
+    }
+
+    #[cfg(test)]
+    fn chunks_made(&self) -> usize {
+        self.chunks.iter().filter(|c| c.get().is_some()).count()
+    }
+
+    #[cfg(test)]
+    pub(crate) fn grid_len(&self, path: &Path) -> usize {
+        self.chunk(path, self.chunks.len() - 1);
+        let points: usize = self
+            .chunks
+            .iter()
+            .filter_map(OnceLock::get)
+            .map(|c| c.grid_u.len())
+            .sum();
+        // each chunk after the first repeats the last grid point of the one before
+        points - (self.chunks.len() - 1)
+    }
+
+    #[cfg(test)]
+    pub(crate) fn final_twist(&self) -> f64 {
+        let last = self.chunks.last().and_then(OnceLock::get);
+        last.and_then(|c| c.twist.last().copied()).unwrap_or(0.0)
+    }
+}
+
+impl Chunk {
+    /// Propagates the frames over `segments`, from `start` (at the first segment's start).
+    fn propagate(path: &Path, segments: Range<usize>, start: Carry, max_turn: f64) -> Self {
+        let curve = path.curve();
+        let count = segments.len();
+        let mut grid_u = Vec::with_capacity(count * 48 + 1);
+        let mut rotation = Vec::with_capacity(grid_u.capacity());
+        let mut segment_start = Vec::with_capacity(count + 1);
+        let Carry {
+            u: mut u0,
+            tangent: mut t0,
+            rotation: mut q,
+        } = start;
+        grid_u.push(u0);
         rotation.push(q);
         let mut cell_ends = Vec::with_capacity(MAX_STEPS_PER_SEGMENT);
-        for seg in 0..curve.segment_count() {
+        let first_segment = segments.start;
+        for seg in segments {
             segment_start.push(grid_u.len() - 1);
             segment_grid(path, seg as f64, max_turn, &mut cell_ends);
             for &u in &cell_ends {
@@ -186,22 +411,24 @@ impl RmfTable {
             }
         }
         segment_start.push(grid_u.len() - 1);
-        let twist = if curve.is_closed() {
-            closing_twist(path, &grid_u, &mut rotation)
-        } else {
-            Vec::new()
-        };
         Self {
+            first_segment,
             grid_u,
             rotation,
-            twist,
+            twist: Vec::new(),
             segment_start,
+            end: Carry {
+                u: u0,
+                tangent: t0,
+                rotation: q,
+            },
             hint: Hint::default(),
         }
     }
 
-    /// The grid cell `[u_j, u_{j+1}]` holding `u`: a few steps on from the last query's cell
-    /// when queries increase, else a search among the cells of `u`'s segment.
+    /// The grid cell `[u_j, u_{j+1}]` holding `u` (in the chunk): a few steps on from the
+    /// last query's cell when queries increase, else a search among the cells of `u`'s
+    /// segment.
     #[inline]
     fn cell(&self, u: f64) -> usize {
         let us = &self.grid_u;
@@ -221,60 +448,16 @@ impl RmfTable {
         j
     }
 
-    /// The cell holding `u`, searched among the cells of `u`'s segment.
+    /// The cell holding `u` (in the chunk), searched among the cells of `u`'s segment.
     fn search(&self, u: f64) -> usize {
         let us = &self.grid_u;
         let last = us.len() - 2;
         let segments = self.segment_start.len() - 1;
-        let seg = (u.max(0.0) as usize).min(segments - 1);
+        let seg = (u.max(0.0) as usize)
+            .saturating_sub(self.first_segment)
+            .min(segments - 1);
         let (lo, hi) = (self.segment_start[seg], self.segment_start[seg + 1]);
         (lo + us[lo..hi].partition_point(|&x| x <= u).saturating_sub(1)).min(last)
-    }
-
-    /// The frame at `u` whose nose is the unit tangent `forward`, with its rotation: one
-    /// double-reflection step from the grid point below `u`, as a quaternion
-    /// ([`step_rotation`]) applied to the grid point's rotation.
-    #[inline]
-    pub(crate) fn frame(&self, path: &Path, u: f64, forward: DVec3) -> (Frame, DQuat) {
-        let u = path.curve().clamp_u(u);
-        let rotation = self.rotation_in_cell(path, u, forward, self.cell(u));
-        (
-            Frame {
-                forward,
-                up: rotation * DVec3::Y,
-            },
-            rotation,
-        )
-    }
-
-    /// The rotations at every `u` of `us`, noses along the unit tangent (`+Z` where the
-    /// curve has none), into `out`: bit for bit [`frame`](Self::frame)'s with the tangent
-    /// of [`unit_tangent`](crate::UniformCubicBSpline::unit_tangent), without the frame
-    /// axes; the cell is found by walking on from the last one while `u` increases, and the
-    /// tangent is evaluated in the cell's segment without locating `u` again.
-    pub(crate) fn rotations_into(&self, path: &Path, us: &[f64], out: &mut Vec<DQuat>) {
-        let curve = path.curve();
-        let grid = &self.grid_u;
-        let last = grid.len() - 2;
-        let last_segment = curve.segment_count() - 1;
-        let mut j = 0;
-        out.reserve(us.len());
-        for &u in us {
-            let u = curve.clamp_u(u);
-            if grid[j] <= u {
-                while j < last && grid[j + 1] <= u {
-                    j += 1;
-                }
-            } else {
-                j = self.search(u);
-            }
-            // the segment and local t that locating u gives (u lies in the cell's segment)
-            let segment = (u as usize).min(last_segment);
-            let forward = curve
-                .unit_tangent_at(segment, u - segment as f64, u)
-                .unwrap_or(DVec3::Z);
-            out.push(self.rotation_in_cell(path, u, forward, j));
-        }
     }
 
     /// The rotation at `u` in grid cell `j` (the one holding `u`).
@@ -300,16 +483,6 @@ impl RmfTable {
             rotation = DQuat::from_axis_angle(forward, f * (w1 - w0)) * rotation;
         }
         rotation
-    }
-
-    #[cfg(test)]
-    pub(crate) fn grid_len(&self) -> usize {
-        self.grid_u.len()
-    }
-
-    #[cfg(test)]
-    pub(crate) fn final_twist(&self) -> f64 {
-        self.twist.last().copied().unwrap_or(0.0)
     }
 }
 
@@ -356,31 +529,6 @@ fn turn_angle(a: DVec3, b: DVec3) -> f64 {
     }
 }
 
-/// Spreads the leftover twist of a closed loop linearly in arc length: turns every grid
-/// rotation about its tangent and returns the angle at each grid point.
-fn closing_twist(path: &Path, grid_u: &[f64], rotation: &mut [DQuat]) -> Vec<f64> {
-    let (first, last) = (rotation[0], rotation[rotation.len() - 1]);
-    // signed angle from the transported up back to the starting up, about the tangent
-    let t = first * DVec3::Z;
-    let (r0, r_end) = (first * DVec3::Y, last * DVec3::Y);
-    let r_end = (r_end - t * t.dot(r_end)).normalize_or(r0);
-    let theta = r_end.cross(r0).dot(t).atan2(r_end.dot(r0));
-    let length = path.length();
-    if length <= 0.0 || theta == 0.0 {
-        return vec![0.0; grid_u.len()];
-    }
-    let lengths = path.lengths_at_sorted(grid_u.iter().copied());
-    lengths
-        .iter()
-        .zip(rotation.iter_mut())
-        .map(|(&s, q)| {
-            let angle = theta * s / length;
-            *q = (DQuat::from_axis_angle(*q * DVec3::Z, angle) * *q).normalize();
-            angle
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -399,12 +547,65 @@ mod tests {
             .fold(0.0, f64::max)
     }
 
+    /// A random walk of `n` control points (a twisty path: many grid steps a segment).
+    fn walk(n: usize, closed: bool) -> Path {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut p = DVec3::ZERO;
+        let pts = (0..n)
+            .map(|_| {
+                p += DVec3::new(next(), next(), next());
+                p
+            })
+            .collect();
+        Path::new(UniformCubicBSpline::new(pts, closed).unwrap())
+    }
+
+    #[test]
+    fn chunks_are_made_as_far_as_queries_reach_and_give_the_same_bits() {
+        for closed in [false, true] {
+            let path = walk(700, closed);
+            let whole = RmfTable::with_chunks(&path, DVec3::Y, MAX_TURN_PER_STEP, 1000);
+            let chunked = RmfTable::with_chunks(&path, DVec3::Y, MAX_TURN_PER_STEP, 64);
+            let chunks = path.curve().segment_count().div_ceil(64);
+            let expected_made = if closed { chunks } else { 1 };
+            let frame = |t: &RmfTable, u: f64| {
+                let forward = path.curve().unit_tangent(u).unwrap_or(DVec3::Z);
+                t.frame(&path, u, forward).1
+            };
+            // far from the start first, then backwards, then in order
+            let _ = frame(&chunked, 5.5);
+            assert_eq!(chunked.chunks_made(), expected_made, "closed: {closed}");
+            let _ = frame(&chunked, 300.25);
+            assert_eq!(chunked.chunks_made(), if closed { chunks } else { 5 });
+            let us: Vec<f64> = (0..=7000)
+                .map(|i| path.u_max() * f64::from(i) / 7000.0)
+                .collect();
+            for &u in us.iter().rev().chain(&us) {
+                let (a, b) = (frame(&whole, u), frame(&chunked, u));
+                assert_eq!(a.to_array(), b.to_array(), "closed: {closed}, u = {u}");
+            }
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            whole.rotations_into(&path, &us, &mut a);
+            RmfTable::with_chunks(&path, DVec3::Y, MAX_TURN_PER_STEP, 64)
+                .rotations_into(&path, &us, &mut b);
+            assert!(a.iter().zip(&b).all(|(p, q)| p.to_array() == q.to_array()));
+            assert_eq!(whole.grid_len(&path), chunked.grid_len(&path));
+            assert_eq!(whole.final_twist(), chunked.final_twist());
+        }
+    }
+
     #[test]
     fn grid_is_converged() {
         let path = Path::new(spiral());
         let coarse = RmfTable::new(&path, DVec3::Y);
         let fine = RmfTable::with_turn_limit(&path, DVec3::Y, MAX_TURN_PER_STEP / 16.0);
-        assert!(fine.grid_len() > coarse.grid_len() * 8);
+        assert!(fine.grid_len(&path) > coarse.grid_len(&path) * 8);
         let diff = max_up_difference(&path, &coarse, &fine);
         assert!(
             diff < 1e-7,
