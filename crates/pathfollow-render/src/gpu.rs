@@ -39,8 +39,13 @@ pub enum RenderError {
     Size(u32, u32, u32),
 }
 
+/// Static lines from which a scene's lines are drawn once into a [`LineLayer`] and the
+/// layer copied under each frame, instead of being drawn every frame: below this count
+/// drawing them costs less than the copy (two multisampled textures of the picture's size).
+pub const LAYER_MIN_LINES: usize = 20_000;
+
 #[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+#[derive(Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 struct Globals {
     view_proj: [[f32; 4]; 4],
     eye: [f32; 4],
@@ -86,6 +91,42 @@ struct FrameBuffers {
     lines: Option<usize>,
     /// This frame's own lines and their count.
     dynamic: Option<(wgpu::Buffer, u32)>,
+    /// What a layer of the static lines would be drawn with.
+    layer_key: LayerKey,
+}
+
+/// The static lines of a scene drawn alone (the background cleared, the lines' depth kept),
+/// for as long as their camera, picture size and line width stay: each frame copies its
+/// colour and depth samples into the frame's targets and draws only what moves (the meshes
+/// and the frame's own lines) over them, from the second frame with the same key on (one
+/// picture alone is drawn directly). The meshes are tested against the lines' depth, so the
+/// picture is the one drawing everything would give: both are opaque (a layer is used only
+/// when every mesh is), and where a line is in front of a mesh it covers it either way. The
+/// one difference: a sample where a line and a mesh have exactly the same depth shows the
+/// mesh here and the line when drawn directly (the later drawing wins a tie); a handful of
+/// samples of a frame, where the curve pierces the model's surface.
+struct LineLayer {
+    key: LayerKey,
+    color: wgpu::Texture,
+    depth: wgpu::Texture,
+}
+
+/// What a layer was drawn from: the lines (held weakly, so that their address stays theirs),
+/// the globals (camera, picture size, line width) and the background.
+#[derive(Clone)]
+struct LayerKey {
+    lines: Weak<Vec<Line>>,
+    globals: Globals,
+    background: Color,
+}
+
+impl LayerKey {
+    fn same(&self, other: &LayerKey) -> bool {
+        self.lines.ptr_eq(&other.lines)
+            && self.lines.strong_count() > 0
+            && self.globals == other.globals
+            && self.background == other.background
+    }
 }
 
 /// The uploaded static lines of a scene.
@@ -196,16 +237,26 @@ pub struct Renderer {
     /// The GPU buffers of scenes' static lines, while their `Arc` lives: views that share
     /// their lines share one buffer.
     line_cache: Vec<CachedLines>,
+    /// Whether many static lines go through a [`LineLayer`]: where the backend copies
+    /// multisampled colour and depth textures (not OpenGL's).
+    layers: bool,
 }
 
 struct Targets {
     width: u32,
     height: u32,
     /// The multisampled colour target, `None` without multisampling.
-    msaa: Option<wgpu::TextureView>,
+    msaa: Option<(wgpu::Texture, wgpu::TextureView)>,
     resolve: wgpu::Texture,
     resolve_view: wgpu::TextureView,
-    depth: wgpu::TextureView,
+    depth: wgpu::Texture,
+    depth_view: wgpu::TextureView,
+    /// The static lines of the last layered frame, drawn alone.
+    layer: Option<LineLayer>,
+    /// What the last frame's layer would have been drawn from, had it had one.
+    last_key: Option<LayerKey>,
+    /// Whether the last frame was drawn over the layer.
+    layered: bool,
     readback: wgpu::Buffer,
     padded_row: u32,
 }
@@ -348,6 +399,7 @@ impl Renderer {
             };
         let mesh_pipeline = pipeline(&mesh_module, &mesh_buffers, "meshes");
         let line_pipeline = pipeline(&line_module, &line_buffers, "lines");
+        let layers = device.adapter_info().backend != wgpu::Backend::Gl;
         Renderer {
             adapter,
             samples,
@@ -361,7 +413,15 @@ impl Renderer {
             slot: 0,
             mesh_cache: Vec::new(),
             line_cache: Vec::new(),
+            layers,
         }
+    }
+
+    /// Whether scenes of many static lines are drawn through a layer of those lines, kept
+    /// while the camera stands still (on by default where the backend can, see
+    /// [`LAYER_MIN_LINES`]); off, every frame draws every line. The pictures are the same.
+    pub fn set_line_layers(&mut self, on: bool) {
+        self.layers = on && self.device.adapter_info().backend != wgpu::Backend::Gl;
     }
 
     /// The device and queue this renderer draws with (shared handles), for drawing with wgpu
@@ -408,29 +468,19 @@ impl Renderer {
                 })
             };
             let samples = self.samples;
+            let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST;
             let msaa = (samples > 1).then(|| {
-                texture(
-                    "msaa",
-                    COLOR_FORMAT,
-                    samples,
-                    wgpu::TextureUsages::RENDER_ATTACHMENT,
-                )
-                .create_view(&Default::default())
+                let msaa = texture("msaa", COLOR_FORMAT, samples, attachment);
+                let view = msaa.create_view(&Default::default());
+                (msaa, view)
             });
             let resolve = texture(
                 "resolve",
                 COLOR_FORMAT,
                 1,
-                wgpu::TextureUsages::RENDER_ATTACHMENT
-                    | wgpu::TextureUsages::COPY_SRC
-                    | wgpu::TextureUsages::TEXTURE_BINDING,
+                attachment | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
             );
-            let depth = texture(
-                "depth",
-                DEPTH_FORMAT,
-                samples,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-            );
+            let depth = texture("depth", DEPTH_FORMAT, samples, attachment);
             let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
                 * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
             let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
@@ -443,11 +493,15 @@ impl Renderer {
                 width,
                 height,
                 msaa,
-                depth: depth.create_view(&Default::default()),
+                depth_view: depth.create_view(&Default::default()),
+                depth,
                 resolve_view: resolve.create_view(&Default::default()),
                 resolve,
                 readback,
                 padded_row,
+                layer: None,
+                last_key: None,
+                layered: false,
             });
         }
         Ok(self.target())
@@ -511,6 +565,15 @@ impl Renderer {
             .map(|t| &t.resolve_view)
     }
 
+    /// Whether the last frame drawn in the current slot came through a layer of its lines.
+    #[must_use]
+    pub fn layered(&self) -> bool {
+        self.targets
+            .get(self.slot)
+            .and_then(Option::as_ref)
+            .is_some_and(|t| t.layered)
+    }
+
     /// One frame: upload what the scene needs, record its render pass (and, with
     /// `copy_out`, the copy into the read-back buffer), submit.
     fn draw(
@@ -527,7 +590,32 @@ impl Renderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("frame"),
             });
-        self.record_pass(&mut encoder, scene.background, &buffers);
+        let layerable = self.layers
+            && buffers
+                .lines
+                .is_some_and(|i| self.line_cache[i].count as usize >= LAYER_MIN_LINES)
+            && scene.meshes.iter().all(|m| m.color[3] >= 1.0);
+        let targets = self.targets[self.slot].as_mut().expect("made above");
+        // a layer pays from the second frame of the same lines and camera on
+        let seen =
+            |key: &Option<LayerKey>| key.as_ref().is_some_and(|k| k.same(&buffers.layer_key));
+        let layered = layerable
+            && (targets
+                .layer
+                .as_ref()
+                .is_some_and(|l| l.key.same(&buffers.layer_key))
+                || seen(&targets.last_key));
+        targets.last_key = layerable.then(|| buffers.layer_key.clone());
+        targets.layered = layered;
+        if layered {
+            self.record_layer(&mut encoder, &buffers);
+            self.record_pass(&mut encoder, None, &buffers);
+        } else {
+            if !layerable {
+                targets.layer = None;
+            }
+            self.record_pass(&mut encoder, Some(scene.background), &buffers);
+        }
         if copy_out {
             self.record_copy_out(&mut encoder, width, height);
         }
@@ -548,6 +636,11 @@ impl Renderer {
         };
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        let layer_key = LayerKey {
+            lines: Arc::downgrade(&scene.static_lines),
+            globals,
+            background: scene.background,
+        };
         self.mesh_cache.retain(|c| c.mesh.strong_count() > 0);
         for m in &scene.meshes {
             if self.cached_mesh(&m.mesh).is_none() {
@@ -587,6 +680,7 @@ impl Renderer {
             meshes,
             lines: self.cached_lines(&scene.static_lines),
             dynamic,
+            layer_key,
         }
     }
 
@@ -604,39 +698,104 @@ impl Renderer {
             .position(|c| std::ptr::eq(c.mesh.as_ptr(), Arc::as_ptr(mesh)))
     }
 
-    /// The scene's render pass: clear to `background`, the lit meshes, then the lines (each
-    /// a screen-space quad of [`QUAD_VERTICES`] vertices, instanced).
+    /// Draws the static lines into the slot's layer unless it holds them already (same
+    /// lines, camera, size and background), then copies the layer's colour and depth
+    /// samples into the frame's targets.
+    fn record_layer(&mut self, encoder: &mut wgpu::CommandEncoder, buffers: &FrameBuffers) {
+        let lines = buffers.lines.map(|i| &self.line_cache[i]);
+        let device = &self.device;
+        let targets = self.targets[self.slot].as_mut().expect("made before");
+        let colour_target = targets.msaa.as_ref().map_or(&targets.resolve, |(t, _)| t);
+        let fresh = targets
+            .layer
+            .as_ref()
+            .is_some_and(|l| l.key.same(&buffers.layer_key));
+        if !fresh {
+            let layer = match targets.layer.take() {
+                Some(layer) => LineLayer {
+                    key: buffers.layer_key.clone(),
+                    ..layer
+                },
+                None => {
+                    let like = |t: &wgpu::Texture, label| {
+                        device.create_texture(&wgpu::TextureDescriptor {
+                            label: Some(label),
+                            size: t.size(),
+                            mip_level_count: 1,
+                            sample_count: t.sample_count(),
+                            dimension: wgpu::TextureDimension::D2,
+                            format: t.format(),
+                            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                                | wgpu::TextureUsages::COPY_SRC,
+                            view_formats: &[],
+                        })
+                    };
+                    LineLayer {
+                        key: buffers.layer_key.clone(),
+                        color: like(colour_target, "line layer"),
+                        depth: like(&targets.depth, "line layer depth"),
+                    }
+                }
+            };
+            let colour_view = layer.color.create_view(&Default::default());
+            let depth_view = layer.depth.create_view(&Default::default());
+            let [r, g, b, a] = buffers.layer_key.background.map(f64::from);
+            let mut pass = begin_pass(
+                encoder,
+                &colour_view,
+                None,
+                &depth_view,
+                Some(wgpu::Color { r, g, b, a }),
+                wgpu::StoreOp::Store,
+            );
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_pipeline(&self.line_pipeline);
+            if let Some(lines) = lines {
+                pass.set_vertex_buffer(0, lines.buffer.slice(..));
+                pass.draw(0..QUAD_VERTICES, 0..lines.count);
+            }
+            drop(pass);
+            targets.layer = Some(layer);
+        }
+        let layer = targets.layer.as_ref().expect("made above");
+        for (from, to) in [
+            (&layer.color, colour_target),
+            (&layer.depth, &targets.depth),
+        ] {
+            encoder.copy_texture_to_texture(from.as_image_copy(), to.as_image_copy(), from.size());
+        }
+    }
+
+    /// The scene's render pass: clear to `background` (or, with `None`, draw over what the
+    /// layer copied there), the lit meshes, then the lines (each a screen-space quad of
+    /// [`QUAD_VERTICES`] vertices, instanced): the static ones unless the layer has them.
     fn record_pass(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        background: Color,
+        background: Option<Color>,
         buffers: &FrameBuffers,
     ) {
         let targets = self.target();
-        let [r, g, b, a] = background.map(f64::from);
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("scene"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: targets.msaa.as_ref().unwrap_or(&targets.resolve_view),
-                depth_slice: None,
-                resolve_target: targets.msaa.as_ref().map(|_| &targets.resolve_view),
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
-                    store: wgpu::StoreOp::Discard,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &targets.depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
+        let clear = background.map(|c| {
+            let [r, g, b, a] = c.map(f64::from);
+            wgpu::Color { r, g, b, a }
         });
+        let mut pass = begin_pass(
+            encoder,
+            targets
+                .msaa
+                .as_ref()
+                .map_or(&targets.resolve_view, |(_, v)| v),
+            targets.msaa.as_ref().map(|_| &targets.resolve_view),
+            &targets.depth_view,
+            clear,
+            // the picture is in the resolve target, or (one sample) in the target itself
+            if targets.msaa.is_some() {
+                wgpu::StoreOp::Discard
+            } else {
+                wgpu::StoreOp::Store
+            },
+        );
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_pipeline(&self.mesh_pipeline);
         for (cached, instance) in &buffers.meshes {
@@ -649,6 +808,7 @@ impl Renderer {
         pass.set_pipeline(&self.line_pipeline);
         let cached = buffers
             .lines
+            .filter(|_| clear.is_some())
             .map(|i| (&self.line_cache[i].buffer, self.line_cache[i].count));
         for (buffer, count) in cached
             .into_iter()
@@ -750,6 +910,46 @@ fn find_adapter() -> Result<wgpu::Adapter, RenderError> {
         }
     }
     Err(RenderError::NoAdapter(last_error))
+}
+
+/// A render pass into `colour` (resolved into `resolve` where given) and `depth`: both
+/// cleared (to `clear` and the far plane) or, with `None`, loaded; the colour samples and
+/// depth kept after it with `store`.
+fn begin_pass<'a>(
+    encoder: &'a mut wgpu::CommandEncoder,
+    colour: &wgpu::TextureView,
+    resolve: Option<&wgpu::TextureView>,
+    depth: &wgpu::TextureView,
+    clear: Option<wgpu::Color>,
+    store: wgpu::StoreOp,
+) -> wgpu::RenderPass<'a> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("scene"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: colour,
+            depth_slice: None,
+            resolve_target: resolve,
+            ops: wgpu::Operations {
+                load: clear.map_or(wgpu::LoadOp::Load, wgpu::LoadOp::Clear),
+                store,
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: depth,
+            depth_ops: Some(wgpu::Operations {
+                load: if clear.is_some() {
+                    wgpu::LoadOp::Clear(1.0)
+                } else {
+                    wgpu::LoadOp::Load
+                },
+                store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
 }
 
 fn to_f32(m: DMat4) -> Mat4 {

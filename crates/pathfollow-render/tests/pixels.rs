@@ -230,3 +230,105 @@ fn size_and_colours_are_as_asked() {
         .count();
     assert!(shown >= 3, "at least three method colours show: {shown}");
 }
+
+/// A random walk of `n` control points.
+fn walk(n: usize) -> Path {
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let mut p = glam::DVec3::ZERO;
+    let points = (0..n)
+        .map(|_| {
+            p += glam::DVec3::new(next(), next(), next());
+            p
+        })
+        .collect();
+    Path::new(pathfollow_core::UniformCubicBSpline::new(points, false).unwrap())
+}
+
+#[test]
+fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
+    let Some(mut layered) = renderer() else {
+        return;
+    };
+    let Some(mut direct) = renderer() else { return };
+    direct.set_line_layers(false);
+    let path = walk(3000);
+    // big enough that much of the path passes in front of it and through it
+    let model = Model::builtin_plane().mesh.sized_for_path(&path, 0.3);
+    let options = SceneOptions {
+        thin: false,
+        ..SceneOptions::default()
+    };
+    let b = SceneBuilder::new(&path, std::sync::Arc::new(model), options);
+    let (w, h) = (480, 360);
+    let camera = b.default_camera(w as f64 / h as f64);
+    let scene = b.scene_at(10.0, camera, w, h);
+    assert!(
+        scene.static_lines.len() >= pathfollow_render::gpu::LAYER_MIN_LINES,
+        "enough lines for a layer: {}",
+        scene.static_lines.len()
+    );
+    let can_layer = !layered.adapter().contains("(Gl)");
+    let mut other = camera;
+    other.eye += (other.target - other.eye) * 0.3;
+    // the first picture of a camera is drawn directly, the model then moves over one layer;
+    // the camera moves (drawn directly, then a new layer), and back
+    let frames = [
+        (10.0, camera, false),
+        (1500.0, camera, true),
+        (2990.0, camera, true),
+        (700.0, other, false),
+        (710.0, other, true),
+        (700.0, camera, false),
+        (5.0, camera, true),
+    ];
+    let mut layered_frames = 0;
+    for (u, camera, expect_layer) in frames {
+        let scene = b.scene_at(u, camera, w, h);
+        let a = layered.render(&scene, w, h).unwrap();
+        assert_eq!(layered.layered(), expect_layer && can_layer, "u {u}");
+        layered_frames += usize::from(layered.layered());
+        let d = direct.render(&scene, w, h).unwrap();
+        assert!(!direct.layered());
+        assert!(model_pixels(&a).2 > 20, "the model shows at u {u}");
+        // equal but where a line and the model meet at exactly the same depth
+        let differing = a
+            .rgba
+            .chunks(4)
+            .zip(d.rgba.chunks(4))
+            .filter(|(p, q)| p != q)
+            .count();
+        assert!(
+            differing <= 8,
+            "u {u}: {differing} pixels differ from drawing every line"
+        );
+    }
+    assert_eq!(layered_frames, if can_layer { 4 } else { 0 });
+}
+
+#[test]
+fn one_sample_a_pixel_keeps_the_picture() {
+    // antialiasing off (the viewer's switch): the picture is drawn into the target itself,
+    // which must be kept after the pass, not discarded as a multisampled one is
+    let Some(r) = renderer() else { return };
+    let (device, queue) = r.device_and_queue();
+    let mut single = pathfollow_render::Renderer::with_device_and_samples(
+        device,
+        queue,
+        r.adapter().to_owned(),
+        1,
+    );
+    let path = Path::new(builtin::spiral());
+    let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);
+    let b = SceneBuilder::new(&path, std::sync::Arc::new(model), SceneOptions::default());
+    let (w, h) = (320, 240);
+    let camera = b.default_camera(w as f64 / h as f64);
+    let p = single.render(&b.scene_at(3.0, camera, w, h), w, h).unwrap();
+    assert!(model_pixels(&p).2 > 50, "the model shows");
+    assert_eq!(p.pixel(0, 0), background(), "background in the corner");
+}
