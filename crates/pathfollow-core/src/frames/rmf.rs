@@ -55,16 +55,22 @@ const MAX_STEPS_PER_SEGMENT: usize = 4096;
 /// Intervals per segment over which the tangent's turn is measured.
 const TURN_PROBES: usize = 8;
 
-/// Segments in one chunk of the table. On an open path the table is propagated a chunk at a
-/// time, as far along the path as queries have reached, so that one picture at `u` of a
-/// long path costs the grid up to `u`, not the whole path's (a closed path needs its whole
-/// loop at once, for the closing twist).
-const SEGMENTS_PER_CHUNK: usize = 256;
+/// `log2` of the segments in the first chunk of the table (256). On an open path the table
+/// is propagated a chunk at a time, as far along the path as queries have reached, so that
+/// one picture at `u` of a long path costs the grid up to about `2u`, not the whole path's
+/// (a closed path needs its whole loop at once, for the closing twist).
+const CHUNK_SHIFT: u32 = 8;
 
-/// The propagated frames of one path, in chunks of [`SEGMENTS_PER_CHUNK`] segments made when
-/// first needed and always in order along the path: chunk `k` starts from the state chunk
-/// `k - 1` ended in, so every frame is the same, bit for bit, whichever `u` was asked for
-/// first (and the same as propagating the whole path in one go).
+/// The propagated frames of one path, in chunks made when first needed and always in order
+/// along the path: chunk `k` starts from the state chunk `k - 1` ended in, so every frame is
+/// the same, bit for bit, whichever `u` was asked for first (and the same as propagating the
+/// whole path in one go).
+///
+/// Chunk 0 holds segments `[0, B)` and chunk `k >= 1` segments `[B 2^(k-1), B 2^k)` (`B =
+/// 2^CHUNK_SHIFT`): the chunk of a segment is found from its highest bit, a table of `n`
+/// segments has about `log2(n / B)` chunks, and the last ones hold most of it, as one table
+/// would (so that making and dropping tables again and again, as a benchmark does, reuses
+/// the allocator's memory instead of returning many small blocks to the system).
 #[derive(Debug, Clone)]
 pub(crate) struct RmfTable {
     /// Where the propagation starts: `u = 0` with the first up.
@@ -72,8 +78,8 @@ pub(crate) struct RmfTable {
     /// The largest turn of the tangent per grid step, radians.
     max_turn: f64,
     segment_count: usize,
-    /// Segments a chunk ([`SEGMENTS_PER_CHUNK`]; tests vary it).
-    chunk_segments: usize,
+    /// `log2` of the segments of the first chunk ([`CHUNK_SHIFT`]; tests vary it).
+    chunk_shift: u32,
     chunks: Vec<OnceLock<Chunk>>,
 }
 
@@ -193,10 +199,11 @@ impl RmfTable {
     }
 
     pub(crate) fn with_turn_limit(path: &Path, world_up: DVec3, max_turn: f64) -> Self {
-        Self::with_chunks(path, world_up, max_turn, SEGMENTS_PER_CHUNK)
+        Self::with_chunks(path, world_up, max_turn, CHUNK_SHIFT)
     }
 
-    fn with_chunks(path: &Path, world_up: DVec3, max_turn: f64, chunk_segments: usize) -> Self {
+    /// A table whose first chunk holds `2^chunk_shift` segments.
+    fn with_chunks(path: &Path, world_up: DVec3, max_turn: f64, chunk_shift: u32) -> Self {
         let curve = path.curve();
         let tangent = curve.unit_tangent(0.0).unwrap_or(DVec3::Z);
         let rotation = Frame {
@@ -213,8 +220,8 @@ impl RmfTable {
             },
             max_turn,
             segment_count,
-            chunk_segments,
-            chunks: (0..segment_count.div_ceil(chunk_segments))
+            chunk_shift,
+            chunks: (0..=chunk_of_segment(segment_count - 1, chunk_shift))
                 .map(|_| OnceLock::new())
                 .collect(),
         };
@@ -227,7 +234,10 @@ impl RmfTable {
     /// The chunk holding the segment of `u`.
     #[inline]
     fn chunk_index(&self, u: f64) -> usize {
-        (u.max(0.0) as usize).min(self.segment_count - 1) / self.chunk_segments
+        chunk_of_segment(
+            (u.max(0.0) as usize).min(self.segment_count - 1),
+            self.chunk_shift,
+        )
     }
 
     /// Chunk `k`, propagated first (with every chunk before it not yet made) if need be.
@@ -239,7 +249,9 @@ impl RmfTable {
         self.propagate_to(path, k)
     }
 
-    #[cold]
+    // not `#[cold]`: that would make LLVM inline less into the propagation, the hot loop of
+    // making a table
+    #[inline(never)]
     fn propagate_to(&self, path: &Path, k: usize) -> &Chunk {
         let mut first = k;
         while first > 0 && self.chunks[first - 1].get().is_none() {
@@ -251,8 +263,13 @@ impl RmfTable {
                     0 => self.start,
                     _ => self.chunks[m - 1].get().expect("made in order").end,
                 };
-                let segments = m * self.chunk_segments
-                    ..((m + 1) * self.chunk_segments).min(self.segment_count);
+                let first = if m == 0 {
+                    0
+                } else {
+                    1 << (self.chunk_shift + m as u32 - 1)
+                };
+                let end = (1usize << (self.chunk_shift + m as u32)).min(self.segment_count);
+                let segments = first..end;
                 Chunk::propagate(path, segments, start, self.max_turn)
             });
         }
@@ -284,17 +301,25 @@ impl RmfTable {
     pub(crate) fn rotations_into(&self, path: &Path, us: &[f64], out: &mut Vec<DQuat>) {
         let curve = path.curve();
         let last_segment = curve.segment_count() - 1;
-        let (mut k, mut j) = (usize::MAX, 0);
+        let mut j = 0;
         let mut chunk = self.chunk(path, 0);
+        // the chunk's span of u, empty before the first query: a u inside it is in the chunk
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         out.reserve(us.len());
         for &u in us {
             let u = curve.clamp_u(u);
-            let grid = &chunk.grid_u;
-            if self.chunk_index(u) != k {
-                k = self.chunk_index(u);
+            if !(lo <= u && u < hi) {
+                let k = self.chunk_index(u);
                 chunk = self.chunk(path, k);
                 j = chunk.search(u);
-            } else if grid[j] <= u {
+                lo = chunk.grid_u[0];
+                hi = if k + 1 == self.chunks.len() {
+                    f64::INFINITY
+                } else {
+                    chunk.end.u
+                };
+            } else if chunk.grid_u[j] <= u {
+                let grid = &chunk.grid_u;
                 let last = grid.len() - 2;
                 while j < last && grid[j + 1] <= u {
                     j += 1;
@@ -370,6 +395,13 @@ impl RmfTable {
         let last = self.chunks.last().and_then(OnceLock::get);
         last.and_then(|c| c.twist.last().copied()).unwrap_or(0.0)
     }
+}
+
+/// The chunk of segment `segment` (0-based) when the first chunk holds `2^shift` segments and
+/// each after it as many as all before it: the number of bits of `segment >> shift`.
+#[inline]
+fn chunk_of_segment(segment: usize, shift: u32) -> usize {
+    (usize::BITS - (segment >> shift).leading_zeros()) as usize
 }
 
 impl Chunk {
@@ -570,9 +602,12 @@ mod tests {
     fn chunks_are_made_as_far_as_queries_reach_and_give_the_same_bits() {
         for closed in [false, true] {
             let path = walk(700, closed);
-            let whole = RmfTable::with_chunks(&path, DVec3::Y, MAX_TURN_PER_STEP, 1000);
-            let chunked = RmfTable::with_chunks(&path, DVec3::Y, MAX_TURN_PER_STEP, 64);
-            let chunks = path.curve().segment_count().div_ceil(64);
+            let whole = RmfTable::with_chunks(&path, DVec3::Y, MAX_TURN_PER_STEP, 10);
+            // chunks of 16, 16, 32, 64, 128, 256, 512 segments
+            let chunked = RmfTable::with_chunks(&path, DVec3::Y, MAX_TURN_PER_STEP, 4);
+            let chunks = 7;
+            assert_eq!(chunked.chunks.len(), chunks);
+            assert_eq!(whole.chunks.len(), 1);
             let expected_made = if closed { chunks } else { 1 };
             let frame = |t: &RmfTable, u: f64| {
                 let forward = path.curve().unit_tangent(u).unwrap_or(DVec3::Z);
@@ -582,7 +617,7 @@ mod tests {
             let _ = frame(&chunked, 5.5);
             assert_eq!(chunked.chunks_made(), expected_made, "closed: {closed}");
             let _ = frame(&chunked, 300.25);
-            assert_eq!(chunked.chunks_made(), if closed { chunks } else { 5 });
+            assert_eq!(chunked.chunks_made(), if closed { chunks } else { 6 });
             let us: Vec<f64> = (0..=7000)
                 .map(|i| path.u_max() * f64::from(i) / 7000.0)
                 .collect();
@@ -592,7 +627,7 @@ mod tests {
             }
             let (mut a, mut b) = (Vec::new(), Vec::new());
             whole.rotations_into(&path, &us, &mut a);
-            RmfTable::with_chunks(&path, DVec3::Y, MAX_TURN_PER_STEP, 64)
+            RmfTable::with_chunks(&path, DVec3::Y, MAX_TURN_PER_STEP, 4)
                 .rotations_into(&path, &us, &mut b);
             assert!(a.iter().zip(&b).all(|(p, q)| p.to_array() == q.to_array()));
             assert_eq!(whole.grid_len(&path), chunked.grid_len(&path));
