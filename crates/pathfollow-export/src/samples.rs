@@ -27,7 +27,8 @@ pub struct Sample {
     pub values: [f64; 14],
 }
 
-/// The sample at `(at, u)` on `path`, oriented by `orienter` with the model's `axes`.
+/// The sample at `(at, u)` on `path`, oriented by `orienter` with the model's `axes` (one
+/// row of [`samples_into`]).
 #[must_use]
 pub fn sample(
     path: &Path,
@@ -36,28 +37,55 @@ pub fn sample(
     at: SegmentParam,
     u: f64,
 ) -> Sample {
-    let p = path.curve().eval_segment(at.segment, at.t);
-    let q = orienter.at(u).rotation * axes.to_canonical();
-    Sample {
-        at,
-        u,
-        values: [
-            path.length_at(u),
-            p.position.x,
-            p.position.y,
-            p.position.z,
-            p.d1.x,
-            p.d1.y,
-            p.d1.z,
-            p.d2.x,
-            p.d2.y,
-            p.d2.z,
-            q.x,
-            q.y,
-            q.z,
-            q.w,
-        ],
-    }
+    let mut row = Vec::with_capacity(1);
+    samples_into(path, orienter, axes, &[(at, u)], &mut row);
+    row[0]
+}
+
+/// The samples at `params` (`(segment, t)` with its global `u`), appended to `out` in
+/// order: the rows of [`sample`], bit for bit, with the orientations
+/// ([`Orienter::rotations_into`]) and arc lengths ([`Path::lengths_at_sorted`]) found for the
+/// whole batch at once and the model's axes turned into a rotation once. Parameters in
+/// increasing order are fastest; any order gives the same rows.
+pub fn samples_into(
+    path: &Path,
+    orienter: &Orienter,
+    axes: &ModelAxes,
+    params: &[(SegmentParam, f64)],
+    out: &mut Vec<Sample>,
+) {
+    let us: Vec<f64> = params.iter().map(|&(_, u)| u).collect();
+    let mut rotations = Vec::with_capacity(us.len());
+    orienter.rotations_into(&us, &mut rotations);
+    let lengths = path.lengths_at_sorted(us.iter().copied());
+    let canonical = axes.to_canonical();
+    let curve = path.curve();
+    out.extend(params.iter().zip(rotations.iter().zip(&lengths)).map(
+        |(&(at, u), (rotation, &s))| {
+            let p = curve.eval_segment(at.segment, at.t);
+            let q = *rotation * canonical;
+            Sample {
+                at,
+                u,
+                values: [
+                    s,
+                    p.position.x,
+                    p.position.y,
+                    p.position.z,
+                    p.d1.x,
+                    p.d1.y,
+                    p.d1.z,
+                    p.d2.x,
+                    p.d2.y,
+                    p.d2.z,
+                    q.x,
+                    q.y,
+                    q.z,
+                    q.w,
+                ],
+            }
+        },
+    ));
 }
 
 /// `(segment, t)` at `t = k/n`, `k = 0..n`, in every segment, then `t = 1` of the last:
@@ -244,6 +272,37 @@ fn shortest_digits(text: &str, digits: &mut [u8; 24]) -> (usize, i32) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn batched_rows_are_the_rows_of_single_queries_in_any_order() {
+        use pathfollow_core::axes::SignedAxis as Axis;
+        use pathfollow_core::{FrameOptions, Method, builtin};
+        let path = Path::new(builtin::spiral());
+        let axes = ModelAxes::new(Axis::NegX, Axis::PosY).unwrap();
+        let mut params = per_segment_params(&path, 7);
+        // a reversed stretch in the middle: the batch falls back to searching
+        params[20..40].reverse();
+        for method in Method::ALL {
+            let orienter = Orienter::new(&path, method, &FrameOptions::default());
+            let mut rows = Vec::new();
+            samples_into(&path, &orienter, &axes, &params, &mut rows);
+            assert_eq!(rows.len(), params.len());
+            for (row, &(at, u)) in rows.iter().zip(&params) {
+                let p = path.curve().eval_segment(at.segment, at.t);
+                let q = orienter.at(u).rotation * axes.to_canonical();
+                assert_eq!((row.at, row.u), (at, u));
+                assert_eq!(
+                    row.values[0].to_bits(),
+                    path.length_at(u).to_bits(),
+                    "{method} u {u}"
+                );
+                assert_eq!(row.values[1..4], p.position.to_array());
+                assert_eq!(row.values[4..7], p.d1.to_array());
+                assert_eq!(row.values[7..10], p.d2.to_array());
+                assert_eq!(row.values[10..], q.to_array(), "{method} u {u}");
+            }
+        }
+    }
 
     #[test]
     fn numbers_round_trip() {

@@ -205,10 +205,9 @@ pub(crate) fn downloads_ui(ui: &mut egui::Ui, viewer: &Viewer) {
                 path,
                 pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT,
             );
-            let csv =
-                pathfollow_export::samples::csv(params.iter().map(|&(at, u)| {
-                    pathfollow_export::samples::sample(path, &orienter, &axes, at, u)
-                }));
+            let mut rows = Vec::with_capacity(params.len());
+            pathfollow_export::samples::samples_into(path, &orienter, &axes, &params, &mut rows);
+            let csv = pathfollow_export::samples::csv(rows);
             let _ = download(
                 &format!("pathfollow-{}.csv", method.name()),
                 "text/csv",

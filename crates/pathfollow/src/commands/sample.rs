@@ -11,10 +11,13 @@ use crate::input::{input_files, load_path};
 use crate::output::{OutputFile, number, write_error};
 
 pub(crate) use pathfollow_export::samples::COLUMNS;
-use pathfollow_export::samples::{Sample as Row, csv_row, per_segment_params, sample};
+use pathfollow_export::samples::{Sample as Row, csv_row, per_segment_params, samples_into};
 
 /// Bytes of CSV rows written at a time.
 const ROW_BLOCK: usize = 64 * 1024;
+
+/// Rows computed at a time (their orientations and arc lengths found together).
+const ROWS_AT_ONCE: usize = 4096;
 
 pub(crate) fn run(args: &SampleArgs) -> Result<()> {
     let axes = args.axes.model_axes()?;
@@ -52,7 +55,9 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
         )
     };
     let orienter = Orienter::new(path, args.method, &args.frames.options());
-    let row_at = |at: SegmentParam, u: f64| sample(path, &orienter, &axes, at, u);
+    let rows_into = |params: &[(SegmentParam, f64)], rows: &mut Vec<Row>| {
+        samples_into(path, &orienter, &axes, params, rows)
+    };
     let inputs = input_files(&args.path, None);
     let mut out = OutputFile::create(args.out.as_deref(), &inputs)?;
     match args.format {
@@ -62,11 +67,16 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
                 writeln!(out, "{}", COLUMNS.join(","))?;
                 // rows gathered into blocks of about 64 KiB, each written in one call
                 let mut block = String::with_capacity(ROW_BLOCK + 1024);
-                for &(at, u) in &params {
-                    csv_row(&mut block, &row_at(at, u));
-                    if block.len() >= ROW_BLOCK {
-                        out.write_all(block.as_bytes())?;
-                        block.clear();
+                let mut rows = Vec::with_capacity(ROWS_AT_ONCE);
+                for params in params.chunks(ROWS_AT_ONCE) {
+                    rows.clear();
+                    rows_into(params, &mut rows);
+                    for row in &rows {
+                        csv_row(&mut block, row);
+                        if block.len() >= ROW_BLOCK {
+                            out.write_all(block.as_bytes())?;
+                            block.clear();
+                        }
                     }
                 }
                 out.write_all(block.as_bytes())?;
@@ -75,7 +85,8 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
             write().map_err(|e| write_error(&out, &e))?;
         }
         SampleFormat::Json => {
-            let rows: Vec<Row> = params.iter().map(|&(at, u)| row_at(at, u)).collect();
+            let mut rows = Vec::with_capacity(params.len());
+            rows_into(&params, &mut rows);
             let text = json(
                 &rows,
                 &loaded.name,
