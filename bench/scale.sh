@@ -2,10 +2,11 @@
 # Scale: how the commands grow with the path, the model and the output (issue 9), each
 # figure next to its reference measured in the same run. Inputs are made here: random-walk
 # control points of 100, 10,000 and 100,000 points, a smooth 100,000-point torus knot and a
-# UV sphere of about a million triangles. Needs python3 with numpy; takes a few minutes.
+# UV sphere of about a million triangles. Needs python3 with numpy (and Xvfb for the viewer
+# part); takes a few minutes.
 #
 #   bash bench/scale.sh            # everything
-#   bash bench/scale.sh render     # one part: render, sample, compare, model
+#   bash bench/scale.sh render     # one part: render, sample, compare, model, viewer
 set -euo pipefail
 cd "$(dirname "$0")/.."
 part=${1:-all}
@@ -75,14 +76,34 @@ if [ "$part" = all ] || [ "$part" = render ]; then
     python3 -c "print(f'  {$t / $t100:.1f}x the 100-point picture')"
     read -r t m < <(measure "$bin" render --path "$work/walk100k.txt" --compare --at 5 --size 960x600 --out "$work/r-compare.png")
     row "random walk 100k, --compare (5 views, 960x600)" "$t" "$m"
+    echo "== render --frames 40, 640x480 GIF (one camera: from the second frame the path's lines come from a layer)"
+    read -r g100 gm100 < <(measure "$bin" render --path "$work/walk100.txt" --frames 40 --out "$work/g100.gif")
+    row "random walk, 100 points" "$g100" "$gm100"
+    read -r g m < <(measure "$bin" render --path "$work/walk100k.txt" --frames 40 --out "$work/g100k.gif")
+    row "random walk, 100,000 points" "$g" "$m"
+    python3 -c "print(f'  {$g / $g100:.1f}x the 100-point animation')"
+fi
+
+if [ "$part" = all ] || [ "$part" = viewer ]; then
+    echo "== the viewer at 1280x720 under Xvfb (8 s each, the camera standing still)"
+    Xvfb :79 -screen 0 1600x900x24 -nolisten tcp >/dev/null 2>&1 &
+    xvfb=$!
+    sleep 1
+    fps() { DISPLAY=:79 "$bin" view "$@" --quit-after 8 2>&1 | sed -n 's/.*(\([0-9.]*\) frames\/s).*/\1/p'; }
+    spiral=$(fps)
+    walk=$(fps --path "$work/walk100k.txt")
+    knot=$(fps --path "$work/knot100k.txt" --closed)
+    kill $xvfb 2>/dev/null || true
+    echo "  spiral $spiral frames/s; 100k walk $walk ($(python3 -c "print(f'{$walk / $spiral:.2f}')")x); 100k knot $knot ($(python3 -c "print(f'{$knot / $spiral:.2f}')")x)"
 fi
 
 if [ "$part" = all ] || [ "$part" = sample ]; then
     echo "== sample --per-segment 10 on the 100k walk: 1,000,001 CSV rows of 17 numbers"
     read -r t m < <(measure "$bin" sample --path "$work/walk100k.txt" --per-segment 10 --out "$work/s.csv")
     row "pathfollow sample (shortest round-trip numbers)" "$t" "$m"
-    read -r ts ms < <(measure "$bin" sample --path "$work/walk100k.txt" --at 5)
-    row "  of which loading and preparing the path (sample --at 5)" "$ts" "$ms"
+    # one sample at the end needs the whole rmf and arc-length tables
+    read -r ts ms < <(measure "$bin" sample --path "$work/walk100k.txt" --at 100000)
+    row "  of which loading and preparing the path (sample --at u_max)" "$ts" "$ms"
     numpy=$(python3 - "$work/np.csv" <<'PY'
 import sys, time
 import numpy as np
