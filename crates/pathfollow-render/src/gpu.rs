@@ -1,6 +1,10 @@
 //! The wgpu renderer: two pipelines (lit meshes, pixel-width lines), 4x multisampling, a
 //! depth buffer, drawing into an offscreen texture that is read back as RGBA8 pixels.
 //!
+//! Frames of one camera over a long path (an animation, the viewer while the camera stands
+//! still) draw the path's many lines once, into a layer, and copy it under each frame
+//! (see [`LAYER_MIN_LINES`]).
+//!
 //! It runs wherever wgpu finds an adapter: Vulkan, Metal, DX12 or OpenGL, including Mesa's
 //! software rasterizers (llvmpipe through GL/EGL, lavapipe through Vulkan) on machines with
 //! no GPU at all.
@@ -39,9 +43,11 @@ pub enum RenderError {
     Size(u32, u32, u32),
 }
 
-/// Static lines from which a scene's lines are drawn once into a [`LineLayer`] and the
-/// layer copied under each frame, instead of being drawn every frame: below this count
-/// drawing them costs less than the copy (two multisampled textures of the picture's size).
+/// Static lines from which a scene's lines are drawn once into a layer and the layer copied
+/// under each frame, instead of being drawn every frame. The copy moves two multisampled
+/// textures of the picture's size (about 22 MB for the viewer's 940x720 view); on llvmpipe
+/// the viewer's 134,000 lines of a 100,000-point random walk took about 70 ms a frame, so a
+/// few thousand lines cost about what the copy does, and this count leaves a margin.
 pub const LAYER_MIN_LINES: usize = 20_000;
 
 #[repr(C)]
@@ -237,8 +243,8 @@ pub struct Renderer {
     /// The GPU buffers of scenes' static lines, while their `Arc` lives: views that share
     /// their lines share one buffer.
     line_cache: Vec<CachedLines>,
-    /// Whether many static lines go through a [`LineLayer`]: where the backend copies
-    /// multisampled colour and depth textures (not OpenGL's).
+    /// Whether many static lines go through a [`LineLayer`] (see
+    /// [`copies_multisampled_depth`]).
     layers: bool,
 }
 
@@ -399,7 +405,7 @@ impl Renderer {
             };
         let mesh_pipeline = pipeline(&mesh_module, &mesh_buffers, "meshes");
         let line_pipeline = pipeline(&line_module, &line_buffers, "lines");
-        let layers = device.adapter_info().backend != wgpu::Backend::Gl;
+        let layers = copies_multisampled_depth(&device);
         Renderer {
             adapter,
             samples,
@@ -421,7 +427,7 @@ impl Renderer {
     /// while the camera stands still (on by default where the backend can, see
     /// [`LAYER_MIN_LINES`]); off, every frame draws every line. The pictures are the same.
     pub fn set_line_layers(&mut self, on: bool) {
-        self.layers = on && self.device.adapter_info().backend != wgpu::Backend::Gl;
+        self.layers = on && copies_multisampled_depth(&self.device);
     }
 
     /// The device and queue this renderer draws with (shared handles), for drawing with wgpu
@@ -950,6 +956,16 @@ fn begin_pass<'a>(
         occlusion_query_set: None,
         multiview_mask: None,
     })
+}
+
+/// Whether the device's backend copies multisampled colour and depth textures, as a layer
+/// needs: Vulkan, Metal and DX12 do; OpenGL (WebGL2 on the web page) cannot copy depth, and
+/// the browser's WebGPU is left out until a test runs there.
+fn copies_multisampled_depth(device: &wgpu::Device) -> bool {
+    matches!(
+        device.adapter_info().backend,
+        wgpu::Backend::Vulkan | wgpu::Backend::Metal | wgpu::Backend::Dx12
+    )
 }
 
 fn to_f32(m: DMat4) -> Mat4 {

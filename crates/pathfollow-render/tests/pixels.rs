@@ -273,7 +273,9 @@ fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
         "enough lines for a layer: {}",
         scene.static_lines.len()
     );
-    let can_layer = !layered.adapter().contains("(Gl)");
+    let can_layer = ["(Vulkan)", "(Metal)", "(Dx12)"]
+        .iter()
+        .any(|b| layered.adapter().ends_with(b));
     let mut other = camera;
     other.eye += (other.target - other.eye) * 0.3;
     // the first picture of a camera is drawn directly, the model then moves over one layer;
