@@ -425,7 +425,8 @@ impl Renderer {
 
     /// Whether scenes of many static lines are drawn through a layer of those lines, kept
     /// while the camera stands still (on by default where the backend can, see
-    /// [`LAYER_MIN_LINES`]); off, every frame draws every line. The pictures are the same.
+    /// [`LAYER_MIN_LINES`]); off, every frame draws every line. The pictures are the same,
+    /// but for the samples where a line and a mesh have exactly the same depth.
     pub fn set_line_layers(&mut self, on: bool) {
         self.layers = on && copies_multisampled_depth(&self.device);
     }
