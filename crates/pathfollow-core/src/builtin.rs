@@ -40,3 +40,35 @@ pub fn spiral() -> UniformCubicBSpline {
 pub fn spiral_curve(closed: bool) -> UniformCubicBSpline {
     UniformCubicBSpline::new(spiral_points(), closed).expect("the built-in spiral is valid")
 }
+
+/// `count` control points of a reproducible random walk from the origin, each step uniform in
+/// `[-scale, scale)³` (xorshift64 from `seed`, which must not be 0): a long, twisty path for
+/// tests and benchmarks, the same on every machine.
+///
+/// # Examples
+///
+/// ```
+/// use pathfollow_core::builtin::random_walk;
+///
+/// let points = random_walk(1000, 7, 1.0);
+/// assert_eq!(points.len(), 1000);
+/// assert_eq!(points, random_walk(1000, 7, 1.0));
+/// assert!(points.windows(2).all(|w| (w[1] - w[0]).abs().max_element() <= 1.0));
+/// ```
+#[must_use]
+pub fn random_walk(count: usize, seed: u64, scale: f64) -> Vec<DVec3> {
+    let mut state = seed.max(1);
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        ((state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * scale
+    };
+    let mut p = DVec3::ZERO;
+    (0..count)
+        .map(|_| {
+            p += DVec3::new(next(), next(), next());
+            p
+        })
+        .collect()
+}

@@ -601,21 +601,8 @@ mod tests {
     use pathfollow_core::builtin;
 
     fn walk_path(points: usize, seed: u64) -> Path {
-        let mut state = seed;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
-        let mut p = DVec3::ZERO;
-        let pts = (0..points)
-            .map(|_| {
-                p += DVec3::new(next(), next(), next());
-                p
-            })
-            .collect();
-        Path::new(UniformCubicBSpline::new(pts, false).unwrap())
+        let points = builtin::random_walk(points, seed, 0.5);
+        Path::new(UniformCubicBSpline::new(points, false).unwrap())
     }
 
     fn options() -> PathLineOptions {

@@ -233,20 +233,7 @@ fn size_and_colours_are_as_asked() {
 
 /// A random walk of `n` control points.
 fn walk(n: usize) -> Path {
-    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
-    let mut p = glam::DVec3::ZERO;
-    let points = (0..n)
-        .map(|_| {
-            p += glam::DVec3::new(next(), next(), next());
-            p
-        })
-        .collect();
+    let points = builtin::random_walk(n, 0x9e37_79b9_7f4a_7c15, 1.0);
     Path::new(pathfollow_core::UniformCubicBSpline::new(points, false).unwrap())
 }
 

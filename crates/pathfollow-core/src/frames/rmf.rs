@@ -581,21 +581,8 @@ mod tests {
 
     /// A random walk of `n` control points (a twisty path: many grid steps a segment).
     fn walk(n: usize, closed: bool) -> Path {
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
-        let mut p = DVec3::ZERO;
-        let pts = (0..n)
-            .map(|_| {
-                p += DVec3::new(next(), next(), next());
-                p
-            })
-            .collect();
-        Path::new(UniformCubicBSpline::new(pts, closed).unwrap())
+        let points = crate::builtin::random_walk(n, 0x2545_f491_4f6c_dd1d, 1.0);
+        Path::new(UniformCubicBSpline::new(points, closed).unwrap())
     }
 
     #[test]
