@@ -243,8 +243,12 @@ pub struct Renderer {
     /// The GPU buffers of scenes' static lines, while their `Arc` lives: views that share
     /// their lines share one buffer.
     line_cache: Vec<CachedLines>,
-    /// Whether many static lines go through a [`LineLayer`] (see
-    /// [`copies_multisampled_depth`]).
+    /// Whether the backend can copy multisampled colour and depth, as a [`LineLayer`] needs
+    /// ([`copies_multisampled_depth`]): only then are the targets made copyable (on OpenGL
+    /// a copyable multisampled texture would need `texStorage2DMultisample`, which WebGL2
+    /// lacks).
+    can_layer: bool,
+    /// Whether many static lines go through a [`LineLayer`].
     layers: bool,
 }
 
@@ -405,7 +409,7 @@ impl Renderer {
             };
         let mesh_pipeline = pipeline(&mesh_module, &mesh_buffers, "meshes");
         let line_pipeline = pipeline(&line_module, &line_buffers, "lines");
-        let layers = copies_multisampled_depth(&device);
+        let can_layer = copies_multisampled_depth(&device);
         Renderer {
             adapter,
             samples,
@@ -419,7 +423,8 @@ impl Renderer {
             slot: 0,
             mesh_cache: Vec::new(),
             line_cache: Vec::new(),
-            layers,
+            can_layer,
+            layers: can_layer,
         }
     }
 
@@ -428,7 +433,7 @@ impl Renderer {
     /// [`LAYER_MIN_LINES`]); off, every frame draws every line. The pictures are the same,
     /// but for the samples where a line and a mesh have exactly the same depth.
     pub fn set_line_layers(&mut self, on: bool) {
-        self.layers = on && copies_multisampled_depth(&self.device);
+        self.layers = on && self.can_layer;
     }
 
     /// The device and queue this renderer draws with (shared handles), for drawing with wgpu
@@ -475,7 +480,11 @@ impl Renderer {
                 })
             };
             let samples = self.samples;
-            let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST;
+            let attachment = if self.can_layer {
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
+            } else {
+                wgpu::TextureUsages::RENDER_ATTACHMENT
+            };
             let msaa = (samples > 1).then(|| {
                 let msaa = texture("msaa", COLOR_FORMAT, samples, attachment);
                 let view = msaa.create_view(&Default::default());
