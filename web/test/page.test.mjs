@@ -148,6 +148,14 @@ try {
   check(differing > 100, `frenet draws another picture than rmf (${differing} pixels differ)`);
   await frenet.page.close(); // a page left open keeps drawing, and SwiftShader shares the CPU
 
+  // antialiasing off: one sample a pixel, drawn into the view's texture itself
+  const aliased = await open("?u=4.5&aa=0");
+  check(aliased.status.startsWith("ready"), `aa=0 (${aliased.status})`);
+  const apic = await picture(aliased.page, "spiral-aa0");
+  const aliasedCurve = count(apic, CURVE, 30, views);
+  check(aliasedCurve > 300, `without antialiasing the curve is drawn (${aliasedCurve} pixels)`);
+  await aliased.page.close();
+
   // 3. a path= address, closed, fetched from the same site
   const loop = await open("?path=fixtures/loop.txt&closed=1&model=fixtures/dart.obj");
   check(loop.status === "ready: 6 control points, 6 segments, rmf", `path= and model= load (${loop.status})`);
