@@ -612,19 +612,15 @@ impl Renderer {
                 .is_some_and(|i| self.line_cache[i].count as usize >= LAYER_MIN_LINES)
             && scene.meshes.iter().all(|m| m.color[3] >= 1.0);
         let targets = self.targets[self.slot].as_mut().expect("made above");
+        let same = |key: Option<&LayerKey>| key.is_some_and(|k| k.same(&buffers.layer_key));
+        // the slot's layer holds these very lines, seen from this camera
+        let fresh = same(targets.layer.as_ref().map(|l| &l.key));
         // a layer pays from the second frame of the same lines and camera on
-        let seen =
-            |key: &Option<LayerKey>| key.as_ref().is_some_and(|k| k.same(&buffers.layer_key));
-        let layered = layerable
-            && (targets
-                .layer
-                .as_ref()
-                .is_some_and(|l| l.key.same(&buffers.layer_key))
-                || seen(&targets.last_key));
+        let layered = layerable && (fresh || same(targets.last_key.as_ref()));
         targets.last_key = layerable.then(|| buffers.layer_key.clone());
         targets.layered = layered;
         if layered {
-            self.record_layer(&mut encoder, &buffers);
+            self.record_layer(&mut encoder, &buffers, fresh);
             self.record_pass(&mut encoder, None, &buffers);
         } else {
             if !layerable {
@@ -714,18 +710,19 @@ impl Renderer {
             .position(|c| std::ptr::eq(c.mesh.as_ptr(), Arc::as_ptr(mesh)))
     }
 
-    /// Draws the static lines into the slot's layer unless it holds them already (same
-    /// lines, camera, size and background), then copies the layer's colour and depth
+    /// Draws the static lines into the slot's layer unless it holds them already (`fresh`:
+    /// same lines, camera, size and background), then copies the layer's colour and depth
     /// samples into the frame's targets.
-    fn record_layer(&mut self, encoder: &mut wgpu::CommandEncoder, buffers: &FrameBuffers) {
+    fn record_layer(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        buffers: &FrameBuffers,
+        fresh: bool,
+    ) {
         let lines = buffers.lines.map(|i| &self.line_cache[i]);
         let device = &self.device;
         let targets = self.targets[self.slot].as_mut().expect("made before");
         let colour_target = targets.msaa.as_ref().map_or(&targets.resolve, |(t, _)| t);
-        let fresh = targets
-            .layer
-            .as_ref()
-            .is_some_and(|l| l.key.same(&buffers.layer_key));
         if !fresh {
             let layer = match targets.layer.take() {
                 Some(layer) => LineLayer {
