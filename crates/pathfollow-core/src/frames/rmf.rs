@@ -67,10 +67,9 @@ const CHUNK_SHIFT: u32 = 8;
 /// whole path in one go).
 ///
 /// Chunk 0 holds segments `[0, B)` and chunk `k >= 1` segments `[B 2^(k-1), B 2^k)` (`B =
-/// 2^CHUNK_SHIFT`): the chunk of a segment is found from its highest bit, a table of `n`
-/// segments has about `log2(n / B)` chunks, and the last ones hold most of it, as one table
-/// would (so that making and dropping tables again and again, as a benchmark does, reuses
-/// the allocator's memory instead of returning many small blocks to the system).
+/// 2^CHUNK_SHIFT`): the chunk of a segment is found from its highest bit, and a table of `n`
+/// segments has about `log2(n / B)` chunks, so that the queries' check for a made chunk
+/// stays one load and the propagation runs in a few long stretches.
 #[derive(Debug, Clone)]
 pub(crate) struct RmfTable {
     /// Where the propagation starts: `u = 0` with the first up.
@@ -249,8 +248,7 @@ impl RmfTable {
         self.propagate_to(path, k)
     }
 
-    // not `#[cold]`: that would make LLVM inline less into the propagation, the hot loop of
-    // making a table
+    // out of line, so that `chunk`'s fast path stays small
     #[inline(never)]
     fn propagate_to(&self, path: &Path, k: usize) -> &Chunk {
         let mut first = k;
