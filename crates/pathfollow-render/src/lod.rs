@@ -28,6 +28,13 @@
 //!
 //! Everything here is a function of the path, the options, the camera and the picture
 //! size, in that order of segments: the same inputs give the same lines.
+//!
+//! A long path's lines are made on several cores (a camera that moves makes them anew every
+//! frame): the walk below boxes of 2^10 segments, the flattening and projecting of the curve
+//! and the feet of the tangents are cut into runs of consecutive pieces, one a thread
+//! (`std::thread::scope`, at most 8; none on the web), and joined in order;
+//! the merging and the thinning, which depend on what came before, go on in order after.
+//! The lines are the same for any number of threads.
 
 use glam::{DMat4, DVec2, DVec3, DVec4};
 use pathfollow_core::Path;
@@ -166,14 +173,13 @@ impl ScreenMap {
             self.view_proj.y_axis * d.y,
             self.view_proj.z_axis * d.z,
         ];
+        let mut corners = [base; 8];
         let mut outside = [true; 6];
         let mut measurable = true;
-        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-        for corner in 0..8 {
-            let mut c = base;
+        for (corner, c) in corners.iter_mut().enumerate() {
             for (axis, step) in steps.iter().enumerate() {
                 if corner & (1 << axis) != 0 {
-                    c += *step;
+                    *c += *step;
                 }
             }
             outside[0] &= c.x < -c.w;
@@ -182,17 +188,27 @@ impl ScreenMap {
             outside[3] &= c.y > c.w;
             outside[4] &= c.z < 0.0;
             outside[5] &= c.z > c.w;
-            if c.z < 0.0 || c.w <= 0.0 {
-                measurable = false;
-            } else {
-                let p = self.pixel(c);
-                lo = lo.min(p);
-                hi = hi.max(p);
-            }
+            measurable &= c.z >= 0.0 && c.w > 0.0;
         }
         if outside.iter().any(|&o| o) {
-            Seen::Hidden
-        } else if measurable && (hi - lo).length() <= CURVE_TOLERANCE_PX / 2.0 {
+            return Seen::Hidden;
+        }
+        if !measurable {
+            return Seen::Large { measurable };
+        }
+        let tiny = CURVE_TOLERANCE_PX / 2.0;
+        // two opposite corners farther apart than the tolerance: the box is larger (most
+        // boxes the walk looks at), without the other six pixels
+        if self.pixel(corners[0]).distance(self.pixel(corners[7])) > tiny {
+            return Seen::Large { measurable };
+        }
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for c in corners {
+            let p = self.pixel(c);
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        if (hi - lo).length() <= tiny {
             Seen::Tiny
         } else {
             Seen::Large { measurable }
@@ -204,13 +220,21 @@ impl ScreenMap {
         if p.x < 0.0 || p.y < 0.0 || p.x >= self.size.x || p.y >= self.size.y {
             return None;
         }
-        let columns = (self.size.x / cell).ceil() as usize;
+        let columns = ceil_usize(self.size.x / cell);
         Some((p.y / cell) as usize * columns + (p.x / cell) as usize)
     }
 
     fn cells(&self, cell: f64) -> usize {
-        ((self.size.x / cell).ceil() * (self.size.y / cell).ceil()) as usize
+        ceil_usize(self.size.x / cell) * ceil_usize(self.size.y / cell)
     }
+}
+
+/// `⌈x⌉` of a number from 0 to 2^52 without `f64::ceil` (a library call on baseline x86-64,
+/// which has no rounding instruction, and this is in the loops over every vertex).
+#[inline]
+fn ceil_usize(x: f64) -> usize {
+    let whole = x as usize;
+    whole + usize::from((whole as f64) < x)
 }
 
 /// How a box of the tree shows.
@@ -243,23 +267,89 @@ impl Piece {
 }
 
 /// The seen pieces of the path, in order.
+#[cfg(test)]
 fn walk(tree: &SegmentTree, screen: &ScreenMap) -> Vec<Piece> {
-    let mut pieces = Vec::new();
+    walk_with(tree, screen, worker_threads())
+}
+
+/// A box of the tree: `(level, index)`.
+type Node = (usize, usize);
+
+/// What the walk from the root finds above [`PARALLEL_LEVEL`]: pieces, or boxes at that
+/// level still to walk (each in a thread's share).
+enum Found {
+    Piece(Piece),
+    Below(Node),
+}
+
+/// The level of the tree at which the walk is shared among threads: boxes of 2^10
+/// segments, so that a path of 100,000 segments gives each of a few threads many.
+const PARALLEL_LEVEL: usize = 10;
+
+/// [`walk`] with `threads` threads: the same pieces in the same order for any number.
+fn walk_with(tree: &SegmentTree, screen: &ScreenMap, threads: usize) -> Vec<Piece> {
     let top = tree.levels.len() - 1;
-    // (level, index) still to look at, the next one last
-    let mut stack = vec![(top, 0usize)];
+    let stop = if threads > 1 && top > PARALLEL_LEVEL {
+        PARALLEL_LEVEL
+    } else {
+        0
+    };
+    let mut found = Vec::new();
+    walk_from(tree, screen, (top, 0), stop, &mut found);
+    if stop == 0 {
+        return found
+            .into_iter()
+            .map(|f| match f {
+                Found::Piece(piece) => piece,
+                Found::Below(_) => unreachable!("the walk goes down to the segments"),
+            })
+            .collect();
+    }
+    // each box below is a thousand segments: worth a thread from two of them on
+    let parts = in_order(found.len(), threads, 2, |range, pieces: &mut Vec<Piece>| {
+        let mut below = Vec::new();
+        for f in &found[range] {
+            match *f {
+                Found::Piece(piece) => pieces.push(piece),
+                Found::Below(node) => {
+                    below.clear();
+                    walk_from(tree, screen, node, 0, &mut below);
+                    pieces.extend(below.iter().map(|f| match f {
+                        Found::Piece(piece) => *piece,
+                        Found::Below(_) => unreachable!("the walk goes down to the segments"),
+                    }));
+                }
+            }
+        }
+    });
+    parts.concat()
+}
+
+/// Walks the tree from `start` (depth first, segments in order): seen boxes are opened
+/// down to level `stop`, where they are handed back to be walked later (at level 0,
+/// segments are pieces).
+fn walk_from(
+    tree: &SegmentTree,
+    screen: &ScreenMap,
+    start: Node,
+    stop: usize,
+    found: &mut Vec<Found>,
+) {
+    // boxes still to look at, the next one last
+    let mut stack = vec![start];
     while let Some((level, index)) = stack.pop() {
         let first = index << level;
         match screen.see(&tree.levels[level][index]) {
             Seen::Hidden => {}
-            Seen::Tiny => pieces.push(Piece::Tiny {
+            Seen::Tiny => found.push(Found::Piece(Piece::Tiny {
                 first,
                 end: ((index + 1) << level).min(tree.segments()),
-            }),
-            Seen::Large { measurable } if level == 0 => pieces.push(Piece::Segment {
+            })),
+            Seen::Large { measurable } if level == 0 => found.push(Found::Piece(Piece::Segment {
                 segment: first,
                 measurable,
-            }),
+            })),
+            Seen::Large { .. } if level == stop => found.push(Found::Below((level, index))),
             Seen::Large { .. } => {
                 let below = &tree.levels[level - 1];
                 for child in [2 * index + 1, 2 * index] {
@@ -270,7 +360,65 @@ fn walk(tree: &SegmentTree, screen: &ScreenMap) -> Vec<Piece> {
             }
         }
     }
-    pieces
+}
+
+/// The most threads the path's lines are made with.
+const MAX_THREADS: usize = 8;
+
+/// Pieces (or boxes) at or above which their work is shared among threads: below it,
+/// starting the threads would cost more than they save.
+const PARALLEL_MIN_ITEMS: usize = 4096;
+
+/// The threads the path's lines are made with: the cores this process may use (at most
+/// [`MAX_THREADS`]); one on the web, which has no threads.
+fn worker_threads() -> usize {
+    if cfg!(target_arch = "wasm32") {
+        return 1;
+    }
+    static THREADS: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *THREADS.get_or_init(|| {
+        std::thread::available_parallelism().map_or(1, |n| n.get().min(MAX_THREADS))
+    })
+}
+
+/// What `work` appends for the items `0..count`, as parts in order: the items are cut into
+/// `threads` runs of consecutive ones, each worked on by a thread of its own, so the parts
+/// read in order are the same for any number of threads. Fewer than `min_items` items (or
+/// one thread) are worked on here, in one part.
+fn in_order<R: Send>(
+    count: usize,
+    threads: usize,
+    min_items: usize,
+    work: impl Fn(std::ops::Range<usize>, &mut Vec<R>) + Sync,
+) -> Vec<Vec<R>> {
+    let mut first = Vec::new();
+    if threads <= 1 || count < min_items.max(2) || cfg!(target_arch = "wasm32") {
+        work(0..count, &mut first);
+        return vec![first];
+    }
+    let share = count.div_ceil(threads);
+    // as many threads as there are shares (8 shares of 3 leave 20 items with 7)
+    let threads = count.div_ceil(share);
+    let work = &work;
+    std::thread::scope(|scope| {
+        let others: Vec<_> = (1..threads)
+            .map(|k| {
+                scope.spawn(move || {
+                    let mut part = Vec::new();
+                    work(k * share..((k + 1) * share).min(count), &mut part);
+                    part
+                })
+            })
+            .collect();
+        // the first run here, while the others work
+        work(0..share.min(count), &mut first);
+        let mut parts = vec![first];
+        parts.extend(others.into_iter().map(|t| {
+            t.join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+        }));
+        parts
+    })
 }
 
 /// The straight pieces that keep segment `segment` within half of [`CURVE_TOLERANCE_PX`] on
@@ -286,11 +434,9 @@ fn pieces_for(curve: &UniformCubicBSpline, segment: usize, screen: &ScreenMap) -
     });
     let perspective = (w_max / w_min).powi(2);
     // half the tolerance: merging may use the other half
-    let n = (0.75 * second * perspective / (CURVE_TOLERANCE_PX / 2.0))
-        .sqrt()
-        .ceil();
+    let n = (0.75 * second * perspective / (CURVE_TOLERANCE_PX / 2.0)).sqrt();
     if n.is_finite() {
-        (n as usize).clamp(1, MAX_PIECES_PER_SEGMENT)
+        ceil_usize(n.min(MAX_PIECES_PER_SEGMENT as f64)).clamp(1, MAX_PIECES_PER_SEGMENT)
     } else {
         UNMEASURED_PIECES_PER_SEGMENT
     }
@@ -323,10 +469,23 @@ pub fn path_lines(
     colour: Option<&dyn Fn(f64) -> Color>,
     out: &mut Vec<Line>,
 ) {
+    path_lines_with(path, tree, screen, options, colour, worker_threads(), out);
+}
+
+/// [`path_lines`] made with `threads` threads: the same lines for any number.
+fn path_lines_with(
+    path: &Path,
+    tree: &SegmentTree,
+    screen: &ScreenMap,
+    options: &PathLineOptions,
+    colour: Option<&dyn Fn(f64) -> Color>,
+    threads: usize,
+    out: &mut Vec<Line>,
+) {
     let curve = path.curve();
-    let pieces = walk(tree, screen);
+    let pieces = walk_with(tree, screen, threads);
     let colour_at = |u: f64| colour.map_or(colors::CURVE, |f| f(u));
-    for run in curve_polylines(curve, &pieces, screen, colour.is_none()) {
+    for run in curve_polylines_with(curve, &pieces, screen, colour.is_none(), threads) {
         for w in run.windows(2) {
             let ((u0, a), (u1, b)) = (w[0], w[1]);
             out.push(Line {
@@ -341,7 +500,7 @@ pub fn path_lines(
         control_polygon(curve, &pieces, screen, options, out);
     }
     if options.tangents_per_segment > 0 {
-        tangents(path, &pieces, screen, options, out);
+        tangents(path, &pieces, screen, options, threads, out);
     }
 }
 
@@ -352,85 +511,164 @@ const MAX_MERGED: usize = 64;
 /// The drawn curve: polylines of `(u, point)` vertices, one per stretch of seen pieces in a
 /// row (a hidden part breaks it). Seen segments are flattened and tiny runs collapsed to
 /// half the tolerance; with `merge`, vertices a straight piece can stand for within the
-/// other half are dropped ([`merge_collinear`]), so that a smooth curve of many tiny
+/// other half are dropped ([`Merge`]), so that a smooth curve of many tiny
 /// segments is drawn with pieces as long as its bending allows, not one per segment.
+#[cfg(test)]
 fn curve_polylines(
     curve: &UniformCubicBSpline,
     pieces: &[Piece],
     screen: &ScreenMap,
     merge: bool,
 ) -> Vec<Vec<(f64, DVec3)>> {
-    let mut runs: Vec<Vec<(f64, DVec3)>> = Vec::new();
-    // the segment the current run ends before
-    let mut run_end: Option<usize> = None;
-    for &piece in pieces {
-        let (first, n, end) = match piece {
-            Piece::Segment {
-                segment,
-                measurable,
-            } => {
-                let n = if measurable {
-                    pieces_for(curve, segment, screen)
-                } else {
-                    UNMEASURED_PIECES_PER_SEGMENT
-                };
-                (segment, n, segment + 1)
-            }
-            // a tiny run is one piece from its start to its end
-            Piece::Tiny { first, end } => (first, 1, end),
-        };
-        if run_end != Some(first) {
-            runs.push(vec![(first as f64, curve.segment_position(first, 0.0))]);
-        }
-        let run = runs.last_mut().expect("a run");
-        let span = (end - first) as f64;
-        for k in 1..=n {
-            let point = if k == n {
-                curve.segment_position(end - 1, 1.0)
-            } else {
-                curve.segment_position(first, k as f64 / n as f64)
+    curve_polylines_with(curve, pieces, screen, merge, worker_threads())
+}
+
+/// A vertex of the flattened curve: `u`, the point, and its pixel where merging needs it
+/// (`None` also where it cannot be projected).
+#[derive(Debug, Clone, Copy)]
+struct Vertex {
+    u: f64,
+    point: DVec3,
+    pixel: Option<DVec2>,
+    /// The first vertex of a polyline.
+    starts_run: bool,
+}
+
+/// [`curve_polylines`] with `threads` threads (the flattening and projecting are shared,
+/// the merging is not): the same polylines for any number.
+fn curve_polylines_with(
+    curve: &UniformCubicBSpline,
+    pieces: &[Piece],
+    screen: &ScreenMap,
+    merge: bool,
+    threads: usize,
+) -> Vec<Vec<(f64, DVec3)>> {
+    let span = |piece: Piece| match piece {
+        Piece::Segment { segment, .. } => (segment, segment + 1),
+        Piece::Tiny { first, end } => (first, end),
+    };
+    let parts = in_order(
+        pieces.len(),
+        threads,
+        PARALLEL_MIN_ITEMS,
+        |range, out: &mut Vec<Vertex>| {
+            let vertex = |u: f64, point: DVec3, starts_run: bool| Vertex {
+                u,
+                point,
+                pixel: if merge { screen.project(point) } else { None },
+                starts_run,
             };
-            run.push((first as f64 + span * k as f64 / n as f64, point));
+            for i in range {
+                let piece = pieces[i];
+                let (first, end) = span(piece);
+                let n = match piece {
+                    Piece::Segment {
+                        segment,
+                        measurable: true,
+                    } => pieces_for(curve, segment, screen),
+                    Piece::Segment { .. } => UNMEASURED_PIECES_PER_SEGMENT,
+                    // a tiny run is one piece from its start to its end
+                    Piece::Tiny { .. } => 1,
+                };
+                // a polyline starts where the piece before does not end
+                if i == 0 || span(pieces[i - 1]).1 != first {
+                    out.push(vertex(
+                        first as f64,
+                        curve.segment_position(first, 0.0),
+                        true,
+                    ));
+                }
+                let length = (end - first) as f64;
+                for k in 1..=n {
+                    let point = if k == n {
+                        curve.segment_position(end - 1, 1.0)
+                    } else {
+                        curve.segment_position(first, k as f64 / n as f64)
+                    };
+                    out.push(vertex(
+                        first as f64 + length * k as f64 / n as f64,
+                        point,
+                        false,
+                    ));
+                }
+            }
+        },
+    );
+    let mut runs: Vec<Vec<(f64, DVec3)>> = Vec::new();
+    let mut merging = Merge::default();
+    for &v in parts.iter().flatten() {
+        if v.starts_run {
+            if let Some(run) = runs.last_mut() {
+                merging.finish(run);
+            }
+            runs.push(Vec::new());
         }
-        run_end = Some(end);
+        let run = runs
+            .last_mut()
+            .expect("a polyline starts with its first vertex");
+        if merge {
+            merging.add(v, run);
+        } else {
+            run.push((v.u, v.point));
+        }
     }
-    if merge {
-        for run in &mut runs {
-            *run = merge_collinear(run, screen);
-        }
+    if let Some(run) = runs.last_mut() {
+        merging.finish(run);
     }
     runs
 }
 
-/// `run` without the vertices that a straight piece between its neighbours kept stands
-/// for within half the tolerance on screen (greedy: each piece reaches as far as it can,
-/// over at most [`MAX_MERGED`] vertices). A vertex that cannot be projected is kept.
-fn merge_collinear(run: &[(f64, DVec3)], screen: &ScreenMap) -> Vec<(f64, DVec3)> {
-    let pixels: Vec<Option<DVec2>> = run.iter().map(|&(_, p)| screen.project(p)).collect();
-    let tolerance = CURVE_TOLERANCE_PX / 2.0;
-    let mut kept = vec![run[0]];
-    let mut anchor = 0;
-    let mut i = 1;
-    while i < run.len() {
-        // can the piece from the anchor reach vertex i?
-        let reaches = i - anchor <= MAX_MERGED
-            && match (pixels[anchor], pixels[i]) {
-                (Some(a), Some(b)) => (anchor + 1..i)
-                    .all(|j| pixels[j].is_some_and(|q| distance_to_segment(q, a, b) <= tolerance)),
-                _ => i == anchor + 1,
-            };
-        if reaches {
-            i += 1;
-        } else {
-            // the piece ends at the vertex before, and the next starts there
-            anchor = i - 1;
-            kept.push(run[anchor]);
+/// The merging of one polyline's vertices, vertex by vertex: those that a straight piece
+/// between its neighbours kept stands for within half the tolerance on screen are dropped
+/// (greedy: each piece reaches as far as it can, over at most [`MAX_MERGED`] vertices). A
+/// vertex that cannot be projected is kept.
+#[derive(Debug, Default)]
+struct Merge {
+    /// The last vertex kept (the piece's start) and those after it, not yet decided.
+    reach: Vec<Vertex>,
+}
+
+impl Merge {
+    /// Takes the polyline's next vertex; pushes onto `kept` the vertices decided on.
+    fn add(&mut self, v: Vertex, kept: &mut Vec<(f64, DVec3)>) {
+        if self.reach.is_empty() {
+            kept.push((v.u, v.point));
+            self.reach.push(v);
+            return;
         }
+        if !self.reaches(v) {
+            // the piece ends at the vertex before, and the next starts there
+            let end = *self.reach.last().expect("a start");
+            kept.push((end.u, end.point));
+            self.reach.clear();
+            self.reach.push(end);
+        }
+        self.reach.push(v);
     }
-    if anchor + 1 < run.len() {
-        kept.push(run[run.len() - 1]);
+
+    /// Whether the piece from the start can reach `v`, standing for every vertex between.
+    fn reaches(&self, v: Vertex) -> bool {
+        let tolerance = CURVE_TOLERANCE_PX / 2.0;
+        let start = self.reach[0];
+        self.reach.len() <= MAX_MERGED
+            && match (start.pixel, v.pixel) {
+                (Some(a), Some(b)) => self.reach[1..].iter().all(|between| {
+                    between
+                        .pixel
+                        .is_some_and(|q| distance_to_segment(q, a, b) <= tolerance)
+                }),
+                _ => self.reach.len() == 1,
+            }
     }
-    kept
+
+    /// Ends the polyline: its last vertex is kept.
+    fn finish(&mut self, kept: &mut Vec<(f64, DVec3)>) {
+        if self.reach.len() > 1 {
+            let last = self.reach[self.reach.len() - 1];
+            kept.push((last.u, last.point));
+        }
+        self.reach.clear();
+    }
 }
 
 /// The distance from `p` to the segment `a`-`b`, pixels.
@@ -493,11 +731,14 @@ fn control_polygon(
             0
         }
     ];
+    // each vertex projected once, for the polygon and its mark
+    let mut pixels = Vec::new();
     for run in &runs {
+        pixels.clear();
+        pixels.extend(run.iter().map(|&j| screen.project(point(j))));
         let mut kept: Option<(usize, Option<DVec2>)> = None;
-        for (i, &j) in run.iter().enumerate() {
+        for (i, (&j, &pixel)) in run.iter().zip(&pixels).enumerate() {
             let p = point(j);
-            let pixel = screen.project(p);
             let keep = match kept {
                 None => true,
                 Some((_, Some(last_pixel))) if options.thin && i + 1 < run.len() => {
@@ -518,13 +759,13 @@ fn control_polygon(
             }
             kept = Some((j, pixel));
         }
-        for &j in run {
+        for (&j, &pixel) in run.iter().zip(&pixels) {
             if j == n {
                 continue; // the closing vertex is vertex 0
             }
             let p = point(j);
             if options.thin
-                && let Some(q) = screen.project(p)
+                && let Some(q) = pixel
             {
                 match screen.cell(q, MARK_SPACING_PX) {
                     Some(cell) if !marks[cell] => marks[cell] = true,
@@ -548,6 +789,7 @@ fn tangents(
     pieces: &[Piece],
     screen: &ScreenMap,
     options: &PathLineOptions,
+    threads: usize,
     out: &mut Vec<Line>,
 ) {
     let curve = path.curve();
@@ -561,37 +803,65 @@ fn tangents(
             0
         }
     ];
-    let mut tangent = |u: f64| {
-        let e = curve.eval(u);
-        if options.thin
-            && let Some(q) = screen.project(e.position)
-        {
-            match screen.cell(q, TANGENT_SPACING_PX) {
-                Some(cell) if !cells[cell] => cells[cell] = true,
-                _ => return,
+    // the feet, shared among threads; then the cells in order
+    let parts = in_order(
+        pieces.len(),
+        threads,
+        PARALLEL_MIN_ITEMS,
+        |range, feet: &mut Vec<(f64, DVec3, Option<usize>)>| {
+            // a foot whose cell an earlier foot of this share has taken is not drawn
+            // whatever came before the share: only the first foot of a cell goes on
+            let mut taken = vec![false; cells.len()];
+            let mut foot = |u: f64| {
+                let at = curve.position(u);
+                let cell = if options.thin {
+                    match screen.project(at) {
+                        // behind the camera: drawn, the GPU clips it
+                        None => None,
+                        Some(q) => match screen.cell(q, TANGENT_SPACING_PX) {
+                            Some(cell) if !taken[cell] => {
+                                taken[cell] = true;
+                                Some(cell)
+                            }
+                            _ => return,
+                        },
+                    }
+                } else {
+                    None
+                };
+                feet.push((u, at, cell));
+            };
+            for &piece in &pieces[range] {
+                let range = match piece {
+                    Piece::Segment { segment, .. } => segment..segment + 1,
+                    Piece::Tiny { .. } if options.thin => continue,
+                    Piece::Tiny { first, end } => first..end,
+                };
+                for segment in range {
+                    for k in 0..per {
+                        foot(segment as f64 + k as f64 / per as f64);
+                    }
+                    if segment + 1 == segments {
+                        foot(curve.u_max());
+                    }
+                }
             }
+        },
+    );
+    // the cells in order, and the derivative only at the feet that are drawn
+    for &(u, foot, cell) in parts.iter().flatten() {
+        if let Some(cell) = cell {
+            if cells[cell] {
+                continue;
+            }
+            cells[cell] = true;
         }
         out.push(Line {
-            a: e.position,
-            b: e.position + e.d1 * options.tangent_scale,
+            a: foot,
+            b: foot + curve.derivative(u) * options.tangent_scale,
             color: colors::TANGENT,
             width: widths::TANGENT,
         });
-    };
-    for &piece in pieces {
-        let range = match piece {
-            Piece::Segment { segment, .. } => segment..segment + 1,
-            Piece::Tiny { .. } if options.thin => continue,
-            Piece::Tiny { first, end } => first..end,
-        };
-        for segment in range {
-            for k in 0..per {
-                tangent(segment as f64 + k as f64 / per as f64);
-            }
-            if segment + 1 == segments {
-                tangent(curve.u_max());
-            }
-        }
     }
 }
 
@@ -843,5 +1113,41 @@ mod tests {
             .sum();
         assert!(seen < 20_000, "{seen} segments seen of 20000");
         assert!(!pieces.is_empty());
+    }
+
+    #[test]
+    fn lines_are_the_same_made_by_any_number_of_threads() {
+        // long enough to be shared among threads (pieces and tree levels), from afar and
+        // from close by with much of the path hidden or behind the camera
+        let path = walk_path(20_000, 11);
+        let tree = SegmentTree::new(path.curve());
+        let far = framing(&path, 1280, 720);
+        // a quarter of the distance: the edges of the cloud out of the picture
+        let near = Camera {
+            eye: far.target + (far.eye - far.target) * 0.25,
+            ..far
+        };
+        let twist = |u: f64| -> Color { [(u.sin() * 0.5 + 0.5) as f32, 0.2, 0.3, 1.0] };
+        let mut compared = 0;
+        for camera in [far, near] {
+            let screen = ScreenMap::new(&camera, 1280, 720);
+            let seen = walk_with(&tree, &screen, 1).len();
+            for thin in [true, false] {
+                for colour in [None, Some(&twist as &dyn Fn(f64) -> Color)] {
+                    let options = PathLineOptions { thin, ..options() };
+                    let lines = |threads| {
+                        let mut out = Vec::new();
+                        path_lines_with(&path, &tree, &screen, &options, colour, threads, &mut out);
+                        out
+                    };
+                    let one = lines(1);
+                    for threads in [2, 3, 8] {
+                        assert!(lines(threads) == one, "{threads} threads, thin {thin}");
+                    }
+                    compared += usize::from(seen >= PARALLEL_MIN_ITEMS);
+                }
+            }
+        }
+        assert_eq!(compared, 8, "both views hold enough pieces to be shared");
     }
 }
