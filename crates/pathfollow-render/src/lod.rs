@@ -655,7 +655,7 @@ impl Merge {
                 (Some(a), Some(b)) => self.reach[1..].iter().all(|between| {
                     between
                         .pixel
-                        .is_some_and(|q| distance_to_segment(q, a, b) <= tolerance)
+                        .is_some_and(|q| within_of_segment(q, a, b, tolerance))
                 }),
                 _ => self.reach.len() == 1,
             }
@@ -671,7 +671,30 @@ impl Merge {
     }
 }
 
-/// The distance from `p` to the segment `a`-`b`, pixels.
+/// Whether `p` lies within `tolerance` of the segment `a`-`b` (pixels): the distance to the
+/// segment compared squared, without its division and square root (the
+/// merge asks this of every vertex a piece stands for). Beside the segment the distance to
+/// its line is `|(p - a) × d| / |d|` for `d = b - a`, compared as `((p - a) × d)² <= tol² |d|²`.
+#[inline]
+fn within_of_segment(p: DVec2, a: DVec2, b: DVec2, tolerance: f64) -> bool {
+    let d = b - a;
+    let ap = p - a;
+    let along = ap.dot(d);
+    let length2 = d.length_squared();
+    let tol2 = tolerance * tolerance;
+    if along <= 0.0 || length2 == 0.0 {
+        ap.length_squared() <= tol2
+    } else if along >= length2 {
+        (p - b).length_squared() <= tol2
+    } else {
+        let cross = ap.perp_dot(d);
+        cross * cross <= tol2 * length2
+    }
+}
+
+/// The distance from `p` to the segment `a`-`b`, pixels (what [`within_of_segment`]
+/// compares, for its test).
+#[cfg(test)]
 fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     let d = b - a;
     let t = if d.length_squared() > 0.0 {
@@ -1149,5 +1172,44 @@ mod tests {
             }
         }
         assert_eq!(compared, 8, "both views hold enough pieces to be shared");
+    }
+
+    #[test]
+    fn within_of_segment_is_the_distance_compared() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        let (mut inside, mut outside) = (0, 0);
+        for i in 0..100_000 {
+            let a = DVec2::new(next(), next());
+            // also segments of no length, and points at their ends
+            let b = if i % 10 == 0 {
+                a
+            } else {
+                DVec2::new(next(), next())
+            };
+            let p = if i % 7 == 0 {
+                b
+            } else {
+                DVec2::new(next(), next())
+            };
+            let tolerance = 0.125 * (1 + i % 8) as f64;
+            let distance = distance_to_segment(p, a, b);
+            if (distance - tolerance).abs() < 1e-9 {
+                continue;
+            }
+            let within = within_of_segment(p, a, b, tolerance);
+            assert_eq!(within, distance <= tolerance, "{p} to {a}-{b}: {distance}");
+            if within {
+                inside += 1;
+            } else {
+                outside += 1;
+            }
+        }
+        assert!(inside > 10_000 && outside > 10_000, "{inside} {outside}");
     }
 }
