@@ -85,7 +85,7 @@ if [ "$part" = all ] || [ "$part" = render ]; then
 fi
 
 if [ "$part" = all ] || [ "$part" = viewer ]; then
-    echo "== the viewer at 1280x720 under Xvfb (8 s each, the camera standing still)"
+    echo "== the viewer at 1280x720 under Xvfb (8 s each; the camera standing still, then chasing the model)"
     Xvfb :79 -screen 0 1600x900x24 -nolisten tcp >/dev/null 2>&1 &
     xvfb=$!
     sleep 1
@@ -93,8 +93,13 @@ if [ "$part" = all ] || [ "$part" = viewer ]; then
     spiral=$(fps)
     walk=$(fps --path "$work/walk100k.txt")
     knot=$(fps --path "$work/knot100k.txt" --closed)
+    # the chase camera moves every frame: the path's lines are made and drawn anew each time
+    chase_spiral=$(fps --chase)
+    chase_walk=$(fps --chase --path "$work/walk100k.txt")
+    chase_knot=$(fps --chase --path "$work/knot100k.txt" --closed)
     kill $xvfb 2>/dev/null || true
     echo "  spiral $spiral frames/s; 100k walk $walk ($(python3 -c "print(f'{$walk / $spiral:.2f}')")x); 100k knot $knot ($(python3 -c "print(f'{$knot / $spiral:.2f}')")x)"
+    echo "  chase camera: spiral $chase_spiral frames/s; 100k walk $chase_walk ($(python3 -c "print(f'{$chase_walk / $chase_spiral:.2f}')")x); 100k knot $chase_knot ($(python3 -c "print(f'{$chase_knot / $chase_spiral:.2f}')")x)"
 fi
 
 if [ "$part" = all ] || [ "$part" = sample ]; then

@@ -403,19 +403,35 @@ fn in_order<R: Send>(
     std::thread::scope(|scope| {
         let others: Vec<_> = (1..threads)
             .map(|k| {
-                scope.spawn(move || {
-                    let mut part = Vec::new();
-                    work(k * share..((k + 1) * share).min(count), &mut part);
-                    part
-                })
+                let range = k * share..((k + 1) * share).min(count);
+                // a thread the system will not start leaves its share to this one
+                std::thread::Builder::new()
+                    .name("path lines".into())
+                    .spawn_scoped(scope, {
+                        let range = range.clone();
+                        move || {
+                            let mut part = Vec::new();
+                            work(range, &mut part);
+                            part
+                        }
+                    })
+                    .map_err(|_| range)
             })
             .collect();
         // the first run here, while the others work
         work(0..share.min(count), &mut first);
         let mut parts = vec![first];
-        parts.extend(others.into_iter().map(|t| {
-            t.join()
-                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+        parts.extend(others.into_iter().map(|other| {
+            match other {
+                Ok(thread) => thread
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+                Err(range) => {
+                    let mut part = Vec::new();
+                    work(range, &mut part);
+                    part
+                }
+            }
         }));
         parts
     })
