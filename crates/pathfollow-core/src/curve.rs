@@ -332,6 +332,14 @@ impl UniformCubicBSpline {
         self.eval(self.global_u(SegmentParam { segment, t }))
     }
 
+    /// The power-basis coefficients `[c0, c1, c2, c3]` of segment `segment` (0-based,
+    /// clamped to the last), `p(t) = c0 + c1 t + c2 t² + c3 t³`: for the RMF's four-lane
+    /// query, which does the arithmetic of [`secant`](Self::secant) and the derivative itself.
+    #[inline]
+    pub(crate) fn segment_coeffs(&self, segment: usize) -> &[DVec3; 4] {
+        &self.coeffs[segment.min(self.coeffs.len() - 1)]
+    }
+
     /// The secant of segment `segment` (0-based) between local parameters `t0` and `t1`:
     /// the vector `S` with `p(t1) - p(t0) = (t1 - t0) S`, computed as
     /// `c1 + c2 (t0 + t1) + c3 (t0² + t0 t1 + t1²)` from the power form, so it has full

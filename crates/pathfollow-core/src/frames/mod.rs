@@ -32,6 +32,7 @@ pub mod axis_angle;
 mod banked;
 mod frenet;
 mod rmf;
+mod rmf_lanes;
 mod world_up;
 
 use std::fmt;

@@ -30,6 +30,10 @@
 //! up to `u`), always in order from the start, so every frame is the same bits whichever `u`
 //! came first.
 //!
+//! The batch query ([`RmfTable::rotations_into`]) finds the cells of its queries in order and
+//! makes their rotations four at a time in SIMD lanes (`rmf_lanes`), with the same
+//! operations in the same order as the single query: the same bits.
+//!
 //! The first up vector is the world up made normal to the first tangent (see
 //! [`initial_up`](super::initial_up)). On a closed curve the transported frame comes back
 //! twisted by some angle `θ` about the tangent; that leftover twist is spread linearly in
@@ -42,7 +46,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use glam::{DQuat, DVec3};
 
-use super::Frame;
+use super::{Frame, rmf_lanes};
 use crate::numerics::{TINY_SQUARED_LENGTH, same_hemisphere};
 use crate::path::Path;
 
@@ -54,6 +58,9 @@ pub(super) const MIN_STEPS_PER_SEGMENT: usize = 8;
 const MAX_STEPS_PER_SEGMENT: usize = 4096;
 /// Intervals per segment over which the tangent's turn is measured.
 const TURN_PROBES: usize = 8;
+
+/// Queries the batch query makes at once (the lanes of [`rmf_lanes`]).
+const LANES: usize = 4;
 
 /// `log2` of the segments in the first chunk of the table (256). On an open path the table
 /// is propagated a chunk at a time, as far along the path as queries have reached, so that
@@ -80,6 +87,17 @@ pub(crate) struct RmfTable {
     /// `log2` of the segments of the first chunk ([`CHUNK_SHIFT`]; tests vary it).
     chunk_shift: u32,
     chunks: Vec<OnceLock<Chunk>>,
+}
+
+/// A query of the batch query, located: its chunk and cell `j` there, its `u`, and the
+/// cell's start `u0` and rotation `q0`.
+#[derive(Debug, Clone, Copy)]
+struct Located<'a> {
+    chunk: &'a Chunk,
+    j: usize,
+    u: f64,
+    u0: f64,
+    q0: DQuat,
 }
 
 /// Where the propagation stands at a grid point: what the next step starts from.
@@ -298,12 +316,12 @@ impl RmfTable {
     /// tangent is evaluated in the cell's segment without locating `u` again.
     pub(crate) fn rotations_into(&self, path: &Path, us: &[f64], out: &mut Vec<DQuat>) {
         let curve = path.curve();
-        let last_segment = curve.segment_count() - 1;
         let mut j = 0;
         let mut chunk = self.chunk(path, 0);
         // the chunk's span of u, empty before the first query: a u inside it is in the chunk
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         out.reserve(us.len());
+        let mut group = Vec::with_capacity(LANES);
         for &u in us {
             let u = curve.clamp_u(u);
             if !(lo <= u && u < hi) {
@@ -325,12 +343,63 @@ impl RmfTable {
             } else {
                 j = chunk.search(u);
             }
-            // the segment and local t that locating u gives (u lies in the cell's segment)
+            // the cell's start read now: the load overlaps the walk to the next cells
+            group.push(Located {
+                chunk,
+                j,
+                u,
+                u0: chunk.grid_u[j],
+                q0: chunk.rotation[j],
+            });
+            if group.len() == LANES {
+                Self::rotations_of_group(path, &group, out);
+                group.clear();
+            }
+        }
+        Self::rotations_of_group(path, &group, out);
+    }
+
+    /// The rotations of up to four located queries `(chunk, cell, u)`, appended to `out`:
+    /// four at once in lanes ([`rmf_lanes`]), and each that needs a rare branch (or a group
+    /// of fewer) the way a lone query goes, with the same bits.
+    fn rotations_of_group(path: &Path, group: &[Located<'_>], out: &mut Vec<DQuat>) {
+        let curve = path.curve();
+        let last_segment = curve.segment_count() - 1;
+        // the segment and local t that locating u gives (u lies in the cell's segment)
+        let lone = |&Located { chunk, j, u, .. }: &Located<'_>| {
             let segment = (u as usize).min(last_segment);
             let forward = curve
                 .unit_tangent_at(segment, u - segment as f64, u)
                 .unwrap_or(DVec3::Z);
-            out.push(chunk.rotation_in_cell(path, u, forward, j));
+            chunk.rotation_in_cell(path, u, forward, j)
+        };
+        let Ok(group) = <&[_; LANES]>::try_from(group) else {
+            out.extend(group.iter().map(lone));
+            return;
+        };
+        let query = |i: usize| {
+            let Located { u, u0, q0, .. } = group[i];
+            let segment = (u as usize).min(last_segment);
+            let base = (u0 as usize).min(last_segment);
+            rmf_lanes::Query {
+                tangent_coeffs: curve.segment_coeffs(segment),
+                t: u - segment as f64,
+                chord_coeffs: curve.segment_coeffs(base),
+                t0: u0 - base as f64,
+                t1: u - base as f64,
+                q0,
+            }
+        };
+        // written out: array `map` is not inlined here
+        let queries = [query(0), query(1), query(2), query(3)];
+        let lanes = rmf_lanes::rotations(&queries, curve.direction_scale());
+        for (query, lane) in group.iter().zip(lanes) {
+            out.push(match lane {
+                Some((forward, rotation)) => {
+                    query.chunk.twisted(query.u, forward, query.j, rotation)
+                }
+                None => lone(query),
+            });
         }
     }
 
@@ -499,7 +568,7 @@ impl Chunk {
         let t0 = q0 * DVec3::Z;
         let seg = (u0 as usize).min(curve.segment_count() - 1);
         let v1 = chord(path, seg, u0, u, t0);
-        let mut rotation = match step_rotation(v1, t0, forward) {
+        let rotation = match step_rotation(v1, t0, forward) {
             Some(step) => step * q0,
             None => Frame {
                 forward,
@@ -507,12 +576,20 @@ impl Chunk {
             }
             .rotation(),
         };
-        if !self.twist.is_empty() {
-            let (w0, w1) = (self.twist[j], self.twist[j + 1]);
-            let f = ((u - u0) / (self.grid_u[j + 1] - u0)).clamp(0.0, 1.0);
-            rotation = DQuat::from_axis_angle(forward, f * (w1 - w0)) * rotation;
+        self.twisted(u, forward, j, rotation)
+    }
+
+    /// `rotation` (at `u` in cell `j`, tangent `forward`) with the closing twist of a
+    /// closed loop spread over the cell; unchanged on an open curve.
+    #[inline(always)]
+    fn twisted(&self, u: f64, forward: DVec3, j: usize, rotation: DQuat) -> DQuat {
+        if self.twist.is_empty() {
+            return rotation;
         }
-        rotation
+        let u0 = self.grid_u[j];
+        let (w0, w1) = (self.twist[j], self.twist[j + 1]);
+        let f = ((u - u0) / (self.grid_u[j + 1] - u0)).clamp(0.0, 1.0);
+        DQuat::from_axis_angle(forward, f * (w1 - w0)) * rotation
     }
 }
 

@@ -1,0 +1,247 @@
+//! Four RMF queries side by side, one a lane of [`wide::f64x4`]: the arithmetic of
+//! [`RmfTable::rotations_into`](super::rmf::RmfTable::rotations_into) for four `u` at once.
+//!
+//! Every operation is the one glam does for the single query, in the same order (its
+//! `DQuat * DVec3`, `DQuat * DQuat`, `cross`, `dot` written out), and IEEE arithmetic gives
+//! each lane the bits a lone query gets: the batch and the single query agree exactly
+//! (the property test `batch_equals_single_queries` and this module's test check it). What
+//! a lone query does in its rare branches (a curve that stands still, a chord too short to
+//! measure, a tangent turned right round) is left to it: such a lane comes back `None`.
+//!
+//! Four lanes at once let the two square roots and two divisions of each query overlap
+//! instead of waiting on each other, and halve the instructions on SSE2.
+
+use glam::{DQuat, DVec3};
+use wide::f64x4;
+
+use crate::numerics::TINY_SQUARED_LENGTH;
+
+/// One query: where it is and what the table holds at its cell.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Query<'a> {
+    /// Power-basis coefficients of `u`'s segment, and `u`'s local `t` in it.
+    pub tangent_coeffs: &'a [DVec3; 4],
+    pub t: f64,
+    /// Coefficients of the cell's segment and the local parameters of the cell's start and
+    /// of `u` in it (the chord of [`UniformCubicBSpline::secant`](crate::UniformCubicBSpline::secant)).
+    pub chord_coeffs: &'a [DVec3; 4],
+    pub t0: f64,
+    pub t1: f64,
+    /// The rotation at the cell's start.
+    pub q0: DQuat,
+}
+
+/// Three lanes of coordinates.
+#[derive(Debug, Clone, Copy)]
+struct V3 {
+    x: f64x4,
+    y: f64x4,
+    z: f64x4,
+}
+
+impl V3 {
+    /// Lane `i` from `v(i)` (written out: array `map` is not inlined here).
+    #[inline(always)]
+    fn gather(v: impl Fn(usize) -> DVec3) -> V3 {
+        let (a, b, c, d) = (v(0), v(1), v(2), v(3));
+        V3 {
+            x: f64x4::new([a.x, b.x, c.x, d.x]),
+            y: f64x4::new([a.y, b.y, c.y, d.y]),
+            z: f64x4::new([a.z, b.z, c.z, d.z]),
+        }
+    }
+
+    #[inline(always)]
+    fn splat(v: DVec3) -> V3 {
+        V3 {
+            x: f64x4::splat(v.x),
+            y: f64x4::splat(v.y),
+            z: f64x4::splat(v.z),
+        }
+    }
+
+    #[inline(always)]
+    fn add(self, o: V3) -> V3 {
+        V3 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
+        }
+    }
+
+    #[inline(always)]
+    fn sub(self, o: V3) -> V3 {
+        V3 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
+        }
+    }
+
+    #[inline(always)]
+    fn scale(self, s: f64x4) -> V3 {
+        V3 {
+            x: self.x * s,
+            y: self.y * s,
+            z: self.z * s,
+        }
+    }
+
+    /// glam's `DVec3::dot`: `(x x') + (y y') + (z z')`.
+    #[inline(always)]
+    fn dot(self, o: V3) -> f64x4 {
+        (self.x * o.x) + (self.y * o.y) + (self.z * o.z)
+    }
+
+    /// glam's `DVec3::cross`.
+    #[inline(always)]
+    fn cross(self, r: V3) -> V3 {
+        V3 {
+            x: self.y * r.z - r.y * self.z,
+            y: self.z * r.x - r.z * self.x,
+            z: self.x * r.y - r.x * self.y,
+        }
+    }
+
+    #[inline(always)]
+    fn lanes(self) -> [DVec3; 4] {
+        let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
+        [
+            DVec3::new(x[0], y[0], z[0]),
+            DVec3::new(x[1], y[1], z[1]),
+            DVec3::new(x[2], y[2], z[2]),
+            DVec3::new(x[3], y[3], z[3]),
+        ]
+    }
+}
+
+/// Four lanes of quaternions.
+#[derive(Debug, Clone, Copy)]
+struct Q {
+    v: V3,
+    w: f64x4,
+}
+
+impl Q {
+    #[inline(always)]
+    fn gather(q: impl Fn(usize) -> DQuat) -> Q {
+        let (a, b, c, d) = (q(0), q(1), q(2), q(3));
+        Q {
+            v: V3 {
+                x: f64x4::new([a.x, b.x, c.x, d.x]),
+                y: f64x4::new([a.y, b.y, c.y, d.y]),
+                z: f64x4::new([a.z, b.z, c.z, d.z]),
+            },
+            w: f64x4::new([a.w, b.w, c.w, d.w]),
+        }
+    }
+
+    /// glam's `DQuat::mul_vec3`: `v (w² - b·b) + b (2 v·b) + (b × v) 2w`.
+    #[inline(always)]
+    fn rotate(self, v: V3) -> V3 {
+        let w = self.w;
+        let b = self.v;
+        let b2 = b.dot(b);
+        v.scale(w * w - b2)
+            .add(b.scale(v.dot(b) * f64x4::splat(2.0)))
+            .add(b.cross(v).scale(w * f64x4::splat(2.0)))
+    }
+
+    /// glam's `DQuat::mul_quat`, `self * rhs`.
+    #[inline(always)]
+    fn mul(self, rhs: Q) -> Q {
+        let (x0, y0, z0, w0) = (self.v.x, self.v.y, self.v.z, self.w);
+        let (x1, y1, z1, w1) = (rhs.v.x, rhs.v.y, rhs.v.z, rhs.w);
+        Q {
+            v: V3 {
+                x: w0 * x1 + x0 * w1 + y0 * z1 - z0 * y1,
+                y: w0 * y1 - x0 * z1 + y0 * w1 + z0 * x1,
+                z: w0 * z1 + x0 * y1 - y0 * x1 + z0 * w1,
+            },
+            w: w0 * w1 - x0 * x1 - y0 * y1 - z0 * z1,
+        }
+    }
+
+    #[inline(always)]
+    fn lanes(self) -> [DQuat; 4] {
+        let (x, y, z, w) = (
+            self.v.x.to_array(),
+            self.v.y.to_array(),
+            self.v.z.to_array(),
+            self.w.to_array(),
+        );
+        [
+            DQuat::from_xyzw(x[0], y[0], z[0], w[0]),
+            DQuat::from_xyzw(x[1], y[1], z[1], w[1]),
+            DQuat::from_xyzw(x[2], y[2], z[2], w[2]),
+            DQuat::from_xyzw(x[3], y[3], z[3], w[3]),
+        ]
+    }
+}
+
+/// Whether a squared length can be divided by: what the single query asks before it
+/// normalizes.
+fn measurable(len2: f64) -> bool {
+    len2 > TINY_SQUARED_LENGTH && len2.is_finite()
+}
+
+/// The unit tangent and the rotation of each query (`direction_scale`: the curve's
+/// [`direction_scale`](crate::UniformCubicBSpline::direction_scale)), bit for bit what
+/// the single query makes; `None` where that takes one of its rare branches.
+#[inline]
+pub(super) fn rotations(queries: &[Query; 4], direction_scale: f64) -> [Option<(DVec3, DQuat)>; 4] {
+    let k = f64x4::splat(direction_scale);
+    let two = f64x4::splat(2.0);
+    // the unit tangent: `((c3 3t + c2 2) t + c1) k`, normalized by one reciprocal
+    let q = queries;
+    let t = f64x4::new([q[0].t, q[1].t, q[2].t, q[3].t]);
+    let c = |i: usize| V3::gather(|lane| q[lane].tangent_coeffs[i]);
+    let d = c(3)
+        .scale(f64x4::splat(3.0) * t)
+        .add(c(2).scale(two))
+        .scale(t)
+        .add(c(1))
+        .scale(k);
+    let tangent_len2 = d.dot(d);
+    let forward = d.scale(f64x4::splat(1.0) / tangent_len2.sqrt());
+    // the cell's start: its rotation and tangent
+    let q0 = Q::gather(|lane| q[lane].q0);
+    let t0 = q0.rotate(V3::splat(DVec3::Z));
+    // the chord `c1 + c2 (a + b) + c3 (a² + ab + b²)`, scaled like the tangent
+    let (a, b) = (
+        f64x4::new([q[0].t0, q[1].t0, q[2].t0, q[3].t0]),
+        f64x4::new([q[0].t1, q[1].t1, q[2].t1, q[3].t1]),
+    );
+    let s = |i: usize| V3::gather(|lane| q[lane].chord_coeffs[i]);
+    let v1 = s(1)
+        .add(s(2).scale(a + b))
+        .add(s(3).scale(a * a + a * b + b * b))
+        .scale(k);
+    let chord_len2 = v1.dot(v1);
+    // the double reflection as one rotation (see `step_rotation`)
+    let c1 = v1.dot(v1);
+    let v2 = forward.sub(t0).scale(c1).add(v1.scale(two * v1.dot(t0)));
+    let c2 = v2.dot(v2);
+    let axis = v1.cross(v2);
+    let scale = f64x4::splat(1.0) / (c1 * c2).sqrt();
+    let step = Q {
+        v: axis.scale(scale),
+        w: v1.dot(v2) * scale,
+    };
+    let rotation = step.mul(q0);
+    let (tangent_len2, chord_len2) = (tangent_len2.to_array(), chord_len2.to_array());
+    let (c1, c2) = (c1.to_array(), c2.to_array());
+    let (forward, rotation) = (forward.lanes(), rotation.lanes());
+    let mut out = [None; 4];
+    for i in 0..4 {
+        let usual = measurable(tangent_len2[i])
+            && measurable(chord_len2[i])
+            && c2[i] > TINY_SQUARED_LENGTH * c1[i] * c1[i]
+            && c1[i] > 0.0
+            && (c1[i] * c2[i]).is_finite();
+        if usual {
+            out[i] = Some((forward[i], rotation[i]));
+        }
+    }
+    out
+}
