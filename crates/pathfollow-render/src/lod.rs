@@ -1156,38 +1156,45 @@ mod tests {
 
     #[test]
     fn lines_are_the_same_made_by_any_number_of_threads() {
-        // long enough to be shared among threads (pieces and tree levels), from afar and
-        // from close by with much of the path hidden or behind the camera
-        let path = walk_path(20_000, 11);
-        let tree = SegmentTree::new(path.curve());
-        let far = framing(&path, 1280, 720);
-        // a quarter of the distance: the edges of the cloud out of the picture
-        let near = Camera {
-            eye: far.target + (far.eye - far.target) * 0.25,
-            ..far
-        };
+        // long enough to be shared among threads (pieces and tree levels), open and closed,
+        // from afar and from a quarter of the distance (the edges of the cloud out of the
+        // picture)
+        let open = walk_path(20_000, 11);
+        let closed = Path::new(
+            UniformCubicBSpline::new(builtin::random_walk(20_000, 12, 0.5), true).unwrap(),
+        );
         let twist = |u: f64| -> Color { [(u.sin() * 0.5 + 0.5) as f32, 0.2, 0.3, 1.0] };
         let mut compared = 0;
-        for camera in [far, near] {
-            let screen = ScreenMap::new(&camera, 1280, 720);
-            let seen = walk_with(&tree, &screen, 1).len();
-            for thin in [true, false] {
-                for colour in [None, Some(&twist as &dyn Fn(f64) -> Color)] {
-                    let options = PathLineOptions { thin, ..options() };
-                    let lines = |threads| {
-                        let mut out = Vec::new();
-                        path_lines_with(&path, &tree, &screen, &options, colour, threads, &mut out);
-                        out
-                    };
-                    let one = lines(1);
-                    for threads in [2, 3, 8] {
-                        assert!(lines(threads) == one, "{threads} threads, thin {thin}");
+        for path in [open, closed] {
+            let tree = SegmentTree::new(path.curve());
+            let far = framing(&path, 1280, 720);
+            let near = Camera {
+                eye: far.target + (far.eye - far.target) * 0.25,
+                ..far
+            };
+            for camera in [far, near] {
+                let screen = ScreenMap::new(&camera, 1280, 720);
+                let seen = walk_with(&tree, &screen, 1).len();
+                for thin in [true, false] {
+                    for colour in [None, Some(&twist as &dyn Fn(f64) -> Color)] {
+                        let options = PathLineOptions { thin, ..options() };
+                        let lines = |threads| {
+                            let mut out = Vec::new();
+                            path_lines_with(
+                                &path, &tree, &screen, &options, colour, threads, &mut out,
+                            );
+                            out
+                        };
+                        let one = lines(1);
+                        for threads in [2, 3, 8] {
+                            assert!(lines(threads) == one, "{threads} threads, thin {thin}");
+                        }
+                        compared += usize::from(seen >= PARALLEL_MIN_ITEMS);
                     }
-                    compared += usize::from(seen >= PARALLEL_MIN_ITEMS);
                 }
             }
         }
-        assert_eq!(compared, 8, "both views hold enough pieces to be shared");
+        assert_eq!(compared, 16, "every view holds enough pieces to be shared");
     }
 
     #[test]
