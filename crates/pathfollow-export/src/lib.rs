@@ -434,26 +434,15 @@ impl<'a> Builder<'a> {
         })
     }
 
+    /// Three floats an element (positions, normals, translations); `min_max`: with the
+    /// bounds the specification asks of positions.
     fn vec3(
         &mut self,
         data: &[[f32; 3]],
         target: Option<json::buffer::Target>,
         min_max: bool,
     ) -> json::Index<json::Accessor> {
-        let bytes: Vec<u8> = data
-            .iter()
-            .flatten()
-            .flat_map(|v| v.to_le_bytes())
-            .collect();
-        let view = self.view(&bytes, target);
-        let bounds = min_max.then(|| bounds(data.iter().map(|v| v.as_slice()), 3));
-        self.accessor(
-            view,
-            data.len(),
-            json::accessor::ComponentType::F32,
-            json::accessor::Type::Vec3,
-            bounds,
-        )
+        self.floats(data, json::accessor::Type::Vec3, target, min_max)
     }
 
     /// [`vec3`](Self::vec3) of the items `data()` makes, made twice instead of held: once
@@ -504,18 +493,30 @@ impl<'a> Builder<'a> {
         data: &[[f32; 4]],
         target: Option<json::buffer::Target>,
     ) -> json::Index<json::Accessor> {
+        self.floats(data, json::accessor::Type::Vec4, target, false)
+    }
+
+    /// `N` floats an element, of accessor type `kind`, in a view of their own.
+    fn floats<const N: usize>(
+        &mut self,
+        data: &[[f32; N]],
+        kind: json::accessor::Type,
+        target: Option<json::buffer::Target>,
+        min_max: bool,
+    ) -> json::Index<json::Accessor> {
         let bytes: Vec<u8> = data
             .iter()
             .flatten()
             .flat_map(|v| v.to_le_bytes())
             .collect();
         let view = self.view(&bytes, target);
+        let bounds = min_max.then(|| bounds(data.iter().map(|v| v.as_slice()), N));
         self.accessor(
             view,
             data.len(),
             json::accessor::ComponentType::F32,
-            json::accessor::Type::Vec4,
-            None,
+            kind,
+            bounds,
         )
     }
 
