@@ -89,15 +89,12 @@ pub(crate) struct RmfTable {
     chunks: Vec<OnceLock<Chunk>>,
 }
 
-/// A query of the batch query, located: its chunk and cell `j` there, its `u`, and the
-/// cell's start `u0` and rotation `q0`.
+/// A query of the batch query, located: its chunk, cell `j` there, and its `u`.
 #[derive(Debug, Clone, Copy)]
 struct Located<'a> {
     chunk: &'a Chunk,
     j: usize,
     u: f64,
-    u0: f64,
-    q0: DQuat,
 }
 
 /// Where the propagation stands at a grid point: what the next step starts from.
@@ -343,14 +340,7 @@ impl RmfTable {
             } else {
                 j = chunk.search(u);
             }
-            // the cell's start read now: the load overlaps the walk to the next cells
-            group.push(Located {
-                chunk,
-                j,
-                u,
-                u0: chunk.grid_u[j],
-                q0: chunk.rotation[j],
-            });
+            group.push(Located { chunk, j, u });
             if group.len() == LANES {
                 Self::rotations_of_group(path, &group, out);
                 group.clear();
@@ -359,7 +349,7 @@ impl RmfTable {
         Self::rotations_of_group(path, &group, out);
     }
 
-    /// The rotations of up to four located queries `(chunk, cell, u)`, appended to `out`:
+    /// The rotations of up to four located queries, appended to `out`:
     /// four at once in lanes ([`rmf_lanes`]), and each that needs a rare branch (or a group
     /// of fewer) the way a lone query goes, with the same bits.
     fn rotations_of_group(path: &Path, group: &[Located<'_>], out: &mut Vec<DQuat>) {
@@ -378,7 +368,8 @@ impl RmfTable {
             return;
         };
         let query = |i: usize| {
-            let Located { u, u0, q0, .. } = group[i];
+            let Located { chunk, j, u } = group[i];
+            let u0 = chunk.grid_u[j];
             let segment = (u as usize).min(last_segment);
             let base = (u0 as usize).min(last_segment);
             rmf_lanes::Query {
@@ -387,7 +378,7 @@ impl RmfTable {
                 chord_coeffs: curve.segment_coeffs(base),
                 t0: u0 - base as f64,
                 t1: u - base as f64,
-                q0,
+                q0: chunk.rotation[j],
             }
         };
         // written out: array `map` is not inlined here

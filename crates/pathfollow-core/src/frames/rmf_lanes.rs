@@ -125,14 +125,10 @@ struct Q {
 impl Q {
     #[inline(always)]
     fn gather(q: impl Fn(usize) -> DQuat) -> Q {
-        let (a, b, c, d) = (q(0), q(1), q(2), q(3));
+        let quats = [q(0), q(1), q(2), q(3)];
         Q {
-            v: V3 {
-                x: f64x4::new([a.x, b.x, c.x, d.x]),
-                y: f64x4::new([a.y, b.y, c.y, d.y]),
-                z: f64x4::new([a.z, b.z, c.z, d.z]),
-            },
-            w: f64x4::new([a.w, b.w, c.w, d.w]),
+            v: V3::gather(|i| quats[i].xyz()),
+            w: f64x4::new([quats[0].w, quats[1].w, quats[2].w, quats[3].w]),
         }
     }
 
@@ -164,18 +160,9 @@ impl Q {
 
     #[inline(always)]
     fn lanes(self) -> [DQuat; 4] {
-        let (x, y, z, w) = (
-            self.v.x.to_array(),
-            self.v.y.to_array(),
-            self.v.z.to_array(),
-            self.w.to_array(),
-        );
-        [
-            DQuat::from_xyzw(x[0], y[0], z[0], w[0]),
-            DQuat::from_xyzw(x[1], y[1], z[1], w[1]),
-            DQuat::from_xyzw(x[2], y[2], z[2], w[2]),
-            DQuat::from_xyzw(x[3], y[3], z[3], w[3]),
-        ]
+        let (v, w) = (self.v.lanes(), self.w.to_array());
+        let q = |i: usize| DQuat::from_xyzw(v[i].x, v[i].y, v[i].z, w[i]);
+        [q(0), q(1), q(2), q(3)]
     }
 }
 
