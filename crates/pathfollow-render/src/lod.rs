@@ -282,6 +282,16 @@ enum Found {
     Below(Node),
 }
 
+impl Found {
+    /// The piece, of a walk that went down to the segments.
+    fn piece(&self) -> Piece {
+        match self {
+            Found::Piece(piece) => *piece,
+            Found::Below(_) => unreachable!("the walk goes down to the segments"),
+        }
+    }
+}
+
 /// The level of the tree at which the walk is shared among threads: boxes of 2^10
 /// segments, so that a path of 100,000 segments gives each of a few threads many.
 const PARALLEL_LEVEL: usize = 10;
@@ -297,13 +307,7 @@ fn walk_with(tree: &SegmentTree, screen: &ScreenMap, threads: usize) -> Vec<Piec
     let mut found = Vec::new();
     walk_from(tree, screen, (top, 0), stop, &mut found);
     if stop == 0 {
-        return found
-            .into_iter()
-            .map(|f| match f {
-                Found::Piece(piece) => piece,
-                Found::Below(_) => unreachable!("the walk goes down to the segments"),
-            })
-            .collect();
+        return found.iter().map(Found::piece).collect();
     }
     // each box below is a thousand segments: worth a thread from two of them on
     let parts = in_order(found.len(), threads, 2, |range, pieces: &mut Vec<Piece>| {
@@ -314,10 +318,7 @@ fn walk_with(tree: &SegmentTree, screen: &ScreenMap, threads: usize) -> Vec<Piec
                 Found::Below(node) => {
                     below.clear();
                     walk_from(tree, screen, node, 0, &mut below);
-                    pieces.extend(below.iter().map(|f| match f {
-                        Found::Piece(piece) => *piece,
-                        Found::Below(_) => unreachable!("the walk goes down to the segments"),
-                    }));
+                    pieces.extend(below.iter().map(Found::piece));
                 }
             }
         }
