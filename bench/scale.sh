@@ -109,6 +109,9 @@ if [ "$part" = all ] || [ "$part" = sample ]; then
     # one sample at the end needs the whole rmf and arc-length tables
     read -r ts ms < <(measure "$bin" sample --path "$work/walk100k.txt" --at 100000)
     row "  of which loading and preparing the path (sample --at u_max)" "$ts" "$ms"
+    read -r tj mj < <(measure "$bin" sample --path "$work/walk100k.txt" --per-segment 10 --format json --out "$work/s.json")
+    row "the same rows as JSON (525 MB, streamed like the CSV)" "$tj" "$mj"
+    rm -f "$work/s.json"
     numpy=$(python3 - "$work/np.csv" <<'PY'
 import sys, time
 import numpy as np

@@ -120,6 +120,16 @@ fn devices_are_written_into_never_replaced() {
 
     for args in [
         vec!["sample", "--out", s(&full)],
+        // more than the write buffer holds: the device is full while the rows stream
+        vec![
+            "sample",
+            "--format",
+            "json",
+            "--per-segment",
+            "200",
+            "--out",
+            s(&full),
+        ],
         vec!["compare", "--out", s(&full)],
         vec!["info", "--out", s(&full)],
     ] {
@@ -263,9 +273,10 @@ fn an_interrupted_write_leaves_no_file() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("big.csv");
     let old = write(dir.path(), "old.csv", b"keep me\n");
-    for (target, signal) in [(&out, "-INT"), (&old, "-TERM")] {
+    for (target, signal, format) in [(&out, "-INT", "csv"), (&old, "-TERM", "json")] {
         // millions of rows: the run is still writing when the signal comes
-        let mut child = command(&["sample", "--per-segment", "1000000", "--out", s(target)])
+        let args = ["sample", "--per-segment", "1000000", "--format", format];
+        let mut child = command(&[&args[..], &["--out", s(target)]].concat())
             .stderr(std::process::Stdio::piped())
             .spawn()
             .unwrap();

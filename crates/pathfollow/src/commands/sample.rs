@@ -3,7 +3,9 @@
 use std::io::Write as _;
 
 use anyhow::Result;
-use pathfollow_core::{Orienter, SegmentParam};
+use pathfollow_core::{Method, Orienter, SegmentParam};
+use serde::Serialize;
+use serde::ser::{SerializeMap, SerializeSeq, Serializer};
 
 use crate::UsageError;
 use crate::cli::{SampleArgs, SampleFormat};
@@ -85,56 +87,84 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
             write().map_err(|e| write_error(&out, &e))?;
         }
         SampleFormat::Json => {
-            let mut rows = Vec::with_capacity(params.len());
-            rows_into(&params, &mut rows);
-            let text = json(
-                &rows,
-                &loaded.name,
-                args,
-                path.length(),
-                params
-                    .iter()
-                    .filter(|(_, u)| orienter.at(*u).fallback)
-                    .count(),
-            )?;
-            out.write_all(text.as_bytes())
+            // the header's fallback count comes before the samples: a first pass counts it
+            let fallbacks = params
+                .iter()
+                .filter(|(_, u)| orienter.at(*u).fallback)
+                .count();
+            let doc = JsonDocument {
+                path: &loaded.name,
+                closed: args.path.closed,
+                method: args.method,
+                forward: args.axes.forward.name(),
+                up: args.axes.up.name(),
+                length: path.length(),
+                fallbacks,
+                samples: JsonSamples {
+                    rows_into: &rows_into,
+                    params: &params,
+                },
+            };
+            // rows are made and written as the document goes: memory does not grow with them
+            serde_json::to_writer_pretty(&mut out, &doc)
+                .map_err(std::io::Error::from)
+                .and_then(|()| out.write_all(b"\n"))
                 .map_err(|e| write_error(&out, &e))?;
         }
     }
     out.finish()
 }
 
-fn json(
-    rows: &[Row],
-    name: &str,
-    args: &SampleArgs,
+/// The JSON document of `sample --format json`, its keys in this order.
+#[derive(Serialize)]
+struct JsonDocument<'a> {
+    path: &'a str,
+    closed: bool,
+    method: Method,
+    forward: &'static str,
+    up: &'static str,
     length: f64,
     fallbacks: usize,
-) -> Result<String> {
-    let samples: Vec<serde_json::Value> = rows
-        .iter()
-        .map(|r| {
-            let mut m = serde_json::Map::new();
-            m.insert("segment".into(), r.at.segment.into());
-            m.insert("t".into(), r.at.t.into());
-            m.insert("u".into(), r.u.into());
-            for (k, v) in COLUMNS[3..].iter().zip(&r.values) {
-                m.insert((*k).into(), (*v).into());
+    samples: JsonSamples<'a>,
+}
+
+/// Appends the rows of some parameters to a vector.
+type MakeRows<'a> = dyn Fn(&[(SegmentParam, f64)], &mut Vec<Row>) + 'a;
+
+/// The samples' array, its rows made [`ROWS_AT_ONCE`] at a time while it is written.
+struct JsonSamples<'a> {
+    rows_into: &'a MakeRows<'a>,
+    params: &'a [(SegmentParam, f64)],
+}
+
+impl Serialize for JsonSamples<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut array = serializer.serialize_seq(Some(self.params.len()))?;
+        let mut rows = Vec::with_capacity(ROWS_AT_ONCE.min(self.params.len()));
+        for params in self.params.chunks(ROWS_AT_ONCE) {
+            rows.clear();
+            (self.rows_into)(params, &mut rows);
+            for row in &rows {
+                array.serialize_element(&JsonRow(row))?;
             }
-            serde_json::Value::Object(m)
-        })
-        .collect();
-    let doc = serde_json::json!({
-        "path": name,
-        "closed": args.path.closed,
-        "method": args.method,
-        "forward": args.axes.forward.name(),
-        "up": args.axes.up.name(),
-        "length": length,
-        "fallbacks": fallbacks,
-        "samples": samples,
-    });
-    let mut text = serde_json::to_string_pretty(&doc)?;
-    text.push('\n');
-    Ok(text)
+        }
+        array.end()
+    }
+}
+
+/// One sample as a JSON object: `segment`, `t`, `u`, then the other columns in order.
+struct JsonRow<'a>(&'a Row);
+
+impl Serialize for JsonRow<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let row = self.0;
+        let mut object = serializer.serialize_map(Some(COLUMNS.len()))?;
+        object.serialize_entry("segment", &row.at.segment)?;
+        object.serialize_entry("t", &row.at.t)?;
+        object.serialize_entry("u", &row.u)?;
+        for (key, value) in COLUMNS[3..].iter().zip(&row.values) {
+            object.serialize_entry(key, value)?;
+        }
+        object.end()
+    }
 }
