@@ -31,14 +31,14 @@ python3 - "$work/cargo-timing.html" "$start" "$end" "$label" "$size" Cargo.toml 
 import json, re, sys
 html, start, end, label, size, cargo_toml, flag = sys.argv[1:]
 units = json.loads(re.search(r"const UNIT_DATA = (\[.*?\]);", open(html).read(), re.S).group(1))
-unoptimized = set()
+levels = {}
 if flag != "--all-optimized":
-    unoptimized = set(re.findall(r"^\[profile\.release\.package\.([\w-]+)\]", open(cargo_toml).read(), re.M))
+    levels = dict(re.findall(r"^\[profile\.release\.package\.([\w-]+)\]\nopt-level = (\S+)", open(cargo_toml).read(), re.M))
 total = sum(u["duration"] for u in units)
 print(f"clean release build ({label}): {float(end) - float(start):.0f} s wall, "
       f"{total:.0f} s of crate builds over {len(units)} units; binary {int(size) / 1e6:.1f} MB")
 for u in sorted(units, key=lambda u: -u["duration"])[:15]:
-    mark = "  (opt-level 0)" if u["name"] in unoptimized else ""
+    mark = f"  (opt-level {levels[u['name']]})" if u["name"] in levels else ""
     what = " build script" if "build-script" in (u.get("target") or "") or u["mode"] == "run-custom-build" else ""
     print(f"  {u['duration']:6.1f} s  {u['name']} {u['version']}{what}{mark}")
 PY
