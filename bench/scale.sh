@@ -133,6 +133,12 @@ if [ "$part" = all ] || [ "$part" = compare ]; then
     done
     read -r t m < <(measure "$bin" export --path "$work/walk100k.txt" --with-path --out "$work/walk.glb")
     row "export --with-path (glb)" "$t" "$m"
+    echo "== export: memory against the number of keys (spiral, every method)"
+    for d in 60 600 3600; do
+        read -r t m < <(measure "$bin" export --all-methods --duration "$d" --fps 100 --out "$work/keys.glb")
+        row "export --all-methods --duration $d --fps 100 ($((d * 100 + 1)) keys a method)" "$t" "$m"
+    done
+    rm -f "$work/keys.glb"
 fi
 
 if [ "$part" = all ] || [ "$part" = model ]; then

@@ -37,6 +37,7 @@
 
 pub mod samples;
 
+use std::cell::Cell;
 use std::collections::BTreeMap;
 
 use base64::Engine as _;
@@ -47,6 +48,7 @@ use pathfollow_core::axes::ModelAxes;
 use pathfollow_core::compare::{Along, Measure};
 use pathfollow_core::frames::{FrameOptions, Method, Orienter};
 use pathfollow_core::mesh::Mesh;
+use pathfollow_core::numerics::same_hemisphere;
 use pathfollow_core::track::{Timing, key_times, params_at_times};
 use thiserror::Error;
 
@@ -170,7 +172,7 @@ pub fn sample_clips(path: &Path, options: &ExportOptions) -> Vec<Clip> {
                 .map(|&u| {
                     let q = orienter.orient(u).rotation * to_canonical;
                     // the model's axis map can turn the sign over: keep it continuous
-                    previous = pathfollow_core::numerics::same_hemisphere(q, previous);
+                    previous = same_hemisphere(q, previous);
                     previous
                 })
                 .collect();
@@ -218,7 +220,35 @@ pub fn export_to(
             "no orientation method to export".into(),
         ));
     }
-    let clips = sample_clips(path, options);
+    // every clip's keys are made as the file is written, a method at a time: memory holds
+    // the key times and parameters (16 bytes a key), not the clips
+    let times = key_times(options.duration, options.fps);
+    let us = params_at_times(path, options.timing, &times, options.duration);
+    let to_canonical = options.axes.to_canonical();
+    // the first method's orienter, made once: for the object's first pose, then used (and
+    // dropped) by that method's clip
+    let first_orienter = Orienter::new(path, options.methods[0], &options.frames);
+    let first_rotation = same_hemisphere(
+        first_orienter.at(us[0]).rotation * to_canonical,
+        DQuat::IDENTITY,
+    );
+    let first_orienter = Cell::new(Some(first_orienter));
+    let clip_rotations = |index: usize, method: Method| {
+        let (us, first_orienter) = (&us, &first_orienter);
+        move || {
+            let orienter = (index == 0)
+                .then(|| first_orienter.take())
+                .flatten()
+                .unwrap_or_else(|| Orienter::new(path, method, &options.frames));
+            let mut previous = DQuat::IDENTITY;
+            us.iter().map(move |&u| {
+                let q = orienter.at(u).rotation * to_canonical;
+                // the model's axis map can turn the sign over: keep it continuous
+                previous = same_hemisphere(q, previous);
+                previous
+            })
+        }
+    };
     let mut b = Builder::default();
 
     // the model
@@ -251,12 +281,11 @@ pub fn export_to(
         mesh: Some(mesh),
         ..Default::default()
     });
-    let first = &clips[0];
     let object = b.root.push(json::Node {
         name: Some("object".into()),
         children: Some(vec![model_node]),
-        translation: Some(f32x3(first.translations[0])),
-        rotation: Some(json::scene::UnitQuaternion(f32_quat(first.rotations[0]))),
+        translation: Some(f32x3(path.position(us[0]))),
+        rotation: Some(json::scene::UnitQuaternion(f32_quat(first_rotation))),
         ..Default::default()
     });
     let mut scene_nodes = vec![object];
@@ -265,13 +294,26 @@ pub fn export_to(
     }
 
     // one animation per method
-    for clip in &clips {
-        let times: Vec<f32> = clip.times.iter().map(|&t| t as f32).collect();
-        let input = b.scalars(&times);
-        let translations: Vec<[f32; 3]> = clip.translations.iter().map(|&p| f32x3(p)).collect();
-        let rotations: Vec<[f32; 4]> = clip.rotations.iter().map(|&q| f32_quat(q)).collect();
-        let t_out = b.vec3(&translations, None, false);
-        let r_out = b.vec4(&rotations, None);
+    for (index, &method) in options.methods.iter().enumerate() {
+        let key_times = || times.iter().map(|&t| [t as f32]);
+        let input = b.floats_later(
+            times.len(),
+            key_times,
+            json::accessor::Type::Scalar,
+            None,
+            Some(bounds(key_times())),
+        );
+        let translations = || us.iter().map(|&u| f32x3(path.position(u)));
+        let t_out = b.floats_later(
+            us.len(),
+            translations,
+            json::accessor::Type::Vec3,
+            None,
+            None,
+        );
+        let rotations = clip_rotations(index, method);
+        let rotations = move || rotations().map(f32_quat);
+        let r_out = b.floats_later(us.len(), rotations, json::accessor::Type::Vec4, None, None);
         let sampler = |output| json::animation::Sampler {
             input,
             interpolation: Valid(json::animation::Interpolation::Linear),
@@ -291,7 +333,7 @@ pub fn export_to(
             extras: Default::default(),
         };
         b.root.push(json::Animation {
-            name: Some(clip.method.name().into()),
+            name: Some(method.name().into()),
             samplers: vec![sampler(t_out), sampler(r_out)],
             channels: vec![
                 channel(0, json::animation::Property::Translation),
@@ -455,17 +497,33 @@ impl<'a> Builder<'a> {
     where
         I: Iterator<Item = [f32; 3]>,
     {
-        let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-        let mut count = 0;
-        for item in data() {
-            for (k, v) in item.into_iter().enumerate() {
-                lo[k] = lo[k].min(v);
-                hi[k] = hi[k].max(v);
-            }
-            count += 1;
-        }
+        let count = data().count();
+        let bounds = bounds(data());
+        self.floats_later(
+            count,
+            data,
+            json::accessor::Type::Vec3,
+            target,
+            Some(bounds),
+        )
+    }
+
+    /// `count` items of `N` floats that `data()` makes only as the file is written, of
+    /// accessor type `kind`, in a view of their own; `bounds`: the min and max the accessor
+    /// states, where the specification asks for them.
+    fn floats_later<const N: usize, I>(
+        &mut self,
+        count: usize,
+        data: impl Fn() -> I + 'a,
+        kind: json::accessor::Type,
+        target: Option<json::buffer::Target>,
+        bounds: Option<(Vec<f32>, Vec<f32>)>,
+    ) -> json::Index<json::Accessor>
+    where
+        I: Iterator<Item = [f32; N]>,
+    {
         let write = Box::new(move |out: &mut dyn std::io::Write| {
-            let mut block = Vec::with_capacity(WRITE_BLOCK + 12);
+            let mut block = Vec::with_capacity(WRITE_BLOCK + 4 * N);
             for item in data() {
                 for v in item {
                     block.extend_from_slice(&v.to_le_bytes());
@@ -477,13 +535,13 @@ impl<'a> Builder<'a> {
             }
             out.write_all(&block)
         });
-        let view = self.view_later(count * 12, write, target);
+        let view = self.view_later(count * 4 * N, write, target);
         self.accessor(
             view,
             count,
             json::accessor::ComponentType::F32,
-            json::accessor::Type::Vec3,
-            Some((lo.to_vec(), hi.to_vec())),
+            kind,
+            bounds,
         )
     }
 
@@ -510,27 +568,13 @@ impl<'a> Builder<'a> {
             .flat_map(|v| v.to_le_bytes())
             .collect();
         let view = self.view(&bytes, target);
-        let bounds = min_max.then(|| bounds(data.iter().map(|v| v.as_slice()), N));
+        let bounds = min_max.then(|| bounds(data.iter().copied()));
         self.accessor(
             view,
             data.len(),
             json::accessor::ComponentType::F32,
             kind,
             bounds,
-        )
-    }
-
-    /// Animation key times, with the min and max the specification asks for.
-    fn scalars(&mut self, data: &[f32]) -> json::Index<json::Accessor> {
-        let bytes: Vec<u8> = data.iter().flat_map(|v| v.to_le_bytes()).collect();
-        let view = self.view(&bytes, None);
-        let bounds = bounds(data.iter().map(std::slice::from_ref), 1);
-        self.accessor(
-            view,
-            data.len(),
-            json::accessor::ComponentType::F32,
-            json::accessor::Type::Scalar,
-            Some(bounds),
         )
     }
 
@@ -742,15 +786,14 @@ impl std::io::Write for Counted<'_> {
 /// Bytes of the curve's points written at a time.
 const WRITE_BLOCK: usize = 64 * 1024;
 
-/// Component-wise min and max of `n`-component items.
-fn bounds<'a>(items: impl Iterator<Item = &'a [f32]>, n: usize) -> (Vec<f32>, Vec<f32>) {
-    let mut lo = vec![f32::INFINITY; n];
-    let mut hi = vec![f32::NEG_INFINITY; n];
+/// Component-wise min and max of `N`-component items.
+fn bounds<const N: usize>(items: impl Iterator<Item = [f32; N]>) -> (Vec<f32>, Vec<f32>) {
+    let (mut lo, mut hi) = ([f32::INFINITY; N], [f32::NEG_INFINITY; N]);
     for item in items {
-        for k in 0..n {
+        for k in 0..N {
             lo[k] = lo[k].min(item[k]);
             hi[k] = hi[k].max(item[k]);
         }
     }
-    (lo, hi)
+    (lo.to_vec(), hi.to_vec())
 }

@@ -108,8 +108,11 @@ fn devices_are_written_into_never_replaced() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     // 1:7 is what /dev/full is, 1:3 what /dev/null is: made here, in the test's folder
-    let (Some(full), Some(null)) = (char_device(d, "full", 1, 7), char_device(d, "null", 1, 3))
-    else {
+    let (Some(full), Some(null), Some(full_glb)) = (
+        char_device(d, "full", 1, 7),
+        char_device(d, "null", 1, 3),
+        char_device(d, "full.glb", 1, 7),
+    ) else {
         return;
     };
     let is_device = |p: &Path| kind(p).is_char_device();
@@ -132,6 +135,8 @@ fn devices_are_written_into_never_replaced() {
         ],
         vec!["compare", "--out", s(&full)],
         vec!["info", "--out", s(&full)],
+        // an hour of keys: the animation's keys stream when the device is already full
+        vec!["export", "--duration", "3600", "--out", s(&full_glb)],
     ] {
         let o = pathfollow(&args);
         let err = stderr(&o);
@@ -140,7 +145,7 @@ fn devices_are_written_into_never_replaced() {
             err.trim_end(),
             format!(
                 "pathfollow: {}: cannot write: No space left on device",
-                full.display()
+                args[args.len() - 1]
             ),
             "{args:?}"
         );
@@ -154,8 +159,8 @@ fn devices_are_written_into_never_replaced() {
     let o = pathfollow(&["sample", "--format", "json", "--out", s(&link)]);
     assert!(o.status.success(), "{}", stderr(&o));
 
-    assert!(is_device(&full) && is_device(&null));
-    assert_eq!(names_in(d), ["a.glb", "full", "link", "null"]);
+    assert!(is_device(&full) && is_device(&null) && is_device(&full_glb));
+    assert_eq!(names_in(d), ["a.glb", "full", "full.glb", "link", "null"]);
 }
 
 #[test]
