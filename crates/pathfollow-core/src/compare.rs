@@ -164,10 +164,9 @@ pub fn compare(
     options: &FrameOptions,
     flip_threshold_deg: f64,
 ) -> Comparison {
-    let orienters: Vec<Orienter> = Method::ALL
-        .iter()
-        .map(|&m| Orienter::new(path, m, options))
-        .collect();
+    // the methods are independent: each prepared on a core of its own where there are cores
+    let orienters: Vec<Orienter> =
+        map_in_parallel(&Method::ALL, |&m| Orienter::new(path, m, options));
     let orienters: Vec<&Orienter> = orienters.iter().collect();
     compare_with(path, us, &orienters, flip_threshold_deg)
 }
@@ -195,10 +194,8 @@ fn compare_with(
     // a block of samples at a time: memory stays the same however many samples there are
     for block in us.chunks(COMPARE_BLOCK) {
         let places: Vec<Place> = block.iter().map(|&u| Place::on(path, u)).collect();
-        let orientations: Vec<Vec<Orientation>> = orienters
-            .iter()
-            .map(|o| block.iter().map(|&u| o.at(u)).collect())
-            .collect();
+        let orientations: Vec<Vec<Orientation>> =
+            map_in_parallel(orienters, |o| block.iter().map(|&u| o.at(u)).collect());
         for (k, place) in places.iter().enumerate() {
             let reference = &orientations[rmf][k];
             for (run, o) in runs.iter_mut().zip(&orientations) {
@@ -215,6 +212,37 @@ fn compare_with(
         methods: reports,
         axis_angle_vs_frenet: ab.finish(Method::AxisAngle, Method::Frenet, us.len()),
     }
+}
+
+/// `f` of every item, in order: each item on a scoped thread of its own, but for the first,
+/// which the caller does (and every item where threads are not to be had: on the web, or
+/// where the system will not start one). Every result is what `f` alone gives.
+fn map_in_parallel<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    if cfg!(target_arch = "wasm32") || items.len() < 2 {
+        return items.iter().map(&f).collect();
+    }
+    let f = &f;
+    std::thread::scope(|scope| {
+        let others: Vec<_> = items[1..]
+            .iter()
+            .map(|item| {
+                std::thread::Builder::new()
+                    .spawn_scoped(scope, move || f(item))
+                    .map_err(|_| item)
+            })
+            .collect();
+        let mut results = vec![f(&items[0])];
+        for other in others {
+            results.push(match other {
+                Ok(handle) => match handle.join() {
+                    Ok(r) => r,
+                    Err(panic) => std::panic::resume_unwind(panic),
+                },
+                Err(item) => f(item),
+            });
+        }
+        results
+    })
 }
 
 /// Samples [`compare`] orients at a time.
