@@ -37,6 +37,7 @@
 
 pub mod samples;
 
+use std::borrow::Borrow;
 use std::cell::Cell;
 use std::collections::BTreeMap;
 
@@ -165,17 +166,8 @@ pub fn sample_clips(path: &Path, options: &ExportOptions) -> Vec<Clip> {
         .methods
         .iter()
         .map(|&method| {
-            let mut orienter = Orienter::new(path, method, &options.frames);
-            let mut previous = DQuat::IDENTITY;
-            let rotations = us
-                .iter()
-                .map(|&u| {
-                    let q = orienter.orient(u).rotation * to_canonical;
-                    // the model's axis map can turn the sign over: keep it continuous
-                    previous = same_hemisphere(q, previous);
-                    previous
-                })
-                .collect();
+            let orienter = Orienter::new(path, method, &options.frames);
+            let rotations = clip_rotations(&orienter, &us, to_canonical).collect();
             Clip {
                 method,
                 times: times.clone(),
@@ -228,25 +220,18 @@ pub fn export_to(
     // the first method's orienter, made once: for the object's first pose, then used (and
     // dropped) by that method's clip
     let first_orienter = Orienter::new(path, options.methods[0], &options.frames);
-    let first_rotation = same_hemisphere(
-        first_orienter.at(us[0]).rotation * to_canonical,
-        DQuat::IDENTITY,
-    );
+    let first_rotation = clip_rotations(&first_orienter, &us[..1], to_canonical)
+        .next()
+        .unwrap_or(DQuat::IDENTITY);
     let first_orienter = Cell::new(Some(first_orienter));
-    let clip_rotations = |index: usize, method: Method| {
+    let rotations_of = |index: usize, method: Method| {
         let (us, first_orienter) = (&us, &first_orienter);
         move || {
             let orienter = (index == 0)
                 .then(|| first_orienter.take())
                 .flatten()
                 .unwrap_or_else(|| Orienter::new(path, method, &options.frames));
-            let mut previous = DQuat::IDENTITY;
-            us.iter().map(move |&u| {
-                let q = orienter.at(u).rotation * to_canonical;
-                // the model's axis map can turn the sign over: keep it continuous
-                previous = same_hemisphere(q, previous);
-                previous
-            })
+            clip_rotations(orienter, us, to_canonical)
         }
     };
     let mut b = Builder::default();
@@ -311,7 +296,7 @@ pub fn export_to(
             None,
             None,
         );
-        let rotations = clip_rotations(index, method);
+        let rotations = rotations_of(index, method);
         let rotations = move || rotations().map(f32_quat);
         let r_out = b.floats_later(us.len(), rotations, json::accessor::Type::Vec4, None, None);
         let sampler = |output| json::animation::Sampler {
@@ -356,6 +341,20 @@ pub fn export_to(
         ..Default::default()
     };
     b.finish(container, out)
+}
+
+/// A clip's rotations at `us`: the orienter's, after the model's axis map (`to_canonical`),
+/// each on the hemisphere of the one before (the axis map can turn a sign over).
+fn clip_rotations<'o>(
+    orienter: impl Borrow<Orienter> + 'o,
+    us: &'o [f64],
+    to_canonical: DQuat,
+) -> impl Iterator<Item = DQuat> + 'o {
+    let mut previous = DQuat::IDENTITY;
+    us.iter().map(move |&u| {
+        previous = same_hemisphere(orienter.borrow().at(u).rotation * to_canonical, previous);
+        previous
+    })
 }
 
 fn f32x3(v: DVec3) -> [f32; 3] {
