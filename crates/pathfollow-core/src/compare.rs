@@ -22,6 +22,7 @@ use serde::Serialize;
 
 use crate::frames::{FrameOptions, Method, Orientation, Orienter};
 use crate::numerics::{angle_between_vectors, rotation_angle_between, signed_angle_about};
+use crate::parallel::in_order;
 use crate::path::Path;
 
 /// The default flip threshold, degrees of twist between consecutive samples.
@@ -214,35 +215,15 @@ fn compare_with(
     }
 }
 
-/// `f` of every item, in order: each item on a scoped thread of its own, but for the first,
-/// which the caller does (and every item where threads are not to be had: on the web, or
-/// where the system will not start one). Every result is what `f` alone gives.
+/// `f` of every item, in order, each item on a thread of its own where there are threads
+/// ([`in_order`]).
 fn map_in_parallel<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    if cfg!(target_arch = "wasm32") || items.len() < 2 {
-        return items.iter().map(&f).collect();
-    }
-    let f = &f;
-    std::thread::scope(|scope| {
-        let others: Vec<_> = items[1..]
-            .iter()
-            .map(|item| {
-                std::thread::Builder::new()
-                    .spawn_scoped(scope, move || f(item))
-                    .map_err(|_| item)
-            })
-            .collect();
-        let mut results = vec![f(&items[0])];
-        for other in others {
-            results.push(match other {
-                Ok(handle) => match handle.join() {
-                    Ok(r) => r,
-                    Err(panic) => std::panic::resume_unwind(panic),
-                },
-                Err(item) => f(item),
-            });
-        }
-        results
+    in_order(items.len(), items.len(), 2, |range, out| {
+        out.extend(items[range].iter().map(&f));
     })
+    .into_iter()
+    .flatten()
+    .collect()
 }
 
 /// Samples [`compare`] orients at a time.

@@ -42,6 +42,7 @@ pub mod curve;
 pub mod frames;
 pub mod mesh;
 pub mod numerics;
+pub mod parallel;
 pub mod path;
 pub mod track;
 

@@ -39,6 +39,7 @@
 use glam::{DMat4, DVec2, DVec3, DVec4};
 use pathfollow_core::Path;
 use pathfollow_core::curve::UniformCubicBSpline;
+use pathfollow_core::parallel::in_order;
 
 use crate::camera::Camera;
 use crate::scene::{Color, Line, colors, widths};
@@ -379,62 +380,6 @@ fn worker_threads() -> usize {
     static THREADS: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
     *THREADS.get_or_init(|| {
         std::thread::available_parallelism().map_or(1, |n| n.get().min(MAX_THREADS))
-    })
-}
-
-/// What `work` appends for the items `0..count`, as parts in order: the items are cut into
-/// `threads` runs of consecutive ones, each worked on by a thread of its own, so the parts
-/// read in order are the same for any number of threads. Fewer than `min_items` items (or
-/// one thread) are worked on here, in one part.
-fn in_order<R: Send>(
-    count: usize,
-    threads: usize,
-    min_items: usize,
-    work: impl Fn(std::ops::Range<usize>, &mut Vec<R>) + Sync,
-) -> Vec<Vec<R>> {
-    let mut first = Vec::new();
-    if threads <= 1 || count < min_items.max(2) || cfg!(target_arch = "wasm32") {
-        work(0..count, &mut first);
-        return vec![first];
-    }
-    let share = count.div_ceil(threads);
-    // as many threads as there are shares (8 shares of 3 leave 20 items with 7)
-    let threads = count.div_ceil(share);
-    let work = &work;
-    std::thread::scope(|scope| {
-        let others: Vec<_> = (1..threads)
-            .map(|k| {
-                let range = k * share..((k + 1) * share).min(count);
-                // a thread the system will not start leaves its share to this one
-                std::thread::Builder::new()
-                    .name("path lines".into())
-                    .spawn_scoped(scope, {
-                        let range = range.clone();
-                        move || {
-                            let mut part = Vec::new();
-                            work(range, &mut part);
-                            part
-                        }
-                    })
-                    .map_err(|_| range)
-            })
-            .collect();
-        // the first run here, while the others work
-        work(0..share.min(count), &mut first);
-        let mut parts = vec![first];
-        parts.extend(others.into_iter().map(|other| {
-            match other {
-                Ok(thread) => thread
-                    .join()
-                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
-                Err(range) => {
-                    let mut part = Vec::new();
-                    work(range, &mut part);
-                    part
-                }
-            }
-        }));
-        parts
     })
 }
 

@@ -1,0 +1,73 @@
+//! Work shared among scoped threads, with results in the order of the items: what each
+//! thread makes depends only on its items, so the parts read in order are the same for any
+//! number of threads (and the same as doing all the work on one). On the web, which has no
+//! threads, and wherever the system will not start one, the caller does the work itself.
+
+use std::ops::Range;
+
+/// What `work` appends for the items `0..count`, as parts in order: the items are cut into
+/// `threads` runs of consecutive ones, each worked on by a thread of its own (the first by
+/// the caller, while the others work). Fewer than `min_items` items (or one thread) are
+/// worked on here, in one part. A thread that panics passes its panic on to the caller.
+///
+/// # Examples
+///
+/// ```
+/// use pathfollow_core::parallel::in_order;
+///
+/// let squares = |range: std::ops::Range<usize>, out: &mut Vec<usize>| {
+///     out.extend(range.map(|i| i * i))
+/// };
+/// let parts = in_order(10, 3, 2, squares);
+/// assert_eq!(parts.concat(), (0..10).map(|i| i * i).collect::<Vec<_>>());
+/// ```
+pub fn in_order<R: Send>(
+    count: usize,
+    threads: usize,
+    min_items: usize,
+    work: impl Fn(Range<usize>, &mut Vec<R>) + Sync,
+) -> Vec<Vec<R>> {
+    let mut first = Vec::new();
+    if threads <= 1 || count < min_items.max(2) || cfg!(target_arch = "wasm32") {
+        work(0..count, &mut first);
+        return vec![first];
+    }
+    let share = count.div_ceil(threads);
+    // as many threads as there are shares (8 shares of 3 leave 20 items with 7)
+    let threads = count.div_ceil(share);
+    let work = &work;
+    std::thread::scope(|scope| {
+        let others: Vec<_> = (1..threads)
+            .map(|k| {
+                let range = k * share..((k + 1) * share).min(count);
+                // a thread the system will not start leaves its share to this one
+                std::thread::Builder::new()
+                    .name("pathfollow worker".into())
+                    .spawn_scoped(scope, {
+                        let range = range.clone();
+                        move || {
+                            let mut part = Vec::new();
+                            work(range, &mut part);
+                            part
+                        }
+                    })
+                    .map_err(|_| range)
+            })
+            .collect();
+        work(0..share.min(count), &mut first);
+        let mut parts = vec![first];
+        parts.extend(others.into_iter().map(|other| {
+            match other {
+                Ok(thread) => thread
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+                Err(range) => {
+                    let mut part = Vec::new();
+                    work(range, &mut part);
+                    part
+                }
+            }
+        }));
+        parts
+    })
+}
