@@ -496,8 +496,9 @@ impl<'a> Builder<'a> {
     where
         I: Iterator<Item = [f32; 3]>,
     {
-        let count = data().count();
-        let bounds = bounds(data());
+        // one pass for both
+        let mut count = 0;
+        let bounds = bounds(data().inspect(|_| count += 1));
         self.floats_later(
             count,
             data,
