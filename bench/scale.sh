@@ -149,4 +149,7 @@ if [ "$part" = all ] || [ "$part" = model ]; then
     python3 -c "print(f'  {$size / 1e6 / $t:.0f} MB/s of OBJ ({$size / 1e6:.1f} MB)')"
     read -r t m < <(measure "$bin" render --model "$work/sphere1m.obj" --at 5 --out "$work/r-sphere.png")
     row "render --at 5 with it" "$t" "$m"
+    echo "  the reader alone against tobj, on the same text in memory (one core):"
+    taskset -c 0 cargo bench -q -p pathfollow-io --bench obj -- --noplot 2>&1 |
+        grep -E "^obj_|time:|thrpt:" | sed 's/^/    /'
 fi

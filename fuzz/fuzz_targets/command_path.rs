@@ -40,7 +40,7 @@ fuzz_target!(|data: &[u8]| {
     // what the commands refuse before drawing or exporting (single precision)
     let drawable = pathfollow_core::mesh::fits_single_precision(&path);
     let model = match obj_bytes {
-        Some(b) => match Model::parse_obj_bytes(b.to_vec(), "fuzz.obj", None) {
+        Some(b) => match Model::parse_obj_bytes(b.to_vec(), "fuzz.obj") {
             Ok(m) => m,
             Err(_) => return,
         },

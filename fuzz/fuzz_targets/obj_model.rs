@@ -7,7 +7,7 @@ use pathfollow_io::Model;
 
 fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
-    if let Ok(m) = Model::parse_obj(&text, "fuzz.obj", None) {
+    if let Ok(m) = Model::parse_obj(&text, "fuzz.obj") {
         assert!(m.mesh.indices.iter().all(|&i| (i as usize) < m.mesh.positions.len()));
         assert!(m.mesh.normals.iter().all(|n| n.is_finite()));
         assert_eq!(m.mesh.positions.len(), m.mesh.normals.len());

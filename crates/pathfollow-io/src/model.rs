@@ -1,15 +1,27 @@
-//! Wavefront OBJ models, read with `tobj`.
+//! Wavefront OBJ models: a reader of the geometry pathfollow draws.
 //!
-//! Polygons are triangulated (fans), negative (relative) indices and `v/vt/vn` faces are
-//! understood, `g`, `o`, `s` and `usemtl` lines are accepted, and all objects of a file are
-//! merged into one model. Normals are computed (area-weighted, smooth) for objects that have
-//! none. Before `tobj` sees a file, a check pass gives every error a line number: faces that
-//! name vertices that don't exist, vertices that aren't three finite numbers. Material
-//! libraries (`mtllib`) are read only from the model's own folder, never outside it; their
-//! contents are not used.
+//! What is read, in one pass over the text:
+//! * `v x y z` (optionally `w`, which divides x, y and z, or a colour `r g b`, which is
+//!   ignored), `vn x y z` and `vt u [v [w]]`; every number must be finite, and a coordinate
+//!   at most [`MAX_MODEL_COORDINATE`] in magnitude once rounded to single precision;
+//! * `f` with at least three corners `v`, `v/vt`, `v//vn` or `v/vt/vn`, whose 1-based
+//!   indices (or negative ones, counted back from the last entry) name entries defined
+//!   before the face; polygons are cut into fans `(0, k-1, k)`;
+//! * `o` and `g` start a new object; a file's objects are merged into one [`Model`]. Within
+//!   an object every distinct corner `(v, vt, vn)` becomes one mesh vertex, in the order of
+//!   first use, and only used vertices are kept; an object whose corners all name a normal
+//!   keeps those normals (normalized), any other gets smooth, area-weighted normals
+//!   ([`smooth_normals`]);
+//! * everything else (`#` comments, `s`, `usemtl`, `mtllib`, `l`, `p`, curves) is
+//!   skipped: pathfollow draws one colour, so material libraries are never opened.
+//!
+//! Every error names the line and what was expected. The meshes are the ones `tobj` (the
+//! crate this reader replaced, 88-94 MB/s on the million-triangle sphere of `bench/scale.sh`)
+//! makes for the same files with `single_index` and `triangulate`; the tests compare the
+//! two on the course's models and on generated files.
 
-use std::io::BufReader;
-use std::path::{Path, PathBuf};
+use std::collections::HashMap;
+use std::path::Path;
 
 use glam::Vec3;
 use pathfollow_core::mesh::{Mesh, smooth_normals};
@@ -23,7 +35,7 @@ pub struct Model {
     pub mesh: Mesh,
     /// `v` lines in the file (for [`Model::builtin_plane`], the mesh's own count).
     pub file_vertices: usize,
-    /// Objects merged into this model.
+    /// Objects (with at least one face) merged into this model.
     pub objects: usize,
 }
 
@@ -32,226 +44,384 @@ impl Model {
     pub fn read_obj(path: &Path) -> Result<Model, InputError> {
         let file = path.display().to_string();
         let text = read_text(path, &file)?;
-        let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        Self::parse_obj(&text, &file, Some(&folder))
+        Self::parse_obj(&text, &file)
     }
 
     /// Parses the bytes of an OBJ file (UTF-8, optional byte-order mark), such as standard
-    /// input; `file` names it in errors; material libraries are looked up in `folder` only
-    /// (none when `None`).
-    pub fn parse_obj_bytes(
-        bytes: Vec<u8>,
-        file: &str,
-        folder: Option<&Path>,
-    ) -> Result<Model, InputError> {
+    /// input; `file` names it in errors.
+    pub fn parse_obj_bytes(bytes: Vec<u8>, file: &str) -> Result<Model, InputError> {
         let text = crate::error::text_from_bytes(bytes, file)?;
-        Self::parse_obj(&text, file, folder)
+        Self::parse_obj(&text, file)
     }
 
-    /// Parses OBJ text; `file` names it in errors; material libraries are looked up in
-    /// `folder` only (none when `None`).
-    pub fn parse_obj(text: &str, file: &str, folder: Option<&Path>) -> Result<Model, InputError> {
-        let options = tobj::LoadOptions {
-            single_index: true,
-            triangulate: true,
-            ignore_points: true,
-            ignore_lines: true,
+    /// Parses OBJ text; `file` names it in errors.
+    pub fn parse_obj(text: &str, file: &str) -> Result<Model, InputError> {
+        let mut reader = ObjReader {
+            ascii: text.is_ascii(),
+            ..ObjReader::default()
         };
-        let folder: Option<PathBuf> = folder.and_then(|f| {
-            let f = if f.as_os_str().is_empty() {
-                Path::new(".")
-            } else {
-                f
-            };
-            f.canonicalize().ok()
-        });
-        let read = || {
-            let mut reader = BufReader::new(text.as_bytes());
-            tobj::load_obj_buf(&mut reader, &options, |name| {
-                load_material_inside(folder.as_deref(), name)
-            })
-        };
-        // the check pass (line numbers for every error) and tobj's reading side by side: on
-        // two cores a big model loads in the time of the slower of the two
-        #[cfg(not(target_arch = "wasm32"))]
-        let (counts, read) = std::thread::scope(|scope| {
-            let reading = scope.spawn(read);
-            let counts = check_obj(text, file);
-            (counts, reading.join())
-        });
-        #[cfg(not(target_arch = "wasm32"))]
-        let read = read.unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        #[cfg(target_arch = "wasm32")]
-        let (counts, read) = (check_obj(text, file), read());
-        let counts = counts?;
-        let (models, _materials) =
-            read.map_err(|e| InputError::file(file, format!("not a valid OBJ model: {e}")))?;
-        let mut model = Model {
-            mesh: Mesh::default(),
-            file_vertices: counts.vertices,
-            objects: models.len(),
-        };
-        for m in &models {
-            let mesh = &m.mesh;
-            let base = model.mesh.positions.len() as u32;
-            let positions: Vec<Vec3> = mesh
-                .positions
-                .chunks_exact(3)
-                .map(Vec3::from_slice)
-                .collect();
-            let count = positions.len();
-            let indices: Vec<u32> = mesh.indices.clone();
-            if indices.iter().any(|&i| i as usize >= count) {
-                return Err(InputError::file(
-                    file,
-                    "a face refers to a vertex that does not exist",
-                ));
-            }
-            let normals = if mesh.normals.len() == mesh.positions.len() && !mesh.normals.is_empty()
-            {
-                mesh.normals
-                    .chunks_exact(3)
-                    .map(|n| Vec3::from_slice(n).normalize_or(Vec3::Y))
-                    .collect()
-            } else {
-                smooth_normals(&positions, &indices)
-            };
-            model.mesh.positions.extend(positions);
-            model.mesh.normals.extend(normals);
-            model.mesh.indices.extend(indices.iter().map(|i| i + base));
+        for (i, raw) in text.lines().enumerate() {
+            reader
+                .line(raw)
+                .map_err(|message| InputError::line(file, i + 1, message))?;
         }
-        if model.mesh.indices.is_empty() {
+        reader.end_object();
+        if reader.mesh.indices.is_empty() {
             return Err(InputError::file(
                 file,
                 "no faces: a model needs at least one polygon",
             ));
         }
-        Ok(model)
+        Ok(Model {
+            mesh: reader.mesh,
+            file_vertices: reader.positions.len(),
+            objects: reader.objects,
+        })
     }
-}
-
-fn load_material_inside(folder: Option<&Path>, name: &Path) -> tobj::MTLLoadResult {
-    let folder = folder.ok_or(tobj::LoadError::OpenFileFailed)?;
-    let candidate = folder
-        .join(name)
-        .canonicalize()
-        .map_err(|_| tobj::LoadError::OpenFileFailed)?;
-    if !candidate.starts_with(folder) {
-        return Err(tobj::LoadError::OpenFileFailed);
-    }
-    tobj::load_mtl(candidate)
-}
-
-#[derive(Debug, Default)]
-struct ObjCounts {
-    vertices: usize,
 }
 
 /// The largest coordinate a model may have: single precision holds 3.4e38, and centring and
 /// scaling must not overflow it.
 pub const MAX_MODEL_COORDINATE: f64 = 1e30;
 
-/// The check pass: every `v` holds at least three finite numbers, every face at least three
-/// corners whose indices name existing `v`, `vt` and `vn` entries (indices refer to entries
-/// defined before the face, as OBJ readers expect).
-fn check_obj(text: &str, file: &str) -> Result<ObjCounts, InputError> {
-    let (mut v, mut vt, mut vn) = (0usize, 0usize, 0usize);
-    for (i, raw) in text.lines().enumerate() {
-        let line_no = i + 1;
-        let content = raw.find('#').map_or(raw, |k| &raw[..k]).trim();
-        let mut words = content.split_whitespace();
-        let Some(keyword) = words.next() else {
-            continue;
-        };
-        let err = |message: String| InputError::line(file, line_no, message);
-        match keyword {
-            "v" | "vn" | "vt" => {
-                let needed = if keyword == "vt" { 1 } else { 3 };
-                // one look at each number: how many, the first that is not a finite
-                // number, the first too large for single precision
-                let (mut count, mut bad, mut big) = (0, None, None);
-                for w in words {
-                    count += 1;
-                    match w.parse::<f64>() {
-                        Ok(x) if x.is_finite() => {
-                            // meshes are single precision (GPUs, glTF): what f32 cannot
-                            // hold is refused
-                            if x.abs() > MAX_MODEL_COORDINATE && big.is_none() {
-                                big = Some(w);
-                            }
-                        }
-                        _ => {
-                            bad.get_or_insert(w);
-                        }
-                    }
-                }
-                if count < needed {
-                    return Err(err(format!(
-                        "expected {needed} numbers after {keyword:?}, found {count}: {}",
-                        quote(content)
-                    )));
-                }
-                if let Some(bad) = bad {
-                    return Err(err(format!(
-                        "expected a finite number, found {} in {}",
-                        quote(bad),
-                        quote(content)
-                    )));
-                }
-                if let Some(big) = big {
-                    return Err(err(format!(
-                        "expected a coordinate of at most {MAX_MODEL_COORDINATE:e} in magnitude (single precision), found {} in {}",
-                        quote(big),
-                        quote(content)
-                    )));
-                }
-                match keyword {
-                    "v" => v += 1,
-                    "vt" => vt += 1,
-                    _ => vn += 1,
-                }
-            }
-            "f" => {
-                let corners = words.clone().count();
-                if corners < 3 {
-                    return Err(err(format!(
-                        "a face needs at least 3 vertices, found {corners}: {}",
-                        quote(content)
-                    )));
-                }
-                for corner in words {
-                    let mut parts = corner.split('/');
-                    for (kind, count) in [("vertex", v), ("texture coordinate", vt), ("normal", vn)]
-                    {
-                        // `kind` is singular; check_index makes the plural
-                        match parts.next() {
-                            None => break,
-                            Some("") if kind != "vertex" => continue,
-                            Some(index) => check_index(index, kind, count, corner).map_err(&err)?,
-                        }
-                    }
-                    if parts.next().is_some() {
-                        return Err(err(format!(
-                            "expected v, v/vt, v//vn or v/vt/vn, found {}",
-                            quote(corner)
-                        )));
-                    }
-                }
-            }
-            _ => {}
-        }
-    }
-    Ok(ObjCounts { vertices: v })
+/// "No entry": a corner without a texture coordinate or normal, a file vertex not yet used
+/// by the current object.
+const NONE: u32 = u32::MAX;
+
+/// A face's corner: 0-based indices into the file's `v`, `vt` and `vn` lists ([`NONE`]
+/// where the corner names none).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+struct Corner {
+    v: u32,
+    vt: u32,
+    vn: u32,
 }
 
-fn check_index(index: &str, kind: &str, count: usize, corner: &str) -> Result<(), String> {
+/// The reader's state between lines: the file's entries so far, the object being built and
+/// the mesh of the objects before it.
+#[derive(Default)]
+struct ObjReader {
+    /// Every `v` so far (after the division by `w`).
+    positions: Vec<Vec3>,
+    /// Every `vn` so far, as written.
+    normals: Vec<Vec3>,
+    /// How many `vt` so far (their values are not used).
+    texcoords: usize,
+    object: ObjectBuilder,
+    /// The objects already ended, merged.
+    mesh: Mesh,
+    objects: usize,
+    /// A face's corners, kept between faces to save allocations.
+    corners: Vec<u32>,
+    /// Whether the whole text is ASCII (lines are then split by a byte scan).
+    ascii: bool,
+}
+
+/// The object being read: its vertices (one per distinct corner) and triangles.
+#[derive(Default)]
+struct ObjectBuilder {
+    /// The corner each vertex was made from.
+    made_from: Vec<Corner>,
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    /// Whether a corner so far named no normal.
+    missing_normal: bool,
+    indices: Vec<u32>,
+    /// For each file vertex, the object's vertex first made from it ([`NONE`]: none yet).
+    first_use: Vec<u32>,
+    /// The vertices made from a corner whose file vertex already has another one (the same
+    /// `v` with another `vt` or `vn`).
+    other_uses: HashMap<Corner, u32>,
+}
+
+impl ObjectBuilder {
+    /// The object's vertex for `corner` (made on first use).
+    fn vertex(&mut self, corner: Corner, positions: &[Vec3], normals: &[Vec3]) -> u32 {
+        let v = corner.v as usize;
+        if self.first_use.len() <= v {
+            self.first_use.resize(positions.len(), NONE);
+        }
+        let first = self.first_use[v];
+        if first != NONE && self.made_from[first as usize] == corner {
+            return first;
+        }
+        if first != NONE
+            && let Some(&other) = self.other_uses.get(&corner)
+        {
+            return other;
+        }
+        let index = self.positions.len() as u32;
+        if first == NONE {
+            self.first_use[v] = index;
+        } else {
+            self.other_uses.insert(corner, index);
+        }
+        self.made_from.push(corner);
+        self.positions.push(positions[v]);
+        if corner.vn == NONE {
+            self.missing_normal = true;
+        } else if !self.missing_normal {
+            self.normals.push(normals[corner.vn as usize]);
+        }
+        index
+    }
+}
+
+impl ObjReader {
+    /// Reads one line (without its line end); the error is the message for its line.
+    fn line(&mut self, raw: &str) -> Result<(), String> {
+        let content = raw.find('#').map_or(raw, |k| &raw[..k]);
+        let mut words = Words::new(content, self.ascii);
+        let Some(keyword) = words.next() else {
+            return Ok(());
+        };
+        match keyword {
+            "v" => {
+                // x y z, then w (which divides them) or a colour (not used)
+                let mut xyzw = [0.0, 0.0, 0.0, 1.0];
+                let count = numbers(words, keyword, content, 3, &mut xyzw)?;
+                if count == 4 && xyzw[3] == 0.0 {
+                    return Err(format!(
+                        "expected a nonzero w (the fourth number) in {}",
+                        quote(content.trim())
+                    ));
+                }
+                if !matches!(count, 3 | 4 | 6) {
+                    return Err(format!(
+                        "expected x y z, x y z w or x y z r g b after \"v\", found {count} numbers: {}",
+                        quote(content.trim())
+                    ));
+                }
+                if self.positions.len() >= NONE as usize {
+                    return Err("more vertices than a model may hold (4,294,967,294)".into());
+                }
+                let w = if count == 4 { xyzw[3] } else { 1.0 };
+                self.positions
+                    .push(Vec3::new(xyzw[0] / w, xyzw[1] / w, xyzw[2] / w));
+            }
+            "vn" => {
+                let mut xyz = [0.0f32; 3];
+                numbers(words, keyword, content, 3, &mut xyz)?;
+                self.normals.push(Vec3::from_array(xyz));
+            }
+            "vt" => {
+                numbers(words, keyword, content, 1, &mut [])?;
+                self.texcoords += 1;
+            }
+            "f" => self.face(words, content)?,
+            "o" | "g" => self.end_object(),
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// Reads a face's corners, makes its vertices and its fan of triangles.
+    fn face(&mut self, words: Words, content: &str) -> Result<(), String> {
+        let counts = [
+            ("vertex", self.positions.len()),
+            ("texture coordinate", self.texcoords),
+            ("normal", self.normals.len()),
+        ];
+        let too_few = |count: usize| {
+            format!(
+                "a face needs at least 3 vertices, found {count}: {}",
+                quote(content.trim())
+            )
+        };
+        let mut corners = std::mem::take(&mut self.corners);
+        corners.clear();
+        for word in words {
+            let corner = parse_corner(word, counts).map_err(|message| {
+                // a face of too few corners is that error first
+                let count = Words::new(content, self.ascii).count() - 1;
+                if count < 3 { too_few(count) } else { message }
+            })?;
+            corners.push(self.object.vertex(corner, &self.positions, &self.normals));
+        }
+        if corners.len() < 3 {
+            return Err(too_few(corners.len()));
+        }
+        for k in 2..corners.len() {
+            self.object
+                .indices
+                .extend([corners[0], corners[k - 1], corners[k]]);
+        }
+        self.corners = corners;
+        Ok(())
+    }
+
+    /// Ends the current object: its vertices and triangles join the mesh.
+    fn end_object(&mut self) {
+        let object = &mut self.object;
+        if object.indices.is_empty() {
+            return;
+        }
+        let normals = if !object.missing_normal {
+            object
+                .normals
+                .iter()
+                .map(|n| n.normalize_or(Vec3::Y))
+                .collect()
+        } else {
+            smooth_normals(&object.positions, &object.indices)
+        };
+        let base = self.mesh.positions.len() as u32;
+        self.mesh.positions.append(&mut object.positions);
+        self.mesh.normals.extend(normals);
+        self.mesh
+            .indices
+            .extend(object.indices.drain(..).map(|i| i + base));
+        for corner in object.made_from.drain(..) {
+            object.first_use[corner.v as usize] = NONE;
+        }
+        object.normals.clear();
+        object.missing_normal = false;
+        object.other_uses.clear();
+        self.objects += 1;
+    }
+}
+
+/// Checks the numbers after `keyword`: at least `needed`, every one finite and at most
+/// [`MAX_MODEL_COORDINATE`] in magnitude in single precision; the first `out.len()` go to
+/// `out`. Returns how many there are.
+fn numbers<'a>(
+    words: impl Iterator<Item = &'a str>,
+    keyword: &str,
+    content: &str,
+    needed: usize,
+    out: &mut [f32],
+) -> Result<usize, String> {
+    // one look at each number: how many, the first that is not a finite number, the first
+    // too large for single precision
+    let (mut count, mut bad, mut big) = (0, None, None);
+    for word in words {
+        match word.parse::<f32>() {
+            Ok(x) if x.abs() <= MAX_MODEL_COORDINATE as f32 => {
+                if let Some(slot) = out.get_mut(count) {
+                    *slot = x;
+                }
+            }
+            // meshes are single precision (GPUs, glTF): what f32 cannot hold, or hold
+            // through centring and scaling, is refused
+            Ok(x) if x.is_finite() || word.parse::<f64>().is_ok_and(f64::is_finite) => {
+                big.get_or_insert(word);
+            }
+            _ => {
+                bad.get_or_insert(word);
+            }
+        }
+        count += 1;
+    }
+    if count < needed {
+        return Err(format!(
+            "expected {needed} numbers after {keyword:?}, found {count}: {}",
+            quote(content.trim())
+        ));
+    }
+    if let Some(bad) = bad {
+        return Err(format!(
+            "expected a finite number, found {} in {}",
+            quote(bad),
+            quote(content.trim())
+        ));
+    }
+    if let Some(big) = big {
+        return Err(format!(
+            "expected a coordinate of at most {MAX_MODEL_COORDINATE:e} in magnitude (single precision), found {} in {}",
+            quote(big),
+            quote(content.trim())
+        ));
+    }
+    Ok(count)
+}
+
+/// A face's corner `v`, `v/vt`, `v//vn` or `v/vt/vn`, its indices resolved among the
+/// `(kind, count)` entries defined before the face.
+fn parse_corner(word: &str, counts: [(&str, usize); 3]) -> Result<Corner, String> {
+    let mut indices = [NONE; 3];
+    let mut rest = Some(word);
+    for (k, ((kind, count), index)) in counts.into_iter().zip(&mut indices).enumerate() {
+        let Some(text) = rest else {
+            break;
+        };
+        let (part, after) = match text.bytes().position(|b| b == b'/') {
+            Some(slash) => (&text[..slash], Some(&text[slash + 1..])),
+            None => (text, None),
+        };
+        rest = after;
+        // `v//vn`: no texture coordinate
+        if part.is_empty() && k > 0 {
+            continue;
+        }
+        *index = resolve_index(part, kind, count, word)?;
+    }
+    if rest.is_some() {
+        return Err(format!(
+            "expected v, v/vt, v//vn or v/vt/vn, found {}",
+            quote(word)
+        ));
+    }
+    let [v, vt, vn] = indices;
+    Ok(Corner { v, vt, vn })
+}
+
+/// The words of a line, split at whitespace as [`str::split_whitespace`] splits them: by a
+/// byte scan where the whole text is ASCII (as OBJ files are), by characters otherwise.
+#[derive(Clone)]
+struct Words<'a> {
+    rest: &'a str,
+    ascii: bool,
+}
+
+impl<'a> Words<'a> {
+    fn new(line: &'a str, ascii: bool) -> Self {
+        Words { rest: line, ascii }
+    }
+}
+
+impl<'a> Iterator for Words<'a> {
+    type Item = &'a str;
+
+    fn next(&mut self) -> Option<&'a str> {
+        let rest = self.rest;
+        let (start, end) = if self.ascii {
+            let bytes = rest.as_bytes();
+            let start = bytes.iter().position(|&b| !is_ascii_space(b))?;
+            let end = bytes[start..]
+                .iter()
+                .position(|&b| is_ascii_space(b))
+                .map_or(bytes.len(), |n| start + n);
+            (start, end)
+        } else {
+            let start = rest.find(|c: char| !c.is_whitespace())?;
+            let end = rest[start..]
+                .find(char::is_whitespace)
+                .map_or(rest.len(), |n| start + n);
+            (start, end)
+        };
+        self.rest = &rest[end..];
+        Some(&rest[start..end])
+    }
+}
+
+/// The ASCII characters that [`char::is_whitespace`] counts (unlike
+/// [`u8::is_ascii_whitespace`], it includes the vertical tab).
+fn is_ascii_space(b: u8) -> bool {
+    matches!(b, b' ' | b'\t'..=b'\r')
+}
+
+/// The 0-based entry that a face's index names among `count` defined before it (1-based,
+/// or negative: -1 is the last one).
+fn resolve_index(index: &str, kind: &str, count: usize, corner: &str) -> Result<u32, String> {
     let Ok(i) = index.parse::<i64>() else {
         return Err(format!("expected a {kind} index, found {}", quote(corner)));
     };
     let defined = count as i64;
-    let ok = (1..=defined).contains(&i) || (-defined..=-1).contains(&i);
-    if ok {
-        return Ok(());
+    if (1..=defined).contains(&i) {
+        return Ok((i - 1) as u32);
+    }
+    if (-defined..=-1).contains(&i) {
+        return Ok((defined + i) as u32);
     }
     let kinds = match (kind, count) {
         (_, 1) => kind.to_owned(),
@@ -274,7 +444,7 @@ mod tests {
     use super::*;
 
     fn parse(text: &str) -> Result<Model, String> {
-        Model::parse_obj(text, "m.obj", None).map_err(|e| e.to_string())
+        Model::parse_obj(text, "m.obj").map_err(|e| e.to_string())
     }
 
     #[test]
@@ -344,26 +514,70 @@ mod tests {
     }
 
     #[test]
-    fn material_libraries_are_read_only_inside_the_model_folder() {
-        let dir = tempfile::tempdir().unwrap();
-        let inner = dir.path().join("models");
-        std::fs::create_dir(&inner).unwrap();
-        let mtl = b"newmtl red\nKd 1 0 0\n";
-        std::fs::write(dir.path().join("outside.mtl"), mtl).unwrap();
-        std::fs::write(inner.join("inside.mtl"), mtl).unwrap();
-        let folder = inner.canonicalize().unwrap();
-        let (materials, _) = load_material_inside(Some(&folder), Path::new("inside.mtl")).unwrap();
-        assert_eq!(materials[0].diffuse, Some([1.0, 0.0, 0.0]));
-        for name in ["../outside.mtl", "/etc/passwd"] {
-            assert!(
-                load_material_inside(Some(&folder), Path::new(name)).is_err(),
-                "{name}"
-            );
-        }
-        // and a model naming the outside file still loads
-        let obj = "mtllib ../outside.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
-        let m = Model::parse_obj(obj, "m.obj", Some(&inner)).unwrap();
+    fn w_colours_comments_and_what_is_skipped() {
+        let m = parse(
+            "mtllib /etc/passwd\nusemtl red\nv 2 4 6 2 # w divides\nv 1 0 0 0.5 0.5 0.5\n\
+             v 0 1 0#glued comment\nl 1 2 3\np 1\ncstype bspline\ns 1\nf 1 2 3\n",
+        )
+        .unwrap();
+        assert_eq!(m.mesh.positions[0], Vec3::new(1.0, 2.0, 3.0));
+        assert_eq!(m.mesh.positions[1], Vec3::X);
         assert_eq!(m.mesh.triangle_count(), 1);
+        assert_eq!(
+            parse("v 1 2 3 0\n").unwrap_err(),
+            "m.obj:1: expected a nonzero w (the fourth number) in \"v 1 2 3 0\""
+        );
+        assert_eq!(
+            parse("v 0 0 0\nv 1 2 3 4 5\n").unwrap_err(),
+            "m.obj:2: expected x y z, x y z w or x y z r g b after \"v\", found 5 numbers: \"v 1 2 3 4 5\""
+        );
+        assert_eq!(
+            parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf 1 2 3/1/1/1\n").unwrap_err(),
+            "m.obj:6: expected v, v/vt, v//vn or v/vt/vn, found \"3/1/1/1\""
+        );
+        // too few corners is said before a corner that does not exist
+        assert_eq!(
+            parse("v 0 0 0\nv 1 0 0\n f 1 5 \n").unwrap_err(),
+            "m.obj:3: a face needs at least 3 vertices, found 2: \"f 1 5\""
+        );
+    }
+
+    #[test]
+    fn words_split_at_whitespace_as_rust_splits_it() {
+        // a vertical tab in an ASCII file, a no-break space in another
+        for text in [
+            "v 0\u{b}0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+            "v 0\u{a0}0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+        ] {
+            let m = parse(text).unwrap();
+            assert_eq!(m.mesh.positions[0], Vec3::ZERO, "{text:?}");
+        }
+        assert_eq!(
+            parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1\u{2003}2\n").unwrap_err(),
+            "m.obj:4: a face needs at least 3 vertices, found 2: \"f 1\\u{2003}2\""
+        );
+    }
+
+    #[test]
+    fn vertices_and_normals_per_object() {
+        // a corner without a normal: the object's normals are computed (+z for this winding)
+        let m = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 -1\nf 1//1 2//1 3\n").unwrap();
+        assert!(m.mesh.normals.iter().all(|n| n.abs_diff_eq(Vec3::Z, 1e-6)));
+        // two objects on the same vertices get a copy each; one vertex with two normals is
+        // two vertices
+        let m = parse(
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 1 0 0\no a\nf 1//1 2//1 3//1\n\
+             o b\nf 1//1 2//1 3//2\n",
+        )
+        .unwrap();
+        assert_eq!(m.objects, 2);
+        assert_eq!(m.mesh.positions.len(), 6);
+        assert_eq!(m.mesh.indices, [0, 1, 2, 3, 4, 5]);
+        assert_eq!(m.mesh.normals[5], Vec3::X);
+        let m = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 1 0 0\nf 1//1 2//1 3//1 1//2\n")
+            .unwrap();
+        assert_eq!(m.mesh.positions.len(), 4);
+        assert_eq!(m.mesh.indices, [0, 1, 2, 0, 2, 3]);
     }
 
     #[test]

@@ -96,17 +96,13 @@ pub fn load_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, 
 }
 
 /// The model of `file` (pathfollow's plane for `None`), as it is in its file.
-/// `folder` is where material libraries may be read from (none when `None`).
 ///
 /// # Errors
 ///
 /// [`InputError`] naming the file and the line.
-pub fn load_model(
-    file: Option<&NamedBytes>,
-    folder: Option<&std::path::Path>,
-) -> Result<Model, InputError> {
+pub fn load_model(file: Option<&NamedBytes>) -> Result<Model, InputError> {
     match file {
-        Some(f) => Model::parse_obj_bytes(f.bytes.clone(), &f.name, folder),
+        Some(f) => Model::parse_obj_bytes(f.bytes.clone(), &f.name),
         None => Ok(Model::builtin_plane()),
     }
 }

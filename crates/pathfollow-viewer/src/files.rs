@@ -148,14 +148,6 @@ impl Files {
         ))
     }
 
-    /// Where the model's material libraries may be read from: its own folder on disk.
-    pub(crate) fn model_folder(&self) -> Option<PathBuf> {
-        match &self.model {
-            Some(Source::File(f)) => Some(f.parent().map(PathBuf::from).unwrap_or_default()),
-            _ => None,
-        }
-    }
-
     /// Remembers the files' times after a load, so that only a later change reloads.
     pub(crate) fn loaded(&mut self) {
         self.stamps = (

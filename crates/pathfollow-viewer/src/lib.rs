@@ -150,8 +150,7 @@ fn load(files: &files::Files, generation: u64) -> Result<(Loaded, Vec<String>)> 
     let (path_file, model_file) = files.read()?;
     let loaded = pathfollow_io::scene::load_path(path_file.as_ref(), files.closed)?;
     pathfollow_io::scene::require_single_precision(&loaded)?;
-    let model =
-        pathfollow_io::scene::load_model(model_file.as_ref(), files.model_folder().as_deref())?;
+    let model = pathfollow_io::scene::load_model(model_file.as_ref())?;
     let path = loaded.path;
     let mesh = Arc::new(pathfollow_io::scene::sized_mesh(
         model,

@@ -97,16 +97,7 @@ pub(crate) fn load_model(
 }
 
 /// Reads `--model` as it is in its file (standard input for `-`), or the built-in plane.
-/// Material libraries are read from the model's own folder only (none from standard input).
 pub(crate) fn read_model(file: Option<&std::path::Path>) -> Result<Model> {
     let bytes = file.map(read_input).transpose()?;
-    let folder = file.filter(|f| !is_standard_stream(f)).map(|f| {
-        f.parent()
-            .map(std::path::Path::to_path_buf)
-            .unwrap_or_default()
-    });
-    Ok(pathfollow_io::scene::load_model(
-        bytes.as_ref(),
-        folder.as_deref(),
-    )?)
+    Ok(pathfollow_io::scene::load_model(bytes.as_ref())?)
 }
