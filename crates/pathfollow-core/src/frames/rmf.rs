@@ -318,7 +318,9 @@ impl RmfTable {
         // the chunk's span of u, empty before the first query: a u inside it is in the chunk
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         out.reserve(us.len());
-        let mut group = Vec::with_capacity(LANES);
+        // the queries located so far that wait for three more
+        let mut group = [Located { chunk, j, u: 0.0 }; LANES];
+        let mut waiting = 0;
         for &u in us {
             let u = curve.clamp_u(u);
             if !(lo <= u && u < hi) {
@@ -332,21 +334,18 @@ impl RmfTable {
                     chunk.end.u
                 };
             } else if chunk.grid_u[j] <= u {
-                let grid = &chunk.grid_u;
-                let last = grid.len() - 2;
-                while j < last && grid[j + 1] <= u {
-                    j += 1;
-                }
+                j = walk_forward(&chunk.grid_u, j, u);
             } else {
                 j = chunk.search(u);
             }
-            group.push(Located { chunk, j, u });
-            if group.len() == LANES {
+            group[waiting] = Located { chunk, j, u };
+            waiting += 1;
+            if waiting == LANES {
                 Self::rotations_of_group(path, &group, out);
-                group.clear();
+                waiting = 0;
             }
         }
-        Self::rotations_of_group(path, &group, out);
+        Self::rotations_of_group(path, &group[..waiting], out);
     }
 
     /// The rotations of up to four located queries, appended to `out`:
@@ -384,12 +383,13 @@ impl RmfTable {
         // written out: array `map` is not inlined here
         let queries = [query(0), query(1), query(2), query(3)];
         let lanes = rmf_lanes::rotations(&queries, curve.direction_scale());
-        for (query, lane) in group.iter().zip(lanes) {
-            out.push(match lane {
-                Some((forward, rotation)) => {
-                    query.chunk.twisted(query.u, forward, query.j, rotation)
-                }
-                None => lone(query),
+        for (i, query) in group.iter().enumerate() {
+            out.push(if lanes.usual & (1 << i) != 0 {
+                query
+                    .chunk
+                    .twisted(query.u, lanes.forward[i], query.j, lanes.rotation[i])
+            } else {
+                lone(query)
             });
         }
     }
@@ -453,6 +453,33 @@ impl RmfTable {
         let last = self.chunks.last().and_then(OnceLock::get);
         last.and_then(|c| c.twist.last().copied()).unwrap_or(0.0)
     }
+}
+
+/// The last cell `k >= j` of the increasing `grid` whose start is at most `u` (cells are
+/// `[grid[k], grid[k + 1]]`, the last `grid.len() - 2`): the grid points ahead are counted
+/// eight at a time, without a branch on each, as queries a few cells apart need.
+#[inline]
+fn walk_forward(grid: &[f64], mut j: usize, u: f64) -> usize {
+    const AHEAD: usize = 8;
+    let last = grid.len() - 2;
+    while let Some(ahead) = grid.get(j + 1..j + 1 + AHEAD) {
+        let ahead: &[f64; AHEAD] = ahead.try_into().expect("AHEAD grid points");
+        // the points passed are a prefix (the grid increases): its length is the first zero
+        // bit of the comparisons' mask
+        let passed_mask = ahead
+            .iter()
+            .enumerate()
+            .fold(0u32, |mask, (i, &g)| mask | (u32::from(g <= u) << i));
+        let passed = (!passed_mask).trailing_zeros() as usize;
+        j += passed;
+        if passed < AHEAD {
+            return j.min(last);
+        }
+    }
+    while j < last && grid[j + 1] <= u {
+        j += 1;
+    }
+    j.min(last)
 }
 
 /// The chunk of segment `segment` (0-based) when the first chunk holds `2^shift` segments and
@@ -632,6 +659,34 @@ mod tests {
     use super::*;
     use crate::builtin::spiral;
     use crate::curve::UniformCubicBSpline;
+
+    #[test]
+    fn walking_forward_finds_the_cell_a_step_at_a_time_finds() {
+        // grids of 2 to 40 points with steps of varied sizes, u's from before the start of
+        // the cell to past the end of the grid
+        for n in 2..40usize {
+            let grid: Vec<f64> = (0..n).map(|i| (i * i) as f64 * 0.25 + i as f64).collect();
+            let last = n - 2;
+            for j in 0..=last {
+                for k in 0..=(4 * n) {
+                    let u = grid[j] + k as f64 * 0.37;
+                    let mut expected = j;
+                    while expected < last && grid[expected + 1] <= u {
+                        expected += 1;
+                    }
+                    assert_eq!(walk_forward(&grid, j, u), expected, "n {n}, j {j}, u {u}");
+                }
+                // exactly on grid points
+                for (i, &u) in grid.iter().enumerate().skip(j) {
+                    assert_eq!(
+                        walk_forward(&grid, j, u),
+                        i.min(last),
+                        "n {n}, j {j}, u {u}"
+                    );
+                }
+            }
+        }
+    }
 
     fn max_up_difference(path: &Path, a: &RmfTable, b: &RmfTable) -> f64 {
         (0..=900)

@@ -166,23 +166,58 @@ impl Q {
     }
 }
 
-/// Whether a squared length can be divided by: what the single query asks before it
-/// normalizes.
-fn measurable(len2: f64) -> bool {
-    len2 > TINY_SQUARED_LENGTH && len2.is_finite()
+/// The coefficients 1 to 3 (of the first derivative's terms) of each lane's segment: one
+/// segment's broadcast when the four lanes share it (dense queries do), else gathered.
+#[inline(always)]
+fn coefficients<'a>(
+    queries: &[Query<'a>; 4],
+    segment: impl Fn(&Query<'a>) -> &'a [DVec3; 4],
+) -> [V3; 3] {
+    let first = segment(&queries[0]);
+    if queries
+        .iter()
+        .all(|query| std::ptr::eq(segment(query), first))
+    {
+        return [
+            V3::splat(first[1]),
+            V3::splat(first[2]),
+            V3::splat(first[3]),
+        ];
+    }
+    let c = |i: usize| V3::gather(|lane| segment(&queries[lane])[i]);
+    [c(1), c(2), c(3)]
+}
+
+/// Four lanes' results: each one's unit tangent and rotation, good where its bit of
+/// `usual` is set.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Lanes {
+    pub forward: [DVec3; 4],
+    pub rotation: [DQuat; 4],
+    /// Bit `i`: lane `i` took none of the rare branches, so its result is the lone query's.
+    pub usual: u32,
+}
+
+/// Whether squared lengths can be divided by: what the single query asks before it
+/// normalizes (`x > tiny` and finite).
+#[inline(always)]
+fn measurable(len2: f64x4) -> f64x4 {
+    len2.simd_gt(f64x4::splat(TINY_SQUARED_LENGTH)) & len2.simd_lt(f64x4::splat(f64::INFINITY))
 }
 
 /// The unit tangent and the rotation of each query (`direction_scale`: the curve's
 /// [`direction_scale`](crate::UniformCubicBSpline::direction_scale)), bit for bit what
-/// the single query makes; `None` where that takes one of its rare branches.
+/// the single query makes, except where that takes one of its rare branches (see
+/// [`Lanes::usual`]).
 #[inline]
-pub(super) fn rotations(queries: &[Query; 4], direction_scale: f64) -> [Option<(DVec3, DQuat)>; 4] {
+pub(super) fn rotations(queries: &[Query; 4], direction_scale: f64) -> Lanes {
     let k = f64x4::splat(direction_scale);
     let two = f64x4::splat(2.0);
     // the unit tangent: `((c3 3t + c2 2) t + c1) k`, normalized by one reciprocal
     let q = queries;
     let t = f64x4::new([q[0].t, q[1].t, q[2].t, q[3].t]);
-    let c = |i: usize| V3::gather(|lane| q[lane].tangent_coeffs[i]);
+    let c = coefficients(q, |query| query.tangent_coeffs);
+    let c = |i: usize| c[i - 1];
     let d = c(3)
         .scale(f64x4::splat(3.0) * t)
         .add(c(2).scale(two))
@@ -199,7 +234,16 @@ pub(super) fn rotations(queries: &[Query; 4], direction_scale: f64) -> [Option<(
         f64x4::new([q[0].t0, q[1].t0, q[2].t0, q[3].t0]),
         f64x4::new([q[0].t1, q[1].t1, q[2].t1, q[3].t1]),
     );
-    let s = |i: usize| V3::gather(|lane| q[lane].chord_coeffs[i]);
+    // most often each chord lies in its query's own segment: the same coefficients
+    let s = if q
+        .iter()
+        .all(|query| std::ptr::eq(query.chord_coeffs, query.tangent_coeffs))
+    {
+        [c(1), c(2), c(3)]
+    } else {
+        coefficients(q, |query| query.chord_coeffs)
+    };
+    let s = |i: usize| s[i - 1];
     let v1 = s(1)
         .add(s(2).scale(a + b))
         .add(s(3).scale(a * a + a * b + b * b))
@@ -216,19 +260,16 @@ pub(super) fn rotations(queries: &[Query; 4], direction_scale: f64) -> [Option<(
         w: v1.dot(v2) * scale,
     };
     let rotation = step.mul(q0);
-    let (tangent_len2, chord_len2) = (tangent_len2.to_array(), chord_len2.to_array());
-    let (c1, c2) = (c1.to_array(), c2.to_array());
-    let (forward, rotation) = (forward.lanes(), rotation.lanes());
-    let mut out = [None; 4];
-    for i in 0..4 {
-        let usual = measurable(tangent_len2[i])
-            && measurable(chord_len2[i])
-            && c2[i] > TINY_SQUARED_LENGTH * c1[i] * c1[i]
-            && c1[i] > 0.0
-            && (c1[i] * c2[i]).is_finite();
-        if usual {
-            out[i] = Some((forward[i], rotation[i]));
-        }
+    // the single query's tests, lane by lane: both lengths measurable, `c2 > tiny c1²`,
+    // `c1 > 0` and `c1 c2` finite
+    let usual = measurable(tangent_len2)
+        & measurable(chord_len2)
+        & c2.simd_gt(f64x4::splat(TINY_SQUARED_LENGTH) * c1 * c1)
+        & c1.simd_gt(f64x4::splat(0.0))
+        & (c1 * c2).abs().simd_lt(f64x4::splat(f64::INFINITY));
+    Lanes {
+        forward: forward.lanes(),
+        rotation: rotation.lanes(),
+        usual: usual.to_bitmask(),
     }
-    out
 }
