@@ -383,6 +383,10 @@ impl RmfTable {
         // written out: array `map` is not inlined here
         let queries = [query(0), query(1), query(2), query(3)];
         let lanes = rmf_lanes::rotations(&queries, curve.direction_scale());
+        if lanes.usual == 0b1111 && group.iter().all(|query| query.chunk.twist.is_empty()) {
+            out.extend_from_slice(&lanes.rotation);
+            return;
+        }
         for (i, query) in group.iter().enumerate() {
             out.push(if lanes.usual & (1 << i) != 0 {
                 query
