@@ -2,8 +2,6 @@
 //! JSON), and the web page offers as a download. Numbers are in their shortest round-trip
 //! form.
 
-use std::fmt::Write as _;
-
 use pathfollow_core::axes::ModelAxes;
 use pathfollow_core::{Orienter, Path, SegmentParam};
 
@@ -112,28 +110,105 @@ pub fn per_segment_params(path: &Path, n: usize) -> Vec<(SegmentParam, f64)> {
 }
 
 /// Appends `sample` as one CSV row, with its line end.
-pub fn csv_row(line: &mut String, sample: &Sample) {
-    line.push_str(itoa::Buffer::new().format(sample.at.segment));
-    line.push(',');
-    write_number(line, sample.at.t);
-    line.push(',');
-    write_number(line, sample.u);
-    for v in &sample.values {
-        line.push(',');
-        write_number(line, *v);
+pub fn csv_row(out: &mut Vec<u8>, sample: &Sample) {
+    csv_rows(out, std::slice::from_ref(sample));
+}
+
+/// Appends `samples` as CSV rows, each with its line end.
+pub fn csv_rows(out: &mut Vec<u8>, samples: &[Sample]) {
+    let mut row = RowText::default();
+    for sample in samples {
+        row.len = 0;
+        row.push_str(itoa::Buffer::new().format(sample.at.segment));
+        for v in [sample.at.t, sample.u].iter().chain(&sample.values) {
+            row.push_str(",");
+            format_number(&mut row, *v);
+        }
+        row.push_str("\n");
+        out.extend_from_slice(row.as_bytes());
     }
-    line.push('\n');
 }
 
 /// The whole CSV (header and rows) of `samples`.
 #[must_use]
 pub fn csv(samples: impl IntoIterator<Item = Sample>) -> String {
-    let mut out = COLUMNS.join(",");
-    out.push('\n');
+    let mut out = COLUMNS.join(",").into_bytes();
+    out.push(b'\n');
     for s in samples {
         csv_row(&mut out, &s);
     }
-    out
+    String::from_utf8(out).expect("CSV rows are ASCII")
+}
+
+/// Where [`format_number`] writes.
+trait Text: std::fmt::Write {
+    fn push_str(&mut self, s: &str);
+}
+
+impl Text for String {
+    fn push_str(&mut self, s: &str) {
+        String::push_str(self, s);
+    }
+}
+
+/// One CSV row being laid out on the stack. Numbers of a few bytes go in by moves of a
+/// fixed size, and the row leaves in one copy: copying each number with its own call to
+/// `memmove` took a tenth of the time of a million rows.
+struct RowText {
+    bytes: [u8; RowText::CAPACITY],
+    len: usize,
+}
+
+impl RowText {
+    /// Room for the longest row: 17 numbers of at most 24 characters (`segment` at most 20
+    /// digits), 16 commas and the line end.
+    const CAPACITY: usize = 17 * 24 + 17;
+
+    fn as_bytes(&self) -> &[u8] {
+        &self.bytes[..self.len]
+    }
+}
+
+impl Default for RowText {
+    fn default() -> Self {
+        RowText {
+            bytes: [0; Self::CAPACITY],
+            len: 0,
+        }
+    }
+}
+
+impl std::fmt::Write for RowText {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        Text::push_str(self, s);
+        Ok(())
+    }
+}
+
+impl Text for RowText {
+    #[inline(always)]
+    fn push_str(&mut self, s: &str) {
+        let (text, n) = (s.as_bytes(), s.len());
+        let start = self.len;
+        match self.bytes.get_mut(start..start + 32) {
+            // two overlapping moves of 16 or 8 bytes cover 8 to 32
+            Some(to) if (16..=32).contains(&n) => {
+                to[..16].copy_from_slice(&text[..16]);
+                to[n - 16..n].copy_from_slice(&text[n - 16..]);
+            }
+            Some(to) if (8..16).contains(&n) => {
+                to[..8].copy_from_slice(&text[..8]);
+                to[n - 8..n].copy_from_slice(&text[n - 8..]);
+            }
+            Some(to) if n < 8 => {
+                for (to, &from) in to.iter_mut().zip(text) {
+                    *to = from;
+                }
+            }
+            _ => self.bytes[start..start + n].copy_from_slice(text),
+        }
+        self.len += n;
+    }
 }
 
 /// A number in its shortest round-trip form: plain for ordinary magnitudes, exponent form
@@ -167,12 +242,18 @@ pub fn number(v: f64) -> String {
 /// `may_tie`), so those few go to the standard library and every number is written as it
 /// always was.
 pub fn write_number(out: &mut String, v: f64) {
+    format_number(out, v);
+}
+
+/// [`write_number`] into any [`Text`].
+#[inline]
+fn format_number<T: Text>(out: &mut T, v: f64) {
     if v == 0.0 {
-        out.push('0');
+        out.push_str("0");
         return;
     }
     let plain = (1e-5..1e16).contains(&v.abs());
-    let standard = |out: &mut String| {
+    let standard = |out: &mut T| {
         let _ = if plain {
             write!(out, "{v}")
         } else {
@@ -211,15 +292,16 @@ pub fn write_number(out: &mut String, v: f64) {
     }
     let digits = std::str::from_utf8(&digits[..count]).expect("ASCII digits");
     if negative {
-        out.push('-');
+        out.push_str("-");
     }
     let (first, rest) = digits.split_at(1);
     out.push_str(first);
     if !rest.is_empty() {
-        out.push('.');
+        out.push_str(".");
         out.push_str(rest);
     }
-    let _ = write!(out, "e{}", point - 1);
+    out.push_str("e");
+    out.push_str(itoa::Buffer::new().format(point - 1));
 }
 
 /// The number of binary places of `v` after the point: `v = m 2^-places` with `m` odd
@@ -302,6 +384,45 @@ mod tests {
                 assert_eq!(row.values[10..], q.to_array(), "{method} u {u}");
             }
         }
+    }
+
+    #[test]
+    fn csv_rows_hold_the_numbers_as_number_writes_them() {
+        // every length a number can have, 1 to 24 characters, in every column
+        let mut values: Vec<f64> = vec![0.0, 5.0, -0.5, 0.1 + 0.2, 1e300, -1.2345678901234567e-308];
+        values.extend((0..40).map(|k| -(1.0 / 3.0) * 10f64.powi(k - 20)));
+        values.extend((1..18).map(|k| 10f64.powi(k) / 7.0));
+        values.extend((0..16).map(|k| 10f64.powi(k) + 3.0));
+        values.extend((0..15).map(|k| -(10f64.powi(k) + 0.5)));
+        let mut samples = Vec::new();
+        for (i, window) in values.windows(16).enumerate() {
+            let mut row = [0.0; 14];
+            row.copy_from_slice(&window[2..]);
+            samples.push(Sample {
+                at: SegmentParam {
+                    segment: usize::MAX - i,
+                    t: window[0],
+                },
+                u: window[1],
+                values: row,
+            });
+        }
+        let mut out = Vec::new();
+        csv_rows(&mut out, &samples);
+        let expected: String = samples
+            .iter()
+            .map(|s| {
+                let numbers = [s.at.t, s.u].into_iter().chain(s.values).map(number);
+                let fields: Vec<String> = std::iter::once(s.at.segment.to_string())
+                    .chain(numbers)
+                    .collect();
+                fields.join(",") + "\n"
+            })
+            .collect();
+        assert_eq!(String::from_utf8(out).unwrap(), expected);
+        let lengths: std::collections::BTreeSet<usize> =
+            values.iter().map(|&v| number(v).len()).collect();
+        assert!((1..=24).all(|n| lengths.contains(&n)), "{lengths:?}");
     }
 
     #[test]

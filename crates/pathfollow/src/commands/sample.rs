@@ -13,10 +13,7 @@ use crate::input::{input_files, load_path};
 use crate::output::{OutputFile, number, write_error};
 
 pub(crate) use pathfollow_export::samples::COLUMNS;
-use pathfollow_export::samples::{Sample as Row, csv_row, per_segment_params, samples_into};
-
-/// Bytes of CSV rows written at a time.
-const ROW_BLOCK: usize = 64 * 1024;
+use pathfollow_export::samples::{Sample as Row, csv_rows, per_segment_params, samples_into};
 
 /// Rows computed at a time (their orientations and arc lengths found together).
 const ROWS_AT_ONCE: usize = 4096;
@@ -67,21 +64,16 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
             // rows go out as they are computed: memory does not grow with their number
             let mut write = || -> std::io::Result<()> {
                 writeln!(out, "{}", COLUMNS.join(","))?;
-                // rows gathered into blocks of about 64 KiB, each written in one call
-                let mut block = String::with_capacity(ROW_BLOCK + 1024);
+                // the rows of each batch written in one call
+                let mut block = Vec::with_capacity(ROWS_AT_ONCE * 300);
                 let mut rows = Vec::with_capacity(ROWS_AT_ONCE);
                 for params in params.chunks(ROWS_AT_ONCE) {
                     rows.clear();
                     rows_into(params, &mut rows);
-                    for row in &rows {
-                        csv_row(&mut block, row);
-                        if block.len() >= ROW_BLOCK {
-                            out.write_all(block.as_bytes())?;
-                            block.clear();
-                        }
-                    }
+                    block.clear();
+                    csv_rows(&mut block, &rows);
+                    out.write_all(&block)?;
                 }
-                out.write_all(block.as_bytes())?;
                 Ok(())
             };
             write().map_err(|e| write_error(&out, &e))?;
