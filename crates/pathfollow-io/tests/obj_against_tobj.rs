@@ -227,3 +227,90 @@ fn a_grid_of_quads_reads_as_tobj_reads_it() {
     }
     assert_same(&text, "grid.obj");
 }
+
+/// A line for the soup: mostly well formed, sometimes words in any order.
+fn soup_line() -> impl Strategy<Value = String> {
+    let word = prop::sample::select(vec![
+        "v",
+        "vn",
+        "vt",
+        "f",
+        "o",
+        "g",
+        "l",
+        "#",
+        " ",
+        "\t",
+        "1",
+        "2",
+        "-1",
+        "-3",
+        "0",
+        "1/1",
+        "1//1",
+        "1/1/1",
+        "2/",
+        "/",
+        "//",
+        "1e39",
+        "-0",
+        "nan",
+        "inf",
+        "0.5",
+        "99999999999999999999",
+        "\u{a0}",
+        "\u{b}",
+        "é",
+    ]);
+    let line = prop::sample::select(vec![
+        "v 0 0 0",
+        "v 1 0 0",
+        "v 0 1 0",
+        "v 1 1 1 2",
+        "v 0 0 1 0.5 0.5 0.5",
+        "v 1e-30 -1e30 0",
+        "vn 0 0 1",
+        "vn 0 0 0",
+        "vn 3 4 0",
+        "vt 0 0",
+        "vt 1",
+        "f 1 2 3",
+        "f -1 -2 -3",
+        "f 1//1 2//1 3//1",
+        "f 1/1/1 2/1/1 3/1/1 4/1/1",
+        "f 1 2 3 4 5",
+        "f 1 1 1",
+        "o a",
+        "g",
+        "s 1",
+        "# c",
+        "",
+        "l 1 2",
+        "usemtl x",
+    ]);
+    prop_oneof![
+        6 => line.prop_map(str::to_owned),
+        1 => prop::collection::vec(word, 0..8).prop_map(|w| w.join(" ")),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    /// Lines of a soup, some nonsense: reading never panics, and a model read has indices
+    /// that name its vertices, finite positions and finite unit normals.
+    #[test]
+    fn any_text_reads_or_fails_cleanly(
+        lines in prop::collection::vec(soup_line(), 0..40),
+        crlf in any::<bool>(),
+    ) {
+        let text = lines.join(if crlf { "\r\n" } else { "\n" });
+        if let Ok(m) = Model::parse_obj(&text, "soup.obj") {
+            let n = m.mesh.positions.len();
+            prop_assert!(m.mesh.indices.iter().all(|&i| (i as usize) < n));
+            prop_assert_eq!(m.mesh.normals.len(), n);
+            prop_assert!(m.mesh.normals.iter().all(|v| v.is_finite() && (v.length() - 1.0).abs() < 1e-5));
+            prop_assert!(m.mesh.positions.iter().all(|p| p.is_finite()));
+        }
+    }
+}
