@@ -106,6 +106,9 @@ if [ "$part" = all ] || [ "$part" = sample ]; then
     echo "== sample --per-segment 10 on the 100k walk: 1,000,001 CSV rows of 17 numbers"
     read -r t m < <(measure "$bin" sample --path "$work/walk100k.txt" --per-segment 10 --out "$work/s.csv")
     row "pathfollow sample (shortest round-trip numbers)" "$t" "$m"
+    # the target is for one core: the file system's work on the written pages counts too
+    read -r t1 m1 < <(measure taskset -c 0 "$bin" sample --path "$work/walk100k.txt" --per-segment 10 --out "$work/s.csv")
+    row "  the same on one core (taskset -c 0)" "$t1" "$m1"
     # one sample at the end needs the whole rmf and arc-length tables
     read -r ts ms < <(measure "$bin" sample --path "$work/walk100k.txt" --at 100000)
     row "  of which loading and preparing the path (sample --at u_max)" "$ts" "$ms"
@@ -122,7 +125,7 @@ print(f"{time.perf_counter() - start:.2f}")
 PY
 )
     row "numpy savetxt, the same number of numbers (%.17g)" "$numpy" "-"
-    python3 -c "print(f'  pathfollow is {$numpy / $t:.1f}x numpy (whole run against savetxt alone)')"
+    python3 -c "print(f'  pathfollow is {$numpy / $t:.1f}x numpy (whole run against savetxt alone), {$numpy / $t1:.1f}x on one core')"
 fi
 
 if [ "$part" = all ] || [ "$part" = compare ]; then
