@@ -15,10 +15,12 @@
 //! * everything else (`#` comments, `s`, `usemtl`, `mtllib`, `l`, `p`, curves) is
 //!   skipped: pathfollow draws one colour, so material libraries are never opened.
 //!
-//! Every error names the line and what was expected. The meshes are the ones `tobj` (the
-//! crate this reader replaced, 88-94 MB/s on the million-triangle sphere of `bench/scale.sh`)
-//! makes for the same files with `single_index` and `triangulate`; the tests compare the
-//! two on the course's models and on generated files.
+//! Every error names the line and what was expected. For the files `tobj` reads (the crate
+//! this reader replaced: 82-94 MiB/s on the million-triangle sphere of `bench/scale.sh`,
+//! this one 178-188), the meshes are the ones it makes with `single_index` and
+//! `triangulate`, except where tobj also starts an object at a change of material whose
+//! library it could open, or makes faces of `l` polylines; `tests/obj_against_tobj.rs`
+//! compares the two on the course's models and on generated files.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -196,8 +198,15 @@ impl ObjReader {
                     return Err("more vertices than a model may hold (4,294,967,294)".into());
                 }
                 let w = if count == 4 { xyzw[3] } else { 1.0 };
-                self.positions
-                    .push(Vec3::new(xyzw[0] / w, xyzw[1] / w, xyzw[2] / w));
+                let position = Vec3::new(xyzw[0] / w, xyzw[1] / w, xyzw[2] / w);
+                if position.abs().max_element() > MAX_MODEL_COORDINATE as f32 {
+                    return Err(format!(
+                        "expected x/w, y/w and z/w of at most {MAX_MODEL_COORDINATE:e} in magnitude (single precision), found {} in {}",
+                        position.abs().max_element(),
+                        quote(content.trim())
+                    ));
+                }
+                self.positions.push(position);
             }
             "vn" => {
                 let mut xyz = [0.0f32; 3];
@@ -526,6 +535,10 @@ mod tests {
         assert_eq!(
             parse("v 1 2 3 0\n").unwrap_err(),
             "m.obj:1: expected a nonzero w (the fourth number) in \"v 1 2 3 0\""
+        );
+        assert_eq!(
+            parse("v 1e20 0 0 1e-20\n").unwrap_err(),
+            "m.obj:1: expected x/w, y/w and z/w of at most 1e30 in magnitude (single precision), found inf in \"v 1e20 0 0 1e-20\""
         );
         assert_eq!(
             parse("v 0 0 0\nv 1 2 3 4 5\n").unwrap_err(),
