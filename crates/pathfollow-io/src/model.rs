@@ -22,7 +22,6 @@
 //! library it could open, or makes faces of `l` polylines; `tests/obj_against_tobj.rs`
 //! compares the two on the course's models and on generated files.
 
-use std::collections::HashMap;
 use std::path::Path;
 
 use glam::Vec3;
@@ -132,8 +131,9 @@ struct ObjectBuilder {
     /// For each file vertex, the object's vertex first made from it ([`NONE`]: none yet).
     first_use: Vec<u32>,
     /// The vertices made from a corner whose file vertex already has another one (the same
-    /// `v` with another `vt` or `vn`).
-    other_uses: HashMap<Corner, u32>,
+    /// `v` with another `vt` or `vn`, as flat shading has), hashed with foldhash: with std's
+    /// SipHash, such files read 10-20% slower (`benches/obj.rs`).
+    other_uses: foldhash::HashMap<Corner, u32>,
 }
 
 impl ObjectBuilder {
