@@ -62,6 +62,54 @@ pub struct Mesh {
 }
 
 impl Mesh {
+    /// A unit UV sphere about the origin: `n + 1` rings of `n` vertices from the north pole
+    /// (`+Y`) to the south, `2 n (n - 1)` triangles (none degenerate at the poles),
+    /// counter-clockwise seen from outside, normals equal to positions. The benchmarks' big
+    /// model (`n = 708`: 1,001,112 triangles; `bench/sphere.py` writes it as OBJ).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use pathfollow_core::mesh::Mesh;
+    ///
+    /// let sphere = Mesh::uv_sphere(8);
+    /// assert_eq!(sphere.triangle_count(), 2 * 8 * 7);
+    /// assert!(sphere.positions.iter().all(|p| (p.length() - 1.0).abs() < 1e-6));
+    /// ```
+    #[must_use]
+    pub fn uv_sphere(n: u32) -> Mesh {
+        let mut positions = Vec::with_capacity(((n + 1) * n) as usize);
+        for i in 0..=n {
+            let theta = std::f32::consts::PI * i as f32 / n as f32;
+            for j in 0..n {
+                let phi = std::f32::consts::TAU * j as f32 / n as f32;
+                positions.push(Vec3::new(
+                    theta.sin() * phi.cos(),
+                    theta.cos(),
+                    theta.sin() * phi.sin(),
+                ));
+            }
+        }
+        let mut indices = Vec::with_capacity((6 * n * (n - 1)) as usize);
+        for i in 0..n {
+            for j in 0..n {
+                let (a, b) = (i * n + j, i * n + (j + 1) % n);
+                let (c, d) = (a + n, b + n);
+                if i > 0 {
+                    indices.extend([a, c, b]);
+                }
+                if i < n - 1 {
+                    indices.extend([b, c, d]);
+                }
+            }
+        }
+        Mesh {
+            normals: positions.clone(),
+            positions,
+            indices,
+        }
+    }
+
     /// Number of triangles.
     #[must_use]
     pub fn triangle_count(&self) -> usize {

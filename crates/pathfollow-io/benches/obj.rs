@@ -1,5 +1,5 @@
 //! Reading OBJ: pathfollow's reader against `tobj` alone on the same text (in memory): a UV
-//! sphere of about a million triangles written as `bench/sphere.py 708` writes it, and a
+//! sphere of about a million triangles (the form `bench/sphere.py 708` writes), and a
 //! smaller one flat shaded (`v/vt/vn` faces, a normal each). The figures are bytes of OBJ a
 //! second.
 //!
@@ -12,72 +12,48 @@ use std::io::BufReader;
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use pathfollow_core::mesh::Mesh;
 use pathfollow_io::Model;
 
-/// `n + 1` rings of `n` vertices, `2 n (n - 1)` triangles, six decimals a coordinate.
-fn sphere(n: usize) -> String {
+/// [`Mesh::uv_sphere`] as OBJ, six decimals a coordinate; `flat`: with a normal for each
+/// triangle and a texture coordinate for each vertex, faces `v/vt/vn`, so that each vertex
+/// is used with about six normals.
+fn sphere(n: u32, flat: bool) -> String {
+    let mesh = Mesh::uv_sphere(n);
     let mut text = String::new();
-    for i in 0..=n {
-        let theta = std::f64::consts::PI * i as f64 / n as f64;
-        for j in 0..n {
-            let phi = std::f64::consts::TAU * j as f64 / n as f64;
-            let (x, y, z) = (
-                theta.sin() * phi.cos(),
-                theta.cos(),
-                theta.sin() * phi.sin(),
-            );
-            writeln!(text, "v {x:.6} {y:.6} {z:.6}").unwrap();
-        }
+    for p in &mesh.positions {
+        writeln!(text, "v {:.6} {:.6} {:.6}", p.x, p.y, p.z).unwrap();
     }
-    for i in 0..n {
-        for j in 0..n {
-            let (a, b) = (i * n + j + 1, i * n + (j + 1) % n + 1);
-            let (c, d) = (a + n, b + n);
-            if i > 0 {
-                writeln!(text, "f {a} {c} {b}").unwrap();
-            }
-            if i < n - 1 {
-                writeln!(text, "f {b} {c} {d}").unwrap();
-            }
+    if !flat {
+        for t in mesh.indices.chunks_exact(3) {
+            writeln!(text, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1).unwrap();
         }
+        return text;
     }
-    text
-}
-
-/// The same sphere flat shaded: a normal for each triangle and a texture coordinate for
-/// each vertex, faces `v/vt/vn`, so each vertex is used with about six normals.
-fn flat_sphere(n: usize) -> String {
-    let smooth = sphere(n);
-    let (vertices, faces): (Vec<&str>, Vec<&str>) =
-        smooth.lines().partition(|line| line.starts_with("v "));
-    let mut text: String = vertices.iter().map(|v| format!("{v}\n")).collect();
-    for i in 0..vertices.len() {
+    for i in 0..mesh.positions.len() as u32 {
         writeln!(
             text,
             "vt {:.6} {:.6}",
-            (i % n) as f64 / n as f64,
-            (i / n) as f64 / n as f64
+            (i % n) as f32 / n as f32,
+            (i / n) as f32 / n as f32
         )
         .unwrap();
     }
-    for _ in &faces {
+    for _ in 0..mesh.triangle_count() {
         writeln!(text, "vn 0.000000 1.000000 0.000000").unwrap();
     }
-    for (k, face) in faces.iter().enumerate() {
-        let corners: Vec<String> = face
-            .split_whitespace()
-            .skip(1)
-            .map(|v| format!("{v}/{v}/{}", k + 1))
-            .collect();
-        writeln!(text, "f {}", corners.join(" ")).unwrap();
+    for (k, t) in mesh.indices.chunks_exact(3).enumerate() {
+        let [a, b, c] = [t[0] + 1, t[1] + 1, t[2] + 1];
+        let k = k + 1;
+        writeln!(text, "f {a}/{a}/{k} {b}/{b}/{k} {c}/{c}/{k}").unwrap();
     }
     text
 }
 
 fn obj(c: &mut Criterion) {
     for (name, text) in [
-        ("obj_sphere_1m_triangles", sphere(708)),
-        ("obj_flat_sphere_320k_triangles", flat_sphere(400)),
+        ("obj_sphere_1m_triangles", sphere(708, false)),
+        ("obj_flat_sphere_320k_triangles", sphere(400, true)),
     ] {
         read_both(c, name, &text);
     }

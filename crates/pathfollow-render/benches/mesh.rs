@@ -11,7 +11,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use glam::{DMat4, DVec3, Vec3};
+use glam::{DMat4, DVec3};
 use pathfollow_core::mesh::Mesh;
 use pathfollow_render::scene::{MeshInstance, Scene, colors};
 use pathfollow_render::{Camera, Renderer};
@@ -20,40 +20,6 @@ use wgpu::util::DeviceExt;
 const WIDTH: u32 = 640;
 const HEIGHT: u32 = 480;
 const SAMPLES: u32 = 4;
-
-/// A unit UV sphere of `2 n (n - 1)` triangles.
-fn sphere(n: u32) -> Mesh {
-    let mut positions = Vec::new();
-    for i in 0..=n {
-        let th = std::f32::consts::PI * i as f32 / n as f32;
-        for j in 0..n {
-            let ph = std::f32::consts::TAU * j as f32 / n as f32;
-            positions.push(Vec3::new(
-                th.sin() * ph.cos(),
-                th.cos(),
-                th.sin() * ph.sin(),
-            ));
-        }
-    }
-    let mut indices = Vec::new();
-    for i in 0..n {
-        for j in 0..n {
-            let (a, b) = (i * n + j, i * n + (j + 1) % n);
-            let (c, d) = (a + n, b + n);
-            if i > 0 {
-                indices.extend([a, c, b]);
-            }
-            if i < n - 1 {
-                indices.extend([b, c, d]);
-            }
-        }
-    }
-    Mesh {
-        normals: positions.clone(),
-        positions,
-        indices,
-    }
-}
 
 /// The bare pipeline: everything wgpu needs to draw the mesh and read the picture back.
 struct Bare {
@@ -291,7 +257,7 @@ fn big_model(c: &mut Criterion) {
         eprintln!("SKIPPED: no graphics adapter");
         return;
     };
-    let mesh = Arc::new(sphere(708));
+    let mesh = Arc::new(Mesh::uv_sphere(708));
     let camera = Camera::framing(
         DVec3::splat(-1.0),
         DVec3::splat(1.0),
