@@ -200,6 +200,24 @@ fn chord(path: &Path, seg: usize, u0: f64, u: f64, t0: DVec3) -> DVec3 {
     }
 }
 
+/// One step of the propagation in segment `seg` (0-based), from `(u0, t0, q)` (parameter,
+/// unit tangent, rotation) to `u`: the tangent and rotation at `u`, before the sign is made
+/// continuous. What four steps in lanes ([`rmf_lanes::grid_steps`]) give where they take no
+/// rare branch.
+fn lone_step(path: &Path, seg: usize, (u0, t0, q): (f64, DVec3, DQuat), u: f64) -> (DVec3, DQuat) {
+    let t1 = path.curve().unit_tangent(u).unwrap_or(t0);
+    let v1 = chord(path, seg, u0, u, t0);
+    let q = match step_rotation(v1, t0, t1) {
+        Some(step) => renormalize(step * q),
+        None => Frame {
+            forward: t1,
+            up: carried_up_at_cusp(v1, q * DVec3::Y, t1),
+        }
+        .rotation(),
+    };
+    (t1, q)
+}
+
 /// The up vector carried by the explicit reflections, where [`step_rotation`] has none:
 /// only the first mirror, then made normal to `t1`.
 fn carried_up_at_cusp(v1: DVec3, r0: DVec3, t1: DVec3) -> DVec3 {
@@ -374,11 +392,13 @@ impl RmfTable {
             let segment = (u as usize).min(last_segment);
             let base = (u0 as usize).min(last_segment);
             rmf_lanes::Query {
-                tangent_coeffs: curve.segment_coeffs(segment),
-                t: u - segment as f64,
-                chord_coeffs: curve.segment_coeffs(base),
-                t0: u0 - base as f64,
-                t1: u - base as f64,
+                cell: rmf_lanes::Cell {
+                    tangent_coeffs: curve.segment_coeffs(segment),
+                    t: u - segment as f64,
+                    chord_coeffs: curve.segment_coeffs(base),
+                    t0: u0 - base as f64,
+                    t1: u - base as f64,
+                },
                 q0: chunk.rotation[j],
             }
         };
@@ -528,20 +548,50 @@ impl Chunk {
         rotation.push(q);
         let mut cell_ends = Vec::with_capacity(MAX_STEPS_PER_SEGMENT);
         let first_segment = segments.start;
+        let last_segment = curve.segment_count() - 1;
+        let scale = curve.direction_scale();
         for seg in segments {
             segment_start.push(grid_u.len() - 1);
             segment_grid(path, seg as f64, max_turn, &mut cell_ends);
-            for &u in &cell_ends {
-                let t1 = curve.unit_tangent(u).unwrap_or(t0);
-                let v1 = chord(path, seg, u0, u, t0);
-                q = match step_rotation(v1, t0, t1) {
-                    Some(step) => renormalize(step * q),
-                    None => Frame {
-                        forward: t1,
-                        up: carried_up_at_cusp(v1, q * DVec3::Y, t1),
+            let base = seg as f64;
+            let mut k = 0;
+            while k < cell_ends.len() {
+                // four steps' geometry at once in lanes, then their rotations in turn; a
+                // group with a rare branch goes a step at a time until it has passed
+                if let Some(group) = cell_ends.get(k..k + LANES) {
+                    let cell = |i: usize| {
+                        let u = group[i];
+                        let start = if i == 0 { u0 } else { group[i - 1] };
+                        // the segment and local t that locating u gives
+                        let index = (u as usize).min(last_segment);
+                        rmf_lanes::Cell {
+                            tangent_coeffs: curve.segment_coeffs(index),
+                            t: u - index as f64,
+                            chord_coeffs: curve.segment_coeffs(seg),
+                            t0: start - base,
+                            t1: u - base,
+                        }
+                    };
+                    let cells = [cell(0), cell(1), cell(2), cell(3)];
+                    let lanes = rmf_lanes::grid_steps(&cells, t0, scale);
+                    if lanes.usual == 0b1111 {
+                        for ((&u, step), forward) in
+                            group.iter().zip(lanes.rotation).zip(lanes.forward)
+                        {
+                            q = renormalize(step * q);
+                            q = same_hemisphere(q, *rotation.last().expect("grid has a start"));
+                            (u0, t0) = (u, forward);
+                            grid_u.push(u);
+                            rotation.push(q);
+                        }
+                        k += LANES;
+                        continue;
                     }
-                    .rotation(),
-                };
+                }
+                let u = cell_ends[k];
+                k += 1;
+                let t1;
+                (t1, q) = lone_step(path, seg, (u0, t0, q), u);
                 // keep the sign continuous along the grid
                 q = same_hemisphere(q, *rotation.last().expect("grid has a start"));
                 (u0, t0) = (u, t1);
@@ -707,6 +757,57 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn steps_in_lanes_are_the_steps_one_at_a_time() {
+        // a random walk, a path that stops and turns back (cusps, stretches standing still:
+        // the rare branches), and a straight line
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let walk: Vec<DVec3> = (0..60)
+            .map(|_| DVec3::new(next(), next(), next()))
+            .collect();
+        // three equal points: a cusp at a knot (so at the end of some group of four
+        // steps); four: a segment that stands still
+        let mut stops: Vec<DVec3> = walk[..30].iter().flat_map(|&p| [p, p, p]).collect();
+        stops.splice(10..10, [stops[10]; 2]);
+        let line: Vec<DVec3> = (0..8).map(|i| DVec3::X * i as f64).collect();
+        for (name, points) in [("walk", walk), ("stops", stops), ("line", line)] {
+            let path = Path::new(UniformCubicBSpline::new(points, false).unwrap());
+            let start = RmfTable::new(&path, DVec3::Y).start;
+            let segments = 0..path.curve().segment_count();
+            let chunk = Chunk::propagate(&path, segments.clone(), start, MAX_TURN_PER_STEP);
+            // the same grid, a lone step at a time
+            let (mut u0, mut t0, mut q) = (start.u, start.tangent, start.rotation);
+            let mut rotations = vec![q];
+            let mut cell_ends = Vec::new();
+            for seg in segments {
+                segment_grid(&path, seg as f64, MAX_TURN_PER_STEP, &mut cell_ends);
+                for &u in &cell_ends {
+                    let (t1, q1) = lone_step(&path, seg, (u0, t0, q), u);
+                    q = same_hemisphere(q1, q);
+                    (u0, t0) = (u, t1);
+                    rotations.push(q);
+                }
+            }
+            let bits = |r: &[DQuat]| {
+                r.iter()
+                    .map(|q| q.to_array().map(f64::to_bits))
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&chunk.rotation), bits(&rotations), "{name}");
+            assert_eq!(
+                chunk.end.tangent.to_array().map(f64::to_bits),
+                t0.to_array().map(f64::to_bits),
+                "{name}"
+            );
         }
     }
 
