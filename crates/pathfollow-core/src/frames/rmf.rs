@@ -762,17 +762,14 @@ mod tests {
 
     #[test]
     fn steps_in_lanes_are_the_steps_one_at_a_time() {
-        // a random walk, a path that stops and turns back (cusps, stretches standing still:
-        // the rare branches), and a straight line
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        // a winding path, one that stops (cusps, a stretch standing still: the rare
+        // branches), and a straight line
+        // a path that turns every way, points a unit or so apart
         let walk: Vec<DVec3> = (0..60)
-            .map(|_| DVec3::new(next(), next(), next()))
+            .map(|i| {
+                let x = f64::from(i);
+                DVec3::new((1.3 * x).sin() + 0.2 * x, (0.7 * x).cos(), (2.1 * x).sin())
+            })
             .collect();
         // three equal points: a cusp at a knot (so at the end of some group of four
         // steps); four: a segment that stands still
