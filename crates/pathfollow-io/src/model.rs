@@ -237,7 +237,7 @@ impl ObjReader {
                 quote(content.trim())
             )
         };
-        let mut corners = std::mem::take(&mut self.corners);
+        let corners = &mut self.corners;
         corners.clear();
         for word in words {
             let corner = parse_corner(word, counts).map_err(|message| {
@@ -255,7 +255,6 @@ impl ObjReader {
                 .indices
                 .extend([corners[0], corners[k - 1], corners[k]]);
         }
-        self.corners = corners;
         Ok(())
     }
 
