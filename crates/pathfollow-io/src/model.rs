@@ -375,7 +375,6 @@ fn parse_corner(word: &str, counts: [(&str, usize); 3]) -> Result<Corner, String
 
 /// The words of a line, split at whitespace as [`str::split_whitespace`] splits them: by a
 /// byte scan where the whole text is ASCII (as OBJ files are), by characters otherwise.
-#[derive(Clone)]
 struct Words<'a> {
     rest: &'a str,
     ascii: bool,
