@@ -201,8 +201,7 @@ fn coefficients<'a>(
 fn tangents_and_chords(cells: [&Cell; 4], direction_scale: f64) -> (V3, f64x4, V3) {
     let k = f64x4::splat(direction_scale);
     // written out: array `map` is not inlined here
-    let c4 = cells;
-    let t = f64x4::new([c4[0].t, c4[1].t, c4[2].t, c4[3].t]);
+    let t = f64x4::new([cells[0].t, cells[1].t, cells[2].t, cells[3].t]);
     let c = coefficients(cells, |cell| cell.tangent_coeffs);
     let d = c[2]
         .scale(f64x4::splat(3.0) * t)
@@ -222,8 +221,8 @@ fn tangents_and_chords(cells: [&Cell; 4], direction_scale: f64) -> (V3, f64x4, V
         coefficients(cells, |cell| cell.chord_coeffs)
     };
     let (a, b) = (
-        f64x4::new([c4[0].t0, c4[1].t0, c4[2].t0, c4[3].t0]),
-        f64x4::new([c4[0].t1, c4[1].t1, c4[2].t1, c4[3].t1]),
+        f64x4::new([cells[0].t0, cells[1].t0, cells[2].t0, cells[3].t0]),
+        f64x4::new([cells[0].t1, cells[1].t1, cells[2].t1, cells[3].t1]),
     );
     let v1 = s[0]
         .add(s[1].scale(a + b))
