@@ -152,8 +152,8 @@ impl Text for String {
 }
 
 /// One CSV row being laid out on the stack. Numbers of a few bytes go in by moves of a
-/// fixed size, and the row leaves in one copy: copying each number with its own call to
-/// `memmove` took a tenth of the time of a million rows.
+/// fixed size, and the row leaves in one copy, instead of a call to `memmove` for each
+/// number (a million rows took about 4% longer that way).
 struct RowText {
     bytes: [u8; RowText::CAPACITY],
     len: usize,
