@@ -57,7 +57,7 @@ enum Sink {
     Stdout { out: io::Stdout, closed: bool },
     /// A temporary file renamed over `target` by `finish`.
     Replace {
-        out: BufWriter<tempfile::NamedTempFile>,
+        out: BufWriter<EarlyWriteback>,
         target: PathBuf,
         /// The permissions of the file being replaced, which the result keeps.
         keep: Option<std::fs::Permissions>,
@@ -97,7 +97,10 @@ impl OutputFile {
                 // replace the file the links end at, in its own folder
                 let target = out.canonicalize().map_err(|e| cannot(&name, "open", &e))?;
                 Sink::Replace {
-                    out: BufWriter::with_capacity(BUFFER_BYTES, temporary_beside(&target, &name)?),
+                    out: BufWriter::with_capacity(
+                        BUFFER_BYTES,
+                        EarlyWriteback::new(temporary_beside(&target, &name)?),
+                    ),
                     target,
                     keep: Some(m.permissions()),
                 }
@@ -106,7 +109,10 @@ impl OutputFile {
                 // a new file, or the missing end of a chain of links, which is created
                 let target = follow_links(out).map_err(|e| cannot(&name, "follow the link", &e))?;
                 Sink::Replace {
-                    out: BufWriter::with_capacity(BUFFER_BYTES, temporary_beside(&target, &name)?),
+                    out: BufWriter::with_capacity(
+                        BUFFER_BYTES,
+                        EarlyWriteback::new(temporary_beside(&target, &name)?),
+                    ),
                     target,
                     keep: None,
                 }
@@ -145,7 +151,8 @@ impl OutputFile {
             Sink::Replace { out, target, keep } => {
                 let tmp = out
                     .into_inner()
-                    .map_err(|e| cannot(&name, "write", e.error()))?;
+                    .map_err(|e| cannot(&name, "write", e.error()))?
+                    .file;
                 tmp.as_file()
                     .sync_all()
                     .map_err(|e| cannot(&name, "write", &e))?;
@@ -211,9 +218,76 @@ impl Drop for OutputFile {
     fn drop(&mut self) {
         // an unfinished temporary file is removed by tempfile; forget it here
         if let Some(Sink::Replace { out, .. }) = &self.sink {
-            let path = out.get_ref().path().to_path_buf();
+            let path = out.get_ref().file.path().to_path_buf();
             lock_pending().retain(|p| p != &path);
         }
+    }
+}
+
+/// Bytes written between two requests to start writing the temporary file to disk.
+const WRITEBACK_BYTES: u64 = 8 * 1024 * 1024;
+
+/// The temporary file of a [`Sink::Replace`], which asks the kernel to start writing each
+/// stretch of [`WRITEBACK_BYTES`] to disk as soon as it is written (`sync_file_range` with
+/// `SYNC_FILE_RANGE_WRITE`, Linux only; it does not wait). The disk then works while the
+/// rest is computed, and the `fsync` before the rename waits for the last stretch only,
+/// not for the whole file (about 0.1 s for 290 MB here). A hint: its errors are ignored,
+/// since the `fsync` reports any.
+struct EarlyWriteback {
+    file: tempfile::NamedTempFile,
+    /// Bytes written so far.
+    written: u64,
+    /// Bytes before this were handed to the kernel's writeback.
+    started: u64,
+}
+
+impl EarlyWriteback {
+    fn new(file: tempfile::NamedTempFile) -> Self {
+        EarlyWriteback {
+            file,
+            written: 0,
+            started: 0,
+        }
+    }
+
+    #[cfg(target_os = "linux")]
+    fn start_writeback(&mut self) {
+        use std::os::fd::AsRawFd;
+        let (Ok(offset), Ok(len)) = (
+            i64::try_from(self.started),
+            i64::try_from(self.written - self.started),
+        ) else {
+            return;
+        };
+        // SAFETY: the descriptor is the open temporary file's, owned by `self.file` for the
+        // whole call; the call reads no memory of this process.
+        unsafe {
+            libc::sync_file_range(
+                self.file.as_file().as_raw_fd(),
+                offset,
+                len,
+                libc::SYNC_FILE_RANGE_WRITE,
+            );
+        }
+        self.started = self.written;
+    }
+
+    #[cfg(not(target_os = "linux"))]
+    fn start_writeback(&mut self) {}
+}
+
+impl Write for EarlyWriteback {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.written += n as u64;
+        if self.written - self.started >= WRITEBACK_BYTES {
+            self.start_writeback();
+        }
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.file.flush()
     }
 }
 
@@ -357,6 +431,28 @@ mod tests {
         write_output(Some(&out), &[], b"hello\n").unwrap();
         assert_eq!(std::fs::read(&out).unwrap(), b"hello\n");
         assert_eq!(names_in(dir.path()), ["a.csv"]);
+    }
+
+    #[test]
+    fn a_file_of_many_writeback_stretches_is_written_whole() {
+        // 2.5 stretches of early writeback, in writes of uneven sizes, over an old file
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("big.bin");
+        std::fs::write(&out, b"old").unwrap();
+        let len = (WRITEBACK_BYTES * 5 / 2) as usize;
+        let bytes: Vec<u8> = (0..len).map(|i| (i % 251) as u8).collect();
+        let mut file = OutputFile::create(Some(&out), &[]).unwrap();
+        let mut rest = &bytes[..];
+        let mut size = 1;
+        while !rest.is_empty() {
+            let (now, later) = rest.split_at(size.min(rest.len()));
+            file.write_all(now).unwrap();
+            rest = later;
+            size = size * 7 % 1_000_003 + 1;
+        }
+        file.finish().unwrap();
+        assert!(std::fs::read(&out).unwrap() == bytes);
+        assert_eq!(names_in(dir.path()), ["big.bin"]);
     }
 
     #[test]
