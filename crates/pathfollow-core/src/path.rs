@@ -173,25 +173,30 @@ impl Path {
         self.length_in_interval(j, u)
     }
 
-    /// `s(u)` for parameters in increasing order: walks the table once instead of searching
-    /// it for each.
+    /// `s(u)` for parameters in increasing order: the first `u`'s interval of the table is
+    /// searched for, and each later one walked to from the one before, so a call costs a
+    /// search and a walk over the knots it passes (a caller that works in batches along the
+    /// path pays for its own stretch only). A `u` below the one before is searched for.
     pub fn lengths_at_sorted(&self, us: impl IntoIterator<Item = f64>) -> Vec<f64> {
-        let arc = self.arc();
-        let last = arc.knots_u.len() - 2;
-        let mut j = 0;
+        let knots: &[f64] = &self.arc().knots_u;
+        let last = knots.len() - 2;
+        let mut at = None;
         us.into_iter()
             .map(|u| {
                 let u = self.data.curve.clamp_u(u);
-                while j < last && arc.knots_u[j + 1] <= u {
-                    j += 1;
-                }
-                if arc.knots_u[j] > u {
-                    j = arc
-                        .knots_u
+                let j = match at {
+                    Some(mut j) if knots[j] <= u => {
+                        while j < last && knots[j + 1] <= u {
+                            j += 1;
+                        }
+                        j
+                    }
+                    _ => knots
                         .partition_point(|&x| x <= u)
                         .saturating_sub(1)
-                        .min(last);
-                }
+                        .min(last),
+                };
+                at = Some(j);
                 self.length_in_interval(j, u)
             })
             .collect()
@@ -312,26 +317,30 @@ impl Path {
             .collect()
     }
 
-    /// `u(s)` for lengths in increasing order: walks the table once instead of searching it.
+    /// `u(s)` for lengths in increasing order: the first length's interval of the table is
+    /// searched for and each later one walked to, as in
+    /// [`lengths_at_sorted`](Self::lengths_at_sorted).
     pub fn params_at_sorted_lengths(&self, lengths: impl IntoIterator<Item = f64>) -> Vec<f64> {
-        let arc = self.arc();
-        let last = arc.knots_u.len() - 2;
-        let mut j = 0;
+        let knots: &[f64] = &self.arc().knots_s;
+        let last = knots.len() - 2;
+        let mut at = None;
         lengths
             .into_iter()
             .map(|s| {
                 let s = if s > 0.0 { s.min(self.length()) } else { 0.0 };
-                while j < last && arc.knots_s[j + 1] < s {
-                    j += 1;
-                }
-                if arc.knots_s[j] > s {
-                    // not sorted after all: fall back to a search
-                    j = arc
-                        .knots_s
+                let j = match at {
+                    Some(mut j) if knots[j] <= s => {
+                        while j < last && knots[j + 1] < s {
+                            j += 1;
+                        }
+                        j
+                    }
+                    _ => knots
                         .partition_point(|&x| x < s)
                         .saturating_sub(1)
-                        .min(last);
-                }
+                        .min(last),
+                };
+                at = Some(j);
                 self.param_in_interval(j, s)
             })
             .collect()
@@ -468,6 +477,41 @@ mod tests {
         }
         let stepped = path.arc_step_params(step);
         assert_eq!(stepped.len(), 101);
+    }
+
+    #[test]
+    fn sorted_queries_in_batches_are_the_single_queries() {
+        // batches that start anywhere along the path, one that goes back, repeated values
+        // and values on the table's knots
+        let path = Path::new(spiral());
+        let us: Vec<f64> = (0..=700).map(|i| path.u_max() * i as f64 / 700.0).collect();
+        let lengths: Vec<f64> = us.iter().map(|&u| path.length_at(u)).collect();
+        let knot_us = path.arc().knots_u.clone();
+        let knot_ss = path.arc().knots_s.clone();
+        for batch in [1, 3, 64, 701] {
+            for (u_batch, s_batch) in us.chunks(batch).zip(lengths.chunks(batch)).rev() {
+                let walked = path.lengths_at_sorted(u_batch.iter().copied());
+                assert!(
+                    walked
+                        .iter()
+                        .zip(s_batch)
+                        .all(|(a, b)| a.to_bits() == b.to_bits())
+                );
+                let params = path.params_at_sorted_lengths(s_batch.iter().copied());
+                let searched: Vec<f64> = s_batch.iter().map(|&s| path.param_at(s)).collect();
+                assert_eq!(params, searched, "batch of {batch} from u {}", u_batch[0]);
+            }
+        }
+        let back = [3.0, 3.0, 1.0, knot_us[20], knot_us[20], knot_us[19], 5.5];
+        let walked = path.lengths_at_sorted(back);
+        for (u, s) in back.into_iter().zip(walked) {
+            assert_eq!(s.to_bits(), path.length_at(u).to_bits(), "u {u}");
+        }
+        let back = [knot_ss[30], knot_ss[30], knot_ss[29], 0.0, knot_ss[7] * 1.5];
+        let params = path.params_at_sorted_lengths(back);
+        for (s, u) in back.into_iter().zip(params) {
+            assert_eq!(u.to_bits(), path.param_at(s).to_bits(), "s {s}");
+        }
     }
 
     #[test]
