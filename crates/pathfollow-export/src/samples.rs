@@ -2,8 +2,9 @@
 //! JSON), and the web page offers as a download. Numbers are in their shortest round-trip
 //! form.
 
+use glam::DQuat;
 use pathfollow_core::axes::ModelAxes;
-use pathfollow_core::{Orienter, Path, SegmentParam};
+use pathfollow_core::{Orienter, Path, SegmentParam, Walk};
 
 /// The CSV header, also the JSON field names: `segment` (1-based), `t` in `[0, 1]`,
 /// `u = segment - 1 + t`, `s` the arc length from the start, `(x, y, z) = p`,
@@ -52,9 +53,45 @@ pub fn samples_into(
     params: &[(SegmentParam, f64)],
     out: &mut Vec<Sample>,
 ) {
+    rows_into(
+        path,
+        |us, rotations| orienter.rotations_into(us, rotations),
+        axes,
+        params,
+        out,
+    );
+}
+
+/// [`samples_into`] for batches along a table, in increasing order, oriented by `walk`
+/// ([`Orienter::walk`]): the same rows, with the frames of `rmf` propagated as the batches
+/// go rather than stored.
+pub fn walk_samples_into(
+    path: &Path,
+    walk: &mut Walk<'_>,
+    axes: &ModelAxes,
+    params: &[(SegmentParam, f64)],
+    out: &mut Vec<Sample>,
+) {
+    rows_into(
+        path,
+        |us, rotations| walk.rotations_into(us, rotations),
+        axes,
+        params,
+        out,
+    );
+}
+
+/// The rows at `params`, their rotations (before the model's axes) from `rotations_into`.
+fn rows_into(
+    path: &Path,
+    rotations_into: impl FnOnce(&[f64], &mut Vec<DQuat>),
+    axes: &ModelAxes,
+    params: &[(SegmentParam, f64)],
+    out: &mut Vec<Sample>,
+) {
     let us: Vec<f64> = params.iter().map(|&(_, u)| u).collect();
     let mut rotations = Vec::with_capacity(us.len());
-    orienter.rotations_into(&us, &mut rotations);
+    rotations_into(&us, &mut rotations);
     let lengths = path.lengths_at_sorted(us.iter().copied());
     let canonical = axes.to_canonical();
     let curve = path.curve();
@@ -369,6 +406,12 @@ mod tests {
             let mut rows = Vec::new();
             samples_into(&path, &orienter, &axes, &params, &mut rows);
             assert_eq!(rows.len(), params.len());
+            let mut walked = Vec::new();
+            let mut walk = orienter.walk();
+            for batch in params.chunks(13) {
+                walk_samples_into(&path, &mut walk, &axes, batch, &mut walked);
+            }
+            assert!(walked == rows, "{method}");
             for (row, &(at, u)) in rows.iter().zip(&params) {
                 let p = path.curve().eval_segment(at.segment, at.t);
                 let q = orienter.at(u).rotation * axes.to_canonical();

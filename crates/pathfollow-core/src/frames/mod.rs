@@ -492,6 +492,41 @@ impl Orienter {
         }
     }
 
+    /// A walk along the path for queries in increasing `u` that come in batches (a long
+    /// table written as it is computed): [`rotations_into`](Self::rotations_into), bit for
+    /// bit, but for `rmf` on an open path the frames are propagated as the queries go, a
+    /// stretch of 64 segments at a time kept in the cache, rather than into the stored table
+    /// (40 bytes a grid point, 122 MB for a winding path of 100,000 segments). A walk
+    /// started at `u = 0` costs the propagation up to the queries once; a query below the
+    /// walk's stretch is answered by the table. Other methods, and `rmf` on a closed path,
+    /// are answered by the orienter itself.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use pathfollow_core::{FrameOptions, Method, Orienter, Path, builtin};
+    ///
+    /// let path = Path::new(builtin::spiral());
+    /// let rmf = Orienter::new(&path, Method::Rmf, &FrameOptions::default());
+    /// let us = path.curve().uniform_params(100);
+    /// let mut walk = rmf.walk();
+    /// let mut rotations = Vec::new();
+    /// for batch in us.chunks(256) {
+    ///     walk.rotations_into(batch, &mut rotations);
+    /// }
+    /// assert_eq!(rotations[123], rmf.at(us[123]).rotation);
+    /// ```
+    #[must_use]
+    pub fn walk(&self) -> Walk<'_> {
+        Walk {
+            orienter: self,
+            rmf: match &self.state {
+                State::Rmf(table) => Some(rmf::RmfWalk::new(table)),
+                _ => None,
+            },
+        }
+    }
+
     /// The method's frame at `u`, continuing from `knot` (`first`: `knot` is the path's
     /// start, and carries only the first up).
     fn step(&self, u: f64, knot: &Knot, first: bool) -> Step {
@@ -647,6 +682,25 @@ pub(crate) fn initial_up(path: &Path, world_up: DVec3) -> DVec3 {
     frenet::first_binormal(path)
         .and_then(|b| Frame::from_forward_up(forward, b))
         .map_or_else(|| any_perpendicular(forward), |f| f.up)
+}
+
+/// The rotations of queries in increasing order, batch after batch: see [`Orienter::walk`].
+#[derive(Debug)]
+pub struct Walk<'a> {
+    orienter: &'a Orienter,
+    rmf: Option<rmf::RmfWalk<'a>>,
+}
+
+impl Walk<'_> {
+    /// The rotations at every `u` of `us`, appended to `out`: bit for bit
+    /// [`Orienter::rotations_into`]'s (any order is right; increasing along the whole walk
+    /// is fastest).
+    pub fn rotations_into(&mut self, us: &[f64], out: &mut Vec<glam::DQuat>) {
+        match &mut self.rmf {
+            Some(walk) => walk.rotations_into(&self.orienter.path, us, out),
+            None => self.orienter.rotations_into(us, out),
+        }
+    }
 }
 
 #[cfg(test)]

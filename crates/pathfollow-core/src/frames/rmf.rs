@@ -481,6 +481,128 @@ impl RmfTable {
     }
 }
 
+/// Segments in a stretch of [`RmfWalk`]: its grid (about 80 KB for a winding path) stays in
+/// the cache while the queries in it are answered.
+const WALK_SEGMENTS: usize = 64;
+
+/// The rotations of queries in increasing order on an open path, propagated as the queries
+/// go instead of from a stored table: a stretch of [`WALK_SEGMENTS`] segments is propagated,
+/// the queries in it are answered, and the next stretch starts where it ended. The
+/// propagation and the queries are the table's (the same steps from the same start, and
+/// [`RmfTable::rotations_of_group`]), so every rotation has the bits of
+/// [`RmfTable::rotations_into`]; memory stays one stretch whatever the path's length. A
+/// query below the stretch is answered by the table. A closed path, whose frames need the
+/// whole loop for its closing twist, is answered by the table throughout.
+#[derive(Debug)]
+pub(crate) struct RmfWalk<'a> {
+    table: &'a RmfTable,
+    /// The stretch the last query was in, and that query's cell; `None` before the first.
+    stretch: Option<(Chunk, usize)>,
+}
+
+impl<'a> RmfWalk<'a> {
+    pub(crate) fn new(table: &'a RmfTable) -> Self {
+        Self {
+            table,
+            stretch: None,
+        }
+    }
+
+    /// The rotations at every `u` of `us`, appended to `out`: those of
+    /// [`RmfTable::rotations_into`], bit for bit.
+    pub(crate) fn rotations_into(&mut self, path: &Path, us: &[f64], out: &mut Vec<DQuat>) {
+        let curve = path.curve();
+        if curve.is_closed() {
+            return self.table.rotations_into(path, us, out);
+        }
+        let segments = self.table.segment_count;
+        out.reserve(us.len());
+        // the cells and parameters of the queries that wait for more of their group, all
+        // in the current stretch
+        let mut group = [(0, 0.0); LANES];
+        let mut waiting = 0;
+        let flush = |stretch: &Chunk, group: &[(usize, f64)], out: &mut Vec<DQuat>| {
+            let mut located = [Located {
+                chunk: stretch,
+                j: 0,
+                u: 0.0,
+            }; LANES];
+            for (to, &(j, u)) in located.iter_mut().zip(group) {
+                (to.j, to.u) = (j, u);
+            }
+            RmfTable::rotations_of_group(path, &located[..group.len()], out);
+        };
+        for &u in us {
+            let u = curve.clamp_u(u);
+            let (stretch, j) = match &mut self.stretch {
+                Some((stretch, j))
+                    if stretch.grid_u[0] <= u && u < stretch_end(stretch, segments) =>
+                {
+                    (&*stretch, j)
+                }
+                _ => {
+                    if let Some((stretch, _)) = &self.stretch {
+                        flush(stretch, &group[..waiting], out);
+                        waiting = 0;
+                        if u < stretch.grid_u[0] {
+                            // back before the stretch: the table has it
+                            self.table.rotations_into(path, &[u], out);
+                            continue;
+                        }
+                    }
+                    self.advance_to(path, u);
+                    let (stretch, j) = self.stretch.as_mut().expect("just made");
+                    *j = stretch.search(u);
+                    (&*stretch, j)
+                }
+            };
+            *j = if stretch.grid_u[*j] <= u {
+                walk_forward(&stretch.grid_u, *j, u)
+            } else {
+                stretch.search(u)
+            };
+            group[waiting] = (*j, u);
+            waiting += 1;
+            if waiting == LANES {
+                flush(stretch, &group, out);
+                waiting = 0;
+            }
+        }
+        if let Some((stretch, _)) = &self.stretch {
+            flush(stretch, &group[..waiting], out);
+        }
+    }
+
+    /// Propagates stretch after stretch, from the current one's end (or the path's start),
+    /// until one holds `u` (at least `0`, below the end of the current stretch's successor
+    /// or the path's end).
+    fn advance_to(&mut self, path: &Path, u: f64) {
+        let segment = (u as usize).min(self.table.segment_count - 1);
+        loop {
+            let (first, start) = match &self.stretch {
+                None => (0, self.table.start),
+                Some((stretch, _)) => (stretch.segments_end(), stretch.end),
+            };
+            let end = (first + WALK_SEGMENTS).min(self.table.segment_count);
+            let stretch = Chunk::propagate(path, first..end, start, self.table.max_turn);
+            self.stretch = Some((stretch, 0));
+            if segment < end {
+                return;
+            }
+        }
+    }
+}
+
+/// Where the queries of a stretch of [`RmfWalk`] end: at the start of the next stretch, or
+/// past the end of a path of `segments` segments.
+fn stretch_end(stretch: &Chunk, segments: usize) -> f64 {
+    if stretch.segments_end() >= segments {
+        f64::INFINITY
+    } else {
+        stretch.end.u
+    }
+}
+
 /// The last cell `k >= j` of the increasing `grid` whose start is at most `u` (cells are
 /// `[grid[k], grid[k + 1]]`, the last `grid.len() - 2`): the grid points ahead are counted
 /// eight at a time, without a branch on each, as queries a few cells apart need.
@@ -635,6 +757,11 @@ impl Chunk {
         let j = self.search(u);
         self.hint.set(j);
         j
+    }
+
+    /// One past the chunk's last segment (0-based).
+    fn segments_end(&self) -> usize {
+        self.first_segment + self.segment_start.len() - 1
     }
 
     /// The cell holding `u` (in the chunk), searched among the cells of `u`'s segment.
@@ -860,6 +987,57 @@ mod tests {
             assert!(a.iter().zip(&b).all(|(p, q)| p.to_array() == q.to_array()));
             assert_eq!(whole.grid_len(&path), chunked.grid_len(&path));
             assert_eq!(whole.final_twist(), chunked.final_twist());
+        }
+    }
+
+    #[test]
+    fn a_walk_gives_the_tables_bits_in_batches_of_any_size() {
+        for closed in [false, true] {
+            let path = walk(300, closed);
+            let u_max = path.u_max();
+            // dense queries, the stretches' bounds and the grid points about them, repeats,
+            // and values that clamp
+            let mut us: Vec<f64> = vec![-1.0, 0.0, 0.0];
+            us.extend((0..=3001).map(|i| u_max * f64::from(i) / 3001.0));
+            for k in 1..=(300 / WALK_SEGMENTS) {
+                let bound = (k * WALK_SEGMENTS) as f64;
+                us.extend([bound - 1e-9, bound, bound, bound + 1e-9]);
+            }
+            us.sort_by(f64::total_cmp);
+            // not a number counts as 0
+            us.insert(0, f64::NAN);
+            us.extend([u_max, u_max + 5.0]);
+            let table = RmfTable::new(&path, DVec3::Y);
+            let mut expected = Vec::new();
+            RmfTable::new(&path, DVec3::Y).rotations_into(&path, &us, &mut expected);
+            for batch in [1, 3, 4, 5, 97, us.len()] {
+                let mut walk = RmfWalk::new(&table);
+                let mut rotations = Vec::new();
+                for part in us.chunks(batch) {
+                    walk.rotations_into(&path, part, &mut rotations);
+                }
+                assert_eq!(rotations.len(), us.len());
+                for ((a, b), u) in rotations.iter().zip(&expected).zip(&us) {
+                    assert_eq!(
+                        a.to_array(),
+                        b.to_array(),
+                        "closed {closed}, batch {batch}, u {u}"
+                    );
+                }
+                if !closed {
+                    // nothing was stored
+                    assert_eq!(table.chunks_made(), 0, "batch {batch}");
+                }
+            }
+            // going back: the table answers what is behind the walk
+            let back = [250.5, 250.75, 10.0, 10.0, 299.0, 3.0, 3.5, 280.0];
+            let mut walk = RmfWalk::new(&table);
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            walk.rotations_into(&path, &back[..2], &mut a);
+            walk.rotations_into(&path, &back[2..], &mut a);
+            table.rotations_into(&path, &back, &mut b);
+            assert!(a.iter().zip(&b).all(|(p, q)| p.to_array() == q.to_array()));
+            assert_eq!(a.len(), back.len());
         }
     }
 

@@ -13,7 +13,9 @@ use crate::input::{input_files, load_path};
 use crate::output::{OutputFile, number, write_error};
 
 pub(crate) use pathfollow_export::samples::COLUMNS;
-use pathfollow_export::samples::{Sample as Row, csv_rows, per_segment_params, samples_into};
+use pathfollow_export::samples::{
+    Sample as Row, csv_rows, per_segment_params, samples_into, walk_samples_into,
+};
 
 /// Rows computed at a time (their orientations and arc lengths found together).
 const ROWS_AT_ONCE: usize = 4096;
@@ -67,9 +69,11 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
                 // the rows of each batch written in one call
                 let mut block = Vec::with_capacity(ROWS_AT_ONCE * 300);
                 let mut rows = Vec::with_capacity(ROWS_AT_ONCE);
+                // the batches go along the path: rmf's frames are made as they go
+                let mut walk = orienter.walk();
                 for params in params.chunks(ROWS_AT_ONCE) {
                     rows.clear();
-                    rows_into(params, &mut rows);
+                    walk_samples_into(path, &mut walk, &axes, params, &mut rows);
                     block.clear();
                     csv_rows(&mut block, &rows);
                     out.write_all(&block)?;
