@@ -47,6 +47,9 @@ PY
 measure() {
     local best="" mem=""
     for _ in 1 2 3; do
+        # a file named in $fresh is removed before each run: the run writes a new file
+        # rather than also freeing the last run's (0.13 s for 290 MB on ext4)
+        [ -z "${fresh:-}" ] || rm -f "$fresh"
         /usr/bin/time -f "%e %M" -o "$work/time.txt" "$@" >/dev/null 2>"$work/err.txt" || {
             cat "$work/err.txt" >&2
             return 1
@@ -104,11 +107,14 @@ fi
 
 if [ "$part" = all ] || [ "$part" = sample ]; then
     echo "== sample --per-segment 10 on the 100k walk: 1,000,001 CSV rows of 17 numbers"
-    read -r t m < <(measure "$bin" sample --path "$work/walk100k.txt" --per-segment 10 --out "$work/s.csv")
+    # numpy's file and ours are both new files (numpy's open would free an old one)
+    read -r t m < <(fresh="$work/s.csv" measure "$bin" sample --path "$work/walk100k.txt" --per-segment 10 --out "$work/s.csv")
     row "pathfollow sample (shortest round-trip numbers)" "$t" "$m"
     # the target is for one core: the file system's work on the written pages counts too
-    read -r t1 m1 < <(measure taskset -c 0 "$bin" sample --path "$work/walk100k.txt" --per-segment 10 --out "$work/s.csv")
+    read -r t1 m1 < <(fresh="$work/s.csv" measure taskset -c 0 "$bin" sample --path "$work/walk100k.txt" --per-segment 10 --out "$work/s.csv")
     row "  the same on one core (taskset -c 0)" "$t1" "$m1"
+    read -r tr mr < <(measure taskset -c 0 "$bin" sample --path "$work/walk100k.txt" --per-segment 10 --out "$work/s.csv")
+    row "  on one core, replacing the last run's file" "$tr" "$mr"
     # one sample at the end needs the whole rmf and arc-length tables
     read -r ts ms < <(measure "$bin" sample --path "$work/walk100k.txt" --at 100000)
     row "  of which loading and preparing the path (sample --at u_max)" "$ts" "$ms"
@@ -116,16 +122,18 @@ if [ "$part" = all ] || [ "$part" = sample ]; then
     row "the same rows as JSON (525 MB, streamed like the CSV)" "$tj" "$mj"
     rm -f "$work/s.json"
     numpy=$(python3 - "$work/np.csv" <<'PY'
-import sys, time
+import os, sys, time
 import numpy as np
 rows = np.random.default_rng(1).standard_normal((1_000_001, 17)) * 50
+if os.path.exists(sys.argv[1]):
+    os.remove(sys.argv[1])
 start = time.perf_counter()
 np.savetxt(sys.argv[1], rows, fmt="%.17g", delimiter=",")
 print(f"{time.perf_counter() - start:.2f}")
 PY
 )
     row "numpy savetxt, the same number of numbers (%.17g)" "$numpy" "-"
-    python3 -c "print(f'  pathfollow is {$numpy / $t:.1f}x numpy (whole run against savetxt alone), {$numpy / $t1:.1f}x on one core')"
+    python3 -c "print(f'  pathfollow is {$numpy / $t:.1f}x numpy (whole run against savetxt alone), {$numpy / $t1:.1f}x on one core, {$numpy / $tr:.1f}x replacing')"
 fi
 
 if [ "$part" = all ] || [ "$part" = compare ]; then

@@ -304,18 +304,21 @@ fn format_number<T: Text>(out: &mut T, v: f64) {
     }
     let fraction_bits = binary_places(v);
     let mut buffer = zmij::Buffer::new();
-    let text = buffer.format_finite(v);
     if plain {
         // Żmij writes plain what has its decimal point from 4 places after the first digit
         // to 16 before it: the same range
         if may_tie(fraction_bits, 21) {
-            standard(out);
+            if !write_exact(out, v, fraction_bits) {
+                standard(out);
+            }
         } else {
             // the same digits in the same places: only Żmij's `.0` after a whole number goes
+            let text = buffer.format_finite(v);
             out.push_str(text.strip_suffix(".0").unwrap_or(text));
         }
         return;
     }
+    let text = buffer.format_finite(v);
     let (negative, text) = match text.strip_prefix('-') {
         Some(rest) => (true, rest),
         None => (false, text),
@@ -339,6 +342,43 @@ fn format_number<T: Text>(out: &mut T, v: f64) {
     }
     out.push_str("e");
     out.push_str(itoa::Buffer::new().format(point - 1));
+}
+
+/// Writes a plain number (`1e-5 <= |v| < 9e15`) of `places` binary places, `1..=22`, in its
+/// exact decimal form where that has at most 15 significant digits, and returns whether it
+/// did. Such a number is `m / 2^places = m 5^places / 10^places` (`m` odd), so its exact
+/// decimal form has `places` decimal places and ends in a digit other than 0. With 15
+/// digits or fewer it is the shortest round-trip form, and the only one of its length: two
+/// different decimals of at most 15 significant digits never round to the same double
+/// (`f64::DIGITS`), so no shorter one rounds to `v` and there is no tie to settle. These are
+/// the numbers like `0.5`, `0.25` and `1234.75` that would otherwise go to the standard
+/// library (see [`write_number`]).
+fn write_exact<T: Text>(out: &mut T, v: f64, places: i32) -> bool {
+    let significand = (v.to_bits() & ((1 << 52) - 1)) | (1 << 52);
+    let odd = significand >> significand.trailing_zeros();
+    let Some(digits) = 5u64
+        .checked_pow(places.unsigned_abs())
+        .and_then(|five| odd.checked_mul(five))
+        .filter(|&d| d < 1_000_000_000_000_000)
+    else {
+        return false;
+    };
+    let scale = 10u128.pow(places.unsigned_abs());
+    let (whole, fraction) = (
+        (u128::from(digits) / scale) as u64,
+        (u128::from(digits) % scale) as u64,
+    );
+    if v < 0.0 {
+        out.push_str("-");
+    }
+    out.push_str(itoa::Buffer::new().format(whole));
+    out.push_str(".");
+    let mut buffer = itoa::Buffer::new();
+    let fraction = buffer.format(fraction);
+    const ZEROS: &str = "0000000000000000000000";
+    out.push_str(&ZEROS[..places as usize - fraction.len()]);
+    out.push_str(fraction);
+    true
 }
 
 /// The number of binary places of `v` after the point: `v = m 2^-places` with `m` odd
@@ -528,8 +568,16 @@ mod tests {
                 1 => (bits >> 11) as f64 / (1u64 << 53) as f64 * 200.0 - 100.0,
                 // few digits: ties and short forms
                 2 => ((bits % 2_000_001) as f64 - 1e6) / 1000.0,
-                // few binary places, many decimal ones: where halfway cases live
-                3 => (bits >> 11) as f64 / f64::powi(2.0, (bits % 23) as i32 + 1),
+                // few binary places, many decimal ones: where halfway cases live; and
+                // few of both (`1234.75`), written exactly
+                3 => {
+                    let m = if bits & 1 << 63 != 0 {
+                        bits >> 11
+                    } else {
+                        bits >> (bits % 50 + 11)
+                    };
+                    m as f64 / f64::powi(2.0, (bits % 23) as i32 + 1)
+                }
                 _ => {
                     edges[(bits % edges.len() as u64) as usize]
                         * if bits & 1 << 40 != 0 { -1.0 } else { 1.0 }
