@@ -697,15 +697,23 @@ impl Chunk {
                     let cells = [cell(0), cell(1), cell(2), cell(3)];
                     let lanes = rmf_lanes::grid_steps(&cells, t0, scale);
                     if lanes.usual == 0b1111 {
+                        // the loop-carried chain is the product alone: its sign is chosen
+                        // beside it, as `same_hemisphere` of `q` chooses it. A product with
+                        // `-q` is exactly the negated product, and the test of the sign sees
+                        // both signs alike, so `sign * chain` has the bits of
+                        // `same_hemisphere(renormalize(step * q), q)`
+                        let (mut chain, mut sign) = (q, 1.0f64);
                         for ((&u, step), forward) in
                             group.iter().zip(lanes.rotation).zip(lanes.forward)
                         {
-                            q = renormalize(step * q);
-                            q = same_hemisphere(q, *rotation.last().expect("grid has a start"));
+                            let next = renormalize(step * chain);
+                            sign *= 1f64.copysign(chain.dot(next));
+                            chain = next;
                             (u0, t0) = (u, forward);
                             grid_u.push(u);
-                            rotation.push(q);
+                            rotation.push(chain * sign);
                         }
+                        q = chain * sign;
                         k += LANES;
                         continue;
                     }
