@@ -68,6 +68,13 @@ impl ControlPoints {
                 .strip_prefix('v')
                 .filter(|rest| rest.starts_with([' ', '\t']))
                 .unwrap_or(content);
+            if let Some(point) = plain_point(body) {
+                // the usual line, read without collecting its fields
+                header_allowed = false;
+                points.push(point);
+                lines.push(line_no);
+                continue;
+            }
             let tokens = split_fields(body);
             let parsed: Vec<Option<f64>> = tokens.iter().map(|t| t.parse::<f64>().ok()).collect();
             if header_allowed && parsed.iter().all(Option::is_none) {
@@ -159,6 +166,25 @@ impl ControlPoints {
             other => InputError::file(&self.file, other.to_string()),
         })
     }
+}
+
+/// The point of a line of exactly three whitespace-separated finite numbers within
+/// [`MAX_ABS_COORDINATE`], the usual line, which the general reading of a line would accept
+/// as the same point; `None` for any other line (which that reading then takes).
+fn plain_point(body: &str) -> Option<DVec3> {
+    if body.contains([',', ';']) {
+        return None;
+    }
+    let mut fields = body.split_whitespace();
+    let mut number = || {
+        fields
+            .next()?
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.abs() <= MAX_ABS_COORDINATE)
+    };
+    let point = DVec3::new(number()?, number()?, number()?);
+    fields.next().is_none().then_some(point)
 }
 
 /// Splits a line into fields: on commas and semicolons when it has any (a trailing one is
