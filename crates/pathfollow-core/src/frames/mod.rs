@@ -30,6 +30,7 @@
 
 pub mod axis_angle;
 mod banked;
+mod chunks;
 mod frenet;
 mod rmf;
 mod rmf_lanes;
@@ -300,11 +301,24 @@ struct Knot {
     carried: DVec3,
 }
 
-/// What a method carries along the path, decided on a grid.
+/// What a method carries along the path, decided on a grid that is made in chunks of
+/// segments ([`chunks::Chunks`]) as far along the path as queries have reached: one
+/// picture at `u` of a long path costs the grid up to about `2u`.
 #[derive(Debug, Clone)]
 struct Carried {
-    /// `knots[cell_first[c]]` is the knot at the start of base cell `c`, and
-    /// `knots[cell_first[c + 1]]` the one at its end.
+    /// The knot at `u = 0`, where the first chunk starts.
+    first: Knot,
+    chunks: chunks::Chunks<CarriedChunk>,
+}
+
+/// The carried grid over the segments of one chunk.
+#[derive(Debug, Clone)]
+struct CarriedChunk {
+    /// The chunk's first base cell, of the whole path's.
+    first_cell: usize,
+    /// `knots[cell_first[c]]` is the knot at the start of the chunk's base cell `c`, and
+    /// `knots[cell_first[c + 1]]` the one at its end; the first knot is the last of the
+    /// chunk before (or the path's first).
     cell_first: Vec<u32>,
     knots: Vec<Knot>,
 }
@@ -319,9 +333,9 @@ struct Step {
 }
 
 impl Orienter {
-    /// Prepares `method` on `path`: for `banked` this builds its bank profile, for every
-    /// method but `rmf` the grid of what it carries; `rmf`'s table is propagated as queries
-    /// reach along the path (on a closed path, here, for the closing twist).
+    /// Prepares `method` on `path`: for `banked` this builds its bank profile and the grid
+    /// of what it carries; for the other methods the grid (`rmf`: its table) is made as
+    /// queries reach along the path (`rmf` on a closed path: here, for the closing twist).
     ///
     /// # Examples
     ///
@@ -337,6 +351,16 @@ impl Orienter {
     /// ```
     #[must_use]
     pub fn new(path: &Path, method: Method, options: &FrameOptions) -> Self {
+        Self::with_chunk_shift(path, method, options, chunks::CHUNK_SHIFT)
+    }
+
+    /// [`new`](Self::new) with the carried grid's first chunk of `2^chunk_shift` segments.
+    fn with_chunk_shift(
+        path: &Path,
+        method: Method,
+        options: &FrameOptions,
+        chunk_shift: u32,
+    ) -> Self {
         let world_up = options.world_up.try_normalize().unwrap_or(DVec3::Y);
         let state = match method {
             Method::AxisAngle => State::AxisAngle,
@@ -359,8 +383,13 @@ impl Orienter {
         if method == Method::Rmf {
             return orienter;
         }
-        orienter.carried = Some(orienter.carry(start));
+        orienter.carried = Some(orienter.carry(start, chunk_shift));
         if method == Method::Banked {
+            // the grid is made whole while the state is still world-up's: its knots hold
+            // the frame before the roll
+            if let Some(carried) = &orienter.carried {
+                orienter.knot_before(carried, path.u_max());
+            }
             // the roll turns the world-up frame of this very grid
             let profile = banked::BankProfile::new(path, |u| orienter.at(u).frame, &options.bank);
             orienter.state = State::Banked {
@@ -449,7 +478,7 @@ impl Orienter {
             .carried
             .as_ref()
             .expect("built for every method but rmf");
-        let knot = carried.knot_before(u);
+        let knot = self.knot_before(carried, u);
         let step = self.step(u, &knot, false);
         Orientation {
             rotation: crate::numerics::same_hemisphere(
@@ -592,28 +621,39 @@ impl Orienter {
         }
     }
 
-    /// Walks the grid once from the path's start (`start`: the first up) and keeps what the
-    /// method carries at each knot.
-    fn carry(&self, start: DVec3) -> Carried {
-        let cells = self.path.curve().segment_count() * CARRIED_CELLS_PER_SEGMENT;
+    /// The grid of what the method carries, from the path's start (`start`: the first up),
+    /// its chunks not made yet.
+    fn carry(&self, start: DVec3, chunk_shift: u32) -> Carried {
         let origin = Knot {
             u: 0.0,
             rotation: DQuat::IDENTITY,
             carried: start,
         };
         let first = self.step(0.0, &origin, true);
-        let mut knots = vec![Knot {
-            u: 0.0,
-            rotation: crate::numerics::same_hemisphere(
-                first.rotation.unwrap_or_else(|| first.frame.rotation()),
-                DQuat::IDENTITY,
-            ),
-            carried: first.carried,
-        }];
-        let mut cell_first = Vec::with_capacity(cells + 1);
+        Carried {
+            first: Knot {
+                u: 0.0,
+                rotation: crate::numerics::same_hemisphere(
+                    first.rotation.unwrap_or_else(|| first.frame.rotation()),
+                    DQuat::IDENTITY,
+                ),
+                carried: first.carried,
+            },
+            chunks: chunks::Chunks::new(self.path.curve().segment_count(), chunk_shift),
+        }
+    }
+
+    /// The carried grid over `segments`, continued from `start`: each base cell refined
+    /// from the knot before it.
+    fn carry_chunk(&self, start: Knot, segments: std::ops::Range<usize>) -> CarriedChunk {
+        let cells = self.path.curve().segment_count() * CARRIED_CELLS_PER_SEGMENT;
+        let first_cell = segments.start * CARRIED_CELLS_PER_SEGMENT;
+        let end_cell = segments.end * CARRIED_CELLS_PER_SEGMENT;
+        let mut knots = vec![start];
+        let mut cell_first = Vec::with_capacity(end_cell - first_cell + 1);
         cell_first.push(0);
         let u_max = self.path.u_max();
-        for c in 0..cells {
+        for c in first_cell..end_cell {
             let b = if c + 1 == cells {
                 u_max
             } else {
@@ -623,7 +663,34 @@ impl Orienter {
             self.refine(a, b, 0, &mut knots);
             cell_first.push((knots.len() - 1) as u32);
         }
-        Carried { cell_first, knots }
+        CarriedChunk {
+            first_cell,
+            cell_first,
+            knots,
+        }
+    }
+
+    /// The last knot at or before `u` (in `[0, u_max]`), its chunk made first if need be.
+    fn knot_before(&self, carried: &Carried, u: f64) -> Knot {
+        let cells = self.path.curve().segment_count() * CARRIED_CELLS_PER_SEGMENT;
+        let c = ((u * CARRIED_CELLS_PER_SEGMENT as f64) as usize).min(cells - 1);
+        let k = carried
+            .chunks
+            .index_of_segment(c / CARRIED_CELLS_PER_SEGMENT);
+        let chunk = carried.chunks.get_or_make(k, |segments, previous| {
+            let start = previous.map_or(carried.first, |p: &CarriedChunk| {
+                *p.knots.last().expect("a chunk has knots")
+            });
+            self.carry_chunk(start, segments)
+        });
+        let c = c - chunk.first_cell;
+        let (lo, hi) = (
+            chunk.cell_first[c] as usize,
+            chunk.cell_first[c + 1] as usize,
+        );
+        let cell = &chunk.knots[lo..=hi];
+        let i = cell.partition_point(|k| k.u <= u).saturating_sub(1);
+        cell[i]
     }
 
     /// The knot at `b` continued from `a`, halving `[a, b]` while the frame turns by more
@@ -656,18 +723,6 @@ impl Orienter {
         self.refine(a, m, depth + 1, knots);
         let mid = *knots.last().expect("just pushed");
         self.refine(mid, b, depth + 1, knots);
-    }
-}
-
-impl Carried {
-    /// The last knot at or before `u` (in `[0, u_max]`).
-    fn knot_before(&self, u: f64) -> Knot {
-        let cells = self.cell_first.len() - 1;
-        let c = ((u * CARRIED_CELLS_PER_SEGMENT as f64) as usize).min(cells - 1);
-        let (lo, hi) = (self.cell_first[c] as usize, self.cell_first[c + 1] as usize);
-        let cell = &self.knots[lo..=hi];
-        let i = cell.partition_point(|k| k.u <= u).saturating_sub(1);
-        cell[i]
     }
 }
 
@@ -711,6 +766,46 @@ mod tests {
     fn an_orienter_can_be_shared_between_threads() {
         fn shared<T: Send + Sync>() {}
         shared::<Orienter>();
+    }
+
+    #[test]
+    fn carried_grids_are_made_as_far_as_queries_reach_and_give_the_same_bits() {
+        for closed in [false, true] {
+            let points = crate::builtin::random_walk(400, 0x9e37_79b9_7f4a_7c15, 1.0);
+            let path = Path::new(crate::UniformCubicBSpline::new(points, closed).unwrap());
+            let options = FrameOptions::default();
+            for method in Method::ALL.into_iter().filter(|&m| m != Method::Rmf) {
+                // one chunk for the whole path, and chunks of 16, 16, 32, 64, 128, 256
+                let whole = Orienter::with_chunk_shift(&path, method, &options, 10);
+                let chunked = Orienter::with_chunk_shift(&path, method, &options, 4);
+                let made = |o: &Orienter| o.carried.as_ref().unwrap().chunks.made().count();
+                let all = if method == Method::Banked { 6 } else { 0 };
+                assert_eq!(made(&chunked), all, "{method}");
+                // far from the start first, then backwards, then in order
+                let _ = chunked.at(5.5);
+                assert_eq!(made(&chunked), all.max(1), "{method}");
+                let _ = chunked.at(100.25);
+                assert_eq!(made(&chunked), all.max(4), "{method}");
+                let us: Vec<f64> = (0..=4000)
+                    .map(|i| path.u_max() * f64::from(i) / 4000.0)
+                    .collect();
+                for &u in us.iter().rev().chain(&us) {
+                    let (a, b) = (whole.at(u), chunked.at(u));
+                    assert_eq!(
+                        a.rotation.to_array(),
+                        b.rotation.to_array(),
+                        "{method} u {u}"
+                    );
+                    assert_eq!(
+                        a.frame.up.to_array(),
+                        b.frame.up.to_array(),
+                        "{method} u {u}"
+                    );
+                    assert_eq!(a.fallback, b.fallback);
+                }
+                assert_eq!(made(&chunked), 6);
+            }
+        }
     }
 
     #[test]

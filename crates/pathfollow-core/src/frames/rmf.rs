@@ -41,11 +41,11 @@
 //! exactly.
 
 use std::ops::Range;
-use std::sync::OnceLock;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use glam::{DQuat, DVec3};
 
+use super::chunks::Chunks;
 use super::{Frame, rmf_lanes};
 use crate::numerics::{TINY_SQUARED_LENGTH, same_hemisphere};
 use crate::path::Path;
@@ -62,21 +62,11 @@ const TURN_PROBES: usize = 8;
 /// Queries the batch query makes at once (the lanes of [`rmf_lanes`]).
 const LANES: usize = 4;
 
-/// `log2` of the segments in the first chunk of the table (256). On an open path the table
-/// is propagated a chunk at a time, as far along the path as queries have reached, so that
-/// one picture at `u` of a long path costs the grid up to about `2u`, not the whole path's
-/// (a closed path needs its whole loop at once, for the closing twist).
-const CHUNK_SHIFT: u32 = 8;
-
-/// The propagated frames of one path, in chunks made when first needed and always in order
-/// along the path: chunk `k` starts from the state chunk `k - 1` ended in, so every frame is
-/// the same, bit for bit, whichever `u` was asked for first (and the same as propagating the
-/// whole path in one go).
-///
-/// Chunk 0 holds segments `[0, B)` and chunk `k >= 1` segments `[B 2^(k-1), B 2^k)` (`B =
-/// 2^CHUNK_SHIFT`): the chunk of a segment is found from its highest bit, and a table of `n`
-/// segments has about `log2(n / B)` chunks, so that the queries' check for a made chunk
-/// stays one load and the propagation runs in a few long stretches.
+/// The propagated frames of one path, in chunks ([`Chunks`]) made when first needed and
+/// always in order along the path: chunk `k` starts from the state chunk `k - 1` ended in,
+/// so every frame is the same, bit for bit, whichever `u` was asked for first (and the same
+/// as propagating the whole path in one go). A closed path needs its whole loop at once,
+/// for the closing twist.
 #[derive(Debug, Clone)]
 pub(crate) struct RmfTable {
     /// Where the propagation starts: `u = 0` with the first up.
@@ -84,9 +74,7 @@ pub(crate) struct RmfTable {
     /// The largest turn of the tangent per grid step, radians.
     max_turn: f64,
     segment_count: usize,
-    /// `log2` of the segments of the first chunk ([`CHUNK_SHIFT`]; tests vary it).
-    chunk_shift: u32,
-    chunks: Vec<OnceLock<Chunk>>,
+    chunks: Chunks<Chunk>,
 }
 
 /// A query of the batch query, located: its chunk, cell `j` there, and its `u`.
@@ -231,7 +219,7 @@ impl RmfTable {
     }
 
     pub(crate) fn with_turn_limit(path: &Path, world_up: DVec3, max_turn: f64) -> Self {
-        Self::with_chunks(path, world_up, max_turn, CHUNK_SHIFT)
+        Self::with_chunks(path, world_up, max_turn, super::chunks::CHUNK_SHIFT)
     }
 
     /// A table whose first chunk holds `2^chunk_shift` segments.
@@ -252,10 +240,7 @@ impl RmfTable {
             },
             max_turn,
             segment_count,
-            chunk_shift,
-            chunks: (0..=chunk_of_segment(segment_count - 1, chunk_shift))
-                .map(|_| OnceLock::new())
-                .collect(),
+            chunks: Chunks::new(segment_count, chunk_shift),
         };
         if curve.is_closed() {
             table.close_loop(path);
@@ -266,45 +251,17 @@ impl RmfTable {
     /// The chunk holding the segment of `u`.
     #[inline]
     fn chunk_index(&self, u: f64) -> usize {
-        chunk_of_segment(
-            (u.max(0.0) as usize).min(self.segment_count - 1),
-            self.chunk_shift,
-        )
+        self.chunks.index_of(u)
     }
 
     /// Chunk `k`, propagated first (with every chunk before it not yet made) if need be.
     #[inline]
     fn chunk(&self, path: &Path, k: usize) -> &Chunk {
-        if let Some(chunk) = self.chunks[k].get() {
-            return chunk;
-        }
-        self.propagate_to(path, k)
-    }
-
-    // out of line, so that `chunk`'s fast path stays small
-    #[inline(never)]
-    fn propagate_to(&self, path: &Path, k: usize) -> &Chunk {
-        let mut first = k;
-        while first > 0 && self.chunks[first - 1].get().is_none() {
-            first -= 1;
-        }
-        for m in first..=k {
-            self.chunks[m].get_or_init(|| {
-                let start = match m {
-                    0 => self.start,
-                    _ => self.chunks[m - 1].get().expect("made in order").end,
-                };
-                let first = if m == 0 {
-                    0
-                } else {
-                    1 << (self.chunk_shift + m as u32 - 1)
-                };
-                let end = (1usize << (self.chunk_shift + m as u32)).min(self.segment_count);
-                let segments = first..end;
+        self.chunks
+            .get_or_make(k, |segments, previous: Option<&Chunk>| {
+                let start = previous.map_or(self.start, |c| c.end);
                 Chunk::propagate(path, segments, start, self.max_turn)
-            });
-        }
-        self.chunks[k].get().expect("just made")
+            })
     }
 
     /// The frame at `u` whose nose is the unit tangent `forward`, with its rotation: one
@@ -432,7 +389,7 @@ impl RmfTable {
         let r_end = (r_end - t * t.dot(r_end)).normalize_or(r0);
         let theta = r_end.cross(r0).dot(t).atan2(r_end.dot(r0));
         let length = path.length();
-        let chunks = self.chunks.iter_mut().filter_map(OnceLock::get_mut);
+        let chunks = self.chunks.made_mut();
         if length <= 0.0 || theta == 0.0 {
             for chunk in chunks {
                 chunk.twist = vec![0.0; chunk.grid_u.len()];
@@ -458,25 +415,20 @@ impl RmfTable {
 
     #[cfg(test)]
     fn chunks_made(&self) -> usize {
-        self.chunks.iter().filter(|c| c.get().is_some()).count()
+        self.chunks.made().count()
     }
 
     #[cfg(test)]
     pub(crate) fn grid_len(&self, path: &Path) -> usize {
         self.chunk(path, self.chunks.len() - 1);
-        let points: usize = self
-            .chunks
-            .iter()
-            .filter_map(OnceLock::get)
-            .map(|c| c.grid_u.len())
-            .sum();
+        let points: usize = self.chunks.made().map(|c| c.grid_u.len()).sum();
         // each chunk after the first repeats the last grid point of the one before
         points - (self.chunks.len() - 1)
     }
 
     #[cfg(test)]
     pub(crate) fn final_twist(&self) -> f64 {
-        let last = self.chunks.last().and_then(OnceLock::get);
+        let last = self.chunks.made().nth(self.chunks.len() - 1);
         last.and_then(|c| c.twist.last().copied()).unwrap_or(0.0)
     }
 }
@@ -644,13 +596,6 @@ fn prefetch<T>(value: &T) {
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = value;
-}
-
-/// The chunk of segment `segment` (0-based) when the first chunk holds `2^shift` segments and
-/// each after it as many as all before it: the number of bits of `segment >> shift`.
-#[inline]
-fn chunk_of_segment(segment: usize, shift: u32) -> usize {
-    (usize::BITS - (segment >> shift).leading_zeros()) as usize
 }
 
 impl Chunk {
