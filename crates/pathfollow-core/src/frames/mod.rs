@@ -457,11 +457,7 @@ impl Orienter {
     /// counts as 0). A pure function of `u` for this orienter.
     #[must_use]
     pub fn at(&self, u: f64) -> Orientation {
-        let u = if u >= 0.0 {
-            u.min(self.path.u_max())
-        } else {
-            0.0
-        };
+        let u = self.clamped(u);
         if let State::Rmf(table) = &self.state {
             let (forward, no_tangent) = match self.path.curve().unit_tangent(u) {
                 Some(t) => (t, false),
@@ -487,6 +483,26 @@ impl Orienter {
             ),
             frame: step.frame,
             fallback: step.fallback,
+        }
+    }
+
+    /// Whether the orientation at `u` is a fallback: [`at`](Self::at)`(u).fallback`, found
+    /// without the frame where the method tells it sooner (`rmf`: where the curve has no
+    /// tangent), so that counting a table's fallbacks does not build `rmf`'s table.
+    #[must_use]
+    pub fn falls_back(&self, u: f64) -> bool {
+        match &self.state {
+            State::Rmf(_) => self.path.curve().unit_tangent(self.clamped(u)).is_none(),
+            _ => self.at(u).fallback,
+        }
+    }
+
+    /// `u` clamped to `[0, segments]`; not a number counts as 0.
+    fn clamped(&self, u: f64) -> f64 {
+        if u >= 0.0 {
+            u.min(self.path.u_max())
+        } else {
+            0.0
         }
     }
 
@@ -804,6 +820,38 @@ mod tests {
                     assert_eq!(a.fallback, b.fallback);
                 }
                 assert_eq!(made(&chunked), 6);
+            }
+        }
+    }
+
+    #[test]
+    fn falls_back_where_the_orientation_does() {
+        // a winding path with cusps at its knots (points in threes), a straight line
+        // (no Frenet frame) and a curve that never moves (no tangent)
+        let cusps: Vec<DVec3> = crate::builtin::random_walk(12, 7, 1.0)
+            .into_iter()
+            .flat_map(|p| [p, p, p])
+            .collect();
+        let line: Vec<DVec3> = (0..6).map(|i| DVec3::X * f64::from(i)).collect();
+        let still = vec![DVec3::ONE; 5];
+        for (name, points, fall_back) in [
+            ("cusps", cusps, vec![]),
+            ("line", line, vec![Method::Frenet]),
+            ("still", still, Method::ALL.to_vec()),
+        ] {
+            let path = Path::new(crate::UniformCubicBSpline::new(points, false).unwrap());
+            for method in Method::ALL {
+                let o = Orienter::new(&path, method, &FrameOptions::default());
+                let mut fallbacks = 0;
+                for i in -4..=(path.u_max() as i32 * 8 + 4) {
+                    let u = f64::from(i) / 8.0;
+                    assert_eq!(o.falls_back(u), o.at(u).fallback, "{name} {method} u {u}");
+                    fallbacks += usize::from(o.falls_back(u));
+                }
+                assert_eq!(o.falls_back(f64::NAN), o.at(f64::NAN).fallback);
+                if fall_back.contains(&method) {
+                    assert!(fallbacks > 0, "{name} {method}");
+                }
             }
         }
     }

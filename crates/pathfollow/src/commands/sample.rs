@@ -1,5 +1,6 @@
 //! `pathfollow sample`: the curve and the orientation at chosen parameters, as CSV or JSON.
 
+use std::cell::RefCell;
 use std::io::Write as _;
 
 use anyhow::Result;
@@ -13,9 +14,7 @@ use crate::input::{input_files, load_path};
 use crate::output::{OutputFile, number, write_error};
 
 pub(crate) use pathfollow_export::samples::COLUMNS;
-use pathfollow_export::samples::{
-    Sample as Row, csv_rows, per_segment_params, samples_into, walk_samples_into,
-};
+use pathfollow_export::samples::{Sample as Row, csv_rows, per_segment_params, walk_samples_into};
 
 /// Rows computed at a time (their orientations and arc lengths found together).
 const ROWS_AT_ONCE: usize = 4096;
@@ -56,8 +55,10 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
         )
     };
     let orienter = Orienter::new(path, args.method, &args.frames.options());
+    // the batches go along the path: rmf's frames are made as they go
+    let walk = RefCell::new(orienter.walk());
     let rows_into = |params: &[(SegmentParam, f64)], rows: &mut Vec<Row>| {
-        samples_into(path, &orienter, &axes, params, rows)
+        walk_samples_into(path, &mut walk.borrow_mut(), &axes, params, rows)
     };
     let inputs = input_files(&args.path, None);
     let mut out = OutputFile::create(args.out.as_deref(), &inputs)?;
@@ -69,11 +70,9 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
                 // the rows of each batch written in one call
                 let mut block = Vec::with_capacity(ROWS_AT_ONCE * 300);
                 let mut rows = Vec::with_capacity(ROWS_AT_ONCE);
-                // the batches go along the path: rmf's frames are made as they go
-                let mut walk = orienter.walk();
                 for params in params.chunks(ROWS_AT_ONCE) {
                     rows.clear();
-                    walk_samples_into(path, &mut walk, &axes, params, &mut rows);
+                    rows_into(params, &mut rows);
                     block.clear();
                     csv_rows(&mut block, &rows);
                     out.write_all(&block)?;
@@ -86,7 +85,7 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
             // the header's fallback count comes before the samples: a first pass counts it
             let fallbacks = params
                 .iter()
-                .filter(|(_, u)| orienter.at(*u).fallback)
+                .filter(|(_, u)| orienter.falls_back(*u))
                 .count();
             let doc = JsonDocument {
                 path: &loaded.name,
