@@ -9,7 +9,9 @@
 //!   `+Z`, up `+Y`) to the world, after the model's own axes were mapped onto it. One
 //!   animation per method, named after it, each with a LINEAR translation and a LINEAR
 //!   rotation channel keyed every `1/fps` seconds from 0 to the duration; consecutive
-//!   quaternions lie on the same hemisphere.
+//!   quaternions lie on the same hemisphere. The animations share one accessor of key
+//!   times and one of translations (the same in every method's), so each method adds only
+//!   its rotations.
 //! * node `model`, a child of `object` with no transform of its own: the mesh (positions,
 //!   normals, indices). The model's centring and scaling are in its vertices.
 //! * node `path` (optional): the curve as a line strip and the tangent segments of the
@@ -278,24 +280,25 @@ pub fn export_to(
         scene_nodes.push(b.path_node(path, options));
     }
 
-    // one animation per method
+    // one animation per method; the key times and the positions are the same in each, so
+    // every animation's samplers share their accessors
+    let key_times = || times.iter().map(|&t| [t as f32]);
+    let input = b.floats_later(
+        times.len(),
+        key_times,
+        json::accessor::Type::Scalar,
+        None,
+        Some(bounds(key_times())),
+    );
+    let translations = || us.iter().map(|&u| f32x3(path.position(u)));
+    let t_out = b.floats_later(
+        us.len(),
+        translations,
+        json::accessor::Type::Vec3,
+        None,
+        None,
+    );
     for (index, &method) in options.methods.iter().enumerate() {
-        let key_times = || times.iter().map(|&t| [t as f32]);
-        let input = b.floats_later(
-            times.len(),
-            key_times,
-            json::accessor::Type::Scalar,
-            None,
-            Some(bounds(key_times())),
-        );
-        let translations = || us.iter().map(|&u| f32x3(path.position(u)));
-        let t_out = b.floats_later(
-            us.len(),
-            translations,
-            json::accessor::Type::Vec3,
-            None,
-            None,
-        );
         let rotations = rotations_of(index, method);
         let rotations = move || rotations().map(f32_quat);
         let r_out = b.floats_later(us.len(), rotations, json::accessor::Type::Vec4, None, None);

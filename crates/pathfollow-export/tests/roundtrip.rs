@@ -102,6 +102,25 @@ fn glb_with_every_method_matches_the_engine() {
         assert_eq!(&bytes[..4], b"glTF");
         let file = read(&bytes);
         check_against_engine(&path, &file, &o);
+        // the methods' animations share their key times and translations: each method
+        // adds only an accessor of rotations
+        let accessors = |property| {
+            let mut used: Vec<(usize, usize)> = file
+                .doc
+                .animations()
+                .flat_map(|a| a.channels().collect::<Vec<_>>())
+                .filter(|c| c.target().property() == property)
+                .map(|c| (c.sampler().input().index(), c.sampler().output().index()))
+                .collect();
+            used.sort_unstable();
+            used.dedup();
+            used
+        };
+        assert_eq!(accessors(gltf::animation::Property::Translation).len(), 1);
+        let rotations = accessors(gltf::animation::Property::Rotation);
+        assert_eq!(rotations.len(), Method::ALL.len());
+        assert!(rotations.iter().all(|r| r.0 == rotations[0].0));
+        assert_eq!(file.doc.accessors().count(), 2 + Method::ALL.len() + 3 + 2);
         // the model hangs under the animated node, with the mesh as given
         let object = file
             .doc
