@@ -127,23 +127,47 @@ fn rows_into(
 /// exact local parameters (`--per-segment`).
 #[must_use]
 pub fn per_segment_params(path: &Path, n: usize) -> Vec<(SegmentParam, f64)> {
-    let curve = path.curve();
-    let mut v = Vec::with_capacity(curve.segment_count() * n + 1);
-    for segment in 1..=curve.segment_count() {
-        for k in 0..n {
-            let at = SegmentParam {
-                segment,
-                t: k as f64 / n as f64,
-            };
-            v.push((at, curve.global_u(at)));
-        }
-    }
-    let last = SegmentParam {
-        segment: curve.segment_count(),
-        t: 1.0,
-    };
-    v.push((last, curve.u_max()));
+    let mut v = Vec::new();
+    per_segment_params_into(path, n, 0..per_segment_count(path, n), &mut v);
     v
+}
+
+/// The number of [`per_segment_params`]: `n` a segment and the path's end.
+#[must_use]
+pub fn per_segment_count(path: &Path, n: usize) -> usize {
+    path.curve().segment_count() * n + 1
+}
+
+/// The [`per_segment_params`] at the indices `range`, appended to `out`: a long table's
+/// parameters made a batch at a time.
+pub fn per_segment_params_into(
+    path: &Path,
+    n: usize,
+    range: std::ops::Range<usize>,
+    out: &mut Vec<(SegmentParam, f64)>,
+) {
+    let curve = path.curve();
+    let last = curve.segment_count() * n;
+    out.reserve(range.len());
+    out.extend(range.map(|i| {
+        let at = if i < last {
+            SegmentParam {
+                segment: i / n + 1,
+                t: (i % n) as f64 / n as f64,
+            }
+        } else {
+            SegmentParam {
+                segment: curve.segment_count(),
+                t: 1.0,
+            }
+        };
+        let u = if i < last {
+            curve.global_u(at)
+        } else {
+            curve.u_max()
+        };
+        (at, u)
+    }));
 }
 
 /// Appends `sample` as one CSV row, with its line end.
@@ -467,6 +491,26 @@ mod tests {
                 assert_eq!(row.values[10..], q.to_array(), "{method} u {u}");
             }
         }
+    }
+
+    #[test]
+    fn per_segment_params_in_batches_are_the_whole_list() {
+        let path = Path::new(pathfollow_core::builtin::spiral());
+        let n = 3;
+        let whole = per_segment_params(&path, n);
+        assert_eq!(whole.len(), per_segment_count(&path, n));
+        for (i, &(at, u)) in whole.iter().enumerate().take(whole.len() - 1) {
+            assert_eq!((at.segment, at.t), (i / n + 1, (i % n) as f64 / n as f64));
+            assert_eq!(u, (i / n) as f64 + at.t);
+        }
+        let &(last, u) = whole.last().unwrap();
+        assert_eq!((last.segment, last.t, u), (9, 1.0, path.u_max()));
+        let mut batched = Vec::new();
+        for start in (0..whole.len()).step_by(4) {
+            per_segment_params_into(&path, n, start..(start + 4).min(whole.len()), &mut batched);
+        }
+        assert_eq!(batched, whole);
+        assert_eq!(per_segment_params(&path, 0), [(last, u)]);
     }
 
     #[test]

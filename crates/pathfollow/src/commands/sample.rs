@@ -2,6 +2,7 @@
 
 use std::cell::RefCell;
 use std::io::Write as _;
+use std::ops::Range;
 
 use anyhow::Result;
 use pathfollow_core::{Method, Orienter, SegmentParam};
@@ -14,7 +15,9 @@ use crate::input::{input_files, load_path};
 use crate::output::{OutputFile, number, write_error};
 
 pub(crate) use pathfollow_export::samples::COLUMNS;
-use pathfollow_export::samples::{Sample as Row, csv_rows, per_segment_params, walk_samples_into};
+use pathfollow_export::samples::{
+    Sample as Row, csv_rows, per_segment_count, per_segment_params_into, walk_samples_into,
+};
 
 /// Rows computed at a time (their orientations and arc lengths found together).
 const ROWS_AT_ONCE: usize = 4096;
@@ -24,8 +27,9 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
     let loaded = load_path(&args.path)?;
     let path = &loaded.path;
     let curve = path.curve();
-    // (segment, t) pairs: exact t = k/N for --per-segment, located from u otherwise
-    let params: Vec<(SegmentParam, f64)> = if !args.at.is_empty() {
+    // (segment, t) pairs: exact t = k/N for --per-segment (made a batch at a time), located
+    // from u otherwise
+    let params = if !args.at.is_empty() {
         if let Some(u) = args.at.iter().find(|u| !(0.0..=path.u_max()).contains(*u)) {
             return Err(UsageError(format!(
                 "--at {}: outside the path: u runs from 0 to {}",
@@ -34,20 +38,13 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
             ))
             .into());
         }
-        args.at.iter().map(|&u| (curve.locate(u), u)).collect()
+        Params::Listed(args.at.iter().map(|&u| (curve.locate(u), u)).collect())
     } else if let Some(n) = args.count {
-        path.equal_arc_params(n as usize)
-            .into_iter()
-            .map(|u| (curve.locate(u), u))
-            .collect()
+        Params::located(path, path.equal_arc_params(n as usize))
     } else if let Some(step) = args.arc_step {
-        path.arc_step_params(step)
-            .into_iter()
-            .map(|u| (curve.locate(u), u))
-            .collect()
+        Params::located(path, path.arc_step_params(step))
     } else {
-        per_segment_params(
-            path,
+        Params::PerSegment(
             args.per_segment
                 .map_or(pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT, |n| {
                     n as usize
@@ -70,7 +67,9 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
                 // the rows of each batch written in one call
                 let mut block = Vec::with_capacity(ROWS_AT_ONCE * 300);
                 let mut rows = Vec::with_capacity(ROWS_AT_ONCE);
-                for params in params.chunks(ROWS_AT_ONCE) {
+                let mut batch = Vec::with_capacity(ROWS_AT_ONCE);
+                for range in params.batches(path) {
+                    let params = params.batch(path, range, &mut batch);
                     rows.clear();
                     rows_into(params, &mut rows);
                     block.clear();
@@ -83,10 +82,17 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
         }
         SampleFormat::Json => {
             // the header's fallback count comes before the samples: a first pass counts it
-            let fallbacks = params
-                .iter()
-                .filter(|(_, u)| orienter.falls_back(*u))
-                .count();
+            let mut batch = Vec::with_capacity(ROWS_AT_ONCE);
+            let fallbacks: usize = params
+                .batches(path)
+                .map(|range| {
+                    let params = params.batch(path, range, &mut batch);
+                    params
+                        .iter()
+                        .filter(|(_, u)| orienter.falls_back(*u))
+                        .count()
+                })
+                .sum();
             let doc = JsonDocument {
                 path: &loaded.name,
                 closed: args.path.closed,
@@ -97,6 +103,7 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
                 fallbacks,
                 samples: JsonSamples {
                     rows_into: &rows_into,
+                    path,
                     params: &params,
                 },
             };
@@ -129,14 +136,18 @@ type MakeRows<'a> = dyn Fn(&[(SegmentParam, f64)], &mut Vec<Row>) + 'a;
 /// The samples' array, its rows made [`ROWS_AT_ONCE`] at a time while it is written.
 struct JsonSamples<'a> {
     rows_into: &'a MakeRows<'a>,
-    params: &'a [(SegmentParam, f64)],
+    path: &'a pathfollow_core::Path,
+    params: &'a Params,
 }
 
 impl Serialize for JsonSamples<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut array = serializer.serialize_seq(Some(self.params.len()))?;
-        let mut rows = Vec::with_capacity(ROWS_AT_ONCE.min(self.params.len()));
-        for params in self.params.chunks(ROWS_AT_ONCE) {
+        let count = self.params.len(self.path);
+        let mut array = serializer.serialize_seq(Some(count))?;
+        let mut rows = Vec::with_capacity(ROWS_AT_ONCE.min(count));
+        let mut batch = Vec::with_capacity(ROWS_AT_ONCE.min(count));
+        for range in self.params.batches(self.path) {
+            let params = self.params.batch(self.path, range, &mut batch);
             rows.clear();
             (self.rows_into)(params, &mut rows);
             for row in &rows {
@@ -144,6 +155,53 @@ impl Serialize for JsonSamples<'_> {
             }
         }
         array.end()
+    }
+}
+
+/// Where the rows are: listed, or `n` a segment (`--per-segment`), made a batch at a time
+/// so that memory does not grow with them.
+enum Params {
+    Listed(Vec<(SegmentParam, f64)>),
+    PerSegment(usize),
+}
+
+impl Params {
+    /// The segment and local `t` of each of `us`.
+    fn located(path: &pathfollow_core::Path, us: Vec<f64>) -> Self {
+        let curve = path.curve();
+        Params::Listed(us.into_iter().map(|u| (curve.locate(u), u)).collect())
+    }
+
+    fn len(&self, path: &pathfollow_core::Path) -> usize {
+        match self {
+            Params::Listed(list) => list.len(),
+            Params::PerSegment(n) => per_segment_count(path, *n),
+        }
+    }
+
+    /// The index ranges of the batches of [`ROWS_AT_ONCE`] rows, in order.
+    fn batches(&self, path: &pathfollow_core::Path) -> impl Iterator<Item = Range<usize>> {
+        let len = self.len(path);
+        (0..len)
+            .step_by(ROWS_AT_ONCE)
+            .map(move |start| start..(start + ROWS_AT_ONCE).min(len))
+    }
+
+    /// The parameters at `range`: listed ones in place, others made into `buffer`.
+    fn batch<'a>(
+        &'a self,
+        path: &pathfollow_core::Path,
+        range: Range<usize>,
+        buffer: &'a mut Vec<(SegmentParam, f64)>,
+    ) -> &'a [(SegmentParam, f64)] {
+        match self {
+            Params::Listed(list) => &list[range],
+            Params::PerSegment(n) => {
+                buffer.clear();
+                per_segment_params_into(path, *n, range, buffer);
+                buffer
+            }
+        }
     }
 }
 
