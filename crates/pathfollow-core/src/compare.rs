@@ -20,7 +20,7 @@
 use glam::DVec3;
 use serde::Serialize;
 
-use crate::frames::{FrameOptions, Method, Orientation, Orienter};
+use crate::frames::{FrameOptions, Method, Orientation, Orienter, Walk};
 use crate::numerics::{angle_between_vectors, rotation_angle_between, signed_angle_about};
 use crate::parallel::in_order;
 use crate::path::Path;
@@ -192,11 +192,22 @@ fn compare_with(
     );
     let mut runs: Vec<RunningReport> = Method::ALL.iter().map(|&m| RunningReport::new(m)).collect();
     let mut ab = RunningPair::default();
-    // a block of samples at a time: memory stays the same however many samples there are
+    // a block of samples at a time: memory stays the same however many samples there are;
+    // each method walks along the path (`Orienter::walk`), so that what it carries is made
+    // as the blocks go rather than stored
+    let walks: Vec<std::sync::Mutex<Walk<'_>>> = orienters
+        .iter()
+        .map(|o| std::sync::Mutex::new(o.walk()))
+        .collect();
     for block in us.chunks(COMPARE_BLOCK) {
         let places: Vec<Place> = block.iter().map(|&u| Place::on(path, u)).collect();
-        let orientations: Vec<Vec<Orientation>> =
-            map_in_parallel(orienters, |o| block.iter().map(|&u| o.at(u)).collect());
+        let orientations: Vec<Vec<Orientation>> = map_in_parallel(&walks, |walk| {
+            let mut orientations = Vec::with_capacity(block.len());
+            walk.lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .orientations_into(block, &mut orientations);
+            orientations
+        });
         for (k, place) in places.iter().enumerate() {
             let reference = &orientations[rmf][k];
             for (run, o) in runs.iter_mut().zip(&orientations) {

@@ -475,15 +475,7 @@ impl Orienter {
             .as_ref()
             .expect("built for every method but rmf");
         let knot = self.knot_before(carried, u);
-        let step = self.step(u, &knot, false);
-        Orientation {
-            rotation: crate::numerics::same_hemisphere(
-                step.rotation.unwrap_or_else(|| step.frame.rotation()),
-                knot.rotation,
-            ),
-            frame: step.frame,
-            fallback: step.fallback,
-        }
+        self.orientation_from(u, &knot)
     }
 
     /// Whether the orientation at `u` is a fallback: [`at`](Self::at)`(u).fallback`, found
@@ -538,13 +530,15 @@ impl Orienter {
     }
 
     /// A walk along the path for queries in increasing `u` that come in batches (a long
-    /// table written as it is computed): [`rotations_into`](Self::rotations_into), bit for
-    /// bit, but for `rmf` on an open path the frames are propagated as the queries go, a
-    /// stretch of 64 segments at a time kept in the cache, rather than into the stored table
-    /// (40 bytes a grid point, 122 MB for a winding path of 100,000 segments). A walk
-    /// started at `u = 0` costs the propagation up to the queries once; a query below the
-    /// walk's stretch is answered by the table. Other methods, and `rmf` on a closed path,
-    /// are answered by the orienter itself.
+    /// table written as it is computed): [`at`](Self::at) and
+    /// [`rotations_into`](Self::rotations_into), bit for bit, but what the method carries
+    /// is made as the queries go, a stretch of 64 segments at a time kept in the cache,
+    /// rather than into the orienter's stored grid: `rmf`'s frames on an open path (40
+    /// bytes a grid point, 122 MB for a winding path of 100,000 segments), and the carried
+    /// grid of `axis-angle`, `frenet` and `world-up` (64 bytes a knot). A walk started at
+    /// `u = 0` costs the grid up to the queries once; a query behind the walk's stretch is
+    /// answered by the orienter. `banked` (whose grid is made whole with its profile) and
+    /// `rmf` on a closed path are answered by the orienter throughout.
     ///
     /// # Examples
     ///
@@ -568,6 +562,11 @@ impl Orienter {
             rmf: match &self.state {
                 State::Rmf(table) => Some(rmf::RmfWalk::new(table)),
                 _ => None,
+            },
+            // banked's grid is made whole with its profile
+            carried: match &self.state {
+                State::AxisAngle | State::Frenet | State::WorldUp { .. } => Some(None),
+                State::Rmf(_) | State::Banked { .. } => None,
             },
         }
     }
@@ -688,8 +687,7 @@ impl Orienter {
 
     /// The last knot at or before `u` (in `[0, u_max]`), its chunk made first if need be.
     fn knot_before(&self, carried: &Carried, u: f64) -> Knot {
-        let cells = self.path.curve().segment_count() * CARRIED_CELLS_PER_SEGMENT;
-        let c = ((u * CARRIED_CELLS_PER_SEGMENT as f64) as usize).min(cells - 1);
+        let c = self.carried_cell(u);
         let k = carried
             .chunks
             .index_of_segment(c / CARRIED_CELLS_PER_SEGMENT);
@@ -699,14 +697,27 @@ impl Orienter {
             });
             self.carry_chunk(start, segments)
         });
-        let c = c - chunk.first_cell;
-        let (lo, hi) = (
-            chunk.cell_first[c] as usize,
-            chunk.cell_first[c + 1] as usize,
-        );
-        let cell = &chunk.knots[lo..=hi];
-        let i = cell.partition_point(|k| k.u <= u).saturating_sub(1);
-        cell[i]
+        chunk.knot_before(c, u)
+    }
+
+    /// The base cell of the carried grid that holds `u` (in `[0, u_max]`), of the path's.
+    fn carried_cell(&self, u: f64) -> usize {
+        let cells = self.path.curve().segment_count() * CARRIED_CELLS_PER_SEGMENT;
+        ((u * CARRIED_CELLS_PER_SEGMENT as f64) as usize).min(cells - 1)
+    }
+
+    /// The orientation at `u` (in `[0, u_max]`), one step of the method from `knot`, the
+    /// last knot of the carried grid at or before `u`.
+    fn orientation_from(&self, u: f64, knot: &Knot) -> Orientation {
+        let step = self.step(u, knot, false);
+        Orientation {
+            rotation: crate::numerics::same_hemisphere(
+                step.rotation.unwrap_or_else(|| step.frame.rotation()),
+                knot.rotation,
+            ),
+            frame: step.frame,
+            fallback: step.fallback,
+        }
     }
 
     /// The knot at `b` continued from `a`, halving `[a, b]` while the frame turns by more
@@ -742,6 +753,22 @@ impl Orienter {
     }
 }
 
+impl CarriedChunk {
+    /// The last knot at or before `u`, in base cell `c` of the path's (one of the chunk's).
+    fn knot_before(&self, c: usize, u: f64) -> Knot {
+        let c = c - self.first_cell;
+        let (lo, hi) = (self.cell_first[c] as usize, self.cell_first[c + 1] as usize);
+        let cell = &self.knots[lo..=hi];
+        let i = cell.partition_point(|k| k.u <= u).saturating_sub(1);
+        cell[i]
+    }
+
+    /// Whether base cell `c` of the path's is one of the chunk's.
+    fn holds(&self, c: usize) -> bool {
+        (self.first_cell..self.first_cell + self.cell_first.len() - 1).contains(&c)
+    }
+}
+
 /// The first up vector for methods that start from the world up: `world_up` made normal to
 /// the tangent at `u = 0`; where it is along that tangent, the first well-defined Frenet up
 /// of the path; failing that (a straight path along the world up) any perpendicular.
@@ -755,12 +782,19 @@ pub(crate) fn initial_up(path: &Path, world_up: DVec3) -> DVec3 {
         .map_or_else(|| any_perpendicular(forward), |f| f.up)
 }
 
-/// The rotations of queries in increasing order, batch after batch: see [`Orienter::walk`].
+/// The orientations of queries in increasing order, batch after batch: see
+/// [`Orienter::walk`].
 #[derive(Debug)]
 pub struct Walk<'a> {
     orienter: &'a Orienter,
     rmf: Option<rmf::RmfWalk<'a>>,
+    /// The stretch of the carried grid the last query was in (methods with a carried grid
+    /// that is not made whole up front).
+    carried: Option<Option<CarriedChunk>>,
 }
+
+/// Segments in a stretch of a [`Walk`] on a carried grid.
+const WALK_SEGMENTS: usize = 64;
 
 impl Walk<'_> {
     /// The rotations at every `u` of `us`, appended to `out`: bit for bit
@@ -769,7 +803,69 @@ impl Walk<'_> {
     pub fn rotations_into(&mut self, us: &[f64], out: &mut Vec<glam::DQuat>) {
         match &mut self.rmf {
             Some(walk) => walk.rotations_into(&self.orienter.path, us, out),
+            None if self.carried.is_some() => {
+                out.extend(us.iter().map(|&u| self.orientation(u).rotation));
+            }
             None => self.orienter.rotations_into(us, out),
+        }
+    }
+
+    /// The orientations at every `u` of `us`, appended to `out`: bit for bit
+    /// [`Orienter::at`]'s.
+    pub fn orientations_into(&mut self, us: &[f64], out: &mut Vec<Orientation>) {
+        let orienter = self.orienter;
+        match &mut self.rmf {
+            Some(walk) => {
+                let mut rotations = Vec::with_capacity(us.len());
+                walk.rotations_into(&orienter.path, us, &mut rotations);
+                out.extend(us.iter().zip(rotations).map(|(&u, rotation)| {
+                    // what `at` gives: the frame's nose is the tangent, its up the rotation's
+                    let tangent = orienter.path.curve().unit_tangent(orienter.clamped(u));
+                    Orientation {
+                        rotation,
+                        frame: Frame {
+                            forward: tangent.unwrap_or(DVec3::Z),
+                            up: rotation * DVec3::Y,
+                        },
+                        fallback: tangent.is_none(),
+                    }
+                }));
+            }
+            None => out.extend(us.iter().map(|&u| self.orientation(u))),
+        }
+    }
+
+    /// The orientation at `u` of a method without a table of its own: from the walk's
+    /// stretch of the carried grid where one is walked, else as [`Orienter::at`].
+    fn orientation(&mut self, u: f64) -> Orientation {
+        let orienter = self.orienter;
+        let (Some(stretch), Some(carried)) = (&mut self.carried, &orienter.carried) else {
+            return orienter.at(u);
+        };
+        let u = orienter.clamped(u);
+        let c = orienter.carried_cell(u);
+        let segments = orienter.path.curve().segment_count();
+        loop {
+            match stretch {
+                Some(chunk) if chunk.holds(c) => {
+                    return orienter.orientation_from(u, &chunk.knot_before(c, u));
+                }
+                // behind the stretch: the orienter's own grid has it
+                Some(chunk) if c < chunk.first_cell => return orienter.at(u),
+                _ => {
+                    // the next stretch, from where this one ended (or the path's start)
+                    let (first, start) = match stretch {
+                        Some(chunk) => (
+                            (chunk.first_cell + chunk.cell_first.len() - 1)
+                                / CARRIED_CELLS_PER_SEGMENT,
+                            *chunk.knots.last().expect("a chunk has knots"),
+                        ),
+                        None => (0, carried.first),
+                    };
+                    let end = (first + WALK_SEGMENTS).min(segments);
+                    *stretch = Some(orienter.carry_chunk(start, first..end));
+                }
+            }
         }
     }
 }
@@ -820,6 +916,74 @@ mod tests {
                     assert_eq!(a.fallback, b.fallback);
                 }
                 assert_eq!(made(&chunked), 6);
+            }
+        }
+    }
+
+    #[test]
+    fn walks_give_the_orienters_bits_in_batches_and_store_nothing() {
+        for closed in [false, true] {
+            let points = crate::builtin::random_walk(300, 0x2545_f491_4f6c_dd1d, 1.0);
+            let path = Path::new(crate::UniformCubicBSpline::new(points, closed).unwrap());
+            let u_max = path.u_max();
+            // dense queries, the stretches' bounds and the knots about them, repeats, and
+            // values that clamp
+            let mut us: Vec<f64> = vec![-1.0, 0.0, 0.0];
+            us.extend((0..=2999).map(|i| u_max * f64::from(i) / 2999.0));
+            for k in 1..=(300 / WALK_SEGMENTS) {
+                let bound = (k * WALK_SEGMENTS) as f64;
+                us.extend([bound - 1e-9, bound, bound, bound + 1e-9]);
+            }
+            us.sort_by(f64::total_cmp);
+            us.insert(0, f64::NAN);
+            us.extend([u_max, u_max + 5.0]);
+            for method in Method::ALL {
+                let o = Orienter::new(&path, method, &FrameOptions::default());
+                let expected: Vec<Orientation> = us.iter().map(|&u| o.at(u)).collect();
+                let fresh = Orienter::new(&path, method, &FrameOptions::default());
+                for batch in [1, 5, 97, us.len()] {
+                    let mut walk = fresh.walk();
+                    let (mut got, mut rotations) = (Vec::new(), Vec::new());
+                    for part in us.chunks(batch) {
+                        walk.orientations_into(part, &mut got);
+                    }
+                    let mut walk = fresh.walk();
+                    for part in us.chunks(batch) {
+                        walk.rotations_into(part, &mut rotations);
+                    }
+                    assert_eq!(got.len(), us.len());
+                    for ((a, b), (u, r)) in got.iter().zip(&expected).zip(us.iter().zip(&rotations))
+                    {
+                        let bits = |o: &Orientation| {
+                            (
+                                o.rotation.to_array(),
+                                o.frame.forward.to_array(),
+                                o.frame.up.to_array(),
+                            )
+                        };
+                        assert_eq!(
+                            bits(a),
+                            bits(b),
+                            "{method} closed {closed} batch {batch} u {u}"
+                        );
+                        assert_eq!(a.fallback, b.fallback);
+                        assert_eq!(r.to_array(), b.rotation.to_array());
+                    }
+                }
+                if matches!(method, Method::AxisAngle | Method::Frenet | Method::WorldUp) {
+                    // the walks kept their stretches: the orienter's grid was never made
+                    assert_eq!(fresh.carried.as_ref().unwrap().chunks.made().count(), 0);
+                }
+            }
+            // going back: the orienter answers what is behind the walk
+            let o = Orienter::new(&path, Method::Frenet, &FrameOptions::default());
+            let back = [250.5, 250.75, 10.0, 10.0, 299.0, 3.0, 3.5, 280.0];
+            let mut walk = o.walk();
+            let mut got = Vec::new();
+            walk.orientations_into(&back[..2], &mut got);
+            walk.orientations_into(&back[2..], &mut got);
+            for (g, &u) in got.iter().zip(&back) {
+                assert_eq!(g.rotation.to_array(), o.at(u).rotation.to_array(), "u {u}");
             }
         }
     }
