@@ -16,6 +16,28 @@ use std::sync::OnceLock;
 /// `log2` of the segments in the first chunk (256).
 pub(super) const CHUNK_SHIFT: u32 = 8;
 
+/// Segments in a stretch of a walk ([`super::Walk`]): what a method carries along that
+/// stretch (about 80 KB of rmf grid on a winding path) stays in the cache while the queries
+/// in it are answered.
+pub(super) const WALK_SEGMENTS: usize = 64;
+
+/// Queries that test a walk on a path to `u_max`: dense ones, the stretches' bounds and the
+/// places about them, repeats, and values that clamp (not a number counts as 0), in
+/// increasing order of what they clamp to.
+#[cfg(test)]
+pub(super) fn walk_test_queries(u_max: f64) -> Vec<f64> {
+    let mut us: Vec<f64> = vec![-1.0, 0.0, 0.0];
+    us.extend((0..=3001).map(|i| u_max * f64::from(i) / 3001.0));
+    for k in 1..=(u_max as usize / WALK_SEGMENTS) {
+        let bound = (k * WALK_SEGMENTS) as f64;
+        us.extend([bound - 1e-9, bound, bound, bound + 1e-9]);
+    }
+    us.sort_by(f64::total_cmp);
+    us.insert(0, f64::NAN);
+    us.extend([u_max, u_max + 5.0]);
+    us
+}
+
 /// The chunks of one table, made when first needed (thread-safe: a chunk is made once).
 #[derive(Debug, Clone)]
 pub(super) struct Chunks<T> {

@@ -793,9 +793,6 @@ pub struct Walk<'a> {
     carried: Option<Option<CarriedChunk>>,
 }
 
-/// Segments in a stretch of a [`Walk`] on a carried grid.
-const WALK_SEGMENTS: usize = 64;
-
 impl Walk<'_> {
     /// The rotations at every `u` of `us`, appended to `out`: bit for bit
     /// [`Orienter::rotations_into`]'s (any order is right; increasing along the whole walk
@@ -862,7 +859,7 @@ impl Walk<'_> {
                         ),
                         None => (0, carried.first),
                     };
-                    let end = (first + WALK_SEGMENTS).min(segments);
+                    let end = (first + chunks::WALK_SEGMENTS).min(segments);
                     *stretch = Some(orienter.carry_chunk(start, first..end));
                 }
             }
@@ -925,18 +922,7 @@ mod tests {
         for closed in [false, true] {
             let points = crate::builtin::random_walk(300, 0x2545_f491_4f6c_dd1d, 1.0);
             let path = Path::new(crate::UniformCubicBSpline::new(points, closed).unwrap());
-            let u_max = path.u_max();
-            // dense queries, the stretches' bounds and the knots about them, repeats, and
-            // values that clamp
-            let mut us: Vec<f64> = vec![-1.0, 0.0, 0.0];
-            us.extend((0..=2999).map(|i| u_max * f64::from(i) / 2999.0));
-            for k in 1..=(300 / WALK_SEGMENTS) {
-                let bound = (k * WALK_SEGMENTS) as f64;
-                us.extend([bound - 1e-9, bound, bound, bound + 1e-9]);
-            }
-            us.sort_by(f64::total_cmp);
-            us.insert(0, f64::NAN);
-            us.extend([u_max, u_max + 5.0]);
+            let us = chunks::walk_test_queries(path.u_max());
             for method in Method::ALL {
                 let o = Orienter::new(&path, method, &FrameOptions::default());
                 let expected: Vec<Orientation> = us.iter().map(|&u| o.at(u)).collect();

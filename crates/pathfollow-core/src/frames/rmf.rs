@@ -45,7 +45,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use glam::{DQuat, DVec3};
 
-use super::chunks::Chunks;
+use super::chunks::{Chunks, WALK_SEGMENTS};
 use super::{Frame, rmf_lanes};
 use crate::numerics::{TINY_SQUARED_LENGTH, same_hemisphere};
 use crate::path::Path;
@@ -432,10 +432,6 @@ impl RmfTable {
         last.and_then(|c| c.twist.last().copied()).unwrap_or(0.0)
     }
 }
-
-/// Segments in a stretch of [`RmfWalk`]: its grid (about 80 KB for a winding path) stays in
-/// the cache while the queries in it are answered.
-const WALK_SEGMENTS: usize = 64;
 
 /// The rotations of queries in increasing order on an open path, propagated as the queries
 /// go instead of from a stored table: a stretch of [`WALK_SEGMENTS`] segments is propagated,
@@ -947,19 +943,7 @@ mod tests {
     fn a_walk_gives_the_tables_bits_in_batches_of_any_size() {
         for closed in [false, true] {
             let path = walk(300, closed);
-            let u_max = path.u_max();
-            // dense queries, the stretches' bounds and the grid points about them, repeats,
-            // and values that clamp
-            let mut us: Vec<f64> = vec![-1.0, 0.0, 0.0];
-            us.extend((0..=3001).map(|i| u_max * f64::from(i) / 3001.0));
-            for k in 1..=(300 / WALK_SEGMENTS) {
-                let bound = (k * WALK_SEGMENTS) as f64;
-                us.extend([bound - 1e-9, bound, bound, bound + 1e-9]);
-            }
-            us.sort_by(f64::total_cmp);
-            // not a number counts as 0
-            us.insert(0, f64::NAN);
-            us.extend([u_max, u_max + 5.0]);
+            let us = crate::frames::chunks::walk_test_queries(path.u_max());
             let table = RmfTable::new(&path, DVec3::Y);
             let mut expected = Vec::new();
             RmfTable::new(&path, DVec3::Y).rotations_into(&path, &us, &mut expected);
