@@ -88,7 +88,7 @@ impl<T> Chunks<T> {
 
     /// Chunk `k`, made first if need be by `make(segments, previous chunk)`, with every
     /// chunk before it that is not made yet, in order.
-    #[inline]
+    #[inline(always)]
     pub(super) fn get_or_make(&self, k: usize, make: impl Fn(Range<usize>, Option<&T>) -> T) -> &T {
         if let Some(chunk) = self.chunks[k].get() {
             return chunk;

@@ -708,6 +708,7 @@ impl Orienter {
 
     /// The orientation at `u` (in `[0, u_max]`), one step of the method from `knot`, the
     /// last knot of the carried grid at or before `u`.
+    #[inline(always)]
     fn orientation_from(&self, u: f64, knot: &Knot) -> Orientation {
         let step = self.step(u, knot, false);
         Orientation {
@@ -755,6 +756,7 @@ impl Orienter {
 
 impl CarriedChunk {
     /// The last knot at or before `u`, in base cell `c` of the path's (one of the chunk's).
+    #[inline(always)]
     fn knot_before(&self, c: usize, u: f64) -> Knot {
         let c = c - self.first_cell;
         let (lo, hi) = (self.cell_first[c] as usize, self.cell_first[c + 1] as usize);
