@@ -49,7 +49,7 @@ use gltf::json::{self, validation::Checked::Valid, validation::USize64};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
 use pathfollow_core::compare::{Along, Measure};
-use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::frames::{FrameOptions, Method, Orienter, Walk};
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::numerics::same_hemisphere;
 use pathfollow_core::track::{Timing, key_times, params_at_times};
@@ -347,18 +347,30 @@ pub fn export_to(
 }
 
 /// A clip's rotations at `us`: the orienter's, after the model's axis map (`to_canonical`),
-/// each on the hemisphere of the one before (the axis map can turn a sign over).
+/// each on the hemisphere of the one before (the axis map can turn a sign over). The keys
+/// go along the path, so the orienter is walked ([`Walk`]): what the method carries is made
+/// as the keys go, not stored.
 fn clip_rotations<'o>(
     orienter: impl Borrow<Orienter> + 'o,
     us: &'o [f64],
     to_canonical: DQuat,
 ) -> impl Iterator<Item = DQuat> + 'o {
+    let mut walk = Walk::new(orienter);
     let mut previous = DQuat::IDENTITY;
-    us.iter().map(move |&u| {
-        previous = same_hemisphere(orienter.borrow().at(u).rotation * to_canonical, previous);
-        previous
-    })
+    us.chunks(KEYS_AT_ONCE)
+        .flat_map(move |keys| {
+            let mut rotations = Vec::with_capacity(keys.len());
+            walk.rotations_into(keys, &mut rotations);
+            rotations
+        })
+        .map(move |rotation| {
+            previous = same_hemisphere(rotation * to_canonical, previous);
+            previous
+        })
 }
+
+/// Keys whose rotations a clip finds at a time.
+const KEYS_AT_ONCE: usize = 1024;
 
 fn f32x3(v: DVec3) -> [f32; 3] {
     v.as_vec3().to_array()

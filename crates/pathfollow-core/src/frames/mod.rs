@@ -36,6 +36,7 @@ mod rmf;
 mod rmf_lanes;
 mod world_up;
 
+use std::borrow::Borrow;
 use std::fmt;
 use std::str::FromStr;
 
@@ -555,20 +556,11 @@ impl Orienter {
     /// }
     /// assert_eq!(rotations[123], rmf.at(us[123]).rotation);
     /// ```
+    ///
+    /// [`Walk::new`] makes a walk that owns its orienter.
     #[must_use]
-    pub fn walk(&self) -> Walk<'_> {
-        Walk {
-            orienter: self,
-            rmf: match &self.state {
-                State::Rmf(table) => Some(rmf::RmfWalk::new(table)),
-                _ => None,
-            },
-            // banked's grid is made whole with its profile
-            carried: match &self.state {
-                State::AxisAngle | State::Frenet | State::WorldUp { .. } => Some(None),
-                State::Rmf(_) | State::Banked { .. } => None,
-            },
-        }
+    pub fn walk(&self) -> Walk<&Orienter> {
+        Walk::new(self)
     }
 
     /// The method's frame at `u`, continuing from `knot` (`first`: `knot` is the path's
@@ -785,38 +777,79 @@ pub(crate) fn initial_up(path: &Path, world_up: DVec3) -> DVec3 {
 }
 
 /// The orientations of queries in increasing order, batch after batch: see
-/// [`Orienter::walk`].
+/// [`Orienter::walk`]. `O` is how the walk holds its orienter: borrowed (`&Orienter`) or
+/// owned (`Orienter`).
 #[derive(Debug)]
-pub struct Walk<'a> {
-    orienter: &'a Orienter,
-    rmf: Option<rmf::RmfWalk<'a>>,
+pub struct Walk<O: Borrow<Orienter>> {
+    orienter: O,
+    /// `rmf`'s stretch.
+    rmf: Option<rmf::RmfWalk>,
     /// The stretch of the carried grid the last query was in (methods with a carried grid
     /// that is not made whole up front).
     carried: Option<Option<CarriedChunk>>,
 }
 
-impl Walk<'_> {
+impl<O: Borrow<Orienter>> Walk<O> {
+    /// A walk of `orienter` from the path's start (see [`Orienter::walk`]).
+    ///
+    /// # Examples
+    ///
+    /// A walk that owns its orienter, as an iterator that outlives the caller's borrows
+    /// needs:
+    ///
+    /// ```
+    /// use pathfollow_core::{FrameOptions, Method, Orienter, Path, Walk, builtin};
+    ///
+    /// let path = Path::new(builtin::spiral());
+    /// let mut walk = Walk::new(Orienter::new(&path, Method::Frenet, &FrameOptions::default()));
+    /// let mut orientations = Vec::new();
+    /// walk.orientations_into(&[0.5, 4.25, 8.0], &mut orientations);
+    /// assert_eq!(orientations[1], walk.orienter().at(4.25));
+    /// ```
+    pub fn new(orienter: O) -> Self {
+        let state = &orienter.borrow().state;
+        let rmf = matches!(state, State::Rmf(_)).then(rmf::RmfWalk::default);
+        // banked's grid is made whole with its profile
+        let carried = match state {
+            State::AxisAngle | State::Frenet | State::WorldUp { .. } => Some(None),
+            State::Rmf(_) | State::Banked { .. } => None,
+        };
+        Walk {
+            orienter,
+            rmf,
+            carried,
+        }
+    }
+
+    /// The orienter walked.
+    pub fn orienter(&self) -> &Orienter {
+        self.orienter.borrow()
+    }
+
     /// The rotations at every `u` of `us`, appended to `out`: bit for bit
     /// [`Orienter::rotations_into`]'s (any order is right; increasing along the whole walk
     /// is fastest).
     pub fn rotations_into(&mut self, us: &[f64], out: &mut Vec<glam::DQuat>) {
-        match &mut self.rmf {
-            Some(walk) => walk.rotations_into(&self.orienter.path, us, out),
-            None if self.carried.is_some() => {
-                out.extend(us.iter().map(|&u| self.orientation(u).rotation));
+        let orienter = self.orienter.borrow();
+        match (&mut self.rmf, &orienter.state) {
+            (Some(walk), State::Rmf(table)) => walk.rotations_into(table, &orienter.path, us, out),
+            _ if self.carried.is_some() => {
+                for &u in us {
+                    out.push(Self::orientation(orienter, &mut self.carried, u).rotation);
+                }
             }
-            None => self.orienter.rotations_into(us, out),
+            _ => orienter.rotations_into(us, out),
         }
     }
 
     /// The orientations at every `u` of `us`, appended to `out`: bit for bit
     /// [`Orienter::at`]'s.
     pub fn orientations_into(&mut self, us: &[f64], out: &mut Vec<Orientation>) {
-        let orienter = self.orienter;
-        match &mut self.rmf {
-            Some(walk) => {
+        let orienter = self.orienter.borrow();
+        match (&mut self.rmf, &orienter.state) {
+            (Some(walk), State::Rmf(table)) => {
                 let mut rotations = Vec::with_capacity(us.len());
-                walk.rotations_into(&orienter.path, us, &mut rotations);
+                walk.rotations_into(table, &orienter.path, us, &mut rotations);
                 out.extend(us.iter().zip(rotations).map(|(&u, rotation)| {
                     // what `at` gives: the frame's nose is the tangent, its up the rotation's
                     let tangent = orienter.path.curve().unit_tangent(orienter.clamped(u));
@@ -830,15 +863,23 @@ impl Walk<'_> {
                     }
                 }));
             }
-            None => out.extend(us.iter().map(|&u| self.orientation(u))),
+            _ => {
+                for &u in us {
+                    out.push(Self::orientation(orienter, &mut self.carried, u));
+                }
+            }
         }
     }
 
     /// The orientation at `u` of a method without a table of its own: from the walk's
-    /// stretch of the carried grid where one is walked, else as [`Orienter::at`].
-    fn orientation(&mut self, u: f64) -> Orientation {
-        let orienter = self.orienter;
-        let (Some(stretch), Some(carried)) = (&mut self.carried, &orienter.carried) else {
+    /// stretch of the carried grid (`walked`) where one is walked, else as
+    /// [`Orienter::at`].
+    fn orientation(
+        orienter: &Orienter,
+        walked: &mut Option<Option<CarriedChunk>>,
+        u: f64,
+    ) -> Orientation {
+        let (Some(stretch), Some(carried)) = (walked, &orienter.carried) else {
             return orienter.at(u);
         };
         let u = orienter.clamped(u);

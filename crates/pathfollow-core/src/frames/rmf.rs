@@ -441,29 +441,29 @@ impl RmfTable {
 /// [`RmfTable::rotations_into`]; memory stays one stretch whatever the path's length. A
 /// query below the stretch is answered by the table. A closed path, whose frames need the
 /// whole loop for its closing twist, is answered by the table throughout.
-#[derive(Debug)]
-pub(crate) struct RmfWalk<'a> {
-    table: &'a RmfTable,
+/// The walk holds no borrow of its table, which each call is given, so that a walk can
+/// live beside the orienter that owns the table.
+#[derive(Debug, Default)]
+pub(crate) struct RmfWalk {
     /// The stretch the last query was in, and that query's cell; `None` before the first.
     stretch: Option<(Chunk, usize)>,
 }
 
-impl<'a> RmfWalk<'a> {
-    pub(crate) fn new(table: &'a RmfTable) -> Self {
-        Self {
-            table,
-            stretch: None,
-        }
-    }
-
-    /// The rotations at every `u` of `us`, appended to `out`: those of
+impl RmfWalk {
+    /// The rotations at every `u` of `us` on `table`'s path, appended to `out`: those of
     /// [`RmfTable::rotations_into`], bit for bit.
-    pub(crate) fn rotations_into(&mut self, path: &Path, us: &[f64], out: &mut Vec<DQuat>) {
+    pub(crate) fn rotations_into(
+        &mut self,
+        table: &RmfTable,
+        path: &Path,
+        us: &[f64],
+        out: &mut Vec<DQuat>,
+    ) {
         let curve = path.curve();
         if curve.is_closed() {
-            return self.table.rotations_into(path, us, out);
+            return table.rotations_into(path, us, out);
         }
-        let segments = self.table.segment_count;
+        let segments = table.segment_count;
         out.reserve(us.len());
         // the cells and parameters of the queries that wait for more of their group, all
         // in the current stretch
@@ -494,11 +494,11 @@ impl<'a> RmfWalk<'a> {
                         waiting = 0;
                         if u < stretch.grid_u[0] {
                             // back before the stretch: the table has it
-                            self.table.rotations_into(path, &[u], out);
+                            table.rotations_into(path, &[u], out);
                             continue;
                         }
                     }
-                    self.advance_to(path, u);
+                    self.advance_to(table, path, u);
                     let (stretch, j) = self.stretch.as_mut().expect("just made");
                     *j = stretch.search(u);
                     (&*stretch, j)
@@ -524,15 +524,15 @@ impl<'a> RmfWalk<'a> {
     /// Propagates stretch after stretch, from the current one's end (or the path's start),
     /// until one holds `u` (at least `0`, below the end of the current stretch's successor
     /// or the path's end).
-    fn advance_to(&mut self, path: &Path, u: f64) {
-        let segment = (u as usize).min(self.table.segment_count - 1);
+    fn advance_to(&mut self, table: &RmfTable, path: &Path, u: f64) {
+        let segment = (u as usize).min(table.segment_count - 1);
         loop {
             let (first, start) = match &self.stretch {
-                None => (0, self.table.start),
+                None => (0, table.start),
                 Some((stretch, _)) => (stretch.segments_end(), stretch.end),
             };
-            let end = (first + WALK_SEGMENTS).min(self.table.segment_count);
-            let stretch = Chunk::propagate(path, first..end, start, self.table.max_turn);
+            let end = (first + WALK_SEGMENTS).min(table.segment_count);
+            let stretch = Chunk::propagate(path, first..end, start, table.max_turn);
             self.stretch = Some((stretch, 0));
             if segment < end {
                 return;
@@ -948,10 +948,10 @@ mod tests {
             let mut expected = Vec::new();
             RmfTable::new(&path, DVec3::Y).rotations_into(&path, &us, &mut expected);
             for batch in [1, 3, 4, 5, 97, us.len()] {
-                let mut walk = RmfWalk::new(&table);
+                let mut walk = RmfWalk::default();
                 let mut rotations = Vec::new();
                 for part in us.chunks(batch) {
-                    walk.rotations_into(&path, part, &mut rotations);
+                    walk.rotations_into(&table, &path, part, &mut rotations);
                 }
                 assert_eq!(rotations.len(), us.len());
                 for ((a, b), u) in rotations.iter().zip(&expected).zip(&us) {
@@ -968,10 +968,10 @@ mod tests {
             }
             // going back: the table answers what is behind the walk
             let back = [250.5, 250.75, 10.0, 10.0, 299.0, 3.0, 3.5, 280.0];
-            let mut walk = RmfWalk::new(&table);
+            let mut walk = RmfWalk::default();
             let (mut a, mut b) = (Vec::new(), Vec::new());
-            walk.rotations_into(&path, &back[..2], &mut a);
-            walk.rotations_into(&path, &back[2..], &mut a);
+            walk.rotations_into(&table, &path, &back[..2], &mut a);
+            walk.rotations_into(&table, &path, &back[2..], &mut a);
             table.rotations_into(&path, &back, &mut b);
             assert!(a.iter().zip(&b).all(|(p, q)| p.to_array() == q.to_array()));
             assert_eq!(a.len(), back.len());
