@@ -460,16 +460,9 @@ impl Orienter {
     pub fn at(&self, u: f64) -> Orientation {
         let u = self.clamped(u);
         if let State::Rmf(table) = &self.state {
-            let (forward, no_tangent) = match self.path.curve().unit_tangent(u) {
-                Some(t) => (t, false),
-                None => (DVec3::Z, true),
-            };
-            let (frame, rotation) = table.frame(&self.path, u, forward);
-            return Orientation {
-                rotation,
-                frame,
-                fallback: no_tangent,
-            };
+            let tangent = self.path.curve().unit_tangent(u);
+            let (_, rotation) = table.frame(&self.path, u, tangent.unwrap_or(DVec3::Z));
+            return rmf_orientation(tangent, rotation);
         }
         let carried = self
             .carried
@@ -757,9 +750,28 @@ impl CarriedChunk {
         cell[i]
     }
 
+    /// One past the chunk's last base cell, of the path's.
+    fn end_cell(&self) -> usize {
+        self.first_cell + self.cell_first.len() - 1
+    }
+
     /// Whether base cell `c` of the path's is one of the chunk's.
     fn holds(&self, c: usize) -> bool {
-        (self.first_cell..self.first_cell + self.cell_first.len() - 1).contains(&c)
+        (self.first_cell..self.end_cell()).contains(&c)
+    }
+}
+
+/// `rmf`'s orientation from its rotation at a place where the curve's unit tangent is
+/// `tangent`: the frame's nose is the tangent (`+Z` and a fallback where there is none),
+/// its up the rotation's.
+fn rmf_orientation(tangent: Option<DVec3>, rotation: DQuat) -> Orientation {
+    Orientation {
+        rotation,
+        frame: Frame {
+            forward: tangent.unwrap_or(DVec3::Z),
+            up: rotation * DVec3::Y,
+        },
+        fallback: tangent.is_none(),
     }
 }
 
@@ -782,11 +794,18 @@ pub(crate) fn initial_up(path: &Path, world_up: DVec3) -> DVec3 {
 #[derive(Debug)]
 pub struct Walk<O: Borrow<Orienter>> {
     orienter: O,
-    /// `rmf`'s stretch.
-    rmf: Option<rmf::RmfWalk>,
-    /// The stretch of the carried grid the last query was in (methods with a carried grid
-    /// that is not made whole up front).
-    carried: Option<Option<CarriedChunk>>,
+    stretch: Stretch,
+}
+
+/// What a [`Walk`] keeps of the stretch its last query was in.
+#[derive(Debug)]
+enum Stretch {
+    /// `rmf`'s frames.
+    Rmf(rmf::RmfWalk),
+    /// The carried grid (`None` before the first query).
+    Carried(Option<CarriedChunk>),
+    /// Nothing: the orienter's own grid answers (`banked`, whose grid is made whole).
+    Orienter,
 }
 
 impl<O: Borrow<Orienter>> Walk<O> {
@@ -807,18 +826,12 @@ impl<O: Borrow<Orienter>> Walk<O> {
     /// assert_eq!(orientations[1], walk.orienter().at(4.25));
     /// ```
     pub fn new(orienter: O) -> Self {
-        let state = &orienter.borrow().state;
-        let rmf = matches!(state, State::Rmf(_)).then(rmf::RmfWalk::default);
-        // banked's grid is made whole with its profile
-        let carried = match state {
-            State::AxisAngle | State::Frenet | State::WorldUp { .. } => Some(None),
-            State::Rmf(_) | State::Banked { .. } => None,
+        let stretch = match orienter.borrow().state {
+            State::Rmf(_) => Stretch::Rmf(rmf::RmfWalk::default()),
+            State::AxisAngle | State::Frenet | State::WorldUp { .. } => Stretch::Carried(None),
+            State::Banked { .. } => Stretch::Orienter,
         };
-        Walk {
-            orienter,
-            rmf,
-            carried,
-        }
+        Walk { orienter, stretch }
     }
 
     /// The orienter walked.
@@ -831,11 +844,13 @@ impl<O: Borrow<Orienter>> Walk<O> {
     /// is fastest).
     pub fn rotations_into(&mut self, us: &[f64], out: &mut Vec<glam::DQuat>) {
         let orienter = self.orienter.borrow();
-        match (&mut self.rmf, &orienter.state) {
-            (Some(walk), State::Rmf(table)) => walk.rotations_into(table, &orienter.path, us, out),
-            _ if self.carried.is_some() => {
+        match (&mut self.stretch, &orienter.state) {
+            (Stretch::Rmf(walk), State::Rmf(table)) => {
+                walk.rotations_into(table, &orienter.path, us, out);
+            }
+            (Stretch::Carried(stretch), _) => {
                 for &u in us {
-                    out.push(Self::orientation(orienter, &mut self.carried, u).rotation);
+                    out.push(walked_orientation(orienter, stretch, u).rotation);
                 }
             }
             _ => orienter.rotations_into(us, out),
@@ -846,65 +861,57 @@ impl<O: Borrow<Orienter>> Walk<O> {
     /// [`Orienter::at`]'s.
     pub fn orientations_into(&mut self, us: &[f64], out: &mut Vec<Orientation>) {
         let orienter = self.orienter.borrow();
-        match (&mut self.rmf, &orienter.state) {
-            (Some(walk), State::Rmf(table)) => {
+        match (&mut self.stretch, &orienter.state) {
+            (Stretch::Rmf(walk), State::Rmf(table)) => {
                 let mut rotations = Vec::with_capacity(us.len());
                 walk.rotations_into(table, &orienter.path, us, &mut rotations);
                 out.extend(us.iter().zip(rotations).map(|(&u, rotation)| {
-                    // what `at` gives: the frame's nose is the tangent, its up the rotation's
                     let tangent = orienter.path.curve().unit_tangent(orienter.clamped(u));
-                    Orientation {
-                        rotation,
-                        frame: Frame {
-                            forward: tangent.unwrap_or(DVec3::Z),
-                            up: rotation * DVec3::Y,
-                        },
-                        fallback: tangent.is_none(),
-                    }
+                    rmf_orientation(tangent, rotation)
                 }));
             }
-            _ => {
+            (Stretch::Carried(stretch), _) => {
                 for &u in us {
-                    out.push(Self::orientation(orienter, &mut self.carried, u));
+                    out.push(walked_orientation(orienter, stretch, u));
                 }
             }
+            _ => out.extend(us.iter().map(|&u| orienter.at(u))),
         }
     }
+}
 
-    /// The orientation at `u` of a method without a table of its own: from the walk's
-    /// stretch of the carried grid (`walked`) where one is walked, else as
-    /// [`Orienter::at`].
-    fn orientation(
-        orienter: &Orienter,
-        walked: &mut Option<Option<CarriedChunk>>,
-        u: f64,
-    ) -> Orientation {
-        let (Some(stretch), Some(carried)) = (walked, &orienter.carried) else {
-            return orienter.at(u);
-        };
-        let u = orienter.clamped(u);
-        let c = orienter.carried_cell(u);
-        let segments = orienter.path.curve().segment_count();
-        loop {
-            match stretch {
-                Some(chunk) if chunk.holds(c) => {
-                    return orienter.orientation_from(u, &chunk.knot_before(c, u));
-                }
-                // behind the stretch: the orienter's own grid has it
-                Some(chunk) if c < chunk.first_cell => return orienter.at(u),
-                _ => {
-                    // the next stretch, from where this one ended (or the path's start)
-                    let (first, start) = match stretch {
-                        Some(chunk) => (
-                            (chunk.first_cell + chunk.cell_first.len() - 1)
-                                / CARRIED_CELLS_PER_SEGMENT,
-                            *chunk.knots.last().expect("a chunk has knots"),
-                        ),
-                        None => (0, carried.first),
-                    };
-                    let end = (first + chunks::WALK_SEGMENTS).min(segments);
-                    *stretch = Some(orienter.carry_chunk(start, first..end));
-                }
+/// The orientation at `u` of a method with a carried grid, from a walk's `stretch` of that
+/// grid: made from the stretch before it as the queries pass its end; a query behind it is
+/// answered by [`Orienter::at`].
+fn walked_orientation(
+    orienter: &Orienter,
+    stretch: &mut Option<CarriedChunk>,
+    u: f64,
+) -> Orientation {
+    let Some(carried) = &orienter.carried else {
+        return orienter.at(u);
+    };
+    let u = orienter.clamped(u);
+    let c = orienter.carried_cell(u);
+    let segments = orienter.path.curve().segment_count();
+    loop {
+        match stretch {
+            Some(chunk) if chunk.holds(c) => {
+                return orienter.orientation_from(u, &chunk.knot_before(c, u));
+            }
+            // behind the stretch: the orienter's own grid has it
+            Some(chunk) if c < chunk.first_cell => return orienter.at(u),
+            _ => {
+                // the next stretch, from where this one ended (or the path's start)
+                let (first, start) = match stretch {
+                    Some(chunk) => (
+                        chunk.end_cell() / CARRIED_CELLS_PER_SEGMENT,
+                        *chunk.knots.last().expect("a chunk has knots"),
+                    ),
+                    None => (0, carried.first),
+                };
+                let end = (first + chunks::WALK_SEGMENTS).min(segments);
+                *stretch = Some(orienter.carry_chunk(start, first..end));
             }
         }
     }
