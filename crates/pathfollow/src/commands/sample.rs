@@ -2,7 +2,6 @@
 
 use std::cell::RefCell;
 use std::io::Write as _;
-use std::ops::Range;
 
 use anyhow::Result;
 use pathfollow_core::{Method, Orienter, SegmentParam};
@@ -26,7 +25,6 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
     let axes = args.axes.model_axes()?;
     let loaded = load_path(&args.path)?;
     let path = &loaded.path;
-    let curve = path.curve();
     // (segment, t) pairs: exact t = k/N for --per-segment (made a batch at a time), located
     // from u otherwise
     let params = if !args.at.is_empty() {
@@ -38,7 +36,7 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
             ))
             .into());
         }
-        Params::Listed(args.at.iter().map(|&u| (curve.locate(u), u)).collect())
+        Params::located(path, args.at.clone())
     } else if let Some(n) = args.count {
         Params::located(path, path.equal_arc_params(n as usize))
     } else if let Some(step) = args.arc_step {
@@ -67,32 +65,26 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
                 // the rows of each batch written in one call
                 let mut block = Vec::with_capacity(ROWS_AT_ONCE * 300);
                 let mut rows = Vec::with_capacity(ROWS_AT_ONCE);
-                let mut batch = Vec::with_capacity(ROWS_AT_ONCE);
-                for range in params.batches(path) {
-                    let params = params.batch(path, range, &mut batch);
+                params.for_each_batch(path, |params| {
                     rows.clear();
                     rows_into(params, &mut rows);
                     block.clear();
                     csv_rows(&mut block, &rows);
-                    out.write_all(&block)?;
-                }
-                Ok(())
+                    out.write_all(&block)
+                })
             };
             write().map_err(|e| write_error(&out, &e))?;
         }
         SampleFormat::Json => {
             // the header's fallback count comes before the samples: a first pass counts it
-            let mut batch = Vec::with_capacity(ROWS_AT_ONCE);
-            let fallbacks: usize = params
-                .batches(path)
-                .map(|range| {
-                    let params = params.batch(path, range, &mut batch);
-                    params
-                        .iter()
-                        .filter(|(_, u)| orienter.falls_back(*u))
-                        .count()
-                })
-                .sum();
+            let mut fallbacks = 0;
+            let Ok(()) = params.for_each_batch(path, |params| {
+                fallbacks += params
+                    .iter()
+                    .filter(|(_, u)| orienter.falls_back(*u))
+                    .count();
+                Ok::<(), std::convert::Infallible>(())
+            });
             let doc = JsonDocument {
                 path: &loaded.name,
                 closed: args.path.closed,
@@ -145,15 +137,12 @@ impl Serialize for JsonSamples<'_> {
         let count = self.params.len(self.path);
         let mut array = serializer.serialize_seq(Some(count))?;
         let mut rows = Vec::with_capacity(ROWS_AT_ONCE.min(count));
-        let mut batch = Vec::with_capacity(ROWS_AT_ONCE.min(count));
-        for range in self.params.batches(self.path) {
-            let params = self.params.batch(self.path, range, &mut batch);
+        self.params.for_each_batch(self.path, |params| {
             rows.clear();
             (self.rows_into)(params, &mut rows);
-            for row in &rows {
-                array.serialize_element(&JsonRow(row))?;
-            }
-        }
+            rows.iter()
+                .try_for_each(|row| array.serialize_element(&JsonRow(row)))
+        })?;
         array.end()
     }
 }
@@ -179,29 +168,27 @@ impl Params {
         }
     }
 
-    /// The index ranges of the batches of [`ROWS_AT_ONCE`] rows, in order.
-    fn batches(&self, path: &pathfollow_core::Path) -> impl Iterator<Item = Range<usize>> {
-        let len = self.len(path);
-        (0..len)
-            .step_by(ROWS_AT_ONCE)
-            .map(move |start| start..(start + ROWS_AT_ONCE).min(len))
-    }
-
-    /// The parameters at `range`: listed ones in place, others made into `buffer`.
-    fn batch<'a>(
-        &'a self,
+    /// Calls `f` with the parameters of each batch of [`ROWS_AT_ONCE`] rows, in order:
+    /// listed ones in place, others made into one buffer; stops at `f`'s first error.
+    fn for_each_batch<E>(
+        &self,
         path: &pathfollow_core::Path,
-        range: Range<usize>,
-        buffer: &'a mut Vec<(SegmentParam, f64)>,
-    ) -> &'a [(SegmentParam, f64)] {
-        match self {
-            Params::Listed(list) => &list[range],
-            Params::PerSegment(n) => {
-                buffer.clear();
-                per_segment_params_into(path, *n, range, buffer);
-                buffer
+        mut f: impl FnMut(&[(SegmentParam, f64)]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let len = self.len(path);
+        let mut buffer = Vec::with_capacity(ROWS_AT_ONCE.min(len));
+        for start in (0..len).step_by(ROWS_AT_ONCE) {
+            let range = start..(start + ROWS_AT_ONCE).min(len);
+            match self {
+                Params::Listed(list) => f(&list[range])?,
+                Params::PerSegment(n) => {
+                    buffer.clear();
+                    per_segment_params_into(path, *n, range, &mut buffer);
+                    f(&buffer)?;
+                }
             }
         }
+        Ok(())
     }
 }
 
