@@ -179,24 +179,11 @@ impl Path {
     /// path pays for its own stretch only). A `u` below the one before is searched for.
     pub fn lengths_at_sorted(&self, us: impl IntoIterator<Item = f64>) -> Vec<f64> {
         let knots: &[f64] = &self.arc().knots_u;
-        let last = knots.len() - 2;
         let mut at = None;
         us.into_iter()
             .map(|u| {
                 let u = self.data.curve.clamp_u(u);
-                let j = match at {
-                    Some(mut j) if knots[j] <= u => {
-                        while j < last && knots[j + 1] <= u {
-                            j += 1;
-                        }
-                        j
-                    }
-                    _ => knots
-                        .partition_point(|&x| x <= u)
-                        .saturating_sub(1)
-                        .min(last),
-                };
-                at = Some(j);
+                let j = sorted_interval(knots, &mut at, u, |knot| knot <= u);
                 self.length_in_interval(j, u)
             })
             .collect()
@@ -322,29 +309,44 @@ impl Path {
     /// [`lengths_at_sorted`](Self::lengths_at_sorted).
     pub fn params_at_sorted_lengths(&self, lengths: impl IntoIterator<Item = f64>) -> Vec<f64> {
         let knots: &[f64] = &self.arc().knots_s;
-        let last = knots.len() - 2;
         let mut at = None;
         lengths
             .into_iter()
             .map(|s| {
                 let s = if s > 0.0 { s.min(self.length()) } else { 0.0 };
-                let j = match at {
-                    Some(mut j) if knots[j] <= s => {
-                        while j < last && knots[j + 1] < s {
-                            j += 1;
-                        }
-                        j
-                    }
-                    _ => knots
-                        .partition_point(|&x| x < s)
-                        .saturating_sub(1)
-                        .min(last),
-                };
-                at = Some(j);
+                let j = sorted_interval(knots, &mut at, s, |knot| knot < s);
                 self.param_in_interval(j, s)
             })
             .collect()
     }
+}
+
+/// The interval `[knots[j], knots[j + 1]]` (`j` at most `knots.len() - 2`) of the
+/// increasing `knots` for `x`: the last knot that `passed` (a prefix of the knots passes),
+/// walked to from the interval `at` of the query before while `x` does not go below its
+/// start, else searched for; `at` becomes this one. The walks of
+/// [`Path::lengths_at_sorted`] and [`Path::params_at_sorted_lengths`].
+fn sorted_interval(
+    knots: &[f64],
+    at: &mut Option<usize>,
+    x: f64,
+    passed: impl Fn(f64) -> bool,
+) -> usize {
+    let last = knots.len() - 2;
+    let j = match *at {
+        Some(mut j) if knots[j] <= x => {
+            while j < last && passed(knots[j + 1]) {
+                j += 1;
+            }
+            j
+        }
+        _ => knots
+            .partition_point(|&knot| passed(knot))
+            .saturating_sub(1)
+            .min(last),
+    };
+    *at = Some(j);
+    j
 }
 
 /// `∫_a^b |k p'(u)| du` by the 8-point Gauss-Legendre rule (`k` the direction scale).

@@ -150,23 +150,19 @@ pub fn per_segment_params_into(
     let last = curve.segment_count() * n;
     out.reserve(range.len());
     out.extend(range.map(|i| {
-        let at = if i < last {
-            SegmentParam {
+        if i < last {
+            let at = SegmentParam {
                 segment: i / n + 1,
                 t: (i % n) as f64 / n as f64,
-            }
+            };
+            (at, curve.global_u(at))
         } else {
-            SegmentParam {
+            let end = SegmentParam {
                 segment: curve.segment_count(),
                 t: 1.0,
-            }
-        };
-        let u = if i < last {
-            curve.global_u(at)
-        } else {
-            curve.u_max()
-        };
-        (at, u)
+            };
+            (end, curve.u_max())
+        }
     }));
 }
 
