@@ -60,12 +60,12 @@ fuzz_target!(|data: &[u8]| {
         params.extend(path.arc_step_params(path.length() / 5.0));
     }
     for method in Method::ALL {
-        let mut o = Orienter::new(&path, method, &options);
+        let o = Orienter::new(&path, method, &options);
         for &u in &params {
             let at = curve.locate(u);
             let p = curve.eval_segment(at.segment, at.t);
             assert!(p.position.is_finite() && p.d1.is_finite() && p.d2.is_finite());
-            assert!(o.orient(u).rotation.is_finite(), "{method} at {u}");
+            assert!(o.at(u).rotation.is_finite(), "{method} at {u}");
             assert!(path.length_at(u).is_finite());
         }
     }

@@ -26,9 +26,9 @@ fuzz_target!(|data: &[u8]| {
     assert!(path.length().is_finite());
     let us = path.curve().uniform_params(3);
     for method in Method::ALL {
-        let mut o = Orienter::new(&path, method, &FrameOptions::default());
+        let o = Orienter::new(&path, method, &FrameOptions::default());
         for &u in &us {
-            let r = o.orient(u);
+            let r = o.at(u);
             assert!(r.rotation.is_finite(), "{method} at {u}");
         }
     }

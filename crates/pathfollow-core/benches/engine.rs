@@ -89,22 +89,22 @@ fn frame_benches(c: &mut Criterion) {
         // end to end: preparing the method (rmf and banked build tables) and orienting
         g.bench_function(format!("{method}"), |b| {
             b.iter(|| {
-                let mut o = Orienter::new(&path, method, &options);
+                let o = Orienter::new(&path, method, &options);
                 let mut acc = 0.0;
                 for &u in &us {
-                    acc += o.orient(u).rotation.w;
+                    acc += o.at(u).rotation.w;
                 }
                 black_box(acc)
             })
         });
     }
     // rmf queries on a prepared table: the per-frame cost once the table exists
-    let mut prepared = Orienter::new(&path, Method::Rmf, &options);
+    let prepared = Orienter::new(&path, Method::Rmf, &options);
     g.bench_function("rmf_query", |b| {
         b.iter(|| {
             let mut acc = 0.0;
             for &u in &us {
-                acc += prepared.orient(u).rotation.w;
+                acc += prepared.at(u).rotation.w;
             }
             black_box(acc)
         })

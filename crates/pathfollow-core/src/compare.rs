@@ -195,7 +195,7 @@ fn compare_with(
     // a block of samples at a time: memory stays the same however many samples there are;
     // each method walks along the path (`Orienter::walk`), so that what it carries is made
     // as the blocks go rather than stored
-    let walks: Vec<std::sync::Mutex<Walk<&Orienter>>> = orienters
+    let walks: Vec<std::sync::Mutex<Walk>> = orienters
         .iter()
         .map(|o| std::sync::Mutex::new(o.walk()))
         .collect();

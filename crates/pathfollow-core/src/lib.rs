@@ -24,9 +24,9 @@
 //! use pathfollow_core::{builtin, frames::{FrameOptions, Method, Orienter}, path::Path};
 //!
 //! let path = Path::new(builtin::spiral());
-//! let mut rmf = Orienter::new(&path, Method::Rmf, &FrameOptions::default());
+//! let rmf = Orienter::new(&path, Method::Rmf, &FrameOptions::default());
 //! for u in path.equal_arc_params(5) {
-//!     let o = rmf.orient(u);
+//!     let o = rmf.at(u);
 //!     // the nose (+Z of the model) points along the tangent
 //!     let nose = o.rotation * glam::DVec3::Z;
 //!     let tangent = path.curve().unit_tangent(u).unwrap();

@@ -25,10 +25,10 @@ fn circle(n: usize, r: f64, ccw: bool) -> Vec<[f64; 3]> {
 #[test]
 fn frenet_up_is_the_binormal() {
     let p = Path::new(builtin::spiral());
-    let mut f = Orienter::new(&p, Method::Frenet, &FrameOptions::default());
+    let f = Orienter::new(&p, Method::Frenet, &FrameOptions::default());
     // worked by hand at u = 1.5: p' = (0, -7.5, 5), p'' = (-10, 0, 0),
     // p' x p'' = (0, -50, -75)
-    let o = f.orient(1.5);
+    let o = f.at(1.5);
     assert!(
         o.frame
             .up
@@ -57,9 +57,17 @@ fn frenet_carries_its_up_over_straight_pieces() {
         ],
         false,
     );
-    let mut f = Orienter::new(&p, Method::Frenet, &FrameOptions::default());
-    let os = f.orient_all(&p.curve().uniform_params(20));
-    assert!(f.fallbacks() > 0, "the straight piece has no binormal");
+    let f = Orienter::new(&p, Method::Frenet, &FrameOptions::default());
+    let os: Vec<_> = p
+        .curve()
+        .uniform_params(20)
+        .iter()
+        .map(|&u| f.at(u))
+        .collect();
+    assert!(
+        os.iter().any(|o| o.fallback),
+        "the straight piece has no binormal"
+    );
     for (a, b) in os.iter().zip(&os[1..]) {
         assert!(a.rotation.is_finite());
         if a.fallback && b.fallback {
@@ -72,9 +80,9 @@ fn frenet_carries_its_up_over_straight_pieces() {
 #[test]
 fn world_up_keeps_up_as_high_as_possible() {
     let p = Path::new(builtin::spiral());
-    let mut w = Orienter::new(&p, Method::WorldUp, &FrameOptions::default());
+    let w = Orienter::new(&p, Method::WorldUp, &FrameOptions::default());
     for u in p.curve().uniform_params(10) {
-        let o = w.orient(u);
+        let o = w.at(u);
         let t = o.frame.forward;
         let want = (DVec3::Y - t * t.dot(DVec3::Y)).normalize();
         assert!(o.frame.up.abs_diff_eq(want, 1e-12), "u {u}");
@@ -91,9 +99,9 @@ fn world_up_flies_a_loop_without_flipping() {
         })
         .collect();
     let p = path(&pts, true);
-    let mut w = Orienter::new(&p, Method::WorldUp, &FrameOptions::default());
+    let w = Orienter::new(&p, Method::WorldUp, &FrameOptions::default());
     let us = p.curve().uniform_params(40);
-    let os = w.orient_all(&us);
+    let os: Vec<_> = us.iter().map(|&u| w.at(u)).collect();
     let largest_step = os
         .windows(2)
         .map(|w| rotation_angle(w[0].rotation, w[1].rotation))
@@ -125,10 +133,10 @@ fn banked_rolls_into_a_turn_by_the_coordinated_angle() {
         options.bank.speed = Some(20.0);
         options.bank.max_roll = 89f64.to_radians();
         options.bank.smoothing = 0.0;
-        let mut b = Orienter::new(&p, Method::Banked, &options);
-        let mut w = Orienter::new(&p, Method::WorldUp, &options);
+        let b = Orienter::new(&p, Method::Banked, &options);
+        let w = Orienter::new(&p, Method::WorldUp, &options);
         for u in p.curve().uniform_params(4) {
-            let (ob, ow) = (b.orient(u), w.orient(u));
+            let (ob, ow) = (b.at(u), w.at(u));
             // curvature of the actual curve at u
             let e = p.eval(u);
             let kappa = e.d1.cross(e.d2).length() / e.d1.length().powi(3);
@@ -156,10 +164,10 @@ fn banking_is_limited() {
     let mut options = FrameOptions::default();
     options.bank.speed = Some(100.0);
     options.bank.max_roll = 30f64.to_radians();
-    let mut b = Orienter::new(&p, Method::Banked, &options);
-    let mut w = Orienter::new(&p, Method::WorldUp, &options);
+    let b = Orienter::new(&p, Method::Banked, &options);
+    let w = Orienter::new(&p, Method::WorldUp, &options);
     for u in p.curve().uniform_params(4) {
-        let roll = angle_between(w.orient(u).frame.up, b.orient(u).frame.up);
+        let roll = angle_between(w.at(u).frame.up, b.at(u).frame.up);
         assert!(roll <= 30f64.to_radians() + 1e-12);
         assert!(roll > 25f64.to_radians(), "a hard turn nears the limit");
     }
@@ -171,7 +179,8 @@ fn rmf_minimizes_rotation() {
     let p = Path::new(builtin::spiral());
     let us = p.curve().uniform_params(20);
     let total = |m: Method| {
-        let os = Orienter::new(&p, m, &FrameOptions::default()).orient_all(&us);
+        let o = Orienter::new(&p, m, &FrameOptions::default());
+        let os: Vec<_> = us.iter().map(|&u| o.at(u)).collect();
         os.windows(2)
             .map(|w| rotation_angle(w[0].rotation, w[1].rotation))
             .sum::<f64>()

@@ -61,9 +61,9 @@ proptest! {
         us.extend(path.equal_arc_params(17));
         us.sort_by(f64::total_cmp);
         for method in Method::ALL {
-            let mut o = Orienter::new(&path, method, &FrameOptions::default());
+            let o = Orienter::new(&path, method, &FrameOptions::default());
             for &u in &us {
-                let or = o.orient(u);
+                let or = o.at(u);
                 prop_assert!(or.rotation.is_finite(), "{method} at {u}");
                 prop_assert!((or.rotation.length() - 1.0).abs() < 1e-12);
                 let m = DMat3::from_quat(or.rotation);
@@ -115,8 +115,11 @@ proptest! {
         let coarse = path.curve().uniform_params(2);
         let dense = path.curve().uniform_params(50);
         let options = FrameOptions::default();
-        let a = Orienter::new(&path, Method::Rmf, &options).orient_all(&coarse);
-        let b = Orienter::new(&path, Method::Rmf, &options).orient_all(&dense);
+        let orient_all = |us: &[f64]| {
+            let o = Orienter::new(&path, Method::Rmf, &options);
+            us.iter().map(|&u| o.at(u)).collect::<Vec<_>>()
+        };
+        let (a, b) = (orient_all(&coarse), orient_all(&dense));
         for (i, o) in a.iter().enumerate() {
             let d = b[i * 25];
             prop_assert!(angle_between(o.frame.up, d.frame.up) < 1e-12, "at u {}", coarse[i]);
@@ -131,9 +134,9 @@ proptest! {
 fn a_single_repeated_point_stays_finite() {
     let path = Path::new(UniformCubicBSpline::new(vec![DVec3::splat(3.0); 6], false).unwrap());
     for method in Method::ALL {
-        let mut o = Orienter::new(&path, method, &FrameOptions::default());
+        let o = Orienter::new(&path, method, &FrameOptions::default());
         for u in path.curve().uniform_params(4) {
-            let or = o.orient(u);
+            let or = o.at(u);
             assert!(or.rotation.is_finite() && or.fallback, "{method}");
         }
     }
@@ -155,10 +158,10 @@ fn extreme_coordinates_stay_finite() {
         for method in Method::ALL {
             let mut options = FrameOptions::default();
             options.bank.gravity = 9.81 * scale;
-            let mut a = Orienter::new(&path, method, &options);
-            let mut b = Orienter::new(&reference, method, &FrameOptions::default());
+            let a = Orienter::new(&path, method, &options);
+            let b = Orienter::new(&reference, method, &FrameOptions::default());
             for u in path.curve().uniform_params(5) {
-                let (x, y) = (a.orient(u), b.orient(u));
+                let (x, y) = (a.at(u), b.at(u));
                 assert!(x.rotation.is_finite(), "{method} at scale {scale}");
                 // frames do not depend on the units
                 assert!(
@@ -203,8 +206,8 @@ proptest! {
         let options = FrameOptions::default();
         for method in Method::ALL {
             let walk = |us: &[f64]| {
-                let mut o = Orienter::new(&path, method, &options);
-                us.iter().map(|&u| (u.to_bits(), o.orient(u).rotation)).collect::<Vec<_>>()
+                let o = Orienter::new(&path, method, &options);
+                us.iter().map(|&u| (u.to_bits(), o.at(u).rotation)).collect::<Vec<_>>()
             };
             let mut forwards = walk(&us);
             forwards.sort_by_key(|(u, _)| *u);
@@ -222,7 +225,7 @@ proptest! {
             prop_assert_eq!(&forwards, &backwards, "{} backwards", method);
             prop_assert_eq!(&forwards, &random, "{} in a random order", method);
             for (u, q) in &forwards {
-                let single = Orienter::new(&path, method, &options).orient(f64::from_bits(*u)).rotation;
+                let single = Orienter::new(&path, method, &options).at(f64::from_bits(*u)).rotation;
                 prop_assert_eq!(*q, single, "{} asked once at {}", method, f64::from_bits(*u));
             }
             // the batch query, in order and shuffled, gives the same rotations
@@ -252,9 +255,9 @@ fn world_up_over_the_top_of_a_loop_is_the_same_asked_once_or_walked() {
     pts.extend((1..5).map(|i| DVec3::new(i as f64, -1.0, 0.01)));
     let path = Path::new(UniformCubicBSpline::new(pts, false).unwrap());
     let options = FrameOptions::default();
-    let mut walked = Orienter::new(&path, Method::WorldUp, &options);
+    let walked = Orienter::new(&path, Method::WorldUp, &options);
     let us = path.curve().uniform_params(50);
-    let along = walked.orient_all(&us);
+    let along: Vec<_> = us.iter().map(|&u| walked.at(u)).collect();
     // over the top the model is upside down: up points down
     let top = us
         .iter()

@@ -39,7 +39,6 @@
 
 pub mod samples;
 
-use std::borrow::Borrow;
 use std::cell::Cell;
 use std::collections::BTreeMap;
 
@@ -49,7 +48,7 @@ use gltf::json::{self, validation::Checked::Valid, validation::USize64};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
 use pathfollow_core::compare::{Along, Measure};
-use pathfollow_core::frames::{FrameOptions, Method, Orienter, Walk};
+use pathfollow_core::frames::{FrameOptions, Method, Orienter};
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::numerics::same_hemisphere;
 use pathfollow_core::track::{Timing, key_times, params_at_times};
@@ -233,7 +232,7 @@ pub fn export_to(
                 .then(|| first_orienter.take())
                 .flatten()
                 .unwrap_or_else(|| Orienter::new(path, method, &options.frames));
-            clip_rotations(orienter, us, to_canonical)
+            clip_rotations(&orienter, us, to_canonical)
         }
     };
     let mut b = Builder::default();
@@ -348,14 +347,14 @@ pub fn export_to(
 
 /// A clip's rotations at `us`: the orienter's, after the model's axis map (`to_canonical`),
 /// each on the hemisphere of the one before (the axis map can turn a sign over). The keys
-/// go along the path, so the orienter is walked ([`Walk`]): what the method carries is made
+/// go along the path, so the orienter is walked ([`Orienter::walk`]): what the method carries is made
 /// as the keys go, not stored.
 fn clip_rotations<'o>(
-    orienter: impl Borrow<Orienter> + 'o,
+    orienter: &Orienter,
     us: &'o [f64],
     to_canonical: DQuat,
-) -> impl Iterator<Item = DQuat> + 'o {
-    let mut walk = Walk::new(orienter);
+) -> impl Iterator<Item = DQuat> + use<'o> {
+    let mut walk = orienter.walk();
     let mut previous = DQuat::IDENTITY;
     us.chunks(KEYS_AT_ONCE)
         .flat_map(move |keys| {

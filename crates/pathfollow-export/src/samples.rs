@@ -67,7 +67,7 @@ pub fn samples_into(
 /// go rather than stored.
 pub fn walk_samples_into(
     path: &Path,
-    walk: &mut Walk<&Orienter>,
+    walk: &mut Walk,
     axes: &ModelAxes,
     params: &[(SegmentParam, f64)],
     out: &mut Vec<Sample>,

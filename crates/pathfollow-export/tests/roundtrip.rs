@@ -28,7 +28,7 @@ fn check_against_engine(path: &Path, file: &ReadBack, options: &ExportOptions) {
     let to_canonical = options.axes.to_canonical();
     for (animation, &method) in animations.iter().zip(&options.methods) {
         assert_eq!(animation.name(), Some(method.name()));
-        let mut orienter = Orienter::new(path, method, &options.frames);
+        let orienter = Orienter::new(path, method, &options.frames);
         let mut translations = None;
         let mut rotations = None;
         let mut inputs = None;
@@ -65,7 +65,7 @@ fn check_against_engine(path: &Path, file: &ReadBack, options: &ExportOptions) {
                 (got_p - want_p).length() <= 1e-6 * want_p.length().max(1.0),
                 "{method} key {k}: {got_p} vs {want_p}"
             );
-            let want_q = orienter.orient(u).rotation * to_canonical;
+            let want_q = orienter.at(u).rotation * to_canonical;
             let [x, y, z, w] = rotations[k].map(f64::from);
             let got_q = DQuat::from_xyzw(x, y, z, w);
             let angle = pathfollow_core::numerics::rotation_angle_between(got_q, want_q);

@@ -4,8 +4,19 @@
 //! about the axis `os = s × e` by the angle `φ` with `cos φ = s·e / (|s| |e|)`. The rotation
 //! takes the shortest way, so the roll about the tangent is whatever that swing leaves:
 //! it is not controlled, and it jumps where the tangent passes close to `-s`.
+//!
+//! As an orientation method its frame is this rotation of the canonical pose
+//! ([`AxisAngle::shortest_arc`] from `+Z` to the unit tangent); only its quaternion's sign
+//! is carried along the path, on the [grid](super::grid).
+
+use std::sync::Arc;
 
 use glam::{DQuat, DVec3};
+
+use super::grid::{Grid, Knot, Rule, Step};
+use super::propagation::{Prepared, Table};
+use super::{Frame, Setup};
+use crate::path::Path;
 
 /// A rotation as the assignment writes it: an angle about an axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,6 +145,35 @@ impl AxisAngle {
     pub fn gl_rotate(&self) -> (f64, DVec3) {
         (self.angle.to_degrees(), self.axis)
     }
+}
+
+/// Method A as a [`Rule`] of the grid: the shortest arc from the nose to the tangent.
+#[derive(Debug, Clone, Copy)]
+struct ShortestArc;
+
+impl Rule for ShortestArc {
+    const REFINES_ON_TANGENT: bool = false;
+
+    #[inline(always)]
+    fn step(&self, _: &Path, _: f64, forward: DVec3, _: &Knot, _: bool) -> Step {
+        let (q, antiparallel) = AxisAngle::shortest_arc(DVec3::Z, forward);
+        let frame = Frame {
+            forward,
+            up: q * DVec3::Y,
+        };
+        Step {
+            frame,
+            rotation: Some(q),
+            up: frame.up,
+            fallback: antiparallel,
+        }
+    }
+}
+
+/// Method A prepared on a path.
+pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared> {
+    let grid = Grid::new(setup.path, ShortestArc, setup.first_up());
+    Arc::new(Table::new(setup.path, grid, setup.first_stretch_shift))
 }
 
 #[cfg(test)]

@@ -20,12 +20,19 @@
 //! limit, compressed by a `tanh` above it so that it approaches the limit smoothly.
 //! Positive angles lower the left wing (see [`Frame::rolled`](super::Frame::rolled)).
 //!
-//! The profile is computed once on a grid of 32 samples a segment and interpolated linearly
-//! in `u`.
+//! The profile is computed once on a grid of 32 samples per segment and interpolated
+//! linearly in `u`. Its smoothing runs along the whole path, so preparing `banked` makes
+//! the whole [grid](super::grid) of `world-up` first (the frames whose left axis decides
+//! which way a turn banks); a query is that grid's world-up step, rolled.
+
+use std::sync::Arc;
 
 use glam::DVec3;
 
-use super::Frame;
+use super::grid::{Knot, Rule, Step};
+use super::propagation::{Prepared, Table};
+use super::world_up::{self, WorldUp};
+use super::{Frame, Setup};
 use crate::path::Path;
 
 const SAMPLES_PER_SEGMENT: usize = 32;
@@ -72,9 +79,45 @@ impl BankOptions {
     }
 }
 
+/// The world-up frame rolled by the bank profile, as a [`Rule`] of the grid: its steps
+/// along the grid are world-up's (the knots hold the frame before the roll), its queries
+/// rolled.
+#[derive(Debug, Clone)]
+struct Banked {
+    world_up: WorldUp,
+    profile: BankProfile,
+}
+
+impl Rule for Banked {
+    const REFINES_ON_TANGENT: bool = WorldUp::REFINES_ON_TANGENT;
+
+    #[inline(always)]
+    fn step(&self, path: &Path, u: f64, forward: DVec3, knot: &Knot, first: bool) -> Step {
+        self.world_up.step(path, u, forward, knot, first)
+    }
+
+    #[inline(always)]
+    fn query(&self, path: &Path, u: f64, forward: DVec3, knot: &Knot) -> Step {
+        let step = self.world_up.step(path, u, forward, knot, false);
+        Step {
+            frame: step.frame.rolled(self.profile.roll_at(u)),
+            ..step
+        }
+    }
+}
+
+/// `banked` prepared on a path: the world-up grid made whole, the profile from its frames,
+/// and the same grid answering with the roll.
+pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared> {
+    let world = Table::new(setup.path, world_up::grid(setup), setup.first_stretch_shift);
+    world.make_whole();
+    let profile = BankProfile::new(setup.path, |u| world.at(u).frame, &setup.options.bank);
+    Arc::new(world.map(|grid| grid.with_rule(|world_up| Banked { world_up, profile })))
+}
+
 /// Roll angle as a function of `u`, sampled uniformly in `u`.
 #[derive(Debug, Clone)]
-pub(crate) struct BankProfile {
+struct BankProfile {
     per_unit: f64,
     roll: Vec<f64>,
 }
@@ -82,11 +125,7 @@ pub(crate) struct BankProfile {
 impl BankProfile {
     /// The profile on `path`; `world_frame(u)` is the world-up frame the roll turns (its
     /// left axis decides which way a turn banks).
-    pub(crate) fn new(
-        path: &Path,
-        world_frame: impl Fn(f64) -> Frame,
-        options: &BankOptions,
-    ) -> Self {
+    fn new(path: &Path, world_frame: impl Fn(f64) -> Frame, options: &BankOptions) -> Self {
         let curve = path.curve();
         let n = curve.segment_count() * SAMPLES_PER_SEGMENT;
         let per_unit = SAMPLES_PER_SEGMENT as f64;
@@ -131,7 +170,7 @@ impl BankProfile {
     }
 
     /// The roll angle at `u`, radians.
-    pub(crate) fn roll_at(&self, u: f64) -> f64 {
+    fn roll_at(&self, u: f64) -> f64 {
         let x = (u * self.per_unit).max(0.0);
         let last = self.roll.len() - 1;
         let i = (x.floor() as usize).min(last.saturating_sub(1));

@@ -19,9 +19,13 @@
 //! grid, never the previous call, so the frame at `u` does not depend on what was asked
 //! before.
 
+use std::sync::Arc;
+
 use glam::DVec3;
 
-use super::{Frame, any_perpendicular};
+use super::grid::{Grid, Knot, Rule, Step};
+use super::propagation::{Prepared, Table};
+use super::{Frame, Setup, any_perpendicular};
 use crate::path::Path;
 
 /// `|p' × p''|` at or below this fraction of `|p'| · max(|p'|, |p''|)` has no usable
@@ -48,16 +52,42 @@ pub(crate) fn first_binormal(path: &Path) -> Option<DVec3> {
     (0..=steps).find_map(|i| binormal(path, path.u_max() * i as f64 / steps as f64))
 }
 
-/// The Frenet frame at `u` with nose `forward`, and whether it is a fallback: where the
-/// binormal is undefined, `carried` (the up of the frame before, on the orienter's grid)
-/// made normal to the tangent.
-pub(crate) fn frame(path: &Path, u: f64, forward: DVec3, carried: DVec3) -> (Frame, bool) {
-    if let Some(frame) = binormal(path, u).and_then(|b| Frame::from_forward_up(forward, b)) {
-        return (frame, false);
+/// Method B as a [`Rule`] of the grid: up along the binormal, else the knot's up carried
+/// over.
+#[derive(Debug, Clone, Copy)]
+struct Binormal;
+
+impl Rule for Binormal {
+    const REFINES_ON_TANGENT: bool = false;
+
+    /// The Frenet frame at `u`, a fallback where the binormal is undefined: the knot's up
+    /// made normal to the tangent.
+    #[inline(always)]
+    fn step(&self, path: &Path, u: f64, forward: DVec3, knot: &Knot, _: bool) -> Step {
+        let (frame, fallback) =
+            match binormal(path, u).and_then(|b| Frame::from_forward_up(forward, b)) {
+                Some(frame) => (frame, false),
+                None => {
+                    let frame = Frame::from_forward_up(forward, knot.up).unwrap_or(Frame {
+                        forward,
+                        up: any_perpendicular(forward),
+                    });
+                    (frame, true)
+                }
+            };
+        Step {
+            frame,
+            rotation: None,
+            up: frame.up,
+            fallback,
+        }
     }
-    let frame = Frame::from_forward_up(forward, carried).unwrap_or(Frame {
-        forward,
-        up: any_perpendicular(forward),
-    });
-    (frame, true)
+}
+
+/// Method B prepared on a path: the first up is the first well-defined binormal, else the
+/// world up.
+pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared> {
+    let first_up = first_binormal(setup.path).unwrap_or(setup.world_up);
+    let grid = Grid::new(setup.path, Binormal, first_up);
+    Arc::new(Table::new(setup.path, grid, setup.first_stretch_shift))
 }

@@ -25,28 +25,33 @@
 //! between probes an eighth of a segment apart, and at least [`MIN_STEPS_PER_SEGMENT`]
 //! steps a segment), and the frame at `u` is one more double reflection from the grid point
 //! below `u` (exact at grid points).
-//! On an open path the grid is propagated in chunks of segments as far along the path as the
-//! queries so far have reached (a picture at one `u` of a 100,000-segment path costs the grid
-//! up to `u`), always in order from the start, so every frame is the same bits whichever `u`
+//! The grid is what `rmf` carries along the path ([`Propagation`]): on an open path it is
+//! propagated a stretch of segments at a time as far along the path as the queries so far
+//! have reached (a picture at one `u` of a 100,000-segment path costs the grid up to about
+//! `2u`), always in order from the start, so every frame is the same bits whichever `u`
 //! came first.
 //!
-//! The batch query ([`RmfTable::rotations_into`]) finds the cells of its queries in order and
-//! makes their rotations four at a time in SIMD lanes (`rmf_lanes`), with the same
-//! operations in the same order as the single query: the same bits.
+//! The batch query (`rotations_into` on a stretch) finds the cells of its queries in order
+//! and makes their rotations four at a time in SIMD lanes (`rmf_lanes`), with the same
+//! operations in the same order as the single query: the same bits. The grid's own
+//! propagation computes four steps' geometry at once in the same lanes and chains their
+//! rotations in turn; a group with a rare branch goes a step at a time.
 //!
 //! The first up vector is the world up made normal to the first tangent (see
 //! [`initial_up`](super::initial_up)). On a closed curve the transported frame comes back
 //! twisted by some angle `θ` about the tangent; that leftover twist is spread linearly in
 //! arc length (the up at arc length `s` is turned by `θ s / L`) so that the loop closes
-//! exactly.
+//! exactly. That needs the whole loop, so a closed path's grid is made whole when `rmf` is
+//! prepared.
 
 use std::ops::Range;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use glam::{DQuat, DVec3};
 
-use super::chunks::{Chunks, WALK_SEGMENTS};
-use super::{Frame, rmf_lanes};
+use super::propagation::{Prepared, Propagation, Table};
+use super::{Frame, Orientation, Setup, rmf_lanes};
 use crate::numerics::{TINY_SQUARED_LENGTH, same_hemisphere};
 use crate::path::Path;
 
@@ -62,32 +67,19 @@ const TURN_PROBES: usize = 8;
 /// Queries the batch query makes at once (the lanes of [`rmf_lanes`]).
 const LANES: usize = 4;
 
-/// The propagated frames of one path, in chunks ([`Chunks`]) made when first needed and
-/// always in order along the path: chunk `k` starts from the state chunk `k - 1` ended in,
-/// so every frame is the same, bit for bit, whichever `u` was asked for first (and the same
-/// as propagating the whole path in one go). A closed path needs its whole loop at once,
-/// for the closing twist.
+/// The rotation-minimizing frame's propagation: double-reflection steps on a grid from the
+/// first frame.
 #[derive(Debug, Clone)]
-pub(crate) struct RmfTable {
+pub(super) struct Rmf {
     /// Where the propagation starts: `u = 0` with the first up.
-    start: Carry,
+    start: GridPoint,
     /// The largest turn of the tangent per grid step, radians.
     max_turn: f64,
-    segment_count: usize,
-    chunks: Chunks<Chunk>,
-}
-
-/// A query of the batch query, located: its chunk, cell `j` there, and its `u`.
-#[derive(Debug, Clone, Copy)]
-struct Located<'a> {
-    chunk: &'a Chunk,
-    j: usize,
-    u: f64,
 }
 
 /// Where the propagation stands at a grid point: what the next step starts from.
 #[derive(Debug, Clone, Copy)]
-struct Carry {
+pub(super) struct GridPoint {
     u: f64,
     /// The unit tangent the step starts from (the last one the curve had, where it has none).
     tangent: DVec3,
@@ -95,24 +87,25 @@ struct Carry {
     rotation: DQuat,
 }
 
-/// The grid of one chunk, stored lean (40 bytes a grid point) because queries stream through
-/// it: the grid point's position is recomputed from the curve and its tangent and up are
-/// read off its rotation.
+/// The grid over a run of segments, stored lean (40 bytes a grid point) because queries
+/// stream through it: the grid point's position is recomputed from the curve and its
+/// tangent and up are read off its rotation.
 #[derive(Debug, Clone)]
-struct Chunk {
-    /// The chunk's first segment (0-based).
+pub(super) struct RmfStretch {
+    /// The stretch's first segment (0-based).
     first_segment: usize,
-    /// Grid parameters, increasing, from the start of the chunk's first segment to the end
-    /// of its last (the first is the previous chunk's last).
+    /// Grid parameters, increasing, from the start of the stretch's first segment to the
+    /// end of its last (the first is the previous stretch's last).
     grid_u: Vec<f64>,
     /// The frame at each grid point as a rotation, sign continuous along the grid.
     rotation: Vec<DQuat>,
     /// Closing-twist correction at each grid point, radians; empty on open curves.
     twist: Vec<f64>,
-    /// Index of the grid point at the start of each of the chunk's segments, and of the last.
+    /// Index of the grid point at the start of each of the stretch's segments, and of the
+    /// last.
     segment_start: Vec<usize>,
-    /// Where the propagation stands at the chunk's end.
-    end: Carry,
+    /// Where the propagation stands at the stretch's end.
+    end: GridPoint,
     /// The cell of the last query: increasing queries walk on from it.
     hint: Hint,
 }
@@ -213,341 +206,169 @@ fn carried_up_at_cusp(v1: DVec3, r0: DVec3, t1: DVec3) -> DVec3 {
     (rl - t1 * t1.dot(rl)).normalize_or(r0)
 }
 
-impl RmfTable {
-    pub(crate) fn new(path: &Path, world_up: DVec3) -> Self {
-        Self::with_turn_limit(path, world_up, MAX_TURN_PER_STEP)
-    }
+/// `rmf` prepared on a path: a closed path's grid made whole, with its closing twist.
+pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared> {
+    Arc::new(table(setup, MAX_TURN_PER_STEP))
+}
 
-    pub(crate) fn with_turn_limit(path: &Path, world_up: DVec3, max_turn: f64) -> Self {
-        Self::with_chunks(path, world_up, max_turn, super::chunks::CHUNK_SHIFT)
+/// The table of `rmf` on a path with at most `max_turn` radians of the tangent's turn per
+/// grid step (closed: made whole, with the closing twist).
+fn table(setup: &Setup<'_>, max_turn: f64) -> Table<Rmf> {
+    let path = setup.path;
+    let tangent = path.curve().unit_tangent(0.0).unwrap_or(DVec3::Z);
+    let rotation = Frame {
+        forward: tangent,
+        up: setup.first_up(),
     }
+    .rotation();
+    let rmf = Rmf {
+        start: GridPoint {
+            u: 0.0,
+            tangent,
+            rotation,
+        },
+        max_turn,
+    };
+    let mut table = Table::new(path, rmf, setup.first_stretch_shift);
+    if path.curve().is_closed() {
+        close_loop(&mut table);
+    }
+    table
+}
 
-    /// A table whose first chunk holds `2^chunk_shift` segments.
-    fn with_chunks(path: &Path, world_up: DVec3, max_turn: f64, chunk_shift: u32) -> Self {
-        let curve = path.curve();
-        let tangent = curve.unit_tangent(0.0).unwrap_or(DVec3::Z);
-        let rotation = Frame {
-            forward: tangent,
-            up: super::initial_up(path, world_up),
+/// Spreads the leftover twist of a closed loop linearly in arc length: propagates the whole
+/// grid, then turns every grid rotation about its tangent and keeps the angle at each grid
+/// point.
+fn close_loop(table: &mut Table<Rmf>) {
+    table.make_whole();
+    let path = table.path().clone();
+    let first = table.propagation().start.rotation;
+    let last = table
+        .stretches_mut()
+        .last()
+        .expect("a whole table has stretches")
+        .end
+        .rotation;
+    // signed angle from the transported up back to the starting up, about the tangent
+    let t = first * DVec3::Z;
+    let (r0, r_end) = (first * DVec3::Y, last * DVec3::Y);
+    let r_end = (r_end - t * t.dot(r_end)).normalize_or(r0);
+    let theta = r_end.cross(r0).dot(t).atan2(r_end.dot(r0));
+    let length = path.length();
+    let stretches = table.stretches_mut();
+    if length <= 0.0 || theta == 0.0 {
+        for stretch in stretches {
+            stretch.twist = vec![0.0; stretch.grid_u.len()];
         }
-        .rotation();
-        let segment_count = curve.segment_count();
-        let mut table = Self {
-            start: Carry {
-                u: 0.0,
-                tangent,
-                rotation,
-            },
-            max_turn,
-            segment_count,
-            chunks: Chunks::new(segment_count, chunk_shift),
-        };
-        if curve.is_closed() {
-            table.close_loop(path);
-        }
-        table
+        return;
     }
-
-    /// The chunk holding the segment of `u`.
-    #[inline]
-    fn chunk_index(&self, u: f64) -> usize {
-        self.chunks.index_of(u)
-    }
-
-    /// Chunk `k`, propagated first (with every chunk before it not yet made) if need be.
-    #[inline]
-    fn chunk(&self, path: &Path, k: usize) -> &Chunk {
-        self.chunks
-            .get_or_make(k, |segments, previous: Option<&Chunk>| {
-                let start = previous.map_or(self.start, |c| c.end);
-                Chunk::propagate(path, segments, start, self.max_turn)
+    let stretches: Vec<&mut RmfStretch> = stretches.collect();
+    let lengths = path.lengths_at_sorted(stretches.iter().flat_map(|c| c.grid_u.iter().copied()));
+    let mut lengths = lengths.into_iter();
+    for stretch in stretches {
+        stretch.twist = stretch
+            .rotation
+            .iter_mut()
+            .zip(lengths.by_ref())
+            .map(|(q, s)| {
+                let angle = theta * s / length;
+                *q = (DQuat::from_axis_angle(*q * DVec3::Z, angle) * *q).normalize();
+                angle
             })
+            .collect();
+    }
+}
+
+/// `rmf`'s orientation from its rotation at a place where the curve's unit tangent is
+/// `tangent`: the frame's nose is the tangent (`+Z` and a fallback where there is none),
+/// its up the rotation's.
+#[inline(always)]
+fn orientation(tangent: Option<DVec3>, rotation: DQuat) -> Orientation {
+    Orientation {
+        rotation,
+        frame: Frame {
+            forward: tangent.unwrap_or(DVec3::Z),
+            up: rotation * DVec3::Y,
+        },
+        fallback: tangent.is_none(),
+    }
+}
+
+impl Propagation for Rmf {
+    type Stretch = RmfStretch;
+    type State = GridPoint;
+
+    fn start(&self) -> GridPoint {
+        self.start
     }
 
-    /// The frame at `u` whose nose is the unit tangent `forward`, with its rotation: one
-    /// double-reflection step from the grid point below `u`, as a quaternion
+    fn propagate(&self, path: &Path, segments: Range<usize>, from: GridPoint) -> RmfStretch {
+        RmfStretch::propagate(path, segments, from, self.max_turn)
+    }
+
+    fn end(stretch: &RmfStretch) -> GridPoint {
+        stretch.end
+    }
+
+    /// One double-reflection step from the grid point below `u`, as a quaternion
     /// ([`step_rotation`]) applied to the grid point's rotation.
     #[inline]
-    pub(crate) fn frame(&self, path: &Path, u: f64, forward: DVec3) -> (Frame, DQuat) {
-        let u = path.curve().clamp_u(u);
-        let chunk = self.chunk(path, self.chunk_index(u));
-        let rotation = chunk.rotation_in_cell(path, u, forward, chunk.cell(u));
-        (
-            Frame {
-                forward,
-                up: rotation * DVec3::Y,
-            },
-            rotation,
-        )
+    fn orientation(&self, path: &Path, stretch: &RmfStretch, u: f64) -> Orientation {
+        let tangent = path.curve().unit_tangent(u);
+        let forward = tangent.unwrap_or(DVec3::Z);
+        let rotation = stretch.rotation_in_cell(path, u, forward, stretch.cell(u));
+        orientation(tangent, rotation)
     }
 
-    /// The rotations at every `u` of `us`, noses along the unit tangent (`+Z` where the
-    /// curve has none), into `out`: bit for bit [`frame`](Self::frame)'s with the tangent
-    /// of [`unit_tangent`](crate::UniformCubicBSpline::unit_tangent), without the frame
-    /// axes; the cell is found by walking on from the last one while `u` increases, and the
-    /// tangent is evaluated in the cell's segment without locating `u` again.
-    pub(crate) fn rotations_into(&self, path: &Path, us: &[f64], out: &mut Vec<DQuat>) {
+    /// The cell of each query found by walking on from the last one while `u` increases
+    /// (else by a search), its rotation prefetched, and the tangent evaluated in the cell's
+    /// segment without locating `u` again; four queries at a time in lanes.
+    fn rotations_into(&self, path: &Path, stretch: &RmfStretch, us: &[f64], out: &mut Vec<DQuat>) {
         let curve = path.curve();
-        let mut j = 0;
-        let mut chunk = self.chunk(path, 0);
-        // the chunk's span of u, empty before the first query: a u inside it is in the chunk
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         out.reserve(us.len());
-        // the queries located so far that wait for three more
-        let mut group = [Located { chunk, j, u: 0.0 }; LANES];
-        let mut waiting = 0;
-        for &u in us {
-            let u = curve.clamp_u(u);
-            if !(lo <= u && u < hi) {
-                let k = self.chunk_index(u);
-                chunk = self.chunk(path, k);
-                j = chunk.search(u);
-                lo = chunk.grid_u[0];
-                hi = if k + 1 == self.chunks.len() {
-                    f64::INFINITY
-                } else {
-                    chunk.end.u
-                };
-            } else if chunk.grid_u[j] <= u {
-                j = walk_forward(&chunk.grid_u, j, u);
-            } else {
-                j = chunk.search(u);
-            }
-            // its group's arithmetic comes after three more are located
-            prefetch(&chunk.rotation[j]);
-            group[waiting] = Located { chunk, j, u };
-            waiting += 1;
-            if waiting == LANES {
-                Self::rotations_of_group(path, &group, out);
-                waiting = 0;
-            }
-        }
-        Self::rotations_of_group(path, &group[..waiting], out);
-    }
-
-    /// The rotations of up to four located queries, appended to `out`:
-    /// four at once in lanes ([`rmf_lanes`]), and each that needs a rare branch (or a group
-    /// of fewer) the way a lone query goes, with the same bits.
-    fn rotations_of_group(path: &Path, group: &[Located<'_>], out: &mut Vec<DQuat>) {
-        let curve = path.curve();
-        let last_segment = curve.segment_count() - 1;
-        // the segment and local t that locating u gives (u lies in the cell's segment)
-        let lone = |&Located { chunk, j, u, .. }: &Located<'_>| {
-            let segment = (u as usize).min(last_segment);
-            let forward = curve
-                .unit_tangent_at(segment, u - segment as f64, u)
-                .unwrap_or(DVec3::Z);
-            chunk.rotation_in_cell(path, u, forward, j)
-        };
-        let Ok(group) = <&[_; LANES]>::try_from(group) else {
-            out.extend(group.iter().map(lone));
-            return;
-        };
-        let query = |i: usize| {
-            let Located { chunk, j, u } = group[i];
-            let u0 = chunk.grid_u[j];
-            let segment = (u as usize).min(last_segment);
-            let base = (u0 as usize).min(last_segment);
-            rmf_lanes::Query {
-                cell: rmf_lanes::Cell {
-                    tangent_coeffs: curve.segment_coeffs(segment),
-                    t: u - segment as f64,
-                    chord_coeffs: curve.segment_coeffs(base),
-                    t0: u0 - base as f64,
-                    t1: u - base as f64,
-                },
-                q0: chunk.rotation[j],
-            }
-        };
-        // written out: array `map` is not inlined here
-        let queries = [query(0), query(1), query(2), query(3)];
-        let lanes = rmf_lanes::rotations(&queries, curve.direction_scale());
-        if lanes.usual == 0b1111 && group.iter().all(|query| query.chunk.twist.is_empty()) {
-            out.extend_from_slice(&lanes.rotation);
-            return;
-        }
-        for (i, query) in group.iter().enumerate() {
-            out.push(if lanes.usual & (1 << i) != 0 {
-                query
-                    .chunk
-                    .twisted(query.u, lanes.forward[i], query.j, lanes.rotation[i])
-            } else {
-                lone(query)
-            });
-        }
-    }
-
-    /// Spreads the leftover twist of a closed loop linearly in arc length: propagates every
-    /// chunk, then turns every grid rotation about its tangent and keeps the angle at each
-    /// grid point.
-    fn close_loop(&mut self, path: &Path) {
-        let last = self.chunk(path, self.chunks.len() - 1).end.rotation;
-        let first = self.start.rotation;
-        // signed angle from the transported up back to the starting up, about the tangent
-        let t = first * DVec3::Z;
-        let (r0, r_end) = (first * DVec3::Y, last * DVec3::Y);
-        let r_end = (r_end - t * t.dot(r_end)).normalize_or(r0);
-        let theta = r_end.cross(r0).dot(t).atan2(r_end.dot(r0));
-        let length = path.length();
-        let chunks = self.chunks.made_mut();
-        if length <= 0.0 || theta == 0.0 {
-            for chunk in chunks {
-                chunk.twist = vec![0.0; chunk.grid_u.len()];
-            }
-            return;
-        }
-        let chunks: Vec<&mut Chunk> = chunks.collect();
-        let lengths = path.lengths_at_sorted(chunks.iter().flat_map(|c| c.grid_u.iter().copied()));
-        let mut lengths = lengths.into_iter();
-        for chunk in chunks {
-            chunk.twist = chunk
-                .rotation
-                .iter_mut()
-                .zip(lengths.by_ref())
-                .map(|(q, s)| {
-                    let angle = theta * s / length;
-                    *q = (DQuat::from_axis_angle(*q * DVec3::Z, angle) * *q).normalize();
-                    angle
-                })
-                .collect();
-        }
-    }
-
-    #[cfg(test)]
-    fn chunks_made(&self) -> usize {
-        self.chunks.made().count()
-    }
-
-    #[cfg(test)]
-    pub(crate) fn grid_len(&self, path: &Path) -> usize {
-        self.chunk(path, self.chunks.len() - 1);
-        let points: usize = self.chunks.made().map(|c| c.grid_u.len()).sum();
-        // each chunk after the first repeats the last grid point of the one before
-        points - (self.chunks.len() - 1)
-    }
-
-    #[cfg(test)]
-    pub(crate) fn final_twist(&self) -> f64 {
-        let last = self.chunks.made().nth(self.chunks.len() - 1);
-        last.and_then(|c| c.twist.last().copied()).unwrap_or(0.0)
-    }
-}
-
-/// The rotations of queries in increasing order on an open path, propagated as the queries
-/// go instead of from a stored table: a stretch of [`WALK_SEGMENTS`] segments is propagated,
-/// the queries in it are answered, and the next stretch starts where it ended. The
-/// propagation and the queries are the table's (the same steps from the same start, and
-/// [`RmfTable::rotations_of_group`]), so every rotation has the bits of
-/// [`RmfTable::rotations_into`]; memory stays one stretch whatever the path's length. A
-/// query below the stretch is answered by the table. A closed path, whose frames need the
-/// whole loop for its closing twist, is answered by the table throughout.
-/// The walk holds no borrow of its table, which each call is given, so that a walk can
-/// live beside the orienter that owns the table.
-#[derive(Debug, Default)]
-pub(crate) struct RmfWalk {
-    /// The stretch the last query was in, and that query's cell; `None` before the first.
-    stretch: Option<(Chunk, usize)>,
-}
-
-impl RmfWalk {
-    /// The rotations at every `u` of `us` on `table`'s path, appended to `out`: those of
-    /// [`RmfTable::rotations_into`], bit for bit.
-    pub(crate) fn rotations_into(
-        &mut self,
-        table: &RmfTable,
-        path: &Path,
-        us: &[f64],
-        out: &mut Vec<DQuat>,
-    ) {
-        let curve = path.curve();
-        if curve.is_closed() {
-            return table.rotations_into(path, us, out);
-        }
-        let segments = table.segment_count;
-        out.reserve(us.len());
-        // the cells and parameters of the queries that wait for more of their group, all
-        // in the current stretch
+        // the cells and parameters of the queries located so far that wait for three more
         let mut group = [(0, 0.0); LANES];
         let mut waiting = 0;
-        let flush = |stretch: &Chunk, group: &[(usize, f64)], out: &mut Vec<DQuat>| {
-            let mut located = [Located {
-                chunk: stretch,
-                j: 0,
-                u: 0.0,
-            }; LANES];
-            for (to, &(j, u)) in located.iter_mut().zip(group) {
-                (to.j, to.u) = (j, u);
-            }
-            RmfTable::rotations_of_group(path, &located[..group.len()], out);
-        };
+        let mut j = usize::MAX;
         for &u in us {
             let u = curve.clamp_u(u);
-            let (stretch, j) = match &mut self.stretch {
-                Some((stretch, j))
-                    if stretch.grid_u[0] <= u && u < stretch_end(stretch, segments) =>
-                {
-                    (&*stretch, j)
-                }
-                _ => {
-                    if let Some((stretch, _)) = &self.stretch {
-                        flush(stretch, &group[..waiting], out);
-                        waiting = 0;
-                        if u < stretch.grid_u[0] {
-                            // back before the stretch: the table has it
-                            table.rotations_into(path, &[u], out);
-                            continue;
-                        }
-                    }
-                    self.advance_to(table, path, u);
-                    let (stretch, j) = self.stretch.as_mut().expect("just made");
-                    *j = stretch.search(u);
-                    (&*stretch, j)
-                }
-            };
-            *j = if stretch.grid_u[*j] <= u {
-                walk_forward(&stretch.grid_u, *j, u)
+            j = if j != usize::MAX && stretch.grid_u[j] <= u {
+                walk_forward(&stretch.grid_u, j, u)
             } else {
                 stretch.search(u)
             };
-            group[waiting] = (*j, u);
+            // its group's arithmetic comes after three more are located
+            prefetch(&stretch.rotation[j]);
+            group[waiting] = (j, u);
             waiting += 1;
             if waiting == LANES {
-                flush(stretch, &group, out);
+                stretch.rotations_of_group(path, &group, out);
                 waiting = 0;
             }
         }
-        if let Some((stretch, _)) = &self.stretch {
-            flush(stretch, &group[..waiting], out);
-        }
+        stretch.rotations_of_group(path, &group[..waiting], out);
     }
 
-    /// Propagates stretch after stretch, from the current one's end (or the path's start),
-    /// until one holds `u` (at least `0`, below the end of the current stretch's successor
-    /// or the path's end).
-    fn advance_to(&mut self, table: &RmfTable, path: &Path, u: f64) {
-        let segment = (u as usize).min(table.segment_count - 1);
-        loop {
-            let (first, start) = match &self.stretch {
-                None => (0, table.start),
-                Some((stretch, _)) => (stretch.segments_end(), stretch.end),
-            };
-            let end = (first + WALK_SEGMENTS).min(table.segment_count);
-            let stretch = Chunk::propagate(path, first..end, start, table.max_turn);
-            self.stretch = Some((stretch, 0));
-            if segment < end {
-                return;
-            }
-        }
+    fn orientations_into(
+        &self,
+        path: &Path,
+        stretch: &RmfStretch,
+        us: &[f64],
+        out: &mut Vec<Orientation>,
+    ) {
+        let mut rotations = Vec::with_capacity(us.len());
+        self.rotations_into(path, stretch, us, &mut rotations);
+        let curve = path.curve();
+        out.extend(
+            us.iter()
+                .zip(rotations)
+                .map(|(&u, rotation)| orientation(curve.unit_tangent(curve.clamp_u(u)), rotation)),
+        );
     }
-}
 
-/// Where the queries of a stretch of [`RmfWalk`] end: at the start of the next stretch, or
-/// past the end of a path of `segments` segments.
-fn stretch_end(stretch: &Chunk, segments: usize) -> f64 {
-    if stretch.segments_end() >= segments {
-        f64::INFINITY
-    } else {
-        stretch.end.u
+    /// Where the curve has no tangent: told without the grid.
+    fn falls_back(&self, path: &Path, u: f64, _: impl FnOnce() -> Orientation) -> bool {
+        path.curve().unit_tangent(u).is_none()
     }
 }
 
@@ -594,15 +415,15 @@ fn prefetch<T>(value: &T) {
     let _ = value;
 }
 
-impl Chunk {
+impl RmfStretch {
     /// Propagates the frames over `segments`, from `start` (at the first segment's start).
-    fn propagate(path: &Path, segments: Range<usize>, start: Carry, max_turn: f64) -> Self {
+    fn propagate(path: &Path, segments: Range<usize>, start: GridPoint, max_turn: f64) -> Self {
         let curve = path.curve();
         let count = segments.len();
         let mut grid_u = Vec::with_capacity(count * 48 + 1);
         let mut rotation = Vec::with_capacity(grid_u.capacity());
         let mut segment_start = Vec::with_capacity(count + 1);
-        let Carry {
+        let GridPoint {
             u: mut u0,
             tangent: mut t0,
             rotation: mut q,
@@ -677,7 +498,7 @@ impl Chunk {
             rotation,
             twist: Vec::new(),
             segment_start,
-            end: Carry {
+            end: GridPoint {
                 u: u0,
                 tangent: t0,
                 rotation: q,
@@ -686,7 +507,58 @@ impl Chunk {
         }
     }
 
-    /// The grid cell `[u_j, u_{j+1}]` holding `u` (in the chunk): a few steps on from the
+    /// The rotations of up to four located queries (cell, `u`), appended to `out`: four at
+    /// once in lanes ([`rmf_lanes`]), and each that needs a rare branch (or a group of
+    /// fewer) the way a lone query goes, with the same bits.
+    fn rotations_of_group(&self, path: &Path, group: &[(usize, f64)], out: &mut Vec<DQuat>) {
+        let curve = path.curve();
+        let last_segment = curve.segment_count() - 1;
+        // the segment and local t that locating u gives (u lies in the cell's segment)
+        let lone = |&(j, u): &(usize, f64)| {
+            let segment = (u as usize).min(last_segment);
+            let forward = curve
+                .unit_tangent_at(segment, u - segment as f64, u)
+                .unwrap_or(DVec3::Z);
+            self.rotation_in_cell(path, u, forward, j)
+        };
+        let Ok(group) = <&[_; LANES]>::try_from(group) else {
+            out.extend(group.iter().map(lone));
+            return;
+        };
+        let query = |i: usize| {
+            let (j, u) = group[i];
+            let u0 = self.grid_u[j];
+            let segment = (u as usize).min(last_segment);
+            let base = (u0 as usize).min(last_segment);
+            rmf_lanes::Query {
+                cell: rmf_lanes::Cell {
+                    tangent_coeffs: curve.segment_coeffs(segment),
+                    t: u - segment as f64,
+                    chord_coeffs: curve.segment_coeffs(base),
+                    t0: u0 - base as f64,
+                    t1: u - base as f64,
+                },
+                q0: self.rotation[j],
+            }
+        };
+        // written out: array `map` is not inlined here
+        let queries = [query(0), query(1), query(2), query(3)];
+        let lanes = rmf_lanes::rotations(&queries, curve.direction_scale());
+        if lanes.usual == 0b1111 && self.twist.is_empty() {
+            out.extend_from_slice(&lanes.rotation);
+            return;
+        }
+        for (i, query) in group.iter().enumerate() {
+            out.push(if lanes.usual & (1 << i) != 0 {
+                let (j, u) = *query;
+                self.twisted(u, lanes.forward[i], j, lanes.rotation[i])
+            } else {
+                lone(query)
+            });
+        }
+    }
+
+    /// The grid cell `[u_j, u_{j+1}]` holding `u` (in the stretch): a few steps on from the
     /// last query's cell when queries increase, else a search among the cells of `u`'s
     /// segment.
     #[inline]
@@ -708,12 +580,7 @@ impl Chunk {
         j
     }
 
-    /// One past the chunk's last segment (0-based).
-    fn segments_end(&self) -> usize {
-        self.first_segment + self.segment_start.len() - 1
-    }
-
-    /// The cell holding `u` (in the chunk), searched among the cells of `u`'s segment.
+    /// The cell holding `u` (in the stretch), searched among the cells of `u`'s segment.
     fn search(&self, u: f64) -> usize {
         let us = &self.grid_u;
         let last = us.len() - 2;
@@ -807,6 +674,28 @@ mod tests {
     use super::*;
     use crate::builtin::spiral;
     use crate::curve::UniformCubicBSpline;
+    use crate::frames::FrameOptions;
+    use crate::frames::stretches::FIRST_STRETCH_SHIFT;
+
+    /// The table of `rmf` on `path` with the default options.
+    fn table_on(path: &Path, max_turn: f64, first_stretch_shift: u32) -> Table<Rmf> {
+        let options = FrameOptions::default();
+        table(&Setup::new(path, &options, first_stretch_shift), max_turn)
+    }
+
+    /// The grid points of the whole table (each stretch after the first repeats the last
+    /// grid point of the one before).
+    fn grid_len(table: &Table<Rmf>) -> usize {
+        table.make_whole();
+        let points: usize = table.made().map(|c| c.grid_u.len()).sum();
+        points - (table.len() - 1)
+    }
+
+    /// The closing twist at the end of a closed loop's table.
+    fn final_twist(table: &Table<Rmf>) -> f64 {
+        let last = table.made().last();
+        last.and_then(|c| c.twist.last().copied()).unwrap_or(0.0)
+    }
 
     #[test]
     fn walking_forward_finds_the_cell_a_step_at_a_time_finds() {
@@ -854,9 +743,11 @@ mod tests {
         let line: Vec<DVec3> = (0..8).map(|i| DVec3::X * i as f64).collect();
         for (name, points) in [("walk", walk), ("stops", stops), ("line", line)] {
             let path = Path::new(UniformCubicBSpline::new(points, false).unwrap());
-            let start = RmfTable::new(&path, DVec3::Y).start;
+            let start = table_on(&path, MAX_TURN_PER_STEP, FIRST_STRETCH_SHIFT)
+                .propagation()
+                .start;
             let segments = 0..path.curve().segment_count();
-            let chunk = Chunk::propagate(&path, segments.clone(), start, MAX_TURN_PER_STEP);
+            let stretch = RmfStretch::propagate(&path, segments.clone(), start, MAX_TURN_PER_STEP);
             // the same grid, a lone step at a time
             let (mut u0, mut t0, mut q) = (start.u, start.tangent, start.rotation);
             let mut rotations = vec![q];
@@ -875,115 +766,31 @@ mod tests {
                     .map(|q| q.to_array().map(f64::to_bits))
                     .collect::<Vec<_>>()
             };
-            assert_eq!(bits(&chunk.rotation), bits(&rotations), "{name}");
+            assert_eq!(bits(&stretch.rotation), bits(&rotations), "{name}");
             assert_eq!(
-                chunk.end.tangent.to_array().map(f64::to_bits),
+                stretch.end.tangent.to_array().map(f64::to_bits),
                 t0.to_array().map(f64::to_bits),
                 "{name}"
             );
         }
     }
 
-    fn max_up_difference(path: &Path, a: &RmfTable, b: &RmfTable) -> f64 {
+    fn max_up_difference(path: &Path, a: &Table<Rmf>, b: &Table<Rmf>) -> f64 {
         (0..=900)
             .map(|i| {
                 let u = path.u_max() * i as f64 / 900.0;
-                let t = path.curve().unit_tangent(u).unwrap();
-                let (fa, _) = a.frame(path, u, t);
-                let (fb, _) = b.frame(path, u, t);
+                let (fa, fb) = (a.at(u).frame, b.at(u).frame);
                 crate::numerics::angle_between_vectors(fa.up, fb.up)
             })
             .fold(0.0, f64::max)
     }
 
-    /// A random walk of `n` control points (a twisty path: many grid steps a segment).
-    fn walk(n: usize, closed: bool) -> Path {
-        let points = crate::builtin::random_walk(n, 0x2545_f491_4f6c_dd1d, 1.0);
-        Path::new(UniformCubicBSpline::new(points, closed).unwrap())
-    }
-
-    #[test]
-    fn chunks_are_made_as_far_as_queries_reach_and_give_the_same_bits() {
-        for closed in [false, true] {
-            let path = walk(700, closed);
-            let whole = RmfTable::with_chunks(&path, DVec3::Y, MAX_TURN_PER_STEP, 10);
-            // chunks of 16, 16, 32, 64, 128, 256, 512 segments
-            let chunked = RmfTable::with_chunks(&path, DVec3::Y, MAX_TURN_PER_STEP, 4);
-            let chunks = 7;
-            assert_eq!(chunked.chunks.len(), chunks);
-            assert_eq!(whole.chunks.len(), 1);
-            let expected_made = if closed { chunks } else { 1 };
-            let frame = |t: &RmfTable, u: f64| {
-                let forward = path.curve().unit_tangent(u).unwrap_or(DVec3::Z);
-                t.frame(&path, u, forward).1
-            };
-            // far from the start first, then backwards, then in order
-            let _ = frame(&chunked, 5.5);
-            assert_eq!(chunked.chunks_made(), expected_made, "closed: {closed}");
-            let _ = frame(&chunked, 300.25);
-            assert_eq!(chunked.chunks_made(), if closed { chunks } else { 6 });
-            let us: Vec<f64> = (0..=7000)
-                .map(|i| path.u_max() * f64::from(i) / 7000.0)
-                .collect();
-            for &u in us.iter().rev().chain(&us) {
-                let (a, b) = (frame(&whole, u), frame(&chunked, u));
-                assert_eq!(a.to_array(), b.to_array(), "closed: {closed}, u = {u}");
-            }
-            let (mut a, mut b) = (Vec::new(), Vec::new());
-            whole.rotations_into(&path, &us, &mut a);
-            RmfTable::with_chunks(&path, DVec3::Y, MAX_TURN_PER_STEP, 4)
-                .rotations_into(&path, &us, &mut b);
-            assert!(a.iter().zip(&b).all(|(p, q)| p.to_array() == q.to_array()));
-            assert_eq!(whole.grid_len(&path), chunked.grid_len(&path));
-            assert_eq!(whole.final_twist(), chunked.final_twist());
-        }
-    }
-
-    #[test]
-    fn a_walk_gives_the_tables_bits_in_batches_of_any_size() {
-        for closed in [false, true] {
-            let path = walk(300, closed);
-            let us = crate::frames::chunks::walk_test_queries(path.u_max());
-            let table = RmfTable::new(&path, DVec3::Y);
-            let mut expected = Vec::new();
-            RmfTable::new(&path, DVec3::Y).rotations_into(&path, &us, &mut expected);
-            for batch in [1, 3, 4, 5, 97, us.len()] {
-                let mut walk = RmfWalk::default();
-                let mut rotations = Vec::new();
-                for part in us.chunks(batch) {
-                    walk.rotations_into(&table, &path, part, &mut rotations);
-                }
-                assert_eq!(rotations.len(), us.len());
-                for ((a, b), u) in rotations.iter().zip(&expected).zip(&us) {
-                    assert_eq!(
-                        a.to_array(),
-                        b.to_array(),
-                        "closed {closed}, batch {batch}, u {u}"
-                    );
-                }
-                if !closed {
-                    // nothing was stored
-                    assert_eq!(table.chunks_made(), 0, "batch {batch}");
-                }
-            }
-            // going back: the table answers what is behind the walk
-            let back = [250.5, 250.75, 10.0, 10.0, 299.0, 3.0, 3.5, 280.0];
-            let mut walk = RmfWalk::default();
-            let (mut a, mut b) = (Vec::new(), Vec::new());
-            walk.rotations_into(&table, &path, &back[..2], &mut a);
-            walk.rotations_into(&table, &path, &back[2..], &mut a);
-            table.rotations_into(&path, &back, &mut b);
-            assert!(a.iter().zip(&b).all(|(p, q)| p.to_array() == q.to_array()));
-            assert_eq!(a.len(), back.len());
-        }
-    }
-
     #[test]
     fn grid_is_converged() {
         let path = Path::new(spiral());
-        let coarse = RmfTable::new(&path, DVec3::Y);
-        let fine = RmfTable::with_turn_limit(&path, DVec3::Y, MAX_TURN_PER_STEP / 16.0);
-        assert!(fine.grid_len(&path) > coarse.grid_len(&path) * 8);
+        let coarse = table_on(&path, MAX_TURN_PER_STEP, FIRST_STRETCH_SHIFT);
+        let fine = table_on(&path, MAX_TURN_PER_STEP / 16.0, FIRST_STRETCH_SHIFT);
+        assert!(grid_len(&fine) > grid_len(&coarse) * 8);
         let diff = max_up_difference(&path, &coarse, &fine);
         assert!(
             diff < 1e-7,
@@ -1003,11 +810,14 @@ mod tests {
             DVec3::new(-2.0, 0.0, 2.0),
         ];
         let path = Path::new(UniformCubicBSpline::new(pts, false).unwrap());
-        let table = RmfTable::new(&path, DVec3::Y);
+        let table = table_on(&path, MAX_TURN_PER_STEP, FIRST_STRETCH_SHIFT);
         for i in 0..=100 {
             let u = path.u_max() * i as f64 / 100.0;
-            let t = path.curve().unit_tangent(u).unwrap();
-            let (f, q) = table.frame(&path, u, t);
+            let Orientation {
+                frame: f,
+                rotation: q,
+                ..
+            } = table.at(u);
             assert!(f.up.abs_diff_eq(DVec3::Y, 1e-12), "u = {u}: {}", f.up);
             let g = Frame::from_rotation(q);
             assert!(g.up.abs_diff_eq(f.up, 1e-12) && g.forward.abs_diff_eq(f.forward, 1e-12));
@@ -1025,17 +835,15 @@ mod tests {
             DVec3::new(2.0, -1.0, -2.0),
         ];
         let path = Path::new(UniformCubicBSpline::new(pts, true).unwrap());
-        let table = RmfTable::new(&path, DVec3::Y);
-        let t0 = path.curve().unit_tangent(0.0).unwrap();
-        let t1 = path.curve().unit_tangent(path.u_max()).unwrap();
-        let (start, _) = table.frame(&path, 0.0, t0);
-        let (end, _) = table.frame(&path, path.u_max(), t1);
+        let table = table_on(&path, MAX_TURN_PER_STEP, FIRST_STRETCH_SHIFT);
+        let start = table.at(0.0).frame;
+        let end = table.at(path.u_max()).frame;
         assert!(
             start.up.abs_diff_eq(end.up, 1e-12),
             "{} vs {}",
             start.up,
             end.up
         );
-        assert!(table.final_twist().abs() > 1e-3, "test loop should twist");
+        assert!(final_twist(&table).abs() > 1e-3, "test loop should twist");
     }
 }

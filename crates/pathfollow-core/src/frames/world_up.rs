@@ -15,29 +15,71 @@
 //! fallback). Before any good sample the first up comes from
 //! [`initial_up`](super::initial_up).
 
+use std::sync::Arc;
+
 use glam::DVec3;
 
-use super::{Frame, any_perpendicular};
+use super::axis_angle::AxisAngle;
+use super::grid::{Grid, Knot, Rule, Step};
+use super::propagation::{Prepared, Table};
+use super::{Frame, Setup, any_perpendicular};
+use crate::path::Path;
 
-/// The world-up frame with nose `forward`, and whether the world up had to be replaced.
-/// `reference` is the up of the frame before (on the orienter's grid) carried to this
-/// tangent: the projected up keeps its sign towards it (unless `first`, the start of the
-/// path), and where the world up is along the tangent, `reference` is used instead.
-pub(crate) fn frame(
-    forward: DVec3,
-    world_up: DVec3,
-    reference: DVec3,
-    first: bool,
-) -> (Frame, bool) {
-    match Frame::from_forward_up(forward, world_up) {
-        Some(f) if !first && f.up.dot(reference) < 0.0 => (Frame { forward, up: -f.up }, false),
-        Some(f) => (f, false),
-        None => (
-            Frame::from_forward_up(forward, reference).unwrap_or(Frame {
-                forward,
-                up: any_perpendicular(forward),
-            }),
-            true,
-        ),
+/// The world-up frame as a [`Rule`] of the grid.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct WorldUp {
+    /// The world up axis, unit length.
+    pub(super) world_up: DVec3,
+}
+
+impl Rule for WorldUp {
+    const REFINES_ON_TANGENT: bool = true;
+
+    /// The world up made normal to `forward`, its sign kept towards the knot's up carried
+    /// along the turn of the tangent since (the shortest rotation from the knot's nose to
+    /// `forward`; at the path's start, `first`, the sign is the projection's own); where
+    /// the world up is along the tangent, that carried up instead (a fallback).
+    #[inline(always)]
+    fn step(&self, _: &Path, _: f64, forward: DVec3, knot: &Knot, first: bool) -> Step {
+        let reference = if first {
+            knot.up
+        } else {
+            let (turn, _) = AxisAngle::shortest_arc(knot.rotation * DVec3::Z, forward);
+            turn * knot.up
+        };
+        let (frame, fallback) = match Frame::from_forward_up(forward, self.world_up) {
+            Some(f) if !first && f.up.dot(reference) < 0.0 => (Frame { forward, up: -f.up }, false),
+            Some(f) => (f, false),
+            None => (
+                Frame::from_forward_up(forward, reference).unwrap_or(Frame {
+                    forward,
+                    up: any_perpendicular(forward),
+                }),
+                true,
+            ),
+        };
+        Step {
+            frame,
+            rotation: None,
+            up: frame.up,
+            fallback,
+        }
     }
+}
+
+/// The grid of the world-up frame on a path (also what `banked` rolls).
+pub(super) fn grid(setup: &Setup<'_>) -> Grid<WorldUp> {
+    let rule = WorldUp {
+        world_up: setup.world_up,
+    };
+    Grid::new(setup.path, rule, setup.first_up())
+}
+
+/// The world-up frame prepared on a path.
+pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared> {
+    Arc::new(Table::new(
+        setup.path,
+        grid(setup),
+        setup.first_stretch_shift,
+    ))
 }

@@ -1,0 +1,243 @@
+//! The grid on which `axis-angle`, `frenet`, `world-up` and `banked` decide what they carry
+//! along the path: `frenet`'s up across straight pieces and inflections, `world-up`'s sign
+//! over the top of a loop, and every method's quaternion sign.
+//!
+//! Each segment is cut into [`CELLS_PER_SEGMENT`] base cells, and a cell is halved while the
+//! frame (for `world-up` and `banked`: the tangent) turns by more than [`MAX_TURN`] across
+//! it, down to [`MAX_DEPTH`] halvings, so the continuation is decided where the frame moves
+//! little. A grid point (a [`Knot`]) holds the orientation there and the up vector the
+//! method continues from; the frame at `u` is one step of the method's [`Rule`] from the
+//! last knot at or before `u`, with its quaternion's sign chosen against that knot's.
+
+use std::ops::Range;
+
+use glam::{DQuat, DVec3};
+
+use super::propagation::Propagation;
+use super::{Frame, Orientation};
+use crate::numerics::same_hemisphere;
+use crate::path::Path;
+
+/// Base cells a segment.
+const CELLS_PER_SEGMENT: usize = 4;
+
+/// A cell is halved while the frame (for `world-up` and `banked`: the tangent) turns by more
+/// than this across it, radians, so that the continuation (up sign, carried up, quaternion
+/// sign) is decided where the frame moves little.
+const MAX_TURN: f64 = 0.25;
+
+/// Halvings of a base cell at most (a cell of `1/(4·2^12)` of a segment): where the frame
+/// still turns faster (a Frenet flip at an inflection is a jump), the jump stays in it.
+const MAX_DEPTH: u32 = 12;
+
+/// One grid point.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Knot {
+    pub(super) u: f64,
+    /// The orientation there, sign-continuous along the grid.
+    pub(super) rotation: DQuat,
+    /// The up vector the method continues from: `frenet`'s and `world-up`'s up (`banked`'s
+    /// before its roll).
+    pub(super) up: DVec3,
+}
+
+/// One step of a method: its frame at `u`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Step {
+    pub(super) frame: Frame,
+    /// The rotation where the method makes it directly (else it is the frame's).
+    pub(super) rotation: Option<DQuat>,
+    /// The up vector the method continues from.
+    pub(super) up: DVec3,
+    pub(super) fallback: bool,
+}
+
+/// A method's frame at `u` from the knot before it.
+pub(super) trait Rule: std::fmt::Debug + Send + Sync + 'static {
+    /// Whether a cell is halved on the tangent's turn alone (else on the whole frame's).
+    const REFINES_ON_TANGENT: bool;
+
+    /// The frame at `u` (in `[0, u_max]`) whose nose is `forward` (the unit tangent, or the
+    /// knot's nose where the curve has none), continuing from `knot`, the grid point before
+    /// `u`; `first`: `knot` is the path's start and holds only the first up.
+    fn step(&self, path: &Path, u: f64, forward: DVec3, knot: &Knot, first: bool) -> Step;
+
+    /// The frame a query at `u` gets: the [`step`](Self::step) unless the method turns it
+    /// further (`banked` rolls it).
+    #[inline(always)]
+    fn query(&self, path: &Path, u: f64, forward: DVec3, knot: &Knot) -> Step {
+        self.step(path, u, forward, knot, false)
+    }
+}
+
+/// The grid of a [`Rule`], started from a first up vector.
+#[derive(Debug, Clone)]
+pub(super) struct Grid<R> {
+    rule: R,
+    /// The knot at `u = 0`.
+    first: Knot,
+}
+
+/// The grid over a run of segments.
+#[derive(Debug, Clone)]
+pub(super) struct GridStretch {
+    /// The stretch's first base cell, of the whole path's.
+    first_cell: usize,
+    /// `knots[cell_first[c]]` is the knot at the start of the stretch's base cell `c`, and
+    /// `knots[cell_first[c + 1]]` the one at its end; the first knot is the last of the
+    /// stretch before (or the path's first).
+    cell_first: Vec<u32>,
+    knots: Vec<Knot>,
+}
+
+impl<R: Rule> Grid<R> {
+    /// The grid of `rule` on `path`, whose up at `u = 0` is chosen from `first_up`.
+    pub(super) fn new(path: &Path, rule: R, first_up: DVec3) -> Self {
+        let origin = Knot {
+            u: 0.0,
+            rotation: DQuat::IDENTITY,
+            up: first_up,
+        };
+        let mut grid = Grid {
+            rule,
+            first: origin,
+        };
+        let step = grid.step(path, 0.0, &origin, true);
+        grid.first = Knot {
+            u: 0.0,
+            rotation: same_hemisphere(step.rotation(), DQuat::IDENTITY),
+            up: step.up,
+        };
+        grid
+    }
+
+    /// The same grid answered by another rule (which must make the same steps).
+    pub(super) fn with_rule<S: Rule>(self, f: impl FnOnce(R) -> S) -> Grid<S> {
+        Grid {
+            rule: f(self.rule),
+            first: self.first,
+        }
+    }
+
+    /// The nose at `u` and whether the curve has no tangent there (the knot's nose then).
+    #[inline(always)]
+    fn forward(path: &Path, u: f64, knot: &Knot) -> (DVec3, bool) {
+        match path.curve().unit_tangent(u) {
+            Some(t) => (t, false),
+            None => (knot.rotation * DVec3::Z, true),
+        }
+    }
+
+    /// The rule's step at `u` from `knot`, a fallback where the curve has no tangent.
+    #[inline(always)]
+    fn step(&self, path: &Path, u: f64, knot: &Knot, first: bool) -> Step {
+        let (forward, no_tangent) = Self::forward(path, u, knot);
+        let step = self.rule.step(path, u, forward, knot, first);
+        Step {
+            fallback: step.fallback || no_tangent,
+            ..step
+        }
+    }
+
+    /// The knot at `b` continued from `a`, halving `[a, b]` while the frame turns by more
+    /// than [`MAX_TURN`] across it; pushes the knots in order, `b`'s last.
+    fn refine(&self, path: &Path, a: Knot, b: f64, depth: u32, knots: &mut Vec<Knot>) {
+        let step = self.step(path, b, &a, false);
+        let knot = Knot {
+            u: b,
+            rotation: same_hemisphere(step.rotation(), a.rotation),
+            up: step.up,
+        };
+        // world-up decides its sign against the up carried along the tangent, so only the
+        // tangent's turn refines its grid (refining on its roll would follow the swing of
+        // the projected up near the vertical into a half roll); the others refine on the
+        // whole frame's turn
+        let small = if R::REFINES_ON_TANGENT {
+            (a.rotation * DVec3::Z).dot(step.frame.forward) >= MAX_TURN.cos()
+        } else {
+            a.rotation.dot(knot.rotation).abs() >= (0.5 * MAX_TURN).cos()
+        };
+        if depth >= MAX_DEPTH || small {
+            knots.push(knot);
+            return;
+        }
+        let m = 0.5 * (a.u + b);
+        self.refine(path, a, m, depth + 1, knots);
+        let mid = *knots.last().expect("just pushed");
+        self.refine(path, mid, b, depth + 1, knots);
+    }
+}
+
+impl Step {
+    /// The step's rotation: the method's own, else its frame's.
+    #[inline(always)]
+    fn rotation(&self) -> DQuat {
+        self.rotation.unwrap_or_else(|| self.frame.rotation())
+    }
+}
+
+impl<R: Rule> Propagation for Grid<R> {
+    type Stretch = GridStretch;
+    type State = Knot;
+
+    fn start(&self) -> Knot {
+        self.first
+    }
+
+    /// Each base cell of `segments` refined from the knot before it.
+    fn propagate(&self, path: &Path, segments: Range<usize>, from: Knot) -> GridStretch {
+        let cells = path.curve().segment_count() * CELLS_PER_SEGMENT;
+        let first_cell = segments.start * CELLS_PER_SEGMENT;
+        let end_cell = segments.end * CELLS_PER_SEGMENT;
+        let mut knots = vec![from];
+        let mut cell_first = Vec::with_capacity(end_cell - first_cell + 1);
+        cell_first.push(0);
+        let u_max = path.u_max();
+        for c in first_cell..end_cell {
+            let b = if c + 1 == cells {
+                u_max
+            } else {
+                (c + 1) as f64 / CELLS_PER_SEGMENT as f64
+            };
+            let a = *knots.last().expect("starts with one");
+            self.refine(path, a, b, 0, &mut knots);
+            cell_first.push((knots.len() - 1) as u32);
+        }
+        GridStretch {
+            first_cell,
+            cell_first,
+            knots,
+        }
+    }
+
+    fn end(stretch: &GridStretch) -> Knot {
+        *stretch.knots.last().expect("a stretch has knots")
+    }
+
+    #[inline(always)]
+    fn orientation(&self, path: &Path, stretch: &GridStretch, u: f64) -> Orientation {
+        let cells = path.curve().segment_count() * CELLS_PER_SEGMENT;
+        let cell = ((u * CELLS_PER_SEGMENT as f64) as usize).min(cells - 1);
+        let knot = stretch.knot_before(cell, u);
+        let (forward, no_tangent) = Self::forward(path, u, &knot);
+        let step = self.rule.query(path, u, forward, &knot);
+        Orientation {
+            rotation: same_hemisphere(step.rotation(), knot.rotation),
+            frame: step.frame,
+            fallback: step.fallback || no_tangent,
+        }
+    }
+}
+
+impl GridStretch {
+    /// The last knot at or before `u`, in base cell `c` of the path's (one of the
+    /// stretch's).
+    #[inline(always)]
+    fn knot_before(&self, c: usize, u: f64) -> Knot {
+        let c = c - self.first_cell;
+        let (lo, hi) = (self.cell_first[c] as usize, self.cell_first[c + 1] as usize);
+        let cell = &self.knots[lo..=hi];
+        let i = cell.partition_point(|k| k.u <= u).saturating_sub(1);
+        cell[i]
+    }
+}

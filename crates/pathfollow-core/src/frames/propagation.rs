@@ -1,0 +1,368 @@
+//! What a method carries along the path, and the two ways it is made: a stored [`Table`],
+//! made a stretch of segments at a time as far as queries reach ([`Stretches`]), and a walk
+//! ([`TableWalk`]) that makes a short stretch at a time for queries in increasing order and
+//! keeps nothing behind it.
+//!
+//! A method's frame at `u` may depend on the path before `u`: `rmf` transports its up vector
+//! from the start, `frenet` carries its up across straight pieces, `world-up` its sign over
+//! the top of a loop, and every method the sign of its quaternion. A [`Propagation`] says
+//! what that state is, how it is propagated over a run of segments, and how the frame at
+//! `u` follows from the propagated stretch that holds `u`. Both ways of making it start at
+//! `u = 0` and propagate the same runs from the same states, so they give the same bits,
+//! and the frame at `u` is a function of `u` alone, never of the queries before it.
+
+use std::fmt;
+use std::ops::Range;
+use std::sync::Arc;
+
+use glam::DQuat;
+
+use super::Orientation;
+use super::stretches::{Stretches, WALK_SEGMENTS};
+use crate::path::Path;
+
+/// What a method carries along the path: a state at `u = 0`, propagated over runs of
+/// segments into stretches, each of which answers the queries in its segments.
+pub(super) trait Propagation: fmt::Debug + Send + Sync + Sized + 'static {
+    /// The propagated state over a run of segments.
+    type Stretch: fmt::Debug + Send + Sync;
+    /// Where the propagation stands at the end of a stretch: what the next one starts from.
+    type State: Copy + fmt::Debug + Send + Sync;
+
+    /// The state at `u = 0`.
+    fn start(&self) -> Self::State;
+
+    /// The stretch over `segments` (0-based), propagated from `from`, the state at the start
+    /// of its first segment.
+    fn propagate(&self, path: &Path, segments: Range<usize>, from: Self::State) -> Self::Stretch;
+
+    /// The state at the end of `stretch`.
+    fn end(stretch: &Self::Stretch) -> Self::State;
+
+    /// The orientation at `u` (in `[0, u_max]`, in one of `stretch`'s segments).
+    fn orientation(&self, path: &Path, stretch: &Self::Stretch, u: f64) -> Orientation;
+
+    /// The rotations at every `u` of `us` (each in one of `stretch`'s segments once clamped
+    /// to `[0, u_max]`), appended to `out`: bit for bit those of
+    /// [`orientation`](Self::orientation).
+    fn rotations_into(
+        &self,
+        path: &Path,
+        stretch: &Self::Stretch,
+        us: &[f64],
+        out: &mut Vec<DQuat>,
+    ) {
+        let curve = path.curve();
+        out.extend(
+            us.iter()
+                .map(|&u| self.orientation(path, stretch, curve.clamp_u(u)).rotation),
+        );
+    }
+
+    /// The orientations at every `u` of `us` (as for [`rotations_into`](Self::rotations_into)),
+    /// appended to `out`.
+    fn orientations_into(
+        &self,
+        path: &Path,
+        stretch: &Self::Stretch,
+        us: &[f64],
+        out: &mut Vec<Orientation>,
+    ) {
+        let curve = path.curve();
+        out.extend(
+            us.iter()
+                .map(|&u| self.orientation(path, stretch, curve.clamp_u(u))),
+        );
+    }
+
+    /// Whether the orientation at `u` (in `[0, u_max]`) is a fallback: `orientation()`'s
+    /// flag, unless the method can tell without its stretches.
+    fn falls_back(&self, path: &Path, u: f64, orientation: impl FnOnce() -> Orientation) -> bool {
+        let _ = (path, u);
+        orientation().fallback
+    }
+}
+
+/// A method prepared on a path, whatever it carries: what an
+/// [`Orienter`](super::Orienter) asks of it.
+pub(super) trait Prepared: fmt::Debug + Send + Sync {
+    /// The orientation at `u` (in `[0, u_max]`).
+    fn at(&self, u: f64) -> Orientation;
+
+    /// The rotations at every `u` of `us` (clamped to `[0, u_max]`), appended to `out`.
+    fn rotations_into(&self, us: &[f64], out: &mut Vec<DQuat>);
+
+    /// Whether the orientation at `u` (in `[0, u_max]`) is a fallback.
+    fn falls_back(&self, u: f64) -> bool;
+
+    /// A walk from the path's start.
+    fn walk(self: Arc<Self>) -> Box<dyn Walker>;
+
+    /// How many stretches of the stored table are made.
+    #[cfg(test)]
+    fn stretches_made(&self) -> usize;
+}
+
+/// A walk along a prepared method: what [`Walk`](super::Walk) asks of it.
+pub(super) trait Walker: fmt::Debug + Send {
+    /// The rotations at every `u` of `us`, appended to `out`.
+    fn rotations_into(&mut self, us: &[f64], out: &mut Vec<DQuat>);
+
+    /// The orientations at every `u` of `us`, appended to `out`.
+    fn orientations_into(&mut self, us: &[f64], out: &mut Vec<Orientation>);
+}
+
+/// A method's propagated state over the whole path, stored: its stretches are made when a
+/// query first reaches them, in order from the start.
+#[derive(Debug)]
+pub(super) struct Table<P: Propagation> {
+    path: Path,
+    propagation: P,
+    stretches: Stretches<P::Stretch>,
+}
+
+impl<P: Propagation> Table<P> {
+    /// The table of `propagation` on `path`, nothing made yet; its first stretch holds
+    /// `2^first_stretch_shift` segments.
+    pub(super) fn new(path: &Path, propagation: P, first_stretch_shift: u32) -> Self {
+        Self {
+            path: path.clone(),
+            stretches: Stretches::new(path.curve().segment_count(), first_stretch_shift),
+            propagation,
+        }
+    }
+
+    /// What is propagated.
+    pub(super) fn propagation(&self) -> &P {
+        &self.propagation
+    }
+
+    /// The path.
+    pub(super) fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Stretch `k`, made first (with every one before it not made yet) if need be.
+    #[inline(always)]
+    fn stretch(&self, k: usize) -> &P::Stretch {
+        self.stretches.get_or_make(k, |segments, previous| {
+            let from = previous.map_or_else(|| self.propagation.start(), P::end);
+            self.propagation.propagate(&self.path, segments, from)
+        })
+    }
+
+    /// The segment (0-based) of `u`, clamped to the path.
+    #[inline(always)]
+    fn segment_of(&self, u: f64) -> usize {
+        segment_of(&self.path, u)
+    }
+
+    /// The orientation at `u` (in `[0, u_max]`).
+    #[inline(always)]
+    pub(super) fn at(&self, u: f64) -> Orientation {
+        let k = self.stretches.index_of_segment(self.segment_of(u));
+        self.propagation.orientation(&self.path, self.stretch(k), u)
+    }
+
+    /// The rotations at every `u` of `us` (any order; clamped to the path), appended to
+    /// `out`: each run of queries in one stretch is answered by that stretch at once.
+    pub(super) fn rotations_into(&self, us: &[f64], out: &mut Vec<DQuat>) {
+        self.runs(us, |stretch, run| {
+            self.propagation
+                .rotations_into(&self.path, stretch, run, out);
+        });
+    }
+
+    /// The orientations at every `u` of `us` (as [`rotations_into`](Self::rotations_into)).
+    fn orientations_into(&self, us: &[f64], out: &mut Vec<Orientation>) {
+        self.runs(us, |stretch, run| {
+            self.propagation
+                .orientations_into(&self.path, stretch, run, out);
+        });
+    }
+
+    /// `answer(stretch, run)` for each run of consecutive queries of `us` in one stretch.
+    fn runs(&self, mut us: &[f64], mut answer: impl FnMut(&P::Stretch, &[f64])) {
+        while let Some(&first) = us.first() {
+            let k = self.stretches.index_of_segment(self.segment_of(first));
+            let n = run_in(&self.path, us, &self.stretches.segments(k));
+            answer(self.stretch(k), &us[..n]);
+            us = &us[n..];
+        }
+    }
+
+    /// Makes every stretch not made yet.
+    pub(super) fn make_whole(&self) {
+        self.stretch(self.stretches.len() - 1);
+    }
+
+    /// The stretches made so far, in order, to change (a closed loop's closing twist).
+    pub(super) fn stretches_mut(&mut self) -> impl Iterator<Item = &mut P::Stretch> {
+        self.stretches.made_mut()
+    }
+
+    /// The same stretches answered by another propagation of the same kind (`banked`: the
+    /// grid of `world-up`, whose frames it rolls).
+    pub(super) fn map<Q>(self, f: impl FnOnce(P) -> Q) -> Table<Q>
+    where
+        Q: Propagation<Stretch = P::Stretch, State = P::State>,
+    {
+        Table {
+            path: self.path,
+            propagation: f(self.propagation),
+            stretches: self.stretches,
+        }
+    }
+
+    /// The stretches made so far, in order.
+    #[cfg(test)]
+    pub(super) fn made(&self) -> impl Iterator<Item = &P::Stretch> {
+        self.stretches.made()
+    }
+
+    /// The number of stretches of the whole path.
+    #[cfg(test)]
+    pub(super) fn len(&self) -> usize {
+        self.stretches.len()
+    }
+}
+
+impl<P: Propagation> Prepared for Table<P> {
+    fn at(&self, u: f64) -> Orientation {
+        Table::at(self, u)
+    }
+
+    fn rotations_into(&self, us: &[f64], out: &mut Vec<DQuat>) {
+        Table::rotations_into(self, us, out);
+    }
+
+    fn falls_back(&self, u: f64) -> bool {
+        self.propagation
+            .falls_back(&self.path, u, || Table::at(self, u))
+    }
+
+    fn walk(self: Arc<Self>) -> Box<dyn Walker> {
+        Box::new(TableWalk {
+            table: self,
+            stretch: None,
+        })
+    }
+
+    #[cfg(test)]
+    fn stretches_made(&self) -> usize {
+        self.stretches.made().count()
+    }
+}
+
+/// The segment (0-based) of `u` on `path`, `u` clamped to the path (not a number counts as 0).
+#[inline(always)]
+fn segment_of(path: &Path, u: f64) -> usize {
+    let curve = path.curve();
+    (curve.clamp_u(u) as usize).min(curve.segment_count() - 1)
+}
+
+/// How many of the first queries of `us` lie in `segments` (once clamped to `path`),
+/// found by comparing each with the run's bounds in `u`.
+#[inline]
+fn run_in(path: &Path, us: &[f64], segments: &Range<usize>) -> usize {
+    let curve = path.curve();
+    let lo = segments.start as f64;
+    // the last segment holds u_max too
+    let hi = if segments.end >= curve.segment_count() {
+        f64::INFINITY
+    } else {
+        segments.end as f64
+    };
+    us.iter()
+        .position(|&u| {
+            let u = curve.clamp_u(u);
+            !(lo <= u && u < hi)
+        })
+        .unwrap_or(us.len())
+}
+
+/// A walk of a [`Table`]'s method: stretches of [`WALK_SEGMENTS`] segments propagated in
+/// turn from the path's start as the queries pass their ends, the queries in each answered
+/// by it, nothing kept behind. Its stretches are the table's propagation over the same
+/// segments from the same states, so the answers have the table's bits. A query behind the
+/// walk's stretch is answered by the table. A table made whole (a method whose frames need
+/// the whole path: `banked`'s profile, the closing twist of `rmf` on a closed loop) answers
+/// every query itself.
+#[derive(Debug)]
+struct TableWalk<P: Propagation> {
+    table: Arc<Table<P>>,
+    /// The segments of the walk's stretch and the stretch; `None` before the first query.
+    stretch: Option<(Range<usize>, P::Stretch)>,
+}
+
+impl<P: Propagation> TableWalk<P> {
+    /// `answer(stretch, run, out)` for each run of consecutive queries of `us` in one
+    /// stretch of the walk, and `behind(table, run, out)` for each run behind it (or, on a
+    /// table made whole, for all).
+    fn runs<T: ?Sized>(
+        &mut self,
+        mut us: &[f64],
+        out: &mut T,
+        answer: impl Fn(&P, &Path, &P::Stretch, &[f64], &mut T),
+        behind: impl Fn(&Table<P>, &[f64], &mut T),
+    ) {
+        let table = &*self.table;
+        if table.stretches.is_complete() {
+            return behind(table, us, out);
+        }
+        let path = &table.path;
+        let segment_count = path.curve().segment_count();
+        while let Some(&first) = us.first() {
+            let segment = segment_of(path, first);
+            match &self.stretch {
+                Some((segments, stretch)) if segments.contains(&segment) => {
+                    let n = run_in(path, us, segments);
+                    answer(&table.propagation, path, stretch, &us[..n], out);
+                    us = &us[n..];
+                }
+                Some((segments, _)) if segment < segments.start => {
+                    let n = us
+                        .iter()
+                        .position(|&u| segment_of(path, u) >= segments.start)
+                        .unwrap_or(us.len());
+                    behind(table, &us[..n], out);
+                    us = &us[n..];
+                }
+                _ => {
+                    // the next stretch, from where this one ended (or the path's start)
+                    let (first, from) = match &self.stretch {
+                        Some((segments, stretch)) => (segments.end, P::end(stretch)),
+                        None => (0, table.propagation.start()),
+                    };
+                    let segments = first..(first + WALK_SEGMENTS).min(segment_count);
+                    let stretch = table.propagation.propagate(path, segments.clone(), from);
+                    self.stretch = Some((segments, stretch));
+                }
+            }
+        }
+    }
+}
+
+impl<P: Propagation> Walker for TableWalk<P> {
+    fn rotations_into(&mut self, us: &[f64], out: &mut Vec<DQuat>) {
+        self.runs(
+            us,
+            out,
+            |propagation, path, stretch, run, out| {
+                propagation.rotations_into(path, stretch, run, out);
+            },
+            Table::rotations_into,
+        );
+    }
+
+    fn orientations_into(&mut self, us: &[f64], out: &mut Vec<Orientation>) {
+        self.runs(
+            us,
+            out,
+            |propagation, path, stretch, run, out| {
+                propagation.orientations_into(path, stretch, run, out);
+            },
+            Table::orientations_into,
+        );
+    }
+}
