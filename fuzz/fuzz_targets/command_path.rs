@@ -10,7 +10,7 @@
 use libfuzzer_sys::fuzz_target;
 use pathfollow_core::Path;
 use pathfollow_core::compare::compare;
-use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::frames::{EveryMethod, FrameOptions, Method, Orienter};
 use pathfollow_core::mesh::DEFAULT_MODEL_SIZE;
 use pathfollow_export::{Container, ExportOptions, export};
 use pathfollow_io::{ControlPoints, Model};
@@ -71,7 +71,7 @@ fuzz_target!(|data: &[u8]| {
     }
 
     // compare
-    let c = compare(&path, &curve.uniform_params(4), &options, 90.0);
+    let c = compare(&EveryMethod::new(&path, &options), &curve.uniform_params(4), 90.0);
     for m in &c.methods {
         assert!(m.total_rotation_deg.is_finite() && m.max_twist_deg.is_finite());
     }

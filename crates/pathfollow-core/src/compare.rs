@@ -20,7 +20,7 @@
 use glam::DVec3;
 use serde::Serialize;
 
-use crate::frames::{FrameOptions, Method, Orientation, Orienter, Walk};
+use crate::frames::{EveryMethod, Method, Orientation, Walk};
 use crate::numerics::{angle_between_vectors, rotation_angle_between, signed_angle_about};
 use crate::parallel::in_order;
 use crate::path::Path;
@@ -148,54 +148,35 @@ fn wrap(angle: f64) -> f64 {
 /// The assignment's 3.5 on its spiral: method A (axis-angle) against method B (Frenet).
 ///
 /// ```
-/// use pathfollow_core::{Method, Path, builtin, compare::compare, frames::FrameOptions};
+/// use pathfollow_core::{EveryMethod, FrameOptions, Method, Path, builtin, compare::compare};
 ///
 /// let path = Path::new(builtin::spiral());
-/// let us = path.curve().uniform_params(10); // 10 samples a segment
-/// let c = compare(&path, &us, &FrameOptions::default(), 90.0);
+/// let us = path.curve().uniform_params(10); // 10 samples per segment
+/// let c = compare(&EveryMethod::new(&path, &FrameOptions::default()), &us, 90.0);
 /// assert_eq!(c.samples, us.len());
 /// let rmf = c.methods.iter().find(|m| m.method == Method::Rmf).unwrap();
 /// assert!(rmf.max_twist_deg < 1e-9, "the RMF does not twist against itself");
 /// assert!(c.axis_angle_vs_frenet.max_deg > 0.0, "A and B differ");
 /// ```
 #[must_use]
-pub fn compare(
-    path: &Path,
-    us: &[f64],
-    options: &FrameOptions,
-    flip_threshold_deg: f64,
-) -> Comparison {
-    // the methods are independent: each prepared on a core of its own where there are cores
-    let orienters: Vec<Orienter> =
-        map_in_parallel(&Method::ALL, |&m| Orienter::new(path, m, options));
-    let orienters: Vec<&Orienter> = orienters.iter().collect();
-    compare_with(path, us, &orienters, flip_threshold_deg)
-}
-
-/// [`compare`] with its orienters made, one per method of [`Method::ALL`] in that order.
-fn compare_with(
-    path: &Path,
-    us: &[f64],
-    orienters: &[&Orienter],
-    flip_threshold_deg: f64,
-) -> Comparison {
+pub fn compare(methods: &EveryMethod, us: &[f64], flip_threshold_deg: f64) -> Comparison {
     assert!(
         !us.is_empty(),
         "compare needs at least one parameter u to sample"
     );
-    assert_every_method(orienters);
-    let index = |m: Method| Method::ALL.iter().position(|&k| k == m).expect("all");
+    let path = methods.path();
     let (rmf, a, b) = (
-        index(Method::Rmf),
-        index(Method::AxisAngle),
-        index(Method::Frenet),
+        Method::Rmf.index(),
+        Method::AxisAngle.index(),
+        Method::Frenet.index(),
     );
     let mut runs: Vec<RunningReport> = Method::ALL.iter().map(|&m| RunningReport::new(m)).collect();
     let mut ab = RunningPair::default();
     // a block of samples at a time: memory stays the same however many samples there are;
     // each method walks along the path (`Orienter::walk`), so that what it carries is made
     // as the blocks go rather than stored
-    let walks: Vec<std::sync::Mutex<Walk>> = orienters
+    let walks: Vec<std::sync::Mutex<Walk>> = methods
+        .orienters()
         .iter()
         .map(|o| std::sync::Mutex::new(o.walk()))
         .collect();
@@ -491,34 +472,20 @@ impl Along {
     ///
     /// ```
     /// use pathfollow_core::compare::{Along, Measure};
-    /// use pathfollow_core::{FrameOptions, Method, Path, builtin};
+    /// use pathfollow_core::{EveryMethod, FrameOptions, Method, Path, builtin};
     ///
     /// let path = Path::new(builtin::spiral());
-    /// let along = Along::new(&path, &path.curve().uniform_params(8), &FrameOptions::default());
+    /// let methods = EveryMethod::new(&path, &FrameOptions::default());
+    /// let along = Along::new(&methods, &path.curve().uniform_params(8));
     /// assert!(along.values(Measure::Twist, Method::Rmf).iter().all(|t| t.abs() < 1e-9));
     /// let (lo, hi) = along.range(Measure::Ab);
     /// assert!(lo >= 0.0 && hi > lo);
     /// ```
     #[must_use]
-    pub fn new(path: &Path, us: &[f64], options: &FrameOptions) -> Along {
-        let orienters: Vec<Orienter> = Method::ALL
-            .iter()
-            .map(|&m| Orienter::new(path, m, options))
-            .collect();
-        let orienters: Vec<&Orienter> = orienters.iter().collect();
-        Along::with(path, us, &orienters)
-    }
-
-    /// [`new`](Self::new) with orienters already made, one per method of [`Method::ALL`]
-    /// in that order.
-    ///
-    /// # Panics
-    ///
-    /// If `orienters` are not those of [`Method::ALL`] in order.
-    #[must_use]
-    pub fn with(path: &Path, us: &[f64], orienters: &[&Orienter]) -> Along {
-        assert_every_method(orienters);
-        let (orientations, fallbacks): (Vec<Vec<Orientation>>, Vec<usize>) = orienters
+    pub fn new(methods: &EveryMethod, us: &[f64]) -> Along {
+        let path = methods.path();
+        let (orientations, fallbacks): (Vec<Vec<Orientation>>, Vec<usize>) = methods
+            .orienters()
             .iter()
             .map(|o| {
                 let v: Vec<Orientation> = us.iter().map(|&u| o.at(u)).collect();
@@ -526,7 +493,7 @@ impl Along {
                 (v, fallbacks)
             })
             .unzip();
-        let of = |m: Method| &orientations[Method::ALL.iter().position(|&k| k == m).expect("all")];
+        let of = |m: Method| &orientations[m.index()];
         let rmf = of(Method::Rmf);
         let lengths: Vec<f64> = us.iter().map(|&u| path.length_at(u)).collect();
         let series = Method::ALL
@@ -636,14 +603,6 @@ impl Along {
     }
 }
 
-/// That `orienters` hold one orienter per method of [`Method::ALL`], in that order.
-fn assert_every_method(orienters: &[&Orienter]) {
-    assert!(
-        orienters.iter().map(|o| o.method()).eq(Method::ALL),
-        "one orienter per method of Method::ALL, in that order"
-    );
-}
-
 /// The rotation angle between `a[i]` and `b[i]` at each sample, radians.
 fn angles_between<'a>(
     a: &'a [Orientation],
@@ -652,12 +611,6 @@ fn angles_between<'a>(
     a.iter()
         .zip(b)
         .map(|(x, y)| rotation_angle_between(x.rotation, y.rotation))
-}
-
-/// [`Series`] of every method of [`Method::ALL`] at the parameters `us` (increasing).
-#[must_use]
-pub fn series(path: &Path, us: &[f64], options: &FrameOptions) -> Vec<Series> {
-    Along::new(path, us, options).series
 }
 
 /// The twist against the RMF at each sample and the rotation since the previous sample (0
@@ -681,22 +634,19 @@ fn twist_and_steps(o: &[Orientation], rmf: &[Orientation]) -> (Vec<f64>, Vec<f64
 mod tests {
     use super::*;
     use crate::builtin::spiral;
+    use crate::frames::FrameOptions;
 
     #[test]
     fn series_agree_with_the_report() {
         let path = Path::new(spiral());
         let us = path.curve().uniform_params(10);
-        let c = compare(
-            &path,
-            &us,
-            &FrameOptions::default(),
-            DEFAULT_FLIP_THRESHOLD_DEG,
-        );
-        let along = Along::new(&path, &us, &FrameOptions::default());
+        let methods = EveryMethod::new(&path, &FrameOptions::default());
+        let c = compare(&methods, &us, DEFAULT_FLIP_THRESHOLD_DEG);
+        let along = Along::new(&methods, &us);
         // the same flips as the report's, at the default threshold and at a low one
         let mut flips = 0;
         for threshold in [DEFAULT_FLIP_THRESHOLD_DEG, 5.0] {
-            let report = compare(&path, &us, &FrameOptions::default(), threshold);
+            let report = compare(&methods, &us, threshold);
             for (s, m) in along.series.iter().zip(&report.methods) {
                 let from_along: Vec<f64> =
                     along.flips(s.method, threshold).map(|k| us[k]).collect();
@@ -715,19 +665,14 @@ mod tests {
             flips > 0,
             "some method jumps by 5° between samples on the spiral"
         );
-        assert_eq!(series(&path, &us, &FrameOptions::default()), along.series);
     }
 
     #[test]
     fn spiral_comparison_is_sane() {
         let path = Path::new(spiral());
         let us = path.curve().uniform_params(10);
-        let c = compare(
-            &path,
-            &us,
-            &FrameOptions::default(),
-            DEFAULT_FLIP_THRESHOLD_DEG,
-        );
+        let methods = EveryMethod::new(&path, &FrameOptions::default());
+        let c = compare(&methods, &us, DEFAULT_FLIP_THRESHOLD_DEG);
         assert_eq!(c.methods.len(), Method::ALL.len());
         for m in &c.methods {
             assert!(m.max_nose_error_deg < 1e-6, "{:?}", m);

@@ -47,5 +47,5 @@ pub mod path;
 pub mod track;
 
 pub use curve::{CurveError, CurvePoint, SegmentParam, UniformCubicBSpline};
-pub use frames::{Frame, FrameOptions, Method, Orientation, Orienter, Walk};
+pub use frames::{EveryMethod, Frame, FrameOptions, Method, Orientation, Orienter, Walk};
 pub use path::Path;

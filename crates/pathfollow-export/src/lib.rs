@@ -48,7 +48,7 @@ use gltf::json::{self, validation::Checked::Valid, validation::USize64};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
 use pathfollow_core::compare::{Along, Measure};
-use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::frames::{EveryMethod, FrameOptions, Method, Orienter};
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::numerics::same_hemisphere;
 use pathfollow_core::track::{Timing, key_times, params_at_times};
@@ -142,41 +142,6 @@ impl Container {
             _ => None,
         }
     }
-}
-
-/// The sampled motion of one method: key times and, at each, position and orientation.
-#[derive(Debug, Clone)]
-pub struct Clip {
-    /// The method.
-    pub method: Method,
-    /// Key times, seconds.
-    pub times: Vec<f64>,
-    /// Curve points.
-    pub translations: Vec<DVec3>,
-    /// Orientations (model coordinates to world), hemisphere-continuous.
-    pub rotations: Vec<DQuat>,
-}
-
-/// Samples every method's clip: the engine's positions and orientations at the key times.
-#[must_use]
-pub fn sample_clips(path: &Path, options: &ExportOptions) -> Vec<Clip> {
-    let times = key_times(options.duration, options.fps);
-    let us = params_at_times(path, options.timing, &times, options.duration);
-    let to_canonical = options.axes.to_canonical();
-    options
-        .methods
-        .iter()
-        .map(|&method| {
-            let orienter = Orienter::new(path, method, &options.frames);
-            let rotations = clip_rotations(&orienter, &us, to_canonical).collect();
-            Clip {
-                method,
-                times: times.clone(),
-                translations: us.iter().map(|&u| path.position(u)).collect(),
-                rotations,
-            }
-        })
-        .collect()
 }
 
 /// Builds the glTF file of the `model` mesh (already centred and scaled) moving along `path`.
@@ -645,11 +610,8 @@ impl<'a> Builder<'a> {
         // vertex colours of the curve, on the renderer's scale (the material stays white so
         // that they show as they are)
         let colours = options.curve_colour.map(|measure| {
-            let along = Along::new(
-                path,
-                &curve.uniform_params(EXPORT_CURVE_PIECES),
-                &options.frames,
-            );
+            let methods = EveryMethod::new(path, &options.frames);
+            let along = Along::new(&methods, &curve.uniform_params(EXPORT_CURVE_PIECES));
             let method = options.methods.first().copied().unwrap_or(Method::Rmf);
             let (lo, hi) = along.range(measure);
             let colours: Vec<[f32; 4]> = along

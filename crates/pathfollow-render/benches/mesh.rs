@@ -288,13 +288,11 @@ fn big_model(c: &mut Criterion) {
         renderer.adapter()
     );
     let mut g = c.benchmark_group("1M-triangle sphere, one picture read back");
+    let mut target = renderer.target(WIDTH, HEIGHT).expect("a target");
     g.bench_function("pathfollow Renderer", |b| {
         b.iter(|| {
-            renderer
-                .render(&scene, WIDTH, HEIGHT)
-                .expect("rendered")
-                .rgba
-                .len()
+            renderer.draw(&scene, &mut target).expect("rendered");
+            target.read().expect("read back").rgba.len()
         })
     });
     g.bench_function("wgpu alone", |b| b.iter(|| bare.draw()));

@@ -41,6 +41,9 @@ pub enum RenderError {
     /// An image size that is zero or too large.
     #[error("image size {0}x{1} is not supported (1 to {2} pixels a side)")]
     Size(u32, u32, u32),
+    /// A target made for a renderer of another sample count.
+    #[error("the render target has {0} samples per pixel, the renderer {1}")]
+    Samples(u32, u32),
 }
 
 /// Static lines from which a scene's lines are drawn once into a layer and the layer copied
@@ -225,7 +228,8 @@ impl Picture {
     }
 }
 
-/// A headless renderer: a device, its pipelines, and targets of one size.
+/// A renderer: a device, its pipelines, and the GPU buffers of the meshes and lines it has
+/// drawn (while their `Arc`s live). It draws into [`RenderTarget`]s its caller owns.
 pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
@@ -235,10 +239,6 @@ pub struct Renderer {
     bind_group: wgpu::BindGroup,
     mesh_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
-    /// Render targets, one per slot (the viewer draws each of its views into its own).
-    targets: Vec<Option<Targets>>,
-    /// The slot the draw in progress goes to.
-    slot: usize,
     mesh_cache: Vec<CachedMesh>,
     /// The GPU buffers of scenes' static lines, while their `Arc` lives: views that share
     /// their lines share one buffer.
@@ -252,9 +252,16 @@ pub struct Renderer {
     layers: bool,
 }
 
-struct Targets {
+/// What a renderer draws into: multisampled colour and depth textures of one size, the
+/// resolved picture ([`view`](Self::view) for a caller that shows it, [`read`](Self::read)
+/// for one that saves it), and the layer of static lines kept between frames (see
+/// [`LAYER_MIN_LINES`]). Made by [`Renderer::target`]; drawn by [`Renderer::draw`].
+pub struct RenderTarget {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
     width: u32,
     height: u32,
+    samples: u32,
     /// The multisampled colour target, `None` without multisampling.
     msaa: Option<(wgpu::Texture, wgpu::TextureView)>,
     resolve: wgpu::Texture,
@@ -287,20 +294,16 @@ impl Renderer {
             device,
             queue,
             format!("{} ({:?})", info.name, info.backend),
+            DEFAULT_SAMPLES,
         ))
     }
 
-    /// A renderer on a device that already exists (the viewer's, shared with egui).
-    /// `adapter` names the adapter for [`Renderer::adapter`].
+    /// A renderer on a device that already exists (the viewer's, shared with egui), with
+    /// `samples` (1 or 4; [`DEFAULT_SAMPLES`]) samples per pixel: 1 turns antialiasing off,
+    /// for speed on software rasterizers. `adapter` names the adapter for
+    /// [`Renderer::adapter`].
     #[must_use]
-    pub fn with_device(device: wgpu::Device, queue: wgpu::Queue, adapter: String) -> Renderer {
-        Renderer::with_device_and_samples(device, queue, adapter, DEFAULT_SAMPLES)
-    }
-
-    /// Like [`Renderer::with_device`] with `samples` (1 or 4) samples a pixel: 1 turns
-    /// antialiasing off, for speed on software rasterizers.
-    #[must_use]
-    pub fn with_device_and_samples(
+    pub fn with_device(
         device: wgpu::Device,
         queue: wgpu::Queue,
         adapter: String,
@@ -419,8 +422,6 @@ impl Renderer {
             bind_group,
             mesh_pipeline,
             line_pipeline,
-            targets: Vec::new(),
-            slot: 0,
             mesh_cache: Vec::new(),
             line_cache: Vec::new(),
             can_layer,
@@ -449,158 +450,90 @@ impl Renderer {
         &self.adapter
     }
 
-    /// The render targets of the current slot, made (or made anew) at `width x height`.
-    fn targets(&mut self, width: u32, height: u32) -> Result<&Targets, RenderError> {
+    /// A target of `width x height` pixels for this renderer to draw into.
+    ///
+    /// # Errors
+    ///
+    /// [`RenderError::Size`] where a side is zero or beyond the device's limit.
+    pub fn target(&self, width: u32, height: u32) -> Result<RenderTarget, RenderError> {
         let max = self.device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::Size(width, height, max));
         }
-        if self.targets.len() <= self.slot {
-            self.targets.resize_with(self.slot + 1, || None);
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, format, samples, usage| {
+            self.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let samples = self.samples;
+        let attachment = if self.can_layer {
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
+        } else {
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+        };
+        let msaa = (samples > 1).then(|| {
+            let msaa = texture("msaa", COLOR_FORMAT, samples, attachment);
+            let view = msaa.create_view(&Default::default());
+            (msaa, view)
+        });
+        let resolve = texture(
+            "resolve",
+            COLOR_FORMAT,
+            1,
+            attachment | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let depth = texture("depth", DEPTH_FORMAT, samples, attachment);
+        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: u64::from(padded_row) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Ok(RenderTarget {
+            device: self.device.clone(),
+            queue: self.queue.clone(),
+            width,
+            height,
+            samples,
+            msaa,
+            depth_view: depth.create_view(&Default::default()),
+            depth,
+            resolve_view: resolve.create_view(&Default::default()),
+            resolve,
+            readback,
+            padded_row,
+            layer: None,
+            last_key: None,
+            layered: false,
+        })
+    }
+
+    /// Draws `scene` into `target`: uploads what the scene needs (each shared mesh and set
+    /// of static lines once), records its render pass, and submits it.
+    ///
+    /// # Errors
+    ///
+    /// [`RenderError::Samples`] where `target` was made for a renderer of another sample
+    /// count.
+    pub fn draw(&mut self, scene: &Scene, target: &mut RenderTarget) -> Result<(), RenderError> {
+        if target.samples != self.samples {
+            return Err(RenderError::Samples(target.samples, self.samples));
         }
-        if self.targets[self.slot]
-            .as_ref()
-            .is_none_or(|t| t.width != width || t.height != height)
-        {
-            let size = wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            };
-            let texture = |label, format, samples, usage| {
-                self.device.create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size,
-                    mip_level_count: 1,
-                    sample_count: samples,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage,
-                    view_formats: &[],
-                })
-            };
-            let samples = self.samples;
-            let attachment = if self.can_layer {
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
-            } else {
-                wgpu::TextureUsages::RENDER_ATTACHMENT
-            };
-            let msaa = (samples > 1).then(|| {
-                let msaa = texture("msaa", COLOR_FORMAT, samples, attachment);
-                let view = msaa.create_view(&Default::default());
-                (msaa, view)
-            });
-            let resolve = texture(
-                "resolve",
-                COLOR_FORMAT,
-                1,
-                attachment | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
-            );
-            let depth = texture("depth", DEPTH_FORMAT, samples, attachment);
-            let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-                * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-            let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("readback"),
-                size: u64::from(padded_row) * u64::from(height),
-                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                mapped_at_creation: false,
-            });
-            self.targets[self.slot] = Some(Targets {
-                width,
-                height,
-                msaa,
-                depth_view: depth.create_view(&Default::default()),
-                depth,
-                resolve_view: resolve.create_view(&Default::default()),
-                resolve,
-                readback,
-                padded_row,
-                layer: None,
-                last_key: None,
-                layered: false,
-            });
-        }
-        Ok(self.target())
-    }
-
-    /// The targets of the current slot (made by [`targets`](Self::targets) first).
-    fn target(&self) -> &Targets {
-        self.targets[self.slot]
-            .as_ref()
-            .expect("made before they are used")
-    }
-
-    /// Draws `scene` into a `width x height` picture.
-    pub fn render(
-        &mut self,
-        scene: &Scene,
-        width: u32,
-        height: u32,
-    ) -> Result<Picture, RenderError> {
-        self.slot = 0;
-        self.draw(scene, width, height, true)?;
-        self.read_back(width, height)
-    }
-
-    /// Draws `scene` into the renderer's own `width x height` texture, for the viewer to
-    /// show ([`Renderer::texture_view`]) without reading it back.
-    pub fn draw_to_texture(
-        &mut self,
-        scene: &Scene,
-        width: u32,
-        height: u32,
-    ) -> Result<(), RenderError> {
-        self.draw_to_texture_in(0, scene, width, height)
-    }
-
-    /// Like [`draw_to_texture`](Self::draw_to_texture), into texture `slot`: several views
-    /// drawn by one renderer share its mesh and line buffers.
-    pub fn draw_to_texture_in(
-        &mut self,
-        slot: usize,
-        scene: &Scene,
-        width: u32,
-        height: u32,
-    ) -> Result<(), RenderError> {
-        self.slot = slot;
-        self.draw(scene, width, height, false)
-    }
-
-    /// The texture of slot 0 (RGBA8; egui samples it in the viewer).
-    #[must_use]
-    pub fn texture_view(&self) -> Option<&wgpu::TextureView> {
-        self.texture_view_in(0)
-    }
-
-    /// The texture of `slot`, once something was drawn there.
-    #[must_use]
-    pub fn texture_view_in(&self, slot: usize) -> Option<&wgpu::TextureView> {
-        self.targets
-            .get(slot)
-            .and_then(Option::as_ref)
-            .map(|t| &t.resolve_view)
-    }
-
-    /// Whether the last frame drawn in the current slot came through a layer of its lines.
-    #[must_use]
-    pub fn layered(&self) -> bool {
-        self.targets
-            .get(self.slot)
-            .and_then(Option::as_ref)
-            .is_some_and(|t| t.layered)
-    }
-
-    /// One frame: upload what the scene needs, record its render pass (and, with
-    /// `copy_out`, the copy into the read-back buffer), submit.
-    fn draw(
-        &mut self,
-        scene: &Scene,
-        width: u32,
-        height: u32,
-        copy_out: bool,
-    ) -> Result<(), RenderError> {
-        self.targets(width, height)?;
-        let buffers = self.upload(scene, width, height);
+        let buffers = self.upload(scene, target.width, target.height);
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -611,25 +544,21 @@ impl Renderer {
                 .lines
                 .is_some_and(|i| self.line_cache[i].count as usize >= LAYER_MIN_LINES)
             && scene.meshes.iter().all(|m| m.color[3] >= 1.0);
-        let targets = self.targets[self.slot].as_mut().expect("made above");
         let same = |key: Option<&LayerKey>| key.is_some_and(|k| k.same(&buffers.layer_key));
-        // the slot's layer holds these very lines, seen from this camera
-        let fresh = same(targets.layer.as_ref().map(|l| &l.key));
+        // the target's layer holds these very lines, seen from this camera
+        let fresh = same(target.layer.as_ref().map(|l| &l.key));
         // a layer pays from the second frame of the same lines and camera on
-        let layered = layerable && (fresh || same(targets.last_key.as_ref()));
-        targets.last_key = layerable.then(|| buffers.layer_key.clone());
-        targets.layered = layered;
+        let layered = layerable && (fresh || same(target.last_key.as_ref()));
+        target.last_key = layerable.then(|| buffers.layer_key.clone());
+        target.layered = layered;
         if layered {
-            self.record_layer(&mut encoder, &buffers, fresh);
-            self.record_pass(&mut encoder, None, &buffers);
+            self.record_layer(&mut encoder, target, &buffers, fresh);
+            self.record_pass(&mut encoder, target, None, &buffers);
         } else {
             if !layerable {
-                targets.layer = None;
+                target.layer = None;
             }
-            self.record_pass(&mut encoder, Some(scene.background), &buffers);
-        }
-        if copy_out {
-            self.record_copy_out(&mut encoder, width, height);
+            self.record_pass(&mut encoder, target, Some(scene.background), &buffers);
         }
         self.queue.submit([encoder.finish()]);
         Ok(())
@@ -710,18 +639,18 @@ impl Renderer {
             .position(|c| std::ptr::eq(c.mesh.as_ptr(), Arc::as_ptr(mesh)))
     }
 
-    /// Draws the static lines into the slot's layer unless it holds them already (`fresh`:
-    /// same lines, camera, size and background), then copies the layer's colour and depth
-    /// samples into the frame's targets.
+    /// Draws the static lines into the target's layer unless it holds them already
+    /// (`fresh`: same lines, camera, size and background), then copies the layer's colour
+    /// and depth samples into the target's textures.
     fn record_layer(
-        &mut self,
+        &self,
         encoder: &mut wgpu::CommandEncoder,
+        targets: &mut RenderTarget,
         buffers: &FrameBuffers,
         fresh: bool,
     ) {
         let lines = buffers.lines.map(|i| &self.line_cache[i]);
         let device = &self.device;
-        let targets = self.targets[self.slot].as_mut().expect("made before");
         let colour_target = targets.msaa.as_ref().map_or(&targets.resolve, |(t, _)| t);
         if !fresh {
             let layer = match targets.layer.take() {
@@ -770,7 +699,9 @@ impl Renderer {
             drop(pass);
             targets.layer = Some(layer);
         }
-        let layer = targets.layer.as_ref().expect("made above");
+        let Some(layer) = &targets.layer else {
+            return;
+        };
         for (from, to) in [
             (&layer.color, colour_target),
             (&layer.depth, &targets.depth),
@@ -785,10 +716,10 @@ impl Renderer {
     fn record_pass(
         &self,
         encoder: &mut wgpu::CommandEncoder,
+        targets: &RenderTarget,
         background: Option<Color>,
         buffers: &FrameBuffers,
     ) {
-        let targets = self.target();
         let clear = background.map(|c| {
             let [r, g, b, a] = c.map(f64::from);
             wgpu::Color { r, g, b, a }
@@ -831,23 +762,52 @@ impl Renderer {
             pass.draw(0..QUAD_VERTICES, 0..count);
         }
     }
+}
 
-    /// Copies the resolved picture into the read-back buffer (rows padded to wgpu's
-    /// alignment).
-    fn record_copy_out(&self, encoder: &mut wgpu::CommandEncoder, width: u32, height: u32) {
-        let targets = self.target();
+impl RenderTarget {
+    /// Its size in pixels, width and height.
+    #[must_use]
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// The resolved picture (RGBA8), for a caller that shows it (the viewer's egui pass).
+    #[must_use]
+    pub fn view(&self) -> &wgpu::TextureView {
+        &self.resolve_view
+    }
+
+    /// Whether the last frame drawn here came through a layer of its static lines.
+    #[must_use]
+    pub fn layered(&self) -> bool {
+        self.layered
+    }
+
+    /// The picture last drawn here, read back from the GPU (rows copied out of wgpu's
+    /// padded layout).
+    ///
+    /// # Errors
+    ///
+    /// [`RenderError::Readback`] where the GPU does not give it back.
+    pub fn read(&self) -> Result<Picture, RenderError> {
+        let (width, height) = (self.width, self.height);
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("read back"),
+            });
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
-                texture: &targets.resolve,
+                texture: &self.resolve,
                 mip_level: 0,
                 origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
-                buffer: &targets.readback,
+                buffer: &self.readback,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
-                    bytes_per_row: Some(targets.padded_row),
+                    bytes_per_row: Some(self.padded_row),
                     rows_per_image: Some(height),
                 },
             },
@@ -857,17 +817,13 @@ impl Renderer {
                 depth_or_array_layers: 1,
             },
         );
-    }
-
-    fn read_back(&mut self, width: u32, height: u32) -> Result<Picture, RenderError> {
-        let device = &self.device;
-        let targets = self.target();
-        let slice = targets.readback.slice(..);
+        self.queue.submit([encoder.finish()]);
+        let slice = self.readback.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {
             let _ = sender.send(r);
         });
-        device
+        self.device
             .poll(wgpu::PollType::wait_indefinitely())
             .map_err(|e| RenderError::Readback(e.to_string()))?;
         receiver
@@ -879,14 +835,11 @@ impl Renderer {
             let data = slice
                 .get_mapped_range()
                 .map_err(|e| RenderError::Readback(e.to_string()))?;
-            for row in data
-                .chunks(targets.padded_row as usize)
-                .take(height as usize)
-            {
+            for row in data.chunks(self.padded_row as usize).take(height as usize) {
                 rgba.extend_from_slice(&row[..(width * 4) as usize]);
             }
         }
-        targets.readback.unmap();
+        self.readback.unmap();
         Ok(Picture {
             width,
             height,

@@ -31,7 +31,9 @@
 //! let mut builder = SceneBuilder::new(&path, Arc::new(mesh), SceneOptions::default());
 //! let camera = builder.default_camera(640.0 / 480.0);
 //! let mut renderer = Renderer::new()?; // headless: any adapter, llvmpipe included
-//! let picture = renderer.render(&builder.scene_at(4.5, camera, 640, 480), 640, 480)?;
+//! let mut target = renderer.target(640, 480)?; // the caller owns what is drawn into
+//! renderer.draw(&builder.scene_at(4.5, camera, 640, 480), &mut target)?;
+//! let picture = target.read()?;
 //! std::fs::write("spiral.png", encode::png(&picture)?)?;
 //! # Ok(())
 //! # }
@@ -45,5 +47,5 @@ pub mod overlay;
 pub mod scene;
 
 pub use camera::Camera;
-pub use gpu::{Picture, RenderError, Renderer};
+pub use gpu::{Picture, RenderError, RenderTarget, Renderer};
 pub use scene::{Scene, SceneBuilder, SceneOptions};

@@ -10,7 +10,7 @@ use glam::{DMat4, DQuat, DVec3};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
 use pathfollow_core::compare::{Along, DEFAULT_FLIP_THRESHOLD_DEG, Measure};
-use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::frames::{EveryMethod, FrameOptions, Method, Orienter};
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
 
@@ -224,7 +224,7 @@ pub struct SceneBuilder {
     /// The mesh's largest extent.
     model_size: f64,
     options: SceneOptions,
-    orienters: Vec<Arc<Orienter>>,
+    orienters: Vec<Orienter>,
     lines: Arc<PathLines>,
     bounds: (DVec3, DVec3),
     view_from_shape: DVec3,
@@ -421,7 +421,7 @@ impl SceneBuilder {
         path: &Path,
         mesh: Arc<Mesh>,
         options: SceneOptions,
-        pool: &mut Vec<Arc<Orienter>>,
+        pool: &mut Vec<Orienter>,
     ) -> Self {
         let curve = path.curve();
         let (mut lo, mut hi) = curve.bounding_box();
@@ -447,12 +447,8 @@ impl SceneBuilder {
             // one set of samples for the colours and the flips: compare's, so that the
             // flips marked are the report's (`Along::flips`)
             let us = curve.uniform_params(DEFAULT_SAMPLES_PER_SEGMENT);
-            let all: Vec<Arc<Orienter>> = Method::ALL
-                .iter()
-                .map(|&m| orienter(path, m, &options.frames, pool))
-                .collect();
-            let all: Vec<&Orienter> = all.iter().map(|o| &**o).collect();
-            let along = Along::with(path, &us, &all);
+            let methods = EveryMethod::from_fn(|m| orienter(path, m, &options.frames, pool));
+            let along = Along::new(&methods, &us);
             let method = options.methods.first().copied().unwrap_or(Method::Rmf);
             let range = along.range(measure);
             colour = Some(CurveColour {
@@ -519,22 +515,16 @@ impl SceneBuilder {
     /// One builder per entry of `views`, views of the same path and mesh (compare mode):
     /// where the static parts do not depend on a view's methods (the same options apart
     /// from the methods, and a curve in its own colour or coloured by A against B), they are
-    /// made once and shared, lines and GPU buffer and all.
+    /// made once and shared, lines and GPU buffer and all. `orienters` are any that already
+    /// exist (the viewer's, for its readout; or none): a view uses one of them where its
+    /// path, method and options are the view's, and the views share the orienters they make
+    /// among themselves, so that no method is prepared twice on the path.
     #[must_use]
-    pub fn for_views(path: &Path, mesh: &Arc<Mesh>, views: Vec<SceneOptions>) -> Vec<Self> {
-        Self::for_views_sharing(path, mesh, views, &[])
-    }
-
-    /// [`for_views`](Self::for_views) with orienters that already exist (the viewer's, for
-    /// its readout): a view uses one of them where its path, method and options are the
-    /// view's, and the views share the orienters they make among themselves, so that no
-    /// method is prepared twice on the path.
-    #[must_use]
-    pub fn for_views_sharing(
+    pub fn for_views(
         path: &Path,
         mesh: &Arc<Mesh>,
         views: Vec<SceneOptions>,
-        orienters: &[Arc<Orienter>],
+        orienters: &[Orienter],
     ) -> Vec<Self> {
         let mut pool = orienters.to_vec();
         let mut out: Vec<Self> = Vec::with_capacity(views.len());
@@ -683,15 +673,15 @@ fn orienter(
     path: &Path,
     method: Method,
     frames: &FrameOptions,
-    pool: &mut Vec<Arc<Orienter>>,
-) -> Arc<Orienter> {
+    pool: &mut Vec<Orienter>,
+) -> Orienter {
     if let Some(o) = pool
         .iter()
         .find(|o| o.method() == method && o.options() == frames && o.path().is_same(path))
     {
         return o.clone();
     }
-    let o = Arc::new(Orienter::new(path, method, frames));
+    let o = Orienter::new(path, method, frames);
     pool.push(o.clone());
     o
 }

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::renderer;
+use common::{picture, renderer};
 use pathfollow_core::frames::Method;
 use pathfollow_core::{Path, builtin};
 use pathfollow_io::Model;
@@ -65,7 +65,7 @@ fn the_model_sits_where_the_camera_projects_the_curve_point() {
     let (w, h) = (400, 300);
     let camera = b.default_camera(w as f64 / h as f64);
     for u in [1.0, 4.5, 7.25] {
-        let picture = r.render(&b.scene_at(u, camera, w, h), w, h).unwrap();
+        let picture = picture(&mut r, &b.scene_at(u, camera, w, h), w, h);
         let (cx, cy, n) = model_pixels(&picture);
         assert!(n > 50, "the model shows at u {u}: {n} pixels");
         let (px, py) = camera.project(path.position(u), w, h).unwrap();
@@ -106,7 +106,7 @@ fn a_line_runs_along_its_projection_with_its_width() {
         background: colors::BACKGROUND,
         camera,
     };
-    let picture = r.render(&scene, w, h).unwrap();
+    let picture = picture(&mut r, &scene, w, h);
     let (pa, pb) = (
         camera.project(a, w, h).unwrap(),
         camera.project(b, w, h).unwrap(),
@@ -162,7 +162,7 @@ fn another_method_changes_the_picture_and_renders_repeat_exactly() {
     for m in [Method::Rmf, Method::Frenet, Method::Rmf] {
         let b = SceneBuilder::new(&path, std::sync::Arc::new(model.clone()), bare(vec![m]));
         let camera = b.default_camera(w as f64 / h as f64);
-        pictures.push(r.render(&b.scene_at(2.3, camera, w, h), w, h).unwrap());
+        pictures.push(picture(&mut r, &b.scene_at(2.3, camera, w, h), w, h));
     }
     assert_ne!(
         pictures[0], pictures[1],
@@ -186,7 +186,7 @@ fn size_and_colours_are_as_asked() {
     );
     let (w, h) = (257, 131);
     let camera = b.default_camera(w as f64 / h as f64);
-    let p = r.render(&b.scene_at(4.0, camera, w, h), w, h).unwrap();
+    let p = picture(&mut r, &b.scene_at(4.0, camera, w, h), w, h);
     assert_eq!((p.width, p.height, p.rgba.len()), (257, 131, 257 * 131 * 4));
     assert_eq!(p.pixel(0, 0), background(), "background in the corner");
     let target = colors::CURVE.map(|c| (c * 255.0).round() as i32);
@@ -208,7 +208,7 @@ fn size_and_colours_are_as_asked() {
     );
     let (w, h) = (480, 360);
     let camera = b.default_camera(w as f64 / h as f64);
-    let p = r.render(&b.scene_at(4.0, camera, w, h), w, h).unwrap();
+    let p = picture(&mut r, &b.scene_at(4.0, camera, w, h), w, h);
     let direction = |c: [f32; 3]| {
         let n = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
         c.map(|v| v / n)
@@ -277,13 +277,17 @@ fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
         (5.0, camera, true),
     ];
     let mut layered_frames = 0;
+    let (mut a_target, mut d_target) =
+        (layered.target(w, h).unwrap(), direct.target(w, h).unwrap());
     for (u, camera, expect_layer) in frames {
         let scene = b.scene_at(u, camera, w, h);
-        let a = layered.render(&scene, w, h).unwrap();
-        assert_eq!(layered.layered(), expect_layer && can_layer, "u {u}");
-        layered_frames += usize::from(layered.layered());
-        let d = direct.render(&scene, w, h).unwrap();
-        assert!(!direct.layered());
+        layered.draw(&scene, &mut a_target).unwrap();
+        let a = a_target.read().unwrap();
+        assert_eq!(a_target.layered(), expect_layer && can_layer, "u {u}");
+        layered_frames += usize::from(a_target.layered());
+        direct.draw(&scene, &mut d_target).unwrap();
+        let d = d_target.read().unwrap();
+        assert!(!d_target.layered());
         assert!(model_pixels(&a).2 > 20, "the model shows at u {u}");
         // equal but where a line and the model meet at exactly the same depth
         let differing = a
@@ -306,18 +310,14 @@ fn one_sample_a_pixel_keeps_the_picture() {
     // which must be kept after the pass, not discarded as a multisampled one is
     let Some(r) = renderer() else { return };
     let (device, queue) = r.device_and_queue();
-    let mut single = pathfollow_render::Renderer::with_device_and_samples(
-        device,
-        queue,
-        r.adapter().to_owned(),
-        1,
-    );
+    let mut single =
+        pathfollow_render::Renderer::with_device(device, queue, r.adapter().to_owned(), 1);
     let path = Path::new(builtin::spiral());
     let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);
     let b = SceneBuilder::new(&path, std::sync::Arc::new(model), SceneOptions::default());
     let (w, h) = (320, 240);
     let camera = b.default_camera(w as f64 / h as f64);
-    let p = single.render(&b.scene_at(3.0, camera, w, h), w, h).unwrap();
+    let p = picture(&mut single, &b.scene_at(3.0, camera, w, h), w, h);
     assert!(model_pixels(&p).2 > 50, "the model shows");
     assert_eq!(p.pixel(0, 0), background(), "background in the corner");
 }

@@ -49,7 +49,7 @@ use anyhow::Result;
 use eframe::egui;
 use pathfollow_core::Path;
 use pathfollow_core::compare::{Along, Measure};
-use pathfollow_core::frames::{FrameOptions, Method, Orienter};
+use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
 use pathfollow_core::mesh::{DEFAULT_MODEL_SIZE, Mesh};
 
 pub use files::Source;
@@ -135,9 +135,9 @@ struct Loaded {
     samples: usize,
     /// Fallbacks per method at the plot samples.
     fallbacks: Vec<(Method, usize)>,
-    /// One orienter per method of [`Method::ALL`], for the readout, the plots and the views
-    /// (shared: each method is prepared on the path once a load).
-    orienters: Vec<Arc<Orienter>>,
+    /// One orienter per method, for the readout, the plots and the views (shared: each
+    /// method is prepared on the path once per load).
+    methods: EveryMethod,
     /// Control points of the path.
     points: usize,
     /// Counts up with every load, so that the views know to build their scenes again.
@@ -160,15 +160,8 @@ fn load(files: &files::Files, generation: u64) -> Result<(Loaded, Vec<String>)> 
     let segments = path.curve().segment_count();
     let per_segment = (PLOT_SAMPLES / segments).clamp(1, PLOT_SAMPLES_PER_SEGMENT);
     let us = path.curve().uniform_params(per_segment);
-    let orienters: Vec<Arc<Orienter>> = Method::ALL
-        .iter()
-        .map(|&m| Arc::new(Orienter::new(&path, m, &FrameOptions::default())))
-        .collect();
-    let along = Along::with(
-        &path,
-        &us,
-        &orienters.iter().map(|o| &**o).collect::<Vec<_>>(),
-    );
+    let methods = EveryMethod::new(&path, &FrameOptions::default());
+    let along = Along::new(&methods, &us);
     let fallbacks = along
         .series
         .iter()
@@ -181,7 +174,7 @@ fn load(files: &files::Files, generation: u64) -> Result<(Loaded, Vec<String>)> 
         mesh,
         path,
         fallbacks,
-        orienters,
+        methods,
         generation,
     };
     Ok((loaded_scene, loaded.notes))
@@ -339,13 +332,7 @@ impl Viewer {
         ui.separator();
         let u = self.playback.u(&l.path);
         let method = self.settings.method;
-        let frame = l
-            .orienters
-            .iter()
-            .find(|o| o.method() == method)
-            .expect("one orienter a method")
-            .at(u)
-            .frame;
+        let frame = l.methods.get(method).at(u).frame;
         let fallbacks = l
             .fallbacks
             .iter()
@@ -475,7 +462,7 @@ impl eframe::App for Viewer {
                     self.views.ui(
                         ui,
                         frame,
-                        (&l.path, &l.mesh, &l.orienters, l.generation),
+                        (&l.path, &l.mesh, &l.methods, l.generation),
                         &mut self.settings,
                         u,
                     );

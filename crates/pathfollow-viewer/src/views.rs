@@ -8,10 +8,10 @@ use std::sync::Arc;
 
 use eframe::egui;
 use pathfollow_core::mesh::Mesh;
-use pathfollow_core::{Orienter, Path};
+use pathfollow_core::{EveryMethod, Path};
 use pathfollow_render::overlay::Grid;
 use pathfollow_render::scene::{Annotations, colors, colour_map, method_colour};
-use pathfollow_render::{Camera, Renderer, SceneBuilder};
+use pathfollow_render::{Camera, RenderTarget, Renderer, SceneBuilder};
 
 use super::blit::Blit;
 use super::camera::{OrbitCamera, chase};
@@ -27,13 +27,13 @@ const FOCUS_DISTANCE: f64 = 4.0;
 
 /// What the views show: the path, the model, the loaded orienters (one per method, shared
 /// with the views) and the load they came from.
-pub(super) type ViewScene<'a> = (&'a Path, &'a Arc<Mesh>, &'a [Arc<Orienter>], u64);
+pub(super) type ViewScene<'a> = (&'a Path, &'a Arc<Mesh>, &'a EveryMethod, u64);
 
-/// One view: its scene builder, and what shows its texture (slot `i` of the renderer for
-/// view `i`): the copy's binding of it and the size it was bound at.
+/// One view: its scene builder, the target it is drawn into and the copy's binding of that
+/// target's picture (made together, at the view's size).
 struct View {
     builder: SceneBuilder,
-    texture: Option<(eframe::wgpu::BindGroup, [u32; 2])>,
+    drawn: Option<(RenderTarget, eframe::wgpu::BindGroup)>,
 }
 
 /// The views and their shared camera.
@@ -42,8 +42,8 @@ pub(super) struct Views {
     /// What the builders were made from, and for which load.
     key: Option<(SceneKey, u64)>,
     views: Vec<View>,
-    /// One renderer draws every view, each into a texture slot of its own, so that views
-    /// share the model's and the path's GPU buffers.
+    /// One renderer draws every view, each into a target of its own, so that views share
+    /// the model's and the path's GPU buffers.
     renderer: Option<Renderer>,
     /// The copy of the views' pictures into the window.
     blit: Option<Blit>,
@@ -61,23 +61,23 @@ impl Views {
 
     /// Builds the scene builders again where the settings or the loaded scene changed (and
     /// only then: a frame reuses them, so its cost does not grow with the path).
-    fn prepare(&mut self, (path, mesh, orienters, generation): ViewScene<'_>, settings: &Settings) {
+    fn prepare(&mut self, (path, mesh, methods, generation): ViewScene<'_>, settings: &Settings) {
         let key = (settings.scene_key(), generation);
         if self.key.as_ref() == Some(&key) {
             return;
         }
-        // keep the textures of the views that stay
-        let mut textures: Vec<_> = self.views.drain(..).map(|v| v.texture).collect();
-        textures.resize(settings.views().len(), None);
+        // keep the targets of the views that stay
+        let mut drawn: Vec<_> = self.views.drain(..).map(|v| v.drawn).collect();
+        drawn.resize_with(settings.views().len(), || None);
         let options = settings
             .views()
             .into_iter()
             .map(|methods| settings.scene_options(methods))
             .collect();
-        self.views = SceneBuilder::for_views_sharing(path, mesh, options, orienters)
+        self.views = SceneBuilder::for_views(path, mesh, options, methods.orienters())
             .into_iter()
-            .zip(textures)
-            .map(|(builder, texture)| View { builder, texture })
+            .zip(drawn)
+            .map(|(builder, drawn)| View { builder, drawn })
             .collect();
         if self.key.as_ref().is_some_and(|(_, g)| *g != generation) {
             self.orbit = None; // a new scene: frame it
@@ -109,10 +109,10 @@ impl Views {
         });
         let samples = if settings.antialiasing { 4 } else { 1 };
         if samples != self.samples {
-            // a new renderer with the other sample count, its textures registered anew
+            // a new renderer with the other sample count, and targets for it
             self.renderer = None;
             for v in &mut self.views {
-                v.texture = None;
+                v.drawn = None;
             }
             self.samples = samples;
         }
@@ -143,30 +143,35 @@ impl Views {
             scene.line_width_scale = resolution;
             let renderer = self.renderer.get_or_insert_with(|| {
                 let info = render_state.adapter.get_info();
-                Renderer::with_device_and_samples(
+                Renderer::with_device(
                     render_state.device.clone(),
                     render_state.queue.clone(),
                     format!("{} ({:?})", info.name, info.backend),
                     samples,
                 )
             });
-            if let Err(e) = renderer.draw_to_texture_in(i, &scene, w, h) {
-                self.error = Some(e.to_string());
-                return;
-            }
-            let texture = renderer.texture_view_in(i).expect("just drawn");
             let device = &render_state.device;
             let blit = self
                 .blit
                 .get_or_insert_with(|| Blit::new(device, render_state.target_format));
-            if view
-                .texture
-                .as_ref()
-                .is_none_or(|(_, size)| *size != [w, h])
-            {
-                view.texture = Some((blit.bind(device, texture), [w, h]));
+            let drawn = match view.drawn.take().filter(|(t, _)| t.size() == (w, h)) {
+                Some(drawn) => drawn,
+                None => match renderer.target(w, h) {
+                    Ok(target) => {
+                        let bound = blit.bind(device, target.view());
+                        (target, bound)
+                    }
+                    Err(e) => {
+                        self.error = Some(e.to_string());
+                        return;
+                    }
+                },
+            };
+            let (target, bound) = view.drawn.insert(drawn);
+            if let Err(e) = renderer.draw(&scene, target) {
+                self.error = Some(e.to_string());
+                return;
             }
-            let (bound, _) = view.texture.as_ref().expect("bound above");
             ui.painter().add(blit.paint(rect, bound));
             let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
             annotate(ui, rect, view.builder.annotations(), &camera, (w, h));

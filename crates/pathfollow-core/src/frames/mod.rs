@@ -87,6 +87,11 @@ impl Method {
         Method::Banked,
     ];
 
+    /// Its place in [`Method::ALL`] (the order of the declaration).
+    pub(crate) fn index(self) -> usize {
+        self as usize
+    }
+
     /// The name used on the command line and in reports.
     #[must_use]
     pub fn name(self) -> &'static str {
@@ -464,6 +469,63 @@ impl Orienter {
     }
 }
 
+/// One orienter per method, in the order of [`Method::ALL`], on one path: what the
+/// comparisons of methods take ([`compare`](crate::compare::compare),
+/// [`Along`](crate::compare::Along)).
+#[derive(Debug, Clone)]
+pub struct EveryMethod {
+    orienters: [Orienter; Method::ALL.len()],
+}
+
+impl EveryMethod {
+    /// Every method prepared on `path` with `options`, each on a core of its own where
+    /// there are cores ([`in_order`](crate::parallel::in_order)).
+    #[must_use]
+    pub fn new(path: &Path, options: &FrameOptions) -> Self {
+        let mut prepared =
+            crate::parallel::in_order(Method::ALL.len(), Method::ALL.len(), 2, |range, out| {
+                out.extend(
+                    Method::ALL[range]
+                        .iter()
+                        .map(|&m| Orienter::new(path, m, options)),
+                );
+            })
+            .into_iter()
+            .flatten();
+        Self::from_fn(|_| prepared.next().expect("one orienter per method"))
+    }
+
+    /// The orienters `orienter(method)` gives for each method of [`Method::ALL`], in
+    /// order (orienters a caller has already made); they must be on one path.
+    #[must_use]
+    pub fn from_fn(mut orienter: impl FnMut(Method) -> Orienter) -> Self {
+        let orienters = Method::ALL.map(|m| {
+            let o = orienter(m);
+            debug_assert_eq!(o.method(), m, "EveryMethod::from_fn gave another method");
+            o
+        });
+        EveryMethod { orienters }
+    }
+
+    /// The orienter of `method`.
+    #[must_use]
+    pub fn get(&self, method: Method) -> &Orienter {
+        &self.orienters[method.index()]
+    }
+
+    /// The orienters, in the order of [`Method::ALL`].
+    #[must_use]
+    pub fn orienters(&self) -> &[Orienter] {
+        &self.orienters
+    }
+
+    /// The path they are on.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        self.orienters[0].path()
+    }
+}
+
 /// The first up vector for methods that start from the world up: `world_up` made normal to
 /// the tangent at `u = 0`; where it is along that tangent, the first well-defined Frenet up
 /// of the path; failing that (a straight path along the world up) any perpendicular.
@@ -669,7 +731,8 @@ mod tests {
 
     #[test]
     fn method_names_round_trip() {
-        for m in Method::ALL {
+        for (i, m) in Method::ALL.into_iter().enumerate() {
+            assert_eq!(m.index(), i);
             assert_eq!(m.name().parse::<Method>().unwrap(), m);
         }
         assert!("spin".parse::<Method>().unwrap_err().contains("axis-angle"));

@@ -4,6 +4,7 @@
 use std::fmt::Write as _;
 
 use anyhow::Result;
+use pathfollow_core::EveryMethod;
 use pathfollow_core::compare::{Comparison, Jump, compare};
 
 use crate::cli::{CompareArgs, CompareFormat};
@@ -14,7 +15,8 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
     let loaded = load_path(&args.path)?;
     let path = &loaded.path;
     let us = path.curve().uniform_params(args.per_segment as usize);
-    let c = compare(path, &us, &args.frames.options(), args.flip_threshold);
+    let methods = EveryMethod::new(path, &args.frames.options());
+    let c = compare(&methods, &us, args.flip_threshold);
     let text = match args.format {
         CompareFormat::Table => table(
             &c,

@@ -6,7 +6,7 @@ use pathfollow_core::frames::Method;
 use pathfollow_core::track::{key_times, params_at_times};
 use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
 use pathfollow_render::overlay::{Grid, draw_annotations};
-use pathfollow_render::{Camera, Picture, Renderer, SceneBuilder, SceneOptions};
+use pathfollow_render::{Camera, Picture, RenderTarget, Renderer, SceneBuilder, SceneOptions};
 
 use crate::UsageError;
 use crate::cli::RenderArgs;
@@ -105,6 +105,8 @@ pub(crate) fn run(args: &RenderArgs) -> Result<()> {
     let (width, height) = args.size;
     let views = Views::new(path, std::sync::Arc::new(model), &base, layout, args.size);
     let mut renderer = Renderer::new()?;
+    let (cell_width, cell_height) = views.cell_size();
+    let mut target = renderer.target(cell_width, cell_height)?;
     let inputs = input_files(&args.path, args.model.as_deref());
 
     if let Output::Png = kind {
@@ -122,7 +124,7 @@ pub(crate) fn run(args: &RenderArgs) -> Result<()> {
             ))
             .into());
         }
-        let picture = views.picture_at(&mut renderer, u)?;
+        let picture = views.picture_at(&mut renderer, &mut target, u)?;
         return write_output(Some(&args.out), &inputs, &png(&picture)?);
     }
 
@@ -158,7 +160,7 @@ pub(crate) fn run(args: &RenderArgs) -> Result<()> {
         Output::Png => unreachable!("one picture is written above"),
     };
     for (k, &u) in us.iter().enumerate() {
-        let picture = views.picture_at(&mut renderer, u)?;
+        let picture = views.picture_at(&mut renderer, &mut target, u)?;
         animation.add(k, &picture, &inputs)?;
         bar.inc(1);
     }
@@ -212,7 +214,7 @@ impl Views {
                 ..base.clone()
             })
             .collect();
-        let builders = SceneBuilder::for_views(path, &mesh, options)
+        let builders = SceneBuilder::for_views(path, &mesh, options, &[])
             .into_iter()
             .map(|builder| {
                 let camera = builder.default_camera(f64::from(w) / f64::from(h));
@@ -226,15 +228,26 @@ impl Views {
         }
     }
 
-    /// The picture of every view at `u`: exactly what a single render of each method at the
-    /// cell's size gives, labelled and put side by side in a grid.
-    fn picture_at(&self, renderer: &mut Renderer, u: f64) -> Result<Picture> {
-        let (w, h) = self
-            .grid
-            .map_or(self.size, |g| (g.cell_width, g.cell_height));
+    /// The size of one view's picture: a cell of the grid, or the whole picture.
+    fn cell_size(&self) -> (u32, u32) {
+        self.grid
+            .map_or(self.size, |g| (g.cell_width, g.cell_height))
+    }
+
+    /// The picture of every view at `u`, each drawn into `target` (of the cell's size) in
+    /// turn: exactly what a single render of each method at the cell's size gives,
+    /// labelled and put side by side in a grid.
+    fn picture_at(
+        &self,
+        renderer: &mut Renderer,
+        target: &mut RenderTarget,
+        u: f64,
+    ) -> Result<Picture> {
+        let (w, h) = self.cell_size();
         let mut pictures = Vec::with_capacity(self.builders.len());
         for (builder, camera) in &self.builders {
-            let mut picture = renderer.render(&builder.scene_at(u, *camera, w, h), w, h)?;
+            renderer.draw(&builder.scene_at(u, *camera, w, h), target)?;
+            let mut picture = target.read()?;
             draw_annotations(&mut picture, builder.annotations(), camera);
             pictures.push((builder.methods()[0], picture));
         }
