@@ -89,8 +89,15 @@ pub struct ExportOptions {
 /// The default length of the animation, seconds.
 pub const DEFAULT_DURATION_S: f64 = 10.0;
 
-/// The default keys a second.
+/// The default keys per second.
 pub const DEFAULT_KEYS_PER_SECOND: f64 = 30.0;
+
+/// The default length of an exported tangent segment as a multiple of `p'`: shorter than
+/// the renderer's [`DEFAULT_TANGENT_SCALE`](pathfollow_core::path::DEFAULT_TANGENT_SCALE)
+/// (0.4). The renderer thins tangents that would crowd on screen; a glTF viewer draws
+/// every exported line, so the export's are kept short (at the value they have always had,
+/// so that exports stay the same byte for byte).
+pub const DEFAULT_TANGENT_SCALE: f64 = 0.15;
 
 impl Default for ExportOptions {
     fn default() -> Self {
@@ -102,8 +109,8 @@ impl Default for ExportOptions {
             fps: DEFAULT_KEYS_PER_SECOND,
             timing: Timing::default(),
             with_path: false,
-            tangents_per_segment: 4,
-            tangent_scale: 0.15,
+            tangents_per_segment: pathfollow_core::path::DEFAULT_TANGENTS_PER_SEGMENT,
+            tangent_scale: DEFAULT_TANGENT_SCALE,
             curve_colour: None,
         }
     }

@@ -167,7 +167,7 @@ pub struct Scene {
 }
 
 /// What the pathfollow scene shows.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SceneOptions {
     /// The methods whose orientation places the model; several give ghost copies in the
     /// method colours (compare mode), one the model in its own colour.

@@ -129,7 +129,7 @@ Examples:
   pathfollow info --model f16.obj --format json";
 
 /// Where the path comes from.
-#[derive(Debug, Args, Clone)]
+#[derive(Debug, Args, Clone, Default, PartialEq)]
 pub(crate) struct PathArgs {
     /// Control-point file (one `x y z` a line; `-`: standard input); default: the
     /// assignment's spiral.
@@ -232,7 +232,7 @@ pub(crate) struct SampleArgs {
     #[command(flatten)]
     pub axes: AxesArgs,
     #[command(flatten)]
-    pub frames: FrameArgs,
+    pub orientation: FrameArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = SampleFormat::Csv)]
     pub format: SampleFormat,
@@ -262,7 +262,7 @@ pub(crate) struct CompareArgs {
     #[arg(long, value_name = "DEG", default_value_t = pathfollow_core::compare::DEFAULT_FLIP_THRESHOLD_DEG, value_parser = angle_0_180)]
     pub flip_threshold: f64,
     #[command(flatten)]
-    pub frames: FrameArgs,
+    pub orientation: FrameArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = CompareFormat::Table)]
     pub format: CompareFormat,
@@ -321,7 +321,7 @@ pub(crate) struct ExportArgs {
     #[arg(long)]
     pub keep_model_size: bool,
     #[command(flatten)]
-    pub frames: FrameArgs,
+    pub orientation: FrameArgs,
     /// The file to write: .glb (one binary file) or .gltf (JSON, buffer embedded).
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
@@ -394,13 +394,13 @@ pub(crate) struct RenderArgs {
     #[arg(long, value_name = "U", value_parser = number_arg)]
     pub at: Option<f64>,
     /// Pictures of an animation (GIF or sequence) [default: duration x fps].
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
-    pub frames: Option<u32>,
+    #[arg(long = "frames", value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub pictures: Option<u32>,
     /// Length of an animation, seconds.
-    #[arg(long, value_name = "S", default_value_t = 6.0, value_parser = duration)]
+    #[arg(long, value_name = "S", default_value_t = crate::commands::render::DEFAULT_DURATION_S, value_parser = duration)]
     pub duration: f64,
     /// Pictures a second of an animation.
-    #[arg(long, value_name = "F", default_value_t = 15.0, value_parser = fps)]
+    #[arg(long, value_name = "F", default_value_t = crate::commands::render::DEFAULT_FPS, value_parser = fps)]
     pub fps: f64,
     /// param: every segment takes the same time; speed: constant speed along the arc.
     #[arg(long, value_name = "T", default_value = "speed", value_parser = parse_timing)]
@@ -432,7 +432,7 @@ pub(crate) struct RenderArgs {
     #[arg(long, value_name = "F", default_value_t = pathfollow_core::mesh::DEFAULT_MODEL_SIZE, value_parser = positive_number)]
     pub model_size: f64,
     #[command(flatten)]
-    pub frames_options: FrameArgs,
+    pub orientation: FrameArgs,
     /// The file to write: .png, NAME%04d.png, .gif or .mp4.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,

@@ -563,3 +563,36 @@ fn paths_too_large_for_single_precision_are_refused_where_drawn_or_exported() {
     let o = pathfollow(&["sample", "--path", huge.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+#[test]
+fn usage_errors_come_before_any_file_is_read() {
+    // the path does not exist: each command's arguments are checked first, so the usage
+    // error is what the user hears (and no GPU is started for it)
+    let missing = "/nonexistent/pathfollow-test/path.txt";
+    for (args, message) in [
+        (
+            vec!["render", "--frames", "3", "--out", "x.png"],
+            "--frames makes an animation: write a .gif or a NAME%04d.png sequence",
+        ),
+        (
+            vec!["render", "--size", "641x480", "--out", "x.mp4"],
+            "x.mp4: an MP4 needs an even width and height, not 641x480",
+        ),
+        (
+            vec!["render", "--out", "x.jpg"],
+            "x.jpg: the output must end in .png, %04d.png, .gif or .mp4",
+        ),
+        (
+            vec!["export", "--out", "x.txt"],
+            "x.txt: the output must end in .glb (binary) or .gltf (JSON)",
+        ),
+        (
+            vec!["sample", "--forward", "+Y", "--up", "+Y"],
+            "the model's forward axis +Y and up axis +Y must be perpendicular",
+        ),
+    ] {
+        let mut all = args.clone();
+        all.extend(["--path", missing]);
+        assert_bad_input(&pathfollow(&all), message);
+    }
+}

@@ -15,7 +15,7 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
     let loaded = load_path(&args.path)?;
     let path = &loaded.path;
     let us = path.curve().uniform_params(args.per_segment as usize);
-    let methods = EveryMethod::new(path, &args.frames.options());
+    let methods = EveryMethod::new(path, &args.orientation.options());
     let c = compare(&methods, &us, args.flip_threshold);
     let text = match args.format {
         CompareFormat::Table => table(

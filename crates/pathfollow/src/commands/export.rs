@@ -4,50 +4,81 @@ use anyhow::Result;
 use pathfollow_core::frames::Method;
 use pathfollow_export::{Container, ExportError, ExportOptions, export_to};
 
+use std::path::PathBuf;
+
 use crate::UsageError;
-use crate::cli::ExportArgs;
+use crate::cli::{ExportArgs, PathArgs};
 use crate::input::{input_files, load_model, load_path, require_single_precision};
 use crate::output::{OutputFile, is_standard_stream, write_error};
 
+/// An `export`, checked: what every argument says, before any file is read.
+#[derive(Debug, Clone)]
+struct ExportPlan {
+    path: PathArgs,
+    model: Option<PathBuf>,
+    /// The model's size as a fraction of the path's diagonal; `None`: its own coordinates.
+    model_size: Option<f64>,
+    options: ExportOptions,
+    container: Container,
+    out: PathBuf,
+}
+
+impl TryFrom<&ExportArgs> for ExportPlan {
+    type Error = anyhow::Error;
+
+    fn try_from(args: &ExportArgs) -> Result<Self> {
+        if is_standard_stream(&args.out) {
+            return Err(UsageError(
+                "--out -: export cannot write to standard output, its format comes from the name: give a NAME.glb or NAME.gltf".to_owned(),
+            )
+            .into());
+        }
+        let container = Container::from_file_name(&args.out).ok_or_else(|| {
+            UsageError(format!(
+                "{}: the output must end in .glb (binary) or .gltf (JSON)",
+                args.out.display()
+            ))
+        })?;
+        let mut methods = vec![args.method];
+        if args.all_methods {
+            methods.extend(Method::ALL.into_iter().filter(|&m| m != args.method));
+        }
+        let options = ExportOptions {
+            methods,
+            frames: args.orientation.options(),
+            axes: args.axes.model_axes()?,
+            duration: args.duration,
+            fps: args.fps,
+            timing: args.timing,
+            with_path: args.with_path,
+            curve_colour: args.curve_colour.0,
+            ..ExportOptions::default()
+        };
+        Ok(ExportPlan {
+            path: args.path.clone(),
+            model: args.model.clone(),
+            model_size: (!args.keep_model_size).then_some(args.model_size),
+            options,
+            container,
+            out: args.out.clone(),
+        })
+    }
+}
+
 pub(crate) fn run(args: &ExportArgs) -> Result<()> {
-    if is_standard_stream(&args.out) {
-        return Err(UsageError(
-            "--out -: export cannot write to standard output, its format comes from the name: give a NAME.glb or NAME.gltf".to_owned(),
-        )
-        .into());
-    }
-    let container = Container::from_file_name(&args.out).ok_or_else(|| {
-        UsageError(format!(
-            "{}: the output must end in .glb (binary) or .gltf (JSON)",
-            args.out.display()
-        ))
-    })?;
-    let axes = args.axes.model_axes()?;
-    let loaded = load_path(&args.path)?;
+    let plan = ExportPlan::try_from(args)?;
+    let loaded = load_path(&plan.path)?;
     require_single_precision(&loaded)?;
-    let model = load_model(
-        args.model.as_deref(),
+    let model = load_model(plan.model.as_deref(), &loaded.path, plan.model_size)?;
+    let inputs = input_files(&plan.path, plan.model.as_deref());
+    let mut out = OutputFile::create(Some(&plan.out), &inputs)?;
+    match export_to(
         &loaded.path,
-        (!args.keep_model_size).then_some(args.model_size),
-    )?;
-    let mut methods = vec![args.method];
-    if args.all_methods {
-        methods.extend(Method::ALL.into_iter().filter(|&m| m != args.method));
-    }
-    let options = ExportOptions {
-        methods,
-        frames: args.frames.options(),
-        axes,
-        duration: args.duration,
-        fps: args.fps,
-        timing: args.timing,
-        with_path: args.with_path,
-        curve_colour: args.curve_colour.0,
-        ..ExportOptions::default()
-    };
-    let inputs = input_files(&args.path, args.model.as_deref());
-    let mut out = OutputFile::create(Some(&args.out), &inputs)?;
-    match export_to(&loaded.path, &model, &options, container, &mut out) {
+        &model,
+        &plan.options,
+        plan.container,
+        &mut out,
+    ) {
         Ok(()) => out.finish(),
         Err(ExportError::Write(e)) => Err(write_error(&out, &e)),
         Err(e) => Err(e.into()),

@@ -3,12 +3,12 @@
 use std::fmt::Write as _;
 
 use anyhow::Result;
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 use pathfollow_core::analysis::{
     control_bounding_box, frenet_undefined_ranges, weakest_binormal, zero_tangent_params,
 };
 use pathfollow_io::Model;
-use serde_json::json;
+use serde::Serialize;
 
 use crate::cli::{InfoArgs, InfoFormat};
 use crate::input::{input_files, load_path, read_model};
@@ -27,12 +27,69 @@ pub(crate) fn run(args: &InfoArgs) -> Result<()> {
     write_output(args.out.as_deref(), &inputs, text.as_bytes())
 }
 
-fn v3(v: DVec3) -> serde_json::Value {
-    json!([v.x, v.y, v.z])
+/// What `info` says of a path, in the order its JSON lists it.
+#[derive(Serialize)]
+struct PathReport<'a> {
+    kind: &'static str,
+    path: &'a str,
+    closed: bool,
+    points: usize,
+    segments: usize,
+    length: f64,
+    bbox_min: [f64; 3],
+    bbox_max: [f64; 3],
+    control_bbox_min: [f64; 3],
+    control_bbox_max: [f64; 3],
+    degenerate: Vec<Degenerate>,
+    weakest_binormal: WeakestBinormal,
 }
 
-fn f3(v: Vec3) -> serde_json::Value {
-    json!([v.x, v.y, v.z])
+/// A degenerate place of a path.
+#[derive(Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+enum Degenerate {
+    /// A control point equal to the one before (`index` 0-based, lines 1-based).
+    RepeatedPoint {
+        index: usize,
+        line: usize,
+        repeats_line: usize,
+    },
+    /// Where the tangent vanishes (a cusp).
+    ZeroTangent { u: f64, segment: usize, t: f64 },
+    /// Where `p' × p''` vanishes: straight pieces and inflections.
+    FrenetUndefined { from_u: f64, to_u: f64 },
+}
+
+/// Where `|p' × p''|` is smallest.
+#[derive(Serialize)]
+struct WeakestBinormal {
+    cross_length: f64,
+    u: f64,
+}
+
+/// What `info` says of a model, in the order its JSON lists it.
+#[derive(Serialize)]
+struct ModelReport<'a> {
+    kind: &'static str,
+    model: &'a str,
+    /// Vertices in the file.
+    vertices: usize,
+    triangles: usize,
+    objects: usize,
+    /// Vertices of the mesh (one per distinct corner).
+    mesh_vertices: usize,
+    bbox_min: [f64; 3],
+    bbox_max: [f64; 3],
+}
+
+/// The JSON of a report, pretty, with a final newline.
+fn json(report: &impl Serialize) -> Result<String> {
+    Ok(serde_json::to_string_pretty(report)? + "\n")
+}
+
+/// A single-precision vector as the JSON's double-precision numbers.
+fn f64x3(v: Vec3) -> [f64; 3] {
+    v.as_dvec3().to_array()
 }
 
 fn path_info(args: &InfoArgs) -> Result<String> {
@@ -49,33 +106,43 @@ fn path_info(args: &InfoArgs) -> Result<String> {
     let zeros = zero_tangent_params(path);
     let straight = frenet_undefined_ranges(path);
     let (weakest, weakest_u) = weakest_binormal(path);
-    let mut degenerate = Vec::new();
-    for r in &repeated {
-        degenerate.push(json!({"kind": "repeated-point", "index": r.index, "line": r.line, "repeats_line": r.previous_line}));
-    }
-    for &u in &zeros {
-        let at = curve.locate(u);
-        degenerate.push(json!({"kind": "zero-tangent", "u": u, "segment": at.segment, "t": at.t}));
-    }
-    for &(a, b) in &straight {
-        degenerate.push(json!({"kind": "frenet-undefined", "from_u": a, "to_u": b}));
-    }
     if args.format == InfoFormat::Json {
-        let doc = json!({
-            "kind": "path",
-            "path": loaded.name,
-            "closed": curve.is_closed(),
-            "points": curve.control_points().len(),
-            "segments": curve.segment_count(),
-            "length": path.length(),
-            "bbox_min": v3(lo),
-            "bbox_max": v3(hi),
-            "control_bbox_min": v3(clo),
-            "control_bbox_max": v3(chi),
-            "degenerate": degenerate,
-            "weakest_binormal": {"cross_length": weakest, "u": weakest_u},
+        let mut degenerate = Vec::new();
+        degenerate.extend(repeated.iter().map(|r| Degenerate::RepeatedPoint {
+            index: r.index,
+            line: r.line,
+            repeats_line: r.previous_line,
+        }));
+        degenerate.extend(zeros.iter().map(|&u| {
+            let at = curve.locate(u);
+            Degenerate::ZeroTangent {
+                u,
+                segment: at.segment,
+                t: at.t,
+            }
+        }));
+        degenerate.extend(
+            straight
+                .iter()
+                .map(|&(from_u, to_u)| Degenerate::FrenetUndefined { from_u, to_u }),
+        );
+        return json(&PathReport {
+            kind: "path",
+            path: &loaded.name,
+            closed: curve.is_closed(),
+            points: curve.control_points().len(),
+            segments: curve.segment_count(),
+            length: path.length(),
+            bbox_min: lo.to_array(),
+            bbox_max: hi.to_array(),
+            control_bbox_min: clo.to_array(),
+            control_bbox_max: chi.to_array(),
+            degenerate,
+            weakest_binormal: WeakestBinormal {
+                cross_length: weakest,
+                u: weakest_u,
+            },
         });
-        return Ok(serde_json::to_string_pretty(&doc)? + "\n");
     }
     let mut s = String::new();
     let kind = if curve.is_closed() {
@@ -131,17 +198,16 @@ fn path_info(args: &InfoArgs) -> Result<String> {
 fn model_info(m: &Model, name: &str, format: InfoFormat) -> Result<String> {
     let (lo, hi) = m.mesh.bounding_box();
     if format == InfoFormat::Json {
-        let doc = json!({
-            "kind": "model",
-            "model": name,
-            "vertices": m.file_vertices,
-            "triangles": m.mesh.triangle_count(),
-            "objects": m.objects,
-            "mesh_vertices": m.mesh.positions.len(),
-            "bbox_min": f3(lo),
-            "bbox_max": f3(hi),
+        return json(&ModelReport {
+            kind: "model",
+            model: name,
+            vertices: m.file_vertices,
+            triangles: m.mesh.triangle_count(),
+            objects: m.objects,
+            mesh_vertices: m.mesh.positions.len(),
+            bbox_min: f64x3(lo),
+            bbox_max: f64x3(hi),
         });
-        return Ok(serde_json::to_string_pretty(&doc)? + "\n");
     }
     let mut s = String::new();
     let _ = writeln!(s, "model:        {name}");

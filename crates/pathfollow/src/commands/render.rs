@@ -8,17 +8,137 @@ use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
 use pathfollow_render::overlay::{Grid, draw_annotations};
 use pathfollow_render::{Camera, Picture, RenderTarget, Renderer, SceneBuilder, SceneOptions};
 
+use std::path::PathBuf;
+
+use pathfollow_core::track::Timing;
+
 use crate::UsageError;
-use crate::cli::RenderArgs;
+use crate::cli::{PathArgs, RenderArgs};
 use crate::input::{input_files, load_model, load_path, require_single_precision};
 use crate::output::{is_standard_stream, write_output};
 
+/// The length of an animation unless `--duration` or `--frames` says otherwise, seconds.
+pub(crate) const DEFAULT_DURATION_S: f64 = 6.0;
+
+/// Pictures per second of an animation unless `--fps` says otherwise.
+pub(crate) const DEFAULT_FPS: f64 = 15.0;
+
+/// The picture size unless `--size` says otherwise, pixels (what the `--size` default
+/// parses to; a test holds them together).
+pub(crate) const DEFAULT_SIZE: (u32, u32) = (640, 480);
+
 /// What `--out` asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Output {
     Png,
     Sequence,
     Gif,
     Mp4,
+}
+
+/// A render, checked: what every argument says, found before any file is read or the GPU
+/// started, so that a usage error costs nothing.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct RenderPlan {
+    path: PathArgs,
+    model: Option<PathBuf>,
+    model_size: f64,
+    /// The scene of every view but for its methods.
+    base: SceneOptions,
+    layout: Layout,
+    size: (u32, u32),
+    output: Output,
+    out: PathBuf,
+    /// The one picture's `u` (a PNG), checked against the path once it is read.
+    at: Option<f64>,
+    /// The pictures of an animation: `--frames`, or `--duration` times `--fps`.
+    pictures: usize,
+    fps: f64,
+    timing: Timing,
+}
+
+impl TryFrom<&RenderArgs> for RenderPlan {
+    type Error = anyhow::Error;
+
+    fn try_from(args: &RenderArgs) -> Result<Self> {
+        let output = output_kind(&args.out)?;
+        if output == Output::Png && args.pictures.is_some() {
+            return Err(UsageError(
+                "--frames makes an animation: write a .gif or a NAME%04d.png sequence".into(),
+            )
+            .into());
+        }
+        let (width, height) = args.size;
+        if output == Output::Mp4 && !(width.is_multiple_of(2) && height.is_multiple_of(2)) {
+            // an odd size is the user's to fix: bad input
+            return Err(UsageError(format!(
+                "{}: {}",
+                args.out.display(),
+                pathfollow_render::encode::EncodeError::OddSize { width, height }
+            ))
+            .into());
+        }
+        let base = SceneOptions {
+            methods: vec![args.method],
+            frames: args.orientation.options(),
+            axes: args.axes.model_axes()?,
+            control_polygon: !args.no_control_polygon,
+            tangents_per_segment: args.tangents,
+            thin: !args.every_line,
+            tangent_scale: args.tangent_scale,
+            grid: !args.no_grid,
+            view_from: args.view.map(DVec3::from_array),
+            curve_colour: args.curve_colour.0,
+            ..SceneOptions::default()
+        };
+        let methods = args.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
+        let layout = if args.compare {
+            Layout::Grid(methods)
+        } else if args.overlay {
+            Layout::Overlay(methods)
+        } else {
+            Layout::Single(args.method)
+        };
+        let pictures = args.pictures.map_or_else(
+            || (args.duration * args.fps).round().max(1.0) as usize,
+            |n| n as usize,
+        );
+        Ok(RenderPlan {
+            path: args.path.clone(),
+            model: args.model.clone(),
+            model_size: args.model_size,
+            base,
+            layout,
+            size: args.size,
+            output,
+            out: args.out.clone(),
+            at: args.at,
+            pictures,
+            fps: args.fps,
+            timing: args.timing,
+        })
+    }
+}
+
+impl RenderPlan {
+    /// The default animation, `duration_s` long, into `out`: what `pathfollow render
+    /// --duration D --out OUT` does (the bare command's picture where there is no display).
+    pub(crate) fn default_animation(duration_s: f64, out: &str) -> RenderPlan {
+        RenderPlan {
+            path: PathArgs::default(),
+            model: None,
+            model_size: pathfollow_core::mesh::DEFAULT_MODEL_SIZE,
+            base: SceneOptions::default(),
+            layout: Layout::Single(Method::Rmf),
+            size: DEFAULT_SIZE,
+            output: Output::Gif,
+            out: PathBuf::from(out),
+            at: None,
+            pictures: (duration_s * DEFAULT_FPS).round().max(1.0) as usize,
+            fps: DEFAULT_FPS,
+            timing: Timing::default(),
+        }
+    }
 }
 
 fn output_kind(out: &std::path::Path) -> Result<Output> {
@@ -76,102 +196,89 @@ fn sequence_name(pattern: &str, index: usize) -> Option<String> {
 }
 
 pub(crate) fn run(args: &RenderArgs) -> Result<()> {
-    let kind = output_kind(&args.out)?;
-    let loaded = load_path(&args.path)?;
-    require_single_precision(&loaded)?;
-    let path = &loaded.path;
-    let model = load_model(args.model.as_deref(), path, Some(args.model_size))?;
-    let base = SceneOptions {
-        methods: vec![args.method],
-        frames: args.frames_options.options(),
-        axes: args.axes.model_axes()?,
-        control_polygon: !args.no_control_polygon,
-        tangents_per_segment: args.tangents,
-        thin: !args.every_line,
-        tangent_scale: args.tangent_scale,
-        grid: !args.no_grid,
-        view_from: args.view.map(DVec3::from_array),
-        curve_colour: args.curve_colour.0,
-        ..SceneOptions::default()
-    };
-    let methods = args.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
-    let layout = if args.compare {
-        Layout::Grid(methods)
-    } else if args.overlay {
-        Layout::Overlay(methods)
-    } else {
-        Layout::Single(args.method)
-    };
-    let (width, height) = args.size;
-    let views = Views::new(path, std::sync::Arc::new(model), &base, layout, args.size);
-    let mut renderer = Renderer::new()?;
-    let (cell_width, cell_height) = views.cell_size();
-    let mut target = renderer.target(cell_width, cell_height)?;
-    let inputs = input_files(&args.path, args.model.as_deref());
+    RenderPlan::try_from(args)?.run()
+}
 
-    if let Output::Png = kind {
-        if args.frames.is_some() {
-            return Err(UsageError(
-                "--frames makes an animation: write a .gif or a NAME%04d.png sequence".into(),
-            )
-            .into());
+impl RenderPlan {
+    /// Reads the files, starts the GPU and writes the picture or animation.
+    pub(crate) fn run(&self) -> Result<()> {
+        let loaded = load_path(&self.path)?;
+        require_single_precision(&loaded)?;
+        let path = &loaded.path;
+        let model = load_model(self.model.as_deref(), path, Some(self.model_size))?;
+        let views = Views::new(
+            path,
+            std::sync::Arc::new(model),
+            &self.base,
+            self.layout.clone(),
+            self.size,
+        );
+        let mut renderer = Renderer::new()?;
+        let (cell_width, cell_height) = views.cell_size();
+        let mut target = renderer.target(cell_width, cell_height)?;
+        let inputs = input_files(&self.path, self.model.as_deref());
+        if self.output == Output::Png {
+            let u = self.at.unwrap_or(0.5 * path.u_max());
+            if !(0.0..=path.u_max()).contains(&u) {
+                return Err(UsageError(format!(
+                    "--at {u} is outside the path: u runs from 0 to {}",
+                    path.u_max()
+                ))
+                .into());
+            }
+            let picture = views.picture_at(&mut renderer, &mut target, u)?;
+            return write_output(Some(&self.out), &inputs, &png(&picture)?);
         }
-        let u = args.at.unwrap_or(0.5 * path.u_max());
-        if !(0.0..=path.u_max()).contains(&u) {
-            return Err(UsageError(format!(
-                "--at {u} is outside the path: u runs from 0 to {}",
-                path.u_max()
-            ))
-            .into());
-        }
-        let picture = views.picture_at(&mut renderer, &mut target, u)?;
-        return write_output(Some(&args.out), &inputs, &png(&picture)?);
+        self.animate(path, &views, &mut renderer, &mut target, &inputs)
     }
 
-    // an animation: the object runs once along the path
-    let count = args.frames.map_or_else(
-        || (args.duration * args.fps).round().max(1.0) as usize,
-        |n| n as usize,
-    );
-    let duration = count as f64 / args.fps;
-    let times: Vec<f64> = (0..count).map(|k| k as f64 / args.fps).collect();
-    let times = if count == 1 {
-        key_times(0.0, args.fps)
-    } else {
-        times
-    };
-    // the last picture shows the end of the path
-    let span = if count > 1 {
-        duration * (count - 1) as f64 / count as f64
-    } else {
-        duration
-    };
-    let us = params_at_times(path, args.timing, &times, span);
-    let bar = progress_bar(count);
-    let name = args.out.to_string_lossy().into_owned();
-    let mut animation = match kind {
-        Output::Gif => Animation::Gif(GifWriter::new(width as u16, height as u16, args.fps)?),
-        // an odd size is the user's to fix: bad input
-        Output::Mp4 => Animation::Mp4(Box::new(
-            Mp4Writer::new(width, height, args.fps)
-                .map_err(|e| UsageError(format!("{name}: {e}")))?,
-        )),
-        Output::Sequence => Animation::Sequence { pattern: name },
-        Output::Png => unreachable!("one picture is written above"),
-    };
-    for (k, &u) in us.iter().enumerate() {
-        let picture = views.picture_at(&mut renderer, &mut target, u)?;
-        animation.add(k, &picture, &inputs)?;
-        bar.inc(1);
+    /// The animation: the object runs once along the path.
+    fn animate(
+        &self,
+        path: &pathfollow_core::Path,
+        views: &Views,
+        renderer: &mut Renderer,
+        target: &mut RenderTarget,
+        inputs: &[&std::path::Path],
+    ) -> Result<()> {
+        let (width, height) = self.size;
+        let (count, fps) = (self.pictures, self.fps);
+        let duration = count as f64 / fps;
+        let times: Vec<f64> = (0..count).map(|k| k as f64 / fps).collect();
+        let times = if count == 1 {
+            key_times(0.0, fps)
+        } else {
+            times
+        };
+        // the last picture shows the end of the path
+        let span = if count > 1 {
+            duration * (count - 1) as f64 / count as f64
+        } else {
+            duration
+        };
+        let us = params_at_times(path, self.timing, &times, span);
+        let bar = progress_bar(count);
+        let name = self.out.to_string_lossy().into_owned();
+        let mut animation = match self.output {
+            Output::Gif => Animation::Gif(GifWriter::new(width as u16, height as u16, fps)?),
+            Output::Mp4 => Animation::Mp4(Box::new(Mp4Writer::new(width, height, fps)?)),
+            Output::Sequence | Output::Png => Animation::Sequence { pattern: name },
+        };
+        for (k, &u) in us.iter().enumerate() {
+            let picture = views.picture_at(renderer, target, u)?;
+            animation.add(k, &picture, inputs)?;
+            bar.inc(1);
+        }
+        bar.finish_and_clear();
+        if let Some(bytes) = animation.finish()? {
+            write_output(Some(&self.out), inputs, &bytes)?;
+        }
+        Ok(())
     }
-    bar.finish_and_clear();
-    if let Some(bytes) = animation.finish()? {
-        write_output(Some(&args.out), &inputs, &bytes)?;
-    }
-    Ok(())
 }
 
 /// How the methods are shown.
+#[derive(Debug, Clone, PartialEq)]
 enum Layout {
     /// One method's view.
     Single(Method),
@@ -312,7 +419,62 @@ fn progress_bar(count: usize) -> indicatif::ProgressBar {
 
 #[cfg(test)]
 mod tests {
-    use super::sequence_name;
+    use clap::Parser as _;
+
+    use super::*;
+    use crate::cli::{Cli, Command};
+
+    /// The plan of `pathfollow render ARGS...`.
+    fn plan(args: &[&str]) -> Result<RenderPlan> {
+        let cli = Cli::try_parse_from(["pathfollow", "render"].iter().chain(args))?;
+        let Some(Command::Render(args)) = cli.command else {
+            anyhow::bail!("not a render")
+        };
+        RenderPlan::try_from(&args)
+    }
+
+    #[test]
+    fn the_default_animation_is_the_render_of_the_default_arguments() {
+        for (duration, given) in [(DEFAULT_DURATION_S, None), (8.0, Some("8"))] {
+            let mut args = vec!["--out", "pathfollow.gif"];
+            args.extend(given.map(|d| ["--duration", d]).into_iter().flatten());
+            assert_eq!(
+                plan(&args).unwrap(),
+                RenderPlan::default_animation(duration, "pathfollow.gif")
+            );
+        }
+    }
+
+    #[test]
+    fn usage_errors_are_found_in_the_plan() {
+        // the path named is never read: the plan fails first
+        let missing = "/nonexistent/path.txt";
+        for (args, says) in [
+            (
+                vec!["--frames", "3", "--out", "x.png"],
+                "--frames makes an animation",
+            ),
+            (vec!["--size", "641x480", "--out", "x.mp4"], "even"),
+            (vec!["--out", "x.jpg"], "must end in .png"),
+            (vec!["--out", "f%s.png"], "one %d or %0Nd"),
+            (vec!["--out", "-"], "cannot write to standard output"),
+            (
+                vec!["--forward", "+Y", "--up", "-Y", "--out", "x.png"],
+                "axis",
+            ),
+        ] {
+            let mut all = vec!["--path", missing];
+            all.extend(args);
+            let e = plan(&all).unwrap_err();
+            assert!(e.is::<UsageError>(), "{all:?}: {e}");
+            assert!(e.to_string().contains(says), "{all:?}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_default_size_is_the_size_flags_default() {
+        assert_eq!(plan(&["--out", "x.png"]).unwrap().size, DEFAULT_SIZE);
+    }
 
     #[test]
     fn sequence_names() {

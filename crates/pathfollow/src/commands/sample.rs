@@ -8,8 +8,13 @@ use pathfollow_core::{Method, Orienter, SegmentParam};
 use serde::Serialize;
 use serde::ser::{SerializeMap, SerializeSeq, Serializer};
 
+use std::path::PathBuf;
+
+use pathfollow_core::FrameOptions;
+use pathfollow_core::axes::ModelAxes;
+
 use crate::UsageError;
-use crate::cli::{SampleArgs, SampleFormat};
+use crate::cli::{PathArgs, SampleArgs, SampleFormat};
 use crate::input::{input_files, load_path};
 use crate::output::{OutputFile, number, write_error};
 
@@ -21,43 +26,93 @@ use pathfollow_export::samples::{
 /// Rows computed at a time (their orientations and arc lengths found together).
 const ROWS_AT_ONCE: usize = 4096;
 
+/// Where `sample` puts its rows, as the arguments say.
+#[derive(Debug, Clone, PartialEq)]
+enum Spacing {
+    /// At these `u`, in this order (`--at`), checked against the path once it is read.
+    At(Vec<f64>),
+    /// This many, equally spaced in arc length (`--count`).
+    Count(usize),
+    /// Every this much arc length (`--arc-step`).
+    ArcStep(f64),
+    /// This many per segment, at `t = k/N` (`--per-segment`, the default).
+    PerSegment(usize),
+}
+
+/// A `sample`, checked: what every argument says, before any file is read.
+#[derive(Debug, Clone, PartialEq)]
+struct SamplePlan {
+    path: PathArgs,
+    axes: ModelAxes,
+    spacing: Spacing,
+    method: Method,
+    orientation: FrameOptions,
+    format: SampleFormat,
+    out: Option<PathBuf>,
+}
+
+impl TryFrom<&SampleArgs> for SamplePlan {
+    type Error = anyhow::Error;
+
+    fn try_from(args: &SampleArgs) -> Result<Self> {
+        let spacing = if !args.at.is_empty() {
+            Spacing::At(args.at.clone())
+        } else if let Some(n) = args.count {
+            Spacing::Count(n as usize)
+        } else if let Some(step) = args.arc_step {
+            Spacing::ArcStep(step)
+        } else {
+            Spacing::PerSegment(
+                args.per_segment
+                    .map_or(pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT, |n| {
+                        n as usize
+                    }),
+            )
+        };
+        Ok(SamplePlan {
+            path: args.path.clone(),
+            axes: args.axes.model_axes()?,
+            spacing,
+            method: args.method,
+            orientation: args.orientation.options(),
+            format: args.format,
+            out: args.out.clone(),
+        })
+    }
+}
+
 pub(crate) fn run(args: &SampleArgs) -> Result<()> {
-    let axes = args.axes.model_axes()?;
-    let loaded = load_path(&args.path)?;
+    let plan = SamplePlan::try_from(args)?;
+    let axes = plan.axes;
+    let loaded = load_path(&plan.path)?;
     let path = &loaded.path;
     // (segment, t) pairs: exact t = k/N for --per-segment (made a batch at a time), located
     // from u otherwise
-    let params = if !args.at.is_empty() {
-        if let Some(u) = args.at.iter().find(|u| !(0.0..=path.u_max()).contains(*u)) {
-            return Err(UsageError(format!(
-                "--at {}: outside the path: u runs from 0 to {}",
-                number(*u),
-                path.u_max()
-            ))
-            .into());
+    let params = match &plan.spacing {
+        Spacing::At(us) => {
+            if let Some(u) = us.iter().find(|u| !(0.0..=path.u_max()).contains(*u)) {
+                return Err(UsageError(format!(
+                    "--at {}: outside the path: u runs from 0 to {}",
+                    number(*u),
+                    path.u_max()
+                ))
+                .into());
+            }
+            Params::located(path, us.clone())
         }
-        Params::located(path, args.at.clone())
-    } else if let Some(n) = args.count {
-        Params::located(path, path.equal_arc_params(n as usize))
-    } else if let Some(step) = args.arc_step {
-        Params::located(path, path.arc_step_params(step))
-    } else {
-        Params::PerSegment(
-            args.per_segment
-                .map_or(pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT, |n| {
-                    n as usize
-                }),
-        )
+        &Spacing::Count(n) => Params::located(path, path.equal_arc_params(n)),
+        &Spacing::ArcStep(step) => Params::located(path, path.arc_step_params(step)),
+        &Spacing::PerSegment(n) => Params::PerSegment(n),
     };
-    let orienter = Orienter::new(path, args.method, &args.frames.options());
+    let orienter = Orienter::new(path, plan.method, &plan.orientation);
     // the batches go along the path: rmf's frames are made as they go
     let walk = RefCell::new(orienter.walk());
     let rows_into = |params: &[(SegmentParam, f64)], rows: &mut Vec<Row>| {
         walk_samples_into(path, &mut walk.borrow_mut(), &axes, params, rows)
     };
-    let inputs = input_files(&args.path, None);
-    let mut out = OutputFile::create(args.out.as_deref(), &inputs)?;
-    match args.format {
+    let inputs = input_files(&plan.path, None);
+    let mut out = OutputFile::create(plan.out.as_deref(), &inputs)?;
+    match plan.format {
         SampleFormat::Csv => {
             // rows go out as they are computed: memory does not grow with their number
             let mut write = || -> std::io::Result<()> {
@@ -87,8 +142,8 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
             });
             let doc = JsonDocument {
                 path: &loaded.name,
-                closed: args.path.closed,
-                method: args.method,
+                closed: plan.path.closed,
+                method: plan.method,
                 forward: args.axes.forward.name(),
                 up: args.axes.up.name(),
                 length: path.length(),

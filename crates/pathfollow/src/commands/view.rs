@@ -2,9 +2,8 @@
 //! the default animation.
 
 use anyhow::Result;
-use clap::Parser;
 
-use crate::cli::{Cli, Command, ViewArgs};
+use crate::cli::ViewArgs;
 use crate::commands::render;
 use pathfollow_viewer::{Source, ViewerOptions, display_available};
 
@@ -55,6 +54,10 @@ fn run_viewer(options: ViewerOptions) -> Result<Option<Vec<u8>>> {
     Ok(outcome.screenshot)
 }
 
+/// The length of the bare command's animation where there is no display, seconds: longer
+/// than `render`'s default, so that the built-in spiral flies by at an easy pace.
+const HEADLESS_DURATION_S: f64 = 8.0;
+
 /// The file the bare command writes where there is no display.
 pub(crate) const HEADLESS_FILE: &str = "pathfollow.gif";
 
@@ -65,22 +68,7 @@ pub(crate) fn bare() -> Result<()> {
         return run_viewer(ViewerOptions::default()).map(|_| ());
     }
     eprintln!("pathfollow: no display, so no viewer: rendering the default animation instead");
-    // exactly what `pathfollow render --duration 8 --fps 15 --out pathfollow.gif` does
-    let cli = Cli::try_parse_from([
-        "pathfollow",
-        "render",
-        "--duration",
-        "8",
-        "--fps",
-        "15",
-        "--out",
-        HEADLESS_FILE,
-    ])
-    .expect("the built-in render arguments parse");
-    let Some(Command::Render(args)) = cli.command else {
-        unreachable!("parsed as render")
-    };
-    render::run(&args)?;
+    render::RenderPlan::default_animation(HEADLESS_DURATION_S, HEADLESS_FILE).run()?;
     println!("{HEADLESS_FILE}");
     Ok(())
 }
