@@ -88,7 +88,8 @@ fuzz_target!(|data: &[u8]| {
             with_path: true,
             ..ExportOptions::default()
         };
-        let bytes = export(&path, &mesh, &o, container).expect("a valid path and mesh export");
+        let mut bytes = Vec::new();
+        export(&path, &mesh, &o, container, &mut bytes).expect("a valid path and mesh export");
         assert!(!bytes.is_empty());
     }
 

@@ -32,7 +32,8 @@
 //!     normals: vec![glam::Vec3::Y; 3],
 //!     indices: vec![0, 1, 2],
 //! };
-//! let glb = export(&path, &mesh, &ExportOptions::default(), Container::Glb)?;
+//! let mut glb = Vec::new();
+//! export(&path, &mesh, &ExportOptions::default(), Container::Glb, &mut glb)?;
 //! assert_eq!(&glb[..4], b"glTF");
 //! # Ok::<(), pathfollow_export::ExportError>(())
 //! ```
@@ -151,29 +152,16 @@ impl Container {
     }
 }
 
-/// Builds the glTF file of the `model` mesh (already centred and scaled) moving along `path`.
+/// Writes the glTF file of the `model` mesh (already centred and scaled) moving along
+/// `path` into `out`: the document, then the binary chunk straight from the one buffer the
+/// accessors were written into (no copy of the file is made on the way; a `Vec<u8>` is a
+/// file in memory).
 ///
 /// # Errors
 ///
-/// [`ExportError::Options`] where the options make no animation (no method).
+/// [`ExportError::Options`] where the options make no animation (no method), and
+/// [`ExportError::Write`] where writing to `out` fails.
 pub fn export(
-    path: &Path,
-    model: &Mesh,
-    options: &ExportOptions,
-    container: Container,
-) -> Result<Vec<u8>, ExportError> {
-    let mut bytes = Vec::new();
-    export_to(path, model, options, container, &mut bytes)?;
-    Ok(bytes)
-}
-
-/// [`export`] into `out`: the document, then the binary chunk straight from the one buffer
-/// the accessors were written into (no copy of the file is made on the way).
-///
-/// # Errors
-///
-/// As [`export`], and [`ExportError::Write`] where writing to `out` fails.
-pub fn export_to(
     path: &Path,
     model: &Mesh,
     options: &ExportOptions,

@@ -2,9 +2,8 @@
 //! JSON), and the web page offers as a download. Numbers are in their shortest round-trip
 //! form.
 
-use glam::DQuat;
 use pathfollow_core::axes::ModelAxes;
-use pathfollow_core::{Orienter, Path, SegmentParam, Walk};
+use pathfollow_core::{Path, SegmentParam, Walk};
 
 /// The CSV header, also the JSON field names: `segment` (1-based), `t` in `[0, 1]`,
 /// `u = segment - 1 + t`, `s` the arc length from the start, `(x, y, z) = p`,
@@ -26,72 +25,22 @@ pub struct Sample {
     pub values: [f64; 14],
 }
 
-/// The sample at `(at, u)` on `path`, oriented by `orienter` with the model's `axes` (one
-/// row of [`samples_into`]).
-#[must_use]
-pub fn sample(
-    path: &Path,
-    orienter: &Orienter,
-    axes: &ModelAxes,
-    at: SegmentParam,
-    u: f64,
-) -> Sample {
-    let mut row = Vec::with_capacity(1);
-    samples_into(path, orienter, axes, &[(at, u)], &mut row);
-    row[0]
-}
-
 /// The samples at `params` (`(segment, t)` with its global `u`), appended to `out` in
-/// order: the rows of [`sample`], bit for bit, with the orientations
-/// ([`Orienter::rotations_into`]) and arc lengths ([`Path::lengths_at_sorted`]) found for the
-/// whole batch at once and the model's axes turned into a rotation once. Parameters in
-/// increasing order are fastest; any order gives the same rows.
+/// order, oriented by `walk` ([`Orienter::walk`]) with the model's `axes`: the orientations
+/// and arc lengths ([`Path::lengths_at_sorted`]) found for the whole batch at once and the
+/// model's axes turned into a rotation once. Batches in increasing order along the path
+/// are fastest (the walk then makes what the method carries as it goes, storing nothing);
+/// any order gives the same rows.
 pub fn samples_into(
-    path: &Path,
-    orienter: &Orienter,
-    axes: &ModelAxes,
-    params: &[(SegmentParam, f64)],
-    out: &mut Vec<Sample>,
-) {
-    rows_into(
-        path,
-        |us, rotations| orienter.rotations_into(us, rotations),
-        axes,
-        params,
-        out,
-    );
-}
-
-/// [`samples_into`] for batches along a table, in increasing order, oriented by `walk`
-/// ([`Orienter::walk`]): the same rows, with the frames of `rmf` propagated as the batches
-/// go rather than stored.
-pub fn walk_samples_into(
     path: &Path,
     walk: &mut Walk,
     axes: &ModelAxes,
     params: &[(SegmentParam, f64)],
     out: &mut Vec<Sample>,
 ) {
-    rows_into(
-        path,
-        |us, rotations| walk.rotations_into(us, rotations),
-        axes,
-        params,
-        out,
-    );
-}
-
-/// The rows at `params`, their rotations (before the model's axes) from `rotations_into`.
-fn rows_into(
-    path: &Path,
-    rotations_into: impl FnOnce(&[f64], &mut Vec<DQuat>),
-    axes: &ModelAxes,
-    params: &[(SegmentParam, f64)],
-    out: &mut Vec<Sample>,
-) {
     let us: Vec<f64> = params.iter().map(|&(_, u)| u).collect();
     let mut rotations = Vec::with_capacity(us.len());
-    rotations_into(&us, &mut rotations);
+    walk.rotations_into(&us, &mut rotations);
     let lengths = path.lengths_at_sorted(us.iter().copied());
     let canonical = axes.to_canonical();
     let curve = path.curve();
@@ -123,24 +72,68 @@ fn rows_into(
     ));
 }
 
-/// `(segment, t)` at `t = k/n`, `k = 0..n`, in every segment, then `t = 1` of the last:
-/// exact local parameters (`--per-segment`).
-#[must_use]
-pub fn per_segment_params(path: &Path, n: usize) -> Vec<(SegmentParam, f64)> {
-    let mut v = Vec::new();
-    per_segment_params_into(path, n, 0..per_segment_count(path, n), &mut v);
-    v
+/// Rows made at a time: their orientations and arc lengths are found together.
+pub const ROWS_AT_ONCE: usize = 4096;
+
+/// Where the rows are: listed (`--at`, `--count`, `--arc-step`), or `n` per segment at
+/// `t = k/n` and the path's end (`--per-segment`), made a batch at a time so that memory
+/// does not grow with them.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Params {
+    /// `(segment, t)` with its global `u`, in order.
+    Listed(Vec<(SegmentParam, f64)>),
+    /// `t = k/n`, `k = 0..n`, in every segment, then `t = 1` of the last: exact local
+    /// parameters.
+    PerSegment(usize),
 }
 
-/// The number of [`per_segment_params`]: `n` a segment and the path's end.
-#[must_use]
-pub fn per_segment_count(path: &Path, n: usize) -> usize {
-    path.curve().segment_count() * n + 1
+impl Params {
+    /// The segment and local `t` of each of `us`.
+    #[must_use]
+    pub fn located(path: &Path, us: Vec<f64>) -> Self {
+        let curve = path.curve();
+        Params::Listed(us.into_iter().map(|u| (curve.locate(u), u)).collect())
+    }
+
+    /// The number of rows on `path`.
+    #[must_use]
+    pub fn len(&self, path: &Path) -> usize {
+        match self {
+            Params::Listed(list) => list.len(),
+            Params::PerSegment(n) => path.curve().segment_count() * n + 1,
+        }
+    }
+
+    /// Calls `f` with the parameters of each batch of [`ROWS_AT_ONCE`] rows, in order:
+    /// listed ones in place, others made into one buffer; stops at `f`'s first error.
+    ///
+    /// # Errors
+    ///
+    /// `f`'s first error.
+    pub fn for_each_batch<E>(
+        &self,
+        path: &Path,
+        mut f: impl FnMut(&[(SegmentParam, f64)]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let len = self.len(path);
+        let mut buffer = Vec::with_capacity(ROWS_AT_ONCE.min(len));
+        for start in (0..len).step_by(ROWS_AT_ONCE) {
+            let range = start..(start + ROWS_AT_ONCE).min(len);
+            match self {
+                Params::Listed(list) => f(&list[range])?,
+                &Params::PerSegment(n) => {
+                    buffer.clear();
+                    per_segment_params_into(path, n, range, &mut buffer);
+                    f(&buffer)?;
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
-/// The [`per_segment_params`] at the indices `range`, appended to `out`: a long table's
-/// parameters made a batch at a time.
-pub fn per_segment_params_into(
+/// The per-segment parameters of `n` per segment at the indices `range`, appended to `out`.
+fn per_segment_params_into(
     path: &Path,
     n: usize,
     range: std::ops::Range<usize>,
@@ -166,13 +159,35 @@ pub fn per_segment_params_into(
     }));
 }
 
-/// Appends `sample` as one CSV row, with its line end.
-pub fn csv_row(out: &mut Vec<u8>, sample: &Sample) {
-    csv_rows(out, std::slice::from_ref(sample));
+/// Writes the CSV of the rows at `params` into `out`, header first, a batch at a time as
+/// the rows are made (memory does not grow with their number): what `pathfollow sample`
+/// writes and the web page downloads.
+///
+/// # Errors
+///
+/// `out`'s first error.
+pub fn write_csv(
+    out: &mut impl std::io::Write,
+    path: &Path,
+    walk: &mut Walk,
+    axes: &ModelAxes,
+    params: &Params,
+) -> std::io::Result<()> {
+    writeln!(out, "{}", COLUMNS.join(","))?;
+    // the rows of each batch written in one call
+    let mut block = Vec::with_capacity(ROWS_AT_ONCE.min(params.len(path)) * 300);
+    let mut rows = Vec::with_capacity(ROWS_AT_ONCE);
+    params.for_each_batch(path, |params| {
+        rows.clear();
+        samples_into(path, walk, axes, params, &mut rows);
+        block.clear();
+        csv_rows(&mut block, &rows);
+        out.write_all(&block)
+    })
 }
 
 /// Appends `samples` as CSV rows, each with its line end.
-pub fn csv_rows(out: &mut Vec<u8>, samples: &[Sample]) {
+fn csv_rows(out: &mut Vec<u8>, samples: &[Sample]) {
     let mut row = RowText::default();
     for sample in samples {
         row.len = 0;
@@ -184,17 +199,6 @@ pub fn csv_rows(out: &mut Vec<u8>, samples: &[Sample]) {
         row.push_str("\n");
         out.extend_from_slice(row.as_bytes());
     }
-}
-
-/// The whole CSV (header and rows) of `samples`.
-#[must_use]
-pub fn csv(samples: impl IntoIterator<Item = Sample>) -> String {
-    let mut out = COLUMNS.join(",").into_bytes();
-    out.push(b'\n');
-    for s in samples {
-        csv_row(&mut out, &s);
-    }
-    String::from_utf8(out).expect("CSV rows are ASCII")
 }
 
 /// Where [`format_number`] writes.
@@ -458,18 +462,24 @@ mod tests {
         use pathfollow_core::{FrameOptions, Method, builtin};
         let path = Path::new(builtin::spiral());
         let axes = ModelAxes::new(Axis::NegX, Axis::PosY).unwrap();
-        let mut params = per_segment_params(&path, 7);
+        let mut params = Vec::new();
+        Params::PerSegment(7)
+            .for_each_batch(&path, |batch| {
+                params.extend_from_slice(batch);
+                Ok::<(), ()>(())
+            })
+            .unwrap();
         // a reversed stretch in the middle: the batch falls back to searching
         params[20..40].reverse();
         for method in Method::ALL {
-            let orienter = Orienter::new(&path, method, &FrameOptions::default());
+            let orienter = pathfollow_core::Orienter::new(&path, method, &FrameOptions::default());
             let mut rows = Vec::new();
-            samples_into(&path, &orienter, &axes, &params, &mut rows);
+            samples_into(&path, &mut orienter.walk(), &axes, &params, &mut rows);
             assert_eq!(rows.len(), params.len());
             let mut walked = Vec::new();
             let mut walk = orienter.walk();
             for batch in params.chunks(13) {
-                walk_samples_into(&path, &mut walk, &axes, batch, &mut walked);
+                samples_into(&path, &mut walk, &axes, batch, &mut walked);
             }
             assert!(walked == rows, "{method}");
             for (row, &(at, u)) in rows.iter().zip(&params) {
@@ -493,8 +503,13 @@ mod tests {
     fn per_segment_params_in_batches_are_the_whole_list() {
         let path = Path::new(pathfollow_core::builtin::spiral());
         let n = 3;
-        let whole = per_segment_params(&path, n);
-        assert_eq!(whole.len(), per_segment_count(&path, n));
+        let all = |n: usize| {
+            let mut v = Vec::new();
+            per_segment_params_into(&path, n, 0..Params::PerSegment(n).len(&path), &mut v);
+            v
+        };
+        let whole = all(n);
+        assert_eq!(whole.len(), Params::PerSegment(n).len(&path));
         for (i, &(at, u)) in whole.iter().enumerate().take(whole.len() - 1) {
             assert_eq!((at.segment, at.t), (i / n + 1, (i % n) as f64 / n as f64));
             assert_eq!(u, (i / n) as f64 + at.t);
@@ -506,7 +521,7 @@ mod tests {
             per_segment_params_into(&path, n, start..(start + 4).min(whole.len()), &mut batched);
         }
         assert_eq!(batched, whole);
-        assert_eq!(per_segment_params(&path, 0), [(last, u)]);
+        assert_eq!(all(0), [(last, u)]);
     }
 
     #[test]

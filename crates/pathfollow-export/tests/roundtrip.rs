@@ -98,7 +98,8 @@ fn glb_with_every_method_matches_the_engine() {
         let mut o = options(Method::ALL.to_vec());
         o.timing = timing;
         o.with_path = true;
-        let bytes = export(&path, &model, &o, Container::Glb).unwrap();
+        let mut bytes = Vec::new();
+        export(&path, &model, &o, Container::Glb, &mut bytes).unwrap();
         assert_eq!(&bytes[..4], b"glTF");
         let file = read(&bytes);
         check_against_engine(&path, &file, &o);
@@ -173,7 +174,8 @@ fn gltf_with_embedded_buffer_closed_path_and_model_axes() {
     let mut o = options(vec![Method::Banked, Method::Frenet]);
     o.axes = ModelAxes::new(SignedAxis::PosX, SignedAxis::PosZ).unwrap();
     o.frames = FrameOptions::default();
-    let bytes = export(&path, &model, &o, Container::Gltf).unwrap();
+    let mut bytes = Vec::new();
+    export(&path, &model, &o, Container::Gltf, &mut bytes).unwrap();
     let text = std::str::from_utf8(&bytes).unwrap();
     assert!(text.contains("data:application/octet-stream;base64,"));
     check_against_engine(&path, &read(&bytes), &o);
@@ -183,5 +185,14 @@ fn gltf_with_embedded_buffer_closed_path_and_model_axes() {
 fn no_methods_is_an_error() {
     let path = Path::new(builtin::spiral());
     let o = options(vec![]);
-    assert!(export(&path, &Model::builtin_plane().mesh, &o, Container::Glb).is_err());
+    assert!(
+        export(
+            &path,
+            &Model::builtin_plane().mesh,
+            &o,
+            Container::Glb,
+            &mut Vec::new()
+        )
+        .is_err()
+    );
 }

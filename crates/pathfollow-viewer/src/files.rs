@@ -1,6 +1,8 @@
-//! The files the viewer shows. On the desktop: typed names, the system's file dialog, files
-//! dropped on the window, reloaded when they change on disk. In the browser: the file
-//! picker, files dropped on the page, and files fetched from the page's own site.
+//! The files the viewer shows: the control points and the model, where each comes from, as
+//! typed, and whether they changed on disk. How a person chooses them is the platform's
+//! ([`Platform`]): on the desktop typed names, the system's file dialog and files dropped
+//! on the window, reloaded when they change on disk; in the browser the file picker, files
+//! dropped on the page, and files fetched from the page's own site.
 
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
@@ -8,6 +10,8 @@ use std::sync::{Arc, Mutex};
 use eframe::egui;
 use pathfollow_io::InputError;
 use pathfollow_io::scene::NamedBytes;
+
+use crate::platform::Platform;
 
 /// How often files on disk are checked for changes, seconds.
 const WATCH_INTERVAL_S: f64 = 0.5;
@@ -34,12 +38,12 @@ impl Source {
         }
     }
 
+    /// When a file on disk last changed (`None` for bytes, and where the platform has no
+    /// files: the page).
     fn modified(&self) -> Option<std::time::SystemTime> {
         match self {
-            Source::File(f) if cfg!(not(target_arch = "wasm32")) => {
-                std::fs::metadata(f).and_then(|m| m.modified()).ok()
-            }
-            _ => None,
+            Source::File(f) => std::fs::metadata(f).and_then(|m| m.modified()).ok(),
+            Source::Bytes(_) => None,
         }
     }
 
@@ -109,21 +113,19 @@ impl Files {
         self.delivery.clone()
     }
 
-    /// Sets a file: the control points or the model, or by its name.
-    pub fn set(&mut self, role: Role, source: Source) {
-        let name = source.text();
-        let model = match role {
-            Role::Model => true,
-            Role::Path => false,
-            Role::ByName => is_obj(&name),
+    /// Sets a file: the control points or the model, or either by its name (an `.obj` is
+    /// the model); `None`: the built-in one (of a role that names it).
+    pub fn set(&mut self, role: Role, source: Option<Source>) {
+        let name = source.as_ref().map(Source::text).unwrap_or_default();
+        let (slot, text) = match role {
+            Role::Model => (&mut self.model, &mut self.model_text),
+            Role::Path => (&mut self.path, &mut self.path_text),
+            Role::ByName if source.is_none() => return,
+            Role::ByName if is_obj(&name) => (&mut self.model, &mut self.model_text),
+            Role::ByName => (&mut self.path, &mut self.path_text),
         };
-        if model {
-            self.model_text = name;
-            self.model = Some(source);
-        } else {
-            self.path_text = name;
-            self.path = Some(source);
-        }
+        *text = name;
+        *slot = source;
     }
 
     /// Takes the files delivered since the last frame; whether there were any.
@@ -135,7 +137,7 @@ impl Files {
             .unwrap_or_default();
         let any = !files.is_empty();
         for (role, bytes) in files {
-            self.set(role, Source::Bytes(bytes));
+            self.set(role, Some(Source::Bytes(bytes)));
         }
         any
     }
@@ -170,119 +172,16 @@ impl Files {
         now_stamps != self.stamps
     }
 
-    /// Takes files dropped on the window or the page: an `.obj` is the model, anything
-    /// else the path. Whether any is there now (in the browser their bytes arrive later,
-    /// through the delivery).
-    pub(crate) fn dropped(&mut self, files: Vec<Arc<dyn egui::DroppedFile + Send + Sync>>) -> bool {
-        #[cfg_attr(target_arch = "wasm32", allow(unused_mut))]
-        let mut any = false;
-        for file in files {
-            #[cfg(not(target_arch = "wasm32"))]
-            {
-                let path = file.path().to_path_buf();
-                if !path.as_os_str().is_empty() {
-                    self.set(Role::ByName, Source::File(path));
-                    any = true;
-                }
-            }
-            #[cfg(target_arch = "wasm32")]
-            {
-                let delivery = self.delivery();
-                wasm_bindgen_futures::spawn_local(async move {
-                    let name = file.path().display().to_string();
-                    if let Ok(bytes) = file.bytes_async().await
-                        && let Ok(mut d) = delivery.lock()
-                    {
-                        d.push((Role::ByName, NamedBytes { name, bytes }));
-                    }
-                });
-            }
-        }
-        any
+    /// The names typed or shown for the control points and the model.
+    pub(crate) fn texts_mut(&mut self) -> (&mut String, &mut String) {
+        (&mut self.path_text, &mut self.model_text)
     }
 
-    /// Their part of the panel; whether to load again.
-    pub(crate) fn ui(&mut self, ui: &mut egui::Ui) -> bool {
-        let mut reload = false;
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            reload |= self.desktop_ui(ui);
-        }
-        #[cfg(target_arch = "wasm32")]
-        {
-            self.web_ui(ui);
-        }
+    /// Their part of the panel, through the platform's way of choosing files; whether to
+    /// load again.
+    pub(crate) fn ui(&mut self, ui: &mut egui::Ui, platform: &mut dyn Platform) -> bool {
+        let mut reload = platform.files_ui(self, ui);
         reload |= ui.checkbox(&mut self.closed, "closed loop").changed();
         reload
-    }
-
-    /// Typed names, the system's file dialog, drop; files reload when they change.
-    #[cfg(not(target_arch = "wasm32"))]
-    fn desktop_ui(&mut self, ui: &mut egui::Ui) -> bool {
-        let mut reload = false;
-        for role in [Role::Path, Role::Model] {
-            let (label, title) = match role {
-                Role::Model => ("model file (empty: the built-in plane)", "OBJ model"),
-                _ => ("path file (empty: the built-in spiral)", "control points"),
-            };
-            ui.label(label);
-            ui.horizontal(|ui| {
-                let text = match role {
-                    Role::Model => &mut self.model_text,
-                    _ => &mut self.path_text,
-                };
-                ui.text_edit_singleline(text);
-                let mut dialog = rfd::FileDialog::new().set_title(title);
-                if role == Role::Model {
-                    dialog = dialog.add_filter("Wavefront OBJ", &["obj", "OBJ"]);
-                }
-                if ui.button("browse").clicked()
-                    && let Some(f) = dialog.pick_file()
-                {
-                    self.set(role, Source::File(f));
-                    reload = true;
-                }
-            });
-        }
-        if ui.button("open the typed files").clicked() {
-            let name =
-                |s: &str| (!s.trim().is_empty()).then(|| Source::File(PathBuf::from(s.trim())));
-            self.path = name(&self.path_text);
-            self.model = name(&self.model_text);
-            reload = true;
-        }
-        ui.small(
-            "or drop a control-point file or an .obj on the window; files reload when they change",
-        );
-        reload
-    }
-
-    /// The browser's file picker (its result arrives through the delivery), drop.
-    #[cfg(target_arch = "wasm32")]
-    fn web_ui(&mut self, ui: &mut egui::Ui) {
-        let shown = |s: &str, none: &str| {
-            if s.is_empty() {
-                none.to_owned()
-            } else {
-                s.to_owned()
-            }
-        };
-        ui.label(format!(
-            "path: {}",
-            shown(&self.path_text, "the built-in spiral")
-        ));
-        ui.label(format!(
-            "model: {}",
-            shown(&self.model_text, "the built-in plane")
-        ));
-        ui.horizontal(|ui| {
-            if ui.button("open control points…").clicked() {
-                crate::web::pick_file(self.delivery(), Role::Path);
-            }
-            if ui.button("open a model (.obj)…").clicked() {
-                crate::web::pick_file(self.delivery(), Role::Model);
-            }
-        });
-        ui.small("or drop a control-point file or an .obj on the page");
     }
 }

@@ -1,8 +1,9 @@
 //! # pathfollow-viewer
 //!
 //! The interactive viewer of pathfollow, one app for the desktop window (eframe's native
-//! runner) and the web page (eframe's web runner, WebAssembly): `cfg` only where the
-//! platform really differs (files, the window, downloads).
+//! runner) and the web page (eframe's web runner, WebAssembly). What differs (choosing and
+//! dropping files, the page's downloads) is behind one small interface (`platform`),
+//! implemented in `native` and `web`; only this crate root chooses between them.
 //!
 //! It is laid out as parts that each draw themselves (as egui's demo app gives each window a
 //! `ui`): `playback` (play, scrub, timing), `settings` (method, compare views, curve
@@ -30,6 +31,7 @@
 mod blit;
 mod camera;
 pub mod files;
+mod platform;
 mod playback;
 mod readout;
 mod settings;
@@ -42,6 +44,18 @@ pub mod web;
 
 #[cfg(not(target_arch = "wasm32"))]
 pub use native::{Outcome, display_available, run};
+
+/// This build's platform: the desktop window.
+#[cfg(not(target_arch = "wasm32"))]
+fn this_platform() -> Box<dyn platform::Platform> {
+    Box::new(native::Desktop)
+}
+
+/// This build's platform: the web page.
+#[cfg(target_arch = "wasm32")]
+fn this_platform() -> Box<dyn platform::Platform> {
+    Box::new(web::Page)
+}
 
 use std::sync::Arc;
 
@@ -183,6 +197,8 @@ fn load(files: &files::Files, generation: u64) -> Result<(Loaded, Vec<String>)> 
 /// The viewer app: its parts, what was loaded, and what it reports to its platform.
 pub struct Viewer {
     files: files::Files,
+    /// How files are chosen and dropped, and the panel's extras, on this platform.
+    platform: Box<dyn platform::Platform>,
     loaded: Option<Loaded>,
     /// The last load error (the last good scene stays).
     error: Option<String>,
@@ -193,8 +209,8 @@ pub struct Viewer {
     settings: settings::Settings,
     views: views::Views,
     quit_after: Option<f64>,
-    /// Whether to take a picture of the window before quitting, and the picture once it came.
-    screenshot: Option<ScreenshotSlot>,
+    /// The picture of the window to take before quitting, where one is asked for.
+    screenshot: Option<Arc<std::sync::Mutex<Screenshot>>>,
     /// egui's clock at the first frame.
     started: Option<f64>,
     frame_time: f64,
@@ -214,6 +230,7 @@ impl Viewer {
         settings.curve_colour = options.curve_colour;
         let mut viewer = Viewer {
             files: files::Files::new(options.path, options.closed, options.model),
+            platform: this_platform(),
             loaded: None,
             error: None,
             notes: Vec::new(),
@@ -222,7 +239,7 @@ impl Viewer {
             settings,
             views: views::Views::default(),
             quit_after: options.quit_after,
-            screenshot: options.screenshot.then(ScreenshotSlot::default),
+            screenshot: options.screenshot.then(Default::default),
             started: None,
             frame_time: 0.0,
             report,
@@ -290,25 +307,17 @@ impl Viewer {
         }
     }
 
+    /// Shows `error` as a load error (a file the platform could not fetch).
+    pub fn show_error(&mut self, error: String) {
+        self.error = Some(error);
+        self.publish_status();
+    }
+
     fn publish_status(&self) {
         let status = self.status();
         if let Ok(mut r) = self.report.lock() {
             r.status = status;
         }
-    }
-
-    /// The current scene and settings, for downloads: the path, the mesh, the method (the
-    /// first of compare mode's) and the curve colour.
-    #[must_use]
-    pub fn current(&self) -> Option<(&Path, &Mesh, Method, Option<Measure>)> {
-        self.loaded.as_ref().map(|l| {
-            (
-                &l.path,
-                l.mesh.as_ref(),
-                self.settings.method,
-                self.settings.curve_colour,
-            )
-        })
     }
 
     fn side_panel(&mut self, ui: &mut egui::Ui) {
@@ -317,7 +326,7 @@ impl Viewer {
         ui.separator();
         self.settings.ui(ui);
         ui.separator();
-        if self.files.ui(ui) {
+        if self.files.ui(ui, &mut *self.platform) {
             self.reload();
         }
         for e in [&self.error, &self.views.error].into_iter().flatten() {
@@ -326,9 +335,17 @@ impl Viewer {
         for note in &self.notes {
             ui.small(note);
         }
-        #[cfg(target_arch = "wasm32")]
-        web::downloads_ui(ui, self);
         let Some(l) = &self.loaded else { return };
+        self.platform.extras_ui(
+            ui,
+            &platform::Shown {
+                path: &l.path,
+                mesh: &l.mesh,
+                method: self.settings.method,
+                compare: self.settings.compare,
+                curve_colour: self.settings.curve_colour,
+            },
+        );
         ui.separator();
         let u = self.playback.u(&l.path);
         let method = self.settings.method;
@@ -362,9 +379,12 @@ impl Viewer {
             ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
             return;
         };
-        let taken = slot.lock().ok().and_then(|mut s| s.take());
+        let taken = slot
+            .lock()
+            .map(|mut s| std::mem::take(&mut *s))
+            .unwrap_or_default();
         match taken {
-            Some(Some(image)) => {
+            Screenshot::Taken(image) => {
                 match screenshot_png(&image) {
                     Ok(png) => {
                         if let Ok(mut r) = self.report.lock() {
@@ -375,20 +395,20 @@ impl Viewer {
                 }
                 ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
             }
-            Some(None) => {
+            Screenshot::Coming => {
                 // asked, not yet there
                 if let Ok(mut s) = slot.lock() {
-                    *s = Some(None);
+                    *s = Screenshot::Coming;
                 }
             }
-            None => {
+            Screenshot::NotAsked => {
                 if let Ok(mut s) = slot.lock() {
-                    *s = Some(None);
+                    *s = Screenshot::Coming;
                 }
                 let slot = slot.clone();
                 ui.ctx().request_screenshot(move |image| {
                     if let Ok(mut s) = slot.lock() {
-                        *s = Some(Some(image));
+                        *s = Screenshot::Taken(image);
                     }
                 });
             }
@@ -396,8 +416,17 @@ impl Viewer {
     }
 }
 
-/// The window's picture: `None` before it is asked for, `Some(None)` while it comes.
-type ScreenshotSlot = Arc<std::sync::Mutex<Option<Option<Arc<egui::ColorImage>>>>>;
+/// Where the window's picture stands.
+#[derive(Debug, Default)]
+enum Screenshot {
+    /// Not asked for yet.
+    #[default]
+    NotAsked,
+    /// Asked for, not there yet.
+    Coming,
+    /// Taken.
+    Taken(Arc<egui::ColorImage>),
+}
 
 /// The window's picture as PNG.
 fn screenshot_png(image: &egui::ColorImage) -> Result<Vec<u8>> {
@@ -444,7 +473,7 @@ impl eframe::App for Viewer {
         if f_key && !ui.ctx().egui_wants_keyboard_input() {
             self.views.reset_camera();
         }
-        if self.files.dropped(dropped) || self.files.take_delivered() {
+        if self.platform.take_dropped(&mut self.files, dropped) || self.files.take_delivered() {
             self.reload();
         }
         self.playback.advance(dt);
@@ -462,7 +491,12 @@ impl eframe::App for Viewer {
                     self.views.ui(
                         ui,
                         frame,
-                        (&l.path, &l.mesh, &l.methods, l.generation),
+                        views::ViewScene {
+                            path: &l.path,
+                            mesh: &l.mesh,
+                            methods: &l.methods,
+                            generation: l.generation,
+                        },
                         &mut self.settings,
                         u,
                     );

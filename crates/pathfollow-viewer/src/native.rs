@@ -1,11 +1,78 @@
 //! The desktop window: eframe's native runner.
 
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use anyhow::Result;
 use eframe::egui;
 
+use crate::files::{Files, Role, Source};
+use crate::platform::Platform;
 use crate::{Report, Viewer, ViewerOptions};
+
+/// The desktop's way with files: typed names, the system's file dialog, files dropped on
+/// the window (read from disk at each load, and reloaded when they change).
+#[derive(Debug, Default)]
+pub(crate) struct Desktop;
+
+impl Platform for Desktop {
+    fn files_ui(&mut self, files: &mut Files, ui: &mut egui::Ui) -> bool {
+        let mut reload = false;
+        for role in [Role::Path, Role::Model] {
+            let (label, title) = match role {
+                Role::Model => ("model file (empty: the built-in plane)", "OBJ model"),
+                _ => ("path file (empty: the built-in spiral)", "control points"),
+            };
+            ui.label(label);
+            ui.horizontal(|ui| {
+                let (path_text, model_text) = files.texts_mut();
+                let text = match role {
+                    Role::Model => model_text,
+                    _ => path_text,
+                };
+                ui.text_edit_singleline(text);
+                let mut dialog = rfd::FileDialog::new().set_title(title);
+                if role == Role::Model {
+                    dialog = dialog.add_filter("Wavefront OBJ", &["obj", "OBJ"]);
+                }
+                if ui.button("browse").clicked()
+                    && let Some(f) = dialog.pick_file()
+                {
+                    files.set(role, Some(Source::File(f)));
+                    reload = true;
+                }
+            });
+        }
+        if ui.button("open the typed files").clicked() {
+            let (path_text, model_text) = files.texts_mut();
+            let typed = |s: &str| (!s.trim().is_empty()).then(|| Source::File(s.trim().into()));
+            let (path, model) = (typed(path_text), typed(model_text));
+            files.set(Role::Path, path);
+            files.set(Role::Model, model);
+            reload = true;
+        }
+        ui.small(
+            "or drop a control-point file or an .obj on the window; files reload when they change",
+        );
+        reload
+    }
+
+    fn take_dropped(
+        &mut self,
+        files: &mut Files,
+        dropped: Vec<Arc<dyn egui::DroppedFile + Send + Sync>>,
+    ) -> bool {
+        let mut any = false;
+        for file in dropped {
+            let path: PathBuf = file.path().to_path_buf();
+            if !path.as_os_str().is_empty() {
+                files.set(Role::ByName, Some(Source::File(path)));
+                any = true;
+            }
+        }
+        any
+    }
+}
 
 /// How the window ended.
 #[derive(Debug, Clone, Default)]

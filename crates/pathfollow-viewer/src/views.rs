@@ -25,9 +25,17 @@ const SOFTWARE_RESOLUTION: f32 = 0.5;
 /// A double click puts the camera this many model sizes from the object.
 const FOCUS_DISTANCE: f64 = 4.0;
 
-/// What the views show: the path, the model, the loaded orienters (one per method, shared
-/// with the views) and the load they came from.
-pub(super) type ViewScene<'a> = (&'a Path, &'a Arc<Mesh>, &'a EveryMethod, u64);
+/// What the views show.
+#[derive(Clone, Copy)]
+pub(super) struct ViewScene<'a> {
+    pub(super) path: &'a Path,
+    /// The model's mesh, centred and scaled.
+    pub(super) mesh: &'a Arc<Mesh>,
+    /// The loaded orienters, one per method, shared with the views.
+    pub(super) methods: &'a EveryMethod,
+    /// The load they came from.
+    pub(super) generation: u64,
+}
 
 /// One view: its scene builder, the target it is drawn into and the copy's binding of that
 /// target's picture (made together, at the view's size).
@@ -61,7 +69,16 @@ impl Views {
 
     /// Builds the scene builders again where the settings or the loaded scene changed (and
     /// only then: a frame reuses them, so its cost does not grow with the path).
-    fn prepare(&mut self, (path, mesh, methods, generation): ViewScene<'_>, settings: &Settings) {
+    fn prepare(
+        &mut self,
+        ViewScene {
+            path,
+            mesh,
+            methods,
+            generation,
+        }: ViewScene<'_>,
+        settings: &Settings,
+    ) {
         let key = (settings.scene_key(), generation);
         if self.key.as_ref() == Some(&key) {
             return;
@@ -98,7 +115,7 @@ impl Views {
             ui.label("this viewer needs the wgpu renderer");
             return;
         };
-        let (path, mesh) = (scene.0, scene.1);
+        let (path, mesh) = (scene.path, scene.mesh);
         self.prepare(scene, settings);
         let resolution = *settings.resolution.get_or_insert_with(|| {
             if is_software(&render_state.adapter.get_info()) {

@@ -14,7 +14,8 @@ use pathfollow_io::scene::NamedBytes;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
-use crate::files::{Delivery, Role, Source};
+use crate::files::{Delivery, Files, Role, Source};
+use crate::platform::{Platform, Shown};
 use crate::{Report, Viewer, ViewerOptions};
 
 /// The id of the status element the page must hold.
@@ -81,7 +82,7 @@ async fn fetch(url: &str) -> Result<NamedBytes, String> {
 }
 
 /// Opens the browser's file picker; the chosen file arrives through `delivery` as `role`.
-pub fn pick_file(delivery: Delivery, role: Role) {
+fn pick_file(delivery: Delivery, role: Role) {
     wasm_bindgen_futures::spawn_local(async move {
         let mut dialog = rfd::AsyncFileDialog::new();
         if role == Role::Model {
@@ -171,50 +172,110 @@ fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), JsValue> {
     web_sys::Url::revoke_object_url(&url)
 }
 
-/// The downloads part of the panel: the animation as `.glb` and the samples as CSV, of the
-/// scene and settings shown.
-pub(crate) fn downloads_ui(ui: &mut egui::Ui, viewer: &Viewer) {
-    let Some((path, mesh, method, curve_colour)) = viewer.current() else {
-        return;
-    };
-    ui.horizontal(|ui| {
-        if ui.button("download .glb").clicked() {
-            let methods = if viewer.settings.compare {
-                Method::ALL.to_vec()
+/// The page's way with files (the browser's file picker and files dropped on the page,
+/// whose bytes arrive later through the files' delivery), and its downloads.
+#[derive(Debug, Default)]
+pub(crate) struct Page;
+
+impl Platform for Page {
+    fn files_ui(&mut self, files: &mut Files, ui: &mut egui::Ui) -> bool {
+        let shown = |s: &str, none: &str| {
+            if s.is_empty() {
+                none.to_owned()
             } else {
-                vec![method]
-            };
-            let options = pathfollow_export::ExportOptions {
-                methods,
-                with_path: true,
-                curve_colour,
-                ..pathfollow_export::ExportOptions::default()
-            };
-            match pathfollow_export::export(path, mesh, &options, pathfollow_export::Container::Glb)
-            {
-                Ok(bytes) => {
-                    let _ = download("pathfollow.glb", "model/gltf-binary", &bytes);
-                }
-                Err(e) => log::warn(&format!("cannot export: {e}")),
+                s.to_owned()
             }
+        };
+        let (path_text, model_text) = files.texts_mut();
+        ui.label(format!("path: {}", shown(path_text, "the built-in spiral")));
+        ui.label(format!(
+            "model: {}",
+            shown(model_text, "the built-in plane")
+        ));
+        ui.horizontal(|ui| {
+            if ui.button("open control points…").clicked() {
+                pick_file(files.delivery(), Role::Path);
+            }
+            if ui.button("open a model (.obj)…").clicked() {
+                pick_file(files.delivery(), Role::Model);
+            }
+        });
+        ui.small("or drop a control-point file or an .obj on the page");
+        // what is picked arrives later, through the delivery
+        false
+    }
+
+    fn take_dropped(
+        &mut self,
+        files: &mut Files,
+        dropped: Vec<Arc<dyn egui::DroppedFile + Send + Sync>>,
+    ) -> bool {
+        for file in dropped {
+            let delivery = files.delivery();
+            wasm_bindgen_futures::spawn_local(async move {
+                let name = file.path().display().to_string();
+                if let Ok(bytes) = file.bytes_async().await
+                    && let Ok(mut d) = delivery.lock()
+                {
+                    d.push((Role::ByName, NamedBytes { name, bytes }));
+                }
+            });
         }
-        if ui.button("download samples .csv").clicked() {
-            let orienter = Orienter::new(path, method, &Default::default());
-            let axes = Default::default();
-            let params = pathfollow_export::samples::per_segment_params(
-                path,
-                pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT,
-            );
-            let mut rows = Vec::with_capacity(params.len());
-            pathfollow_export::samples::samples_into(path, &orienter, &axes, &params, &mut rows);
-            let csv = pathfollow_export::samples::csv(rows);
-            let _ = download(
-                &format!("pathfollow-{}.csv", method.name()),
-                "text/csv",
-                csv.as_bytes(),
-            );
-        }
-    });
+        false
+    }
+
+    /// The animation as `.glb` and the samples as CSV of the scene and settings shown,
+    /// made by the same entry points as `pathfollow export` and `pathfollow sample`.
+    fn extras_ui(&mut self, ui: &mut egui::Ui, shown: &Shown<'_>) {
+        ui.horizontal(|ui| {
+            if ui.button("download .glb").clicked() {
+                let methods = if shown.compare {
+                    Method::ALL.to_vec()
+                } else {
+                    vec![shown.method]
+                };
+                let options = pathfollow_export::ExportOptions {
+                    methods,
+                    with_path: true,
+                    curve_colour: shown.curve_colour,
+                    ..pathfollow_export::ExportOptions::default()
+                };
+                let mut bytes = Vec::new();
+                match pathfollow_export::export(
+                    shown.path,
+                    shown.mesh,
+                    &options,
+                    pathfollow_export::Container::Glb,
+                    &mut bytes,
+                ) {
+                    Ok(()) => {
+                        let _ = download("pathfollow.glb", "model/gltf-binary", &bytes);
+                    }
+                    Err(e) => log::warn(&format!("cannot export: {e}")),
+                }
+            }
+            if ui.button("download samples .csv").clicked() {
+                let orienter = Orienter::new(shown.path, shown.method, &Default::default());
+                let params = pathfollow_export::samples::Params::PerSegment(
+                    pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT,
+                );
+                let mut csv = Vec::new();
+                match pathfollow_export::samples::write_csv(
+                    &mut csv,
+                    shown.path,
+                    &mut orienter.walk(),
+                    &Default::default(),
+                    &params,
+                ) {
+                    Ok(()) => {
+                        let name = format!("pathfollow-{}.csv", shown.method.name());
+                        let _ = download(&name, "text/csv", &csv);
+                    }
+                    Err(e) => log::warn(&format!("cannot write the samples: {e}")),
+                }
+            }
+        });
+    }
 }
 
 mod log {
@@ -302,8 +363,7 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
                 let mut viewer = Viewer::new(options, app_report.clone());
                 wire_file_input(viewer.files_mut().delivery());
                 if let Some(e) = failed.first() {
-                    viewer.error = Some(e.clone());
-                    viewer.publish_status();
+                    viewer.show_error(e.clone());
                 }
                 Ok(Box::new(WebApp {
                     viewer,

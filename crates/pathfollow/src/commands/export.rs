@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use pathfollow_core::frames::Method;
-use pathfollow_export::{Container, ExportError, ExportOptions, export_to};
+use pathfollow_export::{Container, ExportError, ExportOptions, export};
 
 use std::path::PathBuf;
 
@@ -72,7 +72,7 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
     let model = load_model(plan.model.as_deref(), &loaded.path, plan.model_size)?;
     let inputs = input_files(&plan.path, plan.model.as_deref());
     let mut out = OutputFile::create(Some(&plan.out), &inputs)?;
-    match export_to(
+    match export(
         &loaded.path,
         &model,
         &plan.options,

@@ -19,12 +19,7 @@ use crate::input::{input_files, load_path};
 use crate::output::{OutputFile, number, write_error};
 
 pub(crate) use pathfollow_export::samples::COLUMNS;
-use pathfollow_export::samples::{
-    Sample as Row, csv_rows, per_segment_count, per_segment_params_into, walk_samples_into,
-};
-
-/// Rows computed at a time (their orientations and arc lengths found together).
-const ROWS_AT_ONCE: usize = 4096;
+use pathfollow_export::samples::{Params, ROWS_AT_ONCE, Sample as Row, samples_into, write_csv};
 
 /// Where `sample` puts its rows, as the arguments say.
 #[derive(Debug, Clone, PartialEq)]
@@ -108,27 +103,15 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
     // the batches go along the path: rmf's frames are made as they go
     let walk = RefCell::new(orienter.walk());
     let rows_into = |params: &[(SegmentParam, f64)], rows: &mut Vec<Row>| {
-        walk_samples_into(path, &mut walk.borrow_mut(), &axes, params, rows)
+        samples_into(path, &mut walk.borrow_mut(), &axes, params, rows)
     };
     let inputs = input_files(&plan.path, None);
     let mut out = OutputFile::create(plan.out.as_deref(), &inputs)?;
     match plan.format {
         SampleFormat::Csv => {
             // rows go out as they are computed: memory does not grow with their number
-            let mut write = || -> std::io::Result<()> {
-                writeln!(out, "{}", COLUMNS.join(","))?;
-                // the rows of each batch written in one call
-                let mut block = Vec::with_capacity(ROWS_AT_ONCE * 300);
-                let mut rows = Vec::with_capacity(ROWS_AT_ONCE);
-                params.for_each_batch(path, |params| {
-                    rows.clear();
-                    rows_into(params, &mut rows);
-                    block.clear();
-                    csv_rows(&mut block, &rows);
-                    out.write_all(&block)
-                })
-            };
-            write().map_err(|e| write_error(&out, &e))?;
+            write_csv(&mut out, path, &mut walk.borrow_mut(), &axes, &params)
+                .map_err(|e| write_error(&out, &e))?;
         }
         SampleFormat::Json => {
             // the header's fallback count comes before the samples: a first pass counts it
@@ -199,51 +182,6 @@ impl Serialize for JsonSamples<'_> {
                 .try_for_each(|row| array.serialize_element(&JsonRow(row)))
         })?;
         array.end()
-    }
-}
-
-/// Where the rows are: listed, or `n` a segment (`--per-segment`), made a batch at a time
-/// so that memory does not grow with them.
-enum Params {
-    Listed(Vec<(SegmentParam, f64)>),
-    PerSegment(usize),
-}
-
-impl Params {
-    /// The segment and local `t` of each of `us`.
-    fn located(path: &pathfollow_core::Path, us: Vec<f64>) -> Self {
-        let curve = path.curve();
-        Params::Listed(us.into_iter().map(|u| (curve.locate(u), u)).collect())
-    }
-
-    fn len(&self, path: &pathfollow_core::Path) -> usize {
-        match self {
-            Params::Listed(list) => list.len(),
-            Params::PerSegment(n) => per_segment_count(path, *n),
-        }
-    }
-
-    /// Calls `f` with the parameters of each batch of [`ROWS_AT_ONCE`] rows, in order:
-    /// listed ones in place, others made into one buffer; stops at `f`'s first error.
-    fn for_each_batch<E>(
-        &self,
-        path: &pathfollow_core::Path,
-        mut f: impl FnMut(&[(SegmentParam, f64)]) -> Result<(), E>,
-    ) -> Result<(), E> {
-        let len = self.len(path);
-        let mut buffer = Vec::with_capacity(ROWS_AT_ONCE.min(len));
-        for start in (0..len).step_by(ROWS_AT_ONCE) {
-            let range = start..(start + ROWS_AT_ONCE).min(len);
-            match self {
-                Params::Listed(list) => f(&list[range])?,
-                Params::PerSegment(n) => {
-                    buffer.clear();
-                    per_segment_params_into(path, *n, range, &mut buffer);
-                    f(&buffer)?;
-                }
-            }
-        }
-        Ok(())
     }
 }
 

@@ -1,0 +1,54 @@
+//! What differs between the desktop window and the web page, behind one small interface:
+//! how a person chooses files and drops them, and the panel's extras (the page's
+//! downloads). `native.rs` and `web.rs` implement it; only the crate root names them, and
+//! the rest of the viewer sees this trait.
+
+use std::sync::Arc;
+
+use eframe::egui;
+use pathfollow_core::Path;
+use pathfollow_core::compare::Measure;
+use pathfollow_core::frames::Method;
+use pathfollow_core::mesh::Mesh;
+
+use crate::files::Files;
+
+/// A platform's part of the viewer.
+pub(crate) trait Platform {
+    /// The part of the panel that chooses `files`; whether to load again.
+    fn files_ui(&mut self, files: &mut Files, ui: &mut egui::Ui) -> bool;
+
+    /// Takes files dropped on the window or the page into `files` (an `.obj` is the model,
+    /// anything else the path); whether any is there now (on the page their bytes arrive
+    /// later, through the files' delivery).
+    fn take_dropped(
+        &mut self,
+        files: &mut Files,
+        dropped: Vec<Arc<dyn egui::DroppedFile + Send + Sync>>,
+    ) -> bool;
+
+    /// Parts of the panel of this platform's own, for the scene shown (the page's
+    /// downloads); none by default.
+    fn extras_ui(&mut self, ui: &mut egui::Ui, shown: &Shown<'_>) {
+        let _ = (ui, shown);
+    }
+}
+
+/// What the viewer shows now: the scene and the settings that downloads follow.
+#[derive(Debug, Clone, Copy)]
+#[allow(
+    dead_code,
+    reason = "the page's downloads read it; the desktop has none"
+)]
+pub(crate) struct Shown<'a> {
+    /// The path.
+    pub(crate) path: &'a Path,
+    /// The model's mesh, centred and scaled.
+    pub(crate) mesh: &'a Mesh,
+    /// The method shown (the first of compare mode's).
+    pub(crate) method: Method,
+    /// Whether every method is shown.
+    pub(crate) compare: bool,
+    /// What the curve is coloured by, if anything.
+    pub(crate) curve_colour: Option<Measure>,
+}
