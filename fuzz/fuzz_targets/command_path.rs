@@ -14,6 +14,7 @@ use pathfollow_core::frames::{EveryMethod, FrameOptions, Method, Orienter};
 use pathfollow_core::mesh::DEFAULT_MODEL_SIZE;
 use pathfollow_export::{Container, ExportOptions, export};
 use pathfollow_io::{ControlPoints, Model};
+use pathfollow_render::drawing::PathOptions;
 use pathfollow_render::{SceneBuilder, SceneOptions};
 
 fuzz_target!(|data: &[u8]| {
@@ -98,7 +99,10 @@ fuzz_target!(|data: &[u8]| {
     for (methods, thin) in [(vec![Method::Rmf], true), (Method::ALL.to_vec(), false)] {
         let scene_options = SceneOptions {
             methods,
-            thin,
+            path: PathOptions {
+                thin,
+                ..PathOptions::default()
+            },
             ..SceneOptions::default()
         };
         let b = SceneBuilder::new(&path, mesh.clone(), scene_options);
@@ -113,7 +117,7 @@ fuzz_target!(|data: &[u8]| {
             for u in [0.0, 0.5 * path.u_max(), path.u_max()] {
                 let scene = b.scene_at(u, camera, 64, 48);
                 let finite =
-                    |l: &pathfollow_render::scene::Line| l.a.is_finite() && l.b.is_finite();
+                    |l: &pathfollow_render::drawing::Line| l.a.is_finite() && l.b.is_finite();
                 assert!(scene.lines.iter().all(finite));
                 assert!(scene.static_lines.iter().all(finite));
                 assert!(scene.meshes.iter().all(|m| m.transform.is_finite()));

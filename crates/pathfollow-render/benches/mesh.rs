@@ -13,7 +13,7 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{DMat4, DVec3};
 use pathfollow_core::mesh::Mesh;
-use pathfollow_render::scene::{MeshInstance, Scene, colors};
+use pathfollow_render::drawing::{MeshInstance, Scene, colors};
 use pathfollow_render::{Camera, Renderer};
 use wgpu::util::DeviceExt;
 

@@ -17,7 +17,7 @@ use std::sync::{Arc, Weak};
 
 use pathfollow_core::mesh::Mesh;
 
-use crate::scene::{Color, Line, Scene};
+use crate::drawing::{Color, Line, Scene};
 
 /// Multisample count of the colour and depth targets, unless chosen otherwise.
 pub const DEFAULT_SAMPLES: u32 = 4;

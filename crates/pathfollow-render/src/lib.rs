@@ -40,6 +40,7 @@
 //! ```
 
 pub mod camera;
+pub mod drawing;
 pub mod encode;
 pub mod gpu;
 pub mod lod;
@@ -47,5 +48,6 @@ pub mod overlay;
 pub mod scene;
 
 pub use camera::Camera;
+pub use drawing::Scene;
 pub use gpu::{Picture, RenderError, RenderTarget, Renderer};
-pub use scene::{Scene, SceneBuilder, SceneOptions};
+pub use scene::{SceneBuilder, SceneOptions};

@@ -24,7 +24,7 @@
 //! - The control polygon keeps a vertex only where it stands at least
 //!   [`POLYGON_SPACING_PX`] from the last one kept; control point marks and tangent segments
 //!   keep at most one a cell of [`MARK_SPACING_PX`] and [`TANGENT_SPACING_PX`] pixels.
-//!   [`PathLineOptions::thin`] off draws every one of them.
+//!   [`PathOptions::thin`] off draws every one of them.
 //!
 //! Everything here is a function of the path, the options, the camera and the picture
 //! size, in that order of segments: the same inputs give the same lines.
@@ -42,7 +42,7 @@ use pathfollow_core::curve::UniformCubicBSpline;
 use pathfollow_core::parallel::in_order;
 
 use crate::camera::Camera;
-use crate::scene::{Color, Line, colors, widths};
+use crate::drawing::{Color, Line, PathOptions, colors, widths};
 
 /// The largest distance on screen, in pixels, between the drawn curve and the exact one.
 pub const CURVE_TOLERANCE_PX: f64 = 0.25;
@@ -404,34 +404,28 @@ fn pieces_for(curve: &UniformCubicBSpline, segment: usize, screen: &ScreenMap) -
     }
 }
 
-/// What [`path_lines`] draws of the path besides the curve.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PathLineOptions {
-    /// The control polygon and the marks (crosses) of the control points.
-    pub control_polygon: bool,
-    /// Half the arm of a control point's cross, world units.
-    pub cross_half: f64,
-    /// Tangent segments per segment (0: none), as [`Path::tangent_segments`].
-    pub tangents_per_segment: usize,
-    /// Length factor of the tangent segments.
-    pub tangent_scale: f64,
-    /// Thin out polygon vertices, marks and tangent segments that would stand closer than a
-    /// few pixels; `false` draws every one.
-    pub thin: bool,
-}
-
 /// Appends to `out` the lines of `path` as `screen` sees it: the curve (its pieces coloured
 /// by `colour(u)` at their middle, or in the curve colour), then the control polygon and
-/// marks, then the tangent segments. See the module documentation.
+/// marks (crosses of `cross_half` world units a half arm), then the tangent segments, as
+/// `options` asks (its grid and curve colour are the scene's). See the module
+/// documentation.
 pub fn path_lines(
     path: &Path,
     tree: &SegmentTree,
     screen: &ScreenMap,
-    options: &PathLineOptions,
+    (options, cross_half): (&PathOptions, f64),
     colour: Option<&dyn Fn(f64) -> Color>,
     out: &mut Vec<Line>,
 ) {
-    path_lines_with(path, tree, screen, options, colour, worker_threads(), out);
+    path_lines_with(
+        path,
+        tree,
+        screen,
+        (options, cross_half),
+        colour,
+        worker_threads(),
+        out,
+    );
 }
 
 /// [`path_lines`] made with `threads` threads: the same lines for any number.
@@ -439,7 +433,7 @@ fn path_lines_with(
     path: &Path,
     tree: &SegmentTree,
     screen: &ScreenMap,
-    options: &PathLineOptions,
+    (options, cross_half): (&PathOptions, f64),
     colour: Option<&dyn Fn(f64) -> Color>,
     threads: usize,
     out: &mut Vec<Line>,
@@ -459,7 +453,7 @@ fn path_lines_with(
         }
     }
     if options.control_polygon {
-        control_polygon(curve, &pieces, screen, options, out);
+        control_polygon(curve, &pieces, screen, (options, cross_half), out);
     }
     if options.tangents_per_segment > 0 {
         tangents(path, &pieces, screen, options, threads, out);
@@ -672,7 +666,7 @@ fn control_polygon(
     curve: &UniformCubicBSpline,
     pieces: &[Piece],
     screen: &ScreenMap,
-    options: &PathLineOptions,
+    (options, cross_half): (&PathOptions, f64),
     out: &mut Vec<Line>,
 ) {
     let points = curve.control_points();
@@ -759,7 +753,7 @@ fn control_polygon(
             }
             out.extend(Line::cross(
                 p,
-                options.cross_half,
+                cross_half,
                 colors::CONTROL,
                 widths::CONTROL_POINT,
             ));
@@ -773,7 +767,7 @@ fn tangents(
     path: &Path,
     pieces: &[Piece],
     screen: &ScreenMap,
-    options: &PathLineOptions,
+    options: &PathOptions,
     threads: usize,
     out: &mut Vec<Line>,
 ) {
@@ -860,13 +854,17 @@ mod tests {
         Path::new(UniformCubicBSpline::new(points, false).unwrap())
     }
 
-    fn options() -> PathLineOptions {
-        PathLineOptions {
+    /// Half the arm of a control point's cross in the tests, world units.
+    const CROSS_HALF: f64 = 0.05;
+
+    fn options() -> PathOptions {
+        PathOptions {
             control_polygon: true,
-            cross_half: 0.05,
             tangents_per_segment: 4,
             tangent_scale: 0.4,
             thin: true,
+            grid: true,
+            curve_colour: None,
         }
     }
 
@@ -992,22 +990,24 @@ mod tests {
     }
 
     /// The path's lines in a `width x height` picture of the default framing, and its screen.
-    fn draw(
-        path: &Path,
-        width: u32,
-        height: u32,
-        options: &PathLineOptions,
-    ) -> (Vec<Line>, ScreenMap) {
+    fn draw(path: &Path, width: u32, height: u32, options: &PathOptions) -> (Vec<Line>, ScreenMap) {
         let tree = SegmentTree::new(path.curve());
         let screen = ScreenMap::new(&framing(path, width, height), width, height);
         let mut lines = Vec::new();
-        path_lines(path, &tree, &screen, options, None, &mut lines);
+        path_lines(
+            path,
+            &tree,
+            &screen,
+            (options, CROSS_HALF),
+            None,
+            &mut lines,
+        );
         (lines, screen)
     }
 
     /// The default options with nothing thinned out.
-    fn every_line() -> PathLineOptions {
-        PathLineOptions {
+    fn every_line() -> PathOptions {
+        PathOptions {
             thin: false,
             ..options()
         }
@@ -1123,11 +1123,17 @@ mod tests {
                 let seen = walk_with(&tree, &screen, 1).len();
                 for thin in [true, false] {
                     for colour in [None, Some(&twist as &dyn Fn(f64) -> Color)] {
-                        let options = PathLineOptions { thin, ..options() };
+                        let options = PathOptions { thin, ..options() };
                         let lines = |threads| {
                             let mut out = Vec::new();
                             path_lines_with(
-                                &path, &tree, &screen, &options, colour, threads, &mut out,
+                                &path,
+                                &tree,
+                                &screen,
+                                (&options, CROSS_HALF),
+                                colour,
+                                threads,
+                                &mut out,
                             );
                             out
                         };

@@ -8,8 +8,8 @@ use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
 use pathfollow_core::frames::Method;
 
 use crate::camera::Camera;
+use crate::drawing::{Annotations, Color, ColourBar, colors, colour_map, method_colour};
 use crate::gpu::Picture;
-use crate::scene::{Annotations, Color, ColourBar, colors, colour_map, method_colour};
 
 /// The bundled font: Hack Regular (MIT and Bitstream Vera licences), as egui ships it.
 fn font() -> &'static FontRef<'static> {

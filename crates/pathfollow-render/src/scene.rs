@@ -1,7 +1,6 @@
-//! What to draw, on the CPU: meshes with a transform and a colour, and lines with a colour
-//! and a width in pixels. [`SceneBuilder`] makes the pathfollow scene: the curve, control
-//! polygon, tangent segments (assignment 3.3), the model at `u` with its frame axes, a ground
-//! grid and the world axes. The path's lines are made for each camera and picture size
+//! The pathfollow scene, made of the [drawing types](crate::drawing): [`SceneBuilder`] makes
+//! the curve, control polygon, tangent segments (assignment 3.3), the model at `u` with its
+//! frame axes, a ground grid and the world axes. The path's lines are made for each camera and picture size
 //! ([`crate::lod`]) and kept while they stay the same.
 
 use std::sync::{Arc, Mutex};
@@ -15,27 +14,11 @@ use pathfollow_core::mesh::Mesh;
 use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
 
 use crate::camera::Camera;
-use crate::lod::{PathLineOptions, ScreenMap, SegmentTree, path_lines};
-
-/// Line widths in pixels.
-pub mod widths {
-    /// The curve.
-    pub const CURVE: f32 = 3.0;
-    /// The control polygon.
-    pub const CONTROL_POLYGON: f32 = 1.0;
-    /// The crosses that mark the control points.
-    pub const CONTROL_POINT: f32 = 2.0;
-    /// Tangent segments.
-    pub const TANGENT: f32 = 1.5;
-    /// The frame axes at the object.
-    pub const FRAME_AXES: f32 = 2.5;
-    /// The crosses that mark flips.
-    pub const FLIP_MARK: f32 = 2.5;
-    /// The ground grid.
-    pub const GRID: f32 = 1.0;
-    /// The world axes at the origin.
-    pub const WORLD_AXES: f32 = 2.0;
-}
+use crate::drawing::{
+    Annotations, Color, ColourBar, Line, Mark, MeshInstance, PathOptions, Scene, colors,
+    colour_map, method_colour, widths,
+};
+use crate::lod::{ScreenMap, SegmentTree, path_lines};
 
 /// How many views' path lines a builder keeps (the linked views of compare mode share one;
 /// chase cameras have one each).
@@ -73,99 +56,6 @@ const FLATNESS: (f64, f64) = (0.15, 0.5);
 /// Half the arm of the cross that marks a flip, as a fraction of the scene's diagonal.
 const FLIP_MARK: f64 = 0.012;
 
-/// An RGBA colour, components in `0..=1` (sRGB).
-pub type Color = [f32; 4];
-
-/// Colours of the scene's parts.
-pub mod colors {
-    use super::Color;
-    /// Background.
-    pub const BACKGROUND: Color = [0.965, 0.968, 0.975, 1.0];
-    /// The curve.
-    pub const CURVE: Color = [0.10, 0.32, 0.78, 1.0];
-    /// The control polygon and points.
-    pub const CONTROL: Color = [0.55, 0.55, 0.60, 1.0];
-    /// Tangent segments.
-    pub const TANGENT: Color = [0.05, 0.62, 0.62, 1.0];
-    /// The ground grid.
-    pub const GRID: Color = [0.84, 0.85, 0.87, 1.0];
-    /// Axis colours: x red, y green, z blue.
-    pub const AXES: [Color; 3] = [
-        [0.85, 0.15, 0.15, 1.0],
-        [0.15, 0.65, 0.2, 1.0],
-        [0.15, 0.3, 0.9, 1.0],
-    ];
-    /// The model, and the ghost copies of compare mode, one colour a method.
-    pub const MODEL: Color = [0.90, 0.45, 0.18, 1.0];
-    /// One colour per method in [`pathfollow_core::frames::Method::ALL`] order.
-    pub const METHODS: [Color; 5] = [
-        [0.90, 0.30, 0.25, 1.0],
-        [0.95, 0.70, 0.10, 1.0],
-        [0.25, 0.70, 0.35, 1.0],
-        [0.30, 0.50, 0.95, 1.0],
-        [0.70, 0.35, 0.85, 1.0],
-    ];
-}
-
-/// A triangle mesh placed in the world.
-#[derive(Debug, Clone)]
-pub struct MeshInstance {
-    /// The mesh, shared between the instances that show it and the frames of an animation:
-    /// the renderer keeps its GPU buffers while the `Arc` lives.
-    pub mesh: Arc<Mesh>,
-    /// Model to world.
-    pub transform: DMat4,
-    /// Colour.
-    pub color: Color,
-}
-
-/// A line segment with a width in pixels.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Line {
-    /// Start, world units.
-    pub a: DVec3,
-    /// End.
-    pub b: DVec3,
-    /// Colour.
-    pub color: Color,
-    /// Width on screen, pixels (the same at any zoom).
-    pub width: f32,
-}
-
-impl Line {
-    /// Three lines along the world axes through `at`, each `2 half` long: the cross that
-    /// marks a point (control points, flips).
-    #[must_use]
-    pub fn cross(at: DVec3, half: f64, color: Color, width: f32) -> [Line; 3] {
-        [DVec3::X, DVec3::Y, DVec3::Z].map(|axis| Line {
-            a: at - axis * half,
-            b: at + axis * half,
-            color,
-            width,
-        })
-    }
-}
-
-/// Everything one picture shows.
-#[derive(Debug, Clone)]
-pub struct Scene {
-    /// Meshes.
-    pub meshes: Vec<MeshInstance>,
-    /// The lines that stay while the camera and the picture size do (curve, polygon,
-    /// tangents, grid), shared: the renderer keeps their GPU buffer while the `Arc` lives,
-    /// so a frame does not pay for the path again.
-    pub static_lines: Arc<Vec<Line>>,
-    /// The lines of this frame (the frame axes at the object), drawn after the static ones.
-    pub lines: Vec<Line>,
-    /// Factor on every line width (at least 1 pixel after it): the viewer draws at a lower
-    /// resolution than the screen and keeps lines as wide as they look.
-    pub line_width_scale: f32,
-    /// Background colour.
-    pub background: Color,
-    /// The camera.
-    pub camera: Camera,
-}
-
 /// What the pathfollow scene shows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneOptions {
@@ -176,26 +66,13 @@ pub struct SceneOptions {
     pub frames: FrameOptions,
     /// The model's own axes.
     pub axes: ModelAxes,
-    /// Show the control polygon and points.
-    pub control_polygon: bool,
-    /// Tangent segments per segment (0: none).
-    pub tangents_per_segment: usize,
-    /// Thin out control polygon vertices, control point marks and tangent segments that
-    /// would stand closer than a few pixels on screen ([`crate::lod`]); `false` draws every
-    /// one.
-    pub thin: bool,
-    /// Length factor of the tangent segments: `p'` times this.
-    pub tangent_scale: f64,
-    /// Show the ground grid and the world axes.
-    pub grid: bool,
+    /// What the static lines show.
+    pub path: PathOptions,
     /// Show the frame axes at the object.
     pub frame_axes: bool,
     /// Direction from the scene's centre to the camera; `None`: chosen from the path's
     /// shape ([`view_from_shape`]).
     pub view_from: Option<DVec3>,
-    /// Colour the curve by where the methods part (with a colour bar, and the flips of the
-    /// shown methods marked with their `u`); `None`: the curve in its own colour.
-    pub curve_colour: Option<Measure>,
 }
 
 impl Default for SceneOptions {
@@ -204,14 +81,9 @@ impl Default for SceneOptions {
             methods: vec![Method::Rmf],
             frames: FrameOptions::default(),
             axes: ModelAxes::default(),
-            control_polygon: true,
-            tangents_per_segment: pathfollow_core::path::DEFAULT_TANGENTS_PER_SEGMENT,
-            thin: true,
-            tangent_scale: pathfollow_core::path::DEFAULT_TANGENT_SCALE,
-            grid: true,
+            path: PathOptions::default(),
             frame_axes: true,
             view_from: None,
-            curve_colour: None,
         }
     }
 }
@@ -237,7 +109,9 @@ pub struct SceneBuilder {
 struct PathLines {
     path: Path,
     tree: SegmentTree,
-    options: PathLineOptions,
+    options: PathOptions,
+    /// Half the arm of a control point's cross, world units.
+    cross_half: f64,
     colour: Option<CurveColour>,
     /// The grid, the world axes and the flip marks.
     fixed: Vec<Line>,
@@ -310,7 +184,7 @@ impl PathLines {
             &self.path,
             &self.tree,
             &screen,
-            &self.options,
+            (&self.options, self.cross_half),
             colour.as_ref().map(|f| f as &dyn Fn(f64) -> Color),
             &mut lines,
         );
@@ -322,35 +196,6 @@ impl PathLines {
     }
 }
 
-/// The colour scale of a coloured curve.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ColourBar {
-    /// What the colours show.
-    pub measure: Measure,
-    /// The values at the ends of the scale, degrees (per path unit for the step).
-    pub range: (f64, f64),
-}
-
-/// A labelled place in the world.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Mark {
-    /// Where, world coordinates.
-    pub at: DVec3,
-    /// The label.
-    pub text: String,
-    /// Its colour.
-    pub color: Color,
-}
-
-/// What a scene shows in 2D over its picture.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Annotations {
-    /// The colour scale of the curve, where it is coloured.
-    pub colour_bar: Option<ColourBar>,
-    /// Labelled places (the flips).
-    pub marks: Vec<Mark>,
-}
-
 /// The methods whose flips a view marks: both of A and B for the angle between them, else
 /// the view's own.
 fn flipping_methods(measure: Measure, methods: &[Method]) -> Vec<Method> {
@@ -358,19 +203,6 @@ fn flipping_methods(measure: Measure, methods: &[Method]) -> Vec<Method> {
         Measure::Ab => vec![Method::AxisAngle, Method::Frenet],
         _ => methods.to_vec(),
     }
-}
-
-/// The colour of `method` (compare mode, labels, plots).
-#[must_use]
-pub fn method_colour(method: Method) -> Color {
-    colors::METHODS[Method::ALL.iter().position(|&m| m == method).unwrap_or(0)]
-}
-
-/// The colour of `t` in `[0, 1]` on the scale of `measure` (see
-/// [`Measure::colour`], shared with the glTF export).
-#[must_use]
-pub fn colour_map(measure: Measure, t: f64) -> Color {
-    measure.colour(t)
 }
 
 /// The default direction from the scene's centre to the camera, from the path's principal
@@ -425,7 +257,7 @@ impl SceneBuilder {
     ) -> Self {
         let curve = path.curve();
         let (mut lo, mut hi) = curve.bounding_box();
-        if options.control_polygon {
+        if options.path.control_polygon {
             for p in curve.control_points() {
                 lo = lo.min(*p);
                 hi = hi.max(*p);
@@ -437,13 +269,13 @@ impl SceneBuilder {
         lo -= DVec3::splat(reach);
         hi += DVec3::splat(reach);
         let mut fixed = Vec::new();
-        if options.grid {
+        if options.path.grid {
             fixed.extend(ground_grid(lo, hi));
         }
         let mut marks = Vec::new();
         let mut colour_bar = None;
         let mut colour = None;
-        if let Some(measure) = options.curve_colour {
+        if let Some(measure) = options.path.curve_colour {
             // one set of samples for the colours and the flips: compare's, so that the
             // flips marked are the report's (`Along::flips`)
             let us = curve.uniform_params(DEFAULT_SAMPLES_PER_SEGMENT);
@@ -482,13 +314,8 @@ impl SceneBuilder {
         let lines = Arc::new(PathLines {
             path: path.clone(),
             tree: SegmentTree::new(curve),
-            options: PathLineOptions {
-                control_polygon: options.control_polygon,
-                cross_half: (hi - lo).length() * CONTROL_CROSS,
-                tangents_per_segment: options.tangents_per_segment,
-                tangent_scale: options.tangent_scale,
-                thin: options.thin,
-            },
+            options: options.path,
+            cross_half: (hi - lo).length() * CONTROL_CROSS,
             colour,
             fixed,
             kept: Mutex::new(Vec::new()),
@@ -529,24 +356,11 @@ impl SceneBuilder {
         let mut pool = orienters.to_vec();
         let mut out: Vec<Self> = Vec::with_capacity(views.len());
         for options in views {
+            // the static lines depend on the path's options and the methods' (the curve's
+            // colours by twist or step follow the view's method; by A against B they do not)
             let shared = out.first().filter(|first| {
-                let a = &first.options;
-                matches!(options.curve_colour, None | Some(Measure::Ab))
-                    && (
-                        a.frames,
-                        a.control_polygon,
-                        a.tangents_per_segment,
-                        a.grid,
-                        a.thin,
-                    ) == (
-                        options.frames,
-                        options.control_polygon,
-                        options.tangents_per_segment,
-                        options.grid,
-                        options.thin,
-                    )
-                    && a.tangent_scale.to_bits() == options.tangent_scale.to_bits()
-                    && a.curve_colour == options.curve_colour
+                matches!(options.path.curve_colour, None | Some(Measure::Ab))
+                    && (first.options.frames, first.options.path) == (options.frames, options.path)
             });
             let builder = match shared {
                 Some(first) => Self {

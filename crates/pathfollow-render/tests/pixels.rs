@@ -8,15 +8,18 @@ use common::{picture, renderer};
 use pathfollow_core::frames::Method;
 use pathfollow_core::{Path, builtin};
 use pathfollow_io::Model;
-use pathfollow_render::scene::{Line, colors};
+use pathfollow_render::drawing::{Line, PathOptions, colors};
 use pathfollow_render::{Picture, Scene, SceneBuilder, SceneOptions};
 
 fn bare(methods: Vec<Method>) -> SceneOptions {
     SceneOptions {
         methods,
-        control_polygon: false,
-        tangents_per_segment: 0,
-        grid: false,
+        path: PathOptions {
+            control_polygon: false,
+            tangents_per_segment: 0,
+            grid: false,
+            ..PathOptions::default()
+        },
         frame_axes: false,
         ..SceneOptions::default()
     }
@@ -248,7 +251,10 @@ fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
     // big enough that much of the path passes in front of it and through it
     let model = Model::builtin_plane().mesh.sized_for_path(&path, 0.3);
     let options = SceneOptions {
-        thin: false,
+        path: PathOptions {
+            thin: false,
+            ..PathOptions::default()
+        },
         ..SceneOptions::default()
     };
     let b = SceneBuilder::new(&path, std::sync::Arc::new(model), options);

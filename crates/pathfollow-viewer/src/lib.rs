@@ -227,7 +227,7 @@ impl Viewer {
             options.chase,
             !options.no_antialiasing,
         );
-        settings.curve_colour = options.curve_colour;
+        settings.path.curve_colour = options.curve_colour;
         let mut viewer = Viewer {
             files: files::Files::new(options.path, options.closed, options.model),
             platform: this_platform(),
@@ -343,7 +343,7 @@ impl Viewer {
                 mesh: &l.mesh,
                 method: self.settings.method,
                 compare: self.settings.compare,
-                curve_colour: self.settings.curve_colour,
+                curve_colour: self.settings.path.curve_colour,
             },
         );
         ui.separator();

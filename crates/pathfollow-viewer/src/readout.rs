@@ -6,7 +6,7 @@ use glam::DVec3;
 use pathfollow_core::Path;
 use pathfollow_core::compare::Along;
 use pathfollow_core::frames::{Frame, Method};
-use pathfollow_render::scene::method_colour;
+use pathfollow_render::drawing::method_colour;
 
 use super::color32;
 

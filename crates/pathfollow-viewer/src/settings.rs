@@ -5,7 +5,7 @@ use eframe::egui;
 use pathfollow_core::compare::Measure;
 use pathfollow_core::frames::Method;
 use pathfollow_render::SceneOptions;
-use pathfollow_render::scene::method_colour;
+use pathfollow_render::drawing::{PathOptions, method_colour};
 
 use super::color32;
 
@@ -18,13 +18,8 @@ pub(super) struct Settings {
     /// In compare mode: one view with a ghost copy per method instead.
     pub(super) overlay: bool,
     pub(super) chase: bool,
-    pub(super) control_polygon: bool,
-    /// Thin out control points, polygon vertices and tangents that crowd on screen.
-    pub(super) thin: bool,
-    pub(super) grid: bool,
-    pub(super) tangents: usize,
-    pub(super) tangent_scale: f64,
-    pub(super) curve_colour: Option<Measure>,
+    /// What the static lines show (the curve's colouring among them).
+    pub(super) path: PathOptions,
     pub(super) antialiasing: bool,
     /// The 3D views' resolution as a fraction of the window's pixels; decided on the first
     /// frame (see `views.rs`).
@@ -34,18 +29,12 @@ pub(super) struct Settings {
 impl Settings {
     /// The settings the viewer starts with.
     pub(super) fn new(method: Method, compare: bool, chase: bool, antialiasing: bool) -> Self {
-        let scene = SceneOptions::default();
         Self {
             method,
             compare,
             overlay: false,
             chase,
-            control_polygon: true,
-            thin: scene.thin,
-            grid: true,
-            tangents: scene.tangents_per_segment,
-            tangent_scale: scene.tangent_scale,
-            curve_colour: None,
+            path: PathOptions::default(),
             antialiasing,
             resolution: None,
         }
@@ -65,12 +54,7 @@ impl Settings {
     pub(super) fn scene_options(&self, methods: Vec<Method>) -> SceneOptions {
         SceneOptions {
             methods,
-            control_polygon: self.control_polygon,
-            thin: self.thin,
-            tangents_per_segment: self.tangents,
-            tangent_scale: self.tangent_scale,
-            grid: self.grid,
-            curve_colour: self.curve_colour,
+            path: self.path,
             ..SceneOptions::default()
         }
     }
@@ -80,12 +64,7 @@ impl Settings {
     pub(super) fn scene_key(&self) -> SceneKey {
         SceneKey {
             views: self.views(),
-            control_polygon: self.control_polygon,
-            thin: self.thin,
-            grid: self.grid,
-            tangents: self.tangents,
-            tangent_scale: self.tangent_scale.to_bits(),
-            curve_colour: self.curve_colour,
+            path: self.path,
         }
     }
 
@@ -109,26 +88,30 @@ impl Settings {
                 }
             });
         }
+        let path = &mut self.path;
         egui::ComboBox::from_label("curve colour")
-            .selected_text(self.curve_colour.map_or("none", Measure::name))
+            .selected_text(path.curve_colour.map_or("none", Measure::name))
             .show_ui(ui, |ui| {
-                ui.selectable_value(&mut self.curve_colour, None, "none");
+                ui.selectable_value(&mut path.curve_colour, None, "none");
                 for m in [Measure::Ab, Measure::Twist, Measure::Step] {
-                    ui.selectable_value(&mut self.curve_colour, Some(m), m.name())
+                    ui.selectable_value(&mut path.curve_colour, Some(m), m.name())
                         .on_hover_text(m.description());
                 }
             });
         ui.checkbox(&mut self.chase, "chase camera");
         ui.horizontal(|ui| {
-            ui.checkbox(&mut self.control_polygon, "control polygon");
-            ui.checkbox(&mut self.grid, "grid");
+            ui.checkbox(&mut path.control_polygon, "control polygon");
+            ui.checkbox(&mut path.grid, "grid");
             ui.checkbox(&mut self.antialiasing, "antialiasing");
         });
-        ui.checkbox(&mut self.thin, "thin out crowded points and tangents")
+        let path = &mut self.path;
+        ui.checkbox(&mut path.thin, "thin out crowded points and tangents")
             .on_hover_text("draw at most one control point or tangent a few pixels across");
-        ui.add(egui::Slider::new(&mut self.tangents, 0..=16).text("tangents a segment"));
         ui.add(
-            egui::Slider::new(&mut self.tangent_scale, 0.02..=2.0)
+            egui::Slider::new(&mut path.tangents_per_segment, 0..=16).text("tangents per segment"),
+        );
+        ui.add(
+            egui::Slider::new(&mut path.tangent_scale, 0.02..=2.0)
                 .logarithmic(true)
                 .text("tangent length (x p')"),
         );
@@ -138,14 +121,10 @@ impl Settings {
     }
 }
 
-/// The settings a scene builder depends on.
+/// The settings a scene builder depends on: the methods of each view and what the static
+/// lines show.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct SceneKey {
     views: Vec<Vec<Method>>,
-    control_polygon: bool,
-    thin: bool,
-    grid: bool,
-    tangents: usize,
-    tangent_scale: u64,
-    curve_colour: Option<Measure>,
+    path: PathOptions,
 }

@@ -9,8 +9,8 @@ use std::sync::Arc;
 use eframe::egui;
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::{EveryMethod, Path};
+use pathfollow_render::drawing::{Annotations, colors, colour_map, method_colour};
 use pathfollow_render::overlay::Grid;
-use pathfollow_render::scene::{Annotations, colors, colour_map, method_colour};
 use pathfollow_render::{Camera, RenderTarget, Renderer, SceneBuilder};
 
 use super::blit::Blit;
@@ -293,7 +293,7 @@ fn colour_bar(
     ui: &egui::Ui,
     at: egui::Pos2,
     width: f32,
-    bar: &pathfollow_render::scene::ColourBar,
+    bar: &pathfollow_render::drawing::ColourBar,
 ) {
     let painter = ui.painter();
     let font = egui::FontId::proportional(12.0);

@@ -4,6 +4,7 @@ use anyhow::Result;
 use glam::DVec3;
 use pathfollow_core::frames::Method;
 use pathfollow_core::track::{key_times, params_at_times};
+use pathfollow_render::drawing::PathOptions;
 use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
 use pathfollow_render::overlay::{Grid, draw_annotations};
 use pathfollow_render::{Camera, Picture, RenderTarget, Renderer, SceneBuilder, SceneOptions};
@@ -82,13 +83,15 @@ impl TryFrom<&RenderArgs> for RenderPlan {
             methods: vec![args.method],
             frames: args.orientation.options(),
             axes: args.axes.model_axes()?,
-            control_polygon: !args.no_control_polygon,
-            tangents_per_segment: args.tangents,
-            thin: !args.every_line,
-            tangent_scale: args.tangent_scale,
-            grid: !args.no_grid,
+            path: PathOptions {
+                control_polygon: !args.no_control_polygon,
+                tangents_per_segment: args.tangents,
+                thin: !args.every_line,
+                tangent_scale: args.tangent_scale,
+                grid: !args.no_grid,
+                curve_colour: args.curve_colour.0,
+            },
             view_from: args.view.map(DVec3::from_array),
-            curve_colour: args.curve_colour.0,
             ..SceneOptions::default()
         };
         let methods = args.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
