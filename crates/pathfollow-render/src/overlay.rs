@@ -197,6 +197,40 @@ pub struct Grid {
     pub cell_height: u32,
 }
 
+/// How the methods are shown: the one way the render command and the viewer lay out
+/// their views.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Layout {
+    /// One method's view.
+    Single(Method),
+    /// One view per method, side by side in a [`Grid`], each labelled.
+    Grid(Vec<Method>),
+    /// One view with a ghost copy of the model per method.
+    Overlay(Vec<Method>),
+}
+
+impl Layout {
+    /// The methods of each view, in order.
+    #[must_use]
+    pub fn views(&self) -> Vec<Vec<Method>> {
+        match self {
+            Layout::Single(m) => vec![vec![*m]],
+            Layout::Overlay(ms) => vec![ms.clone()],
+            Layout::Grid(ms) => ms.iter().map(|&m| vec![m]).collect(),
+        }
+    }
+
+    /// The grid the views are put in within a picture of `width × height`; `None` where
+    /// one view fills the picture.
+    #[must_use]
+    pub fn grid(&self, width: u32, height: u32) -> Option<Grid> {
+        match self {
+            Layout::Grid(ms) => Some(Grid::for_views(ms.len(), width, height)),
+            Layout::Single(_) | Layout::Overlay(_) => None,
+        }
+    }
+}
+
 /// Width of the border between cells, pixels.
 const BORDER: u32 = 1;
 

@@ -6,6 +6,7 @@ use pathfollow_core::compare::Measure;
 use pathfollow_core::frames::Method;
 use pathfollow_render::SceneOptions;
 use pathfollow_render::drawing::{PathOptions, method_colour};
+use pathfollow_render::overlay::Layout;
 
 use super::color32;
 
@@ -40,13 +41,13 @@ impl Settings {
         }
     }
 
-    /// The groups of methods, one a view: every method apart in compare mode, all in one
+    /// How the views show the methods: every method apart in compare mode, all in one
     /// view with the overlay, else the chosen one.
-    pub(super) fn views(&self) -> Vec<Vec<Method>> {
+    pub(super) fn layout(&self) -> Layout {
         match (self.compare, self.overlay) {
-            (true, false) => Method::ALL.iter().map(|&m| vec![m]).collect(),
-            (true, true) => vec![Method::ALL.to_vec()],
-            _ => vec![vec![self.method]],
+            (true, false) => Layout::Grid(Method::ALL.to_vec()),
+            (true, true) => Layout::Overlay(Method::ALL.to_vec()),
+            _ => Layout::Single(self.method),
         }
     }
 
@@ -63,7 +64,7 @@ impl Settings {
     /// only then; never every frame).
     pub(super) fn scene_key(&self) -> SceneKey {
         SceneKey {
-            views: self.views(),
+            layout: self.layout(),
             path: self.path,
         }
     }
@@ -121,10 +122,10 @@ impl Settings {
     }
 }
 
-/// The settings a scene builder depends on: the methods of each view and what the static
-/// lines show.
+/// The settings a scene builder depends on: how the views show the methods and what the
+/// static lines show.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct SceneKey {
-    views: Vec<Vec<Method>>,
+    layout: Layout,
     path: PathOptions,
 }

@@ -85,8 +85,9 @@ impl Views {
         }
         // keep the targets of the views that stay
         let mut drawn: Vec<_> = self.views.drain(..).map(|v| v.drawn).collect();
-        drawn.resize_with(settings.views().len(), || None);
-        let options = settings
+        let layout = settings.layout();
+        drawn.resize_with(layout.views().len(), || None);
+        let options = layout
             .views()
             .into_iter()
             .map(|methods| settings.scene_options(methods))

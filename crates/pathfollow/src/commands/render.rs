@@ -6,7 +6,7 @@ use pathfollow_core::frames::Method;
 use pathfollow_core::track::{key_times, params_at_times};
 use pathfollow_render::drawing::PathOptions;
 use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
-use pathfollow_render::overlay::{Grid, draw_annotations};
+use pathfollow_render::overlay::{Grid, Layout, draw_annotations};
 use pathfollow_render::{Camera, Picture, RenderTarget, Renderer, SceneBuilder, SceneOptions};
 
 use std::path::PathBuf;
@@ -213,7 +213,7 @@ impl RenderPlan {
             path,
             std::sync::Arc::new(model),
             &self.base,
-            self.layout.clone(),
+            &self.layout,
             self.size,
         );
         let mut renderer = Renderer::new()?;
@@ -280,17 +280,6 @@ impl RenderPlan {
     }
 }
 
-/// How the methods are shown.
-#[derive(Debug, Clone, PartialEq)]
-enum Layout {
-    /// One method's view.
-    Single(Method),
-    /// One view per method, side by side.
-    Grid(Vec<Method>),
-    /// One view with a ghost copy of the model per method.
-    Overlay(Vec<Method>),
-}
-
 /// The views of a render: one scene builder each, with its camera, and the grid that puts
 /// several side by side.
 struct Views {
@@ -304,20 +293,14 @@ impl Views {
         path: &pathfollow_core::Path,
         mesh: std::sync::Arc<pathfollow_core::mesh::Mesh>,
         base: &SceneOptions,
-        layout: Layout,
+        layout: &Layout,
         size: (u32, u32),
     ) -> Views {
         let (width, height) = size;
-        let (groups, grid): (Vec<Vec<Method>>, Option<Grid>) = match layout {
-            Layout::Single(m) => (vec![vec![m]], None),
-            Layout::Overlay(ms) => (vec![ms], None),
-            Layout::Grid(ms) => {
-                let grid = Grid::for_views(ms.len(), width, height);
-                (ms.into_iter().map(|m| vec![m]).collect(), Some(grid))
-            }
-        };
+        let grid = layout.grid(width, height);
         let (w, h) = grid.map_or(size, |g| (g.cell_width, g.cell_height));
-        let options = groups
+        let options = layout
+            .views()
             .into_iter()
             .map(|methods| SceneOptions {
                 methods,
