@@ -393,7 +393,7 @@ impl Measure {
     /// a sequential one from grey-blue through yellow to red for the others (0 is the calm
     /// end). Values outside are clamped; not a number is 0.
     #[must_use]
-    pub fn colour(self, t: f64) -> [f32; 4] {
+    pub fn color(self, t: f64) -> [f32; 4] {
         let t = if t.is_finite() {
             t.clamp(0.0, 1.0)
         } else {

@@ -84,7 +84,7 @@ pub struct ExportOptions {
     /// Colour the curve of `with_path` by where the methods part (vertex colours,
     /// `COLOR_0`), on the same scale as the renderer's; twist and step are the first
     /// method's. `None`: the curve in one colour.
-    pub curve_colour: Option<Measure>,
+    pub curve_color: Option<Measure>,
 }
 
 /// The default length of the animation, seconds.
@@ -112,7 +112,7 @@ impl Default for ExportOptions {
             with_path: false,
             tangents_per_segment: pathfollow_core::path::DEFAULT_TANGENTS_PER_SEGMENT,
             tangent_scale: DEFAULT_TANGENT_SCALE,
-            curve_colour: None,
+            curve_color: None,
         }
     }
 }
@@ -604,30 +604,30 @@ impl<'a> Builder<'a> {
             .collect();
         // vertex colours of the curve, on the renderer's scale (the material stays white so
         // that they show as they are)
-        let colours = options.curve_colour.map(|measure| {
+        let colors = options.curve_color.map(|measure| {
             let methods = EveryMethod::new(path, &options.frames);
             let along = Along::new(&methods, &curve.uniform_params(EXPORT_CURVE_PIECES));
             let method = options.methods.first().copied().unwrap_or(Method::Rmf);
             let (lo, hi) = along.range(measure);
-            let colours: Vec<[f32; 4]> = along
+            let colors: Vec<[f32; 4]> = along
                 .values(measure, method)
                 .iter()
-                .map(|v| measure.colour((v - lo) / (hi - lo)))
+                .map(|v| measure.color((v - lo) / (hi - lo)))
                 .collect();
-            self.vec4(&colours, Some(json::buffer::Target::ArrayBuffer))
+            self.vec4(&colors, Some(json::buffer::Target::ArrayBuffer))
         });
         let lines_acc = self.vec3(&lines, Some(json::buffer::Target::ArrayBuffer), true);
-        let curve_colour = if colours.is_some() {
+        let curve_color = if colors.is_some() {
             [1.0, 1.0, 1.0, 1.0]
         } else {
             [0.95, 0.75, 0.15, 1.0]
         };
-        let curve_material = self.material("curve", curve_colour, false);
+        let curve_material = self.material("curve", curve_color, false);
         let tangent_material = self.material("tangents", [0.2, 0.75, 0.95, 1.0], false);
-        let primitive = |positions, colours: Option<_>, material, mode| json::mesh::Primitive {
+        let primitive = |positions, colors: Option<_>, material, mode| json::mesh::Primitive {
             attributes: BTreeMap::from_iter(
                 std::iter::once((Valid(json::mesh::Semantic::Positions), positions))
-                    .chain(colours.map(|c| (Valid(json::mesh::Semantic::Colors(0)), c))),
+                    .chain(colors.map(|c| (Valid(json::mesh::Semantic::Colors(0)), c))),
             ),
             indices: None,
             material: Some(material),
@@ -641,7 +641,7 @@ impl<'a> Builder<'a> {
             primitives: vec![
                 primitive(
                     strip_acc,
-                    colours,
+                    colors,
                     curve_material,
                     json::mesh::Mode::LineStrip,
                 ),

@@ -26,7 +26,7 @@ pub struct Sample {
 }
 
 /// The samples at `params` (`(segment, t)` with its global `u`), appended to `out` in
-/// order, oriented by `walk` ([`Orienter::walk`]) with the model's `axes`: the orientations
+/// order, oriented by `walk` ([`Orienter::walk`](pathfollow_core::Orienter::walk)) with the model's `axes`: the orientations
 /// and arc lengths ([`Path::lengths_at_sorted`]) found for the whole batch at once and the
 /// model's axes turned into a rotation once. Batches in increasing order along the path
 /// are fastest (the walk then makes what the method carries as it goes, storing nothing);

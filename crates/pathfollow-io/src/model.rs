@@ -521,7 +521,7 @@ mod tests {
     }
 
     #[test]
-    fn w_colours_comments_and_what_is_skipped() {
+    fn w_colors_comments_and_what_is_skipped() {
         let m = parse(
             "mtllib /etc/passwd\nusemtl red\nv 2 4 6 2 # w divides\nv 1 0 0 0.5 0.5 0.5\n\
              v 0 1 0#glued comment\nl 1 2 3\np 1\ncstype bspline\ns 1\nf 1 2 3\n",

@@ -126,9 +126,9 @@ fn line() -> impl Strategy<Value = Line> {
 }
 
 /// The text of `lines`, only faces whose corners can exist kept; an object line never last
-/// (tobj counts an empty object at the end). With `colours`, every vertex has one (tobj
+/// (tobj counts an empty object at the end). With `colors`, every vertex has one (tobj
 /// refuses a file where only some have).
-fn obj_text(lines: &[Line], colours: bool) -> String {
+fn obj_text(lines: &[Line], colors: bool) -> String {
     let (mut v, mut vt, mut vn) = (0usize, 0usize, 0usize);
     let mut text = String::new();
     let index = |pick: u16, negative: bool, count: usize| {
@@ -144,7 +144,7 @@ fn obj_text(lines: &[Line], colours: bool) -> String {
             Line::Vertex(p, w) => {
                 v += 1;
                 text += &format!("v {} {} {}", p[0], p[1], p[2]);
-                if colours {
+                if colors {
                     text += " 0.5 0.25 1";
                 } else if let Some(w) = w {
                     text += &format!(" {w}");
@@ -189,9 +189,9 @@ fn obj_text(lines: &[Line], colours: bool) -> String {
         }
         text.push('\n');
     }
-    let colour = if colours { " 1 1 1" } else { "" };
+    let color = if colors { " 1 1 1" } else { "" };
     for p in ["0 0 0", "1 0 0", "0 1 0"] {
-        text += &format!("v {p}{colour}\n");
+        text += &format!("v {p}{color}\n");
     }
     text + "f -3 -2 -1\n"
 }
@@ -202,9 +202,9 @@ proptest! {
     #[test]
     fn generated_files_read_as_tobj_reads_them(
         lines in prop::collection::vec(line(), 0..60),
-        colours in prop::bool::weighted(0.1),
+        colors in prop::bool::weighted(0.1),
     ) {
-        assert_same(&obj_text(&lines, colours), "generated.obj");
+        assert_same(&obj_text(&lines, colors), "generated.obj");
     }
 }
 

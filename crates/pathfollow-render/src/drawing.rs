@@ -54,7 +54,7 @@ pub struct PathOptions {
     pub grid: bool,
     /// Colour the curve by where the methods part (with a colour bar, and the flips of the
     /// shown methods marked with their `u`); `None`: the curve in its own colour.
-    pub curve_colour: Option<Measure>,
+    pub curve_color: Option<Measure>,
 }
 
 impl Default for PathOptions {
@@ -65,7 +65,7 @@ impl Default for PathOptions {
             tangent_scale: pathfollow_core::path::DEFAULT_TANGENT_SCALE,
             thin: true,
             grid: true,
-            curve_colour: None,
+            curve_color: None,
         }
     }
 }
@@ -165,7 +165,7 @@ pub struct Scene {
 
 /// The colour scale of a coloured curve.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ColourBar {
+pub struct ColorBar {
     /// What the colours show.
     pub measure: Measure,
     /// The values at the ends of the scale, degrees (per path unit for the step).
@@ -187,20 +187,20 @@ pub struct Mark {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Annotations {
     /// The colour scale of the curve, where it is coloured.
-    pub colour_bar: Option<ColourBar>,
+    pub color_bar: Option<ColorBar>,
     /// Labelled places (the flips).
     pub marks: Vec<Mark>,
 }
 
 /// The colour of `method` (compare mode, labels, plots).
 #[must_use]
-pub fn method_colour(method: Method) -> Color {
+pub fn method_color(method: Method) -> Color {
     colors::METHODS[Method::ALL.iter().position(|&m| m == method).unwrap_or(0)]
 }
 
 /// The colour of `t` in `[0, 1]` on the scale of `measure` (see
-/// [`Measure::colour`], shared with the glTF export).
+/// [`Measure::color`], shared with the glTF export).
 #[must_use]
-pub fn colour_map(measure: Measure, t: f64) -> Color {
-    measure.colour(t)
+pub fn color_map(measure: Measure, t: f64) -> Color {
+    measure.color(t)
 }

@@ -651,7 +651,7 @@ impl Renderer {
     ) {
         let lines = buffers.lines.map(|i| &self.line_cache[i]);
         let device = &self.device;
-        let colour_target = targets.msaa.as_ref().map_or(&targets.resolve, |(t, _)| t);
+        let color_target = targets.msaa.as_ref().map_or(&targets.resolve, |(t, _)| t);
         if !fresh {
             let layer = match targets.layer.take() {
                 Some(layer) => LineLayer {
@@ -674,17 +674,17 @@ impl Renderer {
                     };
                     LineLayer {
                         key: buffers.layer_key.clone(),
-                        color: like(colour_target, "line layer"),
+                        color: like(color_target, "line layer"),
                         depth: like(&targets.depth, "line layer depth"),
                     }
                 }
             };
-            let colour_view = layer.color.create_view(&Default::default());
+            let color_view = layer.color.create_view(&Default::default());
             let depth_view = layer.depth.create_view(&Default::default());
             let [r, g, b, a] = buffers.layer_key.background.map(f64::from);
             let mut pass = begin_pass(
                 encoder,
-                &colour_view,
+                &color_view,
                 None,
                 &depth_view,
                 Some(wgpu::Color { r, g, b, a }),
@@ -702,10 +702,7 @@ impl Renderer {
         let Some(layer) = &targets.layer else {
             return;
         };
-        for (from, to) in [
-            (&layer.color, colour_target),
-            (&layer.depth, &targets.depth),
-        ] {
+        for (from, to) in [(&layer.color, color_target), (&layer.depth, &targets.depth)] {
             encoder.copy_texture_to_texture(from.as_image_copy(), to.as_image_copy(), from.size());
         }
     }
@@ -878,12 +875,12 @@ fn find_adapter() -> Result<wgpu::Adapter, RenderError> {
     Err(RenderError::NoAdapter(last_error))
 }
 
-/// A render pass into `colour` (resolved into `resolve` where given) and `depth`: both
+/// A render pass into `color` (resolved into `resolve` where given) and `depth`: both
 /// cleared (to `clear` and the far plane) or, with `None`, loaded; the colour samples and
 /// depth kept after it with `store`.
 fn begin_pass<'a>(
     encoder: &'a mut wgpu::CommandEncoder,
-    colour: &wgpu::TextureView,
+    color: &wgpu::TextureView,
     resolve: Option<&wgpu::TextureView>,
     depth: &wgpu::TextureView,
     clear: Option<wgpu::Color>,
@@ -892,7 +889,7 @@ fn begin_pass<'a>(
     encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("scene"),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view: colour,
+            view: color,
             depth_slice: None,
             resolve_target: resolve,
             ops: wgpu::Operations {

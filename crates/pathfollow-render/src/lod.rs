@@ -405,7 +405,7 @@ fn pieces_for(curve: &UniformCubicBSpline, segment: usize, screen: &ScreenMap) -
 }
 
 /// Appends to `out` the lines of `path` as `screen` sees it: the curve (its pieces coloured
-/// by `colour(u)` at their middle, or in the curve colour), then the control polygon and
+/// by `color(u)` at their middle, or in the curve colour), then the control polygon and
 /// marks (crosses of `cross_half` world units a half arm), then the tangent segments, as
 /// `options` asks (its grid and curve colour are the scene's). See the module
 /// documentation.
@@ -414,7 +414,7 @@ pub fn path_lines(
     tree: &SegmentTree,
     screen: &ScreenMap,
     (options, cross_half): (&PathOptions, f64),
-    colour: Option<&dyn Fn(f64) -> Color>,
+    color: Option<&dyn Fn(f64) -> Color>,
     out: &mut Vec<Line>,
 ) {
     path_lines_with(
@@ -422,7 +422,7 @@ pub fn path_lines(
         tree,
         screen,
         (options, cross_half),
-        colour,
+        color,
         worker_threads(),
         out,
     );
@@ -434,20 +434,20 @@ fn path_lines_with(
     tree: &SegmentTree,
     screen: &ScreenMap,
     (options, cross_half): (&PathOptions, f64),
-    colour: Option<&dyn Fn(f64) -> Color>,
+    color: Option<&dyn Fn(f64) -> Color>,
     threads: usize,
     out: &mut Vec<Line>,
 ) {
     let curve = path.curve();
     let pieces = walk_with(tree, screen, threads);
-    let colour_at = |u: f64| colour.map_or(colors::CURVE, |f| f(u));
-    for run in curve_polylines_with(curve, &pieces, screen, colour.is_none(), threads) {
+    let color_at = |u: f64| color.map_or(colors::CURVE, |f| f(u));
+    for run in curve_polylines_with(curve, &pieces, screen, color.is_none(), threads) {
         for w in run.windows(2) {
             let ((u0, a), (u1, b)) = (w[0], w[1]);
             out.push(Line {
                 a,
                 b,
-                color: colour_at(0.5 * (u0 + u1)),
+                color: color_at(0.5 * (u0 + u1)),
                 width: widths::CURVE,
             });
         }
@@ -864,7 +864,7 @@ mod tests {
             tangent_scale: 0.4,
             thin: true,
             grid: true,
-            curve_colour: None,
+            curve_color: None,
         }
     }
 
@@ -1122,7 +1122,7 @@ mod tests {
                 let screen = ScreenMap::new(&camera, 1280, 720);
                 let seen = walk_with(&tree, &screen, 1).len();
                 for thin in [true, false] {
-                    for colour in [None, Some(&twist as &dyn Fn(f64) -> Color)] {
+                    for color in [None, Some(&twist as &dyn Fn(f64) -> Color)] {
                         let options = PathOptions { thin, ..options() };
                         let lines = |threads| {
                             let mut out = Vec::new();
@@ -1131,7 +1131,7 @@ mod tests {
                                 &tree,
                                 &screen,
                                 (&options, CROSS_HALF),
-                                colour,
+                                color,
                                 threads,
                                 &mut out,
                             );

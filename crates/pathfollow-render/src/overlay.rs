@@ -8,7 +8,7 @@ use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
 use pathfollow_core::frames::Method;
 
 use crate::camera::Camera;
-use crate::drawing::{Annotations, Color, ColourBar, colors, colour_map, method_colour};
+use crate::drawing::{Annotations, Color, ColorBar, color_map, colors, method_color};
 use crate::gpu::Picture;
 
 /// The bundled font: Hack Regular (MIT and Bitstream Vera licences), as egui ships it.
@@ -132,19 +132,19 @@ pub fn draw_annotations(picture: &mut Picture, annotations: &Annotations, camera
             );
         }
     }
-    if let Some(bar) = &annotations.colour_bar {
+    if let Some(bar) = &annotations.color_bar {
         let (w, h) = (picture.width as f32, picture.height as f32);
         let bar_w = (0.35 * w).clamp(60.0, 320.0);
         let (x, y) = (0.5 * size, h - 2.6 * size);
-        draw_colour_bar(picture, bar, (x, y), bar_w, size);
+        draw_color_bar(picture, bar, (x, y), bar_w, size);
     }
 }
 
 /// A colour bar of `width` pixels at `(x, y)` with its description above and its range's
 /// ends written below it.
-fn draw_colour_bar(
+fn draw_color_bar(
     picture: &mut Picture,
-    bar: &ColourBar,
+    bar: &ColorBar,
     (x, y): (f32, f32),
     width: f32,
     size: f32,
@@ -152,7 +152,7 @@ fn draw_colour_bar(
     let height = (0.6 * size).max(4.0);
     for i in 0..width.max(1.0) as i64 {
         let t = i as f64 / (width as f64 - 1.0).max(1.0);
-        let c = colour_map(bar.measure, t);
+        let c = color_map(bar.measure, t);
         fill(
             picture,
             (x as i64 + i, y as i64),
@@ -278,7 +278,7 @@ impl Grid {
         views: &[(Method, Picture)],
         width: u32,
         height: u32,
-        bar: Option<&ColourBar>,
+        bar: Option<&ColorBar>,
     ) -> Picture {
         let mut out = Picture {
             width,
@@ -305,7 +305,7 @@ impl Grid {
                 x0 as f32 + 0.5 * size,
                 y0 as f32 + 0.15 * size,
                 size,
-                method_colour(*method),
+                method_color(*method),
                 method.name(),
             );
         }
@@ -315,7 +315,7 @@ impl Grid {
             draw_text(&mut out, x0 as f32 + 0.5 * size, y, size, TEXT, "methods");
             y += 1.5 * size;
             for (method, _) in views {
-                let c = method_colour(*method);
+                let c = method_color(*method);
                 fill(
                     &mut out,
                     (i64::from(x0) + (0.5 * size) as i64, (y + 0.2 * size) as i64),
@@ -327,7 +327,7 @@ impl Grid {
             }
             if let Some(bar) = bar {
                 let w = (self.cell_width as f32 - size).max(20.0);
-                draw_colour_bar(
+                draw_color_bar(
                     &mut out,
                     bar,
                     (x0 as f32 + 0.5 * size, y + 1.6 * size),

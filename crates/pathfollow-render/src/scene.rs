@@ -15,8 +15,8 @@ use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
 
 use crate::camera::Camera;
 use crate::drawing::{
-    Annotations, Color, ColourBar, Line, Mark, MeshInstance, PathOptions, Scene, colors,
-    colour_map, method_colour, widths,
+    Annotations, Color, ColorBar, Line, Mark, MeshInstance, PathOptions, Scene, color_map, colors,
+    method_color, widths,
 };
 use crate::lod::{ScreenMap, SegmentTree, path_lines};
 
@@ -112,7 +112,7 @@ struct PathLines {
     options: PathOptions,
     /// Half the arm of a control point's cross, world units.
     cross_half: f64,
-    colour: Option<CurveColour>,
+    color: Option<CurveColor>,
     /// The grid, the world axes and the flip marks.
     fixed: Vec<Line>,
     /// Most recently used first.
@@ -140,14 +140,14 @@ impl ViewKey {
 
 /// The values of a measure along the curve, at `per_segment` equal steps of every segment,
 /// and the colour scale's range.
-struct CurveColour {
+struct CurveColor {
     measure: Measure,
     per_segment: usize,
     values: Vec<f64>,
     range: (f64, f64),
 }
 
-impl CurveColour {
+impl CurveColor {
     /// The colour at `u`, the values interpolated linearly between their samples.
     fn at(&self, u: f64) -> Color {
         let x = (u * self.per_segment as f64).max(0.0);
@@ -158,7 +158,7 @@ impl CurveColour {
             None => self.values.first().copied().unwrap_or(0.0),
         };
         let (lo, hi) = self.range;
-        colour_map(self.measure, (v - lo) / (hi - lo))
+        color_map(self.measure, (v - lo) / (hi - lo))
     }
 }
 
@@ -179,13 +179,13 @@ impl PathLines {
         }
         let screen = ScreenMap::new(camera, width, height);
         let mut lines = Vec::new();
-        let colour = self.colour.as_ref().map(|c| move |u: f64| c.at(u));
+        let color = self.color.as_ref().map(|c| move |u: f64| c.at(u));
         path_lines(
             &self.path,
             &self.tree,
             &screen,
             (&self.options, self.cross_half),
-            colour.as_ref().map(|f| f as &dyn Fn(f64) -> Color),
+            color.as_ref().map(|f| f as &dyn Fn(f64) -> Color),
             &mut lines,
         );
         lines.extend_from_slice(&self.fixed);
@@ -273,9 +273,9 @@ impl SceneBuilder {
             fixed.extend(ground_grid(lo, hi));
         }
         let mut marks = Vec::new();
-        let mut colour_bar = None;
-        let mut colour = None;
-        if let Some(measure) = options.path.curve_colour {
+        let mut color_bar = None;
+        let mut color = None;
+        if let Some(measure) = options.path.curve_color {
             // one set of samples for the colours and the flips: compare's, so that the
             // flips marked are the report's (`Along::flips`)
             let us = curve.uniform_params(DEFAULT_SAMPLES_PER_SEGMENT);
@@ -283,20 +283,20 @@ impl SceneBuilder {
             let along = Along::new(&methods, &us);
             let method = options.methods.first().copied().unwrap_or(Method::Rmf);
             let range = along.range(measure);
-            colour = Some(CurveColour {
+            color = Some(CurveColor {
                 measure,
                 per_segment: DEFAULT_SAMPLES_PER_SEGMENT,
                 values: along.values(measure, method).to_vec(),
                 range,
             });
-            colour_bar = Some(ColourBar { measure, range });
+            color_bar = Some(ColorBar { measure, range });
             let (flipping, r) = (
                 flipping_methods(measure, &options.methods),
                 (hi - lo).length() * FLIP_MARK,
             );
             // the flips of compare's report, from the same samples already oriented
             for method in Method::ALL.into_iter().filter(|m| flipping.contains(m)) {
-                let color = method_colour(method);
+                let color = method_color(method);
                 for u in along
                     .flips(method, DEFAULT_FLIP_THRESHOLD_DEG)
                     .map(|k| us[k])
@@ -316,7 +316,7 @@ impl SceneBuilder {
             tree: SegmentTree::new(curve),
             options: options.path,
             cross_half: (hi - lo).length() * CONTROL_CROSS,
-            colour,
+            color,
             fixed,
             kept: Mutex::new(Vec::new()),
         });
@@ -335,7 +335,7 @@ impl SceneBuilder {
             lines,
             bounds: (lo, hi),
             view_from_shape,
-            annotations: Annotations { colour_bar, marks },
+            annotations: Annotations { color_bar, marks },
         }
     }
 
@@ -359,7 +359,7 @@ impl SceneBuilder {
             // the static lines depend on the path's options and the methods' (the curve's
             // colours by twist or step follow the view's method; by A against B they do not)
             let shared = out.first().filter(|first| {
-                matches!(options.path.curve_colour, None | Some(Measure::Ab))
+                matches!(options.path.curve_color, None | Some(Measure::Ab))
                     && (first.options.frames, first.options.path) == (options.frames, options.path)
             });
             let builder = match shared {
@@ -450,7 +450,7 @@ impl SceneBuilder {
             let method = o.method();
             let q: DQuat = o.at(u).rotation * to_canonical;
             let color = if compare {
-                method_colour(method)
+                method_color(method)
             } else {
                 colors::MODEL
             };

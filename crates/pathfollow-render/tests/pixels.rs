@@ -178,7 +178,7 @@ fn another_method_changes_the_picture_and_renders_repeat_exactly() {
 }
 
 #[test]
-fn size_and_colours_are_as_asked() {
+fn size_and_colors_are_as_asked() {
     let Some(mut r) = renderer() else { return };
     let path = Path::new(builtin::spiral());
     let model = Model::builtin_plane().mesh.centred_and_scaled(5.0);

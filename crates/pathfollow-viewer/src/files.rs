@@ -1,6 +1,6 @@
 //! The files the viewer shows: the control points and the model, where each comes from, as
 //! typed, and whether they changed on disk. How a person chooses them is the platform's
-//! ([`Platform`]): on the desktop typed names, the system's file dialog and files dropped
+//! (`platform::Platform`): on the desktop typed names, the system's file dialog and files dropped
 //! on the window, reloaded when they change on disk; in the browser the file picker, files
 //! dropped on the page, and files fetched from the page's own site.
 

@@ -97,7 +97,7 @@ pub struct ViewerOptions {
     /// Start paused with the object at this global parameter.
     pub at: Option<f64>,
     /// Start with the curve coloured by this measure.
-    pub curve_colour: Option<Measure>,
+    pub curve_color: Option<Measure>,
     /// At `quit_after`, take a picture of the window (returned by [`run`]).
     pub screenshot: bool,
 }
@@ -114,7 +114,7 @@ impl Default for ViewerOptions {
             compare: false,
             chase: false,
             at: None,
-            curve_colour: None,
+            curve_color: None,
             screenshot: false,
         }
     }
@@ -227,7 +227,7 @@ impl Viewer {
             options.chase,
             !options.no_antialiasing,
         );
-        settings.path.curve_colour = options.curve_colour;
+        settings.path.curve_color = options.curve_color;
         let mut viewer = Viewer {
             files: files::Files::new(options.path, options.closed, options.model),
             platform: this_platform(),
@@ -343,7 +343,7 @@ impl Viewer {
                 mesh: &l.mesh,
                 method: self.settings.method,
                 compare: self.settings.compare,
-                curve_colour: self.settings.path.curve_colour,
+                curve_color: self.settings.path.curve_color,
             },
         );
         ui.separator();

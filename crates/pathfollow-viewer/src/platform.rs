@@ -50,5 +50,5 @@ pub(crate) struct Shown<'a> {
     /// Whether every method is shown.
     pub(crate) compare: bool,
     /// What the curve is coloured by, if anything.
-    pub(crate) curve_colour: Option<Measure>,
+    pub(crate) curve_color: Option<Measure>,
 }

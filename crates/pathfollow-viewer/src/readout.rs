@@ -6,7 +6,7 @@ use glam::DVec3;
 use pathfollow_core::Path;
 use pathfollow_core::compare::Along;
 use pathfollow_core::frames::{Frame, Method};
-use pathfollow_render::drawing::method_colour;
+use pathfollow_render::drawing::method_color;
 
 use super::color32;
 
@@ -63,8 +63,7 @@ impl Plots {
                         }
                         let points = if twist { t.clone() } else { s.clone() };
                         p.line(
-                            egui_plot::Line::new(m.name(), points)
-                                .color(color32(method_colour(*m))),
+                            egui_plot::Line::new(m.name(), points).color(color32(method_color(*m))),
                         );
                     }
                     p.vline(egui_plot::VLine::new("now", u_now).color(egui::Color32::GRAY));

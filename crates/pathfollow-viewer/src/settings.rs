@@ -5,7 +5,7 @@ use eframe::egui;
 use pathfollow_core::compare::Measure;
 use pathfollow_core::frames::Method;
 use pathfollow_render::SceneOptions;
-use pathfollow_render::drawing::{PathOptions, method_colour};
+use pathfollow_render::drawing::{PathOptions, method_color};
 use pathfollow_render::overlay::Layout;
 
 use super::color32;
@@ -85,17 +85,17 @@ impl Settings {
             ui.checkbox(&mut self.overlay, "overlay: ghost copies in one view");
             ui.horizontal_wrapped(|ui| {
                 for m in Method::ALL {
-                    ui.colored_label(color32(method_colour(m)), m.name());
+                    ui.colored_label(color32(method_color(m)), m.name());
                 }
             });
         }
         let path = &mut self.path;
         egui::ComboBox::from_label("curve colour")
-            .selected_text(path.curve_colour.map_or("none", Measure::name))
+            .selected_text(path.curve_color.map_or("none", Measure::name))
             .show_ui(ui, |ui| {
-                ui.selectable_value(&mut path.curve_colour, None, "none");
+                ui.selectable_value(&mut path.curve_color, None, "none");
                 for m in [Measure::Ab, Measure::Twist, Measure::Step] {
-                    ui.selectable_value(&mut path.curve_colour, Some(m), m.name())
+                    ui.selectable_value(&mut path.curve_color, Some(m), m.name())
                         .on_hover_text(m.description());
                 }
             });

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use eframe::egui;
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::{EveryMethod, Path};
-use pathfollow_render::drawing::{Annotations, colors, colour_map, method_colour};
+use pathfollow_render::drawing::{Annotations, color_map, colors, method_color};
 use pathfollow_render::overlay::Grid;
 use pathfollow_render::{Camera, RenderTarget, Renderer, SceneBuilder};
 
@@ -199,7 +199,7 @@ impl Views {
                     ui,
                     rect.min + egui::vec2(8.0, 4.0),
                     m.name(),
-                    color32(method_colour(m)),
+                    color32(method_color(m)),
                 );
             }
             responses.push(response);
@@ -283,18 +283,18 @@ fn annotate(ui: &egui::Ui, rect: egui::Rect, a: &Annotations, camera: &Camera, (
             }
         }
     }
-    if let Some(bar) = &a.colour_bar {
+    if let Some(bar) = &a.color_bar {
         let at = egui::pos2(rect.min.x + 10.0, rect.max.y - 40.0);
-        colour_bar(ui, at, (rect.width() * 0.35).clamp(80.0, 280.0), bar);
+        color_bar(ui, at, (rect.width() * 0.35).clamp(80.0, 280.0), bar);
     }
 }
 
 /// A colour bar at `at` (top-left of its text), `width` points wide.
-fn colour_bar(
+fn color_bar(
     ui: &egui::Ui,
     at: egui::Pos2,
     width: f32,
-    bar: &pathfollow_render::drawing::ColourBar,
+    bar: &pathfollow_render::drawing::ColorBar,
 ) {
     let painter = ui.painter();
     let font = egui::FontId::proportional(12.0);
@@ -317,7 +317,7 @@ fn colour_bar(
         painter.rect_filled(
             r,
             0.0,
-            color32(colour_map(bar.measure, (i as f64 + 0.5) / steps as f64)),
+            color32(color_map(bar.measure, (i as f64 + 0.5) / steps as f64)),
         );
     }
     let (lo, hi) = bar.range;
@@ -346,7 +346,7 @@ fn legend(ui: &egui::Ui, rect: egui::Rect, views: &[View], a: &Annotations) {
     for v in views {
         at.y += 22.0;
         let m = v.builder.methods()[0];
-        let c = color32(method_colour(m));
+        let c = color32(method_color(m));
         ui.painter().rect_filled(
             egui::Rect::from_min_size(at + egui::vec2(0.0, 4.0), egui::vec2(12.0, 12.0)),
             2.0,
@@ -354,8 +354,8 @@ fn legend(ui: &egui::Ui, rect: egui::Rect, views: &[View], a: &Annotations) {
         );
         label(ui, at + egui::vec2(18.0, 0.0), m.name(), c);
     }
-    if let Some(bar) = &a.colour_bar {
-        colour_bar(
+    if let Some(bar) = &a.color_bar {
+        color_bar(
             ui,
             at + egui::vec2(0.0, 34.0),
             (rect.width() - 30.0).clamp(60.0, 280.0),

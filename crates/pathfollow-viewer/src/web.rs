@@ -30,7 +30,7 @@ struct Query {
     method: Option<Method>,
     compare: bool,
     u: Option<f64>,
-    curve_colour: Option<Measure>,
+    curve_color: Option<Measure>,
     /// `aa=0`: start without antialiasing.
     no_antialiasing: bool,
 }
@@ -53,7 +53,7 @@ fn query() -> Query {
         u: get("u")
             .and_then(|u| u.parse().ok())
             .filter(|u: &f64| u.is_finite()),
-        curve_colour: get("curve").and_then(|c| c.parse().ok()),
+        curve_color: get("curve").and_then(|c| c.parse().ok()),
         no_antialiasing: get("aa").is_some_and(|v| v == "0"),
     }
 }
@@ -237,7 +237,7 @@ impl Platform for Page {
                 let options = pathfollow_export::ExportOptions {
                     methods,
                     with_path: true,
-                    curve_colour: shown.curve_colour,
+                    curve_color: shown.curve_color,
                     ..pathfollow_export::ExportOptions::default()
                 };
                 let mut bytes = Vec::new();
@@ -331,7 +331,7 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
         closed: q.closed,
         method: q.method.unwrap_or(Method::Rmf),
         compare: q.compare,
-        curve_colour: q.curve_colour,
+        curve_color: q.curve_color,
         no_antialiasing: q.no_antialiasing,
         ..ViewerOptions::default()
     };

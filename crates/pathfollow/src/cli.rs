@@ -311,9 +311,9 @@ pub(crate) struct ExportArgs {
     #[arg(long)]
     pub with_path: bool,
     /// With --with-path: colour the curve (vertex colours) by ab, twist, step or none, as
-    /// `render --curve-colour` does.
-    #[arg(long, value_name = "C", default_value = "none", value_parser = parse_curve_colour, requires = "with_path")]
-    pub curve_colour: CurveColour,
+    /// `render --curve-color` does.
+    #[arg(long = "curve-colour", visible_alias = "curve-color", value_name = "C", default_value = "none", value_parser = parse_curve_color, requires = "with_path")]
+    pub curve_color: CurveColor,
     /// Model size as a fraction of the diagonal of the path's bounding box.
     #[arg(long, value_name = "F", default_value_t = pathfollow_core::mesh::DEFAULT_MODEL_SIZE, value_parser = positive_number, conflicts_with = "keep_model_size")]
     pub model_size: f64,
@@ -354,8 +354,8 @@ pub(crate) struct ViewArgs {
     #[arg(long, value_name = "U", value_parser = number_arg)]
     pub at: Option<f64>,
     /// Start with the curve coloured: ab, twist, step or none (see `render --help`).
-    #[arg(long, value_name = "C", default_value = "none", value_parser = parse_curve_colour)]
-    pub curve_colour: CurveColour,
+    #[arg(long = "curve-colour", visible_alias = "curve-color", value_name = "C", default_value = "none", value_parser = parse_curve_color)]
+    pub curve_color: CurveColor,
     /// With --quit-after: save a PNG of the window to this file before closing.
     #[arg(long, value_name = "FILE", requires = "quit_after")]
     pub screenshot: Option<PathBuf>,
@@ -386,8 +386,8 @@ pub(crate) struct RenderArgs {
     /// Colour the curve by where the methods part: ab (the angle between A and B), twist
     /// (each view's method against rmf), step (rotation per unit length), none; with a colour
     /// bar, and the flips marked with their u.
-    #[arg(long, value_name = "C", default_value = "none", value_parser = parse_curve_colour)]
-    pub curve_colour: CurveColour,
+    #[arg(long = "curve-colour", visible_alias = "curve-color", value_name = "C", default_value = "none", value_parser = parse_curve_color)]
+    pub curve_color: CurveColor,
     #[command(flatten)]
     pub axes: AxesArgs,
     /// The global parameter of a single picture [default: the middle of the path].
@@ -463,16 +463,16 @@ pub(crate) enum InfoFormat {
     Json,
 }
 
-/// What `--curve-colour` asks for: a measure, or none.
+/// What `--curve-color` asks for: a measure, or none.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct CurveColour(pub(crate) Option<Measure>);
+pub(crate) struct CurveColor(pub(crate) Option<Measure>);
 
-fn parse_curve_colour(s: &str) -> Result<CurveColour, String> {
+fn parse_curve_color(s: &str) -> Result<CurveColor, String> {
     if s == "none" {
-        return Ok(CurveColour(None));
+        return Ok(CurveColor(None));
     }
     s.parse()
-        .map(|m| CurveColour(Some(m)))
+        .map(|m| CurveColor(Some(m)))
         .map_err(|_| format!("expected none, ab, twist or step, found {s:?}"))
 }
 

@@ -133,7 +133,7 @@ fn a_and_b_differ_at_the_frenet_flip() {
 }
 
 #[test]
-fn the_curve_coloured_by_a_against_b_has_a_colour_bar_and_flip_labels() {
+fn the_curve_colored_by_a_against_b_has_a_color_bar_and_flip_labels() {
     let Some(data) = testdata() else { return };
     let dir = tempfile::tempdir().unwrap();
     let path = data.join("paths/near-degenerate.txt");
@@ -150,7 +150,7 @@ fn the_curve_coloured_by_a_against_b_has_a_colour_bar_and_flip_labels() {
     };
     let mut args = base.to_vec();
     args.extend(["--curve-colour", "ab"]);
-    let coloured = render_png(&args, &dir.path().join("ab.png")).unwrap();
+    let colored = render_png(&args, &dir.path().join("ab.png")).unwrap();
     // the curve's own blue is gone, the scale's red end (the largest angle) is there
     let count = |img: &image::RgbaImage, rgb: [u8; 3]| {
         img.pixels()
@@ -159,12 +159,12 @@ fn the_curve_coloured_by_a_against_b_has_a_colour_bar_and_flip_labels() {
     };
     let curve_blue = [26, 82, 199];
     assert!(count(&plain, curve_blue) > 100);
-    assert!(count(&coloured, curve_blue) < count(&plain, curve_blue) / 4);
+    assert!(count(&colored, curve_blue) < count(&plain, curve_blue) / 4);
     let scale_red = [204, 26, 26];
-    assert!(count(&coloured, scale_red) > 20, "the colour bar's end");
+    assert!(count(&colored, scale_red) > 20, "the colour bar's end");
     // the bottom-left corner holds the bar: many colours in a short row
     let row: std::collections::HashSet<[u8; 4]> = (10..150)
-        .map(|x| coloured.get_pixel(x, 360 - 32).0)
+        .map(|x| colored.get_pixel(x, 360 - 32).0)
         .collect();
     assert!(row.len() > 30, "a gradient: {} colours", row.len());
 }

@@ -228,10 +228,10 @@ fn failures_are_clear_and_leave_no_file() {
     );
 }
 
-/// `--curve-colour` gives the exported curve vertex colours (`COLOR_0`, one a vertex of
+/// `--curve-color` gives the exported curve vertex colours (`COLOR_0`, one a vertex of
 /// the line strip) that vary along it, and the files still validate cleanly.
 #[test]
-fn the_coloured_curve_has_vertex_colours_and_validates() {
+fn the_colored_curve_has_vertex_colors_and_validates() {
     let dir = tempfile::tempdir().unwrap();
     let mut files = Vec::new();
     for measure in ["ab", "twist", "step"] {
@@ -257,11 +257,11 @@ fn the_coloured_curve_has_vertex_colours_and_validates() {
             .find(|m| m["name"] == "path")
             .unwrap();
         let strip = &path_mesh["primitives"][0];
-        let colours = &doc["accessors"][strip["attributes"]["COLOR_0"].as_u64().unwrap() as usize];
+        let colors = &doc["accessors"][strip["attributes"]["COLOR_0"].as_u64().unwrap() as usize];
         let positions =
             &doc["accessors"][strip["attributes"]["POSITION"].as_u64().unwrap() as usize];
-        assert_eq!(colours["type"], "VEC4", "{measure}");
-        assert_eq!(colours["count"], positions["count"], "{measure}");
+        assert_eq!(colors["type"], "VEC4", "{measure}");
+        assert_eq!(colors["count"], positions["count"], "{measure}");
         files.push(out);
     }
     let plain = dir.path().join("plain.gltf");

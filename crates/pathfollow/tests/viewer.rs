@@ -73,7 +73,7 @@ fn compare_mode_shows_five_labelled_views() {
     let (w, h) = img.dimensions();
     // the views fill the window left of the panel: 3 columns and 2 rows, each label in its
     // cell's top-left corner, in the method's colour
-    let colours: [(&str, [u8; 3], (u32, u32)); 5] = [
+    let colors: [(&str, [u8; 3], (u32, u32)); 5] = [
         ("axis-angle", [229, 76, 63], (0, 0)),
         ("frenet", [242, 178, 25], (1, 0)),
         ("rmf", [63, 178, 89], (2, 0)),
@@ -90,7 +90,7 @@ fn compare_mode_shows_five_labelled_views() {
         .unwrap()
         + 1;
     let (cell_w, cell_h) = (views_width / 3, h / 2);
-    for (method, rgb, (cx, cy)) in colours {
+    for (method, rgb, (cx, cy)) in colors {
         let found = (0..cell_w / 2).any(|x| {
             (0..cell_h / 8).any(|y| {
                 let p = img.get_pixel(cx * cell_w + x, cy * cell_h + y);

@@ -7,7 +7,7 @@
 //!
 //! As an orientation method its frame is this rotation of the canonical pose
 //! ([`AxisAngle::shortest_arc`] from `+Z` to the unit tangent); only its quaternion's sign
-//! is carried along the path, on the [grid](super::grid).
+//! is carried along the path, on the grid (`grid.rs`).
 
 use std::sync::Arc;
 

@@ -31,9 +31,9 @@
 //! # How it is made
 //!
 //! Each method is a file: its rule and a `prepare` that makes it on a path. What a method
-//! carries along the path is a [`Propagation`](propagation::Propagation) (`propagation.rs`):
+//! carries along the path is a `Propagation` (`propagation.rs`):
 //! `rmf`'s transported frames on its own grid (`rmf.rs`, with its SIMD lanes in
-//! `rmf_lanes.rs`), and for the others the knots of the shared [grid](grid) (`grid.rs`)
+//! `rmf_lanes.rs`), and for the others the knots of the shared grid (`grid.rs`)
 //! stepped by the method's rule. A propagation is stored in a table made a stretch of
 //! segments at a time as far as queries reach (`stretches.rs`), or walked a short stretch
 //! at a time; both give the same bits. A new method is one file plus one line in

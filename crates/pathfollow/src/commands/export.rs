@@ -51,7 +51,7 @@ impl TryFrom<&ExportArgs> for ExportPlan {
             fps: args.fps,
             timing: args.timing,
             with_path: args.with_path,
-            curve_colour: args.curve_colour.0,
+            curve_color: args.curve_color.0,
             ..ExportOptions::default()
         };
         Ok(ExportPlan {

@@ -89,7 +89,7 @@ impl TryFrom<&RenderArgs> for RenderPlan {
                 thin: !args.every_line,
                 tangent_scale: args.tangent_scale,
                 grid: !args.no_grid,
-                curve_colour: args.curve_colour.0,
+                curve_color: args.curve_color.0,
             },
             view_from: args.view.map(DVec3::from_array),
             ..SceneOptions::default()
@@ -347,7 +347,7 @@ impl Views {
         let Some(grid) = self.grid else {
             return Ok(pictures.pop().expect("one view").1);
         };
-        let bar = self.builders[0].0.annotations().colour_bar;
+        let bar = self.builders[0].0.annotations().color_bar;
         Ok(grid.compose(&pictures, self.size.0, self.size.1, bar.as_ref()))
     }
 }

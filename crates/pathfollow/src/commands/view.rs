@@ -25,7 +25,7 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
         compare: args.compare,
         chase: args.chase,
         at: args.at,
-        curve_colour: args.curve_colour.0,
+        curve_color: args.curve_color.0,
         screenshot: args.screenshot.is_some(),
     })
     .and_then(|png| match (&args.screenshot, png) {
