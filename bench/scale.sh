@@ -147,7 +147,7 @@ if [ "$part" = all ] || [ "$part" = compare ]; then
     echo "== export: memory against the number of keys (spiral, every method)"
     for d in 60 600 3600; do
         read -r t m < <(measure "$bin" export --all-methods --duration "$d" --fps 100 --out "$work/keys.glb")
-        row "export --all-methods --duration $d --fps 100 ($((d * 100 + 1)) keys a method)" "$t" "$m"
+        row "export --all-methods --duration $d --fps 100 ($((d * 100 + 1)) keys per method)" "$t" "$m"
     done
     rm -f "$work/keys.glb"
 fi

@@ -409,7 +409,7 @@ impl UniformCubicBSpline {
     /// start again, so that the loop is drawn closed).
     ///
     /// This is the fast path for dense sampling: no parameter lookups, one Horner
-    /// evaluation a point.
+    /// evaluation per point.
     pub fn positions_uniform_into(&self, per_segment: usize, out: &mut Vec<DVec3>) {
         out.clear();
         if per_segment == 0 {

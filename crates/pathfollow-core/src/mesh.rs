@@ -57,7 +57,7 @@ pub struct Mesh {
     pub positions: Vec<Vec3>,
     /// Unit vertex normals, one per position.
     pub normals: Vec<Vec3>,
-    /// Three indices a triangle, counter-clockwise seen from outside where the file says so.
+    /// Three indices per triangle, counter-clockwise seen from outside where the file says so.
     pub indices: Vec<u32>,
 }
 

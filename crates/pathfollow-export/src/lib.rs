@@ -42,6 +42,7 @@ pub mod samples;
 
 use std::cell::Cell;
 use std::collections::BTreeMap;
+use std::path::Path as FilePath;
 
 use base64::Engine as _;
 use glam::{DQuat, DVec3};
@@ -55,7 +56,7 @@ use pathfollow_core::numerics::same_hemisphere;
 use pathfollow_core::track::{Timing, key_times, params_at_times};
 use thiserror::Error;
 
-/// Straight pieces a segment of the exported curve.
+/// Straight pieces per segment of the exported curve.
 const EXPORT_CURVE_PIECES: usize = 32;
 
 /// What to export.
@@ -143,7 +144,7 @@ pub enum Container {
 impl Container {
     /// The container a file name asks for (`.glb` or `.gltf`, any case).
     #[must_use]
-    pub fn from_file_name(name: &std::path::Path) -> Option<Container> {
+    pub fn from_file_name(name: &FilePath) -> Option<Container> {
         match name.extension()?.to_str()?.to_ascii_lowercase().as_str() {
             "glb" => Some(Container::Glb),
             "gltf" => Some(Container::Gltf),
@@ -174,7 +175,7 @@ pub fn export(
         ));
     }
     // every clip's keys are made as the file is written, a method at a time: memory holds
-    // the key times and parameters (16 bytes a key), not the clips
+    // the key times and parameters (16 bytes per key), not the clips
     let times = key_times(options.duration, options.fps);
     let us = params_at_times(path, options.timing, &times, options.duration);
     let to_canonical = options.axes.to_canonical();

@@ -1,6 +1,7 @@
 //! The error of every input file: it names the file, the line where there is one, and what
 //! was expected, in one line (`spiral.txt:7: expected 3 numbers, found 2: "0 10"`).
 
+use std::path::Path;
 use thiserror::Error;
 
 /// Bad input: a file that cannot be read or does not hold what it should.
@@ -63,7 +64,7 @@ pub(crate) fn quote(line: &str) -> String {
 
 /// Reads a file as UTF-8 text (a leading byte-order mark removed); invalid UTF-8 is an error
 /// naming the line.
-pub(crate) fn read_text(path: &std::path::Path, file: &str) -> Result<String, InputError> {
+pub(crate) fn read_text(path: &Path, file: &str) -> Result<String, InputError> {
     let bytes = std::fs::read(path).map_err(|cause| InputError::Read {
         file: file.to_owned(),
         cause,

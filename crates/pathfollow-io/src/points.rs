@@ -1,7 +1,7 @@
-//! Control-point files: one point a line, as the course's files and the ones seen in the wild
+//! Control-point files: one point per line, as the course's files and the ones seen in the wild
 //! write them.
 //!
-//! * exactly three numbers a line, separated by spaces, tabs, commas or semicolons;
+//! * exactly three numbers per line, separated by spaces, tabs, commas or semicolons;
 //! * `#` starts a comment, to the end of the line; blank lines are skipped;
 //! * LF or CRLF line ends, with or without a final newline, an optional byte-order mark;
 //! * an optional header row (`x,y,z`) before the first point;

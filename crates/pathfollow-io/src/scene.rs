@@ -6,6 +6,7 @@ use pathfollow_core::mesh::{
     MAX_SINGLE_PRECISION_EXTENT, MIN_SINGLE_PRECISION_EXTENT, Mesh, fits_single_precision,
 };
 use pathfollow_core::{Path, builtin};
+use std::path::Path as FilePath;
 
 use crate::{ControlPoints, InputError, Model};
 
@@ -24,7 +25,7 @@ impl NamedBytes {
     /// # Errors
     ///
     /// [`InputError::Read`] naming the file and why it cannot be read.
-    pub fn read_file(path: &std::path::Path) -> Result<NamedBytes, InputError> {
+    pub fn read_file(path: &FilePath) -> Result<NamedBytes, InputError> {
         let name = path.display().to_string();
         match std::fs::read(path) {
             Ok(bytes) => Ok(NamedBytes { name, bytes }),

@@ -7,7 +7,7 @@
 //! second group measures what the viewer did before, a fresh builder every frame. The third
 //! measures what orbiting costs: the path's lines made anew for a camera that moved
 //! ([`pathfollow_render::lod`]), at 1280x720, and prints how many lines that gives against
-//! the 48 pieces a segment of the fixed tessellation before it.
+//! the 48 pieces per segment of the fixed tessellation before it.
 #![allow(missing_docs)] // criterion_group! makes an undocumented function
 
 use std::sync::Arc;

@@ -51,13 +51,13 @@ const GIF_QUANTIZER_SPEED: i32 = 25;
 const GIF_MIN_DELAY_CS: f64 = 2.0;
 
 #[cfg(feature = "mp4")]
-/// The H.264 bit rate, bits a second: 4 a pixel of one picture, at least 500 kbit/s.
+/// The H.264 bit rate, bits per second: 4 per pixel of one picture, at least 500 kbit/s.
 const MP4_BITS_PER_PIXEL: u32 = 4;
 #[cfg(feature = "mp4")]
 const MP4_MIN_BITRATE: u32 = 500_000;
 
 #[cfg(feature = "mp4")]
-/// The MP4 movie header's clock, ticks a second (the video track runs on [`TIMESCALE`]).
+/// The MP4 movie header's clock, ticks per second (the video track runs on [`TIMESCALE`]).
 const MOVIE_TIMESCALE: u32 = 1000;
 
 #[cfg(feature = "mp4")]
@@ -104,7 +104,7 @@ pub struct GifWriter {
 }
 
 impl GifWriter {
-    /// A looping GIF of `width x height` at `fps` frames a second (GIF delays are in
+    /// A looping GIF of `width x height` at `fps` frames per second (GIF delays are in
     /// hundredths of a second, so the rate is rounded to that).
     ///
     /// # Errors
@@ -162,7 +162,7 @@ const TIMESCALE: u32 = 90_000;
 
 #[cfg(feature = "mp4")]
 impl Mp4Writer {
-    /// An MP4 of `width x height` (both even) at `fps` pictures a second.
+    /// An MP4 of `width x height` (both even) at `fps` pictures per second.
     ///
     /// # Errors
     ///

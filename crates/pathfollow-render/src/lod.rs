@@ -23,7 +23,7 @@
 //!   [`CURVE_TOLERANCE_PX`] of the exact one on screen.
 //! - The control polygon keeps a vertex only where it stands at least
 //!   [`POLYGON_SPACING_PX`] from the last one kept; control point marks and tangent segments
-//!   keep at most one a cell of [`MARK_SPACING_PX`] and [`TANGENT_SPACING_PX`] pixels.
+//!   keep at most one per cell of [`MARK_SPACING_PX`] and [`TANGENT_SPACING_PX`] pixels.
 //!   [`PathOptions::thin`] off draws every one of them.
 //!
 //! Everything here is a function of the path, the options, the camera and the picture
@@ -57,7 +57,7 @@ pub const MARK_SPACING_PX: f64 = 8.0;
 /// At most one tangent segment (by its foot) a square cell of this side, pixels.
 pub const TANGENT_SPACING_PX: f64 = 6.0;
 
-/// The most straight pieces a segment is drawn with (a close-up of a tight bend).
+/// The most straight pieces per segment is drawn with (a close-up of a tight bend).
 pub const MAX_PIECES_PER_SEGMENT: usize = 256;
 
 /// Straight pieces of a segment that reaches behind the camera, where no screen-space bound
@@ -1017,7 +1017,7 @@ mod tests {
     fn a_long_path_draws_what_the_picture_holds() {
         let path = walk_path(100_000, 3);
         let (lines, screen) = draw(&path, 640, 480, &options());
-        // the old fixed tessellation drew 48 pieces a segment, 4.8 million curve lines
+        // the old fixed tessellation drew 48 pieces per segment, 4.8 million curve lines
         let curve_lines = lines.iter().filter(|l| l.color == colors::CURVE).count();
         assert!(curve_lines < 600_000, "{curve_lines} curve lines");
         let marks = lines

@@ -71,7 +71,7 @@ pub use files::Source;
 /// Samples a segment of the plots of twist and rotation step, at most.
 const PLOT_SAMPLES_PER_SEGMENT: usize = 24;
 
-/// Samples of the plots in all, about, where the path is long: one a segment at least
+/// Samples of the plots in all, about, where the path is long: one per segment at least
 /// (the plots show 2000 of them; what a load costs must not grow 24 times the path).
 const PLOT_SAMPLES: usize = 50_000;
 

@@ -1,6 +1,7 @@
 //! Loading what a command works on, with the built-in defaults.
 
 use std::io::Read as _;
+use std::path::Path as FilePath;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::Result;
@@ -22,13 +23,13 @@ pub(crate) use pathfollow_io::scene::require_single_precision;
 /// here for every command.
 pub(crate) fn input_files<'a>(
     path: &'a PathArgs,
-    model: Option<&'a std::path::Path>,
-) -> Vec<&'a std::path::Path> {
+    model: Option<&'a FilePath>,
+) -> Vec<&'a FilePath> {
     path.path.as_deref().into_iter().chain(model).collect()
 }
 
 /// How to name an input file to the user: as given, or `<stdin>` for `-`.
-pub(crate) fn display_name(file: &std::path::Path) -> String {
+pub(crate) fn display_name(file: &FilePath) -> String {
     if is_standard_stream(file) {
         STDIN_NAME.to_owned()
     } else {
@@ -71,7 +72,7 @@ pub(crate) fn load_path(args: &PathArgs) -> Result<LoadedPath> {
 }
 
 /// The bytes of an input file (standard input for `-`), named as the user named it.
-fn read_input(file: &std::path::Path) -> Result<NamedBytes> {
+fn read_input(file: &FilePath) -> Result<NamedBytes> {
     if is_standard_stream(file) {
         return Ok(NamedBytes {
             name: STDIN_NAME.to_owned(),
@@ -85,7 +86,7 @@ fn read_input(file: &std::path::Path) -> Result<NamedBytes> {
 /// `relative_size`, the model is centred on its bounding box and scaled so that its largest
 /// extent is that fraction of the diagonal of the path's bounding box.
 pub(crate) fn load_model(
-    file: Option<&std::path::Path>,
+    file: Option<&FilePath>,
     path: &Path,
     relative_size: Option<f64>,
 ) -> Result<Mesh> {
@@ -97,7 +98,7 @@ pub(crate) fn load_model(
 }
 
 /// Reads `--model` as it is in its file (standard input for `-`), or the built-in plane.
-pub(crate) fn read_model(file: Option<&std::path::Path>) -> Result<Model> {
+pub(crate) fn read_model(file: Option<&FilePath>) -> Result<Model> {
     let bytes = file.map(read_input).transpose()?;
     Ok(pathfollow_io::scene::load_model(bytes.as_ref())?)
 }

@@ -18,7 +18,7 @@ use super::{Frame, Orientation};
 use crate::numerics::same_hemisphere;
 use crate::path::Path;
 
-/// Base cells a segment.
+/// Base cells per segment.
 const CELLS_PER_SEGMENT: usize = 4;
 
 /// A cell is halved while the frame (for `world-up` and `banked`: the tangent) turns by more

@@ -436,8 +436,8 @@ impl Orienter {
     /// table written as it is computed): [`at`](Self::at) and
     /// [`rotations_into`](Self::rotations_into), bit for bit, but what the method carries
     /// is made as the queries go, a stretch of 64 segments at a time kept in the cache,
-    /// rather than into the orienter's stored grid (`rmf`: 40 bytes a grid point, 122 MB
-    /// for a winding path of 100,000 segments; the others: 64 bytes a knot). A walk
+    /// rather than into the orienter's stored grid (`rmf`: 40 bytes per grid point, the
+    /// others: 64 bytes per knot), so its memory does not grow with the path. A walk
     /// started at `u = 0` costs the grid up to the queries once; a query behind the walk's
     /// stretch is answered by the orienter, and so is every query where the orienter's
     /// grid is made whole (`banked`, `rmf` on a closed path).
@@ -604,20 +604,20 @@ mod tests {
             for method in Method::ALL {
                 // one stretch for the whole path, and stretches of 16, 16, 32, 64, 128, 256
                 let whole = Orienter::with_first_stretch(&path, method, &options, 10);
-                let chunked = Orienter::with_first_stretch(&path, method, &options, 4);
+                let stretched = Orienter::with_first_stretch(&path, method, &options, 4);
                 let made = |o: &Orienter| o.prepared.stretches_made();
                 let all = if made_whole(method, closed) { 6 } else { 0 };
-                assert_eq!(made(&chunked), all, "{method}");
+                assert_eq!(made(&stretched), all, "{method}");
                 // far from the start first, then backwards, then in order
-                let _ = chunked.at(5.5);
-                assert_eq!(made(&chunked), all.max(1), "{method}");
-                let _ = chunked.at(100.25);
-                assert_eq!(made(&chunked), all.max(4), "{method}");
+                let _ = stretched.at(5.5);
+                assert_eq!(made(&stretched), all.max(1), "{method}");
+                let _ = stretched.at(100.25);
+                assert_eq!(made(&stretched), all.max(4), "{method}");
                 let us: Vec<f64> = (0..=4000)
                     .map(|i| path.u_max() * f64::from(i) / 4000.0)
                     .collect();
                 for &u in us.iter().rev().chain(&us) {
-                    let (a, b) = (whole.at(u), chunked.at(u));
+                    let (a, b) = (whole.at(u), stretched.at(u));
                     assert_eq!(
                         a.rotation.to_array(),
                         b.rotation.to_array(),
@@ -630,7 +630,7 @@ mod tests {
                     );
                     assert_eq!(a.fallback, b.fallback);
                 }
-                assert_eq!(made(&chunked), 6);
+                assert_eq!(made(&stretched), 6);
             }
         }
     }

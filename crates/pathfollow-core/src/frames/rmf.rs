@@ -23,7 +23,7 @@
 //! converged (to better than 1e-7 rad: refining it sixteenfold moves no frame of the spiral
 //! further; every step turns the tangent by at most [`MAX_TURN_PER_STEP`], as measured
 //! between probes an eighth of a segment apart, and at least [`MIN_STEPS_PER_SEGMENT`]
-//! steps a segment), and the frame at `u` is one more double reflection from the grid point
+//! steps per segment), and the frame at `u` is one more double reflection from the grid point
 //! below `u` (exact at grid points).
 //! The grid is what `rmf` carries along the path ([`Propagation`]): on an open path it is
 //! propagated a stretch of segments at a time as far along the path as the queries so far
@@ -87,7 +87,7 @@ pub(super) struct GridPoint {
     rotation: DQuat,
 }
 
-/// The grid over a run of segments, stored lean (40 bytes a grid point) because queries
+/// The grid over a run of segments, stored lean (40 bytes per grid point) because queries
 /// stream through it: the grid point's position is recomputed from the curve and its
 /// tangent and up are read off its rotation.
 #[derive(Debug, Clone)]

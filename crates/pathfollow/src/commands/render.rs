@@ -8,6 +8,7 @@ use pathfollow_render::drawing::PathOptions;
 use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
 use pathfollow_render::overlay::{Grid, Layout, draw_annotations};
 use pathfollow_render::{Camera, Picture, RenderTarget, Renderer, SceneBuilder, SceneOptions};
+use std::path::Path as FilePath;
 
 use std::path::PathBuf;
 
@@ -144,7 +145,7 @@ impl RenderPlan {
     }
 }
 
-fn output_kind(out: &std::path::Path) -> Result<Output> {
+fn output_kind(out: &FilePath) -> Result<Output> {
     if is_standard_stream(out) {
         return Err(UsageError(
             "--out -: render cannot write to standard output, its format comes from the name: give a NAME.png, NAME%04d.png, NAME.gif or NAME.mp4".to_owned(),
@@ -242,7 +243,7 @@ impl RenderPlan {
         views: &Views,
         renderer: &mut Renderer,
         target: &mut RenderTarget,
-        inputs: &[&std::path::Path],
+        inputs: &[&FilePath],
     ) -> Result<()> {
         let (width, height) = self.size;
         let (count, fps) = (self.pictures, self.fps);
@@ -365,13 +366,13 @@ enum Animation {
 
 impl Animation {
     /// Adds picture number `index`.
-    fn add(&mut self, index: usize, picture: &Picture, inputs: &[&std::path::Path]) -> Result<()> {
+    fn add(&mut self, index: usize, picture: &Picture, inputs: &[&FilePath]) -> Result<()> {
         match self {
             Animation::Gif(g) => g.add(picture)?,
             Animation::Mp4(m) => m.add(picture)?,
             Animation::Sequence { pattern } => {
                 let file = sequence_name(pattern, index).expect("checked by output_kind");
-                write_output(Some(std::path::Path::new(&file)), inputs, &png(picture)?)?;
+                write_output(Some(FilePath::new(&file)), inputs, &png(picture)?)?;
             }
         }
         Ok(())
