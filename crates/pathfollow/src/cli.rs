@@ -140,6 +140,22 @@ pub(crate) struct PathArgs {
     pub closed: bool,
 }
 
+/// `--model`, for the commands that show or export a model.
+#[derive(Debug, Args, Clone, Default, PartialEq)]
+pub(crate) struct ModelArgs {
+    /// OBJ model (`-`: standard input); default: pathfollow's plane.
+    #[arg(long = "model", id = "model", value_name = "OBJ")]
+    pub file: Option<PathBuf>,
+}
+
+/// `--out`, for the commands that write text (standard output unless a file is named).
+#[derive(Debug, Args, Clone, Default, PartialEq)]
+pub(crate) struct TextOutArgs {
+    /// Write to this file instead of standard output (`-`: standard output).
+    #[arg(long = "out", id = "out", value_name = "FILE")]
+    pub file: Option<PathBuf>,
+}
+
 /// The model's own axes.
 #[derive(Debug, Args, Clone)]
 pub(crate) struct AxesArgs {
@@ -236,9 +252,8 @@ pub(crate) struct SampleArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = SampleFormat::Csv)]
     pub format: SampleFormat,
-    /// Write to this file instead of standard output (`-`: standard output).
-    #[arg(long, value_name = "FILE")]
-    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub out: TextOutArgs,
 }
 
 /// Formats of `sample`.
@@ -266,9 +281,8 @@ pub(crate) struct CompareArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = CompareFormat::Table)]
     pub format: CompareFormat,
-    /// Write to this file instead of standard output (`-`: standard output).
-    #[arg(long, value_name = "FILE")]
-    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub out: TextOutArgs,
 }
 
 /// Formats of `compare`.
@@ -287,9 +301,8 @@ pub(crate) enum CompareFormat {
 pub(crate) struct ExportArgs {
     #[command(flatten)]
     pub path: PathArgs,
-    /// OBJ model (`-`: standard input); default: pathfollow's plane.
-    #[arg(long, value_name = "OBJ")]
-    pub model: Option<PathBuf>,
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// Orientation method of the animation (with --all-methods: the one the model rests in).
     #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method)]
     pub method: Method,
@@ -311,7 +324,7 @@ pub(crate) struct ExportArgs {
     #[arg(long)]
     pub with_path: bool,
     /// With --with-path: colour the curve (vertex colours) by ab, twist, step or none, as
-    /// `render --curve-color` does.
+    /// `render --curve-colour` does.
     #[arg(long = "curve-colour", visible_alias = "curve-color", value_name = "C", default_value = "none", value_parser = parse_curve_color, requires = "with_path")]
     pub curve_color: CurveColor,
     /// Model size as a fraction of the diagonal of the path's bounding box.
@@ -332,9 +345,8 @@ pub(crate) struct ExportArgs {
 pub(crate) struct ViewArgs {
     #[command(flatten)]
     pub path: PathArgs,
-    /// OBJ model (`-`: standard input); default: pathfollow's plane.
-    #[arg(long, value_name = "OBJ")]
-    pub model: Option<PathBuf>,
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// Close the window after this many seconds.
     #[arg(long, value_name = "SECONDS", value_parser = positive_number)]
     pub quit_after: Option<f64>,
@@ -366,9 +378,8 @@ pub(crate) struct ViewArgs {
 pub(crate) struct RenderArgs {
     #[command(flatten)]
     pub path: PathArgs,
-    /// OBJ model (`-`: standard input); default: pathfollow's plane.
-    #[arg(long, value_name = "OBJ")]
-    pub model: Option<PathBuf>,
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// Orientation method.
     #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method, conflicts_with = "compare")]
     pub method: Method,
@@ -449,9 +460,8 @@ pub(crate) struct InfoArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = InfoFormat::Text)]
     pub format: InfoFormat,
-    /// Write to this file instead of standard output (`-`: standard output).
-    #[arg(long, value_name = "FILE")]
-    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub out: TextOutArgs,
 }
 
 /// Formats of `info`.
@@ -463,7 +473,7 @@ pub(crate) enum InfoFormat {
     Json,
 }
 
-/// What `--curve-color` asks for: a measure, or none.
+/// What `--curve-colour` asks for: a measure, or none.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct CurveColor(pub(crate) Option<Measure>);
 

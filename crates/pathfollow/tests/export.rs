@@ -228,7 +228,7 @@ fn failures_are_clear_and_leave_no_file() {
     );
 }
 
-/// `--curve-color` gives the exported curve vertex colours (`COLOR_0`, one a vertex of
+/// `--curve-colour` gives the exported curve vertex colours (`COLOR_0`, one a vertex of
 /// the line strip) that vary along it, and the files still validate cleanly.
 #[test]
 fn the_colored_curve_has_vertex_colors_and_validates() {

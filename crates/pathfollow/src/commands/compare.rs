@@ -35,7 +35,7 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
         CompareFormat::Csv => csv(&c),
     };
     let inputs = input_files(&args.path, None);
-    write_output(args.out.as_deref(), &inputs, text.as_bytes())
+    write_output(args.out.file.as_deref(), &inputs, text.as_bytes())
 }
 
 fn at(j: &Jump) -> String {

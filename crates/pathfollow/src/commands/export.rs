@@ -56,7 +56,7 @@ impl TryFrom<&ExportArgs> for ExportPlan {
         };
         Ok(ExportPlan {
             path: args.path.clone(),
-            model: args.model.clone(),
+            model: args.model.file.clone(),
             model_size: (!args.keep_model_size).then_some(args.model_size),
             options,
             container,

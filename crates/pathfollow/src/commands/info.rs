@@ -24,7 +24,7 @@ pub(crate) fn run(args: &InfoArgs) -> Result<()> {
         None => path_info(args)?,
     };
     let inputs = input_files(&args.path, args.model.as_deref());
-    write_output(args.out.as_deref(), &inputs, text.as_bytes())
+    write_output(args.out.file.as_deref(), &inputs, text.as_bytes())
 }
 
 /// What `info` says of a path, in the order its JSON lists it.

@@ -109,7 +109,7 @@ impl TryFrom<&RenderArgs> for RenderPlan {
         );
         Ok(RenderPlan {
             path: args.path.clone(),
-            model: args.model.clone(),
+            model: args.model.file.clone(),
             model_size: args.model_size,
             base,
             layout,
@@ -408,6 +408,8 @@ fn progress_bar(count: usize) -> indicatif::ProgressBar {
 mod tests {
     use clap::Parser as _;
 
+    use pathfollow_core::compare::Measure;
+
     use super::*;
     use crate::cli::{Cli, Command};
 
@@ -456,6 +458,14 @@ mod tests {
             assert!(e.is::<UsageError>(), "{all:?}: {e}");
             assert!(e.to_string().contains(says), "{all:?}: {e}");
         }
+    }
+
+    #[test]
+    fn curve_colour_is_also_spelled_color() {
+        let british = plan(&["--curve-colour", "twist", "--out", "x.png"]).unwrap();
+        let american = plan(&["--curve-color", "twist", "--out", "x.png"]).unwrap();
+        assert_eq!(british, american);
+        assert_eq!(british.base.path.curve_color, Some(Measure::Twist));
     }
 
     #[test]

@@ -71,7 +71,7 @@ impl TryFrom<&SampleArgs> for SamplePlan {
             method: args.method,
             orientation: args.orientation.options(),
             format: args.format,
-            out: args.out.clone(),
+            out: args.out.file.clone(),
         })
     }
 }

@@ -18,7 +18,7 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
     run_viewer(ViewerOptions {
         path: args.path.path.clone().map(Source::File),
         closed: args.path.closed,
-        model: args.model.clone().map(Source::File),
+        model: args.model.file.clone().map(Source::File),
         quit_after: args.quit_after,
         no_antialiasing: args.no_antialiasing,
         method: args.method,
