@@ -42,37 +42,52 @@ pub(super) trait Propagation: fmt::Debug + Send + Sync + Sized + 'static {
     /// The orientation at `u` (in `[0, u_max]`, in one of `stretch`'s segments).
     fn orientation(&self, path: &Path, stretch: &Self::Stretch, u: f64) -> Orientation;
 
-    /// The rotations at every `u` of `us` (each in one of `stretch`'s segments once clamped
-    /// to `[0, u_max]`), appended to `out`: bit for bit those of
-    /// [`orientation`](Self::orientation).
+    /// The rotations at the first queries of `us` that lie in `stretch` once clamped to
+    /// `[0, u_max]` (in its `span`), appended to `out`: bit for bit those of
+    /// [`orientation`](Self::orientation). Returns how many it answered: it stops at the
+    /// first query outside `span`.
     fn rotations_into(
         &self,
         path: &Path,
         stretch: &Self::Stretch,
+        span: Span,
         us: &[f64],
         out: &mut Vec<DQuat>,
-    ) {
+    ) -> usize {
         let curve = path.curve();
-        out.extend(
-            us.iter()
-                .map(|&u| self.orientation(path, stretch, curve.clamp_u(u)).rotation),
-        );
+        let mut n = 0;
+        for &u in us {
+            let u = curve.clamp_u(u);
+            if !span.holds(u) {
+                break;
+            }
+            out.push(self.orientation(path, stretch, u).rotation);
+            n += 1;
+        }
+        n
     }
 
-    /// The orientations at every `u` of `us` (as for [`rotations_into`](Self::rotations_into)),
-    /// appended to `out`.
+    /// The orientations at the first queries of `us` in `stretch` (as
+    /// [`rotations_into`](Self::rotations_into)), appended to `out`; how many.
     fn orientations_into(
         &self,
         path: &Path,
         stretch: &Self::Stretch,
+        span: Span,
         us: &[f64],
         out: &mut Vec<Orientation>,
-    ) {
+    ) -> usize {
         let curve = path.curve();
-        out.extend(
-            us.iter()
-                .map(|&u| self.orientation(path, stretch, curve.clamp_u(u))),
-        );
+        let mut n = 0;
+        for &u in us {
+            let u = curve.clamp_u(u);
+            if !span.holds(u) {
+                break;
+            }
+            out.push(self.orientation(path, stretch, u));
+            n += 1;
+        }
+        n
     }
 
     /// Whether the orientation at `u` (in `[0, u_max]`) is a fallback: `orientation()`'s
@@ -80,6 +95,37 @@ pub(super) trait Propagation: fmt::Debug + Send + Sync + Sized + 'static {
     fn falls_back(&self, path: &Path, u: f64, orientation: impl FnOnce() -> Orientation) -> bool {
         let _ = (path, u);
         orientation().fallback
+    }
+}
+
+/// The `u` a stretch answers, once clamped to the path: from the start of its first segment
+/// to the start of the next stretch (`hi` infinite for the path's last stretch, which holds
+/// `u_max` too).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Span {
+    lo: f64,
+    hi: f64,
+}
+
+impl Span {
+    /// The span of `segments` on `path`.
+    #[inline(always)]
+    fn of(path: &Path, segments: &Range<usize>) -> Span {
+        let hi = if segments.end >= path.curve().segment_count() {
+            f64::INFINITY
+        } else {
+            segments.end as f64
+        };
+        Span {
+            lo: segments.start as f64,
+            hi,
+        }
+    }
+
+    /// Whether it holds `u` (clamped to the path).
+    #[inline(always)]
+    pub(super) fn holds(self, u: f64) -> bool {
+        self.lo <= u && u < self.hi
     }
 }
 
@@ -151,42 +197,41 @@ impl<P: Propagation> Table<P> {
         })
     }
 
-    /// The segment (0-based) of `u`, clamped to the path.
-    #[inline(always)]
-    fn segment_of(&self, u: f64) -> usize {
-        segment_of(&self.path, u)
-    }
-
-    /// The orientation at `u` (in `[0, u_max]`).
+    /// The orientation at `u` (in `[0, u_max]`, so that its integer part is its segment,
+    /// but at `u_max`, which the stretches clamp to the last).
     #[inline(always)]
     pub(super) fn at(&self, u: f64) -> Orientation {
-        let k = self.stretches.index_of_segment(self.segment_of(u));
+        let k = self.stretches.index_of_segment(u as usize);
         self.propagation.orientation(&self.path, self.stretch(k), u)
     }
 
     /// The rotations at every `u` of `us` (any order; clamped to the path), appended to
     /// `out`: each run of queries in one stretch is answered by that stretch at once.
     pub(super) fn rotations_into(&self, us: &[f64], out: &mut Vec<DQuat>) {
-        self.runs(us, |stretch, run| {
+        self.runs(us, |stretch, span, rest| {
             self.propagation
-                .rotations_into(&self.path, stretch, run, out);
+                .rotations_into(&self.path, stretch, span, rest, out)
         });
     }
 
     /// The orientations at every `u` of `us` (as [`rotations_into`](Self::rotations_into)).
     fn orientations_into(&self, us: &[f64], out: &mut Vec<Orientation>) {
-        self.runs(us, |stretch, run| {
+        self.runs(us, |stretch, span, rest| {
             self.propagation
-                .orientations_into(&self.path, stretch, run, out);
+                .orientations_into(&self.path, stretch, span, rest, out)
         });
     }
 
-    /// `answer(stretch, run)` for each run of consecutive queries of `us` in one stretch.
-    fn runs(&self, mut us: &[f64], mut answer: impl FnMut(&P::Stretch, &[f64])) {
+    /// `answer(stretch, span, rest)` for the stretch of each next query of `us`: it answers
+    /// the run of queries from there that lie in its span and says how many.
+    fn runs(&self, mut us: &[f64], mut answer: impl FnMut(&P::Stretch, Span, &[f64]) -> usize) {
         while let Some(&first) = us.first() {
-            let k = self.stretches.index_of_segment(self.segment_of(first));
-            let n = run_in(&self.path, us, &self.stretches.segments(k));
-            answer(self.stretch(k), &us[..n]);
+            let k = self
+                .stretches
+                .index_of_segment(segment_of(&self.path, first));
+            let span = Span::of(&self.path, &self.stretches.segments(k));
+            // at least the first, which lies in the span
+            let n = answer(self.stretch(k), span, us).max(1);
             us = &us[n..];
         }
     }
@@ -261,26 +306,6 @@ fn segment_of(path: &Path, u: f64) -> usize {
     (curve.clamp_u(u) as usize).min(curve.segment_count() - 1)
 }
 
-/// How many of the first queries of `us` lie in `segments` (once clamped to `path`),
-/// found by comparing each with the run's bounds in `u`.
-#[inline]
-fn run_in(path: &Path, us: &[f64], segments: &Range<usize>) -> usize {
-    let curve = path.curve();
-    let lo = segments.start as f64;
-    // the last segment holds u_max too
-    let hi = if segments.end >= curve.segment_count() {
-        f64::INFINITY
-    } else {
-        segments.end as f64
-    };
-    us.iter()
-        .position(|&u| {
-            let u = curve.clamp_u(u);
-            !(lo <= u && u < hi)
-        })
-        .unwrap_or(us.len())
-}
-
 /// A walk of a [`Table`]'s method: stretches of [`WALK_SEGMENTS`] segments propagated in
 /// turn from the path's start as the queries pass their ends, the queries in each answered
 /// by it, nothing kept behind. Its stretches are the table's propagation over the same
@@ -296,14 +321,15 @@ struct TableWalk<P: Propagation> {
 }
 
 impl<P: Propagation> TableWalk<P> {
-    /// `answer(stretch, run, out)` for each run of consecutive queries of `us` in one
-    /// stretch of the walk, and `behind(table, run, out)` for each run behind it (or, on a
-    /// table made whole, for all).
+    /// `answer(propagation, path, stretch, span, rest, out)` while the next queries of `us`
+    /// lie in the walk's stretch (it answers those and says how many), and
+    /// `behind(table, run, out)` for each run behind it (or, on a table made whole, for
+    /// all).
     fn runs<T: ?Sized>(
         &mut self,
         mut us: &[f64],
         out: &mut T,
-        answer: impl Fn(&P, &Path, &P::Stretch, &[f64], &mut T),
+        answer: impl Fn(&P, &Path, &P::Stretch, Span, &[f64], &mut T) -> usize,
         behind: impl Fn(&Table<P>, &[f64], &mut T),
     ) {
         let table = &*self.table;
@@ -316,8 +342,9 @@ impl<P: Propagation> TableWalk<P> {
             let segment = segment_of(path, first);
             match &self.stretch {
                 Some((segments, stretch)) if segments.contains(&segment) => {
-                    let n = run_in(path, us, segments);
-                    answer(&table.propagation, path, stretch, &us[..n], out);
+                    let span = Span::of(path, segments);
+                    // at least the first, which lies in the span
+                    let n = answer(&table.propagation, path, stretch, span, us, out).max(1);
                     us = &us[n..];
                 }
                 Some((segments, _)) if segment < segments.start => {
@@ -348,8 +375,8 @@ impl<P: Propagation> Walker for TableWalk<P> {
         self.runs(
             us,
             out,
-            |propagation, path, stretch, run, out| {
-                propagation.rotations_into(path, stretch, run, out);
+            |propagation, path, stretch, span, rest, out| {
+                propagation.rotations_into(path, stretch, span, rest, out)
             },
             Table::rotations_into,
         );
@@ -359,8 +386,8 @@ impl<P: Propagation> Walker for TableWalk<P> {
         self.runs(
             us,
             out,
-            |propagation, path, stretch, run, out| {
-                propagation.orientations_into(path, stretch, run, out);
+            |propagation, path, stretch, span, rest, out| {
+                propagation.orientations_into(path, stretch, span, rest, out)
             },
             Table::orientations_into,
         );

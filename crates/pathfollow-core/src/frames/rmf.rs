@@ -50,7 +50,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use glam::{DQuat, DVec3};
 
-use super::propagation::{Prepared, Propagation, Table};
+use super::propagation::{Prepared, Propagation, Span, Table};
 use super::{Frame, Orientation, Setup, rmf_lanes};
 use crate::numerics::{TINY_SQUARED_LENGTH, same_hemisphere};
 use crate::path::Path;
@@ -323,15 +323,26 @@ impl Propagation for Rmf {
     /// The cell of each query found by walking on from the last one while `u` increases
     /// (else by a search), its rotation prefetched, and the tangent evaluated in the cell's
     /// segment without locating `u` again; four queries at a time in lanes.
-    fn rotations_into(&self, path: &Path, stretch: &RmfStretch, us: &[f64], out: &mut Vec<DQuat>) {
+    fn rotations_into(
+        &self,
+        path: &Path,
+        stretch: &RmfStretch,
+        span: Span,
+        us: &[f64],
+        out: &mut Vec<DQuat>,
+    ) -> usize {
         let curve = path.curve();
         out.reserve(us.len());
         // the cells and parameters of the queries located so far that wait for three more
         let mut group = [(0, 0.0); LANES];
         let mut waiting = 0;
         let mut j = usize::MAX;
+        let mut answered = 0;
         for &u in us {
             let u = curve.clamp_u(u);
+            if !span.holds(u) {
+                break;
+            }
             j = if j != usize::MAX && stretch.grid_u[j] <= u {
                 walk_forward(&stretch.grid_u, j, u)
             } else {
@@ -341,29 +352,33 @@ impl Propagation for Rmf {
             prefetch(&stretch.rotation[j]);
             group[waiting] = (j, u);
             waiting += 1;
+            answered += 1;
             if waiting == LANES {
                 stretch.rotations_of_group(path, &group, out);
                 waiting = 0;
             }
         }
         stretch.rotations_of_group(path, &group[..waiting], out);
+        answered
     }
 
     fn orientations_into(
         &self,
         path: &Path,
         stretch: &RmfStretch,
+        span: Span,
         us: &[f64],
         out: &mut Vec<Orientation>,
-    ) {
+    ) -> usize {
         let mut rotations = Vec::with_capacity(us.len());
-        self.rotations_into(path, stretch, us, &mut rotations);
+        let answered = self.rotations_into(path, stretch, span, us, &mut rotations);
         let curve = path.curve();
         out.extend(
             us.iter()
                 .zip(rotations)
                 .map(|(&u, rotation)| orientation(curve.unit_tangent(curve.clamp_u(u)), rotation)),
         );
+        answered
     }
 
     /// Where the curve has no tangent: told without the grid.
