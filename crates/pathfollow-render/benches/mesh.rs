@@ -14,7 +14,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{DMat4, DVec3};
 use pathfollow_core::mesh::Mesh;
 use pathfollow_render::drawing::{MeshInstance, Scene, colors};
-use pathfollow_render::{Camera, Renderer};
+use pathfollow_render::{Camera, Renderer, TargetUse};
 use wgpu::util::DeviceExt;
 
 const WIDTH: u32 = 640;
@@ -288,7 +288,9 @@ fn big_model(c: &mut Criterion) {
         renderer.adapter()
     );
     let mut g = c.benchmark_group("1M-triangle sphere, one picture read back");
-    let mut target = renderer.target(WIDTH, HEIGHT).expect("a target");
+    let mut target = renderer
+        .target(WIDTH, HEIGHT, TargetUse::Read)
+        .expect("a target");
     g.bench_function("pathfollow Renderer", |b| {
         b.iter(|| {
             renderer.draw(&scene, &mut target).expect("rendered");

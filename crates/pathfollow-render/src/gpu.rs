@@ -258,7 +258,6 @@ pub struct Renderer {
 /// [`LAYER_MIN_LINES`]). Made by [`Renderer::target`]; drawn by [`Renderer::draw`].
 pub struct RenderTarget {
     device: wgpu::Device,
-    queue: wgpu::Queue,
     width: u32,
     height: u32,
     samples: u32,
@@ -274,8 +273,18 @@ pub struct RenderTarget {
     last_key: Option<LayerKey>,
     /// Whether the last frame was drawn over the layer.
     layered: bool,
-    readback: wgpu::Buffer,
-    padded_row: u32,
+    /// Where a picture to read is copied (rows padded to wgpu's alignment), and that
+    /// row length in bytes; `None` for a target that is only shown.
+    readback: Option<(wgpu::Buffer, u32)>,
+}
+
+/// What the pictures of a [`RenderTarget`] are for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TargetUse {
+    /// Read back to the CPU after each draw ([`RenderTarget::read`]): files, tests.
+    Read,
+    /// Shown on the GPU by the caller ([`RenderTarget::view`]): the viewer.
+    Show,
 }
 
 impl Renderer {
@@ -450,12 +459,18 @@ impl Renderer {
         &self.adapter
     }
 
-    /// A target of `width x height` pixels for this renderer to draw into.
+    /// A target of `width x height` pixels for this renderer to draw into, its pictures
+    /// for `usage`.
     ///
     /// # Errors
     ///
     /// [`RenderError::Size`] where a side is zero or beyond the device's limit.
-    pub fn target(&self, width: u32, height: u32) -> Result<RenderTarget, RenderError> {
+    pub fn target(
+        &self,
+        width: u32,
+        height: u32,
+        usage: TargetUse,
+    ) -> Result<RenderTarget, RenderError> {
         let max = self.device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::Size(width, height, max));
@@ -495,17 +510,19 @@ impl Renderer {
             attachment | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
         );
         let depth = texture("depth", DEPTH_FORMAT, samples, attachment);
-        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: u64::from(padded_row) * u64::from(height),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
+        let readback = (usage == TargetUse::Read).then(|| {
+            let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+                * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+            let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size: u64::from(padded_row) * u64::from(height),
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            });
+            (buffer, padded_row)
         });
         Ok(RenderTarget {
             device: self.device.clone(),
-            queue: self.queue.clone(),
             width,
             height,
             samples,
@@ -515,7 +532,6 @@ impl Renderer {
             resolve_view: resolve.create_view(&Default::default()),
             resolve,
             readback,
-            padded_row,
             layer: None,
             last_key: None,
             layered: false,
@@ -523,7 +539,8 @@ impl Renderer {
     }
 
     /// Draws `scene` into `target`: uploads what the scene needs (each shared mesh and set
-    /// of static lines once), records its render pass, and submits it.
+    /// of static lines once), records its render pass (and, for a target to read, the copy
+    /// of its picture into the read-back buffer), and submits it.
     ///
     /// # Errors
     ///
@@ -560,6 +577,7 @@ impl Renderer {
             }
             self.record_pass(&mut encoder, target, Some(scene.background), &buffers);
         }
+        target.record_copy_out(&mut encoder);
         self.queue.submit([encoder.finish()]);
         Ok(())
     }
@@ -780,19 +798,11 @@ impl RenderTarget {
         self.layered
     }
 
-    /// The picture last drawn here, read back from the GPU (rows copied out of wgpu's
-    /// padded layout).
-    ///
-    /// # Errors
-    ///
-    /// [`RenderError::Readback`] where the GPU does not give it back.
-    pub fn read(&self) -> Result<Picture, RenderError> {
-        let (width, height) = (self.width, self.height);
-        let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("read back"),
-            });
+    /// Copies the resolved picture into the read-back buffer, for a target to read.
+    fn record_copy_out(&self, encoder: &mut wgpu::CommandEncoder) {
+        let Some((buffer, padded_row)) = &self.readback else {
+            return;
+        };
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &self.resolve,
@@ -801,21 +811,36 @@ impl RenderTarget {
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
-                buffer: &self.readback,
+                buffer,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
-                    bytes_per_row: Some(self.padded_row),
-                    rows_per_image: Some(height),
+                    bytes_per_row: Some(*padded_row),
+                    rows_per_image: Some(self.height),
                 },
             },
             wgpu::Extent3d {
-                width,
-                height,
+                width: self.width,
+                height: self.height,
                 depth_or_array_layers: 1,
             },
         );
-        self.queue.submit([encoder.finish()]);
-        let slice = self.readback.slice(..);
+    }
+
+    /// The picture last drawn here, read back from the GPU (rows copied out of wgpu's
+    /// padded layout).
+    ///
+    /// # Errors
+    ///
+    /// [`RenderError::Readback`] where the GPU does not give it back, or the target was
+    /// made to be shown ([`TargetUse::Show`]).
+    pub fn read(&self) -> Result<Picture, RenderError> {
+        let (width, height) = (self.width, self.height);
+        let Some((readback, padded_row)) = &self.readback else {
+            return Err(RenderError::Readback(
+                "the target was made to be shown, not read".into(),
+            ));
+        };
+        let slice = readback.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {
             let _ = sender.send(r);
@@ -832,11 +857,11 @@ impl RenderTarget {
             let data = slice
                 .get_mapped_range()
                 .map_err(|e| RenderError::Readback(e.to_string()))?;
-            for row in data.chunks(self.padded_row as usize).take(height as usize) {
+            for row in data.chunks(*padded_row as usize).take(height as usize) {
                 rgba.extend_from_slice(&row[..(width * 4) as usize]);
             }
         }
-        self.readback.unmap();
+        readback.unmap();
         Ok(Picture {
             width,
             height,

@@ -17,7 +17,7 @@
 //! ```no_run
 //! use std::sync::Arc;
 //! use pathfollow_core::{Path, builtin, mesh::Mesh};
-//! use pathfollow_render::{Renderer, SceneBuilder, SceneOptions, encode};
+//! use pathfollow_render::{Renderer, SceneBuilder, SceneOptions, TargetUse, encode};
 //!
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let path = Path::new(builtin::spiral());
@@ -31,7 +31,7 @@
 //! let mut builder = SceneBuilder::new(&path, Arc::new(mesh), SceneOptions::default());
 //! let camera = builder.default_camera(640.0 / 480.0);
 //! let mut renderer = Renderer::new()?; // headless: any adapter, llvmpipe included
-//! let mut target = renderer.target(640, 480)?; // the caller owns what is drawn into
+//! let mut target = renderer.target(640, 480, TargetUse::Read)?; // the caller owns it
 //! renderer.draw(&builder.scene_at(4.5, camera, 640, 480), &mut target)?;
 //! let picture = target.read()?;
 //! std::fs::write("spiral.png", encode::png(&picture)?)?;
@@ -49,5 +49,5 @@ pub mod scene;
 
 pub use camera::Camera;
 pub use drawing::Scene;
-pub use gpu::{Picture, RenderError, RenderTarget, Renderer};
+pub use gpu::{Picture, RenderError, RenderTarget, Renderer, TargetUse};
 pub use scene::{SceneBuilder, SceneOptions};

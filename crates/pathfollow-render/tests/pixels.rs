@@ -9,7 +9,7 @@ use pathfollow_core::frames::Method;
 use pathfollow_core::{Path, builtin};
 use pathfollow_io::Model;
 use pathfollow_render::drawing::{Line, PathOptions, colors};
-use pathfollow_render::{Picture, Scene, SceneBuilder, SceneOptions};
+use pathfollow_render::{Picture, Scene, SceneBuilder, SceneOptions, TargetUse};
 
 fn bare(methods: Vec<Method>) -> SceneOptions {
     SceneOptions {
@@ -283,8 +283,10 @@ fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
         (5.0, camera, true),
     ];
     let mut layered_frames = 0;
-    let (mut a_target, mut d_target) =
-        (layered.target(w, h).unwrap(), direct.target(w, h).unwrap());
+    let (mut a_target, mut d_target) = (
+        layered.target(w, h, TargetUse::Read).unwrap(),
+        direct.target(w, h, TargetUse::Read).unwrap(),
+    );
     for (u, camera, expect_layer) in frames {
         let scene = b.scene_at(u, camera, w, h);
         layered.draw(&scene, &mut a_target).unwrap();
@@ -326,4 +328,20 @@ fn one_sample_a_pixel_keeps_the_picture() {
     let p = picture(&mut single, &b.scene_at(3.0, camera, w, h), w, h);
     assert!(model_pixels(&p).2 > 50, "the model shows");
     assert_eq!(p.pixel(0, 0), background(), "background in the corner");
+}
+
+#[test]
+fn a_target_to_show_is_drawn_but_not_read() {
+    // the viewer's targets have no read-back buffer: drawing works, reading says why not
+    let Some(mut r) = renderer() else { return };
+    let path = Path::new(builtin::spiral());
+    let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);
+    let b = SceneBuilder::new(&path, std::sync::Arc::new(model), SceneOptions::default());
+    let (w, h) = (64, 48);
+    let camera = b.default_camera(w as f64 / h as f64);
+    let mut shown = r.target(w, h, TargetUse::Show).unwrap();
+    r.draw(&b.scene_at(1.0, camera, w, h), &mut shown).unwrap();
+    assert_eq!(shown.size(), (w, h));
+    let e = shown.read().unwrap_err();
+    assert!(e.to_string().contains("made to be shown"), "{e}");
 }

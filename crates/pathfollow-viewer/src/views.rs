@@ -11,7 +11,7 @@ use pathfollow_core::mesh::Mesh;
 use pathfollow_core::{EveryMethod, Path};
 use pathfollow_render::drawing::{Annotations, color_map, colors, method_color};
 use pathfollow_render::overlay::Grid;
-use pathfollow_render::{Camera, RenderTarget, Renderer, SceneBuilder};
+use pathfollow_render::{Camera, RenderTarget, Renderer, SceneBuilder, TargetUse};
 
 use super::blit::Blit;
 use super::camera::{OrbitCamera, chase};
@@ -174,7 +174,7 @@ impl Views {
                 .get_or_insert_with(|| Blit::new(device, render_state.target_format));
             let drawn = match view.drawn.take().filter(|(t, _)| t.size() == (w, h)) {
                 Some(drawn) => drawn,
-                None => match renderer.target(w, h) {
+                None => match renderer.target(w, h, TargetUse::Show) {
                     Ok(target) => {
                         let bound = blit.bind(device, target.view());
                         (target, bound)

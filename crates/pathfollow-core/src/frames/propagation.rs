@@ -54,17 +54,9 @@ pub(super) trait Propagation: fmt::Debug + Send + Sync + Sized + 'static {
         us: &[f64],
         out: &mut Vec<DQuat>,
     ) -> usize {
-        let curve = path.curve();
-        let mut n = 0;
-        for &u in us {
-            let u = curve.clamp_u(u);
-            if !span.holds(u) {
-                break;
-            }
+        span.each(path, us, |u| {
             out.push(self.orientation(path, stretch, u).rotation);
-            n += 1;
-        }
-        n
+        })
     }
 
     /// The orientations at the first queries of `us` in `stretch` (as
@@ -77,17 +69,7 @@ pub(super) trait Propagation: fmt::Debug + Send + Sync + Sized + 'static {
         us: &[f64],
         out: &mut Vec<Orientation>,
     ) -> usize {
-        let curve = path.curve();
-        let mut n = 0;
-        for &u in us {
-            let u = curve.clamp_u(u);
-            if !span.holds(u) {
-                break;
-            }
-            out.push(self.orientation(path, stretch, u));
-            n += 1;
-        }
-        n
+        span.each(path, us, |u| out.push(self.orientation(path, stretch, u)))
     }
 
     /// Whether the orientation at `u` (in `[0, u_max]`) is a fallback: `orientation()`'s
@@ -126,6 +108,23 @@ impl Span {
     #[inline(always)]
     pub(super) fn holds(self, u: f64) -> bool {
         self.lo <= u && u < self.hi
+    }
+
+    /// `answer(u)` for each of the first queries of `us` (clamped to `path`) that it holds;
+    /// how many.
+    #[inline(always)]
+    pub(super) fn each(self, path: &Path, us: &[f64], mut answer: impl FnMut(f64)) -> usize {
+        let curve = path.curve();
+        let mut n = 0;
+        for &u in us {
+            let u = curve.clamp_u(u);
+            if !self.holds(u) {
+                break;
+            }
+            answer(u);
+            n += 1;
+        }
+        n
     }
 }
 

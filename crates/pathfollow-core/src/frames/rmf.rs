@@ -331,18 +331,12 @@ impl Propagation for Rmf {
         us: &[f64],
         out: &mut Vec<DQuat>,
     ) -> usize {
-        let curve = path.curve();
         out.reserve(us.len());
         // the cells and parameters of the queries located so far that wait for three more
         let mut group = [(0, 0.0); LANES];
         let mut waiting = 0;
         let mut j = usize::MAX;
-        let mut answered = 0;
-        for &u in us {
-            let u = curve.clamp_u(u);
-            if !span.holds(u) {
-                break;
-            }
+        let answered = span.each(path, us, |u| {
             j = if j != usize::MAX && stretch.grid_u[j] <= u {
                 walk_forward(&stretch.grid_u, j, u)
             } else {
@@ -352,12 +346,11 @@ impl Propagation for Rmf {
             prefetch(&stretch.rotation[j]);
             group[waiting] = (j, u);
             waiting += 1;
-            answered += 1;
             if waiting == LANES {
                 stretch.rotations_of_group(path, &group, out);
                 waiting = 0;
             }
-        }
+        });
         stretch.rotations_of_group(path, &group[..waiting], out);
         answered
     }

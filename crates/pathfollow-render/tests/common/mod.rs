@@ -1,6 +1,6 @@
 //! Helpers shared by the renderer's tests.
 
-use pathfollow_render::{Picture, Renderer, Scene};
+use pathfollow_render::{Picture, Renderer, Scene, TargetUse};
 
 /// A headless renderer; `None` (with a visible note) where the machine has no graphics
 /// adapter, unless PATHFOLLOW_REQUIRE_RENDERER is set (CI), where that fails the test. The
@@ -19,7 +19,7 @@ pub(crate) fn renderer() -> Option<Renderer> {
 /// `scene` drawn by `r` into a new `w x h` target, read back.
 #[allow(dead_code, reason = "not every test file draws single pictures")]
 pub(crate) fn picture(r: &mut Renderer, scene: &Scene, w: u32, h: u32) -> Picture {
-    let mut target = r.target(w, h).unwrap();
+    let mut target = r.target(w, h, TargetUse::Read).unwrap();
     r.draw(scene, &mut target).unwrap();
     target.read().unwrap()
 }

@@ -7,7 +7,9 @@ use pathfollow_core::track::{key_times, params_at_times};
 use pathfollow_render::drawing::PathOptions;
 use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
 use pathfollow_render::overlay::{Grid, Layout, draw_annotations};
-use pathfollow_render::{Camera, Picture, RenderTarget, Renderer, SceneBuilder, SceneOptions};
+use pathfollow_render::{
+    Camera, Picture, RenderTarget, Renderer, SceneBuilder, SceneOptions, TargetUse,
+};
 use std::path::Path as FilePath;
 
 use std::path::PathBuf;
@@ -219,7 +221,7 @@ impl RenderPlan {
         );
         let mut renderer = Renderer::new()?;
         let (cell_width, cell_height) = views.cell_size();
-        let mut target = renderer.target(cell_width, cell_height)?;
+        let mut target = renderer.target(cell_width, cell_height, TargetUse::Read)?;
         let inputs = input_files(&self.path, self.model.as_deref());
         if self.output == Output::Png {
             let u = self.at.unwrap_or(0.5 * path.u_max());
