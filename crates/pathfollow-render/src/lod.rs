@@ -42,7 +42,7 @@ use pathfollow_core::curve::UniformCubicBSpline;
 use pathfollow_core::parallel::in_order;
 
 use crate::camera::Camera;
-use crate::drawing::{Color, Line, PathOptions, colors, widths};
+use crate::drawing::PathOptions;
 
 /// The largest distance on screen, in pixels, between the drawn curve and the exact one.
 pub const CURVE_TOLERANCE_PX: f64 = 0.25;
@@ -404,51 +404,86 @@ fn pieces_for(curve: &UniformCubicBSpline, segment: usize, screen: &ScreenMap) -
     }
 }
 
-/// Appends to `out` the lines of `path` as `screen` sees it: the curve (its pieces coloured
-/// by `color(u)` at their middle, or in the curve colour), then the control polygon and
-/// marks (crosses of `cross_half` world units a half arm), then the tangent segments, as
-/// `options` asks (its grid and curve colour are the scene's). See the module
-/// documentation.
-pub fn path_lines(
+/// What a stroke of the path's drawing shows; the scene gives each part its colour and
+/// width.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Part {
+    /// A piece of the curve, with the `u` at its middle (what a coloured curve's colour is
+    /// of).
+    Curve(f64),
+    /// An edge of the control polygon.
+    ControlPolygon,
+    /// An arm of the cross that marks a control point.
+    ControlPoint,
+    /// A tangent segment.
+    Tangent,
+}
+
+/// One straight stroke of the path's drawing, world coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stroke {
+    /// Start.
+    pub a: DVec3,
+    /// End.
+    pub b: DVec3,
+    /// What it shows.
+    pub part: Part,
+}
+
+impl Stroke {
+    /// The three arms of the cross at `at` along the world axes, each `2 half` long.
+    fn cross(at: DVec3, half: f64, part: Part) -> [Stroke; 3] {
+        [DVec3::X, DVec3::Y, DVec3::Z].map(|axis| Stroke {
+            a: at - axis * half,
+            b: at + axis * half,
+            part,
+        })
+    }
+}
+
+/// Appends to `out` the strokes of `path` as `screen` sees it: the curve (merged into
+/// straight runs where it will be drawn in one colour, else cut where its colour along `u`
+/// would change: `colored`), then the control polygon and marks (crosses of `cross_half`
+/// world units a half arm), then the tangent segments, as `options` asks (its grid and
+/// curve colour are the scene's). See the module documentation.
+pub fn path_strokes(
     path: &Path,
     tree: &SegmentTree,
     screen: &ScreenMap,
     (options, cross_half): (&PathOptions, f64),
-    color: Option<&dyn Fn(f64) -> Color>,
-    out: &mut Vec<Line>,
+    colored: bool,
+    out: &mut Vec<Stroke>,
 ) {
-    path_lines_with(
+    path_strokes_with(
         path,
         tree,
         screen,
         (options, cross_half),
-        color,
+        colored,
         worker_threads(),
         out,
     );
 }
 
-/// [`path_lines`] made with `threads` threads: the same lines for any number.
-fn path_lines_with(
+/// [`path_strokes`] made with `threads` threads: the same strokes for any number.
+fn path_strokes_with(
     path: &Path,
     tree: &SegmentTree,
     screen: &ScreenMap,
     (options, cross_half): (&PathOptions, f64),
-    color: Option<&dyn Fn(f64) -> Color>,
+    colored: bool,
     threads: usize,
-    out: &mut Vec<Line>,
+    out: &mut Vec<Stroke>,
 ) {
     let curve = path.curve();
     let pieces = walk_with(tree, screen, threads);
-    let color_at = |u: f64| color.map_or(colors::CURVE, |f| f(u));
-    for run in curve_polylines_with(curve, &pieces, screen, color.is_none(), threads) {
+    for run in curve_polylines_with(curve, &pieces, screen, !colored, threads) {
         for w in run.windows(2) {
             let ((u0, a), (u1, b)) = (w[0], w[1]);
-            out.push(Line {
+            out.push(Stroke {
                 a,
                 b,
-                color: color_at(0.5 * (u0 + u1)),
-                width: widths::CURVE,
+                part: Part::Curve(0.5 * (u0 + u1)),
             });
         }
     }
@@ -667,7 +702,7 @@ fn control_polygon(
     pieces: &[Piece],
     screen: &ScreenMap,
     (options, cross_half): (&PathOptions, f64),
-    out: &mut Vec<Line>,
+    out: &mut Vec<Stroke>,
 ) {
     let points = curve.control_points();
     let n = points.len();
@@ -729,11 +764,10 @@ fn control_polygon(
                 continue;
             }
             if let Some((previous, _)) = kept {
-                out.push(Line {
+                out.push(Stroke {
                     a: point(previous),
                     b: p,
-                    color: colors::CONTROL,
-                    width: widths::CONTROL_POLYGON,
+                    part: Part::ControlPolygon,
                 });
             }
             kept = Some((j, pixel));
@@ -751,12 +785,7 @@ fn control_polygon(
                     _ => continue,
                 }
             }
-            out.extend(Line::cross(
-                p,
-                cross_half,
-                colors::CONTROL,
-                widths::CONTROL_POINT,
-            ));
+            out.extend(Stroke::cross(p, cross_half, Part::ControlPoint));
         }
     }
 }
@@ -769,7 +798,7 @@ fn tangents(
     screen: &ScreenMap,
     options: &PathOptions,
     threads: usize,
-    out: &mut Vec<Line>,
+    out: &mut Vec<Stroke>,
 ) {
     let curve = path.curve();
     let per = options.tangents_per_segment;
@@ -835,11 +864,10 @@ fn tangents(
             }
             cells[cell] = true;
         }
-        out.push(Line {
+        out.push(Stroke {
             a: foot,
             b: foot + curve.derivative(u) * options.tangent_scale,
-            color: colors::TANGENT,
-            width: widths::TANGENT,
+            part: Part::Tangent,
         });
     }
 }
@@ -989,17 +1017,32 @@ mod tests {
         )
     }
 
+    /// Whether `stroke` is a piece of the curve.
+    fn is_curve(stroke: &Stroke) -> bool {
+        matches!(stroke.part, Part::Curve(_))
+    }
+
+    /// How many of `strokes` show `part`.
+    fn count(strokes: &[Stroke], part: Part) -> usize {
+        strokes.iter().filter(|s| s.part == part).count()
+    }
+
     /// The path's lines in a `width x height` picture of the default framing, and its screen.
-    fn draw(path: &Path, width: u32, height: u32, options: &PathOptions) -> (Vec<Line>, ScreenMap) {
+    fn draw(
+        path: &Path,
+        width: u32,
+        height: u32,
+        options: &PathOptions,
+    ) -> (Vec<Stroke>, ScreenMap) {
         let tree = SegmentTree::new(path.curve());
         let screen = ScreenMap::new(&framing(path, width, height), width, height);
         let mut lines = Vec::new();
-        path_lines(
+        path_strokes(
             path,
             &tree,
             &screen,
             (options, CROSS_HALF),
-            None,
+            false,
             &mut lines,
         );
         (lines, screen)
@@ -1018,21 +1061,17 @@ mod tests {
         let path = walk_path(100_000, 3);
         let (lines, screen) = draw(&path, 640, 480, &options());
         // the old fixed tessellation drew 48 pieces per segment, 4.8 million curve lines
-        let curve_lines = lines.iter().filter(|l| l.color == colors::CURVE).count();
+        let curve_lines = lines.iter().filter(|l| is_curve(l)).count();
         assert!(curve_lines < 600_000, "{curve_lines} curve lines");
-        let marks = lines
-            .iter()
-            .filter(|l| l.width == widths::CONTROL_POINT)
-            .count()
-            / 3;
+        let marks = count(&lines, Part::ControlPoint) / 3;
         assert!(marks <= screen.cells(MARK_SPACING_PX), "{marks} marks");
-        let tangents = lines.iter().filter(|l| l.color == colors::TANGENT).count();
+        let tangents = count(&lines, Part::Tangent);
         assert!(
             tangents <= screen.cells(TANGENT_SPACING_PX),
             "{tangents} tangents"
         );
         // every drawn curve piece joins the next: one unbroken curve
-        let curve: Vec<&Line> = lines.iter().filter(|l| l.color == colors::CURVE).collect();
+        let curve: Vec<&Stroke> = lines.iter().filter(|l| is_curve(l)).collect();
         for w in curve.windows(2) {
             assert_eq!(w[0].b, w[1].a, "the curve is unbroken");
         }
@@ -1051,15 +1090,14 @@ mod tests {
     fn nothing_thinned_draws_every_control_point_and_tangent() {
         let path = walk_path(2_000, 5);
         let (all, _) = draw(&path, 320, 240, &every_line());
-        let count = |lines: &[Line], width: f32| lines.iter().filter(|l| l.width == width).count();
-        assert_eq!(count(&all, widths::CONTROL_POINT), 3 * 2_000);
-        assert_eq!(count(&all, widths::CONTROL_POLYGON), 1_999);
+        assert_eq!(count(&all, Part::ControlPoint), 3 * 2_000);
+        assert_eq!(count(&all, Part::ControlPolygon), 1_999);
         let expected_tangents = path.tangent_segments(4, 0.4).len();
-        assert_eq!(count(&all, widths::TANGENT), expected_tangents);
+        assert_eq!(count(&all, Part::Tangent), expected_tangents);
         let (thinned, _) = draw(&path, 320, 240, &options());
-        assert!(count(&thinned, widths::CONTROL_POINT) < count(&all, widths::CONTROL_POINT));
-        assert!(count(&thinned, widths::TANGENT) < expected_tangents);
-        assert!(count(&thinned, widths::CONTROL_POLYGON) < 1_999);
+        assert!(count(&thinned, Part::ControlPoint) < count(&all, Part::ControlPoint));
+        assert!(count(&thinned, Part::Tangent) < expected_tangents);
+        assert!(count(&thinned, Part::ControlPolygon) < 1_999);
     }
 
     #[test]
@@ -1067,9 +1105,9 @@ mod tests {
         let path = Path::new(builtin::spiral_curve(true));
         let (lines, _) = draw(&path, 640, 480, &every_line());
         let points = path.curve().control_points();
-        let edges: Vec<&Line> = lines
+        let edges: Vec<&Stroke> = lines
             .iter()
-            .filter(|l| l.width == widths::CONTROL_POLYGON)
+            .filter(|l| l.part == Part::ControlPolygon)
             .collect();
         assert_eq!(edges.len(), points.len());
         assert_eq!(edges.last().unwrap().b, points[0]);
@@ -1109,7 +1147,6 @@ mod tests {
         let closed = Path::new(
             UniformCubicBSpline::new(builtin::random_walk(20_000, 12, 0.5), true).unwrap(),
         );
-        let twist = |u: f64| -> Color { [(u.sin() * 0.5 + 0.5) as f32, 0.2, 0.3, 1.0] };
         let mut compared = 0;
         for path in [open, closed] {
             let tree = SegmentTree::new(path.curve());
@@ -1122,16 +1159,16 @@ mod tests {
                 let screen = ScreenMap::new(&camera, 1280, 720);
                 let seen = walk_with(&tree, &screen, 1).len();
                 for thin in [true, false] {
-                    for color in [None, Some(&twist as &dyn Fn(f64) -> Color)] {
+                    for colored in [false, true] {
                         let options = PathOptions { thin, ..options() };
                         let lines = |threads| {
                             let mut out = Vec::new();
-                            path_lines_with(
+                            path_strokes_with(
                                 &path,
                                 &tree,
                                 &screen,
                                 (&options, CROSS_HALF),
-                                color,
+                                colored,
                                 threads,
                                 &mut out,
                             );

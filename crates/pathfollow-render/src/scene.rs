@@ -18,7 +18,7 @@ use crate::drawing::{
     Annotations, Color, ColorBar, Line, Mark, MeshInstance, PathOptions, Scene, color_map, colors,
     method_color, widths,
 };
-use crate::lod::{ScreenMap, SegmentTree, path_lines};
+use crate::lod::{Part, ScreenMap, SegmentTree, Stroke, path_strokes};
 
 /// How many views' path lines a builder keeps (the linked views of compare mode share one;
 /// chase cameras have one each).
@@ -163,6 +163,26 @@ impl CurveColor {
 }
 
 impl PathLines {
+    /// The line that draws `stroke`: the colour and width of its part (the curve in its
+    /// colour along `u` where it is coloured).
+    fn styled(&self, stroke: &Stroke) -> Line {
+        let (color, width) = match stroke.part {
+            Part::Curve(u) => (
+                self.color.as_ref().map_or(colors::CURVE, |c| c.at(u)),
+                widths::CURVE,
+            ),
+            Part::ControlPolygon => (colors::CONTROL, widths::CONTROL_POLYGON),
+            Part::ControlPoint => (colors::CONTROL, widths::CONTROL_POINT),
+            Part::Tangent => (colors::TANGENT, widths::TANGENT),
+        };
+        Line {
+            a: stroke.a,
+            b: stroke.b,
+            color,
+            width,
+        }
+    }
+
     /// The lines `camera` sees in a picture of `width x height`, made once while they are
     /// among the last few asked for.
     fn for_view(&self, camera: &Camera, width: u32, height: u32) -> Arc<Vec<Line>> {
@@ -178,16 +198,16 @@ impl PathLines {
             return lines;
         }
         let screen = ScreenMap::new(camera, width, height);
-        let mut lines = Vec::new();
-        let color = self.color.as_ref().map(|c| move |u: f64| c.at(u));
-        path_lines(
+        let mut strokes = Vec::new();
+        path_strokes(
             &self.path,
             &self.tree,
             &screen,
             (&self.options, self.cross_half),
-            color.as_ref().map(|f| f as &dyn Fn(f64) -> Color),
-            &mut lines,
+            self.color.is_some(),
+            &mut strokes,
         );
+        let mut lines: Vec<Line> = strokes.iter().map(|s| self.styled(s)).collect();
         lines.extend_from_slice(&self.fixed);
         let lines = Arc::new(lines);
         kept.insert(0, (key, lines.clone()));
