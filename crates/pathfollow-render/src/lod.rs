@@ -441,7 +441,7 @@ impl Stroke {
     }
 }
 
-/// Appends to `out` the strokes of `path` as `screen` sees it: the curve (merged into
+/// Hands `out` the strokes of `path`, in order, as `screen` sees it: the curve (merged into
 /// straight runs where it will be drawn in one colour, else cut where its colour along `u`
 /// would change: `colored`), then the control polygon and marks (crosses of `cross_half`
 /// world units a half arm), then the tangent segments, as `options` asks (its grid and
@@ -452,7 +452,7 @@ pub fn path_strokes(
     screen: &ScreenMap,
     (options, cross_half): (&PathOptions, f64),
     colored: bool,
-    out: &mut Vec<Stroke>,
+    out: &mut impl Extend<Stroke>,
 ) {
     path_strokes_with(
         path,
@@ -473,18 +473,18 @@ fn path_strokes_with(
     (options, cross_half): (&PathOptions, f64),
     colored: bool,
     threads: usize,
-    out: &mut Vec<Stroke>,
+    out: &mut impl Extend<Stroke>,
 ) {
     let curve = path.curve();
     let pieces = walk_with(tree, screen, threads);
     for run in curve_polylines_with(curve, &pieces, screen, !colored, threads) {
         for w in run.windows(2) {
             let ((u0, a), (u1, b)) = (w[0], w[1]);
-            out.push(Stroke {
+            out.extend([Stroke {
                 a,
                 b,
                 part: Part::Curve(0.5 * (u0 + u1)),
-            });
+            }]);
         }
     }
     if options.control_polygon {
@@ -702,7 +702,7 @@ fn control_polygon(
     pieces: &[Piece],
     screen: &ScreenMap,
     (options, cross_half): (&PathOptions, f64),
-    out: &mut Vec<Stroke>,
+    out: &mut impl Extend<Stroke>,
 ) {
     let points = curve.control_points();
     let n = points.len();
@@ -764,11 +764,11 @@ fn control_polygon(
                 continue;
             }
             if let Some((previous, _)) = kept {
-                out.push(Stroke {
+                out.extend([Stroke {
                     a: point(previous),
                     b: p,
                     part: Part::ControlPolygon,
-                });
+                }]);
             }
             kept = Some((j, pixel));
         }
@@ -798,7 +798,7 @@ fn tangents(
     screen: &ScreenMap,
     options: &PathOptions,
     threads: usize,
-    out: &mut Vec<Stroke>,
+    out: &mut impl Extend<Stroke>,
 ) {
     let curve = path.curve();
     let per = options.tangents_per_segment;
@@ -864,11 +864,11 @@ fn tangents(
             }
             cells[cell] = true;
         }
-        out.push(Stroke {
+        out.extend([Stroke {
             a: foot,
             b: foot + curve.derivative(u) * options.tangent_scale,
             part: Part::Tangent,
-        });
+        }]);
     }
 }
 

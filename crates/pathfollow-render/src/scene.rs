@@ -162,9 +162,26 @@ impl CurveColor {
     }
 }
 
+/// The lines of strokes as they come, styled by the path lines they are for (no list of
+/// strokes is made on the way).
+struct Styled<'a> {
+    lines: Vec<Line>,
+    by: &'a PathLines,
+}
+
+impl Extend<Stroke> for Styled<'_> {
+    #[inline]
+    fn extend<I: IntoIterator<Item = Stroke>>(&mut self, strokes: I) {
+        let by = self.by;
+        self.lines
+            .extend(strokes.into_iter().map(|stroke| by.styled(&stroke)));
+    }
+}
+
 impl PathLines {
     /// The line that draws `stroke`: the colour and width of its part (the curve in its
     /// colour along `u` where it is coloured).
+    #[inline]
     fn styled(&self, stroke: &Stroke) -> Line {
         let (color, width) = match stroke.part {
             Part::Curve(u) => (
@@ -198,16 +215,19 @@ impl PathLines {
             return lines;
         }
         let screen = ScreenMap::new(camera, width, height);
-        let mut strokes = Vec::new();
+        let mut lines = Styled {
+            lines: Vec::new(),
+            by: self,
+        };
         path_strokes(
             &self.path,
             &self.tree,
             &screen,
             (&self.options, self.cross_half),
             self.color.is_some(),
-            &mut strokes,
+            &mut lines,
         );
-        let mut lines: Vec<Line> = strokes.iter().map(|s| self.styled(s)).collect();
+        let mut lines = lines.lines;
         lines.extend_from_slice(&self.fixed);
         let lines = Arc::new(lines);
         kept.insert(0, (key, lines.clone()));
