@@ -794,6 +794,25 @@ mod tests {
     }
 
     #[test]
+    fn a_table_made_in_stretches_has_the_whole_grid_and_closing_twist() {
+        // (that their frames have the same bits is the orienters' test, in `frames`)
+        for closed in [false, true] {
+            let points = crate::builtin::random_walk(700, 0x2545_f491_4f6c_dd1d, 1.0);
+            let path = Path::new(UniformCubicBSpline::new(points, closed).unwrap());
+            let whole = table_on(&path, MAX_TURN_PER_STEP, 10);
+            // stretches of 16, 16, 32, 64, 128, 256, 512 segments
+            let stretched = table_on(&path, MAX_TURN_PER_STEP, 4);
+            assert_eq!((whole.len(), stretched.len()), (1, 7));
+            assert_eq!(grid_len(&whole), grid_len(&stretched));
+            assert_eq!(
+                final_twist(&whole).to_bits(),
+                final_twist(&stretched).to_bits()
+            );
+            assert_eq!(final_twist(&whole) == 0.0, !closed);
+        }
+    }
+
+    #[test]
     fn grid_is_converged() {
         let path = Path::new(spiral());
         let coarse = table_on(&path, MAX_TURN_PER_STEP, FIRST_STRETCH_SHIFT);
