@@ -22,7 +22,7 @@ use serde::Serialize;
 
 use crate::frames::{EveryMethod, Method, Orientation, Walk};
 use crate::numerics::{angle_between_vectors, rotation_angle_between, signed_angle_about};
-use crate::parallel::in_order;
+use crate::parallel::map_each;
 use crate::path::Path;
 
 /// The default flip threshold, degrees of twist between consecutive samples.
@@ -182,7 +182,7 @@ pub fn compare(methods: &EveryMethod, us: &[f64], flip_threshold_deg: f64) -> Co
         .collect();
     for block in us.chunks(COMPARE_BLOCK) {
         let places: Vec<Place> = block.iter().map(|&u| Place::on(path, u)).collect();
-        let orientations: Vec<Vec<Orientation>> = map_in_parallel(&walks, |walk| {
+        let orientations: Vec<Vec<Orientation>> = map_each(&walks, |walk| {
             let mut orientations = Vec::with_capacity(block.len());
             walk.lock()
                 .unwrap_or_else(std::sync::PoisonError::into_inner)
@@ -205,17 +205,6 @@ pub fn compare(methods: &EveryMethod, us: &[f64], flip_threshold_deg: f64) -> Co
         methods: reports,
         axis_angle_vs_frenet: ab.finish(Method::AxisAngle, Method::Frenet, us.len()),
     }
-}
-
-/// `f` of every item, in order, each item on a thread of its own where there are threads
-/// ([`in_order`]).
-fn map_in_parallel<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    in_order(items.len(), items.len(), 2, |range, out| {
-        out.extend(items[range].iter().map(&f));
-    })
-    .into_iter()
-    .flatten()
-    .collect()
 }
 
 /// Samples [`compare`] orients at a time.

@@ -71,3 +71,22 @@ pub fn in_order<R: Send>(
         parts
     })
 }
+
+/// `f` of every item, in order, each item on a thread of its own where there are threads
+/// (through [`in_order`]): a few large, independent jobs (one per orientation method).
+///
+/// # Examples
+///
+/// ```
+/// use pathfollow_core::parallel::map_each;
+///
+/// assert_eq!(map_each(&[1, 2, 3], |x| x * 10), [10, 20, 30]);
+/// ```
+pub fn map_each<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    in_order(items.len(), items.len(), 2, |range, out| {
+        out.extend(items[range].iter().map(&f));
+    })
+    .into_iter()
+    .flatten()
+    .collect()
+}

@@ -2,6 +2,7 @@
 //! was expected, in one line (`spiral.txt:7: expected 3 numbers, found 2: "0 10"`).
 
 use std::path::Path;
+
 use thiserror::Error;
 
 /// Bad input: a file that cannot be read or does not hold what it should.

@@ -2,11 +2,12 @@
 //! a model (OBJ, or pathfollow's plane), with the notes and checks every front end shares:
 //! the command line, the desktop viewer and the web page all load through here.
 
+use std::path::Path as FilePath;
+
 use pathfollow_core::mesh::{
     MAX_SINGLE_PRECISION_EXTENT, MIN_SINGLE_PRECISION_EXTENT, Mesh, fits_single_precision,
 };
 use pathfollow_core::{Path, builtin};
-use std::path::Path as FilePath;
 
 use crate::{ControlPoints, InputError, Model};
 

@@ -479,19 +479,12 @@ pub struct EveryMethod {
 
 impl EveryMethod {
     /// Every method prepared on `path` with `options`, each on a core of its own where
-    /// there are cores ([`in_order`](crate::parallel::in_order)).
+    /// there are cores ([`map_each`](crate::parallel::map_each)).
     #[must_use]
     pub fn new(path: &Path, options: &FrameOptions) -> Self {
         let mut prepared =
-            crate::parallel::in_order(Method::ALL.len(), Method::ALL.len(), 2, |range, out| {
-                out.extend(
-                    Method::ALL[range]
-                        .iter()
-                        .map(|&m| Orienter::new(path, m, options)),
-                );
-            })
-            .into_iter()
-            .flatten();
+            crate::parallel::map_each(&Method::ALL, |&m| Orienter::new(path, m, options))
+                .into_iter();
         Self::from_fn(|_| prepared.next().expect("one orienter per method"))
     }
 

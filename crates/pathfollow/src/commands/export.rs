@@ -1,10 +1,10 @@
 //! `pathfollow export`: the animation as glTF 2.0.
 
+use std::path::PathBuf;
+
 use anyhow::Result;
 use pathfollow_core::frames::Method;
 use pathfollow_export::{Container, ExportError, ExportOptions, export};
-
-use std::path::PathBuf;
 
 use crate::UsageError;
 use crate::cli::{ExportArgs, PathArgs};

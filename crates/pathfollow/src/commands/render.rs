@@ -1,20 +1,17 @@
 //! `pathfollow render`: headless pictures of the scene: one PNG, a PNG sequence or a GIF.
 
+use std::path::{Path as FilePath, PathBuf};
+
 use anyhow::Result;
 use glam::DVec3;
 use pathfollow_core::frames::Method;
-use pathfollow_core::track::{key_times, params_at_times};
+use pathfollow_core::track::{Timing, key_times, params_at_times};
 use pathfollow_render::drawing::PathOptions;
 use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
 use pathfollow_render::overlay::{Grid, Layout, draw_annotations};
 use pathfollow_render::{
     Camera, Picture, RenderTarget, Renderer, SceneBuilder, SceneOptions, TargetUse,
 };
-use std::path::Path as FilePath;
-
-use std::path::PathBuf;
-
-use pathfollow_core::track::Timing;
 
 use crate::UsageError;
 use crate::cli::{PathArgs, RenderArgs};
@@ -219,20 +216,21 @@ impl RenderPlan {
             &self.layout,
             self.size,
         );
+        // the one check that needs the path, made before the GPU starts
+        let at = self.at.unwrap_or(0.5 * path.u_max());
+        if self.output == Output::Png && !(0.0..=path.u_max()).contains(&at) {
+            return Err(UsageError(format!(
+                "--at {at} is outside the path: u runs from 0 to {}",
+                path.u_max()
+            ))
+            .into());
+        }
         let mut renderer = Renderer::new()?;
         let (cell_width, cell_height) = views.cell_size();
         let mut target = renderer.target(cell_width, cell_height, TargetUse::Read)?;
         let inputs = input_files(&self.path, self.model.as_deref());
         if self.output == Output::Png {
-            let u = self.at.unwrap_or(0.5 * path.u_max());
-            if !(0.0..=path.u_max()).contains(&u) {
-                return Err(UsageError(format!(
-                    "--at {u} is outside the path: u runs from 0 to {}",
-                    path.u_max()
-                ))
-                .into());
-            }
-            let picture = views.picture_at(&mut renderer, &mut target, u)?;
+            let picture = views.picture_at(&mut renderer, &mut target, at)?;
             return write_output(Some(&self.out), &inputs, &png(&picture)?);
         }
         self.animate(path, &views, &mut renderer, &mut target, &inputs)

@@ -2,16 +2,13 @@
 
 use std::cell::RefCell;
 use std::io::Write as _;
-
-use anyhow::Result;
-use pathfollow_core::{Method, Orienter, SegmentParam};
-use serde::Serialize;
-use serde::ser::{SerializeMap, SerializeSeq, Serializer};
-
 use std::path::PathBuf;
 
-use pathfollow_core::FrameOptions;
+use anyhow::Result;
 use pathfollow_core::axes::ModelAxes;
+use pathfollow_core::{FrameOptions, Method, Orienter, SegmentParam};
+use serde::Serialize;
+use serde::ser::{SerializeMap, SerializeSeq, Serializer};
 
 use crate::UsageError;
 use crate::cli::{PathArgs, SampleArgs, SampleFormat};
