@@ -98,17 +98,7 @@ fn frame_benches(c: &mut Criterion) {
             })
         });
     }
-    // rmf queries on a prepared table: the per-frame cost once the table exists
     let prepared = Orienter::new(&path, Method::Rmf, &options);
-    g.bench_function("rmf_query", |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for &u in &us {
-                acc += prepared.at(u).rotation.w;
-            }
-            black_box(acc)
-        })
-    });
     // the batch query on the same table: rotations only, cells walked in order
     let mut rotations = Vec::with_capacity(us.len());
     g.bench_function("rmf_batch", |b| {
@@ -119,6 +109,32 @@ fn frame_benches(c: &mut Criterion) {
         })
     });
     g.finish();
+
+    // single queries on a prepared orienter (its grid made whole first): in increasing `u`,
+    // and in a random order of the same `u`
+    let mut shuffled = us.clone();
+    let mut rng = StdRng::seed_from_u64(11);
+    for i in (1..shuffled.len()).rev() {
+        shuffled.swap(i, rng.gen_range(0..=i));
+    }
+    for (group, queries) in [("frames_at", &us), ("frames_at_random", &shuffled)] {
+        let mut g = c.benchmark_group(group);
+        g.throughput(Throughput::Elements(queries.len() as u64));
+        for method in Method::ALL {
+            let o = Orienter::new(&path, method, &options);
+            let _ = o.at(path.u_max());
+            g.bench_function(format!("{method}"), |b| {
+                b.iter(|| {
+                    let mut acc = 0.0;
+                    for &u in queries {
+                        acc += o.at(u).rotation.w;
+                    }
+                    black_box(acc)
+                })
+            });
+        }
+        g.finish();
+    }
 }
 
 criterion_group! {

@@ -6,16 +6,18 @@
 //! it is not controlled, and it jumps where the tangent passes close to `-s`.
 //!
 //! As an orientation method its frame is this rotation of the canonical pose
-//! ([`AxisAngle::shortest_arc`] from `+Z` to the unit tangent); only its quaternion's sign
-//! is carried along the path, on the grid (`grid.rs`).
+//! ([`AxisAngle::shortest_arc`] from `+Z` to the unit tangent), a closed-form function of
+//! the tangent at `u`: it carries nothing along the path. Its quaternion
+//! `normalize(s × e, 1 + s·e)` has `w >= 0` everywhere, so its sign is continuous along the
+//! path except where the tangent passes through `-Z`, where the rotation itself jumps (the
+//! method's own flip).
 
 use std::sync::Arc;
 
 use glam::{DQuat, DVec3};
 
-use super::grid::{Grid, Knot, Rule, Step};
-use super::propagation::{Prepared, Table};
-use super::{Frame, Setup};
+use super::propagation::{Prepared, Walker};
+use super::{Frame, Orientation, Setup};
 use crate::path::Path;
 
 /// A rotation as the assignment writes it: an angle about an axis.
@@ -147,33 +149,86 @@ impl AxisAngle {
     }
 }
 
-/// Method A as a [`Rule`] of the grid: the shortest arc from the nose to the tangent.
-#[derive(Debug, Clone, Copy)]
-struct ShortestArc;
-
-impl Rule for ShortestArc {
-    const REFINES_ON_TANGENT: bool = false;
-
-    #[inline(always)]
-    fn step(&self, _: &Path, _: f64, forward: DVec3, _: &Knot, _: bool) -> Step {
-        let (q, antiparallel) = AxisAngle::shortest_arc(DVec3::Z, forward);
-        let frame = Frame {
-            forward,
-            up: q * DVec3::Y,
+/// Method A at `u` (in `[0, u_max]`): the shortest arc from the nose `+Z` to the unit
+/// tangent; where the tangent points straight back, the half turn of
+/// [`AxisAngle::between`] (a fallback), and on a curve that never moves, the canonical pose
+/// (a fallback).
+#[inline]
+fn orientation(path: &Path, u: f64) -> Orientation {
+    let Some(forward) = path.curve().unit_tangent(u) else {
+        return Orientation {
+            rotation: DQuat::IDENTITY,
+            frame: Frame::CANONICAL,
+            fallback: true,
         };
-        Step {
-            frame,
-            rotation: Some(q),
-            up: frame.up,
-            fallback: antiparallel,
-        }
+    };
+    let (rotation, antiparallel) = AxisAngle::shortest_arc(DVec3::Z, forward);
+    Orientation {
+        rotation,
+        frame: Frame {
+            forward,
+            up: rotation * DVec3::Y,
+        },
+        fallback: antiparallel,
+    }
+}
+
+/// Method A prepared on a path: nothing to prepare, every query answered in closed form.
+#[derive(Debug)]
+struct ClosedForm {
+    path: Path,
+}
+
+impl Prepared for ClosedForm {
+    fn at(&self, u: f64) -> Orientation {
+        orientation(&self.path, u)
+    }
+
+    fn rotations_into(&self, us: &[f64], out: &mut Vec<DQuat>) {
+        let curve = self.path.curve();
+        out.extend(
+            us.iter()
+                .map(|&u| orientation(&self.path, curve.clamp_u(u)).rotation),
+        );
+    }
+
+    fn falls_back(&self, u: f64) -> bool {
+        orientation(&self.path, u).fallback
+    }
+
+    fn walk(self: Arc<Self>) -> Box<dyn Walker> {
+        Box::new(ClosedFormWalk(self))
+    }
+
+    #[cfg(test)]
+    fn stretches_made(&self) -> usize {
+        0
+    }
+}
+
+/// A walk of method A: every query answered in closed form, nothing carried.
+#[derive(Debug)]
+struct ClosedFormWalk(Arc<ClosedForm>);
+
+impl Walker for ClosedFormWalk {
+    fn rotations_into(&mut self, us: &[f64], out: &mut Vec<DQuat>) {
+        self.0.rotations_into(us, out);
+    }
+
+    fn orientations_into(&mut self, us: &[f64], out: &mut Vec<Orientation>) {
+        let path = &self.0.path;
+        out.extend(
+            us.iter()
+                .map(|&u| orientation(path, path.curve().clamp_u(u))),
+        );
     }
 }
 
 /// Method A prepared on a path.
 pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared> {
-    let grid = Grid::new(setup.path, ShortestArc, setup.first_up());
-    Arc::new(Table::new(setup.path, grid, setup.first_stretch_shift))
+    Arc::new(ClosedForm {
+        path: setup.path.clone(),
+    })
 }
 
 #[cfg(test)]
@@ -232,6 +287,43 @@ mod tests {
                 "{e}"
             );
             assert!((q * s).abs_diff_eq(e, 1e-15), "{e}: {}", q * s);
+        }
+    }
+
+    #[test]
+    fn the_sign_is_continuous_but_where_the_tangent_points_back() {
+        // out along +Z, a wobbling U-turn, and back along -Z, near enough for the shortest
+        // arc's axis to swing round fast; then a winding walk that passes by -Z too
+        let u_turn = [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 2.0],
+            [0.0, 0.0, 4.0],
+            [2.0, 0.3, 5.0],
+            [4.0, 0.0, 4.0],
+            [4.0, -0.02, 2.0],
+            [4.0, 0.01, 0.0],
+            [4.0, 0.0, -2.0],
+            [2.0, 1.0, -3.0],
+        ]
+        .map(DVec3::from_array)
+        .to_vec();
+        let walk = crate::builtin::random_walk(60, 0x51_7cc1_b727_220a, 1.0);
+        for (points, closed) in [(u_turn.clone(), false), (u_turn, true), (walk, false)] {
+            let path = Path::new(crate::UniformCubicBSpline::new(points, closed).unwrap());
+            let n = path.curve().segment_count() as u32 * 4000;
+            let (mut nearly_back, mut before) = (false, orientation(&path, 0.0).rotation);
+            for i in 1..=n {
+                let q = orientation(&path, path.u_max() * f64::from(i) / f64::from(n)).rotation;
+                assert!(q.w >= 0.0 && q.is_normalized(), "{q}");
+                if before.dot(q) < 0.0 {
+                    // both turn the nose by more than 168° (w = cos(φ/2) < 0.1): where the
+                    // tangent passes by -Z, the shortest arc itself jumps
+                    assert!(before.w < 0.1 && q.w < 0.1, "{before} {q}");
+                }
+                nearly_back |= q.w < 0.1;
+                before = q;
+            }
+            assert!(nearly_back, "the path passes by -Z");
         }
     }
 

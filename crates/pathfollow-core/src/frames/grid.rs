@@ -1,6 +1,6 @@
-//! The grid on which `axis-angle`, `frenet`, `world-up` and `banked` decide what they carry
-//! along the path: `frenet`'s up across straight pieces and inflections, `world-up`'s sign
-//! over the top of a loop, and every method's quaternion sign.
+//! The grid on which `frenet`, `world-up` and `banked` decide what they carry along the
+//! path: `frenet`'s up across straight pieces and inflections, `world-up`'s sign over the
+//! top of a loop, and their quaternion signs.
 //!
 //! Each segment is cut into [`CELLS_PER_SEGMENT`] base cells, and a cell is halved while the
 //! frame (for `world-up` and `banked`: the tangent) turns by more than [`MAX_TURN`] across

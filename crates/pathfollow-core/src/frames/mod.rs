@@ -30,8 +30,9 @@
 //!
 //! # How it is made
 //!
-//! Each method is a file: its rule and a `prepare` that makes it on a path. What a method
-//! carries along the path is a `Propagation` (`propagation.rs`):
+//! Each method is a file: its rule and a `prepare` that makes it on a path. `axis-angle` is
+//! a closed-form function of the tangent at `u` and carries nothing. What the others carry
+//! along the path is a `Propagation` (`propagation.rs`):
 //! `rmf`'s transported frames on its own grid (`rmf.rs`, with its SIMD lanes in
 //! `rmf_lanes.rs`), and for the others the knots of the shared grid (`grid.rs`)
 //! stepped by the method's rule. A propagation is stored in a table made a stretch of
@@ -228,7 +229,8 @@ pub fn any_perpendicular(v: DVec3) -> DVec3 {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Orientation {
     /// Canonical pose to world, unit length. The sign is continuous along the path (decided
-    /// on the [`Orienter`]'s grid; `w >= 0` at the start), as interpolation and animation
+    /// on the [`Orienter`]'s grid, `w >= 0` at the start; `axis-angle`'s has `w >= 0`
+    /// everywhere), as interpolation and animation
     /// formats want: nearby `u` give quaternions with a positive dot product, except across
     /// a method's own flip.
     pub rotation: DQuat,
@@ -262,7 +264,8 @@ impl Default for FrameOptions {
 ///
 /// The orientation at `u` is a function of the path, the method, its options and `u`
 /// alone: the same to the last bit whether a caller walks from 0 in any steps, jumps
-/// straight to `u`, or goes backwards. What a method carries along the path (`rmf`'s
+/// straight to `u`, or goes backwards. `axis-angle` is a closed-form function of the
+/// tangent at `u`. What the other methods carry along the path (`rmf`'s
 /// transported up, `frenet`'s up across straight stretches and inflections, `world-up`'s
 /// sign over the top of a loop, every method's quaternion sign) is decided on a grid of the
 /// path made from the start as far as queries reach (`banked`, whose bank profile smooths
@@ -588,6 +591,11 @@ mod tests {
         method == Method::Banked || (method == Method::Rmf && closed)
     }
 
+    /// Whether `method` carries nothing along the path (no grid: closed form at every `u`).
+    fn carries_nothing(method: Method) -> bool {
+        method == Method::AxisAngle
+    }
+
     #[test]
     fn grids_are_made_as_far_as_queries_reach_and_give_the_same_bits() {
         for closed in [false, true] {
@@ -599,13 +607,22 @@ mod tests {
                 let whole = Orienter::with_first_stretch(&path, method, &options, 10);
                 let stretched = Orienter::with_first_stretch(&path, method, &options, 4);
                 let made = |o: &Orienter| o.prepared.stretches_made();
-                let all = if made_whole(method, closed) { 6 } else { 0 };
-                assert_eq!(made(&stretched), all, "{method}");
+                // what a method makes: none without a grid, else 1, 4 and 6 of 6 stretches
+                let of = |n: usize| {
+                    if carries_nothing(method) {
+                        0
+                    } else if made_whole(method, closed) {
+                        6
+                    } else {
+                        n
+                    }
+                };
+                assert_eq!(made(&stretched), of(0), "{method}");
                 // far from the start first, then backwards, then in order
                 let _ = stretched.at(5.5);
-                assert_eq!(made(&stretched), all.max(1), "{method}");
+                assert_eq!(made(&stretched), of(1), "{method}");
                 let _ = stretched.at(100.25);
-                assert_eq!(made(&stretched), all.max(4), "{method}");
+                assert_eq!(made(&stretched), of(4), "{method}");
                 let us: Vec<f64> = (0..=4000)
                     .map(|i| path.u_max() * f64::from(i) / 4000.0)
                     .collect();
@@ -623,7 +640,7 @@ mod tests {
                     );
                     assert_eq!(a.fallback, b.fallback);
                 }
-                assert_eq!(made(&stretched), 6);
+                assert_eq!(made(&stretched), of(6), "{method}");
             }
         }
     }
