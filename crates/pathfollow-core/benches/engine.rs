@@ -66,7 +66,8 @@ fn curve_benches(c: &mut Criterion) {
     g.bench_function("table", |b| {
         b.iter_batched(
             || curve.clone(),
-            |c| black_box(Path::new(c)),
+            // the arc-length table is made when first needed: ask for the length
+            |c| black_box(Path::new(c).length()),
             BatchSize::LargeInput,
         )
     });

@@ -371,7 +371,14 @@ impl UniformCubicBSpline {
     /// segment already (the RMF's batch query).
     #[inline]
     pub(crate) fn unit_tangent_at(&self, segment: usize, t: f64, u: f64) -> Option<DVec3> {
-        let d = self.segment_derivative(segment, t) * self.direction_scale;
+        self.unit_tangent_from(self.segment_derivative(segment, t), u)
+    }
+
+    /// [`unit_tangent`](Self::unit_tangent) at `u` from `d1 = p'(u)` (as
+    /// [`eval`](Self::eval) gives it): for callers that evaluate the curve there anyway.
+    #[inline]
+    pub(crate) fn unit_tangent_from(&self, d1: DVec3, u: f64) -> Option<DVec3> {
+        let d = d1 * self.direction_scale;
         let len2 = d.length_squared();
         if len2 > TINY_SQUARED_LENGTH && len2.is_finite() {
             return Some(d * (1.0 / len2.sqrt()));

@@ -40,6 +40,7 @@ pub mod builtin;
 pub mod compare;
 pub mod curve;
 pub mod frames;
+mod lanes;
 pub mod mesh;
 pub mod numerics;
 pub mod parallel;

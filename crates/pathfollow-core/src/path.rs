@@ -16,8 +16,10 @@
 use std::sync::{Arc, OnceLock};
 
 use glam::DVec3;
+use wide::f64x4;
 
 use crate::curve::{CurvePoint, SegmentParam, UniformCubicBSpline};
+use crate::lanes::V3;
 use crate::numerics::GAUSS_LEGENDRE_8;
 
 /// Relative tolerance of one quadrature interval (per unit parameter, relative to the
@@ -147,6 +149,7 @@ impl Path {
 
     /// Position and derivatives at `u` (see [`UniformCubicBSpline::eval`]).
     #[must_use]
+    #[inline]
     pub fn eval(&self, u: f64) -> CurvePoint {
         self.data.curve.eval(u)
     }
@@ -355,14 +358,28 @@ fn gl8_scaled(curve: &UniformCubicBSpline, a: f64, b: f64) -> f64 {
     let half = 0.5 * (b - a);
     let mid = 0.5 * (a + b);
     // [a, b] lies in one segment: its nodes are evaluated there without locating each one
-    // (the same local t that locating gives, so the same bits)
+    // (the same local t that locating gives, so the same bits), four speeds at once in
+    // lanes with the arithmetic of `(segment_derivative(t) * k).length()`, summed in the
+    // order of the nodes
     let seg = (a.max(0.0) as usize).min(curve.segment_count() - 1);
     let base = seg as f64;
+    let c = curve.segment_coeffs(seg);
+    let coeffs = [V3::splat(c[1]), V3::splat(c[2]), V3::splat(c[3])];
     let mut sum = 0.0;
-    for &(x, w) in &GAUSS_LEGENDRE_8 {
-        let f1 = (curve.segment_derivative(seg, (mid - half * x) - base) * k).length();
-        let f2 = (curve.segment_derivative(seg, (mid + half * x) - base) * k).length();
-        sum += w * (f1 + f2);
+    for pair in GAUSS_LEGENDRE_8.chunks_exact(2) {
+        let [(x0, w0), (x1, w1)] = [pair[0], pair[1]];
+        let t = f64x4::new([
+            (mid - half * x0) - base,
+            (mid + half * x0) - base,
+            (mid - half * x1) - base,
+            (mid + half * x1) - base,
+        ]);
+        let f = V3::derivative(coeffs, t)
+            .scale(f64x4::splat(k))
+            .length()
+            .to_array();
+        sum += w0 * (f[0] + f[1]);
+        sum += w1 * (f[2] + f[3]);
     }
     sum * half
 }
@@ -393,6 +410,35 @@ fn adapt(
 mod tests {
     use super::*;
     use crate::builtin::spiral;
+
+    #[test]
+    fn quadrature_in_lanes_has_the_bits_of_the_scalar_rule() {
+        // the 8-point rule node by node, as a lone speed is computed
+        let scalar = |curve: &UniformCubicBSpline, a: f64, b: f64| {
+            let k = curve.direction_scale();
+            let (half, mid) = (0.5 * (b - a), 0.5 * (a + b));
+            let seg = (a.max(0.0) as usize).min(curve.segment_count() - 1);
+            let base = seg as f64;
+            let mut sum = 0.0;
+            for &(x, w) in &GAUSS_LEGENDRE_8 {
+                let f1 = (curve.segment_derivative(seg, (mid - half * x) - base) * k).length();
+                let f2 = (curve.segment_derivative(seg, (mid + half * x) - base) * k).length();
+                sum += w * (f1 + f2);
+            }
+            sum * half
+        };
+        let points = crate::builtin::random_walk(50, 0x9e37_79b9, 3.0);
+        let curve = UniformCubicBSpline::new(points, false).unwrap();
+        for i in 0..4000 {
+            let a = f64::from(i) * 47.0 / 4000.0;
+            let b = a.floor() + (a.fract() + f64::from(i % 7 + 1) * 0.1).min(1.0);
+            assert_eq!(
+                gl8_scaled(&curve, a, b).to_bits(),
+                scalar(&curve, a, b).to_bits(),
+                "[{a}, {b}]"
+            );
+        }
+    }
 
     #[test]
     fn straight_line_length_is_exact() {

@@ -90,15 +90,26 @@ struct Banked {
 
 impl Rule for Banked {
     const REFINES_ON_TANGENT: bool = WorldUp::REFINES_ON_TANGENT;
+    type Sample = <WorldUp as Rule>::Sample;
 
     #[inline(always)]
-    fn step(&self, path: &Path, u: f64, forward: DVec3, knot: &Knot, first: bool) -> Step {
-        self.world_up.step(path, u, forward, knot, first)
+    fn sample(&self, path: &Path, u: f64) -> Self::Sample {
+        self.world_up.sample(path, u)
     }
 
     #[inline(always)]
-    fn query(&self, path: &Path, u: f64, forward: DVec3, knot: &Knot) -> Step {
-        let step = self.world_up.step(path, u, forward, knot, false);
+    fn tangent(sample: &Self::Sample) -> Option<DVec3> {
+        WorldUp::tangent(sample)
+    }
+
+    #[inline(always)]
+    fn step(&self, sample: &Self::Sample, forward: DVec3, knot: &Knot, first: bool) -> Step {
+        self.world_up.step(sample, forward, knot, first)
+    }
+
+    #[inline(always)]
+    fn query(&self, u: f64, sample: &Self::Sample, forward: DVec3, knot: &Knot) -> Step {
+        let step = self.world_up.step(sample, forward, knot, false);
         Step {
             frame: step.frame.rolled(self.profile.roll_at(u)),
             ..step
@@ -111,7 +122,10 @@ impl Rule for Banked {
 pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared> {
     let world = Table::new(setup.path, world_up::grid(setup), setup.first_stretch_shift);
     world.make_whole();
-    let profile = BankProfile::new(setup.path, |u| world.at(u).frame, &setup.options.bank);
+    let us = BankProfile::params(setup.path);
+    let mut frames = Vec::with_capacity(us.len());
+    world.frames_into(&us, &mut frames);
+    let profile = BankProfile::new(setup.path, &us, &frames, &setup.options.bank);
     Arc::new(world.map(|grid| grid.with_rule(|world_up| Banked { world_up, profile })))
 }
 
@@ -123,22 +137,29 @@ struct BankProfile {
 }
 
 impl BankProfile {
-    /// The profile on `path`; `world_frame(u)` is the world-up frame the roll turns (its
-    /// left axis decides which way a turn banks).
-    fn new(path: &Path, world_frame: impl Fn(f64) -> Frame, options: &BankOptions) -> Self {
+    /// Where the profile is sampled on `path`: [`SAMPLES_PER_SEGMENT`] a segment, from 0
+    /// to `u_max`.
+    fn params(path: &Path) -> Vec<f64> {
+        let n = path.curve().segment_count() * SAMPLES_PER_SEGMENT;
+        (0..=n)
+            .map(|i| i as f64 / SAMPLES_PER_SEGMENT as f64)
+            .collect()
+    }
+
+    /// The profile on `path` sampled at `us` ([`params`](Self::params)), where the
+    /// world-up frames the roll turns are `world_frames` (their left axes decide which way
+    /// a turn banks).
+    fn new(path: &Path, us: &[f64], world_frames: &[Frame], options: &BankOptions) -> Self {
         let curve = path.curve();
-        let n = curve.segment_count() * SAMPLES_PER_SEGMENT;
         let per_unit = SAMPLES_PER_SEGMENT as f64;
         let v = options.speed_on(path);
         let g = options.gravity;
         let k = curve.direction_scale();
-        let s = path.lengths_at_sorted((0..=n).map(|i| i as f64 / per_unit));
-        let mut raw = Vec::with_capacity(n + 1);
-        for i in 0..=n {
-            let u = i as f64 / per_unit;
+        let s = path.lengths_at_sorted(us.iter().copied());
+        let mut raw = Vec::with_capacity(us.len());
+        for (&u, frame) in us.iter().zip(world_frames) {
             let p = curve.eval(u);
-            let forward = curve.unit_tangent(u).unwrap_or(DVec3::Z);
-            let frame = world_frame(u);
+            let forward = curve.unit_tangent_from(p.d1, u).unwrap_or(DVec3::Z);
             let (d1, d2) = (p.d1 * k, p.d2 * k);
             let speed2 = d1.length_squared();
             // κN = (p'' - T (T·p'')) / |p'|^2, in world units: the scale k comes back once

@@ -36,9 +36,15 @@ pub const DEGENERATE_BINORMAL: f64 = 1e-9;
 /// The unit binormal `p' × p''` at `u`, or `None` where it is degenerate.
 #[must_use]
 pub fn binormal(path: &Path, u: f64) -> Option<DVec3> {
-    let k = path.curve().direction_scale();
     let p = path.eval(u);
-    let (d1, d2) = (p.d1 * k, p.d2 * k);
+    binormal_of(path, p.d1, p.d2)
+}
+
+/// [`binormal`] from `p'` and `p''` at a point.
+#[inline]
+fn binormal_of(path: &Path, d1: DVec3, d2: DVec3) -> Option<DVec3> {
+    let k = path.curve().direction_scale();
+    let (d1, d2) = (d1 * k, d2 * k);
     let b = d1.cross(d2);
     let len = b.length();
     let d1_len = d1.length();
@@ -57,24 +63,49 @@ pub(crate) fn first_binormal(path: &Path) -> Option<DVec3> {
 #[derive(Debug, Clone, Copy)]
 struct Binormal;
 
+/// The Frenet frame's [`Rule::Sample`]: the unit tangent and the binormal, from one
+/// evaluation of the curve.
+#[derive(Debug, Clone, Copy)]
+struct Derivatives {
+    tangent: Option<DVec3>,
+    binormal: Option<DVec3>,
+}
+
 impl Rule for Binormal {
     const REFINES_ON_TANGENT: bool = false;
+    type Sample = Derivatives;
 
-    /// The Frenet frame at `u`, a fallback where the binormal is undefined: the knot's up
-    /// made normal to the tangent.
     #[inline(always)]
-    fn step(&self, path: &Path, u: f64, forward: DVec3, knot: &Knot, _: bool) -> Step {
-        let (frame, fallback) =
-            match binormal(path, u).and_then(|b| Frame::from_forward_up(forward, b)) {
-                Some(frame) => (frame, false),
-                None => {
-                    let frame = Frame::from_forward_up(forward, knot.up).unwrap_or(Frame {
-                        forward,
-                        up: any_perpendicular(forward),
-                    });
-                    (frame, true)
-                }
-            };
+    fn sample(&self, path: &Path, u: f64) -> Derivatives {
+        let p = path.eval(u);
+        Derivatives {
+            tangent: path.curve().unit_tangent_from(p.d1, u),
+            binormal: binormal_of(path, p.d1, p.d2),
+        }
+    }
+
+    #[inline(always)]
+    fn tangent(sample: &Derivatives) -> Option<DVec3> {
+        sample.tangent
+    }
+
+    /// The Frenet frame at the sample, a fallback where the binormal is undefined: the
+    /// knot's up made normal to the tangent.
+    #[inline(always)]
+    fn step(&self, sample: &Derivatives, forward: DVec3, knot: &Knot, _: bool) -> Step {
+        let (frame, fallback) = match sample
+            .binormal
+            .and_then(|b| Frame::from_forward_up(forward, b))
+        {
+            Some(frame) => (frame, false),
+            None => {
+                let frame = Frame::from_forward_up(forward, knot.up).unwrap_or(Frame {
+                    forward,
+                    up: any_perpendicular(forward),
+                });
+                (frame, true)
+            }
+        };
         Step {
             frame,
             rotation: None,

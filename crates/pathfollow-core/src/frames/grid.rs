@@ -13,7 +13,7 @@ use std::ops::Range;
 
 use glam::{DQuat, DVec3};
 
-use super::propagation::Propagation;
+use super::propagation::{Propagation, Span};
 use super::{Frame, Orientation};
 use crate::numerics::same_hemisphere;
 use crate::path::Path;
@@ -57,16 +57,28 @@ pub(super) trait Rule: std::fmt::Debug + Send + Sync + 'static {
     /// Whether a cell is halved on the tangent's turn alone (else on the whole frame's).
     const REFINES_ON_TANGENT: bool;
 
-    /// The frame at `u` (in `[0, u_max]`) whose nose is `forward` (the unit tangent, or the
+    /// What the frame at `u` is made of before it continues from a knot: the curve there
+    /// and what follows from it alone. It is made once per `u`: a cell's end is stepped to
+    /// from each knot the cell is halved into.
+    type Sample: Copy + std::fmt::Debug;
+
+    /// The sample at `u` (in `[0, u_max]`).
+    fn sample(&self, path: &Path, u: f64) -> Self::Sample;
+
+    /// The unit tangent of a sample, `None` where the curve has none.
+    fn tangent(sample: &Self::Sample) -> Option<DVec3>;
+
+    /// The frame at `sample`'s `u` whose nose is `forward` (the sample's tangent, or the
     /// knot's nose where the curve has none), continuing from `knot`, the grid point before
-    /// `u`; `first`: `knot` is the path's start and holds only the first up.
-    fn step(&self, path: &Path, u: f64, forward: DVec3, knot: &Knot, first: bool) -> Step;
+    /// it; `first`: `knot` is the path's start and holds only the first up.
+    fn step(&self, sample: &Self::Sample, forward: DVec3, knot: &Knot, first: bool) -> Step;
 
     /// The frame a query at `u` gets: the [`step`](Self::step) unless the method turns it
     /// further (`banked` rolls it).
     #[inline(always)]
-    fn query(&self, path: &Path, u: f64, forward: DVec3, knot: &Knot) -> Step {
-        self.step(path, u, forward, knot, false)
+    fn query(&self, u: f64, sample: &Self::Sample, forward: DVec3, knot: &Knot) -> Step {
+        let _ = u;
+        self.step(sample, forward, knot, false)
     }
 }
 
@@ -102,7 +114,7 @@ impl<R: Rule> Grid<R> {
             rule,
             first: origin,
         };
-        let step = grid.step(path, 0.0, &origin, true);
+        let step = grid.step(&grid.rule.sample(path, 0.0), &origin, true);
         grid.first = Knot {
             u: 0.0,
             rotation: same_hemisphere(step.rotation(), DQuat::IDENTITY),
@@ -119,33 +131,50 @@ impl<R: Rule> Grid<R> {
         }
     }
 
-    /// The nose at `u` and whether the curve has no tangent there (the knot's nose then).
+    /// The nose of `sample` and whether the curve has no tangent there (the knot's nose
+    /// then).
     #[inline(always)]
-    fn forward(path: &Path, u: f64, knot: &Knot) -> (DVec3, bool) {
-        match path.curve().unit_tangent(u) {
+    fn forward(sample: &R::Sample, knot: &Knot) -> (DVec3, bool) {
+        match R::tangent(sample) {
             Some(t) => (t, false),
             None => (knot.rotation * DVec3::Z, true),
         }
     }
 
-    /// The rule's step at `u` from `knot`, a fallback where the curve has no tangent.
+    /// The rule's step to `sample` from `knot`, a fallback where the curve has no tangent.
     #[inline(always)]
-    fn step(&self, path: &Path, u: f64, knot: &Knot, first: bool) -> Step {
-        let (forward, no_tangent) = Self::forward(path, u, knot);
-        let step = self.rule.step(path, u, forward, knot, first);
+    fn step(&self, sample: &R::Sample, knot: &Knot, first: bool) -> Step {
+        let (forward, no_tangent) = Self::forward(sample, knot);
+        let step = self.rule.step(sample, forward, knot, first);
         Step {
             fallback: step.fallback || no_tangent,
             ..step
         }
     }
 
-    /// The knot at `b` continued from `a`, halving `[a, b]` while the frame turns by more
-    /// than [`MAX_TURN`] across it; pushes the knots in order, `b`'s last.
-    fn refine(&self, path: &Path, a: Knot, b: f64, depth: u32, knots: &mut Vec<Knot>) {
-        let step = self.step(path, b, &a, false);
+    /// The knot at `b` (whose sample is `at_b`) continued from `a`, halving `[a, b]` while
+    /// the frame turns by more than [`MAX_TURN`] across it; pushes the knots in order,
+    /// `b`'s last. `made`: a frame at `b` and its rotation made before (by the cell this
+    /// one halves), whose rotation is taken again where the step gives the same frame.
+    fn refine(
+        &self,
+        path: &Path,
+        a: Knot,
+        (b, at_b): (f64, &R::Sample),
+        depth: u32,
+        made: Option<(Frame, DQuat)>,
+        knots: &mut Vec<Knot>,
+    ) {
+        let step = self.step(at_b, &a, false);
+        let rotation = match made {
+            Some((frame, rotation)) if frame.same_bits(&step.frame) && step.rotation.is_none() => {
+                rotation
+            }
+            _ => step.rotation(),
+        };
         let knot = Knot {
             u: b,
-            rotation: same_hemisphere(step.rotation(), a.rotation),
+            rotation: same_hemisphere(rotation, a.rotation),
             up: step.up,
         };
         // world-up decides its sign against the up carried along the tangent, so only the
@@ -162,9 +191,11 @@ impl<R: Rule> Grid<R> {
             return;
         }
         let m = 0.5 * (a.u + b);
-        self.refine(path, a, m, depth + 1, knots);
+        let at_m = self.rule.sample(path, m);
+        self.refine(path, a, (m, &at_m), depth + 1, None, knots);
         let mid = *knots.last().expect("just pushed");
-        self.refine(path, mid, b, depth + 1, knots);
+        let made = Some((step.frame, rotation));
+        self.refine(path, mid, (b, at_b), depth + 1, made, knots);
     }
 }
 
@@ -200,7 +231,8 @@ impl<R: Rule> Propagation for Grid<R> {
                 (c + 1) as f64 / CELLS_PER_SEGMENT as f64
             };
             let a = *knots.last().expect("starts with one");
-            self.refine(path, a, b, 0, &mut knots);
+            let at_b = self.rule.sample(path, b);
+            self.refine(path, a, (b, &at_b), 0, None, &mut knots);
             cell_first.push((knots.len() - 1) as u32);
         }
         GridStretch {
@@ -216,16 +248,39 @@ impl<R: Rule> Propagation for Grid<R> {
 
     #[inline(always)]
     fn orientation(&self, path: &Path, stretch: &GridStretch, u: f64) -> Orientation {
-        let cells = path.curve().segment_count() * CELLS_PER_SEGMENT;
-        let cell = ((u * CELLS_PER_SEGMENT as f64) as usize).min(cells - 1);
-        let knot = stretch.knot_before(cell, u);
-        let (forward, no_tangent) = Self::forward(path, u, &knot);
-        let step = self.rule.query(path, u, forward, &knot);
+        let (knot, step) = self.query(path, stretch, u);
         Orientation {
             rotation: same_hemisphere(step.rotation(), knot.rotation),
             frame: step.frame,
-            fallback: step.fallback || no_tangent,
+            fallback: step.fallback,
         }
+    }
+
+    fn frames_into(
+        &self,
+        path: &Path,
+        stretch: &GridStretch,
+        span: Span,
+        us: &[f64],
+        out: &mut Vec<Frame>,
+    ) -> usize {
+        span.each(path, us, |u| out.push(self.query(path, stretch, u).1.frame))
+    }
+}
+
+impl<R: Rule> Grid<R> {
+    /// The knot before `u` (in `stretch`) and the rule's query there, a fallback where the
+    /// curve has no tangent.
+    #[inline(always)]
+    fn query(&self, path: &Path, stretch: &GridStretch, u: f64) -> (Knot, Step) {
+        let cells = path.curve().segment_count() * CELLS_PER_SEGMENT;
+        let cell = ((u * CELLS_PER_SEGMENT as f64) as usize).min(cells - 1);
+        let knot = stretch.knot_before(cell, u);
+        let sample = self.rule.sample(path, u);
+        let (forward, no_tangent) = Self::forward(&sample, &knot);
+        let step = self.rule.query(u, &sample, forward, &knot);
+        let fallback = step.fallback || no_tangent;
+        (knot, Step { fallback, ..step })
     }
 }
 

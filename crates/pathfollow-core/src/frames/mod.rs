@@ -158,6 +158,18 @@ impl Frame {
         })
     }
 
+    /// Whether `other` is this frame to the bit (`-0.0` and `0.0` differ).
+    #[inline]
+    pub(crate) fn same_bits(&self, other: &Frame) -> bool {
+        let bits = |f: &Frame| {
+            (
+                f.forward.to_array().map(f64::to_bits),
+                f.up.to_array().map(f64::to_bits),
+            )
+        };
+        bits(self) == bits(other)
+    }
+
     /// The frame of a rotation (canonical pose to world).
     #[must_use]
     pub fn from_rotation(q: DQuat) -> Frame {

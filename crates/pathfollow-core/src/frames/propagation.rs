@@ -17,8 +17,8 @@ use std::sync::Arc;
 
 use glam::DQuat;
 
-use super::Orientation;
 use super::stretches::{Stretches, WALK_SEGMENTS};
+use super::{Frame, Orientation};
 use crate::path::Path;
 
 /// What a method carries along the path: a state at `u = 0`, propagated over runs of
@@ -70,6 +70,22 @@ pub(super) trait Propagation: fmt::Debug + Send + Sync + Sized + 'static {
         out: &mut Vec<Orientation>,
     ) -> usize {
         span.each(path, us, |u| out.push(self.orientation(path, stretch, u)))
+    }
+
+    /// The frames at the first queries of `us` in `stretch` (as
+    /// [`rotations_into`](Self::rotations_into)), appended to `out`; how many. The
+    /// orientations' frames, without their rotations where the method can skip them.
+    fn frames_into(
+        &self,
+        path: &Path,
+        stretch: &Self::Stretch,
+        span: Span,
+        us: &[f64],
+        out: &mut Vec<Frame>,
+    ) -> usize {
+        span.each(path, us, |u| {
+            out.push(self.orientation(path, stretch, u).frame)
+        })
     }
 
     /// Whether the orientation at `u` (in `[0, u_max]`) is a fallback: `orientation()`'s
@@ -210,6 +226,15 @@ impl<P: Propagation> Table<P> {
         self.runs(us, |stretch, span, rest| {
             self.propagation
                 .rotations_into(&self.path, stretch, span, rest, out)
+        });
+    }
+
+    /// The frames of the orientations at every `u` of `us` (as
+    /// [`rotations_into`](Self::rotations_into)).
+    pub(super) fn frames_into(&self, us: &[f64], out: &mut Vec<Frame>) {
+        self.runs(us, |stretch, span, rest| {
+            self.propagation
+                .frames_into(&self.path, stretch, span, rest, out)
         });
     }
 

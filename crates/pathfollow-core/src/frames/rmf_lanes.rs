@@ -18,6 +18,7 @@
 use glam::{DQuat, DVec3};
 use wide::f64x4;
 
+use crate::lanes::V3;
 use crate::numerics::TINY_SQUARED_LENGTH;
 
 /// Where a step goes: the cell of the table's grid from local parameter `t0` to `t1` of the
@@ -38,90 +39,6 @@ pub(super) struct Cell<'a> {
 pub(super) struct Query<'a> {
     pub cell: Cell<'a>,
     pub q0: DQuat,
-}
-
-/// Three lanes of coordinates.
-#[derive(Debug, Clone, Copy)]
-struct V3 {
-    x: f64x4,
-    y: f64x4,
-    z: f64x4,
-}
-
-impl V3 {
-    /// Lane `i` from `v(i)` (written out: array `map` is not inlined here).
-    #[inline(always)]
-    fn gather(v: impl Fn(usize) -> DVec3) -> V3 {
-        let (a, b, c, d) = (v(0), v(1), v(2), v(3));
-        V3 {
-            x: f64x4::new([a.x, b.x, c.x, d.x]),
-            y: f64x4::new([a.y, b.y, c.y, d.y]),
-            z: f64x4::new([a.z, b.z, c.z, d.z]),
-        }
-    }
-
-    #[inline(always)]
-    fn splat(v: DVec3) -> V3 {
-        V3 {
-            x: f64x4::splat(v.x),
-            y: f64x4::splat(v.y),
-            z: f64x4::splat(v.z),
-        }
-    }
-
-    #[inline(always)]
-    fn add(self, o: V3) -> V3 {
-        V3 {
-            x: self.x + o.x,
-            y: self.y + o.y,
-            z: self.z + o.z,
-        }
-    }
-
-    #[inline(always)]
-    fn sub(self, o: V3) -> V3 {
-        V3 {
-            x: self.x - o.x,
-            y: self.y - o.y,
-            z: self.z - o.z,
-        }
-    }
-
-    #[inline(always)]
-    fn scale(self, s: f64x4) -> V3 {
-        V3 {
-            x: self.x * s,
-            y: self.y * s,
-            z: self.z * s,
-        }
-    }
-
-    /// glam's `DVec3::dot`: `(x x') + (y y') + (z z')`.
-    #[inline(always)]
-    fn dot(self, o: V3) -> f64x4 {
-        (self.x * o.x) + (self.y * o.y) + (self.z * o.z)
-    }
-
-    /// glam's `DVec3::cross`.
-    #[inline(always)]
-    fn cross(self, r: V3) -> V3 {
-        V3 {
-            x: self.y * r.z - r.y * self.z,
-            y: self.z * r.x - r.z * self.x,
-            z: self.x * r.y - r.x * self.y,
-        }
-    }
-
-    #[inline(always)]
-    fn lanes(self) -> [DVec3; 4] {
-        let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
-        [
-            DVec3::new(x[0], y[0], z[0]),
-            DVec3::new(x[1], y[1], z[1]),
-            DVec3::new(x[2], y[2], z[2]),
-            DVec3::new(x[3], y[3], z[3]),
-        ]
-    }
 }
 
 /// Four lanes of quaternions.
@@ -203,12 +120,7 @@ fn tangents_and_chords(cells: [&Cell; 4], direction_scale: f64) -> (V3, f64x4, V
     // written out: array `map` is not inlined here
     let t = f64x4::new([cells[0].t, cells[1].t, cells[2].t, cells[3].t]);
     let c = coefficients(cells, |cell| cell.tangent_coeffs);
-    let d = c[2]
-        .scale(f64x4::splat(3.0) * t)
-        .add(c[1].scale(f64x4::splat(2.0)))
-        .scale(t)
-        .add(c[0])
-        .scale(k);
+    let d = V3::derivative(c, t).scale(k);
     let tangent_len2 = d.dot(d);
     let forward = d.scale(f64x4::splat(1.0) / tangent_len2.sqrt());
     // most often each chord lies in its end's own segment: the same coefficients

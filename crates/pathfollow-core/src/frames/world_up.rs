@@ -32,26 +32,61 @@ pub(super) struct WorldUp {
     pub(super) world_up: DVec3,
 }
 
+/// The world-up frame's [`Rule::Sample`]: the unit tangent and the world up made normal
+/// to it.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Projected {
+    tangent: Option<DVec3>,
+    /// The frame with the tangent's nose and the projected world up (either sign may be
+    /// the one taken); `None` where the world up is along the tangent or there is no
+    /// tangent.
+    frame: Option<Frame>,
+}
+
 impl Rule for WorldUp {
     const REFINES_ON_TANGENT: bool = true;
+    type Sample = Projected;
+
+    #[inline(always)]
+    fn sample(&self, path: &Path, u: f64) -> Projected {
+        let tangent = path.curve().unit_tangent(u);
+        Projected {
+            tangent,
+            frame: tangent.and_then(|t| Frame::from_forward_up(t, self.world_up)),
+        }
+    }
+
+    #[inline(always)]
+    fn tangent(sample: &Projected) -> Option<DVec3> {
+        sample.tangent
+    }
 
     /// The world up made normal to `forward`, its sign kept towards the knot's up carried
     /// along the turn of the tangent since (the shortest rotation from the knot's nose to
     /// `forward`; at the path's start, `first`, the sign is the projection's own); where
     /// the world up is along the tangent, that carried up instead (a fallback).
     #[inline(always)]
-    fn step(&self, _: &Path, _: f64, forward: DVec3, knot: &Knot, first: bool) -> Step {
-        let reference = if first {
-            knot.up
-        } else {
-            let (turn, _) = AxisAngle::shortest_arc(knot.rotation * DVec3::Z, forward);
-            turn * knot.up
+    fn step(&self, sample: &Projected, forward: DVec3, knot: &Knot, first: bool) -> Step {
+        // the sample's projection where its tangent is the nose, else the knot's nose's
+        let projected = match sample.tangent {
+            Some(_) => sample.frame,
+            None => Frame::from_forward_up(forward, self.world_up),
         };
-        let (frame, fallback) = match Frame::from_forward_up(forward, self.world_up) {
-            Some(f) if !first && f.up.dot(reference) < 0.0 => (Frame { forward, up: -f.up }, false),
+        let carried = || {
+            if first {
+                knot.up
+            } else {
+                let (turn, _) = AxisAngle::shortest_arc(knot.rotation * DVec3::Z, forward);
+                turn * knot.up
+            }
+        };
+        let (frame, fallback) = match projected {
+            Some(f) if !first && keeps_away_from(f.up, forward, knot, carried) => {
+                (Frame { forward, up: -f.up }, false)
+            }
             Some(f) => (f, false),
             None => (
-                Frame::from_forward_up(forward, reference).unwrap_or(Frame {
+                Frame::from_forward_up(forward, carried()).unwrap_or(Frame {
                     forward,
                     up: any_perpendicular(forward),
                 }),
@@ -64,6 +99,31 @@ impl Rule for WorldUp {
             up: frame.up,
             fallback,
         }
+    }
+}
+
+/// Whether the projected up `up` points away from the knot's up carried along the tangent's
+/// turn to `forward` (`carried()` makes it): `up · carried() < 0`.
+///
+/// The carried up is the knot's up turned by the angle `θ` between the knot's nose and
+/// `forward`, so it lies within `|2 sin(θ/2)| = √(2 (1 - cos θ))` of the knot's up: where
+/// `(up · knot.up)²` exceeds `2 (1 - cos θ)` by a margin far above rounding, the sign of
+/// `up · knot.up` is the answer, without carrying. Elsewhere (where the tangent passes near
+/// the world up) the up is carried, so the answer is the carried up's, bit for bit, always.
+#[inline(always)]
+fn keeps_away_from(
+    up: DVec3,
+    forward: DVec3,
+    knot: &Knot,
+    carried: impl FnOnce() -> DVec3,
+) -> bool {
+    const MARGIN: f64 = 1e-8;
+    let cos = (knot.rotation * DVec3::Z).dot(forward);
+    let along = up.dot(knot.up);
+    if along * along > 2.0 * (1.0 - cos) + MARGIN {
+        along < 0.0
+    } else {
+        up.dot(carried()) < 0.0
     }
 }
 
