@@ -90,6 +90,7 @@ struct Banked {
 
 impl Rule for Banked {
     const REFINES_ON_TANGENT: bool = WorldUp::REFINES_ON_TANGENT;
+    const MAX_TURN: f64 = WorldUp::MAX_TURN;
     type Sample = <WorldUp as Rule>::Sample;
 
     #[inline(always)]

@@ -73,6 +73,14 @@ struct Derivatives {
 
 impl Rule for Binormal {
     const REFINES_ON_TANGENT: bool = false;
+    /// The Frenet frame at `u` is the curve's own wherever it is defined, so its grid
+    /// carries only the quaternion's sign and, where the binormal vanishes (straight
+    /// pieces, which do not turn and are never halved, and inflections), the up before.
+    /// Knots a radian of frame turn apart keep neighbouring quaternions within
+    /// `cos(0.5) = 0.88` of each other, far from the sign's ambiguity at 0; at a flip
+    /// (a jump), halving goes on to the grid's deepest cells as for any threshold, so
+    /// the same knots hold it.
+    const MAX_TURN: f64 = 1.0;
     type Sample = Derivatives;
 
     #[inline(always)]

@@ -3,9 +3,9 @@
 //! top of a loop, and their quaternion signs.
 //!
 //! Each segment is cut into [`CELLS_PER_SEGMENT`] base cells, and a cell is halved while the
-//! frame (for `world-up` and `banked`: the tangent) turns by more than [`MAX_TURN`] across
-//! it, down to [`MAX_DEPTH`] halvings, so the continuation is decided where the frame moves
-//! little. A grid point (a [`Knot`]) holds the orientation there and the up vector the
+//! frame (for `world-up` and `banked`: the tangent) turns by more than the rule's
+//! [`MAX_TURN`](Rule::MAX_TURN) across it, down to [`MAX_DEPTH`] halvings, so the
+//! continuation is decided where the frame moves little. A grid point (a [`Knot`]) holds the orientation there and the up vector the
 //! method continues from; the frame at `u` is one step of the method's [`Rule`] from the
 //! last knot at or before `u`, with its quaternion's sign chosen against that knot's.
 
@@ -21,10 +21,6 @@ use crate::path::Path;
 /// Base cells per segment.
 const CELLS_PER_SEGMENT: usize = 4;
 
-/// A cell is halved while the frame (for `world-up` and `banked`: the tangent) turns by more
-/// than this across it, radians, so that the continuation (up sign, carried up, quaternion
-/// sign) is decided where the frame moves little.
-const MAX_TURN: f64 = 0.25;
 
 /// Halvings of a base cell at most (a cell of `1/(4·2^12)` of a segment): where the frame
 /// still turns faster (a Frenet flip at an inflection is a jump), the jump stays in it.
@@ -56,6 +52,11 @@ pub(super) struct Step {
 pub(super) trait Rule: std::fmt::Debug + Send + Sync + 'static {
     /// Whether a cell is halved on the tangent's turn alone (else on the whole frame's).
     const REFINES_ON_TANGENT: bool;
+
+    /// A cell is halved while the frame (or the tangent) turns by more than this across
+    /// it, radians, so that the continuation (up sign, carried up, quaternion sign) is
+    /// decided where the frame moves little.
+    const MAX_TURN: f64;
 
     /// What the frame at `u` is made of before it continues from a knot: the curve there
     /// and what follows from it alone. It is made once per `u`: a cell's end is stepped to
@@ -153,7 +154,8 @@ impl<R: Rule> Grid<R> {
     }
 
     /// The knot at `b` (whose sample is `at_b`) continued from `a`, halving `[a, b]` while
-    /// the frame turns by more than [`MAX_TURN`] across it; pushes the knots in order,
+    /// the frame turns by more than [`MAX_TURN`](Rule::MAX_TURN) across it; pushes the
+    /// knots in order,
     /// `b`'s last. `made`: a frame at `b` and its rotation made before (by the cell this
     /// one halves), whose rotation is taken again where the step gives the same frame.
     fn refine(
@@ -182,9 +184,9 @@ impl<R: Rule> Grid<R> {
         // the projected up near the vertical into a half roll); the others refine on the
         // whole frame's turn
         let small = if R::REFINES_ON_TANGENT {
-            (a.rotation * DVec3::Z).dot(step.frame.forward) >= MAX_TURN.cos()
+            (a.rotation * DVec3::Z).dot(step.frame.forward) >= R::MAX_TURN.cos()
         } else {
-            a.rotation.dot(knot.rotation).abs() >= (0.5 * MAX_TURN).cos()
+            a.rotation.dot(knot.rotation).abs() >= (0.5 * R::MAX_TURN).cos()
         };
         if depth >= MAX_DEPTH || small {
             knots.push(knot);

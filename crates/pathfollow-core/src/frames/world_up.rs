@@ -45,6 +45,9 @@ pub(super) struct Projected {
 
 impl Rule for WorldUp {
     const REFINES_ON_TANGENT: bool = true;
+    /// A swing of the projected up within a cell of this much tangent turn is not followed
+    /// (see the module's text).
+    const MAX_TURN: f64 = 0.25;
     type Sample = Projected;
 
     #[inline(always)]
