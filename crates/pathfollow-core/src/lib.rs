@@ -15,6 +15,7 @@
 //! * [`axes`]: mapping a model whose nose and up are other axes onto the canonical pose;
 //! * [`analysis`]: where a path is degenerate (cusps, straight pieces, inflections);
 //! * [`compare`]: the metrics that compare methods along a path (assignment 3.5);
+//! * [`tilt`]: a roll about the tangent per control point, over every method;
 //! * [`track`]: motion over time (even steps of `u`, or constant speed);
 //! * [`numerics`]: the numerics they share (stable quadratic roots, Gauss-Legendre,
 //!   angles, quaternion sign continuity, thresholds);
@@ -45,6 +46,7 @@ pub mod mesh;
 pub mod numerics;
 pub mod parallel;
 pub mod path;
+pub mod tilt;
 pub mod track;
 
 pub use curve::{CurveError, CurvePoint, SegmentParam, UniformCubicBSpline};

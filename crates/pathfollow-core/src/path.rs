@@ -21,6 +21,7 @@ use wide::f64x4;
 use crate::curve::{CurvePoint, SegmentParam, UniformCubicBSpline};
 use crate::lanes::V3;
 use crate::numerics::GAUSS_LEGENDRE_8;
+use crate::tilt::{Tilt, TiltError};
 
 /// Relative tolerance of one quadrature interval (per unit parameter, relative to the
 /// segment's length).
@@ -51,6 +52,8 @@ pub struct Path {
 #[derive(Debug)]
 struct PathData {
     curve: UniformCubicBSpline,
+    /// The roll about the tangent per control point, if the path has one.
+    tilt: Option<Tilt>,
     arc: OnceLock<ArcTable>,
 }
 
@@ -102,9 +105,75 @@ impl Path {
         Self {
             data: Arc::new(PathData {
                 curve,
+                tilt: None,
                 arc: OnceLock::new(),
             }),
         }
+    }
+
+    /// A path on `curve` whose control points carry these tilts, degrees (see
+    /// [`tilt`](crate::tilt)): every method's frame is turned about the tangent by the
+    /// blended tilt.
+    ///
+    /// # Errors
+    ///
+    /// [`TiltError`] for a tilt that is not finite, or not one tilt per control point.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use pathfollow_core::{FrameOptions, Method, Orienter, Path, builtin};
+    ///
+    /// let curve = builtin::spiral();
+    /// let level = Orienter::new(&Path::new(curve.clone()), Method::Rmf, &FrameOptions::default());
+    /// let tilts = vec![30.0; curve.control_points().len()];
+    /// let path = Path::with_tilt(curve, tilts)?;
+    /// let tilted = Orienter::new(&path, Method::Rmf, &FrameOptions::default());
+    /// // the same nose, the up turned by 30° about it
+    /// let (a, b) = (level.at(2.5).frame, tilted.at(2.5).frame);
+    /// assert!(a.forward.distance(b.forward) < 1e-15);
+    /// assert!((a.up.angle_between(b.up).to_degrees() - 30.0).abs() < 1e-9);
+    /// # Ok::<(), pathfollow_core::tilt::TiltError>(())
+    /// ```
+    pub fn with_tilt(curve: UniformCubicBSpline, degrees: Vec<f64>) -> Result<Self, TiltError> {
+        let points = curve.control_points().len();
+        if degrees.len() != points {
+            return Err(TiltError::Count {
+                found: degrees.len(),
+                points,
+            });
+        }
+        let tilt = Tilt::new(degrees, curve.is_closed())?;
+        Ok(Self {
+            data: Arc::new(PathData {
+                curve,
+                tilt: Some(tilt),
+                arc: OnceLock::new(),
+            }),
+        })
+    }
+
+    /// The path's tilt, if its control points carry one.
+    #[must_use]
+    pub fn tilt(&self) -> Option<&Tilt> {
+        self.data.tilt.as_ref()
+    }
+
+    /// The tilt at `u`, radians: 0 on a path without one.
+    #[inline]
+    #[must_use]
+    pub fn tilt_at(&self, u: f64) -> f64 {
+        self.data.tilt.as_ref().map_or(0.0, |t| t.at(u))
+    }
+
+    /// The same curve without its tilt (a new path: its arc-length table is made again
+    /// when needed).
+    #[must_use]
+    pub fn without_tilt(&self) -> Path {
+        if self.data.tilt.is_none() {
+            return self.clone();
+        }
+        Path::new(self.data.curve.clone())
     }
 
     /// The arc-length table, built on first use.

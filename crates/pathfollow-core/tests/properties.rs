@@ -194,13 +194,22 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
 
     /// One frame at every u: walked forwards, backwards, in a random order or asked once,
-    /// every method gives the same orientation, bit for bit.
+    /// every method gives the same orientation, bit for bit, with a tilt or without.
     #[test]
     fn the_frame_at_u_does_not_depend_on_what_was_asked_before(
         (points, closed) in prop_oneof![control_points(), vertical_loop()],
         order in prop::collection::vec(any::<u32>(), 64),
+        tilts in prop::option::of(prop::collection::vec(-720.0..720.0f64, 64)),
     ) {
-        let path = Path::new(UniformCubicBSpline::new(points, closed).unwrap());
+        let n = points.len();
+        let curve = UniformCubicBSpline::new(points, closed).unwrap();
+        let path = match tilts {
+            Some(tilts) => {
+                let tilts = tilts.iter().cycle().take(n).copied().collect();
+                Path::with_tilt(curve, tilts).unwrap()
+            }
+            None => Path::new(curve),
+        };
         let mut us = path.curve().uniform_params(7);
         us.push(path.u_max() * 0.123_456);
         let options = FrameOptions::default();

@@ -21,7 +21,6 @@ use crate::path::Path;
 /// Base cells per segment.
 const CELLS_PER_SEGMENT: usize = 4;
 
-
 /// Halvings of a base cell at most (a cell of `1/(4·2^12)` of a segment): where the frame
 /// still turns faster (a Frenet flip at an inflection is a jump), the jump stays in it.
 const MAX_DEPTH: u32 = 12;

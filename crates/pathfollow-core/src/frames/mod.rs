@@ -391,8 +391,9 @@ impl Orienter {
 
     /// The orientation at global parameter `u` (clamped to `[0, segments]`; not a number
     /// counts as 0): the rotation that takes the canonical pose to the world, its frame
-    /// axes, and whether the method's own rule had to be replaced there. A pure function
-    /// of `u` for this orienter.
+    /// axes, and whether the method's own rule had to be replaced there, turned about the
+    /// tangent by the path's [tilt](crate::tilt) where it has one (every method alike). A
+    /// pure function of `u` for this orienter.
     ///
     /// # Examples
     ///
@@ -413,7 +414,34 @@ impl Orienter {
     /// ```
     #[must_use]
     pub fn at(&self, u: f64) -> Orientation {
-        self.prepared.at(self.path.curve().clamp_u(u))
+        let u = self.path.curve().clamp_u(u);
+        let orientation = self.prepared.at(u);
+        match self.path.tilt() {
+            Some(tilt) => crate::tilt::tilted(orientation, tilt.at(u)),
+            None => orientation,
+        }
+    }
+
+    /// The path's tilt applied to the rotations appended to `out` since `from`, which were
+    /// made at `us` (in order): what [`at`](Self::at) does to each.
+    fn tilt_rotations(&self, us: &[f64], out: &mut [DQuat], from: usize) {
+        if let Some(tilt) = self.path.tilt() {
+            let curve = self.path.curve();
+            for (q, &u) in out[from..].iter_mut().zip(us) {
+                *q = crate::tilt::tilted_rotation(*q, tilt.at(curve.clamp_u(u)));
+            }
+        }
+    }
+
+    /// The path's tilt applied to the orientations appended to `out` since `from` (as
+    /// [`tilt_rotations`](Self::tilt_rotations)).
+    fn tilt_orientations(&self, us: &[f64], out: &mut [Orientation], from: usize) {
+        if let Some(tilt) = self.path.tilt() {
+            let curve = self.path.curve();
+            for (o, &u) in out[from..].iter_mut().zip(us) {
+                *o = crate::tilt::tilted(*o, tilt.at(curve.clamp_u(u)));
+            }
+        }
     }
 
     /// Whether the orientation at `u` is a fallback: [`at`](Self::at)`(u).fallback`, found
@@ -444,7 +472,9 @@ impl Orienter {
     /// assert_eq!(rotations[123], rmf.at(us[123]).rotation);
     /// ```
     pub fn rotations_into(&self, us: &[f64], out: &mut Vec<glam::DQuat>) {
+        let from = out.len();
         self.prepared.rotations_into(us, out);
+        self.tilt_rotations(us, out, from);
     }
 
     /// A walk along the path for queries in increasing `u` that come in batches (a long
@@ -578,13 +608,17 @@ impl Walk {
     /// assert_eq!(rotations[1], walk.orienter().at(4.25).rotation);
     /// ```
     pub fn rotations_into(&mut self, us: &[f64], out: &mut Vec<glam::DQuat>) {
+        let from = out.len();
         self.walker.rotations_into(us, out);
+        self.orienter.tilt_rotations(us, out, from);
     }
 
     /// The orientations at every `u` of `us`, appended to `out`: bit for bit
     /// [`Orienter::at`]'s.
     pub fn orientations_into(&mut self, us: &[f64], out: &mut Vec<Orientation>) {
+        let from = out.len();
         self.walker.orientations_into(us, out);
+        self.orienter.tilt_orientations(us, out, from);
     }
 }
 
@@ -714,6 +748,56 @@ mod tests {
                     let want = o.at(u).rotation.to_array();
                     assert_eq!(g.rotation.to_array(), want, "{method} u {u}");
                     assert_eq!(r.to_array(), want, "{method} u {u}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_tilt_turns_every_method_about_its_nose_and_zeros_change_no_bit() {
+        for closed in [false, true] {
+            let points = crate::builtin::random_walk(40, 0x5851_f42d, 1.0);
+            let n = points.len();
+            let curve = crate::UniformCubicBSpline::new(points, closed).unwrap();
+            let level = Path::new(curve.clone());
+            let theta = 37.5f64;
+            let constant = Path::with_tilt(curve.clone(), vec![theta; n]).unwrap();
+            let zeros = Path::with_tilt(curve.clone(), vec![0.0; n]).unwrap();
+            let varying: Vec<f64> = (0..n).map(|i| (i * i) as f64 * 7.0 - 300.0).collect();
+            let varying = Path::with_tilt(curve, varying).unwrap();
+            // at the knots and between them
+            let us: Vec<f64> = (0..=level.u_max() as usize * 8)
+                .map(|i| i as f64 / 8.0 + if i % 3 == 0 { 0.0 } else { 0.013 })
+                .filter(|&u| u <= level.u_max())
+                .collect();
+            for method in Method::ALL {
+                let options = FrameOptions::default();
+                let [a, b, z, v] = [&level, &constant, &zeros, &varying]
+                    .map(|p| Orienter::new(p, method, &options));
+                let (mut walked, mut rotations) = (Vec::new(), Vec::new());
+                v.walk().orientations_into(&us, &mut walked);
+                v.rotations_into(&us, &mut rotations);
+                for (i, &u) in us.iter().enumerate() {
+                    let (o, t) = (a.at(u), b.at(u));
+                    assert_eq!(o.frame.forward, t.frame.forward, "{method} u {u}");
+                    // the frame turned about its nose by θ, right-handed
+                    let want = o.frame.up * theta.to_radians().cos()
+                        + o.frame.right() * theta.to_radians().sin();
+                    assert!(t.frame.up.distance(want) < 1e-12, "{method} u {u}");
+                    assert!(
+                        (t.rotation * DVec3::Y).distance(want) < 1e-12,
+                        "{method} u {u}"
+                    );
+                    assert_eq!(t.fallback, o.fallback);
+                    // a tilt of zeros is no tilt, to the bit
+                    assert_eq!(z.at(u), o, "{method} u {u}");
+                    // walks and batches tilt as `at` does
+                    let single = v.at(u);
+                    assert_eq!(walked[i], single, "{method} u {u}");
+                    assert_eq!(rotations[i], single.rotation, "{method} u {u}");
+                    let angle = varying.tilt_at(u);
+                    let expect = o.frame.up * angle.cos() + o.frame.right() * angle.sin();
+                    assert!(single.frame.up.distance(expect) < 1e-12, "{method} u {u}");
                 }
             }
         }
