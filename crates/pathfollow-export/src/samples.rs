@@ -14,7 +14,23 @@ pub const COLUMNS: [&str; 17] = [
     "qz", "qw",
 ];
 
-/// One sample: where, and the 14 numbers after `segment, t, u` (see [`COLUMNS`]).
+/// The column of a path's [tilt](pathfollow_core::tilt), degrees, after `s` where the path
+/// has one ([`columns`]).
+pub const TILT_COLUMN: &str = "tilt_deg";
+
+/// The columns of the rows of `path`: [`COLUMNS`], with [`TILT_COLUMN`] after `s` where the
+/// path has a tilt (a path without one has the same columns and bytes as ever).
+#[must_use]
+pub fn columns(path: &Path) -> Vec<&'static str> {
+    let mut columns = COLUMNS.to_vec();
+    if path.tilt().is_some() {
+        columns.insert(4, TILT_COLUMN);
+    }
+    columns
+}
+
+/// One sample: where, and the 14 numbers after `segment, t, u` (see [`COLUMNS`]), with the
+/// tilt where the path has one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
     /// Segment and local parameter.
@@ -23,6 +39,19 @@ pub struct Sample {
     pub u: f64,
     /// `s, x, y, z, dx, dy, dz, ddx, ddy, ddz, qx, qy, qz, qw`.
     pub values: [f64; 14],
+    /// The path's tilt at `u`, degrees (after `s` in the rows), where it has one.
+    pub tilt_deg: Option<f64>,
+}
+
+impl Sample {
+    /// The numbers after `segment` in the order of [`columns`]: `t, u, s`, the tilt where
+    /// there is one, then `x .. qw`.
+    pub fn numbers(&self) -> impl Iterator<Item = f64> + '_ {
+        [self.at.t, self.u, self.values[0]]
+            .into_iter()
+            .chain(self.tilt_deg)
+            .chain(self.values[1..].iter().copied())
+    }
 }
 
 /// The samples at `params` (`(segment, t)` with its global `u`), appended to `out` in
@@ -51,6 +80,7 @@ pub fn samples_into(
             Sample {
                 at,
                 u,
+                tilt_deg: path.tilt().map(|tilt| tilt.degrees_at(u)),
                 values: [
                     s,
                     p.position.x,
@@ -173,7 +203,7 @@ pub fn write_csv(
     axes: &ModelAxes,
     params: &Params,
 ) -> std::io::Result<()> {
-    writeln!(out, "{}", COLUMNS.join(","))?;
+    writeln!(out, "{}", columns(path).join(","))?;
     // the rows of each batch written in one call
     let mut block = Vec::with_capacity(ROWS_AT_ONCE.min(params.len(path)) * 300);
     let mut rows = Vec::with_capacity(ROWS_AT_ONCE);
@@ -192,9 +222,9 @@ fn csv_rows(out: &mut Vec<u8>, samples: &[Sample]) {
     for sample in samples {
         row.len = 0;
         row.push_str(itoa::Buffer::new().format(sample.at.segment));
-        for v in [sample.at.t, sample.u].iter().chain(&sample.values) {
+        for v in sample.numbers() {
             row.push_str(",");
-            format_number(&mut row, *v);
+            format_number(&mut row, v);
         }
         row.push_str("\n");
         out.extend_from_slice(row.as_bytes());
@@ -221,9 +251,9 @@ struct RowText {
 }
 
 impl RowText {
-    /// Room for the longest row: 17 numbers of at most 24 characters (`segment` at most 20
-    /// digits), 16 commas and the line end.
-    const CAPACITY: usize = 17 * 24 + 17;
+    /// Room for the longest row: 18 numbers of at most 24 characters (`segment` at most 20
+    /// digits), 17 commas and the line end.
+    const CAPACITY: usize = 18 * 24 + 18;
 
     fn as_bytes(&self) -> &[u8] {
         &self.bytes[..self.len]

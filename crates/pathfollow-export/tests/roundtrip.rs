@@ -182,6 +182,47 @@ fn gltf_with_embedded_buffer_closed_path_and_model_axes() {
 }
 
 #[test]
+fn a_tilted_path_exports_the_tilted_rotations() {
+    let curve = builtin::spiral();
+    let tilts: Vec<f64> = (0..curve.control_points().len())
+        .map(|i| 25.0 * i as f64 - 90.0)
+        .collect();
+    let path = Path::with_tilt(curve.clone(), tilts).unwrap();
+    let level = Path::new(curve);
+    let model = Model::builtin_plane().mesh.centred_and_scaled(3.0);
+    let o = options(Method::ALL.to_vec());
+    let mut bytes = Vec::new();
+    export(&path, &model, &o, Container::Glb, &mut bytes).unwrap();
+    let file = read(&bytes);
+    check_against_engine(&path, &file, &o);
+    // and, independently of the orienter's own tilting, each key is the level frame turned
+    // right-handed about its nose by the blended tilt
+    let times = key_times(o.duration, o.fps);
+    let us = params_at_times(&path, o.timing, &times, o.duration);
+    for (animation, &method) in file.doc.animations().zip(&o.methods) {
+        let flat = Orienter::new(&level, method, &o.frames);
+        let channel = animation
+            .channels()
+            .find(|c| c.target().property() == gltf::animation::Property::Rotation)
+            .unwrap();
+        let reader = channel.reader(|b| Some(&file.buffers[b.index()]));
+        let gltf::animation::util::ReadOutputs::Rotations(r) = reader.read_outputs().unwrap()
+        else {
+            panic!("rotations")
+        };
+        for (q, &u) in r.into_f32().zip(&us) {
+            let [x, y, z, w] = q.map(f64::from);
+            let want = flat.at(u).rotation * DQuat::from_rotation_z(path.tilt_at(u));
+            let angle = pathfollow_core::numerics::rotation_angle_between(
+                DQuat::from_xyzw(x, y, z, w),
+                want,
+            );
+            assert!(angle < 1e-6, "{method} u {u}: {angle} rad off");
+        }
+    }
+}
+
+#[test]
 fn no_methods_is_an_error() {
     let path = Path::new(builtin::spiral());
     let o = options(vec![]);

@@ -1,16 +1,20 @@
 //! Control-point files: one point per line, as the course's files and the ones seen in the wild
 //! write them.
 //!
-//! * exactly three numbers per line, separated by spaces, tabs, commas or semicolons;
+//! * three numbers per line, separated by spaces, tabs, commas or semicolons, or four: the
+//!   fourth is the point's tilt in degrees (see [`pathfollow_core::tilt`]), and then every
+//!   point has one (a file that mixes three and four is refused);
 //! * `#` starts a comment, to the end of the line; blank lines are skipped;
 //! * LF or CRLF line ends, with or without a final newline, an optional byte-order mark;
 //! * an optional header row (`x,y,z`) before the first point;
-//! * OBJ-style `v x y z` lines;
-//! * every number finite and at most [`MAX_ABS_COORDINATE`] in magnitude.
+//! * OBJ-style `v x y z` lines (three numbers only);
+//! * every number finite, and every coordinate at most [`MAX_ABS_COORDINATE`] in
+//!   magnitude.
 
-use std::path::Path;
+use std::path::Path as FilePath;
 
 use glam::DVec3;
+use pathfollow_core::Path;
 use pathfollow_core::curve::{CurveError, MAX_ABS_COORDINATE, UniformCubicBSpline};
 
 use crate::error::{InputError, quote, read_text};
@@ -24,6 +28,8 @@ pub struct ControlPoints {
     pub points: Vec<DVec3>,
     /// 1-based source line of each point.
     pub lines: Vec<usize>,
+    /// The tilt of each point, degrees, as written, where the file has a fourth column.
+    pub tilts: Option<Vec<f64>>,
 }
 
 /// A point equal to the one before it: the curve's tangent vanishes near there.
@@ -39,7 +45,7 @@ pub struct RepeatedPoint {
 
 impl ControlPoints {
     /// Reads and parses a control-point file.
-    pub fn read(path: &Path) -> Result<Self, InputError> {
+    pub fn read(path: &FilePath) -> Result<Self, InputError> {
         let file = path.display().to_string();
         let text = read_text(path, &file)?;
         Self::parse(&text, &file)
@@ -56,6 +62,9 @@ impl ControlPoints {
     pub fn parse(text: &str, file: &str) -> Result<Self, InputError> {
         let mut points = Vec::new();
         let mut lines = Vec::new();
+        let mut tilts = Vec::new();
+        // the numbers a line of the file has (3, or 4 with a tilt) and the first such line
+        let mut width: Option<(usize, usize)> = None;
         let mut header_allowed = true;
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         for (i, raw) in text.lines().enumerate() {
@@ -64,70 +73,57 @@ impl ControlPoints {
             if content.is_empty() {
                 continue;
             }
-            let body = content
+            let vertex = content
                 .strip_prefix('v')
-                .filter(|rest| rest.starts_with([' ', '\t']))
-                .unwrap_or(content);
-            if let Some(point) = plain_point(body) {
+                .filter(|rest| rest.starts_with([' ', '\t']));
+            let body = vertex.unwrap_or(content);
+            let (point, tilt) = match plain_point(body, vertex.is_some()) {
                 // the usual line, read without collecting its fields
-                header_allowed = false;
-                points.push(point);
-                lines.push(line_no);
-                continue;
-            }
-            let tokens = split_fields(body);
-            let parsed: Vec<Option<f64>> = tokens.iter().map(|t| t.parse::<f64>().ok()).collect();
-            if header_allowed && parsed.iter().all(Option::is_none) {
-                header_allowed = false;
-                continue;
-            }
+                Some(found) => found,
+                None => {
+                    let tokens = split_fields(body);
+                    let parsed: Vec<Option<f64>> =
+                        tokens.iter().map(|t| t.parse::<f64>().ok()).collect();
+                    if header_allowed && parsed.iter().all(Option::is_none) {
+                        header_allowed = false;
+                        continue;
+                    }
+                    let line = Line {
+                        file,
+                        number: line_no,
+                        content,
+                        vertex: vertex.is_some(),
+                        width: width.map(|(n, _)| n),
+                    };
+                    general_point(&line, &tokens, &parsed)?
+                }
+            };
             header_allowed = false;
-            if let Some(bad) = tokens.iter().zip(&parsed).find(|(_, p)| p.is_none()) {
-                return Err(InputError::line(
-                    file,
-                    line_no,
-                    format!(
-                        "expected a number, found {} in {}",
-                        quote(bad.0),
-                        quote(content)
-                    ),
-                ));
+            let numbers = 3 + usize::from(tilt.is_some());
+            match width {
+                None => width = Some((numbers, line_no)),
+                Some((expected, first)) if expected != numbers => {
+                    return Err(InputError::line(
+                        file,
+                        line_no,
+                        format!(
+                            "{numbers} numbers, but line {first} has {expected}: every point \
+                             has a tilt (a fourth number) or none does"
+                        ),
+                    ));
+                }
+                Some(_) => {}
             }
-            let values: Vec<f64> = parsed.into_iter().flatten().collect();
-            if let Some(bad) = tokens.iter().zip(&values).find(|(_, v)| !v.is_finite()) {
-                return Err(InputError::line(
-                    file,
-                    line_no,
-                    format!("expected a finite number, found {}", quote(bad.0)),
-                ));
-            }
-            if values.len() != 3 {
-                return Err(InputError::line(
-                    file,
-                    line_no,
-                    format!(
-                        "expected 3 numbers, found {}: {}",
-                        values.len(),
-                        quote(content)
-                    ),
-                ));
-            }
-            if let Some(v) = values.iter().find(|v| v.abs() > MAX_ABS_COORDINATE) {
-                return Err(InputError::line(
-                    file,
-                    line_no,
-                    format!(
-                        "coordinate {v:e} is too large: at most {MAX_ABS_COORDINATE:e} is supported"
-                    ),
-                ));
-            }
-            points.push(DVec3::new(values[0], values[1], values[2]));
+            points.push(point);
             lines.push(line_no);
+            tilts.extend(tilt);
         }
+        let tilts = (width.is_some_and(|(n, _)| n == 4)).then_some(tilts);
         Ok(Self {
             file: file.to_owned(),
             points,
             lines,
+            tilts,
         })
     }
 
@@ -154,6 +150,17 @@ impl ControlPoints {
         out
     }
 
+    /// The path through these points, with the file's tilts where it has them and
+    /// `with_tilt` (else without), with errors that name the file.
+    pub fn to_path(&self, closed: bool, with_tilt: bool) -> Result<Path, InputError> {
+        let curve = self.to_curve(closed)?;
+        match &self.tilts {
+            Some(tilts) if with_tilt => Path::with_tilt(curve, tilts.clone())
+                .map_err(|e| InputError::file(&self.file, e.to_string())),
+            _ => Ok(Path::new(curve)),
+        }
+    }
+
     /// The curve through these points, with errors that name the file.
     pub fn to_curve(&self, closed: bool) -> Result<UniformCubicBSpline, InputError> {
         UniformCubicBSpline::new(self.points.clone(), closed).map_err(|e| match e {
@@ -168,10 +175,11 @@ impl ControlPoints {
     }
 }
 
-/// The point of a line of exactly three whitespace-separated finite numbers within
-/// [`MAX_ABS_COORDINATE`], the usual line, which the general reading of a line would accept
-/// as the same point; `None` for any other line (which that reading then takes).
-fn plain_point(body: &str) -> Option<DVec3> {
+/// The point (and tilt) of a line of three or four whitespace-separated finite numbers
+/// (three on a `vertex` line, `v x y z`), coordinates within [`MAX_ABS_COORDINATE`], the
+/// usual line, which [`general_point`] would read the same; `None` for any other line
+/// (which that reading then takes).
+fn plain_point(body: &str, vertex: bool) -> Option<(DVec3, Option<f64>)> {
     if body.contains([',', ';']) {
         return None;
     }
@@ -184,7 +192,71 @@ fn plain_point(body: &str) -> Option<DVec3> {
             .filter(|v| v.abs() <= MAX_ABS_COORDINATE)
     };
     let point = DVec3::new(number()?, number()?, number()?);
-    fields.next().is_none().then_some(point)
+    let tilt = match fields.next() {
+        None => return Some((point, None)),
+        // a `v` line has three numbers only: the general reading says so
+        Some(_) if vertex => return None,
+        Some(field) => field.parse::<f64>().ok().filter(|t| t.is_finite())?,
+    };
+    fields.next().is_none().then_some((point, Some(tilt)))
+}
+
+/// A line of a control-point file, for [`general_point`] and its messages.
+struct Line<'a> {
+    file: &'a str,
+    /// 1-based.
+    number: usize,
+    /// Without its comment.
+    content: &'a str,
+    /// A `v x y z` line (three numbers only).
+    vertex: bool,
+    /// The numbers the file's points have so far (3, or 4 with tilts), if any.
+    width: Option<usize>,
+}
+
+/// The point (and tilt) of a line that [`plain_point`] does not take, or the error that
+/// names what is wrong with it: `tokens` its fields, `parsed` their numbers.
+fn general_point(
+    line: &Line<'_>,
+    tokens: &[&str],
+    parsed: &[Option<f64>],
+) -> Result<(DVec3, Option<f64>), InputError> {
+    let error = |message: String| InputError::line(line.file, line.number, message);
+    if let Some(bad) = tokens.iter().zip(parsed).find(|(_, p)| p.is_none()) {
+        return Err(error(format!(
+            "expected a number, found {} in {}",
+            quote(bad.0),
+            quote(line.content)
+        )));
+    }
+    let values: Vec<f64> = parsed.iter().flatten().copied().collect();
+    if let Some(bad) = tokens.iter().zip(&values).find(|(_, v)| !v.is_finite()) {
+        return Err(error(format!(
+            "expected a finite number, found {}",
+            quote(bad.0)
+        )));
+    }
+    if values.len() != 3 && (line.vertex || values.len() != 4) {
+        let expected = match (line.vertex, line.width) {
+            (true, _) => "expected 3 numbers after `v`".to_owned(),
+            (false, Some(n)) => format!("expected {n} numbers"),
+            (false, None) => "expected 3 numbers (or 4, with a tilt)".to_owned(),
+        };
+        return Err(error(format!(
+            "{expected}, found {}: {}",
+            values.len(),
+            quote(line.content)
+        )));
+    }
+    if let Some(v) = values[..3].iter().find(|v| v.abs() > MAX_ABS_COORDINATE) {
+        return Err(error(format!(
+            "coordinate {v:e} is too large: at most {MAX_ABS_COORDINATE:e} is supported"
+        )));
+    }
+    Ok((
+        DVec3::new(values[0], values[1], values[2]),
+        values.get(3).copied(),
+    ))
 }
 
 /// Splits a line into fields: on commas and semicolons when it has any (a trailing one is
@@ -237,8 +309,26 @@ mod tests {
         );
         assert_eq!(
             parse("1 2 3\n1 2 3 4\n").unwrap_err(),
-            "p.txt:2: expected 3 numbers, found 4: \"1 2 3 4\""
+            "p.txt:2: 4 numbers, but line 1 has 3: every point has a tilt (a fourth number) or none does"
         );
+        assert_eq!(
+            parse("# tilted\n1 2 3 4\n\n1 2 3 4\n1,2,3\n").unwrap_err(),
+            "p.txt:5: 3 numbers, but line 2 has 4: every point has a tilt (a fourth number) or none does"
+        );
+        assert_eq!(
+            parse("1 2 3 4 5\n").unwrap_err(),
+            "p.txt:1: expected 3 numbers (or 4, with a tilt), found 5: \"1 2 3 4 5\""
+        );
+        assert_eq!(
+            parse("v 1 2 3 4\n").unwrap_err(),
+            "p.txt:1: expected 3 numbers after `v`, found 4: \"v 1 2 3 4\""
+        );
+        for bad in ["nan", "inf", "-inf", "NaN"] {
+            assert_eq!(
+                parse(&format!("1 2 3 0\n1 2 3 {bad}\n")).unwrap_err(),
+                format!("p.txt:2: expected a finite number, found \"{bad}\"")
+            );
+        }
         assert_eq!(
             parse("1 2 3\n1 abc 3\n").unwrap_err(),
             "p.txt:2: expected a number, found \"abc\" in \"1 abc 3\""
@@ -262,6 +352,29 @@ mod tests {
                 .unwrap_err()
                 .starts_with("p.txt:2: expected a number")
         );
+    }
+
+    #[test]
+    fn a_fourth_column_is_the_tilt_in_every_dialect() {
+        let want = vec![DVec3::new(0.0, 10.0, 5.0), DVec3::new(1.5, -2.0, 3e2)];
+        for text in [
+            "0 10 5 350\n1.5 -2 300 370\n",
+            "0 10 5 350\r\n1.5 -2 300 370",
+            "0\t10\t5\t350\n  1.5   -2  3E2 3.7e2 \n",
+            "0, 10, 5, 350\n1.5,-2,300,370,\n",
+            "0;10;5;350\n1.5; -2; 300; 370\n",
+            "x,y,z,tilt\n0,10,5,350\n1.5,-2,300,370\n",
+            "# tilted\n\n0 10 5 350 # first\n1.5 -2 300 370\n\n",
+            "\u{feff}0 10 5 350\n1.5 -2 300 370",
+        ] {
+            let got = parse(text).unwrap_or_else(|e| panic!("{text:?}: {e}"));
+            assert_eq!(got.points, want, "{text:?}");
+            // as written, never wrapped
+            assert_eq!(got.tilts, Some(vec![350.0, 370.0]), "{text:?}");
+        }
+        assert_eq!(parse("0 10 5\n1.5 -2 300\n").unwrap().tilts, None);
+        // a tilt is an angle, not a coordinate: no coordinate limit
+        assert_eq!(parse("1 2 3 1e300\n").unwrap().tilts, Some(vec![1e300]));
     }
 
     #[test]

@@ -48,8 +48,9 @@ pub struct LoadedPath {
     pub notes: Vec<String>,
 }
 
-/// The path of `file` (the assignment's spiral for `None`), open or `closed`. Repeated
-/// points are allowed and give a note each: the tangent vanishes near them.
+/// The path of `file` (the assignment's spiral for `None`), open or `closed`, with the
+/// file's tilts where it has a fourth column. Repeated points are allowed and give a note
+/// each: the tangent vanishes near them.
 ///
 /// # Errors
 ///
@@ -78,7 +79,7 @@ pub fn load_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, 
         });
     };
     let points = ControlPoints::parse_bytes(file.bytes.clone(), &file.name)?;
-    let curve = points.to_curve(closed)?;
+    let path = points.to_path(closed, true)?;
     let notes = points
         .repeated(closed)
         .iter()
@@ -90,7 +91,7 @@ pub fn load_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, 
         })
         .collect();
     Ok(LoadedPath {
-        path: Path::new(curve),
+        path,
         name: points.file.clone(),
         points: Some(points),
         notes,

@@ -131,13 +131,16 @@ Examples:
 /// Where the path comes from.
 #[derive(Debug, Args, Clone, Default, PartialEq)]
 pub(crate) struct PathArgs {
-    /// Control-point file (one `x y z` a line; `-`: standard input); default: the
-    /// assignment's spiral.
+    /// Control-point file (one `x y z` a line, or `x y z tilt` with a tilt in degrees; `-`:
+    /// standard input); default: the assignment's spiral.
     #[arg(long, value_name = "FILE")]
     pub path: Option<PathBuf>,
     /// Wrap the control polygon into a closed C2 loop (n points, n segments).
     #[arg(long)]
     pub closed: bool,
+    /// Ignore the tilts of the control-point file (its fourth column).
+    #[arg(long)]
+    pub no_tilt: bool,
 }
 
 /// `--model`, for the commands that show or export a model.

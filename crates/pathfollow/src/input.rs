@@ -64,7 +64,10 @@ pub(crate) use pathfollow_io::scene::LoadedPath;
 /// vanishes near them.
 pub(crate) fn load_path(args: &PathArgs) -> Result<LoadedPath> {
     let file = args.path.as_deref().map(read_input).transpose()?;
-    let loaded = pathfollow_io::scene::load_path(file.as_ref(), args.closed)?;
+    let mut loaded = pathfollow_io::scene::load_path(file.as_ref(), args.closed)?;
+    if args.no_tilt {
+        loaded.path = loaded.path.without_tilt();
+    }
     for note in &loaded.notes {
         eprintln!("pathfollow: {note}");
     }

@@ -243,6 +243,188 @@ fn bad_control_point_files() {
     );
 }
 
+/// The spiral's control points as lines of text, with a fourth column from `tilt(i)`.
+fn spiral_with_tilt(tilt: impl Fn(usize) -> Option<String>) -> String {
+    let spiral = pathfollow_core::builtin::spiral();
+    spiral
+        .control_points()
+        .iter()
+        .enumerate()
+        .map(|(i, p)| match tilt(i) {
+            Some(t) => format!("{} {} {} {t}\n", p.x, p.y, p.z),
+            None => format!("{} {} {}\n", p.x, p.y, p.z),
+        })
+        .collect()
+}
+
+#[test]
+fn a_tilt_column_of_zeros_or_ignored_changes_no_orientation() {
+    let dir = tempfile::tempdir().unwrap();
+    let plain = write(
+        dir.path(),
+        "plain.txt",
+        spiral_with_tilt(|_| None).as_bytes(),
+    );
+    let zeros = write(
+        dir.path(),
+        "zeros.txt",
+        spiral_with_tilt(|_| Some("0".into())).as_bytes(),
+    );
+    let tilted = write(
+        dir.path(),
+        "tilted.txt",
+        spiral_with_tilt(|i| Some(format!("{}", 40 * i))).as_bytes(),
+    );
+    let [plain, zeros, tilted] = [&plain, &zeros, &tilted].map(|p| p.to_str().unwrap());
+    for method in ["axis-angle", "frenet", "rmf", "world-up", "banked"] {
+        for closed in [false, true] {
+            let run = |path: &str, extra: &[&str]| {
+                let mut args = vec![
+                    "sample",
+                    "--path",
+                    path,
+                    "--method",
+                    method,
+                    "--per-segment",
+                    "9",
+                ];
+                if closed {
+                    args.push("--closed");
+                }
+                args.extend(extra);
+                let o = pathfollow(&args);
+                assert!(o.status.success(), "{}", stderr(&o));
+                stdout(&o)
+            };
+            let want = run(plain, &[]);
+            // the same bytes once the tilt column (all zeros) is taken out
+            let zero_rows = run(zeros, &[]);
+            let (header, _) = parse_csv(&zero_rows);
+            assert_eq!(header[4], "tilt_deg");
+            let without_column: String = zero_rows
+                .lines()
+                .map(|line| {
+                    let mut fields: Vec<&str> = line.split(',').collect();
+                    assert!(matches!(fields[4], "0" | "tilt_deg"), "{line}");
+                    fields.remove(4);
+                    fields.join(",") + "\n"
+                })
+                .collect();
+            assert_eq!(without_column, want, "{method} closed {closed}");
+            // --no-tilt reads the file as if it had three numbers a line
+            assert_eq!(
+                run(tilted, &["--no-tilt"]),
+                want,
+                "{method} closed {closed}"
+            );
+            assert_ne!(run(tilted, &[]), want);
+        }
+    }
+}
+
+#[test]
+fn the_tilt_column_turns_the_frame_about_the_tangent_by_the_blend() {
+    let dir = tempfile::tempdir().unwrap();
+    let tilts: Vec<f64> = (0..12).map(|i| f64::from(i * i) * 10.0 - 200.0).collect();
+    let file = write(
+        dir.path(),
+        "tilted.csv",
+        format!(
+            "x,y,z,tilt\n{}",
+            spiral_with_tilt(|i| Some(format!("{}", tilts[i]))).replace(' ', ",")
+        )
+        .as_bytes(),
+    );
+    let sample = |args: &[&str]| {
+        let mut all = vec![
+            "sample",
+            "--path",
+            file.to_str().unwrap(),
+            "--per-segment",
+            "4",
+        ];
+        all.extend(args);
+        let o = pathfollow(&all);
+        assert!(o.status.success(), "{}", stderr(&o));
+        parse_csv(&stdout(&o))
+    };
+    for method in ["frenet", "rmf", "world-up"] {
+        let (header, tilted) = sample(&["--method", method]);
+        let (_, level) = sample(&["--method", method, "--no-tilt"]);
+        let q =
+            |r: &Row, at: usize| DQuat::from_xyzw(r.0[at], r.0[at + 1], r.0[at + 2], r.0[at + 3]);
+        for (t, l) in tilted.iter().zip(&level) {
+            let u = t.0[2];
+            // the blend of eq. 1.2 at u, by hand
+            let i = (u.floor() as usize).min(8);
+            let f = u - i as f64;
+            let b = [
+                (1.0 - f).powi(3) / 6.0,
+                (3.0 * f.powi(3) - 6.0 * f * f + 4.0) / 6.0,
+                (-3.0 * f.powi(3) + 3.0 * f * f + 3.0 * f + 1.0) / 6.0,
+                f.powi(3) / 6.0,
+            ];
+            let blend: f64 = (0..4).map(|k| b[k] * tilts[i + k]).sum();
+            assert!(
+                (t.0[4] - blend).abs() < 1e-9,
+                "u {u}: {} vs {blend}",
+                t.0[4]
+            );
+            assert_eq!(header[4], "tilt_deg");
+            // the level frame turned right-handed about its nose by the tilt
+            let (qt, ql) = (q(t, 14), q(l, 13));
+            let turned = ql * DQuat::from_rotation_z(blend.to_radians());
+            assert!(qt.dot(turned).abs() > 1.0 - 1e-12, "{method} u {u}");
+            assert!((qt * DVec3::Z).distance(ql * DVec3::Z) < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn bad_tilt_columns_are_refused_naming_the_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let out = d.join("out.csv");
+    let cases: [(&str, &[u8], &str); 5] = [
+        (
+            "mixed.txt",
+            b"0 0 0 10\n1 1 0 20\n2 0 0 30\n3 1 0\n4 0 0 50\n",
+            "mixed.txt:4: 3 numbers, but line 1 has 4: every point has a tilt (a fourth number) or none does",
+        ),
+        (
+            "late.txt",
+            b"# x y z\n0 0 0\n1 1 0\n2 0 0\n3 1 0 40\n",
+            "late.txt:5: 4 numbers, but line 2 has 3: every point has a tilt (a fourth number) or none does",
+        ),
+        (
+            "nan.txt",
+            b"0 0 0 0\n1 1 0 nan\n2 0 0 0\n3 1 0 0\n",
+            "nan.txt:2: expected a finite number, found \"nan\"",
+        ),
+        (
+            "inf.txt",
+            b"0,0,0,0\n1,1,0,0\n2,0,0,inf\n3,1,0,0\n",
+            "inf.txt:3: expected a finite number, found \"inf\"",
+        ),
+        (
+            "five.txt",
+            b"0 0 0 0\n1 1 0 0 7\n2 0 0 0\n3 1 0 0\n",
+            "five.txt:2: expected 4 numbers, found 5: \"1 1 0 0 7\"",
+        ),
+    ];
+    for (name, text, message) in cases {
+        let p = write(d, name, text);
+        let path = p.to_str().unwrap();
+        for command in ["sample", "compare", "info"] {
+            let o = pathfollow(&[command, "--path", path]);
+            assert_bad_input(&o, &message.replace(name, path));
+        }
+        let o = pathfollow(&["sample", "--path", path, "--out", out.to_str().unwrap()]);
+        assert_bad_input(&o, &message.replace(name, path));
+        assert!(!out.exists(), "{name}: no output written");
+    }
+}
+
 #[test]
 fn repeated_points_are_accepted_and_reported() {
     let dir = tempfile::tempdir().unwrap();

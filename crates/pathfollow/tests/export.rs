@@ -154,6 +154,32 @@ fn the_course_plane_with_every_method_validates_cleanly() {
 }
 
 #[test]
+fn a_tilted_path_validates_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let tilted = common::write(
+        d,
+        "tilted.txt",
+        b"0 0 0 0\n0 10 5 30\n10 10 10 60\n10 0 15 90\n0 0 20 120\n0 10 25 150\n10 10 30 400\n",
+    );
+    let mut files = Vec::new();
+    for (name, closed) in [("open.glb", false), ("closed.gltf", true)] {
+        let out = d.join(name);
+        let mut args: Vec<String> = ["export", "--all-methods", "--with-path", "--path"]
+            .map(String::from)
+            .to_vec();
+        args.push(tilted.display().to_string());
+        args.extend(["--out".to_owned(), out.display().to_string()]);
+        if closed {
+            args.push("--closed".into());
+        }
+        assert_exports(&args);
+        files.push(out);
+    }
+    assert_validate_cleanly(&files);
+}
+
+#[test]
 fn the_validator_catches_a_broken_file() {
     // a file whose key-time minimum lies: the validation above would notice such mistakes
     let dir = tempfile::tempdir().unwrap();

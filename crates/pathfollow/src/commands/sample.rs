@@ -15,7 +15,7 @@ use crate::cli::{PathArgs, SampleArgs, SampleFormat};
 use crate::input::{input_files, load_path};
 use crate::output::{OutputFile, number, write_error};
 
-pub(crate) use pathfollow_export::samples::COLUMNS;
+pub(crate) use pathfollow_export::samples::{COLUMNS, TILT_COLUMN};
 use pathfollow_export::samples::{Params, ROWS_AT_ONCE, Sample as Row, samples_into, write_csv};
 
 /// Where `sample` puts its rows, as the arguments say.
@@ -188,12 +188,16 @@ struct JsonRow<'a>(&'a Row);
 impl Serialize for JsonRow<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let row = self.0;
-        let mut object = serializer.serialize_map(Some(COLUMNS.len()))?;
+        let columns = &COLUMNS;
+        let tilt = usize::from(row.tilt_deg.is_some());
+        let mut object = serializer.serialize_map(Some(columns.len() + tilt))?;
         object.serialize_entry("segment", &row.at.segment)?;
-        object.serialize_entry("t", &row.at.t)?;
-        object.serialize_entry("u", &row.u)?;
-        for (key, value) in COLUMNS[3..].iter().zip(&row.values) {
-            object.serialize_entry(key, value)?;
+        let keys = columns[1..4]
+            .iter()
+            .chain(row.tilt_deg.map(|_| &TILT_COLUMN))
+            .chain(&columns[4..]);
+        for (key, value) in keys.zip(row.numbers()) {
+            object.serialize_entry(key, &value)?;
         }
         object.end()
     }
