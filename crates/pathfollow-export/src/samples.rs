@@ -573,6 +573,8 @@ mod tests {
                 },
                 u: window[1],
                 values: row,
+                // every other row the longest: with a tilt
+                tilt_deg: (i % 2 == 1).then_some(window[15 - i % 16]),
             });
         }
         let mut out = Vec::new();
@@ -580,7 +582,11 @@ mod tests {
         let expected: String = samples
             .iter()
             .map(|s| {
-                let numbers = [s.at.t, s.u].into_iter().chain(s.values).map(number);
+                let numbers = [s.at.t, s.u, s.values[0]]
+                    .into_iter()
+                    .chain(s.tilt_deg)
+                    .chain(s.values[1..].iter().copied())
+                    .map(number);
                 let fields: Vec<String> = std::iter::once(s.at.segment.to_string())
                     .chain(numbers)
                     .collect();
