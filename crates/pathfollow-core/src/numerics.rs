@@ -156,6 +156,101 @@ pub fn same_hemisphere(q: DQuat, reference: DQuat) -> DQuat {
     q * 1f64.copysign(reference.dot(q))
 }
 
+/// A symmetric positive definite band matrix: `n` rows, entries `a[i][j]` zero where
+/// `|i - j| > width`, stored by rows as the lower band (`width + 1` numbers a row, the
+/// diagonal last). Solved directly by its Cholesky factor `L Lᵀ` (Golub and Van Loan,
+/// *Matrix Computations*, 4th ed., §4.3.5, the band Cholesky algorithm): time
+/// `O(n · width²)`, no memory beyond the band.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BandMatrix {
+    n: usize,
+    width: usize,
+    /// Row `i`, column `j` (`i - width <= j <= i`) at `i * (width + 1) + width - (i - j)`.
+    lower: Vec<f64>,
+}
+
+impl BandMatrix {
+    /// The `n × n` zero matrix of band `width`.
+    #[must_use]
+    pub fn zeros(n: usize, width: usize) -> Self {
+        Self {
+            n,
+            width,
+            lower: vec![0.0; n * (width + 1)],
+        }
+    }
+
+    #[inline]
+    fn index(&self, i: usize, j: usize) -> usize {
+        debug_assert!(j <= i && i - j <= self.width, "({i}, {j}) outside the band");
+        i * (self.width + 1) + self.width - (i - j)
+    }
+
+    /// Adds `value` to entries `(i, j)` and `(j, i)` (once on the diagonal); `|i - j|` must
+    /// be within the band.
+    pub fn add(&mut self, i: usize, j: usize, value: f64) {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        let k = self.index(i, j);
+        self.lower[k] += value;
+    }
+
+    /// Entry `(i, j)`.
+    #[must_use]
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        if i - j > self.width {
+            return 0.0;
+        }
+        self.lower[self.index(i, j)]
+    }
+
+    /// The Cholesky factor, in place; `None` where the matrix is not (numerically)
+    /// positive definite.
+    #[must_use]
+    pub fn cholesky(mut self) -> Option<Self> {
+        let w = self.width;
+        for i in 0..self.n {
+            let lo = i.saturating_sub(w);
+            for j in lo..=i {
+                let mut sum = self.lower[self.index(i, j)];
+                for k in lo.max(j.saturating_sub(w))..j {
+                    sum -= self.lower[self.index(i, k)] * self.lower[self.index(j, k)];
+                }
+                let k = self.index(i, j);
+                if i == j {
+                    if !(sum > 0.0) || !sum.is_finite() {
+                        return None;
+                    }
+                    self.lower[k] = sum.sqrt();
+                } else {
+                    self.lower[k] = sum / self.lower[self.index(j, j)];
+                }
+            }
+        }
+        Some(self)
+    }
+
+    /// Solves `L Lᵀ x = b` in place, `self` being a factor from
+    /// [`cholesky`](Self::cholesky).
+    pub fn solve_factored(&self, b: &mut [f64]) {
+        let w = self.width;
+        for i in 0..self.n {
+            let mut sum = b[i];
+            for k in i.saturating_sub(w)..i {
+                sum -= self.lower[self.index(i, k)] * b[k];
+            }
+            b[i] = sum / self.lower[self.index(i, i)];
+        }
+        for i in (0..self.n).rev() {
+            let mut sum = b[i];
+            for k in i + 1..(i + w + 1).min(self.n) {
+                sum -= self.lower[self.index(k, i)] * b[k];
+            }
+            b[i] = sum / self.lower[self.index(i, i)];
+        }
+    }
+}
+
 /// Eigenvalues and unit eigenvectors of the symmetric 3×3 matrix `m`, largest eigenvalue
 /// first, by the cyclic Jacobi method (Golub and Van Loan, *Matrix Computations*, 4th ed.,
 /// §8.5): plane rotations zero the off-diagonal entries one by one until they vanish to
@@ -221,6 +316,55 @@ pub fn symmetric_eigen(m: glam::DMat3) -> [(f64, DVec3); 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn band_cholesky_solves_what_a_dense_solve_solves() {
+        // a random SPD band matrix: B Bᵀ of a random lower band, plus the identity
+        let n = 40;
+        let w = 3;
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let b: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| if j <= i && i - j <= w { next() } else { 0.0 })
+                    .collect()
+            })
+            .collect();
+        let mut a = BandMatrix::zeros(n, w);
+        let mut dense = vec![vec![0.0; n]; n];
+        for i in 0..n {
+            for j in 0..n {
+                let v: f64 =
+                    (0..n).map(|k| b[i][k] * b[j][k]).sum::<f64>() + if i == j { 1.0 } else { 0.0 };
+                dense[i][j] = v;
+                if j <= i && i - j <= w {
+                    a.add(i, j, v);
+                }
+            }
+        }
+        let x_true: Vec<f64> = (0..n).map(|_| next()).collect();
+        let mut rhs: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| dense[i][j] * x_true[j]).sum())
+            .collect();
+        assert_eq!(a.get(5, 2), dense[5][2]);
+        assert_eq!(a.get(0, 9), 0.0);
+        a.cholesky().unwrap().solve_factored(&mut rhs);
+        for (x, t) in rhs.iter().zip(&x_true) {
+            assert!((x - t).abs() < 1e-12, "{x} vs {t}");
+        }
+        // not positive definite
+        let mut bad = BandMatrix::zeros(2, 1);
+        bad.add(0, 0, 1.0);
+        bad.add(1, 0, 2.0);
+        bad.add(1, 1, 1.0);
+        assert!(bad.cholesky().is_none());
+    }
 
     #[test]
     fn gauss_legendre_is_exact_for_degree_15() {

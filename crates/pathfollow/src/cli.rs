@@ -54,6 +54,9 @@ pub(crate) enum Command {
     /// Open the interactive viewer (what the bare `pathfollow` does where there is a display).
     #[command(after_help = VIEW_HELP)]
     View(ViewArgs),
+    /// Write the control points with a tilt column that makes rmf follow another method's roll.
+    #[command(after_help = TILT_HELP)]
+    Tilt(TiltArgs),
 }
 
 const SAMPLE_HELP: &str = "\
@@ -121,6 +124,20 @@ Examples:
   pathfollow render --overlay --out ghosts.png                          ghost copies in one view
   pathfollow render --frames 120 --out frames/f%04d.png
   pathfollow render --model f16.obj --duration 10 --fps 30 --size 1280x720 --out flight.mp4";
+
+const TILT_HELP: &str = "\
+The fourth number of each written line is the point's tilt in degrees: the roll about the
+tangent that every method's frame gets along the path, blended between the points as the
+positions are. With it, rmf (which never rolls by itself) turns as --like does, fitted in
+the least squares sense; the worst remaining difference, and where, is reported on
+standard error. Where --like flips, or winds a whole turn round a closed loop, a tilt cannot
+follow it there. The file's own tilts are ignored; its comments are not written. Edit the
+numbers, then use the file with every command.
+
+Examples:
+  pathfollow tilt --like banked --path spiral.txt --out spiral-banked.txt
+  pathfollow tilt --like world-up --path loop.txt --closed --out loop-tilted.txt
+  pathfollow sample --path spiral-banked.txt --method rmf";
 
 const INFO_HELP: &str = "\
 Examples:
@@ -284,6 +301,20 @@ pub(crate) struct CompareArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = CompareFormat::Table)]
     pub format: CompareFormat,
+    #[command(flatten)]
+    pub out: TextOutArgs,
+}
+
+/// Arguments of `tilt`.
+#[derive(Debug, Args)]
+pub(crate) struct TiltArgs {
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// The method whose roll rmf with the written tilt follows.
+    #[arg(long, value_name = "M", value_parser = parse_method)]
+    pub like: Method,
+    #[command(flatten)]
+    pub orientation: FrameArgs,
     #[command(flatten)]
     pub out: TextOutArgs,
 }

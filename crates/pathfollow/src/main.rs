@@ -44,6 +44,7 @@ fn main() -> ExitCode {
         Some(Command::Export(a)) => commands::export::run(a),
         Some(Command::Render(a)) => commands::render::run(a),
         Some(Command::View(a)) => commands::view::run(a),
+        Some(Command::Tilt(a)) => commands::tilt::run(a),
         None => commands::view::bare(),
     };
     match result {

@@ -425,6 +425,113 @@ fn bad_tilt_columns_are_refused_naming_the_line() {
     }
 }
 
+/// The worst and median differences `tilt` reports on standard error.
+fn reported_fit(o: &std::process::Output) -> (f64, f64) {
+    let err = stderr(o);
+    let within = err.split("within ").nth(1).expect("a report");
+    let worst: f64 = within.split('°').next().unwrap().parse().unwrap();
+    let median = err.split("median ").nth(1).unwrap();
+    let median: f64 = median.split('°').next().unwrap().parse().unwrap();
+    (worst, median)
+}
+
+#[test]
+fn tilt_like_a_method_makes_rmf_follow_its_roll() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // the spiral, and a random walk of 60 points with sharp turns
+    let mut walk = String::from("# a walk\n");
+    let (mut p, mut seed) = (DVec3::ZERO, 7u64);
+    for _ in 0..60 {
+        let mut next = || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        p += DVec3::new(next(), next(), next());
+        walk.push_str(&format!("{} {} {}\n", p.x, p.y, p.z));
+    }
+    let spiral = write(d, "spiral.txt", spiral_with_tilt(|_| None).as_bytes());
+    let walk = write(d, "walk.txt", walk.as_bytes());
+    for (input, smooth) in [(&spiral, true), (&walk, false)] {
+        let input = input.to_str().unwrap();
+        let out = d.join("tilted.txt");
+        let o = pathfollow(&[
+            "tilt",
+            "--like",
+            "banked",
+            "--path",
+            input,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(o.stdout.is_empty());
+        let (worst, median) = reported_fit(&o);
+        // the points read back to the last bit, each with a tilt, no comment
+        let written = std::fs::read_to_string(&out).unwrap();
+        let original = std::fs::read_to_string(input).unwrap();
+        let points = |text: &str| -> Vec<[f64; 3]> {
+            text.lines()
+                .filter(|l| !l.starts_with('#'))
+                .map(|l| {
+                    let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+                    [v[0], v[1], v[2]]
+                })
+                .collect()
+        };
+        assert_eq!(points(&written), points(&original));
+        assert!(
+            written.lines().all(|l| l.split_whitespace().count() == 4),
+            "{written}"
+        );
+        // rmf with the written tilt against banked on the original: within what was said
+        let rows = |path: &str, method: &str| {
+            let o = pathfollow(&[
+                "sample",
+                "--path",
+                path,
+                "--method",
+                method,
+                "--per-segment",
+                "8",
+            ]);
+            assert!(o.status.success(), "{}", stderr(&o));
+            parse_csv(&stdout(&o)).1
+        };
+        let fitted = rows(out.to_str().unwrap(), "rmf");
+        let banked = rows(input, "banked");
+        let mut angles: Vec<f64> = fitted
+            .iter()
+            .zip(&banked)
+            .map(|(f, b)| {
+                let q = |r: &Row, at: usize| {
+                    DQuat::from_xyzw(r.0[at], r.0[at + 1], r.0[at + 2], r.0[at + 3])
+                };
+                q(f, 14).angle_between(q(b, 13)).to_degrees()
+            })
+            .collect();
+        angles.sort_by(f64::total_cmp);
+        let max = *angles.last().unwrap();
+        assert!(
+            max <= worst + 1e-3,
+            "{input}: {max} beyond the reported {worst}"
+        );
+        if smooth {
+            assert!(worst < 3.0, "{input}: {worst}");
+        }
+        // most of the way it follows closely
+        assert!(angles[angles.len() / 2] < median.max(0.5) * 2.0, "{input}");
+    }
+    // like rmf itself: no tilt at all
+    let o = pathfollow(&["tilt", "--like", "rmf", "--path", spiral.to_str().unwrap()]);
+    assert!(o.status.success());
+    for line in stdout(&o).lines() {
+        let tilt: f64 = line.split_whitespace().nth(3).unwrap().parse().unwrap();
+        assert!(tilt.abs() < 1e-6, "{line}");
+    }
+    assert!(reported_fit(&o).0 < 1e-3);
+}
+
 #[test]
 fn repeated_points_are_accepted_and_reported() {
     let dir = tempfile::tempdir().unwrap();

@@ -5,4 +5,5 @@ pub(crate) mod export;
 pub(crate) mod info;
 pub(crate) mod render;
 pub(crate) mod sample;
+pub(crate) mod tilt;
 pub(crate) mod view;
