@@ -218,7 +218,7 @@ impl BandMatrix {
                 }
                 let k = self.index(i, j);
                 if i == j {
-                    if !(sum > 0.0) || !sum.is_finite() {
+                    if sum.is_nan() || sum <= 0.0 || sum.is_infinite() {
                         return None;
                     }
                     self.lower[k] = sum.sqrt();
@@ -235,17 +235,13 @@ impl BandMatrix {
     pub fn solve_factored(&self, b: &mut [f64]) {
         let w = self.width;
         for i in 0..self.n {
-            let mut sum = b[i];
-            for k in i.saturating_sub(w)..i {
-                sum -= self.lower[self.index(i, k)] * b[k];
-            }
+            let lo = i.saturating_sub(w);
+            let sum = (lo..i).fold(b[i], |sum, k| sum - self.lower[self.index(i, k)] * b[k]);
             b[i] = sum / self.lower[self.index(i, i)];
         }
         for i in (0..self.n).rev() {
-            let mut sum = b[i];
-            for k in i + 1..(i + w + 1).min(self.n) {
-                sum -= self.lower[self.index(k, i)] * b[k];
-            }
+            let hi = (i + w + 1).min(self.n);
+            let sum = (i + 1..hi).fold(b[i], |sum, k| sum - self.lower[self.index(k, i)] * b[k]);
             b[i] = sum / self.lower[self.index(i, i)];
         }
     }
