@@ -10,7 +10,7 @@
 //! Tilts are taken as written, never wrapped: 350° then 370° is a turn of +20°, 0° then
 //! 360° a full roll.
 //!
-//! [`Path`](crate::Path) carries the tilt, and [`Orienter`](crate::Orienter) applies it, in
+//! [`Path`] carries the tilt, and [`Orienter`] applies it, in
 //! one place ([`tilted`]): a path without tilt, or with a tilt of exactly 0 at `u`, gives
 //! the method's own orientation to the bit.
 

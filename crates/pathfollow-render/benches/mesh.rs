@@ -273,6 +273,7 @@ fn big_model(c: &mut Criterion) {
             mesh: mesh.clone(),
             transform: DMat4::IDENTITY,
             color: colors::MODEL,
+            back_color: None,
         }],
         static_lines: Arc::new(Vec::new()),
         lines: Vec::new(),

@@ -114,6 +114,9 @@ pub struct MeshInstance {
     pub transform: DMat4,
     /// Colour.
     pub color: Color,
+    /// The colour of the triangles' back faces (clockwise on screen), where it differs:
+    /// the ribbon's underside; `None`: [`color`](Self::color) both sides.
+    pub back_color: Option<Color>,
 }
 
 /// A line segment with a width in pixels.

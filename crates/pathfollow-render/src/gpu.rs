@@ -73,6 +73,7 @@ struct MeshVertex {
 struct MeshInstanceRaw {
     model: [[f32; 4]; 4],
     color: Color,
+    back_color: Color,
 }
 
 #[repr(C)]
@@ -370,7 +371,7 @@ impl Renderer {
             Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<MeshInstanceRaw>() as u64,
                 step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4],
+                attributes: &wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4],
             }),
         ];
         let line_buffers = [Some(wgpu::VertexBufferLayout {
@@ -615,6 +616,7 @@ impl Renderer {
                 let instance = MeshInstanceRaw {
                     model: to_f32(m.transform).to_cols_array_2d(),
                     color: m.color,
+                    back_color: m.back_color.unwrap_or(m.color),
                 };
                 let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some("instance"),

@@ -45,6 +45,7 @@ pub mod encode;
 pub mod gpu;
 pub mod lod;
 pub mod overlay;
+pub mod ribbon;
 pub mod scene;
 
 pub use camera::Camera;

@@ -495,6 +495,19 @@ fn path_strokes_with(
     }
 }
 
+/// The `u` of the drawn curve's vertices as `screen` sees it, unmerged (as a coloured
+/// curve's), one list per polyline: where the path's ribbon is sampled, so that it has the
+/// curve's level of detail.
+#[must_use]
+pub fn curve_params(path: &Path, tree: &SegmentTree, screen: &ScreenMap) -> Vec<Vec<f64>> {
+    let threads = worker_threads();
+    let pieces = walk_with(tree, screen, threads);
+    curve_polylines_with(path.curve(), &pieces, screen, false, threads)
+        .into_iter()
+        .map(|run| run.into_iter().map(|(u, _)| u).collect())
+        .collect()
+}
+
 /// The most vertices one straight piece of the merged curve may stand for (a bound on
 /// the merge's work, which checks each of them against the chord).
 const MAX_MERGED: usize = 64;

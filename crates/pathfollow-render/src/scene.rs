@@ -73,6 +73,11 @@ pub struct SceneOptions {
     /// Direction from the scene's centre to the camera; `None`: chosen from the path's
     /// shape ([`view_from_shape`]).
     pub view_from: Option<DVec3>,
+    /// Draw the [ribbon](crate::ribbon) of the first method's frames along the curve.
+    pub ribbon: bool,
+    /// The ribbon's width, world units; `None`: twice
+    /// [`default_half_width`](crate::ribbon::default_half_width).
+    pub ribbon_width: Option<f64>,
 }
 
 impl Default for SceneOptions {
@@ -84,6 +89,8 @@ impl Default for SceneOptions {
             path: PathOptions::default(),
             frame_axes: true,
             view_from: None,
+            ribbon: false,
+            ribbon_width: None,
         }
     }
 }
@@ -101,6 +108,79 @@ pub struct SceneBuilder {
     bounds: (DVec3, DVec3),
     view_from_shape: DVec3,
     annotations: Annotations,
+    ribbon: Option<Ribbon>,
+}
+
+/// The ribbon of one method's frames as cameras see it: made at the curve's vertices for
+/// each camera and picture size, and kept while it stays among the last few asked for.
+struct Ribbon {
+    orienter: Orienter,
+    /// World units either side of the curve.
+    half_width: f64,
+    /// Its up side and underside.
+    colors: (Color, Color),
+    /// Where the curve's level of detail comes from.
+    lines: Arc<PathLines>,
+    /// Most recently used first.
+    kept: Mutex<Vec<(ViewKey, Arc<Mesh>)>>,
+}
+
+impl Ribbon {
+    fn new(
+        options: &SceneOptions,
+        orienters: &[Orienter],
+        lines: &Arc<PathLines>,
+        model_size: f64,
+    ) -> Option<Ribbon> {
+        let orienter = orienters.first().filter(|_| options.ribbon)?.clone();
+        let half_width = options.ribbon_width.map_or_else(
+            || crate::ribbon::default_half_width(orienter.path(), model_size),
+            |w| 0.5 * w,
+        );
+        Some(Ribbon {
+            colors: crate::ribbon::shades(method_color(orienter.method())),
+            orienter,
+            half_width,
+            lines: lines.clone(),
+            kept: Mutex::new(Vec::new()),
+        })
+    }
+
+    /// The ribbon `camera` sees in a picture of `width x height`.
+    fn for_view(&self, camera: &Camera, width: u32, height: u32) -> MeshInstance {
+        let key = ViewKey::new(camera, width, height);
+        let mut kept = self
+            .kept
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        let mesh = match kept.iter().position(|(k, _)| *k == key) {
+            Some(i) => {
+                let entry = kept.remove(i);
+                let mesh = entry.1.clone();
+                kept.insert(0, entry);
+                mesh
+            }
+            None => {
+                let screen = ScreenMap::new(camera, width, height);
+                let runs = crate::lod::curve_params(&self.lines.path, &self.lines.tree, &screen);
+                let mesh = Arc::new(crate::ribbon::ribbon_mesh(
+                    &self.orienter,
+                    &runs,
+                    self.half_width,
+                    Some(&screen),
+                ));
+                kept.insert(0, (key, mesh.clone()));
+                kept.truncate(VIEWS_KEPT);
+                mesh
+            }
+        };
+        MeshInstance {
+            mesh,
+            transform: DMat4::IDENTITY,
+            color: self.colors.0,
+            back_color: Some(self.colors.1),
+        }
+    }
 }
 
 /// The lines of the path as cameras see it, shared by the views whose lines are the same:
@@ -361,12 +441,14 @@ impl SceneBuilder {
             kept: Mutex::new(Vec::new()),
         });
         let view_from_shape = view_from_shape(path);
-        let orienters = options
+        let orienters: Vec<Orienter> = options
             .methods
             .iter()
             .map(|&m| orienter(path, m, &options.frames, pool))
             .collect();
+        let ribbon = Ribbon::new(&options, &orienters, &lines, model_size);
         Self {
+            ribbon,
             path: path.clone(),
             mesh,
             model_size,
@@ -403,21 +485,25 @@ impl SceneBuilder {
                     && (first.options.frames, first.options.path) == (options.frames, options.path)
             });
             let builder = match shared {
-                Some(first) => Self {
-                    orienters: options
+                Some(first) => {
+                    let orienters: Vec<Orienter> = options
                         .methods
                         .iter()
                         .map(|&m| orienter(path, m, &options.frames, &mut pool))
-                        .collect(),
-                    options,
-                    path: first.path.clone(),
-                    mesh: first.mesh.clone(),
-                    model_size: first.model_size,
-                    lines: first.lines.clone(),
-                    bounds: first.bounds,
-                    view_from_shape: first.view_from_shape,
-                    annotations: first.annotations.clone(),
-                },
+                        .collect();
+                    Self {
+                        ribbon: Ribbon::new(&options, &orienters, &first.lines, first.model_size),
+                        orienters,
+                        options,
+                        path: first.path.clone(),
+                        mesh: first.mesh.clone(),
+                        model_size: first.model_size,
+                        lines: first.lines.clone(),
+                        bounds: first.bounds,
+                        view_from_shape: first.view_from_shape,
+                        annotations: first.annotations.clone(),
+                    }
+                }
                 None => Self::build(path, mesh.clone(), options, &mut pool),
             };
             out.push(builder);
@@ -498,6 +584,7 @@ impl SceneBuilder {
                 mesh: self.mesh.clone(),
                 transform: DMat4::from_rotation_translation(q, position),
                 color,
+                back_color: None,
             });
             if self.options.frame_axes && !compare {
                 let frame = q * to_canonical.inverse();
@@ -510,6 +597,9 @@ impl SceneBuilder {
                     });
                 }
             }
+        }
+        if let Some(ribbon) = &self.ribbon {
+            meshes.push(ribbon.for_view(&camera, width, height));
         }
         Scene {
             meshes,

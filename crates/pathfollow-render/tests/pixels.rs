@@ -345,3 +345,121 @@ fn a_target_to_show_is_drawn_but_not_read() {
     let e = shown.read().unwrap_err();
     assert!(e.to_string().contains("made to be shown"), "{e}");
 }
+
+/// The red and the blue pixels of a picture (a ribbon drawn red on its up side, blue
+/// beneath).
+fn red_and_blue(p: &Picture) -> (usize, usize) {
+    let (mut red, mut blue) = (0, 0);
+    for y in 0..p.height {
+        for x in 0..p.width {
+            let [r, g, b, _] = p.pixel(x, y).map(i32::from);
+            if r > g + 60 && r > b + 60 {
+                red += 1;
+            } else if b > r + 60 && b > g + 60 {
+                blue += 1;
+            }
+        }
+    }
+    (red, blue)
+}
+
+#[test]
+fn the_ribbon_turns_over_where_frenet_flips_and_not_for_rmf() {
+    let Some(mut r) = renderer() else { return };
+    // a planar S in the x z plane: one inflection, where the Frenet frame flips
+    let points = [
+        [0.0, 0.0, 0.0],
+        [2.0, 0.0, 2.0],
+        [4.0, 0.0, 2.0],
+        [6.0, 0.0, 0.0],
+        [8.0, 0.0, -2.0],
+        [10.0, 0.0, -2.0],
+    ]
+    .map(glam::DVec3::from_array)
+    .to_vec();
+    let path = Path::new(pathfollow_core::UniformCubicBSpline::new(points, false).unwrap());
+    let (w, h) = (400, 300);
+    let (lo, hi) = path.curve().bounding_box();
+    let camera = pathfollow_render::Camera::framing(
+        lo - glam::DVec3::ONE,
+        hi + glam::DVec3::ONE,
+        glam::DVec3::new(0.2, 1.0, 0.4),
+        f64::from(w) / f64::from(h),
+    );
+    let us: Vec<f64> = (0..=300)
+        .map(|i| path.u_max() * f64::from(i) / 300.0)
+        .collect();
+    let mut counts = Vec::new();
+    for method in [Method::Frenet, Method::Rmf] {
+        let o = pathfollow_core::Orienter::new(&path, method, &Default::default());
+        let mesh = pathfollow_render::ribbon::ribbon_mesh(&o, std::slice::from_ref(&us), 0.4, None);
+        let scene = Scene {
+            meshes: vec![pathfollow_render::drawing::MeshInstance {
+                mesh: std::sync::Arc::new(mesh),
+                transform: glam::DMat4::IDENTITY,
+                color: [0.9, 0.1, 0.1, 1.0],
+                back_color: Some([0.1, 0.1, 0.9, 1.0]),
+            }],
+            static_lines: std::sync::Arc::new(Vec::new()),
+            lines: Vec::new(),
+            line_width_scale: 1.0,
+            background: colors::BACKGROUND,
+            camera,
+        };
+        let p = picture(&mut r, &scene, w, h);
+        let (red, blue) = red_and_blue(&p);
+        counts.push((method, red, blue));
+    }
+    let [(_, fr, fb), (_, rr, rb)] = [counts[0], counts[1]];
+    // frenet's band shows both sides, each a good part of it; rmf's one side only
+    assert!(
+        fr * 5 > fr + fb && fb * 5 > fr + fb,
+        "frenet {fr} red, {fb} blue"
+    );
+    assert!(rr.min(rb) * 50 < rr + rb, "rmf {rr} red, {rb} blue");
+    assert!(rr + rb > 2000, "the band is seen: {rr} + {rb}");
+}
+
+#[test]
+fn a_scene_with_the_ribbon_draws_it_in_the_methods_shades() {
+    let path = Path::new(builtin::spiral());
+    let model = Model::builtin_plane().mesh.centred_and_scaled(3.0);
+    let options = SceneOptions {
+        methods: vec![Method::Banked],
+        ribbon: true,
+        ..bare(vec![Method::Banked])
+    };
+    let b = SceneBuilder::new(&path, std::sync::Arc::new(model), options);
+    let camera = b.default_camera(4.0 / 3.0);
+    let scene = b.scene_at(2.0, camera, 400, 300);
+    let ribbon = scene
+        .meshes
+        .iter()
+        .find(|m| m.back_color.is_some())
+        .expect("the ribbon's mesh");
+    let (up, under) =
+        pathfollow_render::ribbon::shades(pathfollow_render::drawing::method_color(Method::Banked));
+    assert_eq!((ribbon.color, ribbon.back_color), (up, Some(under)));
+    assert!(ribbon.mesh.triangle_count() > 100);
+    // the same camera and size: the same mesh, kept
+    let again = b.scene_at(7.0, camera, 400, 300);
+    let kept = again
+        .meshes
+        .iter()
+        .find(|m| m.back_color.is_some())
+        .unwrap();
+    assert!(std::sync::Arc::ptr_eq(&ribbon.mesh, &kept.mesh));
+    // without the ribbon, no such mesh
+    let plain = SceneBuilder::new(
+        &path,
+        std::sync::Arc::new(Model::builtin_plane().mesh),
+        bare(vec![Method::Banked]),
+    );
+    assert!(
+        plain
+            .scene_at(2.0, camera, 400, 300)
+            .meshes
+            .iter()
+            .all(|m| m.back_color.is_none())
+    );
+}

@@ -457,6 +457,14 @@ pub(crate) struct RenderArgs {
     /// path and the object from there.
     #[arg(long, visible_alias = "camera", value_name = "X,Y,Z", value_parser = parse_vector, allow_hyphen_values = true)]
     pub view: Option<[f64; 3]>,
+    /// Draw the ribbon: a band along the curve whose width lies along each view's
+    /// method's side axis (the frame's +X), light on its up side and dark beneath, so that
+    /// the frame's turning shows along the whole path.
+    #[arg(long)]
+    pub ribbon: bool,
+    /// The ribbon's width, path units [default: half the model's size].
+    #[arg(long, value_name = "W", value_parser = positive_number, requires = "ribbon")]
+    pub ribbon_width: Option<f64>,
     /// Tangent segments per curve segment (0: none).
     #[arg(long, value_name = "N", default_value_t = pathfollow_core::path::DEFAULT_TANGENTS_PER_SEGMENT)]
     pub tangents: usize,

@@ -1,5 +1,6 @@
 // Lit, shaded triangle meshes. Normals are turned towards the viewer per fragment, so that
-// models light correctly whichever way their faces wind.
+// models light correctly whichever way their faces wind; back faces (clockwise on screen)
+// take the instance's back colour (the ribbon's underside; the colour itself for models).
 
 // (`Globals` and `g` come from globals.wgsl.)
 
@@ -11,6 +12,7 @@ struct VertexIn {
     @location(4) m2: vec4<f32>,
     @location(5) m3: vec4<f32>,
     @location(6) color: vec4<f32>,
+    @location(7) back_color: vec4<f32>,
 };
 
 struct VertexOut {
@@ -18,6 +20,7 @@ struct VertexOut {
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) color: vec4<f32>,
+    @location(3) back_color: vec4<f32>,
 };
 
 @vertex
@@ -29,11 +32,13 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.world = world.xyz;
     out.normal = (model * vec4<f32>(v.normal, 0.0)).xyz;
     out.color = v.color;
+    out.back_color = v.back_color;
     return out;
 }
 
 @fragment
-fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    let color = select(in.back_color, in.color, front);
     var n = normalize(in.normal);
     let view = normalize(g.eye.xyz - in.world);
     if (dot(n, view) < 0.0) {
@@ -45,5 +50,5 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let h = normalize(key + view);
     let specular = pow(max(dot(n, h), 0.0), 40.0) * 0.25;
     let light = 0.22 + 0.55 * diffuse + 0.30 * fill;
-    return vec4<f32>(in.color.rgb * light + vec3<f32>(specular), in.color.a);
+    return vec4<f32>(color.rgb * light + vec3<f32>(specular), color.a);
 }

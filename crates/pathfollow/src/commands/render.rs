@@ -92,6 +92,8 @@ impl TryFrom<&RenderArgs> for RenderPlan {
                 curve_color: args.curve_color.0,
             },
             view_from: args.view.map(DVec3::from_array),
+            ribbon: args.ribbon,
+            ribbon_width: args.ribbon_width,
             ..SceneOptions::default()
         };
         let methods = args.methods.clone().unwrap_or_else(|| Method::ALL.to_vec());
