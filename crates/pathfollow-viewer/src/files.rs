@@ -77,6 +77,8 @@ pub struct Files {
     path: Option<Source>,
     /// Wrap the control polygon.
     pub closed: bool,
+    /// Ignore the tilts of the control-point file (its fourth column).
+    pub no_tilt: bool,
     /// OBJ model; the built-in plane without one.
     model: Option<Source>,
     path_text: String,
@@ -101,6 +103,7 @@ impl Files {
             stamps: (None, None),
             path,
             closed,
+            no_tilt: false,
             model,
             last_check: 0.0,
             delivery: Delivery::default(),
@@ -182,6 +185,10 @@ impl Files {
     pub(crate) fn ui(&mut self, ui: &mut egui::Ui, platform: &mut dyn Platform) -> bool {
         let mut reload = platform.files_ui(self, ui);
         reload |= ui.checkbox(&mut self.closed, "closed loop").changed();
+        reload |= ui
+            .checkbox(&mut self.no_tilt, "ignore the file's tilt")
+            .on_hover_text("a fourth number a line: the point's roll about the tangent, degrees")
+            .changed();
         reload
     }
 }

@@ -98,6 +98,10 @@ pub struct ViewerOptions {
     pub at: Option<f64>,
     /// Start with the curve coloured by this measure.
     pub curve_color: Option<Measure>,
+    /// Start with the ribbon of each view's frames along the curve.
+    pub ribbon: bool,
+    /// Ignore the tilts of the control-point file.
+    pub no_tilt: bool,
     /// At `quit_after`, take a picture of the window (returned by [`run`]).
     pub screenshot: bool,
 }
@@ -115,6 +119,8 @@ impl Default for ViewerOptions {
             chase: false,
             at: None,
             curve_color: None,
+            ribbon: false,
+            no_tilt: false,
             screenshot: false,
         }
     }
@@ -162,7 +168,10 @@ struct Loaded {
 /// and notes); the notes come back for the panel.
 fn load(files: &files::Files, generation: u64) -> Result<(Loaded, Vec<String>)> {
     let (path_file, model_file) = files.read()?;
-    let loaded = pathfollow_io::scene::load_path(path_file.as_ref(), files.closed)?;
+    let mut loaded = pathfollow_io::scene::load_path(path_file.as_ref(), files.closed)?;
+    if files.no_tilt {
+        loaded.path = loaded.path.without_tilt();
+    }
     pathfollow_io::scene::require_single_precision(&loaded)?;
     let model = pathfollow_io::scene::load_model(model_file.as_ref())?;
     let path = loaded.path;
@@ -228,8 +237,13 @@ impl Viewer {
             !options.no_antialiasing,
         );
         settings.path.curve_color = options.curve_color;
+        settings.ribbon = options.ribbon;
         let mut viewer = Viewer {
-            files: files::Files::new(options.path, options.closed, options.model),
+            files: {
+                let mut files = files::Files::new(options.path, options.closed, options.model);
+                files.no_tilt = options.no_tilt;
+                files
+            },
             platform: this_platform(),
             loaded: None,
             error: None,

@@ -21,6 +21,8 @@ pub(super) struct Settings {
     pub(super) chase: bool,
     /// What the static lines show (the curve's colouring among them).
     pub(super) path: PathOptions,
+    /// The ribbon of each view's frames along the curve.
+    pub(super) ribbon: bool,
     pub(super) antialiasing: bool,
     /// The 3D views' resolution as a fraction of the window's pixels; decided on the first
     /// frame (see `views.rs`).
@@ -36,6 +38,7 @@ impl Settings {
             overlay: false,
             chase,
             path: PathOptions::default(),
+            ribbon: false,
             antialiasing,
             resolution: None,
         }
@@ -56,6 +59,7 @@ impl Settings {
         SceneOptions {
             methods,
             path: self.path,
+            ribbon: self.ribbon,
             ..SceneOptions::default()
         }
     }
@@ -66,6 +70,7 @@ impl Settings {
         SceneKey {
             layout: self.layout(),
             path: self.path,
+            ribbon: self.ribbon,
         }
     }
 
@@ -99,6 +104,8 @@ impl Settings {
                         .on_hover_text(m.description());
                 }
             });
+        ui.checkbox(&mut self.ribbon, "ribbon: each frame's side along the path")
+            .on_hover_text("a band across the frames (+X): light on their up side, dark beneath");
         ui.checkbox(&mut self.chase, "chase camera");
         ui.horizontal(|ui| {
             ui.checkbox(&mut path.control_polygon, "control polygon");
@@ -122,10 +129,11 @@ impl Settings {
     }
 }
 
-/// The settings a scene builder depends on: how the views show the methods and what the
-/// static lines show.
+/// The settings a scene builder depends on: how the views show the methods, what the
+/// static lines show and whether the ribbon is drawn.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct SceneKey {
     layout: Layout,
     path: PathOptions,
+    ribbon: bool,
 }

@@ -31,6 +31,10 @@ struct Query {
     compare: bool,
     u: Option<f64>,
     curve_color: Option<Measure>,
+    /// `ribbon=1`: start with the ribbon.
+    ribbon: bool,
+    /// `tilt=0`: ignore the file's tilts.
+    no_tilt: bool,
     /// `aa=0`: start without antialiasing.
     no_antialiasing: bool,
 }
@@ -54,6 +58,8 @@ fn query() -> Query {
             .and_then(|u| u.parse().ok())
             .filter(|u: &f64| u.is_finite()),
         curve_color: get("curve").and_then(|c| c.parse().ok()),
+        ribbon: yes("ribbon"),
+        no_tilt: get("tilt").is_some_and(|v| v == "0"),
         no_antialiasing: get("aa").is_some_and(|v| v == "0"),
     }
 }
@@ -332,6 +338,8 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
         method: q.method.unwrap_or(Method::Rmf),
         compare: q.compare,
         curve_color: q.curve_color,
+        ribbon: q.ribbon,
+        no_tilt: q.no_tilt,
         no_antialiasing: q.no_antialiasing,
         ..ViewerOptions::default()
     };

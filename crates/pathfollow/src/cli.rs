@@ -402,6 +402,9 @@ pub(crate) struct ViewArgs {
     /// Start with the curve coloured: ab, twist, step or none (see `render --help`).
     #[arg(long = "curve-colour", visible_alias = "curve-color", value_name = "C", default_value = "none", value_parser = parse_curve_color)]
     pub curve_color: CurveColor,
+    /// Start with the ribbon: a band along the curve across each view's frames.
+    #[arg(long)]
+    pub ribbon: bool,
     /// With --quit-after: save a PNG of the window to this file before closing.
     #[arg(long, value_name = "FILE", requires = "quit_after")]
     pub screenshot: Option<PathBuf>,

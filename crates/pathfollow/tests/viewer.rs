@@ -100,3 +100,90 @@ fn compare_mode_shows_five_labelled_views() {
         assert!(found, "the {method} view is labelled in its colour");
     }
 }
+
+/// Pixels of the viewer's 3D area (left of its panel) in the green of the rmf ribbon's
+/// shades, light or dark.
+fn ribbon_green_pixels(shot: &std::path::Path) -> usize {
+    let img = image::open(shot).unwrap().to_rgba8();
+    let (w, h) = img.dimensions();
+    let mut n = 0;
+    for y in 0..h {
+        for x in 0..w * 2 / 3 {
+            let [r, g, b, _] = img.get_pixel(x, y).0.map(i32::from);
+            if g > r + 35 && g > b + 15 {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+/// The ribbon checkbox in the panel, clicked with the real pointer (xdotool), draws the
+/// band; without the click there is none.
+#[test]
+fn the_ribbon_checkbox_draws_the_band() {
+    let Some(display) = display() else { return };
+    if std::process::Command::new("xdotool")
+        .arg("version")
+        .output()
+        .is_err()
+    {
+        if std::env::var_os("PATHFOLLOW_REQUIRE_DISPLAY").is_some() {
+            panic!("xdotool is needed to click in the viewer");
+        }
+        eprintln!("SKIPPED: no xdotool; the ribbon checkbox was not clicked");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mut counts = Vec::new();
+    for click in [false, true] {
+        let shot = dir.path().join(format!("ribbon-{click}.png"));
+        let mut child = command(&[
+            "view",
+            "--at",
+            "3",
+            "--quit-after",
+            "8",
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ])
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .spawn()
+        .unwrap();
+        if click {
+            // the window, once it is there and drawn
+            let mut window = None;
+            for _ in 0..100 {
+                let o = std::process::Command::new("xdotool")
+                    .args(["search", "--onlyvisible", "--name", "^pathfollow"])
+                    .env("DISPLAY", &display)
+                    .output()
+                    .unwrap();
+                if let Some(id) = String::from_utf8_lossy(&o.stdout).lines().next() {
+                    window = Some(id.to_owned());
+                    break;
+                }
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+            let window = window.expect("the viewer's window");
+            std::thread::sleep(std::time::Duration::from_secs(3));
+            // "ribbon: ..." is the panel's fifth control, below the curve colour
+            let status = std::process::Command::new("xdotool")
+                .args(["mousemove", "--window", &window, "932", "206", "click", "1"])
+                .env("DISPLAY", &display)
+                .status()
+                .unwrap();
+            assert!(status.success());
+        }
+        let status = child.wait().unwrap();
+        assert!(status.success());
+        counts.push(ribbon_green_pixels(&shot));
+    }
+    let (before, after) = (counts[0], counts[1]);
+    eprintln!("ribbon-green pixels: {before} without the click, {after} after it");
+    assert!(
+        after > 4000 && after > 5 * before.max(1),
+        "green pixels: {before} without the ribbon, {after} with it"
+    );
+}

@@ -26,6 +26,8 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
         chase: args.chase,
         at: args.at,
         curve_color: args.curve_color.0,
+        ribbon: args.ribbon,
+        no_tilt: args.path.no_tilt,
         screenshot: args.screenshot.is_some(),
     })
     .and_then(|png| match (&args.screenshot, png) {
