@@ -156,6 +156,26 @@ try {
   check(aliasedCurve > 300, `without antialiasing the curve is drawn (${aliasedCurve} pixels)`);
   await aliased.page.close();
 
+  // the ribbon: ribbon=1 draws rmf's band, light and dark green, which rmf's picture lacks
+  const ribboned = await open("?u=4.5&ribbon=1");
+  check(ribboned.status.startsWith("ready"), `ribbon=1 (${ribboned.status})`);
+  const rpic = await picture(ribboned.page, "spiral-ribbon");
+  const green = (img) => {
+    let n = 0;
+    for (let y = 0; y < 720; y++) {
+      for (let x = 0; x < 900; x++) {
+        const i = (y * img.width + x) * 4;
+        const [r, g, b] = [img.data[i], img.data[i + 1], img.data[i + 2]];
+        if (g > r + 35 && g > b + 15) n += 1;
+      }
+    }
+    return n;
+  };
+  const [withRibbon, without] = [green(rpic), green(rmf)];
+  check(withRibbon > 4000 && withRibbon > 5 * Math.max(without, 1),
+    `ribbon=1 draws the band (${withRibbon} green pixels, ${without} without)`);
+  await ribboned.page.close();
+
   // 3. a path= address, closed, fetched from the same site
   const loop = await open("?path=fixtures/loop.txt&closed=1&model=fixtures/dart.obj");
   check(loop.status === "ready: 6 control points, 6 segments, rmf", `path= and model= load (${loop.status})`);
@@ -181,7 +201,7 @@ try {
     const n = count(cpic, rgb, 14, [0, 0, 900, 720]);
     check(n > 15, `the ${name} view is labelled in its colour (${n} pixels)`);
   }
-  for (const r of [first, frenet, loop, compare]) {
+  for (const r of [first, frenet, ribboned, loop, compare]) {
     check(r.errors.length === 0, `no console errors (${r.errors.join(" | ")})`);
   }
 } finally {

@@ -15,6 +15,7 @@
 //! * [`axes`]: mapping a model whose nose and up are other axes onto the canonical pose;
 //! * [`analysis`]: where a path is degenerate (cusps, straight pieces, inflections);
 //! * [`compare`]: the metrics that compare methods along a path (assignment 3.5);
+//! * [`ribbon`]: the band along the curve across a method's frames (its mesh);
 //! * [`tilt`]: a roll about the tangent per control point, over every method;
 //! * [`track`]: motion over time (even steps of `u`, or constant speed);
 //! * [`numerics`]: the numerics they share (stable quadratic roots, Gauss-Legendre,
@@ -46,6 +47,7 @@ pub mod mesh;
 pub mod numerics;
 pub mod parallel;
 pub mod path;
+pub mod ribbon;
 pub mod tilt;
 pub mod track;
 

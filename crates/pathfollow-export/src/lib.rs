@@ -86,7 +86,14 @@ pub struct ExportOptions {
     /// `COLOR_0`), on the same scale as the renderer's; twist and step are the first
     /// method's. `None`: the curve in one colour.
     pub curve_color: Option<Measure>,
+    /// With `with_path`: add the [ribbon](pathfollow_core::ribbon) of the first method's
+    /// frames as a mesh, this wide (world units), its up side and underside two
+    /// single-sided materials; `None`: no ribbon.
+    pub ribbon_width: Option<f64>,
 }
+
+/// Ribbon samples a segment of the export (halved where the frame turns fast).
+const EXPORT_RIBBON_PIECES: usize = 8;
 
 /// The default length of the animation, seconds.
 pub const DEFAULT_DURATION_S: f64 = 10.0;
@@ -114,6 +121,7 @@ impl Default for ExportOptions {
             tangents_per_segment: pathfollow_core::path::DEFAULT_TANGENTS_PER_SEGMENT,
             tangent_scale: DEFAULT_TANGENT_SCALE,
             curve_color: None,
+            ribbon_width: None,
         }
     }
 }
@@ -238,6 +246,11 @@ pub fn export(
     let mut scene_nodes = vec![object];
     if options.with_path {
         scene_nodes.push(b.path_node(path, options));
+        if let Some(width) = options.ribbon_width {
+            let method = options.methods.first().copied().unwrap_or(Method::Rmf);
+            let orienter = Orienter::new(path, method, &options.frames);
+            scene_nodes.push(b.ribbon_node(&orienter, 0.5 * width));
+        }
     }
 
     // one animation per method; the key times and the positions are the same in each, so
@@ -654,6 +667,61 @@ impl<'a> Builder<'a> {
         });
         self.root.push(json::Node {
             name: Some("path".into()),
+            mesh: Some(mesh),
+            ..Default::default()
+        })
+    }
+
+    /// The ribbon of `orienter`'s frames ([`EXPORT_RIBBON_PIECES`] a segment, halved where
+    /// they turn fast), `half_width` either side of the curve: the up side and, wound the
+    /// other way, the underside, each with a single-sided material of its shade.
+    fn ribbon_node(&mut self, orienter: &Orienter, half_width: f64) -> json::Index<json::Node> {
+        let us = orienter.path().curve().uniform_params(EXPORT_RIBBON_PIECES);
+        let mesh = pathfollow_core::ribbon::ribbon_mesh(orienter, &[us], half_width, &|_, _| true);
+        let positions: Vec<[f32; 3]> = mesh.positions.iter().map(|p| p.to_array()).collect();
+        let normals: Vec<[f32; 3]> = mesh.normals.iter().map(|n| n.to_array()).collect();
+        let under_normals: Vec<[f32; 3]> = mesh.normals.iter().map(|n| (-*n).to_array()).collect();
+        let under_indices: Vec<u32> = mesh
+            .indices
+            .chunks_exact(3)
+            .flat_map(|t| [t[0], t[2], t[1]])
+            .collect();
+        let pos = self.vec3(&positions, Some(json::buffer::Target::ArrayBuffer), true);
+        let nor = self.vec3(&normals, Some(json::buffer::Target::ArrayBuffer), false);
+        let under_nor = self.vec3(
+            &under_normals,
+            Some(json::buffer::Target::ArrayBuffer),
+            false,
+        );
+        let up_idx = self.indices(&mesh.indices);
+        let under_idx = self.indices(&under_indices);
+        let (up, under) = pathfollow_core::ribbon::shades(orienter.method().color());
+        let up = self.material("ribbon up side", up, false);
+        let under = self.material("ribbon underside", under, false);
+        let primitive = |normals, indices, material| json::mesh::Primitive {
+            attributes: BTreeMap::from([
+                (Valid(json::mesh::Semantic::Positions), pos),
+                (Valid(json::mesh::Semantic::Normals), normals),
+            ]),
+            indices: Some(indices),
+            material: Some(material),
+            mode: Valid(json::mesh::Mode::Triangles),
+            targets: None,
+            extensions: None,
+            extras: Default::default(),
+        };
+        let mesh = self.root.push(json::Mesh {
+            name: Some(format!("ribbon ({})", orienter.method())),
+            primitives: vec![
+                primitive(nor, up_idx, up),
+                primitive(under_nor, under_idx, under),
+            ],
+            weights: None,
+            extensions: None,
+            extras: Default::default(),
+        });
+        self.root.push(json::Node {
+            name: Some("ribbon".into()),
             mesh: Some(mesh),
             ..Default::default()
         })

@@ -223,6 +223,52 @@ fn a_tilted_path_exports_the_tilted_rotations() {
 }
 
 #[test]
+fn the_ribbon_is_a_mesh_of_two_single_sided_sides_across_the_frames() {
+    let path = Path::new(builtin::spiral());
+    let model = Model::builtin_plane().mesh.centred_and_scaled(3.0);
+    let mut o = options(vec![Method::Frenet]);
+    o.with_path = true;
+    o.ribbon_width = Some(1.0);
+    let mut bytes = Vec::new();
+    export(&path, &model, &o, Container::Glb, &mut bytes).unwrap();
+    let file = read(&bytes);
+    let mesh = file
+        .doc
+        .meshes()
+        .find(|m| m.name() == Some("ribbon (frenet)"))
+        .expect("the ribbon's mesh");
+    let sides: Vec<_> = mesh.primitives().collect();
+    assert_eq!(sides.len(), 2);
+    let frenet = Orienter::new(&path, Method::Frenet, &o.frames);
+    for (side, primitive) in sides.iter().enumerate() {
+        let material = primitive.material();
+        assert!(!material.double_sided());
+        let reader = primitive.reader(|b| Some(&file.buffers[b.index()]));
+        let positions: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();
+        let normals: Vec<[f32; 3]> = reader.read_normals().unwrap().collect();
+        // two vertices a sample, a width apart across the frame at the nearest curve point
+        for (pair, n) in positions.chunks(2).zip(normals.chunks(2)) {
+            let (a, b) = (
+                DVec3::from_array(pair[0].map(f64::from)),
+                DVec3::from_array(pair[1].map(f64::from)),
+            );
+            assert!((a.distance(b) - 1.0).abs() < 1e-5);
+            let normal = DVec3::from_array(n[0].map(f64::from));
+            assert!((a - b).normalize().dot(normal).abs() < 1e-4);
+        }
+        // the up side's normals are the frames' up, the underside's the opposite
+        let centre = (DVec3::from_array(positions[0].map(f64::from))
+            + DVec3::from_array(positions[1].map(f64::from)))
+            / 2.0;
+        assert!(centre.distance(path.position(0.0)) < 1e-5);
+        let up = frenet.at(0.0).frame.up;
+        let n0 = DVec3::from_array(normals[0].map(f64::from));
+        let sign = if side == 0 { 1.0 } else { -1.0 };
+        assert!(n0.distance(up * sign) < 1e-5, "side {side}: {n0} vs {up}");
+    }
+}
+
+#[test]
 fn no_methods_is_an_error() {
     let path = Path::new(builtin::spiral());
     let o = options(vec![]);

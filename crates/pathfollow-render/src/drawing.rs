@@ -94,14 +94,6 @@ pub mod colors {
     ];
     /// The model, and the ghost copies of compare mode, one colour a method.
     pub const MODEL: Color = [0.90, 0.45, 0.18, 1.0];
-    /// One colour per method in [`pathfollow_core::frames::Method::ALL`] order.
-    pub const METHODS: [Color; 5] = [
-        [0.90, 0.30, 0.25, 1.0],
-        [0.95, 0.70, 0.10, 1.0],
-        [0.25, 0.70, 0.35, 1.0],
-        [0.30, 0.50, 0.95, 1.0],
-        [0.70, 0.35, 0.85, 1.0],
-    ];
 }
 
 /// A triangle mesh placed in the world.
@@ -198,7 +190,7 @@ pub struct Annotations {
 /// The colour of `method` (compare mode, labels, plots).
 #[must_use]
 pub fn method_color(method: Method) -> Color {
-    colors::METHODS[Method::ALL.iter().position(|&m| m == method).unwrap_or(0)]
+    method.color()
 }
 
 /// The colour of `t` in `[0, 1]` on the scale of `measure` (see

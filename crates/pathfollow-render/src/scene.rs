@@ -76,7 +76,7 @@ pub struct SceneOptions {
     /// Draw the [ribbon](crate::ribbon) of the first method's frames along the curve.
     pub ribbon: bool,
     /// The ribbon's width, world units; `None`: twice
-    /// [`default_half_width`](crate::ribbon::default_half_width).
+    /// [`default_half_width`](pathfollow_core::ribbon::default_half_width).
     pub ribbon_width: Option<f64>,
 }
 
@@ -134,11 +134,11 @@ impl Ribbon {
     ) -> Option<Ribbon> {
         let orienter = orienters.first().filter(|_| options.ribbon)?.clone();
         let half_width = options.ribbon_width.map_or_else(
-            || crate::ribbon::default_half_width(orienter.path(), model_size),
+            || pathfollow_core::ribbon::default_half_width(orienter.path(), model_size),
             |w| 0.5 * w,
         );
         Some(Ribbon {
-            colors: crate::ribbon::shades(method_color(orienter.method())),
+            colors: pathfollow_core::ribbon::shades(method_color(orienter.method())),
             orienter,
             half_width,
             lines: lines.clone(),
@@ -167,7 +167,7 @@ impl Ribbon {
                     &self.orienter,
                     &runs,
                     self.half_width,
-                    Some(&screen),
+                    &screen,
                 ));
                 kept.insert(0, (key, mesh.clone()));
                 kept.truncate(VIEWS_KEPT);

@@ -216,7 +216,8 @@ fn size_and_colors_are_as_asked() {
         let n = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
         c.map(|v| v / n)
     };
-    let shown = colors::METHODS
+    let shown = Method::ALL
+        .map(Method::color)
         .iter()
         .filter(|m| {
             let want = direction([m[0], m[1], m[2]]);
@@ -392,7 +393,8 @@ fn the_ribbon_turns_over_where_frenet_flips_and_not_for_rmf() {
     let mut counts = Vec::new();
     for method in [Method::Frenet, Method::Rmf] {
         let o = pathfollow_core::Orienter::new(&path, method, &Default::default());
-        let mesh = pathfollow_render::ribbon::ribbon_mesh(&o, std::slice::from_ref(&us), 0.4, None);
+        let mesh =
+            pathfollow_core::ribbon::ribbon_mesh(&o, std::slice::from_ref(&us), 0.4, &|_, _| true);
         let scene = Scene {
             meshes: vec![pathfollow_render::drawing::MeshInstance {
                 mesh: std::sync::Arc::new(mesh),
@@ -438,7 +440,7 @@ fn a_scene_with_the_ribbon_draws_it_in_the_methods_shades() {
         .find(|m| m.back_color.is_some())
         .expect("the ribbon's mesh");
     let (up, under) =
-        pathfollow_render::ribbon::shades(pathfollow_render::drawing::method_color(Method::Banked));
+        pathfollow_core::ribbon::shades(pathfollow_render::drawing::method_color(Method::Banked));
     assert_eq!((ribbon.color, ribbon.back_color), (up, Some(under)));
     assert!(ribbon.mesh.triangle_count() > 100);
     // the same camera and size: the same mesh, kept

@@ -361,6 +361,13 @@ pub(crate) struct ExportArgs {
     /// `render --curve-colour` does.
     #[arg(long = "curve-colour", visible_alias = "curve-color", value_name = "C", default_value = "none", value_parser = parse_curve_color, requires = "with_path")]
     pub curve_color: CurveColor,
+    /// With --with-path: add the ribbon of the (first) method's frames as a mesh, its up side
+    /// light and its underside dark.
+    #[arg(long, requires = "with_path")]
+    pub ribbon: bool,
+    /// The ribbon's width, path units [default: half the model's size].
+    #[arg(long, value_name = "W", value_parser = positive_number, requires = "ribbon")]
+    pub ribbon_width: Option<f64>,
     /// Model size as a fraction of the diagonal of the path's bounding box.
     #[arg(long, value_name = "F", default_value_t = pathfollow_core::mesh::DEFAULT_MODEL_SIZE, value_parser = positive_number, conflicts_with = "keep_model_size")]
     pub model_size: f64,

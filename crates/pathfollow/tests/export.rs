@@ -154,7 +154,7 @@ fn the_course_plane_with_every_method_validates_cleanly() {
 }
 
 #[test]
-fn a_tilted_path_validates_cleanly() {
+fn a_tilted_path_and_its_ribbon_validate_cleanly() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let tilted = common::write(
@@ -171,7 +171,8 @@ fn a_tilted_path_validates_cleanly() {
         args.push(tilted.display().to_string());
         args.extend(["--out".to_owned(), out.display().to_string()]);
         if closed {
-            args.push("--closed".into());
+            // and the ribbon, its two sides two materials
+            args.extend(["--closed", "--ribbon"].map(String::from));
         }
         assert_exports(&args);
         files.push(out);

@@ -19,6 +19,8 @@ struct ExportPlan {
     /// The model's size as a fraction of the path's diagonal; `None`: its own coordinates.
     model_size: Option<f64>,
     options: ExportOptions,
+    /// The ribbon, and its width where given (else from the model as drawn).
+    ribbon: Option<Option<f64>>,
     container: Container,
     out: PathBuf,
 }
@@ -55,6 +57,7 @@ impl TryFrom<&ExportArgs> for ExportPlan {
             ..ExportOptions::default()
         };
         Ok(ExportPlan {
+            ribbon: args.ribbon.then_some(args.ribbon_width),
             path: args.path.clone(),
             model: args.model.file.clone(),
             model_size: (!args.keep_model_size).then_some(args.model_size),
@@ -70,15 +73,16 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
     let loaded = load_path(&plan.path)?;
     require_single_precision(&loaded)?;
     let model = load_model(plan.model.as_deref(), &loaded.path, plan.model_size)?;
+    let mut options = plan.options.clone();
+    // the ribbon's default width follows the model as it is drawn
+    options.ribbon_width = plan.ribbon.map(|width| {
+        width.unwrap_or_else(|| {
+            2.0 * pathfollow_core::ribbon::default_half_width(&loaded.path, f64::from(model.size()))
+        })
+    });
     let inputs = input_files(&plan.path, plan.model.as_deref());
     let mut out = OutputFile::create(Some(&plan.out), &inputs)?;
-    match export(
-        &loaded.path,
-        &model,
-        &plan.options,
-        plan.container,
-        &mut out,
-    ) {
+    match export(&loaded.path, &model, &options, plan.container, &mut out) {
         Ok(()) => out.finish(),
         Err(ExportError::Write(e)) => Err(write_error(&out, &e)),
         Err(e) => Err(e.into()),
