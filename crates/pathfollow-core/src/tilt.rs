@@ -53,7 +53,7 @@ impl Tilt {
     /// The tilt channel of a curve whose control points have these tilts, in degrees, open
     /// or `closed` as the curve is: `n - 3` segments open, `n` closed (segment `s` blends
     /// points `s .. s + 3`, wrapped on a closed curve, as
-    /// [`UniformCubicBSpline`](crate::UniformCubicBSpline) does).
+    /// [`UniformCubicBSpline`] does).
     ///
     /// # Errors
     ///
@@ -113,7 +113,7 @@ impl Tilt {
     }
 
     /// The blended tilt at global parameter `u`, degrees (`u` clamped to the curve, NaN
-    /// counts as 0, as [`UniformCubicBSpline::locate`](crate::UniformCubicBSpline::locate)
+    /// counts as 0, as [`UniformCubicBSpline::locate`]
     /// has it).
     #[must_use]
     pub fn degrees_at(&self, u: f64) -> f64 {
