@@ -112,7 +112,7 @@ try {
     }],
   ]) {
     const wait = first.page.waitForEvent("download", { timeout: 20000 }).catch(() => null);
-    await first.page.mouse.click(x, 448);
+    await first.page.mouse.click(x, 494);
     const d = await wait;
     let ok = false;
     let got = "no download";
