@@ -226,13 +226,49 @@ fn bad_control_point_files() {
             "huge.txt:4: coordinate 1e200 is too large: at most 1e150 is supported".into(),
         ),
         ("binary.txt", b"0 0 0\n1 1 \xff\n", "binary.txt:2: not UTF-8 text".into()),
+        // the tilt column (a fourth number): every point or none, finite, no fifth
+        (
+            "mixed.txt",
+            b"0 0 0 10\n1 1 0 20\n2 0 0 30\n3 1 0\n4 0 0 50\n",
+            "mixed.txt:4: 3 numbers, but line 1 has 4: every point has a tilt (a fourth number) or none does".into(),
+        ),
+        (
+            "late.txt",
+            b"# x y z\n0 0 0\n1 1 0\n2 0 0\n3 1 0 40\n",
+            "late.txt:5: 4 numbers, but line 2 has 3: every point has a tilt (a fourth number) or none does".into(),
+        ),
+        (
+            "nan-tilt.txt",
+            b"0 0 0 0\n1 1 0 nan\n2 0 0 0\n3 1 0 0\n",
+            "nan-tilt.txt:2: expected a finite number, found \"nan\"".into(),
+        ),
+        (
+            "inf-tilt.txt",
+            b"0,0,0,0\n1,1,0,0\n2,0,0,inf\n3,1,0,0\n",
+            "inf-tilt.txt:3: expected a finite number, found \"inf\"".into(),
+        ),
+        (
+            "five.txt",
+            b"0 0 0 0\n1 1 0 0 7\n2 0 0 0\n3 1 0 0\n",
+            "five.txt:2: expected 4 numbers, found 5: \"1 1 0 0 7\"".into(),
+        ),
     ];
+    let out = d.join("out.csv");
     for (name, text, message) in cases {
         let p = write(d, name, text);
         for command in ["sample", "compare", "info"] {
             let o = pathfollow(&[command, "--path", p.to_str().unwrap()]);
             assert_bad_input(&o, &message.replace(name, p.to_str().unwrap()));
         }
+        let o = pathfollow(&[
+            "sample",
+            "--path",
+            p.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_bad_input(&o, &message.replace(name, p.to_str().unwrap()));
+        assert!(!out.exists(), "{name}: no output written");
     }
     let o = pathfollow(&["info", "--path", d.join("missing.txt").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
@@ -377,51 +413,6 @@ fn the_tilt_column_turns_the_frame_about_the_tangent_by_the_blend() {
             assert!(qt.dot(turned).abs() > 1.0 - 1e-12, "{method} u {u}");
             assert!((qt * DVec3::Z).distance(ql * DVec3::Z) < 1e-12);
         }
-    }
-}
-
-#[test]
-fn bad_tilt_columns_are_refused_naming_the_line() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    let out = d.join("out.csv");
-    let cases: [(&str, &[u8], &str); 5] = [
-        (
-            "mixed.txt",
-            b"0 0 0 10\n1 1 0 20\n2 0 0 30\n3 1 0\n4 0 0 50\n",
-            "mixed.txt:4: 3 numbers, but line 1 has 4: every point has a tilt (a fourth number) or none does",
-        ),
-        (
-            "late.txt",
-            b"# x y z\n0 0 0\n1 1 0\n2 0 0\n3 1 0 40\n",
-            "late.txt:5: 4 numbers, but line 2 has 3: every point has a tilt (a fourth number) or none does",
-        ),
-        (
-            "nan.txt",
-            b"0 0 0 0\n1 1 0 nan\n2 0 0 0\n3 1 0 0\n",
-            "nan.txt:2: expected a finite number, found \"nan\"",
-        ),
-        (
-            "inf.txt",
-            b"0,0,0,0\n1,1,0,0\n2,0,0,inf\n3,1,0,0\n",
-            "inf.txt:3: expected a finite number, found \"inf\"",
-        ),
-        (
-            "five.txt",
-            b"0 0 0 0\n1 1 0 0 7\n2 0 0 0\n3 1 0 0\n",
-            "five.txt:2: expected 4 numbers, found 5: \"1 1 0 0 7\"",
-        ),
-    ];
-    for (name, text, message) in cases {
-        let p = write(d, name, text);
-        let path = p.to_str().unwrap();
-        for command in ["sample", "compare", "info"] {
-            let o = pathfollow(&[command, "--path", path]);
-            assert_bad_input(&o, &message.replace(name, path));
-        }
-        let o = pathfollow(&["sample", "--path", path, "--out", out.to_str().unwrap()]);
-        assert_bad_input(&o, &message.replace(name, path));
-        assert!(!out.exists(), "{name}: no output written");
     }
 }
 
