@@ -100,6 +100,9 @@ pub(super) fn readout(ui: &mut egui::Ui, m: &Moment<'_>) {
         row("forward", v(m.frame.forward));
         row("up", v(m.frame.up));
         row("left", v(m.frame.left()));
+        if let Some(tilt) = m.path.tilt() {
+            row("tilt", format!("{:.2}°", tilt.degrees_at(m.u)));
+        }
         row(
             "fallbacks",
             format!("{} of {} samples", m.fallbacks, m.samples),
