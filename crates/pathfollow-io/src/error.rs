@@ -9,7 +9,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum InputError {
     /// The file cannot be read.
-    #[error("{file}: cannot read: {cause}")]
+    #[error("{file}: cannot read: {}", plain_cause(.cause))]
     Read {
         /// The file, as the user named it.
         file: String,
@@ -50,6 +50,17 @@ impl InputError {
             file: file.to_owned(),
             message: message.into(),
         }
+    }
+}
+
+/// An I/O error's message in plain words, without the "(os error N)" tail the standard
+/// library adds (`No such file or directory`).
+#[must_use]
+pub fn plain_cause(e: &std::io::Error) -> String {
+    let cause = e.to_string();
+    match cause.rfind(" (os error ") {
+        Some(i) => cause[..i].to_owned(),
+        None => cause,
     }
 }
 

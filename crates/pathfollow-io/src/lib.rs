@@ -30,6 +30,6 @@ pub mod plane;
 pub mod points;
 pub mod scene;
 
-pub use error::InputError;
+pub use error::{InputError, plain_cause};
 pub use model::Model;
 pub use points::ControlPoints;

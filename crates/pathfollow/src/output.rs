@@ -307,7 +307,7 @@ pub(crate) fn write_error(file: &OutputFile, e: &io::Error) -> anyhow::Error {
 
 /// `NAME: cannot VERB: CAUSE`, the cause without the "(os error N)" tail.
 fn cannot(name: &str, verb: &str, e: &io::Error) -> anyhow::Error {
-    anyhow::anyhow!("{name}: cannot {verb}: {}", strip_os_error(e))
+    anyhow::anyhow!("{name}: cannot {verb}: {}", pathfollow_io::plain_cause(e))
 }
 
 /// Where a chain of symbolic links ends (the name itself when it is no link). The end may
@@ -350,19 +350,11 @@ fn temporary_beside(target: &Path, name: &str) -> Result<tempfile::NamedTempFile
         anyhow::anyhow!(
             "{name}: cannot create a file in {}: {}",
             folder.display(),
-            strip_os_error(&e)
+            pathfollow_io::plain_cause(&e)
         )
     })?;
     pending.push(tmp.path().to_path_buf());
     Ok(tmp)
-}
-
-fn strip_os_error(e: &io::Error) -> String {
-    let cause = e.to_string();
-    match cause.rfind(" (os error ") {
-        Some(i) => cause[..i].to_owned(),
-        None => cause,
-    }
 }
 
 fn refuse_overwriting_inputs(out: &Path, inputs: &[&Path]) -> Result<()> {

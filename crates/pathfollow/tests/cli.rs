@@ -277,6 +277,7 @@ fn bad_control_point_files() {
         "{}",
         stderr(&o)
     );
+    assert!(!stderr(&o).contains("os error"), "{}", stderr(&o));
 }
 
 /// The spiral's control points as lines of text, with a fourth column from `tilt(i)`.
