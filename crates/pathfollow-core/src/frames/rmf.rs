@@ -588,7 +588,10 @@ impl RmfStretch {
         j
     }
 
-    /// The cell holding `u` (in the stretch), searched among the cells of `u`'s segment.
+    /// The cell holding `u` (in the stretch) among the cells of `u`'s segment: the last grid
+    /// point at or before `u` there (the first where there is none), found from a guess
+    /// that takes the segment's points as evenly spread, then stepped to, so that a query
+    /// far from the last touches few cache lines.
     fn search(&self, u: f64) -> usize {
         let us = &self.grid_u;
         let last = us.len() - 2;
@@ -597,7 +600,17 @@ impl RmfStretch {
             .saturating_sub(self.first_segment)
             .min(segments - 1);
         let (lo, hi) = (self.segment_start[seg], self.segment_start[seg + 1]);
-        (lo + us[lo..hi].partition_point(|&x| x <= u).saturating_sub(1)).min(last)
+        let (a, b) = (us[lo], us[hi]);
+        let share = if b > a { (u - a) / (b - a) } else { 0.0 };
+        let guess = lo + ((share.clamp(0.0, 1.0) * (hi - lo) as f64) as usize);
+        let mut j = guess.clamp(lo, (hi - 1).max(lo));
+        while j > lo && us[j] > u {
+            j -= 1;
+        }
+        while j + 1 < hi && us[j + 1] <= u {
+            j += 1;
+        }
+        j.min(last)
     }
 
     /// The rotation at `u` in grid cell `j` (the one holding `u`).
@@ -730,6 +743,45 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn the_guessed_search_and_the_hint_find_the_bisected_cell() {
+        let points = crate::builtin::random_walk(80, 0x7f4a_7c15, 1.0);
+        let path = Path::new(crate::UniformCubicBSpline::new(points, false).unwrap());
+        let table = table_on(&path, MAX_TURN_PER_STEP, 10);
+        table.make_whole();
+        let stretch = table.made().next().expect("one stretch");
+        let us = &stretch.grid_u;
+        let bisected = |u: f64| {
+            let segments = stretch.segment_start.len() - 1;
+            let seg = (u.max(0.0) as usize).min(segments - 1);
+            let (lo, hi) = (stretch.segment_start[seg], stretch.segment_start[seg + 1]);
+            (lo + us[lo..hi].partition_point(|&x| x <= u).saturating_sub(1)).min(us.len() - 2)
+        };
+        // grid points themselves, the points just either side, and scattered u, in a
+        // random order (the hint jumps) and in increasing order (the hint walks)
+        let mut queries: Vec<f64> = us
+            .iter()
+            .flat_map(|&x| [x, x - 1e-12, x + 1e-12])
+            .chain((0..5000).map(|i| path.u_max() * f64::from(i) / 5000.0))
+            .map(|u| u.clamp(0.0, path.u_max()))
+            .collect();
+        let mut seed = 0x9e37_79b9_u64;
+        for i in (1..queries.len()).rev() {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            queries.swap(i, (seed % (i as u64 + 1)) as usize);
+        }
+        for &u in &queries {
+            assert_eq!(stretch.search(u), bisected(u), "u {u}");
+            assert_eq!(stretch.cell(u), bisected(u), "u {u}");
+        }
+        queries.sort_by(f64::total_cmp);
+        for &u in &queries {
+            assert_eq!(stretch.cell(u), bisected(u), "u {u}");
         }
     }
 
