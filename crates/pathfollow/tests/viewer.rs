@@ -155,8 +155,10 @@ fn the_ribbon_checkbox_draws_the_band() {
             // the window, once it is there and drawn
             let mut window = None;
             for _ in 0..100 {
+                // this viewer's window (other tests open theirs at the same time)
+                let pid = child.id().to_string();
                 let o = std::process::Command::new("xdotool")
-                    .args(["search", "--onlyvisible", "--name", "^pathfollow"])
+                    .args(["search", "--onlyvisible", "--pid", &pid])
                     .env("DISPLAY", &display)
                     .output()
                     .unwrap();
