@@ -143,7 +143,7 @@ fn the_ribbon_checkbox_draws_the_band() {
             "--at",
             "3",
             "--quit-after",
-            "8",
+            "10",
             "--screenshot",
             shot.to_str().unwrap(),
         ])
