@@ -143,7 +143,7 @@ fn the_ribbon_checkbox_draws_the_band() {
             "--at",
             "3",
             "--quit-after",
-            "10",
+            "15",
             "--screenshot",
             shot.to_str().unwrap(),
         ])
@@ -169,14 +169,25 @@ fn the_ribbon_checkbox_draws_the_band() {
                 std::thread::sleep(std::time::Duration::from_millis(100));
             }
             let window = window.expect("the viewer's window");
-            std::thread::sleep(std::time::Duration::from_secs(3));
-            // "ribbon: ..." is the panel's fifth control, below the curve colour
-            let status = std::process::Command::new("xdotool")
-                .args(["mousemove", "--window", &window, "932", "206", "click", "1"])
-                .env("DISPLAY", &display)
-                .status()
-                .unwrap();
-            assert!(status.success());
+            // the window is mapped before the first frame is drawn (the GPU starts in
+            // between, slowly beside the other viewer tests): time for the panel to be laid
+            // out, well before the picture at 15 s
+            std::thread::sleep(std::time::Duration::from_secs(6));
+            // "ribbon: ..." is the panel's fifth control, below the curve colour: the
+            // pointer goes there first, and the button is pressed and let go a frame or
+            // two later, as a hand does
+            let xdotool = |args: &[&str]| {
+                let status = std::process::Command::new("xdotool")
+                    .args(args)
+                    .env("DISPLAY", &display)
+                    .status()
+                    .unwrap();
+                assert!(status.success(), "xdotool {args:?}");
+                std::thread::sleep(std::time::Duration::from_millis(300));
+            };
+            xdotool(&["mousemove", "--window", &window, "932", "206"]);
+            xdotool(&["mousedown", "1"]);
+            xdotool(&["mouseup", "1"]);
         }
         let status = child.wait().unwrap();
         assert!(status.success());
