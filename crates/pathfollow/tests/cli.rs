@@ -360,6 +360,60 @@ fn a_tilt_column_of_zeros_or_ignored_changes_no_orientation() {
 }
 
 #[test]
+fn a_constant_tilt_changes_no_measure_of_compare() {
+    // the same turn after every method's frame: the steps between samples, the twists
+    // against rmf and A against B stay what they are (where a maximum ties, its place may
+    // be the other one of the tie)
+    let dir = tempfile::tempdir().unwrap();
+    let level = write(
+        dir.path(),
+        "level.txt",
+        spiral_with_tilt(|_| None).as_bytes(),
+    );
+    let tilted = write(
+        dir.path(),
+        "tilted.txt",
+        spiral_with_tilt(|_| Some("30".into())).as_bytes(),
+    );
+    let report = |p: &std::path::Path| -> serde_json::Value {
+        let o = pathfollow(&["compare", "--path", p.to_str().unwrap(), "--format", "json"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_str(&stdout(&o)).unwrap()
+    };
+    let (a, b) = (report(&level), report(&tilted));
+    fn measures(v: &serde_json::Value, key: &str, out: &mut Vec<(String, f64)>) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, x) in m {
+                    if !matches!(k.as_str(), "from" | "to" | "at" | "path") {
+                        measures(x, &format!("{key}.{k}"), out);
+                    }
+                }
+            }
+            serde_json::Value::Array(xs) => {
+                for (i, x) in xs.iter().enumerate() {
+                    measures(x, &format!("{key}[{i}]"), out);
+                }
+            }
+            serde_json::Value::Number(n) => out.push((key.to_owned(), n.as_f64().unwrap())),
+            _ => {}
+        }
+    }
+    let (mut ma, mut mb) = (Vec::new(), Vec::new());
+    measures(&a, "", &mut ma);
+    measures(&b, "", &mut mb);
+    assert_eq!(ma.len(), mb.len());
+    assert!(ma.len() > 30, "{ma:?}");
+    for ((ka, va), (kb, vb)) in ma.iter().zip(&mb) {
+        assert_eq!(ka, kb);
+        assert!(
+            (va - vb).abs() <= 1e-9 * va.abs().max(1.0),
+            "{ka}: {va} vs {vb}"
+        );
+    }
+}
+
+#[test]
 fn the_tilt_column_turns_the_frame_about_the_tangent_by_the_blend() {
     let dir = tempfile::tempdir().unwrap();
     let tilts: Vec<f64> = (0..12).map(|i| f64::from(i * i) * 10.0 - 200.0).collect();
