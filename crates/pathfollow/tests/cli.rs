@@ -360,6 +360,36 @@ fn a_tilt_column_of_zeros_or_ignored_changes_no_orientation() {
 }
 
 #[test]
+fn info_names_the_tilts_of_a_file_that_has_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let tilted = write(
+        dir.path(),
+        "tilted.txt",
+        spiral_with_tilt(|i| Some(format!("{}", 10 * i as i32 - 40))).as_bytes(),
+    );
+    let level = write(
+        dir.path(),
+        "level.txt",
+        spiral_with_tilt(|_| None).as_bytes(),
+    );
+    let info = |p: &std::path::Path, json: bool| {
+        let mut args = vec!["info", "--path", p.to_str().unwrap()];
+        if json {
+            args.extend(["--format", "json"]);
+        }
+        let o = pathfollow(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        stdout(&o)
+    };
+    assert!(info(&tilted, false).contains("tilt:            -40° to 70° at the points"));
+    assert!(!info(&level, false).contains("tilt"));
+    let doc: serde_json::Value = serde_json::from_str(&info(&tilted, true)).unwrap();
+    assert_eq!(doc["tilt_deg"], serde_json::json!([-40.0, 70.0]));
+    let doc: serde_json::Value = serde_json::from_str(&info(&level, true)).unwrap();
+    assert!(doc.get("tilt_deg").is_none());
+}
+
+#[test]
 fn a_constant_tilt_changes_no_measure_of_compare() {
     // the same turn after every method's frame: the steps between samples, the twists
     // against rmf and A against B stay what they are (where a maximum ties, its place may

@@ -42,6 +42,9 @@ struct PathReport<'a> {
     control_bbox_max: [f64; 3],
     degenerate: Vec<Degenerate>,
     weakest_binormal: WeakestBinormal,
+    /// The smallest and largest tilt of the points, degrees, where the file has tilts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tilt_deg: Option<[f64; 2]>,
 }
 
 /// A degenerate place of a path.
@@ -106,6 +109,12 @@ fn path_info(args: &InfoArgs) -> Result<String> {
     let zeros = zero_tangent_params(path);
     let straight = frenet_undefined_ranges(path);
     let (weakest, weakest_u) = weakest_binormal(path);
+    let tilt = path.tilt().map(|t| {
+        let d = t.degrees();
+        let lo = d.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = d.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        [lo, hi]
+    });
     if args.format == InfoFormat::Json {
         let mut degenerate = Vec::new();
         degenerate.extend(repeated.iter().map(|r| Degenerate::RepeatedPoint {
@@ -142,6 +151,7 @@ fn path_info(args: &InfoArgs) -> Result<String> {
                 cross_length: weakest,
                 u: weakest_u,
             },
+            tilt_deg: tilt,
         });
     }
     let mut s = String::new();
@@ -160,6 +170,12 @@ fn path_info(args: &InfoArgs) -> Result<String> {
     let _ = writeln!(s, "length:          {}", path.length());
     let _ = writeln!(s, "bounding box:    {lo} to {hi} (the curve)");
     let _ = writeln!(s, "control polygon: {clo} to {chi}");
+    if let Some([lo, hi]) = tilt {
+        let _ = writeln!(
+            s,
+            "tilt:            {lo}° to {hi}° at the points (every method's frame rolled by their blend)"
+        );
+    }
     let at = curve.locate(weakest_u);
     let _ = writeln!(
         s,
