@@ -293,7 +293,70 @@ impl GridStretch {
         let c = c - self.first_cell;
         let (lo, hi) = (self.cell_first[c] as usize, self.cell_first[c + 1] as usize);
         let cell = &self.knots[lo..=hi];
-        let i = cell.partition_point(|k| k.u <= u).saturating_sub(1);
+        // most cells hold a few knots: stepped through; a deep one is bisected
+        let i = if cell.len() <= 8 {
+            cell[1..].iter().take_while(|k| k.u <= u).count()
+        } else {
+            cell.partition_point(|k| k.u <= u).saturating_sub(1)
+        };
         cell[i]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frames::{FrameOptions, Setup};
+
+    #[test]
+    fn the_knot_before_u_is_the_bisected_one_in_cells_shallow_and_deep() {
+        // a winding walk (cells of a few knots) and a path with a cusp (three equal
+        // points: the tangent turns right round at once, so its cell is halved to the
+        // grid's deepest, many knots in one base cell)
+        let walk = crate::builtin::random_walk(30, 0x5bd1_e995, 1.0);
+        let cusp: Vec<DVec3> = [
+            [0.0, 0.0, 0.0],
+            [2.0, 1.0, 0.0],
+            [4.0, 0.0, 1.0],
+            [4.0, 0.0, 1.0],
+            [4.0, 0.0, 1.0],
+            [6.0, 2.0, 0.0],
+            [8.0, 0.0, 0.0],
+        ]
+        .map(DVec3::from_array)
+        .to_vec();
+        let mut deepest = 0;
+        for points in [walk, cusp] {
+            let path = Path::new(crate::UniformCubicBSpline::new(points, false).unwrap());
+            let options = FrameOptions::default();
+            let setup = Setup::new(&path, &options, 8);
+            let grid = crate::frames::world_up::grid(&setup);
+            let segments = path.curve().segment_count();
+            let stretch = grid.propagate(&path, 0..segments, grid.start());
+            let cells = segments * CELLS_PER_SEGMENT;
+            for c in 0..cells {
+                let (lo, hi) = (
+                    stretch.cell_first[c] as usize,
+                    stretch.cell_first[c + 1] as usize,
+                );
+                deepest = deepest.max(hi - lo);
+                let cell = &stretch.knots[lo..=hi];
+                for k in 0..=64 {
+                    let a = c as f64 / CELLS_PER_SEGMENT as f64;
+                    let u =
+                        (a + f64::from(k) / (64.0 * CELLS_PER_SEGMENT as f64)).min(path.u_max());
+                    let want = cell[cell.partition_point(|k| k.u <= u).saturating_sub(1)];
+                    let got = stretch.knot_before(c.min(cells - 1), u);
+                    assert_eq!(got.u.to_bits(), want.u.to_bits(), "cell {c} u {u}");
+                }
+                // at the knots themselves
+                for knot in cell {
+                    let want = cell[cell.partition_point(|k| k.u <= knot.u).saturating_sub(1)];
+                    let got = stretch.knot_before(c, knot.u);
+                    assert_eq!(got.u.to_bits(), want.u.to_bits(), "cell {c} u {}", knot.u);
+                }
+            }
+        }
+        assert!(deepest > 8, "a cell deep enough to be bisected: {deepest}");
     }
 }
