@@ -8,6 +8,13 @@ use glam::{DQuat, DVec3};
 
 struct Row(Vec<f64>);
 
+/// What `pathfollow ARGS` printed, asserting that it succeeded.
+fn output_of(args: &[&str]) -> String {
+    let o = pathfollow(args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    stdout(&o)
+}
+
 fn parse_csv(text: &str) -> (Vec<String>, Vec<Row>) {
     let mut lines = text.lines();
     let header = lines
@@ -24,9 +31,7 @@ fn parse_csv(text: &str) -> (Vec<String>, Vec<Row>) {
 
 #[test]
 fn sample_default_is_the_spiral_with_rmf() {
-    let o = pathfollow(&["sample"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let (header, rows) = parse_csv(&stdout(&o));
+    let (header, rows) = parse_csv(&output_of(&["sample"]));
     assert_eq!(
         header.join(","),
         "segment,t,u,s,x,y,z,dx,dy,dz,ddx,ddy,ddz,qx,qy,qz,qw"
@@ -281,7 +286,7 @@ fn bad_control_point_files() {
 }
 
 /// The spiral's control points as lines of text, with a fourth column from `tilt(i)`.
-fn spiral_with_tilt(tilt: impl Fn(usize) -> Option<String>) -> String {
+fn spiral_with_tilt(tilt: impl Fn(usize) -> Option<f64>) -> String {
     let spiral = pathfollow_core::builtin::spiral();
     spiral
         .control_points()
@@ -294,24 +299,21 @@ fn spiral_with_tilt(tilt: impl Fn(usize) -> Option<String>) -> String {
         .collect()
 }
 
+/// [`spiral_with_tilt`] written to `dir/name`.
+fn spiral_file(
+    dir: &std::path::Path,
+    name: &str,
+    tilt: impl Fn(usize) -> Option<f64>,
+) -> std::path::PathBuf {
+    write(dir, name, spiral_with_tilt(tilt).as_bytes())
+}
+
 #[test]
 fn a_tilt_column_of_zeros_or_ignored_changes_no_orientation() {
     let dir = tempfile::tempdir().unwrap();
-    let plain = write(
-        dir.path(),
-        "plain.txt",
-        spiral_with_tilt(|_| None).as_bytes(),
-    );
-    let zeros = write(
-        dir.path(),
-        "zeros.txt",
-        spiral_with_tilt(|_| Some("0".into())).as_bytes(),
-    );
-    let tilted = write(
-        dir.path(),
-        "tilted.txt",
-        spiral_with_tilt(|i| Some(format!("{}", 40 * i))).as_bytes(),
-    );
+    let plain = spiral_file(dir.path(), "plain.txt", |_| None);
+    let zeros = spiral_file(dir.path(), "zeros.txt", |_| Some(0.0));
+    let tilted = spiral_file(dir.path(), "tilted.txt", |i| Some(40.0 * i as f64));
     let [plain, zeros, tilted] = [&plain, &zeros, &tilted].map(|p| p.to_str().unwrap());
     for method in ["axis-angle", "frenet", "rmf", "world-up", "banked"] {
         for closed in [false, true] {
@@ -329,9 +331,7 @@ fn a_tilt_column_of_zeros_or_ignored_changes_no_orientation() {
                     args.push("--closed");
                 }
                 args.extend(extra);
-                let o = pathfollow(&args);
-                assert!(o.status.success(), "{}", stderr(&o));
-                stdout(&o)
+                output_of(&args)
             };
             let want = run(plain, &[]);
             // the same bytes once the tilt column (all zeros) is taken out
@@ -362,24 +362,14 @@ fn a_tilt_column_of_zeros_or_ignored_changes_no_orientation() {
 #[test]
 fn info_names_the_tilts_of_a_file_that_has_them() {
     let dir = tempfile::tempdir().unwrap();
-    let tilted = write(
-        dir.path(),
-        "tilted.txt",
-        spiral_with_tilt(|i| Some(format!("{}", 10 * i as i32 - 40))).as_bytes(),
-    );
-    let level = write(
-        dir.path(),
-        "level.txt",
-        spiral_with_tilt(|_| None).as_bytes(),
-    );
+    let tilted = spiral_file(dir.path(), "tilted.txt", |i| Some(10.0 * i as f64 - 40.0));
+    let level = spiral_file(dir.path(), "level.txt", |_| None);
     let info = |p: &std::path::Path, json: bool| {
         let mut args = vec!["info", "--path", p.to_str().unwrap()];
         if json {
             args.extend(["--format", "json"]);
         }
-        let o = pathfollow(&args);
-        assert!(o.status.success(), "{}", stderr(&o));
-        stdout(&o)
+        output_of(&args)
     };
     assert!(info(&tilted, false).contains("tilt:            -40° to 70° at the points"));
     assert!(!info(&level, false).contains("tilt"));
@@ -395,20 +385,17 @@ fn a_constant_tilt_changes_no_measure_of_compare() {
     // against rmf and A against B stay what they are (where a maximum ties, its place may
     // be the other one of the tie)
     let dir = tempfile::tempdir().unwrap();
-    let level = write(
-        dir.path(),
-        "level.txt",
-        spiral_with_tilt(|_| None).as_bytes(),
-    );
-    let tilted = write(
-        dir.path(),
-        "tilted.txt",
-        spiral_with_tilt(|_| Some("30".into())).as_bytes(),
-    );
+    let level = spiral_file(dir.path(), "level.txt", |_| None);
+    let tilted = spiral_file(dir.path(), "tilted.txt", |_| Some(30.0));
     let report = |p: &std::path::Path| -> serde_json::Value {
-        let o = pathfollow(&["compare", "--path", p.to_str().unwrap(), "--format", "json"]);
-        assert!(o.status.success(), "{}", stderr(&o));
-        serde_json::from_str(&stdout(&o)).unwrap()
+        serde_json::from_str(&output_of(&[
+            "compare",
+            "--path",
+            p.to_str().unwrap(),
+            "--format",
+            "json",
+        ]))
+        .unwrap()
     };
     let (a, b) = (report(&level), report(&tilted));
     fn measures(v: &serde_json::Value, key: &str, out: &mut Vec<(String, f64)>) {
@@ -452,7 +439,7 @@ fn the_tilt_column_turns_the_frame_about_the_tangent_by_the_blend() {
         "tilted.csv",
         format!(
             "x,y,z,tilt\n{}",
-            spiral_with_tilt(|i| Some(format!("{}", tilts[i]))).replace(' ', ",")
+            spiral_with_tilt(|i| Some(tilts[i])).replace(' ', ",")
         )
         .as_bytes(),
     );
@@ -465,9 +452,7 @@ fn the_tilt_column_turns_the_frame_about_the_tangent_by_the_blend() {
             "4",
         ];
         all.extend(args);
-        let o = pathfollow(&all);
-        assert!(o.status.success(), "{}", stderr(&o));
-        parse_csv(&stdout(&o))
+        parse_csv(&output_of(&all))
     };
     for method in ["frenet", "rmf", "world-up"] {
         let (header, tilted) = sample(&["--method", method]);
@@ -526,7 +511,7 @@ fn tilt_like_a_method_makes_rmf_follow_its_roll() {
         p += DVec3::new(next(), next(), next());
         walk.push_str(&format!("{} {} {}\n", p.x, p.y, p.z));
     }
-    let spiral = write(d, "spiral.txt", spiral_with_tilt(|_| None).as_bytes());
+    let spiral = spiral_file(d, "spiral.txt", |_| None);
     let walk = write(d, "walk.txt", walk.as_bytes());
     for (input, smooth) in [(&spiral, true), (&walk, false)] {
         let input = input.to_str().unwrap();
@@ -562,7 +547,7 @@ fn tilt_like_a_method_makes_rmf_follow_its_roll() {
         );
         // rmf with the written tilt against banked on the original: within what was said
         let rows = |path: &str, method: &str| {
-            let o = pathfollow(&[
+            parse_csv(&output_of(&[
                 "sample",
                 "--path",
                 path,
@@ -570,9 +555,8 @@ fn tilt_like_a_method_makes_rmf_follow_its_roll() {
                 method,
                 "--per-segment",
                 "8",
-            ]);
-            assert!(o.status.success(), "{}", stderr(&o));
-            parse_csv(&stdout(&o)).1
+            ]))
+            .1
         };
         let fitted = rows(out.to_str().unwrap(), "rmf");
         let banked = rows(input, "banked");
@@ -925,8 +909,7 @@ fn paths_too_large_for_single_precision_are_refused_where_drawn_or_exported() {
         assert_bad_input(&o, &message);
         assert!(!out.exists());
     }
-    let o = pathfollow(&["sample", "--path", huge.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    output_of(&["sample", "--path", huge.to_str().unwrap()]);
 }
 
 #[test]
