@@ -60,16 +60,21 @@ async function picture(page, name) {
   return PNG.sync.read(png);
 }
 
-/// Pixels of `img` within `tolerance` of `rgb`, in the rectangle `[x0, x1) × [y0, y1)`.
-function count(img, rgb, tolerance, [x0, y0, x1, y1] = [0, 0, img.width, img.height]) {
+/// Pixels `[r, g, b]` of `img` for which `test` holds, in the rectangle `[x0, x1) × [y0, y1)`.
+function countWhere(img, test, [x0, y0, x1, y1] = [0, 0, img.width, img.height]) {
   let n = 0;
   for (let y = y0; y < y1; y++) {
     for (let x = x0; x < x1; x++) {
       const i = (y * img.width + x) * 4;
-      if (rgb.every((c, k) => Math.abs(img.data[i + k] - c) <= tolerance)) n += 1;
+      if (test([img.data[i], img.data[i + 1], img.data[i + 2]])) n += 1;
     }
   }
   return n;
+}
+
+/// Pixels of `img` within `tolerance` of `rgb`, in the rectangle `[x0, x1) × [y0, y1)`.
+function count(img, rgb, tolerance, rect) {
+  return countWhere(img, (p) => rgb.every((c, k) => Math.abs(p[k] - c) <= tolerance), rect);
 }
 
 // colours as the renderer draws them: the curve (colors::CURVE) and the model (colors::MODEL)
@@ -92,14 +97,7 @@ try {
   const curvePixels = count(rmf, CURVE, 30, views);
   check(curvePixels > 300, `the curve is drawn in its colour (${curvePixels} pixels)`);
   // the model: pixels neither background, nor curve blue, nor grey, near the middle of the views
-  let warm = 0;
-  for (let y = 100; y < 620; y++) {
-    for (let x = 100; x < 800; x++) {
-      const i = (y * rmf.width + x) * 4;
-      const [r, g, b] = [rmf.data[i], rmf.data[i + 1], rmf.data[i + 2]];
-      if (r > g + 40 && r > b + 40) warm += 1;
-    }
-  }
+  const warm = countWhere(rmf, ([r, g, b]) => r > g + 40 && r > b + 40, [100, 100, 800, 620]);
   check(warm > 30, `the model and its red frame axis show (${warm} warm pixels)`);
 
   // downloads: the panel's buttons (where the panel puts them at this size) give a .glb
@@ -160,17 +158,7 @@ try {
   const ribboned = await open("?u=4.5&ribbon=1");
   check(ribboned.status.startsWith("ready"), `ribbon=1 (${ribboned.status})`);
   const rpic = await picture(ribboned.page, "spiral-ribbon");
-  const green = (img) => {
-    let n = 0;
-    for (let y = 0; y < 720; y++) {
-      for (let x = 0; x < 900; x++) {
-        const i = (y * img.width + x) * 4;
-        const [r, g, b] = [img.data[i], img.data[i + 1], img.data[i + 2]];
-        if (g > r + 35 && g > b + 15) n += 1;
-      }
-    }
-    return n;
-  };
+  const green = (img) => countWhere(img, ([r, g, b]) => g > r + 35 && g > b + 15, views);
   const [withRibbon, without] = [green(rpic), green(rmf)];
   check(withRibbon > 4000 && withRibbon > 5 * Math.max(without, 1),
     `ribbon=1 draws the band (${withRibbon} green pixels, ${without} without)`);

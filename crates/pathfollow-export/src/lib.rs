@@ -95,6 +95,28 @@ pub struct ExportOptions {
 /// Ribbon samples a segment of the export (halved where the frame turns fast).
 const EXPORT_RIBBON_PIECES: usize = 8;
 
+/// An indexed triangle list with positions and normals in `material`: the model, and each
+/// side of the ribbon.
+fn lit_triangles(
+    positions: json::Index<json::Accessor>,
+    normals: json::Index<json::Accessor>,
+    indices: json::Index<json::Accessor>,
+    material: json::Index<json::Material>,
+) -> json::mesh::Primitive {
+    json::mesh::Primitive {
+        attributes: BTreeMap::from([
+            (Valid(json::mesh::Semantic::Positions), positions),
+            (Valid(json::mesh::Semantic::Normals), normals),
+        ]),
+        indices: Some(indices),
+        material: Some(material),
+        mode: Valid(json::mesh::Mode::Triangles),
+        targets: None,
+        extensions: None,
+        extras: Default::default(),
+    }
+}
+
 /// The default length of the animation, seconds.
 pub const DEFAULT_DURATION_S: f64 = 10.0;
 
@@ -215,18 +237,7 @@ pub fn export(
     let model_material = b.material("model", [0.78, 0.80, 0.84, 1.0], true);
     let mesh = b.root.push(json::Mesh {
         name: Some("model".into()),
-        primitives: vec![json::mesh::Primitive {
-            attributes: BTreeMap::from([
-                (Valid(json::mesh::Semantic::Positions), pos),
-                (Valid(json::mesh::Semantic::Normals), nor),
-            ]),
-            indices: Some(idx),
-            material: Some(model_material),
-            mode: Valid(json::mesh::Mode::Triangles),
-            targets: None,
-            extensions: None,
-            extras: Default::default(),
-        }],
+        primitives: vec![lit_triangles(pos, nor, idx, model_material)],
         weights: None,
         extensions: None,
         extras: Default::default(),
@@ -698,23 +709,11 @@ impl<'a> Builder<'a> {
         let (up, under) = pathfollow_core::ribbon::shades(orienter.method().color());
         let up = self.material("ribbon up side", up, false);
         let under = self.material("ribbon underside", under, false);
-        let primitive = |normals, indices, material| json::mesh::Primitive {
-            attributes: BTreeMap::from([
-                (Valid(json::mesh::Semantic::Positions), pos),
-                (Valid(json::mesh::Semantic::Normals), normals),
-            ]),
-            indices: Some(indices),
-            material: Some(material),
-            mode: Valid(json::mesh::Mode::Triangles),
-            targets: None,
-            extensions: None,
-            extras: Default::default(),
-        };
         let mesh = self.root.push(json::Mesh {
             name: Some(format!("ribbon ({})", orienter.method())),
             primitives: vec![
-                primitive(nor, up_idx, up),
-                primitive(under_nor, under_idx, under),
+                lit_triangles(pos, nor, up_idx, up),
+                lit_triangles(pos, under_nor, under_idx, under),
             ],
             weights: None,
             extensions: None,
