@@ -14,7 +14,7 @@
 //! one place ([`tilted`]): a path without tilt, or with a tilt of exactly 0 at `u`, gives
 //! the method's own orientation to the bit.
 
-use glam::{DQuat, DVec3};
+use glam::DQuat;
 use thiserror::Error;
 
 use crate::frames::{Frame, FrameOptions, Method, Orientation, Orienter};
@@ -106,12 +106,6 @@ impl Tilt {
         &self.degrees
     }
 
-    /// Whether every point's tilt is 0 (the frames are then the methods' own, to the bit).
-    #[must_use]
-    pub fn is_zero(&self) -> bool {
-        self.degrees.iter().all(|&d| d == 0.0)
-    }
-
     /// The blended tilt at global parameter `u`, degrees (`u` clamped to the curve, NaN
     /// counts as 0, as [`UniformCubicBSpline::locate`]
     /// has it).
@@ -170,16 +164,6 @@ pub fn tilted_rotation(rotation: DQuat, angle: f64) -> DQuat {
         return rotation;
     }
     rotation * DQuat::from_rotation_z(angle)
-}
-
-/// The frame's up turned by `angle` about `forward` (for callers with a bare frame).
-#[must_use]
-pub fn tilted_up(frame: &Frame, angle: f64) -> DVec3 {
-    if angle == 0.0 {
-        frame.up
-    } else {
-        frame.rolled(-angle).up
-    }
 }
 
 /// Fit samples per segment of [`fit_like`].
@@ -401,6 +385,7 @@ fn least_squares(curve: &UniformCubicBSpline, us: &[f64], roll: &[f64]) -> Vec<f
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::DVec3;
 
     /// Eq. 1.2 evaluated directly, with the tilts in place of the coordinates.
     fn blend(degrees: &[f64], closed: bool, u: f64) -> f64 {
