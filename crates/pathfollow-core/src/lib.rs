@@ -41,6 +41,7 @@ pub mod axes;
 pub mod builtin;
 pub mod compare;
 pub mod curve;
+pub mod edit;
 pub mod frames;
 mod lanes;
 pub mod mesh;
