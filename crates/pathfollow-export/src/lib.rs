@@ -38,6 +38,9 @@
 //! # Ok::<(), pathfollow_export::ExportError>(())
 //! ```
 
+#[cfg(not(target_arch = "wasm32"))]
+pub mod output;
+pub mod points;
 pub mod samples;
 
 use std::cell::Cell;

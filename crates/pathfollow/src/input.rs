@@ -12,7 +12,7 @@ use pathfollow_io::{InputError, Model};
 
 use crate::UsageError;
 use crate::cli::PathArgs;
-use crate::output::is_standard_stream;
+use pathfollow_export::output::is_standard_stream;
 
 /// How standard input is named in messages (`<stdin>:7: expected 3 numbers`).
 pub(crate) const STDIN_NAME: &str = "<stdin>";

@@ -13,12 +13,12 @@
 mod cli;
 mod commands;
 mod input;
-mod output;
 
 use std::process::ExitCode;
 
 use clap::Parser;
 use pathfollow_core::CurveError;
+use pathfollow_export::output::OutputError;
 use pathfollow_io::InputError;
 
 use cli::{Cli, Command};
@@ -51,9 +51,12 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("pathfollow: {e:#}");
-            let bad_input = e
-                .chain()
-                .any(|c| c.is::<InputError>() || c.is::<UsageError>() || c.is::<CurveError>());
+            let bad_input = e.chain().any(|c| {
+                c.is::<InputError>()
+                    || c.is::<UsageError>()
+                    || c.is::<CurveError>()
+                    || matches!(c.downcast_ref(), Some(OutputError::Usage(_)))
+            });
             ExitCode::from(if bad_input { 2 } else { 1 })
         }
     }

@@ -9,7 +9,8 @@ use pathfollow_core::compare::{Comparison, Jump, compare};
 
 use crate::cli::{CompareArgs, CompareFormat};
 use crate::input::{input_files, load_path};
-use crate::output::{number, write_output};
+use pathfollow_export::output::write_output;
+use pathfollow_export::samples::number;
 
 pub(crate) fn run(args: &CompareArgs) -> Result<()> {
     let loaded = load_path(&args.path)?;
@@ -35,7 +36,8 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
         CompareFormat::Csv => csv(&c),
     };
     let inputs = input_files(&args.path, None);
-    write_output(args.out.file.as_deref(), &inputs, text.as_bytes())
+    write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
+    Ok(())
 }
 
 fn at(j: &Jump) -> String {

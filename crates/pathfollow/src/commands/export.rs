@@ -9,7 +9,7 @@ use pathfollow_export::{Container, ExportError, ExportOptions, export};
 use crate::UsageError;
 use crate::cli::{ExportArgs, PathArgs};
 use crate::input::{input_files, load_model, load_path, require_single_precision};
-use crate::output::{OutputFile, is_standard_stream, write_error};
+use pathfollow_export::output::{OutputFile, is_standard_stream, write_error};
 
 /// An `export`, checked: what every argument says, before any file is read.
 #[derive(Debug, Clone)]
@@ -83,8 +83,8 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
     let inputs = input_files(&plan.path, plan.model.as_deref());
     let mut out = OutputFile::create(Some(&plan.out), &inputs)?;
     match export(&loaded.path, &model, &options, plan.container, &mut out) {
-        Ok(()) => out.finish(),
-        Err(ExportError::Write(e)) => Err(write_error(&out, &e)),
+        Ok(()) => Ok(out.finish()?),
+        Err(ExportError::Write(e)) => Err(write_error(&out, &e).into()),
         Err(e) => Err(e.into()),
     }
 }

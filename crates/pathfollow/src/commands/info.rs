@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use crate::cli::{InfoArgs, InfoFormat};
 use crate::input::{input_files, load_path, read_model};
-use crate::output::write_output;
+use pathfollow_export::output::write_output;
 
 pub(crate) fn run(args: &InfoArgs) -> Result<()> {
     let text = match &args.model {
@@ -24,7 +24,8 @@ pub(crate) fn run(args: &InfoArgs) -> Result<()> {
         None => path_info(args)?,
     };
     let inputs = input_files(&args.path, args.model.as_deref());
-    write_output(args.out.file.as_deref(), &inputs, text.as_bytes())
+    write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
+    Ok(())
 }
 
 /// What `info` says of a path, in the order its JSON lists it.

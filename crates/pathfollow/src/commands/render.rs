@@ -16,7 +16,7 @@ use pathfollow_render::{
 use crate::UsageError;
 use crate::cli::{PathArgs, RenderArgs};
 use crate::input::{input_files, load_model, load_path, require_single_precision};
-use crate::output::{is_standard_stream, write_output};
+use pathfollow_export::output::{is_standard_stream, write_output};
 
 /// The length of an animation unless `--duration` or `--frames` says otherwise, seconds.
 pub(crate) const DEFAULT_DURATION_S: f64 = 6.0;
@@ -233,7 +233,7 @@ impl RenderPlan {
         let inputs = input_files(&self.path, self.model.as_deref());
         if self.output == Output::Png {
             let picture = views.picture_at(&mut renderer, &mut target, at)?;
-            return write_output(Some(&self.out), &inputs, &png(&picture)?);
+            return Ok(write_output(Some(&self.out), &inputs, &png(&picture)?)?);
         }
         self.animate(path, &views, &mut renderer, &mut target, &inputs)
     }

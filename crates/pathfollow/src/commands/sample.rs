@@ -13,7 +13,8 @@ use serde::ser::{SerializeMap, SerializeSeq, Serializer};
 use crate::UsageError;
 use crate::cli::{PathArgs, SampleArgs, SampleFormat};
 use crate::input::{input_files, load_path};
-use crate::output::{OutputFile, number, write_error};
+use pathfollow_export::output::{OutputFile, write_error};
+use pathfollow_export::samples::number;
 
 pub(crate) use pathfollow_export::samples::{COLUMNS, TILT_COLUMN};
 use pathfollow_export::samples::{Params, ROWS_AT_ONCE, Sample as Row, samples_into, write_csv};
@@ -141,7 +142,7 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
                 .map_err(|e| write_error(&out, &e))?;
         }
     }
-    out.finish()
+    Ok(out.finish()?)
 }
 
 /// The JSON document of `sample --format json`, its keys in this order.

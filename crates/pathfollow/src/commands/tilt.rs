@@ -1,31 +1,19 @@
 //! `pathfollow tilt`: the control points with a fourth column, the tilt with which rmf
 //! follows another method's roll ([`fit_like`]).
 
-use std::fmt::Write as _;
-
 use anyhow::Result;
 use pathfollow_core::tilt::fit_like;
-use pathfollow_export::samples::number;
+use pathfollow_export::points::control_points_text;
 
 use crate::cli::TiltArgs;
 use crate::input::{input_files, load_path};
-use crate::output::write_output;
+use pathfollow_export::output::write_output;
 
 pub(crate) fn run(args: &TiltArgs) -> Result<()> {
     let loaded = load_path(&args.path)?;
     let path = &loaded.path;
     let fit = fit_like(path, args.like, &args.orientation.options());
-    let mut text = String::new();
-    for (p, tilt) in path.curve().control_points().iter().zip(&fit.degrees) {
-        let _ = writeln!(
-            text,
-            "{} {} {} {}",
-            number(p.x),
-            number(p.y),
-            number(p.z),
-            number(*tilt)
-        );
-    }
+    let text = control_points_text(path.curve().control_points(), Some(&fit.degrees));
     let inputs = input_files(&args.path, None);
     write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
     eprintln!(

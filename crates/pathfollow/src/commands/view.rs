@@ -7,7 +7,7 @@ use crate::cli::ViewArgs;
 use crate::commands::render;
 use pathfollow_viewer::{Source, ViewerOptions, display_available};
 
-use crate::output::write_output;
+use pathfollow_export::output::write_output;
 
 pub(crate) fn run(args: &ViewArgs) -> Result<()> {
     if !display_available() {
@@ -31,7 +31,7 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
         screenshot: args.screenshot.is_some(),
     })
     .and_then(|png| match (&args.screenshot, png) {
-        (Some(file), Some(png)) => write_output(Some(file), &[], &png),
+        (Some(file), Some(png)) => Ok(write_output(Some(file), &[], &png)?),
         (Some(file), None) => Err(anyhow::anyhow!(
             "{}: the window's picture did not come",
             file.display()

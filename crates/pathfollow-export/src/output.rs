@@ -1,6 +1,7 @@
-//! Where results go, the same way for every command that writes.
+//! Where results go, the same way for every command that writes and for the viewer's
+//! saves (not on the web, where outputs are downloads).
 //!
-//! `--out NAME` is resolved once, by [`OutputFile::create`]:
+//! An output name (`--out NAME`, a file saved) is resolved once, by [`OutputFile::create`]:
 //! - `-`, or no `--out` where a command allows it: standard output.
 //! - a regular file, or a name that does not exist yet: the result is written to a
 //!   temporary file in the same folder and renamed over the name only when it is complete,
@@ -13,9 +14,9 @@
 //!   terminal): it is opened and written into directly; nothing is created, renamed or
 //!   removed beside it.
 //!
-//! Writing over one of the run's input files is refused (exit status 2). A write error
-//! names the file and the cause in one line (`out.csv: cannot write: No space left on
-//! device`). A reader that closes standard output early (`| head`) is not an error.
+//! Writing over one of the run's input files is refused ([`OutputError::Usage`]: exit
+//! status 2 on the command line). A write error names the file and the cause in one line
+//! (`out.csv: cannot write: No space left on device`). A reader that closes standard output early (`| head`) is not an error.
 //!
 //! Results stream: an [`OutputFile`] is a buffered [`Write`], so a command writes rows as it
 //! computes them and memory does not grow with the size of the output.
@@ -25,15 +26,26 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use anyhow::Result;
+/// Why an output could not be written: one line that names the file and the cause.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// The name given cannot be an output (a folder, an input of the same run): a usage
+    /// error.
+    #[error("{0}")]
+    Usage(String),
+    /// The file could not be created, written or renamed into place.
+    #[error("{0}")]
+    Failed(String),
+}
 
-use crate::UsageError;
+/// The result of an output's operations.
+pub type Result<T, E = OutputError> = std::result::Result<T, E>;
 
 /// The name that stands for standard input (`--path -`, `--model -`) or output (`--out -`).
-pub(crate) const STANDARD_STREAM: &str = "-";
+pub const STANDARD_STREAM: &str = "-";
 
 /// Whether `name` is `-`, standard input or output.
-pub(crate) fn is_standard_stream(name: &Path) -> bool {
+pub fn is_standard_stream(name: &Path) -> bool {
     name.as_os_str() == STANDARD_STREAM
 }
 
@@ -45,7 +57,7 @@ const MAX_LINKS: usize = 40;
 
 /// One output, open for writing. Write to it, then call [`OutputFile::finish`]; dropping it
 /// unfinished discards what a temporary file received.
-pub(crate) struct OutputFile {
+pub struct OutputFile {
     /// How to name the output to the user.
     name: String,
     /// `None` only once `finish` took it.
@@ -69,7 +81,7 @@ enum Sink {
 impl OutputFile {
     /// Opens `out` (standard output for `None` or `-`) by the rules of this module. `inputs`
     /// are the files this run reads: writing over one of them is refused.
-    pub(crate) fn create(out: Option<&Path>, inputs: &[&Path]) -> Result<OutputFile> {
+    pub fn create(out: Option<&Path>, inputs: &[&Path]) -> Result<OutputFile> {
         let Some(out) = out.filter(|o| !is_standard_stream(o)) else {
             return Ok(OutputFile {
                 name: "standard output".to_owned(),
@@ -84,7 +96,9 @@ impl OutputFile {
         // the kernel follows the links, /proc's magic ones (/dev/stdout) included
         let sink = match std::fs::metadata(out) {
             Ok(m) if m.is_dir() => {
-                return Err(UsageError(format!("{name}: is a folder, not a file")).into());
+                return Err(OutputError::Usage(format!(
+                    "{name}: is a folder, not a file"
+                )));
             }
             Ok(m) if !m.is_file() => {
                 let file = OpenOptions::new()
@@ -126,13 +140,13 @@ impl OutputFile {
     }
 
     /// How to name the output in messages: the name the user gave, or "standard output".
-    pub(crate) fn name(&self) -> &str {
+    pub fn name(&self) -> &str {
         &self.name
     }
 
     /// Flushes everything and, for a regular file, renames the temporary file over the
     /// name. Errors name the file and the cause.
-    pub(crate) fn finish(mut self) -> Result<()> {
+    pub fn finish(mut self) -> Result<()> {
         let name = std::mem::take(&mut self.name);
         let Some(sink) = self.sink.take() else {
             return Ok(());
@@ -293,7 +307,7 @@ impl Write for EarlyWriteback {
 
 /// Writes `contents` to `out` (standard output for `None` or `-`) by the rules of this
 /// module: the whole of a small result at once.
-pub(crate) fn write_output(out: Option<&Path>, inputs: &[&Path], contents: &[u8]) -> Result<()> {
+pub fn write_output(out: Option<&Path>, inputs: &[&Path], contents: &[u8]) -> Result<()> {
     let mut file = OutputFile::create(out, inputs)?;
     file.write_all(contents)
         .map_err(|e| cannot(file.name(), "write", &e))?;
@@ -301,13 +315,16 @@ pub(crate) fn write_output(out: Option<&Path>, inputs: &[&Path], contents: &[u8]
 }
 
 /// The error of a failed write to `file`, in the module's one-line form.
-pub(crate) fn write_error(file: &OutputFile, e: &io::Error) -> anyhow::Error {
+pub fn write_error(file: &OutputFile, e: &io::Error) -> OutputError {
     cannot(file.name(), "write", e)
 }
 
 /// `NAME: cannot VERB: CAUSE`, the cause without the "(os error N)" tail.
-fn cannot(name: &str, verb: &str, e: &io::Error) -> anyhow::Error {
-    anyhow::anyhow!("{name}: cannot {verb}: {}", pathfollow_io::plain_cause(e))
+fn cannot(name: &str, verb: &str, e: &io::Error) -> OutputError {
+    OutputError::Failed(format!(
+        "{name}: cannot {verb}: {}",
+        pathfollow_io::plain_cause(e)
+    ))
 }
 
 /// Where a chain of symbolic links ends (the name itself when it is no link). The end may
@@ -347,11 +364,11 @@ fn temporary_beside(target: &Path, name: &str) -> Result<tempfile::NamedTempFile
     install_interrupt_handler();
     let mut pending = lock_pending();
     let tmp = builder.tempfile_in(&folder).map_err(|e| {
-        anyhow::anyhow!(
+        OutputError::Failed(format!(
             "{name}: cannot create a file in {}: {}",
             folder.display(),
             pathfollow_io::plain_cause(&e)
-        )
+        ))
     })?;
     pending.push(tmp.path().to_path_buf());
     Ok(tmp)
@@ -363,11 +380,10 @@ fn refuse_overwriting_inputs(out: &Path, inputs: &[&Path]) -> Result<()> {
     };
     for input in inputs.iter().filter(|i| !is_standard_stream(i)) {
         if input.canonicalize().is_ok_and(|i| i == target) {
-            return Err(UsageError(format!(
+            return Err(OutputError::Usage(format!(
                 "{}: refusing to write the output over an input file",
                 out.display()
-            ))
-            .into());
+            )));
         }
     }
     Ok(())
@@ -400,8 +416,6 @@ fn install_interrupt_handler() {
         });
     });
 }
-
-pub(crate) use pathfollow_export::samples::number;
 
 #[cfg(test)]
 mod tests {
@@ -544,7 +558,7 @@ mod tests {
     fn a_folder_is_refused() {
         let dir = tempfile::tempdir().unwrap();
         let e = write_output(Some(dir.path()), &[], b"x").unwrap_err();
-        assert!(e.is::<UsageError>(), "{e}");
+        assert!(matches!(e, OutputError::Usage(_)), "{e}");
         assert!(e.to_string().ends_with(": is a folder, not a file"), "{e}");
     }
 
