@@ -45,6 +45,7 @@ pub type Result<T, E = OutputError> = std::result::Result<T, E>;
 pub const STANDARD_STREAM: &str = "-";
 
 /// Whether `name` is `-`, standard input or output.
+#[must_use]
 pub fn is_standard_stream(name: &Path) -> bool {
     name.as_os_str() == STANDARD_STREAM
 }
@@ -140,6 +141,7 @@ impl OutputFile {
     }
 
     /// How to name the output in messages: the name the user gave, or "standard output".
+    #[must_use]
     pub fn name(&self) -> &str {
         &self.name
     }
@@ -315,6 +317,7 @@ pub fn write_output(out: Option<&Path>, inputs: &[&Path], contents: &[u8]) -> Re
 }
 
 /// The error of a failed write to `file`, in the module's one-line form.
+#[must_use]
 pub fn write_error(file: &OutputFile, e: &io::Error) -> OutputError {
     cannot(file.name(), "write", e)
 }
