@@ -562,6 +562,9 @@ pub struct Step {
 #[derive(Debug, Clone, Default)]
 pub struct History {
     steps: Vec<Step>,
+    /// Each step's serial number, never reused: [`History::state`] names a state by it.
+    serials: Vec<u64>,
+    next_serial: u64,
     applied: usize,
     /// Steps forgotten from the front, to keep memory bounded.
     forgotten: usize,
@@ -580,17 +583,39 @@ impl History {
             .map(|e| e.apply(polygon))
             .min()
             .unwrap_or(0);
+        self.record(step);
+        first
+    }
+
+    /// Records `step`, already applied to the polygon (a drag moves the points as the
+    /// pointer goes and records the whole gesture at its end), dropping the steps that
+    /// could have been redone.
+    pub fn record(&mut self, step: Step) {
         self.steps.truncate(self.applied);
+        self.serials.truncate(self.applied);
         self.steps.push(step);
+        self.next_serial += 1;
+        self.serials.push(self.next_serial);
         self.applied += 1;
         let mut stored: usize = self.steps.iter().map(Step::stored_points).sum();
         while stored > Self::MAX_STORED_POINTS && self.steps.len() > 1 {
             stored -= self.steps[0].stored_points();
             self.steps.remove(0);
+            self.serials.remove(0);
             self.applied -= 1;
             self.forgotten += 1;
         }
-        first
+    }
+
+    /// A name of the state the steps applied lead to: equal for the same state (after an
+    /// undo and a redo), different after any other step; 0 as loaded.
+    #[must_use]
+    pub fn state(&self) -> u64 {
+        match self.applied {
+            0 if self.forgotten == 0 => 0,
+            0 => u64::MAX - self.forgotten as u64, // before the oldest kept step
+            k => self.serials[k - 1],
+        }
     }
 
     /// Undoes the last applied step; the first control point it changed, or `None` with
@@ -725,13 +750,25 @@ mod tests {
                     &mut p,
                 );
             }
-            let last = p.clone();
+            let (last, last_state) = (p.clone(), h.state());
             h.jump(0, &mut p);
             assert_eq!(p, start, "closed {closed}");
+            assert_eq!(h.state(), 0);
             h.jump(3, &mut p);
             assert_eq!(p, states[3]);
             while h.redo(&mut p).is_some() {}
-            assert_eq!(p, last);
+            assert_eq!((&p, h.state()), (&last, last_state));
+            // a new step after an undo is another state, though as many steps are applied
+            h.undo(&mut p);
+            let e = p.reverse();
+            h.push(
+                Step {
+                    label: "again".into(),
+                    edits: vec![e],
+                },
+                &mut p,
+            );
+            assert_ne!(h.state(), last_state);
         }
     }
 

@@ -85,4 +85,38 @@ impl Camera {
             (0.5 - ndc.y * 0.5) * height as f64,
         ))
     }
+
+    /// The ray through pixel `(x, y)` of an image of `width x height` pixels (the inverse
+    /// of [`project`](Self::project)): from the eye, a unit direction into the scene.
+    #[must_use]
+    pub fn ray(&self, x: f64, y: f64, width: u32, height: u32) -> (DVec3, DVec3) {
+        let inverse = self.view_projection(width as f64 / height as f64).inverse();
+        let ndc = (2.0 * x / width as f64 - 1.0, 1.0 - 2.0 * y / height as f64);
+        let at = |z: f64| inverse.project_point3(DVec3::new(ndc.0, ndc.1, z));
+        let direction = (at(1.0) - at(0.0))
+            .try_normalize()
+            .unwrap_or((self.target - self.eye).normalize_or(DVec3::NEG_Z));
+        (self.eye, direction)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ray_through_a_projected_point_passes_through_it() {
+        let c = Camera {
+            eye: DVec3::new(3.0, 4.0, 12.0),
+            target: DVec3::new(1.0, 0.0, 0.0),
+            up: DVec3::Y,
+            fov_y: 40f64.to_radians(),
+        };
+        let p = DVec3::new(2.0, -1.0, 0.5);
+        let (x, y) = c.project(p, 640, 360).unwrap();
+        let (o, d) = c.ray(x, y, 640, 360);
+        let along = (p - o).dot(d);
+        assert!((o + d * along).distance(p) < 1e-9);
+        assert!((d.length() - 1.0).abs() < 1e-12);
+    }
 }

@@ -47,6 +47,11 @@ impl Source {
         }
     }
 
+    /// The name to show: a file's as typed, or the name given to the bytes.
+    pub(crate) fn name(&self) -> String {
+        self.text()
+    }
+
     fn text(&self) -> String {
         match self {
             Source::File(f) => f.display().to_string(),
@@ -173,6 +178,30 @@ impl Files {
             self.model.as_ref().and_then(Source::modified),
         );
         now_stamps != self.stamps
+    }
+
+    /// Where the control points come from (`None`: the built-in spiral).
+    pub(crate) fn path_source(&self) -> Option<&Source> {
+        self.path.as_ref()
+    }
+
+    /// The control points' name for the title: the file's name without its folder.
+    pub(crate) fn path_name(&self) -> String {
+        match &self.path {
+            None => "the built-in spiral".to_owned(),
+            Some(s) => {
+                let name = s.text();
+                name.rsplit(['/', '\\']).next().unwrap_or(&name).to_owned()
+            }
+        }
+    }
+
+    /// The control points were saved to `saved`: they come from there now, and the save
+    /// itself is no change on disk to reload.
+    pub(crate) fn saved(&mut self, saved: Source) {
+        self.path_text = saved.text();
+        self.path = Some(saved);
+        self.loaded();
     }
 
     /// The names typed or shown for the control points and the model.

@@ -15,7 +15,8 @@
 //! frame.
 //!
 //! Controls: left drag orbits, right or middle drag pans, the wheel zooms, a double click
-//! focuses on the object, F frames everything, space plays and pauses.
+//! focuses on the object, F frames everything, space plays and pauses. Tab turns edit mode
+//! on and off (`editor`: the path shaped in the views, undone step by step, saved).
 //!
 //! ```no_run
 //! # #[cfg(not(target_arch = "wasm32"))]
@@ -30,6 +31,7 @@
 
 mod blit;
 mod camera;
+mod editor;
 pub mod files;
 mod platform;
 mod playback;
@@ -43,7 +45,7 @@ mod native;
 pub mod web;
 
 #[cfg(not(target_arch = "wasm32"))]
-pub use native::{Outcome, display_available, run};
+pub use native::{Outcome, STATE_FILE_VARIABLE, display_available, run};
 
 /// This build's platform: the desktop window.
 #[cfg(not(target_arch = "wasm32"))]
@@ -104,6 +106,8 @@ pub struct ViewerOptions {
     pub no_tilt: bool,
     /// At `quit_after`, take a picture of the window (returned by [`run`]).
     pub screenshot: bool,
+    /// Start in edit mode.
+    pub edit: bool,
 }
 
 impl Default for ViewerOptions {
@@ -122,6 +126,7 @@ impl Default for ViewerOptions {
             ribbon: false,
             no_tilt: false,
             screenshot: false,
+            edit: false,
         }
     }
 }
@@ -142,6 +147,61 @@ pub struct Report {
     /// `ready: N control points, M segments, METHOD` once a scene is drawn, or `error:
     /// FILE:LINE: message` after a failed load.
     pub status: String,
+    /// The window's title: the file's name, marked while edits are unsaved.
+    pub title: String,
+    /// Where the editor stands, for tests and tools (the page's status attributes).
+    pub edit: EditState,
+}
+
+/// Where the editor stands, for tests and tools: the page writes it into the attributes
+/// of its status element (`data-points`, `data-selected`, `data-edits`, `data-dirty`), the
+/// desktop into the file named by `PATHFOLLOW_VIEWER_STATE` where it is set.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct EditState {
+    /// Every control point's place in the first 3D view, `[x, y]` in points (the page's CSS
+    /// pixels) from the window's top left; `None` behind the camera or off the view.
+    pub points: Vec<Option<[f32; 2]>>,
+    /// The selected indices, increasing.
+    pub selected: Vec<usize>,
+    /// Steps applied (undo lowers it).
+    pub edits: usize,
+    /// Whether there are unsaved edits.
+    pub dirty: bool,
+    /// Whether edit mode is on.
+    pub on: bool,
+}
+
+impl EditState {
+    /// `points` as a JSON array (`null` for a point not shown).
+    #[must_use]
+    pub fn points_json(&self) -> String {
+        let mut out = String::with_capacity(self.points.len() * 16 + 2);
+        out.push('[');
+        for (i, p) in self.points.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            match p {
+                Some([x, y]) => out.push_str(&format!("[{x:.1},{y:.1}]")),
+                None => out.push_str("null"),
+            }
+        }
+        out.push(']');
+        out
+    }
+
+    /// The whole state as one JSON object.
+    #[must_use]
+    pub fn json(&self) -> String {
+        format!(
+            "{{\"points\":{},\"selected\":{:?},\"edits\":{},\"dirty\":{},\"edit\":{}}}",
+            self.points_json(),
+            self.selected,
+            self.edits,
+            self.dirty,
+            self.on
+        )
+    }
 }
 
 /// What was loaded last with success: the path and the model, and what the panel shows
@@ -160,13 +220,17 @@ struct Loaded {
     methods: EveryMethod,
     /// Control points of the path.
     points: usize,
-    /// Counts up with every load, so that the views know to build their scenes again.
+    /// Counts up with every load and every edit, so that the views know to build their
+    /// scenes again.
     generation: u64,
+    /// Counts up with every load from the files (not with edits): a new load is framed
+    /// again, an edit keeps the camera.
+    load: u64,
 }
 
 /// Loads through the same code as the commands (`pathfollow_io::scene`: the same checks
-/// and notes); the notes come back for the panel.
-fn load(files: &files::Files, generation: u64) -> Result<(Loaded, Vec<String>)> {
+/// and notes); the path, the model's mesh and the notes for the panel.
+fn load(files: &files::Files) -> Result<(Path, Arc<Mesh>, Vec<String>)> {
     let (path_file, model_file) = files.read()?;
     let mut loaded = pathfollow_io::scene::load_path(path_file.as_ref(), files.closed)?;
     if files.no_tilt {
@@ -174,12 +238,16 @@ fn load(files: &files::Files, generation: u64) -> Result<(Loaded, Vec<String>)> 
     }
     pathfollow_io::scene::require_single_precision(&loaded)?;
     let model = pathfollow_io::scene::load_model(model_file.as_ref())?;
-    let path = loaded.path;
     let mesh = Arc::new(pathfollow_io::scene::sized_mesh(
         model,
-        &path,
+        &loaded.path,
         Some(DEFAULT_MODEL_SIZE),
     ));
+    Ok((loaded.path, mesh, loaded.notes))
+}
+
+/// What the panel and the views need of `path`: the methods prepared on it and the plots.
+fn prepare(path: Path, mesh: Arc<Mesh>, generation: u64, load: u64) -> Loaded {
     let segments = path.curve().segment_count();
     let per_segment = (PLOT_SAMPLES / segments).clamp(1, PLOT_SAMPLES_PER_SEGMENT);
     let us = path.curve().uniform_params(per_segment);
@@ -190,7 +258,7 @@ fn load(files: &files::Files, generation: u64) -> Result<(Loaded, Vec<String>)> 
         .iter()
         .map(|s| (s.method, s.fallbacks))
         .collect();
-    let loaded_scene = Loaded {
+    Loaded {
         plots: readout::Plots::new(&along),
         samples: us.len(),
         points: path.curve().control_points().len(),
@@ -199,8 +267,8 @@ fn load(files: &files::Files, generation: u64) -> Result<(Loaded, Vec<String>)> 
         fallbacks,
         methods,
         generation,
-    };
-    Ok((loaded_scene, loaded.notes))
+        load,
+    }
 }
 
 /// The viewer app: its parts, what was loaded, and what it reports to its platform.
@@ -214,6 +282,20 @@ pub struct Viewer {
     /// The last load's notes (repeated points).
     notes: Vec<String>,
     loads: u64,
+    /// Loads and edits: each makes the scene again.
+    generations: u64,
+    /// The path editor of what was loaded.
+    editor: Option<editor::Editor>,
+    /// Start in edit mode (until the first load).
+    edit_first: bool,
+    /// The file changed on disk while there were unsaved edits: keep mine or take theirs.
+    conflict: bool,
+    /// Closing was asked with unsaved edits: the dialog shows.
+    confirm_quit: bool,
+    /// Closing is allowed now (the dialog's answer, or a test's `quit_after`).
+    allow_close: bool,
+    /// The title last sent to the window.
+    title: String,
     playback: playback::Playback,
     settings: settings::Settings,
     views: views::Views,
@@ -249,6 +331,13 @@ impl Viewer {
             error: None,
             notes: Vec::new(),
             loads: 0,
+            generations: 0,
+            editor: None,
+            edit_first: options.edit,
+            conflict: false,
+            confirm_quit: false,
+            allow_close: false,
+            title: String::new(),
             playback: playback::Playback::default(),
             settings,
             views: views::Views::default(),
@@ -286,19 +375,84 @@ impl Viewer {
         }
     }
 
-    /// Loads again; on failure the last good scene stays and the error shows.
+    /// Loads again; on failure the last good scene stays and the error shows. The
+    /// editor starts again on what was loaded (its history goes).
     pub fn reload(&mut self) {
         self.loads += 1;
-        match load(&self.files, self.loads) {
-            Ok((l, notes)) => {
-                self.loaded = Some(l);
+        self.generations += 1;
+        match load(&self.files) {
+            Ok((path, mesh, notes)) => {
+                match &mut self.editor {
+                    Some(e) => e.reset(&path),
+                    None => self.editor = Some(editor::Editor::new(&path, self.edit_first)),
+                }
+                self.loaded = Some(prepare(path, mesh, self.generations, self.loads));
                 self.notes = notes;
                 self.error = None;
+                self.conflict = false;
             }
             Err(e) => self.error = Some(format!("{e:#}")),
         }
         self.files.loaded();
         self.publish_status();
+    }
+
+    /// Makes the scene again from the editor's polygon after an edit, keeping the object
+    /// at its `u`, the camera and the model.
+    fn apply_edit(&mut self) {
+        let (Some(editor), Some(l)) = (&mut self.editor, &self.loaded) else {
+            return;
+        };
+        if editor.take_changed().is_none() {
+            return;
+        }
+        let u = self.playback.u(&l.path);
+        match editor.polygon().to_path() {
+            Ok(path) => {
+                self.files.closed = path.curve().is_closed();
+                self.generations += 1;
+                let mesh = l.mesh.clone();
+                let load = l.load;
+                let l = prepare(path, mesh, self.generations, load);
+                self.playback.start_at(&l.path, u.min(l.path.u_max()));
+                self.loaded = Some(l);
+                self.publish_status();
+            }
+            Err(e) => editor.tell(e.to_string(), true),
+        }
+    }
+
+    /// Saves the editor's polygon through the platform: to the file it came from, or to
+    /// one chosen now. A failure keeps every edit and says why in the panel.
+    fn save(&mut self, ask: editor::Ask) {
+        let Some(editor) = &mut self.editor else {
+            return;
+        };
+        let polygon = editor.polygon();
+        let text =
+            pathfollow_export::points::control_points_text(polygon.points(), polygon.tilts());
+        let request = platform::Save {
+            text: &text,
+            to: self.files.path_source(),
+            choose: ask == editor::Ask::SaveAs,
+        };
+        match self.platform.save(&request) {
+            Ok(Some(saved)) => {
+                let name = saved.name();
+                self.files.saved(saved);
+                editor.saved(format!(
+                    "saved {name} ({} points{})",
+                    polygon.len(),
+                    if polygon.is_closed() {
+                        "; closed: open it with --closed"
+                    } else {
+                        ""
+                    }
+                ));
+            }
+            Ok(None) => {}
+            Err(e) => editor.tell(format!("not saved: {e}; your edits are kept"), true),
+        }
     }
 
     /// The status line: the last error where the last load failed, else what is drawn.
@@ -319,6 +473,17 @@ impl Viewer {
             }
             (None, None) => "loading".to_owned(),
         }
+    }
+
+    /// Saves the path as edited (the page's save button).
+    pub fn request_save(&mut self) {
+        self.save(editor::Ask::Save);
+    }
+
+    /// Whether there are unsaved edits.
+    #[must_use]
+    pub fn dirty(&self) -> bool {
+        self.editor.as_ref().is_some_and(editor::Editor::dirty)
     }
 
     /// Shows `error` as a load error (a file the platform could not fetch).
@@ -342,6 +507,32 @@ impl Viewer {
         ui.separator();
         if self.files.ui(ui, &mut *self.platform) {
             self.reload();
+        }
+        if self.conflict {
+            ui.colored_label(
+                egui::Color32::from_rgb(200, 40, 40),
+                "the file changed on disk, and your edits are not saved",
+            );
+            ui.horizontal(|ui| {
+                if ui.button("keep mine").clicked() {
+                    self.conflict = false;
+                }
+                if ui.button("take theirs").clicked() {
+                    self.reload();
+                }
+            });
+        }
+        ui.separator();
+        if let (Some(editor), Some(l)) = (&mut self.editor, &self.loaded) {
+            let shown = editor::Shown {
+                path: &l.path,
+                methods: &l.methods,
+                method: self.settings.method,
+                model_size: f64::from(l.mesh.size()),
+            };
+            if let Some(ask) = editor.ui(ui, &shown) {
+                self.save(ask);
+            }
         }
         for e in [&self.error, &self.views.error].into_iter().flatten() {
             ui.colored_label(egui::Color32::from_rgb(200, 40, 40), e);
@@ -384,11 +575,71 @@ impl Viewer {
         l.plots.ui(ui, u, method, self.settings.compare);
     }
 
+    /// The editor's keys (and Ctrl+S), unless a text field has the keyboard.
+    fn keys(&mut self, ctx: &egui::Context) {
+        let typing = ctx.egui_wants_keyboard_input();
+        let (Some(editor), Some(l)) = (&mut self.editor, &self.loaded) else {
+            return;
+        };
+        let shown = editor::Shown {
+            path: &l.path,
+            methods: &l.methods,
+            method: self.settings.method,
+            model_size: f64::from(l.mesh.size()),
+        };
+        if let Some(ask) = editor.keys(ctx, typing, &shown) {
+            self.save(ask);
+        }
+    }
+
+    /// Closing the window with unsaved edits asks first: save, discard or keep editing.
+    fn close_or_ask(&mut self, ctx: &egui::Context) {
+        if ctx.input(|i| i.viewport().close_requested()) && self.dirty() && !self.allow_close {
+            ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.confirm_quit = true;
+        }
+        if !self.confirm_quit {
+            return;
+        }
+        egui::Window::new("unsaved changes")
+            .collapsible(false)
+            .resizable(false)
+            .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
+            .show(ctx, |ui| {
+                ui.label("The path has edits that are not saved.");
+                ui.horizontal(|ui| {
+                    if ui.button("save and quit").clicked() {
+                        self.save(editor::Ask::Save);
+                        if !self.dirty() {
+                            self.allow_close = true;
+                            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                        }
+                        self.confirm_quit = false;
+                    }
+                    if ui.button("quit without saving").clicked() {
+                        self.allow_close = true;
+                        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                    }
+                    if ui.button("keep editing").clicked() {
+                        self.confirm_quit = false;
+                    }
+                });
+            });
+    }
+
+    /// The window's title: the path's file name, and a mark while edits are unsaved.
+    fn title(&self) -> String {
+        let name = self.files.path_name();
+        let mark = if self.dirty() { " • unsaved" } else { "" };
+        format!("pathfollow — {name}{mark}")
+    }
+
     /// At `quit_after`: the picture, if asked for, then close.
     fn quit_when_due(&mut self, ui: &egui::Ui, elapsed: f64) {
         if !self.quit_after.is_some_and(|q| elapsed >= q) {
             return;
         }
+        self.allow_close = true;
         let Some(slot) = &self.screenshot else {
             ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
             return;
@@ -472,8 +723,16 @@ impl eframe::App for Viewer {
             0.9 * self.frame_time + 0.1 * dt
         };
         if self.files.changed(now) {
-            self.reload();
+            if self.dirty() {
+                // never over unsaved edits: ask
+                self.conflict = true;
+                self.files.loaded();
+            } else {
+                self.reload();
+            }
         }
+        self.keys(ui.ctx());
+        self.close_or_ask(ui.ctx());
         let (space, f_key, dropped) = ui.input(|i| {
             (
                 i.key_pressed(egui::Key::Space) && !i.focused,
@@ -490,7 +749,9 @@ impl eframe::App for Viewer {
         if self.platform.take_dropped(&mut self.files, dropped) || self.files.take_delivered() {
             self.reload();
         }
-        self.playback.advance(dt);
+        if !self.editor.as_ref().is_some_and(editor::Editor::dragging) {
+            self.playback.advance(dt);
+        }
         egui::Panel::right("controls")
             .resizable(true)
             .default_size(340.0)
@@ -510,8 +771,10 @@ impl eframe::App for Viewer {
                             mesh: &l.mesh,
                             methods: &l.methods,
                             generation: l.generation,
+                            load: l.load,
                         },
                         &mut self.settings,
+                        self.editor.as_mut(),
                         u,
                     );
                 }
@@ -519,12 +782,34 @@ impl eframe::App for Viewer {
                     ui.centered_and_justified(|ui| ui.label("nothing loaded"));
                 }
             });
+        self.apply_edit();
         let elapsed = now - started;
         let status = self.status();
+        let title = self.title();
+        if title != self.title {
+            ui.ctx()
+                .send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title.clone();
+        }
+        let edit = self.editor.as_ref().map(|e| EditState {
+            points: e
+                .projected(0)
+                .iter()
+                .map(|p| p.map(|p| [p.x, p.y]))
+                .collect(),
+            selected: e.selected(),
+            edits: e.edits(),
+            dirty: e.dirty(),
+            on: e.on,
+        });
         if let Ok(mut r) = self.report.lock() {
             r.frames += 1;
             r.seconds = elapsed;
             r.status = status;
+            r.title = title;
+            if let Some(edit) = edit {
+                r.edit = edit;
+            }
             if let Some(a) = frame.wgpu_render_state().map(|r| r.adapter.get_info()) {
                 r.adapter = format!("{} ({:?})", a.name, a.backend);
             }

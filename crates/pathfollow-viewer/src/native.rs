@@ -7,8 +7,40 @@ use anyhow::Result;
 use eframe::egui;
 
 use crate::files::{Files, Role, Source};
-use crate::platform::Platform;
-use crate::{Report, Viewer, ViewerOptions};
+use crate::platform::{Platform, Save};
+use crate::{EditState, Report, Viewer, ViewerOptions};
+
+/// The environment variable naming a file where the window writes where its editor stands
+/// ([`EditState`] as JSON, written anew whenever it changes), for tests and tools: what the
+/// page keeps in its status element's attributes.
+pub const STATE_FILE_VARIABLE: &str = "PATHFOLLOW_VIEWER_STATE";
+
+/// The window's app: the viewer, and its state written for tests and tools where asked.
+struct DesktopApp {
+    viewer: Viewer,
+    report: Arc<std::sync::Mutex<Report>>,
+    state_file: Option<PathBuf>,
+    /// The state last written.
+    written: EditState,
+}
+
+impl eframe::App for DesktopApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.viewer.ui(ui, frame);
+        let Some(file) = &self.state_file else { return };
+        let state = self
+            .report
+            .lock()
+            .map(|r| r.edit.clone())
+            .unwrap_or_default();
+        if state != self.written {
+            // written whole and renamed, so that a reader never sees half of it
+            let _ =
+                pathfollow_export::output::write_output(Some(file), &[], state.json().as_bytes());
+            self.written = state;
+        }
+    }
+}
 
 /// The desktop's way with files: typed names, the system's file dialog, files dropped on
 /// the window (read from disk at each load, and reloaded when they change).
@@ -55,6 +87,36 @@ impl Platform for Desktop {
             "or drop a control-point file or an .obj on the window; files reload when they change",
         );
         reload
+    }
+
+    /// Through the output rules of the command line (`pathfollow_export::output`): a
+    /// temporary file renamed over the old one, its mode kept, a symlink written through.
+    fn save(&mut self, save: &Save<'_>) -> Result<Option<Source>, String> {
+        let target = match save.to {
+            Some(Source::File(f)) if !save.choose => f.clone(),
+            _ => {
+                let mut dialog = rfd::FileDialog::new()
+                    .set_title("save the control points")
+                    .add_filter("control points", &["txt", "csv", "dat"]);
+                if let Some(Source::File(f)) = save.to {
+                    if let Some(folder) = f.parent() {
+                        dialog = dialog.set_directory(folder);
+                    }
+                    if let Some(name) = f.file_name() {
+                        dialog = dialog.set_file_name(name.to_string_lossy());
+                    }
+                } else {
+                    dialog = dialog.set_file_name("path.txt");
+                }
+                match dialog.save_file() {
+                    Some(f) => f,
+                    None => return Ok(None),
+                }
+            }
+        };
+        pathfollow_export::output::write_output(Some(&target), &[], save.text.as_bytes())
+            .map_err(|e| e.to_string())?;
+        Ok(Some(Source::File(target)))
     }
 
     fn take_dropped(
@@ -113,10 +175,18 @@ pub fn run(options: ViewerOptions) -> Result<Outcome> {
     };
     let report = Arc::new(std::sync::Mutex::new(Report::default()));
     let app_report = report.clone();
+    let state_file = std::env::var_os(STATE_FILE_VARIABLE).map(PathBuf::from);
     eframe::run_native(
         "pathfollow",
         native,
-        Box::new(move |_cc| Ok(Box::new(Viewer::new(options, app_report)))),
+        Box::new(move |_cc| {
+            Ok(Box::new(DesktopApp {
+                viewer: Viewer::new(options, app_report.clone()),
+                report: app_report,
+                state_file,
+                written: EditState::default(),
+            }))
+        }),
     )
     .map_err(|e| anyhow::anyhow!("the viewer failed: {e}"))?;
     let r = report.lock().map(|r| r.clone()).unwrap_or_default();

@@ -11,7 +11,7 @@ use pathfollow_core::compare::Measure;
 use pathfollow_core::frames::Method;
 use pathfollow_core::mesh::Mesh;
 
-use crate::files::Files;
+use crate::files::{Files, Source};
 
 /// A platform's part of the viewer.
 pub(crate) trait Platform {
@@ -26,6 +26,11 @@ pub(crate) trait Platform {
         files: &mut Files,
         dropped: Vec<Arc<dyn egui::DroppedFile + Send + Sync>>,
     ) -> bool;
+
+    /// Saves the edited control points: to the file they came from (`to`), or where the
+    /// person chooses (`choose`, or no file). Where they are now (`None`: the person
+    /// cancelled the choice); an error in one line, the edits kept.
+    fn save(&mut self, save: &Save<'_>) -> Result<Option<Source>, String>;
 
     /// Parts of the panel of this platform's own, for the scene shown (the page's
     /// downloads); none by default.
@@ -51,4 +56,19 @@ pub(crate) struct Shown<'a> {
     pub(crate) compare: bool,
     /// What the curve is coloured by, if anything.
     pub(crate) curve_color: Option<Measure>,
+}
+
+/// A save asked for: the text of the control-point file, and where.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Save<'a> {
+    /// The file's text (`pathfollow_export::points`).
+    pub(crate) text: &'a str,
+    /// Where the control points came from (`None`: the built-in spiral).
+    pub(crate) to: Option<&'a Source>,
+    /// Choose the name now ("save as").
+    #[cfg_attr(
+        target_arch = "wasm32",
+        allow(dead_code, reason = "the page's save is always a download")
+    )]
+    pub(crate) choose: bool,
 }

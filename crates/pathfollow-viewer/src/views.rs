@@ -16,6 +16,7 @@ use pathfollow_render::{Camera, RenderTarget, Renderer, SceneBuilder, TargetUse}
 use super::blit::Blit;
 use super::camera::{OrbitCamera, chase};
 use super::color32;
+use super::editor::{Editor, Shown as EditShown, ViewGeometry};
 use super::settings::{SceneKey, Settings};
 
 /// The 3D views' resolution as a fraction of the window's pixels on a software rasterizer
@@ -33,8 +34,10 @@ pub(super) struct ViewScene<'a> {
     pub(super) mesh: &'a Arc<Mesh>,
     /// The loaded orienters, one per method, shared with the views.
     pub(super) methods: &'a EveryMethod,
-    /// The load they came from.
+    /// The load or edit they came from.
     pub(super) generation: u64,
+    /// The load from the files they came from: a new one is framed again.
+    pub(super) load: u64,
 }
 
 /// One view: its scene builder, the target it is drawn into and the copy's binding of that
@@ -47,8 +50,10 @@ struct View {
 /// The views and their shared camera.
 #[derive(Default)]
 pub(super) struct Views {
-    /// What the builders were made from, and for which load.
+    /// What the builders were made from, and for which load or edit.
     key: Option<(SceneKey, u64)>,
+    /// The load from the files the camera framed.
+    framed: Option<u64>,
     views: Vec<View>,
     /// One renderer draws every view, each into a target of its own, so that views share
     /// the model's and the path's GPU buffers.
@@ -76,6 +81,7 @@ impl Views {
             mesh,
             methods,
             generation,
+            load,
         }: ViewScene<'_>,
         settings: &Settings,
     ) {
@@ -97,9 +103,10 @@ impl Views {
             .zip(drawn)
             .map(|(builder, drawn)| View { builder, drawn })
             .collect();
-        if self.key.as_ref().is_some_and(|(_, g)| *g != generation) {
-            self.orbit = None; // a new scene: frame it
+        if self.framed.is_some_and(|f| f != load) {
+            self.orbit = None; // a new scene: frame it (an edit keeps the camera)
         }
+        self.framed = Some(load);
         self.key = Some(key);
     }
 
@@ -110,13 +117,14 @@ impl Views {
         frame: &mut eframe::Frame,
         scene: ViewScene<'_>,
         settings: &mut Settings,
+        mut editor: Option<&mut Editor>,
         u: f64,
     ) {
         let Some(render_state) = frame.wgpu_render_state() else {
             ui.label("this viewer needs the wgpu renderer");
             return;
         };
-        let (path, mesh) = (scene.path, scene.mesh);
+        let (path, mesh, methods) = (scene.path, scene.mesh, scene.methods);
         self.prepare(scene, settings);
         let resolution = *settings.resolution.get_or_insert_with(|| {
             if is_software(&render_state.adapter.get_info()) {
@@ -193,6 +201,21 @@ impl Views {
             ui.painter().add(blit.paint(rect, bound));
             let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
             annotate(ui, rect, view.builder.annotations(), &camera, (w, h));
+            let geometry = ViewGeometry {
+                rect,
+                camera,
+                size: (w, h),
+            };
+            let shown = EditShown {
+                path,
+                methods,
+                method: view.builder.methods()[0],
+                model_size: view.builder.model_size(),
+            };
+            if let Some(editor) = editor.as_deref_mut() {
+                editor.project(i, &geometry);
+                editor.paint(ui, i, &geometry, &shown);
+            }
             if compare {
                 let m = view.builder.methods()[0];
                 label(
@@ -202,7 +225,7 @@ impl Views {
                     color32(method_color(m)),
                 );
             }
-            responses.push(response);
+            responses.push((response, geometry, shown));
         }
         if compare && self.views.len() < grid.cells() {
             let (x0, y0) = grid.origin(self.views.len());
@@ -224,14 +247,19 @@ impl Views {
         ui.allocate_rect(area, egui::Sense::hover());
         // one camera for all the views: whichever view the pointer moves, all follow
         let orbit = self.orbit.as_mut().expect("set above");
-        for response in responses {
+        let editing = editor.as_ref().is_some_and(|e| e.on);
+        for (i, (response, geometry, shown)) in responses.into_iter().enumerate() {
+            // in edit mode the left button edits; with Alt, or the middle button, it orbits
+            let took = editor
+                .as_deref_mut()
+                .is_some_and(|e| e.pointer(ui, i, &response, geometry, &shown));
             let d = response.drag_delta();
-            if response.dragged_by(egui::PointerButton::Primary) {
+            let middle = response.dragged_by(egui::PointerButton::Middle);
+            if (response.dragged_by(egui::PointerButton::Primary) && !took) || (editing && middle) {
                 orbit.orbit(f64::from(d.x), f64::from(d.y));
+                continue;
             }
-            if response.dragged_by(egui::PointerButton::Secondary)
-                || response.dragged_by(egui::PointerButton::Middle)
-            {
+            if response.dragged_by(egui::PointerButton::Secondary) || middle {
                 orbit.pan(f64::from(d.x), f64::from(d.y), f64::from(cell.y));
             }
             if response.hovered() {

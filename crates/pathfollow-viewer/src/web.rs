@@ -15,7 +15,7 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
 use crate::files::{Delivery, Files, Role, Source};
-use crate::platform::{Platform, Shown};
+use crate::platform::{Platform, Save, Shown};
 use crate::{Report, Viewer, ViewerOptions};
 
 /// The id of the status element the page must hold.
@@ -37,6 +37,8 @@ struct Query {
     no_tilt: bool,
     /// `aa=0`: start without antialiasing.
     no_antialiasing: bool,
+    /// `edit=1`: start in edit mode.
+    edit: bool,
 }
 
 fn query() -> Query {
@@ -61,6 +63,7 @@ fn query() -> Query {
         ribbon: yes("ribbon"),
         no_tilt: get("tilt").is_some_and(|v| v == "0"),
         no_antialiasing: get("aa").is_some_and(|v| v == "0"),
+        edit: yes("edit"),
     }
 }
 
@@ -150,6 +153,79 @@ fn wire_file_input(delivery: Delivery) {
     on_change.forget(); // lives as long as the page
 }
 
+/// The id of the page's save button: a click downloads the edited control points.
+pub const SAVE_BUTTON_ID: &str = "pathfollow-save";
+
+/// Set by the page's save button, taken by the next frame.
+static SAVE_ASKED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether there are unsaved edits, for the page's `beforeunload`.
+static DIRTY: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Wires the page's save button (if it has one) and asks before the page is left with
+/// unsaved edits (the browser's own "leave the page?" question).
+fn wire_save_and_leave() {
+    use std::sync::atomic::Ordering;
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    if let Some(button) = window
+        .document()
+        .and_then(|d| d.get_element_by_id(SAVE_BUTTON_ID))
+        .and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok())
+    {
+        let on_click =
+            Closure::<dyn FnMut()>::new(move || SAVE_ASKED.store(true, Ordering::SeqCst));
+        button.set_onclick(Some(on_click.as_ref().unchecked_ref()));
+        on_click.forget();
+    }
+    let on_leave = Closure::<dyn FnMut(web_sys::BeforeUnloadEvent)>::new(
+        move |event: web_sys::BeforeUnloadEvent| {
+            if DIRTY.load(Ordering::SeqCst) {
+                event.prevent_default();
+                event.set_return_value("the path has unsaved edits");
+            }
+        },
+    );
+    window.set_onbeforeunload(Some(on_leave.as_ref().unchecked_ref()));
+    on_leave.forget();
+}
+
+/// Sets the status element's editor attributes: `data-points` (every control point's
+/// `[x, y]` in CSS pixels of the page, `null` where not shown), `data-selected`,
+/// `data-edits`, `data-dirty` and `data-edit` (edit mode on).
+fn set_edit_attributes(state: &crate::EditState) {
+    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+        return;
+    };
+    let Some(e) = document.get_element_by_id(STATUS_ID) else {
+        return;
+    };
+    // the views' points are relative to the canvas
+    let (dx, dy) = document
+        .query_selector("canvas")
+        .ok()
+        .flatten()
+        .map(|c| {
+            let r = c.get_bounding_client_rect();
+            (r.left() as f32, r.top() as f32)
+        })
+        .unwrap_or_default();
+    let shifted = crate::EditState {
+        points: state
+            .points
+            .iter()
+            .map(|p| p.map(|[x, y]| [x + dx, y + dy]))
+            .collect(),
+        ..state.clone()
+    };
+    let _ = e.set_attribute("data-points", &shifted.points_json());
+    let _ = e.set_attribute("data-selected", &format!("{:?}", state.selected));
+    let _ = e.set_attribute("data-edits", &state.edits.to_string());
+    let _ = e.set_attribute("data-dirty", if state.dirty { "1" } else { "0" });
+    let _ = e.set_attribute("data-edit", if state.on { "1" } else { "0" });
+}
+
 /// Sets the status element's text.
 fn set_status(text: &str) {
     if let Some(e) = web_sys::window()
@@ -230,6 +306,22 @@ impl Platform for Page {
         false
     }
 
+    /// A download of `NAME.txt`, NAME the file's the points came from (without its
+    /// extension), or `path`.
+    fn save(&mut self, save: &Save<'_>) -> Result<Option<Source>, String> {
+        let name = save.to.map(Source::name).unwrap_or_default();
+        let name = name.rsplit('/').next().unwrap_or_default();
+        let stem = name.rsplit_once('.').map_or(name, |(stem, _)| stem);
+        let stem = if stem.is_empty() { "path" } else { stem };
+        let file = format!("{stem}.txt");
+        download(&file, "text/plain", save.text.as_bytes())
+            .map_err(|e| format!("cannot download {file}: {e:?}"))?;
+        Ok(Some(Source::Bytes(NamedBytes {
+            name: save.to.map_or(file, Source::name),
+            bytes: save.text.as_bytes().to_vec(),
+        })))
+    }
+
     /// The animation as `.glb` and the samples as CSV of the scene and settings shown,
     /// made by the same entry points as `pathfollow export` and `pathfollow sample`.
     fn extras_ui(&mut self, ui: &mut egui::Ui, shown: &Shown<'_>) {
@@ -295,6 +387,9 @@ struct WebApp {
     viewer: Viewer,
     report: Arc<Mutex<Report>>,
     shown: String,
+    /// The editor's state and the title last written into the page.
+    edit_shown: crate::EditState,
+    title_shown: String,
     /// The address's `u=`, applied once the fetched scene is there.
     start_u: Option<f64>,
 }
@@ -312,6 +407,25 @@ impl eframe::App for WebApp {
         }
         if let Some(u) = self.start_u.take() {
             self.viewer.set_u(u);
+        }
+        if SAVE_ASKED.swap(false, std::sync::atomic::Ordering::SeqCst) {
+            self.viewer.request_save();
+        }
+        DIRTY.store(self.viewer.dirty(), std::sync::atomic::Ordering::SeqCst);
+        let (edit, title) = self
+            .report
+            .lock()
+            .map(|r| (r.edit.clone(), r.title.clone()))
+            .unwrap_or_default();
+        if edit != self.edit_shown {
+            set_edit_attributes(&edit);
+            self.edit_shown = edit;
+        }
+        if title != self.title_shown {
+            if let Some(d) = web_sys::window().and_then(|w| w.document()) {
+                d.set_title(&title);
+            }
+            self.title_shown = title;
         }
         let status = self
             .report
@@ -341,6 +455,7 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
         ribbon: q.ribbon,
         no_tilt: q.no_tilt,
         no_antialiasing: q.no_antialiasing,
+        edit: q.edit,
         ..ViewerOptions::default()
     };
     let mut failed = Vec::new();
@@ -370,6 +485,7 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
             Box::new(move |_cc| {
                 let mut viewer = Viewer::new(options, app_report.clone());
                 wire_file_input(viewer.files_mut().delivery());
+                wire_save_and_leave();
                 if let Some(e) = failed.first() {
                     viewer.show_error(e.clone());
                 }
@@ -377,6 +493,8 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
                     viewer,
                     report: app_report,
                     shown: String::new(),
+                    edit_shown: crate::EditState::default(),
+                    title_shown: String::new(),
                     start_u,
                 }))
             }),

@@ -412,6 +412,10 @@ pub(crate) struct ViewArgs {
     /// Start with the ribbon: a band along the curve across each view's frames.
     #[arg(long)]
     pub ribbon: bool,
+    /// Start in edit mode: drag the control points, insert, delete, tilt, undo, save
+    /// (Tab turns it on and off; see the README's controls).
+    #[arg(long)]
+    pub edit: bool,
     /// With --quit-after: save a PNG of the window to this file before closing.
     #[arg(long, value_name = "FILE", requires = "quit_after")]
     pub screenshot: Option<PathBuf>,

@@ -29,6 +29,7 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
         ribbon: args.ribbon,
         no_tilt: args.path.no_tilt,
         screenshot: args.screenshot.is_some(),
+        edit: args.edit,
     })
     .and_then(|png| match (&args.screenshot, png) {
         (Some(file), Some(png)) => Ok(write_output(Some(file), &[], &png)?),
