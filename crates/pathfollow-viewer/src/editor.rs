@@ -530,8 +530,10 @@ impl Editor {
             return None;
         }
         let mut ask = None;
-        let (pressed, shift, command, alt, i_down, released_i) = ctx.input(|i| {
-            let pressed: Vec<egui::Key> = i
+        let (pressed, i_down, released_i) = ctx.input(|i| {
+            // each key with the modifiers of its own event: a Ctrl pressed in the same
+            // frame is not yet in the frame's modifiers
+            let pressed: Vec<(egui::Key, egui::Modifiers)> = i
                 .events
                 .iter()
                 .filter_map(|e| match e {
@@ -539,21 +541,20 @@ impl Editor {
                         key,
                         pressed: true,
                         repeat: false,
+                        modifiers,
                         ..
-                    } => Some(*key),
+                    } => Some((*key, *modifiers)),
                     _ => None,
                 })
                 .collect();
             (
                 pressed,
-                i.modifiers.shift,
-                i.modifiers.command,
-                i.modifiers.alt,
                 i.key_down(egui::Key::I),
                 i.key_released(egui::Key::I),
             )
         });
-        for key in pressed {
+        for (key, modifiers) in pressed {
+            let (shift, command, alt) = (modifiers.shift, modifiers.command, modifiers.alt);
             match key {
                 egui::Key::Tab => {
                     self.commit();

@@ -149,6 +149,11 @@ pub struct Report {
     pub status: String,
     /// The window's title: the file's name, marked while edits are unsaved.
     pub title: String,
+    /// Frames drawn while a gesture moved points (a drag), and their seconds: the editor's
+    /// frame rate.
+    pub drag_frames: u64,
+    /// Seconds of those frames.
+    pub drag_seconds: f64,
     /// Where the editor stands, for tests and tools (the page's status attributes).
     pub edit: EditState,
 }
@@ -802,11 +807,16 @@ impl eframe::App for Viewer {
             dirty: e.dirty(),
             on: e.on,
         });
+        let dragging = self.editor.as_ref().is_some_and(editor::Editor::dragging);
         if let Ok(mut r) = self.report.lock() {
             r.frames += 1;
             r.seconds = elapsed;
             r.status = status;
             r.title = title;
+            if dragging {
+                r.drag_frames += 1;
+                r.drag_seconds += dt;
+            }
             if let Some(edit) = edit {
                 r.edit = edit;
             }

@@ -20,9 +20,13 @@ struct DesktopApp {
     viewer: Viewer,
     report: Arc<std::sync::Mutex<Report>>,
     state_file: Option<PathBuf>,
-    /// The state last written.
+    /// The state last written, and when.
     written: EditState,
+    written_at: Option<std::time::Instant>,
 }
+
+/// The state file is written at most this often, seconds (a drag changes it every frame).
+const STATE_INTERVAL_S: f64 = 0.1;
 
 impl eframe::App for DesktopApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
@@ -33,7 +37,11 @@ impl eframe::App for DesktopApp {
             .lock()
             .map(|r| r.edit.clone())
             .unwrap_or_default();
-        if state != self.written {
+        let due = self
+            .written_at
+            .is_none_or(|t| t.elapsed().as_secs_f64() >= STATE_INTERVAL_S);
+        if due && state != self.written {
+            self.written_at = Some(std::time::Instant::now());
             // written whole and renamed, so that a reader never sees half of it
             let _ =
                 pathfollow_export::output::write_output(Some(file), &[], state.json().as_bytes());
@@ -147,6 +155,10 @@ pub struct Outcome {
     pub adapter: String,
     /// The window's picture as PNG, where [`ViewerOptions::screenshot`] asked for one.
     pub screenshot: Option<Vec<u8>>,
+    /// Frames drawn while points were dragged, and their seconds.
+    pub drag_frames: u64,
+    /// Seconds of those frames.
+    pub drag_seconds: f64,
 }
 
 /// Whether a window can open here (Linux needs an X11 or Wayland display).
@@ -185,6 +197,7 @@ pub fn run(options: ViewerOptions) -> Result<Outcome> {
                 report: app_report,
                 state_file,
                 written: EditState::default(),
+                written_at: None,
             }))
         }),
     )
@@ -195,5 +208,7 @@ pub fn run(options: ViewerOptions) -> Result<Outcome> {
         seconds: r.seconds,
         adapter: r.adapter,
         screenshot: r.screenshot,
+        drag_frames: r.drag_frames,
+        drag_seconds: r.drag_seconds,
     })
 }

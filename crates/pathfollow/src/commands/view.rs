@@ -54,6 +54,14 @@ fn run_viewer(options: ViewerOptions) -> Result<Option<Vec<u8>>> {
             outcome.adapter
         );
     }
+    if outcome.drag_frames > 0 {
+        eprintln!(
+            "pathfollow view: {} frames while dragging points in {:.1} s ({:.1} frames/s)",
+            outcome.drag_frames,
+            outcome.drag_seconds,
+            outcome.drag_frames as f64 / outcome.drag_seconds.max(1e-9)
+        );
+    }
     Ok(outcome.screenshot)
 }
 
