@@ -14,7 +14,7 @@
 use std::collections::BTreeSet;
 
 use eframe::egui;
-use glam::DVec3;
+use glam::{DMat4, DVec3};
 use pathfollow_core::Path;
 use pathfollow_core::edit::{ControlPoint, Edit, EditError, History, Polygon, Step};
 use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
@@ -26,6 +26,9 @@ const PICK_RADIUS: f32 = 9.0;
 /// Handles are drawn at most one per square of this size, points (a long path's points
 /// crowd), the selected and the hovered always.
 const HANDLE_CELL: f32 = 4.0;
+/// Handles drawn at most in one view: where more would show, the squares grow (a
+/// 100,000-point path shows its shape by its curve, not by 100,000 circles).
+const MAX_HANDLES: usize = 500;
 /// Tilt steps of `[` and `]`, degrees (with Shift: a tenth of it).
 const TILT_STEP_DEG: f64 = 5.0;
 
@@ -37,16 +40,33 @@ pub(super) struct ViewGeometry {
     pub(super) camera: Camera,
     /// The size of the picture drawn into the rectangle, pixels.
     pub(super) size: (u32, u32),
+    /// The camera's world-to-clip matrix at that size (made once: every handle is
+    /// projected through it every frame).
+    clip: DMat4,
 }
 
 impl ViewGeometry {
-    /// Where `p` shows in the window, or `None` behind the camera.
+    /// The geometry of a view drawn at `size` pixels into `rect` by `camera`.
+    pub(super) fn new(rect: egui::Rect, camera: Camera, size: (u32, u32)) -> ViewGeometry {
+        ViewGeometry {
+            rect,
+            camera,
+            size,
+            clip: camera.view_projection(f64::from(size.0) / f64::from(size.1)),
+        }
+    }
+
+    /// Where `p` shows in the window, or `None` behind the camera (as
+    /// [`Camera::project`], scaled from the picture's pixels to the rectangle).
     pub(super) fn project(&self, p: DVec3) -> Option<egui::Pos2> {
-        let (w, h) = self.size;
-        let (x, y) = self.camera.project(p, w, h)?;
+        let clip = self.clip * p.extend(1.0);
+        if clip.w <= 0.0 {
+            return None;
+        }
+        let (x, y) = (clip.x / clip.w, clip.y / clip.w);
         Some(egui::pos2(
-            self.rect.min.x + (x / f64::from(w)) as f32 * self.rect.width(),
-            self.rect.min.y + (y / f64::from(h)) as f32 * self.rect.height(),
+            self.rect.min.x + ((x * 0.5 + 0.5) as f32) * self.rect.width(),
+            self.rect.min.y + ((0.5 - y * 0.5) as f32) * self.rect.height(),
         ))
     }
 
@@ -1011,15 +1031,17 @@ impl Editor {
         let painter = ui.painter().with_clip_rect(view.rect);
         let dark = egui::Color32::from_gray(30);
         let selected = egui::Color32::from_rgb(255, 140, 0);
-        let mut taken = std::collections::HashSet::new();
-        for (i, p) in self.projected(index).iter().enumerate() {
-            let Some(p) = *p else { continue };
-            let is_selected = self.selected.contains(&i);
-            let is_hovered = self.hovered == Some(i);
-            let cell = ((p.x / HANDLE_CELL) as i32, (p.y / HANDLE_CELL) as i32);
-            if !(is_selected || is_hovered || taken.insert(cell)) {
+        let places = self.projected(index);
+        let shown_handles = thinned(places, view.rect);
+        for i in shown_handles
+            .into_iter()
+            .chain(self.selected.iter().copied())
+            .chain(self.hovered)
+        {
+            let Some(p) = places.get(i).copied().flatten() else {
                 continue;
-            }
+            };
+            let is_selected = self.selected.contains(&i);
             let (radius, fill) = if is_selected {
                 (5.5, selected)
             } else {
@@ -1027,7 +1049,7 @@ impl Editor {
             };
             painter.circle_filled(p, radius, fill);
             painter.circle_stroke(p, radius, egui::Stroke::new(1.5, dark));
-            if is_hovered {
+            if self.hovered == Some(i) {
                 painter.circle_stroke(p, radius + 3.0, egui::Stroke::new(1.5, selected));
             }
         }
@@ -1156,11 +1178,20 @@ impl Editor {
                 self.redo();
             }
         });
-        if let Some((m, error)) = &self.message {
-            if *error {
-                ui.colored_label(egui::Color32::from_rgb(200, 40, 40), m);
-            } else {
-                ui.small(m);
+        // the message's line is always there, so that the panel below it stays in place
+        match &self.message {
+            Some((m, error)) => {
+                let text = egui::RichText::new(m.as_str()).small();
+                let text = if *error {
+                    text.color(egui::Color32::from_rgb(200, 40, 40))
+                } else {
+                    text
+                };
+                ui.add(egui::Label::new(text).truncate())
+                    .on_hover_text(m.as_str());
+            }
+            None => {
+                ui.small(" ");
             }
         }
         if !self.on {
@@ -1273,38 +1304,45 @@ impl Editor {
 
     /// The selected point's numbers: typing one is one step.
     fn numbers_ui(&mut self, ui: &mut egui::Ui) {
+        // two lines whatever is selected, so that the panel below stays in place
         let indices = self.selected();
-        let [index] = indices[..] else {
-            ui.label(format!(
+        let one = match indices[..] {
+            [index] => Some(index),
+            _ => None,
+        };
+        ui.label(match one {
+            Some(index) => format!("point {index} of {}", self.polygon.len()),
+            None => format!(
                 "{} points selected of {}",
                 indices.len(),
                 self.polygon.len()
-            ));
-            return;
-        };
+            ),
+        });
+        let index = one.unwrap_or(0);
         let mut p = self.polygon.point(index);
         let start = p;
         let mut active = false;
-        ui.horizontal(|ui| {
-            ui.label(format!("point {index}"));
-            let speed = self.grid_step * 0.1;
-            for (name, v) in [
-                ("x", &mut p.position.x),
-                ("y", &mut p.position.y),
-                ("z", &mut p.position.z),
-            ] {
-                ui.label(name);
-                let r = ui.add(egui::DragValue::new(v).speed(speed).max_decimals(12));
-                active |= r.has_focus() || r.dragged();
+        let speed = self.grid_step * 0.1;
+        ui.add_enabled_ui(one.is_some(), |ui| {
+            let [x, y, z] = [&mut p.position.x, &mut p.position.y, &mut p.position.z];
+            let rows: [[(&str, &mut f64, f64); 2]; 2] = [
+                [("x", x, speed), ("y", y, speed)],
+                [("z", z, speed), ("tilt°", &mut p.tilt_deg, 0.5)],
+            ];
+            for row in rows {
+                ui.horizontal(|ui| {
+                    for (name, v, speed) in row {
+                        ui.add_sized([30.0, 18.0], egui::Label::new(name));
+                        let value = egui::DragValue::new(v).speed(speed).max_decimals(12);
+                        let r = ui.add_sized([110.0, 18.0], value);
+                        active |= r.has_focus() || r.dragged();
+                    }
+                });
             }
-            ui.label("tilt °");
-            let r = ui.add(
-                egui::DragValue::new(&mut p.tilt_deg)
-                    .speed(0.5)
-                    .max_decimals(12),
-            );
-            active |= r.has_focus() || r.dragged();
         });
+        if one.is_none() {
+            return;
+        }
         if p != start && p.position.is_finite() && p.tilt_deg.is_finite() {
             if !matches!(self.gesture, Some(Gesture::Typed { .. })) {
                 self.commit();
@@ -1343,6 +1381,36 @@ impl Editor {
                 self.bank_like.name()
             ),
         );
+    }
+}
+
+/// The handles to draw of `places` in `rect`: one per square of [`HANDLE_CELL`] points,
+/// the squares doubled until at most [`MAX_HANDLES`] are left (cost: a pass over the
+/// points per doubling, a few at most).
+fn thinned(places: &[Option<egui::Pos2>], rect: egui::Rect) -> Vec<usize> {
+    let mut cell = HANDLE_CELL;
+    loop {
+        let cols = (rect.width() / cell) as usize + 1;
+        let rows = (rect.height() / cell) as usize + 1;
+        let mut taken = vec![false; cols * rows];
+        let mut out = Vec::new();
+        for (i, p) in places.iter().enumerate() {
+            let Some(p) = p else { continue };
+            let c = ((p.x - rect.min.x) / cell) as usize;
+            let r = ((p.y - rect.min.y) / cell) as usize;
+            let k = r.min(rows - 1) * cols + c.min(cols - 1);
+            if !taken[k] {
+                taken[k] = true;
+                out.push(i);
+                if out.len() > MAX_HANDLES {
+                    break;
+                }
+            }
+        }
+        if out.len() <= MAX_HANDLES || cell > 256.0 {
+            return out;
+        }
+        cell *= 2.0;
     }
 }
 

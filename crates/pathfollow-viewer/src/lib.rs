@@ -504,8 +504,27 @@ impl Viewer {
         }
     }
 
+    /// The editor's part of the panel: at the top in edit mode, else below the files.
+    fn editor_ui(&mut self, ui: &mut egui::Ui) {
+        if let (Some(editor), Some(l)) = (&mut self.editor, &self.loaded) {
+            let shown = editor::Shown {
+                path: &l.path,
+                methods: &l.methods,
+                method: self.settings.method,
+                model_size: f64::from(l.mesh.size()),
+            };
+            if let Some(ask) = editor.ui(ui, &shown) {
+                self.save(ask);
+            }
+        }
+    }
+
     fn side_panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("pathfollow");
+        if self.editor.as_ref().is_some_and(|e| e.on) {
+            self.editor_ui(ui);
+            ui.separator();
+        }
         self.playback.ui(ui);
         ui.separator();
         self.settings.ui(ui);
@@ -527,17 +546,9 @@ impl Viewer {
                 }
             });
         }
-        ui.separator();
-        if let (Some(editor), Some(l)) = (&mut self.editor, &self.loaded) {
-            let shown = editor::Shown {
-                path: &l.path,
-                methods: &l.methods,
-                method: self.settings.method,
-                model_size: f64::from(l.mesh.size()),
-            };
-            if let Some(ask) = editor.ui(ui, &shown) {
-                self.save(ask);
-            }
+        if !self.editor.as_ref().is_some_and(|e| e.on) {
+            ui.separator();
+            self.editor_ui(ui);
         }
         for e in [&self.error, &self.views.error].into_iter().flatten() {
             ui.colored_label(egui::Color32::from_rgb(200, 40, 40), e);

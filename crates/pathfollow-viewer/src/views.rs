@@ -201,11 +201,7 @@ impl Views {
             ui.painter().add(blit.paint(rect, bound));
             let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
             annotate(ui, rect, view.builder.annotations(), &camera, (w, h));
-            let geometry = ViewGeometry {
-                rect,
-                camera,
-                size: (w, h),
-            };
+            let geometry = ViewGeometry::new(rect, camera, (w, h));
             let shown = EditShown {
                 path,
                 methods,

@@ -25,6 +25,9 @@ fn display() -> Option<String> {
 
 /// Runs `pathfollow view ARGS` on `display`; what it printed.
 fn view(display: &str, args: &[&str]) -> std::process::Output {
+    let _turn = POINTER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let mut all = vec!["view"];
     all.extend_from_slice(args);
     let started = std::time::Instant::now();
@@ -123,6 +126,9 @@ fn ribbon_green_pixels(shot: &std::path::Path) -> usize {
 #[test]
 fn the_ribbon_checkbox_draws_the_band() {
     let Some(display) = display() else { return };
+    let _turn = POINTER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     if std::process::Command::new("xdotool")
         .arg("version")
         .output()
@@ -199,4 +205,355 @@ fn the_ribbon_checkbox_draws_the_band() {
         after > 4000 && after > 5 * before.max(1),
         "green pixels: {before} without the ribbon, {after} with it"
     );
+}
+
+/// The viewer tests take turns: their windows open at the same place on the display, and
+/// one pointer and one keyboard serve them all.
+static POINTER: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Runs `xdotool ARGS` on `display`, then lets a few frames pass, as a hand does.
+fn xdotool(display: &str, args: &[&str]) {
+    let status = std::process::Command::new("xdotool")
+        .args(args)
+        .env("DISPLAY", display)
+        .status()
+        .unwrap();
+    assert!(status.success(), "xdotool {args:?}");
+    std::thread::sleep(std::time::Duration::from_millis(150));
+}
+
+/// Whether xdotool is there (else the test skips visibly, unless a display is required).
+fn have_xdotool(what: &str) -> bool {
+    if std::process::Command::new("xdotool")
+        .arg("version")
+        .output()
+        .is_ok()
+    {
+        return true;
+    }
+    if std::env::var_os("PATHFOLLOW_REQUIRE_DISPLAY").is_some() {
+        panic!("xdotool is needed to {what}");
+    }
+    eprintln!("SKIPPED: no xdotool; could not {what}");
+    false
+}
+
+/// The window of process `pid` on `display`, once it is mapped.
+fn window_of(display: &str, pid: u32) -> String {
+    for _ in 0..200 {
+        let o = std::process::Command::new("xdotool")
+            .args(["search", "--onlyvisible", "--pid", &pid.to_string()])
+            .env("DISPLAY", display)
+            .output()
+            .unwrap();
+        if let Some(id) = String::from_utf8_lossy(&o.stdout).lines().next() {
+            return id.to_owned();
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    panic!("the viewer's window did not show");
+}
+
+/// The editor's state the window writes (`PATHFOLLOW_VIEWER_STATE`), once `ready` holds
+/// of it (within 20 s).
+#[track_caller]
+fn state_when(
+    file: &std::path::Path,
+    what: &str,
+    ready: impl Fn(&serde_json::Value) -> bool,
+) -> serde_json::Value {
+    let started = std::time::Instant::now();
+    loop {
+        if let Ok(text) = std::fs::read_to_string(file)
+            && let Ok(v) = serde_json::from_str::<serde_json::Value>(&text)
+            && ready(&v)
+        {
+            return v;
+        }
+        assert!(
+            started.elapsed().as_secs() < 20,
+            "{what}: the state stayed {}",
+            std::fs::read_to_string(file).unwrap_or_default()
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+}
+
+/// The window's place of control point `i` in `state`.
+fn place(state: &serde_json::Value, i: usize) -> (i64, i64) {
+    let p = &state["points"][i];
+    (
+        p[0].as_f64().expect("point shown").round() as i64,
+        p[1].as_f64().unwrap().round() as i64,
+    )
+}
+
+/// The file's text once it differs from `from` (within 10 s).
+#[track_caller]
+fn file_when_not(file: &std::path::Path, from: &str) -> String {
+    let started = std::time::Instant::now();
+    loop {
+        let text = std::fs::read_to_string(file).unwrap_or_default();
+        if text != from {
+            return text;
+        }
+        assert!(
+            started.elapsed().as_secs() < 10,
+            "{} was not saved",
+            file.display()
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+}
+
+/// Positions of `pathfollow sample` of `file` at `us`.
+fn positions(file: &std::path::Path, closed: bool, us: &[f64]) -> Vec<[f64; 3]> {
+    let at = us.iter().map(f64::to_string).collect::<Vec<_>>().join(",");
+    let mut args = vec!["sample", "--path", file.to_str().unwrap(), "--at", &at];
+    if closed {
+        args.push("--closed");
+    }
+    let o = command(&args).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (x, y, z) = (col("x"), col("y"), col("z"));
+    lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|s| s.parse().unwrap()).collect();
+            [v[x], v[y], v[z]]
+        })
+        .collect()
+}
+
+/// Edit mode with the real pointer and keys (xdotool), each checked in the file saved:
+/// a drag, saved through a symlink; undo back to the original bytes and redo to the
+/// dragged ones; a move locked to X; delete and insert; subdivide all (the saved curve at
+/// `2u` is the original at `u`, open and then closed); a save that fails keeps the edits
+/// and says so; a file changed on disk is not reloaded over unsaved edits.
+#[test]
+fn editing_in_the_window_is_saved_and_undone() {
+    let Some(display) = display() else { return };
+    if !have_xdotool("edit in the viewer") {
+        return;
+    }
+    let _turn = POINTER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("points.txt");
+    let original = "0 0 0\n1 0 0\n2 1 0.5\n3 1 1\n4 0 1\n5 0 0.25\n";
+    std::fs::write(&file, original).unwrap();
+    let link = dir.path().join("link.txt");
+    std::os::unix::fs::symlink("points.txt", &link).unwrap();
+    let state_file = dir.path().join("state.json");
+    let child = command(&[
+        "view",
+        "--edit",
+        "--path",
+        link.to_str().unwrap(),
+        "--at",
+        "0.5",
+        "--no-antialiasing",
+        "--quit-after",
+        "75",
+    ])
+    .env("DISPLAY", &display)
+    .env_remove("WAYLAND_DISPLAY")
+    .env("PATHFOLLOW_VIEWER_STATE", &state_file)
+    .spawn()
+    .unwrap();
+    let child = KillOnDrop(child);
+    let window = window_of(&display, child.0.id());
+    let x = |args: &[&str]| xdotool(&display, args);
+    state_when(&state_file, "the handles", |s| {
+        s["edit"] == true && s["points"].as_array().is_some_and(|p| p.len() == 6)
+    });
+    // the first frames settle the layout
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    x(&["windowfocus", &window]);
+    let s = state_when(&state_file, "the handles", |_| true);
+    let drag = |from: (i64, i64), by: (i64, i64), during: &dyn Fn(i64)| {
+        x(&[
+            "mousemove",
+            "--window",
+            &window,
+            &from.0.to_string(),
+            &from.1.to_string(),
+        ]);
+        x(&["mousedown", "1"]);
+        for k in 1..=10 {
+            during(k);
+            let (px, py) = (from.0 + by.0 * k / 10, from.1 + by.1 * k / 10);
+            x(&[
+                "mousemove",
+                "--window",
+                &window,
+                &px.to_string(),
+                &py.to_string(),
+            ]);
+        }
+        x(&["mouseup", "1"]);
+    };
+    let lines = |text: &str| text.lines().map(str::to_owned).collect::<Vec<_>>();
+
+    // a drag of point 3 is one step, saved through the link
+    drag(place(&s, 3), (40, 50), &|_| {});
+    state_when(&state_file, "the drag", |s| {
+        s["edits"] == 1 && s["dirty"] == true
+    });
+    x(&["key", "ctrl+s"]);
+    let dragged = file_when_not(&file, original);
+    state_when(&state_file, "the save", |s| s["dirty"] == false);
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    let (old, new) = (lines(original), lines(&dragged));
+    assert_eq!(new.len(), 6);
+    for i in [0, 1, 2, 4, 5] {
+        assert_eq!(old[i], new[i], "only point 3 moved");
+    }
+    assert_ne!(old[3], new[3]);
+
+    // undo gives back the original bytes, redo the dragged ones
+    x(&["key", "ctrl+z"]);
+    state_when(&state_file, "the undo", |s| {
+        s["edits"] == 0 && s["dirty"] == true
+    });
+    x(&["key", "ctrl+s"]);
+    assert_eq!(file_when_not(&file, &dragged), original);
+    x(&["key", "ctrl+shift+z"]);
+    state_when(&state_file, "the redo", |s| s["edits"] == 1);
+    x(&["key", "ctrl+s"]);
+    assert_eq!(file_when_not(&file, original), dragged);
+
+    // X pressed while dragging point 1 locks the move to the world's X axis
+    let s = state_when(&state_file, "saved", |s| s["dirty"] == false);
+    drag(place(&s, 1), (-60, 30), &|k| {
+        if k == 3 {
+            xdotool(&display, &["key", "x"]);
+        }
+    });
+    state_when(&state_file, "the locked move", |s| s["edits"] == 2);
+    x(&["key", "ctrl+s"]);
+    let locked = file_when_not(&file, &dragged);
+    let (before, after) = (lines(&dragged), lines(&locked));
+    let words = |l: &str| l.split(' ').map(str::to_owned).collect::<Vec<_>>();
+    let (b, a) = (words(&before[1]), words(&after[1]));
+    assert_ne!(b[0], a[0], "x moved: {b:?} -> {a:?}");
+    assert_eq!(b[1..], a[1..], "y and z kept to the bit");
+
+    // X deletes the selected point; holding I over the curve and letting go inserts one
+    let s = state_when(&state_file, "saved", |s| s["dirty"] == false);
+    x(&[
+        "mousemove",
+        "--window",
+        &window,
+        &place(&s, 5).0.to_string(),
+        &place(&s, 5).1.to_string(),
+    ]);
+    x(&["click", "1"]);
+    state_when(&state_file, "the selection", |s| {
+        s["selected"] == serde_json::json!([5])
+    });
+    x(&["key", "x"]);
+    let s = state_when(&state_file, "the delete", |s| {
+        s["points"].as_array().is_some_and(|p| p.len() == 5)
+    });
+    // the curve's start, (P0 + 4 P1 + P2) / 6, near where its handles' mean shows
+    let (p0, p1, p2) = (place(&s, 0), place(&s, 1), place(&s, 2));
+    let at = ((p0.0 + 4 * p1.0 + p2.0) / 6, (p0.1 + 4 * p1.1 + p2.1) / 6);
+    x(&[
+        "mousemove",
+        "--window",
+        &window,
+        &at.0.to_string(),
+        &at.1.to_string(),
+    ]);
+    x(&["keydown", "i"]);
+    std::thread::sleep(std::time::Duration::from_millis(600));
+    x(&["keyup", "i"]);
+    state_when(&state_file, "the insert", |s| {
+        s["points"].as_array().is_some_and(|p| p.len() == 6)
+    });
+    x(&["key", "ctrl+s"]);
+    let before_subdivide = file_when_not(&file, &locked);
+    assert_eq!(lines(&before_subdivide).len(), 6);
+
+    // "subdivide all" (the panel's button, at the top in edit mode) keeps the curve
+    let subdivide = |closed: bool, from: &str| {
+        let saved = dir.path().join(format!("before-{closed}.txt"));
+        std::fs::write(&saved, from).unwrap();
+        x(&["mousemove", "--window", &window, "968", "218"]);
+        x(&["click", "1"]);
+        x(&["key", "ctrl+s"]);
+        let text = file_when_not(&file, from);
+        let n = lines(from).len();
+        assert_eq!(lines(&text).len(), if closed { 2 * n } else { 2 * n - 3 });
+        let segments = if closed { n } else { n - 3 } as f64;
+        let us: Vec<f64> = (0..=40).map(|k| segments * f64::from(k) / 40.0).collect();
+        let twice: Vec<f64> = us.iter().map(|u| 2.0 * u).collect();
+        let (a, b) = (
+            positions(&saved, closed, &us),
+            positions(&file, closed, &twice),
+        );
+        for (p, q) in a.iter().zip(&b) {
+            let d = (0..3).map(|k| (p[k] - q[k]).abs()).fold(0.0, f64::max);
+            assert!(d < 1e-12, "closed {closed}: {p:?} against {q:?}");
+        }
+        text
+    };
+    let subdivided = subdivide(false, &before_subdivide);
+    // "close" beside it, saved, then subdivided again: the closed curve is kept too
+    x(&["mousemove", "--window", &window, "1154", "218"]);
+    x(&["click", "1"]);
+    state_when(&state_file, "closed", |s| s["dirty"] == true);
+    x(&["key", "ctrl+s"]);
+    let closed = {
+        state_when(&state_file, "saved closed", |s| s["dirty"] == false);
+        std::fs::read_to_string(&file).unwrap()
+    };
+    assert_eq!(closed, subdivided, "closing changes no point");
+    subdivide(true, &closed);
+
+    // a save that fails (a folder where the file was) says so and keeps the edits
+    let s = state_when(&state_file, "saved", |s| s["dirty"] == false);
+    drag(place(&s, 2), (30, -30), &|_| {});
+    let edits = state_when(&state_file, "a drag", |s| s["dirty"] == true)["edits"].clone();
+    std::fs::remove_file(&file).unwrap();
+    std::fs::create_dir(&file).unwrap();
+    x(&["key", "ctrl+s"]);
+    std::thread::sleep(std::time::Duration::from_millis(800));
+    let s = state_when(&state_file, "the failed save", |s| s["dirty"] == true);
+    assert_eq!(s["edits"], edits, "no edit lost");
+    std::fs::remove_dir(&file).unwrap();
+    x(&["key", "ctrl+s"]);
+    state_when(&state_file, "the save after", |s| s["dirty"] == false);
+    let kept = std::fs::read_to_string(&file).unwrap();
+
+    // a change on disk while there are unsaved edits is not loaded over them
+    drag(place(&s, 1), (0, 40), &|_| {});
+    let s = state_when(&state_file, "another drag", |s| s["dirty"] == true);
+    std::fs::write(&file, original).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let after = state_when(&state_file, "still mine", |_| true);
+    assert_eq!(after["edits"], s["edits"]);
+    assert_eq!(after["points"], s["points"], "the edits stay");
+    assert_eq!(after["dirty"], true);
+    assert_ne!(kept, original);
+}
+
+/// A child process killed when the test ends, passed or failed.
+struct KillOnDrop(std::process::Child);
+
+impl Drop for KillOnDrop {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
 }
