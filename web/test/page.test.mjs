@@ -1,7 +1,9 @@
 // The web page as a user sees it, in Debian's Chromium driven by playwright-core: it reaches
 // `ready`, draws the curve and the model, loads a path= address and a file given to its file
 // input, reports a bad file with its name and line, draws another picture for another
-// method, shows the compare views, and logs no console errors. Screenshots go to
+// method, shows the compare views, edits the path in edit mode (drag, axis lock, undo and
+// redo, extrude, insert, delete, the save button and Ctrl+S, asking before a reload), and
+// logs no console errors. Screenshots go to
 // web/test/out/ to be looked at. Run by `npm test --prefix web` after `bash web/build.sh`.
 //
 // WebGL2 runs on SwiftShader (--disable-gpu); WebGPU would need the GPU process, so the
@@ -189,7 +191,127 @@ try {
     const n = count(cpic, rgb, 14, [0, 0, 900, 720]);
     check(n > 15, `the ${name} view is labelled in its colour (${n} pixels)`);
   }
-  for (const r of [first, frenet, ribboned, loop, compare]) {
+  await compare.page.close();
+
+  // 6. edit mode with the real mouse and keys, checked in the status attributes and the
+  // bytes of the downloads
+  const edit = await open("?path=fixtures/loop.txt&edit=1&u=0.5");
+  const ep = edit.page;
+  check(edit.status === "ready: 6 control points, 3 segments, rmf", `edit=1 (${edit.status})`);
+  const attrs = async () => ep.evaluate(() => {
+    const e = document.getElementById("pathfollow-status");
+    return {
+      points: JSON.parse(e.dataset.points ?? "[]"),
+      selected: JSON.parse(e.dataset.selected ?? "[]"),
+      edits: Number(e.dataset.edits),
+      dirty: e.dataset.dirty,
+      edit: e.dataset.edit,
+      status: e.textContent,
+    };
+  });
+  const until = async (what, test) => {
+    const start = Date.now();
+    let a = await attrs();
+    while (!test(a) && Date.now() - start < 20000) {
+      await ep.waitForTimeout(100);
+      a = await attrs();
+    }
+    check(test(a), `${what} (${JSON.stringify({ ...a, points: a.points.length })})`);
+    return a;
+  };
+  const drag = async ([x, y], [dx, dy], during = () => {}) => {
+    await ep.mouse.move(x, y);
+    await ep.mouse.down();
+    for (let k = 1; k <= 10; k++) {
+      await during(k);
+      await ep.mouse.move(x + (dx * k) / 10, y + (dy * k) / 10);
+      await ep.waitForTimeout(60);
+    }
+    await ep.mouse.up();
+  };
+  const saved = async (how) => {
+    const wait = ep.waitForEvent("download", { timeout: 20000 }).catch(() => null);
+    await how();
+    const d = await wait;
+    if (!d) return { name: "no download", lines: [] };
+    const file = join(out, `edit-${Date.now()}-${d.suggestedFilename()}`);
+    await d.saveAs(file);
+    const text = (await readFile(file)).toString();
+    return { name: d.suggestedFilename(), text, lines: text.trim().split("\n").map((l) => l.split(" ")) };
+  };
+  let a = await until("the handles are there, edit mode on", (a) => a.points.length === 6 && a.edit === "1");
+  await ep.waitForTimeout(1500);
+  a = await attrs();
+  const original = (await readFile(join(fixtures, "loop.txt"))).toString().split("\n")
+    .filter((l) => l && !l.startsWith("#")).map((l) => l.trim().split(/\s+/).map(Number));
+
+  // a drag of point 2 is one step; undo and redo
+  await drag(a.points[2], [40, 30]);
+  await until("a drag is one step, unsaved", (a) => a.edits === 1 && a.dirty === "1");
+  await ep.keyboard.press("Control+z");
+  await until("Ctrl+Z undoes it", (a) => a.edits === 0);
+  await ep.keyboard.press("Control+Shift+z");
+  await until("Ctrl+Shift+Z redoes it", (a) => a.edits === 1);
+  const save1 = await saved(() => ep.click("#pathfollow-save"));
+  check(save1.name === "loop.txt", `the save button downloads loop.txt (${save1.name})`);
+  const moved = save1.lines.map((l) => l.map(Number));
+  check(moved.length === 6 && [0, 1, 3, 4, 5].every((i) => moved[i].every((v, k) => v === original[i][k]))
+    && moved[2].some((v, k) => v !== original[2][k]), `only point 2 moved (${save1.text?.split("\n")[2]})`);
+  await until("saved: not dirty", (a) => a.dirty === "0");
+
+  // X pressed while dragging point 4 locks the move to the world's X; Ctrl+S downloads
+  a = await attrs();
+  await drag(a.points[4], [-50, 25], async (k) => { if (k === 3) await ep.keyboard.press("x"); });
+  await until("the locked move", (a) => a.edits === 2);
+  const save2 = await saved(() => ep.keyboard.press("Control+s"));
+  check(save2.lines.length === 6 && save2.lines[4][0] !== save1.lines[4][0]
+    && save2.lines[4][1] === save1.lines[4][1] && save2.lines[4][2] === save1.lines[4][2],
+    `Ctrl+S saves; X locked the move to x (${save1.lines[4]?.join(" ")} -> ${save2.lines[4]?.join(" ")})`);
+
+  // select the last point, E extrudes a new one beyond it, moved and placed with a click
+  a = await attrs();
+  await ep.mouse.click(...a.points[5]);
+  await until("a click selects", (a) => JSON.stringify(a.selected) === "[5]");
+  await ep.keyboard.press("e");
+  await ep.mouse.move(a.points[5][0] + 30, a.points[5][1] + 10);
+  await ep.waitForTimeout(300);
+  await ep.mouse.move(a.points[5][0] + 50, a.points[5][1] + 20);
+  await ep.waitForTimeout(300);
+  await ep.mouse.click(a.points[5][0] + 50, a.points[5][1] + 20);
+  a = await until("E extrudes a seventh point", (a) => a.points.length === 7 && a.status.startsWith("ready: 7 control points, 4 segments"));
+
+  // holding I shows where the point would go; letting go inserts it
+  const [p0, p1, p2] = [a.points[0], a.points[1], a.points[2]];
+  await ep.mouse.move((p0[0] + 4 * p1[0] + p2[0]) / 6, (p0[1] + 4 * p1[1] + p2[1]) / 6);
+  await ep.keyboard.down("i");
+  await ep.waitForTimeout(700);
+  await picture(ep, "edit-insert-preview");
+  await ep.keyboard.up("i");
+  a = await until("I inserts an eighth point", (a) => a.points.length === 8);
+
+  // X deletes the selected point (the one inserted is selected); undo brings it back
+  await ep.keyboard.press("x");
+  a = await until("X deletes the selection", (a) => a.points.length === 7);
+  await ep.keyboard.press("Control+z");
+  a = await until("undo brings it back", (a) => a.points.length === 8 && a.edits === 4);
+  await ep.mouse.click(...a.points[3]);
+  await until("select point 3", (a) => JSON.stringify(a.selected) === "[3]");
+  await picture(ep, "edit-selected");
+  check(a.dirty === "1", "unsaved edits are marked");
+  const title = await ep.title();
+  check(title.includes("unsaved"), `the title marks them (${title})`);
+
+  // reloading the page with unsaved edits asks first; dismissed, the edits stay
+  let asked = false;
+  ep.on("dialog", async (d) => { asked = d.type() === "beforeunload"; await d.dismiss(); });
+  await ep.reload({ timeout: 5000 }).catch(() => {});
+  await ep.waitForTimeout(1000);
+  check(asked, "reloading with unsaved edits asks first");
+  a = await attrs();
+  check(a.points.length === 8 && a.dirty === "1", `dismissed, the edits stay (${a.points.length} points)`);
+  await ep.close();
+
+  for (const r of [first, frenet, ribboned, loop, compare, edit]) {
     check(r.errors.length === 0, `no console errors (${r.errors.join(" | ")})`);
   }
 } finally {

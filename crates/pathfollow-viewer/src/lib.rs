@@ -546,10 +546,6 @@ impl Viewer {
                 }
             });
         }
-        if !self.editor.as_ref().is_some_and(|e| e.on) {
-            ui.separator();
-            self.editor_ui(ui);
-        }
         for e in [&self.error, &self.views.error].into_iter().flatten() {
             ui.colored_label(egui::Color32::from_rgb(200, 40, 40), e);
         }
@@ -567,6 +563,11 @@ impl Viewer {
                 curve_color: self.settings.path.curve_color,
             },
         );
+        if !self.editor.as_ref().is_some_and(|e| e.on) {
+            ui.separator();
+            self.editor_ui(ui);
+        }
+        let Some(l) = &self.loaded else { return };
         ui.separator();
         let u = self.playback.u(&l.path);
         let method = self.settings.method;

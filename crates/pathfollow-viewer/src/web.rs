@@ -187,7 +187,9 @@ fn wire_save_and_leave() {
             }
         },
     );
-    window.set_onbeforeunload(Some(on_leave.as_ref().unchecked_ref()));
+    // a listener of its own: eframe's runner has handlers on the window too
+    let _ =
+        window.add_event_listener_with_callback("beforeunload", on_leave.as_ref().unchecked_ref());
     on_leave.forget();
 }
 
