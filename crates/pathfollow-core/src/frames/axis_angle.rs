@@ -200,6 +200,10 @@ impl Prepared for ClosedForm {
         Box::new(ClosedFormWalk(self))
     }
 
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
     #[cfg(test)]
     fn stretches_made(&self) -> usize {
         0

@@ -26,7 +26,7 @@ const CELLS_PER_SEGMENT: usize = 4;
 const MAX_DEPTH: u32 = 12;
 
 /// One grid point.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Knot {
     pub(super) u: f64,
     /// The orientation there, sign-continuous along the grid.

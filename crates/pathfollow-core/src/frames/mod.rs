@@ -368,13 +368,15 @@ impl Orienter {
         options: &FrameOptions,
         first_stretch_shift: u32,
     ) -> Self {
-        let setup = Setup::new(path, options, first_stretch_shift);
-        let prepared = match method {
-            Method::AxisAngle => axis_angle::prepare(&setup),
-            Method::Frenet => frenet::prepare(&setup),
-            Method::Rmf => rmf::prepare(&setup),
-            Method::WorldUp => world_up::prepare(&setup),
-            Method::Banked => banked::prepare(&setup),
+        let prepared: Arc<dyn Prepared> = match method {
+            // its profile needs the whole path's world-up frames: made when first asked
+            Method::Banked => Arc::new(Lazy {
+                path: path.clone(),
+                options: *options,
+                first_stretch_shift,
+                made: std::sync::OnceLock::new(),
+            }),
+            _ => prepare(method, &Setup::new(path, options, first_stretch_shift)),
         };
         Self {
             path: path.clone(),
@@ -382,6 +384,62 @@ impl Orienter {
             options: *options,
             prepared,
         }
+    }
+
+    /// The same method with the same options on `path`, an edit of this orienter's path
+    /// that left its first `first_changed_segment` segments as they were
+    /// ([`edit::first_changed_segment`](crate::edit::first_changed_segment)): what this
+    /// orienter carried along those segments is taken over where it holds the same bits on
+    /// the new path (an open path of as many segments; not `banked`, whose frames depend on
+    /// the whole path), and only the rest is made again as queries reach it. Every answer is
+    /// bit for bit that of [`Orienter::new`] on `path`: moving one point in the middle of a
+    /// long path makes again only what comes after it.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use pathfollow_core::edit::{Polygon, first_changed_segment};
+    /// use pathfollow_core::{FrameOptions, Method, Orienter, Path, UniformCubicBSpline, builtin};
+    ///
+    /// let points = builtin::random_walk(2003, 7, 1.0);
+    /// let path = Path::new(UniformCubicBSpline::new(points, false)?);
+    /// let before = Orienter::new(&path, Method::Rmf, &FrameOptions::default());
+    /// let _ = before.at(path.u_max()); // made along the whole path
+    /// let polygon = Polygon::of_path(&path);
+    /// let moved = polygon.moved(&[1500], &[glam::DVec3::ZERO]).unwrap();
+    /// let mut edited = polygon.clone();
+    /// let first = moved.apply(&mut edited);
+    /// let new_path = edited.to_path().unwrap();
+    /// let after = before.after_edit(&new_path, first_changed_segment(first, false));
+    /// let fresh = Orienter::new(&new_path, Method::Rmf, &FrameOptions::default());
+    /// for u in [0.0, 700.0, 1496.5, 1999.0] {
+    ///     assert_eq!(after.at(u).rotation, fresh.at(u).rotation);
+    /// }
+    /// # Ok::<(), pathfollow_core::CurveError>(())
+    /// ```
+    #[must_use]
+    pub fn after_edit(&self, path: &Path, first_changed_segment: usize) -> Orienter {
+        self.after_edit_with_first_stretch(
+            path,
+            first_changed_segment,
+            stretches::FIRST_STRETCH_SHIFT,
+        )
+    }
+
+    /// [`after_edit`](Self::after_edit) for orienters made with a first stretch of
+    /// `2^first_stretch_shift` segments.
+    fn after_edit_with_first_stretch(
+        &self,
+        path: &Path,
+        first_changed_segment: usize,
+        first_stretch_shift: u32,
+    ) -> Orienter {
+        let mut fresh =
+            Self::with_first_stretch(path, self.method, &self.options, first_stretch_shift);
+        if let Some(prepared) = Arc::get_mut(&mut fresh.prepared) {
+            prepared.graft(&*self.prepared, first_changed_segment);
+        }
+        fresh
     }
 
     /// The method.
@@ -558,6 +616,20 @@ impl EveryMethod {
         EveryMethod { orienters }
     }
 
+    /// Every method on `path`, an edit of theirs that left its first
+    /// `first_changed_segment` segments as they were: each from its orienter here
+    /// ([`Orienter::after_edit`]).
+    #[must_use]
+    pub fn after_edit(&self, path: &Path, first_changed_segment: usize) -> Self {
+        let mut orienters = self.orienters.iter();
+        Self::from_fn(|_| {
+            orienters
+                .next()
+                .expect("one orienter per method")
+                .after_edit(path, first_changed_segment)
+        })
+    }
+
     /// The orienter of `method`.
     #[must_use]
     pub fn get(&self, method: Method) -> &Orienter {
@@ -574,6 +646,66 @@ impl EveryMethod {
     #[must_use]
     pub fn path(&self) -> &Path {
         self.orienters[0].path()
+    }
+}
+
+/// `method` prepared as `setup` says.
+fn prepare(method: Method, setup: &Setup<'_>) -> Arc<dyn Prepared> {
+    match method {
+        Method::AxisAngle => axis_angle::prepare(setup),
+        Method::Frenet => frenet::prepare(setup),
+        Method::Rmf => rmf::prepare(setup),
+        Method::WorldUp => world_up::prepare(setup),
+        Method::Banked => banked::prepare(setup),
+    }
+}
+
+/// `banked` prepared when first asked: its profile is made from the world-up frames of
+/// the whole path, which an orienter that is never asked (the viewer's, while a point of a
+/// long path is dragged and only another method is shown) should not cost.
+#[derive(Debug)]
+struct Lazy {
+    path: Path,
+    options: FrameOptions,
+    first_stretch_shift: u32,
+    made: std::sync::OnceLock<Arc<dyn Prepared>>,
+}
+
+impl Lazy {
+    fn get(&self) -> &Arc<dyn Prepared> {
+        self.made.get_or_init(|| {
+            prepare(
+                Method::Banked,
+                &Setup::new(&self.path, &self.options, self.first_stretch_shift),
+            )
+        })
+    }
+}
+
+impl Prepared for Lazy {
+    fn at(&self, u: f64) -> Orientation {
+        self.get().at(u)
+    }
+
+    fn rotations_into(&self, us: &[f64], out: &mut Vec<DQuat>) {
+        self.get().rotations_into(us, out);
+    }
+
+    fn falls_back(&self, u: f64) -> bool {
+        self.get().falls_back(u)
+    }
+
+    fn walk(self: Arc<Self>) -> Box<dyn Walker> {
+        self.get().clone().walk()
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    #[cfg(test)]
+    fn stretches_made(&self) -> usize {
+        self.get().stretches_made()
     }
 }
 
@@ -638,6 +770,56 @@ impl Walk {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An orienter after an edit answers bit for bit as one made afresh on the edited
+    /// path, for every method, for edits near the start, in the middle and near the end,
+    /// with what it took over from the orienter before the edit (small stretches, so that
+    /// there are many).
+    #[test]
+    fn an_orienter_after_an_edit_is_one_made_afresh() {
+        use crate::edit::{Polygon, first_changed_segment};
+        let points = crate::builtin::random_walk(603, 11, 1.0);
+        let path = Path::new(crate::UniformCubicBSpline::new(points, false).unwrap());
+        let options = FrameOptions::default();
+        let polygon = Polygon::of_path(&path);
+        let us: Vec<f64> = (0..=6000)
+            .map(|k| path.u_max() * f64::from(k) / 6000.0)
+            .collect();
+        for method in Method::ALL {
+            let before = Orienter::with_first_stretch(&path, method, &options, 3);
+            let _ = before.at(path.u_max());
+            for moved in [2, 40, 300, 590, 602] {
+                let mut edited = polygon.clone();
+                let at = polygon.points()[moved] + DVec3::new(0.3, -0.2, 0.5);
+                let first = polygon.moved(&[moved], &[at]).unwrap().apply(&mut edited);
+                let new_path = edited.to_path().unwrap();
+                let segment = first_changed_segment(first, false);
+                let after = before.after_edit_with_first_stretch(&new_path, segment, 3);
+                let fresh = Orienter::with_first_stretch(&new_path, method, &options, 3);
+                for &u in &us {
+                    let (a, b) = (after.at(u), fresh.at(u));
+                    assert_eq!(
+                        (a.rotation, a.fallback),
+                        (b.rotation, b.fallback),
+                        "{method} after moving point {moved}, at u {u}"
+                    );
+                }
+                let (mut a, mut b) = (Vec::new(), Vec::new());
+                after.walk().rotations_into(&us, &mut a);
+                fresh.walk().rotations_into(&us, &mut b);
+                assert_eq!(a, b, "{method}: walks after moving point {moved}");
+            }
+        }
+        // what was taken over: the stretches before a late edit, for the carried methods
+        let before = Orienter::with_first_stretch(&path, Method::Rmf, &options, 3);
+        let _ = before.at(path.u_max());
+        let mut fresh = Orienter::with_first_stretch(&path, Method::Rmf, &options, 3);
+        let taken = Arc::get_mut(&mut fresh.prepared)
+            .unwrap()
+            .graft(&*before.prepared, 580);
+        assert!(taken > 5, "{taken} stretches taken");
+        assert_eq!(fresh.prepared.stretches_made(), taken);
+    }
 
     #[test]
     fn an_orienter_can_be_shared_between_threads() {

@@ -27,7 +27,7 @@ pub(super) trait Propagation: fmt::Debug + Send + Sync + Sized + 'static {
     /// The propagated state over a run of segments.
     type Stretch: fmt::Debug + Send + Sync;
     /// Where the propagation stands at the end of a stretch: what the next one starts from.
-    type State: Copy + fmt::Debug + Send + Sync;
+    type State: Copy + PartialEq + fmt::Debug + Send + Sync;
 
     /// The state at `u = 0`.
     fn start(&self) -> Self::State;
@@ -158,6 +158,19 @@ pub(super) trait Prepared: fmt::Debug + Send + Sync {
 
     /// A walk from the path's start.
     fn walk(self: Arc<Self>) -> Box<dyn Walker>;
+
+    /// Itself, to be told apart from other kinds of prepared methods.
+    fn as_any(&self) -> &dyn std::any::Any;
+
+    /// Takes from `old`, the same method prepared on the path before an edit that left
+    /// its first `first_changed_segment` segments as they were, what it carried along them
+    /// that holds the same bits here (see [`Table::graft`]); how many stretches it took.
+    /// Nothing by default: a method that carries nothing, or whose every frame depends on
+    /// the whole path.
+    fn graft(&mut self, old: &dyn Prepared, first_changed_segment: usize) -> usize {
+        let _ = (old, first_changed_segment);
+        0
+    }
 
     /// How many stretches of the stored table are made.
     #[cfg(test)]
@@ -315,6 +328,32 @@ impl<P: Propagation> Prepared for Table<P> {
             table: self,
             stretch: None,
         })
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    /// The stretches of `old`'s table wholly before the edit, where they hold the same bits
+    /// here: both tables are of an open path of as many segments, their propagations start
+    /// from the same state, and neither was made whole when it was prepared (a method whose
+    /// frames depend on the whole path: `banked`'s profile, a closed loop's closing twist).
+    /// A stretch is made from the one before it and the segments it covers (and the one
+    /// after it, which its last step may read), so those are the same.
+    fn graft(&mut self, old: &dyn Prepared, first_changed_segment: usize) -> usize {
+        let Some(old) = old.as_any().downcast_ref::<Table<P>>() else {
+            return 0;
+        };
+        let (mine, theirs) = (self.path.curve(), old.path.curve());
+        if mine.is_closed()
+            || theirs.is_closed()
+            || mine.segment_count() != theirs.segment_count()
+            || self.stretches.is_complete()
+            || self.propagation.start() != old.propagation.start()
+        {
+            return 0;
+        }
+        self.stretches.graft(&old.stretches, first_changed_segment)
     }
 
     #[cfg(test)]

@@ -78,7 +78,7 @@ pub(super) struct Rmf {
 }
 
 /// Where the propagation stands at a grid point: what the next step starts from.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct GridPoint {
     u: f64,
     /// The unit tangent the step starts from (the last one the curve had, where it has none).

@@ -6,15 +6,23 @@
 //! table up to about `2u`, not the whole path's.
 //!
 //! Stretch 0 holds segments `[0, B)` and stretch `k >= 1` segments `[B 2^(k-1), B 2^k)`
-//! (`B = 2^shift`): the stretch of a segment is found from its highest bit, and a path of
-//! `n` segments has about `log2(n / B)` of them, so that a query's check for a made stretch
-//! stays one load and the table is made in a few long runs.
+//! (`B = 2^shift`) until a stretch holds `C = 2^(shift + CAP_DOUBLINGS)` segments; from
+//! there on every stretch holds `C`. The stretch of a segment is found from its highest bit
+//! (or, past the doublings, by one shift), so that a query's check for a made stretch stays
+//! one load; one picture at `u` of a long path costs the table up to `u + C` at most.
+//!
+//! Stretches are shared (`Arc`): a table of an edited path takes the stretches wholly
+//! before the edit from the table of the path before it ([`Stretches::graft`]), so that
+//! moving one point of a long path makes again only what comes after it.
 
 use std::ops::Range;
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 /// `log2` of the segments in a table's first stretch (256).
 pub(super) const FIRST_STRETCH_SHIFT: u32 = 8;
+
+/// Stretches double this many times, then stay that size (`256 * 2^4 = 4096` segments).
+const CAP_DOUBLINGS: u32 = 4;
 
 /// Segments in a stretch of a walk ([`super::Walk`]): what a method carries along that
 /// stretch (about 80 KB of rmf grid on a winding path) stays in the cache while the queries
@@ -45,7 +53,7 @@ pub(super) struct Stretches<T> {
     segment_count: usize,
     /// `log2` of the segments of the first stretch ([`FIRST_STRETCH_SHIFT`]; tests vary it).
     shift: u32,
-    stretches: Vec<OnceLock<T>>,
+    stretches: Vec<OnceLock<Arc<T>>>,
 }
 
 impl<T> Stretches<T> {
@@ -73,12 +81,44 @@ impl<T> Stretches<T> {
 
     /// The segments (0-based) of stretch `k`.
     pub(super) fn segments(&self, k: usize) -> Range<usize> {
-        let first = if k == 0 {
-            0
+        let doubling = CAP_DOUBLINGS as usize + 1; // stretches 1..=doubling double
+        let (first, end) = if k == 0 {
+            (0, 1 << self.shift)
+        } else if k <= doubling {
+            (
+                1 << (self.shift + k as u32 - 1),
+                1 << (self.shift + k as u32),
+            )
         } else {
-            1 << (self.shift + k as u32 - 1)
+            let cap = 1usize << (self.shift + CAP_DOUBLINGS);
+            let start = (1usize << (self.shift + doubling as u32)) + (k - doubling - 1) * cap;
+            (start, start + cap)
         };
-        first..(1usize << (self.shift + k as u32)).min(self.segment_count)
+        first..end.min(self.segment_count)
+    }
+
+    /// Takes from `old` (the stretches of the table of a path whose first
+    /// `first_changed_segment` segments are these ones', and whose propagation starts from
+    /// the same state) every stretch made there that ends before the segment before the
+    /// first changed one: those hold the same bits here. Returns how many it took.
+    pub(super) fn graft(&mut self, old: &Stretches<T>, first_changed_segment: usize) -> usize {
+        if old.shift != self.shift {
+            return 0;
+        }
+        let mut taken = 0;
+        for k in 0..self.stretches.len().min(old.stretches.len()) {
+            let segments = self.segments(k);
+            // a stretch's last step may read the segment after it
+            if segments.end + 1 > first_changed_segment || segments != old.segments(k) {
+                break;
+            }
+            let Some(stretch) = old.stretches[k].get() else {
+                break;
+            };
+            self.stretches[k] = OnceLock::from(stretch.clone());
+            taken += 1;
+        }
+        taken
     }
 
     /// Stretch `k`, made first if need be by `make(segments, previous stretch)`, with every
@@ -89,6 +129,12 @@ impl<T> Stretches<T> {
             return stretch;
         }
         self.make_to(k, &make)
+    }
+
+    /// Stretch `k` if it is made.
+    #[cfg(test)]
+    pub(super) fn get(&self, k: usize) -> Option<&T> {
+        self.stretches[k].get().map(|s| &**s)
     }
 
     // out of line, so that `get_or_make`'s fast path stays small
@@ -102,8 +148,8 @@ impl<T> Stretches<T> {
             self.stretches[m].get_or_init(|| {
                 let previous = m
                     .checked_sub(1)
-                    .map(|p| self.stretches[p].get().expect("made in order"));
-                make(self.segments(m), previous)
+                    .map(|p| &**self.stretches[p].get().expect("made in order"));
+                Arc::new(make(self.segments(m), previous))
             });
         }
         self.stretches[k].get().expect("just made")
@@ -112,12 +158,16 @@ impl<T> Stretches<T> {
     /// The stretches made so far, in order.
     #[cfg(test)]
     pub(super) fn made(&self) -> impl Iterator<Item = &T> {
-        self.stretches.iter().map_while(OnceLock::get)
+        self.stretches.iter().map_while(OnceLock::get).map(|s| &**s)
     }
 
-    /// The stretches made so far, in order, to change.
+    /// The stretches made so far, in order, to change (a table's own, never shared yet:
+    /// only a table made whole is changed, and such a table is never grafted).
     pub(super) fn made_mut(&mut self) -> impl Iterator<Item = &mut T> {
-        self.stretches.iter_mut().map_while(OnceLock::get_mut)
+        self.stretches
+            .iter_mut()
+            .map_while(OnceLock::get_mut)
+            .map(|s| Arc::get_mut(s).expect("a stretch changed before it is shared"))
     }
 
     /// Whether every stretch is made (they are made in order: the last is made last).
@@ -127,11 +177,17 @@ impl<T> Stretches<T> {
 }
 
 /// The stretch of segment `segment` (0-based) when the first stretch holds `2^shift`
-/// segments and each after it as many as all before it: the number of bits of
-/// `segment >> shift`.
+/// segments and each after it as many as all before it, up to `2^(shift + CAP_DOUBLINGS)`
+/// segments a stretch: the number of bits of `segment >> shift`, and past the doublings
+/// one more per cap.
 #[inline]
 fn stretch_of_segment(segment: usize, shift: u32) -> usize {
-    (usize::BITS - (segment >> shift).leading_zeros()) as usize
+    let doubled = 1usize << (shift + CAP_DOUBLINGS + 1);
+    if segment < doubled {
+        (usize::BITS - (segment >> shift).leading_zeros()) as usize
+    } else {
+        CAP_DOUBLINGS as usize + 2 + ((segment - doubled) >> (shift + CAP_DOUBLINGS))
+    }
 }
 
 #[cfg(test)]
@@ -140,7 +196,8 @@ mod tests {
 
     #[test]
     fn stretches_cover_the_path_in_order_and_are_made_in_order() {
-        for segments in [1, 15, 16, 17, 700] {
+        // with a first stretch of 16 segments, stretches stop growing at 256
+        for segments in [1, 15, 16, 17, 700, 5000] {
             let stretches: Stretches<Range<usize>> = Stretches::new(segments, 4);
             let covered: Vec<usize> = (0..stretches.len())
                 .flat_map(|k| stretches.segments(k))
@@ -164,6 +221,24 @@ mod tests {
             assert_eq!(last.end, segments);
             assert_eq!(stretches.made().count(), stretches.len());
             assert!(stretches.is_complete());
+            let sizes: Vec<usize> = (0..stretches.len())
+                .map(|k| stretches.segments(k).len())
+                .collect();
+            assert!(sizes.iter().all(|&s| s <= 256), "{sizes:?}");
+            // a table of an edited path takes the stretches before the edit, the same ones
+            let mut edited: Stretches<Range<usize>> = Stretches::new(segments, 4);
+            let taken = edited.graft(&stretches, segments / 2);
+            for k in 0..stretches.len() {
+                let grafted = edited.get(k).is_some();
+                assert_eq!(grafted, k < taken);
+                if grafted {
+                    assert!(std::ptr::eq(
+                        edited.get(k).unwrap(),
+                        stretches.get(k).unwrap()
+                    ));
+                    assert!(edited.segments(k).end < segments / 2);
+                }
+            }
         }
     }
 }
