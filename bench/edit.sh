@@ -47,4 +47,7 @@ print(int(p[0]), int(p[1]))")
     echo "$name: $(grep -h 'frames' "$dir/log.txt" | tr '\n' ' ')"
 }
 drag "spiral" 8
-drag "walk100k" 50000 --path "$walk"
+# the object kept before the point dragged, then after it (what is made again runs from
+# the stretch before the point to the object)
+drag "walk100k, object at u 25000" 50000 --path "$walk" --at 25000
+drag "walk100k, object at u 75000" 50000 --path "$walk" --at 75000

@@ -55,6 +55,9 @@ struct PathData {
     /// The roll about the tangent per control point, if the path has one.
     tilt: Option<Tilt>,
     arc: OnceLock<ArcTable>,
+    /// The path this one is an edit of, and its first changed segment: its arc-length
+    /// table's knots before that segment are taken over when this one's is made.
+    edited_from: std::sync::Mutex<Option<(Path, usize)>>,
 }
 
 /// The break points of the adaptive quadrature and the arc length at each.
@@ -66,10 +69,42 @@ struct ArcTable {
 
 impl ArcTable {
     fn new(curve: &UniformCubicBSpline) -> Self {
-        let mut knots_u = vec![0.0];
-        let mut knots_s = vec![0.0];
+        Self::continued(curve, vec![0.0], vec![0.0], 0)
+    }
+
+    /// The table of `curve`, an edit of `old`'s curve whose first `first_changed_segment`
+    /// segments are as they were: `old`'s knots up to that segment, then the rest made
+    /// here, the same bits as [`new`](Self::new) (a segment's knots depend on that segment
+    /// and the length before it only), where the curves share their direction scale (by
+    /// which every length is computed); else made whole.
+    fn edited(curve: &UniformCubicBSpline, old: &Path, first_changed_segment: usize) -> Self {
+        let first = first_changed_segment.min(curve.segment_count());
+        if old.curve().direction_scale() != curve.direction_scale() || first == 0 {
+            return Self::new(curve);
+        }
+        let table = old.arc();
+        // the knot at the start of the first changed segment ends the segments kept
+        let end = table.knots_u.partition_point(|&u| u <= first as f64);
+        if end == 0 || table.knots_u[end - 1] != first as f64 {
+            return Self::new(curve);
+        }
+        Self::continued(
+            curve,
+            table.knots_u[..end].to_vec(),
+            table.knots_s[..end].to_vec(),
+            first,
+        )
+    }
+
+    /// The knots from segment `from` on appended to those before it.
+    fn continued(
+        curve: &UniformCubicBSpline,
+        mut knots_u: Vec<f64>,
+        mut knots_s: Vec<f64>,
+        from: usize,
+    ) -> Self {
         let k = curve.direction_scale();
-        for seg in 0..curve.segment_count() {
+        for seg in from..curve.segment_count() {
             let (a, b) = (seg as f64, seg as f64 + 1.0);
             let whole = gl8_scaled(curve, a, b);
             let tol = INTERVAL_TOLERANCE * whole.max(f64::MIN_POSITIVE);
@@ -107,6 +142,7 @@ impl Path {
                 curve,
                 tilt: None,
                 arc: OnceLock::new(),
+                edited_from: std::sync::Mutex::new(None),
             }),
         }
     }
@@ -149,6 +185,7 @@ impl Path {
                 curve,
                 tilt: Some(tilt),
                 arc: OnceLock::new(),
+                edited_from: std::sync::Mutex::new(None),
             }),
         })
     }
@@ -179,9 +216,69 @@ impl Path {
     /// The arc-length table, built on first use.
     #[inline]
     fn arc(&self) -> &ArcTable {
-        self.data
-            .arc
-            .get_or_init(|| ArcTable::new(&self.data.curve))
+        self.data.arc.get_or_init(|| {
+            let edited_from = self
+                .data
+                .edited_from
+                .lock()
+                .map(|mut e| e.take())
+                .unwrap_or(None);
+            match edited_from {
+                Some((old, first)) => ArcTable::edited(&self.data.curve, &old, first),
+                None => ArcTable::new(&self.data.curve),
+            }
+        })
+    }
+
+    /// This path (an edit of `old`'s curve and tilt that left its first
+    /// `first_changed_segment` segments as they were,
+    /// [`edit::first_changed_segment`](crate::edit::first_changed_segment)), whose
+    /// arc-length table takes over `old`'s before that segment when it is made: the same
+    /// bits as a table made whole, for the cost of the segments after the edit.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use pathfollow_core::edit::{Polygon, first_changed_segment};
+    /// use pathfollow_core::{Path, UniformCubicBSpline, builtin};
+    ///
+    /// let old = Path::new(UniformCubicBSpline::new(builtin::random_walk(503, 3, 1.0), false)?);
+    /// let _ = old.length();
+    /// let polygon = Polygon::of_path(&old);
+    /// let mut edited = polygon.clone();
+    /// let first = polygon.moved(&[400], &[glam::DVec3::ONE]).unwrap().apply(&mut edited);
+    /// let fresh = edited.to_path().unwrap();
+    /// let reused = edited.to_path().unwrap().edit_of(&old, first_changed_segment(first, false));
+    /// assert_eq!(reused.length(), fresh.length());
+    /// assert_eq!(reused.length_at(450.5), fresh.length_at(450.5));
+    /// # Ok::<(), pathfollow_core::CurveError>(())
+    /// ```
+    #[must_use]
+    pub fn edit_of(self, old: &Path, first_changed_segment: usize) -> Path {
+        // where `old` never made its table, what it would have taken over (so that a chain
+        // of edits holds one earlier path at most)
+        let seed = if old.data.arc.get().is_some() {
+            Some((old.clone(), first_changed_segment))
+        } else {
+            old.data
+                .edited_from
+                .lock()
+                .ok()
+                .and_then(|e| e.clone())
+                .map(|(older, first)| (older, first.min(first_changed_segment)))
+        };
+        if let Ok(mut e) = self.data.edited_from.lock()
+            && self.data.arc.get().is_none()
+        {
+            *e = seed;
+        }
+        self
+    }
+
+    /// The path this one is an edit of, and the first segment the edit changed, while this
+    /// one's arc-length table is not made.
+    fn edited_from(&self) -> Option<(Path, usize)> {
+        self.data.edited_from.lock().ok().and_then(|e| e.clone())
     }
 
     /// Whether `other` is this very path (a clone of the same handle), not merely an equal
@@ -238,8 +335,15 @@ impl Path {
     /// Arc length from the start to `u` (clamped to the curve).
     #[must_use]
     pub fn length_at(&self, u: f64) -> f64 {
-        let arc = self.arc();
         let u = self.data.curve.clamp_u(u);
+        if self.data.arc.get().is_none()
+            && let Some((old, first)) = self.edited_from()
+            && u < first as f64
+        {
+            // before an edit, the path it is an edit of has the same knots and lengths
+            return old.length_at(u);
+        }
+        let arc = self.arc();
         let j = arc.knots_u.partition_point(|&x| x <= u).saturating_sub(1);
         let j = j.min(arc.knots_u.len() - 2);
         self.length_in_interval(j, u)
@@ -479,6 +583,51 @@ fn adapt(
 mod tests {
     use super::*;
     use crate::builtin::spiral;
+
+    #[test]
+    fn an_edited_path_takes_over_the_table_before_the_edit_with_its_bits() {
+        use crate::edit::{Polygon, first_changed_segment};
+        let old = Path::new(
+            UniformCubicBSpline::new(crate::builtin::random_walk(803, 5, 1.0), false).unwrap(),
+        );
+        let _ = old.length();
+        let polygon = Polygon::of_path(&old);
+        for (moved, to) in [
+            (0, DVec3::ONE),
+            (300, DVec3::splat(0.5)),
+            (802, DVec3::ZERO),
+            (400, DVec3::splat(1e3)),
+        ] {
+            let mut edited = polygon.clone();
+            let first = polygon.moved(&[moved], &[to]).unwrap().apply(&mut edited);
+            let fresh = edited.to_path().unwrap();
+            // an edit of an edit whose table was never made takes over from the first
+            let between = edited
+                .to_path()
+                .unwrap()
+                .edit_of(&old, first_changed_segment(first, false));
+            let reused = edited
+                .to_path()
+                .unwrap()
+                .edit_of(&between, first_changed_segment(first, false));
+            // before the edit, lengths come from the path before it until the table is made
+            for u in [
+                0.0,
+                0.5 * first as f64,
+                first as f64 - 1e-9,
+                first as f64 + 0.5,
+            ] {
+                assert_eq!(
+                    reused.length_at(u),
+                    fresh.length_at(u),
+                    "moved {moved}, u {u}"
+                );
+            }
+            let (a, b) = (fresh.arc(), reused.arc());
+            assert_eq!(a.knots_u, b.knots_u, "moved {moved}");
+            assert_eq!(a.knots_s, b.knots_s, "moved {moved}");
+        }
+    }
 
     #[test]
     fn quadrature_in_lanes_has_the_bits_of_the_scalar_rule() {

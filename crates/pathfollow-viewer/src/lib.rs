@@ -231,6 +231,9 @@ struct Loaded {
     /// Counts up with every load from the files (not with edits): a new load is framed
     /// again, an edit keeps the camera.
     load: u64,
+    /// The plots are those of the path before a drag that goes on (a long path's plots
+    /// are made again when the drag ends).
+    plots_stale: bool,
 }
 
 /// Loads through the same code as the commands (`pathfollow_io::scene`: the same checks
@@ -253,19 +256,11 @@ fn load(files: &files::Files) -> Result<(Path, Arc<Mesh>, Vec<String>)> {
 
 /// What the panel and the views need of `path`: the methods prepared on it and the plots.
 fn prepare(path: Path, mesh: Arc<Mesh>, generation: u64, load: u64) -> Loaded {
-    let segments = path.curve().segment_count();
-    let per_segment = (PLOT_SAMPLES / segments).clamp(1, PLOT_SAMPLES_PER_SEGMENT);
-    let us = path.curve().uniform_params(per_segment);
     let methods = EveryMethod::new(&path, &FrameOptions::default());
-    let along = Along::new(&methods, &us);
-    let fallbacks = along
-        .series
-        .iter()
-        .map(|s| (s.method, s.fallbacks))
-        .collect();
+    let (plots, samples, fallbacks) = analyse(&path, &methods);
     Loaded {
-        plots: readout::Plots::new(&along),
-        samples: us.len(),
+        plots,
+        samples,
         points: path.curve().control_points().len(),
         mesh,
         path,
@@ -273,6 +268,62 @@ fn prepare(path: Path, mesh: Arc<Mesh>, generation: u64, load: u64) -> Loaded {
         methods,
         generation,
         load,
+        plots_stale: false,
+    }
+}
+
+/// The plots of `methods` on `path`, how many samples they have and the fallbacks of each
+/// method among them.
+fn analyse(path: &Path, methods: &EveryMethod) -> (readout::Plots, usize, Vec<(Method, usize)>) {
+    let segments = path.curve().segment_count();
+    let per_segment = (PLOT_SAMPLES / segments).clamp(1, PLOT_SAMPLES_PER_SEGMENT);
+    let us = path.curve().uniform_params(per_segment);
+    let along = Along::new(methods, &us);
+    let fallbacks = along
+        .series
+        .iter()
+        .map(|s| (s.method, s.fallbacks))
+        .collect();
+    (readout::Plots::new(&along), us.len(), fallbacks)
+}
+
+/// Segments up to which the plots follow a drag frame by frame; a longer path's plots
+/// are made again when the drag ends (every method along the whole path after the moved
+/// point: about 0.5 s on a path of 100,000 segments).
+const LIVE_PLOT_SEGMENTS: usize = 4096;
+
+/// `old` made again on `path`, an edit of its path whose first changed control point is
+/// `first_point`: the arc-length table ([`Path::edit_of`]) and the methods
+/// ([`EveryMethod::after_edit`]) take over what they made before the edit; the plots are
+/// made again unless a drag goes on over a long path (`dragging`).
+fn after_edit(
+    old: &Loaded,
+    path: Path,
+    first_point: usize,
+    dragging: bool,
+    generation: u64,
+) -> Loaded {
+    let first = pathfollow_core::edit::first_changed_segment(first_point, path.curve().is_closed());
+    // the arc-length table and the methods' carried grids are kept up to the edit
+    let path = path.edit_of(&old.path, first);
+    let methods = old.methods.after_edit(&path, first);
+    let live = !dragging || path.curve().segment_count() <= LIVE_PLOT_SEGMENTS;
+    let (plots, samples, fallbacks) = if live {
+        analyse(&path, &methods)
+    } else {
+        (old.plots.clone(), old.samples, old.fallbacks.clone())
+    };
+    Loaded {
+        plots,
+        samples,
+        points: path.curve().control_points().len(),
+        mesh: old.mesh.clone(),
+        path,
+        fallbacks,
+        methods,
+        generation,
+        load: old.load,
+        plots_stale: !live,
     }
 }
 
@@ -301,6 +352,8 @@ pub struct Viewer {
     allow_close: bool,
     /// The title last sent to the window.
     title: String,
+    /// The object's `u` while points are dragged (playback pauses and the path changes).
+    held_u: Option<f64>,
     playback: playback::Playback,
     settings: settings::Settings,
     views: views::Views,
@@ -343,6 +396,7 @@ impl Viewer {
             confirm_quit: false,
             allow_close: false,
             title: String::new(),
+            held_u: None,
             playback: playback::Playback::default(),
             settings,
             views: views::Views::default(),
@@ -392,6 +446,7 @@ impl Viewer {
                     None => self.editor = Some(editor::Editor::new(&path, self.edit_first)),
                 }
                 self.loaded = Some(prepare(path, mesh, self.generations, self.loads));
+                self.held_u = None;
                 self.notes = notes;
                 self.error = None;
                 self.conflict = false;
@@ -408,23 +463,48 @@ impl Viewer {
         let (Some(editor), Some(l)) = (&mut self.editor, &self.loaded) else {
             return;
         };
-        if editor.take_changed().is_none() {
+        let dragging = editor.dragging();
+        let Some(first) = editor.take_changed() else {
+            if !dragging {
+                self.after_drag();
+            }
             return;
-        }
-        let u = self.playback.u(&l.path);
+        };
+        let u = self.held_u.unwrap_or_else(|| self.playback.u(&l.path));
         match editor.polygon().to_path() {
             Ok(path) => {
                 self.files.closed = path.curve().is_closed();
                 self.generations += 1;
-                let mesh = l.mesh.clone();
-                let load = l.load;
-                let l = prepare(path, mesh, self.generations, load);
-                self.playback.start_at(&l.path, u.min(l.path.u_max()));
+                let l = after_edit(l, path, first, dragging, self.generations);
+                let u = u.min(l.path.u_max());
                 self.loaded = Some(l);
+                // the object keeps its u while the drag goes on, and from there after it
+                self.held_u = Some(u);
+                if !dragging {
+                    self.after_drag();
+                }
                 self.publish_status();
             }
             Err(e) => editor.tell(e.to_string(), true),
         }
+    }
+
+    /// Once a drag has ended: playback goes on from the `u` the object kept, and a long
+    /// path's plots are made again.
+    fn after_drag(&mut self) {
+        let Some(l) = &mut self.loaded else { return };
+        if let Some(u) = self.held_u.take() {
+            self.playback.start_at(&l.path, u);
+        }
+        if l.plots_stale {
+            (l.plots, l.samples, l.fallbacks) = analyse(&l.path, &l.methods);
+            l.plots_stale = false;
+        }
+    }
+
+    /// The object's `u` now: where a drag holds it, else where playback has it.
+    fn u(&self, path: &Path) -> f64 {
+        self.held_u.unwrap_or_else(|| self.playback.u(path))
     }
 
     /// Saves the editor's polygon through the platform: to the file it came from, or to
@@ -569,7 +649,7 @@ impl Viewer {
         }
         let Some(l) = &self.loaded else { return };
         ui.separator();
-        let u = self.playback.u(&l.path);
+        let u = self.u(&l.path);
         let method = self.settings.method;
         let frame = l.methods.get(method).at(u).frame;
         let fallbacks = l
@@ -589,6 +669,9 @@ impl Viewer {
             },
         );
         ui.separator();
+        if l.plots_stale {
+            ui.small("the plots show the path before this drag: they follow when it ends");
+        }
         l.plots.ui(ui, u, method, self.settings.compare);
     }
 
@@ -779,7 +862,7 @@ impl eframe::App for Viewer {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| match &self.loaded {
                 Some(l) => {
-                    let u = self.playback.u(&l.path);
+                    let u = self.u(&l.path);
                     self.views.ui(
                         ui,
                         frame,

@@ -42,9 +42,12 @@ impl eframe::App for DesktopApp {
             .is_none_or(|t| t.elapsed().as_secs_f64() >= STATE_INTERVAL_S);
         if due && state != self.written {
             self.written_at = Some(std::time::Instant::now());
-            // written whole and renamed, so that a reader never sees half of it
-            let _ =
-                pathfollow_export::output::write_output(Some(file), &[], state.json().as_bytes());
+            // written whole and renamed, so that a reader never sees half of it (a side
+            // channel for tests: no fsync, unlike the outputs)
+            let tmp = file.with_extension("tmp");
+            if std::fs::write(&tmp, state.json()).is_ok() {
+                let _ = std::fs::rename(&tmp, file);
+            }
             self.written = state;
         }
     }
