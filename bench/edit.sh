@@ -25,16 +25,29 @@ drag() {
     shift 2
     rm -f "$dir/state.json"
     PATHFOLLOW_VIEWER_STATE="$dir/state.json" "$bin" view --edit --no-antialiasing \
-        --quit-after 20 "$@" > "$dir/log.txt" 2>&1 &
+        --quit-after 45 "$@" > "$dir/log.txt" 2>&1 &
     local viewer=$!
     for _ in $(seq 100); do [ -s "$dir/state.json" ] && break; sleep 0.2; done
     sleep 3
     local xy
+    # the point of index INDEX, or for a long path the most isolated on screen of those
+    # within 10% of the path around it (the pointer grabs the handle nearest it)
     xy=$(python3 -c "
-import json,sys; s=json.load(open('$dir/state.json')); p=s['points'][$index]
-print(int(p[0]), int(p[1]))")
+import json, math
+s = json.load(open('$dir/state.json')); pts = s['points']; n = len(pts); i0 = $index
+near = range(max(0, i0 - n // 10), min(n, i0 + n // 10)) if n > 1000 else [i0]
+cells = {}
+for j, p in enumerate(pts):
+    if p: cells.setdefault((int(p[0] // 12), int(p[1] // 12)), []).append(p)
+def room(p):
+    cx, cy = int(p[0] // 12), int(p[1] // 12)
+    d = min((math.dist(p, q) for dx in (-1, 0, 1) for dy in (-1, 0, 1)
+             for q in cells.get((cx + dx, cy + dy), []) if q is not p), default=99)
+    return d
+best = max((j for j in near if pts[j]), key=lambda j: room(pts[j]))
+print(int(pts[best][0]), int(pts[best][1]), best)")
     set -- $xy
-    local x=$1 y=$2 window
+    local x=$1 y=$2 point=$3 window
     window=$(xdotool search --onlyvisible --pid $viewer | head -1)
     xdotool windowfocus "$window"
     xdotool mousemove "$x" "$y"; sleep 0.3
@@ -44,7 +57,9 @@ print(int(p[0]), int(p[1]))")
     done
     xdotool mouseup 1
     wait $viewer
-    echo "$name: $(grep -h 'frames' "$dir/log.txt" | tr '\n' ' ')"
+    local dragged
+    dragged=$(python3 -c "import json; s = json.load(open('$dir/state.json')); print(s['selected'], 'in', s['edits'], 'steps')")
+    echo "$name (aimed at point $point, dragged $dragged): $(grep -h 'frames' "$dir/log.txt" | tr '\n' ' ')"
 }
 drag "spiral" 8
 # the object kept before the point dragged, then after it (what is made again runs from

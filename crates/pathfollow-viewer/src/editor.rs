@@ -29,6 +29,8 @@ const HANDLE_CELL: f32 = 4.0;
 /// Handles drawn at most in one view: where more would show, the squares grow (a
 /// 100,000-point path shows its shape by its curve, not by 100,000 circles).
 const MAX_HANDLES: usize = 500;
+/// Past this many handles in a view, the handles are drawn as dots.
+const CROWDED_HANDLES: usize = 100;
 /// Tilt steps of `[` and `]`, degrees (with Shift: a tenth of it).
 const TILT_STEP_DEG: f64 = 5.0;
 
@@ -1032,26 +1034,36 @@ impl Editor {
         let dark = egui::Color32::from_gray(30);
         let selected = egui::Color32::from_rgb(255, 140, 0);
         let places = self.projected(index);
-        let shown_handles = thinned(places, view.rect);
-        for i in shown_handles
-            .into_iter()
-            .chain(self.selected.iter().copied())
-            .chain(self.hovered)
-        {
-            let Some(p) = places.get(i).copied().flatten() else {
+        let all = places
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| p.map(|p| (i, p)));
+        let plain = thinned(all, view.rect);
+        // crowded handles are one shape each (a path of many points shows its shape by its
+        // curve; the handles say where a click lands)
+        let crowded = plain.len() > CROWDED_HANDLES;
+        for &(i, p) in &plain {
+            if self.selected.contains(&i) {
                 continue;
-            };
-            let is_selected = self.selected.contains(&i);
-            let (radius, fill) = if is_selected {
-                (5.5, selected)
-            } else {
-                (4.0, egui::Color32::from_gray(250))
-            };
-            painter.circle_filled(p, radius, fill);
-            painter.circle_stroke(p, radius, egui::Stroke::new(1.5, dark));
-            if self.hovered == Some(i) {
-                painter.circle_stroke(p, radius + 3.0, egui::Stroke::new(1.5, selected));
             }
+            if crowded {
+                painter.circle_filled(p, 2.5, dark);
+            } else {
+                painter.circle_filled(p, 4.0, egui::Color32::from_gray(250));
+                painter.circle_stroke(p, 4.0, egui::Stroke::new(1.5, dark));
+            }
+        }
+        // the selection over them, thinned alike (A on a long path selects every point)
+        let chosen = self
+            .selected
+            .iter()
+            .filter_map(|&i| places.get(i).copied().flatten().map(|p| (i, p)));
+        for (_, p) in thinned(chosen, view.rect) {
+            painter.circle_filled(p, 5.5, selected);
+            painter.circle_stroke(p, 5.5, egui::Stroke::new(1.5, dark));
+        }
+        if let Some(p) = self.hovered.and_then(|i| places.get(i).copied().flatten()) {
+            painter.circle_stroke(p, 8.5, egui::Stroke::new(1.5, selected));
         }
         match &self.gesture {
             Some(Gesture::Box { from, to, .. }) => {
@@ -1384,24 +1396,26 @@ impl Editor {
     }
 }
 
-/// The handles to draw of `places` in `rect`: one per square of [`HANDLE_CELL`] points,
-/// the squares doubled until at most [`MAX_HANDLES`] are left (cost: a pass over the
-/// points per doubling, a few at most).
-fn thinned(places: &[Option<egui::Pos2>], rect: egui::Rect) -> Vec<usize> {
+/// The handles to draw of `places` (index and place) in `rect`: one per square of
+/// [`HANDLE_CELL`] points, the squares doubled until at most [`MAX_HANDLES`] are left
+/// (cost: a pass over the points per doubling, a few at most).
+fn thinned(
+    places: impl Iterator<Item = (usize, egui::Pos2)> + Clone,
+    rect: egui::Rect,
+) -> Vec<(usize, egui::Pos2)> {
     let mut cell = HANDLE_CELL;
     loop {
         let cols = (rect.width() / cell) as usize + 1;
         let rows = (rect.height() / cell) as usize + 1;
         let mut taken = vec![false; cols * rows];
         let mut out = Vec::new();
-        for (i, p) in places.iter().enumerate() {
-            let Some(p) = p else { continue };
-            let c = ((p.x - rect.min.x) / cell) as usize;
-            let r = ((p.y - rect.min.y) / cell) as usize;
+        for (i, p) in places.clone() {
+            let c = ((p.x - rect.min.x).max(0.0) / cell) as usize;
+            let r = ((p.y - rect.min.y).max(0.0) / cell) as usize;
             let k = r.min(rows - 1) * cols + c.min(cols - 1);
             if !taken[k] {
                 taken[k] = true;
-                out.push(i);
+                out.push((i, p));
                 if out.len() > MAX_HANDLES {
                     break;
                 }

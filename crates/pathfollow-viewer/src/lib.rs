@@ -892,11 +892,15 @@ impl eframe::App for Viewer {
             self.title = title.clone();
         }
         let edit = self.editor.as_ref().map(|e| EditState {
-            points: e
-                .projected(0)
-                .iter()
-                .map(|p| p.map(|p| [p.x, p.y]))
-                .collect(),
+            // every point's place, only where a test or tool reads it
+            points: if self.platform.reports_edit_state() {
+                e.projected(0)
+                    .iter()
+                    .map(|p| p.map(|p| [p.x, p.y]))
+                    .collect()
+            } else {
+                Vec::new()
+            },
             selected: e.selected(),
             edits: e.edits(),
             dirty: e.dirty(),

@@ -100,6 +100,10 @@ impl Platform for Desktop {
         reload
     }
 
+    fn reports_edit_state(&self) -> bool {
+        std::env::var_os(STATE_FILE_VARIABLE).is_some()
+    }
+
     /// Through the output rules of the command line (`pathfollow_export::output`): a
     /// temporary file renamed over the old one, its mode kept, a symlink written through.
     fn save(&mut self, save: &Save<'_>) -> Result<Option<Source>, String> {

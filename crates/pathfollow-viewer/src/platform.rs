@@ -32,6 +32,10 @@ pub(crate) trait Platform {
     /// cancelled the choice); an error in one line, the edits kept.
     fn save(&mut self, save: &Save<'_>) -> Result<Option<Source>, String>;
 
+    /// Whether the editor's state ([`crate::EditState`]) is read by tests and tools here
+    /// (the page's status attributes; on the desktop, where a state file is named).
+    fn reports_edit_state(&self) -> bool;
+
     /// Parts of the panel of this platform's own, for the scene shown (the page's
     /// downloads); none by default.
     fn extras_ui(&mut self, ui: &mut egui::Ui, shown: &Shown<'_>) {

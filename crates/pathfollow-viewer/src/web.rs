@@ -308,6 +308,10 @@ impl Platform for Page {
         false
     }
 
+    fn reports_edit_state(&self) -> bool {
+        true
+    }
+
     /// A download of `NAME.txt`, NAME the file's the points came from (without its
     /// extension), or `path`.
     fn save(&mut self, save: &Save<'_>) -> Result<Option<Source>, String> {
