@@ -318,7 +318,14 @@ impl Polygon {
         }
     }
 
-    fn write(&mut self, indices: &[usize], values: &[ControlPoint]) {
+    /// Writes `values` at `indices` (their tilts only where the polygon has the channel)
+    /// without an [`Edit`]: a gesture's live state, which an editor records as one step
+    /// when the gesture ends ([`History::record`]).
+    ///
+    /// # Panics
+    ///
+    /// Where an index is out of range.
+    pub fn write(&mut self, indices: &[usize], values: &[ControlPoint]) {
         for (&i, v) in indices.iter().zip(values) {
             self.points[i] = v.position;
             if let Some(t) = &mut self.tilts {

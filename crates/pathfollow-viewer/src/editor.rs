@@ -14,12 +14,13 @@
 use std::collections::BTreeSet;
 
 use eframe::egui;
-use glam::{DMat4, DVec3};
+use glam::DVec3;
 use pathfollow_core::Path;
 use pathfollow_core::edit::{ControlPoint, Edit, EditError, History, Polygon, Step};
 use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
 use pathfollow_core::tilt::fit_like;
 use pathfollow_render::Camera;
+use pathfollow_render::lod::ScreenMap;
 
 /// Pointer distance, points, within which a handle is hit.
 const PICK_RADIUS: f32 = 9.0;
@@ -35,16 +36,16 @@ const CROWDED_HANDLES: usize = 100;
 const TILT_STEP_DEG: f64 = 5.0;
 
 /// One 3D view as the editor needs it: where it is in the window and its camera.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub(super) struct ViewGeometry {
     /// The view's rectangle in the window, points.
     pub(super) rect: egui::Rect,
     pub(super) camera: Camera,
     /// The size of the picture drawn into the rectangle, pixels.
     pub(super) size: (u32, u32),
-    /// The camera's world-to-clip matrix at that size (made once: every handle is
-    /// projected through it every frame).
-    clip: DMat4,
+    /// Where world points land in that picture (made once: every handle is projected
+    /// through it every frame).
+    screen: ScreenMap,
 }
 
 impl ViewGeometry {
@@ -54,21 +55,18 @@ impl ViewGeometry {
             rect,
             camera,
             size,
-            clip: camera.view_projection(f64::from(size.0) / f64::from(size.1)),
+            screen: ScreenMap::new(&camera, size.0, size.1),
         }
     }
 
-    /// Where `p` shows in the window, or `None` behind the camera (as
-    /// [`Camera::project`], scaled from the picture's pixels to the rectangle).
+    /// Where `p` shows in the window, or `None` behind the camera: its pixel in the
+    /// picture ([`ScreenMap::project`]), scaled to the rectangle.
     pub(super) fn project(&self, p: DVec3) -> Option<egui::Pos2> {
-        let clip = self.clip * p.extend(1.0);
-        if clip.w <= 0.0 {
-            return None;
-        }
-        let (x, y) = (clip.x / clip.w, clip.y / clip.w);
+        let pixel = self.screen.project(p)?;
+        let (w, h) = (f64::from(self.size.0), f64::from(self.size.1));
         Some(egui::pos2(
-            self.rect.min.x + ((x * 0.5 + 0.5) as f32) * self.rect.width(),
-            self.rect.min.y + ((0.5 - y * 0.5) as f32) * self.rect.height(),
+            self.rect.min.x + (pixel.x / w) as f32 * self.rect.width(),
+            self.rect.min.y + (pixel.y / h) as f32 * self.rect.height(),
         ))
     }
 
@@ -449,11 +447,16 @@ impl Editor {
         };
         match gesture {
             Gesture::Move(m) => {
-                self.set_positions(&m.indices, &m.before);
-                for e in m.first.iter().rev() {
-                    let first = e.undo(&mut self.polygon);
-                    self.changed_at(first);
-                }
+                let before: Vec<ControlPoint> = m
+                    .indices
+                    .iter()
+                    .zip(&m.before)
+                    .map(|(&i, &position)| ControlPoint {
+                        position,
+                        ..self.polygon.point(i)
+                    })
+                    .collect();
+                self.restore(&m.indices, &before, &m.first);
                 if !m.first.is_empty() {
                     self.selected = m.indices.iter().map(|&i| i.saturating_sub(1)).collect();
                     self.selected.retain(|&i| i < self.polygon.len());
@@ -511,32 +514,23 @@ impl Editor {
 
     /// Writes points without recording (a gesture's live state).
     fn write(&mut self, indices: &[usize], points: &[ControlPoint]) {
-        if let Ok(e) = self.polygon.moved(
-            indices,
-            &points.iter().map(|p| p.position).collect::<Vec<_>>(),
-        ) {
-            e.apply(&mut self.polygon);
-        }
-        let tilts: Vec<f64> = points.iter().map(|p| p.tilt_deg).collect();
-        if self.polygon.tilts().is_some()
-            && let Ok(edits) = self.polygon.set_tilts(indices, &tilts)
-        {
-            for e in edits {
-                e.apply(&mut self.polygon);
-            }
-        }
+        self.polygon.write(indices, points);
         if let Some(&first) = indices.first() {
             self.changed_at(first);
         }
     }
 
+    /// Moves points without recording, their tilts kept (a move's live state).
     fn set_positions(&mut self, indices: &[usize], positions: &[DVec3]) {
-        if let Ok(e) = self.polygon.moved(indices, positions) {
-            e.apply(&mut self.polygon);
-            if let Some(&first) = indices.first() {
-                self.changed_at(first);
-            }
-        }
+        let points: Vec<ControlPoint> = indices
+            .iter()
+            .zip(positions)
+            .map(|(&i, &position)| ControlPoint {
+                position,
+                ..self.polygon.point(i)
+            })
+            .collect();
+        self.write(indices, &points);
     }
 
     /// The shortcuts of edit mode (and Tab, which turns it on and off); `typing`: a text

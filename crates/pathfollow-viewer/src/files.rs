@@ -49,10 +49,6 @@ impl Source {
 
     /// The name to show: a file's as typed, or the name given to the bytes.
     pub(crate) fn name(&self) -> String {
-        self.text()
-    }
-
-    fn text(&self) -> String {
         match self {
             Source::File(f) => f.display().to_string(),
             Source::Bytes(b) => b.name.clone(),
@@ -101,7 +97,7 @@ fn is_obj(name: &str) -> bool {
 
 impl Files {
     pub(crate) fn new(path: Option<Source>, closed: bool, model: Option<Source>) -> Self {
-        let text = |s: &Option<Source>| s.as_ref().map(Source::text).unwrap_or_default();
+        let text = |s: &Option<Source>| s.as_ref().map(Source::name).unwrap_or_default();
         Self {
             path_text: text(&path),
             model_text: text(&model),
@@ -124,7 +120,7 @@ impl Files {
     /// Sets a file: the control points or the model, or either by its name (an `.obj` is
     /// the model); `None`: the built-in one (of a role that names it).
     pub fn set(&mut self, role: Role, source: Option<Source>) {
-        let name = source.as_ref().map(Source::text).unwrap_or_default();
+        let name = source.as_ref().map(Source::name).unwrap_or_default();
         let (slot, text) = match role {
             Role::Model => (&mut self.model, &mut self.model_text),
             Role::Path => (&mut self.path, &mut self.path_text),
@@ -190,7 +186,7 @@ impl Files {
         match &self.path {
             None => "the built-in spiral".to_owned(),
             Some(s) => {
-                let name = s.text();
+                let name = s.name();
                 name.rsplit(['/', '\\']).next().unwrap_or(&name).to_owned()
             }
         }
@@ -199,7 +195,7 @@ impl Files {
     /// The control points were saved to `saved`: they come from there now, and the save
     /// itself is no change on disk to reload.
     pub(crate) fn saved(&mut self, saved: Source) {
-        self.path_text = saved.text();
+        self.path_text = saved.name();
         self.path = Some(saved);
         self.loaded();
     }

@@ -236,6 +236,18 @@ struct Loaded {
     plots_stale: bool,
 }
 
+impl Loaded {
+    /// What the editor reads of this scene, `method` the one shown.
+    fn edit_shown(&self, method: Method) -> editor::Shown<'_> {
+        editor::Shown {
+            path: &self.path,
+            methods: &self.methods,
+            method,
+            model_size: f64::from(self.mesh.size()),
+        }
+    }
+}
+
 /// Loads through the same code as the commands (`pathfollow_io::scene`: the same checks
 /// and notes); the path, the model's mesh and the notes for the panel.
 fn load(files: &files::Files) -> Result<(Path, Arc<Mesh>, Vec<String>)> {
@@ -586,16 +598,10 @@ impl Viewer {
 
     /// The editor's part of the panel: at the top in edit mode, else below the files.
     fn editor_ui(&mut self, ui: &mut egui::Ui) {
-        if let (Some(editor), Some(l)) = (&mut self.editor, &self.loaded) {
-            let shown = editor::Shown {
-                path: &l.path,
-                methods: &l.methods,
-                method: self.settings.method,
-                model_size: f64::from(l.mesh.size()),
-            };
-            if let Some(ask) = editor.ui(ui, &shown) {
-                self.save(ask);
-            }
+        if let (Some(editor), Some(l)) = (&mut self.editor, &self.loaded)
+            && let Some(ask) = editor.ui(ui, &l.edit_shown(self.settings.method))
+        {
+            self.save(ask);
         }
     }
 
@@ -681,13 +687,7 @@ impl Viewer {
         let (Some(editor), Some(l)) = (&mut self.editor, &self.loaded) else {
             return;
         };
-        let shown = editor::Shown {
-            path: &l.path,
-            methods: &l.methods,
-            method: self.settings.method,
-            model_size: f64::from(l.mesh.size()),
-        };
-        if let Some(ask) = editor.keys(ctx, typing, &shown) {
+        if let Some(ask) = editor.keys(ctx, typing, &l.edit_shown(self.settings.method)) {
             self.save(ask);
         }
     }
