@@ -12,6 +12,10 @@
 //!   `+Z` and up `+Y`, orientations take that pose to the world, quaternions `(x, y, z, w)`;
 //! * [`mesh`]: the triangle mesh of the object (read by `pathfollow-io`, drawn by
 //!   `pathfollow-render`, exported by `pathfollow-export`);
+//! * [`forms`]: an orientation as the assignment writes it: axis and angle, the direction
+//!   cosine matrix, Euler angles in any of the 12 sequences and their gimbal lock;
+//! * [`keys`]: orientation keys interpolated four ways (Euler angles, nlerp, slerp, squad)
+//!   and measured against the exact frames;
 //! * [`axes`]: mapping a model whose nose and up are other axes onto the canonical pose;
 //! * [`analysis`]: where a path is degenerate (cusps, straight pieces, inflections);
 //! * [`compare`]: the metrics that compare methods along a path (assignment 3.5);
@@ -42,7 +46,9 @@ pub mod builtin;
 pub mod compare;
 pub mod curve;
 pub mod edit;
+pub mod forms;
 pub mod frames;
+pub mod keys;
 mod lanes;
 pub mod mesh;
 pub mod numerics;

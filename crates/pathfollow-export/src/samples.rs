@@ -3,34 +3,37 @@
 //! form.
 
 use pathfollow_core::axes::ModelAxes;
+use pathfollow_core::forms::RotationForm;
 use pathfollow_core::{Path, SegmentParam, Walk};
 
-/// The CSV header, also the JSON field names: `segment` (1-based), `t` in `[0, 1]`,
-/// `u = segment - 1 + t`, `s` the arc length from the start, `(x, y, z) = p`,
-/// `(dx, dy, dz) = p'` and `(ddx, ddy, ddz) = p''` with respect to `t`, and `q` the rotation
-/// `(x, y, z, w)` that takes the model's own coordinates to the world.
-pub const COLUMNS: [&str; 17] = [
-    "segment", "t", "u", "s", "x", "y", "z", "dx", "dy", "dz", "ddx", "ddy", "ddz", "qx", "qy",
-    "qz", "qw",
+/// The CSV header before the rotation, also the JSON field names: `segment` (1-based), `t`
+/// in `[0, 1]`, `u = segment - 1 + t`, `s` the arc length from the start, `(x, y, z) = p`,
+/// `(dx, dy, dz) = p'` and `(ddx, ddy, ddz) = p''` with respect to `t`. The rotation that
+/// takes the model's own coordinates to the world follows in its [`RotationForm`]'s columns
+/// (`qx, qy, qz, qw` by default).
+pub const COLUMNS: [&str; 13] = [
+    "segment", "t", "u", "s", "x", "y", "z", "dx", "dy", "dz", "ddx", "ddy", "ddz",
 ];
 
 /// The column of a path's [tilt](pathfollow_core::tilt), degrees, after `s` where the path
 /// has one ([`columns`]).
 pub const TILT_COLUMN: &str = "tilt_deg";
 
-/// The columns of the rows of `path`: [`COLUMNS`], with [`TILT_COLUMN`] after `s` where the
-/// path has a tilt (a path without one has the same columns and bytes as ever).
+/// The columns of the rows of `path` with the rotation in `form`: [`COLUMNS`], with
+/// [`TILT_COLUMN`] after `s` where the path has a tilt (a path without one has the same
+/// columns and bytes as ever), then the form's ([`RotationForm::columns`]).
 #[must_use]
-pub fn columns(path: &Path) -> Vec<&'static str> {
-    let mut columns = COLUMNS.to_vec();
+pub fn columns(path: &Path, form: &RotationForm) -> Vec<String> {
+    let mut columns: Vec<String> = COLUMNS.iter().map(|&c| c.to_owned()).collect();
     if path.tilt().is_some() {
-        columns.insert(4, TILT_COLUMN);
+        columns.insert(4, TILT_COLUMN.to_owned());
     }
+    columns.extend(form.columns());
     columns
 }
 
-/// One sample: where, and the 14 numbers after `segment, t, u` (see [`COLUMNS`]), with the
-/// tilt where the path has one.
+/// One sample: where, and the 14 numbers after `segment, t, u` (see [`COLUMNS`]: `s`, the
+/// position and derivatives, then the quaternion), with the tilt where the path has one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
     /// Segment and local parameter.
@@ -44,13 +47,22 @@ pub struct Sample {
 }
 
 impl Sample {
+    /// The rotation, `(x, y, z, w)`.
+    #[must_use]
+    pub fn rotation(&self) -> glam::DQuat {
+        let [x, y, z, w] = [10, 11, 12, 13].map(|i| self.values[i]);
+        glam::DQuat::from_xyzw(x, y, z, w)
+    }
+
     /// The numbers after `segment` in the order of [`columns`]: `t, u, s`, the tilt where
-    /// there is one, then `x .. qw`.
-    pub fn numbers(&self) -> impl Iterator<Item = f64> + '_ {
+    /// there is one, `x .. ddz`, then the rotation in `form`.
+    pub fn numbers(&self, form: &RotationForm) -> impl Iterator<Item = f64> + '_ {
+        let rotation = form.numbers(self.rotation());
         [self.at.t, self.u, self.values[0]]
             .into_iter()
             .chain(self.tilt_deg)
-            .chain(self.values[1..].iter().copied())
+            .chain(self.values[1..10].iter().copied())
+            .chain(rotation)
     }
 }
 
@@ -202,8 +214,9 @@ pub fn write_csv(
     walk: &mut Walk,
     axes: &ModelAxes,
     params: &Params,
+    form: &RotationForm,
 ) -> std::io::Result<()> {
-    writeln!(out, "{}", columns(path).join(","))?;
+    writeln!(out, "{}", columns(path, form).join(","))?;
     // the rows of each batch written in one call
     let mut block = Vec::with_capacity(ROWS_AT_ONCE.min(params.len(path)) * 300);
     let mut rows = Vec::with_capacity(ROWS_AT_ONCE);
@@ -211,18 +224,18 @@ pub fn write_csv(
         rows.clear();
         samples_into(path, walk, axes, params, &mut rows);
         block.clear();
-        csv_rows(&mut block, &rows);
+        csv_rows(&mut block, &rows, form);
         out.write_all(&block)
     })
 }
 
 /// Appends `samples` as CSV rows, each with its line end.
-fn csv_rows(out: &mut Vec<u8>, samples: &[Sample]) {
+fn csv_rows(out: &mut Vec<u8>, samples: &[Sample], form: &RotationForm) {
     let mut row = RowText::default();
     for sample in samples {
         row.len = 0;
         row.push_str(itoa::Buffer::new().format(sample.at.segment));
-        for v in sample.numbers() {
+        for v in sample.numbers(form) {
             row.push_str(",");
             format_number(&mut row, v);
         }
@@ -251,9 +264,9 @@ struct RowText {
 }
 
 impl RowText {
-    /// Room for the longest row: 18 numbers of at most 24 characters (`segment` at most 20
-    /// digits), 17 commas and the line end.
-    const CAPACITY: usize = 18 * 24 + 18;
+    /// Room for the longest row: 23 numbers (the rotation as a matrix) of at most 24
+    /// characters (`segment` at most 20 digits), 22 commas and the line end.
+    const CAPACITY: usize = 23 * 24 + 23;
 
     fn as_bytes(&self) -> &[u8] {
         &self.bytes[..self.len]

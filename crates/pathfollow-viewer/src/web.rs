@@ -370,6 +370,7 @@ impl Platform for Page {
                     &mut orienter.walk(),
                     &Default::default(),
                     &params,
+                    &Default::default(),
                 ) {
                     Ok(()) => {
                         let name = format!("pathfollow-{}.csv", shown.method.name());

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use pathfollow_core::axes::{ModelAxes, SignedAxis};
 use pathfollow_core::compare::Measure;
+use pathfollow_core::forms::{EulerSequence, RotationForm};
 use pathfollow_core::frames::{BankOptions, FrameOptions, Method};
 use pathfollow_core::track::Timing;
 
@@ -66,12 +67,29 @@ Columns: segment,t,u,s,x,y,z,dx,dy,dz,ddx,ddy,ddz,qx,qy,qz,qw
   rotation (x, y, z, w) that takes the model's own coordinates to the world: the canonical
   pose (nose +Z, up +Y) to the world, after --forward/--up mapped the model onto it.
 
+--rotation writes that rotation in another form instead of qx,qy,qz,qw:
+  axis-angle  angle_deg,ax,ay,az: glRotatef's arguments, angle in [0, 180], unit axis
+              (+Z, the nose, at the identity)
+  matrix      m00..m22 row-major; its columns are the model's +X (left), +Y (up) and
+              +Z (nose) in the world: the assignment's DCM [w u v] in that order
+  euler       yaw_deg,pitch_deg,roll_deg,gimbal_lock: the object's own yaw about up (Y),
+              then pitch about its left (X), then roll about its nose (Z), intrinsic
+              (SciPy's YXZ); right-handed, so a positive pitch turns the nose down
+  euler:SEQ   any of SciPy's 12 sequences, upper case intrinsic (YXZ, ZYX, ZXZ, ...) or
+              lower case extrinsic (xyz, zxz, ...), columns such as z1_deg,y2_deg,x3_deg,
+              with SciPy's ranges (first and third in [-180, 180), middle in [-90, 90]
+              or [0, 180])
+  gimbal_lock is 1 where the middle angle is within 1e-6 rad of its singularity; there
+  the third angle is 0 and the first takes the whole turn, as SciPy does.
+
 Examples:
   pathfollow sample                                  10 samples a segment on the spiral
   pathfollow sample --path spiral.txt --count 50     50 samples equally spaced in arc length
   pathfollow sample --arc-step 0.5 --method frenet --out frames.csv
   pathfollow sample --at 4.5,0,9 --method world-up   rows at these u, in this order
-  pathfollow sample --method banked --speed 12 --format json";
+  pathfollow sample --method banked --speed 12 --format json
+  pathfollow sample --rotation euler --method frenet  yaw, pitch and roll, gimbal lock marked
+  pathfollow sample --rotation axis-angle             glRotatef(angle, ax, ay, az)";
 
 const COMPARE_HELP: &str = "\
 For every method: the largest rotation between consecutive samples and where, the total
@@ -83,7 +101,15 @@ jumps by more than --flip-threshold degrees between two samples). Then method A
 Examples:
   pathfollow compare
   pathfollow compare --path near-degenerate.txt --per-segment 50
-  pathfollow compare --format json > report.json";
+  pathfollow compare --format json > report.json
+  pathfollow compare --keys 4                 keys interpolated four ways, their errors
+  pathfollow compare --keys 8 --euler ZYX --format csv
+
+With --keys K, each method's orientation at K keys a segment (u = k/K) is interpolated
+four ways, Euler angles of --euler linearly, nlerp, slerp and squad (Shoemake's C1
+spherical cubic), and measured against the exact frame at 16 places between every two
+keys: the worst angle and where, the mean, and where the motion passes within 1 degree of
+the Euler sequence's gimbal lock, where Euler interpolation fails.";
 
 const EXPORT_HELP: &str = "\
 The node `object` carries the animation: its translation is the curve point and its
@@ -265,6 +291,10 @@ pub(crate) struct SampleArgs {
     /// Orientation method.
     #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method)]
     pub method: Method,
+    /// The form of the rotation's columns: quat, axis-angle, matrix, euler or euler:SEQ
+    /// (see below).
+    #[arg(long, value_name = "FORM", default_value = "quat", value_parser = parse_rotation_form)]
+    pub rotation: RotationForm,
     #[command(flatten)]
     pub axes: AxesArgs,
     #[command(flatten)]
@@ -296,6 +326,15 @@ pub(crate) struct CompareArgs {
     /// Twist jump between consecutive samples, in degrees, that counts as a flip.
     #[arg(long, value_name = "DEG", default_value_t = pathfollow_core::compare::DEFAULT_FLIP_THRESHOLD_DEG, value_parser = angle_0_180)]
     pub flip_threshold: f64,
+    /// Instead of the metrics: take each method's orientation at K keys a segment,
+    /// interpolate between them four ways (Euler angles, nlerp, slerp, squad) and report
+    /// each way's error against the exact frames.
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub keys: Option<u32>,
+    /// The Euler sequence that --keys interpolates, as SciPy writes it (YXZ: yaw, pitch,
+    /// roll).
+    #[arg(long, value_name = "SEQ", default_value = "YXZ", value_parser = parse_euler_sequence, requires = "keys")]
+    pub euler: EulerSequence,
     #[command(flatten)]
     pub orientation: FrameArgs,
     /// Output format.
@@ -544,6 +583,16 @@ fn parse_curve_color(s: &str) -> Result<CurveColor, String> {
 
 fn parse_method(s: &str) -> Result<Method, String> {
     s.parse()
+}
+
+fn parse_euler_sequence(s: &str) -> Result<EulerSequence, String> {
+    s.parse()
+        .map_err(|e: pathfollow_core::forms::BadSequence| e.to_string())
+}
+
+fn parse_rotation_form(s: &str) -> Result<RotationForm, String> {
+    s.parse()
+        .map_err(|e: pathfollow_core::forms::BadForm| e.to_string())
 }
 
 fn number_arg(s: &str) -> Result<f64, String> {

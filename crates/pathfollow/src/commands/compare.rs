@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 use anyhow::Result;
 use pathfollow_core::EveryMethod;
 use pathfollow_core::compare::{Comparison, Jump, compare};
+use pathfollow_core::keys::{KeyComparison, compare_keys};
 
 use crate::cli::{CompareArgs, CompareFormat};
 use crate::input::{input_files, load_path};
@@ -15,8 +16,25 @@ use pathfollow_export::samples::number;
 pub(crate) fn run(args: &CompareArgs) -> Result<()> {
     let loaded = load_path(&args.path)?;
     let path = &loaded.path;
-    let us = path.curve().uniform_params(args.per_segment as usize);
     let methods = EveryMethod::new(path, &args.orientation.options());
+    let inputs = input_files(&args.path, None);
+    if let Some(keys) = args.keys {
+        let c = compare_keys(&methods, keys as usize, args.euler);
+        let text = match args.format {
+            CompareFormat::Table => keys_table(&c, &loaded.name, path.curve().segment_count()),
+            CompareFormat::Json => {
+                let mut doc = serde_json::to_value(&c)?;
+                doc["path"] = loaded.name.clone().into();
+                let mut s = serde_json::to_string_pretty(&doc)?;
+                s.push('\n');
+                s
+            }
+            CompareFormat::Csv => keys_csv(&c),
+        };
+        write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
+        return Ok(());
+    }
+    let us = path.curve().uniform_params(args.per_segment as usize);
     let c = compare(&methods, &us, args.flip_threshold);
     let text = match args.format {
         CompareFormat::Table => table(
@@ -35,7 +53,6 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
         }
         CompareFormat::Csv => csv(&c),
     };
-    let inputs = input_files(&args.path, None);
     write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
     Ok(())
 }
@@ -146,6 +163,89 @@ fn csv(c: &Comparison) -> String {
             m.flips.len(),
             flip_u.join(" ")
         );
+    }
+    s
+}
+
+/// The readable report of `compare --keys`.
+fn keys_table(c: &KeyComparison, name: &str, segments: usize) -> String {
+    let mut s = String::new();
+    let keys = c.keys_per_segment * segments + 1;
+    let _ = writeln!(
+        s,
+        "Keys on {name}: {segments} segments, {} keys a segment ({keys} keys), each way measured at {} places between keys against the exact frames",
+        c.keys_per_segment, c.samples_between_keys
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "{:<11} {:<6} {:>11} {:>9} {:>11}",
+        "method", "way", "worst", "at u", "mean"
+    );
+    for m in &c.methods {
+        for (i, w) in m.ways.iter().enumerate() {
+            let method = if i == 0 { m.method.name() } else { "" };
+            let _ = writeln!(
+                s,
+                "{:<11} {:<6} {:>10.4}° {:>9.3} {:>10.4}°",
+                method,
+                w.way.name(),
+                w.max_deg,
+                w.max_at.u,
+                w.mean_deg
+            );
+        }
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "euler: the angles of {} interpolated linearly; nlerp: the quaternions linearly, normalized; slerp: the shortest arc; squad: Shoemake's C1 spherical cubic.",
+        c.euler
+    );
+    let locked: Vec<_> = c
+        .methods
+        .iter()
+        .filter(|m| !m.gimbal_lock_u.is_empty())
+        .collect();
+    if locked.is_empty() {
+        let _ = writeln!(
+            s,
+            "No method passes within {}° of {}'s gimbal lock.",
+            pathfollow_core::keys::NEAR_LOCK_DEG,
+            c.euler
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "Gimbal lock of {} (middle angle within {}° of its singularity), where Euler interpolation fails:",
+            c.euler,
+            pathfollow_core::keys::NEAR_LOCK_DEG
+        );
+        for m in locked {
+            let us: Vec<String> = m.gimbal_lock_u.iter().map(|u| format!("{u:.3}")).collect();
+            let _ = writeln!(s, "  {:<11} at u {}", m.method.name(), us.join(", "));
+        }
+    }
+    s
+}
+
+/// `compare --keys` as CSV: one row per method and way.
+fn keys_csv(c: &KeyComparison) -> String {
+    let mut s = String::from("method,way,max_deg,max_u,mean_deg,gimbal_lock_u\n");
+    for m in &c.methods {
+        let lock: Vec<String> = m.gimbal_lock_u.iter().map(|&u| number(u)).collect();
+        for w in &m.ways {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{}",
+                m.method.name(),
+                w.way.name(),
+                number(w.max_deg),
+                number(w.max_at.u),
+                number(w.mean_deg),
+                lock.join(" ")
+            );
+        }
     }
     s
 }

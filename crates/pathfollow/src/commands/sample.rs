@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use pathfollow_core::axes::ModelAxes;
+use pathfollow_core::forms::RotationForm;
 use pathfollow_core::{FrameOptions, Method, Orienter, SegmentParam};
 use serde::Serialize;
 use serde::ser::{SerializeMap, SerializeSeq, Serializer};
@@ -16,8 +17,9 @@ use crate::input::{input_files, load_path};
 use pathfollow_export::output::{OutputFile, write_error};
 use pathfollow_export::samples::number;
 
-pub(crate) use pathfollow_export::samples::{COLUMNS, TILT_COLUMN};
-use pathfollow_export::samples::{Params, ROWS_AT_ONCE, Sample as Row, samples_into, write_csv};
+use pathfollow_export::samples::{
+    Params, ROWS_AT_ONCE, Sample as Row, columns, samples_into, write_csv,
+};
 
 /// Where `sample` puts its rows, as the arguments say.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,6 +41,7 @@ struct SamplePlan {
     axes: ModelAxes,
     spacing: Spacing,
     method: Method,
+    rotation: RotationForm,
     orientation: FrameOptions,
     format: SampleFormat,
     out: Option<PathBuf>,
@@ -67,6 +70,7 @@ impl TryFrom<&SampleArgs> for SamplePlan {
             axes: args.axes.model_axes()?,
             spacing,
             method: args.method,
+            rotation: args.rotation,
             orientation: args.orientation.options(),
             format: args.format,
             out: args.out.file.clone(),
@@ -108,8 +112,15 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
     match plan.format {
         SampleFormat::Csv => {
             // rows go out as they are computed: memory does not grow with their number
-            write_csv(&mut out, path, &mut walk.borrow_mut(), &axes, &params)
-                .map_err(|e| write_error(&out, &e))?;
+            write_csv(
+                &mut out,
+                path,
+                &mut walk.borrow_mut(),
+                &axes,
+                &params,
+                &plan.rotation,
+            )
+            .map_err(|e| write_error(&out, &e))?;
         }
         SampleFormat::Json => {
             // the header's fallback count comes before the samples: a first pass counts it
@@ -133,6 +144,8 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
                     rows_into: &rows_into,
                     path,
                     params: &params,
+                    form: &plan.rotation,
+                    keys: &columns(path, &plan.rotation),
                 },
             };
             // rows are made and written as the document goes: memory does not grow with them
@@ -166,6 +179,9 @@ struct JsonSamples<'a> {
     rows_into: &'a MakeRows<'a>,
     path: &'a pathfollow_core::Path,
     params: &'a Params,
+    form: &'a RotationForm,
+    /// The rows' keys ([`columns`]).
+    keys: &'a [String],
 }
 
 impl Serialize for JsonSamples<'_> {
@@ -177,28 +193,27 @@ impl Serialize for JsonSamples<'_> {
             rows.clear();
             (self.rows_into)(params, &mut rows);
             rows.iter()
-                .try_for_each(|row| array.serialize_element(&JsonRow(row)))
+                .try_for_each(|row| array.serialize_element(&JsonRow(row, self.form, self.keys)))
         })?;
         array.end()
     }
 }
 
-/// One sample as a JSON object: `segment`, `t`, `u`, then the other columns in order.
-struct JsonRow<'a>(&'a Row);
+/// One sample as a JSON object with its keys: `segment`, `t`, `u`, then the other columns
+/// in order (`gimbal_lock` as 0 or 1).
+struct JsonRow<'a>(&'a Row, &'a RotationForm, &'a [String]);
 
 impl Serialize for JsonRow<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let row = self.0;
-        let columns = &COLUMNS;
-        let tilt = usize::from(row.tilt_deg.is_some());
-        let mut object = serializer.serialize_map(Some(columns.len() + tilt))?;
-        object.serialize_entry("segment", &row.at.segment)?;
-        let keys = columns[1..4]
-            .iter()
-            .chain(row.tilt_deg.map(|_| &TILT_COLUMN))
-            .chain(&columns[4..]);
-        for (key, value) in keys.zip(row.numbers()) {
-            object.serialize_entry(key, &value)?;
+        let JsonRow(row, form, keys) = *self;
+        let mut object = serializer.serialize_map(Some(keys.len()))?;
+        object.serialize_entry(&keys[0], &row.at.segment)?;
+        for (key, value) in keys[1..].iter().zip(row.numbers(form)) {
+            if key == "gimbal_lock" {
+                object.serialize_entry(key, &(value as u8))?;
+            } else {
+                object.serialize_entry(key, &value)?;
+            }
         }
         object.end()
     }
