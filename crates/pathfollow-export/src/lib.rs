@@ -38,6 +38,7 @@
 //! # Ok::<(), pathfollow_export::ExportError>(())
 //! ```
 
+pub mod keying;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod output;
 pub mod points;
@@ -93,6 +94,55 @@ pub struct ExportOptions {
     /// frames as a mesh, this wide (world units), its up side and underside two
     /// single-sided materials; `None`: no ribbon.
     pub ribbon_width: Option<f64>,
+    /// Keys placed for this error ([`keying`]) instead of every `1/fps`; `None`: every
+    /// `1/fps`, LINEAR.
+    pub tolerance: Option<keying::Tolerance>,
+}
+
+/// How many keys a channel of the file has, against the uniform ones.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeyCount {
+    /// `translation`, or the method whose rotation it is.
+    pub channel: String,
+    /// The keys in the file.
+    pub keys: usize,
+    /// The keys every `1/fps` would be.
+    pub uniform: usize,
+    /// The interpolation in the file.
+    pub interpolation: keying::Interpolation,
+    /// With a tolerance, the keys LINEAR and (where tried) CUBICSPLINE need.
+    pub linear_keys: usize,
+    /// See `linear_keys`.
+    pub cubic_keys: Option<usize>,
+    /// Times (seconds) where keys as close as `f32` times allow still leave more than the
+    /// tolerance (a frame that jumps, a flip).
+    pub over_tolerance: Vec<f64>,
+}
+
+impl KeyCount {
+    fn of<const N: usize>(channel: &str, keys: &keying::ChannelKeys<N>) -> KeyCount {
+        KeyCount {
+            channel: channel.to_owned(),
+            keys: keys.len(),
+            uniform: keys.uniform,
+            interpolation: keys.interpolation,
+            linear_keys: keys.linear_keys,
+            cubic_keys: keys.cubic_keys,
+            over_tolerance: keys.over_tolerance.clone(),
+        }
+    }
+
+    fn uniform(channel: &str, keys: usize) -> KeyCount {
+        KeyCount {
+            channel: channel.to_owned(),
+            keys,
+            uniform: keys,
+            interpolation: keying::Interpolation::Linear,
+            linear_keys: keys,
+            cubic_keys: None,
+            over_tolerance: Vec::new(),
+        }
+    }
 }
 
 /// Ribbon samples a segment of the export (halved where the frame turns fast).
@@ -147,6 +197,7 @@ impl Default for ExportOptions {
             tangent_scale: DEFAULT_TANGENT_SCALE,
             curve_color: None,
             ribbon_width: None,
+            tolerance: None,
         }
     }
 }
@@ -191,6 +242,9 @@ impl Container {
 /// accessors were written into (no copy of the file is made on the way; a `Vec<u8>` is a
 /// file in memory).
 ///
+/// Returns the key counts of the channels: the translation first, then each method's
+/// rotation.
+///
 /// # Errors
 ///
 /// [`ExportError::Options`] where the options make no animation (no method), and
@@ -201,7 +255,7 @@ pub fn export(
     options: &ExportOptions,
     container: Container,
     out: &mut dyn std::io::Write,
-) -> Result<(), ExportError> {
+) -> Result<Vec<KeyCount>, ExportError> {
     if options.methods.is_empty() {
         return Err(ExportError::Options(
             "no orientation method to export".into(),
@@ -267,57 +321,10 @@ pub fn export(
         }
     }
 
-    // one animation per method; the key times and the positions are the same in each, so
-    // every animation's samplers share their accessors
-    let key_times = || times.iter().map(|&t| [t as f32]);
-    let input = b.floats_later(
-        times.len(),
-        key_times,
-        json::accessor::Type::Scalar,
-        None,
-        Some(bounds(key_times())),
-    );
-    let translations = || us.iter().map(|&u| f32x3(path.position(u)));
-    let t_out = b.floats_later(
-        us.len(),
-        translations,
-        json::accessor::Type::Vec3,
-        None,
-        None,
-    );
-    for (index, &method) in options.methods.iter().enumerate() {
-        let rotations = rotations_of(index, method);
-        let rotations = move || rotations().map(f32_quat);
-        let r_out = b.floats_later(us.len(), rotations, json::accessor::Type::Vec4, None, None);
-        let sampler = |output| json::animation::Sampler {
-            input,
-            interpolation: Valid(json::animation::Interpolation::Linear),
-            output,
-            extensions: None,
-            extras: Default::default(),
-        };
-        let channel = |i: u32, property| json::animation::Channel {
-            sampler: json::Index::new(i),
-            target: json::animation::Target {
-                node: object,
-                path: Valid(property),
-                extensions: None,
-                extras: Default::default(),
-            },
-            extensions: None,
-            extras: Default::default(),
-        };
-        b.root.push(json::Animation {
-            name: Some(method.name().into()),
-            samplers: vec![sampler(t_out), sampler(r_out)],
-            channels: vec![
-                channel(0, json::animation::Property::Translation),
-                channel(1, json::animation::Property::Rotation),
-            ],
-            extensions: None,
-            extras: Default::default(),
-        });
-    }
+    let counts = match options.tolerance {
+        None => b.uniform_animations(path, options, object, (&times, &us), &rotations_of),
+        Some(tolerance) => b.adaptive_animations(path, options, object, &times, tolerance),
+    };
 
     let scene = b.root.push(json::Scene {
         name: Some("pathfollow".into()),
@@ -330,7 +337,55 @@ pub fn export(
         generator: Some(format!("pathfollow {}", env!("CARGO_PKG_VERSION"))),
         ..Default::default()
     };
-    b.finish(container, out)
+    b.finish(container, out)?;
+    Ok(counts)
+}
+
+/// A sampler of `input` times and `output` values.
+fn sampler(
+    input: json::Index<json::Accessor>,
+    output: json::Index<json::Accessor>,
+    interpolation: keying::Interpolation,
+) -> json::animation::Sampler {
+    json::animation::Sampler {
+        input,
+        interpolation: Valid(match interpolation {
+            keying::Interpolation::Linear => json::animation::Interpolation::Linear,
+            keying::Interpolation::Cubic => json::animation::Interpolation::CubicSpline,
+        }),
+        output,
+        extensions: None,
+        extras: Default::default(),
+    }
+}
+
+/// An animation of `object` named after `method`: translation by sampler 0, rotation by 1.
+fn animation(
+    object: json::Index<json::Node>,
+    method: Method,
+    samplers: Vec<json::animation::Sampler>,
+) -> json::Animation {
+    let channel = |i: u32, property| json::animation::Channel {
+        sampler: json::Index::new(i),
+        target: json::animation::Target {
+            node: object,
+            path: Valid(property),
+            extensions: None,
+            extras: Default::default(),
+        },
+        extensions: None,
+        extras: Default::default(),
+    };
+    json::Animation {
+        name: Some(method.name().into()),
+        samplers,
+        channels: vec![
+            channel(0, json::animation::Property::Translation),
+            channel(1, json::animation::Property::Rotation),
+        ],
+        extensions: None,
+        extras: Default::default(),
+    }
 }
 
 /// A clip's rotations at `us`: the orienter's, after the model's axis map (`to_canonical`),
@@ -389,6 +444,111 @@ struct Builder<'a> {
 }
 
 impl<'a> Builder<'a> {
+    /// One animation per method keyed every `1/fps` (`times`, at `us`), LINEAR. The key
+    /// times and the positions are the same in each, so every animation's samplers share
+    /// their accessors; the rotations are made as the file is written.
+    fn uniform_animations<R, G>(
+        &mut self,
+        path: &'a Path,
+        options: &ExportOptions,
+        object: json::Index<json::Node>,
+        (times, us): (&'a [f64], &'a [f64]),
+        rotations_of: &impl Fn(usize, Method) -> G,
+    ) -> Vec<KeyCount>
+    where
+        R: Iterator<Item = DQuat>,
+        G: Fn() -> R + 'a,
+    {
+        let key_times = || times.iter().map(|&t| [t as f32]);
+        let input = self.floats_later(
+            times.len(),
+            key_times,
+            json::accessor::Type::Scalar,
+            None,
+            Some(bounds(key_times())),
+        );
+        let translations = || us.iter().map(|&u| f32x3(path.position(u)));
+        let t_out = self.floats_later(
+            us.len(),
+            translations,
+            json::accessor::Type::Vec3,
+            None,
+            None,
+        );
+        let linear = keying::Interpolation::Linear;
+        let mut counts = vec![KeyCount::uniform("translation", times.len())];
+        for (index, &method) in options.methods.iter().enumerate() {
+            let rotations = rotations_of(index, method);
+            let rotations = move || rotations().map(f32_quat);
+            let r_out =
+                self.floats_later(us.len(), rotations, json::accessor::Type::Vec4, None, None);
+            self.root.push(animation(
+                object,
+                method,
+                vec![sampler(input, t_out, linear), sampler(input, r_out, linear)],
+            ));
+            counts.push(KeyCount::uniform(method.name(), times.len()));
+        }
+        counts
+    }
+
+    /// One animation per method with keys placed for `tolerance` ([`keying`]): the
+    /// translation keyed once and shared, each method's rotation keyed on its own.
+    fn adaptive_animations(
+        &mut self,
+        path: &Path,
+        options: &ExportOptions,
+        object: json::Index<json::Node>,
+        grid: &[f64],
+        tolerance: keying::Tolerance,
+    ) -> Vec<KeyCount> {
+        let (lo, hi) = path.curve().bounding_box();
+        let length = tolerance
+            .length
+            .unwrap_or(keying::DEFAULT_LENGTH_FRACTION * (hi - lo).length());
+        let moving = (options.timing, options.duration);
+        let translation = keying::translation_keys(
+            path,
+            options.timing,
+            options.duration,
+            grid,
+            length,
+            tolerance.cubic,
+        );
+        let times_of = |b: &mut Self, times: &[f32]| {
+            let items: Vec<[f32; 1]> = times.iter().map(|&t| [t]).collect();
+            b.floats(&items, json::accessor::Type::Scalar, None, true)
+        };
+        let t_in = times_of(self, &translation.times);
+        let t_out = self.floats(&translation.values, json::accessor::Type::Vec3, None, false);
+        let mut counts = vec![KeyCount::of("translation", &translation)];
+        let orienters = pathfollow_core::parallel::map_each(&options.methods, |&method| {
+            let orienter = Orienter::new(path, method, &options.frames);
+            keying::rotation_keys(
+                &orienter,
+                options.axes.to_canonical(),
+                moving,
+                grid,
+                tolerance.angle_deg,
+                tolerance.cubic,
+            )
+        });
+        for (&method, rotation) in options.methods.iter().zip(&orienters) {
+            let r_in = times_of(self, &rotation.times);
+            let r_out = self.floats(&rotation.values, json::accessor::Type::Vec4, None, false);
+            self.root.push(animation(
+                object,
+                method,
+                vec![
+                    sampler(t_in, t_out, translation.interpolation),
+                    sampler(r_in, r_out, rotation.interpolation),
+                ],
+            ));
+            counts.push(KeyCount::of(method.name(), rotation));
+        }
+        counts
+    }
+
     /// Appends bytes to the buffer.
     fn push_bytes(&mut self, bytes: &[u8]) {
         match self.parts.last_mut() {

@@ -352,7 +352,7 @@ impl Platform for Page {
                     pathfollow_export::Container::Glb,
                     &mut bytes,
                 ) {
-                    Ok(()) => {
+                    Ok(_) => {
                         let _ = download("pathfollow.glb", "model/gltf-binary", &bytes);
                     }
                     Err(e) => log::warn(&format!("cannot export: {e}")),

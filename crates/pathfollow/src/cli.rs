@@ -121,7 +121,16 @@ pathfollow; Blender's importer turns it into its Z-up scene by itself.
 Examples:
   pathfollow export --out spiral.glb
   pathfollow export --model f16.obj --path heart.txt --closed --timing speed --out heart.glb
-  pathfollow export --all-methods --with-path --duration 20 --fps 60 --out compare.gltf";
+  pathfollow export --all-methods --with-path --duration 20 --fps 60 --out compare.gltf
+  pathfollow export --fps 60 --tolerance-deg 0.05 --out small.glb    fewest keys for 0.05 degrees
+  pathfollow export --fps 60 --tolerance-deg 0.05 --cubic --out smaller.glb
+
+--tolerance-deg A [--tolerance-length D] keeps, of the keys every 1/fps, the fewest with
+which glTF's interpolation (slerp for rotations, lerp for translations) stays within A
+degrees of the exact orientation and D of the exact position (default 1e-4 of the path's
+diagonal), checked at 8 points a key step; the translation and each method's rotation are
+keyed on their own. --cubic uses CUBICSPLINE keys, with the exact motion's derivatives as
+tangents, for each channel where they make it smaller. The key counts go to stderr.";
 
 const VIEW_HELP: &str = "\
 Controls: left drag orbits, right or middle drag pans, the wheel zooms, a double click
@@ -393,6 +402,18 @@ pub(crate) struct ExportArgs {
     /// param: every segment takes the same time (even steps of u); speed: constant speed.
     #[arg(long, value_name = "T", default_value = "speed", value_parser = parse_timing)]
     pub timing: Timing,
+    /// Place keys for this error instead of every 1/fps: the fewest keys of the 1/fps grid
+    /// with which glTF's interpolation stays within A degrees of the exact orientation.
+    #[arg(long, value_name = "A", value_parser = positive_number, allow_hyphen_values = true)]
+    pub tolerance_deg: Option<f64>,
+    /// With --tolerance-deg: the largest distance from the exact position, path units
+    /// [default: 1e-4 of the path's diagonal].
+    #[arg(long, value_name = "D", value_parser = positive_number, requires = "tolerance_deg", allow_hyphen_values = true)]
+    pub tolerance_length: Option<f64>,
+    /// With --tolerance-deg: CUBICSPLINE keys (tangents from the exact motion) for each
+    /// channel where they make it smaller.
+    #[arg(long, requires = "tolerance_deg")]
+    pub cubic: bool,
     /// Add the curve and its tangent segments as lines.
     #[arg(long)]
     pub with_path: bool,

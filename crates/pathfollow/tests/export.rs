@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::{pathfollow, root};
+use glam::{DQuat, DVec3};
 
 /// `node tools/validate-gltf.mjs`, when node and the validator (`npm ci --prefix tools`) are
 /// there. CI sets PATHFOLLOW_REQUIRE_GLTF_VALIDATOR=1, so that it cannot be skipped there.
@@ -299,4 +300,257 @@ fn the_colored_curve_has_vertex_colors_and_validates() {
     assert!(!doc["meshes"].to_string().contains("COLOR_0"));
     files.push(plain);
     assert_validate_cleanly(&files);
+}
+
+/// One glTF animation sampler read back: key times, values and interpolation.
+struct Sampler {
+    times: Vec<f64>,
+    /// LINEAR: a value a key; CUBICSPLINE: in-tangent, value, out-tangent a key.
+    values: Vec<Vec<f64>>,
+    cubic: bool,
+}
+
+impl Sampler {
+    /// The channel at time `t`, as the glTF 2.0 specification defines its interpolation
+    /// (appendix C): lerp or slerp between LINEAR keys, the cubic Hermite spline between
+    /// CUBICSPLINE keys; rotations normalized. Written here from the specification, apart
+    /// from the export's code.
+    fn at(&self, t: f64, rotation: bool) -> Vec<f64> {
+        let n = self.times.len();
+        let value = |k: usize| &self.values[if self.cubic { 3 * k + 1 } else { k }];
+        if t <= self.times[0] {
+            return value(0).clone();
+        }
+        if t >= self.times[n - 1] {
+            return value(n - 1).clone();
+        }
+        let k = self.times.partition_point(|&x| x <= t) - 1;
+        let (t0, t1) = (self.times[k], self.times[k + 1]);
+        let (td, s) = (t1 - t0, (t - t0) / (t1 - t0));
+        let (a, b) = (value(k), value(k + 1));
+        let mut out: Vec<f64> = if self.cubic {
+            let (out_tangent, in_tangent) = (&self.values[3 * k + 2], &self.values[3 * (k + 1)]);
+            let (s2, s3) = (s * s, s * s * s);
+            (0..a.len())
+                .map(|i| {
+                    (2.0 * s3 - 3.0 * s2 + 1.0) * a[i]
+                        + td * (s3 - 2.0 * s2 + s) * out_tangent[i]
+                        + (-2.0 * s3 + 3.0 * s2) * b[i]
+                        + td * (s3 - s2) * in_tangent[i]
+                })
+                .collect()
+        } else if rotation {
+            let qa = DQuat::from_xyzw(a[0], a[1], a[2], a[3]);
+            let mut qb = DQuat::from_xyzw(b[0], b[1], b[2], b[3]);
+            if qa.dot(qb) < 0.0 {
+                qb = -qb;
+            }
+            let angle = qa.dot(qb).clamp(-1.0, 1.0).acos();
+            let q = if angle < 1e-12 {
+                qa
+            } else {
+                qa * ((1.0 - s) * angle).sin() / angle.sin() + qb * (s * angle).sin() / angle.sin()
+            };
+            q.to_array().to_vec()
+        } else {
+            (0..a.len()).map(|i| a[i] + (b[i] - a[i]) * s).collect()
+        };
+        if rotation {
+            let len = out.iter().map(|v| v * v).sum::<f64>().sqrt();
+            out.iter_mut().for_each(|v| *v /= len);
+        }
+        out
+    }
+}
+
+/// The translation and rotation samplers of each animation of a file, by name.
+fn samplers(file: &std::path::Path) -> Vec<(String, Sampler, Sampler)> {
+    let (doc, buffers, _) = gltf::import(file).unwrap();
+    doc.animations()
+        .map(|animation| {
+            let mut translation = None;
+            let mut rotation = None;
+            for channel in animation.channels() {
+                let reader = channel.reader(|b| Some(&buffers[b.index()]));
+                let times = reader.read_inputs().unwrap().map(f64::from).collect();
+                let cubic = channel.sampler().interpolation()
+                    == gltf::animation::Interpolation::CubicSpline;
+                match reader.read_outputs().unwrap() {
+                    gltf::animation::util::ReadOutputs::Translations(t) => {
+                        let values = t.map(|v| v.map(f64::from).to_vec()).collect();
+                        translation = Some(Sampler {
+                            times,
+                            values,
+                            cubic,
+                        });
+                    }
+                    gltf::animation::util::ReadOutputs::Rotations(r) => {
+                        let values = r.into_f32().map(|v| v.map(f64::from).to_vec()).collect();
+                        rotation = Some(Sampler {
+                            times,
+                            values,
+                            cubic,
+                        });
+                    }
+                    _ => panic!("only translations and rotations"),
+                }
+            }
+            (
+                animation.name().unwrap().to_owned(),
+                translation.unwrap(),
+                rotation.unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// `export --tolerance-deg`: the file validates cleanly, a reference evaluation of it at
+/// 100 times a second stays within the tolerances of `sample`'s exact frames, and it needs
+/// far fewer keys than one every 1/fps.
+#[test]
+fn exports_with_a_tolerance_stay_within_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let tolerance_deg = 0.05;
+    let mut paths = vec![None];
+    if let Some(data) = common::testdata() {
+        paths.push(Some(data.join("paths/heart.txt")));
+    }
+    let mut files = Vec::new();
+    for path in &paths {
+        for cubic in [false, true] {
+            let out = dir.path().join(format!("keys{}.glb", files.len()));
+            let mut args = vec![
+                "export",
+                "--all-methods",
+                "--fps",
+                "60",
+                "--tolerance-deg",
+                "0.05",
+            ];
+            let path_arg;
+            if let Some(p) = path {
+                path_arg = p.to_str().unwrap().to_owned();
+                args.extend(["--path", &path_arg, "--closed"]);
+            }
+            if cubic {
+                args.push("--cubic");
+            }
+            args.extend(["--out", out.to_str().unwrap()]);
+            let o = pathfollow(&args);
+            assert!(o.status.success(), "{}", common::stderr(&o));
+            let report = common::stderr(&o);
+            assert_eq!(report.lines().count(), 6, "{report}");
+            // the export says where a flip leaves even one step over the tolerance
+            let over: Vec<String> = report
+                .lines()
+                .filter(|l| l.contains("jumps past the tolerance"))
+                .map(|l| l.split(':').nth(1).unwrap().trim().replace(" rotation", ""))
+                .collect();
+            let keys_of = |channel: &str| -> usize {
+                let line = report
+                    .lines()
+                    .find(|l| l.starts_with(&format!("keys: {channel}:")))
+                    .unwrap();
+                line.split(": ")
+                    .nth(2)
+                    .unwrap()
+                    .split(' ')
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap()
+            };
+            if path.is_none() {
+                // the spiral: 601 keys every 1/60 s
+                let most = if cubic { 601 / 5 } else { 601 / 3 };
+                for channel in [
+                    "translation",
+                    "rmf rotation",
+                    "frenet rotation",
+                    "axis-angle rotation",
+                ] {
+                    assert!(keys_of(channel) <= most, "{channel}: {report}");
+                }
+            }
+
+            let length = {
+                let mut args = vec!["info", "--format", "json"];
+                if let Some(p) = path {
+                    args.extend(["--path", p.to_str().unwrap(), "--closed"]);
+                }
+                let info: serde_json::Value =
+                    serde_json::from_str(&common::stdout(&pathfollow(&args))).unwrap();
+                let (lo, hi) = (&info["bbox_min"], &info["bbox_max"]);
+                let d: f64 = (0..3)
+                    .map(|i| (hi[i].as_f64().unwrap() - lo[i].as_f64().unwrap()).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                1e-4 * d
+            };
+            for (method, translation, rotation) in samplers(&out) {
+                // 10 s at 100 times a second: sample's rows equally spaced in arc length are
+                // the times of constant speed
+                let mut args = vec!["sample", "--count", "1001", "--method", &method];
+                if let Some(p) = path {
+                    args.extend(["--path", p.to_str().unwrap(), "--closed"]);
+                }
+                let rows = common::stdout(&pathfollow(&args));
+                let (mut worst_deg, mut worst_len) = (0.0_f64, 0.0_f64);
+                for (i, row) in rows.lines().skip(1).enumerate() {
+                    let v: Vec<f64> = row.split(',').map(|x| x.parse().unwrap()).collect();
+                    let t = i as f64 / 100.0;
+                    let p = translation.at(t, false);
+                    let q = rotation.at(t, true);
+                    let exact_p = DVec3::new(v[4], v[5], v[6]);
+                    let exact_q = DQuat::from_xyzw(v[13], v[14], v[15], v[16]);
+                    worst_len = worst_len.max((DVec3::new(p[0], p[1], p[2]) - exact_p).length());
+                    let q = DQuat::from_xyzw(q[0], q[1], q[2], q[3]);
+                    worst_deg = worst_deg.max(
+                        2.0_f64.to_degrees()
+                            * (q.conjugate() * exact_q)
+                                .xyz()
+                                .length()
+                                .atan2((q.conjugate() * exact_q).w.abs()),
+                    );
+                }
+                assert!(
+                    worst_len <= length * 1.001 + 1e-6,
+                    "{method} cubic {cubic}: {worst_len} > {length}"
+                );
+                if !over.contains(&method) {
+                    assert!(
+                        worst_deg <= tolerance_deg + 1e-4,
+                        "{method} cubic {cubic} on {path:?}: {worst_deg}° > {tolerance_deg}°"
+                    );
+                }
+            }
+            files.push(out);
+        }
+    }
+    assert_validate_cleanly(&files);
+}
+
+#[test]
+fn bad_tolerances_are_usage_errors() {
+    for (args, flag) in [
+        (&["--tolerance-deg", "-1"][..], "--tolerance-deg"),
+        (&["--tolerance-deg", "nan"], "--tolerance-deg"),
+        (&["--tolerance-deg", "0"], "--tolerance-deg"),
+        (
+            &["--tolerance-deg", "1", "--tolerance-length", "inf"],
+            "--tolerance-length",
+        ),
+        (&["--cubic"], "--tolerance-deg"),
+    ] {
+        let mut all = vec!["export", "--out", "x.glb"];
+        all.extend(args);
+        let o = pathfollow(&all);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let first = common::stderr(&o)
+            .lines()
+            .next()
+            .unwrap_or_default()
+            .to_owned();
+        assert!(first.contains(flag), "{args:?}: {first}");
+    }
 }

@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use pathfollow_core::frames::Method;
-use pathfollow_export::{Container, ExportError, ExportOptions, export};
+use pathfollow_export::keying::{Interpolation, Tolerance};
+use pathfollow_export::{Container, ExportError, ExportOptions, KeyCount, export};
 
 use crate::UsageError;
 use crate::cli::{ExportArgs, PathArgs};
@@ -54,6 +55,11 @@ impl TryFrom<&ExportArgs> for ExportPlan {
             timing: args.timing,
             with_path: args.with_path,
             curve_color: args.curve_color.0,
+            tolerance: args.tolerance_deg.map(|angle_deg| Tolerance {
+                angle_deg,
+                length: args.tolerance_length,
+                cubic: args.cubic,
+            }),
             ..ExportOptions::default()
         };
         Ok(ExportPlan {
@@ -83,8 +89,48 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
     let inputs = input_files(&plan.path, plan.model.as_deref());
     let mut out = OutputFile::create(Some(&plan.out), &inputs)?;
     match export(&loaded.path, &model, &options, plan.container, &mut out) {
-        Ok(()) => Ok(out.finish()?),
+        Ok(counts) => {
+            out.finish()?;
+            if options.tolerance.is_some() {
+                for count in &counts {
+                    eprintln!("{}", key_line(count));
+                }
+            }
+            Ok(())
+        }
         Err(ExportError::Write(e)) => Err(write_error(&out, &e).into()),
         Err(e) => Err(e.into()),
     }
+}
+
+/// One channel's keys as the export reports them.
+fn key_line(c: &KeyCount) -> String {
+    let kind = match c.interpolation {
+        Interpolation::Linear => "LINEAR",
+        Interpolation::Cubic => "CUBICSPLINE",
+    };
+    let channel = if c.channel == "translation" {
+        "translation".to_owned()
+    } else {
+        format!("{} rotation", c.channel)
+    };
+    let mut line = format!(
+        "keys: {channel}: {} {kind} of {} uniform ({:.1}x fewer)",
+        c.keys,
+        c.uniform,
+        c.uniform as f64 / c.keys as f64
+    );
+    if let Some(cubic) = c.cubic_keys {
+        line += &format!("; LINEAR needs {}, CUBICSPLINE {}", c.linear_keys, cubic);
+    }
+    if let Some(first) = c.over_tolerance.first() {
+        line += &format!(
+            "; the frame jumps past the tolerance at {} (a flip), the first at {first:.3} s",
+            match c.over_tolerance.len() {
+                1 => "1 place".to_owned(),
+                n => format!("{n} places"),
+            }
+        );
+    }
+    line
 }
