@@ -546,11 +546,9 @@ fn bad_tolerances_are_usage_errors() {
         all.extend(args);
         let o = pathfollow(&all);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
-        let first = common::stderr(&o)
-            .lines()
-            .next()
-            .unwrap_or_default()
-            .to_owned();
-        assert!(first.contains(flag), "{args:?}: {first}");
+        // the first line names the flag (clap lists a missing one on the next)
+        let err = common::stderr(&o);
+        let named = err.lines().take(2).any(|l| l.contains(flag));
+        assert!(named && !err.contains("panicked"), "{args:?}: {err}");
     }
 }
