@@ -69,9 +69,51 @@ pub struct ChannelKeys<const N: usize> {
     pub linear_keys: usize,
     /// See `linear_keys`.
     pub cubic_keys: Option<usize>,
-    /// The times (seconds) where keys as close as `f32` key times allow still leave more
-    /// than the tolerance: where the frame jumps (a flip).
-    pub over_tolerance: Vec<f64>,
+    /// Where keys as close as `f32` key times allow still leave more than the tolerance.
+    pub over_tolerance: OverTolerance,
+}
+
+/// The places where keys as close as `f32` key times allow still leave more than the
+/// tolerance: a frame that jumps (a flip), or a turn too fast for the key times.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OverTolerance {
+    /// How many.
+    pub places: usize,
+    /// The time of the first, seconds.
+    pub first_s: Option<f64>,
+}
+
+impl OverTolerance {
+    fn add(&mut self, t: f64) {
+        self.places += 1;
+        self.first_s.get_or_insert(t);
+    }
+}
+
+/// Keys as they are chosen, stored as the file holds them: each quaternion on the
+/// hemisphere of the key before, its tangent turned with it.
+struct Stored<V: Channel, const N: usize, F> {
+    cubic: bool,
+    to_array: F,
+    times: Vec<f32>,
+    values: Vec<[f32; N]>,
+    previous: Option<V>,
+    over: OverTolerance,
+}
+
+impl<V: Channel, const N: usize, F: Fn(V::Stored) -> [f32; N]> Stored<V, N, F> {
+    fn push(&mut self, (t, key): Key<V>) {
+        let key = self.previous.map_or(key, |p| V::key_aligned(key, p));
+        self.previous = Some(key.value);
+        self.times.push(t as f32);
+        if self.cubic {
+            let tangent = (self.to_array)(key.rate.stored_rate());
+            self.values
+                .extend([tangent, (self.to_array)(key.value.stored()), tangent]);
+        } else {
+            self.values.push((self.to_array)(key.value.stored()));
+        }
+    }
 }
 
 impl<const N: usize> ChannelKeys<N> {
@@ -326,15 +368,13 @@ fn fits<V: Motionable>(
 
 /// The keys after `ka` up to and including `kb` that keep one step of the grid that does
 /// not fit within the tolerance: the step halved until each part fits (the parts' keys at
-/// their ends), where a part grows too short for `f32` key times, kept and reported in
-/// `over`.
-fn cover_step<V: Motionable>(
+/// their ends), where a part grows too short for `f32` key times, kept and reported.
+fn cover_step<V: Motionable, const N: usize, F: Fn(V::Stored) -> [f32; N]>(
     motion: &Motion<'_, V>,
     (ka, kb): (Key<V>, Key<V>),
     interpolation: Interpolation,
     tolerance: f64,
-    keys: &mut Vec<Key<V>>,
-    over: &mut Vec<f64>,
+    keys: &mut Stored<V, N, F>,
 ) {
     let (ta, tb) = (ka.0, kb.0);
     let times: Vec<f64> = (1..CHECKS_PER_STEP)
@@ -343,30 +383,31 @@ fn cover_step<V: Motionable>(
     let mut exact = Vec::with_capacity(times.len());
     motion.exact_into(&times, &mut exact);
     let checks = times.iter().copied().zip(exact.iter().copied());
-    let shortest = 64.0 * f64::from(f32::EPSILON) * tb.abs().max(1.0);
+    // key times are f32 in the file: the middle is one, and keys closer than that cannot be
+    let middle = f64::from(((ta + tb) / 2.0) as f32);
     if fits_between(ka, kb, interpolation, tolerance, checks) {
         keys.push(kb);
-    } else if tb - ta < shortest {
-        over.push(ta);
+    } else if middle <= ta || middle >= tb || tb - ta < 4.0 * f64::from(f32::EPSILON) * tb.abs() {
+        keys.over.add(ta);
         keys.push(kb);
     } else {
-        let middle = (
-            times[CHECKS_PER_STEP / 2 - 1],
-            exact[CHECKS_PER_STEP / 2 - 1],
-        );
-        cover_step(motion, (ka, middle), interpolation, tolerance, keys, over);
-        cover_step(motion, (middle, kb), interpolation, tolerance, keys, over);
+        let mut at_middle = Vec::with_capacity(1);
+        motion.exact_into(&[middle], &mut at_middle);
+        let middle = (middle, at_middle[0]);
+        cover_step(motion, (ka, middle), interpolation, tolerance, keys);
+        cover_step(motion, (middle, kb), interpolation, tolerance, keys);
     }
 }
 
-/// The keys of a channel, and the times where keys as close as `f32` times allow still
-/// leave more than the tolerance (a frame that jumps, as a flip).
-fn choose<V: Motionable>(
+/// The keys of a channel into `keys`, with the places where keys as close as `f32` times
+/// allow still leave more than the tolerance.
+fn choose<V: Motionable, const N: usize, F: Fn(V::Stored) -> [f32; N]>(
     motion: &Motion<'_, V>,
     grid: &[f64],
     interpolation: Interpolation,
     tolerance: f64,
-) -> (Vec<Key<V>>, Vec<f64>) {
+    keys: &mut Stored<V, N, F>,
+) {
     let last = grid.len() - 1;
     let mut window = Window {
         motion,
@@ -374,22 +415,14 @@ fn choose<V: Motionable>(
         first: 0,
         values: Vec::new(),
     };
-    let mut keys = vec![(grid[0], window.get(0))];
-    let mut over = Vec::new();
+    keys.push((grid[0], window.get(0)));
     let mut a = 0;
     while a < last {
         let reach = (a + MAX_SPAN_STEPS).min(last);
         if !fits(&mut window, interpolation, (a, a + 1), tolerance) {
             let ka = (grid[a], window.get(a * CHECKS_PER_STEP));
             let kb = (grid[a + 1], window.get((a + 1) * CHECKS_PER_STEP));
-            cover_step(
-                motion,
-                (ka, kb),
-                interpolation,
-                tolerance,
-                &mut keys,
-                &mut over,
-            );
+            cover_step(motion, (ka, kb), interpolation, tolerance, keys);
             window.start_at((a + 1) * CHECKS_PER_STEP);
             a += 1;
             continue;
@@ -421,7 +454,6 @@ fn choose<V: Motionable>(
         window.start_at(good * CHECKS_PER_STEP);
         a = good;
     }
-    (keys, over)
 }
 
 /// The keys of one channel for `tolerance` (in the channel's units), LINEAR, or with
@@ -436,36 +468,45 @@ fn channel_keys<V, const N: usize>(
 where
     V: Motionable,
 {
-    let (linear, linear_over) = choose(motion, grid, Interpolation::Linear, tolerance);
-    let mut cubic_choice = cubic.then(|| choose(motion, grid, Interpolation::Cubic, tolerance));
-    let linear_keys = linear.len();
-    let cubic_keys = cubic_choice.as_ref().map(|(keys, _)| keys.len());
-    // a cubic key holds three values
-    let use_cubic = cubic_keys.is_some_and(|n| n * (1 + 3 * N) < linear_keys * (1 + N));
-    let (keys, over, interpolation) = match cubic_choice.take() {
-        Some((keys, over)) if use_cubic => (keys, over, Interpolation::Cubic),
-        _ => (linear, linear_over, Interpolation::Linear),
-    };
-    let mut values = Vec::with_capacity(keys.len() * if use_cubic { 3 } else { 1 });
-    let mut previous: Option<V> = None;
-    for &(_, key) in &keys {
-        let key = previous.map_or(key, |p| V::key_aligned(key, p));
-        previous = Some(key.value);
-        if use_cubic {
-            let tangent = to_array(key.rate.stored_rate());
-            values.extend([tangent, to_array(key.value.stored()), tangent]);
+    // the key times as the file holds them (f32), so that each key's value is the exact
+    // value at the time the file says
+    let grid: Vec<f64> = grid.iter().map(|&t| f64::from(t as f32)).collect();
+    let grid = grid.as_slice();
+    let keyed = |cubic: bool| {
+        let mut keys = Stored {
+            cubic,
+            to_array: &to_array,
+            times: Vec::new(),
+            values: Vec::new(),
+            previous: None,
+            over: OverTolerance::default(),
+        };
+        let interpolation = if cubic {
+            Interpolation::Cubic
         } else {
-            values.push(to_array(key.value.stored()));
-        }
-    }
+            Interpolation::Linear
+        };
+        choose(motion, grid, interpolation, tolerance, &mut keys);
+        (keys.times, keys.values, keys.over, interpolation)
+    };
+    let linear = keyed(false);
+    let linear_keys = linear.0.len();
+    let cubic = cubic.then(|| keyed(true));
+    let cubic_keys = cubic.as_ref().map(|c| c.0.len());
+    // a cubic key holds three values
+    let chosen = match cubic {
+        Some(c) if c.1.len() * N + c.0.len() < linear.1.len() * N + linear_keys => c,
+        _ => linear,
+    };
+    let (times, values, over_tolerance, interpolation) = chosen;
     ChannelKeys {
         interpolation,
-        times: keys.iter().map(|&(t, _)| t as f32).collect(),
+        times,
         values,
         uniform: grid.len(),
         linear_keys,
         cubic_keys,
-        over_tolerance: over,
+        over_tolerance,
     }
 }
 

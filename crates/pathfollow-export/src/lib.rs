@@ -114,9 +114,8 @@ pub struct KeyCount {
     pub linear_keys: usize,
     /// See `linear_keys`.
     pub cubic_keys: Option<usize>,
-    /// Times (seconds) where keys as close as `f32` times allow still leave more than the
-    /// tolerance (a frame that jumps, a flip).
-    pub over_tolerance: Vec<f64>,
+    /// Where keys as close as `f32` times allow still leave more than the tolerance.
+    pub over_tolerance: keying::OverTolerance,
 }
 
 impl KeyCount {
@@ -128,7 +127,7 @@ impl KeyCount {
             interpolation: keys.interpolation,
             linear_keys: keys.linear_keys,
             cubic_keys: keys.cubic_keys,
-            over_tolerance: keys.over_tolerance.clone(),
+            over_tolerance: keys.over_tolerance,
         }
     }
 
@@ -140,7 +139,7 @@ impl KeyCount {
             interpolation: keying::Interpolation::Linear,
             linear_keys: keys,
             cubic_keys: None,
-            over_tolerance: Vec::new(),
+            over_tolerance: keying::OverTolerance::default(),
         }
     }
 }

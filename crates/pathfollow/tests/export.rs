@@ -443,7 +443,7 @@ fn exports_with_a_tolerance_stay_within_it() {
             // the export says where a flip leaves even one step over the tolerance
             let over: Vec<String> = report
                 .lines()
-                .filter(|l| l.contains("jumps past the tolerance"))
+                .filter(|l| l.contains("over the tolerance"))
                 .map(|l| l.split(':').nth(1).unwrap().trim().replace(" rotation", ""))
                 .collect();
             let keys_of = |channel: &str| -> usize {

@@ -123,10 +123,10 @@ fn key_line(c: &KeyCount) -> String {
     if let Some(cubic) = c.cubic_keys {
         line += &format!("; LINEAR needs {}, CUBICSPLINE {}", c.linear_keys, cubic);
     }
-    if let Some(first) = c.over_tolerance.first() {
+    if let Some(first) = c.over_tolerance.first_s {
         line += &format!(
-            "; the frame jumps past the tolerance at {} (a flip), the first at {first:.3} s",
-            match c.over_tolerance.len() {
+            "; over the tolerance at {} where keys as close as f32 times allow still leave more (a flip, or a turn too fast for the key times), the first at {first:.3} s",
+            match c.over_tolerance.places {
                 1 => "1 place".to_owned(),
                 n => format!("{n} places"),
             }
