@@ -94,6 +94,8 @@ pub mod colors {
     ];
     /// The model, and the ghost copies of compare mode, one colour a method.
     pub const MODEL: Color = [0.90, 0.45, 0.18, 1.0];
+    /// The exact pose behind a model drawn at interpolated keys: translucent, drawn last.
+    pub const EXACT_GHOST: Color = [0.25, 0.30, 0.40, 0.28];
 }
 
 /// A triangle mesh placed in the world.

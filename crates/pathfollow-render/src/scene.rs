@@ -566,15 +566,42 @@ impl SceneBuilder {
     /// window).
     #[must_use]
     pub fn scene_at(&self, u: f64, camera: Camera, width: u32, height: u32) -> Scene {
+        self.scene(u, camera, (width, height), None)
+    }
+
+    /// [`scene_at`](Self::scene_at) with each method's model turned by `keyed(method)`
+    /// (canonical pose to world, before the model's axis map: an orientation interpolated
+    /// between keys), and its exact pose drawn over it as a translucent ghost
+    /// ([`colors::EXACT_GHOST`]).
+    #[must_use]
+    pub fn scene_at_keyed(
+        &self,
+        u: f64,
+        camera: Camera,
+        (width, height): (u32, u32),
+        keyed: &dyn Fn(Method) -> DQuat,
+    ) -> Scene {
+        self.scene(u, camera, (width, height), Some(keyed))
+    }
+
+    fn scene(
+        &self,
+        u: f64,
+        camera: Camera,
+        (width, height): (u32, u32),
+        keyed: Option<&dyn Fn(Method) -> DQuat>,
+    ) -> Scene {
         let position = self.path.position(u);
         let to_canonical = self.options.axes.to_canonical();
         let mut meshes = Vec::new();
         let mut lines = Vec::new();
         let compare = self.orienters.len() > 1;
         let size = self.model_size;
+        let mut ghosts = Vec::new();
         for o in &self.orienters {
             let method = o.method();
-            let q: DQuat = o.at(u).rotation * to_canonical;
+            let exact: DQuat = o.at(u).rotation * to_canonical;
+            let q = keyed.map_or(exact, |keyed| keyed(method) * to_canonical);
             let color = if compare {
                 method_color(method)
             } else {
@@ -586,6 +613,14 @@ impl SceneBuilder {
                 color,
                 back_color: None,
             });
+            if keyed.is_some() {
+                ghosts.push(MeshInstance {
+                    mesh: self.mesh.clone(),
+                    transform: DMat4::from_rotation_translation(exact, position),
+                    color: colors::EXACT_GHOST,
+                    back_color: None,
+                });
+            }
             if self.options.frame_axes && !compare {
                 let frame = q * to_canonical.inverse();
                 for (k, axis) in [DVec3::X, DVec3::Y, DVec3::Z].into_iter().enumerate() {
@@ -601,6 +636,8 @@ impl SceneBuilder {
         if let Some(ribbon) = &self.ribbon {
             meshes.push(ribbon.for_view(&camera, width, height));
         }
+        // translucent, so after everything solid
+        meshes.extend(ghosts);
         Scene {
             meshes,
             static_lines: self.lines.for_view(&camera, width, height),

@@ -33,6 +33,7 @@ mod blit;
 mod camera;
 mod editor;
 pub mod files;
+mod keyed;
 mod platform;
 mod playback;
 mod readout;
@@ -108,6 +109,8 @@ pub struct ViewerOptions {
     pub screenshot: bool,
     /// Start in edit mode.
     pub edit: bool,
+    /// Start with the object at interpolated keys: keys a segment and the way.
+    pub keys: Option<(usize, pathfollow_core::keys::Interpolation)>,
 }
 
 impl Default for ViewerOptions {
@@ -125,6 +128,7 @@ impl Default for ViewerOptions {
             curve_color: None,
             ribbon: false,
             no_tilt: false,
+            keys: None,
             screenshot: false,
             edit: false,
         }
@@ -368,6 +372,9 @@ pub struct Viewer {
     held_u: Option<f64>,
     playback: playback::Playback,
     settings: settings::Settings,
+    /// Interpolated keys: the panel's choice, and the keys made for it.
+    key_options: keyed::KeyOptions,
+    interpolated: Option<keyed::Interpolated>,
     views: views::Views,
     quit_after: Option<f64>,
     /// The picture of the window to take before quitting, where one is asked for.
@@ -411,6 +418,15 @@ impl Viewer {
             held_u: None,
             playback: playback::Playback::default(),
             settings,
+            key_options: options
+                .keys
+                .map_or_else(Default::default, |(per_segment, way)| keyed::KeyOptions {
+                    on: true,
+                    per_segment,
+                    way,
+                    ..Default::default()
+                }),
+            interpolated: None,
             views: views::Views::default(),
             quit_after: options.quit_after,
             screenshot: options.screenshot.then(Default::default),
@@ -614,6 +630,7 @@ impl Viewer {
         self.playback.ui(ui);
         ui.separator();
         self.settings.ui(ui);
+        self.key_options.ui(ui);
         ui.separator();
         if self.files.ui(ui, &mut *self.platform) {
             self.reload();
@@ -657,7 +674,8 @@ impl Viewer {
         ui.separator();
         let u = self.u(&l.path);
         let method = self.settings.method;
-        let frame = l.methods.get(method).at(u).frame;
+        let orientation = l.methods.get(method).at(u);
+        let keyed = self.interpolated.as_ref().filter(|_| self.key_options.on);
         let fallbacks = l
             .fallbacks
             .iter()
@@ -668,7 +686,16 @@ impl Viewer {
             &readout::Moment {
                 path: &l.path,
                 u,
-                frame,
+                frame: orientation.frame,
+                rotation: orientation.rotation,
+                sequence: self.key_options.sequence,
+                keyed: keyed.map(|k| {
+                    let error = pathfollow_core::numerics::rotation_angle_between(
+                        k.at(method, u),
+                        orientation.rotation,
+                    );
+                    (self.key_options.way.name(), error.to_degrees())
+                }),
                 fallbacks,
                 samples: l.samples,
                 frame_time: self.frame_time,
@@ -679,6 +706,9 @@ impl Viewer {
             ui.small("the plots show the path before this drag: they follow when it ends");
         }
         l.plots.ui(ui, u, method, self.settings.compare);
+        if let Some(k) = keyed {
+            k.ui(ui, u, method, self.settings.compare);
+        }
     }
 
     /// The editor's keys (and Ctrl+S), unless a text field has the keyboard.
@@ -852,6 +882,16 @@ impl eframe::App for Viewer {
         if !self.editor.as_ref().is_some_and(editor::Editor::dragging) {
             self.playback.advance(dt);
         }
+        // the keys of what is shown, made again when the scene or the choice changes
+        self.interpolated = match (&self.loaded, self.key_options.on) {
+            (Some(l), true) => Some(keyed::Interpolated::update(
+                self.interpolated.take(),
+                &l.methods,
+                l.generation,
+                &self.key_options,
+            )),
+            _ => None,
+        };
         egui::Panel::right("controls")
             .resizable(true)
             .default_size(340.0)
@@ -872,6 +912,7 @@ impl eframe::App for Viewer {
                             methods: &l.methods,
                             generation: l.generation,
                             load: l.load,
+                            keyed: self.interpolated.as_ref(),
                         },
                         &mut self.settings,
                         self.editor.as_mut(),

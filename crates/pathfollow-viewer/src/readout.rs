@@ -2,9 +2,10 @@
 //! method's twist against the RMF and rotation step.
 
 use eframe::egui;
-use glam::DVec3;
+use glam::{DQuat, DVec3};
 use pathfollow_core::Path;
 use pathfollow_core::compare::Along;
+use pathfollow_core::forms::{EulerSequence, axis_angle, matrix};
 use pathfollow_core::frames::{Frame, Method};
 use pathfollow_render::drawing::method_color;
 
@@ -77,37 +78,82 @@ pub(super) struct Moment<'a> {
     pub(super) path: &'a Path,
     pub(super) u: f64,
     pub(super) frame: Frame,
+    /// The orientation (canonical pose to world), written in every form.
+    pub(super) rotation: DQuat,
+    /// The Euler sequence of the readout.
+    pub(super) sequence: EulerSequence,
+    /// Where the object is drawn at interpolated keys: the way and its angle from the
+    /// exact frame here, degrees.
+    pub(super) keyed: Option<(&'static str, f64)>,
     pub(super) fallbacks: usize,
     pub(super) samples: usize,
     pub(super) frame_time: f64,
 }
 
-/// The readout grid.
+/// One row of the readout grid.
+fn row(ui: &mut egui::Ui, key: &str, value: String) {
+    ui.label(key);
+    ui.monospace(value);
+    ui.end_row();
+}
+
+/// The readout grid: where the object is, its frame, and its orientation in the
+/// assignment's forms (quaternion, axis-angle, the DCM, Euler angles with their nearness to
+/// gimbal lock).
 pub(super) fn readout(ui: &mut egui::Ui, m: &Moment<'_>) {
     let at = m.path.locate(m.u);
     let e = m.path.eval(m.u);
     let v = |v: DVec3| format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z);
     egui::Grid::new("readout").num_columns(2).show(ui, |ui| {
-        let mut row = |k: &str, val: String| {
-            ui.label(k);
-            ui.monospace(val);
-            ui.end_row();
-        };
-        row("segment, t", format!("{}, {:.4}", at.segment, at.t));
-        row("u, s", format!("{:.4}, {:.3}", m.u, m.path.length_at(m.u)));
-        row("position", v(e.position));
-        row("tangent p'", v(e.d1));
-        row("forward", v(m.frame.forward));
-        row("up", v(m.frame.up));
-        row("left", v(m.frame.left()));
+        row(ui, "segment, t", format!("{}, {:.4}", at.segment, at.t));
+        row(
+            ui,
+            "u, s",
+            format!("{:.4}, {:.3}", m.u, m.path.length_at(m.u)),
+        );
+        row(ui, "position", v(e.position));
+        row(ui, "tangent p'", v(e.d1));
+        row(ui, "forward", v(m.frame.forward));
+        row(ui, "up", v(m.frame.up));
+        row(ui, "left", v(m.frame.left()));
+        let q = m.rotation;
+        row(
+            ui,
+            "quaternion",
+            format!("({:.4}, {:.4}, {:.4}, {:.4})", q.x, q.y, q.z, q.w),
+        );
+        let a = axis_angle(q);
+        row(
+            ui,
+            "axis-angle",
+            format!("{:.2}° about {}", a.angle_deg, v(a.axis)),
+        );
+        let r = matrix(q);
+        for (i, name) in ["DCM [left up nose]", "", ""].into_iter().enumerate() {
+            row(
+                ui,
+                name,
+                format!("{:7.4} {:7.4} {:7.4}", r[3 * i], r[3 * i + 1], r[3 * i + 2]),
+            );
+        }
+        euler_row(ui, m.sequence, q);
         if let Some(tilt) = m.path.tilt() {
-            row("tilt", format!("{:.2}°", tilt.degrees_at(m.u)));
+            row(ui, "tilt", format!("{:.2}°", tilt.degrees_at(m.u)));
+        }
+        if let Some((way, error)) = m.keyed {
+            row(
+                ui,
+                &format!("{way} keys"),
+                format!("{error:.3}° from the exact frame"),
+            );
         }
         row(
+            ui,
             "fallbacks",
             format!("{} of {} samples", m.fallbacks, m.samples),
         );
         row(
+            ui,
             "frame time",
             format!(
                 "{:.1} ms ({:.0} frames/s)",
@@ -116,4 +162,50 @@ pub(super) fn readout(ui: &mut egui::Ui, m: &Moment<'_>) {
             ),
         );
     });
+}
+
+/// How far from gimbal lock the middle angle may come before the readout warns, degrees:
+/// amber within the first, red within the second.
+const LOCK_WARNING_DEG: [f64; 2] = [15.0, 2.0];
+
+/// The Euler angles of `q` in `sequence`, and how near gimbal lock they are, in colour:
+/// amber as the middle angle nears its singularity, red near it and at the lock.
+fn euler_row(ui: &mut egui::Ui, sequence: EulerSequence, q: DQuat) {
+    let e = sequence.angles(q);
+    let names = sequence.column_names();
+    let [a, b, c] = e.degrees();
+    ui.label(format!("Euler {sequence}"));
+    ui.vertical(|ui| {
+        ui.monospace(format!(
+            "{} {a:.2}°, {} {b:.2}°, {} {c:.2}°",
+            names[0].trim_end_matches("_deg"),
+            names[1].trim_end_matches("_deg"),
+            names[2].trim_end_matches("_deg")
+        ));
+        let from_lock = e.from_lock_rad.to_degrees();
+        let (color, text) = if e.gimbal_lock {
+            (
+                egui::Color32::from_rgb(200, 40, 40),
+                "gimbal lock: the first and third axes are one; the third angle is set to 0"
+                    .to_owned(),
+            )
+        } else if from_lock < LOCK_WARNING_DEG[1] {
+            (
+                egui::Color32::from_rgb(200, 40, 40),
+                format!("{from_lock:.2}° from gimbal lock"),
+            )
+        } else if from_lock < LOCK_WARNING_DEG[0] {
+            (
+                egui::Color32::from_rgb(200, 130, 0),
+                format!("{from_lock:.1}° from gimbal lock"),
+            )
+        } else {
+            (
+                ui.visuals().weak_text_color(),
+                format!("{from_lock:.0}° from gimbal lock"),
+            )
+        };
+        ui.colored_label(color, text);
+    });
+    ui.end_row();
 }

@@ -17,6 +17,7 @@ use super::blit::Blit;
 use super::camera::{OrbitCamera, chase};
 use super::color32;
 use super::editor::{Editor, Shown as EditShown, ViewGeometry};
+use super::keyed::Interpolated;
 use super::settings::{SceneKey, Settings};
 
 /// The 3D views' resolution as a fraction of the window's pixels on a software rasterizer
@@ -38,6 +39,8 @@ pub(super) struct ViewScene<'a> {
     pub(super) generation: u64,
     /// The load from the files they came from: a new one is framed again.
     pub(super) load: u64,
+    /// Where the object is drawn at interpolated keys (the exact pose as a ghost).
+    pub(super) keyed: Option<&'a Interpolated>,
 }
 
 /// One view: its scene builder, the target it is drawn into and the copy's binding of that
@@ -82,6 +85,7 @@ impl Views {
             methods,
             generation,
             load,
+            ..
         }: ViewScene<'_>,
         settings: &Settings,
     ) {
@@ -165,7 +169,12 @@ impl Views {
             } else {
                 orbit.camera()
             };
-            let mut scene = view.builder.scene_at(u, camera, w, h);
+            let mut scene = match scene.keyed {
+                Some(keyed) => view
+                    .builder
+                    .scene_at_keyed(u, camera, (w, h), &|method| keyed.at(method, u)),
+                None => view.builder.scene_at(u, camera, w, h),
+            };
             scene.line_width_scale = resolution;
             let renderer = self.renderer.get_or_insert_with(|| {
                 let info = render_state.adapter.get_info();

@@ -39,6 +39,8 @@ struct Query {
     no_antialiasing: bool,
     /// `edit=1`: start in edit mode.
     edit: bool,
+    /// `keys=K&way=W`: start with the object at interpolated keys.
+    keys: Option<(usize, pathfollow_core::keys::Interpolation)>,
 }
 
 fn query() -> Query {
@@ -64,6 +66,19 @@ fn query() -> Query {
         no_tilt: get("tilt").is_some_and(|v| v == "0"),
         no_antialiasing: get("aa").is_some_and(|v| v == "0"),
         edit: yes("edit"),
+        keys: get("keys")
+            .and_then(|k| k.parse::<usize>().ok())
+            .filter(|k| (1..=16).contains(k))
+            .map(|k| {
+                let way = get("way")
+                    .and_then(|w| {
+                        pathfollow_core::keys::Interpolation::ALL
+                            .into_iter()
+                            .find(|i| i.name() == w)
+                    })
+                    .unwrap_or(pathfollow_core::keys::Interpolation::Slerp);
+                (k, way)
+            }),
     }
 }
 
@@ -463,6 +478,7 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
         no_tilt: q.no_tilt,
         no_antialiasing: q.no_antialiasing,
         edit: q.edit,
+        keys: q.keys,
         ..ViewerOptions::default()
     };
     let mut failed = Vec::new();

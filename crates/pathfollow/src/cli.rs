@@ -7,6 +7,7 @@ use pathfollow_core::axes::{ModelAxes, SignedAxis};
 use pathfollow_core::compare::Measure;
 use pathfollow_core::forms::{EulerSequence, RotationForm};
 use pathfollow_core::frames::{BankOptions, FrameOptions, Method};
+use pathfollow_core::keys::Interpolation;
 use pathfollow_core::track::Timing;
 
 const AFTER_HELP: &str = "\
@@ -476,6 +477,13 @@ pub(crate) struct ViewArgs {
     /// (Tab turns it on and off; see the README's controls).
     #[arg(long)]
     pub edit: bool,
+    /// Start with the object at interpolated keys, K a segment, the exact frame as a ghost
+    /// (see `compare --keys`).
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub keys: Option<u32>,
+    /// With --keys: how to interpolate, euler, nlerp, slerp or squad.
+    #[arg(long, value_name = "WAY", default_value = "slerp", value_parser = parse_interpolation, requires = "keys")]
+    pub way: Interpolation,
     /// With --quit-after: save a PNG of the window to this file before closing.
     #[arg(long, value_name = "FILE", requires = "quit_after")]
     pub screenshot: Option<PathBuf>,
@@ -604,6 +612,13 @@ fn parse_curve_color(s: &str) -> Result<CurveColor, String> {
 
 fn parse_method(s: &str) -> Result<Method, String> {
     s.parse()
+}
+
+fn parse_interpolation(s: &str) -> Result<Interpolation, String> {
+    Interpolation::ALL
+        .into_iter()
+        .find(|w| w.name() == s)
+        .ok_or_else(|| format!("expected euler, nlerp, slerp or squad, found {s:?}"))
 }
 
 fn parse_euler_sequence(s: &str) -> Result<EulerSequence, String> {

@@ -30,6 +30,7 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
         no_tilt: args.path.no_tilt,
         screenshot: args.screenshot.is_some(),
         edit: args.edit,
+        keys: args.keys.map(|k| (k as usize, args.way)),
     })
     .and_then(|png| match (&args.screenshot, png) {
         (Some(file), Some(png)) => Ok(write_output(Some(file), &[], &png)?),
