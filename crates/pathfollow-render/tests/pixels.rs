@@ -465,3 +465,59 @@ fn a_scene_with_the_ribbon_draws_it_in_the_methods_shades() {
             .all(|m| m.back_color.is_none())
     );
 }
+
+/// Pixels in the exact pose's translucent ghost over the light background (grey-blue).
+fn ghost_pixels(p: &Picture) -> usize {
+    let mut n = 0;
+    for y in 0..p.height {
+        for x in 0..p.width {
+            let [r, g, b, _] = p.pixel(x, y).map(i32::from);
+            if (150..=215).contains(&r) && (6..=30).contains(&(b - r)) && g >= r && g <= b {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+#[test]
+fn a_keyed_scene_draws_the_exact_pose_as_a_ghost() {
+    let Some(mut r) = renderer() else { return };
+    let path = Path::new(builtin::spiral());
+    let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);
+    let b = SceneBuilder::new(&path, std::sync::Arc::new(model), bare(vec![Method::Rmf]));
+    let (w, h) = (400, 300);
+    let u = 4.5;
+    // framed on the model, from above
+    let p = path.position(u);
+    let camera = pathfollow_render::Camera::framing(
+        p - glam::DVec3::splat(4.0),
+        p + glam::DVec3::splat(4.0),
+        glam::DVec3::new(0.3, 1.0, 0.2),
+        w as f64 / h as f64,
+    );
+    let exact = b.orientation_at(u).rotation;
+    // the interpolated pose a quarter turn off about the nose
+    let turned = exact * glam::DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2);
+    let plain = picture(&mut r, &b.scene_at(u, camera, w, h), w, h);
+    let keyed = picture(
+        &mut r,
+        &b.scene_at_keyed(u, camera, (w, h), &|_| turned),
+        w,
+        h,
+    );
+    if let Some(dir) = std::env::var_os("PATHFOLLOW_PICTURES") {
+        let file = std::path::Path::new(&dir).join("keyed-ghost.png");
+        std::fs::write(file, pathfollow_render::encode::png(&keyed).unwrap()).unwrap();
+    }
+    let (before, after) = (ghost_pixels(&plain), ghost_pixels(&keyed));
+    assert!(
+        after > before + 100,
+        "ghost pixels: {before} without keys, {after} with them"
+    );
+    // the solid model is the turned one: its silhouette differs from the exact pose's
+    let (_, _, n_plain) = model_pixels(&plain);
+    let (_, _, n_keyed) = model_pixels(&keyed);
+    assert!(n_keyed > 50 && n_plain > 50);
+    assert_ne!(plain, keyed);
+}

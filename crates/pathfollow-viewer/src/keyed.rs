@@ -150,6 +150,11 @@ impl Interpolated {
         keyed
     }
 
+    /// The way, keys a segment and Euler sequence these keys were made with.
+    pub(super) fn made_with(&self) -> (Interpolation, usize, EulerSequence) {
+        (self.way, self.made_for.1, self.made_for.2)
+    }
+
     /// `method`'s interpolated orientation at `u` (canonical pose to world).
     pub(super) fn at(&self, method: Method, u: f64) -> DQuat {
         let i = Method::ALL.iter().position(|&m| m == method).unwrap_or(0);

@@ -162,9 +162,10 @@ pub struct Report {
     pub edit: EditState,
 }
 
-/// Where the editor stands, for tests and tools: the page writes it into the attributes
-/// of its status element (`data-points`, `data-selected`, `data-edits`, `data-dirty`), the
-/// desktop into the file named by `PATHFOLLOW_VIEWER_STATE` where it is set.
+/// Where the editor stands, and the interpolated keys shown, for tests and tools: the page
+/// writes it into the attributes of its status element (`data-points`, `data-selected`,
+/// `data-edits`, `data-dirty`, `data-keys`), the desktop into the file named by
+/// `PATHFOLLOW_VIEWER_STATE` where it is set.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct EditState {
     /// Every control point's place in the first 3D view, `[x, y]` in points (the page's CSS
@@ -178,6 +179,33 @@ pub struct EditState {
     pub dirty: bool,
     /// Whether edit mode is on.
     pub on: bool,
+    /// The interpolated keys the object is drawn at, where they are on.
+    pub keys: Option<KeysShown>,
+}
+
+/// The interpolated keys shown (the panel's choice) and what they do at the object.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeysShown {
+    /// `euler`, `nlerp`, `slerp` or `squad`.
+    pub way: &'static str,
+    /// Keys a segment.
+    pub per_segment: usize,
+    /// The Euler sequence, as SciPy writes it.
+    pub sequence: String,
+    /// The angle between the interpolated and the exact orientation of the method shown,
+    /// at the object, degrees to a thousandth.
+    pub error_deg: f64,
+}
+
+impl KeysShown {
+    /// As JSON.
+    #[must_use]
+    pub fn json(&self) -> String {
+        format!(
+            "{{\"way\":\"{}\",\"per_segment\":{},\"sequence\":\"{}\",\"error_deg\":{}}}",
+            self.way, self.per_segment, self.sequence, self.error_deg
+        )
+    }
 }
 
 impl EditState {
@@ -203,12 +231,15 @@ impl EditState {
     #[must_use]
     pub fn json(&self) -> String {
         format!(
-            "{{\"points\":{},\"selected\":{:?},\"edits\":{},\"dirty\":{},\"edit\":{}}}",
+            "{{\"points\":{},\"selected\":{:?},\"edits\":{},\"dirty\":{},\"edit\":{},\"keys\":{}}}",
             self.points_json(),
             self.selected,
             self.edits,
             self.dirty,
-            self.on
+            self.on,
+            self.keys
+                .as_ref()
+                .map_or("null".to_owned(), KeysShown::json)
         )
     }
 }
@@ -530,6 +561,25 @@ impl Viewer {
         }
     }
 
+    /// The interpolated keys shown and their error at the object, where they are on.
+    fn keys_shown(&self) -> Option<KeysShown> {
+        let (Some(l), Some(keyed)) = (&self.loaded, &self.interpolated) else {
+            return None;
+        };
+        let u = self.u(&l.path);
+        let method = self.settings.method;
+        let exact = l.methods.get(method).at(u).rotation;
+        let error = pathfollow_core::numerics::rotation_angle_between(keyed.at(method, u), exact);
+        // what the keys drawn were made with (the panel's choice reaches them next frame)
+        let (way, per_segment, sequence) = keyed.made_with();
+        Some(KeysShown {
+            way: way.name(),
+            per_segment,
+            sequence: sequence.to_string(),
+            error_deg: (error.to_degrees() * 1e3).round() / 1e3,
+        })
+    }
+
     /// The object's `u` now: where a drag holds it, else where playback has it.
     fn u(&self, path: &Path) -> f64 {
         self.held_u.unwrap_or_else(|| self.playback.u(path))
@@ -694,7 +744,7 @@ impl Viewer {
                         k.at(method, u),
                         orientation.rotation,
                     );
-                    (self.key_options.way.name(), error.to_degrees())
+                    (k.made_with().0.name(), error.to_degrees())
                 }),
                 fallbacks,
                 samples: l.samples,
@@ -946,6 +996,7 @@ impl eframe::App for Viewer {
             edits: e.edits(),
             dirty: e.dirty(),
             on: e.on,
+            keys: self.keys_shown(),
         });
         let dragging = self.editor.as_ref().is_some_and(editor::Editor::dragging);
         if let Ok(mut r) = self.report.lock() {

@@ -210,7 +210,8 @@ fn wire_save_and_leave() {
 
 /// Sets the status element's editor attributes: `data-points` (every control point's
 /// `[x, y]` in CSS pixels of the page, `null` where not shown), `data-selected`,
-/// `data-edits`, `data-dirty` and `data-edit` (edit mode on).
+/// `data-edits`, `data-dirty`, `data-edit` (edit mode on) and `data-keys` (the interpolated
+/// keys shown, or `null`).
 fn set_edit_attributes(state: &crate::EditState) {
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
         return;
@@ -241,6 +242,11 @@ fn set_edit_attributes(state: &crate::EditState) {
     let _ = e.set_attribute("data-edits", &state.edits.to_string());
     let _ = e.set_attribute("data-dirty", if state.dirty { "1" } else { "0" });
     let _ = e.set_attribute("data-edit", if state.on { "1" } else { "0" });
+    let keys = state
+        .keys
+        .as_ref()
+        .map_or_else(|| "null".to_owned(), crate::KeysShown::json);
+    let _ = e.set_attribute("data-keys", &keys);
 }
 
 /// Sets the status element's text.

@@ -557,3 +557,66 @@ impl Drop for KillOnDrop {
         let _ = self.0.wait();
     }
 }
+
+/// Interpolated keys with the real pointer: the panel's checkbox draws the object at keys
+/// (slerp, two a segment, close to the exact frame), its "euler" button at Euler angles
+/// interpolated through gimbal lock (far from it), "squad" close again; the readout's error
+/// at the object is read from the state the window writes.
+#[test]
+fn interpolated_keys_are_chosen_in_the_panel() {
+    let Some(display) = display() else { return };
+    if !have_xdotool("choose interpolated keys in the viewer") {
+        return;
+    }
+    let _turn = POINTER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = tempfile::tempdir().unwrap();
+    // a loop whose tangent passes straight up (gimbal lock of yaw, pitch, roll) at u = 2
+    let file = dir.path().join("loop.txt");
+    std::fs::write(&file, "0 0 0\n0 0 4\n0 0 8\n0 4 10\n0 8 8\n0 8 4\n0 8 0\n").unwrap();
+    let state_file = dir.path().join("state.json");
+    let child = command(&[
+        "view",
+        "--path",
+        file.to_str().unwrap(),
+        "--at",
+        "2.2",
+        "--no-antialiasing",
+        "--quit-after",
+        "60",
+    ])
+    .env("DISPLAY", &display)
+    .env_remove("WAYLAND_DISPLAY")
+    .env("PATHFOLLOW_VIEWER_STATE", &state_file)
+    .spawn()
+    .unwrap();
+    let child = KillOnDrop(child);
+    let window = window_of(&display, child.0.id());
+    let x = |args: &[&str]| xdotool(&display, args);
+    state_when(&state_file, "the first frames", |s| s["keys"].is_null());
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    x(&["windowfocus", &window]);
+    let click = |at: (&str, &str)| {
+        x(&["mousemove", "--window", &window, at.0, at.1]);
+        x(&["mousedown", "1"]);
+        x(&["mouseup", "1"]);
+    };
+    // "interpolate keys: ..." below the tangent sliders, then the ways' buttons below it
+    click(("960", "367"));
+    let s = state_when(&state_file, "the keys", |s| !s["keys"].is_null());
+    assert_eq!(s["keys"]["way"], "slerp", "{s}");
+    assert_eq!(s["keys"]["per_segment"], 2);
+    assert_eq!(s["keys"]["sequence"], "YXZ");
+    let slerp = s["keys"]["error_deg"].as_f64().unwrap();
+    assert!(slerp < 2.0, "{s}");
+    click(("905", "413"));
+    let s = state_when(&state_file, "euler", |s| s["keys"]["way"] == "euler");
+    let euler = s["keys"]["error_deg"].as_f64().unwrap();
+    assert!(euler > 45.0, "Euler angles through gimbal lock: {s}");
+    click(("1068", "413"));
+    let s = state_when(&state_file, "squad", |s| s["keys"]["way"] == "squad");
+    assert!(s["keys"]["error_deg"].as_f64().unwrap() < 2.0, "{s}");
+    eprintln!("at u 2.2, two keys a segment: slerp {slerp}°, euler {euler}° from the exact frame");
+    drop(child);
+}
