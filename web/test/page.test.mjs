@@ -2,7 +2,8 @@
 // `ready`, draws the curve and the model, loads a path= address and a file given to its file
 // input, reports a bad file with its name and line, draws another picture for another
 // method, shows the compare views, edits the path in edit mode (drag, axis lock, undo and
-// redo, extrude, insert, delete, the save button and Ctrl+S, asking before a reload), and
+// redo, extrude, insert, delete, the save button and Ctrl+S, asking before a reload), draws
+// the object at interpolated keys and switches their way with the panel's buttons, and
 // logs no console errors. Screenshots go to
 // web/test/out/ to be looked at. Run by `npm test --prefix web` after `bash web/build.sh`.
 //
@@ -105,14 +106,14 @@ try {
   // downloads: the panel's buttons (where the panel puts them at this size) give a .glb
   // and the samples as CSV, computed in the page
   for (const [label, x, name, checkFile] of [
-    ["download .glb", 997, "pathfollow.glb", (b) => b.subarray(0, 4).toString() === "glTF" && b.length > 10000],
-    ["download samples .csv", 1128, "pathfollow-rmf.csv", (b) => {
+    ["download .glb", 915, "pathfollow.glb", (b) => b.subarray(0, 4).toString() === "glTF" && b.length > 10000],
+    ["download samples .csv", 1045, "pathfollow-rmf.csv", (b) => {
       const lines = b.toString().trim().split("\n");
       return lines[0] === "segment,t,u,s,x,y,z,dx,dy,dz,ddx,ddy,ddz,qx,qy,qz,qw" && lines.length === 92;
     }],
   ]) {
     const wait = first.page.waitForEvent("download", { timeout: 20000 }).catch(() => null);
-    await first.page.mouse.click(x, 494);
+    await first.page.mouse.click(x, 586);
     const d = await wait;
     let ok = false;
     let got = "no download";
@@ -311,7 +312,33 @@ try {
   check(a.points.length === 8 && a.dirty === "1", `dismissed, the edits stay (${a.points.length} points)`);
   await ep.close();
 
-  for (const r of [first, frenet, ribboned, loop, compare, edit]) {
+  // 7. interpolated keys: keys=2&way=euler on a path straight up at u 2, where the Euler
+  // angles pass gimbal lock; the panel's slerp button (the real mouse) brings the object
+  // back to the exact frame; the state in data-keys
+  const keyed = await open("?path=fixtures/vertical.txt&u=2.2&keys=2&way=euler");
+  const kp = keyed.page;
+  check(keyed.status === "ready: 7 control points, 4 segments, rmf", `keys=2&way=euler (${keyed.status})`);
+  const keysNow = async () => JSON.parse(await kp.getAttribute("#pathfollow-status", "data-keys"));
+  const keysWhen = async (what, ready) => {
+    const start = Date.now();
+    let k = await keysNow();
+    while (!(k && ready(k)) && Date.now() - start < 20000) {
+      await kp.waitForTimeout(100);
+      k = await keysNow();
+    }
+    check(k && ready(k), `${what} (${JSON.stringify(k)})`);
+    return k;
+  };
+  await keysWhen("Euler keys through gimbal lock are far from the exact frame",
+    (k) => k.way === "euler" && k.per_segment === 2 && k.error_deg > 45);
+  await picture(kp, "keys-euler");
+  const canvas = await kp.locator("canvas").boundingBox();
+  await kp.mouse.click(canvas.x + 1012, canvas.y + 413);
+  await keysWhen("the slerp button: slerp keys are close to it", (k) => k.way === "slerp" && k.error_deg < 2);
+  await picture(kp, "keys-slerp");
+  await kp.close();
+
+  for (const r of [first, frenet, ribboned, loop, compare, edit, keyed]) {
     check(r.errors.length === 0, `no console errors (${r.errors.join(" | ")})`);
   }
 } finally {
