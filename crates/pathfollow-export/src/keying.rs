@@ -242,12 +242,15 @@ trait Motionable: Channel + std::ops::Sub<Output = Self> + std::ops::Mul<f64, Ou
 
 impl<V: Channel + std::ops::Sub<Output = V> + std::ops::Mul<f64, Output = V>> Motionable for V {}
 
+/// Appends a channel's values at the `u`s given.
+type ValuesAt<'a, V> = dyn Fn(&[f64], &mut Vec<V>) + 'a;
+
 /// The exact motion of one channel at any time: where on the path, then what there.
 struct Motion<'a, V> {
     path: &'a Path,
     timing: Timing,
     duration: f64,
-    value_at: Box<dyn Fn(&[f64], &mut Vec<V>) + 'a>,
+    value_at: Box<ValuesAt<'a, V>>,
 }
 
 impl<V: Motionable> Motion<'_, V> {

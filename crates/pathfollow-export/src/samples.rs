@@ -591,7 +591,7 @@ mod tests {
             });
         }
         let mut out = Vec::new();
-        csv_rows(&mut out, &samples);
+        csv_rows(&mut out, &samples, &RotationForm::Quaternion);
         let expected: String = samples
             .iter()
             .map(|s| {
@@ -610,6 +610,20 @@ mod tests {
         let lengths: std::collections::BTreeSet<usize> =
             values.iter().map(|&v| number(v).len()).collect();
         assert!((1..=24).all(|n| lengths.contains(&n)), "{lengths:?}");
+        // the widest form, the matrix, row by row as the form gives its numbers
+        let mut out = Vec::new();
+        csv_rows(&mut out, &samples, &RotationForm::Matrix);
+        let expected: String = samples
+            .iter()
+            .map(|s| {
+                let fields: Vec<String> = std::iter::once(s.at.segment.to_string())
+                    .chain(s.numbers(&RotationForm::Matrix).map(number))
+                    .collect();
+                assert_eq!(fields.len(), 13 + 9 + usize::from(s.tilt_deg.is_some()));
+                fields.join(",") + "\n"
+            })
+            .collect();
+        assert_eq!(String::from_utf8(out).unwrap(), expected);
     }
 
     #[test]
