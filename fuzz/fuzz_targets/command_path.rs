@@ -1,8 +1,9 @@
 //! The whole path of a command, without a GPU: arbitrary control-point bytes and OBJ bytes
 //! (the input split at the first NUL byte) go through what `sample`, `compare`, `export`
 //! and a render's scene build do with them: parse, build the curve and its arc length,
-//! orient with every method at per-segment, equal-arc and arc-step samples, compare the
-//! methods, export glTF (binary and JSON, with the path and every method) and build the
+//! orient with every method at per-segment, equal-arc and arc-step samples (every rotation
+//! in every form), compare the methods and their interpolated keys, export glTF (binary
+//! and JSON, with the path and every method, and with keys for a tolerance) and build the
 //! scene at several u for one method and for all. Nothing may panic, and what comes out
 //! is finite.
 #![no_main]
@@ -12,6 +13,9 @@ use pathfollow_core::Path;
 use pathfollow_core::compare::compare;
 use pathfollow_core::frames::{EveryMethod, FrameOptions, Method, Orienter};
 use pathfollow_core::mesh::DEFAULT_MODEL_SIZE;
+use pathfollow_core::forms::{EulerSequence, RotationForm};
+use pathfollow_core::keys::compare_keys;
+use pathfollow_export::keying::Tolerance;
 use pathfollow_export::{Container, ExportOptions, export};
 use pathfollow_io::{ControlPoints, Model};
 use pathfollow_render::drawing::PathOptions;
@@ -60,21 +64,35 @@ fuzz_target!(|data: &[u8]| {
     if path.length() > 0.0 {
         params.extend(path.arc_step_params(path.length() / 5.0));
     }
+    // and every form of every rotation (sample --rotation)
+    let forms = [RotationForm::AxisAngle, RotationForm::Matrix]
+        .into_iter()
+        .chain(EulerSequence::all().into_iter().map(RotationForm::Euler));
+    let forms: Vec<RotationForm> = forms.collect();
     for method in Method::ALL {
         let o = Orienter::new(&path, method, &options);
         for &u in &params {
             let at = curve.locate(u);
             let p = curve.eval_segment(at.segment, at.t);
             assert!(p.position.is_finite() && p.d1.is_finite() && p.d2.is_finite());
-            assert!(o.at(u).rotation.is_finite(), "{method} at {u}");
+            let q = o.at(u).rotation;
+            assert!(q.is_finite(), "{method} at {u}");
             assert!(path.length_at(u).is_finite());
+            for form in &forms {
+                assert!(form.numbers(q).as_slice().iter().all(|v| v.is_finite()), "{form:?}");
+            }
         }
     }
 
-    // compare
-    let c = compare(&EveryMethod::new(&path, &options), &curve.uniform_params(4), 90.0);
+    // compare, and compare --keys
+    let every = EveryMethod::new(&path, &options);
+    let c = compare(&every, &curve.uniform_params(4), 90.0);
     for m in &c.methods {
         assert!(m.total_rotation_deg.is_finite() && m.max_twist_deg.is_finite());
+    }
+    let keys = compare_keys(&every, 3, EulerSequence::YAW_PITCH_ROLL);
+    for m in &keys.methods {
+        assert!(m.ways.iter().all(|w| w.max_deg.is_finite() && w.mean_deg.is_finite()));
     }
 
     if !drawable {
@@ -92,6 +110,24 @@ fuzz_target!(|data: &[u8]| {
         let mut bytes = Vec::new();
         export(&path, &mesh, &o, container, &mut bytes).expect("a valid path and mesh export");
         assert!(!bytes.is_empty());
+    }
+    // export --tolerance-deg, LINEAR and CUBICSPLINE
+    for cubic in [false, true] {
+        let o = ExportOptions {
+            methods: Method::ALL.to_vec(),
+            duration: 1.0,
+            fps: 8.0,
+            tolerance: Some(Tolerance {
+                angle_deg: 0.5,
+                length: None,
+                cubic,
+            }),
+            ..ExportOptions::default()
+        };
+        let mut bytes = Vec::new();
+        let counts = export(&path, &mesh, &o, Container::Glb, &mut bytes)
+            .expect("a valid path and mesh export with a tolerance");
+        assert!(counts.iter().all(|c| c.keys >= 2 || c.uniform < 2));
     }
 
     // a render's scene, one method and compare mode

@@ -30,10 +30,24 @@ pub struct Tolerance {
     /// The largest angle between the interpolated and the exact orientation, degrees.
     pub angle_deg: f64,
     /// The largest distance between the interpolated and the exact position, path units;
-    /// `None`: [`DEFAULT_LENGTH_FRACTION`] of the diagonal of the path's bounding box.
+    /// `None`: [`DEFAULT_LENGTH_FRACTION`] of the diagonal of the path's bounding box (or
+    /// [`least_tolerance_length`] where that is more).
     pub length: Option<f64>,
     /// Use CUBICSPLINE keys where they make a channel smaller.
     pub cubic: bool,
+}
+
+/// The smallest angle tolerance, degrees: a glTF file's `f32` quaternions hold a rotation to
+/// about `1e-5`°, so a tolerance below this one could not be met by any keys.
+pub const LEAST_TOLERANCE_DEG: f64 = 1e-4;
+
+/// The smallest position tolerance on `path`, path units: a hundred times the spacing of
+/// `f32` numbers at the path's largest coordinate (what the file's positions can hold).
+#[must_use]
+pub fn least_tolerance_length(path: &Path) -> f64 {
+    let (lo, hi) = path.curve().bounding_box();
+    let largest = lo.abs().max(hi.abs()).max_element().max(1.0);
+    100.0 * f64::from(f32::EPSILON) * largest
 }
 
 /// The default position tolerance as a fraction of the path's diagonal.

@@ -502,9 +502,10 @@ impl<'a> Builder<'a> {
         tolerance: keying::Tolerance,
     ) -> Vec<KeyCount> {
         let (lo, hi) = path.curve().bounding_box();
-        let length = tolerance
-            .length
-            .unwrap_or(keying::DEFAULT_LENGTH_FRACTION * (hi - lo).length());
+        let length = tolerance.length.unwrap_or_else(|| {
+            (keying::DEFAULT_LENGTH_FRACTION * (hi - lo).length())
+                .max(keying::least_tolerance_length(path))
+        });
         let moving = (options.timing, options.duration);
         let translation = keying::translation_keys(
             path,

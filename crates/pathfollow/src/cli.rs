@@ -405,7 +405,7 @@ pub(crate) struct ExportArgs {
     pub timing: Timing,
     /// Place keys for this error instead of every 1/fps: the fewest keys of the 1/fps grid
     /// with which glTF's interpolation stays within A degrees of the exact orientation.
-    #[arg(long, value_name = "A", value_parser = positive_number, allow_hyphen_values = true)]
+    #[arg(long, value_name = "A", value_parser = tolerance_deg, allow_hyphen_values = true)]
     pub tolerance_deg: Option<f64>,
     /// With --tolerance-deg: the largest distance from the exact position, path units
     /// [default: 1e-4 of the path's diagonal].
@@ -704,6 +704,18 @@ fn positive_number(s: &str) -> Result<f64, String> {
         Ok(v)
     } else {
         Err(format!("expected a number greater than 0, found {s:?}"))
+    }
+}
+
+fn tolerance_deg(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    let least = pathfollow_export::keying::LEAST_TOLERANCE_DEG;
+    if (least..=180.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!(
+            "expected an angle from {least} to 180 degrees (the file's f32 rotations hold about 1e-5 degrees), found {s:?}"
+        ))
     }
 }
 

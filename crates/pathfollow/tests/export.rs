@@ -536,6 +536,11 @@ fn bad_tolerances_are_usage_errors() {
         (&["--tolerance-deg", "-1"][..], "--tolerance-deg"),
         (&["--tolerance-deg", "nan"], "--tolerance-deg"),
         (&["--tolerance-deg", "0"], "--tolerance-deg"),
+        (&["--tolerance-deg", "1e-9"], "--tolerance-deg"),
+        (
+            &["--tolerance-deg", "1", "--tolerance-length", "1e-12"],
+            "--tolerance-length",
+        ),
         (
             &["--tolerance-deg", "1", "--tolerance-length", "inf"],
             "--tolerance-length",

@@ -86,6 +86,20 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
             2.0 * pathfollow_core::ribbon::default_half_width(&loaded.path, f64::from(model.size()))
         })
     });
+    if let Some(Tolerance {
+        length: Some(length),
+        ..
+    }) = options.tolerance
+    {
+        let least = pathfollow_export::keying::least_tolerance_length(&loaded.path);
+        if length < least {
+            return Err(UsageError(format!(
+                "--tolerance-length {}: below what the file's f32 positions hold on this path: give at least {least:.3e}",
+                pathfollow_export::samples::number(length)
+            ))
+            .into());
+        }
+    }
     let inputs = input_files(&plan.path, plan.model.as_deref());
     let mut out = OutputFile::create(Some(&plan.out), &inputs)?;
     match export(&loaded.path, &model, &options, plan.container, &mut out) {
