@@ -106,8 +106,8 @@ try {
   // downloads: the panel's buttons (where the panel puts them at this size) give a .glb
   // and the samples as CSV, computed in the page
   for (const [label, x, name, checkFile] of [
-    ["download .glb", 915, "pathfollow.glb", (b) => b.subarray(0, 4).toString() === "glTF" && b.length > 10000],
-    ["download samples .csv", 1045, "pathfollow-rmf.csv", (b) => {
+    ["download .glb", 997, "pathfollow.glb", (b) => b.subarray(0, 4).toString() === "glTF" && b.length > 10000],
+    ["download samples .csv", 1128, "pathfollow-rmf.csv", (b) => {
       const lines = b.toString().trim().split("\n");
       return lines[0] === "segment,t,u,s,x,y,z,dx,dy,dz,ddx,ddy,ddz,qx,qy,qz,qw" && lines.length === 92;
     }],
@@ -333,7 +333,7 @@ try {
     (k) => k.way === "euler" && k.per_segment === 2 && k.error_deg > 45);
   await picture(kp, "keys-euler");
   const canvas = await kp.locator("canvas").boundingBox();
-  await kp.mouse.click(canvas.x + 1012, canvas.y + 413);
+  await kp.mouse.click(canvas.x + 1079, canvas.y + 413);
   await keysWhen("the slerp button: slerp keys are close to it", (k) => k.way === "slerp" && k.error_deg < 2);
   await picture(kp, "keys-slerp");
   await kp.close();

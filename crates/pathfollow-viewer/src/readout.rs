@@ -116,24 +116,22 @@ pub(super) fn readout(ui: &mut egui::Ui, m: &Moment<'_>) {
         row(ui, "forward", v(m.frame.forward));
         row(ui, "up", v(m.frame.up));
         row(ui, "left", v(m.frame.left()));
+        // every value as narrow as the position's, so that the panel keeps its width
         let q = m.rotation;
         row(
             ui,
             "quaternion",
-            format!("({:.4}, {:.4}, {:.4}, {:.4})", q.x, q.y, q.z, q.w),
+            format!("({:.3}, {:.3}, {:.3}, {:.3})", q.x, q.y, q.z, q.w),
         );
         let a = axis_angle(q);
-        row(
-            ui,
-            "axis-angle",
-            format!("{:.2}° about {}", a.angle_deg, v(a.axis)),
-        );
+        row(ui, "axis-angle", format!("{:.2}°", a.angle_deg));
+        row(ui, "  about", v(a.axis));
         let r = matrix(q);
-        for (i, name) in ["DCM [left up nose]", "", ""].into_iter().enumerate() {
+        for (i, name) in ["DCM", "", ""].into_iter().enumerate() {
             row(
                 ui,
                 name,
-                format!("{:7.4} {:7.4} {:7.4}", r[3 * i], r[3 * i + 1], r[3 * i + 2]),
+                format!("{:6.3} {:6.3} {:6.3}", r[3 * i], r[3 * i + 1], r[3 * i + 2]),
             );
         }
         euler_row(ui, m.sequence, q);
@@ -168,44 +166,43 @@ pub(super) fn readout(ui: &mut egui::Ui, m: &Moment<'_>) {
 /// amber within the first, red within the second.
 const LOCK_WARNING_DEG: [f64; 2] = [15.0, 2.0];
 
-/// The Euler angles of `q` in `sequence`, and how near gimbal lock they are, in colour:
-/// amber as the middle angle nears its singularity, red near it and at the lock.
+/// The Euler angles of `q` in `sequence`, a row each, and how near gimbal lock they are, in
+/// colour: amber as the middle angle nears its singularity, red near it and at the lock.
 fn euler_row(ui: &mut egui::Ui, sequence: EulerSequence, q: DQuat) {
     let e = sequence.angles(q);
     let names = sequence.column_names();
-    let [a, b, c] = e.degrees();
-    ui.label(format!("Euler {sequence}"));
-    ui.vertical(|ui| {
-        ui.monospace(format!(
-            "{} {a:.2}°, {} {b:.2}°, {} {c:.2}°",
-            names[0].trim_end_matches("_deg"),
-            names[1].trim_end_matches("_deg"),
-            names[2].trim_end_matches("_deg")
-        ));
-        let from_lock = e.from_lock_rad.to_degrees();
-        let (color, text) = if e.gimbal_lock {
-            (
-                egui::Color32::from_rgb(200, 40, 40),
-                "gimbal lock: the first and third axes are one; the third angle is set to 0"
-                    .to_owned(),
-            )
-        } else if from_lock < LOCK_WARNING_DEG[1] {
-            (
-                egui::Color32::from_rgb(200, 40, 40),
-                format!("{from_lock:.2}° from gimbal lock"),
-            )
-        } else if from_lock < LOCK_WARNING_DEG[0] {
-            (
-                egui::Color32::from_rgb(200, 130, 0),
-                format!("{from_lock:.1}° from gimbal lock"),
-            )
+    for (k, (name, angle)) in names.iter().zip(e.degrees()).enumerate() {
+        let label = if k == 0 {
+            format!("Euler {sequence}: {}", name.trim_end_matches("_deg"))
         } else {
-            (
-                ui.visuals().weak_text_color(),
-                format!("{from_lock:.0}° from gimbal lock"),
-            )
+            format!("  {}", name.trim_end_matches("_deg"))
         };
-        ui.colored_label(color, text);
-    });
+        row(ui, &label, format!("{angle:.2}°"));
+    }
+    let from_lock = e.from_lock_rad.to_degrees();
+    let (color, text) = if e.gimbal_lock {
+        (
+            egui::Color32::from_rgb(200, 40, 40),
+            "locked: third angle 0".to_owned(),
+        )
+    } else if from_lock < LOCK_WARNING_DEG[1] {
+        (
+            egui::Color32::from_rgb(200, 40, 40),
+            format!("{from_lock:.2}° away"),
+        )
+    } else if from_lock < LOCK_WARNING_DEG[0] {
+        (
+            egui::Color32::from_rgb(200, 130, 0),
+            format!("{from_lock:.1}° away"),
+        )
+    } else {
+        (
+            ui.visuals().weak_text_color(),
+            format!("{from_lock:.0}° away"),
+        )
+    };
+    ui.label("  gimbal lock");
+    ui.colored_label(color, text)
+        .on_hover_text("where the middle angle reaches its singularity, the first and third axes are one line and only their sum is defined: the third angle is set to 0");
     ui.end_row();
 }

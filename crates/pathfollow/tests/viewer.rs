@@ -603,18 +603,18 @@ fn interpolated_keys_are_chosen_in_the_panel() {
         x(&["mouseup", "1"]);
     };
     // "interpolate keys: ..." below the tangent sliders, then the ways' buttons below it
-    click(("960", "367"));
+    click(("1000", "367"));
     let s = state_when(&state_file, "the keys", |s| !s["keys"].is_null());
     assert_eq!(s["keys"]["way"], "slerp", "{s}");
     assert_eq!(s["keys"]["per_segment"], 2);
     assert_eq!(s["keys"]["sequence"], "YXZ");
     let slerp = s["keys"]["error_deg"].as_f64().unwrap();
     assert!(slerp < 2.0, "{s}");
-    click(("905", "413"));
+    click(("948", "413"));
     let s = state_when(&state_file, "euler", |s| s["keys"]["way"] == "euler");
     let euler = s["keys"]["error_deg"].as_f64().unwrap();
     assert!(euler > 45.0, "Euler angles through gimbal lock: {s}");
-    click(("1068", "413"));
+    click(("1111", "413"));
     let s = state_when(&state_file, "squad", |s| s["keys"]["way"] == "squad");
     assert!(s["keys"]["error_deg"].as_f64().unwrap() < 2.0, "{s}");
     eprintln!("at u 2.2, two keys a segment: slerp {slerp}°, euler {euler}° from the exact frame");
