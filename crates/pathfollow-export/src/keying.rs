@@ -504,6 +504,8 @@ where
             Interpolation::Linear
         };
         choose(motion, grid, interpolation, tolerance, &mut keys);
+        keys.times.shrink_to_fit();
+        keys.values.shrink_to_fit();
         (keys.times, keys.values, keys.over, interpolation)
     };
     let linear = keyed(false);

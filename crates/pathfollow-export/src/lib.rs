@@ -520,9 +520,10 @@ impl<'a> Builder<'a> {
             b.floats(&items, json::accessor::Type::Scalar, None, true)
         };
         let t_in = times_of(self, &translation.times);
-        let t_out = self.floats(&translation.values, json::accessor::Type::Vec3, None, false);
         let mut counts = vec![KeyCount::of("translation", &translation)];
-        let orienters = pathfollow_core::parallel::map_each(&options.methods, |&method| {
+        let translation_interpolation = translation.interpolation;
+        let t_out = self.held_later(translation.values, json::accessor::Type::Vec3);
+        let rotations = pathfollow_core::parallel::map_each(&options.methods, |&method| {
             let orienter = Orienter::new(path, method, &options.frames);
             keying::rotation_keys(
                 &orienter,
@@ -533,20 +534,42 @@ impl<'a> Builder<'a> {
                 tolerance.cubic,
             )
         });
-        for (&method, rotation) in options.methods.iter().zip(&orienters) {
+        for (&method, rotation) in options.methods.iter().zip(rotations) {
             let r_in = times_of(self, &rotation.times);
-            let r_out = self.floats(&rotation.values, json::accessor::Type::Vec4, None, false);
+            let count = KeyCount::of(method.name(), &rotation);
+            let r_out = self.held_later(rotation.values, json::accessor::Type::Vec4);
             self.root.push(animation(
                 object,
                 method,
                 vec![
-                    sampler(t_in, t_out, translation.interpolation),
+                    sampler(t_in, t_out, translation_interpolation),
                     sampler(r_in, r_out, rotation.interpolation),
                 ],
             ));
-            counts.push(KeyCount::of(method.name(), rotation));
+            counts.push(count);
         }
         counts
+    }
+
+    /// `values` written only as the file is written, from where they are held (not copied
+    /// into the buffer first: a long animation's keys are not held twice).
+    fn held_later<const N: usize>(
+        &mut self,
+        values: Vec<[f32; N]>,
+        kind: json::accessor::Type,
+    ) -> json::Index<json::Accessor> {
+        let values = std::rc::Rc::new(values);
+        let count = values.len();
+        self.floats_later(
+            count,
+            move || {
+                let values = values.clone();
+                (0..values.len()).map(move |i| values[i])
+            },
+            kind,
+            None,
+            None,
+        )
     }
 
     /// Appends bytes to the buffer.
