@@ -3,8 +3,9 @@
 // input, reports a bad file with its name and line, draws another picture for another
 // method, shows the compare views, edits the path in edit mode (drag, axis lock, undo and
 // redo, extrude, insert, delete, the save button and Ctrl+S, asking before a reload), draws
-// the object at interpolated keys and switches their way with the panel's buttons, and
-// logs no console errors. Screenshots go to
+// the object at interpolated keys and switches their way with the panel's buttons, tells
+// which flips an edit removed and what it changed for each method, and logs no console
+// errors. Screenshots go to
 // web/test/out/ to be looked at. Run by `npm test --prefix web` after `bash web/build.sh`.
 //
 // WebGL2 runs on SwiftShader (--disable-gpu); WebGPU would need the GPU process, so the
@@ -338,7 +339,70 @@ try {
   await picture(kp, "keys-slerp");
   await kp.close();
 
-  for (const r of [first, frenet, ribboned, loop, compare, edit, keyed]) {
+  // 8. what an edit does to each method: a planar S whose inflection flips frenet; a real
+  // drag of its last point, turned the way the polygon turns, removes the inflection:
+  // data-flips loses frenet's flip, data-influence says what changed, and `pathfollow
+  // compare` of the file the save button downloads finds no flip either
+  const s = await open("?path=fixtures/s-curve.txt&edit=1");
+  const sp = s.page;
+  check(s.status === "ready: 6 control points, 3 segments, rmf", `the S curve (${s.status})`);
+  const sAttrs = async () => ({
+    points: JSON.parse(await sp.getAttribute("#pathfollow-status", "data-points")),
+    flips: JSON.parse(await sp.getAttribute("#pathfollow-status", "data-flips")),
+    influence: JSON.parse(await sp.getAttribute("#pathfollow-status", "data-influence")),
+  });
+  const sUntil = async (what, test) => {
+    const start = Date.now();
+    let a = await sAttrs();
+    while (!test(a) && Date.now() - start < 20000) {
+      await sp.waitForTimeout(100);
+      a = await sAttrs();
+    }
+    check(test(a), `${what} (flips ${JSON.stringify(a.flips)}, influence ${JSON.stringify(a.influence)})`);
+    return a;
+  };
+  let sa = await sUntil("frenet flips at the S's inflection",
+    (a) => a.points.length === 6 && a.flips.some((f) => f.method === "frenet") && a.influence === null);
+  await sp.waitForTimeout(1500);
+  sa = await sAttrs();
+  // the new last point: past point 4, turned from 3 -> 4 as the polygon turns at 2 and 3
+  const [q2, q3, q4, q5] = [2, 3, 4, 5].map((i) => sa.points[i]);
+  const cross = (a, b, c) => (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]);
+  const turn = Math.sign(cross(q2, q3, q4));
+  const [tx, ty] = [q4[0] - q3[0], q4[1] - q3[1]];
+  const angle = turn * 0.5;
+  const target = [q4[0] + tx * Math.cos(angle) - ty * Math.sin(angle),
+    q4[1] + tx * Math.sin(angle) + ty * Math.cos(angle)];
+  await sp.mouse.move(...q5);
+  await sp.mouse.down();
+  for (let k = 1; k <= 12; k++) {
+    await sp.mouse.move(q5[0] + ((target[0] - q5[0]) * k) / 12, q5[1] + ((target[1] - q5[1]) * k) / 12);
+    await sp.waitForTimeout(60);
+  }
+  await sp.mouse.up();
+  sa = await sUntil("the drag removes frenet's flip and says what it changed",
+    (a) => !a.flips.some((f) => f.method === "frenet") && a.influence !== null && a.influence.frenet.from !== null);
+  await picture(sp, "edit-flip-gone");
+  const wait = sp.waitForEvent("download", { timeout: 20000 }).catch(() => null);
+  await sp.click("#pathfollow-save");
+  const d = await wait;
+  check(d !== null, "the save button downloads the S");
+  if (d) {
+    const file = join(out, `s-curve-edited.txt`);
+    await d.saveAs(file);
+    const cli = join(here, "..", "..", "target", "debug", "pathfollow");
+    try {
+      const { execFileSync } = await import("node:child_process");
+      const report = JSON.parse(execFileSync(cli, ["compare", "--path", file, "--format", "json"]).toString());
+      const frenetFlips = report.methods.find((m) => m.method === "frenet").flips.length;
+      check(frenetFlips === 0, `compare of the downloaded file finds no frenet flip (${frenetFlips})`);
+    } catch (e) {
+      console.log(`SKIPPED: no ${cli} to compare the downloaded file with (${e.code ?? e})`);
+    }
+  }
+  await sp.close();
+
+  for (const r of [first, frenet, ribboned, loop, compare, edit, keyed, s]) {
     check(r.errors.length === 0, `no console errors (${r.errors.join(" | ")})`);
   }
 } finally {

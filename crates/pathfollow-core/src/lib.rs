@@ -14,6 +14,8 @@
 //!   `pathfollow-render`, exported by `pathfollow-export`);
 //! * [`forms`]: an orientation as the assignment writes it: axis and angle, the direction
 //!   cosine matrix, Euler angles in any of the 12 sequences and their gimbal lock;
+//! * [`influence`]: what an edit does to each method (the stretch it changed, a tail rolled
+//!   or turned over, flips born and gone);
 //! * [`keys`]: orientation keys interpolated four ways (Euler angles, nlerp, slerp, squad)
 //!   and measured against the exact frames;
 //! * [`axes`]: mapping a model whose nose and up are other axes onto the canonical pose;
@@ -48,6 +50,7 @@ pub mod curve;
 pub mod edit;
 pub mod forms;
 pub mod frames;
+pub mod influence;
 pub mod keys;
 mod lanes;
 pub mod mesh;

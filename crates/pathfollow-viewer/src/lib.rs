@@ -181,6 +181,10 @@ pub struct EditState {
     pub on: bool,
     /// The interpolated keys the object is drawn at, where they are on.
     pub keys: Option<KeysShown>,
+    /// Every method's flips (`pathfollow compare`'s), `u`.
+    pub flips: Vec<(Method, f64)>,
+    /// What the last gesture did to each method (empty before the first).
+    pub influence: Vec<ChangeShown>,
 }
 
 /// The interpolated keys shown (the panel's choice) and what they do at the object.
@@ -231,7 +235,7 @@ impl EditState {
     #[must_use]
     pub fn json(&self) -> String {
         format!(
-            "{{\"points\":{},\"selected\":{:?},\"edits\":{},\"dirty\":{},\"edit\":{},\"keys\":{}}}",
+            "{{\"points\":{},\"selected\":{:?},\"edits\":{},\"dirty\":{},\"edit\":{},\"keys\":{},\"flips\":{},\"influence\":{}}}",
             self.points_json(),
             self.selected,
             self.edits,
@@ -239,9 +243,57 @@ impl EditState {
             self.on,
             self.keys
                 .as_ref()
-                .map_or("null".to_owned(), KeysShown::json)
+                .map_or("null".to_owned(), KeysShown::json),
+            self.flips_json(),
+            self.influence_json()
         )
     }
+
+    /// `flips` as JSON: `[{"method": M, "u": U}, ...]`.
+    #[must_use]
+    pub fn flips_json(&self) -> String {
+        let items: Vec<String> = self
+            .flips
+            .iter()
+            .map(|(m, u)| format!("{{\"method\":\"{}\",\"u\":{u}}}", m.name()))
+            .collect();
+        format!("[{}]", items.join(","))
+    }
+
+    /// `influence` as JSON: `{M: {"from": U, "to": U, "tail_roll_deg": A or null}, ...}`
+    /// (`from` and `to` null where nothing changed), `null` before the first edit.
+    #[must_use]
+    pub fn influence_json(&self) -> String {
+        if self.influence.is_empty() {
+            return "null".to_owned();
+        }
+        let opt = |v: Option<f64>| v.map_or("null".to_owned(), |v| v.to_string());
+        let items: Vec<String> = self
+            .influence
+            .iter()
+            .map(|c| {
+                format!(
+                    "\"{}\":{{\"from\":{},\"to\":{},\"tail_roll_deg\":{}}}",
+                    c.method.name(),
+                    opt(c.changed.map(|c| c.0)),
+                    opt(c.changed.map(|c| c.1)),
+                    opt(c.tail_roll_deg)
+                )
+            })
+            .collect();
+        format!("{{{}}}", items.join(","))
+    }
+}
+
+/// One method's part of what the last gesture did ([`EditState::influence`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChangeShown {
+    /// The method.
+    pub method: Method,
+    /// Where its frames changed, `u` from and to.
+    pub changed: Option<(f64, f64)>,
+    /// The roll of a tail that only rolled, degrees.
+    pub tail_roll_deg: Option<f64>,
 }
 
 /// What was loaded last with success: the path and the model, and what the panel shows
@@ -269,6 +321,15 @@ struct Loaded {
     /// The plots are those of the path before a drag that goes on (a long path's plots
     /// are made again when the drag ends).
     plots_stale: bool,
+    /// Every method's flips, as `pathfollow compare --per-segment` [`flip_samples`]
+    /// reports them (stale with the plots).
+    flips: Vec<(Method, f64)>,
+}
+
+/// Samples a segment at which the viewer finds the flips: `compare`'s default, fewer on a
+/// long path (so that finding them costs at most about 50,000 samples a method).
+fn flip_samples(segments: usize) -> usize {
+    (50_000 / segments.max(1)).clamp(1, pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT)
 }
 
 impl Loaded {
@@ -301,11 +362,57 @@ fn load(files: &files::Files) -> Result<(Path, Arc<Mesh>, Vec<String>)> {
     Ok((loaded.path, mesh, loaded.notes))
 }
 
+/// The flips born and gone from `old` to `new` (an edit), told in `announcements`.
+fn announce_flips(announcements: &mut Vec<String>, old: &Loaded, new: &Loaded) {
+    if new.plots_stale {
+        return;
+    }
+    let stretch = pathfollow_core::influence::EditedStretch::between(
+        old.path.curve(),
+        old.path.tilt().map(|t| t.degrees()),
+        new.path.curve(),
+        new.path.tilt().map(|t| t.degrees()),
+    );
+    let samples = flip_samples(new.path.curve().segment_count());
+    announce(announcements, (&old.flips, &new.flips), stretch, samples);
+}
+
+/// Tells the flips born and gone from the flips `before` to `after` of an edit that
+/// changed `stretch`, keeping the last [`ANNOUNCEMENTS`].
+fn announce(
+    announcements: &mut Vec<String>,
+    (before, after): (
+        &[pathfollow_core::influence::Flip],
+        &[pathfollow_core::influence::Flip],
+    ),
+    stretch: Option<pathfollow_core::influence::EditedStretch>,
+    per_segment: usize,
+) {
+    for method in Method::ALL {
+        let (born, gone) =
+            pathfollow_core::influence::flips_diff(method, (before, after), stretch, per_segment);
+        for u in born {
+            announcements.push(format!("{}: flip born at u {u:.2}", method.name()));
+        }
+        for u in gone {
+            announcements.push(format!("{}: flip gone (was u {u:.2})", method.name()));
+        }
+    }
+    let extra = announcements.len().saturating_sub(ANNOUNCEMENTS);
+    announcements.drain(..extra);
+}
+
+/// Flip announcements the panel keeps.
+const ANNOUNCEMENTS: usize = 6;
+
 /// What the panel and the views need of `path`: the methods prepared on it and the plots.
 fn prepare(path: Path, mesh: Arc<Mesh>, generation: u64, load: u64) -> Loaded {
     let methods = EveryMethod::new(&path, &FrameOptions::default());
     let (plots, samples, fallbacks) = analyse(&path, &methods);
+    let flips =
+        pathfollow_core::influence::flips(&methods, flip_samples(path.curve().segment_count()));
     Loaded {
+        flips,
         plots,
         samples,
         points: path.curve().control_points().len(),
@@ -360,7 +467,13 @@ fn after_edit(
     } else {
         (old.plots.clone(), old.samples, old.fallbacks.clone())
     };
+    let flips = if live {
+        pathfollow_core::influence::flips(&methods, flip_samples(path.curve().segment_count()))
+    } else {
+        old.flips.clone()
+    };
     Loaded {
+        flips,
         plots,
         samples,
         points: path.curve().control_points().len(),
@@ -401,6 +514,12 @@ pub struct Viewer {
     title: String,
     /// The object's `u` while points are dragged (playback pauses and the path changes).
     held_u: Option<f64>,
+    /// The path and methods before the gesture under way, to tell what it did.
+    gesture_start: Option<EveryMethod>,
+    /// What the last gesture did to each method.
+    influence: Option<pathfollow_core::influence::Influence>,
+    /// Flips born and gone while editing, newest last (the panel shows the last few).
+    announcements: Vec<String>,
     playback: playback::Playback,
     settings: settings::Settings,
     /// Interpolated keys: the panel's choice, and the keys made for it.
@@ -447,6 +566,9 @@ impl Viewer {
             allow_close: false,
             title: String::new(),
             held_u: None,
+            gesture_start: None,
+            influence: None,
+            announcements: Vec::new(),
             playback: playback::Playback::default(),
             settings,
             key_options: options
@@ -506,6 +628,9 @@ impl Viewer {
                 }
                 self.loaded = Some(prepare(path, mesh, self.generations, self.loads));
                 self.held_u = None;
+                self.gesture_start = None;
+                self.influence = None;
+                self.announcements.clear();
                 self.notes = notes;
                 self.error = None;
                 self.conflict = false;
@@ -534,9 +659,11 @@ impl Viewer {
             Ok(path) => {
                 self.files.closed = path.curve().is_closed();
                 self.generations += 1;
-                let l = after_edit(l, path, first, dragging, self.generations);
-                let u = u.min(l.path.u_max());
-                self.loaded = Some(l);
+                let new = after_edit(l, path, first, dragging, self.generations);
+                self.gesture_start.get_or_insert_with(|| l.methods.clone());
+                announce_flips(&mut self.announcements, l, &new);
+                let u = u.min(new.path.u_max());
+                self.loaded = Some(new);
                 // the object keeps its u while the drag goes on, and from there after it
                 self.held_u = Some(u);
                 if !dragging {
@@ -556,8 +683,31 @@ impl Viewer {
             self.playback.start_at(&l.path, u);
         }
         if l.plots_stale {
+            let old = l.flips.clone();
             (l.plots, l.samples, l.fallbacks) = analyse(&l.path, &l.methods);
+            l.flips = pathfollow_core::influence::flips(
+                &l.methods,
+                flip_samples(l.path.curve().segment_count()),
+            );
             l.plots_stale = false;
+            if let Some(start) = &self.gesture_start {
+                let stretch = pathfollow_core::influence::EditedStretch::between(
+                    start.path().curve(),
+                    start.path().tilt().map(|t| t.degrees()),
+                    l.path.curve(),
+                    l.path.tilt().map(|t| t.degrees()),
+                );
+                let samples = flip_samples(l.path.curve().segment_count());
+                announce(&mut self.announcements, (&old, &l.flips), stretch, samples);
+            }
+        }
+        // the gesture is over: what it did to each method
+        if let Some(start) = self.gesture_start.take() {
+            self.influence = Some(pathfollow_core::influence::influence(
+                &start,
+                &l.methods,
+                flip_samples(l.path.curve().segment_count()),
+            ));
         }
     }
 
@@ -662,6 +812,25 @@ impl Viewer {
         }
     }
 
+    /// What the last gesture did to each method, and the flips born and gone while editing.
+    fn influence_ui(&self, ui: &mut egui::Ui) {
+        if self.influence.is_none() && self.announcements.is_empty() {
+            return;
+        }
+        ui.label("what the last edit did to each method:");
+        if let Some(r) = &self.influence {
+            for m in &r.methods {
+                ui.colored_label(
+                    color32(pathfollow_render::drawing::method_color(m.method)),
+                    m.sentence(),
+                );
+            }
+        }
+        for a in &self.announcements {
+            ui.small(a);
+        }
+    }
+
     /// The editor's part of the panel: at the top in edit mode, else below the files.
     fn editor_ui(&mut self, ui: &mut egui::Ui) {
         if let (Some(editor), Some(l)) = (&mut self.editor, &self.loaded)
@@ -675,6 +844,7 @@ impl Viewer {
         ui.heading("pathfollow");
         if self.editor.as_ref().is_some_and(|e| e.on) {
             self.editor_ui(ui);
+            self.influence_ui(ui);
             ui.separator();
         }
         self.playback.ui(ui);
@@ -997,6 +1167,21 @@ impl eframe::App for Viewer {
             dirty: e.dirty(),
             on: e.on,
             keys: self.keys_shown(),
+            flips: self
+                .loaded
+                .as_ref()
+                .map(|l| l.flips.clone())
+                .unwrap_or_default(),
+            influence: self
+                .influence
+                .iter()
+                .flat_map(|r| &r.methods)
+                .map(|m| ChangeShown {
+                    method: m.method,
+                    changed: m.changed,
+                    tail_roll_deg: m.tail_roll_deg,
+                })
+                .collect(),
         });
         let dragging = self.editor.as_ref().is_some_and(editor::Editor::dragging);
         if let Ok(mut r) = self.report.lock() {

@@ -210,8 +210,9 @@ fn wire_save_and_leave() {
 
 /// Sets the status element's editor attributes: `data-points` (every control point's
 /// `[x, y]` in CSS pixels of the page, `null` where not shown), `data-selected`,
-/// `data-edits`, `data-dirty`, `data-edit` (edit mode on) and `data-keys` (the interpolated
-/// keys shown, or `null`).
+/// `data-edits`, `data-dirty`, `data-edit` (edit mode on), `data-keys` (the interpolated
+/// keys shown, or `null`), `data-flips` (every method's flips, `[{"method", "u"}]`) and
+/// `data-influence` (what the last gesture did to each method).
 fn set_edit_attributes(state: &crate::EditState) {
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
         return;
@@ -247,6 +248,8 @@ fn set_edit_attributes(state: &crate::EditState) {
         .as_ref()
         .map_or_else(|| "null".to_owned(), crate::KeysShown::json);
     let _ = e.set_attribute("data-keys", &keys);
+    let _ = e.set_attribute("data-flips", &state.flips_json());
+    let _ = e.set_attribute("data-influence", &state.influence_json());
 }
 
 /// Sets the status element's text.

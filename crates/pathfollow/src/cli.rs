@@ -110,7 +110,14 @@ With --keys K, each method's orientation at K keys a segment (u = k/K) is interp
 four ways, Euler angles of --euler linearly, nlerp, slerp and squad (Shoemake's C1
 spherical cubic), and measured against the exact frame at 16 places between every two
 keys: the worst angle and where, the mean, and where the motion passes within 1 degree of
-the Euler sequence's gimbal lock, where Euler interpolation fails.";
+the Euler sequence's gimbal lock, where Euler interpolation fails.
+
+With --against OLD_FILE, the path before an edit, it reports what the edit to --path did to
+each method, its frames compared with the ones before at --per-segment samples a segment
+where the curves are the same (before the first changed point's segments, and after the
+last's): where they changed, a tail changed by one roll about the tangent (rmf carries the
+roll), a tail turned over (world-up), the whole path (banked takes its default speed from
+the path's length), flips born and gone. The viewer's panel says the same after each edit.";
 
 const EXPORT_HELP: &str = "\
 The node `object` carries the animation: its translation is the curve point and its
@@ -341,6 +348,12 @@ pub(crate) struct CompareArgs {
     /// each way's error against the exact frames.
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub keys: Option<u32>,
+    /// Instead of the metrics: what the edit from OLD_FILE (the path before) to --path did
+    /// to each method: where its frames changed, a tail rolled by one angle or turned
+    /// over, the whole path changed, flips born and gone (--closed and --no-tilt apply to
+    /// both).
+    #[arg(long, value_name = "OLD_FILE", conflicts_with = "keys")]
+    pub against: Option<PathBuf>,
     /// The Euler sequence that --keys interpolates, as SciPy writes it (YXZ: yaw, pitch,
     /// roll).
     #[arg(long, value_name = "SEQ", default_value = "YXZ", value_parser = parse_euler_sequence, requires = "keys")]

@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 use anyhow::Result;
 use pathfollow_core::EveryMethod;
 use pathfollow_core::compare::{Comparison, Jump, compare};
+use pathfollow_core::influence::{Influence, influence};
 use pathfollow_core::keys::{KeyComparison, compare_keys};
 
 use crate::cli::{CompareArgs, CompareFormat};
@@ -17,7 +18,31 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
     let loaded = load_path(&args.path)?;
     let path = &loaded.path;
     let methods = EveryMethod::new(path, &args.orientation.options());
-    let inputs = input_files(&args.path, None);
+    let mut inputs = input_files(&args.path, None);
+    if let Some(old) = &args.against {
+        let before_args = crate::cli::PathArgs {
+            path: Some(old.clone()),
+            ..args.path.clone()
+        };
+        let before = load_path(&before_args)?;
+        inputs.extend(input_files(&before_args, None));
+        let old_methods = EveryMethod::new(&before.path, &args.orientation.options());
+        let report = influence(&old_methods, &methods, args.per_segment as usize);
+        let text = match args.format {
+            CompareFormat::Table => influence_table(&report, &before.name, &loaded.name),
+            CompareFormat::Json => {
+                let mut doc = serde_json::to_value(&report)?;
+                doc["before"] = before.name.clone().into();
+                doc["after"] = loaded.name.clone().into();
+                let mut s = serde_json::to_string_pretty(&doc)?;
+                s.push('\n');
+                s
+            }
+            CompareFormat::Csv => influence_csv(&report),
+        };
+        write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
+        return Ok(());
+    }
     if let Some(keys) = args.keys {
         let c = compare_keys(&methods, keys as usize, args.euler);
         let text = match args.format {
@@ -246,6 +271,64 @@ fn keys_csv(c: &KeyComparison) -> String {
                 lock.join(" ")
             );
         }
+    }
+    s
+}
+
+/// The readable report of `compare --against`.
+fn influence_table(r: &Influence, before: &str, after: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "What the edit from {before} to {after} did to each method:"
+    );
+    match r.stretch {
+        None => {
+            let _ = writeln!(s, "the two paths are the same curve.");
+        }
+        Some(e) => {
+            let _ = writeln!(
+                s,
+                "edited segments: u {}-{} (before: {}-{}){}",
+                e.first_segment,
+                e.after_end,
+                e.first_segment,
+                e.before_end,
+                if e.head || e.tail {
+                    ""
+                } else {
+                    "; no stretch of the curve is the same"
+                }
+            );
+        }
+    }
+    let _ = writeln!(s);
+    for m in &r.methods {
+        let _ = writeln!(s, "  {}", m.sentence());
+    }
+    s
+}
+
+/// `compare --against` as CSV: one row per method.
+fn influence_csv(r: &Influence) -> String {
+    let mut s = String::from(
+        "method,changed_from_u,changed_to_u,tail_roll_deg,tail_inverted_from_u,whole_path,flips_born_u,flips_gone_u\n",
+    );
+    let list = |us: &[f64]| us.iter().map(|&u| number(u)).collect::<Vec<_>>().join(" ");
+    for m in &r.methods {
+        let (from, to) = m.changed.map_or((String::new(), String::new()), |(a, b)| {
+            (number(a), number(b))
+        });
+        let _ = writeln!(
+            s,
+            "{},{from},{to},{},{},{},{},{}",
+            m.method.name(),
+            m.tail_roll_deg.map(number).unwrap_or_default(),
+            m.tail_inverted_from.map(number).unwrap_or_default(),
+            u8::from(m.whole_path),
+            list(&m.flips_born),
+            list(&m.flips_gone)
+        );
     }
     s
 }
