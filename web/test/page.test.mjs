@@ -396,6 +396,16 @@ try {
       const report = JSON.parse(execFileSync(cli, ["compare", "--path", file, "--format", "json"]).toString());
       const frenetFlips = report.methods.find((m) => m.method === "frenet").flips.length;
       check(frenetFlips === 0, `compare of the downloaded file finds no frenet flip (${frenetFlips})`);
+      // and `compare --against` the file before says what the panel says
+      const against = JSON.parse(execFileSync(cli, ["compare", "--path", file, "--against",
+        join(fixtures, "s-curve.txt"), "--format", "json"]).toString());
+      const agree = against.methods.every((m) => {
+        const v = sa.influence[m.method];
+        const [from, to] = m.changed ?? [null, null];
+        return v && v.from === from && v.to === to && v.tail_roll_deg === m.tail_roll_deg;
+      });
+      const gone = against.methods.find((m) => m.method === "frenet").flips_gone;
+      check(agree && gone.length === 1, `compare --against agrees with the panel (${JSON.stringify(against.methods.map((m) => m.changed))})`);
     } catch (e) {
       console.log(`SKIPPED: no ${cli} to compare the downloaded file with (${e.code ?? e})`);
     }
