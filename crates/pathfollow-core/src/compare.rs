@@ -352,6 +352,61 @@ pub struct Series {
     pub step_per_length_deg: Vec<f64>,
     /// Samples where the method used a fallback.
     pub fallbacks: usize,
+    /// How close the method is to breaking at each sample, 0 (far) to 1 (at its limit):
+    /// [`danger`].
+    pub danger: Vec<f64>,
+}
+
+/// How close `method` is to its limit at a sample, 0 (far) to 1 (broken), from the quantity
+/// that breaks it: frenet's curvature `κ = |p' × p''| / |p'|³` against the path's
+/// diagonal `D` (`1 - κD/4`: a straight piece is 1, a turn of radius `D/4` or tighter 0);
+/// world-up's angle `a` between the tangent and the up axis (`1 - a/90°`, folded so that
+/// both poles are 1); banked's bank angle `b` against 90° (`|b|/90°`); axis-angle's angle
+/// `r` between the tangent and the reversed nose `-Z` (`1 - r/180°`); rmf has no such
+/// limit on an open path (0). `orientation` is the method's, `world_up` the world-up
+/// method's at the same sample (banked's bank is measured against it).
+#[must_use]
+pub fn danger(
+    method: Method,
+    point: &crate::curve::CurvePoint,
+    diagonal: f64,
+    up_axis: DVec3,
+    orientation: &Orientation,
+    world_up: &Orientation,
+) -> f64 {
+    let speed = point.d1.length();
+    let tangent = if speed > 0.0 {
+        point.d1 / speed
+    } else {
+        orientation.frame.forward
+    };
+    let value = match method {
+        Method::Frenet => {
+            let curvature = if speed > 0.0 {
+                point.d1.cross(point.d2).length() / (speed * speed * speed)
+            } else {
+                0.0
+            };
+            1.0 - curvature * diagonal / 4.0
+        }
+        Method::WorldUp => {
+            let a = angle_between_vectors(tangent, up_axis).to_degrees();
+            1.0 - a.min(180.0 - a) / 90.0
+        }
+        Method::Banked => {
+            signed_angle_about(
+                world_up.frame.up,
+                orientation.frame.up,
+                orientation.frame.forward,
+            )
+            .to_degrees()
+            .abs()
+                / 90.0
+        }
+        Method::AxisAngle => 1.0 - angle_between_vectors(tangent, -DVec3::Z).to_degrees() / 180.0,
+        Method::Rmf => 0.0,
+    };
+    value.clamp(0.0, 1.0)
 }
 
 /// What the curve can be coloured by, so that it shows where the methods part.
@@ -364,6 +419,8 @@ pub enum Measure {
     Twist,
     /// A method's rotation per unit of arc length, degrees per path unit.
     Step,
+    /// How close a method is to breaking, 0 to 1 ([`danger`]).
+    Danger,
 }
 
 impl Measure {
@@ -374,6 +431,7 @@ impl Measure {
             Measure::Ab => "ab",
             Measure::Twist => "twist",
             Measure::Step => "step",
+            Measure::Danger => "danger",
         }
     }
 
@@ -423,6 +481,7 @@ impl Measure {
             Measure::Ab => "A against B, degrees",
             Measure::Twist => "twist against rmf, degrees",
             Measure::Step => "rotation per unit length, degrees",
+            Measure::Danger => "nearness to breaking, 0 to 1",
         }
     }
 }
@@ -435,7 +494,8 @@ impl std::str::FromStr for Measure {
             "ab" => Ok(Measure::Ab),
             "twist" => Ok(Measure::Twist),
             "step" => Ok(Measure::Step),
-            _ => Err(format!("expected ab, twist or step, found {s:?}")),
+            "danger" => Ok(Measure::Danger),
+            _ => Err(format!("expected ab, twist, step or danger, found {s:?}")),
         }
     }
 }
@@ -485,6 +545,12 @@ impl Along {
         let of = |m: Method| &orientations[m.index()];
         let rmf = of(Method::Rmf);
         let lengths: Vec<f64> = us.iter().map(|&u| path.length_at(u)).collect();
+        let points: Vec<crate::curve::CurvePoint> = us.iter().map(|&u| path.eval(u)).collect();
+        let diagonal = {
+            let (lo, hi) = path.curve().bounding_box();
+            (hi - lo).length()
+        };
+        let up_axis = methods.orienters()[0].options().world_up;
         let series = Method::ALL
             .iter()
             .zip(fallbacks)
@@ -509,8 +575,14 @@ impl Along {
                 let jumps = std::iter::once(0.0)
                     .chain(twist.windows(2).map(|w| twist_jump_deg(w[0], w[1])))
                     .collect();
+                let danger = points
+                    .iter()
+                    .zip(of(method).iter().zip(of(Method::WorldUp)))
+                    .map(|(p, (o, w))| danger(method, p, diagonal, up_axis, o, w))
+                    .collect();
                 Series {
                     method,
+                    danger,
                     twist_jump_deg: jumps,
                     twist_deg: twist.into_iter().map(f64::to_degrees).collect(),
                     step_deg: steps.into_iter().map(f64::to_degrees).collect(),
@@ -562,6 +634,7 @@ impl Along {
             Measure::Ab => &self.ab_deg,
             Measure::Twist => &self.of(method).twist_deg,
             Measure::Step => &self.of(method).step_per_length_deg,
+            Measure::Danger => &self.of(method).danger,
         }
     }
 
@@ -583,6 +656,8 @@ impl Along {
                 .iter()
                 .map(|s| max_of(&s.step_per_length_deg))
                 .fold(0.0, f64::max),
+            // a fixed scale: 1 is the limit
+            Measure::Danger => 1.0,
         }
         .max(1.0);
         match measure {
@@ -624,6 +699,44 @@ mod tests {
     use super::*;
     use crate::builtin::spiral;
     use crate::frames::FrameOptions;
+
+    #[test]
+    fn danger_is_one_at_each_methods_limit() {
+        // a straight piece up the y axis, then a turn back down towards -z
+        let points: Vec<DVec3> = [
+            [0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 2.0, 0.0],
+            [0.0, 3.0, 0.0],
+            [0.0, 4.0, 0.0],
+            [0.0, 5.0, -1.0],
+            [0.0, 4.0, -3.0],
+            [0.0, 2.0, -4.0],
+            [0.0, 0.0, -5.0],
+            [0.0, -2.0, -6.0],
+        ]
+        .iter()
+        .map(|&p| DVec3::from_array(p))
+        .collect();
+        let path = Path::new(crate::UniformCubicBSpline::new(points, false).unwrap());
+        let methods = EveryMethod::new(&path, &FrameOptions::default());
+        let along = Along::new(&methods, &[0.5, 1.0]);
+        // straight and vertical: frenet and world-up at their limits, no bank, rmf calm
+        for (method, want) in [
+            (Method::Frenet, 1.0),
+            (Method::WorldUp, 1.0),
+            (Method::Banked, 0.0),
+            (Method::Rmf, 0.0),
+        ] {
+            let d = along.values(Measure::Danger, method)[0];
+            assert!((d - want).abs() < 1e-9, "{method}: {d}");
+        }
+        // axis-angle: the tangent +Y is a quarter turn from the reversed nose
+        let d = along.values(Measure::Danger, Method::AxisAngle)[0];
+        assert!((d - 0.5).abs() < 1e-9, "{d}");
+        assert_eq!(along.range(Measure::Danger), (0.0, 1.0));
+        assert_eq!("danger".parse(), Ok(Measure::Danger));
+    }
 
     #[test]
     fn series_agree_with_the_report() {

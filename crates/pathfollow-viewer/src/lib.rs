@@ -909,6 +909,26 @@ impl Viewer {
                 frame: orientation.frame,
                 rotation: orientation.rotation,
                 sequence: self.key_options.sequence,
+                danger: {
+                    let (lo, hi) = l.path.curve().bounding_box();
+                    let world_up = l.methods.get(Method::WorldUp).at(u);
+                    let d = pathfollow_core::compare::danger(
+                        method,
+                        &l.path.eval(u),
+                        (hi - lo).length(),
+                        l.methods.get(method).options().world_up,
+                        &orientation,
+                        &world_up,
+                    );
+                    let what = match method {
+                        Method::Frenet => "curvature against the path's size",
+                        Method::WorldUp => "tangent near the up axis",
+                        Method::Banked => "bank angle against 90°",
+                        Method::AxisAngle => "tangent near the reversed nose",
+                        Method::Rmf => "no limit on an open path",
+                    };
+                    (d, what)
+                },
                 keyed: keyed.map(|k| {
                     let error = pathfollow_core::numerics::rotation_angle_between(
                         k.at(method, u),

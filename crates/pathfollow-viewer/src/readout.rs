@@ -85,6 +85,8 @@ pub(super) struct Moment<'a> {
     /// Where the object is drawn at interpolated keys: the way and its angle from the
     /// exact frame here, degrees.
     pub(super) keyed: Option<(&'static str, f64)>,
+    /// How close the method shown is to breaking here, 0 to 1, and what breaks it.
+    pub(super) danger: (f64, &'static str),
     pub(super) fallbacks: usize,
     pub(super) samples: usize,
     pub(super) frame_time: f64,
@@ -138,6 +140,11 @@ pub(super) fn readout(ui: &mut egui::Ui, m: &Moment<'_>) {
         if let Some(tilt) = m.path.tilt() {
             row(ui, "tilt", format!("{:.2}°", tilt.degrees_at(m.u)));
         }
+        row(
+            ui,
+            "near its limit",
+            format!("{:.2} ({})", m.danger.0, m.danger.1),
+        );
         if let Some((way, error)) = m.keyed {
             row(
                 ui,

@@ -99,7 +99,7 @@ impl Settings {
             .selected_text(path.curve_color.map_or("none", Measure::name))
             .show_ui(ui, |ui| {
                 ui.selectable_value(&mut path.curve_color, None, "none");
-                for m in [Measure::Ab, Measure::Twist, Measure::Step] {
+                for m in [Measure::Ab, Measure::Twist, Measure::Step, Measure::Danger] {
                     ui.selectable_value(&mut path.curve_color, Some(m), m.name())
                         .on_hover_text(m.description());
                 }

@@ -620,7 +620,7 @@ fn parse_curve_color(s: &str) -> Result<CurveColor, String> {
     }
     s.parse()
         .map(|m| CurveColor(Some(m)))
-        .map_err(|_| format!("expected none, ab, twist or step, found {s:?}"))
+        .map_err(|_| format!("expected none, ab, twist, step or danger, found {s:?}"))
 }
 
 fn parse_method(s: &str) -> Result<Method, String> {

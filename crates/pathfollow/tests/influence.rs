@@ -108,5 +108,8 @@ fn a_missing_old_file_is_bad_input() {
     let missing = dir.path().join("gone.txt");
     let name = missing.to_str().unwrap();
     let o = pathfollow(&["compare", "--against", name]);
-    assert_bad_input(&o, &format!("{name}: cannot read: No such file or directory"));
+    assert_bad_input(
+        &o,
+        &format!("{name}: cannot read: No such file or directory"),
+    );
 }
