@@ -920,12 +920,16 @@ impl Viewer {
                         &orientation,
                         &world_up,
                     );
-                    let what = match method {
-                        Method::Frenet => "curvature against the path's size",
-                        Method::WorldUp => "tangent near the up axis",
-                        Method::Banked => "bank angle against 90°",
-                        Method::AxisAngle => "tangent near the reversed nose",
-                        Method::Rmf => "no limit on an open path",
+                    let what = match (method, l.methods.get(Method::Rmf).closing_twist()) {
+                        (Method::Frenet, _) => "curvature against the path's size".to_owned(),
+                        (Method::WorldUp, _) => "tangent near the up axis".to_owned(),
+                        (Method::Banked, _) => "bank angle against 90°".to_owned(),
+                        (Method::AxisAngle, _) => "tangent near the reversed nose".to_owned(),
+                        (Method::Rmf, Some(twist)) => format!(
+                            "closing twist {:.2}° spread over the loop",
+                            twist.to_degrees()
+                        ),
+                        (Method::Rmf, None) => "no limit on an open path".to_owned(),
                     };
                     (d, what)
                 },

@@ -86,7 +86,7 @@ pub(super) struct Moment<'a> {
     /// exact frame here, degrees.
     pub(super) keyed: Option<(&'static str, f64)>,
     /// How close the method shown is to breaking here, 0 to 1, and what breaks it.
-    pub(super) danger: (f64, &'static str),
+    pub(super) danger: (f64, String),
     pub(super) fallbacks: usize,
     pub(super) samples: usize,
     pub(super) frame_time: f64,

@@ -113,3 +113,20 @@ fn a_missing_old_file_is_bad_input() {
         &format!("{name}: cannot read: No such file or directory"),
     );
 }
+
+#[test]
+fn a_closed_loop_reports_rmfs_closing_twist() {
+    let closed: serde_json::Value = serde_json::from_str(&stdout(&pathfollow(&[
+        "compare", "--closed", "--format", "json",
+    ])))
+    .unwrap();
+    let twist = closed["rmf_closing_twist_deg"]
+        .as_f64()
+        .expect("a closed loop's holonomy");
+    assert!(twist.abs() > 1.0 && twist.abs() < 180.0, "{twist}");
+    let table = stdout(&pathfollow(&["compare", "--closed"]));
+    assert!(table.contains("its holonomy"), "{table}");
+    let open: serde_json::Value =
+        serde_json::from_str(&stdout(&pathfollow(&["compare", "--format", "json"]))).unwrap();
+    assert!(open.get("rmf_closing_twist_deg").is_none());
+}

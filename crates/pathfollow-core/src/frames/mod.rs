@@ -339,6 +339,18 @@ impl<'a> Setup<'a> {
 }
 
 impl Orienter {
+    /// For `rmf` on a closed path, the leftover twist of the raw transport around the loop
+    /// (its holonomy: how far the frame carried once round comes back rolled about the
+    /// tangent), radians, which the frames spread linearly in arc length so that the loop
+    /// closes; `None` on an open path and for the other methods.
+    #[must_use]
+    pub fn closing_twist(&self) -> Option<f64> {
+        if self.method != Method::Rmf || !self.path.curve().is_closed() {
+            return None;
+        }
+        rmf::closing_twist(self.prepared.as_ref())
+    }
+
     /// Prepares `method` on `path`: for `banked`, and `rmf` on a closed path, this makes
     /// the grid of what the method carries along the whole path; for the others the grid is
     /// made as queries reach along the path.

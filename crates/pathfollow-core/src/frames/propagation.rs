@@ -297,7 +297,6 @@ impl<P: Propagation> Table<P> {
     }
 
     /// The stretches made so far, in order.
-    #[cfg(test)]
     pub(super) fn made(&self) -> impl Iterator<Item = &P::Stretch> {
         self.stretches.made()
     }

@@ -236,6 +236,14 @@ fn table(setup: &Setup<'_>, max_turn: f64) -> Table<Rmf> {
     table
 }
 
+/// The leftover twist of rmf's raw transport around a closed loop (its holonomy), radians,
+/// which the frames spread along the loop; `None` for an open path or another method.
+pub(super) fn closing_twist(prepared: &dyn Prepared) -> Option<f64> {
+    let table = prepared.as_any().downcast_ref::<Table<Rmf>>()?;
+    let last = table.made().last()?;
+    last.twist.last().copied()
+}
+
 /// Spreads the leftover twist of a closed loop linearly in arc length: propagates the whole
 /// grid, then turns every grid rotation about its tangent and keeps the angle at each grid
 /// point.
@@ -874,6 +882,35 @@ mod tests {
         assert!(
             diff < 1e-7,
             "refining the grid moved the frame by {diff} rad"
+        );
+    }
+
+    #[test]
+    fn the_orienter_tells_a_closed_loops_closing_twist() {
+        let points: Vec<DVec3> = (0..7)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / 7.0;
+                DVec3::new(a.cos() * 3.0, (2.0 * a).sin(), a.sin() * 3.0)
+            })
+            .collect();
+        let closed = Path::new(crate::UniformCubicBSpline::new(points.clone(), true).unwrap());
+        let options = FrameOptions::default();
+        let rmf = crate::Orienter::new(&closed, crate::Method::Rmf, &options);
+        let twist = rmf.closing_twist().expect("a closed loop's rmf has one");
+        let table = table_on(
+            &closed,
+            MAX_TURN_PER_STEP,
+            crate::frames::stretches::FIRST_STRETCH_SHIFT,
+        );
+        assert_eq!(twist.to_bits(), final_twist(&table).to_bits());
+        let open = Path::new(crate::UniformCubicBSpline::new(points, false).unwrap());
+        assert_eq!(
+            crate::Orienter::new(&open, crate::Method::Rmf, &options).closing_twist(),
+            None
+        );
+        assert_eq!(
+            crate::Orienter::new(&closed, crate::Method::Frenet, &options).closing_twist(),
+            None
         );
     }
 

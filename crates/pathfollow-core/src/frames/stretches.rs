@@ -156,7 +156,6 @@ impl<T> Stretches<T> {
     }
 
     /// The stretches made so far, in order.
-    #[cfg(test)]
     pub(super) fn made(&self) -> impl Iterator<Item = &T> {
         self.stretches.iter().map_while(OnceLock::get).map(|s| &**s)
     }

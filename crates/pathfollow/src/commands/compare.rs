@@ -61,17 +61,31 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
     }
     let us = path.curve().uniform_params(args.per_segment as usize);
     let c = compare(&methods, &us, args.flip_threshold);
+    let closing = methods.get(pathfollow_core::Method::Rmf).closing_twist();
     let text = match args.format {
-        CompareFormat::Table => table(
-            &c,
-            &loaded.name,
-            path.curve().segment_count(),
-            args.per_segment,
-        ),
+        CompareFormat::Table => {
+            let mut text = table(
+                &c,
+                &loaded.name,
+                path.curve().segment_count(),
+                args.per_segment,
+            );
+            if let Some(twist) = closing {
+                let _ = writeln!(
+                    text,
+                    "rmf on this closed loop: the transport comes back rolled {:.2}° (its holonomy), spread along the loop so that it closes.",
+                    twist.to_degrees()
+                );
+            }
+            text
+        }
         CompareFormat::Json => {
             let mut doc = serde_json::to_value(&c)?;
             doc["path"] = loaded.name.clone().into();
             doc["per_segment"] = args.per_segment.into();
+            if let Some(twist) = closing {
+                doc["rmf_closing_twist_deg"] = twist.to_degrees().into();
+            }
             let mut s = serde_json::to_string_pretty(&doc)?;
             s.push('\n');
             s
