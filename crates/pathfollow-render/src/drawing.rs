@@ -96,6 +96,10 @@ pub mod colors {
     pub const MODEL: Color = [0.90, 0.45, 0.18, 1.0];
     /// The exact pose behind a model drawn at interpolated keys: translucent, drawn last.
     pub const EXACT_GHOST: Color = [0.25, 0.30, 0.40, 0.28];
+    /// The object as it was before the last edit: faint.
+    pub const BEFORE_GHOST: Color = [0.55, 0.45, 0.75, 0.30];
+    /// The curve as it was before the last edit (over the edited stretch).
+    pub const BEFORE_CURVE: Color = [0.62, 0.40, 0.85, 0.75];
 }
 
 /// A triangle mesh placed in the world.

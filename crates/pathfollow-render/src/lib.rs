@@ -51,4 +51,4 @@ pub mod scene;
 pub use camera::Camera;
 pub use drawing::Scene;
 pub use gpu::{Picture, RenderError, RenderTarget, Renderer, TargetUse};
-pub use scene::{SceneBuilder, SceneOptions};
+pub use scene::{Overlays, SceneBuilder, SceneOptions};

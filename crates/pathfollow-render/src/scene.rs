@@ -566,31 +566,21 @@ impl SceneBuilder {
     /// window).
     #[must_use]
     pub fn scene_at(&self, u: f64, camera: Camera, width: u32, height: u32) -> Scene {
-        self.scene(u, camera, (width, height), None)
+        self.scene_with(u, camera, (width, height), &Overlays::default())
     }
 
-    /// [`scene_at`](Self::scene_at) with each method's model turned by `keyed(method)`
-    /// (canonical pose to world, before the model's axis map: an orientation interpolated
-    /// between keys), and its exact pose drawn over it as a translucent ghost
-    /// ([`colors::EXACT_GHOST`]).
+    /// [`scene_at`](Self::scene_at) with `overlays` drawn over it: the model at
+    /// interpolated keys with its exact pose as a ghost, ghosts of another time, extra
+    /// lines (the viewer's picture of what an edit did).
     #[must_use]
-    pub fn scene_at_keyed(
+    pub fn scene_with(
         &self,
         u: f64,
         camera: Camera,
         (width, height): (u32, u32),
-        keyed: &dyn Fn(Method) -> DQuat,
+        overlays: &Overlays<'_>,
     ) -> Scene {
-        self.scene(u, camera, (width, height), Some(keyed))
-    }
-
-    fn scene(
-        &self,
-        u: f64,
-        camera: Camera,
-        (width, height): (u32, u32),
-        keyed: Option<&dyn Fn(Method) -> DQuat>,
-    ) -> Scene {
+        let keyed = overlays.keyed;
         let position = self.path.position(u);
         let to_canonical = self.options.axes.to_canonical();
         let mut meshes = Vec::new();
@@ -636,6 +626,13 @@ impl SceneBuilder {
         if let Some(ribbon) = &self.ribbon {
             meshes.push(ribbon.for_view(&camera, width, height));
         }
+        meshes.extend(overlays.ghosts.iter().map(|&transform| MeshInstance {
+            mesh: self.mesh.clone(),
+            transform: transform * DMat4::from_quat(to_canonical),
+            color: colors::BEFORE_GHOST,
+            back_color: None,
+        }));
+        lines.extend_from_slice(overlays.lines);
         // translucent, so after everything solid
         meshes.extend(ghosts);
         Scene {
@@ -647,6 +644,20 @@ impl SceneBuilder {
             camera,
         }
     }
+}
+
+/// What a view draws over its scene at one moment ([`SceneBuilder::scene_with`]).
+#[derive(Default, Clone, Copy)]
+pub struct Overlays<'a> {
+    /// Each method's model turned by `keyed(method)` instead (canonical pose to world,
+    /// before the model's axis map: an orientation interpolated between keys), its exact
+    /// pose drawn over it as a translucent ghost ([`colors::EXACT_GHOST`]).
+    pub keyed: Option<&'a dyn Fn(Method) -> DQuat>,
+    /// Models drawn faint ([`colors::BEFORE_GHOST`]) at these transforms (the canonical
+    /// pose to world, before the model's axis map): the object as it was before an edit.
+    pub ghosts: &'a [DMat4],
+    /// Lines drawn with the frame's own (the curve before an edit, a changed stretch).
+    pub lines: &'a [Line],
 }
 
 /// The orienter of `method` on `path` with `frames` from `pool`, or a new one, added to it.

@@ -502,7 +502,15 @@ fn a_keyed_scene_draws_the_exact_pose_as_a_ghost() {
     let plain = picture(&mut r, &b.scene_at(u, camera, w, h), w, h);
     let keyed = picture(
         &mut r,
-        &b.scene_at_keyed(u, camera, (w, h), &|_| turned),
+        &b.scene_with(
+            u,
+            camera,
+            (w, h),
+            &pathfollow_render::Overlays {
+                keyed: Some(&|_| turned),
+                ..Default::default()
+            },
+        ),
         w,
         h,
     );

@@ -29,6 +29,7 @@
 //! # fn main() {}
 //! ```
 
+mod before;
 mod blit;
 mod camera;
 mod editor;
@@ -514,8 +515,11 @@ pub struct Viewer {
     title: String,
     /// The object's `u` while points are dragged (playback pauses and the path changes).
     held_u: Option<f64>,
-    /// The path and methods before the gesture under way, to tell what it did.
-    gesture_start: Option<EveryMethod>,
+    /// The path and methods before the gesture under way, with their plots, to tell what
+    /// it did.
+    gesture_start: Option<(EveryMethod, readout::Plots)>,
+    /// The path before the last gesture, drawn faint until the next one.
+    before_edit: Option<before::BeforeEdit>,
     /// What the last gesture did to each method.
     influence: Option<pathfollow_core::influence::Influence>,
     /// Flips born and gone while editing, newest last (the panel shows the last few).
@@ -567,6 +571,7 @@ impl Viewer {
             title: String::new(),
             held_u: None,
             gesture_start: None,
+            before_edit: None,
             influence: None,
             announcements: Vec::new(),
             playback: playback::Playback::default(),
@@ -629,6 +634,7 @@ impl Viewer {
                 self.loaded = Some(prepare(path, mesh, self.generations, self.loads));
                 self.held_u = None;
                 self.gesture_start = None;
+                self.before_edit = None;
                 self.influence = None;
                 self.announcements.clear();
                 self.notes = notes;
@@ -660,7 +666,11 @@ impl Viewer {
                 self.files.closed = path.curve().is_closed();
                 self.generations += 1;
                 let new = after_edit(l, path, first, dragging, self.generations);
-                self.gesture_start.get_or_insert_with(|| l.methods.clone());
+                if self.gesture_start.is_none() {
+                    // a new gesture: the last one's before goes
+                    self.gesture_start = Some((l.methods.clone(), l.plots.clone()));
+                    self.before_edit = None;
+                }
                 announce_flips(&mut self.announcements, l, &new);
                 let u = u.min(new.path.u_max());
                 self.loaded = Some(new);
@@ -690,7 +700,7 @@ impl Viewer {
                 flip_samples(l.path.curve().segment_count()),
             );
             l.plots_stale = false;
-            if let Some(start) = &self.gesture_start {
+            if let Some((start, _)) = &self.gesture_start {
                 let stretch = pathfollow_core::influence::EditedStretch::between(
                     start.path().curve(),
                     start.path().tilt().map(|t| t.degrees()),
@@ -702,12 +712,16 @@ impl Viewer {
             }
         }
         // the gesture is over: what it did to each method
-        if let Some(start) = self.gesture_start.take() {
-            self.influence = Some(pathfollow_core::influence::influence(
+        if let Some((start, plots)) = self.gesture_start.take() {
+            let influence = pathfollow_core::influence::influence(
                 &start,
                 &l.methods,
                 flip_samples(l.path.curve().segment_count()),
+            );
+            self.before_edit = Some(before::BeforeEdit::new(
+                start, plots, &l.methods, &influence,
             ));
+            self.influence = Some(influence);
         }
     }
 
@@ -949,7 +963,13 @@ impl Viewer {
         if l.plots_stale {
             ui.small("the plots show the path before this drag: they follow when it ends");
         }
-        l.plots.ui(ui, u, method, self.settings.compare);
+        l.plots.ui(
+            ui,
+            u,
+            method,
+            self.settings.compare,
+            self.before_edit.as_ref().map(|b| &b.plots),
+        );
         if let Some(k) = keyed {
             k.ui(ui, u, method, self.settings.compare);
         }
@@ -1157,6 +1177,7 @@ impl eframe::App for Viewer {
                             generation: l.generation,
                             load: l.load,
                             keyed: self.interpolated.as_ref(),
+                            before: self.before_edit.as_ref(),
                         },
                         &mut self.settings,
                         self.editor.as_mut(),

@@ -48,7 +48,15 @@ impl Plots {
 
     /// The two plots, with a line at `u_now`; every method in compare mode, else `method`
     /// and the RMF it is measured against.
-    pub(super) fn ui(&self, ui: &mut egui::Ui, u_now: f64, method: Method, compare: bool) {
+    /// `before`: the plots before the last edit, their twist drawn faint beside the new.
+    pub(super) fn ui(
+        &self,
+        ui: &mut egui::Ui,
+        u_now: f64,
+        method: Method,
+        compare: bool,
+        before: Option<&Plots>,
+    ) {
         for (title, twist) in [
             ("twist against rmf, degrees", true),
             ("rotation step, degrees", false),
@@ -58,8 +66,18 @@ impl Plots {
                 .height(120.0)
                 .allow_scroll(false)
                 .show(ui, |p| {
+                    let shown = |m: &Method| compare || *m == method || *m == Method::Rmf;
+                    if twist && let Some(before) = before {
+                        for (m, t, _) in before.lines.iter().filter(|l| shown(&l.0)) {
+                            let faint = color32(method_color(*m)).gamma_multiply(0.35);
+                            p.line(
+                                egui_plot::Line::new(format!("{} before", m.name()), t.clone())
+                                    .color(faint),
+                            );
+                        }
+                    }
                     for (m, t, s) in &self.lines {
-                        if !compare && *m != method && *m != Method::Rmf {
+                        if !shown(m) {
                             continue;
                         }
                         let points = if twist { t.clone() } else { s.clone() };

@@ -7,12 +7,14 @@
 use std::sync::Arc;
 
 use eframe::egui;
+use pathfollow_core::frames::Method;
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::{EveryMethod, Path};
 use pathfollow_render::drawing::{Annotations, color_map, colors, method_color};
 use pathfollow_render::overlay::Grid;
-use pathfollow_render::{Camera, RenderTarget, Renderer, SceneBuilder, TargetUse};
+use pathfollow_render::{Camera, Overlays, RenderTarget, Renderer, SceneBuilder, TargetUse};
 
+use super::before::BeforeEdit;
 use super::blit::Blit;
 use super::camera::{OrbitCamera, chase};
 use super::color32;
@@ -41,6 +43,8 @@ pub(super) struct ViewScene<'a> {
     pub(super) load: u64,
     /// Where the object is drawn at interpolated keys (the exact pose as a ghost).
     pub(super) keyed: Option<&'a Interpolated>,
+    /// The path before the last edit, drawn faint.
+    pub(super) before: Option<&'a BeforeEdit>,
 }
 
 /// One view: its scene builder, the target it is drawn into and the copy's binding of that
@@ -169,12 +173,22 @@ impl Views {
             } else {
                 orbit.camera()
             };
-            let mut scene = match scene.keyed {
-                Some(keyed) => view
-                    .builder
-                    .scene_at_keyed(u, camera, (w, h), &|method| keyed.at(method, u)),
-                None => view.builder.scene_at(u, camera, w, h),
+            let keyed = scene.keyed.map(|keyed| move |method| keyed.at(method, u));
+            let view_methods = view.builder.methods();
+            let ghosts = scene
+                .before
+                .map(|b| b.ghosts(view_methods, u))
+                .unwrap_or_default();
+            let lines = scene
+                .before
+                .map(|b| b.lines(view_methods))
+                .unwrap_or_default();
+            let overlays = Overlays {
+                keyed: keyed.as_ref().map(|k| k as &dyn Fn(Method) -> glam::DQuat),
+                ghosts: &ghosts,
+                lines: &lines,
             };
+            let mut scene = view.builder.scene_with(u, camera, (w, h), &overlays);
             scene.line_width_scale = resolution;
             let renderer = self.renderer.get_or_insert_with(|| {
                 let info = render_state.adapter.get_info();
