@@ -934,16 +934,16 @@ impl Viewer {
                         &orientation,
                         &world_up,
                     );
+                    // short: the readout's rows keep the panel's width
                     let what = match (method, l.methods.get(Method::Rmf).closing_twist()) {
-                        (Method::Frenet, _) => "curvature against the path's size".to_owned(),
-                        (Method::WorldUp, _) => "tangent near the up axis".to_owned(),
-                        (Method::Banked, _) => "bank angle against 90°".to_owned(),
-                        (Method::AxisAngle, _) => "tangent near the reversed nose".to_owned(),
-                        (Method::Rmf, Some(twist)) => format!(
-                            "closing twist {:.2}° spread over the loop",
-                            twist.to_degrees()
-                        ),
-                        (Method::Rmf, None) => "no limit on an open path".to_owned(),
+                        (Method::Frenet, _) => "low curvature".to_owned(),
+                        (Method::WorldUp, _) => "tangent near up".to_owned(),
+                        (Method::Banked, _) => "bank near 90°".to_owned(),
+                        (Method::AxisAngle, _) => "tangent near -Z".to_owned(),
+                        (Method::Rmf, Some(twist)) => {
+                            format!("closing twist {:.2}°", twist.to_degrees())
+                        }
+                        (Method::Rmf, None) => "none (open)".to_owned(),
                     };
                     (d, what)
                 },

@@ -158,11 +158,8 @@ pub(super) fn readout(ui: &mut egui::Ui, m: &Moment<'_>) {
         if let Some(tilt) = m.path.tilt() {
             row(ui, "tilt", format!("{:.2}°", tilt.degrees_at(m.u)));
         }
-        row(
-            ui,
-            "near its limit",
-            format!("{:.2} ({})", m.danger.0, m.danger.1),
-        );
+        row(ui, "near its limit", format!("{:.2}", m.danger.0));
+        row(ui, "  what breaks it", m.danger.1.clone());
         if let Some((way, error)) = m.keyed {
             row(
                 ui,
