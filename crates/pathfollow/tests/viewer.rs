@@ -44,6 +44,9 @@ fn view(display: &str, args: &[&str]) -> std::process::Output {
 #[test]
 fn viewer_opens_draws_and_quits() {
     let Some(display) = display() else { return };
+    let _turn = POINTER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let o = view(&display, &["--quit-after", "3"]);
     let err = stderr(&o);
     // "pathfollow view: drew N frames in S s (F frames/s) on ADAPTER"
@@ -58,6 +61,9 @@ fn viewer_opens_draws_and_quits() {
 #[test]
 fn compare_mode_shows_five_labelled_views() {
     let Some(display) = display() else { return };
+    let _turn = POINTER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let dir = tempfile::tempdir().unwrap();
     let shot = dir.path().join("compare.png");
     view(
@@ -207,8 +213,9 @@ fn the_ribbon_checkbox_draws_the_band() {
     );
 }
 
-/// The viewer tests take turns: their windows open at the same place on the display, and
-/// one pointer and one keyboard serve them all.
+/// The viewer tests take turns: their windows open at the same place on the display, one
+/// pointer and one keyboard serve them all, and two cores draw one software-rendered
+/// window at a time well (three at once slowed a window's start past its tests' waits).
 static POINTER: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Runs `xdotool ARGS` on `display`, then lets a few frames pass, as a hand does.
@@ -238,9 +245,9 @@ fn have_xdotool(what: &str) -> bool {
     false
 }
 
-/// The window of process `pid` on `display`, once it is mapped.
+/// The window of process `pid` on `display`, once it is mapped (within a minute).
 fn window_of(display: &str, pid: u32) -> String {
-    for _ in 0..200 {
+    for _ in 0..600 {
         let o = std::process::Command::new("xdotool")
             .args(["search", "--onlyvisible", "--pid", &pid.to_string()])
             .env("DISPLAY", display)
