@@ -44,9 +44,6 @@ fn view(display: &str, args: &[&str]) -> std::process::Output {
 #[test]
 fn viewer_opens_draws_and_quits() {
     let Some(display) = display() else { return };
-    let _turn = POINTER
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let o = view(&display, &["--quit-after", "3"]);
     let err = stderr(&o);
     // "pathfollow view: drew N frames in S s (F frames/s) on ADAPTER"
@@ -61,9 +58,6 @@ fn viewer_opens_draws_and_quits() {
 #[test]
 fn compare_mode_shows_five_labelled_views() {
     let Some(display) = display() else { return };
-    let _turn = POINTER
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let dir = tempfile::tempdir().unwrap();
     let shot = dir.path().join("compare.png");
     view(
@@ -213,9 +207,8 @@ fn the_ribbon_checkbox_draws_the_band() {
     );
 }
 
-/// The viewer tests take turns: their windows open at the same place on the display, one
-/// pointer and one keyboard serve them all, and two cores draw one software-rendered
-/// window at a time well (three at once slowed a window's start past its tests' waits).
+/// The viewer tests take turns (`view` takes it too): their windows open at the same place
+/// on the display, and one pointer and one keyboard serve them all.
 static POINTER: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Runs `xdotool ARGS` on `display`, then lets a few frames pass, as a hand does.
