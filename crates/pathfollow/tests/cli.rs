@@ -16,17 +16,8 @@ fn output_of(args: &[&str]) -> String {
 }
 
 fn parse_csv(text: &str) -> (Vec<String>, Vec<Row>) {
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_owned)
-        .collect();
-    let rows = lines
-        .map(|l| Row(l.split(',').map(|v| v.parse().unwrap()).collect()))
-        .collect();
-    (header, rows)
+    let (header, rows) = common::csv_numbers(text);
+    (header, rows.into_iter().map(Row).collect())
 }
 
 #[test]

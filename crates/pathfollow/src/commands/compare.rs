@@ -30,14 +30,13 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
         let report = influence(&old_methods, &methods, args.per_segment as usize);
         let text = match args.format {
             CompareFormat::Table => influence_table(&report, &before.name, &loaded.name),
-            CompareFormat::Json => {
-                let mut doc = serde_json::to_value(&report)?;
-                doc["before"] = before.name.clone().into();
-                doc["after"] = loaded.name.clone().into();
-                let mut s = serde_json::to_string_pretty(&doc)?;
-                s.push('\n');
-                s
-            }
+            CompareFormat::Json => json_report(
+                &report,
+                [
+                    ("before", before.name.clone().into()),
+                    ("after", loaded.name.clone().into()),
+                ],
+            )?,
             CompareFormat::Csv => influence_csv(&report),
         };
         write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
@@ -47,13 +46,7 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
         let c = compare_keys(&methods, keys as usize, args.euler);
         let text = match args.format {
             CompareFormat::Table => keys_table(&c, &loaded.name, path.curve().segment_count()),
-            CompareFormat::Json => {
-                let mut doc = serde_json::to_value(&c)?;
-                doc["path"] = loaded.name.clone().into();
-                let mut s = serde_json::to_string_pretty(&doc)?;
-                s.push('\n');
-                s
-            }
+            CompareFormat::Json => json_report(&c, [("path", loaded.name.clone().into())])?,
             CompareFormat::Csv => keys_csv(&c),
         };
         write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
@@ -79,21 +72,33 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
             }
             text
         }
-        CompareFormat::Json => {
-            let mut doc = serde_json::to_value(&c)?;
-            doc["path"] = loaded.name.clone().into();
-            doc["per_segment"] = args.per_segment.into();
-            if let Some(twist) = closing {
-                doc["rmf_closing_twist_deg"] = twist.to_degrees().into();
-            }
-            let mut s = serde_json::to_string_pretty(&doc)?;
-            s.push('\n');
-            s
-        }
+        CompareFormat::Json => json_report(
+            &c,
+            [
+                ("path", loaded.name.clone().into()),
+                ("per_segment", args.per_segment.into()),
+            ]
+            .into_iter()
+            .chain(closing.map(|twist| ("rmf_closing_twist_deg", twist.to_degrees().into()))),
+        )?,
         CompareFormat::Csv => csv(&c),
     };
     write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
     Ok(())
+}
+
+/// `report` as pretty JSON with the `extra` fields added, and a line end.
+fn json_report<'a>(
+    report: &impl serde::Serialize,
+    extra: impl IntoIterator<Item = (&'a str, serde_json::Value)>,
+) -> Result<String> {
+    let mut doc = serde_json::to_value(report)?;
+    for (key, value) in extra {
+        doc[key] = value;
+    }
+    let mut s = serde_json::to_string_pretty(&doc)?;
+    s.push('\n');
+    Ok(s)
 }
 
 fn at(j: &Jump) -> String {

@@ -37,6 +37,21 @@ pub(crate) fn pathfollow_with_stdin(args: &[&str], input: &[u8]) -> Output {
     out
 }
 
+/// A CSV of numbers under a header row: the header's names and each row's numbers.
+pub(crate) fn csv_numbers(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
 /// What the run printed on standard output.
 pub(crate) fn stdout(o: &Output) -> String {
     String::from_utf8(o.stdout.clone()).expect("UTF-8 on standard output")
