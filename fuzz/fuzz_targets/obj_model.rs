@@ -1,5 +1,5 @@
-//! Any bytes as an OBJ model: loading must never panic; a loaded model's indices name
-//! existing vertices and every normal is finite.
+//! Any bytes as an OBJ model and as an STL model: loading must never panic; a loaded
+//! model's indices name existing vertices and every normal is finite.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -7,9 +7,16 @@ use pathfollow_io::Model;
 
 fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
-    if let Ok(m) = Model::parse_obj(&text, "fuzz.obj") {
+    let check = |m: Model| {
         assert!(m.mesh.indices.iter().all(|&i| (i as usize) < m.mesh.positions.len()));
         assert!(m.mesh.normals.iter().all(|n| n.is_finite()));
         assert_eq!(m.mesh.positions.len(), m.mesh.normals.len());
+    };
+    if let Ok(m) = Model::parse_obj(&text, "fuzz.obj") {
+        check(m);
+    }
+    if let Ok(m) = Model::parse_stl_bytes(data, "fuzz.stl") {
+        assert!(m.mesh.positions.iter().all(|p| p.is_finite()));
+        check(m);
     }
 });

@@ -29,6 +29,7 @@ pub mod model;
 pub mod plane;
 pub mod points;
 pub mod scene;
+pub mod stl;
 
 pub use error::{InputError, plain_cause};
 pub use model::Model;

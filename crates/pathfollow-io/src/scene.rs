@@ -1,5 +1,5 @@
 //! A scene from what the user gave: a path (control points, or the assignment's spiral) and
-//! a model (OBJ, or pathfollow's plane), with the notes and checks every front end shares:
+//! a model (OBJ or STL, or pathfollow's plane), with the notes and checks every front end shares:
 //! the command line, the desktop viewer and the web page all load through here.
 
 use std::path::Path as FilePath;
@@ -98,16 +98,32 @@ pub fn load_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, 
     })
 }
 
-/// The model of `file` (pathfollow's plane for `None`), as it is in its file.
+/// The model of `file` (pathfollow's plane for `None`), as it is in its file: STL where its
+/// name ends in `.stl` (or, named otherwise but not `.obj`, its bytes are STL's), else OBJ.
 ///
 /// # Errors
 ///
 /// [`InputError`] naming the file and the line.
 pub fn load_model(file: Option<&NamedBytes>) -> Result<Model, InputError> {
     match file {
+        // STL by its name, or by its content where the name says neither (standard input)
+        Some(f)
+            if crate::stl::is_stl_name(&f.name)
+                || (!is_obj_name(&f.name) && crate::stl::looks_like_stl(&f.bytes)) =>
+        {
+            Model::parse_stl_bytes(&f.bytes, &f.name)
+        }
         Some(f) => Model::parse_obj_bytes(f.bytes.clone(), &f.name),
         None => Ok(Model::builtin_plane()),
     }
+}
+
+/// Whether `name` ends in `.obj` (any case).
+fn is_obj_name(name: &str) -> bool {
+    FilePath::new(name)
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("obj"))
 }
 
 /// `model`'s mesh sized for `path` (`Some(fraction)` of its bounding-box diagonal), or as it

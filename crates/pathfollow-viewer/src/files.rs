@@ -89,10 +89,11 @@ pub struct Files {
     delivery: Delivery,
 }
 
+/// Whether `name` is a model's (`.obj` or `.stl`).
 fn is_obj(name: &str) -> bool {
     name.rsplit('.')
         .next()
-        .is_some_and(|e| e.eq_ignore_ascii_case("obj"))
+        .is_some_and(|e| e.eq_ignore_ascii_case("obj") || e.eq_ignore_ascii_case("stl"))
 }
 
 impl Files {

@@ -110,7 +110,7 @@ fn pick_file(delivery: Delivery, role: Role) {
     wasm_bindgen_futures::spawn_local(async move {
         let mut dialog = rfd::AsyncFileDialog::new();
         if role == Role::Model {
-            dialog = dialog.add_filter("Wavefront OBJ", &["obj", "OBJ"]);
+            dialog = dialog.add_filter("Models (OBJ, STL)", &["obj", "OBJ", "stl", "STL"]);
         }
         if let Some(file) = dialog.pick_file().await {
             let bytes = file.read().await;
@@ -304,11 +304,11 @@ impl Platform for Page {
             if ui.button("open control points…").clicked() {
                 pick_file(files.delivery(), Role::Path);
             }
-            if ui.button("open a model (.obj)…").clicked() {
+            if ui.button("open a model (.obj, .stl)…").clicked() {
                 pick_file(files.delivery(), Role::Model);
             }
         });
-        ui.small("or drop a control-point file or an .obj on the page");
+        ui.small("or drop a control-point file, an .obj or an .stl on the page");
         // what is picked arrives later, through the delivery
         false
     }

@@ -2,7 +2,9 @@
 
 mod common;
 
-use common::{assert_bad_input, command, pathfollow, stderr, stdout, testdata, write};
+use common::{
+    assert_bad_input, command, pathfollow, pathfollow_with_stdin, stderr, stdout, testdata, write,
+};
 
 use glam::{DQuat, DVec3};
 
@@ -623,6 +625,7 @@ fn repeated_points_are_accepted_and_reported() {
 fn bad_models() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
+    let cut = binary_stl(&[[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]]);
     let cases: Vec<(&str, &[u8], &str)> = vec![
         (
             "idx.obj",
@@ -638,6 +641,16 @@ fn bad_models() {
             "badv.obj",
             b"v 0 0\n",
             "badv.obj:1: expected 3 numbers after \"v\", found 2: \"v 0 0\"",
+        ),
+        (
+            "cut.stl",
+            &cut[..120],
+            "cut.stl: not a whole binary STL: its header says 1 triangles, which take 134 bytes, but the file has 120",
+        ),
+        (
+            "empty.stl",
+            b"solid nothing\nendsolid nothing\n",
+            "empty.stl: no triangles in this STL file",
         ),
     ];
     for (name, text, message) in cases {
@@ -934,4 +947,49 @@ fn usage_errors_come_before_any_file_is_read() {
         all.extend(["--path", missing]);
         assert_bad_input(&pathfollow(&all), message);
     }
+}
+
+/// A binary STL of `triangles`, written here byte by byte (80-byte header, count, records).
+fn binary_stl(triangles: &[[[f32; 3]; 3]]) -> Vec<u8> {
+    let mut b = vec![b' '; 80];
+    b.extend((triangles.len() as u32).to_le_bytes());
+    for t in triangles {
+        b.extend([0u8; 12]);
+        for c in t.iter().flatten() {
+            b.extend(c.to_le_bytes());
+        }
+        b.extend([0u8; 2]);
+    }
+    b
+}
+
+#[test]
+fn stl_models_work_wherever_a_model_is_taken() {
+    let dir = tempfile::tempdir().unwrap();
+    let tetra = [
+        [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]],
+        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]],
+        [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]],
+        [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    ];
+    let stl = write(dir.path(), "tetra.stl", &binary_stl(&tetra));
+    let stl = stl.to_str().unwrap();
+    let info: serde_json::Value =
+        serde_json::from_str(&output_of(&["info", "--model", stl, "--format", "json"])).unwrap();
+    assert_eq!(info["triangles"], 4, "{info}");
+    // from standard input, told by its content
+    let o = pathfollow_with_stdin(
+        &["info", "--model", "-", "--format", "json"],
+        &binary_stl(&tetra),
+    );
+    let piped: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(piped["triangles"], 4, "{}", stderr(&o));
+    // exported with the animation: the file holds its 12 corners
+    let out = dir.path().join("tetra.glb");
+    let o = pathfollow(&["export", "--model", stl, "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (doc, _, _) = gltf::import(&out).unwrap();
+    let mesh = doc.meshes().find(|m| m.name() == Some("model")).unwrap();
+    let count = mesh.primitives().next().unwrap().indices().unwrap().count();
+    assert_eq!(count, 12);
 }
