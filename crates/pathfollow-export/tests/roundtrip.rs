@@ -283,3 +283,29 @@ fn no_methods_is_an_error() {
         .is_err()
     );
 }
+
+/// pathfollow's own `.glb` comes back in as a model: the same triangles, placed by the
+/// `object` node's rest pose (the first key) over the `model` node's mesh.
+#[test]
+fn an_exported_glb_reads_back_as_a_model() {
+    let path = Path::new(builtin::spiral());
+    let model = Model::builtin_plane().mesh;
+    let options = ExportOptions::default();
+    let mut bytes = Vec::new();
+    export(&path, &model, &options, Container::Glb, &mut bytes).unwrap();
+    let back =
+        Model::parse_gltf_bytes(&bytes, "spiral.glb", &|uri| Err(format!("no {uri}"))).unwrap();
+    assert_eq!(back.mesh.triangle_count(), model.triangle_count());
+    let rest = Orienter::new(&path, Method::Rmf, &options.frames)
+        .at(0.0)
+        .rotation;
+    let at = path.position(0.0);
+    for (read, original) in back.mesh.positions.iter().zip(&model.positions) {
+        let expected = (rest * original.as_dvec3() + at).as_vec3();
+        assert!(
+            (*read - expected).length() < 1e-4,
+            "{read} against {expected}"
+        );
+    }
+    assert_eq!(back.mesh.indices, model.indices);
+}

@@ -25,6 +25,7 @@
 //! ```
 
 pub mod error;
+pub mod gltf_model;
 pub mod model;
 pub mod plane;
 pub mod points;

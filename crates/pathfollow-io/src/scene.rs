@@ -99,7 +99,8 @@ pub fn load_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, 
 }
 
 /// The model of `file` (pathfollow's plane for `None`), as it is in its file: STL where its
-/// name ends in `.stl` (or, named otherwise but not `.obj`, its bytes are STL's), else OBJ.
+/// name ends in `.stl` (or, named otherwise but not `.obj`, its bytes are STL's), glTF
+/// where it ends in `.gltf` or `.glb` (or its bytes are a GLB's), else OBJ.
 ///
 /// # Errors
 ///
@@ -113,9 +114,37 @@ pub fn load_model(file: Option<&NamedBytes>) -> Result<Model, InputError> {
         {
             Model::parse_stl_bytes(&f.bytes, &f.name)
         }
+        Some(f) if crate::gltf_model::is_gltf_name(&f.name) || f.bytes.starts_with(b"glTF") => {
+            Model::parse_gltf_bytes(&f.bytes, &f.name, &|uri| beside(&f.name, uri))
+        }
         Some(f) => Model::parse_obj_bytes(f.bytes.clone(), &f.name),
         None => Ok(Model::builtin_plane()),
     }
+}
+
+/// The bytes of `uri`, a glTF buffer's relative address, read from the folder of the model
+/// `model` (a file name): never outside it (no absolute address, no `..`).
+fn beside(model: &str, uri: &str) -> Result<Vec<u8>, String> {
+    let relative = FilePath::new(uri);
+    let confined = relative
+        .components()
+        .all(|c| matches!(c, std::path::Component::Normal(_)));
+    if !confined || uri.contains("://") {
+        return Err(format!(
+            "{uri}: a buffer must be a file beside the model, not outside its folder"
+        ));
+    }
+    let path = FilePath::new(model)
+        .parent()
+        .unwrap_or(FilePath::new(""))
+        .join(relative);
+    std::fs::read(&path).map_err(|e| {
+        format!(
+            "needs {}, beside it: cannot read it: {}",
+            path.display(),
+            crate::plain_cause(&e)
+        )
+    })
 }
 
 /// Whether `name` ends in `.obj` (any case).

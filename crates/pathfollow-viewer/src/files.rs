@@ -89,11 +89,13 @@ pub struct Files {
     delivery: Delivery,
 }
 
-/// Whether `name` is a model's (`.obj` or `.stl`).
+/// Whether `name` is a model's (`.obj`, `.stl`, `.gltf` or `.glb`).
 fn is_obj(name: &str) -> bool {
-    name.rsplit('.')
-        .next()
-        .is_some_and(|e| e.eq_ignore_ascii_case("obj") || e.eq_ignore_ascii_case("stl"))
+    name.rsplit('.').next().is_some_and(|e| {
+        ["obj", "stl", "gltf", "glb"]
+            .iter()
+            .any(|m| e.eq_ignore_ascii_case(m))
+    })
 }
 
 impl Files {

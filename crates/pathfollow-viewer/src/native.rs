@@ -63,7 +63,10 @@ impl Platform for Desktop {
         let mut reload = false;
         for role in [Role::Path, Role::Model] {
             let (label, title) = match role {
-                Role::Model => ("model file (empty: the built-in plane)", "OBJ or STL model"),
+                Role::Model => (
+                    "model file (empty: the built-in plane)",
+                    "OBJ, STL or glTF model",
+                ),
                 _ => ("path file (empty: the built-in spiral)", "control points"),
             };
             ui.label(label);
@@ -76,7 +79,10 @@ impl Platform for Desktop {
                 ui.text_edit_singleline(text);
                 let mut dialog = rfd::FileDialog::new().set_title(title);
                 if role == Role::Model {
-                    dialog = dialog.add_filter("Models (OBJ, STL)", &["obj", "OBJ", "stl", "STL"]);
+                    dialog = dialog.add_filter(
+                        "Models (OBJ, STL, glTF)",
+                        &["obj", "OBJ", "stl", "STL", "gltf", "glb", "GLB"],
+                    );
                 }
                 if ui.button("browse").clicked()
                     && let Some(f) = dialog.pick_file()
@@ -95,7 +101,7 @@ impl Platform for Desktop {
             reload = true;
         }
         ui.small(
-            "or drop a control-point file, an .obj or an .stl on the window; files reload when they change",
+            "or drop a control-point file or a model (.obj, .stl, .gltf, .glb) on the window; files reload when they change",
         );
         reload
     }

@@ -110,7 +110,10 @@ fn pick_file(delivery: Delivery, role: Role) {
     wasm_bindgen_futures::spawn_local(async move {
         let mut dialog = rfd::AsyncFileDialog::new();
         if role == Role::Model {
-            dialog = dialog.add_filter("Models (OBJ, STL)", &["obj", "OBJ", "stl", "STL"]);
+            dialog = dialog.add_filter(
+                "Models (OBJ, STL, glTF)",
+                &["obj", "OBJ", "stl", "STL", "gltf", "glb", "GLB"],
+            );
         }
         if let Some(file) = dialog.pick_file().await {
             let bytes = file.read().await;
@@ -304,11 +307,11 @@ impl Platform for Page {
             if ui.button("open control points…").clicked() {
                 pick_file(files.delivery(), Role::Path);
             }
-            if ui.button("open a model (.obj, .stl)…").clicked() {
+            if ui.button("open a model (.obj, .stl, .glb)…").clicked() {
                 pick_file(files.delivery(), Role::Model);
             }
         });
-        ui.small("or drop a control-point file, an .obj or an .stl on the page");
+        ui.small("or drop a control-point file or a model (.obj, .stl, .glb) on the page");
         // what is picked arrives later, through the delivery
         false
     }

@@ -206,8 +206,9 @@ pub(crate) struct PathArgs {
 /// `--model`, for the commands that show or export a model.
 #[derive(Debug, Args, Clone, Default, PartialEq)]
 pub(crate) struct ModelArgs {
-    /// The model: OBJ, or STL (binary or ASCII) by its `.stl` name or its content (`-`:
-    /// standard input); default: pathfollow's plane.
+    /// The model: OBJ, STL (binary or ASCII; by its `.stl` name or its content) or glTF
+    /// (`.gltf` with its buffers beside it, or `.glb`) (`-`: standard input); default:
+    /// pathfollow's plane.
     #[arg(long = "model", id = "model", value_name = "FILE")]
     pub file: Option<PathBuf>,
 }
@@ -592,7 +593,7 @@ pub(crate) struct RenderArgs {
 pub(crate) struct InfoArgs {
     #[command(flatten)]
     pub path: PathArgs,
-    /// Describe this model (OBJ or STL; `-`: standard input) instead of a path.
+    /// Describe this model (OBJ, STL or glTF; `-`: standard input) instead of a path.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["path", "closed"])]
     pub model: Option<PathBuf>,
     /// Output format.

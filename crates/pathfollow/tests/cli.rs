@@ -993,3 +993,104 @@ fn stl_models_work_wherever_a_model_is_taken() {
     let count = mesh.primitives().next().unwrap().indices().unwrap().count();
     assert_eq!(count, 12);
 }
+
+#[test]
+fn gltf_models_come_back_in_with_their_buffers_beside_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let gltf_file = d.join("plane.gltf");
+    let o = pathfollow(&["export", "--out", gltf_file.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let glb = d.join("plane.glb");
+    assert!(
+        pathfollow(&["export", "--out", glb.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let triangles = |file: &std::path::Path| {
+        let o = pathfollow(&[
+            "info",
+            "--model",
+            file.to_str().unwrap(),
+            "--format",
+            "json",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        doc["triangles"].as_u64().unwrap()
+    };
+    let n = triangles(&glb);
+    assert!(n > 10);
+    assert_eq!(triangles(&gltf_file), n);
+    // the same buffer as a file beside the JSON
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&gltf_file).unwrap()).unwrap();
+    let uri = doc["buffers"][0]["uri"].as_str().unwrap().to_owned();
+    let encoded = uri.split_once(";base64,").unwrap().1;
+    let bytes = base64_decode(encoded);
+    std::fs::write(d.join("plane.bin"), &bytes).unwrap();
+    doc["buffers"][0]["uri"] = "plane.bin".into();
+    let beside = write(d, "beside.gltf", doc.to_string().as_bytes());
+    assert_eq!(triangles(&beside), n);
+    // never outside the model's folder, and a missing one named
+    doc["buffers"][0]["uri"] = "../plane.bin".into();
+    let outside = write(d, "outside.gltf", doc.to_string().as_bytes());
+    let o = pathfollow(&["info", "--model", outside.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("buffer 0: ../plane.bin: a buffer must be a file beside the model"),
+        "{}",
+        stderr(&o)
+    );
+    doc["buffers"][0]["uri"] = "gone.bin".into();
+    let missing = write(d, "missing.gltf", doc.to_string().as_bytes());
+    let o = pathfollow(&["info", "--model", missing.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("gone.bin, beside it: cannot read it"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(stderr(&o).lines().count(), 1);
+    // an extension the file requires and we do not read
+    doc["buffers"][0]["uri"] = "plane.bin".into();
+    doc["extensionsUsed"] = serde_json::json!(["KHR_draco_mesh_compression"]);
+    doc["extensionsRequired"] = serde_json::json!(["KHR_draco_mesh_compression"]);
+    let draco = write(d, "draco.gltf", doc.to_string().as_bytes());
+    let o = pathfollow(&["info", "--model", draco.to_str().unwrap()]);
+    assert_bad_input(
+        &o,
+        &format!(
+            "{}: the file requires the extension KHR_draco_mesh_compression, which pathfollow does not read: re-export without Draco compression",
+            draco.to_str().unwrap()
+        ),
+    );
+    // a GLB cut short
+    let cut = std::fs::read(&glb).unwrap();
+    let short = write(d, "short.glb", &cut[..cut.len() / 2]);
+    let o = pathfollow(&["info", "--model", short.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        !stderr(&o).contains("panicked") && stderr(&o).lines().count() == 1,
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// Standard base64 (the test's own decoder, apart from the reader's).
+fn base64_decode(text: &str) -> Vec<u8> {
+    let alphabet = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = Vec::new();
+    let (mut acc, mut bits) = (0u32, 0);
+    for c in text.bytes().filter(|&c| c != b'=') {
+        let v = alphabet.iter().position(|&a| a == c).unwrap() as u32;
+        acc = (acc << 6) | v;
+        bits += 6;
+        if bits >= 8 {
+            bits -= 8;
+            out.push((acc >> bits) as u8);
+            acc &= (1 << bits) - 1;
+        }
+    }
+    out
+}

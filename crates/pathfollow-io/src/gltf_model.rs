@@ -1,0 +1,290 @@
+//! glTF 2.0 models (`.gltf` with its buffers, or `.glb`), read with the `gltf` crate's
+//! document and buffers only: images are never decoded or even fetched.
+//!
+//! What is read: the default scene (else the first), every node's mesh placed by its world
+//! transform (matrix or translation, rotation and scale, through the hierarchy), merged into
+//! one mesh in the model's coordinates; a transform with a negative determinant (a mirror)
+//! turns its triangles' winding back; TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN
+//! primitives, indexed or not (POINTS and LINES are left out); normals where a primitive
+//! has them (turned by the inverse transpose), else smooth ones made as for OBJ. Buffers
+//! come from the GLB's binary chunk, `data:` URIs, or files beside the model (never outside
+//! its folder), through the caller's `resolve`. A file that requires an extension not read
+//! here (`KHR_draco_mesh_compression`, `EXT_meshopt_compression`, `KHR_mesh_quantization`,
+//! ...) is bad input naming it. Every accessor is checked against its buffer before it is
+//! read; errors name the file and the mesh, primitive or accessor.
+
+use base64::Engine as _;
+use glam::{DMat4, DVec3, Vec3};
+use pathfollow_core::mesh::{Mesh, smooth_normals};
+
+use crate::error::InputError;
+use crate::model::{MAX_MODEL_COORDINATE, Model};
+
+/// Whether `name` ends in `.gltf` or `.glb` (any case).
+#[must_use]
+pub fn is_gltf_name(name: &str) -> bool {
+    std::path::Path::new(name)
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+}
+
+/// What to do about an extension a file requires.
+fn unsupported(extension: &str) -> String {
+    let what = match extension {
+        "KHR_draco_mesh_compression" => "re-export without Draco compression",
+        "EXT_meshopt_compression" => "re-export without meshopt compression (gltfpack without -c)",
+        "KHR_mesh_quantization" => "re-export without quantization (gltfpack -noq)",
+        _ => "re-export without it",
+    };
+    format!("the file requires the extension {extension}, which pathfollow does not read: {what}")
+}
+
+impl Model {
+    /// Parses a glTF 2.0 model, JSON or binary (GLB); `file` names it in errors, and
+    /// `resolve` gives the bytes of a buffer's relative URI (a file beside the model).
+    ///
+    /// # Errors
+    ///
+    /// [`InputError`] naming the file and the place: not glTF, an extension it requires
+    /// that is not read, a buffer that cannot be had or is shorter than it says, an
+    /// accessor outside its buffer, an index past the vertices, a coordinate not a number
+    /// or too large, no triangles.
+    pub fn parse_gltf_bytes(
+        bytes: &[u8],
+        file: &str,
+        resolve: &dyn Fn(&str) -> Result<Vec<u8>, String>,
+    ) -> Result<Model, InputError> {
+        let bad = |m: String| InputError::file(file, m);
+        let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| {
+            // the crate refuses an extension it does not know before we can name it
+            let required = gltf::Gltf::from_slice_without_validation(bytes)
+                .ok()
+                .and_then(|g| g.extensions_required().next().map(str::to_owned));
+            bad(required.map_or_else(|| format!("not a glTF 2.0 file: {e}"), |x| unsupported(&x)))
+        })?;
+        if let Some(extension) = gltf.extensions_required().next() {
+            return Err(bad(unsupported(extension)));
+        }
+        let buffers: Vec<Vec<u8>> = gltf
+            .buffers()
+            .map(|b| {
+                let data = match b.source() {
+                    gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| {
+                        format!("buffer {}: the GLB has no binary chunk", b.index())
+                    })?,
+                    gltf::buffer::Source::Uri(uri) => match uri.strip_prefix("data:") {
+                        Some(data) => {
+                            let (_, encoded) = data.split_once(";base64,").ok_or_else(|| {
+                                format!("buffer {}: a data URI that is not base64", b.index())
+                            })?;
+                            base64::engine::general_purpose::STANDARD
+                                .decode(encoded)
+                                .map_err(|e| format!("buffer {}: bad base64: {e}", b.index()))?
+                        }
+                        None => resolve(uri).map_err(|e| format!("buffer {}: {e}", b.index()))?,
+                    },
+                };
+                if data.len() < b.length() {
+                    return Err(format!(
+                        "buffer {}: it says {} bytes, but holds {}",
+                        b.index(),
+                        b.length(),
+                        data.len()
+                    ));
+                }
+                Ok(data)
+            })
+            .collect::<Result<_, String>>()
+            .map_err(bad)?;
+        let scene = gltf
+            .default_scene()
+            .or_else(|| gltf.scenes().next())
+            .ok_or_else(|| bad("no scene: nothing to draw".to_owned()))?;
+        let mut reader = Reader {
+            buffers: &buffers,
+            mesh: Mesh {
+                positions: Vec::new(),
+                normals: Vec::new(),
+                indices: Vec::new(),
+            },
+            smooth_from: Vec::new(),
+            primitives: 0,
+        };
+        for node in scene.nodes() {
+            reader.node(&node, DMat4::IDENTITY, 0).map_err(&bad)?;
+        }
+        let Reader {
+            mut mesh,
+            smooth_from,
+            primitives,
+            ..
+        } = reader;
+        if mesh.indices.is_empty() {
+            return Err(bad("no triangles in the scene".to_owned()));
+        }
+        // primitives without normals get smooth ones, as an OBJ without `vn`
+        if !smooth_from.is_empty() {
+            let smooth = smooth_normals(&mesh.positions, &mesh.indices);
+            for (first, count) in smooth_from {
+                mesh.normals[first..first + count].copy_from_slice(&smooth[first..first + count]);
+            }
+        }
+        let vertices = mesh.positions.len();
+        Ok(Model {
+            mesh,
+            file_vertices: vertices,
+            objects: primitives,
+        })
+    }
+}
+
+/// Reads the meshes of a scene into one.
+struct Reader<'a> {
+    buffers: &'a [Vec<u8>],
+    mesh: Mesh,
+    /// Vertex ranges (first, count) whose normals are to be made smooth.
+    smooth_from: Vec<(usize, usize)>,
+    primitives: usize,
+}
+
+/// The deepest node hierarchy read (a cycle is not glTF, but a file may have one).
+const MAX_DEPTH: usize = 64;
+
+impl Reader<'_> {
+    fn node(&mut self, node: &gltf::Node<'_>, parent: DMat4, depth: usize) -> Result<(), String> {
+        if depth > MAX_DEPTH {
+            return Err(format!(
+                "node {}: nodes nested deeper than {MAX_DEPTH}",
+                node.index()
+            ));
+        }
+        let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
+        let world = parent * local;
+        if let Some(mesh) = node.mesh() {
+            for primitive in mesh.primitives() {
+                self.primitive(&primitive, world).map_err(|e| {
+                    format!("mesh {} primitive {}: {e}", mesh.index(), primitive.index())
+                })?;
+            }
+        }
+        for child in node.children() {
+            self.node(&child, world, depth + 1)?;
+        }
+        Ok(())
+    }
+
+    /// Checks that `accessor` lies within its buffer view and the view within its buffer.
+    fn check(&self, accessor: &gltf::Accessor<'_>) -> Result<(), String> {
+        let Some(view) = accessor.view() else {
+            return if accessor.sparse().is_some() {
+                Ok(())
+            } else {
+                Err(format!("accessor {}: no buffer view", accessor.index()))
+            };
+        };
+        let buffer = &self.buffers[view.buffer().index()];
+        let size = accessor.size();
+        let stride = view.stride().unwrap_or(size);
+        let end = accessor.offset()
+            + accessor.count().saturating_sub(1) * stride
+            + if accessor.count() > 0 { size } else { 0 };
+        if end > view.length() || view.offset() + view.length() > buffer.len() {
+            return Err(format!(
+                "accessor {}: its {} elements reach past the end of their buffer",
+                accessor.index(),
+                accessor.count()
+            ));
+        }
+        Ok(())
+    }
+
+    fn primitive(&mut self, primitive: &gltf::Primitive<'_>, world: DMat4) -> Result<(), String> {
+        use gltf::mesh::Mode;
+        let mode = primitive.mode();
+        if !matches!(
+            mode,
+            Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+        ) {
+            return Ok(());
+        }
+        for (_, accessor) in primitive.attributes() {
+            self.check(&accessor)?;
+        }
+        if let Some(indices) = primitive.indices() {
+            self.check(&indices)?;
+        }
+        let reader = primitive.reader(|b| self.buffers.get(b.index()).map(Vec::as_slice));
+        let positions: Vec<[f32; 3]> = reader
+            .read_positions()
+            .ok_or("no float positions (POSITION missing, or quantized)")?
+            .collect();
+        let count = positions.len();
+        let corners: Vec<u32> = match reader.read_indices() {
+            Some(indices) => indices.into_u32().collect(),
+            None => (0..count as u32).collect(),
+        };
+        if let Some(&i) = corners.iter().find(|&&i| i as usize >= count) {
+            return Err(format!("index {i} past the {count} vertices"));
+        }
+        let triangles: Vec<[u32; 3]> = match mode {
+            Mode::Triangles => corners
+                .chunks_exact(3)
+                .map(|t| [t[0], t[1], t[2]])
+                .collect(),
+            // every other strip triangle is turned so that all keep the first's winding
+            Mode::TriangleStrip => (2..corners.len())
+                .map(|k| {
+                    let (a, b, c) = (corners[k - 2], corners[k - 1], corners[k]);
+                    if k % 2 == 0 { [a, b, c] } else { [b, a, c] }
+                })
+                .collect(),
+            _ => (2..corners.len())
+                .map(|k| [corners[0], corners[k - 1], corners[k]])
+                .collect(),
+        };
+        let first = self.mesh.positions.len();
+        for p in &positions {
+            let q = world.transform_point3(DVec3::new(
+                f64::from(p[0]),
+                f64::from(p[1]),
+                f64::from(p[2]),
+            ));
+            let q = q.as_vec3();
+            if !q.is_finite() || q.abs().max_element() > MAX_MODEL_COORDINATE as f32 {
+                return Err(format!("a position is not a number or too large: {q}"));
+            }
+            self.mesh.positions.push(q);
+        }
+        match reader.read_normals() {
+            Some(normals) => {
+                let turn = world.inverse().transpose();
+                self.mesh.normals.extend(normals.map(|n| {
+                    let n = turn.transform_vector3(DVec3::new(
+                        f64::from(n[0]),
+                        f64::from(n[1]),
+                        f64::from(n[2]),
+                    ));
+                    n.normalize_or(DVec3::Y).as_vec3()
+                }));
+                if self.mesh.normals.len() != self.mesh.positions.len() {
+                    return Err("NORMAL and POSITION have different counts".to_owned());
+                }
+            }
+            None => {
+                self.mesh
+                    .normals
+                    .extend(std::iter::repeat_n(Vec3::Y, count));
+                self.smooth_from.push((first, count));
+            }
+        }
+        let mirror = world.determinant() < 0.0;
+        let base = first as u32;
+        for [a, b, c] in triangles {
+            let (b, c) = if mirror { (c, b) } else { (b, c) };
+            self.mesh.indices.extend([base + a, base + b, base + c]);
+        }
+        self.primitives += 1;
+        Ok(())
+    }
+}
