@@ -1,5 +1,5 @@
-//! Any bytes as an OBJ model and as an STL model: loading must never panic; a loaded
-//! model's indices name existing vertices and every normal is finite.
+//! Any bytes as an OBJ model, an STL model and a glTF (or GLB) model: loading must never
+//! panic; a loaded model's indices name existing vertices and every normal is finite.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -16,6 +16,10 @@ fuzz_target!(|data: &[u8]| {
         check(m);
     }
     if let Ok(m) = Model::parse_stl_bytes(data, "fuzz.stl") {
+        assert!(m.mesh.positions.iter().all(|p| p.is_finite()));
+        check(m);
+    }
+    if let Ok(m) = Model::parse_gltf_bytes(data, "fuzz.glb", &|uri| Err(format!("no {uri}"))) {
         assert!(m.mesh.positions.iter().all(|p| p.is_finite()));
         check(m);
     }
