@@ -309,3 +309,43 @@ fn an_exported_glb_reads_back_as_a_model() {
     }
     assert_eq!(back.mesh.indices, model.indices);
 }
+
+/// A `.glb` damaged anywhere (bytes changed, cut short) is bad input or a model, never a
+/// panic.
+#[test]
+fn a_damaged_glb_never_panics() {
+    let path = Path::new(builtin::spiral());
+    let model = Model::builtin_plane().mesh;
+    let mut bytes = Vec::new();
+    export(
+        &path,
+        &model,
+        &ExportOptions::default(),
+        Container::Glb,
+        &mut bytes,
+    )
+    .unwrap();
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    for round in 0..3000 {
+        let mut damaged = bytes.clone();
+        if round % 10 == 0 {
+            damaged.truncate((next() as usize) % bytes.len());
+        } else {
+            for _ in 0..1 + round % 4 {
+                let at = (next() as usize) % damaged.len();
+                damaged[at] = next() as u8;
+            }
+        }
+        let result = std::panic::catch_unwind(|| {
+            let _ =
+                Model::parse_gltf_bytes(&damaged, "damaged.glb", &|uri| Err(format!("no {uri}")));
+        });
+        assert!(result.is_ok(), "round {round} panicked");
+    }
+}

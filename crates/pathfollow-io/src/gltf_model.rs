@@ -56,6 +56,26 @@ impl Model {
         resolve: &dyn Fn(&str) -> Result<Vec<u8>, String>,
     ) -> Result<Model, InputError> {
         let bad = |m: String| InputError::file(file, m);
+        // the crate's validation looks up each POSITION accessor without a bounds check:
+        // such a reference is checked here first
+        if let Ok(unchecked) = gltf::Gltf::from_slice_without_validation(bytes) {
+            let root = unchecked.as_json();
+            let position =
+                gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
+            for (m, mesh) in root.meshes.iter().enumerate() {
+                for (p, primitive) in mesh.primitives.iter().enumerate() {
+                    if let Some(index) = primitive.attributes.get(&position)
+                        && index.value() >= root.accessors.len()
+                    {
+                        return Err(bad(format!(
+                            "mesh {m} primitive {p}: POSITION names accessor {}, but there are {}",
+                            index.value(),
+                            root.accessors.len()
+                        )));
+                    }
+                }
+            }
+        }
         let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| {
             // the crate refuses an extension it does not know before we can name it
             let required = gltf::Gltf::from_slice_without_validation(bytes)
@@ -176,6 +196,27 @@ impl Reader<'_> {
 
     /// Checks that `accessor` lies within its buffer view and the view within its buffer.
     fn check(&self, accessor: &gltf::Accessor<'_>) -> Result<(), String> {
+        if let Some(sparse) = accessor.sparse() {
+            let within = |view: gltf::buffer::View<'_>, offset: usize, bytes: usize| {
+                offset + bytes <= view.length()
+                    && view.offset() + view.length() <= self.buffers[view.buffer().index()].len()
+            };
+            let count = sparse.count();
+            let index_size = match sparse.indices().index_type() {
+                gltf::accessor::sparse::IndexType::U8 => 1,
+                gltf::accessor::sparse::IndexType::U16 => 2,
+                gltf::accessor::sparse::IndexType::U32 => 4,
+            };
+            let (indices, values) = (sparse.indices(), sparse.values());
+            if !within(indices.view(), indices.offset(), count * index_size)
+                || !within(values.view(), values.offset(), count * accessor.size())
+            {
+                return Err(format!(
+                    "accessor {}: its sparse part reaches past the end of its buffer",
+                    accessor.index()
+                ));
+            }
+        }
         let Some(view) = accessor.view() else {
             return if accessor.sparse().is_some() {
                 Ok(())
