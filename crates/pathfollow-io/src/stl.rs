@@ -10,7 +10,7 @@
 //! A binary file may begin with the word `solid` too (many exporters write it in the
 //! header), so the length decides: a file whose length is `84 + 50 n` for the count it
 //! states is binary. Every coordinate must be finite and at most
-//! [`MAX_MODEL_COORDINATE`](crate::model::MAX_MODEL_COORDINATE) in magnitude. STL has no
+//! [`MAX_MODEL_COORDINATE`] in magnitude. STL has no
 //! shared vertices and no colours: each triangle keeps its own three corners and a flat
 //! normal made from them (the file's normal where the triangle has no area), so facets and
 //! sharp edges look as the file means them. Errors name the file and the triangle (binary)
