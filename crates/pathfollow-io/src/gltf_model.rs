@@ -56,41 +56,47 @@ impl Model {
         resolve: &dyn Fn(&str) -> Result<Vec<u8>, String>,
     ) -> Result<Model, InputError> {
         let bad = |m: String| InputError::file(file, m);
-        // the crate's validation looks up each POSITION accessor without a bounds check:
-        // such a reference is checked here first
-        if let Ok(unchecked) = gltf::Gltf::from_slice_without_validation(bytes) {
-            let root = unchecked.as_json();
-            let position =
-                gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
-            for (m, mesh) in root.meshes.iter().enumerate() {
-                for (p, primitive) in mesh.primitives.iter().enumerate() {
-                    if let Some(index) = primitive.attributes.get(&position)
-                        && index.value() >= root.accessors.len()
-                    {
-                        return Err(bad(format!(
-                            "mesh {m} primitive {p}: POSITION names accessor {}, but there are {}",
-                            index.value(),
-                            root.accessors.len()
-                        )));
-                    }
-                }
-            }
-        }
-        let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| {
-            // the crate refuses an extension it does not know before we can name it
-            let required = gltf::Gltf::from_slice_without_validation(bytes)
-                .ok()
-                .and_then(|g| g.extensions_required().next().map(str::to_owned));
-            bad(required.map_or_else(|| format!("not a glTF 2.0 file: {e}"), |x| unsupported(&x)))
-        })?;
+        // parsed once, then validated here: the crate's validation looks up each POSITION
+        // accessor without a bounds check, so such a reference is checked first, and it
+        // refuses an extension it does not know before the extension can be named
+        let mut gltf = gltf::Gltf::from_slice_without_validation(bytes)
+            .map_err(|e| bad(format!("not a glTF 2.0 file: {e}")))?;
         if let Some(extension) = gltf.extensions_required().next() {
             return Err(bad(unsupported(extension)));
         }
+        let root = gltf.as_json();
+        let position =
+            gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
+        for (m, mesh) in root.meshes.iter().enumerate() {
+            for (p, primitive) in mesh.primitives.iter().enumerate() {
+                if let Some(index) = primitive.attributes.get(&position)
+                    && index.value() >= root.accessors.len()
+                {
+                    return Err(bad(format!(
+                        "mesh {m} primitive {p}: POSITION names accessor {}, but there are {}",
+                        index.value(),
+                        root.accessors.len()
+                    )));
+                }
+            }
+        }
+        let mut invalid = Vec::new();
+        {
+            use gltf::json::validation::Validate as _;
+            root.validate(root, gltf::json::Path::new, &mut |path, error| {
+                invalid.push(format!("{}: {error}", path()));
+            });
+        }
+        if let Some(first) = invalid.first() {
+            return Err(bad(format!("not a valid glTF 2.0 file: {first}")));
+        }
+        // the binary chunk is the first buffer's, taken rather than copied
+        let mut blob = gltf.blob.take();
         let buffers: Vec<Vec<u8>> = gltf
             .buffers()
             .map(|b| {
                 let data = match b.source() {
-                    gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| {
+                    gltf::buffer::Source::Bin => blob.take().ok_or_else(|| {
                         format!("buffer {}: the GLB has no binary chunk", b.index())
                     })?,
                     gltf::buffer::Source::Uri(uri) => match uri.strip_prefix("data:") {
