@@ -173,6 +173,11 @@ try {
   check(loop.status === "ready: 6 control points, 6 segments, rmf", `path= and model= load (${loop.status})`);
   await picture(loop.page, "loop");
   await loop.page.close();
+  // a glTF binary model by address, as the OBJ
+  const glb = await open("?path=fixtures/loop.txt&closed=1&model=fixtures/dart.glb");
+  check(glb.status === "ready: 6 control points, 6 segments, rmf", `model= takes a .glb (${glb.status})`);
+  await picture(glb.page, "loop-glb");
+  await glb.page.close();
 
   // 4. a file given to the page's file input, then a bad one: the last good scene stays
   const { page } = first;
@@ -412,7 +417,7 @@ try {
   }
   await sp.close();
 
-  for (const r of [first, frenet, ribboned, loop, compare, edit, keyed, s]) {
+  for (const r of [first, frenet, ribboned, loop, glb, compare, edit, keyed, s]) {
     check(r.errors.length === 0, `no console errors (${r.errors.join(" | ")})`);
   }
 } finally {

@@ -307,7 +307,11 @@ impl Platform for Page {
             if ui.button("open control points…").clicked() {
                 pick_file(files.delivery(), Role::Path);
             }
-            if ui.button("open a model (.obj, .stl, .glb)…").clicked() {
+            if ui
+                .button("open a model…")
+                .on_hover_text("OBJ, STL, or glTF binary (.glb)")
+                .clicked()
+            {
                 pick_file(files.delivery(), Role::Model);
             }
         });
