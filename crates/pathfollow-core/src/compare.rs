@@ -122,17 +122,9 @@ pub struct Comparison {
 /// The size of the twist's jump from `before` to `after` (radians, the shorter way round),
 /// degrees: what [`compare`] and [`Series`] call a flip above the threshold.
 fn twist_jump_deg(before: f64, after: f64) -> f64 {
-    wrap(after - before).abs().to_degrees()
-}
-
-fn wrap(angle: f64) -> f64 {
-    let two_pi = std::f64::consts::TAU;
-    let a = angle.rem_euclid(two_pi);
-    if a > std::f64::consts::PI {
-        a - two_pi
-    } else {
-        a
-    }
+    crate::numerics::wrap_angle(after - before)
+        .abs()
+        .to_degrees()
 }
 
 /// Compares every method of [`Method::ALL`] at the parameters `us` (increasing), with

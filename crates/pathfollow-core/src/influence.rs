@@ -30,9 +30,8 @@
 use serde::Serialize;
 
 use crate::compare::{DEFAULT_FLIP_THRESHOLD_DEG, compare};
-use crate::curve::UniformCubicBSpline;
 use crate::frames::{EveryMethod, Method, Orientation};
-use crate::numerics::{rotation_angle_between, signed_angle_about};
+use crate::numerics::{rotation_angle_between, signed_angle_about, wrap_angle};
 
 /// A flip: the method, and the `u` where its twist has jumped.
 pub type Flip = (Method, f64);
@@ -59,15 +58,16 @@ pub struct EditedStretch {
 }
 
 impl EditedStretch {
-    /// The stretch an edit from `before` to `after` changed; `None` where they are the same
-    /// curve. A closed curve, or one that was opened or closed, changed everywhere.
+    /// The stretch an edit from `before` to `after` changed (their control points and
+    /// tilts compared); `None` where they are the same curve. A closed curve, or one that
+    /// was opened or closed, changed everywhere.
     #[must_use]
-    pub fn between(
-        before: &UniformCubicBSpline,
-        before_tilts: Option<&[f64]>,
-        after: &UniformCubicBSpline,
-        after_tilts: Option<&[f64]>,
-    ) -> Option<EditedStretch> {
+    pub fn between(before: &crate::Path, after: &crate::Path) -> Option<EditedStretch> {
+        let (before_tilts, after_tilts) = (
+            before.tilt().map(|t| t.degrees()),
+            after.tilt().map(|t| t.degrees()),
+        );
+        let (before, after) = (before.curve(), after.curve());
         let (b, a) = (before.control_points(), after.control_points());
         let same = |i: usize, j: usize| {
             b[i] == a[j] && before_tilts.map(|t| t[i]) == after_tilts.map(|t| t[j])
@@ -255,12 +255,7 @@ pub fn flips_diff(
 pub fn influence(before: &EveryMethod, after: &EveryMethod, per_segment: usize) -> Influence {
     let per_segment = per_segment.max(1);
     let (pb, pa) = (before.path(), after.path());
-    let stretch = EditedStretch::between(
-        pb.curve(),
-        pb.tilt().map(|t| t.degrees()),
-        pa.curve(),
-        pa.tilt().map(|t| t.degrees()),
-    );
+    let stretch = EditedStretch::between(pb, pa);
     let us = pa.curve().uniform_params(per_segment);
     let (flips_before, flips_after) = (flips(before, per_segment), flips(after, per_segment));
     let methods = Method::ALL
@@ -313,7 +308,7 @@ pub fn influence(before: &EveryMethod, after: &EveryMethod, per_segment: usize) 
                 && differing.len() == rolls.len()
                 && differing
                     .iter()
-                    .all(|r| wrapped(r.1 - differing[0].1).abs() <= SAME_RAD.max(1e-9));
+                    .all(|r| wrap_angle(r.1 - differing[0].1).abs() <= SAME_RAD.max(1e-9));
             let inverted_from = noses_same
                 .then(|| {
                     let first = rolls.iter().position(|r| r.2)?;
@@ -350,16 +345,6 @@ pub fn influence(before: &EveryMethod, after: &EveryMethod, per_segment: usize) 
         stretch,
         per_segment,
         methods,
-    }
-}
-
-/// An angle in `(-π, π]`.
-fn wrapped(a: f64) -> f64 {
-    let a = a.rem_euclid(std::f64::consts::TAU);
-    if a > std::f64::consts::PI {
-        a - std::f64::consts::TAU
-    } else {
-        a
     }
 }
 
@@ -480,7 +465,7 @@ mod tests {
         let mut p = points();
         p.insert(5, DVec3::new(4.5, 1.0, 0.0));
         let a = UniformCubicBSpline::new(p, false).unwrap();
-        let s = EditedStretch::between(&b, None, &a, None).unwrap();
+        let s = EditedStretch::between(&Path::new(b), &Path::new(a)).unwrap();
         assert_eq!((s.first_segment, s.before_end, s.after_end), (2, 5, 6));
         assert_eq!(s.before_u(7.5), Some(6.5));
         assert_eq!(s.before_u(1.0), Some(1.0));

@@ -147,8 +147,7 @@ impl Keys {
             let mut angles = sequence.angles(q).radians;
             if let Some(before) = euler.last() {
                 for (a, b) in angles.iter_mut().zip(before) {
-                    *a = b + (*a - b + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-                        - std::f64::consts::PI;
+                    *a = b + crate::numerics::wrap_angle(*a - b);
                 }
             }
             euler.push(angles);

@@ -112,6 +112,27 @@ pub fn rotation_angle_between(a: DQuat, b: DQuat) -> f64 {
     2.0 * d.xyz().length().atan2(d.w.abs())
 }
 
+/// `angle` (radians) as the same turn in `(-π, π]`.
+///
+/// # Examples
+///
+/// ```
+/// use pathfollow_core::numerics::wrap_angle;
+/// use std::f64::consts::PI;
+///
+/// assert!((wrap_angle(1.5 * PI) + 0.5 * PI).abs() < 1e-15);
+/// assert_eq!(wrap_angle(PI), PI);
+/// ```
+#[must_use]
+pub fn wrap_angle(angle: f64) -> f64 {
+    let a = angle.rem_euclid(std::f64::consts::TAU);
+    if a > std::f64::consts::PI {
+        a - std::f64::consts::TAU
+    } else {
+        a
+    }
+}
+
 /// The signed angle from `a` to `b` about the unit `axis`, radians in `(-π, π]`: positive
 /// where turning `a` towards `b` is a right-handed turn about `axis`. Meant for `a` and `b`
 /// perpendicular to `axis` (the parts along it are ignored).

@@ -268,10 +268,20 @@ struct Motion<'a, V> {
 }
 
 impl<V: Motionable> Motion<'_, V> {
-    /// The exact values and their time derivatives at `times` (increasing), appended to
-    /// `out`: the derivative by a central difference over a millionth of the duration,
-    /// one-sided at the ends.
-    fn exact_into(&self, times: &[f64], out: &mut Vec<Exact<V>>) {
+    /// The exact values at `times` (increasing), appended to `out`, with their time
+    /// derivatives where `rates` (CUBICSPLINE's tangents; zero otherwise): the derivative by
+    /// a central difference over a millionth of the duration, one-sided at the ends.
+    fn exact_into(&self, times: &[f64], rates: bool, out: &mut Vec<Exact<V>>) {
+        if !rates {
+            let us = params_at_times(self.path, self.timing, times, self.duration);
+            let mut values = Vec::with_capacity(us.len());
+            (self.value_at)(&us, &mut values);
+            out.extend(values.into_iter().map(|value| Exact {
+                value,
+                rate: value * 0.0,
+            }));
+            return;
+        }
         let h = self.duration * 1e-6;
         let mut around = Vec::with_capacity(times.len() * 3);
         for &t in times {
@@ -297,6 +307,8 @@ impl<V: Motionable> Motion<'_, V> {
 /// The exact values of a channel from one key on, made in increasing time as far as asked.
 struct Window<'a, V> {
     motion: &'a Motion<'a, V>,
+    /// Whether the values carry their rates (CUBICSPLINE).
+    rates: bool,
     /// The uniform key times.
     grid: &'a [f64],
     /// The check point of `values[0]`.
@@ -322,7 +334,7 @@ impl<V: Motionable> Window<'_, V> {
             let last = (self.grid.len() - 1) * CHECKS_PER_STEP;
             let to = (c + 4 * CHECKS_PER_STEP).max(end + 512).min(last + 1);
             let times: Vec<f64> = (end..to).map(|c| self.time(c)).collect();
-            self.motion.exact_into(&times, &mut self.values);
+            self.motion.exact_into(&times, self.rates, &mut self.values);
         }
         self.values[c - self.first]
     }
@@ -398,7 +410,8 @@ fn cover_step<V: Motionable, const N: usize, F: Fn(V::Stored) -> [f32; N]>(
         .map(|j| ta + (tb - ta) * (j as f64 / CHECKS_PER_STEP as f64))
         .collect();
     let mut exact = Vec::with_capacity(times.len());
-    motion.exact_into(&times, &mut exact);
+    let rates = interpolation == Interpolation::Cubic;
+    motion.exact_into(&times, rates, &mut exact);
     let checks = times.iter().copied().zip(exact.iter().copied());
     // key times are f32 in the file: the middle is one, and keys closer than that cannot be
     let middle = f64::from(((ta + tb) / 2.0) as f32);
@@ -409,7 +422,7 @@ fn cover_step<V: Motionable, const N: usize, F: Fn(V::Stored) -> [f32; N]>(
         keys.push(kb);
     } else {
         let mut at_middle = Vec::with_capacity(1);
-        motion.exact_into(&[middle], &mut at_middle);
+        motion.exact_into(&[middle], rates, &mut at_middle);
         let middle = (middle, at_middle[0]);
         cover_step(motion, (ka, middle), interpolation, tolerance, keys);
         cover_step(motion, (middle, kb), interpolation, tolerance, keys);
@@ -428,6 +441,7 @@ fn choose<V: Motionable, const N: usize, F: Fn(V::Stored) -> [f32; N]>(
     let last = grid.len() - 1;
     let mut window = Window {
         motion,
+        rates: interpolation == Interpolation::Cubic,
         grid,
         first: 0,
         values: Vec::new(),

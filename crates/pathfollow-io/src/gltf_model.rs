@@ -20,15 +20,6 @@ use pathfollow_core::mesh::{Mesh, smooth_normals};
 use crate::error::InputError;
 use crate::model::{MAX_MODEL_COORDINATE, Model};
 
-/// Whether `name` ends in `.gltf` or `.glb` (any case).
-#[must_use]
-pub fn is_gltf_name(name: &str) -> bool {
-    std::path::Path::new(name)
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
-}
-
 /// What to do about an extension a file requires.
 fn unsupported(extension: &str) -> String {
     let what = match extension {

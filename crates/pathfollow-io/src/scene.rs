@@ -98,26 +98,30 @@ pub fn load_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, 
     })
 }
 
-/// The model of `file` (pathfollow's plane for `None`), as it is in its file: STL where its
-/// name ends in `.stl` (or, named otherwise but not `.obj`, its bytes are STL's), glTF
-/// where it ends in `.gltf` or `.glb` (or its bytes are a GLB's), else OBJ.
+/// The model of `file` (pathfollow's plane for `None`), as it is in its file, in the format
+/// its name says ([`model_format`]); a name that says none (standard input) is STL or glTF
+/// where its bytes are, else OBJ.
 ///
 /// # Errors
 ///
 /// [`InputError`] naming the file and the line.
 pub fn load_model(file: Option<&NamedBytes>) -> Result<Model, InputError> {
     match file {
-        // STL by its name, or by its content where the name says neither (standard input)
-        Some(f)
-            if crate::stl::is_stl_name(&f.name)
-                || (!is_obj_name(&f.name) && crate::stl::looks_like_stl(&f.bytes)) =>
-        {
-            Model::parse_stl_bytes(&f.bytes, &f.name)
-        }
-        Some(f) if crate::gltf_model::is_gltf_name(&f.name) || f.bytes.starts_with(b"glTF") => {
-            Model::parse_gltf_bytes(&f.bytes, &f.name, &|uri| beside(&f.name, uri))
-        }
-        Some(f) => Model::parse_obj_bytes(f.bytes.clone(), &f.name),
+        // by its name, else by its content (standard input): STL's or a GLB's, else OBJ
+        Some(f) => match model_format(&f.name) {
+            Some(ModelFormat::Stl) => Model::parse_stl_bytes(&f.bytes, &f.name),
+            Some(ModelFormat::Gltf) => {
+                Model::parse_gltf_bytes(&f.bytes, &f.name, &|uri| beside(&f.name, uri))
+            }
+            Some(ModelFormat::Obj) => Model::parse_obj_bytes(f.bytes.clone(), &f.name),
+            None if crate::stl::looks_like_stl(&f.bytes) => {
+                Model::parse_stl_bytes(&f.bytes, &f.name)
+            }
+            None if f.bytes.starts_with(b"glTF") => {
+                Model::parse_gltf_bytes(&f.bytes, &f.name, &|uri| beside(&f.name, uri))
+            }
+            None => Model::parse_obj_bytes(f.bytes.clone(), &f.name),
+        },
         None => Ok(Model::builtin_plane()),
     }
 }
@@ -147,12 +151,30 @@ fn beside(model: &str, uri: &str) -> Result<Vec<u8>, String> {
     })
 }
 
-/// Whether `name` ends in `.obj` (any case).
-fn is_obj_name(name: &str) -> bool {
-    FilePath::new(name)
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("obj"))
+/// The model formats read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelFormat {
+    /// Wavefront OBJ (`.obj`).
+    Obj,
+    /// STL, binary or ASCII (`.stl`).
+    Stl,
+    /// glTF 2.0 (`.gltf`, `.glb`).
+    Gltf,
+}
+
+/// The model format a file's name says (its extension, any case); `None` for another name.
+#[must_use]
+pub fn model_format(name: &str) -> Option<ModelFormat> {
+    let extension = FilePath::new(name)
+        .extension()?
+        .to_str()?
+        .to_ascii_lowercase();
+    match extension.as_str() {
+        "obj" => Some(ModelFormat::Obj),
+        "stl" => Some(ModelFormat::Stl),
+        "gltf" | "glb" => Some(ModelFormat::Gltf),
+        _ => None,
+    }
 }
 
 /// `model`'s mesh sized for `path` (`Some(fraction)` of its bounding-box diagonal), or as it

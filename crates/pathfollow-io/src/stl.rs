@@ -27,15 +27,6 @@ const BINARY_HEAD: usize = 84;
 /// Bytes of one binary triangle record.
 const BINARY_RECORD: usize = 50;
 
-/// Whether `name` ends in `.stl` (any case).
-#[must_use]
-pub fn is_stl_name(name: &str) -> bool {
-    std::path::Path::new(name)
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("stl"))
-}
-
 /// Whether `bytes` look like an STL file: a binary one's length for its count, or an ASCII
 /// one's `solid` with a `facet` after it.
 #[must_use]
@@ -342,7 +333,9 @@ mod tests {
 
     #[test]
     fn stl_is_told_by_name_and_by_content() {
-        assert!(is_stl_name("part.STL") && !is_stl_name("part.obj"));
+        use crate::scene::{ModelFormat, model_format};
+        assert_eq!(model_format("part.STL"), Some(ModelFormat::Stl));
+        assert_eq!(model_format("part.obj"), Some(ModelFormat::Obj));
         assert!(looks_like_stl(TETRA.as_bytes()));
         assert!(looks_like_stl(&binary(&[[[0.0; 3]; 3]], b"")));
         assert!(!looks_like_stl(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));

@@ -89,15 +89,6 @@ pub struct Files {
     delivery: Delivery,
 }
 
-/// Whether `name` is a model's (`.obj`, `.stl`, `.gltf` or `.glb`).
-fn is_obj(name: &str) -> bool {
-    name.rsplit('.').next().is_some_and(|e| {
-        ["obj", "stl", "gltf", "glb"]
-            .iter()
-            .any(|m| e.eq_ignore_ascii_case(m))
-    })
-}
-
 impl Files {
     pub(crate) fn new(path: Option<Source>, closed: bool, model: Option<Source>) -> Self {
         let text = |s: &Option<Source>| s.as_ref().map(Source::name).unwrap_or_default();
@@ -128,7 +119,9 @@ impl Files {
             Role::Model => (&mut self.model, &mut self.model_text),
             Role::Path => (&mut self.path, &mut self.path_text),
             Role::ByName if source.is_none() => return,
-            Role::ByName if is_obj(&name) => (&mut self.model, &mut self.model_text),
+            Role::ByName if pathfollow_io::scene::model_format(&name).is_some() => {
+                (&mut self.model, &mut self.model_text)
+            }
             Role::ByName => (&mut self.path, &mut self.path_text),
         };
         *text = name;

@@ -368,12 +368,7 @@ fn announce_flips(announcements: &mut Vec<String>, old: &Loaded, new: &Loaded) {
     if new.plots_stale {
         return;
     }
-    let stretch = pathfollow_core::influence::EditedStretch::between(
-        old.path.curve(),
-        old.path.tilt().map(|t| t.degrees()),
-        new.path.curve(),
-        new.path.tilt().map(|t| t.degrees()),
-    );
+    let stretch = pathfollow_core::influence::EditedStretch::between(&old.path, &new.path);
     let samples = flip_samples(new.path.curve().segment_count());
     announce(announcements, (&old.flips, &new.flips), stretch, samples);
 }
@@ -701,12 +696,8 @@ impl Viewer {
             );
             l.plots_stale = false;
             if let Some((start, _)) = &self.gesture_start {
-                let stretch = pathfollow_core::influence::EditedStretch::between(
-                    start.path().curve(),
-                    start.path().tilt().map(|t| t.degrees()),
-                    l.path.curve(),
-                    l.path.tilt().map(|t| t.degrees()),
-                );
+                let stretch =
+                    pathfollow_core::influence::EditedStretch::between(start.path(), &l.path);
                 let samples = flip_samples(l.path.curve().segment_count());
                 announce(&mut self.announcements, (&old, &l.flips), stretch, samples);
             }

@@ -7,24 +7,12 @@ mod common;
 
 use common::{pathfollow, stderr, stdout, write};
 use glam::{DMat3, DQuat, DVec3};
+use pathfollow_core::numerics::rotation_angle_between as angle;
 
 /// A loop whose tangent turns from `+Z` through straight up (`+Y`, at `u = 2`) to `-Z`.
 const LOOP: &[u8] = b"0 0 0\n0 0 4\n0 0 8\n0 4 10\n0 8 8\n0 8 4\n0 8 0\n";
 
-/// The rows of a CSV as numbers, with the header.
-fn table(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_owned)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
-}
+use common::csv_numbers as table;
 
 fn column(header: &[String], name: &str) -> usize {
     header.iter().position(|h| h == name).unwrap()
@@ -85,7 +73,9 @@ fn every_form_is_the_rotation_the_quaternion_is() {
                     angle(from_matrix, q) < 1e-9,
                     "{path:?} {method} row {i}: matrix"
                 );
-                // the matrix's third column is the nose, the tangent's direction
+                // the matrix's third column is the nose, along the tangent
+                let tangent = DVec3::new(row[7], row[8], row[9]).normalize();
+                assert!((DVec3::new(m[2], m[5], m[8]) - tangent).length() < 1e-9);
                 let e = &euler[i][column(&he, "yaw_deg")..];
                 let [yaw, pitch, roll] = [e[0], e[1], e[2]].map(f64::to_radians);
                 let from_euler = DQuat::from_rotation_y(yaw)
@@ -107,11 +97,6 @@ fn every_form_is_the_rotation_the_quaternion_is() {
             }
         }
     }
-}
-
-fn angle(a: DQuat, b: DQuat) -> f64 {
-    let d = a.conjugate() * b;
-    2.0 * d.xyz().length().atan2(d.w.abs())
 }
 
 #[test]

@@ -238,6 +238,26 @@ fn have_xdotool(what: &str) -> bool {
     false
 }
 
+/// `pathfollow view --no-antialiasing ARGS` on `display`, writing its state to
+/// `state_file`, killed when dropped; with its window, once it shows.
+fn watched_viewer(
+    display: &str,
+    args: &[&str],
+    state_file: &std::path::Path,
+) -> (KillOnDrop, String) {
+    let mut all = vec!["view", "--no-antialiasing"];
+    all.extend_from_slice(args);
+    let child = command(&all)
+        .env("DISPLAY", display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("PATHFOLLOW_VIEWER_STATE", state_file)
+        .spawn()
+        .unwrap();
+    let child = KillOnDrop(child);
+    let window = window_of(display, child.0.id());
+    (child, window)
+}
+
 /// The window of process `pid` on `display`, once it is mapped (within a minute).
 fn window_of(display: &str, pid: u32) -> String {
     for _ in 0..600 {
@@ -349,24 +369,19 @@ fn editing_in_the_window_is_saved_and_undone() {
     let link = dir.path().join("link.txt");
     std::os::unix::fs::symlink("points.txt", &link).unwrap();
     let state_file = dir.path().join("state.json");
-    let child = command(&[
-        "view",
-        "--edit",
-        "--path",
-        link.to_str().unwrap(),
-        "--at",
-        "0.5",
-        "--no-antialiasing",
-        "--quit-after",
-        "75",
-    ])
-    .env("DISPLAY", &display)
-    .env_remove("WAYLAND_DISPLAY")
-    .env("PATHFOLLOW_VIEWER_STATE", &state_file)
-    .spawn()
-    .unwrap();
-    let child = KillOnDrop(child);
-    let window = window_of(&display, child.0.id());
+    let (_viewer, window) = watched_viewer(
+        &display,
+        &[
+            "--edit",
+            "--path",
+            link.to_str().unwrap(),
+            "--at",
+            "0.5",
+            "--quit-after",
+            "75",
+        ],
+        &state_file,
+    );
     let x = |args: &[&str]| xdotool(&display, args);
     state_when(&state_file, "the handles", |s| {
         s["edit"] == true && s["points"].as_array().is_some_and(|p| p.len() == 6)
@@ -576,23 +591,18 @@ fn interpolated_keys_are_chosen_in_the_panel() {
     let file = dir.path().join("loop.txt");
     std::fs::write(&file, "0 0 0\n0 0 4\n0 0 8\n0 4 10\n0 8 8\n0 8 4\n0 8 0\n").unwrap();
     let state_file = dir.path().join("state.json");
-    let child = command(&[
-        "view",
-        "--path",
-        file.to_str().unwrap(),
-        "--at",
-        "2.2",
-        "--no-antialiasing",
-        "--quit-after",
-        "60",
-    ])
-    .env("DISPLAY", &display)
-    .env_remove("WAYLAND_DISPLAY")
-    .env("PATHFOLLOW_VIEWER_STATE", &state_file)
-    .spawn()
-    .unwrap();
-    let child = KillOnDrop(child);
-    let window = window_of(&display, child.0.id());
+    let (child, window) = watched_viewer(
+        &display,
+        &[
+            "--path",
+            file.to_str().unwrap(),
+            "--at",
+            "2.2",
+            "--quit-after",
+            "60",
+        ],
+        &state_file,
+    );
     let x = |args: &[&str]| xdotool(&display, args);
     state_when(&state_file, "the first frames", |s| s["keys"].is_null());
     std::thread::sleep(std::time::Duration::from_secs(2));
