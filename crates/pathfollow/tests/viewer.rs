@@ -23,7 +23,8 @@ fn display() -> Option<String> {
     display
 }
 
-/// Runs `pathfollow view ARGS` on `display`; what it printed.
+/// Runs `pathfollow view ARGS` on `display`; what it printed. A viewer that could not reach
+/// the display at all is started once more (see [`spawn_viewer`]).
 fn view(display: &str, args: &[&str]) -> std::process::Output {
     let _turn = POINTER
         .lock()
@@ -31,14 +32,33 @@ fn view(display: &str, args: &[&str]) -> std::process::Output {
     let mut all = vec!["view"];
     all.extend_from_slice(args);
     let started = std::time::Instant::now();
-    let o = command(&all)
-        .env("DISPLAY", display)
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .unwrap();
+    let mut o = viewer_command(display, &all, None).output().unwrap();
+    if !o.status.success() && stderr(&o).contains(NO_CONNECTION) {
+        eprintln!("note: the viewer could not reach {display}; starting it once more");
+        std::thread::sleep(std::time::Duration::from_secs(1));
+        o = viewer_command(display, &all, None).output().unwrap();
+    }
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(started.elapsed().as_secs_f64() < 90.0, "it quit");
     o
+}
+
+/// What winit says when the X server refuses the connection: the display's trouble (Xvfb
+/// resetting as its last client leaves), not the viewer's.
+const NO_CONNECTION: &str = "Failed to open connection to X server";
+
+/// `pathfollow ARGS` on `display`, writing the editor's state to `state_file` if given.
+fn viewer_command(
+    display: &str,
+    args: &[&str],
+    state_file: Option<&std::path::Path>,
+) -> std::process::Command {
+    let mut c = command(args);
+    c.env("DISPLAY", display).env_remove("WAYLAND_DISPLAY");
+    if let Some(file) = state_file {
+        c.env("PATHFOLLOW_VIEWER_STATE", file);
+    }
+    c
 }
 
 #[test]
@@ -129,22 +149,14 @@ fn the_ribbon_checkbox_draws_the_band() {
     let _turn = POINTER
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
-    if std::process::Command::new("xdotool")
-        .arg("version")
-        .output()
-        .is_err()
-    {
-        if std::env::var_os("PATHFOLLOW_REQUIRE_DISPLAY").is_some() {
-            panic!("xdotool is needed to click in the viewer");
-        }
-        eprintln!("SKIPPED: no xdotool; the ribbon checkbox was not clicked");
+    if !have_xdotool("click in the viewer") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
     let mut counts = Vec::new();
     for click in [false, true] {
         let shot = dir.path().join(format!("ribbon-{click}.png"));
-        let mut child = command(&[
+        let args = [
             "view",
             "--at",
             "3",
@@ -152,29 +164,9 @@ fn the_ribbon_checkbox_draws_the_band() {
             "15",
             "--screenshot",
             shot.to_str().unwrap(),
-        ])
-        .env("DISPLAY", &display)
-        .env_remove("WAYLAND_DISPLAY")
-        .spawn()
-        .unwrap();
+        ];
+        let (mut child, window) = spawn_viewer(&display, &args, None);
         if click {
-            // the window, once it is there and drawn
-            let mut window = None;
-            for _ in 0..100 {
-                // this viewer's window (other tests open theirs at the same time)
-                let pid = child.id().to_string();
-                let o = std::process::Command::new("xdotool")
-                    .args(["search", "--onlyvisible", "--pid", &pid])
-                    .env("DISPLAY", &display)
-                    .output()
-                    .unwrap();
-                if let Some(id) = String::from_utf8_lossy(&o.stdout).lines().next() {
-                    window = Some(id.to_owned());
-                    break;
-                }
-                std::thread::sleep(std::time::Duration::from_millis(100));
-            }
-            let window = window.expect("the viewer's window");
             // the window is mapped before the first frame is drawn (the GPU starts in
             // between, slowly beside the other viewer tests): time for the panel to be laid
             // out, well before the picture at 15 s
@@ -182,20 +174,15 @@ fn the_ribbon_checkbox_draws_the_band() {
             // "ribbon: ..." is the panel's fifth control, below the curve colour: the
             // pointer goes there first, and the button is pressed and let go a frame or
             // two later, as a hand does
-            let xdotool = |args: &[&str]| {
-                let status = std::process::Command::new("xdotool")
-                    .args(args)
-                    .env("DISPLAY", &display)
-                    .status()
-                    .unwrap();
-                assert!(status.success(), "xdotool {args:?}");
-                std::thread::sleep(std::time::Duration::from_millis(300));
-            };
-            xdotool(&["mousemove", "--window", &window, "932", "206"]);
-            xdotool(&["mousedown", "1"]);
-            xdotool(&["mouseup", "1"]);
+            for args in [
+                &["mousemove", "--window", &window, "932", "206"][..],
+                &["mousedown", "1"],
+                &["mouseup", "1"],
+            ] {
+                xdotool(&display, args);
+            }
         }
-        let status = child.wait().unwrap();
+        let status = child.0.wait().unwrap();
         assert!(status.success());
         counts.push(ribbon_green_pixels(&shot));
     }
@@ -247,31 +234,47 @@ fn watched_viewer(
 ) -> (KillOnDrop, String) {
     let mut all = vec!["view", "--no-antialiasing"];
     all.extend_from_slice(args);
-    let child = command(&all)
-        .env("DISPLAY", display)
-        .env_remove("WAYLAND_DISPLAY")
-        .env("PATHFOLLOW_VIEWER_STATE", state_file)
-        .spawn()
-        .unwrap();
-    let child = KillOnDrop(child);
-    let window = window_of(display, child.0.id());
-    (child, window)
+    spawn_viewer(display, &all, Some(state_file))
 }
 
-/// The window of process `pid` on `display`, once it is mapped (within a minute).
-fn window_of(display: &str, pid: u32) -> String {
-    for _ in 0..600 {
-        let o = std::process::Command::new("xdotool")
-            .args(["search", "--onlyvisible", "--pid", &pid.to_string()])
-            .env("DISPLAY", display)
-            .output()
-            .unwrap();
-        if let Some(id) = String::from_utf8_lossy(&o.stdout).lines().next() {
-            return id.to_owned();
+/// `pathfollow ARGS` (a `view`) started on `display`, killed when dropped, with its window
+/// once it is mapped (within a minute). A viewer that exits before its window shows is
+/// started once more, after a note: Xvfb refuses connections for a moment while it resets
+/// (the last client gone), which is the display's doing; a second early exit fails the test.
+fn spawn_viewer(
+    display: &str,
+    args: &[&str],
+    state_file: Option<&std::path::Path>,
+) -> (KillOnDrop, String) {
+    for attempt in 0..2 {
+        let mut child = KillOnDrop(viewer_command(display, args, state_file).spawn().unwrap());
+        for _ in 0..600 {
+            let o = std::process::Command::new("xdotool")
+                .args([
+                    "search",
+                    "--onlyvisible",
+                    "--pid",
+                    &child.0.id().to_string(),
+                ])
+                .env("DISPLAY", display)
+                .output()
+                .unwrap();
+            if let Some(id) = String::from_utf8_lossy(&o.stdout).lines().next() {
+                return (child, id.to_owned());
+            }
+            if let Some(status) = child.0.try_wait().unwrap() {
+                assert!(
+                    attempt == 0,
+                    "the viewer exited ({status}) before its window showed"
+                );
+                eprintln!("note: the viewer exited ({status}) before its window showed; once more");
+                std::thread::sleep(std::time::Duration::from_secs(1));
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(100));
         }
-        std::thread::sleep(std::time::Duration::from_millis(100));
     }
-    panic!("the viewer's window did not show");
+    panic!("the viewer's window did not show within a minute");
 }
 
 /// The editor's state the window writes (`PATHFOLLOW_VIEWER_STATE`), once `ready` holds
