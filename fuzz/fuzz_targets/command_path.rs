@@ -45,7 +45,7 @@ fuzz_target!(|data: &[u8]| {
     // what the commands refuse before drawing or exporting (single precision)
     let drawable = pathfollow_core::mesh::fits_single_precision(&path);
     let model = match obj_bytes {
-        Some(b) => match Model::parse_obj_bytes(b.to_vec(), "fuzz.obj") {
+        Some(b) => match Model::parse_obj_bytes(b.to_vec(), "fuzz.obj", &pathfollow_io::model::no_files) {
             Ok(m) => m,
             Err(_) => return,
         },

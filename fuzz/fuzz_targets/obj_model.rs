@@ -12,7 +12,7 @@ fuzz_target!(|data: &[u8]| {
         assert!(m.mesh.normals.iter().all(|n| n.is_finite()));
         assert_eq!(m.mesh.positions.len(), m.mesh.normals.len());
     };
-    if let Ok(m) = Model::parse_obj(&text, "fuzz.obj") {
+    if let Ok(m) = Model::parse_obj(&text, "fuzz.obj", &pathfollow_io::model::no_files) {
         check(m);
     }
     if let Ok(m) = Model::parse_stl_bytes(data, "fuzz.stl") {

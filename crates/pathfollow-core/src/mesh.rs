@@ -4,7 +4,7 @@
 //! Coordinates are the model's own, `f32` as GPUs and glTF want them; placing the mesh in
 //! the world (orientation and position along the path) is done in `f64` by its users.
 
-use glam::{DQuat, Vec3};
+use glam::{DQuat, Vec3, Vec4};
 
 use crate::path::Path;
 
@@ -46,7 +46,7 @@ pub fn fits_single_precision(path: &Path) -> bool {
 /// let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
 /// let indices = vec![0, 1, 2];
 /// let normals = pathfollow_core::mesh::smooth_normals(&positions, &indices);
-/// let mesh = Mesh { positions, normals, indices };
+/// let mesh = Mesh { positions, normals, indices, colors: Vec::new() };
 /// assert_eq!(mesh.triangle_count(), 1);
 /// assert_eq!(mesh.normals[0], Vec3::Z); // counter-clockwise seen from +Z
 /// assert_eq!(mesh.centred_and_scaled(2.0).bounding_box(), (Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0)));
@@ -59,6 +59,11 @@ pub struct Mesh {
     pub normals: Vec<Vec3>,
     /// Three indices per triangle, counter-clockwise seen from outside where the file says so.
     pub indices: Vec<u32>,
+    /// The model's own colours: linear RGBA in `0..=1` (glTF's `COLOR_0` and
+    /// `baseColorFactor`, OBJ's `Kd`), one per position; empty for a mesh of one colour,
+    /// which its user chooses (the renderer's model colour). A renderer multiplies them by
+    /// the colour it draws the mesh in, so a coloured model is drawn in white to show them.
+    pub colors: Vec<Vec4>,
 }
 
 impl Mesh {
@@ -107,7 +112,16 @@ impl Mesh {
             normals: positions.clone(),
             positions,
             indices,
+            colors: Vec::new(),
         }
+    }
+
+    /// The mesh in one colour, `linear` RGBA in `0..=1`, whatever colours it had (what
+    /// `--model-colour` does).
+    #[must_use]
+    pub fn painted(mut self, linear: Vec4) -> Mesh {
+        self.colors = vec![linear; self.positions.len()];
+        self
     }
 
     /// Number of triangles.
@@ -176,6 +190,7 @@ impl Mesh {
             positions: self.positions.iter().map(|&p| q * p).collect(),
             normals: self.normals.iter().map(|&n| q * n).collect(),
             indices: self.indices.clone(),
+            colors: self.colors.clone(),
         }
     }
 }

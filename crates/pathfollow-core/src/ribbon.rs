@@ -80,11 +80,7 @@ pub fn ribbon_mesh(
     halve: &dyn Fn(f64, f64) -> bool,
 ) -> Mesh {
     let path = orienter.path();
-    let mut mesh = Mesh {
-        positions: Vec::new(),
-        normals: Vec::new(),
-        indices: Vec::new(),
-    };
+    let mut mesh = Mesh::default();
     let mut rotations = Vec::new();
     let mut us = Vec::new();
     let mut rs: Vec<DQuat> = Vec::new();

@@ -31,6 +31,7 @@
 //!     positions: vec![[0.0, 0.0, 1.0].into(), [-0.5, 0.0, -0.5].into(), [0.5, 0.0, -0.5].into()],
 //!     normals: vec![glam::Vec3::Y; 3],
 //!     indices: vec![0, 1, 2],
+//!     colors: Vec::new(),
 //! };
 //! let mut glb = Vec::new();
 //! export(&path, &mesh, &ExportOptions::default(), Container::Glb, &mut glb)?;

@@ -65,7 +65,14 @@ fn read_both(c: &mut Criterion, name: &str, text: &str) {
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(8));
     group.bench_function("pathfollow", |b| {
-        b.iter(|| Model::parse_obj(black_box(text), "sphere.obj").unwrap())
+        b.iter(|| {
+            Model::parse_obj(
+                black_box(text),
+                "sphere.obj",
+                &pathfollow_io::model::no_files,
+            )
+            .unwrap()
+        })
     });
     let options = tobj::LoadOptions {
         single_index: true,

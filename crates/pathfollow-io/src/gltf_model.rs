@@ -120,11 +120,7 @@ impl Model {
             .ok_or_else(|| bad("no scene: nothing to draw".to_owned()))?;
         let mut reader = Reader {
             buffers: &buffers,
-            mesh: Mesh {
-                positions: Vec::new(),
-                normals: Vec::new(),
-                indices: Vec::new(),
-            },
+            mesh: Mesh::default(),
             smooth_from: Vec::new(),
             primitives: 0,
         };
@@ -152,6 +148,7 @@ impl Model {
             mesh,
             file_vertices: vertices,
             objects: primitives,
+            notes: Vec::new(),
         })
     }
 }

@@ -12,8 +12,15 @@
 //!   first use, and only used vertices are kept; an object whose corners all name a normal
 //!   keeps those normals (normalized), any other gets smooth, area-weighted normals
 //!   ([`smooth_normals`]);
-//! * everything else (`#` comments, `s`, `usemtl`, `mtllib`, `l`, `p`, curves) is
-//!   skipped: pathfollow draws one colour, so material libraries are never opened.
+//! * `mtllib` names material libraries, read through the caller's `resolve` (a file beside
+//!   the model, never outside its folder) as [`crate::mtl`] reads them; `usemtl` gives the
+//!   faces after it that material's `Kd`. Where a used material has a colour, the mesh has
+//!   colours: per vertex, the material's, [`UNCOLOURED_GREY`] where none applies. A corner
+//!   used under two coloured materials becomes two vertices; a library is read where its
+//!   `mtllib` stands, so it colours the `usemtl` lines after it (as files write them). A library that cannot be read, and a
+//!   material it does not define, are notes ([`Model::notes`]), not errors; `usemtl`
+//!   without any `mtllib` is common and silent (the model is drawn in one colour);
+//! * everything else (`#` comments, `s`, `l`, `p`, curves) is skipped.
 //!
 //! Every error names the line and what was expected. For the files `tobj` reads (the crate
 //! this reader replaced: 82-94 MiB/s on the million-triangle sphere of `bench/scale.sh`,
@@ -24,10 +31,30 @@
 
 use std::path::Path;
 
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 use pathfollow_core::mesh::{Mesh, smooth_normals};
 
 use crate::error::{InputError, quote, read_text};
+use crate::mtl::Library;
+
+/// The linear colour of faces under no material with a colour, in a model that has others
+/// (Blender's default material's base colour).
+pub const UNCOLOURED_GREY: Vec4 = Vec4::new(0.8, 0.8, 0.8, 1.0);
+
+/// Gives the bytes of a file a model names (a glTF buffer, an OBJ material library) by the
+/// relative address written in the model, or says in plain words why it cannot.
+pub type Resolve<'a> = dyn Fn(&str) -> Result<Vec<u8>, String> + 'a;
+
+/// A [`Resolve`] that has no files (a model read alone, as from standard input).
+///
+/// # Errors
+///
+/// Always: names `uri` as not at hand.
+pub fn no_files(uri: &str) -> Result<Vec<u8>, String> {
+    Err(format!(
+        "needs {uri}, which is not at hand (the model was read alone)"
+    ))
+}
 
 /// A model read from a file: its mesh and what the file held.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,35 +65,48 @@ pub struct Model {
     pub file_vertices: usize,
     /// Objects (with at least one face) merged into this model.
     pub objects: usize,
+    /// Notes for the user (`FILE[:LINE]: note: ...`): what was left out or could not be
+    /// had (a material library, glTF points and lines, a skin's animation).
+    pub notes: Vec<String>,
 }
 
 impl Model {
-    /// Reads an OBJ file.
+    /// Reads an OBJ file, its material libraries from beside it.
     pub fn read_obj(path: &Path) -> Result<Model, InputError> {
         let file = path.display().to_string();
         let text = read_text(path, &file)?;
-        Self::parse_obj(&text, &file)
+        Self::parse_obj(&text, &file, &|uri| crate::scene::beside(&file, uri))
     }
 
     /// Parses the bytes of an OBJ file (UTF-8, optional byte-order mark), such as standard
-    /// input; `file` names it in errors.
-    pub fn parse_obj_bytes(bytes: Vec<u8>, file: &str) -> Result<Model, InputError> {
+    /// input; `file` names it in errors, `resolve` gives its material libraries.
+    pub fn parse_obj_bytes(
+        bytes: Vec<u8>,
+        file: &str,
+        resolve: &Resolve<'_>,
+    ) -> Result<Model, InputError> {
         let text = crate::error::text_from_bytes(bytes, file)?;
-        Self::parse_obj(&text, file)
+        Self::parse_obj(&text, file, resolve)
     }
 
-    /// Parses OBJ text; `file` names it in errors.
-    pub fn parse_obj(text: &str, file: &str) -> Result<Model, InputError> {
+    /// Parses OBJ text; `file` names it in errors and notes, `resolve` gives its material
+    /// libraries ([`no_files`] for none).
+    pub fn parse_obj(text: &str, file: &str, resolve: &Resolve<'_>) -> Result<Model, InputError> {
         let mut reader = ObjReader {
             ascii: text.is_ascii(),
+            coloured_material: NONE,
             ..ObjReader::default()
         };
         for (i, raw) in text.lines().enumerate() {
             reader
                 .line(raw)
                 .map_err(|message| InputError::line(file, i + 1, message))?;
+            if let Some(names) = reader.libraries_named.take() {
+                reader.read_libraries(&names, file, i + 1, resolve);
+            }
         }
         reader.end_object();
+        reader.color_by_materials(file);
         if reader.mesh.indices.is_empty() {
             return Err(InputError::file(
                 file,
@@ -77,6 +117,7 @@ impl Model {
             mesh: reader.mesh,
             file_vertices: reader.positions.len(),
             objects: reader.objects,
+            notes: reader.notes,
         })
     }
 }
@@ -96,6 +137,9 @@ struct Corner {
     v: u32,
     vt: u32,
     vn: u32,
+    /// The material in use where it has a colour ([`ObjReader::used`]'s index; [`NONE`]:
+    /// none, or one without a colour).
+    material: u32,
 }
 
 /// The reader's state between lines: the file's entries so far, the object being built and
@@ -116,6 +160,19 @@ struct ObjReader {
     corners: Vec<u32>,
     /// Whether the whole text is ASCII (lines are then split by a byte scan).
     ascii: bool,
+    /// The material names of `usemtl` lines, each once, and the one in use where a library
+    /// read so far gives it a colour ([`NONE`] otherwise).
+    used: Vec<String>,
+    coloured_material: u32,
+    /// The material of each vertex of `mesh`.
+    vertex_materials: Vec<u32>,
+    /// The libraries read so far, and the names of an `mtllib` line still to read.
+    libraries: Vec<Library>,
+    libraries_named: Option<String>,
+    /// The line of each material's first `usemtl`, for notes.
+    first_used_on: Vec<usize>,
+    line_number: usize,
+    notes: Vec<String>,
 }
 
 /// The object being read: its vertices (one per distinct corner) and triangles.
@@ -172,6 +229,7 @@ impl ObjectBuilder {
 impl ObjReader {
     /// Reads one line (without its line end); the error is the message for its line.
     fn line(&mut self, raw: &str) -> Result<(), String> {
+        self.line_number += 1;
         let content = raw.find('#').map_or(raw, |k| &raw[..k]);
         let mut words = Words::new(content, self.ascii);
         let Some(keyword) = words.next() else {
@@ -219,6 +277,22 @@ impl ObjReader {
             }
             "f" => self.face(words, content)?,
             "o" | "g" => self.end_object(),
+            "usemtl" => {
+                let name = content.trim_start()["usemtl".len()..].trim();
+                let k = match self.used.iter().position(|n| n == name) {
+                    Some(k) => k,
+                    None => {
+                        self.used.push(name.to_owned());
+                        self.first_used_on.push(self.line_number);
+                        self.used.len() - 1
+                    }
+                };
+                let coloured = self.libraries.iter().any(|l| l.color(name).is_some());
+                self.coloured_material = if coloured { k as u32 } else { NONE };
+            }
+            "mtllib" => {
+                self.libraries_named = Some(content.trim_start()["mtllib".len()..].to_owned());
+            }
             _ => {}
         }
         Ok(())
@@ -245,6 +319,11 @@ impl ObjReader {
                 let count = Words::new(content, self.ascii).count() - 1;
                 if count < 3 { too_few(count) } else { message }
             })?;
+            // corners split by material only where its colour is to be drawn
+            let corner = Corner {
+                material: self.coloured_material,
+                ..corner
+            };
             corners.push(self.object.vertex(corner, &self.positions, &self.normals));
         }
         if corners.len() < 3 {
@@ -281,11 +360,66 @@ impl ObjReader {
             .extend(object.indices.drain(..).map(|i| i + base));
         for corner in object.made_from.drain(..) {
             object.first_use[corner.v as usize] = NONE;
+            self.vertex_materials.push(corner.material);
         }
         object.normals.clear();
         object.missing_normal = false;
         object.other_uses.clear();
         self.objects += 1;
+    }
+
+    /// Reads the libraries of an `mtllib` line (on line `line` of `file`): every word a
+    /// library's relative address. One that cannot be had is a note.
+    fn read_libraries(&mut self, names: &str, file: &str, line: usize, resolve: &Resolve<'_>) {
+        for name in names.split_whitespace() {
+            match resolve(name) {
+                Ok(bytes) => {
+                    let text = String::from_utf8_lossy(&bytes);
+                    let library = Library::parse(&text, name);
+                    self.notes.extend(library.notes.iter().cloned());
+                    self.libraries.push(library);
+                }
+                Err(why) => self.notes.push(format!(
+                    "{file}:{line}: note: material library {name}: {why}; its materials are \
+                     drawn without their colours"
+                )),
+            }
+        }
+    }
+
+    /// The mesh's colours from its materials' `Kd`, where a material in use has one; a note
+    /// for each material used that no library read defines (when some library was read).
+    fn color_by_materials(&mut self, file: &str) {
+        let colors: Vec<Option<Vec4>> = self
+            .used
+            .iter()
+            .map(|name| self.libraries.iter().rev().find_map(|l| l.color(name)))
+            .collect();
+        if !self.libraries.is_empty() {
+            for (k, name) in self.used.iter().enumerate() {
+                if !self.libraries.iter().any(|l| l.defines(name)) {
+                    self.notes.push(format!(
+                        "{file}:{}: note: material \"{name}\" is in no library read; its \
+                         faces are drawn grey",
+                        self.first_used_on[k]
+                    ));
+                }
+            }
+        }
+        if colors.iter().all(Option::is_none) {
+            return;
+        }
+        self.mesh.colors = self
+            .vertex_materials
+            .iter()
+            .map(|&m| {
+                colors
+                    .get(m as usize)
+                    .copied()
+                    .flatten()
+                    .unwrap_or(UNCOLOURED_GREY)
+            })
+            .collect();
     }
 }
 
@@ -370,7 +504,12 @@ fn parse_corner(word: &str, counts: [(&str, usize); 3]) -> Result<Corner, String
         ));
     }
     let [v, vt, vn] = indices;
-    Ok(Corner { v, vt, vn })
+    Ok(Corner {
+        v,
+        vt,
+        vn,
+        material: NONE,
+    })
 }
 
 /// The words of a line, split at whitespace as [`str::split_whitespace`] splits them: by a
@@ -450,8 +589,80 @@ fn resolve_index(index: &str, kind: &str, count: usize, corner: &str) -> Result<
 mod tests {
     use super::*;
 
+    /// Two materials of a library beside the model: faces take their `Kd`, the corner both
+    /// use becomes two vertices, faces before any `usemtl` are grey.
+    #[test]
+    fn materials_colour_their_faces() {
+        let text = "mtllib paint.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\n\
+                    usemtl red\nf 2 4 3\nusemtl blue\nf 3 4 1\n";
+        let resolve = |uri: &str| -> Result<Vec<u8>, String> {
+            assert_eq!(uri, "paint.mtl");
+            Ok(b"newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n".to_vec())
+        };
+        let m = Model::parse_obj(text, "m.obj", &resolve).unwrap();
+        assert!(m.notes.is_empty(), "{:?}", m.notes);
+        let colour_of = |t: usize| {
+            let c: Vec<Vec4> = m.mesh.indices[3 * t..3 * t + 3]
+                .iter()
+                .map(|&i| m.mesh.colors[i as usize])
+                .collect();
+            assert!(c.iter().all(|&x| x == c[0]), "one colour a face");
+            c[0]
+        };
+        assert_eq!(colour_of(0), UNCOLOURED_GREY);
+        assert_eq!(colour_of(1), Vec4::new(1.0, 0.0, 0.0, 1.0));
+        assert_eq!(colour_of(2), Vec4::new(0.0, 0.0, 1.0, 1.0));
+        // 4 file vertices; 3 under no material, 3 red, 3 blue
+        assert_eq!(m.mesh.positions.len(), 9);
+        assert_eq!(m.mesh.colors.len(), 9);
+    }
+
+    /// What cannot be had is a note, and the model is read: a library that is not there,
+    /// a material it does not define; `usemtl` with no `mtllib` at all is silent and draws
+    /// one colour.
+    #[test]
+    fn missing_libraries_and_materials_are_notes() {
+        let tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+        let m = Model::parse_obj(
+            &format!("mtllib gone.mtl\n{tri}usemtl a\nf 1 2 3\n"),
+            "m.obj",
+            &no_files,
+        )
+        .unwrap();
+        assert_eq!(m.notes.len(), 1, "{:?}", m.notes);
+        assert!(
+            m.notes[0].starts_with("m.obj:1: note: material library gone.mtl: needs gone.mtl"),
+            "{}",
+            m.notes[0]
+        );
+        assert!(m.mesh.colors.is_empty());
+        let lib = |_: &str| -> Result<Vec<u8>, String> {
+            Ok(b"newmtl b\nKd 0.2 0.4 0.6\nKd x\n".to_vec())
+        };
+        let m = Model::parse_obj(
+            &format!("mtllib lib.mtl\n{tri}usemtl a\nf 1 2 3\nusemtl b\nf 3 2 1\n"),
+            "m.obj",
+            &lib,
+        )
+        .unwrap();
+        assert_eq!(
+            m.notes,
+            [
+                "lib.mtl:3: note: expected Kd r g b (numbers from 0 to 1), found \"Kd x\"; the material is drawn without its colour",
+                "m.obj:5: note: material \"a\" is in no library read; its faces are drawn grey",
+            ]
+        );
+        assert_eq!(m.mesh.colors[m.mesh.indices[0] as usize], UNCOLOURED_GREY);
+        assert_eq!(
+            m.mesh.colors[m.mesh.indices[3] as usize],
+            Vec4::new(0.2, 0.4, 0.6, 1.0)
+        );
+        let m = Model::parse_obj(&format!("{tri}usemtl a\nf 1 2 3\n"), "m.obj", &no_files).unwrap();
+        assert!(m.notes.is_empty() && m.mesh.colors.is_empty());
+    }
+
     fn parse(text: &str) -> Result<Model, String> {
-        Model::parse_obj(text, "m.obj").map_err(|e| e.to_string())
+        Model::parse_obj(text, "m.obj", &no_files).map_err(|e| e.to_string())
     }
 
     #[test]

@@ -104,8 +104,10 @@ impl MeshBuilder {
                 positions: self.positions,
                 normals: self.normals,
                 indices: self.indices,
+                colors: Vec::new(),
             },
             objects: 1,
+            notes: Vec::new(),
         }
     }
 }

@@ -113,29 +113,32 @@ pub fn load_model(file: Option<&NamedBytes>) -> Result<Model, InputError> {
             Some(ModelFormat::Gltf) => {
                 Model::parse_gltf_bytes(&f.bytes, &f.name, &|uri| beside(&f.name, uri))
             }
-            Some(ModelFormat::Obj) => Model::parse_obj_bytes(f.bytes.clone(), &f.name),
+            Some(ModelFormat::Obj) => {
+                Model::parse_obj_bytes(f.bytes.clone(), &f.name, &|uri| beside(&f.name, uri))
+            }
             None if crate::stl::looks_like_stl(&f.bytes) => {
                 Model::parse_stl_bytes(&f.bytes, &f.name)
             }
             None if f.bytes.starts_with(b"glTF") => {
                 Model::parse_gltf_bytes(&f.bytes, &f.name, &|uri| beside(&f.name, uri))
             }
-            None => Model::parse_obj_bytes(f.bytes.clone(), &f.name),
+            None => Model::parse_obj_bytes(f.bytes.clone(), &f.name, &crate::model::no_files),
         },
         None => Ok(Model::builtin_plane()),
     }
 }
 
-/// The bytes of `uri`, a glTF buffer's relative address, read from the folder of the model
-/// `model` (a file name): never outside it (no absolute address, no `..`).
-fn beside(model: &str, uri: &str) -> Result<Vec<u8>, String> {
+/// The bytes of `uri`, a glTF buffer's or an OBJ material library's relative address, read
+/// from the folder of the model `model` (a file name): never outside it (no absolute
+/// address, no `..`).
+pub(crate) fn beside(model: &str, uri: &str) -> Result<Vec<u8>, String> {
     let relative = FilePath::new(uri);
     let confined = relative
         .components()
         .all(|c| matches!(c, std::path::Component::Normal(_)));
     if !confined || uri.contains("://") {
         return Err(format!(
-            "{uri}: a buffer must be a file beside the model, not outside its folder"
+            "{uri}: a file the model needs must be beside it, not outside its folder"
         ));
     }
     let path = FilePath::new(model)

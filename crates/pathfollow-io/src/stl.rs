@@ -126,6 +126,7 @@ fn parse_binary(bytes: &[u8], file: &str) -> Result<Model, InputError> {
         positions: Vec::with_capacity(3 * count),
         normals: Vec::with_capacity(3 * count),
         indices: Vec::with_capacity(3 * count),
+        colors: Vec::new(),
     };
     for (i, record) in bytes[BINARY_HEAD..].chunks_exact(BINARY_RECORD).enumerate() {
         let f =
@@ -142,6 +143,7 @@ fn parse_binary(bytes: &[u8], file: &str) -> Result<Model, InputError> {
         mesh,
         file_vertices: 3 * count,
         objects: 1,
+        notes: Vec::new(),
     })
 }
 
@@ -157,11 +159,7 @@ enum Expect {
 }
 
 fn parse_ascii(text: &str, file: &str) -> Result<Model, InputError> {
-    let mut mesh = Mesh {
-        positions: Vec::new(),
-        normals: Vec::new(),
-        indices: Vec::new(),
-    };
+    let mut mesh = Mesh::default();
     let (mut expect, mut normal, mut corners) = (Expect::Solid, Vec3::ZERO, [Vec3::ZERO; 3]);
     let mut solids = 0;
     let numbers = |words: &mut std::str::SplitAsciiWhitespace<'_>| -> Result<Vec3, String> {
@@ -241,6 +239,7 @@ fn parse_ascii(text: &str, file: &str) -> Result<Model, InputError> {
         mesh,
         file_vertices: vertices,
         objects: solids,
+        notes: Vec::new(),
     })
 }
 

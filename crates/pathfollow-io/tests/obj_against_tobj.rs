@@ -50,7 +50,8 @@ fn through_tobj(text: &str) -> (Mesh, usize) {
 }
 
 fn assert_same(text: &str, name: &str) {
-    let ours = Model::parse_obj(text, name).unwrap_or_else(|e| panic!("{e}"));
+    let ours = Model::parse_obj(text, name, &pathfollow_io::model::no_files)
+        .unwrap_or_else(|e| panic!("{e}"));
     let (mesh, objects) = through_tobj(text);
     assert_eq!(ours.objects, objects, "{name}: objects");
     assert_eq!(ours.mesh.indices, mesh.indices, "{name}: indices");
@@ -305,7 +306,7 @@ proptest! {
         crlf in any::<bool>(),
     ) {
         let text = lines.join(if crlf { "\r\n" } else { "\n" });
-        if let Ok(m) = Model::parse_obj(&text, "soup.obj") {
+        if let Ok(m) = Model::parse_obj(&text, "soup.obj", &pathfollow_io::model::no_files) {
             let n = m.mesh.positions.len();
             prop_assert!(m.mesh.indices.iter().all(|&i| (i as usize) < n));
             prop_assert_eq!(m.mesh.normals.len(), n);

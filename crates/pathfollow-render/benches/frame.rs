@@ -48,6 +48,7 @@ fn triangle() -> Arc<Mesh> {
         ],
         normals: vec![glam::Vec3::Y; 3],
         indices: vec![0, 1, 2],
+        colors: Vec::new(),
     })
 }
 

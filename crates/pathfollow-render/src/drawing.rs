@@ -92,8 +92,10 @@ pub mod colors {
         [0.15, 0.65, 0.2, 1.0],
         [0.15, 0.3, 0.9, 1.0],
     ];
-    /// The model, and the ghost copies of compare mode, one colour a method.
+    /// The model of one colour (a mesh without colours of its own).
     pub const MODEL: Color = [0.90, 0.45, 0.18, 1.0];
+    /// What a model with colours of its own is drawn in: they show as they are.
+    pub const WHITE: Color = [1.0, 1.0, 1.0, 1.0];
     /// The exact pose behind a model drawn at interpolated keys: translucent, drawn last.
     pub const EXACT_GHOST: Color = [0.25, 0.30, 0.40, 0.28];
     /// The object as it was before the last edit: faint.

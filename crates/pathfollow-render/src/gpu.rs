@@ -66,6 +66,9 @@ struct Globals {
 struct MeshVertex {
     position: [f32; 3],
     normal: [f32; 3],
+    /// The mesh's own colour here, in the picture's (sRGB) encoding; white for a mesh of
+    /// one colour.
+    color: Color,
 }
 
 #[repr(C)]
@@ -168,17 +171,39 @@ fn line_buffer(device: &wgpu::Device, lines: &[Line]) -> Option<(wgpu::Buffer, u
     Some((buffer, lines.len() as u32))
 }
 
+/// A linear RGBA colour (a mesh's, as glTF writes them) in the sRGB encoding the picture's
+/// bytes are in (IEC 61966-2-1's transfer function; alpha stays linear).
+fn srgb(linear: glam::Vec4) -> Color {
+    let encode = |c: f32| {
+        let c = c.clamp(0.0, 1.0);
+        if c <= 0.003_130_8 {
+            12.92 * c
+        } else {
+            1.055 * c.powf(1.0 / 2.4) - 0.055
+        }
+    };
+    [
+        encode(linear.x),
+        encode(linear.y),
+        encode(linear.z),
+        linear.w.clamp(0.0, 1.0),
+    ]
+}
+
 /// Vertices of the quad that draws one line (two triangles), see `shaders/line.wgsl`.
 const QUAD_VERTICES: u32 = 6;
 
 fn upload_mesh(device: &wgpu::Device, mesh: &Arc<Mesh>) -> CachedMesh {
+    let white = glam::Vec4::ONE;
     let vertices: Vec<MeshVertex> = mesh
         .positions
         .iter()
         .zip(&mesh.normals)
-        .map(|(p, n)| MeshVertex {
+        .enumerate()
+        .map(|(i, (p, n))| MeshVertex {
             position: p.to_array(),
             normal: n.to_array(),
+            color: srgb(*mesh.colors.get(i).unwrap_or(&white)),
         })
         .collect();
     let init = |label, contents: &[u8], usage| {
@@ -366,7 +391,7 @@ impl Renderer {
             Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<MeshVertex>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 8 => Float32x4],
             }),
             Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<MeshInstanceRaw>() as u64,

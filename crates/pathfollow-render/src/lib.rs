@@ -26,6 +26,7 @@
 //!     positions: vec![[0.0, 0.0, 1.0].into(), [-0.5, 0.0, -0.5].into(), [0.5, 0.0, -0.5].into()],
 //!     normals: vec![glam::Vec3::Y; 3],
 //!     indices: vec![0, 1, 2],
+//!     colors: Vec::new(),
 //! }
 //! .sized_for_path(&path, pathfollow_core::mesh::DEFAULT_MODEL_SIZE);
 //! let mut builder = SceneBuilder::new(&path, Arc::new(mesh), SceneOptions::default());

@@ -592,7 +592,11 @@ impl SceneBuilder {
             let method = o.method();
             let exact: DQuat = o.at(u).rotation * to_canonical;
             let q = keyed.map_or(exact, |keyed| keyed(method) * to_canonical);
-            let color = if compare {
+            // a model with colours of its own is drawn in them, in compare mode too (the
+            // views' labels name the methods)
+            let color = if !self.mesh.colors.is_empty() {
+                colors::WHITE
+            } else if compare {
                 method_color(method)
             } else {
                 colors::MODEL

@@ -1038,7 +1038,7 @@ fn gltf_models_come_back_in_with_their_buffers_beside_them() {
     let o = pathfollow(&["info", "--model", outside.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("buffer 0: ../plane.bin: a buffer must be a file beside the model"),
+        stderr(&o).contains("buffer 0: ../plane.bin: a file the model needs must be beside it"),
         "{}",
         stderr(&o)
     );

@@ -1,6 +1,7 @@
 // Lit, shaded triangle meshes. Normals are turned towards the viewer per fragment, so that
 // models light correctly whichever way their faces wind; back faces (clockwise on screen)
 // take the instance's back colour (the ribbon's underside; the colour itself for models).
+// The instance's colour multiplies the mesh's own per vertex (white where it has none).
 
 // (`Globals` and `g` come from globals.wgsl.)
 
@@ -13,6 +14,7 @@ struct VertexIn {
     @location(5) m3: vec4<f32>,
     @location(6) color: vec4<f32>,
     @location(7) back_color: vec4<f32>,
+    @location(8) own_color: vec4<f32>,
 };
 
 struct VertexOut {
@@ -21,6 +23,7 @@ struct VertexOut {
     @location(1) normal: vec3<f32>,
     @location(2) color: vec4<f32>,
     @location(3) back_color: vec4<f32>,
+    @location(4) own_color: vec4<f32>,
 };
 
 @vertex
@@ -33,12 +36,13 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.normal = (model * vec4<f32>(v.normal, 0.0)).xyz;
     out.color = v.color;
     out.back_color = v.back_color;
+    out.own_color = v.own_color;
     return out;
 }
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    let color = select(in.back_color, in.color, front);
+    let color = select(in.back_color, in.color, front) * in.own_color;
     var n = normalize(in.normal);
     let view = normalize(g.eye.xyz - in.world);
     if (dot(n, view) < 0.0) {
