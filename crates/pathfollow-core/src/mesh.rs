@@ -195,6 +195,57 @@ impl Mesh {
     }
 }
 
+/// sRGB's transfer function (IEC 61966-2-1) between linear colour components, as a mesh
+/// holds them, and the encoded ones that pictures and colour codes (`#e67330`) are written
+/// in; alpha stays linear. Components are clamped to `0..=1`.
+///
+/// # Examples
+///
+/// ```
+/// use glam::Vec4;
+/// use pathfollow_core::mesh::{linear_from_srgb, srgb_from_linear};
+///
+/// let mid = linear_from_srgb(Vec4::new(0.5, 0.5, 0.5, 1.0));
+/// assert!((mid.x - 0.2140).abs() < 1e-4);
+/// assert!((srgb_from_linear(mid) - Vec4::new(0.5, 0.5, 0.5, 1.0)).abs().max_element() < 1e-6);
+/// ```
+#[must_use]
+pub fn srgb_from_linear(linear: Vec4) -> Vec4 {
+    let encode = |c: f32| {
+        let c = c.clamp(0.0, 1.0);
+        if c <= 0.003_130_8 {
+            12.92 * c
+        } else {
+            1.055 * c.powf(1.0 / 2.4) - 0.055
+        }
+    };
+    Vec4::new(
+        encode(linear.x),
+        encode(linear.y),
+        encode(linear.z),
+        linear.w.clamp(0.0, 1.0),
+    )
+}
+
+/// The inverse of [`srgb_from_linear`]: an encoded colour (a colour code's) made linear.
+#[must_use]
+pub fn linear_from_srgb(encoded: Vec4) -> Vec4 {
+    let decode = |c: f32| {
+        let c = c.clamp(0.0, 1.0);
+        if c <= 0.040_45 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    Vec4::new(
+        decode(encoded.x),
+        decode(encoded.y),
+        decode(encoded.z),
+        encoded.w.clamp(0.0, 1.0),
+    )
+}
+
 /// Area-weighted vertex normals: the sum of the (unnormalized) normals of the triangles
 /// around each vertex, normalized; `+Y` where that sum vanishes.
 ///

@@ -170,6 +170,36 @@ fn lit_triangles(
     }
 }
 
+/// The most materials the model's colours are written as (more colours go as `COLOR_0`).
+pub const MAX_MATERIALS: usize = 64;
+
+/// The model's triangles grouped by colour, in the order each colour first appears, where
+/// every triangle's corners share one colour and there are at most [`MAX_MATERIALS`]
+/// colours; `None` otherwise.
+fn triangles_by_color(model: &Mesh) -> Option<Vec<(glam::Vec4, Vec<u32>)>> {
+    let mut groups: Vec<(glam::Vec4, Vec<u32>)> = Vec::new();
+    let mut last = 0;
+    for tri in model.indices.chunks_exact(3) {
+        let c = model.colors[tri[0] as usize];
+        if tri[1..].iter().any(|&i| model.colors[i as usize] != c) {
+            return None;
+        }
+        // consecutive triangles mostly share their colour
+        if groups.get(last).is_none_or(|g| g.0 != c) {
+            last = match groups.iter().position(|g| g.0 == c) {
+                Some(k) => k,
+                None if groups.len() == MAX_MATERIALS => return None,
+                None => {
+                    groups.push((c, Vec::new()));
+                    groups.len() - 1
+                }
+            };
+        }
+        groups[last].1.extend_from_slice(tri);
+    }
+    Some(groups)
+}
+
 /// The default length of the animation, seconds.
 pub const DEFAULT_DURATION_S: f64 = 10.0;
 
@@ -290,11 +320,10 @@ pub fn export(
     let normals: Vec<[f32; 3]> = model.normals.iter().map(|n| n.to_array()).collect();
     let pos = b.vec3(&positions, Some(json::buffer::Target::ArrayBuffer), true);
     let nor = b.vec3(&normals, Some(json::buffer::Target::ArrayBuffer), false);
-    let idx = b.indices(&model.indices);
-    let model_material = b.material("model", [0.78, 0.80, 0.84, 1.0], true);
+    let primitives = b.model_primitives(model, pos, nor);
     let mesh = b.root.push(json::Mesh {
         name: Some("model".into()),
-        primitives: vec![lit_triangles(pos, nor, idx, model_material)],
+        primitives,
         weights: None,
         extensions: None,
         extras: Default::default(),
@@ -774,6 +803,44 @@ impl<'a> Builder<'a> {
             json::accessor::Type::Scalar,
             None,
         )
+    }
+
+    /// The model's triangles: in one grey material for a mesh of one colour; one primitive
+    /// and material a colour where each triangle has one colour (an OBJ's materials, glTF's
+    /// `baseColorFactor`s: [`MAX_MATERIALS`] at most), sharing the vertices; else one
+    /// primitive with the colours as `COLOR_0` in a white material. Colours stay linear.
+    fn model_primitives(
+        &mut self,
+        model: &Mesh,
+        positions: json::Index<json::Accessor>,
+        normals: json::Index<json::Accessor>,
+    ) -> Vec<json::mesh::Primitive> {
+        if model.colors.is_empty() {
+            let idx = self.indices(&model.indices);
+            let material = self.material("model", [0.78, 0.80, 0.84, 1.0], true);
+            return vec![lit_triangles(positions, normals, idx, material)];
+        }
+        if let Some(groups) = triangles_by_color(model) {
+            return groups
+                .into_iter()
+                .enumerate()
+                .map(|(k, (color, indices))| {
+                    let idx = self.indices(&indices);
+                    let material =
+                        self.material(&format!("model colour {k}"), color.to_array(), true);
+                    lit_triangles(positions, normals, idx, material)
+                })
+                .collect();
+        }
+        let colors: Vec<[f32; 4]> = model.colors.iter().map(|c| c.to_array()).collect();
+        let colors = self.vec4(&colors, Some(json::buffer::Target::ArrayBuffer));
+        let idx = self.indices(&model.indices);
+        let material = self.material("model", [1.0; 4], true);
+        let mut primitive = lit_triangles(positions, normals, idx, material);
+        primitive
+            .attributes
+            .insert(Valid(json::mesh::Semantic::Colors(0)), colors);
+        vec![primitive]
     }
 
     fn material(

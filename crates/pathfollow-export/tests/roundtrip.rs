@@ -310,6 +310,92 @@ fn an_exported_glb_reads_back_as_a_model() {
     assert_eq!(back.mesh.indices, model.indices);
 }
 
+/// A model's colours go out and come back: one material a colour where each triangle has
+/// one (an OBJ's materials), `COLOR_0` where they vary across a triangle; linear both ways.
+#[test]
+fn an_exported_model_keeps_its_colours() {
+    let path = Path::new(builtin::spiral());
+    let plane = Model::builtin_plane().mesh;
+    let triangles = plane.triangle_count();
+    let read_back = |model: &pathfollow_core::mesh::Mesh| {
+        let mut bytes = Vec::new();
+        export(
+            &path,
+            model,
+            &ExportOptions::default(),
+            Container::Glb,
+            &mut bytes,
+        )
+        .unwrap();
+        let doc = gltf::Gltf::from_slice(&bytes).unwrap();
+        let back = Model::parse_gltf_bytes(&bytes, "c.glb", &|uri| Err(format!("no {uri}")))
+            .unwrap()
+            .mesh;
+        (
+            doc.materials().count(),
+            doc.meshes().next().unwrap().primitives().count(),
+            back,
+        )
+    };
+    // faces of the first half red, the rest a blue of linear 0.25
+    let (red, blue) = (
+        glam::Vec4::new(1.0, 0.0, 0.0, 1.0),
+        glam::Vec4::new(0.0, 0.0, 0.25, 1.0),
+    );
+    // own vertices for each triangle, so that each may have its colour
+    let mut split = pathfollow_core::mesh::Mesh::default();
+    for (t, tri) in plane.indices.chunks_exact(3).enumerate() {
+        for &i in tri {
+            split.indices.push(split.positions.len() as u32);
+            split.positions.push(plane.positions[i as usize]);
+            split.normals.push(plane.normals[i as usize]);
+            split
+                .colors
+                .push(if t < triangles / 2 { red } else { blue });
+        }
+    }
+    let (materials, primitives, back) = read_back(&split);
+    assert_eq!((materials, primitives), (2, 2), "a material a colour");
+    assert_eq!(back.triangle_count(), triangles);
+    let count = |c| {
+        back.indices
+            .chunks_exact(3)
+            .filter(|t| t.iter().all(|&i| back.colors[i as usize] == c))
+            .count()
+    };
+    assert_eq!(
+        (count(red), count(blue)),
+        (triangles / 2, triangles - triangles / 2)
+    );
+    // a colour that varies along the model: COLOR_0
+    let (lo, hi) = plane.bounding_box();
+    let mut graded = plane.clone();
+    graded.colors = plane
+        .positions
+        .iter()
+        .map(|p| {
+            let t = (p.z - lo.z) / (hi.z - lo.z);
+            glam::Vec4::new(t, 0.5, 1.0 - t, 1.0)
+        })
+        .collect();
+    let (materials, primitives, back) = read_back(&graded);
+    assert_eq!(
+        (materials, primitives),
+        (1, 1),
+        "COLOR_0 in one white material"
+    );
+    assert_eq!(back.colors, graded.colors);
+    // a model of one colour goes out in the export's grey material, and comes back in it
+    let (materials, _, back) = read_back(&plane);
+    assert_eq!(materials, 1);
+    let grey = glam::Vec4::new(0.78, 0.80, 0.84, 1.0);
+    assert!(
+        back.colors
+            .iter()
+            .all(|&c| (c - grey).abs().max_element() < 1e-6)
+    );
+}
+
 /// A `.glb` damaged anywhere (bytes changed, cut short) is bad input or a model, never a
 /// panic.
 #[test]

@@ -5,27 +5,36 @@
 //! transform (matrix or translation, rotation and scale, through the hierarchy), merged into
 //! one mesh in the model's coordinates; a transform with a negative determinant (a mirror)
 //! turns its triangles' winding back; TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN
-//! primitives, indexed or not (POINTS and LINES are left out); normals where a primitive
-//! has them (turned by the inverse transpose), else smooth ones made as for OBJ. Buffers
-//! come from the GLB's binary chunk, `data:` URIs, or files beside the model (never outside
-//! its folder), through the caller's `resolve`. A file that requires an extension not read
-//! here (`KHR_draco_mesh_compression`, `EXT_meshopt_compression`, `KHR_mesh_quantization`,
-//! ...) is bad input naming it. Every accessor is checked against its buffer before it is
-//! read; errors name the file and the mesh, primitive or accessor.
+//! primitives, indexed or not, sparse accessors included (POINTS and LINES are left out
+//! with a note; a skin or morph targets give the mesh as stored, its bind pose, with a
+//! note); normals where a primitive has them (turned by the inverse transpose), else smooth
+//! ones made as for OBJ. Positions and normals may be `KHR_mesh_quantization`'s integers,
+//! normalized or not (dequantized by glTF's formulas, e.g. `max(c / 127, -1)` for a
+//! normalized byte; the node's transform then holds the scale and offset). Colours: a
+//! primitive's material's `baseColorFactor` times its `COLOR_0` (RGB or RGBA, float or
+//! normalized integers), linear as glTF has them, drawn opaque; a file whose colours are all
+//! white (or that has none) gives a mesh of one colour. Buffers come from the GLB's binary
+//! chunk, `data:` URIs, or files beside the model (never outside its folder), through the
+//! caller's `resolve`. A file that requires an extension not read here
+//! (`KHR_draco_mesh_compression`, `EXT_meshopt_compression`, ...) is bad input naming it and
+//! what to do. Every accessor is checked against its buffer before it is read; errors name
+//! the file and the mesh, primitive or accessor.
 
 use base64::Engine as _;
-use glam::{DMat4, DVec3, Vec3};
+use glam::{DMat4, DVec3, Vec3, Vec4};
 use pathfollow_core::mesh::{Mesh, smooth_normals};
 
 use crate::error::InputError;
 use crate::model::{MAX_MODEL_COORDINATE, Model};
+
+/// The extensions a file may require that are read here.
+const READ_EXTENSIONS: [&str; 1] = ["KHR_mesh_quantization"];
 
 /// What to do about an extension a file requires.
 fn unsupported(extension: &str) -> String {
     let what = match extension {
         "KHR_draco_mesh_compression" => "re-export without Draco compression",
         "EXT_meshopt_compression" => "re-export without meshopt compression (gltfpack without -c)",
-        "KHR_mesh_quantization" => "re-export without quantization (gltfpack -noq)",
         _ => "re-export without it",
     };
     format!("the file requires the extension {extension}, which pathfollow does not read: {what}")
@@ -44,7 +53,7 @@ impl Model {
     pub fn parse_gltf_bytes(
         bytes: &[u8],
         file: &str,
-        resolve: &dyn Fn(&str) -> Result<Vec<u8>, String>,
+        resolve: &crate::model::Resolve<'_>,
     ) -> Result<Model, InputError> {
         let bad = |m: String| InputError::file(file, m);
         // parsed once, then validated here: the crate's validation looks up each POSITION
@@ -52,9 +61,22 @@ impl Model {
         // refuses an extension it does not know before the extension can be named
         let mut gltf = gltf::Gltf::from_slice_without_validation(bytes)
             .map_err(|e| bad(format!("not a glTF 2.0 file: {e}")))?;
-        if let Some(extension) = gltf.extensions_required().next() {
+        if let Some(extension) = gltf
+            .extensions_required()
+            .find(|&e| !READ_EXTENSIONS.contains(&e))
+        {
             return Err(bad(unsupported(extension)));
         }
+        // the crate's validation refuses every required extension it does not implement,
+        // which includes those read here: they are taken off its list first
+        let document = std::mem::replace(
+            &mut gltf.document,
+            gltf::Document::from_json_without_validation(gltf::json::Root::default()),
+        );
+        let mut json = document.into_json();
+        json.extensions_required
+            .retain(|e| !READ_EXTENSIONS.contains(&e.as_str()));
+        gltf.document = gltf::Document::from_json_without_validation(json);
         let root = gltf.as_json();
         let position =
             gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
@@ -123,6 +145,9 @@ impl Model {
             mesh: Mesh::default(),
             smooth_from: Vec::new(),
             primitives: 0,
+            left_out: 0,
+            skinned: false,
+            morphed: false,
         };
         for node in scene.nodes() {
             reader.node(&node, DMat4::IDENTITY, 0).map_err(&bad)?;
@@ -131,8 +156,31 @@ impl Model {
             mut mesh,
             smooth_from,
             primitives,
+            left_out,
+            skinned,
+            morphed,
             ..
         } = reader;
+        let mut notes = Vec::new();
+        if left_out > 0 {
+            notes.push(format!(
+                "{file}: note: {left_out} primitive(s) of points or lines left out (a model is \
+                 drawn from its triangles)"
+            ));
+        }
+        if skinned {
+            notes.push(format!(
+                "{file}: note: a skin is not animated: the mesh is drawn in its bind pose"
+            ));
+        }
+        if morphed {
+            notes.push(format!(
+                "{file}: note: morph targets are not applied: the mesh is drawn in its base shape"
+            ));
+        }
+        if mesh.colors.iter().all(|&c| c == Vec4::ONE) {
+            mesh.colors = Vec::new();
+        }
         if mesh.indices.is_empty() {
             return Err(bad("no triangles in the scene".to_owned()));
         }
@@ -148,7 +196,7 @@ impl Model {
             mesh,
             file_vertices: vertices,
             objects: primitives,
-            notes: Vec::new(),
+            notes,
         })
     }
 }
@@ -160,6 +208,11 @@ struct Reader<'a> {
     /// Vertex ranges (first, count) whose normals are to be made smooth.
     smooth_from: Vec<(usize, usize)>,
     primitives: usize,
+    /// Primitives of points or lines, not read.
+    left_out: usize,
+    /// Whether a node read has a skin, a primitive read morph targets.
+    skinned: bool,
+    morphed: bool,
 }
 
 /// The deepest node hierarchy read (a cycle is not glTF, but a file may have one).
@@ -176,6 +229,7 @@ impl Reader<'_> {
         let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
         let world = parent * local;
         if let Some(mesh) = node.mesh() {
+            self.skinned |= node.skin().is_some();
             for primitive in mesh.primitives() {
                 self.primitive(&primitive, world).map_err(|e| {
                     format!("mesh {} primitive {}: {e}", mesh.index(), primitive.index())
@@ -241,19 +295,25 @@ impl Reader<'_> {
             mode,
             Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
         ) {
+            self.left_out += 1;
             return Ok(());
         }
+        self.morphed |= primitive.morph_targets().next().is_some();
         for (_, accessor) in primitive.attributes() {
             self.check(&accessor)?;
         }
         if let Some(indices) = primitive.indices() {
             self.check(&indices)?;
         }
-        let reader = primitive.reader(|b| self.buffers.get(b.index()).map(Vec::as_slice));
-        let positions: Vec<[f32; 3]> = reader
-            .read_positions()
-            .ok_or("no float positions (POSITION missing, or quantized)")?
-            .collect();
+        let buffer = |b: gltf::Buffer<'_>| self.buffers.get(b.index()).map(Vec::as_slice);
+        let reader = primitive.reader(buffer);
+        let positions = vec3s(
+            &primitive
+                .get(&gltf::Semantic::Positions)
+                .ok_or("no POSITION")?,
+            &buffer,
+        )
+        .map_err(|e| format!("POSITION: {e}"))?;
         let count = positions.len();
         let corners: Vec<u32> = match reader.read_indices() {
             Some(indices) => indices.into_u32().collect(),
@@ -291,10 +351,15 @@ impl Reader<'_> {
             }
             self.mesh.positions.push(q);
         }
-        match reader.read_normals() {
+        let normals = primitive
+            .get(&gltf::Semantic::Normals)
+            .map(|a| vec3s(&a, &buffer))
+            .transpose()
+            .map_err(|e| format!("NORMAL: {e}"))?;
+        match normals {
             Some(normals) => {
                 let turn = world.inverse().transpose();
-                self.mesh.normals.extend(normals.map(|n| {
+                self.mesh.normals.extend(normals.into_iter().map(|n| {
                     let n = turn.transform_vector3(DVec3::new(
                         f64::from(n[0]),
                         f64::from(n[1]),
@@ -313,6 +378,7 @@ impl Reader<'_> {
                 self.smooth_from.push((first, count));
             }
         }
+        self.colors(primitive, &reader, count)?;
         let mirror = world.determinant() < 0.0;
         let base = first as u32;
         for [a, b, c] in triangles {
@@ -321,5 +387,93 @@ impl Reader<'_> {
         }
         self.primitives += 1;
         Ok(())
+    }
+}
+
+impl Reader<'_> {
+    /// The colours of a primitive's `count` vertices just read: its material's
+    /// `baseColorFactor` times its `COLOR_0`, opaque. Kept only once one is not white (the
+    /// vertices before then are white).
+    fn colors<'a, 's, F>(
+        &mut self,
+        primitive: &gltf::Primitive<'a>,
+        reader: &gltf::mesh::Reader<'a, 's, F>,
+        count: usize,
+    ) -> Result<(), String>
+    where
+        F: Clone + Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>,
+    {
+        let factor = Vec4::from_array(
+            primitive
+                .material()
+                .pbr_metallic_roughness()
+                .base_color_factor(),
+        )
+        .with_w(1.0);
+        let per_vertex = reader.read_colors(0);
+        if per_vertex.is_none() && factor == Vec4::ONE && self.mesh.colors.is_empty() {
+            return Ok(());
+        }
+        let first = self.mesh.positions.len() - count;
+        self.mesh.colors.resize(first, Vec4::ONE);
+        match per_vertex {
+            Some(colors) => {
+                self.mesh.colors.extend(colors.into_rgba_f32().map(|c| {
+                    (Vec4::from_array(c).with_w(1.0) * factor).clamp(Vec4::ZERO, Vec4::ONE)
+                }));
+                if self.mesh.colors.len() != self.mesh.positions.len() {
+                    return Err("COLOR_0 and POSITION have different counts".to_owned());
+                }
+            }
+            None => self
+                .mesh
+                .colors
+                .resize(first + count, factor.clamp(Vec4::ZERO, Vec4::ONE)),
+        }
+        Ok(())
+    }
+}
+
+/// The three-component elements of `accessor` (a POSITION or NORMAL) as floats: `f32`
+/// as they are, `KHR_mesh_quantization`'s integers dequantized (normalized: glTF's
+/// `c / 255`, `max(c / 127, -1)`, `c / 65535`, `max(c / 32767, -1)`; else their values).
+fn vec3s<'a, 's>(
+    accessor: &gltf::Accessor<'a>,
+    buffer: &(impl Clone + Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>),
+) -> Result<Vec<[f32; 3]>, String> {
+    use gltf::accessor::{DataType, Dimensions, Iter};
+    if accessor.dimensions() != Dimensions::Vec3 {
+        return Err(format!(
+            "accessor {} is {:?}, expected Vec3",
+            accessor.index(),
+            accessor.dimensions()
+        ));
+    }
+    fn read<'a, 's, T: gltf::accessor::Item + Copy>(
+        accessor: &gltf::Accessor<'a>,
+        buffer: &(impl Clone + Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>),
+        to_f32: impl Fn(T) -> f32,
+    ) -> Result<Vec<[f32; 3]>, String> {
+        Iter::<[T; 3]>::new(accessor.clone(), buffer.clone())
+            .map(|it| it.map(|v| v.map(&to_f32)).collect())
+            .ok_or_else(|| format!("accessor {}: its data cannot be had", accessor.index()))
+    }
+    let normalized = accessor.normalized();
+    match (accessor.data_type(), normalized) {
+        (DataType::F32, _) => read::<f32>(accessor, buffer, |c| c),
+        (DataType::I8, true) => read::<i8>(accessor, buffer, |c| (f32::from(c) / 127.0).max(-1.0)),
+        (DataType::U8, true) => read::<u8>(accessor, buffer, |c| f32::from(c) / 255.0),
+        (DataType::I16, true) => {
+            read::<i16>(accessor, buffer, |c| (f32::from(c) / 32767.0).max(-1.0))
+        }
+        (DataType::U16, true) => read::<u16>(accessor, buffer, |c| f32::from(c) / 65535.0),
+        (DataType::I8, false) => read::<i8>(accessor, buffer, f32::from),
+        (DataType::U8, false) => read::<u8>(accessor, buffer, f32::from),
+        (DataType::I16, false) => read::<i16>(accessor, buffer, f32::from),
+        (DataType::U16, false) => read::<u16>(accessor, buffer, f32::from),
+        (other, _) => Err(format!(
+            "accessor {} holds {other:?}, which is no position or normal type",
+            accessor.index()
+        )),
     }
 }

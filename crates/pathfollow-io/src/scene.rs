@@ -100,32 +100,53 @@ pub fn load_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, 
 
 /// The model of `file` (pathfollow's plane for `None`), as it is in its file, in the format
 /// its name says ([`model_format`]); a name that says none (standard input) is STL or glTF
-/// where its bytes are, else OBJ.
+/// where its bytes are, else OBJ. The files it names (a glTF's buffers, an OBJ's material
+/// libraries) are taken from `at_hand` by their file name (the page's dropped files), else
+/// read beside it ([`beside`]; not on the web).
 ///
 /// # Errors
 ///
 /// [`InputError`] naming the file and the line.
-pub fn load_model(file: Option<&NamedBytes>) -> Result<Model, InputError> {
-    match file {
-        // by its name, else by its content (standard input): STL's or a GLB's, else OBJ
-        Some(f) => match model_format(&f.name) {
-            Some(ModelFormat::Stl) => Model::parse_stl_bytes(&f.bytes, &f.name),
-            Some(ModelFormat::Gltf) => {
-                Model::parse_gltf_bytes(&f.bytes, &f.name, &|uri| beside(&f.name, uri))
-            }
-            Some(ModelFormat::Obj) => {
-                Model::parse_obj_bytes(f.bytes.clone(), &f.name, &|uri| beside(&f.name, uri))
-            }
-            None if crate::stl::looks_like_stl(&f.bytes) => {
-                Model::parse_stl_bytes(&f.bytes, &f.name)
-            }
-            None if f.bytes.starts_with(b"glTF") => {
-                Model::parse_gltf_bytes(&f.bytes, &f.name, &|uri| beside(&f.name, uri))
-            }
-            None => Model::parse_obj_bytes(f.bytes.clone(), &f.name, &crate::model::no_files),
-        },
-        None => Ok(Model::builtin_plane()),
+pub fn load_model(file: Option<&NamedBytes>, at_hand: &[NamedBytes]) -> Result<Model, InputError> {
+    let Some(f) = file else {
+        return Ok(Model::builtin_plane());
+    };
+    let resolve = |uri: &str| {
+        let name = uri.rsplit('/').next().unwrap_or(uri);
+        match at_hand.iter().find(|h| base_name(&h.name) == name) {
+            Some(h) => Ok(h.bytes.clone()),
+            None if cfg!(target_arch = "wasm32") => Err(format!(
+                "needs {uri}: open it together with the model (both in one drop or pick)"
+            )),
+            None => beside(&f.name, uri),
+        }
+    };
+    // by its name, else by its content (standard input): STL's or a GLB's, else OBJ
+    match model_format(&f.name) {
+        Some(ModelFormat::Stl) => Model::parse_stl_bytes(&f.bytes, &f.name),
+        Some(ModelFormat::Gltf) => Model::parse_gltf_bytes(&f.bytes, &f.name, &resolve),
+        Some(ModelFormat::Obj) => Model::parse_obj_bytes(f.bytes.clone(), &f.name, &resolve),
+        None if crate::stl::looks_like_stl(&f.bytes) => Model::parse_stl_bytes(&f.bytes, &f.name),
+        None if f.bytes.starts_with(b"glTF") => {
+            Model::parse_gltf_bytes(&f.bytes, &f.name, &crate::model::no_files)
+        }
+        None => Model::parse_obj_bytes(f.bytes.clone(), &f.name, &crate::model::no_files),
     }
+}
+
+/// The last part of a file's name (after its folders).
+fn base_name(name: &str) -> &str {
+    name.rsplit(['/', '\\']).next().unwrap_or(name)
+}
+
+/// Whether a file of this name is one a model names rather than a model or a path: a glTF
+/// buffer (`.bin`) or an OBJ material library (`.mtl`).
+#[must_use]
+pub fn is_model_companion(name: &str) -> bool {
+    FilePath::new(name)
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("bin") || e.eq_ignore_ascii_case("mtl"))
 }
 
 /// The bytes of `uri`, a glTF buffer's or an OBJ material library's relative address, read

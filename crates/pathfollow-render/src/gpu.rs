@@ -171,25 +171,6 @@ fn line_buffer(device: &wgpu::Device, lines: &[Line]) -> Option<(wgpu::Buffer, u
     Some((buffer, lines.len() as u32))
 }
 
-/// A linear RGBA colour (a mesh's, as glTF writes them) in the sRGB encoding the picture's
-/// bytes are in (IEC 61966-2-1's transfer function; alpha stays linear).
-fn srgb(linear: glam::Vec4) -> Color {
-    let encode = |c: f32| {
-        let c = c.clamp(0.0, 1.0);
-        if c <= 0.003_130_8 {
-            12.92 * c
-        } else {
-            1.055 * c.powf(1.0 / 2.4) - 0.055
-        }
-    };
-    [
-        encode(linear.x),
-        encode(linear.y),
-        encode(linear.z),
-        linear.w.clamp(0.0, 1.0),
-    ]
-}
-
 /// Vertices of the quad that draws one line (two triangles), see `shaders/line.wgsl`.
 const QUAD_VERTICES: u32 = 6;
 
@@ -203,7 +184,8 @@ fn upload_mesh(device: &wgpu::Device, mesh: &Arc<Mesh>) -> CachedMesh {
         .map(|(i, (p, n))| MeshVertex {
             position: p.to_array(),
             normal: n.to_array(),
-            color: srgb(*mesh.colors.get(i).unwrap_or(&white)),
+            color: pathfollow_core::mesh::srgb_from_linear(*mesh.colors.get(i).unwrap_or(&white))
+                .to_array(),
         })
         .collect();
     let init = |label, contents: &[u8], usage| {

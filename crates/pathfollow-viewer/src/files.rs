@@ -82,6 +82,11 @@ pub struct Files {
     pub no_tilt: bool,
     /// OBJ model; the built-in plane without one.
     model: Option<Source>,
+    /// The files a model names (a glTF's `.bin`, an OBJ's `.mtl`) given with it by name
+    /// (dropped or picked on the page), the latest of each name.
+    companions: Vec<NamedBytes>,
+    /// The one colour to draw the model in (`--model-colour`), linear.
+    pub model_color: Option<glam::Vec4>,
     path_text: String,
     model_text: String,
     stamps: (Option<std::time::SystemTime>, Option<std::time::SystemTime>),
@@ -100,6 +105,8 @@ impl Files {
             closed,
             no_tilt: false,
             model,
+            companions: Vec::new(),
+            model_color: None,
             last_check: 0.0,
             delivery: Delivery::default(),
         }
@@ -115,6 +122,14 @@ impl Files {
     /// the model); `None`: the built-in one (of a role that names it).
     pub fn set(&mut self, role: Role, source: Option<Source>) {
         let name = source.as_ref().map(Source::name).unwrap_or_default();
+        if role == Role::ByName
+            && pathfollow_io::scene::is_model_companion(&name)
+            && let Some(Source::Bytes(bytes)) = source
+        {
+            self.companions.retain(|c| c.name != bytes.name);
+            self.companions.push(bytes);
+            return;
+        }
         let (slot, text) = match role {
             Role::Model => (&mut self.model, &mut self.model_text),
             Role::Path => (&mut self.path, &mut self.path_text),
@@ -140,6 +155,11 @@ impl Files {
             self.set(role, Some(Source::Bytes(bytes)));
         }
         any
+    }
+
+    /// The files given by name that the model may name (a `.bin`, an `.mtl`).
+    pub(crate) fn companions(&self) -> &[NamedBytes] {
+        &self.companions
     }
 
     /// The bytes of the control points and the model (`None`: the built-ins).

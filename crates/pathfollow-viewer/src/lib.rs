@@ -112,6 +112,8 @@ pub struct ViewerOptions {
     pub edit: bool,
     /// Start with the object at interpolated keys: keys a segment and the way.
     pub keys: Option<(usize, pathfollow_core::keys::Interpolation)>,
+    /// Draw the model in this one colour (linear RGBA) instead of its own.
+    pub model_color: Option<glam::Vec4>,
 }
 
 impl Default for ViewerOptions {
@@ -132,6 +134,7 @@ impl Default for ViewerOptions {
             keys: None,
             screenshot: false,
             edit: false,
+            model_color: None,
         }
     }
 }
@@ -354,13 +357,15 @@ fn load(files: &files::Files) -> Result<(Path, Arc<Mesh>, Vec<String>)> {
         loaded.path = loaded.path.without_tilt();
     }
     pathfollow_io::scene::require_single_precision(&loaded)?;
-    let model = pathfollow_io::scene::load_model(model_file.as_ref())?;
-    let mesh = Arc::new(pathfollow_io::scene::sized_mesh(
-        model,
-        &loaded.path,
-        Some(DEFAULT_MODEL_SIZE),
-    ));
-    Ok((loaded.path, mesh, loaded.notes))
+    let model = pathfollow_io::scene::load_model(model_file.as_ref(), files.companions())?;
+    let mut notes = loaded.notes;
+    notes.extend(model.notes.iter().cloned());
+    let mesh = pathfollow_io::scene::sized_mesh(model, &loaded.path, Some(DEFAULT_MODEL_SIZE));
+    let mesh = match files.model_color {
+        Some(color) => mesh.painted(color),
+        None => mesh,
+    };
+    Ok((loaded.path, Arc::new(mesh), notes))
 }
 
 /// The flips born and gone from `old` to `new` (an edit), told in `announcements`.
@@ -550,6 +555,7 @@ impl Viewer {
             files: {
                 let mut files = files::Files::new(options.path, options.closed, options.model);
                 files.no_tilt = options.no_tilt;
+                files.model_color = options.model_color;
                 files
             },
             platform: this_platform(),

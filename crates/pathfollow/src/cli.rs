@@ -211,6 +211,27 @@ pub(crate) struct ModelArgs {
     /// pathfollow's plane.
     #[arg(long = "model", id = "model", value_name = "FILE")]
     pub file: Option<PathBuf>,
+    /// Draw (and export) the model in this one colour, a code `#RRGGBB` as pages write
+    /// colours, instead of its own (an OBJ's materials, a glTF's) or pathfollow's orange.
+    #[arg(long = "model-colour", visible_alias = "model-color", value_name = "#RRGGBB", value_parser = colour_code)]
+    pub color: Option<glam::Vec4>,
+}
+
+/// A colour code `#RRGGBB` (or `RRGGBB`), sRGB-encoded as pages write colours, made linear.
+fn colour_code(text: &str) -> Result<glam::Vec4, String> {
+    let hex = text.strip_prefix('#').unwrap_or(text);
+    let channel = |k: usize| {
+        hex.get(2 * k..2 * k + 2)
+            .and_then(|h| u8::from_str_radix(h, 16).ok())
+    };
+    match (hex.len(), channel(0), channel(1), channel(2)) {
+        (6, Some(r), Some(g), Some(b)) => Ok(pathfollow_core::mesh::linear_from_srgb(
+            glam::Vec4::new(r.into(), g.into(), b.into(), 255.0) / 255.0,
+        )),
+        _ => Err(format!(
+            "expected a colour code #RRGGBB (six hexadecimal digits, as #e67330), found \"{text}\""
+        )),
+    }
 }
 
 /// `--out`, for the commands that write text (standard output unless a file is named).

@@ -11,7 +11,7 @@ use pathfollow_io::scene::NamedBytes;
 use pathfollow_io::{InputError, Model};
 
 use crate::UsageError;
-use crate::cli::PathArgs;
+use crate::cli::{ModelArgs, PathArgs};
 use pathfollow_export::output::is_standard_stream;
 
 /// How standard input is named in messages (`<stdin>:7: expected 3 numbers`).
@@ -85,23 +85,30 @@ fn read_input(file: &FilePath) -> Result<NamedBytes> {
     Ok(NamedBytes::read_file(file)?)
 }
 
-/// Reads `--model` (standard input for `-`, or takes the built-in plane). With
-/// `relative_size`, the model is centred on its bounding box and scaled so that its largest
-/// extent is that fraction of the diagonal of the path's bounding box.
+/// Reads `--model` (standard input for `-`, or takes the built-in plane), in
+/// `--model-colour` where one is given. With `relative_size`, the model is centred on its
+/// bounding box and scaled so that its largest extent is that fraction of the diagonal of
+/// the path's bounding box.
 pub(crate) fn load_model(
-    file: Option<&FilePath>,
+    model: &ModelArgs,
     path: &Path,
     relative_size: Option<f64>,
 ) -> Result<Mesh> {
-    Ok(pathfollow_io::scene::sized_mesh(
-        read_model(file)?,
-        path,
-        relative_size,
-    ))
+    let mesh =
+        pathfollow_io::scene::sized_mesh(read_model(model.file.as_deref())?, path, relative_size);
+    Ok(match model.color {
+        Some(color) => mesh.painted(color),
+        None => mesh,
+    })
 }
 
-/// Reads `--model` as it is in its file (standard input for `-`), or the built-in plane.
+/// Reads `--model` as it is in its file (standard input for `-`), or the built-in plane;
+/// its notes (a material library not found, lines left out) go to standard error.
 pub(crate) fn read_model(file: Option<&FilePath>) -> Result<Model> {
     let bytes = file.map(read_input).transpose()?;
-    Ok(pathfollow_io::scene::load_model(bytes.as_ref())?)
+    let model = pathfollow_io::scene::load_model(bytes.as_ref(), &[])?;
+    for note in &model.notes {
+        eprintln!("pathfollow: {note}");
+    }
+    Ok(model)
 }

@@ -8,7 +8,7 @@ use pathfollow_export::keying::{Interpolation, Tolerance};
 use pathfollow_export::{Container, ExportError, ExportOptions, KeyCount, export};
 
 use crate::UsageError;
-use crate::cli::{ExportArgs, PathArgs};
+use crate::cli::{ExportArgs, ModelArgs, PathArgs};
 use crate::input::{input_files, load_model, load_path, require_single_precision};
 use pathfollow_export::output::{OutputFile, is_standard_stream, write_error};
 
@@ -16,7 +16,7 @@ use pathfollow_export::output::{OutputFile, is_standard_stream, write_error};
 #[derive(Debug, Clone)]
 struct ExportPlan {
     path: PathArgs,
-    model: Option<PathBuf>,
+    model: ModelArgs,
     /// The model's size as a fraction of the path's diagonal; `None`: its own coordinates.
     model_size: Option<f64>,
     options: ExportOptions,
@@ -65,7 +65,7 @@ impl TryFrom<&ExportArgs> for ExportPlan {
         Ok(ExportPlan {
             ribbon: args.ribbon.then_some(args.ribbon_width),
             path: args.path.clone(),
-            model: args.model.file.clone(),
+            model: args.model.clone(),
             model_size: (!args.keep_model_size).then_some(args.model_size),
             options,
             container,
@@ -78,7 +78,7 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
     let plan = ExportPlan::try_from(args)?;
     let loaded = load_path(&plan.path)?;
     require_single_precision(&loaded)?;
-    let model = load_model(plan.model.as_deref(), &loaded.path, plan.model_size)?;
+    let model = load_model(&plan.model, &loaded.path, plan.model_size)?;
     let mut options = plan.options.clone();
     // the ribbon's default width follows the model as it is drawn
     options.ribbon_width = plan.ribbon.map(|width| {
@@ -100,7 +100,7 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
             .into());
         }
     }
-    let inputs = input_files(&plan.path, plan.model.as_deref());
+    let inputs = input_files(&plan.path, plan.model.file.as_deref());
     let mut out = OutputFile::create(Some(&plan.out), &inputs)?;
     match export(&loaded.path, &model, &options, plan.container, &mut out) {
         Ok(counts) => {

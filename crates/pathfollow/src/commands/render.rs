@@ -14,7 +14,7 @@ use pathfollow_render::{
 };
 
 use crate::UsageError;
-use crate::cli::{PathArgs, RenderArgs};
+use crate::cli::{ModelArgs, PathArgs, RenderArgs};
 use crate::input::{input_files, load_model, load_path, require_single_precision};
 use pathfollow_export::output::{is_standard_stream, write_output};
 
@@ -42,7 +42,7 @@ enum Output {
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct RenderPlan {
     path: PathArgs,
-    model: Option<PathBuf>,
+    model: ModelArgs,
     model_size: f64,
     /// The scene of every view but for its methods.
     base: SceneOptions,
@@ -110,7 +110,7 @@ impl TryFrom<&RenderArgs> for RenderPlan {
         );
         Ok(RenderPlan {
             path: args.path.clone(),
-            model: args.model.file.clone(),
+            model: args.model.clone(),
             model_size: args.model_size,
             base,
             layout,
@@ -131,7 +131,7 @@ impl RenderPlan {
     pub(crate) fn default_animation(duration_s: f64, out: &str) -> RenderPlan {
         RenderPlan {
             path: PathArgs::default(),
-            model: None,
+            model: ModelArgs::default(),
             model_size: pathfollow_core::mesh::DEFAULT_MODEL_SIZE,
             base: SceneOptions::default(),
             layout: Layout::Single(Method::Rmf),
@@ -210,7 +210,7 @@ impl RenderPlan {
         let loaded = load_path(&self.path)?;
         require_single_precision(&loaded)?;
         let path = &loaded.path;
-        let model = load_model(self.model.as_deref(), path, Some(self.model_size))?;
+        let model = load_model(&self.model, path, Some(self.model_size))?;
         let views = Views::new(
             path,
             std::sync::Arc::new(model),
@@ -230,7 +230,7 @@ impl RenderPlan {
         let mut renderer = Renderer::new()?;
         let (cell_width, cell_height) = views.cell_size();
         let mut target = renderer.target(cell_width, cell_height, TargetUse::Read)?;
-        let inputs = input_files(&self.path, self.model.as_deref());
+        let inputs = input_files(&self.path, self.model.file.as_deref());
         if self.output == Output::Png {
             let picture = views.picture_at(&mut renderer, &mut target, at)?;
             return Ok(write_output(Some(&self.out), &inputs, &png(&picture)?)?);

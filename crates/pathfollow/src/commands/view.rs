@@ -31,6 +31,7 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
         screenshot: args.screenshot.is_some(),
         edit: args.edit,
         keys: args.keys.map(|k| (k as usize, args.way)),
+        model_color: args.model.color,
     })
     .and_then(|png| match (&args.screenshot, png) {
         (Some(file), Some(png)) => Ok(write_output(Some(file), &[], &png)?),
