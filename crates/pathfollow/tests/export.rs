@@ -557,3 +557,57 @@ fn bad_tolerances_are_usage_errors() {
         assert!(named && !err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+/// A model with colours of its own (Blender's OBJ with its two materials, Blender's `.glb`)
+/// is exported with them, a material a colour, and the validator stays clean; with
+/// `--model-colour` in that one colour.
+#[test]
+fn a_coloured_model_exports_its_colours_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let writers = root().join("crates/pathfollow-io/tests/data/writers");
+    let mut files = Vec::new();
+    for (model, extra) in [
+        ("blender.obj", None),
+        ("blender.glb", None),
+        ("blender.obj", Some("#2a9d8f")),
+    ] {
+        let out = dir.path().join(format!("{model}-{}.glb", extra.is_some()));
+        let model = writers.join(model);
+        let mut args = vec![
+            "export",
+            "--out",
+            out.to_str().unwrap(),
+            "--model",
+            model.to_str().unwrap(),
+        ];
+        if let Some(colour) = extra {
+            args.extend(["--model-colour", colour]);
+        }
+        let o = pathfollow(&args);
+        assert!(o.status.success(), "{}", common::stderr(&o));
+        let doc = gltf::Gltf::open(&out).unwrap();
+        let colours: Vec<[f32; 4]> = doc
+            .materials()
+            .filter(|m| m.name().is_some_and(|n| n.starts_with("model")))
+            .map(|m| m.pbr_metallic_roughness().base_color_factor())
+            .collect();
+        match extra {
+            None => assert_eq!(
+                colours,
+                [[0.8, 0.05, 0.02, 1.0], [0.02, 0.1, 0.7, 1.0]],
+                "{model:?}"
+            ),
+            // #2a9d8f made linear
+            Some(_) => {
+                assert_eq!(colours.len(), 1);
+                let expected = [0.0231, 0.3372, 0.2747];
+                assert!(
+                    (0..3).all(|k| (colours[0][k] - expected[k]).abs() < 1e-3),
+                    "{colours:?}"
+                );
+            }
+        }
+        files.push(out);
+    }
+    assert_validate_cleanly(&files);
+}

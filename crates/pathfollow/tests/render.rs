@@ -225,3 +225,67 @@ fn long_paths_are_thinned_unless_every_line_is_asked_for() {
         "thinning uncovers the curve: {thinned_blue} against {every_blue}"
     );
 }
+
+/// Pixels of `png` that `is` picks.
+fn pixels(png: &std::path::Path, is: impl Fn([i32; 3]) -> bool) -> usize {
+    let img = image::open(png).unwrap().to_rgb8();
+    img.pixels()
+        .filter(|p| is([p[0], p[1], p[2]].map(i32::from)))
+        .count()
+}
+
+/// A model's own colours are drawn (Blender's `.glb` and OBJ with its `.mtl`: a red back
+/// half, a blue front half); `--model-colour` draws it in one colour instead; a colour
+/// that is not a code is refused.
+#[test]
+fn a_model_is_drawn_in_its_colours_or_the_one_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let writers = common::root().join("crates/pathfollow-io/tests/data/writers");
+    let shot = |model: &str, colour: Option<&str>| {
+        let out = dir.path().join(format!("{model}-{}.png", colour.is_some()));
+        let model = writers.join(model);
+        let mut args = vec![
+            "render",
+            "--size",
+            "480x360",
+            "--at",
+            "4.5",
+            "--model",
+            model.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        if let Some(c) = colour {
+            args.extend(["--model-colour", c]);
+        }
+        let o = render(&args)?;
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        Some(out)
+    };
+    // the material's red, lit: green and blue well under a third of red (the frame axes'
+    // red is in every picture alike); #2a9d8f's teal: green and blue far over red, green
+    // over blue (the tangents' cyan has blue over green)
+    let red = |[r, g, b]: [i32; 3]| r > 90 && 3 * g < r && 3 * b < r;
+    let teal = |[r, g, b]: [i32; 3]| g > r + 50 && b > r + 40 && g > b + 4;
+    for model in ["blender.glb", "blender.obj"] {
+        let Some(own) = shot(model, None) else { return };
+        let painted = shot(model, Some("#2a9d8f")).unwrap();
+        let (red_own, red_painted) = (pixels(&own, red), pixels(&painted, red));
+        let (teal_own, teal_painted) = (pixels(&own, teal), pixels(&painted, teal));
+        eprintln!("{model}: red {red_own} / {red_painted}, teal {teal_own} / {teal_painted}");
+        assert!(red_own > red_painted + 100, "{model}: its red is drawn");
+        assert!(
+            teal_painted > 200 && teal_own < 20,
+            "{model}: --model-colour"
+        );
+    }
+    let o = pathfollow(&["render", "--model-colour", "red", "--out", "x.png"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(
+            "expected a colour code #RRGGBB (six hexadecimal digits, as #e67330), found \"red\""
+        ),
+        "{err}"
+    );
+}

@@ -84,6 +84,20 @@ struct ModelReport<'a> {
     mesh_vertices: usize,
     bbox_min: [f64; 3],
     bbox_max: [f64; 3],
+    /// Distinct colours of the model's own (0: one colour, the one it is drawn in).
+    colors: usize,
+}
+
+/// How many distinct colours a mesh has of its own.
+fn distinct_colors(mesh: &pathfollow_core::mesh::Mesh) -> usize {
+    let mut seen: Vec<[u32; 4]> = mesh
+        .colors
+        .iter()
+        .map(|c| c.to_array().map(f32::to_bits))
+        .collect();
+    seen.sort_unstable();
+    seen.dedup();
+    seen.len()
 }
 
 /// The JSON of a report, pretty, with a final newline.
@@ -224,6 +238,7 @@ fn model_info(m: &Model, name: &str, format: InfoFormat) -> Result<String> {
             mesh_vertices: m.mesh.positions.len(),
             bbox_min: f64x3(lo),
             bbox_max: f64x3(hi),
+            colors: distinct_colors(&m.mesh),
         });
     }
     let mut s = String::new();
@@ -238,5 +253,9 @@ fn model_info(m: &Model, name: &str, format: InfoFormat) -> Result<String> {
     let _ = writeln!(s, "objects:      {}", m.objects);
     let _ = writeln!(s, "bounding box: {lo} to {hi}");
     let _ = writeln!(s, "size:         {} (largest extent)", m.mesh.size());
+    let _ = match distinct_colors(&m.mesh) {
+        0 => writeln!(s, "colours:      none of its own (drawn in one colour)"),
+        n => writeln!(s, "colours:      {n} of its own"),
+    };
     Ok(s)
 }
