@@ -184,6 +184,20 @@ try {
   await page.setInputFiles("#pathfollow-file", join(fixtures, "loop.txt"));
   const given = await waitStatus(page, /^ready: 6 control points/);
   check(given === "ready: 6 control points, 3 segments, rmf", `a file from the file input loads (${given})`);
+  // a .gltf given alone names the .bin it needs; given with it, it loads in its colours
+  // (Blender's red back half and blue front half)
+  const writers = join(here, "../../crates/pathfollow-io/tests/data/writers");
+  await page.setInputFiles("#pathfollow-file", join(writers, "blender-separate.gltf"));
+  const alone = await waitStatus(page, /^error/);
+  check(alone.includes("blender-separate.gltf") && alone.includes("needs blender-separate.bin"),
+    `a .gltf without its .bin names it (${alone})`);
+  await page.setInputFiles("#pathfollow-file",
+    ["blender-separate.gltf", "blender-separate.bin"].map((f) => join(writers, f)));
+  const both = await waitStatus(page, /^ready/);
+  check(both.startsWith("ready: 6 control points"), `a .gltf with its .bin loads (${both})`);
+  const coloured = await picture(page, "gltf-with-bin");
+  const red = countWhere(coloured, ([r, g, b]) => r > 90 && 3 * g < r && 3 * b < r, views);
+  check(red > 60, `the model is drawn in its materials' colours (${red} red pixels)`);
   await page.setInputFiles("#pathfollow-file", join(fixtures, "bad.txt"));
   const bad = await waitStatus(page, /^error/);
   check(bad === 'error: bad.txt:2: expected 3 numbers, found 2: "1 2"', `a bad file says its name and line (${bad})`);
