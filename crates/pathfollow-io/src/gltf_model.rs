@@ -22,6 +22,7 @@
 
 use base64::Engine as _;
 use glam::{DMat4, DVec3, Vec3, Vec4};
+use gltf::accessor::DataType;
 use pathfollow_core::mesh::{Mesh, smooth_normals};
 
 use crate::error::InputError;
@@ -315,8 +316,19 @@ impl Reader<'_> {
         )
         .map_err(|e| format!("POSITION: {e}"))?;
         let count = positions.len();
-        let corners: Vec<u32> = match reader.read_indices() {
-            Some(indices) => indices.into_u32().collect(),
+        let corners: Vec<u32> = match primitive.indices() {
+            Some(indices) => match packed(&indices, &buffer) {
+                Some(p) => match indices.data_type() {
+                    DataType::U8 => p.elements(|b| u32::from(b[0])).collect(),
+                    DataType::U16 => p.elements(|b| u32::from(le_u16(b))).collect(),
+                    _ => p.elements(le_u32).collect(),
+                },
+                None => reader
+                    .read_indices()
+                    .ok_or_else(|| format!("accessor {}: its data cannot be had", indices.index()))?
+                    .into_u32()
+                    .collect(),
+            },
             None => (0..count as u32).collect(),
         };
         if let Some(&i) = corners.iter().find(|&&i| i as usize >= count) {
@@ -441,7 +453,7 @@ fn vec3s<'a, 's>(
     accessor: &gltf::Accessor<'a>,
     buffer: &(impl Clone + Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>),
 ) -> Result<Vec<[f32; 3]>, String> {
-    use gltf::accessor::{DataType, Dimensions, Iter};
+    use gltf::accessor::{Dimensions, Iter};
     if accessor.dimensions() != Dimensions::Vec3 {
         return Err(format!(
             "accessor {} is {:?}, expected Vec3",
@@ -449,11 +461,24 @@ fn vec3s<'a, 's>(
             accessor.dimensions()
         ));
     }
+    /// Read straight from the buffer where the accessor is plain (the crate's iterator,
+    /// which reads a component at a time, takes twice as long), by the crate where sparse.
     fn read<'a, 's, T: gltf::accessor::Item + Copy>(
         accessor: &gltf::Accessor<'a>,
         buffer: &(impl Clone + Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>),
         to_f32: impl Fn(T) -> f32,
     ) -> Result<Vec<[f32; 3]>, String> {
+        let size = std::mem::size_of::<T>();
+        if let Some(p) = packed(accessor, buffer) {
+            return Ok(if size == 4 {
+                // f32: decoded here, the crate's item reader is not inlined
+                p.elements(|b| [0, 4, 8].map(|k| f32::from_bits(le_u32(&b[k..]))))
+                    .collect()
+            } else {
+                p.elements(|b| [0, 1, 2].map(|k| to_f32(T::from_slice(&b[k * size..]))))
+                    .collect()
+            });
+        }
         Iter::<[T; 3]>::new(accessor.clone(), buffer.clone())
             .map(|it| it.map(|v| v.map(&to_f32)).collect())
             .ok_or_else(|| format!("accessor {}: its data cannot be had", accessor.index()))
@@ -476,4 +501,53 @@ fn vec3s<'a, 's>(
             accessor.index()
         )),
     }
+}
+
+/// The bytes of a plain (not sparse) accessor's elements: `count` of them, `stride` apart
+/// from the start of `bytes` (checked against the buffer by `Reader::check` before).
+struct Packed<'s> {
+    bytes: &'s [u8],
+    stride: usize,
+    count: usize,
+}
+
+impl<'s> Packed<'s> {
+    /// Each element decoded from its bytes.
+    fn elements<T>(&self, decode: impl Fn(&'s [u8]) -> T + 's) -> impl Iterator<Item = T> + 's {
+        let (bytes, stride) = (self.bytes, self.stride);
+        (0..self.count).map(move |k| decode(&bytes[k * stride..]))
+    }
+}
+
+/// `accessor`'s elements where it is plain, within its buffer; `None` where it is sparse or
+/// has no view (the crate's iterator then reads it).
+fn packed<'a, 's>(
+    accessor: &gltf::Accessor<'a>,
+    buffer: &impl Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>,
+) -> Option<Packed<'s>> {
+    if accessor.sparse().is_some() {
+        return None;
+    }
+    let view = accessor.view()?;
+    let data = buffer(view.buffer())?;
+    let start = view.offset() + accessor.offset();
+    let stride = view.stride().unwrap_or(accessor.size());
+    let count = accessor.count();
+    let end = start
+        + count
+            .checked_sub(1)
+            .map_or(0, |last| last * stride + accessor.size());
+    Some(Packed {
+        bytes: data.get(start..end)?,
+        stride,
+        count,
+    })
+}
+
+fn le_u16(b: &[u8]) -> u16 {
+    u16::from_le_bytes([b[0], b[1]])
+}
+
+fn le_u32(b: &[u8]) -> u32 {
+    u32::from_le_bytes([b[0], b[1], b[2], b[3]])
 }
