@@ -102,7 +102,7 @@ pub fn load_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, 
 /// its name says ([`model_format`]); a name that says none (standard input) is STL or glTF
 /// where its bytes are, else OBJ. The files it names (a glTF's buffers, an OBJ's material
 /// libraries) are taken from `at_hand` by their file name (the page's dropped files), else
-/// read beside it ([`beside`]; not on the web).
+/// read from its folder, never outside it (not on the web).
 ///
 /// # Errors
 ///
