@@ -178,6 +178,16 @@ try {
   check(glb.status === "ready: 6 control points, 6 segments, rmf", `model= takes a .glb (${glb.status})`);
   await picture(glb.page, "loop-glb");
   await glb.page.close();
+  // a .gltf and an OBJ by address fetch the .bin and the .mtl they name from beside them,
+  // and are drawn in their materials' colours
+  for (const model of ["blender-separate.gltf", "blender.obj"]) {
+    const named = await open(`?path=fixtures/loop.txt&closed=1&model=writers/${model}`);
+    check(named.status === "ready: 6 control points, 6 segments, rmf", `model=${model} (${named.status})`);
+    const npic = await picture(named.page, `loop-${model}`);
+    const red = countWhere(npic, ([r, g, b]) => r > 90 && 3 * g < r && 3 * b < r, views);
+    check(red > 60, `model=${model} is drawn in its materials' colours (${red} red pixels)`);
+    await named.page.close();
+  }
 
   // 4. a file given to the page's file input, then a bad one: the last good scene stays
   const { page } = first;

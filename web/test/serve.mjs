@@ -10,6 +10,8 @@ import { chromium } from "playwright-core";
 const here = fileURLToPath(new URL(".", import.meta.url));
 export const dist = join(here, "..", "dist");
 export const fixtures = join(here, "fixtures");
+/// Models written by Blender and gltfpack, the reader's fixtures.
+export const writers = join(here, "..", "..", "crates", "pathfollow-io", "tests", "data", "writers");
 
 const types = {
   ".html": "text/html",
@@ -19,14 +21,16 @@ const types = {
   ".obj": "text/plain",
 };
 
-/// Serves web/dist at / and the fixtures at /fixtures/; resolves to the base URL and the
-/// server.
+/// Serves web/dist at /, the fixtures at /fixtures/ and the writers' models at /writers/;
+/// resolves to the base URL and the server.
 export async function serve() {
   const server = createServer(async (req, res) => {
     const pathname = new URL(req.url, "http://x").pathname;
     const [root, file] = pathname.startsWith("/fixtures/")
       ? [fixtures, pathname.slice("/fixtures".length)]
-      : [dist, pathname === "/" ? "/index.html" : pathname];
+      : pathname.startsWith("/writers/")
+        ? [writers, pathname.slice("/writers".length)]
+        : [dist, pathname === "/" ? "/index.html" : pathname];
     const full = normalize(join(root, file));
     if (!full.startsWith(root)) {
       res.writeHead(403).end();

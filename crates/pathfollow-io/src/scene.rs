@@ -134,6 +134,56 @@ pub fn load_model(file: Option<&NamedBytes>, at_hand: &[NamedBytes]) -> Result<M
     }
 }
 
+/// The relative addresses of the files a model names, for a front end that must fetch them
+/// before [`load_model`] (the page, from the model's site): a `.gltf`'s external buffers
+/// (not `data:` URIs), an OBJ's `mtllib` libraries; none for others, or where the model
+/// cannot be read (loading it then says why). Addresses that leave the model's folder are
+/// left out ([`load_model`] refuses them by name).
+///
+/// # Examples
+///
+/// ```
+/// use pathfollow_io::scene::{NamedBytes, files_named_by};
+///
+/// let obj = NamedBytes { name: "m/plane.obj".into(), bytes: b"mtllib a.mtl b.mtl\nmtllib ../x.mtl\n".to_vec() };
+/// assert_eq!(files_named_by(&obj), ["a.mtl", "b.mtl"]);
+/// ```
+#[must_use]
+pub fn files_named_by(model: &NamedBytes) -> Vec<String> {
+    let confined = |uri: &str| {
+        !uri.contains("://")
+            && FilePath::new(uri)
+                .components()
+                .all(|c| matches!(c, std::path::Component::Normal(_)))
+    };
+    let named: Vec<String> = match model_format(&model.name) {
+        Some(ModelFormat::Gltf) => gltf::Gltf::from_slice_without_validation(&model.bytes)
+            .map(|g| {
+                g.buffers()
+                    .filter_map(|b| match b.source() {
+                        gltf::buffer::Source::Uri(uri) if !uri.starts_with("data:") => {
+                            Some(uri.to_owned())
+                        }
+                        _ => None,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
+        Some(ModelFormat::Obj) => String::from_utf8_lossy(&model.bytes)
+            .lines()
+            .filter_map(|l| l.trim_start().strip_prefix("mtllib"))
+            .filter(|rest| rest.starts_with(char::is_whitespace))
+            .flat_map(|rest| {
+                rest.split_whitespace()
+                    .map(str::to_owned)
+                    .collect::<Vec<_>>()
+            })
+            .collect(),
+        _ => Vec::new(),
+    };
+    named.into_iter().filter(|u| confined(u)).collect()
+}
+
 /// The last part of a file's name (after its folders).
 fn base_name(name: &str) -> &str {
     name.rsplit(['/', '\\']).next().unwrap_or(name)

@@ -126,8 +126,7 @@ impl Files {
             && pathfollow_io::scene::is_model_companion(&name)
             && let Some(Source::Bytes(bytes)) = source
         {
-            self.companions.retain(|c| c.name != bytes.name);
-            self.companions.push(bytes);
+            self.add_companion(bytes);
             return;
         }
         let (slot, text) = match role {
@@ -155,6 +154,12 @@ impl Files {
             self.set(role, Some(Source::Bytes(bytes)));
         }
         any
+    }
+
+    /// Keeps a file the model may name (the latest of its name).
+    pub fn add_companion(&mut self, bytes: NamedBytes) {
+        self.companions.retain(|c| c.name != bytes.name);
+        self.companions.push(bytes);
     }
 
     /// The files given by name that the model may name (a `.bin`, an `.mtl`).

@@ -114,6 +114,8 @@ pub struct ViewerOptions {
     pub keys: Option<(usize, pathfollow_core::keys::Interpolation)>,
     /// Draw the model in this one colour (linear RGBA) instead of its own.
     pub model_color: Option<glam::Vec4>,
+    /// The files the model names, at hand (the page fetches them beside its `model=`).
+    pub companions: Vec<pathfollow_io::scene::NamedBytes>,
 }
 
 impl Default for ViewerOptions {
@@ -135,6 +137,7 @@ impl Default for ViewerOptions {
             screenshot: false,
             edit: false,
             model_color: None,
+            companions: Vec::new(),
         }
     }
 }
@@ -556,6 +559,9 @@ impl Viewer {
                 let mut files = files::Files::new(options.path, options.closed, options.model);
                 files.no_tilt = options.no_tilt;
                 files.model_color = options.model_color;
+                for c in options.companions {
+                    files.add_companion(c);
+                }
                 files
             },
             platform: this_platform(),

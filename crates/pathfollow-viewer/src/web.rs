@@ -315,7 +315,7 @@ impl Platform for Page {
                 pick_file(files.delivery(), Role::Model);
             }
         });
-        ui.small("or drop a control-point file or a model (.obj, .stl, .glb) on the page");
+        ui.small("or drop a path or a model (.obj, .stl, .gltf, .glb) on the page");
         // what is picked arrives later, through the delivery
         false
     }
@@ -503,6 +503,22 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
             match fetch(url).await {
                 Ok(bytes) => *slot = Some(Source::Bytes(bytes)),
                 Err(e) => failed.push(e),
+            }
+        }
+    }
+    // what the model names (a .gltf's .bin, an OBJ's .mtl), from beside it on the site;
+    // one that cannot be had is named when the model loads
+    if let (Some(url), Some(Source::Bytes(model))) = (&q.model, &options.model) {
+        let folder = url.rsplit_once('/').map_or("", |(folder, _)| folder);
+        for name in pathfollow_io::scene::files_named_by(model) {
+            let beside = if folder.is_empty() {
+                name.clone()
+            } else {
+                format!("{folder}/{name}")
+            };
+            if let Ok(mut bytes) = fetch(&beside).await {
+                bytes.name = name;
+                options.companions.push(bytes);
             }
         }
     }
