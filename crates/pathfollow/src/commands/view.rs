@@ -32,6 +32,8 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
         edit: args.edit,
         keys: args.keys.map(|k| (k as usize, args.way)),
         model_color: args.model.color,
+        // the desktop reads them beside the model
+        companions: Vec::new(),
     })
     .and_then(|png| match (&args.screenshot, png) {
         (Some(file), Some(png)) => Ok(write_output(Some(file), &[], &png)?),
