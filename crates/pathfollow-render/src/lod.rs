@@ -465,6 +465,81 @@ pub fn path_strokes(
     );
 }
 
+/// [`path_strokes`] but for the segments `skip` (0-based) and their control points that
+/// no other segment shares: the part of a path's drawing that an edit of those segments
+/// leaves as it was (the viewer keeps it drawn while a point is dragged, and draws the
+/// edited stretch over it with [`stretch_strokes`]). A tiny run that reaches into `skip` is
+/// cut at its edges; the curve's polylines and the control polygon break there.
+pub fn path_strokes_around(
+    path: &Path,
+    tree: &SegmentTree,
+    screen: &ScreenMap,
+    (options, cross_half): (&PathOptions, f64),
+    skip: std::ops::Range<usize>,
+    out: &mut impl Extend<Stroke>,
+) {
+    let threads = worker_threads();
+    let mut pieces = Vec::new();
+    for piece in walk_with(tree, screen, threads) {
+        match piece {
+            Piece::Segment { segment, .. } if skip.contains(&segment) => {}
+            Piece::Tiny { first, end } if first < skip.end && skip.start < end => {
+                if first < skip.start {
+                    pieces.push(Piece::Tiny {
+                        first,
+                        end: skip.start,
+                    });
+                }
+                if skip.end < end {
+                    pieces.push(Piece::Tiny {
+                        first: skip.end,
+                        end,
+                    });
+                }
+            }
+            _ => pieces.push(piece),
+        }
+    }
+    strokes_of_pieces(
+        path,
+        &pieces,
+        screen,
+        (options, cross_half),
+        false,
+        threads,
+        out,
+    );
+}
+
+/// The strokes of the segments `segments` (0-based) of `path` alone, each seen one flattened
+/// as [`path_strokes`] flattens it (no tiny runs, no merging across their ends): an edited
+/// stretch, drawn over what [`path_strokes_around`] drew of the rest.
+pub fn stretch_strokes(
+    path: &Path,
+    screen: &ScreenMap,
+    (options, cross_half): (&PathOptions, f64),
+    segments: std::ops::Range<usize>,
+    out: &mut impl Extend<Stroke>,
+) {
+    let curve = path.curve();
+    let pieces: Vec<Piece> = segments
+        .filter_map(|segment| {
+            match screen.see(&Aabb::of(&curve.segment_control_points(segment + 1))) {
+                Seen::Hidden => None,
+                Seen::Tiny => Some(Piece::Segment {
+                    segment,
+                    measurable: true,
+                }),
+                Seen::Large { measurable } => Some(Piece::Segment {
+                    segment,
+                    measurable,
+                }),
+            }
+        })
+        .collect();
+    strokes_of_pieces(path, &pieces, screen, (options, cross_half), false, 1, out);
+}
+
 /// [`path_strokes`] made with `threads` threads: the same strokes for any number.
 fn path_strokes_with(
     path: &Path,
@@ -475,9 +550,31 @@ fn path_strokes_with(
     threads: usize,
     out: &mut impl Extend<Stroke>,
 ) {
-    let curve = path.curve();
     let pieces = walk_with(tree, screen, threads);
-    for run in curve_polylines_with(curve, &pieces, screen, !colored, threads) {
+    strokes_of_pieces(
+        path,
+        &pieces,
+        screen,
+        (options, cross_half),
+        colored,
+        threads,
+        out,
+    );
+}
+
+/// The strokes of the seen `pieces`: the curve, then the control polygon and marks, then
+/// the tangents.
+fn strokes_of_pieces(
+    path: &Path,
+    pieces: &[Piece],
+    screen: &ScreenMap,
+    (options, cross_half): (&PathOptions, f64),
+    colored: bool,
+    threads: usize,
+    out: &mut impl Extend<Stroke>,
+) {
+    let curve = path.curve();
+    for run in curve_polylines_with(curve, pieces, screen, !colored, threads) {
         for w in run.windows(2) {
             let ((u0, a), (u1, b)) = (w[0], w[1]);
             out.extend([Stroke {
@@ -488,10 +585,10 @@ fn path_strokes_with(
         }
     }
     if options.control_polygon {
-        control_polygon(curve, &pieces, screen, (options, cross_half), out);
+        control_polygon(curve, pieces, screen, (options, cross_half), out);
     }
     if options.tangents_per_segment > 0 {
-        tangents(path, &pieces, screen, options, threads, out);
+        tangents(path, pieces, screen, options, threads, out);
     }
 }
 

@@ -24,6 +24,34 @@ use crate::lod::{Part, ScreenMap, SegmentTree, Stroke, path_strokes};
 /// chase cameras have one each).
 const VIEWS_KEPT: usize = 8;
 
+/// What was made for the last few [`VIEWS_KEPT`] keys (cameras and picture sizes), most
+/// recently used first: the one cache of a builder's lines and ribbons.
+struct Kept<K, V>(Mutex<Vec<(K, V)>>);
+
+impl<K: PartialEq, V: Clone> Kept<K, V> {
+    fn new() -> Self {
+        Kept(Mutex::new(Vec::new()))
+    }
+
+    /// The value kept for `key`, else the one `make` makes (then kept).
+    fn get_or_make(&self, key: K, make: impl FnOnce() -> V) -> V {
+        let mut kept = self
+            .0
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some(i) = kept.iter().position(|(k, _)| *k == key) {
+            let entry = kept.remove(i);
+            let value = entry.1.clone();
+            kept.insert(0, entry);
+            return value;
+        }
+        let value = make();
+        kept.insert(0, (key, value.clone()));
+        kept.truncate(VIEWS_KEPT);
+        value
+    }
+}
+
 /// The margin kept around the path for the model, as a fraction of the model's size: the
 /// model's centre is on the path, so it reaches at most half its size (and a little for a
 /// diagonal) beyond it.
@@ -109,7 +137,22 @@ pub struct SceneBuilder {
     view_from_shape: DVec3,
     annotations: Annotations,
     ribbon: Option<Ribbon>,
+    /// Where this builder is an edit of another's path in a short stretch (see
+    /// [`SceneBuilder::edited`]): the lines of the path before the edit, and the segments
+    /// the edit changed.
+    edit: Option<EditedLines>,
 }
+
+/// The segments an edit changed, and the lines of the path before it, of which all but
+/// those segments' stand.
+struct EditedLines {
+    before: Arc<PathLines>,
+    segments: std::ops::Range<usize>,
+}
+
+/// The most segments an edit may change for [`SceneBuilder::edited`] to draw only them
+/// again.
+pub const MAX_EDITED_SEGMENTS: usize = 4096;
 
 /// The ribbon of one method's frames as cameras see it: made at the curve's vertices for
 /// each camera and picture size, and kept while it stays among the last few asked for.
@@ -122,7 +165,7 @@ struct Ribbon {
     /// Where the curve's level of detail comes from.
     lines: Arc<PathLines>,
     /// Most recently used first.
-    kept: Mutex<Vec<(ViewKey, Arc<Mesh>)>>,
+    kept: Kept<ViewKey, Arc<Mesh>>,
 }
 
 impl Ribbon {
@@ -142,38 +185,24 @@ impl Ribbon {
             orienter,
             half_width,
             lines: lines.clone(),
-            kept: Mutex::new(Vec::new()),
+            kept: Kept::new(),
         })
     }
 
     /// The ribbon `camera` sees in a picture of `width x height`.
     fn for_view(&self, camera: &Camera, width: u32, height: u32) -> MeshInstance {
-        let key = ViewKey::new(camera, width, height);
-        let mut kept = self
+        let mesh = self
             .kept
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        let mesh = match kept.iter().position(|(k, _)| *k == key) {
-            Some(i) => {
-                let entry = kept.remove(i);
-                let mesh = entry.1.clone();
-                kept.insert(0, entry);
-                mesh
-            }
-            None => {
+            .get_or_make(ViewKey::new(camera, width, height), || {
                 let screen = ScreenMap::new(camera, width, height);
                 let runs = crate::lod::curve_params(&self.lines.path, &self.lines.tree, &screen);
-                let mesh = Arc::new(crate::ribbon::ribbon_mesh(
+                Arc::new(crate::ribbon::ribbon_mesh(
                     &self.orienter,
                     &runs,
                     self.half_width,
                     &screen,
-                ));
-                kept.insert(0, (key, mesh.clone()));
-                kept.truncate(VIEWS_KEPT);
-                mesh
-            }
-        };
+                ))
+            });
         MeshInstance {
             mesh,
             transform: DMat4::IDENTITY,
@@ -196,7 +225,10 @@ struct PathLines {
     /// The grid, the world axes and the flip marks.
     fixed: Vec<Line>,
     /// Most recently used first.
-    kept: Mutex<Vec<(ViewKey, Arc<Vec<Line>>)>>,
+    kept: Kept<ViewKey, Arc<Vec<Line>>>,
+    /// The lines but for an edited stretch of segments (see [`SceneBuilder::edited`]), of
+    /// the last few cameras and picture sizes, most recently used first.
+    kept_around: Kept<(ViewKey, std::ops::Range<usize>), Arc<Vec<Line>>>,
 }
 
 /// A camera and a picture size, bit for bit.
@@ -280,39 +312,58 @@ impl PathLines {
         }
     }
 
+    /// The lines `camera` sees in a picture of `width x height` but for the segments
+    /// `skip` ([`crate::lod::path_strokes_around`]), the fixed lines with them; made once
+    /// while they are among the last few asked for.
+    fn around(
+        &self,
+        camera: &Camera,
+        (width, height): (u32, u32),
+        skip: &std::ops::Range<usize>,
+    ) -> Arc<Vec<Line>> {
+        let key = (ViewKey::new(camera, width, height), skip.clone());
+        self.kept_around.get_or_make(key, || {
+            let screen = ScreenMap::new(camera, width, height);
+            let mut lines = Styled {
+                lines: Vec::new(),
+                by: self,
+            };
+            crate::lod::path_strokes_around(
+                &self.path,
+                &self.tree,
+                &screen,
+                (&self.options, self.cross_half),
+                skip.clone(),
+                &mut lines,
+            );
+            let mut lines = lines.lines;
+            lines.extend_from_slice(&self.fixed);
+            Arc::new(lines)
+        })
+    }
+
     /// The lines `camera` sees in a picture of `width x height`, made once while they are
     /// among the last few asked for.
     fn for_view(&self, camera: &Camera, width: u32, height: u32) -> Arc<Vec<Line>> {
-        let key = ViewKey::new(camera, width, height);
-        let mut kept = self
-            .kept
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        if let Some(i) = kept.iter().position(|(k, _)| *k == key) {
-            let entry = kept.remove(i);
-            let lines = entry.1.clone();
-            kept.insert(0, entry);
-            return lines;
-        }
-        let screen = ScreenMap::new(camera, width, height);
-        let mut lines = Styled {
-            lines: Vec::new(),
-            by: self,
-        };
-        path_strokes(
-            &self.path,
-            &self.tree,
-            &screen,
-            (&self.options, self.cross_half),
-            self.color.is_some(),
-            &mut lines,
-        );
-        let mut lines = lines.lines;
-        lines.extend_from_slice(&self.fixed);
-        let lines = Arc::new(lines);
-        kept.insert(0, (key, lines.clone()));
-        kept.truncate(VIEWS_KEPT);
-        lines
+        self.kept
+            .get_or_make(ViewKey::new(camera, width, height), || {
+                let screen = ScreenMap::new(camera, width, height);
+                let mut lines = Styled {
+                    lines: Vec::new(),
+                    by: self,
+                };
+                path_strokes(
+                    &self.path,
+                    &self.tree,
+                    &screen,
+                    (&self.options, self.cross_half),
+                    self.color.is_some(),
+                    &mut lines,
+                );
+                let mut lines = lines.lines;
+                lines.extend_from_slice(&self.fixed);
+                Arc::new(lines)
+            })
     }
 }
 
@@ -438,7 +489,8 @@ impl SceneBuilder {
             cross_half: (hi - lo).length() * CONTROL_CROSS,
             color,
             fixed,
-            kept: Mutex::new(Vec::new()),
+            kept: Kept::new(),
+            kept_around: Kept::new(),
         });
         let view_from_shape = view_from_shape(path);
         let orienters: Vec<Orienter> = options
@@ -458,7 +510,62 @@ impl SceneBuilder {
             bounds: (lo, hi),
             view_from_shape,
             annotations: Annotations { color_bar, marks },
+            edit: None,
         }
+    }
+
+    /// This builder's scene for `path`, an edit of its path (or of the path it was itself
+    /// an edit of) that changed at most [`MAX_EDITED_SEGMENTS`] segments and no segment
+    /// count: the path's lines outside the changed stretch are the ones already made (and
+    /// drawn: the renderer keeps their layer while the camera stays), only the stretch's
+    /// are made for each picture, over them. The frame is the new path's: the object, its
+    /// orienters (from `orienters` where they are there) and the stretch. What depends on
+    /// the whole path stays as it was before the edit until a builder is made anew: the
+    /// grid and the default camera's bounds, the flip marks. `None` where that cannot be
+    /// (a coloured curve or a ribbon, which change along the whole path; a longer stretch;
+    /// a path of another segment count): make the builder anew.
+    #[must_use]
+    pub fn edited(&self, path: &Path, orienters: &[Orienter]) -> Option<SceneBuilder> {
+        if self.options.path.curve_color.is_some() || self.ribbon.is_some() {
+            return None;
+        }
+        let before = self
+            .edit
+            .as_ref()
+            .map_or(&self.lines, |e| &e.before)
+            .clone();
+        let stretch = pathfollow_core::influence::EditedStretch::between(&before.path, path);
+        let segments = match stretch {
+            Some(s)
+                if s.before_end == s.after_end
+                    && s.after_end - s.first_segment <= MAX_EDITED_SEGMENTS
+                    && before.path.curve().segment_count() == path.curve().segment_count() =>
+            {
+                s.first_segment..s.after_end
+            }
+            None => 0..0,
+            Some(_) => return None,
+        };
+        let mut pool = orienters.to_vec();
+        let orienters = self
+            .options
+            .methods
+            .iter()
+            .map(|&m| orienter(path, m, &self.options.frames, &mut pool))
+            .collect();
+        Some(SceneBuilder {
+            path: path.clone(),
+            mesh: self.mesh.clone(),
+            model_size: self.model_size,
+            options: self.options.clone(),
+            orienters,
+            lines: before.clone(),
+            bounds: self.bounds,
+            view_from_shape: self.view_from_shape,
+            annotations: self.annotations.clone(),
+            ribbon: None,
+            edit: Some(EditedLines { before, segments }),
+        })
     }
 
     /// One builder per entry of `views`, views of the same path and mesh (compare mode):
@@ -502,6 +609,7 @@ impl SceneBuilder {
                         bounds: first.bounds,
                         view_from_shape: first.view_from_shape,
                         annotations: first.annotations.clone(),
+                        edit: None,
                     }
                 }
                 None => Self::build(path, mesh.clone(), options, &mut pool),
@@ -639,9 +747,29 @@ impl SceneBuilder {
         lines.extend_from_slice(overlays.lines);
         // translucent, so after everything solid
         meshes.extend(ghosts);
+        let static_lines = match &self.edit {
+            // the lines before the edit but for its stretch, and the stretch's of this path
+            Some(e) => {
+                let screen = ScreenMap::new(&camera, width, height);
+                let mut stretch = Styled {
+                    lines: Vec::new(),
+                    by: &e.before,
+                };
+                crate::lod::stretch_strokes(
+                    &self.path,
+                    &screen,
+                    (&e.before.options, e.before.cross_half),
+                    e.segments.clone(),
+                    &mut stretch,
+                );
+                lines.extend(stretch.lines);
+                e.before.around(&camera, (width, height), &e.segments)
+            }
+            None => self.lines.for_view(&camera, width, height),
+        };
         Scene {
             meshes,
-            static_lines: self.lines.for_view(&camera, width, height),
+            static_lines,
             lines,
             line_width_scale: 1.0,
             background: colors::BACKGROUND,

@@ -529,3 +529,76 @@ fn a_keyed_scene_draws_the_exact_pose_as_a_ghost() {
     assert!(n_keyed > 50 && n_plain > 50);
     assert_ne!(plain, keyed);
 }
+
+/// A builder for an edit of a short stretch ([`SceneBuilder::edited`], what the viewer uses
+/// while a point is dragged) draws the picture a builder made anew for the edited path
+/// draws: the stretch's lines are made again, the rest is the one layer kept while the
+/// drag goes on (the same static lines, frame after frame).
+#[test]
+fn an_edited_stretch_draws_what_a_new_builder_draws() {
+    let Some(mut r) = renderer() else { return };
+    let path = walk(400);
+    let model = std::sync::Arc::new(Model::builtin_plane().mesh.sized_for_path(&path, 0.05));
+    // the grid follows the path's box, which an edit may change: without it here; nothing
+    // thinned, so that no mark or tangent is left out in another order at the stretch's ends
+    let options = SceneOptions {
+        path: PathOptions {
+            grid: false,
+            thin: false,
+            ..PathOptions::default()
+        },
+        ..SceneOptions::default()
+    };
+    let base = SceneBuilder::new(&path, model.clone(), options.clone());
+    let (w, h) = (480, 360);
+    let camera = base.default_camera(w as f64 / h as f64);
+    let mut target = r.target(w, h, TargetUse::Read).unwrap();
+    let mut drawn = |scene: &Scene| {
+        r.draw(scene, &mut target).unwrap();
+        target.read().unwrap()
+    };
+    let mut statics = Vec::new();
+    let mut builder = base;
+    for step in 1..=3 {
+        // point 200 dragged a little further each frame (four segments change)
+        let mut points = path.curve().control_points().to_vec();
+        points[200] += glam::DVec3::new(3.0, -2.0, 1.5) * f64::from(step);
+        let moved = Path::new(pathfollow_core::UniformCubicBSpline::new(points, false).unwrap());
+        builder = builder.edited(&moved, &[]).expect("a short stretch");
+        let scene = builder.scene_at(100.0, camera, w, h);
+        statics.push(scene.static_lines.clone());
+        let edited = drawn(&scene);
+        let anew = SceneBuilder::new(&moved, model.clone(), options.clone());
+        let fresh = drawn(&anew.scene_at(100.0, camera, w, h));
+        let differing = edited
+            .rgba
+            .chunks(4)
+            .zip(fresh.rgba.chunks(4))
+            .filter(|(p, q)| p.iter().zip(q.iter()).any(|(a, b)| a.abs_diff(*b) > 40))
+            .count();
+        // a handful where a line meets one at the same depth (without the stretch's own
+        // lines drawn again, about 200 differ)
+        assert!(
+            differing <= 20,
+            "step {step}: {differing} of {} pixels differ from a new builder's",
+            w * h
+        );
+    }
+    assert!(
+        std::sync::Arc::ptr_eq(&statics[1], &statics[2]),
+        "one layer of static lines for the drag"
+    );
+    // what changes along the whole path is made anew
+    let coloured = SceneBuilder::new(
+        &path,
+        model,
+        SceneOptions {
+            path: PathOptions {
+                curve_color: Some(pathfollow_core::compare::Measure::Twist),
+                ..PathOptions::default()
+            },
+            ..SceneOptions::default()
+        },
+    );
+    assert!(coloured.edited(&path, &[]).is_none());
+}

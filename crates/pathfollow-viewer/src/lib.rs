@@ -1181,6 +1181,7 @@ impl eframe::App for Viewer {
                             load: l.load,
                             keyed: self.interpolated.as_ref(),
                             before: self.before_edit.as_ref(),
+                            dragging: self.editor.as_ref().is_some_and(editor::Editor::dragging),
                         },
                         &mut self.settings,
                         self.editor.as_mut(),

@@ -45,6 +45,9 @@ pub(super) struct ViewScene<'a> {
     pub(super) keyed: Option<&'a Interpolated>,
     /// The path before the last edit, drawn faint.
     pub(super) before: Option<&'a BeforeEdit>,
+    /// Whether a gesture is moving points: the views then draw only the stretch it
+    /// changed again ([`SceneBuilder::edited`]), until it ends.
+    pub(super) dragging: bool,
 }
 
 /// One view: its scene builder, the target it is drawn into and the copy's binding of that
@@ -57,8 +60,9 @@ struct View {
 /// The views and their shared camera.
 #[derive(Default)]
 pub(super) struct Views {
-    /// What the builders were made from, and for which load or edit.
-    key: Option<(SceneKey, u64)>,
+    /// What the builders were made from, for which load or edit, and whether during a
+    /// gesture.
+    key: Option<(SceneKey, u64, bool)>,
     /// The load from the files the camera framed.
     framed: Option<u64>,
     views: Vec<View>,
@@ -89,12 +93,30 @@ impl Views {
             methods,
             generation,
             load,
+            dragging,
             ..
         }: ViewScene<'_>,
         settings: &Settings,
     ) {
-        let key = (settings.scene_key(), generation);
+        let key = (settings.scene_key(), generation, dragging);
         if self.key.as_ref() == Some(&key) {
+            return;
+        }
+        // a drag frame of the same scene: the builders draw the changed stretch again, over
+        // the rest as it was drawn (a long path's lines are most of a frame's cost)
+        if dragging
+            && self.framed == Some(load)
+            && self.key.as_ref().is_some_and(|k| k.0 == key.0)
+            && let Some(edited) = self
+                .views
+                .iter()
+                .map(|v| v.builder.edited(path, methods.orienters()))
+                .collect::<Option<Vec<_>>>()
+        {
+            for (view, builder) in self.views.iter_mut().zip(edited) {
+                view.builder = builder;
+            }
+            self.key = Some(key);
             return;
         }
         // keep the targets of the views that stay
