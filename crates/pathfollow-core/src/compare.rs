@@ -356,7 +356,8 @@ pub struct Series {
 /// both poles are 1); banked's bank angle `b` against 90° (`|b|/90°`); axis-angle's angle
 /// `r` between the tangent and the reversed nose `-Z` (`1 - r/180°`); rmf has no such
 /// limit on an open path (0). `orientation` is the method's, `world_up` the world-up
-/// method's at the same sample (banked's bank is measured against it).
+/// method's at the same sample (banked's bank is measured against it; no other method
+/// reads it).
 #[must_use]
 pub fn danger(
     method: Method,

@@ -65,20 +65,33 @@ struct PathData {
 struct ArcTable {
     knots_u: Vec<f64>,
     knots_s: Vec<f64>,
+    /// The length from each knot's predecessor to it (0 for the first): what a segment's
+    /// knots add, which depends on that segment alone (so an edit keeps the increments of
+    /// the segments it left as they were, and only sums them again).
+    knots_ds: Vec<f64>,
 }
 
 impl ArcTable {
     fn new(curve: &UniformCubicBSpline) -> Self {
-        Self::continued(curve, vec![0.0], vec![0.0], 0)
+        let mut table = ArcTable {
+            knots_u: vec![0.0],
+            knots_s: vec![0.0],
+            knots_ds: vec![0.0],
+        };
+        table.continue_over(curve, 0..curve.segment_count());
+        table
     }
 
     /// The table of `curve`, an edit of `old`'s curve whose first `first_changed_segment`
-    /// segments are as they were: `old`'s knots up to that segment, then the rest made
-    /// here, the same bits as [`new`](Self::new) (a segment's knots depend on that segment
-    /// and the length before it only), where the curves share their direction scale (by
-    /// which every length is computed); else made whole.
+    /// segments are as they were: `old`'s knots up to that segment, then the changed
+    /// segments' made here, then (for a curve of the same segments whose last ones are as
+    /// they were, a point moved) the old increments of those last ones summed again: the
+    /// same bits as [`new`](Self::new) (a segment's knots and increments depend on that
+    /// segment alone, its lengths on the length before it), where the curves share their
+    /// direction scale (by which every length is computed); else made whole.
     fn edited(curve: &UniformCubicBSpline, old: &Path, first_changed_segment: usize) -> Self {
-        let first = first_changed_segment.min(curve.segment_count());
+        let segments = curve.segment_count();
+        let first = first_changed_segment.min(segments);
         if old.curve().direction_scale() != curve.direction_scale() || first == 0 {
             return Self::new(curve);
         }
@@ -88,23 +101,47 @@ impl ArcTable {
         if end == 0 || table.knots_u[end - 1] != first as f64 {
             return Self::new(curve);
         }
-        Self::continued(
-            curve,
-            table.knots_u[..end].to_vec(),
-            table.knots_s[..end].to_vec(),
-            first,
-        )
+        let mut new = ArcTable {
+            knots_u: table.knots_u[..end].to_vec(),
+            knots_s: table.knots_s[..end].to_vec(),
+            knots_ds: table.knots_ds[..end].to_vec(),
+        };
+        // segment `s` of an open curve is made of points `s..s + 4`: those after the last
+        // point that changed are as they were
+        let (before, after) = (old.curve().control_points(), curve.control_points());
+        let same_tail = if old.curve().segment_count() == segments
+            && !curve.is_closed()
+            && !old.curve().is_closed()
+        {
+            let unchanged = before
+                .iter()
+                .rev()
+                .zip(after.iter().rev())
+                .take_while(|(a, b)| a == b)
+                .count();
+            // the first segment all of whose points are unchanged
+            (after.len() - unchanged).clamp(first, segments)
+        } else {
+            segments
+        };
+        new.continue_over(curve, first..same_tail);
+        if same_tail < segments {
+            let from = table.knots_u.partition_point(|&u| u <= same_tail as f64);
+            for i in from..table.knots_u.len() {
+                let ds = table.knots_ds[i];
+                let s = new.knots_s.last().copied().unwrap_or(0.0) + ds;
+                new.knots_u.push(table.knots_u[i]);
+                new.knots_s.push(s);
+                new.knots_ds.push(ds);
+            }
+        }
+        new
     }
 
-    /// The knots from segment `from` on appended to those before it.
-    fn continued(
-        curve: &UniformCubicBSpline,
-        mut knots_u: Vec<f64>,
-        mut knots_s: Vec<f64>,
-        from: usize,
-    ) -> Self {
+    /// Adds the knots of `segments` (consecutive, from the table's last knot on).
+    fn continue_over(&mut self, curve: &UniformCubicBSpline, segments: std::ops::Range<usize>) {
         let k = curve.direction_scale();
-        for seg in from..curve.segment_count() {
+        for seg in segments {
             let (a, b) = (seg as f64, seg as f64 + 1.0);
             let whole = gl8_scaled(curve, a, b);
             let tol = INTERVAL_TOLERANCE * whole.max(f64::MIN_POSITIVE);
@@ -112,13 +149,14 @@ impl ArcTable {
             for (lo, hi) in [(a, m), (m, b)] {
                 let estimate = gl8_scaled(curve, lo, hi);
                 adapt(curve, lo, hi, estimate, tol, 0, &mut |u, ds| {
-                    let s = knots_s.last().copied().unwrap_or(0.0) + ds / k;
-                    knots_u.push(u);
-                    knots_s.push(s);
+                    let ds = ds / k;
+                    let s = self.knots_s.last().copied().unwrap_or(0.0) + ds;
+                    self.knots_u.push(u);
+                    self.knots_s.push(s);
+                    self.knots_ds.push(ds);
                 });
             }
         }
-        Self { knots_u, knots_s }
     }
 }
 

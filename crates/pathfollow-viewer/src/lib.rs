@@ -169,6 +169,10 @@ pub struct Report {
     pub edit: EditState,
 }
 
+/// Every method's flips, `u` (shared: a long path has thousands, the same from one frame to
+/// the next).
+pub type Flips = Arc<Vec<(Method, f64)>>;
+
 /// Where the editor stands, and the interpolated keys shown, for tests and tools: the page
 /// writes it into the attributes of its status element (`data-points`, `data-selected`,
 /// `data-edits`, `data-dirty`, `data-keys`), the desktop into the file named by
@@ -189,7 +193,7 @@ pub struct EditState {
     /// The interpolated keys the object is drawn at, where they are on.
     pub keys: Option<KeysShown>,
     /// Every method's flips (`pathfollow compare`'s), `u`.
-    pub flips: Vec<(Method, f64)>,
+    pub flips: Flips,
     /// What the last gesture did to each method (empty before the first).
     pub influence: Vec<ChangeShown>,
 }
@@ -219,6 +223,34 @@ impl KeysShown {
     }
 }
 
+/// `v` to a tenth (`-12.3`), written by integer arithmetic: the state of a 100,000-point
+/// path is 200,000 such numbers, written during drags (a float's exact formatting cost a
+/// tenth of a drag frame).
+fn push_tenths(out: &mut String, v: f32) {
+    let tenths = (f64::from(v) * 10.0).round() as i64;
+    if tenths < 0 {
+        out.push('-');
+    }
+    let mut a = tenths.unsigned_abs();
+    // the digits backwards, the tenth first
+    let mut digits = [0u8; 24];
+    let mut n = 0;
+    loop {
+        digits[n] = b'0' + (a % 10) as u8;
+        n += 1;
+        a /= 10;
+        if a == 0 && n >= 2 {
+            break;
+        }
+    }
+    for (i, &d) in digits[..n].iter().enumerate().rev() {
+        out.push(char::from(d));
+        if i == 1 {
+            out.push('.');
+        }
+    }
+}
+
 impl EditState {
     /// `points` as a JSON array (`null` for a point not shown).
     #[must_use]
@@ -230,7 +262,13 @@ impl EditState {
                 out.push(',');
             }
             match p {
-                Some([x, y]) => out.push_str(&format!("[{x:.1},{y:.1}]")),
+                Some([x, y]) => {
+                    out.push('[');
+                    push_tenths(&mut out, *x);
+                    out.push(',');
+                    push_tenths(&mut out, *y);
+                    out.push(']');
+                }
                 None => out.push_str("null"),
             }
         }
@@ -241,6 +279,13 @@ impl EditState {
     /// The whole state as one JSON object.
     #[must_use]
     pub fn json(&self) -> String {
+        self.json_with_flips(&self.flips_json())
+    }
+
+    /// [`json`](Self::json) with `flips` as [`flips_json`](Self::flips_json) wrote them
+    /// (kept by a writer while they stay: a long path has thousands).
+    #[must_use]
+    pub fn json_with_flips(&self, flips: &str) -> String {
         format!(
             "{{\"points\":{},\"selected\":{:?},\"edits\":{},\"dirty\":{},\"edit\":{},\"keys\":{},\"flips\":{},\"influence\":{}}}",
             self.points_json(),
@@ -251,7 +296,7 @@ impl EditState {
             self.keys
                 .as_ref()
                 .map_or("null".to_owned(), KeysShown::json),
-            self.flips_json(),
+            flips,
             self.influence_json()
         )
     }
@@ -330,7 +375,16 @@ struct Loaded {
     plots_stale: bool,
     /// Every method's flips, as `pathfollow compare --per-segment` [`flip_samples`]
     /// reports them (stale with the plots).
-    flips: Vec<(Method, f64)>,
+    flips: Flips,
+    /// The diagonal of the curve's bounding box, the readout's scale of nearness to
+    /// breaking (stale with the plots: the box takes a pass over the whole path).
+    diagonal: f64,
+}
+
+/// The diagonal of `path`'s curve's bounding box.
+fn diagonal(path: &Path) -> f64 {
+    let (lo, hi) = path.curve().bounding_box();
+    (hi - lo).length()
 }
 
 /// Samples a segment at which the viewer finds the flips: `compare`'s default, fewer on a
@@ -413,14 +467,17 @@ const ANNOUNCEMENTS: usize = 6;
 fn prepare(path: Path, mesh: Arc<Mesh>, generation: u64, load: u64) -> Loaded {
     let methods = EveryMethod::new(&path, &FrameOptions::default());
     let (plots, samples, fallbacks) = analyse(&path, &methods);
-    let flips =
-        pathfollow_core::influence::flips(&methods, flip_samples(path.curve().segment_count()));
+    let flips = Arc::new(pathfollow_core::influence::flips(
+        &methods,
+        flip_samples(path.curve().segment_count()),
+    ));
     Loaded {
         flips,
         plots,
         samples,
         points: path.curve().control_points().len(),
         mesh,
+        diagonal: diagonal(&path),
         path,
         fallbacks,
         methods,
@@ -472,7 +529,10 @@ fn after_edit(
         (old.plots.clone(), old.samples, old.fallbacks.clone())
     };
     let flips = if live {
-        pathfollow_core::influence::flips(&methods, flip_samples(path.curve().segment_count()))
+        Arc::new(pathfollow_core::influence::flips(
+            &methods,
+            flip_samples(path.curve().segment_count()),
+        ))
     } else {
         old.flips.clone()
     };
@@ -482,6 +542,7 @@ fn after_edit(
         samples,
         points: path.curve().control_points().len(),
         mesh: old.mesh.clone(),
+        diagonal: if live { diagonal(&path) } else { old.diagonal },
         path,
         fallbacks,
         methods,
@@ -702,10 +763,11 @@ impl Viewer {
         if l.plots_stale {
             let old = l.flips.clone();
             (l.plots, l.samples, l.fallbacks) = analyse(&l.path, &l.methods);
-            l.flips = pathfollow_core::influence::flips(
+            l.flips = Arc::new(pathfollow_core::influence::flips(
                 &l.methods,
                 flip_samples(l.path.curve().segment_count()),
-            );
+            ));
+            l.diagonal = diagonal(&l.path);
             l.plots_stale = false;
             if let Some((start, _)) = &self.gesture_start {
                 let stretch =
@@ -927,12 +989,17 @@ impl Viewer {
                 rotation: orientation.rotation,
                 sequence: self.key_options.sequence,
                 danger: {
-                    let (lo, hi) = l.path.curve().bounding_box();
-                    let world_up = l.methods.get(Method::WorldUp).at(u);
+                    // world-up's frame only for banked, the one method measured against
+                    // it (it is carried along the path: dear after a point dragged)
+                    let world_up = if method == Method::Banked {
+                        l.methods.get(Method::WorldUp).at(u)
+                    } else {
+                        orientation
+                    };
                     let d = pathfollow_core::compare::danger(
                         method,
                         &l.path.eval(u),
-                        (hi - lo).length(),
+                        l.diagonal,
                         l.methods.get(method).options().world_up,
                         &orientation,
                         &world_up,
@@ -1251,5 +1318,21 @@ impl eframe::App for Viewer {
         }
         self.quit_when_due(ui, elapsed);
         ui.ctx().request_repaint();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tenths_are_written_as_the_formatter_writes_them() {
+        for v in [0.0f32, 5.0, 12.34, -3.96, 1279.95, -0.04, 0.06, 99999.9] {
+            let mut out = String::new();
+            push_tenths(&mut out, v);
+            let expected = format!("{:.1}", (f64::from(v) * 10.0).round() / 10.0);
+            // the formatter keeps the sign of a negative zero
+            assert_eq!(out, expected.replace("-0.0", "0.0"), "{v}");
+        }
     }
 }
