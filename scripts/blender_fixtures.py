@@ -1,5 +1,15 @@
-# Blender (bpy) as an independent writer: a mesh under a rotated parent with a negative
-# scale, two coloured materials; written as .glb, .gltf + .bin, and OBJ + MTL.
+# Blender (bpy) as an independent writer of the model reader's fixtures
+# (crates/pathfollow-io/tests/data/writers/): a mesh under a rotated parent with a negative
+# scale, two coloured materials; written as .glb, .gltf + .bin, and OBJ + MTL, with
+# blender.json holding Blender's own triangle count, world-space box (glTF's +Y up) and
+# colours, the tests' expected values.
+#
+#     python3 -m venv /tmp/bpy && /tmp/bpy/bin/pip install bpy==4.2.0   (Python 3.11)
+#     /tmp/bpy/bin/python scripts/blender_fixtures.py -- crates/pathfollow-io/tests/data/writers
+#
+# The gltfpack files come from Blender's .glb (npm's gltfpack 1.3.0):
+#     gltfpack -i blender.glb -o gltfpack-quantized.glb      (KHR_mesh_quantization)
+#     gltfpack -i blender.glb -o gltfpack-meshopt.glb -c     (EXT_meshopt_compression)
 import bpy, bmesh, json, sys, mathutils
 out = sys.argv[sys.argv.index("--") + 1]
 bpy.ops.wm.read_factory_settings(use_empty=True)
