@@ -60,24 +60,20 @@ impl Model {
         // parsed once, then validated here: the crate's validation looks up each POSITION
         // accessor without a bounds check, so such a reference is checked first, and it
         // refuses an extension it does not know before the extension can be named
-        let mut gltf = gltf::Gltf::from_slice_without_validation(bytes)
+        let gltf::Gltf { document, mut blob } = gltf::Gltf::from_slice_without_validation(bytes)
             .map_err(|e| bad(format!("not a glTF 2.0 file: {e}")))?;
-        if let Some(extension) = gltf
-            .extensions_required()
-            .find(|&e| !READ_EXTENSIONS.contains(&e))
+        let mut json = document.into_json();
+        if let Some(extension) = json
+            .extensions_required
+            .iter()
+            .find(|e| !READ_EXTENSIONS.contains(&e.as_str()))
         {
             return Err(bad(unsupported(extension)));
         }
         // the crate's validation refuses every required extension it does not implement,
         // which includes those read here: they are taken off its list first
-        let document = std::mem::replace(
-            &mut gltf.document,
-            gltf::Document::from_json_without_validation(gltf::json::Root::default()),
-        );
-        let mut json = document.into_json();
-        json.extensions_required
-            .retain(|e| !READ_EXTENSIONS.contains(&e.as_str()));
-        gltf.document = gltf::Document::from_json_without_validation(json);
+        json.extensions_required.clear();
+        let gltf = gltf::Document::from_json_without_validation(json);
         let root = gltf.as_json();
         let position =
             gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
@@ -105,7 +101,6 @@ impl Model {
             return Err(bad(format!("not a valid glTF 2.0 file: {first}")));
         }
         // the binary chunk is the first buffer's, taken rather than copied
-        let mut blob = gltf.blob.take();
         let buffers: Vec<Vec<u8>> = gltf
             .buffers()
             .map(|b| {
@@ -470,14 +465,9 @@ fn vec3s<'a, 's>(
     ) -> Result<Vec<[f32; 3]>, String> {
         let size = std::mem::size_of::<T>();
         if let Some(p) = packed(accessor, buffer) {
-            return Ok(if size == 4 {
-                // f32: decoded here, the crate's item reader is not inlined
-                p.elements(|b| [0, 4, 8].map(|k| f32::from_bits(le_u32(&b[k..]))))
-                    .collect()
-            } else {
-                p.elements(|b| [0, 1, 2].map(|k| to_f32(T::from_slice(&b[k * size..]))))
-                    .collect()
-            });
+            return Ok(p
+                .elements(|b| [0, 1, 2].map(|k| to_f32(T::from_slice(&b[k * size..]))))
+                .collect());
         }
         Iter::<[T; 3]>::new(accessor.clone(), buffer.clone())
             .map(|it| it.map(|v| v.map(&to_f32)).collect())
@@ -485,7 +475,13 @@ fn vec3s<'a, 's>(
     }
     let normalized = accessor.normalized();
     match (accessor.data_type(), normalized) {
-        (DataType::F32, _) => read::<f32>(accessor, buffer, |c| c),
+        // decoded here where plain: the crate's reader of one float is not inlined
+        (DataType::F32, _) => match packed(accessor, buffer) {
+            Some(p) => Ok(p
+                .elements(|b| [0, 4, 8].map(|k| f32::from_bits(le_u32(&b[k..]))))
+                .collect()),
+            None => read::<f32>(accessor, buffer, |c| c),
+        },
         (DataType::I8, true) => read::<i8>(accessor, buffer, |c| (f32::from(c) / 127.0).max(-1.0)),
         (DataType::U8, true) => read::<u8>(accessor, buffer, |c| f32::from(c) / 255.0),
         (DataType::I16, true) => {

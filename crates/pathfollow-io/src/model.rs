@@ -102,7 +102,7 @@ impl Model {
                 .line(raw)
                 .map_err(|message| InputError::line(file, i + 1, message))?;
             if let Some(names) = reader.libraries_named.take() {
-                reader.read_libraries(&names, file, i + 1, resolve);
+                reader.read_libraries(&names, file, resolve);
             }
         }
         reader.end_object();
@@ -171,6 +171,7 @@ struct ObjReader {
     libraries_named: Option<String>,
     /// The line of each material's first `usemtl`, for notes.
     first_used_on: Vec<usize>,
+    /// The line being read (1-based), for notes.
     line_number: usize,
     notes: Vec<String>,
 }
@@ -368,9 +369,10 @@ impl ObjReader {
         self.objects += 1;
     }
 
-    /// Reads the libraries of an `mtllib` line (on line `line` of `file`): every word a
+    /// Reads the libraries of the `mtllib` line just read (of `file`): every word a
     /// library's relative address. One that cannot be had is a note.
-    fn read_libraries(&mut self, names: &str, file: &str, line: usize, resolve: &Resolve<'_>) {
+    fn read_libraries(&mut self, names: &str, file: &str, resolve: &Resolve<'_>) {
+        let line = self.line_number;
         for name in names.split_whitespace() {
             match resolve(name) {
                 Ok(bytes) => {

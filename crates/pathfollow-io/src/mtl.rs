@@ -35,12 +35,9 @@ impl Library {
         let mut lib = Library::default();
         for (i, raw) in text.lines().enumerate() {
             let content = raw.find('#').map_or(raw, |k| &raw[..k]).trim();
-            let Some((keyword, rest)) = content
+            let (keyword, rest) = content
                 .split_once(char::is_whitespace)
-                .or(Some((content, "")))
-            else {
-                continue;
-            };
+                .unwrap_or((content, ""));
             let note = |what: String| format!("{file}:{}: note: {what}", i + 1);
             match keyword {
                 "newmtl" => lib.materials.push((rest.trim().to_owned(), None)),

@@ -150,12 +150,6 @@ pub fn load_model(file: Option<&NamedBytes>, at_hand: &[NamedBytes]) -> Result<M
 /// ```
 #[must_use]
 pub fn files_named_by(model: &NamedBytes) -> Vec<String> {
-    let confined = |uri: &str| {
-        !uri.contains("://")
-            && FilePath::new(uri)
-                .components()
-                .all(|c| matches!(c, std::path::Component::Normal(_)))
-    };
     let named: Vec<String> = match model_format(&model.name) {
         Some(ModelFormat::Gltf) => gltf::Gltf::from_slice_without_validation(&model.bytes)
             .map(|g| {
@@ -181,7 +175,7 @@ pub fn files_named_by(model: &NamedBytes) -> Vec<String> {
             .collect(),
         _ => Vec::new(),
     };
-    named.into_iter().filter(|u| confined(u)).collect()
+    named.into_iter().filter(|u| is_confined(u)).collect()
 }
 
 /// The last part of a file's name (after its folders).
@@ -203,11 +197,7 @@ pub fn is_model_companion(name: &str) -> bool {
 /// from the folder of the model `model` (a file name): never outside it (no absolute
 /// address, no `..`).
 pub(crate) fn beside(model: &str, uri: &str) -> Result<Vec<u8>, String> {
-    let relative = FilePath::new(uri);
-    let confined = relative
-        .components()
-        .all(|c| matches!(c, std::path::Component::Normal(_)));
-    if !confined || uri.contains("://") {
+    if !is_confined(uri) {
         return Err(format!(
             "{uri}: a file the model needs must be beside it, not outside its folder"
         ));
@@ -215,7 +205,7 @@ pub(crate) fn beside(model: &str, uri: &str) -> Result<Vec<u8>, String> {
     let path = FilePath::new(model)
         .parent()
         .unwrap_or(FilePath::new(""))
-        .join(relative);
+        .join(uri);
     std::fs::read(&path).map_err(|e| {
         format!(
             "needs {}, beside it: cannot read it: {}",
@@ -223,6 +213,15 @@ pub(crate) fn beside(model: &str, uri: &str) -> Result<Vec<u8>, String> {
             crate::plain_cause(&e)
         )
     })
+}
+
+/// Whether `uri` names a file in the model's folder or below it: relative, no `..`, no
+/// scheme.
+fn is_confined(uri: &str) -> bool {
+    !uri.contains("://")
+        && FilePath::new(uri)
+            .components()
+            .all(|c| matches!(c, std::path::Component::Normal(_)))
 }
 
 /// The model formats read.

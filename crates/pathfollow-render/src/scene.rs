@@ -323,22 +323,16 @@ impl PathLines {
     ) -> Arc<Vec<Line>> {
         let key = (ViewKey::new(camera, width, height), skip.clone());
         self.kept_around.get_or_make(key, || {
-            let screen = ScreenMap::new(camera, width, height);
-            let mut lines = Styled {
-                lines: Vec::new(),
-                by: self,
-            };
-            crate::lod::path_strokes_around(
-                &self.path,
-                &self.tree,
-                &screen,
-                (&self.options, self.cross_half),
-                skip.clone(),
-                &mut lines,
-            );
-            let mut lines = lines.lines;
-            lines.extend_from_slice(&self.fixed);
-            Arc::new(lines)
+            self.lines_with(camera, (width, height), |screen, lines| {
+                crate::lod::path_strokes_around(
+                    &self.path,
+                    &self.tree,
+                    screen,
+                    (&self.options, self.cross_half),
+                    skip.clone(),
+                    lines,
+                );
+            })
         })
     }
 
@@ -347,23 +341,35 @@ impl PathLines {
     fn for_view(&self, camera: &Camera, width: u32, height: u32) -> Arc<Vec<Line>> {
         self.kept
             .get_or_make(ViewKey::new(camera, width, height), || {
-                let screen = ScreenMap::new(camera, width, height);
-                let mut lines = Styled {
-                    lines: Vec::new(),
-                    by: self,
-                };
-                path_strokes(
-                    &self.path,
-                    &self.tree,
-                    &screen,
-                    (&self.options, self.cross_half),
-                    self.color.is_some(),
-                    &mut lines,
-                );
-                let mut lines = lines.lines;
-                lines.extend_from_slice(&self.fixed);
-                Arc::new(lines)
+                self.lines_with(camera, (width, height), |screen, lines| {
+                    path_strokes(
+                        &self.path,
+                        &self.tree,
+                        screen,
+                        (&self.options, self.cross_half),
+                        self.color.is_some(),
+                        lines,
+                    );
+                })
             })
+    }
+
+    /// The lines `strokes` hands out for `camera`'s picture, styled, then the fixed lines.
+    fn lines_with(
+        &self,
+        camera: &Camera,
+        (width, height): (u32, u32),
+        strokes: impl FnOnce(&ScreenMap, &mut Styled<'_>),
+    ) -> Arc<Vec<Line>> {
+        let screen = ScreenMap::new(camera, width, height);
+        let mut styled = Styled {
+            lines: Vec::new(),
+            by: self,
+        };
+        strokes(&screen, &mut styled);
+        let mut lines = styled.lines;
+        lines.extend_from_slice(&self.fixed);
+        Arc::new(lines)
     }
 }
 
