@@ -48,9 +48,21 @@ pub struct LoadedPath {
     pub notes: Vec<String>,
 }
 
-/// The path of `file` (the assignment's spiral for `None`), open or `closed`, with the
-/// file's tilts where it has a fourth column. Repeated points are allowed and give a note
-/// each: the tangent vanishes near them.
+/// Which path to load and how: the control-point file (the assignment's spiral for
+/// `None`), open or closed, with its tilts or without.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PathRequest<'a> {
+    /// The control-point file; `None`: the built-in spiral.
+    pub file: Option<&'a NamedBytes>,
+    /// Wrap the control polygon.
+    pub closed: bool,
+    /// Ignore the file's tilts (a fourth column).
+    pub no_tilt: bool,
+}
+
+/// The path `request` names, with the file's tilts where it has a fourth column (unless
+/// `no_tilt`). Repeated points are allowed and give a note each: the tangent vanishes near
+/// them.
 ///
 /// # Errors
 ///
@@ -60,16 +72,25 @@ pub struct LoadedPath {
 /// # Examples
 ///
 /// ```
-/// use pathfollow_io::scene::{NamedBytes, load_path};
+/// use pathfollow_io::scene::{NamedBytes, PathRequest, load_path};
 ///
 /// let file = NamedBytes { name: "p.txt".into(), bytes: b"0 0 0\n1 0 0\n1 0 0\n2 1 0\n3 0 0\n".to_vec() };
-/// let loaded = load_path(Some(&file), false)?;
+/// let loaded = load_path(&PathRequest { file: Some(&file), ..PathRequest::default() })?;
 /// assert_eq!(loaded.path.curve().segment_count(), 2);
 /// assert_eq!(loaded.notes, ["p.txt:3: note: point repeats the one on line 2; the tangent vanishes near there"]);
-/// assert_eq!(load_path(None, false)?.name, "the built-in spiral");
+/// assert_eq!(load_path(&PathRequest::default())?.name, "the built-in spiral");
 /// # Ok::<(), pathfollow_io::InputError>(())
 /// ```
-pub fn load_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, InputError> {
+pub fn load_path(request: &PathRequest<'_>) -> Result<LoadedPath, InputError> {
+    let mut loaded = read_path(request.file, request.closed)?;
+    if request.no_tilt {
+        loaded.path = loaded.path.without_tilt();
+    }
+    Ok(loaded)
+}
+
+/// The path of `file` as [`load_path`] reads it, with its tilts.
+fn read_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, InputError> {
     let Some(file) = file else {
         return Ok(LoadedPath {
             path: Path::new(builtin::spiral_curve(closed)),
@@ -248,6 +269,55 @@ pub fn model_format(name: &str) -> Option<ModelFormat> {
         "gltf" | "glb" => Some(ModelFormat::Gltf),
         _ => None,
     }
+}
+
+/// What a front end shows: a path and a model, loaded together.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SceneRequest<'a> {
+    /// The path.
+    pub path: PathRequest<'a>,
+    /// The model file; `None`: pathfollow's plane.
+    pub model: Option<&'a NamedBytes>,
+    /// The files the model names, at hand (the page's dropped or fetched files).
+    pub at_hand: &'a [NamedBytes],
+    /// The model's largest extent as a fraction of the diagonal of the path's bounding
+    /// box; `None`: as it is in its file.
+    pub model_size: Option<f64>,
+    /// The model drawn in this one colour (linear RGBA) instead of its own.
+    pub model_color: Option<glam::Vec4>,
+}
+
+/// A path and a model loaded together ([`load_scene`]).
+#[derive(Debug, Clone)]
+pub struct LoadedScene {
+    /// The path and where it came from.
+    pub path: LoadedPath,
+    /// The model's mesh, centred and sized as asked, painted where asked.
+    pub mesh: Mesh,
+    /// The path's notes, then the model's.
+    pub notes: Vec<String>,
+}
+
+/// The scene `request` names, as every front end loads it: the path ([`load_path`]),
+/// refused where single precision cannot draw it ([`require_single_precision`]), then the
+/// model ([`load_model`]), sized for the path ([`sized_mesh`]) and painted in
+/// `model_color` where one is given.
+///
+/// # Errors
+///
+/// [`InputError`] naming the file and the line, the path's first.
+pub fn load_scene(request: &SceneRequest<'_>) -> Result<LoadedScene, InputError> {
+    let path = load_path(&request.path)?;
+    require_single_precision(&path)?;
+    let model = load_model(request.model, request.at_hand)?;
+    let mut notes = path.notes.clone();
+    notes.extend(model.notes.iter().cloned());
+    let mesh = sized_mesh(model, &path.path, request.model_size);
+    let mesh = match request.model_color {
+        Some(color) => mesh.painted(color),
+        None => mesh,
+    };
+    Ok(LoadedScene { path, mesh, notes })
 }
 
 /// `model`'s mesh sized for `path` (`Some(fraction)` of its bounding-box diagonal), or as it

@@ -7,11 +7,8 @@
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
-use eframe::egui;
 use pathfollow_io::InputError;
 use pathfollow_io::scene::NamedBytes;
-
-use crate::platform::Platform;
 
 /// How often files on disk are checked for changes, seconds.
 const WATCH_INTERVAL_S: f64 = 0.5;
@@ -224,17 +221,5 @@ impl Files {
     /// The names typed or shown for the control points and the model.
     pub(crate) fn texts_mut(&mut self) -> (&mut String, &mut String) {
         (&mut self.path_text, &mut self.model_text)
-    }
-
-    /// Their part of the panel, through the platform's way of choosing files; whether to
-    /// load again.
-    pub(crate) fn ui(&mut self, ui: &mut egui::Ui, platform: &mut dyn Platform) -> bool {
-        let mut reload = platform.files_ui(self, ui);
-        reload |= ui.checkbox(&mut self.closed, "closed loop").changed();
-        reload |= ui
-            .checkbox(&mut self.no_tilt, "ignore the file's tilt")
-            .on_hover_text("a fourth number a line: the point's roll about the tangent, degrees")
-            .changed();
-        reload
     }
 }

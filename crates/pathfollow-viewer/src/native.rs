@@ -23,9 +23,6 @@ struct DesktopApp {
     /// The state last written, and when.
     written: EditState,
     written_at: Option<std::time::Instant>,
-    /// The flips last written and their JSON (the same list from one load or edit to the
-    /// next: thousands on a long path, whose JSON would cost a drag a frame in ten).
-    flips_written: Option<(crate::Flips, String)>,
 }
 
 /// The state file is written at most this often, seconds (a drag changes it every frame).
@@ -48,15 +45,7 @@ impl eframe::App for DesktopApp {
             // written whole and renamed, so that a reader never sees half of it (a side
             // channel for tests: no fsync, unlike the outputs)
             let tmp = file.with_extension("tmp");
-            let flips = match &self.flips_written {
-                Some((flips, json)) if Arc::ptr_eq(flips, &state.flips) => json.clone(),
-                _ => {
-                    let json = state.flips_json();
-                    self.flips_written = Some((state.flips.clone(), json.clone()));
-                    json
-                }
-            };
-            if std::fs::write(&tmp, state.json_with_flips(&flips)).is_ok() {
+            if std::fs::write(&tmp, crate::state::json(&state)).is_ok() {
                 let _ = std::fs::rename(&tmp, file);
             }
             self.written = state;
@@ -222,7 +211,6 @@ pub fn run(options: ViewerOptions) -> Result<Outcome> {
                 state_file,
                 written: EditState::default(),
                 written_at: None,
-                flips_written: None,
             }))
         }),
     )

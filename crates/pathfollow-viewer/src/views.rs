@@ -18,7 +18,7 @@ use super::before::BeforeEdit;
 use super::blit::Blit;
 use super::camera::{OrbitCamera, chase};
 use super::color32;
-use super::editor::{Editor, Shown as EditShown, ViewGeometry};
+use super::editor::{Editor, ScreenRect, Shown as EditShown, ViewGeometry};
 use super::keyed::Interpolated;
 use super::settings::{SceneKey, Settings};
 
@@ -246,7 +246,11 @@ impl Views {
             ui.painter().add(blit.paint(rect, bound));
             let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
             annotate(ui, rect, view.builder.annotations(), &camera, (w, h));
-            let geometry = ViewGeometry::new(rect, camera, (w, h));
+            let screen = ScreenRect {
+                min: glam::Vec2::new(rect.min.x, rect.min.y),
+                max: glam::Vec2::new(rect.max.x, rect.max.y),
+            };
+            let geometry = ViewGeometry::new(screen, camera, (w, h));
             let shown = EditShown {
                 path,
                 methods,

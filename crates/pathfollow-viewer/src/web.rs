@@ -217,6 +217,7 @@ fn wire_save_and_leave() {
 /// keys shown, or `null`), `data-flips` (every method's flips, `[{"method", "u"}]`) and
 /// `data-influence` (what the last gesture did to each method).
 fn set_edit_attributes(state: &crate::EditState) {
+    use crate::state::json;
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
         return;
     };
@@ -233,26 +234,22 @@ fn set_edit_attributes(state: &crate::EditState) {
             (r.left() as f32, r.top() as f32)
         })
         .unwrap_or_default();
-    let shifted = crate::EditState {
-        points: state
+    let shifted = crate::Points(
+        state
             .points
+            .0
             .iter()
             .map(|p| p.map(|[x, y]| [x + dx, y + dy]))
             .collect(),
-        ..state.clone()
-    };
-    let _ = e.set_attribute("data-points", &shifted.points_json());
+    );
+    let _ = e.set_attribute("data-points", &json(&shifted));
     let _ = e.set_attribute("data-selected", &format!("{:?}", state.selected));
     let _ = e.set_attribute("data-edits", &state.edits.to_string());
     let _ = e.set_attribute("data-dirty", if state.dirty { "1" } else { "0" });
     let _ = e.set_attribute("data-edit", if state.on { "1" } else { "0" });
-    let keys = state
-        .keys
-        .as_ref()
-        .map_or_else(|| "null".to_owned(), crate::KeysShown::json);
-    let _ = e.set_attribute("data-keys", &keys);
-    let _ = e.set_attribute("data-flips", &state.flips_json());
-    let _ = e.set_attribute("data-influence", &state.influence_json());
+    let _ = e.set_attribute("data-keys", &json(&state.keys));
+    let _ = e.set_attribute("data-flips", &json(&state.flips));
+    let _ = e.set_attribute("data-influence", &json(&state.influence));
 }
 
 /// Sets the status element's text.

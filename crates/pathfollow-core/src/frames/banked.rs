@@ -27,57 +27,15 @@
 
 use std::sync::Arc;
 
-use glam::DVec3;
+use glam::{DQuat, DVec3};
 
 use super::grid::{Knot, Rule, Step};
-use super::propagation::{Prepared, Table};
+use super::propagation::{Prepared, Table, Walker};
 use super::world_up::{self, WorldUp};
-use super::{Frame, Setup};
+use super::{BankOptions, Frame, FrameOptions, Orientation, Setup};
 use crate::path::Path;
 
 const SAMPLES_PER_SEGMENT: usize = 32;
-
-/// Parameters of the bank model.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BankOptions {
-    /// Speed along the path, in path units per second. `None`: the path's length covered in
-    /// 10 seconds.
-    pub speed: Option<f64>,
-    /// Gravity, in path units per second squared. Default 9.81 (metres).
-    pub gravity: f64,
-    /// Largest roll angle, radians. Default 60°.
-    pub max_roll: f64,
-    /// Smoothing window, in seconds of travel. Default 0.5 s; 0 disables smoothing.
-    pub smoothing: f64,
-}
-
-/// Standard gravity, m/s² (path units per second squared when the path is in metres).
-pub const DEFAULT_GRAVITY: f64 = 9.81;
-
-/// The default largest bank angle, degrees.
-pub const DEFAULT_MAX_ROLL_DEG: f64 = 60.0;
-
-/// The default smoothing window of the bank angle, seconds of travel.
-pub const DEFAULT_SMOOTHING_S: f64 = 0.5;
-
-impl Default for BankOptions {
-    fn default() -> Self {
-        Self {
-            speed: None,
-            gravity: DEFAULT_GRAVITY,
-            max_roll: DEFAULT_MAX_ROLL_DEG.to_radians(),
-            smoothing: DEFAULT_SMOOTHING_S,
-        }
-    }
-}
-
-impl BankOptions {
-    /// The speed in use on `path`.
-    #[must_use]
-    pub fn speed_on(&self, path: &Path) -> f64 {
-        self.speed.unwrap_or(path.length() / 10.0)
-    }
-}
 
 /// The world-up frame rolled by the bank profile, as a [`Rule`] of the grid: its steps
 /// along the grid are world-up's (the knots hold the frame before the roll), its queries
@@ -118,9 +76,73 @@ impl Rule for Banked {
     }
 }
 
-/// `banked` prepared on a path: the world-up grid made whole, the profile from its frames,
-/// and the same grid answering with the roll.
+/// `banked` prepared on a path when first asked ([`Lazy`]).
 pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared> {
+    Arc::new(Lazy {
+        path: setup.path.clone(),
+        options: *setup.options,
+        first_stretch_shift: setup.first_stretch_shift,
+        made: std::sync::OnceLock::new(),
+    })
+}
+
+/// `banked` prepared when first asked: its profile is made from the world-up frames of
+/// the whole path, which an orienter that is never asked (the viewer's, while a point of a
+/// long path is dragged and only another method is shown) should not cost.
+#[derive(Debug)]
+struct Lazy {
+    path: Path,
+    options: FrameOptions,
+    first_stretch_shift: u32,
+    made: std::sync::OnceLock<Arc<dyn Prepared>>,
+}
+
+impl Lazy {
+    fn get(&self) -> &Arc<dyn Prepared> {
+        self.made.get_or_init(|| {
+            prepare_whole(&Setup::new(
+                &self.path,
+                &self.options,
+                self.first_stretch_shift,
+            ))
+        })
+    }
+}
+
+impl Prepared for Lazy {
+    fn at(&self, u: f64) -> Orientation {
+        self.get().at(u)
+    }
+
+    fn rotations_into(&self, us: &[f64], out: &mut Vec<DQuat>) {
+        self.get().rotations_into(us, out);
+    }
+
+    fn falls_back(&self, u: f64) -> bool {
+        self.get().falls_back(u)
+    }
+
+    fn walk(self: Arc<Self>) -> Box<dyn Walker> {
+        self.get().clone().walk()
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn closing_twist(&self) -> Option<f64> {
+        self.get().closing_twist()
+    }
+
+    #[cfg(test)]
+    fn stretches_made(&self) -> usize {
+        self.get().stretches_made()
+    }
+}
+
+/// `banked` prepared on a path now: the world-up grid made whole, the profile from its
+/// frames, and the same grid answering with the roll.
+fn prepare_whole(setup: &Setup<'_>) -> Arc<dyn Prepared> {
     let world = Table::new(setup.path, world_up::grid(setup), setup.first_stretch_shift);
     world.make_whole();
     let us = BankProfile::params(setup.path);

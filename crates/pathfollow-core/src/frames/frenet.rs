@@ -130,3 +130,16 @@ pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared> {
     let grid = Grid::new(setup.path, Binormal, first_up);
     Arc::new(Table::new(setup.path, grid, setup.first_stretch_shift))
 }
+
+/// The first up vector for methods that start from the world up: `world_up` made normal to
+/// the tangent at `u = 0`; where it is along that tangent, the first well-defined Frenet up
+/// of the path; failing that (a straight path along the world up) any perpendicular.
+pub(super) fn initial_up(path: &Path, world_up: DVec3) -> DVec3 {
+    let forward = path.curve().unit_tangent(0.0).unwrap_or(DVec3::Z);
+    if let Some(f) = Frame::from_forward_up(forward, world_up) {
+        return f.up;
+    }
+    first_binormal(path)
+        .and_then(|b| Frame::from_forward_up(forward, b))
+        .map_or_else(|| any_perpendicular(forward), |f| f.up)
+}

@@ -42,6 +42,13 @@ pub(super) trait Propagation: fmt::Debug + Send + Sync + Sized + 'static {
     /// The orientation at `u` (in `[0, u_max]`, in one of `stretch`'s segments).
     fn orientation(&self, path: &Path, stretch: &Self::Stretch, u: f64) -> Orientation;
 
+    /// The leftover twist around a closed loop that the propagation spread, radians, as its
+    /// `last` stretch keeps it; `None` by default (only `rmf` closes a loop so).
+    fn closing_twist(last: &Self::Stretch) -> Option<f64> {
+        let _ = last;
+        None
+    }
+
     /// The rotations at the first queries of `us` that lie in `stretch` once clamped to
     /// `[0, u_max]` (in its `span`), appended to `out`: bit for bit those of
     /// [`orientation`](Self::orientation). Returns how many it answered: it stops at the
@@ -161,6 +168,13 @@ pub(super) trait Prepared: fmt::Debug + Send + Sync {
 
     /// Itself, to be told apart from other kinds of prepared methods.
     fn as_any(&self) -> &dyn std::any::Any;
+
+    /// On a closed path, the leftover twist of the method's raw frames around the loop,
+    /// radians, where the method spreads one to close the loop (`rmf`'s holonomy); `None`
+    /// by default.
+    fn closing_twist(&self) -> Option<f64> {
+        None
+    }
 
     /// Takes from `old`, the same method prepared on the path before an edit that left
     /// its first `first_changed_segment` segments as they were, what it carried along them
@@ -297,6 +311,7 @@ impl<P: Propagation> Table<P> {
     }
 
     /// The stretches made so far, in order.
+    #[cfg(test)]
     pub(super) fn made(&self) -> impl Iterator<Item = &P::Stretch> {
         self.stretches.made()
     }
@@ -331,6 +346,10 @@ impl<P: Propagation> Prepared for Table<P> {
 
     fn as_any(&self) -> &dyn std::any::Any {
         self
+    }
+
+    fn closing_twist(&self) -> Option<f64> {
+        self.stretches.made().last().and_then(P::closing_twist)
     }
 
     /// The stretches of `old`'s table wholly before the edit, where they hold the same bits

@@ -38,7 +38,7 @@
 //! rotations in turn; a group with a rare branch goes a step at a time.
 //!
 //! The first up vector is the world up made normal to the first tangent (see
-//! [`initial_up`](super::initial_up)). On a closed curve the transported frame comes back
+//! [`initial_up`](super::frenet::initial_up)). On a closed curve the transported frame comes back
 //! twisted by some angle `θ` about the tangent; that leftover twist is spread linearly in
 //! arc length (the up at arc length `s` is turned by `θ s / L`) so that the loop closes
 //! exactly. That needs the whole loop, so a closed path's grid is made whole when `rmf` is
@@ -218,7 +218,7 @@ fn table(setup: &Setup<'_>, max_turn: f64) -> Table<Rmf> {
     let tangent = path.curve().unit_tangent(0.0).unwrap_or(DVec3::Z);
     let rotation = Frame {
         forward: tangent,
-        up: setup.first_up(),
+        up: super::frenet::initial_up(setup.path, setup.world_up),
     }
     .rotation();
     let rmf = Rmf {
@@ -234,14 +234,6 @@ fn table(setup: &Setup<'_>, max_turn: f64) -> Table<Rmf> {
         close_loop(&mut table);
     }
     table
-}
-
-/// The leftover twist of rmf's raw transport around a closed loop (its holonomy), radians,
-/// which the frames spread along the loop; `None` for an open path or another method.
-pub(super) fn closing_twist(prepared: &dyn Prepared) -> Option<f64> {
-    let table = prepared.as_any().downcast_ref::<Table<Rmf>>()?;
-    let last = table.made().last()?;
-    last.twist.last().copied()
 }
 
 /// Spreads the leftover twist of a closed loop linearly in arc length: propagates the whole
@@ -321,6 +313,10 @@ impl Propagation for Rmf {
     /// One double-reflection step from the grid point below `u`, as a quaternion
     /// ([`step_rotation`]) applied to the grid point's rotation.
     #[inline]
+    fn closing_twist(last: &RmfStretch) -> Option<f64> {
+        last.twist.last().copied()
+    }
+
     fn orientation(&self, path: &Path, stretch: &RmfStretch, u: f64) -> Orientation {
         let tangent = path.curve().unit_tangent(u);
         let forward = tangent.unwrap_or(DVec3::Z);

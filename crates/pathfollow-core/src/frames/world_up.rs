@@ -13,7 +13,7 @@
 //! A slower swing, spread over several cells, is followed as the roll it is. Within 1e-9
 //! rad of the world axis, where no projection is defined, the carried up is used (a
 //! fallback). Before any good sample the first up comes from
-//! [`initial_up`](super::initial_up).
+//! [`initial_up`](super::frenet::initial_up).
 
 use std::sync::Arc;
 
@@ -135,7 +135,11 @@ pub(super) fn grid(setup: &Setup<'_>) -> Grid<WorldUp> {
     let rule = WorldUp {
         world_up: setup.world_up,
     };
-    Grid::new(setup.path, rule, setup.first_up())
+    Grid::new(
+        setup.path,
+        rule,
+        super::frenet::initial_up(setup.path, setup.world_up),
+    )
 }
 
 /// The world-up frame prepared on a path.

@@ -9,7 +9,7 @@ use pathfollow_export::{Container, ExportError, ExportOptions, KeyCount, export}
 
 use crate::UsageError;
 use crate::cli::{ExportArgs, ModelArgs, PathArgs};
-use crate::input::{input_files, load_model, load_path, require_single_precision};
+use crate::input::{input_files, load_scene};
 use pathfollow_export::output::{OutputFile, is_standard_stream, write_error};
 
 /// An `export`, checked: what every argument says, before any file is read.
@@ -76,9 +76,7 @@ impl TryFrom<&ExportArgs> for ExportPlan {
 
 pub(crate) fn run(args: &ExportArgs) -> Result<()> {
     let plan = ExportPlan::try_from(args)?;
-    let loaded = load_path(&plan.path)?;
-    require_single_precision(&loaded)?;
-    let model = load_model(&plan.model, &loaded.path, plan.model_size)?;
+    let (loaded, model) = load_scene(&plan.path, &plan.model, plan.model_size)?;
     let mut options = plan.options.clone();
     // the ribbon's default width follows the model as it is drawn
     options.ribbon_width = plan.ribbon.map(|width| {

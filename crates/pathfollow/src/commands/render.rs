@@ -15,7 +15,7 @@ use pathfollow_render::{
 
 use crate::UsageError;
 use crate::cli::{ModelArgs, PathArgs, RenderArgs};
-use crate::input::{input_files, load_model, load_path, require_single_precision};
+use crate::input::{input_files, load_scene};
 use pathfollow_export::output::{is_standard_stream, write_output};
 
 /// The length of an animation unless `--duration` or `--frames` says otherwise, seconds.
@@ -207,10 +207,8 @@ pub(crate) fn run(args: &RenderArgs) -> Result<()> {
 impl RenderPlan {
     /// Reads the files, starts the GPU and writes the picture or animation.
     pub(crate) fn run(&self) -> Result<()> {
-        let loaded = load_path(&self.path)?;
-        require_single_precision(&loaded)?;
+        let (loaded, model) = load_scene(&self.path, &self.model, Some(self.model_size))?;
         let path = &loaded.path;
-        let model = load_model(&self.model, path, Some(self.model_size))?;
         let views = Views::new(
             path,
             std::sync::Arc::new(model),

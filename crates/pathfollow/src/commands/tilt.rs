@@ -2,7 +2,7 @@
 //! follows another method's roll ([`fit_like`]).
 
 use anyhow::Result;
-use pathfollow_core::tilt::fit_like;
+use pathfollow_core::tilt::fit::fit_like;
 use pathfollow_export::points::control_points_text;
 
 use crate::cli::TiltArgs;

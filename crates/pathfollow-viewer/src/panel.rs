@@ -1,0 +1,191 @@
+//! The side panel: the editor's part (at the top in edit mode), playback, the settings and
+//! keys, the files with their controls (the platform's way of choosing them), errors and
+//! notes, the platform's extras, the readout of the object and the plots.
+
+use eframe::egui;
+use pathfollow_core::compare::danger;
+use pathfollow_core::frames::Method;
+use pathfollow_core::numerics::rotation_angle_between;
+
+use crate::files::Files;
+use crate::platform::{self, Platform};
+use crate::{Viewer, color32, readout};
+
+/// The red of errors in the panel.
+const ERROR_RED: egui::Color32 = egui::Color32::from_rgb(200, 40, 40);
+
+/// The files' part of the panel, through `platform`'s way of choosing them, and the
+/// options of loading; whether to load again.
+fn files_ui(files: &mut Files, ui: &mut egui::Ui, platform: &mut dyn Platform) -> bool {
+    let mut reload = platform.files_ui(files, ui);
+    reload |= ui.checkbox(&mut files.closed, "closed loop").changed();
+    reload |= ui
+        .checkbox(&mut files.no_tilt, "ignore the file's tilt")
+        .on_hover_text("a fourth number a line: the point's roll about the tangent, degrees")
+        .changed();
+    reload
+}
+
+/// What `method`'s nearness to breaking measures, short (the readout's rows keep the
+/// panel's width); for `rmf`, its closing twist on a closed path (`closing_twist`, radians).
+fn breaks_where(method: Method, closing_twist: Option<f64>) -> String {
+    match (method, closing_twist) {
+        (Method::Frenet, _) => "low curvature".to_owned(),
+        (Method::WorldUp, _) => "tangent near up".to_owned(),
+        (Method::Banked, _) => "bank near 90°".to_owned(),
+        (Method::AxisAngle, _) => "tangent near -Z".to_owned(),
+        (Method::Rmf, Some(twist)) => format!("closing twist {:.2}°", twist.to_degrees()),
+        (Method::Rmf, None) => "none (open)".to_owned(),
+    }
+}
+
+impl Viewer {
+    /// The panel, top to bottom.
+    pub(crate) fn side_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("pathfollow");
+        if self.session.editing() {
+            self.editor_ui(ui);
+            self.influence_ui(ui);
+            ui.separator();
+        }
+        self.playback.ui(ui);
+        ui.separator();
+        self.settings.ui(ui);
+        self.key_options.ui(ui);
+        ui.separator();
+        if files_ui(&mut self.session.files, ui, &mut *self.platform) {
+            self.reload();
+        }
+        if self.session.conflict {
+            ui.colored_label(
+                ERROR_RED,
+                "the file changed on disk, and your edits are not saved",
+            );
+            ui.horizontal(|ui| {
+                if ui.button("keep mine").clicked() {
+                    self.session.conflict = false;
+                }
+                if ui.button("take theirs").clicked() {
+                    self.reload();
+                }
+            });
+        }
+        for e in [&self.session.error, &self.views.error]
+            .into_iter()
+            .flatten()
+        {
+            ui.colored_label(ERROR_RED, e);
+        }
+        for note in &self.session.notes {
+            ui.small(note);
+        }
+        let Some(l) = &self.session.loaded else {
+            return;
+        };
+        self.platform.extras_ui(
+            ui,
+            &platform::Shown {
+                path: &l.path,
+                mesh: &l.mesh,
+                method: self.settings.method,
+                compare: self.settings.compare,
+                curve_color: self.settings.path.curve_color,
+            },
+        );
+        if !self.session.editing() {
+            ui.separator();
+            self.editor_ui(ui);
+        }
+        ui.separator();
+        self.readout_ui(ui);
+    }
+
+    /// What the last gesture did to each method, and the flips born and gone while editing.
+    fn influence_ui(&self, ui: &mut egui::Ui) {
+        let session = &self.session;
+        if session.influence.is_none() && session.announcements.is_empty() {
+            return;
+        }
+        ui.label("what the last edit did to each method:");
+        if let Some(r) = &session.influence {
+            for m in &r.methods {
+                ui.colored_label(
+                    color32(pathfollow_render::drawing::method_color(m.method)),
+                    m.sentence(),
+                );
+            }
+        }
+        for a in &session.announcements {
+            ui.small(a);
+        }
+    }
+
+    /// The editor's part of the panel: at the top in edit mode, else below the files.
+    fn editor_ui(&mut self, ui: &mut egui::Ui) {
+        let session = &mut self.session;
+        if let (Some(editor), Some(l)) = (&mut session.editor, &session.loaded)
+            && let Some(ask) = editor.ui(ui, &l.edit_shown(self.settings.method))
+        {
+            session.save(&mut *self.platform, ask);
+        }
+    }
+
+    /// Where the object is and how it is turned, then the plots.
+    fn readout_ui(&self, ui: &mut egui::Ui) {
+        let Some(l) = &self.session.loaded else {
+            return;
+        };
+        let u = self.session.u(&l.path, &self.playback);
+        let method = self.settings.method;
+        let orientation = l.methods.get(method).at(u);
+        let keyed = self.interpolated.as_ref().filter(|_| self.key_options.on);
+        // world-up's frame only for banked, the one method measured against it (it is
+        // carried along the path: dear after a point dragged)
+        let world_up = if method == Method::Banked {
+            l.methods.get(Method::WorldUp).at(u)
+        } else {
+            orientation
+        };
+        let nearness = danger(
+            method,
+            &l.path.eval(u),
+            l.analysis.diagonal,
+            l.methods.get(method).options().world_up,
+            &orientation,
+            &world_up,
+        );
+        let closing_twist = l.methods.get(Method::Rmf).closing_twist();
+        readout::readout(
+            ui,
+            &readout::Moment {
+                path: &l.path,
+                u,
+                frame: orientation.frame,
+                rotation: orientation.rotation,
+                sequence: self.key_options.sequence,
+                danger: (nearness, breaks_where(method, closing_twist)),
+                keyed: keyed.map(|k| {
+                    let error = rotation_angle_between(k.at(method, u), orientation.rotation);
+                    (k.made_with().0.name(), error.to_degrees())
+                }),
+                fallbacks: l.analysis.fallbacks_of(method),
+                samples: l.analysis.samples,
+                frame_time: self.frame_time,
+            },
+        );
+        ui.separator();
+        if l.stale {
+            ui.small("the plots show the path before this drag: they follow when it ends");
+        }
+        l.analysis.plots.ui(
+            ui,
+            u,
+            method,
+            self.settings.compare,
+            self.session.before_edit.as_ref().map(|b| &b.plots),
+        );
+        if let Some(k) = keyed {
+            k.ui(ui, u, method, self.settings.compare);
+        }
+    }
+}

@@ -1,0 +1,437 @@
+//! The session: what was loaded and how it was prepared. It loads the files through the
+//! command line's own loader (`pathfollow_io::scene::load_scene`), prepares every method on
+//! the path once ([`EveryMethod`]), analyses them for the panel (plots, fallbacks, flips),
+//! and after each edit of the editor prepares them again, keeping what the edit left as it
+//! was. It owns the editor's document and what the last gesture did; the views and the
+//! panel read what it prepared and prepare nothing themselves.
+
+use std::sync::Arc;
+
+use anyhow::Result;
+use pathfollow_core::Path;
+use pathfollow_core::compare::Along;
+use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
+use pathfollow_core::influence::{EditedStretch, Flip, Influence};
+use pathfollow_core::mesh::{DEFAULT_MODEL_SIZE, Mesh};
+use pathfollow_io::scene::{PathRequest, SceneRequest};
+
+use crate::before::BeforeEdit;
+use crate::editor::{self, Editor};
+use crate::files::Files;
+use crate::platform::{self, Platform};
+use crate::playback::Playback;
+use crate::readout::Plots;
+use crate::state::Flips;
+
+/// Samples a segment of the plots of twist and rotation step, at most.
+const PLOT_SAMPLES_PER_SEGMENT: usize = 24;
+
+/// Samples of the plots in all, about, where the path is long: one per segment at least
+/// (the plots show 2000 of them; what a load costs must not grow 24 times the path).
+const PLOT_SAMPLES: usize = 50_000;
+
+/// Segments up to which the plots follow a drag frame by frame; a longer path's plots
+/// are made again when the drag ends (every method along the whole path after the moved
+/// point: about 0.5 s on a path of 100,000 segments).
+const LIVE_PLOT_SEGMENTS: usize = 4096;
+
+/// Flip announcements the panel keeps.
+const ANNOUNCEMENTS: usize = 6;
+
+/// What was loaded last with success, prepared: the path and the model, the methods on
+/// the path, and what the panel shows of them.
+pub(crate) struct Loaded {
+    pub(crate) path: Path,
+    /// The model's mesh (centred and scaled), shared with the views' renderers.
+    pub(crate) mesh: Arc<Mesh>,
+    /// One orienter per method, for the readout, the plots and the views (shared: each
+    /// method is prepared on the path once per load).
+    pub(crate) methods: EveryMethod,
+    pub(crate) analysis: Analysis,
+    /// Counts up with every load and every edit, so that the views know to build their
+    /// scenes again.
+    pub(crate) generation: u64,
+    /// Counts up with every load from the files (not with edits): a new load is framed
+    /// again, an edit keeps the camera.
+    pub(crate) load: u64,
+    /// The analysis is that of the path before a drag that goes on (a long path's is made
+    /// again when the drag ends).
+    pub(crate) stale: bool,
+}
+
+/// What the panel shows of the methods on a path, made once per load or edit.
+#[derive(Clone)]
+pub(crate) struct Analysis {
+    pub(crate) plots: Plots,
+    /// Samples of the plots.
+    pub(crate) samples: usize,
+    /// Fallbacks per method at the plot samples.
+    pub(crate) fallbacks: Vec<(Method, usize)>,
+    /// Every method's flips, as `pathfollow compare --per-segment` [`flip_samples`]
+    /// reports them.
+    pub(crate) flips: Flips,
+    /// The diagonal of the curve's bounding box, the readout's scale of nearness to
+    /// breaking.
+    pub(crate) diagonal: f64,
+}
+
+impl Analysis {
+    /// The plots, fallbacks and flips of `methods`.
+    fn of(methods: &EveryMethod) -> Analysis {
+        let path = methods.path();
+        let segments = path.curve().segment_count();
+        let per_segment = (PLOT_SAMPLES / segments).clamp(1, PLOT_SAMPLES_PER_SEGMENT);
+        let us = path.curve().uniform_params(per_segment);
+        let along = Along::new(methods, &us);
+        let fallbacks = along
+            .series
+            .iter()
+            .map(|s| (s.method, s.fallbacks))
+            .collect();
+        let (lo, hi) = path.curve().bounding_box();
+        Analysis {
+            plots: Plots::new(&along),
+            samples: us.len(),
+            fallbacks,
+            flips: Arc::new(pathfollow_core::influence::flips(
+                methods,
+                flip_samples(segments),
+            )),
+            diagonal: (hi - lo).length(),
+        }
+    }
+
+    /// `method`'s fallbacks at the plot samples.
+    pub(crate) fn fallbacks_of(&self, method: Method) -> usize {
+        self.fallbacks
+            .iter()
+            .find(|(m, _)| *m == method)
+            .map_or(0, |f| f.1)
+    }
+}
+
+/// Samples a segment at which the viewer finds the flips: `compare`'s default, fewer on a
+/// long path (so that finding them costs at most about 50,000 samples a method).
+fn flip_samples(segments: usize) -> usize {
+    (50_000 / segments.max(1)).clamp(1, pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT)
+}
+
+impl Loaded {
+    /// `path` and `mesh` prepared: every method on the path, and their analysis.
+    fn prepare(path: Path, mesh: Arc<Mesh>, generation: u64, load: u64) -> Loaded {
+        let methods = EveryMethod::new(&path, &FrameOptions::default());
+        Loaded {
+            analysis: Analysis::of(&methods),
+            path,
+            mesh,
+            methods,
+            generation,
+            load,
+            stale: false,
+        }
+    }
+
+    /// This scene on `path`, an edit of its path whose first changed control point is
+    /// `first_point`: the arc-length table ([`Path::edit_of`]) and the methods
+    /// ([`EveryMethod::after_edit`]) take over what they made before the edit; the
+    /// analysis is made again unless a drag goes on over a long path (`dragging`).
+    fn after_edit(
+        &self,
+        path: Path,
+        first_point: usize,
+        dragging: bool,
+        generation: u64,
+    ) -> Loaded {
+        let first =
+            pathfollow_core::edit::first_changed_segment(first_point, path.curve().is_closed());
+        let path = path.edit_of(&self.path, first);
+        let methods = self.methods.after_edit(&path, first);
+        let live = !dragging || path.curve().segment_count() <= LIVE_PLOT_SEGMENTS;
+        Loaded {
+            analysis: if live {
+                Analysis::of(&methods)
+            } else {
+                self.analysis.clone()
+            },
+            path,
+            mesh: self.mesh.clone(),
+            methods,
+            generation,
+            load: self.load,
+            stale: !live,
+        }
+    }
+
+    /// What the editor reads of this scene, `method` the one shown.
+    pub(crate) fn edit_shown(&self, method: Method) -> editor::Shown<'_> {
+        editor::Shown {
+            path: &self.path,
+            methods: &self.methods,
+            method,
+            model_size: f64::from(self.mesh.size()),
+        }
+    }
+}
+
+/// Loads `files` through the same code as the commands (`pathfollow_io::scene`: the same
+/// checks and notes); the path, the model's mesh and the notes for the panel.
+fn load(files: &Files) -> Result<(Path, Arc<Mesh>, Vec<String>)> {
+    let (path_file, model_file) = files.read()?;
+    let scene = pathfollow_io::scene::load_scene(&SceneRequest {
+        path: PathRequest {
+            file: path_file.as_ref(),
+            closed: files.closed,
+            no_tilt: files.no_tilt,
+        },
+        model: model_file.as_ref(),
+        at_hand: files.companions(),
+        model_size: Some(DEFAULT_MODEL_SIZE),
+        model_color: files.model_color,
+    })?;
+    Ok((scene.path.path, Arc::new(scene.mesh), scene.notes))
+}
+
+/// Tells the flips born and gone from the flips `before` to `after` of an edit that
+/// changed `stretch`, keeping the last [`ANNOUNCEMENTS`].
+fn announce(
+    announcements: &mut Vec<String>,
+    (before, after): (&[Flip], &[Flip]),
+    stretch: Option<EditedStretch>,
+    per_segment: usize,
+) {
+    for method in Method::ALL {
+        let (born, gone) =
+            pathfollow_core::influence::flips_diff(method, (before, after), stretch, per_segment);
+        for u in born {
+            announcements.push(format!("{}: flip born at u {u:.2}", method.name()));
+        }
+        for u in gone {
+            announcements.push(format!("{}: flip gone (was u {u:.2})", method.name()));
+        }
+    }
+    let extra = announcements.len().saturating_sub(ANNOUNCEMENTS);
+    announcements.drain(..extra);
+}
+
+/// The files, what was loaded from them and prepared, and the editor of its path.
+pub(crate) struct Session {
+    pub(crate) files: Files,
+    pub(crate) loaded: Option<Loaded>,
+    /// The last load error (the last good scene stays).
+    pub(crate) error: Option<String>,
+    /// The last load's notes (repeated points, a model's).
+    pub(crate) notes: Vec<String>,
+    loads: u64,
+    /// Loads and edits: each makes the scene again.
+    generations: u64,
+    /// The path editor of what was loaded.
+    pub(crate) editor: Option<Editor>,
+    /// Start in edit mode (until the first load).
+    edit_first: bool,
+    /// The file changed on disk while there were unsaved edits: keep mine or take theirs.
+    pub(crate) conflict: bool,
+    /// The object's `u` while points are dragged (playback pauses and the path changes).
+    held_u: Option<f64>,
+    /// The methods before the gesture under way, with their plots, to tell what it did.
+    gesture_start: Option<(EveryMethod, Plots)>,
+    /// The path before the last gesture, drawn faint until the next one.
+    pub(crate) before_edit: Option<BeforeEdit>,
+    /// What the last gesture did to each method.
+    pub(crate) influence: Option<Influence>,
+    /// Flips born and gone while editing, newest last (the panel shows the last few).
+    pub(crate) announcements: Vec<String>,
+}
+
+impl Session {
+    /// A session of `files`, loaded; its editor in edit mode from the start where
+    /// `edit_first`.
+    pub(crate) fn new(files: Files, edit_first: bool) -> Session {
+        let mut session = Session {
+            files,
+            loaded: None,
+            error: None,
+            notes: Vec::new(),
+            loads: 0,
+            generations: 0,
+            editor: None,
+            edit_first,
+            conflict: false,
+            held_u: None,
+            gesture_start: None,
+            before_edit: None,
+            influence: None,
+            announcements: Vec::new(),
+        };
+        session.reload();
+        session
+    }
+
+    /// Loads again; on failure the last good scene stays and the error shows. The
+    /// editor starts again on what was loaded (its history goes).
+    pub(crate) fn reload(&mut self) {
+        self.loads += 1;
+        self.generations += 1;
+        match load(&self.files) {
+            Ok((path, mesh, notes)) => {
+                match &mut self.editor {
+                    Some(e) => e.reset(&path),
+                    None => self.editor = Some(Editor::new(&path, self.edit_first)),
+                }
+                self.loaded = Some(Loaded::prepare(path, mesh, self.generations, self.loads));
+                self.held_u = None;
+                self.gesture_start = None;
+                self.before_edit = None;
+                self.influence = None;
+                self.announcements.clear();
+                self.notes = notes;
+                self.error = None;
+                self.conflict = false;
+            }
+            Err(e) => self.error = Some(format!("{e:#}")),
+        }
+        self.files.loaded();
+    }
+
+    /// Whether there are unsaved edits.
+    pub(crate) fn dirty(&self) -> bool {
+        self.editor.as_ref().is_some_and(Editor::dirty)
+    }
+
+    /// Whether a gesture of the editor moves points now.
+    pub(crate) fn dragging(&self) -> bool {
+        self.editor.as_ref().is_some_and(Editor::dragging)
+    }
+
+    /// Whether edit mode is on.
+    pub(crate) fn editing(&self) -> bool {
+        self.editor.as_ref().is_some_and(|e| e.on)
+    }
+
+    /// The object's `u` now on `path`: where a drag holds it, else where `playback` has it.
+    pub(crate) fn u(&self, path: &Path, playback: &Playback) -> f64 {
+        self.held_u.unwrap_or_else(|| playback.u(path))
+    }
+
+    /// Makes the scene again from the editor's polygon after an edit, keeping the object
+    /// at its `u`, the camera and the model; once a drag has ended, playback goes on from
+    /// there. Whether the scene changed.
+    pub(crate) fn apply_edit(&mut self, playback: &mut Playback) -> bool {
+        let (Some(editor), Some(l)) = (&mut self.editor, &self.loaded) else {
+            return false;
+        };
+        let dragging = editor.dragging();
+        let Some(first) = editor.take_changed() else {
+            if !dragging {
+                self.after_drag(playback);
+            }
+            return false;
+        };
+        let u = self.held_u.unwrap_or_else(|| playback.u(&l.path));
+        let path = match editor.polygon().to_path() {
+            Ok(path) => path,
+            Err(e) => {
+                editor.tell(e.to_string(), true);
+                return false;
+            }
+        };
+        self.files.closed = path.curve().is_closed();
+        self.generations += 1;
+        let new = l.after_edit(path, first, dragging, self.generations);
+        if self.gesture_start.is_none() {
+            // a new gesture: the last one's before goes
+            self.gesture_start = Some((l.methods.clone(), l.analysis.plots.clone()));
+            self.before_edit = None;
+        }
+        if !new.stale {
+            let stretch = EditedStretch::between(&l.path, &new.path);
+            let samples = flip_samples(new.path.curve().segment_count());
+            let flips = (&l.analysis.flips[..], &new.analysis.flips[..]);
+            announce(&mut self.announcements, flips, stretch, samples);
+        }
+        let u = u.min(new.path.u_max());
+        self.loaded = Some(new);
+        // the object keeps its u while the drag goes on, and from there after it
+        self.held_u = Some(u);
+        if !dragging {
+            self.after_drag(playback);
+        }
+        true
+    }
+
+    /// Once a drag has ended: playback goes on from the `u` the object kept, a long
+    /// path's analysis is made again, and what the gesture did is told.
+    fn after_drag(&mut self, playback: &mut Playback) {
+        let Some(l) = &mut self.loaded else { return };
+        if let Some(u) = self.held_u.take() {
+            playback.start_at(&l.path, u);
+        }
+        if l.stale {
+            let old = l.analysis.flips.clone();
+            l.analysis = Analysis::of(&l.methods);
+            l.stale = false;
+            if let Some((start, _)) = &self.gesture_start {
+                let stretch = EditedStretch::between(start.path(), &l.path);
+                let samples = flip_samples(l.path.curve().segment_count());
+                let flips = (&old[..], &l.analysis.flips[..]);
+                announce(&mut self.announcements, flips, stretch, samples);
+            }
+        }
+        // the gesture is over: what it did to each method
+        if let Some((start, plots)) = self.gesture_start.take() {
+            let influence = pathfollow_core::influence::influence(
+                &start,
+                &l.methods,
+                flip_samples(l.path.curve().segment_count()),
+            );
+            self.before_edit = Some(BeforeEdit::new(start, plots, &l.methods, &influence));
+            self.influence = Some(influence);
+        }
+    }
+
+    /// Saves the editor's polygon through `platform`: to the file it came from, or to one
+    /// chosen now (`ask`). A failure keeps every edit and says why in the panel.
+    pub(crate) fn save(&mut self, platform: &mut dyn Platform, ask: editor::Ask) {
+        let Some(editor) = &mut self.editor else {
+            return;
+        };
+        let polygon = editor.polygon();
+        let text =
+            pathfollow_export::points::control_points_text(polygon.points(), polygon.tilts());
+        let request = platform::Save {
+            text: &text,
+            to: self.files.path_source(),
+            choose: ask == editor::Ask::SaveAs,
+        };
+        match platform.save(&request) {
+            Ok(Some(saved)) => {
+                let name = saved.name();
+                self.files.saved(saved);
+                editor.saved(format!(
+                    "saved {name} ({} points{})",
+                    polygon.len(),
+                    if polygon.is_closed() {
+                        "; closed: open it with --closed"
+                    } else {
+                        ""
+                    }
+                ));
+            }
+            Ok(None) => {}
+            Err(e) => editor.tell(format!("not saved: {e}; your edits are kept"), true),
+        }
+    }
+
+    /// The status line: the last error where the last load failed, else what is drawn
+    /// (`shown`: the method's name, or `compare`).
+    pub(crate) fn status(&self, shown: &str) -> String {
+        match (&self.error, &self.loaded) {
+            (Some(e), _) => format!("error: {e}"),
+            (None, Some(l)) => format!(
+                "ready: {} control points, {} segments, {shown}",
+                l.path.curve().control_points().len(),
+                l.path.curve().segment_count()
+            ),
+            (None, None) => "loading".to_owned(),
+        }
+    }
+}

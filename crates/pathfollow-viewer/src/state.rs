@@ -1,0 +1,295 @@
+//! What the viewer reports of itself: to its platform ([`Report`]: frames, the adapter,
+//! the status line, the title) and, for tests and tools, where the editor stands
+//! ([`EditState`]), one `Serialize` type that the page writes into its status element's
+//! attributes and the desktop into the file named by `PATHFOLLOW_VIEWER_STATE`.
+
+use std::sync::Arc;
+
+use eframe::egui;
+use pathfollow_core::frames::Method;
+use pathfollow_core::numerics::rotation_angle_between;
+use serde::{Serialize, Serializer};
+
+use crate::Viewer;
+
+/// What the app tells its platform: frames drawn, the adapter, the picture asked for, and
+/// the status line (`ready: ...` or `error: ...`) that the web page shows for people and
+/// programs.
+#[derive(Debug, Clone, Default)]
+pub struct Report {
+    /// Frames drawn.
+    pub frames: u64,
+    /// Seconds since the first frame.
+    pub seconds: f64,
+    /// The graphics adapter.
+    pub adapter: String,
+    /// The window's picture as PNG, where one was asked for.
+    pub screenshot: Option<Vec<u8>>,
+    /// `ready: N control points, M segments, METHOD` once a scene is drawn, or `error:
+    /// FILE:LINE: message` after a failed load.
+    pub status: String,
+    /// The window's title: the file's name, marked while edits are unsaved.
+    pub title: String,
+    /// Frames drawn while a gesture moved points (a drag), and their seconds: the editor's
+    /// frame rate.
+    pub drag_frames: u64,
+    /// Seconds of those frames.
+    pub drag_seconds: f64,
+    /// Where the editor stands, for tests and tools (the page's status attributes).
+    pub edit: EditState,
+}
+
+/// Every method's flips, `u` (shared: a long path has thousands, the same from one frame to
+/// the next).
+pub type Flips = Arc<Vec<(Method, f64)>>;
+
+/// Where the editor stands, and the interpolated keys shown, for tests and tools. As JSON:
+/// `{"points": [[x, y] or null, ...], "selected": [i, ...], "edits": n, "dirty": b,
+/// "edit": b, "keys": {...} or null, "flips": [{"method": M, "u": U}, ...], "influence":
+/// {M: {"from": U, "to": U, "tail_roll_deg": A}, ...} or null}`; each field alone is the
+/// page's attribute of its name.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct EditState {
+    /// Every control point's place in the first 3D view.
+    pub points: Points,
+    /// The selected indices, increasing.
+    pub selected: Vec<usize>,
+    /// Steps applied (undo lowers it).
+    pub edits: usize,
+    /// Whether there are unsaved edits.
+    pub dirty: bool,
+    /// Whether edit mode is on.
+    #[serde(rename = "edit")]
+    pub on: bool,
+    /// The interpolated keys the object is drawn at, where they are on.
+    pub keys: Option<KeysShown>,
+    /// Every method's flips (`pathfollow compare`'s).
+    pub flips: FlipList,
+    /// What the last gesture did to each method.
+    pub influence: Influence,
+}
+
+/// Control points' places, `[x, y]` in points (the page's CSS pixels) from the window's top
+/// left, `None` behind the camera or off the view; written to a tenth of a point (the
+/// state of a 100,000-point path is 200,000 such numbers, written during drags).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Points(pub Vec<Option<[f32; 2]>>);
+
+/// Every method's flips, `u`, as `[{"method": M, "u": U}, ...]` (shared: a long path has
+/// thousands, the same from one frame to the next).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FlipList(pub Flips);
+
+/// What the last gesture did to each method (empty before the first), as `{M: {"from": U,
+/// "to": U, "tail_roll_deg": A}, ...}` (`from` and `to` null where nothing changed), `null`
+/// before the first edit.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Influence(pub Vec<ChangeShown>);
+
+/// The interpolated keys shown (the panel's choice) and what they do at the object.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KeysShown {
+    /// `euler`, `nlerp`, `slerp` or `squad`.
+    pub way: &'static str,
+    /// Keys a segment.
+    pub per_segment: usize,
+    /// The Euler sequence, as SciPy writes it.
+    pub sequence: String,
+    /// The angle between the interpolated and the exact orientation of the method shown,
+    /// at the object, degrees to a thousandth.
+    pub error_deg: f64,
+}
+
+/// One method's part of what the last gesture did ([`EditState::influence`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChangeShown {
+    /// The method.
+    pub method: Method,
+    /// Where its frames changed, `u` from and to.
+    pub changed: Option<(f64, f64)>,
+    /// The roll of a tail that only rolled, degrees.
+    pub tail_roll_deg: Option<f64>,
+}
+
+/// A place rounded to a tenth (a negative zero written as 0).
+fn tenth(v: f32) -> f32 {
+    (v * 10.0).round() / 10.0 + 0.0
+}
+
+impl Serialize for Points {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.iter().map(|p| p.map(|[x, y]| [tenth(x), tenth(y)])))
+    }
+}
+
+impl Serialize for FlipList {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Flip {
+            method: Method,
+            u: f64,
+        }
+        s.collect_seq(self.0.iter().map(|&(method, u)| Flip { method, u }))
+    }
+}
+
+impl Serialize for Influence {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Change {
+            from: Option<f64>,
+            to: Option<f64>,
+            tail_roll_deg: Option<f64>,
+        }
+        if self.0.is_empty() {
+            return s.serialize_none();
+        }
+        s.collect_map(self.0.iter().map(|c| {
+            let change = Change {
+                from: c.changed.map(|c| c.0),
+                to: c.changed.map(|c| c.1),
+                tail_roll_deg: c.tail_roll_deg,
+            };
+            (c.method.name(), change)
+        }))
+    }
+}
+
+/// `value` as JSON (`null` where it cannot be: every type here can).
+#[must_use]
+pub(crate) fn json(value: &impl Serialize) -> String {
+    serde_json::to_string(value).unwrap_or_else(|_| "null".to_owned())
+}
+
+impl Viewer {
+    /// The interpolated keys shown and their error at the object, where they are on.
+    fn keys_shown(&self) -> Option<KeysShown> {
+        let (Some(l), Some(keyed)) = (&self.session.loaded, &self.interpolated) else {
+            return None;
+        };
+        let u = self.session.u(&l.path, &self.playback);
+        let method = self.settings.method;
+        let exact = l.methods.get(method).at(u).rotation;
+        let error = rotation_angle_between(keyed.at(method, u), exact);
+        // what the keys drawn were made with (the panel's choice reaches them next frame)
+        let (way, per_segment, sequence) = keyed.made_with();
+        Some(KeysShown {
+            way: way.name(),
+            per_segment,
+            sequence: sequence.to_string(),
+            error_deg: (error.to_degrees() * 1e3).round() / 1e3,
+        })
+    }
+
+    /// Where the editor stands now, every point's place only where a test or tool reads
+    /// it.
+    fn edit_state(&self) -> Option<EditState> {
+        let session = &self.session;
+        let e = session.editor.as_ref()?;
+        let points = if self.platform.reports_edit_state() {
+            e.projected(0)
+                .iter()
+                .map(|p| p.map(|p| [p.x, p.y]))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let influence = session
+            .influence
+            .iter()
+            .flat_map(|r| &r.methods)
+            .map(|m| ChangeShown {
+                method: m.method,
+                changed: m.changed,
+                tail_roll_deg: m.tail_roll_deg,
+            })
+            .collect();
+        Some(EditState {
+            points: Points(points),
+            selected: e.selected(),
+            edits: e.edits(),
+            dirty: e.dirty(),
+            on: e.on,
+            keys: self.keys_shown(),
+            flips: FlipList(
+                session
+                    .loaded
+                    .as_ref()
+                    .map(|l| l.analysis.flips.clone())
+                    .unwrap_or_default(),
+            ),
+            influence: Influence(influence),
+        })
+    }
+
+    /// This frame's report: frames and seconds (`elapsed` since the first, `dt` this one),
+    /// the status line, the title, drag frames, the editor's state and the adapter.
+    pub(crate) fn report_frame(
+        &mut self,
+        ctx: &egui::Context,
+        frame: &eframe::Frame,
+        elapsed: f64,
+        dt: f64,
+    ) {
+        let status = self.status();
+        let title = self.title(ctx);
+        let edit = self.edit_state();
+        let dragging = self.session.dragging();
+        if let Ok(mut r) = self.report.lock() {
+            r.frames += 1;
+            r.seconds = elapsed;
+            r.status = status;
+            r.title = title;
+            if dragging {
+                r.drag_frames += 1;
+                r.drag_seconds += dt;
+            }
+            if let Some(edit) = edit {
+                r.edit = edit;
+            }
+            if let Some(a) = frame.wgpu_render_state().map(|r| r.adapter.get_info()) {
+                r.adapter = format!("{} ({:?})", a.name, a.backend);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_state_reads_back_as_json_with_points_to_a_tenth() {
+        let state = EditState {
+            points: Points(vec![Some([12.34, -0.04]), None, Some([1279.95, 5.0])]),
+            selected: vec![0, 2],
+            edits: 3,
+            dirty: true,
+            on: true,
+            keys: None,
+            flips: FlipList(Arc::new(vec![(Method::WorldUp, 1.5)])),
+            influence: Influence(vec![ChangeShown {
+                method: Method::Rmf,
+                changed: Some((1.0, 2.0)),
+                tail_roll_deg: None,
+            }]),
+        };
+        let v: serde_json::Value = serde_json::from_str(&json(&state)).unwrap();
+        assert_eq!(v["points"][0][0].as_f64().unwrap() as f32, 12.3);
+        assert_eq!(v["points"][0][1].to_string(), "0.0");
+        assert!(v["points"][1].is_null());
+        assert_eq!(v["points"][2][0].as_f64().unwrap() as f32, 1280.0);
+        assert_eq!(v["selected"], serde_json::json!([0, 2]));
+        assert_eq!(v["edit"], true);
+        assert_eq!(
+            v["flips"],
+            serde_json::json!([{"method": "world-up", "u": 1.5}])
+        );
+        assert_eq!(v["influence"]["rmf"]["from"], 1.0);
+        assert!(v["influence"]["rmf"]["tail_roll_deg"].is_null());
+        assert_eq!(json(&state.flips), v["flips"].to_string());
+        let empty = EditState::default();
+        let v: serde_json::Value = serde_json::from_str(&json(&empty)).unwrap();
+        assert!(v["influence"].is_null() && v["keys"].is_null());
+    }
+}
