@@ -141,7 +141,12 @@ fuzz_target!(|data: &[u8]| {
             },
             ..SceneOptions::default()
         };
-        let b = SceneBuilder::new(&path, mesh.clone(), scene_options);
+        let methods = EveryMethod::new(&path, &FrameOptions::default());
+        let prepared = pathfollow_render::Prepared {
+            methods: &methods,
+            along: None,
+        };
+        let b = SceneBuilder::new(prepared, mesh.clone(), scene_options);
         let framing = b.default_camera(4.0 / 3.0);
         // the default view, and one from inside the path (parts behind the camera)
         let inside = pathfollow_render::Camera {

@@ -23,7 +23,7 @@ use serde::Serialize;
 use crate::frames::{EveryMethod, Method, Orientation, Walk};
 use crate::numerics::{angle_between_vectors, rotation_angle_between, signed_angle_about};
 use crate::parallel::map_each;
-use crate::path::Path;
+use crate::path::{DEFAULT_SAMPLES_PER_SEGMENT, Path};
 
 /// The default flip threshold, degrees of twist between consecutive samples.
 pub const DEFAULT_FLIP_THRESHOLD_DEG: f64 = 90.0;
@@ -592,6 +592,18 @@ impl Along {
             series,
             ab_deg,
         }
+    }
+
+    /// Every method at `compare`'s default samples, [`DEFAULT_SAMPLES_PER_SEGMENT`]
+    /// a segment: the samples of the coloured curve and its flip marks, so that the flips
+    /// marked are the report's.
+    #[must_use]
+    pub fn at_compare_samples(methods: &EveryMethod) -> Along {
+        let us = methods
+            .path()
+            .curve()
+            .uniform_params(DEFAULT_SAMPLES_PER_SEGMENT);
+        Along::new(methods, &us)
     }
 
     /// The samples where `method` flips: its twist jumped by more than

@@ -15,10 +15,10 @@ use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use glam::DVec3;
-use pathfollow_core::frames::Method;
+use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::{Path, UniformCubicBSpline};
-use pathfollow_render::{SceneBuilder, SceneOptions};
+use pathfollow_render::{Prepared, SceneBuilder, SceneOptions};
 
 /// A random walk of `segments + 3` control points (a fixed seed).
 fn random_walk(segments: usize) -> Path {
@@ -52,10 +52,14 @@ fn triangle() -> Arc<Mesh> {
     })
 }
 
-/// The scene builder of one compare view.
-fn view(path: &Path, mesh: &Arc<Mesh>, method: Method) -> SceneBuilder {
+/// The scene builder of one compare view, of `methods` prepared on the path.
+fn view(methods: &EveryMethod, mesh: &Arc<Mesh>, method: Method) -> SceneBuilder {
+    let prepared = Prepared {
+        methods,
+        along: None,
+    };
     SceneBuilder::new(
-        path,
+        prepared,
         mesh.clone(),
         SceneOptions {
             methods: vec![method],
@@ -69,8 +73,11 @@ fn viewer_frame(c: &mut Criterion) {
     for segments in [100usize, 10_000, 100_000] {
         let path = random_walk(segments);
         let mesh = triangle();
-        let builders: Vec<SceneBuilder> =
-            Method::ALL.iter().map(|&m| view(&path, &mesh, m)).collect();
+        let methods = EveryMethod::new(&path, &FrameOptions::default());
+        let builders: Vec<SceneBuilder> = Method::ALL
+            .iter()
+            .map(|&m| view(&methods, &mesh, m))
+            .collect();
         let camera = builders[0].default_camera(16.0 / 9.0);
         let mut progress = 0.0f64;
         group.bench_function(BenchmarkId::from_parameter(segments), |b| {
@@ -100,8 +107,9 @@ fn viewer_frame(c: &mut Criterion) {
                 progress = (progress + 0.618_034) % 1.0;
                 let u = path.param_at(progress * path.length());
                 let mut lines = 0;
+                let methods = EveryMethod::new(&path, &FrameOptions::default());
                 for &m in &Method::ALL {
-                    let builder = view(&path, &mesh, m);
+                    let builder = view(&methods, &mesh, m);
                     let camera = builder.default_camera(16.0 / 9.0);
                     lines += builder.scene_at(u, camera, 1280, 720).static_lines.len();
                 }
@@ -116,7 +124,8 @@ fn orbit_frame(c: &mut Criterion) {
     let mut group = c.benchmark_group("path lines for a moved camera, 1280x720");
     for segments in [100usize, 10_000, 100_000] {
         let path = random_walk(segments);
-        let builder = view(&path, &triangle(), Method::Rmf);
+        let methods = EveryMethod::new(&path, &FrameOptions::default());
+        let builder = view(&methods, &triangle(), Method::Rmf);
         let camera = builder.default_camera(16.0 / 9.0);
         let lines = builder.scene_at(0.0, camera, 1280, 720).static_lines.len();
         eprintln!(

@@ -16,8 +16,8 @@
 //!
 //! ```no_run
 //! use std::sync::Arc;
-//! use pathfollow_core::{Path, builtin, mesh::Mesh};
-//! use pathfollow_render::{Renderer, SceneBuilder, SceneOptions, TargetUse, encode};
+//! use pathfollow_core::{EveryMethod, FrameOptions, Path, builtin, mesh::Mesh};
+//! use pathfollow_render::{Prepared, Renderer, SceneBuilder, SceneOptions, TargetUse, encode};
 //!
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let path = Path::new(builtin::spiral());
@@ -29,7 +29,10 @@
 //!     colors: Vec::new(),
 //! }
 //! .sized_for_path(&path, pathfollow_core::mesh::DEFAULT_MODEL_SIZE);
-//! let mut builder = SceneBuilder::new(&path, Arc::new(mesh), SceneOptions::default());
+//! // the caller prepares the methods once; every builder of the path draws from them
+//! let methods = EveryMethod::new(&path, &FrameOptions::default());
+//! let prepared = Prepared { methods: &methods, along: None };
+//! let builder = SceneBuilder::new(prepared, Arc::new(mesh), SceneOptions::default());
 //! let camera = builder.default_camera(640.0 / 480.0);
 //! let mut renderer = Renderer::new()?; // headless: any adapter, llvmpipe included
 //! let mut target = renderer.target(640, 480, TargetUse::Read)?; // the caller owns it
@@ -52,4 +55,4 @@ pub mod scene;
 pub use camera::Camera;
 pub use drawing::Scene;
 pub use gpu::{Picture, RenderError, RenderTarget, Renderer, TargetUse};
-pub use scene::{Overlays, SceneBuilder, SceneOptions};
+pub use scene::{Overlays, Prepared, SceneBuilder, SceneOptions};

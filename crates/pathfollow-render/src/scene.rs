@@ -9,7 +9,7 @@ use glam::{DMat4, DQuat, DVec3};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
 use pathfollow_core::compare::{Along, DEFAULT_FLIP_THRESHOLD_DEG, Measure};
-use pathfollow_core::frames::{EveryMethod, FrameOptions, Method, Orienter};
+use pathfollow_core::frames::{EveryMethod, Method, Orienter};
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
 
@@ -90,8 +90,6 @@ pub struct SceneOptions {
     /// The methods whose orientation places the model; several give ghost copies in the
     /// method colours (compare mode), one the model in its own colour.
     pub methods: Vec<Method>,
-    /// Options of the methods.
-    pub frames: FrameOptions,
     /// The model's own axes.
     pub axes: ModelAxes,
     /// What the static lines show.
@@ -112,7 +110,6 @@ impl Default for SceneOptions {
     fn default() -> Self {
         Self {
             methods: vec![Method::Rmf],
-            frames: FrameOptions::default(),
             axes: ModelAxes::default(),
             path: PathOptions::default(),
             frame_axes: true,
@@ -121,6 +118,20 @@ impl Default for SceneOptions {
             ribbon_width: None,
         }
     }
+}
+
+/// What the caller prepared once for the scenes of one path, and hands to every builder of
+/// it: the renderer prepares no method and runs no analysis of its own.
+#[derive(Debug, Clone, Copy)]
+pub struct Prepared<'a> {
+    /// Every method, prepared once on the path (with the options the caller chose: the
+    /// world up, the bank model).
+    pub methods: &'a EveryMethod,
+    /// The methods sampled as `compare` samples them ([`Along::at_compare_samples`]: at
+    /// [`DEFAULT_SAMPLES_PER_SEGMENT`] a segment): the values a curve coloured by a measure
+    /// shows, and the flips it marks. Without it a curve asked to be coloured keeps its own
+    /// colour.
+    pub along: Option<&'a Along>,
 }
 
 /// Builds pathfollow scenes for one path and model: the static lines, the orienters and the
@@ -416,22 +427,12 @@ pub fn view_from_shape(path: &Path) -> DVec3 {
 }
 
 impl SceneBuilder {
-    /// Prepares the static parts (curve, polygon, tangents, grid) once. `mesh` is already
-    /// centred and scaled; sharing it (`Arc`) lets a renderer that draws many builders'
-    /// scenes reuse its buffers.
+    /// Prepares the static parts (curve, polygon, tangents, grid) once, for the path and
+    /// methods the caller `prepared`. `mesh` is already centred and scaled; sharing it
+    /// (`Arc`) lets a renderer that draws many builders' scenes reuse its buffers.
     #[must_use]
-    pub fn new(path: &Path, mesh: Arc<Mesh>, options: SceneOptions) -> Self {
-        Self::build(path, mesh, options, &mut Vec::new())
-    }
-
-    /// [`new`](Self::new), taking the orienters it needs from `pool` where they are there
-    /// (the same path, method and options) and adding those it makes.
-    fn build(
-        path: &Path,
-        mesh: Arc<Mesh>,
-        options: SceneOptions,
-        pool: &mut Vec<Orienter>,
-    ) -> Self {
+    pub fn new(prepared: Prepared<'_>, mesh: Arc<Mesh>, options: SceneOptions) -> Self {
+        let path = prepared.methods.path();
         let curve = path.curve();
         let (mut lo, mut hi) = curve.bounding_box();
         if options.path.control_polygon {
@@ -452,13 +453,11 @@ impl SceneBuilder {
         let mut marks = Vec::new();
         let mut color_bar = None;
         let mut color = None;
-        if let Some(measure) = options.path.curve_color {
+        if let (Some(measure), Some(along)) = (options.path.curve_color, prepared.along) {
             // one set of samples for the colours and the flips: compare's, so that the
             // flips marked are the report's (`Along::flips`)
-            let us = curve.uniform_params(DEFAULT_SAMPLES_PER_SEGMENT);
-            let methods = EveryMethod::from_fn(|m| orienter(path, m, &options.frames, pool));
-            let along = Along::new(&methods, &us);
-            let method = options.methods.first().copied().unwrap_or(Method::Rmf);
+            let us = &along.us;
+            let method = options.methods.first().copied().unwrap_or_default();
             let range = along.range(measure);
             color = Some(CurveColor {
                 measure,
@@ -499,11 +498,7 @@ impl SceneBuilder {
             kept_around: Kept::new(),
         });
         let view_from_shape = view_from_shape(path);
-        let orienters: Vec<Orienter> = options
-            .methods
-            .iter()
-            .map(|&m| orienter(path, m, &options.frames, pool))
-            .collect();
+        let orienters = orienters_of(prepared.methods, &options.methods);
         let ribbon = Ribbon::new(&options, &orienters, &lines, model_size);
         Self {
             ribbon,
@@ -525,13 +520,15 @@ impl SceneBuilder {
     /// count: the path's lines outside the changed stretch are the ones already made (and
     /// drawn: the renderer keeps their layer while the camera stays), only the stretch's
     /// are made for each picture, over them. The frame is the new path's: the object, its
-    /// orienters (from `orienters` where they are there) and the stretch. What depends on
+    /// orienters (taken from `methods`, every method prepared on the new path) and the
+    /// stretch. What depends on
     /// the whole path stays as it was before the edit until a builder is made anew: the
     /// grid and the default camera's bounds, the flip marks. `None` where that cannot be
     /// (a coloured curve or a ribbon, which change along the whole path; a longer stretch;
     /// a path of another segment count): make the builder anew.
     #[must_use]
-    pub fn edited(&self, path: &Path, orienters: &[Orienter]) -> Option<SceneBuilder> {
+    pub fn edited(&self, methods: &EveryMethod) -> Option<SceneBuilder> {
+        let path = methods.path();
         if self.options.path.curve_color.is_some() || self.ribbon.is_some() {
             return None;
         }
@@ -552,13 +549,7 @@ impl SceneBuilder {
             None => 0..0,
             Some(_) => return None,
         };
-        let mut pool = orienters.to_vec();
-        let orienters = self
-            .options
-            .methods
-            .iter()
-            .map(|&m| orienter(path, m, &self.options.frames, &mut pool))
-            .collect();
+        let orienters = orienters_of(methods, &self.options.methods);
         Some(SceneBuilder {
             path: path.clone(),
             mesh: self.mesh.clone(),
@@ -574,36 +565,27 @@ impl SceneBuilder {
         })
     }
 
-    /// One builder per entry of `views`, views of the same path and mesh (compare mode):
-    /// where the static parts do not depend on a view's methods (the same options apart
-    /// from the methods, and a curve in its own colour or coloured by A against B), they are
-    /// made once and shared, lines and GPU buffer and all. `orienters` are any that already
-    /// exist (the viewer's, for its readout; or none): a view uses one of them where its
-    /// path, method and options are the view's, and the views share the orienters they make
-    /// among themselves, so that no method is prepared twice on the path.
+    /// One builder per entry of `views`, views of the same path and mesh (compare mode),
+    /// all from what the caller `prepared` once: where the static parts do not depend on a
+    /// view's methods (the same path options, and a curve in its own colour or coloured by A
+    /// against B), they are made once and shared, lines and GPU buffer and all.
     #[must_use]
     pub fn for_views(
-        path: &Path,
+        prepared: Prepared<'_>,
         mesh: &Arc<Mesh>,
         views: Vec<SceneOptions>,
-        orienters: &[Orienter],
     ) -> Vec<Self> {
-        let mut pool = orienters.to_vec();
         let mut out: Vec<Self> = Vec::with_capacity(views.len());
         for options in views {
             // the static lines depend on the path's options and the methods' (the curve's
             // colours by twist or step follow the view's method; by A against B they do not)
             let shared = out.first().filter(|first| {
                 matches!(options.path.curve_color, None | Some(Measure::Ab))
-                    && (first.options.frames, first.options.path) == (options.frames, options.path)
+                    && first.options.path == options.path
             });
             let builder = match shared {
                 Some(first) => {
-                    let orienters: Vec<Orienter> = options
-                        .methods
-                        .iter()
-                        .map(|&m| orienter(path, m, &options.frames, &mut pool))
-                        .collect();
+                    let orienters = orienters_of(prepared.methods, &options.methods);
                     Self {
                         ribbon: Ribbon::new(&options, &orienters, &first.lines, first.model_size),
                         orienters,
@@ -618,7 +600,7 @@ impl SceneBuilder {
                         edit: None,
                     }
                 }
-                None => Self::build(path, mesh.clone(), options, &mut pool),
+                None => Self::new(prepared, mesh.clone(), options),
             };
             out.push(builder);
         }
@@ -798,22 +780,9 @@ pub struct Overlays<'a> {
     pub lines: &'a [Line],
 }
 
-/// The orienter of `method` on `path` with `frames` from `pool`, or a new one, added to it.
-fn orienter(
-    path: &Path,
-    method: Method,
-    frames: &FrameOptions,
-    pool: &mut Vec<Orienter>,
-) -> Orienter {
-    if let Some(o) = pool
-        .iter()
-        .find(|o| o.method() == method && o.options() == frames && o.path().is_same(path))
-    {
-        return o.clone();
-    }
-    let o = Orienter::new(path, method, frames);
-    pool.push(o.clone());
-    o
+/// The orienters of `shown` (in order) among `methods`: clones of shared handles.
+fn orienters_of(methods: &EveryMethod, shown: &[Method]) -> Vec<Orienter> {
+    shown.iter().map(|&m| methods.get(m).clone()).collect()
 }
 
 /// A ground grid under the box `[lo, hi]` (at its lowest `y`), spaced by a round number, and

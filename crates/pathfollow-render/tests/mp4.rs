@@ -4,11 +4,11 @@
 
 mod common;
 
-use pathfollow_core::frames::Method;
+use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
 use pathfollow_core::{Path, builtin};
 use pathfollow_io::Model;
 use pathfollow_render::encode::Mp4Writer;
-use pathfollow_render::{SceneBuilder, SceneOptions};
+use pathfollow_render::{Prepared, SceneBuilder, SceneOptions};
 
 #[test]
 fn mp4_reads_back_and_decodes_to_the_picture() {
@@ -21,7 +21,12 @@ fn mp4_reads_back_and_decodes_to_the_picture() {
         methods: vec![Method::Rmf],
         ..SceneOptions::default()
     };
-    let b = SceneBuilder::new(&path, std::sync::Arc::new(model.clone()), options);
+    let methods = EveryMethod::new(&path, &FrameOptions::default());
+    let prepared = Prepared {
+        methods: &methods,
+        along: None,
+    };
+    let b = SceneBuilder::new(prepared, std::sync::Arc::new(model.clone()), options);
     let (w, h) = (320, 240);
     let camera = b.default_camera(f64::from(w) / f64::from(h));
     let pictures: Vec<_> = (0..5)

@@ -5,11 +5,30 @@
 mod common;
 
 use common::{picture, renderer};
-use pathfollow_core::frames::Method;
+use std::sync::Arc;
+
+use pathfollow_core::compare::Along;
+use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
+use pathfollow_core::mesh::Mesh;
 use pathfollow_core::{Path, builtin};
 use pathfollow_io::Model;
 use pathfollow_render::drawing::{Line, PathOptions, colors};
-use pathfollow_render::{Picture, Scene, SceneBuilder, SceneOptions, TargetUse};
+use pathfollow_render::{Picture, Prepared, Scene, SceneBuilder, SceneOptions, TargetUse};
+
+/// A builder of `path` as a caller makes one: every method prepared once with the default
+/// options, and compare's samples of them where the curve is coloured.
+fn builder(path: &Path, mesh: Arc<Mesh>, options: SceneOptions) -> SceneBuilder {
+    let methods = EveryMethod::new(path, &FrameOptions::default());
+    let along = options
+        .path
+        .curve_color
+        .map(|_| Along::at_compare_samples(&methods));
+    let prepared = Prepared {
+        methods: &methods,
+        along: along.as_ref(),
+    };
+    SceneBuilder::new(prepared, mesh, options)
+}
 
 fn bare(methods: Vec<Method>) -> SceneOptions {
     SceneOptions {
@@ -60,7 +79,7 @@ fn the_model_sits_where_the_camera_projects_the_curve_point() {
     let Some(mut r) = renderer() else { return };
     let path = Path::new(builtin::spiral());
     let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);
-    let b = SceneBuilder::new(
+    let b = builder(
         &path,
         std::sync::Arc::new(model.clone()),
         bare(vec![Method::Rmf]),
@@ -89,7 +108,7 @@ fn a_line_runs_along_its_projection_with_its_width() {
     let e = path.eval(u);
     let (a, b) = (e.position, e.position + e.d1 * 0.8);
     let model = Model::builtin_plane().mesh;
-    let builder = SceneBuilder::new(
+    let builder = builder(
         &path,
         std::sync::Arc::new(model.clone()),
         bare(vec![Method::Rmf]),
@@ -163,7 +182,7 @@ fn another_method_changes_the_picture_and_renders_repeat_exactly() {
     let (w, h) = (320, 240);
     let mut pictures = Vec::new();
     for m in [Method::Rmf, Method::Frenet, Method::Rmf] {
-        let b = SceneBuilder::new(&path, std::sync::Arc::new(model.clone()), bare(vec![m]));
+        let b = builder(&path, std::sync::Arc::new(model.clone()), bare(vec![m]));
         let camera = b.default_camera(w as f64 / h as f64);
         pictures.push(picture(&mut r, &b.scene_at(2.3, camera, w, h), w, h));
     }
@@ -182,7 +201,7 @@ fn size_and_colors_are_as_asked() {
     let Some(mut r) = renderer() else { return };
     let path = Path::new(builtin::spiral());
     let model = Model::builtin_plane().mesh.centred_and_scaled(5.0);
-    let b = SceneBuilder::new(
+    let b = builder(
         &path,
         std::sync::Arc::new(model.clone()),
         SceneOptions::default(),
@@ -204,7 +223,7 @@ fn size_and_colors_are_as_asked() {
     );
     // compare mode: the ghost copies carry the method colours (in light and in shade: the
     // hue is compared, not the brightness)
-    let b = SceneBuilder::new(
+    let b = builder(
         &path,
         std::sync::Arc::new(model.clone()),
         bare(Method::ALL.to_vec()),
@@ -258,7 +277,7 @@ fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
         },
         ..SceneOptions::default()
     };
-    let b = SceneBuilder::new(&path, std::sync::Arc::new(model), options);
+    let b = builder(&path, std::sync::Arc::new(model), options);
     let (w, h) = (480, 360);
     let camera = b.default_camera(w as f64 / h as f64);
     let scene = b.scene_at(10.0, camera, w, h);
@@ -323,7 +342,7 @@ fn one_sample_a_pixel_keeps_the_picture() {
         pathfollow_render::Renderer::with_device(device, queue, r.adapter().to_owned(), 1);
     let path = Path::new(builtin::spiral());
     let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);
-    let b = SceneBuilder::new(&path, std::sync::Arc::new(model), SceneOptions::default());
+    let b = builder(&path, std::sync::Arc::new(model), SceneOptions::default());
     let (w, h) = (320, 240);
     let camera = b.default_camera(w as f64 / h as f64);
     let p = picture(&mut single, &b.scene_at(3.0, camera, w, h), w, h);
@@ -337,7 +356,7 @@ fn a_target_to_show_is_drawn_but_not_read() {
     let Some(mut r) = renderer() else { return };
     let path = Path::new(builtin::spiral());
     let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);
-    let b = SceneBuilder::new(&path, std::sync::Arc::new(model), SceneOptions::default());
+    let b = builder(&path, std::sync::Arc::new(model), SceneOptions::default());
     let (w, h) = (64, 48);
     let camera = b.default_camera(w as f64 / h as f64);
     let mut shown = r.target(w, h, TargetUse::Show).unwrap();
@@ -431,7 +450,7 @@ fn a_scene_with_the_ribbon_draws_it_in_the_methods_shades() {
         ribbon: true,
         ..bare(vec![Method::Banked])
     };
-    let b = SceneBuilder::new(&path, std::sync::Arc::new(model), options);
+    let b = builder(&path, std::sync::Arc::new(model), options);
     let camera = b.default_camera(4.0 / 3.0);
     let scene = b.scene_at(2.0, camera, 400, 300);
     let ribbon = scene
@@ -452,7 +471,7 @@ fn a_scene_with_the_ribbon_draws_it_in_the_methods_shades() {
         .unwrap();
     assert!(std::sync::Arc::ptr_eq(&ribbon.mesh, &kept.mesh));
     // without the ribbon, no such mesh
-    let plain = SceneBuilder::new(
+    let plain = builder(
         &path,
         std::sync::Arc::new(Model::builtin_plane().mesh),
         bare(vec![Method::Banked]),
@@ -485,7 +504,7 @@ fn a_keyed_scene_draws_the_exact_pose_as_a_ghost() {
     let Some(mut r) = renderer() else { return };
     let path = Path::new(builtin::spiral());
     let model = Model::builtin_plane().mesh.centred_and_scaled(6.0);
-    let b = SceneBuilder::new(&path, std::sync::Arc::new(model), bare(vec![Method::Rmf]));
+    let b = builder(&path, std::sync::Arc::new(model), bare(vec![Method::Rmf]));
     let (w, h) = (400, 300);
     let u = 4.5;
     // framed on the model, from above
@@ -549,7 +568,7 @@ fn an_edited_stretch_draws_what_a_new_builder_draws() {
         },
         ..SceneOptions::default()
     };
-    let base = SceneBuilder::new(&path, model.clone(), options.clone());
+    let base = builder(&path, model.clone(), options.clone());
     let (w, h) = (480, 360);
     let camera = base.default_camera(w as f64 / h as f64);
     let mut target = r.target(w, h, TargetUse::Read).unwrap();
@@ -558,17 +577,18 @@ fn an_edited_stretch_draws_what_a_new_builder_draws() {
         target.read().unwrap()
     };
     let mut statics = Vec::new();
-    let mut builder = base;
+    let mut edited_builder = base;
     for step in 1..=3 {
         // point 200 dragged a little further each frame (four segments change)
         let mut points = path.curve().control_points().to_vec();
         points[200] += glam::DVec3::new(3.0, -2.0, 1.5) * f64::from(step);
         let moved = Path::new(pathfollow_core::UniformCubicBSpline::new(points, false).unwrap());
-        builder = builder.edited(&moved, &[]).expect("a short stretch");
-        let scene = builder.scene_at(100.0, camera, w, h);
+        let methods = EveryMethod::new(&moved, &FrameOptions::default());
+        edited_builder = edited_builder.edited(&methods).expect("a short stretch");
+        let scene = edited_builder.scene_at(100.0, camera, w, h);
         statics.push(scene.static_lines.clone());
         let edited = drawn(&scene);
-        let anew = SceneBuilder::new(&moved, model.clone(), options.clone());
+        let anew = builder(&moved, model.clone(), options.clone());
         let fresh = drawn(&anew.scene_at(100.0, camera, w, h));
         let differing = edited
             .rgba
@@ -589,7 +609,7 @@ fn an_edited_stretch_draws_what_a_new_builder_draws() {
         "one layer of static lines for the drag"
     );
     // what changes along the whole path is made anew
-    let coloured = SceneBuilder::new(
+    let coloured = builder(
         &path,
         model,
         SceneOptions {
@@ -600,5 +620,6 @@ fn an_edited_stretch_draws_what_a_new_builder_draws() {
             ..SceneOptions::default()
         },
     );
-    assert!(coloured.edited(&path, &[]).is_none());
+    let methods = EveryMethod::new(&path, &FrameOptions::default());
+    assert!(coloured.edited(&methods).is_none());
 }

@@ -7,12 +7,15 @@
 use std::sync::Arc;
 
 use eframe::egui;
+use pathfollow_core::compare::Along;
 use pathfollow_core::frames::Method;
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::{EveryMethod, Path};
 use pathfollow_render::drawing::{Annotations, color_map, colors, method_color};
 use pathfollow_render::overlay::Grid;
-use pathfollow_render::{Camera, Overlays, RenderTarget, Renderer, SceneBuilder, TargetUse};
+use pathfollow_render::{
+    Camera, Overlays, Prepared, RenderTarget, Renderer, SceneBuilder, TargetUse,
+};
 
 use super::before::BeforeEdit;
 use super::blit::Blit;
@@ -88,7 +91,6 @@ impl Views {
     fn prepare(
         &mut self,
         ViewScene {
-            path,
             mesh,
             methods,
             generation,
@@ -110,7 +112,7 @@ impl Views {
             && let Some(edited) = self
                 .views
                 .iter()
-                .map(|v| v.builder.edited(path, methods.orienters()))
+                .map(|v| v.builder.edited(methods))
                 .collect::<Option<Vec<_>>>()
         {
             for (view, builder) in self.views.iter_mut().zip(edited) {
@@ -128,7 +130,16 @@ impl Views {
             .into_iter()
             .map(|methods| settings.scene_options(methods))
             .collect();
-        self.views = SceneBuilder::for_views(path, mesh, options, methods.orienters())
+        // compare's samples of the methods the session prepared, where the curve is coloured
+        let along = settings
+            .path
+            .curve_color
+            .map(|_| Along::at_compare_samples(methods));
+        let prepared = Prepared {
+            methods,
+            along: along.as_ref(),
+        };
+        self.views = SceneBuilder::for_views(prepared, mesh, options)
             .into_iter()
             .zip(drawn)
             .map(|(builder, drawn)| View { builder, drawn })

@@ -4,13 +4,14 @@ use std::path::{Path as FilePath, PathBuf};
 
 use anyhow::Result;
 use glam::DVec3;
-use pathfollow_core::frames::Method;
+use pathfollow_core::compare::Along;
+use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
 use pathfollow_core::track::{Timing, key_times, params_at_times};
 use pathfollow_render::drawing::PathOptions;
 use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
 use pathfollow_render::overlay::{Grid, Layout, draw_annotations};
 use pathfollow_render::{
-    Camera, Picture, RenderTarget, Renderer, SceneBuilder, SceneOptions, TargetUse,
+    Camera, Picture, Prepared, RenderTarget, Renderer, SceneBuilder, SceneOptions, TargetUse,
 };
 
 use crate::UsageError;
@@ -44,6 +45,8 @@ pub(crate) struct RenderPlan {
     path: PathArgs,
     model: ModelArgs,
     model_size: f64,
+    /// The options the methods are prepared with (the world up, the bank model).
+    frames: FrameOptions,
     /// The scene of every view but for its methods.
     base: SceneOptions,
     layout: Layout,
@@ -81,7 +84,6 @@ impl TryFrom<&RenderArgs> for RenderPlan {
         }
         let base = SceneOptions {
             methods: vec![args.method],
-            frames: args.orientation.options(),
             axes: args.axes.model_axes()?,
             path: PathOptions {
                 control_polygon: !args.no_control_polygon,
@@ -112,6 +114,7 @@ impl TryFrom<&RenderArgs> for RenderPlan {
             path: args.path.clone(),
             model: args.model.clone(),
             model_size: args.model_size,
+            frames: args.orientation.options(),
             base,
             layout,
             size: args.size,
@@ -133,6 +136,7 @@ impl RenderPlan {
             path: PathArgs::default(),
             model: ModelArgs::default(),
             model_size: pathfollow_core::mesh::DEFAULT_MODEL_SIZE,
+            frames: FrameOptions::default(),
             base: SceneOptions::default(),
             layout: Layout::Single(Method::Rmf),
             size: DEFAULT_SIZE,
@@ -209,8 +213,19 @@ impl RenderPlan {
     pub(crate) fn run(&self) -> Result<()> {
         let (loaded, model) = load_scene(&self.path, &self.model, Some(self.model_size))?;
         let path = &loaded.path;
+        // every method prepared once, and compare's samples where the curve is coloured
+        let methods = EveryMethod::new(path, &self.frames);
+        let along = self
+            .base
+            .path
+            .curve_color
+            .map(|_| Along::at_compare_samples(&methods));
+        let prepared = Prepared {
+            methods: &methods,
+            along: along.as_ref(),
+        };
         let views = Views::new(
-            path,
+            prepared,
             std::sync::Arc::new(model),
             &self.base,
             &self.layout,
@@ -291,7 +306,7 @@ struct Views {
 
 impl Views {
     fn new(
-        path: &pathfollow_core::Path,
+        prepared: Prepared<'_>,
         mesh: std::sync::Arc<pathfollow_core::mesh::Mesh>,
         base: &SceneOptions,
         layout: &Layout,
@@ -308,7 +323,7 @@ impl Views {
                 ..base.clone()
             })
             .collect();
-        let builders = SceneBuilder::for_views(path, &mesh, options, &[])
+        let builders = SceneBuilder::for_views(prepared, &mesh, options)
             .into_iter()
             .map(|builder| {
                 let camera = builder.default_camera(f64::from(w) / f64::from(h));
