@@ -156,7 +156,7 @@ fuzz_target!(|data: &[u8]| {
         };
         for camera in [framing, inside] {
             for u in [0.0, 0.5 * path.u_max(), path.u_max()] {
-                let scene = b.scene_at(u, camera, 64, 48);
+                let scene = b.scene_at(u, camera, (64, 48));
                 let finite =
                     |l: &pathfollow_render::drawing::Line| l.a.is_finite() && l.b.is_finite();
                 assert!(scene.lines.iter().all(finite));

@@ -26,23 +26,24 @@ use std::str::FromStr;
 
 use glam::{DMat3, DQuat, DVec3};
 
-/// An orientation as an angle and a unit axis, the arguments of
-/// `glRotatef(angle_deg, axis.x, axis.y, axis.z)`.
+/// An orientation as the assignment's OpenGL writes it: the arguments of
+/// `glRotatef(angle_deg, axis.x, axis.y, axis.z)`, an angle in degrees and a unit axis (the
+/// engine's own axis-angle, in radians, is [`frames::axis_angle::AxisAngle`](crate::frames::axis_angle::AxisAngle)).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AxisAngle {
+pub struct GlRotate {
     /// The angle of the rotation, degrees, in `[0, 180]`.
     pub angle_deg: f64,
     /// The unit axis, right-handed: `+Z` (the nose, the assignment's `s`) at the identity.
     pub axis: DVec3,
 }
 
-/// The axis and angle of `q` ([`AxisAngle`]). The quaternion is taken with `w >= 0`, so the
+/// The axis and angle of `q` ([`GlRotate`]). The quaternion is taken with `w >= 0`, so the
 /// angle is `2 atan2(|v|, w)` in `[0°, 180°]` and the axis `v / |v|`. At the identity the
 /// axis is `+Z`; at exactly 180° (`w = 0`), where `v` and `-v` are the same rotation, the
 /// axis is the one whose component of largest magnitude is positive, so that `q` and `-q`
 /// give the same answer.
 #[must_use]
-pub fn axis_angle(q: DQuat) -> AxisAngle {
+pub fn axis_angle(q: DQuat) -> GlRotate {
     let mut v = DVec3::new(q.x, q.y, q.z);
     let mut w = q.w;
     let largest_negative = || {
@@ -62,12 +63,12 @@ pub fn axis_angle(q: DQuat) -> AxisAngle {
     }
     let sin_half = v.length();
     if sin_half == 0.0 {
-        return AxisAngle {
+        return GlRotate {
             angle_deg: 0.0,
             axis: DVec3::Z,
         };
     }
-    AxisAngle {
+    GlRotate {
         angle_deg: (2.0 * sin_half.atan2(w)).to_degrees(),
         axis: v / sin_half,
     }

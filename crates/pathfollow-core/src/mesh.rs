@@ -4,7 +4,7 @@
 //! Coordinates are the model's own, `f32` as GPUs and glTF want them; placing the mesh in
 //! the world (orientation and position along the path) is done in `f64` by its users.
 
-use glam::{DQuat, Vec3, Vec4};
+use glam::{Vec3, Vec4};
 
 use crate::path::Path;
 
@@ -178,20 +178,6 @@ impl Mesh {
             fraction
         };
         self.centred_and_scaled(size as f32)
-    }
-
-    /// The mesh rotated by `rotation` (normals too), e.g. onto the canonical pose with
-    /// [`ModelAxes::to_canonical`](crate::axes::ModelAxes::to_canonical). Always computed
-    /// from these coordinates, never from an earlier frame's (assignment 1.5).
-    #[must_use]
-    pub fn rotated(&self, rotation: DQuat) -> Mesh {
-        let q = rotation.as_quat();
-        Mesh {
-            positions: self.positions.iter().map(|&p| q * p).collect(),
-            normals: self.normals.iter().map(|&n| q * n).collect(),
-            indices: self.indices.clone(),
-            colors: self.colors.clone(),
-        }
     }
 }
 

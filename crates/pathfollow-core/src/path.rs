@@ -319,13 +319,6 @@ impl Path {
         self.data.edited_from.lock().ok().and_then(|e| e.clone())
     }
 
-    /// Whether `other` is this very path (a clone of the same handle), not merely an equal
-    /// one.
-    #[must_use]
-    pub fn is_same(&self, other: &Path) -> bool {
-        Arc::ptr_eq(&self.data, &other.data)
-    }
-
     /// The curve.
     #[must_use]
     pub fn curve(&self) -> &UniformCubicBSpline {

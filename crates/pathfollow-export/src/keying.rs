@@ -61,7 +61,7 @@ pub const MAX_SPAN_STEPS: usize = 4096;
 
 /// How a channel is interpolated in the file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Interpolation {
+pub enum SamplerInterpolation {
     /// glTF LINEAR: lerp for translations, slerp for rotations.
     Linear,
     /// glTF CUBICSPLINE: cubic Hermite with in- and out-tangents per key.
@@ -72,7 +72,7 @@ pub enum Interpolation {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChannelKeys<const N: usize> {
     /// The interpolation of the file.
-    pub interpolation: Interpolation,
+    pub interpolation: SamplerInterpolation,
     /// Key times, seconds.
     pub times: Vec<f32>,
     /// LINEAR: one value a key; CUBICSPLINE: in-tangent, value, out-tangent a key.
@@ -355,7 +355,7 @@ type Key<V> = (f64, Exact<V>);
 fn fits_between<V: Motionable>(
     ka: Key<V>,
     kb: Key<V>,
-    interpolation: Interpolation,
+    interpolation: SamplerInterpolation,
     tolerance: f64,
     mut checks: impl Iterator<Item = Key<V>>,
 ) -> bool {
@@ -365,8 +365,8 @@ fn fits_between<V: Motionable>(
     checks.all(|(t, x)| {
         let s = ((t - ta) / (tb - ta)) as f32;
         let interpolated = match interpolation {
-            Interpolation::Linear => V::linear(ka.value.stored(), kb.value.stored(), s),
-            Interpolation::Cubic => V::cubic(
+            SamplerInterpolation::Linear => V::linear(ka.value.stored(), kb.value.stored(), s),
+            SamplerInterpolation::Cubic => V::cubic(
                 (ka.value.stored(), ka.rate.stored_rate()),
                 (kb.value.stored(), kb.rate.stored_rate()),
                 span,
@@ -381,7 +381,7 @@ fn fits_between<V: Motionable>(
 /// between them.
 fn fits<V: Motionable>(
     window: &mut Window<'_, V>,
-    interpolation: Interpolation,
+    interpolation: SamplerInterpolation,
     (a, b): (usize, usize),
     tolerance: f64,
 ) -> bool {
@@ -401,7 +401,7 @@ fn fits<V: Motionable>(
 fn cover_step<V: Motionable, const N: usize, F: Fn(V::Stored) -> [f32; N]>(
     motion: &Motion<'_, V>,
     (ka, kb): (Key<V>, Key<V>),
-    interpolation: Interpolation,
+    interpolation: SamplerInterpolation,
     tolerance: f64,
     keys: &mut Stored<V, N, F>,
 ) {
@@ -410,7 +410,7 @@ fn cover_step<V: Motionable, const N: usize, F: Fn(V::Stored) -> [f32; N]>(
         .map(|j| ta + (tb - ta) * (j as f64 / CHECKS_PER_STEP as f64))
         .collect();
     let mut exact = Vec::with_capacity(times.len());
-    let rates = interpolation == Interpolation::Cubic;
+    let rates = interpolation == SamplerInterpolation::Cubic;
     motion.exact_into(&times, rates, &mut exact);
     let checks = times.iter().copied().zip(exact.iter().copied());
     // key times are f32 in the file: the middle is one, and keys closer than that cannot be
@@ -434,14 +434,14 @@ fn cover_step<V: Motionable, const N: usize, F: Fn(V::Stored) -> [f32; N]>(
 fn choose<V: Motionable, const N: usize, F: Fn(V::Stored) -> [f32; N]>(
     motion: &Motion<'_, V>,
     grid: &[f64],
-    interpolation: Interpolation,
+    interpolation: SamplerInterpolation,
     tolerance: f64,
     keys: &mut Stored<V, N, F>,
 ) {
     let last = grid.len() - 1;
     let mut window = Window {
         motion,
-        rates: interpolation == Interpolation::Cubic,
+        rates: interpolation == SamplerInterpolation::Cubic,
         grid,
         first: 0,
         values: Vec::new(),
@@ -513,9 +513,9 @@ where
             over: OverTolerance::default(),
         };
         let interpolation = if cubic {
-            Interpolation::Cubic
+            SamplerInterpolation::Cubic
         } else {
-            Interpolation::Linear
+            SamplerInterpolation::Linear
         };
         choose(motion, grid, interpolation, tolerance, &mut keys);
         keys.times.shrink_to_fit();

@@ -110,7 +110,7 @@ pub struct KeyCount {
     /// The keys every `1/fps` would be.
     pub uniform: usize,
     /// The interpolation in the file.
-    pub interpolation: keying::Interpolation,
+    pub interpolation: keying::SamplerInterpolation,
     /// With a tolerance, the keys LINEAR and (where tried) CUBICSPLINE need.
     pub linear_keys: usize,
     /// See `linear_keys`.
@@ -137,7 +137,7 @@ impl KeyCount {
             channel: channel.to_owned(),
             keys,
             uniform: keys,
-            interpolation: keying::Interpolation::Linear,
+            interpolation: keying::SamplerInterpolation::Linear,
             linear_keys: keys,
             cubic_keys: None,
             over_tolerance: keying::OverTolerance::default(),
@@ -344,7 +344,7 @@ pub fn export(
     if options.with_path {
         scene_nodes.push(b.path_node(path, options));
         if let Some(width) = options.ribbon_width {
-            let method = options.methods.first().copied().unwrap_or(Method::Rmf);
+            let method = Method::first_of(&options.methods);
             let orienter = Orienter::new(path, method, &options.frames);
             scene_nodes.push(b.ribbon_node(&orienter, 0.5 * width));
         }
@@ -374,13 +374,13 @@ pub fn export(
 fn sampler(
     input: json::Index<json::Accessor>,
     output: json::Index<json::Accessor>,
-    interpolation: keying::Interpolation,
+    interpolation: keying::SamplerInterpolation,
 ) -> json::animation::Sampler {
     json::animation::Sampler {
         input,
         interpolation: Valid(match interpolation {
-            keying::Interpolation::Linear => json::animation::Interpolation::Linear,
-            keying::Interpolation::Cubic => json::animation::Interpolation::CubicSpline,
+            keying::SamplerInterpolation::Linear => json::animation::Interpolation::Linear,
+            keying::SamplerInterpolation::Cubic => json::animation::Interpolation::CubicSpline,
         }),
         output,
         extensions: None,
@@ -504,7 +504,7 @@ impl<'a> Builder<'a> {
             None,
             None,
         );
-        let linear = keying::Interpolation::Linear;
+        let linear = keying::SamplerInterpolation::Linear;
         let mut counts = vec![KeyCount::uniform("translation", times.len())];
         for (index, &method) in options.methods.iter().enumerate() {
             let rotations = rotations_of(index, method);
@@ -886,7 +886,7 @@ impl<'a> Builder<'a> {
         let colors = options.curve_color.map(|measure| {
             let methods = EveryMethod::new(path, &options.frames);
             let along = Along::new(&methods, &curve.uniform_params(EXPORT_CURVE_PIECES));
-            let method = options.methods.first().copied().unwrap_or(Method::Rmf);
+            let method = Method::first_of(&options.methods);
             let (lo, hi) = along.range(measure);
             let colors: Vec<[f32; 4]> = along
                 .values(measure, method)

@@ -30,6 +30,7 @@ pub mod error;
 pub mod gltf_model;
 pub mod model;
 pub mod mtl;
+pub mod obj;
 pub mod plane;
 pub mod points;
 pub mod scene;

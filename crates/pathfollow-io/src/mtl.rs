@@ -63,8 +63,7 @@ impl Library {
                             "Kd before any newmtl; it belongs to no material".to_owned(),
                         )),
                         (None, _) => lib.notes.push(note(format!(
-                            "expected Kd r g b (numbers from 0 to 1), found \"{content}\"; \
-                             the material is drawn without its colour"
+                            "expected Kd r g b (numbers from 0 to 1), found \"{content}\"; the material is drawn without its colour"
                         ))),
                     }
                 }

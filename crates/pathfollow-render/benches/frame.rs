@@ -86,7 +86,7 @@ fn viewer_frame(c: &mut Criterion) {
                 let u = path.param_at(progress * path.length());
                 let mut lines = 0;
                 for builder in &builders {
-                    let scene = builder.scene_at(u, camera, 1280, 720);
+                    let scene = builder.scene_at(u, camera, (1280, 720));
                     let o = builder.orientation_at(u);
                     lines += scene.lines.len() + usize::from(o.fallback);
                 }
@@ -111,7 +111,7 @@ fn viewer_frame(c: &mut Criterion) {
                 for &m in &Method::ALL {
                     let builder = view(&methods, &mesh, m);
                     let camera = builder.default_camera(16.0 / 9.0);
-                    lines += builder.scene_at(u, camera, 1280, 720).static_lines.len();
+                    lines += builder.scene_at(u, camera, (1280, 720)).static_lines.len();
                 }
                 std::hint::black_box(lines)
             });
@@ -127,7 +127,10 @@ fn orbit_frame(c: &mut Criterion) {
         let methods = EveryMethod::new(&path, &FrameOptions::default());
         let builder = view(&methods, &triangle(), Method::Rmf);
         let camera = builder.default_camera(16.0 / 9.0);
-        let lines = builder.scene_at(0.0, camera, 1280, 720).static_lines.len();
+        let lines = builder
+            .scene_at(0.0, camera, (1280, 720))
+            .static_lines
+            .len();
         eprintln!(
             "{segments} segments: {lines} lines for the default camera (fixed tessellation: {} curve pieces alone)",
             48 * segments
@@ -147,7 +150,7 @@ fn orbit_frame(c: &mut Criterion) {
                         ),
                     ..camera
                 };
-                std::hint::black_box(builder.scene_at(0.0, moved, 1280, 720).static_lines.len())
+                std::hint::black_box(builder.scene_at(0.0, moved, (1280, 720)).static_lines.len())
             });
         });
     }

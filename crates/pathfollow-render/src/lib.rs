@@ -36,7 +36,7 @@
 //! let camera = builder.default_camera(640.0 / 480.0);
 //! let mut renderer = Renderer::new()?; // headless: any adapter, llvmpipe included
 //! let mut target = renderer.target(640, 480, TargetUse::Read)?; // the caller owns it
-//! renderer.draw(&builder.scene_at(4.5, camera, 640, 480), &mut target)?;
+//! renderer.draw(&builder.scene_at(4.5, camera, (640, 480)), &mut target)?;
 //! let picture = target.read()?;
 //! std::fs::write("spiral.png", encode::png(&picture)?)?;
 //! # Ok(())

@@ -457,7 +457,7 @@ impl SceneBuilder {
             // one set of samples for the colours and the flips: compare's, so that the
             // flips marked are the report's (`Along::flips`)
             let us = &along.us;
-            let method = options.methods.first().copied().unwrap_or_default();
+            let method = Method::first_of(&options.methods);
             let range = along.range(measure);
             color = Some(CurveColor {
                 measure,
@@ -657,12 +657,12 @@ impl SceneBuilder {
         )
     }
 
-    /// The scene with the object at `u`, seen by `camera` in a picture of `width x height`
-    /// pixels (the size the path's lines are made for: the renderer's target, not the
+    /// The scene with the object at `u`, seen by `camera` in a picture of `size` (width,
+    /// height) pixels (the size the path's lines are made for: the renderer's target, not the
     /// window).
     #[must_use]
-    pub fn scene_at(&self, u: f64, camera: Camera, width: u32, height: u32) -> Scene {
-        self.scene_with(u, camera, (width, height), &Overlays::default())
+    pub fn scene_at(&self, u: f64, camera: Camera, size: (u32, u32)) -> Scene {
+        self.scene_with(u, camera, size, &Overlays::default())
     }
 
     /// [`scene_at`](Self::scene_at) with `overlays` drawn over it: the model at

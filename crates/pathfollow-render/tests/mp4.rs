@@ -30,7 +30,7 @@ fn mp4_reads_back_and_decodes_to_the_picture() {
     let (w, h) = (320, 240);
     let camera = b.default_camera(f64::from(w) / f64::from(h));
     let pictures: Vec<_> = (0..5)
-        .map(|k| common::picture(&mut r, &b.scene_at(k as f64 * 2.0, camera, w, h), w, h))
+        .map(|k| common::picture(&mut r, &b.scene_at(k as f64 * 2.0, camera, (w, h)), w, h))
         .collect();
     let mut writer = Mp4Writer::new(w, h, 10.0).unwrap();
     for p in &pictures {

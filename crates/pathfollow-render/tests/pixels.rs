@@ -87,7 +87,7 @@ fn the_model_sits_where_the_camera_projects_the_curve_point() {
     let (w, h) = (400, 300);
     let camera = b.default_camera(w as f64 / h as f64);
     for u in [1.0, 4.5, 7.25] {
-        let picture = picture(&mut r, &b.scene_at(u, camera, w, h), w, h);
+        let picture = picture(&mut r, &b.scene_at(u, camera, (w, h)), w, h);
         let (cx, cy, n) = model_pixels(&picture);
         assert!(n > 50, "the model shows at u {u}: {n} pixels");
         let (px, py) = camera.project(path.position(u), w, h).unwrap();
@@ -184,7 +184,7 @@ fn another_method_changes_the_picture_and_renders_repeat_exactly() {
     for m in [Method::Rmf, Method::Frenet, Method::Rmf] {
         let b = builder(&path, std::sync::Arc::new(model.clone()), bare(vec![m]));
         let camera = b.default_camera(w as f64 / h as f64);
-        pictures.push(picture(&mut r, &b.scene_at(2.3, camera, w, h), w, h));
+        pictures.push(picture(&mut r, &b.scene_at(2.3, camera, (w, h)), w, h));
     }
     assert_ne!(
         pictures[0], pictures[1],
@@ -208,7 +208,7 @@ fn size_and_colors_are_as_asked() {
     );
     let (w, h) = (257, 131);
     let camera = b.default_camera(w as f64 / h as f64);
-    let p = picture(&mut r, &b.scene_at(4.0, camera, w, h), w, h);
+    let p = picture(&mut r, &b.scene_at(4.0, camera, (w, h)), w, h);
     assert_eq!((p.width, p.height, p.rgba.len()), (257, 131, 257 * 131 * 4));
     assert_eq!(p.pixel(0, 0), background(), "background in the corner");
     let target = colors::CURVE.map(|c| (c * 255.0).round() as i32);
@@ -230,7 +230,7 @@ fn size_and_colors_are_as_asked() {
     );
     let (w, h) = (480, 360);
     let camera = b.default_camera(w as f64 / h as f64);
-    let p = picture(&mut r, &b.scene_at(4.0, camera, w, h), w, h);
+    let p = picture(&mut r, &b.scene_at(4.0, camera, (w, h)), w, h);
     let direction = |c: [f32; 3]| {
         let n = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
         c.map(|v| v / n)
@@ -280,7 +280,7 @@ fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
     let b = builder(&path, std::sync::Arc::new(model), options);
     let (w, h) = (480, 360);
     let camera = b.default_camera(w as f64 / h as f64);
-    let scene = b.scene_at(10.0, camera, w, h);
+    let scene = b.scene_at(10.0, camera, (w, h));
     assert!(
         scene.static_lines.len() >= pathfollow_render::gpu::LAYER_MIN_LINES,
         "enough lines for a layer: {}",
@@ -308,7 +308,7 @@ fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
         direct.target(w, h, TargetUse::Read).unwrap(),
     );
     for (u, camera, expect_layer) in frames {
-        let scene = b.scene_at(u, camera, w, h);
+        let scene = b.scene_at(u, camera, (w, h));
         layered.draw(&scene, &mut a_target).unwrap();
         let a = a_target.read().unwrap();
         assert_eq!(a_target.layered(), expect_layer && can_layer, "u {u}");
@@ -345,7 +345,7 @@ fn one_sample_a_pixel_keeps_the_picture() {
     let b = builder(&path, std::sync::Arc::new(model), SceneOptions::default());
     let (w, h) = (320, 240);
     let camera = b.default_camera(w as f64 / h as f64);
-    let p = picture(&mut single, &b.scene_at(3.0, camera, w, h), w, h);
+    let p = picture(&mut single, &b.scene_at(3.0, camera, (w, h)), w, h);
     assert!(model_pixels(&p).2 > 50, "the model shows");
     assert_eq!(p.pixel(0, 0), background(), "background in the corner");
 }
@@ -360,7 +360,8 @@ fn a_target_to_show_is_drawn_but_not_read() {
     let (w, h) = (64, 48);
     let camera = b.default_camera(w as f64 / h as f64);
     let mut shown = r.target(w, h, TargetUse::Show).unwrap();
-    r.draw(&b.scene_at(1.0, camera, w, h), &mut shown).unwrap();
+    r.draw(&b.scene_at(1.0, camera, (w, h)), &mut shown)
+        .unwrap();
     assert_eq!(shown.size(), (w, h));
     let e = shown.read().unwrap_err();
     assert!(e.to_string().contains("made to be shown"), "{e}");
@@ -452,7 +453,7 @@ fn a_scene_with_the_ribbon_draws_it_in_the_methods_shades() {
     };
     let b = builder(&path, std::sync::Arc::new(model), options);
     let camera = b.default_camera(4.0 / 3.0);
-    let scene = b.scene_at(2.0, camera, 400, 300);
+    let scene = b.scene_at(2.0, camera, (400, 300));
     let ribbon = scene
         .meshes
         .iter()
@@ -463,7 +464,7 @@ fn a_scene_with_the_ribbon_draws_it_in_the_methods_shades() {
     assert_eq!((ribbon.color, ribbon.back_color), (up, Some(under)));
     assert!(ribbon.mesh.triangle_count() > 100);
     // the same camera and size: the same mesh, kept
-    let again = b.scene_at(7.0, camera, 400, 300);
+    let again = b.scene_at(7.0, camera, (400, 300));
     let kept = again
         .meshes
         .iter()
@@ -478,7 +479,7 @@ fn a_scene_with_the_ribbon_draws_it_in_the_methods_shades() {
     );
     assert!(
         plain
-            .scene_at(2.0, camera, 400, 300)
+            .scene_at(2.0, camera, (400, 300))
             .meshes
             .iter()
             .all(|m| m.back_color.is_none())
@@ -518,7 +519,7 @@ fn a_keyed_scene_draws_the_exact_pose_as_a_ghost() {
     let exact = b.orientation_at(u).rotation;
     // the interpolated pose a quarter turn off about the nose
     let turned = exact * glam::DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2);
-    let plain = picture(&mut r, &b.scene_at(u, camera, w, h), w, h);
+    let plain = picture(&mut r, &b.scene_at(u, camera, (w, h)), w, h);
     let keyed = picture(
         &mut r,
         &b.scene_with(
@@ -585,11 +586,11 @@ fn an_edited_stretch_draws_what_a_new_builder_draws() {
         let moved = Path::new(pathfollow_core::UniformCubicBSpline::new(points, false).unwrap());
         let methods = EveryMethod::new(&moved, &FrameOptions::default());
         edited_builder = edited_builder.edited(&methods).expect("a short stretch");
-        let scene = edited_builder.scene_at(100.0, camera, w, h);
+        let scene = edited_builder.scene_at(100.0, camera, (w, h));
         statics.push(scene.static_lines.clone());
         let edited = drawn(&scene);
         let anew = builder(&moved, model.clone(), options.clone());
-        let fresh = drawn(&anew.scene_at(100.0, camera, w, h));
+        let fresh = drawn(&anew.scene_at(100.0, camera, (w, h)));
         let differing = edited
             .rgba
             .chunks(4)

@@ -84,7 +84,7 @@ impl Viewer {
         };
         self.platform.extras_ui(
             ui,
-            &platform::Shown {
+            &platform::ForDownload {
                 path: &l.path,
                 mesh: &l.mesh,
                 method: self.settings.method,

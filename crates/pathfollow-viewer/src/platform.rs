@@ -38,7 +38,7 @@ pub(crate) trait Platform {
 
     /// Parts of the panel of this platform's own, for the scene shown (the page's
     /// downloads); none by default.
-    fn extras_ui(&mut self, ui: &mut egui::Ui, shown: &Shown<'_>) {
+    fn extras_ui(&mut self, ui: &mut egui::Ui, shown: &ForDownload<'_>) {
         let _ = (ui, shown);
     }
 }
@@ -49,7 +49,7 @@ pub(crate) trait Platform {
     dead_code,
     reason = "the page's downloads read it; the desktop has none"
 )]
-pub(crate) struct Shown<'a> {
+pub(crate) struct ForDownload<'a> {
     /// The path.
     pub(crate) path: &'a Path,
     /// The model's mesh, centred and scaled.

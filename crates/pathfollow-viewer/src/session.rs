@@ -163,8 +163,8 @@ impl Loaded {
     }
 
     /// What the editor reads of this scene, `method` the one shown.
-    pub(crate) fn edit_shown(&self, method: Method) -> editor::Shown<'_> {
-        editor::Shown {
+    pub(crate) fn edit_shown(&self, method: Method) -> editor::Edited<'_> {
+        editor::Edited {
             path: &self.path,
             methods: &self.methods,
             method,

@@ -21,7 +21,7 @@ use super::before::BeforeEdit;
 use super::blit::Blit;
 use super::camera::{OrbitCamera, chase};
 use super::color32;
-use super::editor::{Editor, ScreenRect, Shown as EditShown, ViewGeometry};
+use super::editor::{Edited, Editor, ScreenRect, ViewGeometry};
 use super::keyed::Interpolated;
 use super::settings::{SceneKey, Settings};
 
@@ -262,7 +262,7 @@ impl Views {
                 max: glam::Vec2::new(rect.max.x, rect.max.y),
             };
             let geometry = ViewGeometry::new(screen, camera, (w, h));
-            let shown = EditShown {
+            let shown = Edited {
                 path,
                 methods,
                 method: view.builder.methods()[0],

@@ -15,7 +15,7 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
 use crate::files::{Delivery, Files, Role, Source};
-use crate::platform::{Platform, Save, Shown};
+use crate::platform::{ForDownload, Platform, Save};
 use crate::{Report, Viewer, ViewerOptions};
 
 /// The id of the status element the page must hold.
@@ -358,7 +358,7 @@ impl Platform for Page {
 
     /// The animation as `.glb` and the samples as CSV of the scene and settings shown,
     /// made by the same entry points as `pathfollow export` and `pathfollow sample`.
-    fn extras_ui(&mut self, ui: &mut egui::Ui, shown: &Shown<'_>) {
+    fn extras_ui(&mut self, ui: &mut egui::Ui, shown: &ForDownload<'_>) {
         ui.horizontal(|ui| {
             if ui.button("download .glb").clicked() {
                 let methods = if shown.compare {
@@ -484,7 +484,7 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
     set_status("loading");
     let mut options = ViewerOptions {
         closed: q.closed,
-        method: q.method.unwrap_or(Method::Rmf),
+        method: q.method.unwrap_or_default(),
         compare: q.compare,
         curve_color: q.curve_color,
         ribbon: q.ribbon,

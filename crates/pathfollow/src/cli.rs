@@ -10,8 +10,47 @@ use pathfollow_core::frames::{BankOptions, FrameOptions, Method};
 use pathfollow_core::keys::Interpolation;
 use pathfollow_core::track::Timing;
 
-const AFTER_HELP: &str = "\
-Examples:
+/// The defaults of an animation's length and rate, per command, side by side: `render`
+/// makes a short GIF, `export` a clip for a timeline, the bare command without a display
+/// a GIF long enough for the built-in spiral to fly by at an easy pace.
+pub(crate) mod defaults {
+    /// `render`'s animation, seconds, unless `--duration` or `--frames` says otherwise.
+    pub(crate) const RENDER_DURATION_S: f64 = 6.0;
+    /// `render`'s pictures per second, unless `--fps` says otherwise.
+    pub(crate) const RENDER_FPS: f64 = 15.0;
+    /// `render`'s picture size unless `--size` says otherwise, `WIDTHxHEIGHT` pixels.
+    pub(crate) const RENDER_SIZE: &str = "640x480";
+    /// `export`'s clip, seconds: the glTF writer's own default.
+    pub(crate) const EXPORT_DURATION_S: f64 = pathfollow_export::DEFAULT_DURATION_S;
+    /// `export`'s keys per second: the glTF writer's own default.
+    pub(crate) const EXPORT_FPS: f64 = pathfollow_export::DEFAULT_KEYS_PER_SECOND;
+    /// The bare command's animation where there is no display, seconds.
+    pub(crate) const HEADLESS_DURATION_S: f64 = 8.0;
+    /// The file the bare command writes where there is no display.
+    pub(crate) const HEADLESS_FILE: &str = "pathfollow.gif";
+}
+
+/// The arguments of `render` that the bare command runs where there is no display: the
+/// default animation, [`defaults::HEADLESS_DURATION_S`] long, into
+/// [`defaults::HEADLESS_FILE`], parsed as a person would type them so that every other
+/// default is `render`'s own.
+pub(crate) fn headless_render() -> RenderArgs {
+    let duration = defaults::HEADLESS_DURATION_S.to_string();
+    let words = [
+        "pathfollow",
+        "render",
+        "--duration",
+        &duration,
+        "--out",
+        defaults::HEADLESS_FILE,
+    ];
+    match Cli::parse_from(words).command {
+        Some(Command::Render(args)) => args,
+        _ => unreachable!("`pathfollow render` parses to the render command"),
+    }
+}
+
+const AFTER_HELP: &str = "Examples:
   pathfollow                                   the viewer (no display: renders pathfollow.gif)
   pathfollow compare                           compare the orientation methods on the built-in spiral
   pathfollow sample --per-segment 4            positions, derivatives and rmf orientations as CSV
@@ -61,8 +100,7 @@ pub(crate) enum Command {
     Tilt(TiltArgs),
 }
 
-const SAMPLE_HELP: &str = "\
-Columns: segment,t,u,s,x,y,z,dx,dy,dz,ddx,ddy,ddz,qx,qy,qz,qw
+const SAMPLE_HELP: &str = "Columns: segment,t,u,s,x,y,z,dx,dy,dz,ddx,ddy,ddz,qx,qy,qz,qw
   segment 1-based, t in [0,1], u = segment - 1 + t, s the arc length from the start,
   (x,y,z) = p, (dx,dy,dz) = p' and (ddx,ddy,ddz) = p'' with respect to t, and q the
   rotation (x, y, z, w) that takes the model's own coordinates to the world: the canonical
@@ -92,8 +130,8 @@ Examples:
   pathfollow sample --rotation euler --method frenet  yaw, pitch and roll, gimbal lock marked
   pathfollow sample --rotation axis-angle             glRotatef(angle, ax, ay, az)";
 
-const COMPARE_HELP: &str = "\
-For every method: the largest rotation between consecutive samples and where, the total
+const COMPARE_HELP: &str =
+    "For every method: the largest rotation between consecutive samples and where, the total
 rotation, the twist about the tangent against the rotation-minimizing frame, the nose's
 error against the tangent, fallbacks, and the places where the method flips (its twist
 jumps by more than --flip-threshold degrees between two samples). Then method A
@@ -119,8 +157,8 @@ last's): where they changed, a tail changed by one roll about the tangent (rmf c
 roll), a tail turned over (world-up), the whole path (banked takes its default speed from
 the path's length), flips born and gone. The viewer's panel says the same after each edit.";
 
-const EXPORT_HELP: &str = "\
-The node `object` carries the animation: its translation is the curve point and its
+const EXPORT_HELP: &str =
+    "The node `object` carries the animation: its translation is the curve point and its
 rotation the orientation, exactly as `pathfollow sample` reports them (linear keys every
 1/fps seconds from 0 to the duration). Its child `model` holds the mesh, centred and scaled
 to --model-size of the path's size unless --keep-model-size. glTF is +Y up like
@@ -140,8 +178,8 @@ diagonal), checked at 8 points a key step; the translation and each method's rot
 keyed on their own. --cubic uses CUBICSPLINE keys, with the exact motion's derivatives as
 tangents, for each channel where they make it smaller. The key counts go to stderr.";
 
-const VIEW_HELP: &str = "\
-Controls: left drag orbits, right or middle drag pans, the wheel zooms, a double click
+const VIEW_HELP: &str =
+    "Controls: left drag orbits, right or middle drag pans, the wheel zooms, a double click
 focuses on the object, F frames everything, space plays and pauses. The side panel has
 playback (once, loop, ping-pong; constant speed or even t), the method and compare mode,
 the chase camera, files (or drop them on the window; they reload when they change), the
@@ -152,8 +190,7 @@ Examples:
   pathfollow view --path heart.txt --closed --model f16.obj
   pathfollow view --quit-after 5";
 
-const RENDER_HELP: &str = "\
-What --out ends in chooses the output: NAME.png is one picture of the object at --at U (the
+const RENDER_HELP: &str = "What --out ends in chooses the output: NAME.png is one picture of the object at --at U (the
 global parameter; default the middle of the path); a name with %04d (NAME%04d.png) is a
 numbered sequence, NAME.gif an animated GIF and NAME.mp4 an H.264 video (even width and
 height), all of --frames N pictures or --duration times --fps. The default camera frames the whole path and the object; --view X,Y,Z sets the
@@ -168,8 +205,8 @@ Examples:
   pathfollow render --frames 120 --out frames/f%04d.png
   pathfollow render --model f16.obj --duration 10 --fps 30 --size 1280x720 --out flight.mp4";
 
-const TILT_HELP: &str = "\
-The fourth number of each written line is the point's tilt in degrees: the roll about the
+const TILT_HELP: &str =
+    "The fourth number of each written line is the point's tilt in degrees: the roll about the
 tangent that every method's frame gets along the path, blended between the points as the
 positions are. With it, rmf (which never rolls by itself) turns as --like does, fitted in
 the least squares sense; the worst remaining difference, and where, is reported on
@@ -182,8 +219,7 @@ Examples:
   pathfollow tilt --like world-up --path loop.txt --closed --out loop-tilted.txt
   pathfollow sample --path spiral-banked.txt --method rmf";
 
-const INFO_HELP: &str = "\
-Examples:
+const INFO_HELP: &str = "Examples:
   pathfollow info                                 the built-in spiral
   pathfollow info --path heart.txt --closed
   pathfollow info --model f16.obj --format json";
@@ -213,12 +249,12 @@ pub(crate) struct ModelArgs {
     pub file: Option<PathBuf>,
     /// Draw (and export) the model in this one colour, a code `#RRGGBB` as pages write
     /// colours, instead of its own (an OBJ's materials, a glTF's) or pathfollow's orange.
-    #[arg(long = "model-colour", visible_alias = "model-color", value_name = "#RRGGBB", value_parser = colour_code)]
+    #[arg(long = "model-colour", visible_alias = "model-color", value_name = "#RRGGBB", value_parser = color_code)]
     pub color: Option<glam::Vec4>,
 }
 
 /// A colour code `#RRGGBB` (or `RRGGBB`), sRGB-encoded as pages write colours, made linear.
-fn colour_code(text: &str) -> Result<glam::Vec4, String> {
+fn color_code(text: &str) -> Result<glam::Vec4, String> {
     let hex = text.strip_prefix('#').unwrap_or(text);
     let channel = |k: usize| {
         hex.get(2 * k..2 * k + 2)
@@ -265,8 +301,8 @@ pub(crate) struct AxesArgs {
 
 impl AxesArgs {
     /// The axes, checked to be perpendicular.
-    pub(crate) fn model_axes(&self) -> Result<ModelAxes, crate::UsageError> {
-        ModelAxes::new(self.forward, self.up).map_err(|e| crate::UsageError(e.to_string()))
+    pub(crate) fn model_axes(&self) -> Result<ModelAxes, pathfollow_core::axes::AxesError> {
+        ModelAxes::new(self.forward, self.up)
     }
 }
 
@@ -431,10 +467,10 @@ pub(crate) struct ExportArgs {
     #[command(flatten)]
     pub axes: AxesArgs,
     /// Length of the animation, seconds.
-    #[arg(long, value_name = "S", default_value_t = pathfollow_export::DEFAULT_DURATION_S, value_parser = duration)]
+    #[arg(long, value_name = "S", default_value_t = defaults::EXPORT_DURATION_S, value_parser = duration)]
     pub duration: f64,
     /// Keys per second.
-    #[arg(long, value_name = "F", default_value_t = pathfollow_export::DEFAULT_KEYS_PER_SECOND, value_parser = fps)]
+    #[arg(long, value_name = "F", default_value_t = defaults::EXPORT_FPS, value_parser = fps)]
     pub fps: f64,
     /// param: every segment takes the same time (even steps of u); speed: constant speed.
     #[arg(long, value_name = "T", default_value = "speed", value_parser = parse_timing)]
@@ -560,16 +596,16 @@ pub(crate) struct RenderArgs {
     #[arg(long = "frames", value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub pictures: Option<u32>,
     /// Length of an animation, seconds.
-    #[arg(long, value_name = "S", default_value_t = crate::commands::render::DEFAULT_DURATION_S, value_parser = duration)]
+    #[arg(long, value_name = "S", default_value_t = defaults::RENDER_DURATION_S, value_parser = duration)]
     pub duration: f64,
     /// Pictures a second of an animation.
-    #[arg(long, value_name = "F", default_value_t = crate::commands::render::DEFAULT_FPS, value_parser = fps)]
+    #[arg(long, value_name = "F", default_value_t = defaults::RENDER_FPS, value_parser = fps)]
     pub fps: f64,
     /// param: every segment takes the same time; speed: constant speed along the arc.
     #[arg(long, value_name = "T", default_value = "speed", value_parser = parse_timing)]
     pub timing: Timing,
     /// Picture size, WIDTHxHEIGHT pixels.
-    #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
+    #[arg(long, value_name = "WxH", default_value = defaults::RENDER_SIZE, value_parser = parse_size)]
     pub size: (u32, u32),
     /// Direction from the scene's centre to the camera, X,Y,Z; the camera frames the whole
     /// path and the object from there.

@@ -9,7 +9,6 @@ use pathfollow_core::mesh::Mesh;
 use pathfollow_io::scene::{NamedBytes, PathRequest, SceneRequest};
 use pathfollow_io::{InputError, Model};
 
-use crate::UsageError;
 use crate::cli::{ModelArgs, PathArgs};
 use pathfollow_export::output::is_standard_stream;
 
@@ -38,10 +37,8 @@ pub(crate) fn display_name(file: &FilePath) -> String {
 fn read_stdin() -> Result<Vec<u8>> {
     static TAKEN: AtomicBool = AtomicBool::new(false);
     if TAKEN.swap(true, Ordering::SeqCst) {
-        return Err(UsageError(
-            "only one of --path and --model can read standard input (-)".to_owned(),
-        )
-        .into());
+        // the plans refuse two flags of `-` (`usage::one_standard_input`)
+        anyhow::bail!("standard input was read already");
     }
     let mut bytes = Vec::new();
     std::io::stdin()

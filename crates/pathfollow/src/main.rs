@@ -13,6 +13,7 @@
 mod cli;
 mod commands;
 mod input;
+mod usage;
 
 use std::process::ExitCode;
 
@@ -22,11 +23,7 @@ use pathfollow_export::output::OutputError;
 use pathfollow_io::InputError;
 
 use cli::{Cli, Command};
-
-/// A usage error found after parsing (exit status 2).
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct UsageError(pub String);
+use usage::UsageError;
 
 fn main() -> ExitCode {
     quiet_wayland_probe();

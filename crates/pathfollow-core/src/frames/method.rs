@@ -58,6 +58,14 @@ methods! {
 }
 
 impl Method {
+    /// The first of `methods`: the one a scene or an export of several shows first (the
+    /// model's own colour, the coloured curve, the clip the model rests in); the default
+    /// method ([`Method::Rmf`]) where there is none.
+    #[must_use]
+    pub fn first_of(methods: &[Method]) -> Method {
+        methods.first().copied().unwrap_or_default()
+    }
+
     /// Its place in [`Method::ALL`] (the order of the declaration).
     pub(crate) fn index(self) -> usize {
         self as usize

@@ -9,7 +9,7 @@ use pathfollow_core::edit::Polygon;
 use pathfollow_render::Camera;
 use pathfollow_render::lod::ScreenMap;
 
-use super::Shown;
+use super::Edited;
 
 /// Pointer distance, points, within which a handle is hit.
 pub(super) const PICK_RADIUS: f32 = 9.0;
@@ -185,7 +185,7 @@ pub(super) struct Ring {
 
 impl Ring {
     /// The ring of point `index` on `shown`'s path.
-    pub(super) fn of(index: usize, polygon: &Polygon, shown: &Shown<'_>) -> Ring {
+    pub(super) fn of(index: usize, polygon: &Polygon, shown: &Edited<'_>) -> Ring {
         let path = shown.path;
         let n = polygon.len();
         // r_i weighs most (2/3) at the start of the segment it is the second point of

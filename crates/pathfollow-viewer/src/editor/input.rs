@@ -5,7 +5,7 @@ use eframe::egui;
 use glam::Vec2;
 
 use super::geometry::Axis;
-use super::{Ask, Editor, Gesture, Shown, ViewGeometry};
+use super::{Ask, Edited, Editor, Gesture, ViewGeometry};
 
 /// A window point of egui as the editor's.
 pub(super) fn point(p: egui::Pos2) -> Vec2 {
@@ -20,7 +20,7 @@ impl Editor {
         &mut self,
         ctx: &egui::Context,
         typing: bool,
-        shown: &Shown<'_>,
+        shown: &Edited<'_>,
     ) -> Option<Ask> {
         if typing {
             return None;
@@ -102,7 +102,7 @@ impl Editor {
         index: usize,
         response: &egui::Response,
         view: ViewGeometry,
-        shown: &Shown<'_>,
+        shown: &Edited<'_>,
     ) -> bool {
         if !self.on {
             return false;

@@ -41,7 +41,7 @@ const TILT_STEP_DEG: f64 = 5.0;
 /// What the editor reads of the scene shown: the path made from its polygon and the
 /// methods prepared on it.
 #[derive(Clone, Copy)]
-pub(crate) struct Shown<'a> {
+pub(crate) struct Edited<'a> {
     /// The path made from the polygon.
     pub(crate) path: &'a Path,
     /// Every method prepared on it.
@@ -518,7 +518,7 @@ impl Editor {
         from: Vec2,
         add: bool,
         view: ViewGeometry,
-        shown: &Shown<'_>,
+        shown: &Edited<'_>,
     ) {
         self.commit();
         let knob = self.ring(shown).filter(|(_, ring)| {
@@ -673,7 +673,7 @@ impl Editor {
     }
 
     /// The tilt ring of the one selected point.
-    fn ring(&self, shown: &Shown<'_>) -> Option<(usize, Ring)> {
+    fn ring(&self, shown: &Edited<'_>) -> Option<(usize, Ring)> {
         let [index] = self.selected()[..] else {
             return None;
         };

@@ -5,7 +5,7 @@ use eframe::egui;
 use glam::Vec2;
 
 use super::geometry::{Axis, ScreenRect, thinned};
-use super::{Editor, Gesture, Shown, ViewGeometry};
+use super::{Edited, Editor, Gesture, ViewGeometry};
 
 /// Past this many handles in a view, the handles are drawn as dots.
 const CROWDED_HANDLES: usize = 100;
@@ -37,7 +37,7 @@ impl Editor {
         ui: &egui::Ui,
         index: usize,
         view: &ViewGeometry,
-        shown: &Shown<'_>,
+        shown: &Edited<'_>,
     ) {
         if !self.on {
             return;

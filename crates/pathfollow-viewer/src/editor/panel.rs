@@ -5,11 +5,11 @@
 use eframe::egui;
 use pathfollow_core::frames::Method;
 
-use super::{Ask, Editor, Shown};
+use super::{Ask, Edited, Editor};
 
 impl Editor {
     /// The panel's part of edit mode; what it asks of the app.
-    pub(crate) fn ui(&mut self, ui: &mut egui::Ui, shown: &Shown<'_>) -> Option<Ask> {
+    pub(crate) fn ui(&mut self, ui: &mut egui::Ui, shown: &Edited<'_>) -> Option<Ask> {
         let mut ask = None;
         ui.horizontal(|ui| {
             let mut on = self.on;

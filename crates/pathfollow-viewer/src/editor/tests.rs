@@ -8,7 +8,7 @@ use pathfollow_core::{Path, UniformCubicBSpline};
 use pathfollow_render::Camera;
 
 use super::geometry::{Axis, ScreenRect, ViewGeometry};
-use super::{Editor, Shown};
+use super::{Edited, Editor};
 
 /// A bent open path of 8 points, in the plane `y = 0` but for a bump.
 fn path() -> Path {
@@ -105,7 +105,7 @@ fn every_verb_is_one_step_undone_to_the_bit() {
     one_step_undone("drag", |e, _, methods| {
         let path = methods.path().clone();
         let view = view_of(&path, e);
-        let shown = Shown {
+        let shown = Edited {
             path: &path,
             methods,
             method: Method::Rmf,
@@ -136,7 +136,7 @@ fn a_drag_moves_the_grabbed_point_with_the_pointer_as_one_step() {
     let methods = EveryMethod::new(&path, &FrameOptions::default());
     let mut editor = Editor::new(&path, true);
     let view = view_of(&path, &mut editor);
-    let shown = Shown {
+    let shown = Edited {
         path: &path,
         methods: &methods,
         method: Method::Rmf,
@@ -183,7 +183,7 @@ fn a_cancelled_gesture_leaves_no_step_and_no_change() {
     let methods = EveryMethod::new(&path, &FrameOptions::default());
     let mut editor = Editor::new(&path, true);
     let view = view_of(&path, &mut editor);
-    let shown = Shown {
+    let shown = Edited {
         path: &path,
         methods: &methods,
         method: Method::Rmf,
@@ -205,7 +205,7 @@ fn a_box_selects_what_it_holds_and_a_click_selects_one() {
     let methods = EveryMethod::new(&path, &FrameOptions::default());
     let mut editor = Editor::new(&path, true);
     let view = view_of(&path, &mut editor);
-    let shown = Shown {
+    let shown = Edited {
         path: &path,
         methods: &methods,
         method: Method::Rmf,
@@ -317,7 +317,7 @@ fn a_tilt_ring_turn_adds_the_tilt_channel_in_its_one_step() {
     let methods = EveryMethod::new(&path, &FrameOptions::default());
     let mut editor = Editor::new(&path, true);
     let view = view_of(&path, &mut editor);
-    let shown = Shown {
+    let shown = Edited {
         path: &path,
         methods: &methods,
         method: Method::Rmf,

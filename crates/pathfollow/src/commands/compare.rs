@@ -9,60 +9,166 @@ use pathfollow_core::compare::{Comparison, Jump, compare};
 use pathfollow_core::influence::{Influence, influence};
 use pathfollow_core::keys::{KeyComparison, compare_keys};
 
-use crate::cli::{CompareArgs, CompareFormat};
+use std::path::PathBuf;
+
+use pathfollow_core::forms::EulerSequence;
+use pathfollow_core::frames::FrameOptions;
+
+use crate::cli::{CompareArgs, CompareFormat, ModelArgs, PathArgs};
 use crate::input::{input_files, load_path};
+use crate::usage::{UsageError, one_standard_input};
 use pathfollow_export::output::write_output;
 use pathfollow_export::samples::number;
 
+/// A `compare`, checked: what every argument says, before any file is read.
+#[derive(Debug, Clone)]
+struct ComparePlan {
+    path: PathArgs,
+    frames: FrameOptions,
+    report: Report,
+    format: CompareFormat,
+    out: Option<PathBuf>,
+}
+
+/// Which of `compare`'s reports.
+#[derive(Debug, Clone)]
+enum Report {
+    /// The metrics of assignment 3.5 at `per_segment` samples a segment.
+    Metrics {
+        per_segment: usize,
+        flip_threshold_deg: f64,
+    },
+    /// Each method at `keys` keys a segment, interpolated four ways.
+    Keys { keys: usize, euler: EulerSequence },
+    /// What the edit from the path `before` to `--path` did to each method.
+    Against {
+        before: PathArgs,
+        per_segment: usize,
+    },
+}
+
+impl TryFrom<&CompareArgs> for ComparePlan {
+    type Error = anyhow::Error;
+
+    fn try_from(args: &CompareArgs) -> Result<Self> {
+        let per_segment = args.per_segment as usize;
+        let report = match (&args.against, args.keys) {
+            (Some(old), _) => {
+                let before = PathArgs {
+                    path: Some(old.clone()),
+                    ..args.path.clone()
+                };
+                let stdin = ModelArgs {
+                    file: Some(old.clone()),
+                    ..ModelArgs::default()
+                };
+                one_standard_input(&args.path, &stdin).map_err(|_| {
+                    UsageError(
+                        "only one of --path and --against can read standard input (-)".into(),
+                    )
+                })?;
+                Report::Against {
+                    before,
+                    per_segment,
+                }
+            }
+            (None, Some(keys)) => Report::Keys {
+                keys: keys as usize,
+                euler: args.euler,
+            },
+            (None, None) => Report::Metrics {
+                per_segment,
+                flip_threshold_deg: args.flip_threshold,
+            },
+        };
+        Ok(ComparePlan {
+            path: args.path.clone(),
+            frames: args.orientation.options(),
+            report,
+            format: args.format,
+            out: args.out.file.clone(),
+        })
+    }
+}
+
 pub(crate) fn run(args: &CompareArgs) -> Result<()> {
-    let loaded = load_path(&args.path)?;
-    let path = &loaded.path;
-    let methods = EveryMethod::new(path, &args.orientation.options());
-    let mut inputs = input_files(&args.path, None);
-    if let Some(old) = &args.against {
-        let before_args = crate::cli::PathArgs {
-            path: Some(old.clone()),
-            ..args.path.clone()
+    ComparePlan::try_from(args)?.run()
+}
+
+impl ComparePlan {
+    /// Reads the path (and the one before), compares and writes the report.
+    fn run(&self) -> Result<()> {
+        let loaded = load_path(&self.path)?;
+        let path = &loaded.path;
+        let methods = EveryMethod::new(path, &self.frames);
+        let mut inputs = input_files(&self.path, None);
+        let out = self.out.as_deref();
+        let text = match &self.report {
+            Report::Against {
+                before,
+                per_segment,
+            } => {
+                let old = load_path(before)?;
+                inputs.extend(input_files(before, None));
+                let old_methods = EveryMethod::new(&old.path, &self.frames);
+                let report = influence(&old_methods, &methods, *per_segment);
+                match self.format {
+                    CompareFormat::Table => influence_table(&report, &old.name, &loaded.name),
+                    CompareFormat::Json => json_report(
+                        &report,
+                        [
+                            ("before", old.name.clone().into()),
+                            ("after", loaded.name.clone().into()),
+                        ],
+                    )?,
+                    CompareFormat::Csv => influence_csv(&report),
+                }
+            }
+            &Report::Keys { keys, euler } => {
+                let c = compare_keys(&methods, keys, euler);
+                match self.format {
+                    CompareFormat::Table => {
+                        keys_table(&c, &loaded.name, path.curve().segment_count())
+                    }
+                    CompareFormat::Json => json_report(&c, [("path", loaded.name.clone().into())])?,
+                    CompareFormat::Csv => keys_csv(&c),
+                }
+            }
+            &Report::Metrics {
+                per_segment,
+                flip_threshold_deg,
+            } => {
+                let us = path.curve().uniform_params(per_segment);
+                let c = compare(&methods, &us, flip_threshold_deg);
+                let closing = methods.get(pathfollow_core::Method::Rmf).closing_twist();
+                metrics_text(
+                    &c,
+                    &loaded.name,
+                    path.curve().segment_count(),
+                    per_segment,
+                    closing,
+                    self.format,
+                )?
+            }
         };
-        let before = load_path(&before_args)?;
-        inputs.extend(input_files(&before_args, None));
-        let old_methods = EveryMethod::new(&before.path, &args.orientation.options());
-        let report = influence(&old_methods, &methods, args.per_segment as usize);
-        let text = match args.format {
-            CompareFormat::Table => influence_table(&report, &before.name, &loaded.name),
-            CompareFormat::Json => json_report(
-                &report,
-                [
-                    ("before", before.name.clone().into()),
-                    ("after", loaded.name.clone().into()),
-                ],
-            )?,
-            CompareFormat::Csv => influence_csv(&report),
-        };
-        write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
-        return Ok(());
+        write_output(out, &inputs, text.as_bytes())?;
+        Ok(())
     }
-    if let Some(keys) = args.keys {
-        let c = compare_keys(&methods, keys as usize, args.euler);
-        let text = match args.format {
-            CompareFormat::Table => keys_table(&c, &loaded.name, path.curve().segment_count()),
-            CompareFormat::Json => json_report(&c, [("path", loaded.name.clone().into())])?,
-            CompareFormat::Csv => keys_csv(&c),
-        };
-        write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
-        return Ok(());
-    }
-    let us = path.curve().uniform_params(args.per_segment as usize);
-    let c = compare(&methods, &us, args.flip_threshold);
-    let closing = methods.get(pathfollow_core::Method::Rmf).closing_twist();
-    let text = match args.format {
+}
+
+/// The metrics' report in `format`, of the path `name` of `segments` segments sampled
+/// `per_segment` a segment, with rmf's closing twist on a closed loop (radians).
+fn metrics_text(
+    c: &Comparison,
+    name: &str,
+    segments: usize,
+    per_segment: usize,
+    closing: Option<f64>,
+    format: CompareFormat,
+) -> Result<String> {
+    Ok(match format {
         CompareFormat::Table => {
-            let mut text = table(
-                &c,
-                &loaded.name,
-                path.curve().segment_count(),
-                args.per_segment,
-            );
+            let mut text = table(c, name, segments, per_segment as u32);
             if let Some(twist) = closing {
                 let _ = writeln!(
                     text,
@@ -73,18 +179,16 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
             text
         }
         CompareFormat::Json => json_report(
-            &c,
+            c,
             [
-                ("path", loaded.name.clone().into()),
-                ("per_segment", args.per_segment.into()),
+                ("path", name.to_owned().into()),
+                ("per_segment", (per_segment as u32).into()),
             ]
             .into_iter()
             .chain(closing.map(|twist| ("rmf_closing_twist_deg", twist.to_degrees().into()))),
         )?,
-        CompareFormat::Csv => csv(&c),
-    };
-    write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
-    Ok(())
+        CompareFormat::Csv => csv(c),
+    })
 }
 
 /// `report` as pretty JSON with the `extra` fields added, and a line end.

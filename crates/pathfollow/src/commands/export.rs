@@ -4,12 +4,12 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use pathfollow_core::frames::Method;
-use pathfollow_export::keying::{Interpolation, Tolerance};
+use pathfollow_export::keying::{SamplerInterpolation, Tolerance};
 use pathfollow_export::{Container, ExportError, ExportOptions, KeyCount, export};
 
-use crate::UsageError;
 use crate::cli::{ExportArgs, ModelArgs, PathArgs};
 use crate::input::{input_files, load_scene};
+use crate::usage::{OnPath, UsageError, check_on_path, one_standard_input};
 use pathfollow_export::output::{OutputFile, is_standard_stream, write_error};
 
 /// An `export`, checked: what every argument says, before any file is read.
@@ -24,12 +24,15 @@ struct ExportPlan {
     ribbon: Option<Option<f64>>,
     container: Container,
     out: PathBuf,
+    /// What is checked once the path is read: `--tolerance-length`.
+    on_path: Vec<OnPath>,
 }
 
 impl TryFrom<&ExportArgs> for ExportPlan {
     type Error = anyhow::Error;
 
     fn try_from(args: &ExportArgs) -> Result<Self> {
+        one_standard_input(&args.path, &args.model)?;
         if is_standard_stream(&args.out) {
             return Err(UsageError(
                 "--out -: export cannot write to standard output, its format comes from the name: give a NAME.glb or NAME.gltf".to_owned(),
@@ -49,7 +52,7 @@ impl TryFrom<&ExportArgs> for ExportPlan {
         let options = ExportOptions {
             methods,
             frames: args.orientation.options(),
-            axes: args.axes.model_axes()?,
+            axes: args.axes.model_axes().map_err(UsageError::from)?,
             duration: args.duration,
             fps: args.fps,
             timing: args.timing,
@@ -70,6 +73,12 @@ impl TryFrom<&ExportArgs> for ExportPlan {
             options,
             container,
             out: args.out.clone(),
+            on_path: args
+                .tolerance_deg
+                .and(args.tolerance_length)
+                .map(OnPath::ToleranceLength)
+                .into_iter()
+                .collect(),
         })
     }
 }
@@ -84,20 +93,7 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
             2.0 * pathfollow_core::ribbon::default_half_width(&loaded.path, f64::from(model.size()))
         })
     });
-    if let Some(Tolerance {
-        length: Some(length),
-        ..
-    }) = options.tolerance
-    {
-        let least = pathfollow_export::keying::least_tolerance_length(&loaded.path);
-        if length < least {
-            return Err(UsageError(format!(
-                "--tolerance-length {}: below what the file's f32 positions hold on this path: give at least {least:.3e}",
-                pathfollow_export::samples::number(length)
-            ))
-            .into());
-        }
-    }
+    check_on_path(&plan.on_path, &loaded.path)?;
     let inputs = input_files(&plan.path, plan.model.file.as_deref());
     let mut out = OutputFile::create(Some(&plan.out), &inputs)?;
     match export(&loaded.path, &model, &options, plan.container, &mut out) {
@@ -118,8 +114,8 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
 /// One channel's keys as the export reports them.
 fn key_line(c: &KeyCount) -> String {
     let kind = match c.interpolation {
-        Interpolation::Linear => "LINEAR",
-        Interpolation::Cubic => "CUBICSPLINE",
+        SamplerInterpolation::Linear => "LINEAR",
+        SamplerInterpolation::Cubic => "CUBICSPLINE",
     };
     let channel = if c.channel == "translation" {
         "translation".to_owned()

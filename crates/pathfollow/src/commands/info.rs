@@ -10,21 +10,56 @@ use pathfollow_core::analysis::{
 use pathfollow_io::Model;
 use serde::Serialize;
 
-use crate::cli::{InfoArgs, InfoFormat};
+use std::path::PathBuf;
+
+use crate::cli::{InfoArgs, InfoFormat, PathArgs};
 use crate::input::{input_files, load_path, read_model};
 use pathfollow_export::output::write_output;
 
+/// An `info`, checked: what is described, how, and where the text goes.
+#[derive(Debug, Clone)]
+struct InfoPlan {
+    subject: Subject,
+    format: InfoFormat,
+    out: Option<PathBuf>,
+}
+
+/// What `info` describes.
+#[derive(Debug, Clone)]
+enum Subject {
+    /// A path (`--path`, or the built-in spiral).
+    Path(PathArgs),
+    /// A model file (`--model`).
+    Model(PathBuf),
+}
+
+impl From<&InfoArgs> for InfoPlan {
+    fn from(args: &InfoArgs) -> Self {
+        InfoPlan {
+            subject: match &args.model {
+                Some(file) => Subject::Model(file.clone()),
+                None => Subject::Path(args.path.clone()),
+            },
+            format: args.format,
+            out: args.out.file.clone(),
+        }
+    }
+}
+
 pub(crate) fn run(args: &InfoArgs) -> Result<()> {
-    let text = match &args.model {
-        Some(file) => model_info(
-            &read_model(Some(file))?,
-            &crate::input::display_name(file),
-            args.format,
-        )?,
-        None => path_info(args)?,
+    let plan = InfoPlan::from(args);
+    let (text, inputs) = match &plan.subject {
+        Subject::Model(file) => {
+            let model = read_model(Some(file))?;
+            let name = crate::input::display_name(file);
+            (
+                model_info(&model, &name, plan.format)?,
+                vec![file.as_path()],
+            )
+        }
+        Subject::Path(path) => (path_info(path, plan.format)?, input_files(path, None)),
     };
-    let inputs = input_files(&args.path, args.model.as_deref());
-    write_output(args.out.file.as_deref(), &inputs, text.as_bytes())?;
+    write_output(plan.out.as_deref(), &inputs, text.as_bytes())?;
     Ok(())
 }
 
@@ -110,8 +145,8 @@ fn f64x3(v: Vec3) -> [f64; 3] {
     v.as_dvec3().to_array()
 }
 
-fn path_info(args: &InfoArgs) -> Result<String> {
-    let loaded = load_path(&args.path)?;
+fn path_info(args: &PathArgs, format: InfoFormat) -> Result<String> {
+    let loaded = load_path(args)?;
     let path = &loaded.path;
     let curve = path.curve();
     let (lo, hi) = curve.bounding_box();
@@ -130,7 +165,7 @@ fn path_info(args: &InfoArgs) -> Result<String> {
         let hi = d.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         [lo, hi]
     });
-    if args.format == InfoFormat::Json {
+    if format == InfoFormat::Json {
         let mut degenerate = Vec::new();
         degenerate.extend(repeated.iter().map(|r| Degenerate::RepeatedPoint {
             index: r.index,

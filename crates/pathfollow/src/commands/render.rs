@@ -14,20 +14,10 @@ use pathfollow_render::{
     Camera, Picture, Prepared, RenderTarget, Renderer, SceneBuilder, SceneOptions, TargetUse,
 };
 
-use crate::UsageError;
 use crate::cli::{ModelArgs, PathArgs, RenderArgs};
 use crate::input::{input_files, load_scene};
+use crate::usage::{OnPath, UsageError, check_on_path, one_standard_input};
 use pathfollow_export::output::{is_standard_stream, write_output};
-
-/// The length of an animation unless `--duration` or `--frames` says otherwise, seconds.
-pub(crate) const DEFAULT_DURATION_S: f64 = 6.0;
-
-/// Pictures per second of an animation unless `--fps` says otherwise.
-pub(crate) const DEFAULT_FPS: f64 = 15.0;
-
-/// The picture size unless `--size` says otherwise, pixels (what the `--size` default
-/// parses to; a test holds them together).
-pub(crate) const DEFAULT_SIZE: (u32, u32) = (640, 480);
 
 /// What `--out` asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -53,8 +43,10 @@ pub(crate) struct RenderPlan {
     size: (u32, u32),
     output: Output,
     out: PathBuf,
-    /// The one picture's `u` (a PNG), checked against the path once it is read.
+    /// The one picture's `u` (a PNG).
     at: Option<f64>,
+    /// What is checked once the path is read: the picture's `u`.
+    on_path: Vec<OnPath>,
     /// The pictures of an animation: `--frames`, or `--duration` times `--fps`.
     pictures: usize,
     fps: f64,
@@ -65,6 +57,7 @@ impl TryFrom<&RenderArgs> for RenderPlan {
     type Error = anyhow::Error;
 
     fn try_from(args: &RenderArgs) -> Result<Self> {
+        one_standard_input(&args.path, &args.model)?;
         let output = output_kind(&args.out)?;
         if output == Output::Png && args.pictures.is_some() {
             return Err(UsageError(
@@ -84,7 +77,7 @@ impl TryFrom<&RenderArgs> for RenderPlan {
         }
         let base = SceneOptions {
             methods: vec![args.method],
-            axes: args.axes.model_axes()?,
+            axes: args.axes.model_axes().map_err(UsageError::from)?,
             path: PathOptions {
                 control_polygon: !args.no_control_polygon,
                 tangents_per_segment: args.tangents,
@@ -121,32 +114,14 @@ impl TryFrom<&RenderArgs> for RenderPlan {
             output,
             out: args.out.clone(),
             at: args.at,
+            on_path: match (output, args.at) {
+                (Output::Png, Some(u)) => vec![OnPath::At(vec![u])],
+                _ => Vec::new(),
+            },
             pictures,
             fps: args.fps,
             timing: args.timing,
         })
-    }
-}
-
-impl RenderPlan {
-    /// The default animation, `duration_s` long, into `out`: what `pathfollow render
-    /// --duration D --out OUT` does (the bare command's picture where there is no display).
-    pub(crate) fn default_animation(duration_s: f64, out: &str) -> RenderPlan {
-        RenderPlan {
-            path: PathArgs::default(),
-            model: ModelArgs::default(),
-            model_size: pathfollow_core::mesh::DEFAULT_MODEL_SIZE,
-            frames: FrameOptions::default(),
-            base: SceneOptions::default(),
-            layout: Layout::Single(Method::Rmf),
-            size: DEFAULT_SIZE,
-            output: Output::Gif,
-            out: PathBuf::from(out),
-            at: None,
-            pictures: (duration_s * DEFAULT_FPS).round().max(1.0) as usize,
-            fps: DEFAULT_FPS,
-            timing: Timing::default(),
-        }
     }
 }
 
@@ -232,14 +207,8 @@ impl RenderPlan {
             self.size,
         );
         // the one check that needs the path, made before the GPU starts
+        check_on_path(&self.on_path, path)?;
         let at = self.at.unwrap_or(0.5 * path.u_max());
-        if self.output == Output::Png && !(0.0..=path.u_max()).contains(&at) {
-            return Err(UsageError(format!(
-                "--at {at} is outside the path: u runs from 0 to {}",
-                path.u_max()
-            ))
-            .into());
-        }
         let mut renderer = Renderer::new()?;
         let (cell_width, cell_height) = views.cell_size();
         let mut target = renderer.target(cell_width, cell_height, TargetUse::Read)?;
@@ -355,7 +324,7 @@ impl Views {
         let (w, h) = self.cell_size();
         let mut pictures = Vec::with_capacity(self.builders.len());
         for (builder, camera) in &self.builders {
-            renderer.draw(&builder.scene_at(u, *camera, w, h), target)?;
+            renderer.draw(&builder.scene_at(u, *camera, (w, h)), target)?;
             let mut picture = target.read()?;
             draw_annotations(&mut picture, builder.annotations(), camera);
             pictures.push((builder.methods()[0], picture));
@@ -426,7 +395,7 @@ mod tests {
     use pathfollow_core::compare::Measure;
 
     use super::*;
-    use crate::cli::{Cli, Command};
+    use crate::cli::{Cli, Command, defaults};
 
     /// The plan of `pathfollow render ARGS...`.
     fn plan(args: &[&str]) -> Result<RenderPlan> {
@@ -438,15 +407,16 @@ mod tests {
     }
 
     #[test]
-    fn the_default_animation_is_the_render_of_the_default_arguments() {
-        for (duration, given) in [(DEFAULT_DURATION_S, None), (8.0, Some("8"))] {
-            let mut args = vec!["--out", "pathfollow.gif"];
-            args.extend(given.map(|d| ["--duration", d]).into_iter().flatten());
-            assert_eq!(
-                plan(&args).unwrap(),
-                RenderPlan::default_animation(duration, "pathfollow.gif")
-            );
-        }
+    fn the_headless_animation_is_render_with_its_duration_and_file() {
+        let headless = RenderPlan::try_from(&crate::cli::headless_render()).unwrap();
+        let duration = defaults::HEADLESS_DURATION_S.to_string();
+        let typed = plan(&["--duration", &duration, "--out", defaults::HEADLESS_FILE]);
+        assert_eq!(headless, typed.unwrap());
+        let pictures = (defaults::HEADLESS_DURATION_S * defaults::RENDER_FPS).round() as usize;
+        assert_eq!(headless.pictures, pictures);
+        assert_eq!(headless.out, PathBuf::from(defaults::HEADLESS_FILE));
+        assert_eq!(headless.size, (640, 480));
+        assert_eq!(headless.output, Output::Gif);
     }
 
     #[test]
@@ -485,7 +455,7 @@ mod tests {
 
     #[test]
     fn the_default_size_is_the_size_flags_default() {
-        assert_eq!(plan(&["--out", "x.png"]).unwrap().size, DEFAULT_SIZE);
+        assert_eq!(plan(&["--out", "x.png"]).unwrap().size, (640, 480));
     }
 
     #[test]

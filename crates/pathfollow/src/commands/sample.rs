@@ -11,11 +11,10 @@ use pathfollow_core::{FrameOptions, Method, Orienter, SegmentParam};
 use serde::Serialize;
 use serde::ser::{SerializeMap, SerializeSeq, Serializer};
 
-use crate::UsageError;
 use crate::cli::{PathArgs, SampleArgs, SampleFormat};
 use crate::input::{input_files, load_path};
+use crate::usage::{OnPath, UsageError, check_on_path};
 use pathfollow_export::output::{OutputFile, write_error};
-use pathfollow_export::samples::number;
 
 use pathfollow_export::samples::{
     Params, ROWS_AT_ONCE, Sample as Row, columns, samples_into, write_csv,
@@ -67,7 +66,7 @@ impl TryFrom<&SampleArgs> for SamplePlan {
         };
         Ok(SamplePlan {
             path: args.path.clone(),
-            axes: args.axes.model_axes()?,
+            axes: args.axes.model_axes().map_err(UsageError::from)?,
             spacing,
             method: args.method,
             rotation: args.rotation,
@@ -87,14 +86,7 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
     // from u otherwise
     let params = match &plan.spacing {
         Spacing::At(us) => {
-            if let Some(u) = us.iter().find(|u| !(0.0..=path.u_max()).contains(*u)) {
-                return Err(UsageError(format!(
-                    "--at {}: outside the path: u runs from 0 to {}",
-                    number(*u),
-                    path.u_max()
-                ))
-                .into());
-            }
+            check_on_path(&[OnPath::At(us.clone())], path)?;
             Params::located(path, us.clone())
         }
         &Spacing::Count(n) => Params::located(path, path.equal_arc_params(n)),
