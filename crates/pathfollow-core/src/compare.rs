@@ -428,45 +428,6 @@ impl Measure {
         }
     }
 
-    /// The colour (RGBA, components in `0..=1`, sRGB) of `t` in `[0, 1]` on this measure's
-    /// scale: a diverging blue, grey, red scale for the signed twist (grey is no twist), and
-    /// a sequential one from grey-blue through yellow to red for the others (0 is the calm
-    /// end). Values outside are clamped; not a number is 0.
-    #[must_use]
-    pub fn color(self, t: f64) -> [f32; 4] {
-        let t = if t.is_finite() {
-            t.clamp(0.0, 1.0)
-        } else {
-            0.0
-        } as f32;
-        let stops: &[[f32; 3]] = match self {
-            Measure::Twist => &[
-                [0.13, 0.40, 0.85],
-                [0.55, 0.70, 0.92],
-                [0.80, 0.80, 0.82],
-                [0.95, 0.62, 0.45],
-                [0.80, 0.12, 0.12],
-            ],
-            _ => &[
-                [0.45, 0.55, 0.75],
-                [0.30, 0.70, 0.60],
-                [0.90, 0.80, 0.20],
-                [0.95, 0.50, 0.10],
-                [0.80, 0.10, 0.10],
-            ],
-        };
-        let x = t * (stops.len() - 1) as f32;
-        let i = (x.floor() as usize).min(stops.len() - 2);
-        let f = x - i as f32;
-        let (a, b) = (stops[i], stops[i + 1]);
-        [
-            a[0] + (b[0] - a[0]) * f,
-            a[1] + (b[1] - a[1]) * f,
-            a[2] + (b[2] - a[2]) * f,
-            1.0,
-        ]
-    }
-
     /// What the values are, for a legend.
     #[must_use]
     pub fn description(self) -> &'static str {

@@ -98,6 +98,36 @@ pub struct ExportOptions {
     /// Keys placed for this error ([`keying`]) instead of every `1/fps`; `None`: every
     /// `1/fps`, LINEAR.
     pub tolerance: Option<keying::Tolerance>,
+    /// The colours of the ribbon and the coloured curve.
+    pub palette: Palette,
+}
+
+/// The colours an export paints with (RGBA, components in `0..=1`, sRGB): a method's (its
+/// ribbon, light above and dark beneath) and a measure's scale at `t` in `[0, 1]` (the
+/// coloured curve). Core gives the numbers and the renderer the colours: pass
+/// `pathfollow_render::drawing`'s `method_color` and `color_map` for the colours of
+/// pathfollow's pictures, as the command line and the viewer do; [`Palette::GREY`], the
+/// default, paints everything a light grey.
+#[derive(Debug, Clone, Copy)]
+pub struct Palette {
+    /// The colour of a method.
+    pub method: fn(Method) -> [f32; 4],
+    /// The colour of `t` on the scale of a measure.
+    pub measure: fn(Measure, f64) -> [f32; 4],
+}
+
+impl Palette {
+    /// Every method and every value light grey.
+    pub const GREY: Palette = Palette {
+        method: |_| [0.8, 0.8, 0.8, 1.0],
+        measure: |_, _| [0.8, 0.8, 0.8, 1.0],
+    };
+}
+
+impl Default for Palette {
+    fn default() -> Self {
+        Palette::GREY
+    }
 }
 
 /// How many keys a channel of the file has, against the uniform ones.
@@ -228,6 +258,7 @@ impl Default for ExportOptions {
             curve_color: None,
             ribbon_width: None,
             tolerance: None,
+            palette: Palette::GREY,
         }
     }
 }
@@ -346,7 +377,7 @@ pub fn export(
         if let Some(width) = options.ribbon_width {
             let method = Method::first_of(&options.methods);
             let orienter = Orienter::new(path, method, &options.frames);
-            scene_nodes.push(b.ribbon_node(&orienter, 0.5 * width));
+            scene_nodes.push(b.ribbon_node(&orienter, 0.5 * width, options.palette.method));
         }
     }
 
@@ -891,7 +922,7 @@ impl<'a> Builder<'a> {
             let colors: Vec<[f32; 4]> = along
                 .values(measure, method)
                 .iter()
-                .map(|v| measure.color((v - lo) / (hi - lo)))
+                .map(|v| (options.palette.measure)(measure, (v - lo) / (hi - lo)))
                 .collect();
             self.vec4(&colors, Some(json::buffer::Target::ArrayBuffer))
         });
@@ -939,8 +970,14 @@ impl<'a> Builder<'a> {
 
     /// The ribbon of `orienter`'s frames ([`EXPORT_RIBBON_PIECES`] a segment, halved where
     /// they turn fast), `half_width` either side of the curve: the up side and, wound the
-    /// other way, the underside, each with a single-sided material of its shade.
-    fn ribbon_node(&mut self, orienter: &Orienter, half_width: f64) -> json::Index<json::Node> {
+    /// other way, the underside, each with a single-sided material of its shade (of the
+    /// method's `color`).
+    fn ribbon_node(
+        &mut self,
+        orienter: &Orienter,
+        half_width: f64,
+        color: fn(Method) -> [f32; 4],
+    ) -> json::Index<json::Node> {
         let us = orienter.path().curve().uniform_params(EXPORT_RIBBON_PIECES);
         let mesh = pathfollow_core::ribbon::ribbon_mesh(orienter, &[us], half_width, &|_, _| true);
         let positions: Vec<[f32; 3]> = mesh.positions.iter().map(|p| p.to_array()).collect();
@@ -960,7 +997,7 @@ impl<'a> Builder<'a> {
         );
         let up_idx = self.indices(&mesh.indices);
         let under_idx = self.indices(&under_indices);
-        let (up, under) = pathfollow_core::ribbon::shades(orienter.method().color());
+        let (up, under) = pathfollow_core::ribbon::shades(color(orienter.method()));
         let up = self.material("ribbon up side", up, false);
         let under = self.material("ribbon underside", under, false);
         let mesh = self.root.push(json::Mesh {

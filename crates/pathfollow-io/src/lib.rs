@@ -4,7 +4,9 @@
 //! expected:
 //!
 //! * [`points`]: control-point files (the course's formats and the ones seen in the wild);
-//! * [`model`]: Wavefront OBJ models (a reader of their geometry), merged, triangulated, with
+//! * [`model`]: the [`Model`] every reader makes, and what the readers share (the
+//!   [`Resolve`](model::Resolve)r of the files a model names);
+//! * [`obj`]: Wavefront OBJ models (a reader of their geometry), merged, triangulated, with
 //!   normals and the colours of their materials ([`mtl`]);
 //! * [`stl`] and [`gltf_model`]: STL and glTF 2.0 models into the same [`Model`];
 //! * [`plane`]: pathfollow's own default model, a low-poly plane in the canonical pose;

@@ -236,7 +236,7 @@ fn size_and_colors_are_as_asked() {
         c.map(|v| v / n)
     };
     let shown = Method::ALL
-        .map(Method::color)
+        .map(pathfollow_render::drawing::method_color)
         .iter()
         .filter(|m| {
             let want = direction([m[0], m[1], m[2]]);

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use common::{pathfollow, stderr, testdata, with_renderer};
 
-/// Method colours as the renderer draws them (`Method::color`), 0..255.
+/// Method colours as the renderer draws them (`drawing::method_color`), 0..255.
 const METHOD_RGB: [(&str, [u8; 3]); 5] = [
     ("axis-angle", [230, 77, 64]),
     ("frenet", [242, 179, 26]),

@@ -131,7 +131,7 @@ fn render_errors_are_clear() {
         ),
         (
             vec!["--at", "12", "--out", "a.png"],
-            "--at 12 is outside the path: u runs from 0 to 9",
+            "--at 12: outside the path: u runs from 0 to 9",
         ),
         (
             vec!["--frames", "3", "--out", "a.png"],

@@ -70,19 +70,6 @@ impl Method {
     pub(crate) fn index(self) -> usize {
         self as usize
     }
-
-    /// The method's colour (RGBA, components in `0..=1`, sRGB) in pictures, plots and
-    /// exports: compare mode's views and ghosts, labels, ribbons.
-    #[must_use]
-    pub fn color(self) -> [f32; 4] {
-        match self {
-            Method::AxisAngle => [0.90, 0.30, 0.25, 1.0],
-            Method::Frenet => [0.95, 0.70, 0.10, 1.0],
-            Method::Rmf => [0.25, 0.70, 0.35, 1.0],
-            Method::WorldUp => [0.30, 0.50, 0.95, 1.0],
-            Method::Banked => [0.70, 0.35, 0.85, 1.0],
-        }
-    }
 }
 
 impl fmt::Display for Method {

@@ -49,7 +49,7 @@
 //!    and `pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared>`.
 //! 2. `mod NAME;` below and one line in the table of `method.rs`.
 //! 3. Where the method can break, say so in `compare::danger`; its colour is
-//!    `Method::color`'s.
+//!    `pathfollow-render`'s `drawing::method_color` (core gives numbers, render paints).
 
 pub mod axis_angle;
 mod banked;

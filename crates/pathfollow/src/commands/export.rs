@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use pathfollow_core::frames::Method;
+use pathfollow_export::Palette;
 use pathfollow_export::keying::{SamplerInterpolation, Tolerance};
 use pathfollow_export::{Container, ExportError, ExportOptions, KeyCount, export};
 
@@ -50,6 +51,11 @@ impl TryFrom<&ExportArgs> for ExportPlan {
             methods.extend(Method::ALL.into_iter().filter(|&m| m != args.method));
         }
         let options = ExportOptions {
+            // the colours of pathfollow's pictures
+            palette: Palette {
+                method: pathfollow_render::drawing::method_color,
+                measure: pathfollow_render::drawing::color_map,
+            },
             methods,
             frames: args.orientation.options(),
             axes: args.axes.model_axes().map_err(UsageError::from)?,
