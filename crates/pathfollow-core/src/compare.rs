@@ -373,32 +373,15 @@ pub fn danger(
     } else {
         orientation.frame.forward
     };
-    let value = match method {
-        Method::Frenet => {
-            let curvature = if speed > 0.0 {
-                point.d1.cross(point.d2).length() / (speed * speed * speed)
-            } else {
-                0.0
-            };
-            1.0 - curvature * diagonal / 4.0
-        }
-        Method::WorldUp => {
-            let a = angle_between_vectors(tangent, up_axis).to_degrees();
-            1.0 - a.min(180.0 - a) / 90.0
-        }
-        Method::Banked => {
-            signed_angle_about(
-                world_up.frame.up,
-                orientation.frame.up,
-                orientation.frame.forward,
-            )
-            .to_degrees()
-            .abs()
-                / 90.0
-        }
-        Method::AxisAngle => 1.0 - angle_between_vectors(tangent, -DVec3::Z).to_degrees() / 180.0,
-        Method::Rmf => 0.0,
+    let near = crate::frames::Near {
+        point,
+        tangent,
+        diagonal,
+        up_axis,
+        orientation,
+        world_up,
     };
+    let value = method.danger(&near);
     value.clamp(0.0, 1.0)
 }
 

@@ -195,17 +195,26 @@ pub struct Annotations {
     pub marks: Vec<Mark>,
 }
 
+/// The methods' colours in the order of [`Method::ALL`] (axis-angle red, frenet yellow, rmf
+/// green, world-up blue, banked violet), and more for methods to come.
+const METHOD_COLORS: [Color; 8] = [
+    [0.90, 0.30, 0.25, 1.0],
+    [0.95, 0.70, 0.10, 1.0],
+    [0.25, 0.70, 0.35, 1.0],
+    [0.30, 0.50, 0.95, 1.0],
+    [0.70, 0.35, 0.85, 1.0],
+    [0.10, 0.65, 0.75, 1.0],
+    [0.85, 0.45, 0.65, 1.0],
+    [0.55, 0.45, 0.30, 1.0],
+];
+
 /// The colour of `method` (RGBA, components in `0..=1`, sRGB) in pictures, plots and
-/// exports: compare mode's views and ghosts, labels, ribbons.
+/// exports: compare mode's views and ghosts, labels, ribbons. A method's place in
+/// [`Method::ALL`] picks it, so that a new method has one.
 #[must_use]
 pub fn method_color(method: Method) -> Color {
-    match method {
-        Method::AxisAngle => [0.90, 0.30, 0.25, 1.0],
-        Method::Frenet => [0.95, 0.70, 0.10, 1.0],
-        Method::Rmf => [0.25, 0.70, 0.35, 1.0],
-        Method::WorldUp => [0.30, 0.50, 0.95, 1.0],
-        Method::Banked => [0.70, 0.35, 0.85, 1.0],
-    }
+    let place = Method::ALL.iter().position(|&m| m == method).unwrap_or(0);
+    METHOD_COLORS[place % METHOD_COLORS.len()]
 }
 
 /// The colour (RGBA, components in `0..=1`, sRGB) of `t` in `[0, 1]` on the scale of

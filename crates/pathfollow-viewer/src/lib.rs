@@ -12,15 +12,14 @@
 //! | `session` | load the files, prepare every method once, analyse; again after each edit |
 //! | `views` | the 3D views (one per method in compare mode, linked cameras), drawn by `pathfollow-render` from what the session prepared |
 //! | `panel` | the side panel: files, playback, `settings`, `keyed` keys, `readout` and plots |
-//! | `editor/` | the path editor: its state and verbs (no egui), `input`, `geometry`, `paint`, `panel` |
+//! | `editor/` | the path editor: state, verbs and `gesture`s (no egui), `input`, `geometry`, `paint`, `panel` |
+//! | `app` | one frame, in order |
 //! | `state` | what the viewer reports: the status line, and the editor's state for tests and tools |
 //! | `window` | the title, closing with unsaved edits, a test's screenshot |
 //! | `platform`, `native`, `web` | what differs between the desktop window and the web page |
 //!
-//! Each part draws itself (as egui's demo app gives each window a `ui`). What a frame
-//! needs is made once per load, edit or change of settings, never per frame.
-//!
-//! Controls: left drag orbits, right or middle drag pans, the wheel zooms, a double click
+//! Each part draws itself (as egui's demo app gives each window a `ui`); what a frame
+//! needs is made once per load, edit or change of settings, never per frame. Controls: left drag orbits, right or middle drag pans, the wheel zooms, a double click
 //! focuses on the object, F frames everything, space plays and pauses. Tab turns edit mode
 //! on and off (`editor`: the path shaped in the views, undone step by step, saved).
 //!
@@ -60,16 +59,12 @@ pub mod web;
 #[cfg(not(target_arch = "wasm32"))]
 pub use native::{Outcome, STATE_FILE_VARIABLE, display_available, run};
 
-/// This build's platform: the desktop window.
-#[cfg(not(target_arch = "wasm32"))]
+/// This build's platform: the desktop window, or the web page.
 fn this_platform() -> Box<dyn platform::Platform> {
-    Box::new(native::Desktop)
-}
-
-/// This build's platform: the web page.
-#[cfg(target_arch = "wasm32")]
-fn this_platform() -> Box<dyn platform::Platform> {
-    Box::new(web::Page)
+    #[cfg(not(target_arch = "wasm32"))]
+    return Box::new(native::Desktop);
+    #[cfg(target_arch = "wasm32")]
+    return Box::new(web::Page);
 }
 
 use std::sync::{Arc, Mutex};

@@ -26,16 +26,13 @@ fn files_ui(files: &mut Files, ui: &mut egui::Ui, platform: &mut dyn Platform) -
     reload
 }
 
-/// What `method`'s nearness to breaking measures, short (the readout's rows keep the
-/// panel's width); for `rmf`, its closing twist on a closed path (`closing_twist`, radians).
+/// What the readout says breaks the method shown: its closing twist where it spreads one
+/// round a closed loop (`closing_twist`, radians: rmf's), else what breaks it
+/// ([`Method::breaks_at`]), short so that the readout's rows keep the panel's width.
 fn breaks_where(method: Method, closing_twist: Option<f64>) -> String {
-    match (method, closing_twist) {
-        (Method::Frenet, _) => "low curvature".to_owned(),
-        (Method::WorldUp, _) => "tangent near up".to_owned(),
-        (Method::Banked, _) => "bank near 90°".to_owned(),
-        (Method::AxisAngle, _) => "tangent near -Z".to_owned(),
-        (Method::Rmf, Some(twist)) => format!("closing twist {:.2}°", twist.to_degrees()),
-        (Method::Rmf, None) => "none (open)".to_owned(),
+    match closing_twist {
+        Some(twist) => format!("closing twist {:.2}°", twist.to_degrees()),
+        None => method.breaks_at().to_owned(),
     }
 }
 
@@ -154,7 +151,7 @@ impl Viewer {
             &orientation,
             &world_up,
         );
-        let closing_twist = l.methods.get(Method::Rmf).closing_twist();
+        let closing_twist = l.methods.get(method).closing_twist();
         readout::readout(
             ui,
             &readout::Moment {

@@ -17,7 +17,8 @@ use std::sync::Arc;
 use glam::{DQuat, DVec3};
 
 use super::propagation::{Prepared, Walker};
-use super::{Frame, Orientation, Setup};
+use super::{Frame, Near, Orientation, Setup};
+use crate::numerics::angle_between_vectors;
 use crate::path::Path;
 
 /// A rotation as the assignment writes it: an angle about an axis.
@@ -233,6 +234,12 @@ pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared> {
     Arc::new(ClosedForm {
         path: setup.path.clone(),
     })
+}
+
+/// axis-angle's nearness to breaking: the angle `r` between the tangent and the reversed
+/// nose `-Z` (where its shortest arc turns over), `1 - r/180°`.
+pub(super) fn danger(near: &Near<'_>) -> f64 {
+    1.0 - angle_between_vectors(near.tangent, -DVec3::Z).to_degrees() / 180.0
 }
 
 #[cfg(test)]

@@ -32,7 +32,8 @@ use glam::{DQuat, DVec3};
 use super::grid::{Knot, Rule, Step};
 use super::propagation::{Prepared, Table, Walker};
 use super::world_up::{self, WorldUp};
-use super::{BankOptions, Frame, FrameOptions, Orientation, Setup};
+use super::{BankOptions, Frame, FrameOptions, Near, Orientation, Setup};
+use crate::numerics::signed_angle_about;
 use crate::path::Path;
 
 const SAMPLES_PER_SEGMENT: usize = 32;
@@ -299,6 +300,15 @@ fn moving_average(s: &[f64], y: &[f64], w: f64, period: Option<f64>) -> Vec<f64>
             }
         })
         .collect()
+}
+
+/// banked's nearness to breaking: its bank angle `b` (against the world-up frame) over 90°.
+pub(super) fn danger(near: &Near<'_>) -> f64 {
+    let frame = &near.orientation.frame;
+    signed_angle_about(near.world_up.frame.up, frame.up, frame.forward)
+        .to_degrees()
+        .abs()
+        / 90.0
 }
 
 #[cfg(test)]

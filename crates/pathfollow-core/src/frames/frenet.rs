@@ -25,7 +25,7 @@ use glam::DVec3;
 
 use super::grid::{Grid, Knot, Rule, Step};
 use super::propagation::{Prepared, Table};
-use super::{Frame, Setup, any_perpendicular};
+use super::{Frame, Near, Setup, any_perpendicular};
 use crate::path::Path;
 
 /// `|p' × p''|` at or below this fraction of `|p'| · max(|p'|, |p''|)` has no usable
@@ -142,4 +142,17 @@ pub(super) fn initial_up(path: &Path, world_up: DVec3) -> DVec3 {
     first_binormal(path)
         .and_then(|b| Frame::from_forward_up(forward, b))
         .map_or_else(|| any_perpendicular(forward), |f| f.up)
+}
+
+/// frenet's nearness to breaking: its curvature `κ = |p' × p''| / |p'|³` against the path's
+/// diagonal `D`, `1 - κD/4` (a straight piece is 1, a turn of radius `D/4` or tighter 0).
+pub(super) fn danger(near: &Near<'_>) -> f64 {
+    let p = near.point;
+    let speed = p.d1.length();
+    let curvature = if speed > 0.0 {
+        p.d1.cross(p.d2).length() / (speed * speed * speed)
+    } else {
+        0.0
+    };
+    1.0 - curvature * near.diagonal / 4.0
 }

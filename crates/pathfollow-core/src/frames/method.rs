@@ -1,17 +1,18 @@
 //! The methods, and what pathfollow knows of each, in one table: a new method is its file
-//! (a rule and a `prepare`) plus one line in [`methods!`]'s call below.
+//! (a rule, a `prepare` and a `danger`) plus one line in [`methods!`]'s call below.
 
 use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
 
 use super::propagation::Prepared;
-use super::vocabulary::Setup;
+use super::vocabulary::{Near, Setup};
 
 /// Declares [`Method`] from one line per method: its doc, its variant, its name on the
-/// command line and the module whose `prepare` makes it on a path.
+/// command line, the module whose `prepare` makes it on a path (and whose `danger` says how
+/// near it is to breaking), and what breaks it in a few words.
 macro_rules! methods {
-    ($($(#[$attr:meta])* $variant:ident = $name:literal, prepared by $module:ident;)*) => {
+    ($($(#[$attr:meta])* $variant:ident = $name:literal, in $module:ident, breaks at $breaks:literal;)*) => {
         /// An orientation method.
         #[derive(
             Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
@@ -33,10 +34,26 @@ macro_rules! methods {
                 }
             }
 
+            /// What breaks the method, in a few words (the viewer's readout).
+            #[must_use]
+            pub fn breaks_at(self) -> &'static str {
+                match self {
+                    $(Method::$variant => $breaks,)*
+                }
+            }
+
             /// The method prepared as `setup` says.
             pub(super) fn prepare(self, setup: &Setup<'_>) -> Arc<dyn Prepared> {
                 match self {
                     $(Method::$variant => super::$module::prepare(setup),)*
+                }
+            }
+
+            /// How near the method is to breaking at `near`, unclamped: 0 far, 1 at its
+            /// limit ([`compare::danger`](crate::compare::danger)).
+            pub(crate) fn danger(self, near: &Near<'_>) -> f64 {
+                match self {
+                    $(Method::$variant => super::$module::danger(near),)*
                 }
             }
         }
@@ -45,16 +62,16 @@ macro_rules! methods {
 
 methods! {
     /// The assignment's method A (1.4): axis `s × e`, angle between nose `s` and tangent `e`.
-    AxisAngle = "axis-angle", prepared by axis_angle;
+    AxisAngle = "axis-angle", in axis_angle, breaks at "tangent near -Z";
     /// The assignment's method B (1.6): `w = p'`, `u = p' × p''`, `v = w × u`.
-    Frenet = "frenet", prepared by frenet;
+    Frenet = "frenet", in frenet, breaks at "low curvature";
     /// Rotation-minimizing frame (double reflection); the default.
     #[default]
-    Rmf = "rmf", prepared by rmf;
+    Rmf = "rmf", in rmf, breaks at "none (open)";
     /// Up kept towards a fixed world axis.
-    WorldUp = "world-up", prepared by world_up;
+    WorldUp = "world-up", in world_up, breaks at "tangent near up";
     /// `WorldUp` plus a coordinated-turn bank.
-    Banked = "banked", prepared by banked;
+    Banked = "banked", in banked, breaks at "bank near 90°";
 }
 
 impl Method {

@@ -45,11 +45,18 @@
 //!
 //! # A new method
 //!
-//! 1. A file `frames/NAME.rs` with its rule (a `grid::Rule`, or a `Propagation` of its own)
-//!    and `pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared>`.
-//! 2. `mod NAME;` below and one line in the table of `method.rs`.
-//! 3. Where the method can break, say so in `compare::danger`; its colour is
-//!    `pathfollow-render`'s `drawing::method_color` (core gives numbers, render paints).
+//! A new method is its file plus one line:
+//!
+//! 1. `frames/NAME.rs` with its rule (a `grid::Rule`, or a `Propagation` of its own), a
+//!    `pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared>` and a
+//!    `pub(super) fn danger(near: &Near<'_>) -> f64` (how near the quantity that breaks it
+//!    is to its limit, 0 to 1), with `mod NAME;` below;
+//! 2. one line in the table of `method.rs`: its variant, its name on the command line, its
+//!    module and what breaks it in a few words.
+//!
+//! The command line, compare, the viewer and the export then have it; its colour in
+//! pictures follows its place in [`Method::ALL`] (`pathfollow-render`'s
+//! `drawing::method_color`).
 
 pub mod axis_angle;
 mod banked;
@@ -67,6 +74,7 @@ mod world_up;
 pub use frenet::{DEGENERATE_BINORMAL, binormal as frenet_binormal};
 pub use method::Method;
 pub use orienter::{EveryMethod, Orienter, Walk};
+pub(crate) use vocabulary::Near;
 use vocabulary::Setup;
 pub use vocabulary::{
     BankOptions, DEFAULT_GRAVITY, DEFAULT_MAX_ROLL_DEG, DEFAULT_SMOOTHING_S, Frame, FrameOptions,

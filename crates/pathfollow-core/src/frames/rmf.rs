@@ -51,7 +51,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use glam::{DQuat, DVec3};
 
 use super::propagation::{Prepared, Propagation, Span, Table};
-use super::{Frame, Orientation, Setup, rmf_lanes};
+use super::{Frame, Near, Orientation, Setup, rmf_lanes};
 use crate::numerics::{TINY_SQUARED_LENGTH, same_hemisphere};
 use crate::path::Path;
 
@@ -692,6 +692,13 @@ fn turn_angle(a: DVec3, b: DVec3) -> f64 {
     } else {
         crate::numerics::angle_between_vectors(a, b)
     }
+}
+
+/// rmf's nearness to breaking: none (0); on a closed loop its closing twist is spread along
+/// the loop instead.
+pub(super) fn danger(near: &Near<'_>) -> f64 {
+    let _ = near;
+    0.0
 }
 
 #[cfg(test)]

@@ -12,6 +12,7 @@
 
 use glam::{DMat3, DQuat, DVec3};
 
+use crate::curve::CurvePoint;
 use crate::path::Path;
 
 /// An orthonormal frame: unit `forward` (the nose, along the tangent) and unit `up`,
@@ -258,6 +259,25 @@ impl<'a> Setup<'a> {
             first_stretch_shift,
         }
     }
+}
+
+/// Where a method's nearness to breaking is read, at one sample of the path
+/// ([`compare::danger`](crate::compare::danger)): each method reads the quantity that
+/// breaks it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Near<'a> {
+    /// The curve's point and derivatives.
+    pub(crate) point: &'a CurvePoint,
+    /// The unit tangent (the frame's forward where the curve stands still).
+    pub(crate) tangent: DVec3,
+    /// The diagonal of the curve's bounding box, path units.
+    pub(crate) diagonal: f64,
+    /// The world up axis, unit.
+    pub(crate) up_axis: DVec3,
+    /// The method's orientation there.
+    pub(crate) orientation: &'a Orientation,
+    /// The world-up method's orientation there (banked's bank is measured against it).
+    pub(crate) world_up: &'a Orientation,
 }
 
 #[cfg(test)]

@@ -22,7 +22,8 @@ use glam::DVec3;
 use super::axis_angle::AxisAngle;
 use super::grid::{Grid, Knot, Rule, Step};
 use super::propagation::{Prepared, Table};
-use super::{Frame, Setup, any_perpendicular};
+use super::{Frame, Near, Setup, any_perpendicular};
+use crate::numerics::angle_between_vectors;
 use crate::path::Path;
 
 /// The world-up frame as a [`Rule`] of the grid.
@@ -149,4 +150,11 @@ pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared> {
         grid(setup),
         setup.first_stretch_shift,
     ))
+}
+
+/// world-up's nearness to breaking: the angle `a` between the tangent and the up axis,
+/// `1 - a/90°`, folded so that both poles are 1.
+pub(super) fn danger(near: &Near<'_>) -> f64 {
+    let a = angle_between_vectors(near.tangent, near.up_axis).to_degrees();
+    1.0 - a.min(180.0 - a) / 90.0
 }
