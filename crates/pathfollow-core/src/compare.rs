@@ -550,6 +550,13 @@ impl Along {
         Along::new(methods, &us)
     }
 
+    /// [`at_compare_samples`](Self::at_compare_samples) where a curve is coloured by a
+    /// measure (`curve_color`), which is what the samples are for; `None` where it is not.
+    #[must_use]
+    pub fn for_curve_color(methods: &EveryMethod, curve_color: Option<Measure>) -> Option<Along> {
+        curve_color.map(|_| Along::at_compare_samples(methods))
+    }
+
     /// The samples where `method` flips: its twist jumped by more than
     /// `flip_threshold_deg` since the sample before (the jumps [`compare`]'s report lists,
     /// at the same samples).

@@ -19,10 +19,7 @@ use pathfollow_render::{Picture, Prepared, Scene, SceneBuilder, SceneOptions, Ta
 /// options, and compare's samples of them where the curve is coloured.
 fn builder(path: &Path, mesh: Arc<Mesh>, options: SceneOptions) -> SceneBuilder {
     let methods = EveryMethod::new(path, &FrameOptions::default());
-    let along = options
-        .path
-        .curve_color
-        .map(|_| Along::at_compare_samples(&methods));
+    let along = Along::for_curve_color(&methods, options.path.curve_color);
     let prepared = Prepared {
         methods: &methods,
         along: along.as_ref(),

@@ -131,10 +131,7 @@ impl Views {
             .map(|methods| settings.scene_options(methods))
             .collect();
         // compare's samples of the methods the session prepared, where the curve is coloured
-        let along = settings
-            .path
-            .curve_color
-            .map(|_| Along::at_compare_samples(methods));
+        let along = Along::for_curve_color(methods, settings.path.curve_color);
         let prepared = Prepared {
             methods,
             along: along.as_ref(),

@@ -34,6 +34,25 @@ fn view_of(path: &Path, editor: &mut Editor) -> ViewGeometry {
     view
 }
 
+/// The test path, every method on it, an editor of it in edit mode and its view.
+fn setup() -> (Path, EveryMethod, Editor, ViewGeometry) {
+    let path = path();
+    let methods = EveryMethod::new(&path, &FrameOptions::default());
+    let mut editor = Editor::new(&path, true);
+    let view = view_of(&path, &mut editor);
+    (path, methods, editor, view)
+}
+
+/// What the editor reads of `path` and its `methods`, rmf's frame shown.
+fn edited<'a>(path: &'a Path, methods: &'a EveryMethod) -> Edited<'a> {
+    Edited {
+        path,
+        methods,
+        method: Method::Rmf,
+        model_size: 0.5,
+    }
+}
+
 /// The polygon's bits: points, tilts and whether it is closed.
 fn bits(p: &Polygon) -> (Vec<[u64; 3]>, Option<Vec<u64>>, bool) {
     let points = p
@@ -105,12 +124,7 @@ fn every_verb_is_one_step_undone_to_the_bit() {
     one_step_undone("drag", |e, _, methods| {
         let path = methods.path().clone();
         let view = view_of(&path, e);
-        let shown = Edited {
-            path: &path,
-            methods,
-            method: Method::Rmf,
-            model_size: 0.5,
-        };
+        let shown = edited(&path, methods);
         let from = handle(e, 3);
         e.begin_drag(0, from, false, view, &shown);
         for k in 1..=5 {
@@ -132,16 +146,8 @@ fn every_verb_is_one_step_undone_to_the_bit() {
 
 #[test]
 fn a_drag_moves_the_grabbed_point_with_the_pointer_as_one_step() {
-    let path = path();
-    let methods = EveryMethod::new(&path, &FrameOptions::default());
-    let mut editor = Editor::new(&path, true);
-    let view = view_of(&path, &mut editor);
-    let shown = Edited {
-        path: &path,
-        methods: &methods,
-        method: Method::Rmf,
-        model_size: 0.5,
-    };
+    let (path, methods, mut editor, view) = setup();
+    let shown = edited(&path, &methods);
     let from = handle(&editor, 5);
     editor.begin_drag(0, from, false, view, &shown);
     assert!(editor.dragging());
@@ -179,16 +185,8 @@ fn a_drag_moves_the_grabbed_point_with_the_pointer_as_one_step() {
 
 #[test]
 fn a_cancelled_gesture_leaves_no_step_and_no_change() {
-    let path = path();
-    let methods = EveryMethod::new(&path, &FrameOptions::default());
-    let mut editor = Editor::new(&path, true);
-    let view = view_of(&path, &mut editor);
-    let shown = Edited {
-        path: &path,
-        methods: &methods,
-        method: Method::Rmf,
-        model_size: 0.5,
-    };
+    let (path, methods, mut editor, view) = setup();
+    let shown = edited(&path, &methods);
     let before = bits(editor.polygon());
     let from = handle(&editor, 2);
     editor.begin_drag(0, from, false, view, &shown);
@@ -201,16 +199,8 @@ fn a_cancelled_gesture_leaves_no_step_and_no_change() {
 
 #[test]
 fn a_box_selects_what_it_holds_and_a_click_selects_one() {
-    let path = path();
-    let methods = EveryMethod::new(&path, &FrameOptions::default());
-    let mut editor = Editor::new(&path, true);
-    let view = view_of(&path, &mut editor);
-    let shown = Edited {
-        path: &path,
-        methods: &methods,
-        method: Method::Rmf,
-        model_size: 0.5,
-    };
+    let (path, methods, mut editor, view) = setup();
+    let shown = edited(&path, &methods);
     let (a, b) = (handle(&editor, 1), handle(&editor, 3));
     let corner = |p: Vec2, q: Vec2| p.min(q) - Vec2::splat(3.0);
     let far = |p: Vec2, q: Vec2| p.max(q) + Vec2::splat(3.0);
@@ -313,16 +303,8 @@ fn the_history_forgets_its_oldest_steps_past_its_bound() {
 
 #[test]
 fn a_tilt_ring_turn_adds_the_tilt_channel_in_its_one_step() {
-    let path = path();
-    let methods = EveryMethod::new(&path, &FrameOptions::default());
-    let mut editor = Editor::new(&path, true);
-    let view = view_of(&path, &mut editor);
-    let shown = Edited {
-        path: &path,
-        methods: &methods,
-        method: Method::Rmf,
-        model_size: 0.5,
-    };
+    let (path, methods, mut editor, view) = setup();
+    let shown = edited(&path, &methods);
     assert!(editor.polygon().tilts().is_none());
     editor.selected.insert(4);
     let (_, ring) = editor.ring(&shown).expect("one point selected");

@@ -190,11 +190,7 @@ impl RenderPlan {
         let path = &loaded.path;
         // every method prepared once, and compare's samples where the curve is coloured
         let methods = EveryMethod::new(path, &self.frames);
-        let along = self
-            .base
-            .path
-            .curve_color
-            .map(|_| Along::at_compare_samples(&methods));
+        let along = Along::for_curve_color(&methods, self.base.path.curve_color);
         let prepared = Prepared {
             methods: &methods,
             along: along.as_ref(),
