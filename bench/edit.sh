@@ -8,8 +8,13 @@
 # Targets (issue 23): 30 frames/s on the spiral, 10 on the 100,000-point walk.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -q -p pathfollow
-bin=target/release/pathfollow
+# PATHFOLLOW_BIN: another binary to measure (an earlier build, for before and after)
+if [ -n "${PATHFOLLOW_BIN:-}" ]; then
+    bin=$PATHFOLLOW_BIN
+else
+    cargo build --release -q -p pathfollow
+    bin=target/release/pathfollow
+fi
 dir=$(mktemp -d)
 trap 'kill $xvfb 2>/dev/null || true; rm -rf "$dir"' EXIT
 walk=target/bench-scale/walk100k.txt

@@ -7,11 +7,17 @@
 #
 #   bash bench/scale.sh            # everything
 #   bash bench/scale.sh render     # one part: render, sample, compare, model, viewer
+#   PATHFOLLOW_BIN=old/pathfollow bash bench/scale.sh   # another binary (before and after)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 part=${1:-all}
-cargo build --release -q -p pathfollow
-bin=$PWD/target/release/pathfollow
+# PATHFOLLOW_BIN: another binary to measure (an earlier build, for before and after)
+if [ -n "${PATHFOLLOW_BIN:-}" ]; then
+    bin=$PATHFOLLOW_BIN
+else
+    cargo build --release -q -p pathfollow
+    bin=$PWD/target/release/pathfollow
+fi
 work=target/bench-scale
 mkdir -p "$work"
 python3 -m pip install --quiet --disable-pip-version-check numpy
