@@ -145,7 +145,8 @@ fuzz_target!(|data: &[u8]| {
         let prepared = pathfollow_render::Prepared {
             methods: &methods,
             along: None,
-        };
+        flips: &[],
+    };
         let b = SceneBuilder::new(prepared, mesh.clone(), scene_options);
         let framing = b.default_camera(4.0 / 3.0);
         // the default view, and one from inside the path (parts behind the camera)

@@ -1,15 +1,21 @@
 //! Comparing orientation methods along a path (assignment 3.5).
 //!
-//! For every method, over the same samples:
+//! For every method, whatever the sampling ([`crate::flips`] finds them to a stated
+//! precision):
 //!
-//! * **rotation step**: the angle of `q_k⁻¹ q_{k+1}` between consecutive samples; the
-//!   largest one and where it happens;
-//! * **total rotation**: the sum of the steps, in degrees (how much the object turns in all);
+//! * **flips**: where the method's frame turns over about its nose at once: its twist (below)
+//!   turns by more than the threshold (default 90°) within a window of arc length (default
+//!   1/1000 of the path), or jumps; each with its place, angle, width and the rule that broke;
+//! * **largest angular speed**: the frame's rotation per unit of arc length and per unit of
+//!   `u`, outside the flips, and where;
+//! * **total rotation**: the integral of the angular speed (how much the object turns in all),
+//!   with the flips' jumps counted apart;
+//!
+//! and over the samples the caller gives (the tables' and plots' sampling):
+//!
 //! * **twist against the RMF**: the signed angle about the tangent from the rotation-
 //!   minimizing frame's up to the method's up. The RMF does not roll by itself, so this is the
 //!   roll a method adds;
-//! * **flips**: places where the twist jumps by more than the flip threshold (default 90°)
-//!   between two consecutive samples: the object turns over about its nose in one step;
 //! * **nose error**: the largest angle between the model's nose and the tangent (0 for every
 //!   method by construction: a check);
 //! * **fallbacks**: samples where the method's own rule gave no up vector.
@@ -23,58 +29,33 @@ use serde::Serialize;
 use crate::frames::{EveryMethod, Method, Orientation, Walk};
 use crate::numerics::{angle_between_vectors, rotation_angle_between, signed_angle_about};
 use crate::parallel::map_each;
+pub use crate::path::Place;
 use crate::path::{DEFAULT_SAMPLES_PER_SEGMENT, Path};
 
-/// The default flip threshold, degrees of twist between consecutive samples.
-pub const DEFAULT_FLIP_THRESHOLD_DEG: f64 = 90.0;
-
-/// A place on the path.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Place {
-    /// Global parameter.
-    pub u: f64,
-    /// 1-based segment.
-    pub segment: usize,
-    /// Local parameter in the segment.
-    pub t: f64,
-    /// Arc length from the start.
-    pub s: f64,
-}
-
-impl Place {
-    /// The place of parameter `u` on `path`.
-    #[must_use]
-    pub fn on(path: &Path, u: f64) -> Place {
-        let at = path.locate(u);
-        Place {
-            u,
-            segment: at.segment,
-            t: at.t,
-            s: path.length_at(u),
-        }
-    }
-}
-
-/// A jump between two consecutive samples.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Jump {
-    /// Size of the jump, degrees.
-    pub degrees: f64,
-    /// The sample before the jump.
-    pub from: Place,
-    /// The sample after the jump.
-    pub to: Place,
-}
+pub use crate::flips::DEFAULT_FLIP_THRESHOLD_DEG;
+use crate::flips::{Flip, FlipOptions, Turning};
 
 /// The metrics of one method.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MethodReport {
     /// The method.
     pub method: Method,
-    /// The largest rotation between consecutive samples.
-    pub max_step: Option<Jump>,
-    /// Sum of the rotation steps, degrees.
+    /// The largest angular speed outside the flips, degrees per unit of arc length, found
+    /// by refinement ([`crate::flips`]): not the largest step of one sampling.
+    pub max_speed_deg_per_length: f64,
+    /// Where it is.
+    pub max_speed_at: Place,
+    /// The largest angular speed outside the flips, degrees per unit of `u`.
+    pub max_speed_deg_per_u: f64,
+    /// Where that one is.
+    pub max_speed_u_at: Place,
+    /// The rotation along the path outside the flips, degrees: the integral of the angular
+    /// speed, to [`total_tolerance_deg`](Self::total_tolerance_deg).
     pub total_rotation_deg: f64,
+    /// What the total may be off by, degrees.
+    pub total_tolerance_deg: f64,
+    /// The flips' jumps (and any other jump of the frame), degrees, apart from the total.
+    pub flip_rotation_deg: f64,
     /// Largest |twist| against the RMF, degrees, and where.
     pub max_twist_deg: f64,
     /// Where the largest twist is.
@@ -85,8 +66,8 @@ pub struct MethodReport {
     pub max_nose_error_deg: f64,
     /// Samples that used a fallback.
     pub fallbacks: usize,
-    /// Where the method flips.
-    pub flips: Vec<Jump>,
+    /// Where the method flips, found whatever the sampling ([`crate::flips`]).
+    pub flips: Vec<Flip>,
 }
 
 /// The angle between two methods' orientations along the path.
@@ -107,29 +88,24 @@ pub struct PairReport {
 /// The full comparison.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Comparison {
-    /// Number of samples compared.
+    /// Number of samples of the twist, the nose error, the fallbacks and A against B (the
+    /// flips, speeds and totals do not depend on them).
     pub samples: usize,
     /// Path length.
     pub length: f64,
     /// The flip threshold used, degrees.
     pub flip_threshold_deg: f64,
+    /// The window of a flip, arc length ([`FlipOptions::window_length`]).
+    pub flip_window: f64,
     /// One report per method.
     pub methods: Vec<MethodReport>,
     /// Method A (axis-angle) against method B (Frenet).
     pub axis_angle_vs_frenet: PairReport,
 }
 
-/// The size of the twist's jump from `before` to `after` (radians, the shorter way round),
-/// degrees: what [`compare`] and [`Series`] call a flip above the threshold.
-fn twist_jump_deg(before: f64, after: f64) -> f64 {
-    crate::numerics::wrap_angle(after - before)
-        .abs()
-        .to_degrees()
-}
-
-/// Compares every method of [`Method::ALL`] at the parameters `us` (increasing), with
-/// `flip_threshold_deg` the twist jump between two samples that counts as a flip
-/// ([`DEFAULT_FLIP_THRESHOLD_DEG`] is the command line's default).
+/// Compares every method of [`Method::ALL`]: the twist, nose error, fallbacks and A against
+/// B at the parameters `us` (increasing), the flips, speeds and totals as [`crate::flips`]
+/// finds them with `flips` (whatever `us` are).
 ///
 /// # Panics
 ///
@@ -144,14 +120,14 @@ fn twist_jump_deg(before: f64, after: f64) -> f64 {
 ///
 /// let path = Path::new(builtin::spiral());
 /// let us = path.curve().uniform_params(10); // 10 samples per segment
-/// let c = compare(&EveryMethod::new(&path, &FrameOptions::default()), &us, 90.0);
+/// let c = compare(&EveryMethod::new(&path, &FrameOptions::default()), &us, &Default::default());
 /// assert_eq!(c.samples, us.len());
 /// let rmf = c.methods.iter().find(|m| m.method == Method::Rmf).unwrap();
 /// assert!(rmf.max_twist_deg < 1e-9, "the RMF does not twist against itself");
 /// assert!(c.axis_angle_vs_frenet.max_deg > 0.0, "A and B differ");
 /// ```
 #[must_use]
-pub fn compare(methods: &EveryMethod, us: &[f64], flip_threshold_deg: f64) -> Comparison {
+pub fn compare(methods: &EveryMethod, us: &[f64], flips: &FlipOptions) -> Comparison {
     assert!(
         !us.is_empty(),
         "compare needs at least one parameter u to sample"
@@ -184,16 +160,22 @@ pub fn compare(methods: &EveryMethod, us: &[f64], flip_threshold_deg: f64) -> Co
         for (k, place) in places.iter().enumerate() {
             let reference = &orientations[rmf][k];
             for (run, o) in runs.iter_mut().zip(&orientations) {
-                run.push(path, &o[k], reference, *place, flip_threshold_deg);
+                run.push(path, &o[k], reference, *place);
             }
             ab.push(&orientations[a][k], &orientations[b][k], *place);
         }
     }
-    let reports = runs.into_iter().map(|run| run.finish(path)).collect();
+    let turning = crate::flips::turning(methods, flips);
+    let reports = runs
+        .into_iter()
+        .zip(turning)
+        .map(|(run, t)| run.finish(path, t))
+        .collect();
     Comparison {
         samples: us.len(),
         length: path.length(),
-        flip_threshold_deg,
+        flip_threshold_deg: flips.threshold_deg,
+        flip_window: flips.window_length(path),
         methods: reports,
         axis_angle_vs_frenet: ab.finish(Method::AxisAngle, Method::Frenet, us.len()),
     }
@@ -205,65 +187,30 @@ const COMPARE_BLOCK: usize = 4096;
 /// A [`MethodReport`] being gathered sample by sample, in order.
 struct RunningReport {
     method: Method,
-    max_step: Option<Jump>,
-    total_deg: f64,
-    flips: Vec<Jump>,
     max_twist: f64,
     max_twist_at: Option<Place>,
     twist_sum: f64,
     max_nose_error: f64,
     fallbacks: usize,
     samples: usize,
-    /// The last sample: its orientation, twist (radians) and place.
-    previous: Option<(Orientation, f64, Place)>,
 }
 
 impl RunningReport {
     fn new(method: Method) -> Self {
         Self {
             method,
-            max_step: None,
-            total_deg: 0.0,
-            flips: Vec::new(),
             max_twist: 0.0,
             max_twist_at: None,
             twist_sum: 0.0,
             max_nose_error: 0.0,
             fallbacks: 0,
             samples: 0,
-            previous: None,
         }
     }
 
     /// The next sample: the method's orientation `o` and the RMF's `rmf` at `place`.
-    fn push(
-        &mut self,
-        path: &Path,
-        o: &Orientation,
-        rmf: &Orientation,
-        place: Place,
-        flip_threshold_deg: f64,
-    ) {
+    fn push(&mut self, path: &Path, o: &Orientation, rmf: &Orientation, place: Place) {
         let twist = signed_angle_about(rmf.frame.up, o.frame.up, o.frame.forward);
-        if let Some((before, twist_before, from)) = self.previous {
-            let step = rotation_angle_between(before.rotation, o.rotation).to_degrees();
-            self.total_deg += step;
-            let jump = Jump {
-                degrees: step,
-                from,
-                to: place,
-            };
-            if self.max_step.is_none_or(|m| step > m.degrees) {
-                self.max_step = Some(jump);
-            }
-            let dtwist = twist_jump_deg(twist_before, twist);
-            if dtwist > flip_threshold_deg {
-                self.flips.push(Jump {
-                    degrees: dtwist,
-                    ..jump
-                });
-            }
-        }
         self.max_twist_at.get_or_insert(place);
         if twist.abs() > self.max_twist {
             self.max_twist = twist.abs();
@@ -277,20 +224,25 @@ impl RunningReport {
         }
         self.samples += 1;
         self.fallbacks += usize::from(o.fallback);
-        self.previous = Some((*o, twist, place));
     }
 
-    fn finish(self, path: &Path) -> MethodReport {
+    /// The report, with how the method turns (`turning`, found apart from the samples).
+    fn finish(self, path: &Path, turning: Turning) -> MethodReport {
         MethodReport {
             method: self.method,
-            max_step: self.max_step,
-            total_rotation_deg: self.total_deg,
+            max_speed_deg_per_length: turning.max_speed_deg_per_length,
+            max_speed_at: turning.max_speed_at,
+            max_speed_deg_per_u: turning.max_speed_deg_per_u,
+            max_speed_u_at: turning.max_speed_u_at,
+            total_rotation_deg: turning.total_rotation_deg,
+            total_tolerance_deg: turning.total_tolerance_deg,
+            flip_rotation_deg: turning.flip_rotation_deg,
             max_twist_deg: self.max_twist.to_degrees(),
             max_twist_at: self.max_twist_at.unwrap_or(Place::on(path, 0.0)),
             mean_twist_deg: (self.twist_sum / self.samples.max(1) as f64).to_degrees(),
             max_nose_error_deg: self.max_nose_error.to_degrees(),
             fallbacks: self.fallbacks,
-            flips: self.flips,
+            flips: turning.flips,
         }
     }
 }
@@ -336,53 +288,14 @@ pub struct Series {
     pub twist_deg: Vec<f64>,
     /// Rotation since the previous sample, degrees.
     pub step_deg: Vec<f64>,
-    /// How far the twist jumped since the previous sample (0 at the first), degrees: a
-    /// flip where it exceeds the threshold, as in [`compare`].
-    pub twist_jump_deg: Vec<f64>,
     /// Rotation since the previous sample per unit of arc length travelled, degrees per
     /// path unit (0 at the first sample and where the curve stands still).
     pub step_per_length_deg: Vec<f64>,
     /// Samples where the method used a fallback.
     pub fallbacks: usize,
     /// How close the method is to breaking at each sample, 0 (far) to 1 (at its limit):
-    /// [`danger`].
+    /// [`Method::danger`].
     pub danger: Vec<f64>,
-}
-
-/// How close `method` is to its limit at a sample, 0 (far) to 1 (broken), from the quantity
-/// that breaks it: frenet's curvature `κ = |p' × p''| / |p'|³` against the path's
-/// diagonal `D` (`1 - κD/4`: a straight piece is 1, a turn of radius `D/4` or tighter 0);
-/// world-up's angle `a` between the tangent and the up axis (`1 - a/90°`, folded so that
-/// both poles are 1); banked's bank angle `b` against 90° (`|b|/90°`); axis-angle's angle
-/// `r` between the tangent and the reversed nose `-Z` (`1 - r/180°`); rmf has no such
-/// limit on an open path (0). `orientation` is the method's, `world_up` the world-up
-/// method's at the same sample (banked's bank is measured against it; no other method
-/// reads it).
-#[must_use]
-pub fn danger(
-    method: Method,
-    point: &crate::curve::CurvePoint,
-    diagonal: f64,
-    up_axis: DVec3,
-    orientation: &Orientation,
-    world_up: &Orientation,
-) -> f64 {
-    let speed = point.d1.length();
-    let tangent = if speed > 0.0 {
-        point.d1 / speed
-    } else {
-        orientation.frame.forward
-    };
-    let near = crate::frames::Near {
-        point,
-        tangent,
-        diagonal,
-        up_axis,
-        orientation,
-        world_up,
-    };
-    let value = method.danger(&near);
-    value.clamp(0.0, 1.0)
 }
 
 /// What the curve can be coloured by, so that it shows where the methods part.
@@ -395,7 +308,7 @@ pub enum Measure {
     Twist,
     /// A method's rotation per unit of arc length, degrees per path unit.
     Step,
-    /// How close a method is to breaking, 0 to 1 ([`danger`]).
+    /// How close a method is to breaking, 0 to 1 ([`Method::danger`]).
     Danger,
 }
 
@@ -509,18 +422,14 @@ impl Along {
                         }
                     })
                     .collect();
-                let jumps = std::iter::once(0.0)
-                    .chain(twist.windows(2).map(|w| twist_jump_deg(w[0], w[1])))
-                    .collect();
                 let danger = points
                     .iter()
                     .zip(of(method).iter().zip(of(Method::WorldUp)))
-                    .map(|(p, (o, w))| danger(method, p, diagonal, up_axis, o, w))
+                    .map(|(p, (o, w))| method.danger(p, diagonal, up_axis, o, w))
                     .collect();
                 Series {
                     method,
                     danger,
-                    twist_jump_deg: jumps,
                     twist_deg: twist.into_iter().map(f64::to_degrees).collect(),
                     step_deg: steps.into_iter().map(f64::to_degrees).collect(),
                     step_per_length_deg: per_length,
@@ -539,8 +448,7 @@ impl Along {
     }
 
     /// Every method at `compare`'s default samples, [`DEFAULT_SAMPLES_PER_SEGMENT`]
-    /// a segment: the samples of the coloured curve and its flip marks, so that the flips
-    /// marked are the report's.
+    /// a segment: the samples of the coloured curve.
     #[must_use]
     pub fn at_compare_samples(methods: &EveryMethod) -> Along {
         let us = methods
@@ -555,22 +463,6 @@ impl Along {
     #[must_use]
     pub fn for_curve_color(methods: &EveryMethod, curve_color: Option<Measure>) -> Option<Along> {
         curve_color.map(|_| Along::at_compare_samples(methods))
-    }
-
-    /// The samples where `method` flips: its twist jumped by more than
-    /// `flip_threshold_deg` since the sample before (the jumps [`compare`]'s report lists,
-    /// at the same samples).
-    pub fn flips(
-        &self,
-        method: Method,
-        flip_threshold_deg: f64,
-    ) -> impl Iterator<Item = usize> + '_ {
-        self.of(method)
-            .twist_jump_deg
-            .iter()
-            .enumerate()
-            .filter(move |(_, jump)| **jump > flip_threshold_deg)
-            .map(|(k, _)| k)
     }
 
     /// The series of `method`.
@@ -677,11 +569,12 @@ mod tests {
         let path = Path::new(crate::UniformCubicBSpline::new(points, false).unwrap());
         let methods = EveryMethod::new(&path, &FrameOptions::default());
         let along = Along::new(&methods, &[0.5, 1.0]);
-        // straight and vertical: frenet and world-up at their limits, no bank, rmf calm
+        // straight and vertical: frenet and world-up at their limits, banked too (no bank,
+        // but it is world-up rolled), rmf calm
         for (method, want) in [
             (Method::Frenet, 1.0),
             (Method::WorldUp, 1.0),
-            (Method::Banked, 0.0),
+            (Method::Banked, 1.0),
             (Method::Rmf, 0.0),
         ] {
             let d = along.values(Measure::Danger, method)[0];
@@ -699,30 +592,33 @@ mod tests {
         let path = Path::new(spiral());
         let us = path.curve().uniform_params(10);
         let methods = EveryMethod::new(&path, &FrameOptions::default());
-        let c = compare(&methods, &us, DEFAULT_FLIP_THRESHOLD_DEG);
+        let c = compare(&methods, &us, &FlipOptions::default());
         let along = Along::new(&methods, &us);
-        // the same flips as the report's, at the default threshold and at a low one
-        let mut flips = 0;
-        for threshold in [DEFAULT_FLIP_THRESHOLD_DEG, 5.0] {
-            let report = compare(&methods, &us, threshold);
-            for (s, m) in along.series.iter().zip(&report.methods) {
-                let from_along: Vec<f64> =
-                    along.flips(s.method, threshold).map(|k| us[k]).collect();
-                let reported: Vec<f64> = m.flips.iter().map(|j| j.to.u).collect();
-                assert_eq!(from_along, reported, "{} at {threshold}°", s.method);
-                flips += reported.len();
-            }
-        }
         for (s, m) in along.series.iter().zip(&c.methods) {
             let max_twist = s.twist_deg.iter().fold(0.0f64, |a, t| a.max(t.abs()));
             assert!((max_twist - m.max_twist_deg).abs() < 1e-9);
-            let total: f64 = s.step_deg.iter().sum();
-            assert!((total - m.total_rotation_deg).abs() < 1e-9);
+            // the sum of the steps falls short of the integral by the chords' shortfall
+            let steps: f64 = s.step_deg.iter().sum();
+            assert!(steps <= m.total_rotation_deg + m.total_tolerance_deg);
+            assert!((steps - m.total_rotation_deg).abs() < 1e-2 * m.total_rotation_deg);
         }
-        assert!(
-            flips > 0,
-            "some method jumps by 5° between samples on the spiral"
-        );
+    }
+
+    #[test]
+    fn the_answers_do_not_depend_on_the_sampling() {
+        let path = Path::new(spiral());
+        let methods = EveryMethod::new(&path, &FrameOptions::default());
+        let options = FlipOptions {
+            threshold_deg: 5.0,
+            ..FlipOptions::default()
+        };
+        let at = |n: usize| compare(&methods, &path.curve().uniform_params(n), &options);
+        let (coarse, fine) = (at(4), at(1000));
+        for (a, b) in coarse.methods.iter().zip(&fine.methods) {
+            assert_eq!(a.flips, b.flips, "{}", a.method);
+            assert_eq!(a.total_rotation_deg, b.total_rotation_deg);
+            assert_eq!(a.max_speed_deg_per_length, b.max_speed_deg_per_length);
+        }
     }
 
     #[test]
@@ -730,7 +626,7 @@ mod tests {
         let path = Path::new(spiral());
         let us = path.curve().uniform_params(10);
         let methods = EveryMethod::new(&path, &FrameOptions::default());
-        let c = compare(&methods, &us, DEFAULT_FLIP_THRESHOLD_DEG);
+        let c = compare(&methods, &us, &FlipOptions::default());
         assert_eq!(c.methods.len(), Method::ALL.len());
         for m in &c.methods {
             assert!(m.max_nose_error_deg < 1e-6, "{:?}", m);

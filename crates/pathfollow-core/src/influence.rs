@@ -29,12 +29,17 @@
 
 use serde::Serialize;
 
-use crate::compare::{DEFAULT_FLIP_THRESHOLD_DEG, compare};
+use crate::flips::FlipOptions;
 use crate::frames::{EveryMethod, Method, Orientation};
 use crate::numerics::{rotation_angle_between, signed_angle_about, wrap_angle};
 
-/// A flip: the method, and the `u` where its twist has jumped.
-pub type Flip = (Method, f64);
+/// A flip's method and place `u` ([`crate::flips::Flip`] has the rest).
+pub type FlipAt = (Method, f64);
+
+/// Two flips of a method, before and after an edit, are one flip that moved where they
+/// are within this of each other (in `u`, after mapping the path before onto the path
+/// after).
+pub const SAME_FLIP_U: f64 = 0.25;
 
 /// Frames that differ by less than this (radians) are the same.
 pub const SAME_RAD: f64 = 1e-9;
@@ -200,32 +205,28 @@ impl Influence {
     }
 }
 
-/// The flips of every method on `methods`' path at `per_segment` samples a segment: the
-/// ones [`compare`] reports at the same samples (its detection, its default threshold),
-/// `u` where the twist has jumped.
+/// Every method's flips on `methods`' path, as `compare` reports them ([`crate::flips`]
+/// with the default threshold and window): method and `u`.
 #[must_use]
-pub fn flips(methods: &EveryMethod, per_segment: usize) -> Vec<Flip> {
-    let us = methods.path().curve().uniform_params(per_segment.max(1));
-    let c = compare(methods, &us, DEFAULT_FLIP_THRESHOLD_DEG);
-    c.methods
-        .iter()
-        .flat_map(|m| m.flips.iter().map(move |j| (m.method, j.to.u)))
+pub fn flips(methods: &EveryMethod) -> Vec<FlipAt> {
+    crate::flips::flips(methods, &FlipOptions::default())
+        .into_iter()
+        .map(|f| (f.method, f.at.u))
         .collect()
 }
 
 /// `method`'s flips born (`u` after) and gone (`u` before) from the flips `before` to the
-/// flips `after` ([`flips`] at `per_segment` samples a segment) of an edit that changed
-/// `stretch`: a flip is the same where it maps to within a sample of one before.
+/// flips `after` ([`flips`]) of an edit that changed `stretch`: a flip is the same where it
+/// maps to within [`SAME_FLIP_U`] of one before.
 #[must_use]
 pub fn flips_diff(
     method: Method,
-    (before, after): (&[Flip], &[Flip]),
+    (before, after): (&[FlipAt], &[FlipAt]),
     stretch: Option<EditedStretch>,
-    per_segment: usize,
 ) -> (Vec<f64>, Vec<f64>) {
-    let spacing = 1.01 / per_segment.max(1) as f64;
+    let spacing = SAME_FLIP_U;
     let mapped = |u: f64| stretch.map_or(Some(u), |s| s.before_u(u));
-    let of = |list: &[Flip]| -> Vec<f64> {
+    let of = |list: &[FlipAt]| -> Vec<f64> {
         list.iter()
             .filter(|&&(m, _)| m == method)
             .map(|&(_, u)| u)
@@ -250,20 +251,20 @@ pub fn flips_diff(
 }
 
 /// What the edit from `before` to `after` did to each method, their frames compared at
-/// `per_segment` samples a segment of the path after (and the flips at the same sampling).
+/// `per_segment` samples a segment of the path after, and the flips born and gone
+/// ([`flips`], whatever the sampling).
 #[must_use]
 pub fn influence(before: &EveryMethod, after: &EveryMethod, per_segment: usize) -> Influence {
     let per_segment = per_segment.max(1);
     let (pb, pa) = (before.path(), after.path());
     let stretch = EditedStretch::between(pb, pa);
     let us = pa.curve().uniform_params(per_segment);
-    let (flips_before, flips_after) = (flips(before, per_segment), flips(after, per_segment));
+    let (flips_before, flips_after) = (flips(before), flips(after));
     let methods = Method::ALL
         .iter()
         .map(|&method| {
             let (ob, oa) = (before.get(method), after.get(method));
-            let (born, gone) =
-                flips_diff(method, (&flips_before, &flips_after), stretch, per_segment);
+            let (born, gone) = flips_diff(method, (&flips_before, &flips_after), stretch);
             let Some(stretch) = stretch else {
                 return MethodInfluence {
                     method,

@@ -48,6 +48,7 @@ pub mod builtin;
 pub mod compare;
 pub mod curve;
 pub mod edit;
+pub mod flips;
 pub mod forms;
 pub mod frames;
 pub mod influence;

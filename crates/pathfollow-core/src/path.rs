@@ -16,6 +16,7 @@
 use std::sync::{Arc, OnceLock};
 
 use glam::DVec3;
+use serde::Serialize;
 use wide::f64x4;
 
 use crate::curve::{CurvePoint, SegmentParam, UniformCubicBSpline};
@@ -608,6 +609,33 @@ fn adapt(
     }
     adapt(curve, a, m, left, tol_per_unit, depth + 1, accept);
     adapt(curve, m, b, right, tol_per_unit, depth + 1, accept);
+}
+
+/// A place on the path.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Place {
+    /// Global parameter.
+    pub u: f64,
+    /// 1-based segment.
+    pub segment: usize,
+    /// Local parameter in the segment.
+    pub t: f64,
+    /// Arc length from the start.
+    pub s: f64,
+}
+
+impl Place {
+    /// The place of parameter `u` on `path`.
+    #[must_use]
+    pub fn on(path: &Path, u: f64) -> Place {
+        let at = path.locate(u);
+        Place {
+            u,
+            segment: at.segment,
+            t: at.t,
+            s: path.length_at(u),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -57,6 +57,7 @@ fn view(methods: &EveryMethod, mesh: &Arc<Mesh>, method: Method) -> SceneBuilder
     let prepared = Prepared {
         methods,
         along: None,
+        flips: &[],
     };
     SceneBuilder::new(
         prepared,

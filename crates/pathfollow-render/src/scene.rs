@@ -8,8 +8,9 @@ use std::sync::{Arc, Mutex};
 use glam::{DMat4, DQuat, DVec3};
 use pathfollow_core::Path;
 use pathfollow_core::axes::ModelAxes;
-use pathfollow_core::compare::{Along, DEFAULT_FLIP_THRESHOLD_DEG, Measure};
+use pathfollow_core::compare::{Along, Measure};
 use pathfollow_core::frames::{EveryMethod, Method, Orienter};
+use pathfollow_core::influence::FlipAt;
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
 
@@ -129,9 +130,11 @@ pub struct Prepared<'a> {
     pub methods: &'a EveryMethod,
     /// The methods sampled as `compare` samples them ([`Along::at_compare_samples`]: at
     /// [`DEFAULT_SAMPLES_PER_SEGMENT`] a segment): the values a curve coloured by a measure
-    /// shows, and the flips it marks. Without it a curve asked to be coloured keeps its own
-    /// colour.
+    /// shows. Without it a curve asked to be coloured keeps its own colour.
     pub along: Option<&'a Along>,
+    /// Every method's flips ([`pathfollow_core::influence::flips`]: `compare`'s), which a
+    /// coloured curve marks.
+    pub flips: &'a [FlipAt],
 }
 
 /// Builds pathfollow scenes for one path and model: the static lines, the orienters and the
@@ -454,9 +457,7 @@ impl SceneBuilder {
         let mut color_bar = None;
         let mut color = None;
         if let (Some(measure), Some(along)) = (options.path.curve_color, prepared.along) {
-            // one set of samples for the colours and the flips: compare's, so that the
-            // flips marked are the report's (`Along::flips`)
-            let us = &along.us;
+            // compare's samples for the colours; the flips marked are compare's
             let method = Method::first_of(&options.methods);
             let range = along.range(measure);
             color = Some(CurveColor {
@@ -470,21 +471,18 @@ impl SceneBuilder {
                 flipping_methods(measure, &options.methods),
                 (hi - lo).length() * FLIP_MARK,
             );
-            // the flips of compare's report, from the same samples already oriented
-            for method in Method::ALL.into_iter().filter(|m| flipping.contains(m)) {
-                let color = method_color(method);
-                for u in along
-                    .flips(method, DEFAULT_FLIP_THRESHOLD_DEG)
-                    .map(|k| us[k])
-                {
-                    let at = path.position(u);
-                    fixed.extend(Line::cross(at, r, color, widths::FLIP_MARK));
-                    marks.push(Mark {
-                        at,
-                        text: format!("{} flips, u {u:.2}", method.name()),
-                        color,
-                    });
+            for &(method, u) in prepared.flips {
+                if !flipping.contains(&method) {
+                    continue;
                 }
+                let color = method_color(method);
+                let at = path.position(u);
+                fixed.extend(Line::cross(at, r, color, widths::FLIP_MARK));
+                marks.push(Mark {
+                    at,
+                    text: format!("{} flips, u {u:.2}", method.name()),
+                    color,
+                });
             }
         }
         let lines = Arc::new(PathLines {

@@ -25,6 +25,7 @@ fn mp4_reads_back_and_decodes_to_the_picture() {
     let prepared = Prepared {
         methods: &methods,
         along: None,
+        flips: &[],
     };
     let b = SceneBuilder::new(prepared, std::sync::Arc::new(model.clone()), options);
     let (w, h) = (320, 240);

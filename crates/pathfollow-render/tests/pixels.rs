@@ -20,9 +20,11 @@ use pathfollow_render::{Picture, Prepared, Scene, SceneBuilder, SceneOptions, Ta
 fn builder(path: &Path, mesh: Arc<Mesh>, options: SceneOptions) -> SceneBuilder {
     let methods = EveryMethod::new(path, &FrameOptions::default());
     let along = Along::for_curve_color(&methods, options.path.curve_color);
+    let flips = pathfollow_core::influence::flips(&methods);
     let prepared = Prepared {
         methods: &methods,
         along: along.as_ref(),
+        flips: &flips,
     };
     SceneBuilder::new(prepared, mesh, options)
 }

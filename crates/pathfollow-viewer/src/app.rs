@@ -63,6 +63,7 @@ impl Viewer {
                 path: &l.path,
                 mesh: &l.mesh,
                 methods: &l.methods,
+                flips: &l.analysis.flips,
                 generation: l.generation,
                 load: l.load,
                 keyed: self.interpolated.as_ref(),

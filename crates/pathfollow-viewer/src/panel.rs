@@ -3,7 +3,6 @@
 //! notes, the platform's extras, the readout of the object and the plots.
 
 use eframe::egui;
-use pathfollow_core::compare::danger;
 use pathfollow_core::frames::Method;
 use pathfollow_core::numerics::rotation_angle_between;
 
@@ -143,8 +142,7 @@ impl Viewer {
         } else {
             orientation
         };
-        let nearness = danger(
-            method,
+        let nearness = method.danger(
             &l.path.eval(u),
             l.analysis.diagonal,
             l.methods.get(method).options().world_up,
@@ -176,9 +174,8 @@ impl Viewer {
         }
         l.analysis.plots.ui(
             ui,
-            u,
-            method,
-            self.settings.compare,
+            (u, method, self.settings.compare),
+            &l.analysis.flips,
             self.session.before_edit.as_ref().map(|b| &b.plots),
         );
         if let Some(k) = keyed {

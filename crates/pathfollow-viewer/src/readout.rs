@@ -15,6 +15,9 @@ use super::color32;
 /// every frame on any path.
 const PLOT_POINTS: usize = 2000;
 
+/// Flip markers on the twist plot at most (a long path has thousands).
+const FLIP_MARKS: usize = 300;
+
 /// A plot line: `[u, degrees]` points.
 type PlotLine = Vec<[f64; 2]>;
 
@@ -47,14 +50,14 @@ impl Plots {
     }
 
     /// The two plots, with a line at `u_now`; every method in compare mode, else `method`
-    /// and the RMF it is measured against.
+    /// and the RMF it is measured against, and the shown methods' `flips` marked on the
+    /// twist plot (`compare`'s: [`pathfollow_core::influence::flips`]).
     /// `before`: the plots before the last edit, their twist drawn faint beside the new.
     pub(super) fn ui(
         &self,
         ui: &mut egui::Ui,
-        u_now: f64,
-        method: Method,
-        compare: bool,
+        (u_now, method, compare): (f64, Method, bool),
+        flips: &[pathfollow_core::influence::FlipAt],
         before: Option<&Plots>,
     ) {
         for (title, twist) in [
@@ -84,6 +87,23 @@ impl Plots {
                         p.line(
                             egui_plot::Line::new(m.name(), points).color(color32(method_color(*m))),
                         );
+                    }
+                    if twist {
+                        // the flips as markers on the axis, a few hundred at most
+                        let marks: Vec<&(Method, f64)> =
+                            flips.iter().filter(|(m, _)| shown(m)).collect();
+                        let stride = marks.len().div_ceil(FLIP_MARKS).max(1);
+                        for &&(m, u) in marks.iter().step_by(stride) {
+                            p.points(
+                                egui_plot::Points::new(
+                                    format!("{} flips", m.name()),
+                                    vec![[u, 0.0]],
+                                )
+                                .shape(egui_plot::MarkerShape::Diamond)
+                                .radius(5.0)
+                                .color(color32(method_color(m))),
+                            );
+                        }
                     }
                     p.vline(egui_plot::VLine::new("now", u_now).color(egui::Color32::GRAY));
                 });

@@ -11,7 +11,7 @@ use anyhow::Result;
 use pathfollow_core::Path;
 use pathfollow_core::compare::Along;
 use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
-use pathfollow_core::influence::{EditedStretch, Flip, Influence};
+use pathfollow_core::influence::{EditedStretch, FlipAt, Influence};
 use pathfollow_core::mesh::{DEFAULT_MODEL_SIZE, Mesh};
 use pathfollow_io::scene::{PathRequest, SceneRequest};
 
@@ -67,8 +67,8 @@ pub(crate) struct Analysis {
     pub(crate) samples: usize,
     /// Fallbacks per method at the plot samples.
     pub(crate) fallbacks: Vec<(Method, usize)>,
-    /// Every method's flips, as `pathfollow compare --per-segment` [`flip_samples`]
-    /// reports them.
+    /// Every method's flips, as `pathfollow compare` reports them (found whatever the
+    /// sampling: [`pathfollow_core::flips`]).
     pub(crate) flips: Flips,
     /// The diagonal of the curve's bounding box, the readout's scale of nearness to
     /// breaking.
@@ -93,10 +93,7 @@ impl Analysis {
             plots: Plots::new(&along),
             samples: us.len(),
             fallbacks,
-            flips: Arc::new(pathfollow_core::influence::flips(
-                methods,
-                flip_samples(segments),
-            )),
+            flips: Arc::new(pathfollow_core::influence::flips(methods)),
             diagonal: (hi - lo).length(),
         }
     }
@@ -108,12 +105,6 @@ impl Analysis {
             .find(|(m, _)| *m == method)
             .map_or(0, |f| f.1)
     }
-}
-
-/// Samples a segment at which the viewer finds the flips: `compare`'s default, fewer on a
-/// long path (so that finding them costs at most about 50,000 samples a method).
-fn flip_samples(segments: usize) -> usize {
-    (50_000 / segments.max(1)).clamp(1, pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT)
 }
 
 impl Loaded {
@@ -195,13 +186,11 @@ fn load(files: &Files) -> Result<(Path, Arc<Mesh>, Vec<String>)> {
 /// changed `stretch`, keeping the last [`ANNOUNCEMENTS`].
 fn announce(
     announcements: &mut Vec<String>,
-    (before, after): (&[Flip], &[Flip]),
+    (before, after): (&[FlipAt], &[FlipAt]),
     stretch: Option<EditedStretch>,
-    per_segment: usize,
 ) {
     for method in Method::ALL {
-        let (born, gone) =
-            pathfollow_core::influence::flips_diff(method, (before, after), stretch, per_segment);
+        let (born, gone) = pathfollow_core::influence::flips_diff(method, (before, after), stretch);
         for u in born {
             announcements.push(format!("{}: flip born at u {u:.2}", method.name()));
         }
@@ -344,9 +333,8 @@ impl Session {
         }
         if !new.stale {
             let stretch = EditedStretch::between(&l.path, &new.path);
-            let samples = flip_samples(new.path.curve().segment_count());
             let flips = (&l.analysis.flips[..], &new.analysis.flips[..]);
-            announce(&mut self.announcements, flips, stretch, samples);
+            announce(&mut self.announcements, flips, stretch);
         }
         let u = u.min(new.path.u_max());
         self.loaded = Some(new);
@@ -371,18 +359,18 @@ impl Session {
             l.stale = false;
             if let Some((start, _)) = &self.gesture_start {
                 let stretch = EditedStretch::between(start.path(), &l.path);
-                let samples = flip_samples(l.path.curve().segment_count());
                 let flips = (&old[..], &l.analysis.flips[..]);
-                announce(&mut self.announcements, flips, stretch, samples);
+                announce(&mut self.announcements, flips, stretch);
             }
         }
         // the gesture is over: what it did to each method
         if let Some((start, plots)) = self.gesture_start.take() {
-            let influence = pathfollow_core::influence::influence(
-                &start,
-                &l.methods,
-                flip_samples(l.path.curve().segment_count()),
-            );
+            // the frames compared at compare's default sampling, fewer a segment on a long
+            // path (at most about 50,000 samples a method)
+            let segments = l.path.curve().segment_count();
+            let per_segment = (50_000 / segments.max(1))
+                .clamp(1, pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT);
+            let influence = pathfollow_core::influence::influence(&start, &l.methods, per_segment);
             self.before_edit = Some(BeforeEdit::new(start, plots, &l.methods, &influence));
             self.influence = Some(influence);
         }

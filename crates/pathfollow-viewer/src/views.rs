@@ -40,6 +40,8 @@ pub(super) struct ViewScene<'a> {
     pub(super) mesh: &'a Arc<Mesh>,
     /// The loaded orienters, one per method, shared with the views.
     pub(super) methods: &'a EveryMethod,
+    /// Every method's flips (the session's: `compare`'s), marked on a coloured curve.
+    pub(super) flips: &'a [pathfollow_core::influence::FlipAt],
     /// The load or edit they came from.
     pub(super) generation: u64,
     /// The load from the files they came from: a new one is framed again.
@@ -93,6 +95,7 @@ impl Views {
         ViewScene {
             mesh,
             methods,
+            flips,
             generation,
             load,
             dragging,
@@ -135,6 +138,7 @@ impl Views {
         let prepared = Prepared {
             methods,
             along: along.as_ref(),
+            flips,
         };
         self.views = SceneBuilder::for_views(prepared, mesh, options)
             .into_iter()

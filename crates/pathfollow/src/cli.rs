@@ -399,9 +399,14 @@ pub(crate) struct CompareArgs {
     /// Samples per segment.
     #[arg(long, value_name = "N", default_value_t = pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT as u32, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub per_segment: u32,
-    /// Twist jump between consecutive samples, in degrees, that counts as a flip.
-    #[arg(long, value_name = "DEG", default_value_t = pathfollow_core::compare::DEFAULT_FLIP_THRESHOLD_DEG, value_parser = angle_0_180)]
+    /// The twist against rmf, in degrees, that makes a flip where the frame turns by it
+    /// within a window (--flip-window).
+    #[arg(long, value_name = "DEG", default_value_t = pathfollow_core::flips::DEFAULT_FLIP_THRESHOLD_DEG, value_parser = angle_0_180)]
     pub flip_threshold: f64,
+    /// The window of a flip, a fraction of the path's length (at most a tenth of a mean
+    /// segment): a turn of --flip-threshold within it is a flip.
+    #[arg(long, value_name = "FRACTION", default_value_t = pathfollow_core::flips::DEFAULT_FLIP_WINDOW, value_parser = fraction)]
+    pub flip_window: f64,
     /// Instead of the metrics: take each method's orientation at K keys a segment,
     /// interpolate between them four ways (Euler angles, nlerp, slerp, squad) and report
     /// each way's error against the exact frames.
@@ -776,6 +781,17 @@ fn positive_number(s: &str) -> Result<f64, String> {
         Ok(v)
     } else {
         Err(format!("expected a number greater than 0, found {s:?}"))
+    }
+}
+
+fn fraction(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v > 0.0 && v <= 1.0 {
+        Ok(v)
+    } else {
+        Err(format!(
+            "expected a fraction greater than 0 and at most 1, found {s:?}"
+        ))
     }
 }
 

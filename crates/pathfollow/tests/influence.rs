@@ -5,7 +5,7 @@ mod common;
 
 use common::{assert_bad_input, pathfollow, stderr, stdout, write};
 
-/// A planar S whose inflection flips frenet at u 2.3, and the same with its last point
+/// A planar S whose inflection flips frenet at u 2.25, and the same with its last point
 /// moved so that the inflection is gone.
 const S: &[u8] = b"0 0 0\n2 0 2\n4 0 2.5\n6 0 1\n8 0 -1\n10 0 -1.5\n";
 const C: &[u8] = b"0 0 0\n2 0 2\n4 0 2.5\n6 0 1\n8 0 -1\n9 0 -3\n";
@@ -34,7 +34,10 @@ fn an_edit_that_removes_an_inflection_removes_frenets_flip() {
         1,
         "{frenet}"
     );
-    assert!((frenet["flips_gone"][0].as_f64().unwrap() - 2.3).abs() < 1e-9);
+    // the inflection of the path before, found exactly (a sampling of 10 a segment put it
+    // at the sample after, 2.3)
+    let gone = frenet["flips_gone"][0].as_f64().unwrap();
+    assert!((gone - 2.25).abs() < 1e-6, "{gone}");
     assert_eq!(frenet["changed"], serde_json::json!([2.0, 3.0]));
     // banked's default speed comes from the length: the whole path
     assert_eq!(method("banked")["whole_path"], true);
@@ -42,7 +45,7 @@ fn an_edit_that_removes_an_inflection_removes_frenets_flip() {
 
     let table = stdout(&pathfollow(&["compare", "--path", c, "--against", s]));
     assert!(
-        table.contains("frenet: u 2.00-3.00 changed; flip gone (was u 2.30)"),
+        table.contains("frenet: u 2.00-3.00 changed; flip gone (was u 2.25)"),
         "{table}"
     );
     assert!(table.contains("banked: whole path re-banked"), "{table}");
@@ -57,7 +60,7 @@ fn an_edit_that_removes_an_inflection_removes_frenets_flip() {
     ]));
     assert_eq!(csv.lines().count(), 6);
     assert!(
-        csv.lines().any(|l| l.starts_with("frenet,2,3,,,0,,2.3")),
+        csv.lines().any(|l| l.starts_with("frenet,2,3,,,0,,2.25")),
         "{csv}"
     );
     // the same file: nothing changed

@@ -302,13 +302,16 @@ fn moving_average(s: &[f64], y: &[f64], w: f64, period: Option<f64>) -> Vec<f64>
         .collect()
 }
 
-/// banked's nearness to breaking: its bank angle `b` (against the world-up frame) over 90°.
+/// banked's nearness to breaking: its bank angle `b` (against the world-up frame) over 90°,
+/// or world-up's where that is nearer (banked is world-up rolled: it breaks where world-up
+/// does too).
 pub(super) fn danger(near: &Near<'_>) -> f64 {
     let frame = &near.orientation.frame;
-    signed_angle_about(near.world_up.frame.up, frame.up, frame.forward)
+    let bank = signed_angle_about(near.world_up.frame.up, frame.up, frame.forward)
         .to_degrees()
         .abs()
-        / 90.0
+        / 90.0;
+    bank.max(world_up::danger(near))
 }
 
 #[cfg(test)]

@@ -5,8 +5,11 @@ use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
 
+use glam::DVec3;
+
 use super::propagation::Prepared;
-use super::vocabulary::{Near, Setup};
+use super::vocabulary::{Near, Orientation, Setup};
+use crate::curve::CurvePoint;
 
 /// Declares [`Method`] from one line per method: its doc, its variant, its name on the
 /// command line, the module whose `prepare` makes it on a path (and whose `danger` says how
@@ -49,9 +52,8 @@ macro_rules! methods {
                 }
             }
 
-            /// How near the method is to breaking at `near`, unclamped: 0 far, 1 at its
-            /// limit ([`compare::danger`](crate::compare::danger)).
-            pub(crate) fn danger(self, near: &Near<'_>) -> f64 {
+            /// How near the method is to breaking at `near`, unclamped ([`Method::danger`]).
+            fn danger_near(self, near: &Near<'_>) -> f64 {
                 match self {
                     $(Method::$variant => super::$module::danger(near),)*
                 }
@@ -71,10 +73,47 @@ methods! {
     /// Up kept towards a fixed world axis.
     WorldUp = "world-up", in world_up, breaks at "tangent near up";
     /// `WorldUp` plus a coordinated-turn bank.
-    Banked = "banked", in banked, breaks at "bank near 90°";
+    Banked = "banked", in banked, breaks at "bank 90° or tangent up";
 }
 
 impl Method {
+    /// How close the method is to its limit at a sample, 0 (far) to 1 (broken), from the
+    /// quantity that breaks it: frenet's curvature `κ = |p' × p''| / |p'|³` against the
+    /// path's diagonal `D` (`1 - κD/4`: a straight piece is 1, a turn of radius `D/4` or
+    /// tighter 0); world-up's angle `a` between the tangent and the up axis (`1 - a/90°`,
+    /// folded so that both poles are 1); banked's bank angle `b` against 90° (`|b|/90°`), or
+    /// world-up's where that is nearer;
+    /// axis-angle's angle `r` between the tangent and the reversed nose `-Z`
+    /// (`1 - r/180°`); rmf has no such limit on an open path (0). `point` is the curve's
+    /// there, `diagonal` its bounding box's, `up_axis` the world up (unit); `orientation` is
+    /// the method's, `world_up` the world-up method's at the same sample (banked's bank is
+    /// measured against it; no other method reads it). Each method's file holds its formula.
+    #[must_use]
+    pub fn danger(
+        self,
+        point: &CurvePoint,
+        diagonal: f64,
+        up_axis: DVec3,
+        orientation: &Orientation,
+        world_up: &Orientation,
+    ) -> f64 {
+        let speed = point.d1.length();
+        let tangent = if speed > 0.0 {
+            point.d1 / speed
+        } else {
+            orientation.frame.forward
+        };
+        let near = Near {
+            point,
+            tangent,
+            diagonal,
+            up_axis,
+            orientation,
+            world_up,
+        };
+        self.danger_near(&near).clamp(0.0, 1.0)
+    }
+
     /// The first of `methods`: the one a scene or an export of several shows first (the
     /// model's own colour, the coloured curve, the clip the model rests in); the default
     /// method ([`Method::Rmf`]) where there is none.

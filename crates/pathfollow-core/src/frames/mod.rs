@@ -39,7 +39,7 @@
 //! `axis-angle` is a closed-form function of the tangent at `u` and carries nothing. What
 //! the others carry along the path is a `Propagation`: `rmf`'s transported frames on its
 //! own grid, and for the others the knots of the shared grid stepped by the method's rule
-//! (a [`Rule`](grid::Rule): `world_up.rs`'s `prepare` is a method in seven lines). A
+//! (a `grid::Rule`: `world_up.rs`'s `prepare` is a method in seven lines). A
 //! propagation is stored in a table made a stretch of segments at a time as far as
 //! queries reach, or walked a short stretch at a time; both give the same bits.
 //!
@@ -50,7 +50,7 @@
 //! 1. `frames/NAME.rs` with its rule (a `grid::Rule`, or a `Propagation` of its own), a
 //!    `pub(super) fn prepare(setup: &Setup<'_>) -> Arc<dyn Prepared>` and a
 //!    `pub(super) fn danger(near: &Near<'_>) -> f64` (how near the quantity that breaks it
-//!    is to its limit, 0 to 1), with `mod NAME;` below;
+//!    is to its limit, 0 to 1: [`Method::danger`]), with `mod NAME;` below;
 //! 2. one line in the table of `method.rs`: its variant, its name on the command line, its
 //!    module and what breaks it in a few words.
 //!
@@ -74,9 +74,8 @@ mod world_up;
 pub use frenet::{DEGENERATE_BINORMAL, binormal as frenet_binormal};
 pub use method::Method;
 pub use orienter::{EveryMethod, Orienter, Walk};
-pub(crate) use vocabulary::Near;
-use vocabulary::Setup;
 pub use vocabulary::{
     BankOptions, DEFAULT_GRAVITY, DEFAULT_MAX_ROLL_DEG, DEFAULT_SMOOTHING_S, Frame, FrameOptions,
     Orientation, any_perpendicular, tilted_rotation,
 };
+use vocabulary::{Near, Setup};

@@ -131,7 +131,7 @@ pub fn any_perpendicular(v: DVec3) -> DVec3 {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Orientation {
     /// Canonical pose to world, unit length. The sign is continuous along the path (decided
-    /// on the [`Orienter`]'s grid, `w >= 0` at the start; `axis-angle`'s has `w >= 0`
+    /// on the [`Orienter`](super::Orienter)'s grid, `w >= 0` at the start; `axis-angle`'s has `w >= 0`
     /// everywhere), as interpolation and animation
     /// formats want: nearby `u` give quaternions with a positive dot product, except across
     /// a method's own flip.
@@ -262,22 +262,22 @@ impl<'a> Setup<'a> {
 }
 
 /// Where a method's nearness to breaking is read, at one sample of the path
-/// ([`compare::danger`](crate::compare::danger)): each method reads the quantity that
-/// breaks it.
+/// ([`Method::danger`](super::Method::danger)): each method reads the quantity that breaks
+/// it.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Near<'a> {
+pub(super) struct Near<'a> {
     /// The curve's point and derivatives.
-    pub(crate) point: &'a CurvePoint,
+    pub(super) point: &'a CurvePoint,
     /// The unit tangent (the frame's forward where the curve stands still).
-    pub(crate) tangent: DVec3,
+    pub(super) tangent: DVec3,
     /// The diagonal of the curve's bounding box, path units.
-    pub(crate) diagonal: f64,
+    pub(super) diagonal: f64,
     /// The world up axis, unit.
-    pub(crate) up_axis: DVec3,
+    pub(super) up_axis: DVec3,
     /// The method's orientation there.
-    pub(crate) orientation: &'a Orientation,
+    pub(super) orientation: &'a Orientation,
     /// The world-up method's orientation there (banked's bank is measured against it).
-    pub(crate) world_up: &'a Orientation,
+    pub(super) world_up: &'a Orientation,
 }
 
 #[cfg(test)]

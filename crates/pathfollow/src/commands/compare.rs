@@ -5,7 +5,8 @@ use std::fmt::Write as _;
 
 use anyhow::Result;
 use pathfollow_core::EveryMethod;
-use pathfollow_core::compare::{Comparison, Jump, compare};
+use pathfollow_core::compare::{Comparison, compare};
+use pathfollow_core::flips::{Flip, FlipOptions};
 use pathfollow_core::influence::{Influence, influence};
 use pathfollow_core::keys::{KeyComparison, compare_keys};
 
@@ -33,10 +34,11 @@ struct ComparePlan {
 /// Which of `compare`'s reports.
 #[derive(Debug, Clone)]
 enum Report {
-    /// The metrics of assignment 3.5 at `per_segment` samples a segment.
+    /// The metrics of assignment 3.5: the twist at `per_segment` samples a segment, the
+    /// flips, speeds and totals found whatever the sampling.
     Metrics {
         per_segment: usize,
-        flip_threshold_deg: f64,
+        flips: FlipOptions,
     },
     /// Each method at `keys` keys a segment, interpolated four ways.
     Keys { keys: usize, euler: EulerSequence },
@@ -78,7 +80,10 @@ impl TryFrom<&CompareArgs> for ComparePlan {
             },
             (None, None) => Report::Metrics {
                 per_segment,
-                flip_threshold_deg: args.flip_threshold,
+                flips: FlipOptions {
+                    threshold_deg: args.flip_threshold,
+                    window: args.flip_window,
+                },
             },
         };
         Ok(ComparePlan {
@@ -134,12 +139,10 @@ impl ComparePlan {
                     CompareFormat::Csv => keys_csv(&c),
                 }
             }
-            &Report::Metrics {
-                per_segment,
-                flip_threshold_deg,
-            } => {
+            Report::Metrics { per_segment, flips } => {
+                let per_segment = *per_segment;
                 let us = path.curve().uniform_params(per_segment);
-                let c = compare(&methods, &us, flip_threshold_deg);
+                let c = compare(&methods, &us, flips);
                 let closing = methods.get(pathfollow_core::Method::Rmf).closing_twist();
                 metrics_text(
                     &c,
@@ -205,10 +208,20 @@ fn json_report<'a>(
     Ok(s)
 }
 
-fn at(j: &Jump) -> String {
+/// Where a flip is, and what it is.
+fn flip_line(f: &Flip) -> String {
+    let width = if f.width_u <= 2.0 * pathfollow_core::flips::U_TOLERANCE {
+        "a jump".to_owned()
+    } else {
+        format!("over {:.3} (u {:.4})", f.width, f.width_u)
+    };
     format!(
-        "u {:.3}..{:.3} (segment {}, t {:.2})",
-        j.from.u, j.to.u, j.to.segment, j.to.t
+        "{:>7.2}° at u {:.9} (segment {}, t {:.6}), {width}{}",
+        f.degrees,
+        f.at.u,
+        f.at.segment,
+        f.at.t,
+        f.rule.map_or(String::new(), |r| format!(": {r}"))
     )
 }
 
@@ -217,17 +230,18 @@ pub(crate) fn table(c: &Comparison, name: &str, segments: usize, per_segment: u3
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "Orientation methods on {name}: {segments} segments, {} samples ({per_segment} a segment), length {:.4}",
-        c.samples, c.length
+        "Orientation methods on {name}: {segments} segments, length {:.4}; twist at {} samples ({per_segment} a segment)",
+        c.length, c.samples
     );
     let _ = writeln!(s);
     let _ = writeln!(
         s,
-        "{:<11} {:>9} {:>8} {:>10} {:>10} {:>10} {:>9} {:>9} {:>6}",
+        "{:<11} {:>11} {:>10} {:>10} {:>9} {:>10} {:>10} {:>9} {:>9} {:>6}",
         "method",
-        "max step",
+        "max speed",
         "at u",
         "total rot",
+        "jumps",
         "max twist",
         "mean twist",
         "nose err",
@@ -235,14 +249,14 @@ pub(crate) fn table(c: &Comparison, name: &str, segments: usize, per_segment: u3
         "flips"
     );
     for m in &c.methods {
-        let (step, step_u) = m.max_step.map_or((0.0, 0.0), |j| (j.degrees, j.to.u));
         let _ = writeln!(
             s,
-            "{:<11} {:>8.2}° {:>8.3} {:>9.1}° {:>9.2}° {:>9.2}° {:>8.1e}° {:>9} {:>6}",
+            "{:<11} {:>10.2}° {:>10.4} {:>9.1}° {:>8.1}° {:>9.2}° {:>9.2}° {:>8.1e}° {:>9} {:>6}",
             m.method.name(),
-            step,
-            step_u,
+            m.max_speed_deg_per_length,
+            m.max_speed_at.u,
             m.total_rotation_deg,
+            m.flip_rotation_deg,
             m.max_twist_deg,
             m.mean_twist_deg,
             m.max_nose_error_deg,
@@ -253,6 +267,15 @@ pub(crate) fn table(c: &Comparison, name: &str, segments: usize, per_segment: u3
     let _ = writeln!(s);
     let _ = writeln!(
         s,
+        "max speed: the frame's largest rotation per unit of arc length, outside the flips; total rot: \
+         the integral of that speed (to within {:.1e}°); jumps: the flips' and any other jump of the frame, apart.",
+        c.methods
+            .iter()
+            .map(|m| m.total_tolerance_deg)
+            .fold(0.0, f64::max)
+    );
+    let _ = writeln!(
+        s,
         "twist: roll about the tangent against the rotation-minimizing frame (rmf), which does not roll by itself."
     );
     let ab = &c.axis_angle_vs_frenet;
@@ -261,28 +284,22 @@ pub(crate) fn table(c: &Comparison, name: &str, segments: usize, per_segment: u3
         "A ({}) against B ({}): largest difference {:.2}° at u {:.3} (segment {}, t {:.2}), mean {:.2}°.",
         ab.a, ab.b, ab.max_deg, ab.max_at.u, ab.max_at.segment, ab.max_at.t, ab.mean_deg
     );
+    let _ = writeln!(
+        s,
+        "A flip is a discontinuity of the frame: its twist turns by more than {}° within {:.4} of arc length \
+         (1/{:.0} of the path), or jumps; found whatever the sampling, placed to 1e-9 of a segment.",
+        c.flip_threshold_deg,
+        c.flip_window,
+        c.length / c.flip_window
+    );
     let flipping: Vec<_> = c.methods.iter().filter(|m| !m.flips.is_empty()).collect();
     if flipping.is_empty() {
-        let _ = writeln!(
-            s,
-            "No method flips (no twist jump above {}°).",
-            c.flip_threshold_deg
-        );
+        let _ = writeln!(s, "No method flips.");
     } else {
-        let _ = writeln!(
-            s,
-            "Flips (twist jumps above {}° between two samples):",
-            c.flip_threshold_deg
-        );
+        let _ = writeln!(s, "Flips:");
         for m in flipping {
-            for j in &m.flips {
-                let _ = writeln!(
-                    s,
-                    "  {:<11} {:>7.2}° at {}",
-                    m.method.name(),
-                    j.degrees,
-                    at(j)
-                );
+            for f in &m.flips {
+                let _ = writeln!(s, "  {:<11} {}", m.method.name(), flip_line(f));
             }
         }
     }
@@ -291,18 +308,20 @@ pub(crate) fn table(c: &Comparison, name: &str, segments: usize, per_segment: u3
 
 fn csv(c: &Comparison) -> String {
     let mut s = String::from(
-        "method,max_step_deg,max_step_u,total_rotation_deg,max_twist_deg,max_twist_u,mean_twist_deg,max_nose_error_deg,fallbacks,flips,flip_u\n",
+        "method,max_speed_deg_per_length,max_speed_u,max_speed_deg_per_u,total_rotation_deg,total_tolerance_deg,flip_rotation_deg,max_twist_deg,max_twist_u,mean_twist_deg,max_nose_error_deg,fallbacks,flips,flip_u\n",
     );
     for m in &c.methods {
-        let (step, step_u) = m.max_step.map_or((0.0, 0.0), |j| (j.degrees, j.to.u));
-        let flip_u: Vec<String> = m.flips.iter().map(|j| number(j.to.u)).collect();
+        let flip_u: Vec<String> = m.flips.iter().map(|f| number(f.at.u)).collect();
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             m.method.name(),
-            number(step),
-            number(step_u),
+            number(m.max_speed_deg_per_length),
+            number(m.max_speed_at.u),
+            number(m.max_speed_deg_per_u),
             number(m.total_rotation_deg),
+            number(m.total_tolerance_deg),
+            number(m.flip_rotation_deg),
             number(m.max_twist_deg),
             number(m.max_twist_at.u),
             number(m.mean_twist_deg),

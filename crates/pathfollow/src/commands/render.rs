@@ -191,9 +191,15 @@ impl RenderPlan {
         // every method prepared once, and compare's samples where the curve is coloured
         let methods = EveryMethod::new(path, &self.frames);
         let along = Along::for_curve_color(&methods, self.base.path.curve_color);
+        // compare's flips, which a coloured curve marks
+        let flips = along
+            .as_ref()
+            .map(|_| pathfollow_core::influence::flips(&methods))
+            .unwrap_or_default();
         let prepared = Prepared {
             methods: &methods,
             along: along.as_ref(),
+            flips: &flips,
         };
         let views = Views::new(
             prepared,
