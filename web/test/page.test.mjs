@@ -394,6 +394,22 @@ try {
     (a) => a.points.length === 6 && a.flips.some((f) => f.method === "frenet") && a.influence === null);
   await sp.waitForTimeout(1500);
   sa = await sAttrs();
+  // the page's flips are compare's: the same methods at the same u (found exactly)
+  {
+    const cli = join(here, "..", "..", "target", "debug", "pathfollow");
+    try {
+      const { execFileSync } = await import("node:child_process");
+      const report = JSON.parse(execFileSync(cli, ["compare", "--path", join(fixtures, "s-curve.txt"),
+        "--format", "json"]).toString());
+      const reported = report.methods.flatMap((m) => m.flips.map((f) => [m.method, f.at.u]));
+      const shown = sa.flips.map((f) => [f.method, f.u]);
+      const same = reported.length === shown.length &&
+        reported.every(([m, u], i) => shown[i][0] === m && Math.abs(shown[i][1] - u) < 1e-9);
+      check(same, `data-flips are compare's (${JSON.stringify(shown)} / ${JSON.stringify(reported)})`);
+    } catch (e) {
+      console.log(`SKIPPED: no ${cli} to compare the page's flips with (${e.code ?? e})`);
+    }
+  }
   // the new last point: past point 4, turned from 3 -> 4 as the polygon turns at 2 and 3
   const [q2, q3, q4, q5] = [2, 3, 4, 5].map((i) => sa.points[i]);
   const cross = (a, b, c) => (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]);

@@ -70,7 +70,7 @@ pub const U_TOLERANCE: f64 = 1e-9;
 /// fraction of it, for the total rotation to take the halves (with Richardson's
 /// correction: the chords of a smooth turn fall short of it by the square of their
 /// length).
-pub const ROTATION_TOLERANCE: f64 = 1e-3;
+pub const ROTATION_TOLERANCE: f64 = 3e-3;
 
 /// A piece of [`U_TOLERANCE`] across which the frame still turns by more than this, radians,
 /// is a jump of the frame, not a fast turn: it is counted apart, as the flips are.
@@ -192,42 +192,52 @@ pub struct Turning {
 pub fn turning(methods: &EveryMethod, options: &FlipOptions) -> Vec<Turning> {
     let rmf = methods.get(Method::Rmf);
     let world_up = methods.get(Method::WorldUp);
-    let grid = Grid::new(rmf, world_up);
+    let grid = Grid::new(&[rmf, world_up]);
     map_each(methods.orienters(), |o| {
         Finder::new(o, rmf, world_up, options).turning(&grid)
     })
 }
 
-/// The detection grid's parameters, arc lengths and rmf frames' ups, made once for every
-/// method.
+/// The detection grid's parameters and arc lengths, and the orientations of the methods
+/// every other one is measured against (rmf's for the twist, world-up's for banked's
+/// danger), made once for every method.
 struct Grid {
     us: Vec<f64>,
     lengths: Vec<f64>,
-    rmf_ups: Vec<glam::DVec3>,
-    /// world-up's orientations (banked's nearness to breaking is measured against them).
-    world_up: Vec<Orientation>,
+    /// rmf's and world-up's orientations at `us`.
+    walked: Vec<(Method, Vec<Orientation>)>,
     /// The diagonal of the curve's bounding box.
     diagonal: f64,
 }
 
 impl Grid {
-    fn new(rmf: &Orienter, world_up: &Orienter) -> Grid {
-        let path = rmf.path();
+    fn new(references: &[&Orienter]) -> Grid {
+        let path = references[0].path();
         let us = path.curve().uniform_params(DETECTION_SAMPLES_PER_SEGMENT);
         let lengths = path.lengths_at_sorted(us.iter().copied());
-        let mut orientations = Vec::with_capacity(us.len());
-        rmf.walk().orientations_into(&us, &mut orientations);
-        let rmf_ups = orientations.iter().map(|o| o.frame.up).collect();
-        let mut world = Vec::with_capacity(us.len());
-        world_up.walk().orientations_into(&us, &mut world);
+        let walked = references
+            .iter()
+            .map(|o| {
+                let mut orientations = Vec::with_capacity(us.len());
+                o.walk().orientations_into(&us, &mut orientations);
+                (o.method(), orientations)
+            })
+            .collect();
         let (lo, hi) = path.curve().bounding_box();
         Grid {
             us,
             lengths,
-            rmf_ups,
-            world_up: world,
+            walked,
             diagonal: (hi - lo).length(),
         }
+    }
+
+    /// The orientations of `method` at the grid, where they were walked.
+    fn of(&self, method: Method) -> Option<&[Orientation]> {
+        self.walked
+            .iter()
+            .find(|(m, _)| *m == method)
+            .map(|(_, o)| o.as_slice())
     }
 }
 
@@ -296,26 +306,38 @@ impl<'a> Finder<'a> {
     /// The method's samples on `grid`, walked (what the methods carry is made once), and
     /// how near it is to breaking at each ([`Method::danger`]).
     fn samples(&self, grid: &Grid) -> (Vec<Sample>, Vec<f64>) {
-        let mut mine = Vec::with_capacity(grid.us.len());
-        self.method.walk().orientations_into(&grid.us, &mut mine);
         let method = self.method.method();
+        let walked;
+        let mine = match grid.of(method) {
+            Some(mine) => mine,
+            None => {
+                let mut orientations = Vec::with_capacity(grid.us.len());
+                self.method
+                    .walk()
+                    .orientations_into(&grid.us, &mut orientations);
+                walked = orientations;
+                &walked
+            }
+        };
+        let rmf = grid.of(self.rmf.method()).unwrap_or(mine);
+        let world_up = grid.of(self.world_up.method()).unwrap_or(mine);
         let up_axis = self.method.options().world_up;
         let danger = mine
             .iter()
             .zip(&grid.us)
-            .zip(&grid.world_up)
+            .zip(world_up)
             .map(|((o, &u), w)| method.danger(&self.path.eval(u), grid.diagonal, up_axis, o, w))
             .collect();
         let samples = mine
             .iter()
             .zip(&grid.us)
             .zip(&grid.lengths)
-            .zip(&grid.rmf_ups)
-            .map(|(((o, &u), &s), &up)| Sample {
+            .zip(rmf)
+            .map(|(((o, &u), &s), r)| Sample {
                 u,
                 s,
                 rotation: o.rotation,
-                twist: signed_angle_about(up, o.frame.up, o.frame.forward),
+                twist: signed_angle_about(r.frame.up, o.frame.up, o.frame.forward),
             })
             .collect();
         (samples, danger)

@@ -111,14 +111,67 @@ pub struct ChangeShown {
     pub tail_roll_deg: Option<f64>,
 }
 
-/// A place rounded to a tenth (a negative zero written as 0).
-fn tenth(v: f32) -> f32 {
-    (v * 10.0).round() / 10.0 + 0.0
+/// `v` to a tenth (`-12.3`), written by integer arithmetic: the state of a 100,000-point
+/// path is 200,000 such numbers, written during drags (a float's formatting cost a tenth of
+/// a drag frame).
+fn push_tenths(out: &mut String, v: f32) {
+    let tenths = (f64::from(v) * 10.0).round() as i64;
+    if tenths < 0 {
+        out.push('-');
+    }
+    let mut a = tenths.unsigned_abs();
+    // the digits backwards, the tenth first
+    let mut digits = [0u8; 24];
+    let mut n = 0;
+    loop {
+        digits[n] = b'0' + (a % 10) as u8;
+        n += 1;
+        a /= 10;
+        if a == 0 && n >= 2 {
+            break;
+        }
+    }
+    for (i, &d) in digits[..n].iter().enumerate().rev() {
+        out.push(char::from(d));
+        if i == 1 {
+            out.push('.');
+        }
+    }
 }
 
+impl Points {
+    /// The places as a JSON array, each coordinate to a tenth (`null` for a point not
+    /// shown).
+    fn json(&self) -> String {
+        let mut out = String::with_capacity(self.0.len() * 16 + 2);
+        out.push('[');
+        for (i, p) in self.0.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            match p {
+                Some([x, y]) => {
+                    out.push('[');
+                    push_tenths(&mut out, *x);
+                    out.push(',');
+                    push_tenths(&mut out, *y);
+                    out.push(']');
+                }
+                None => out.push_str("null"),
+            }
+        }
+        out.push(']');
+        out
+    }
+}
+
+/// Written by [`push_tenths`] into JSON text, which serde_json takes as it is (a raw value:
+/// the state is written with serde_json).
 impl Serialize for Points {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.collect_seq(self.0.iter().map(|p| p.map(|[x, y]| [tenth(x), tenth(y)])))
+        serde_json::value::RawValue::from_string(self.json())
+            .map_err(serde::ser::Error::custom)?
+            .serialize(s)
     }
 }
 
@@ -259,6 +312,17 @@ mod tests {
     use super::*;
 
     #[test]
+    fn tenths_are_written_as_the_formatter_writes_them() {
+        for v in [0.0f32, 5.0, 12.34, -3.96, 1279.95, -0.04, 0.06, 99999.9] {
+            let mut out = String::new();
+            push_tenths(&mut out, v);
+            let expected = format!("{:.1}", (f64::from(v) * 10.0).round() / 10.0);
+            // the formatter keeps the sign of a negative zero
+            assert_eq!(out, expected.replace("-0.0", "0.0"), "{v}");
+        }
+    }
+
+    #[test]
     fn the_state_reads_back_as_json_with_points_to_a_tenth() {
         let state = EditState {
             points: Points(vec![Some([12.34, -0.04]), None, Some([1279.95, 5.0])]),
@@ -278,7 +342,11 @@ mod tests {
         assert_eq!(v["points"][0][0].as_f64().unwrap() as f32, 12.3);
         assert_eq!(v["points"][0][1].to_string(), "0.0");
         assert!(v["points"][1].is_null());
-        assert_eq!(v["points"][2][0].as_f64().unwrap() as f32, 1280.0);
+        assert_eq!(
+            v["points"][2][0].as_f64().unwrap() as f32,
+            1279.9,
+            "1279.95 in f32 is 1279.9499..."
+        );
         assert_eq!(v["selected"], serde_json::json!([0, 2]));
         assert_eq!(v["edit"], true);
         assert_eq!(

@@ -131,11 +131,15 @@ Examples:
   pathfollow sample --rotation axis-angle             glRotatef(angle, ax, ay, az)";
 
 const COMPARE_HELP: &str =
-    "For every method: the largest rotation between consecutive samples and where, the total
-rotation, the twist about the tangent against the rotation-minimizing frame, the nose's
-error against the tangent, fallbacks, and the places where the method flips (its twist
-jumps by more than --flip-threshold degrees between two samples). Then method A
-(axis-angle) against method B (frenet).
+    "For every method: the largest angular speed (degrees per unit of arc length) and where,
+the total rotation (the integral of that speed) with the jumps apart, the twist about the
+tangent against the rotation-minimizing frame, the nose's error against the tangent,
+fallbacks, and the places where the method flips: its frame turns over at once, its twist
+turning by more than --flip-threshold degrees within --flip-window of the path's length, or
+jumping. The flips, speeds and totals are found by refinement, whatever --per-segment
+says (that sets the twist's samples); each flip is placed to 1e-9 of a segment, with its
+angle, its width and the rule that broke. Then method A (axis-angle) against method B
+(frenet).
 
 Examples:
   pathfollow compare
@@ -396,7 +400,8 @@ pub(crate) enum SampleFormat {
 pub(crate) struct CompareArgs {
     #[command(flatten)]
     pub path: PathArgs,
-    /// Samples per segment.
+    /// Samples per segment of the twist, the nose error and A against B (not of the flips,
+    /// speeds and totals, which are found whatever the sampling).
     #[arg(long, value_name = "N", default_value_t = pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT as u32, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub per_segment: u32,
     /// The twist against rmf, in degrees, that makes a flip where the frame turns by it
