@@ -165,7 +165,7 @@ impl Points {
     }
 }
 
-/// Written by [`push_tenths`] into JSON text, which serde_json takes as it is (a raw value:
+/// Written by `push_tenths` into JSON text, which serde_json takes as it is (a raw value:
 /// the state is written with serde_json).
 impl Serialize for Points {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
