@@ -31,7 +31,7 @@
 //! .sized_for_path(&path, pathfollow_core::mesh::DEFAULT_MODEL_SIZE);
 //! // the caller prepares the methods once; every builder of the path draws from them
 //! let methods = EveryMethod::new(&path, &FrameOptions::default());
-//! let prepared = Prepared { methods: &methods, along: None };
+//! let prepared = Prepared { methods: &methods, along: None, flips: &[] };
 //! let builder = SceneBuilder::new(prepared, Arc::new(mesh), SceneOptions::default());
 //! let camera = builder.default_camera(640.0 / 480.0);
 //! let mut renderer = Renderer::new()?; // headless: any adapter, llvmpipe included
