@@ -76,9 +76,15 @@ pub struct EditState {
 pub struct Points(pub Vec<Option<[f32; 2]>>);
 
 /// Every method's flips, `u`, as `[{"method": M, "u": U}, ...]` (shared: a long path has
-/// thousands, the same from one frame to the next).
-#[derive(Debug, Clone, Default, PartialEq)]
+/// thousands, the same from one frame to the next, so their JSON is made once a list).
+#[derive(Debug, Clone, Default)]
 pub struct FlipList(pub Flips);
+
+impl PartialEq for FlipList {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0) || self.0 == other.0
+    }
+}
 
 /// What the last gesture did to each method (empty before the first), as `{M: {"from": U,
 /// "to": U, "tail_roll_deg": A}, ...}` (`from` and `to` null where nothing changed), `null`
@@ -175,6 +181,11 @@ impl Serialize for Points {
     }
 }
 
+/// The last list of flips written and its JSON: the state is written up to ten times a
+/// second during a drag, and a long path's thousands of flips stay the same meanwhile.
+static FLIPS_WRITTEN: std::sync::Mutex<Option<(Flips, Box<serde_json::value::RawValue>)>> =
+    std::sync::Mutex::new(None);
+
 impl Serialize for FlipList {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         #[derive(Serialize)]
@@ -182,7 +193,23 @@ impl Serialize for FlipList {
             method: Method,
             u: f64,
         }
-        s.collect_seq(self.0.iter().map(|&(method, u)| Flip { method, u }))
+        let mut written = FLIPS_WRITTEN
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((flips, json)) = written.as_ref()
+            && Arc::ptr_eq(flips, &self.0)
+        {
+            return json.serialize(s);
+        }
+        let list: Vec<Flip> = self
+            .0
+            .iter()
+            .map(|&(method, u)| Flip { method, u })
+            .collect();
+        let json = serde_json::value::to_raw_value(&list).map_err(serde::ser::Error::custom)?;
+        let result = json.serialize(s);
+        *written = Some((self.0.clone(), json));
+        result
     }
 }
 
