@@ -483,15 +483,12 @@ impl<'a> Finder<'a> {
                     rate(refined[i], refined[i + 1]).total_cmp(&rate(refined[j], refined[j + 1]))
                 })
                 .unwrap_or(first);
-            let (mut a, mut b) = (refined[steepest], refined[steepest + 1]);
-            while b.u - a.u > U_TOLERANCE {
-                let m = self.at(0.5 * (a.u + b.u));
-                if rate(a, m) >= rate(m, b) {
-                    b = m;
-                } else {
-                    a = m;
-                }
-            }
+            let (a, b) = toward_steepest(
+                (refined[steepest], refined[steepest + 1]),
+                |u| self.at(u),
+                |s| s.u,
+                rate,
+            );
             let u = 0.5 * (a.u + b.u);
             let s = 0.5 * (a.s + b.s);
             let half = 0.5 * self.window;
@@ -781,19 +778,12 @@ impl<'a> Finder<'a> {
     /// The largest of `speed` (`speeds`' first or second) about the piece `a` to `b`,
     /// halved towards the faster half to [`U_TOLERANCE`]: where (`u`) and how fast
     /// (radians a unit); `None` where the frame jumps there.
-    fn peak(&self, mut a: Turn, mut b: Turn, per_u: bool) -> Option<(f64, f64)> {
+    fn peak(&self, a: Turn, b: Turn, per_u: bool) -> Option<(f64, f64)> {
         let speed = |p: Turn, q: Turn| {
             let (length, u) = self.speeds(p, q);
             if per_u { u } else { length }
         };
-        while b.u - a.u > U_TOLERANCE {
-            let m = self.turn_at(0.5 * (a.u + b.u));
-            if speed(a, m) >= speed(m, b) {
-                b = m;
-            } else {
-                a = m;
-            }
-        }
+        let (a, b) = toward_steepest((a, b), |u| self.turn_at(u), |t| t.u, speed);
         (rotation_angle_between(a.rotation, b.rotation) <= JUMP)
             .then(|| (0.5 * (a.u + b.u), speed(a, b)))
     }
@@ -870,6 +860,26 @@ fn rate(a: Sample, b: Sample) -> f64 {
     } else {
         0.0
     }
+}
+
+/// The piece `(a, b)` halved towards its steeper half (by `steepness`, larger first) until
+/// it is shorter than [`U_TOLERANCE`] in `u`: the place where a turn is fastest. `at` makes
+/// the sample at a `u`, `u_of` reads it back.
+fn toward_steepest<T: Copy>(
+    (mut a, mut b): (T, T),
+    at: impl Fn(f64) -> T,
+    u_of: impl Fn(&T) -> f64,
+    steepness: impl Fn(T, T) -> f64,
+) -> (T, T) {
+    while u_of(&b) - u_of(&a) > U_TOLERANCE {
+        let m = at(0.5 * (u_of(&a) + u_of(&b)));
+        if steepness(a, m) >= steepness(m, b) {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    (a, b)
 }
 
 /// The unwrapped twist at arc length `s`, interpolated linearly between the refined samples
