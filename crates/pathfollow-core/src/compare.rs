@@ -143,29 +143,35 @@ pub fn compare(methods: &EveryMethod, us: &[f64], flips: &FlipOptions) -> Compar
     // a block of samples at a time: memory stays the same however many samples there are;
     // each method walks along the path (`Orienter::walk`), so that what it carries is made
     // as the blocks go rather than stored
-    let walks: Vec<std::sync::Mutex<Walk>> = methods
-        .orienters()
-        .iter()
-        .map(|o| std::sync::Mutex::new(o.walk()))
-        .collect();
-    for block in us.chunks(COMPARE_BLOCK) {
-        let places: Vec<Place> = block.iter().map(|&u| Place::on(path, u)).collect();
-        let orientations: Vec<Vec<Orientation>> = map_each(&walks, |walk| {
-            let mut orientations = Vec::with_capacity(block.len());
-            walk.lock()
-                .unwrap_or_else(std::sync::PoisonError::into_inner)
-                .orientations_into(block, &mut orientations);
-            orientations
-        });
-        for (k, place) in places.iter().enumerate() {
-            let reference = &orientations[rmf][k];
-            for (run, o) in runs.iter_mut().zip(&orientations) {
-                run.push(path, &o[k], reference, *place);
+    // the turning is found while the samples are taken: the sampling leaves a core idle
+    // while it gathers each block's orientations into the reports
+    let (turning, ()) = crate::parallel::join(
+        || crate::flips::turning(methods, flips),
+        || {
+            let walks: Vec<std::sync::Mutex<Walk>> = methods
+                .orienters()
+                .iter()
+                .map(|o| std::sync::Mutex::new(o.walk()))
+                .collect();
+            for block in us.chunks(COMPARE_BLOCK) {
+                let places: Vec<Place> = block.iter().map(|&u| Place::on(path, u)).collect();
+                let orientations: Vec<Vec<Orientation>> = map_each(&walks, |walk| {
+                    let mut orientations = Vec::with_capacity(block.len());
+                    walk.lock()
+                        .unwrap_or_else(std::sync::PoisonError::into_inner)
+                        .orientations_into(block, &mut orientations);
+                    orientations
+                });
+                for (k, place) in places.iter().enumerate() {
+                    let reference = &orientations[rmf][k];
+                    for (run, o) in runs.iter_mut().zip(&orientations) {
+                        run.push(path, &o[k], reference, *place);
+                    }
+                    ab.push(&orientations[a][k], &orientations[b][k], *place);
+                }
             }
-            ab.push(&orientations[a][k], &orientations[b][k], *place);
-        }
-    }
-    let turning = crate::flips::turning(methods, flips);
+        },
+    );
     let reports = runs
         .into_iter()
         .zip(turning)
@@ -313,6 +319,9 @@ pub enum Measure {
 }
 
 impl Measure {
+    /// Every measure, in the order the command line lists them.
+    pub const ALL: [Measure; 4] = [Measure::Ab, Measure::Twist, Measure::Step, Measure::Danger];
+
     /// The name used on the command line.
     #[must_use]
     pub fn name(self) -> &'static str {

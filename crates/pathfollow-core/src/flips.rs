@@ -14,7 +14,7 @@
 //!
 //! The twist is sampled at [`DETECTION_SAMPLES_PER_SEGMENT`] a segment, and every interval
 //! across which it may turn over is halved, and its halves again, until each turns by at most
-//! a sixteenth of the threshold (or by less than half of it within half a window), or is
+//! an eighth of the threshold (or by less than half of it within half a window), or is
 //! shorter than [`U_TOLERANCE`] (1e-9 of a segment: a discontinuity of the frame stays
 //! large at every scale, so its place is found to that). An interval may turn over where
 //! its turn is not what the twist's rates at both ends (from the intervals beside) make of
@@ -24,7 +24,7 @@
 //! A window of arc length then slides over the refined samples: wherever the twist's range
 //! within it reaches the threshold, that stretch is a flip. Its place is where the twist
 //! turns fastest, found by halving towards the steeper half down to [`U_TOLERANCE`]; its
-//! angle is the twist's turn across the window centred there (a jump's, the jump); its
+//! angle is the most the twist turns within a window in the stretch (a jump's, the jump); its
 //! width is the arc length
 //! over which the twist turns faster than the threshold per window. Where the method is
 //! near the place its own rule breaks (its [`danger`](Method::danger) at least 0.9:
@@ -130,8 +130,8 @@ pub struct Flip {
     pub method: Method,
     /// Where its twist turns fastest (to [`U_TOLERANCE`] of a segment).
     pub at: Place,
-    /// How far its twist turns across the window centred there, degrees (for a jump, the
-    /// jump's).
+    /// The most its twist turns within a window there, degrees (at least the threshold; for
+    /// a jump, the jump's).
     pub degrees: f64,
     /// The arc length over which it turns faster than the threshold per window (0 to
     /// rounding for a discontinuity of the frame).
@@ -215,14 +215,11 @@ impl Grid {
         let path = references[0].path();
         let us = path.curve().uniform_params(DETECTION_SAMPLES_PER_SEGMENT);
         let lengths = path.lengths_at_sorted(us.iter().copied());
-        let walked = references
-            .iter()
-            .map(|o| {
-                let mut orientations = Vec::with_capacity(us.len());
-                o.walk().orientations_into(&us, &mut orientations);
-                (o.method(), orientations)
-            })
-            .collect();
+        let walked = map_each(references, |o| {
+            let mut orientations = Vec::with_capacity(us.len());
+            o.walk().orientations_into(&us, &mut orientations);
+            (o.method(), orientations)
+        });
         let (lo, hi) = path.curve().bounding_box();
         Grid {
             us,
@@ -345,7 +342,7 @@ impl<'a> Finder<'a> {
 
     /// Where the method comes nearest its singular place about `grid[k]` (a local most of
     /// `danger`): the `u` of the most danger in the intervals either side, by golden
-    /// section, and that danger.
+    /// section to a 64th of a window, and that danger.
     fn singular_place(&self, grid: &[Sample], k: usize) -> (f64, f64) {
         let method = self.method.method();
         let up_axis = self.method.options().world_up;
@@ -367,7 +364,11 @@ impl<'a> Finder<'a> {
         let golden = 0.5 * (5f64.sqrt() - 1.0);
         let (mut c, mut d) = (b - golden * (b - a), a + golden * (b - a));
         let (mut fc, mut fd) = (danger(c), danger(d));
-        while b - a > U_TOLERANCE * 64.0 {
+        // the place is the centre of the dense samples across a window: a 64th of one is
+        // enough
+        let speed = self.path.speed(grid[k].u).max(f64::MIN_POSITIVE);
+        let enough = (self.window / speed / 64.0).max(U_TOLERANCE);
+        while b - a > enough {
             if fc >= fd {
                 (b, d, fd) = (d, c, fc);
                 c = b - golden * (b - a);
@@ -442,7 +443,7 @@ impl<'a> Finder<'a> {
         (turn - predicted).abs() > quiet || fastest * self.window > 0.5 * self.threshold
     }
 
-    /// `a` to `b` halved until the twist turns by at most a sixteenth of the threshold
+    /// `a` to `b` halved until the twist turns by at most an eighth of the threshold
     /// across each piece, or by less than half of it across a piece shorter than a quarter
     /// window, or the piece is shorter than [`U_TOLERANCE`]; the samples after `a`, up to
     /// `b`, appended to `out` in order.
@@ -453,7 +454,7 @@ impl<'a> Finder<'a> {
         out: &mut Vec<Sample>,
         jumps: &mut Vec<(f64, f64, f64)>,
     ) {
-        let quiet = self.threshold / 16.0;
+        let quiet = self.threshold / 8.0;
         let mut stack = vec![b];
         let mut left = a;
         while let Some(right) = stack.pop() {
@@ -476,7 +477,7 @@ impl<'a> Finder<'a> {
     /// `twist`.
     fn flips(&self, refined: &[Sample], twist: &[f64]) -> Vec<Flip> {
         let mut flips = Vec::new();
-        for (first, last) in self.flip_stretches(refined, twist) {
+        for (first, last, range) in self.flip_stretches(refined, twist) {
             // the steepest piece of the stretch, halved towards its steeper half
             let steepest = (first..last)
                 .max_by(|&i, &j| {
@@ -490,11 +491,6 @@ impl<'a> Finder<'a> {
                 rate,
             );
             let u = 0.5 * (a.u + b.u);
-            let s = 0.5 * (a.s + b.s);
-            let half = 0.5 * self.window;
-            let degrees = (twist_at(refined, twist, s + half) - twist_at(refined, twist, s - half))
-                .abs()
-                .to_degrees();
             // the run of pieces about the steepest turning faster than a flip's rate
             let fast = |i: usize| rate(refined[i], refined[i + 1]) * self.window >= self.threshold;
             let (mut lo, mut hi) = (steepest, steepest);
@@ -514,10 +510,11 @@ impl<'a> Finder<'a> {
             };
             // a jump's angle is the jump's, not the window's (the frame may turn on either side)
             let degrees = if width_u <= 2.0 * U_TOLERANCE {
-                wrap_angle(b.twist - a.twist).abs().to_degrees()
+                wrap_angle(b.twist - a.twist).abs()
             } else {
-                degrees
-            };
+                range
+            }
+            .to_degrees();
             flips.push(Flip {
                 method: self.method.method(),
                 at: Place::on(self.path, u),
@@ -531,10 +528,11 @@ impl<'a> Finder<'a> {
     }
 
     /// The stretches (first and last index of `refined`) within which the twist's range
-    /// over some window reaches the threshold, overlapping ones joined: a window slides over
-    /// the samples, the range within it kept by two monotonic queues.
-    fn flip_stretches(&self, refined: &[Sample], twist: &[f64]) -> Vec<(usize, usize)> {
-        let mut stretches: Vec<(usize, usize)> = Vec::new();
+    /// over some window reaches the threshold, overlapping ones joined, each with the
+    /// largest range within a window there (radians): a window slides over the samples, the
+    /// range within it kept by two monotonic queues.
+    fn flip_stretches(&self, refined: &[Sample], twist: &[f64]) -> Vec<(usize, usize, f64)> {
+        let mut stretches: Vec<(usize, usize, f64)> = Vec::new();
         let (mut highs, mut lows) = (
             std::collections::VecDeque::new(),
             std::collections::VecDeque::new(),
@@ -561,11 +559,15 @@ impl<'a> Finder<'a> {
             let (Some(&high), Some(&low)) = (highs.front(), lows.front()) else {
                 continue;
             };
-            if twist[high] - twist[low] >= self.threshold {
+            let range = twist[high] - twist[low];
+            if range >= self.threshold {
                 let (first, last) = (high.min(low), high.max(low));
                 match stretches.last_mut() {
-                    Some(stretch) if first <= stretch.1 => stretch.1 = stretch.1.max(last),
-                    _ => stretches.push((first, last)),
+                    Some(stretch) if first <= stretch.1 => {
+                        stretch.1 = stretch.1.max(last);
+                        stretch.2 = stretch.2.max(range);
+                    }
+                    _ => stretches.push((first, last, range)),
                 }
             }
         }
@@ -753,8 +755,8 @@ impl<'a> Finder<'a> {
         if correction.abs() <= ROTATION_TOLERANCE * halves || depth >= MAX_DEPTH {
             rates.total += halves + correction;
             rates.error += correction.abs();
-            for (p, q) in [(a, m), (m, b)] {
-                let (per_length, per_u) = self.speeds(p, q);
+            for (p, q, angle) in [(a, m, first), (m, b, second)] {
+                let (per_length, per_u) = self.speeds(p.u, q.u, angle);
                 rates.offer((p, q), per_length, per_u);
             }
             return;
@@ -763,15 +765,16 @@ impl<'a> Finder<'a> {
         self.rotation(m, b, depth + 1, rates);
     }
 
-    /// The frame's rotation from `a` to `b` per unit of arc length and per unit of `u`,
-    /// radians (the arc length of a short piece from the curve's speed at its middle).
-    fn speeds(&self, a: Turn, b: Turn) -> (f64, f64) {
-        let du = b.u - a.u;
+    /// The frame's rotation by `angle` (radians) from `a` to `b` (in `u`) per unit of arc
+    /// length and per unit of `u` (the arc length of a short piece from the curve's speed
+    /// at its middle).
+    fn speeds(&self, a: f64, b: f64, angle: f64) -> (f64, f64) {
+        let du = b - a;
         if du <= 0.0 {
             return (0.0, 0.0);
         }
-        let per_u = rotation_angle_between(a.rotation, b.rotation) / du;
-        let speed = self.path.speed(0.5 * (a.u + b.u));
+        let per_u = angle / du;
+        let speed = self.path.speed(0.5 * (a + b));
         (if speed > 0.0 { per_u / speed } else { 0.0 }, per_u)
     }
 
@@ -780,7 +783,8 @@ impl<'a> Finder<'a> {
     /// (radians a unit); `None` where the frame jumps there.
     fn peak(&self, a: Turn, b: Turn, per_u: bool) -> Option<(f64, f64)> {
         let speed = |p: Turn, q: Turn| {
-            let (length, u) = self.speeds(p, q);
+            let angle = rotation_angle_between(p.rotation, q.rotation);
+            let (length, u) = self.speeds(p.u, q.u, angle);
             if per_u { u } else { length }
         };
         let (a, b) = toward_steepest((a, b), |u| self.turn_at(u), |t| t.u, speed);
@@ -880,25 +884,6 @@ fn toward_steepest<T: Copy>(
         }
     }
     (a, b)
-}
-
-/// The unwrapped twist at arc length `s`, interpolated linearly between the refined samples
-/// (clamped to the path).
-fn twist_at(refined: &[Sample], twist: &[f64], s: f64) -> f64 {
-    let i = refined.partition_point(|x| x.s <= s);
-    if i == 0 {
-        return twist[0];
-    }
-    if i >= refined.len() {
-        return twist[twist.len() - 1];
-    }
-    let (a, b) = (refined[i - 1], refined[i]);
-    let f = if b.s > a.s {
-        (s - a.s) / (b.s - a.s)
-    } else {
-        0.0
-    };
-    twist[i - 1] + (twist[i] - twist[i - 1]) * f
 }
 
 #[cfg(test)]

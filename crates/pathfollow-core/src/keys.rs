@@ -35,10 +35,11 @@ use glam::{DQuat, DVec3};
 use serde::Serialize;
 
 use crate::compare::Place;
+use crate::flips::{self, FlipOptions};
 use crate::forms::EulerSequence;
 use crate::frames::{EveryMethod, Method, Orienter};
 use crate::numerics::{rotation_angle_between, same_hemisphere};
-use crate::parallel::map_each;
+use crate::parallel::{join, map_each};
 
 /// A way to interpolate between two orientation keys.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -229,6 +230,10 @@ pub struct WayReport {
     pub max_at: Place,
     /// The mean angle over the samples, degrees.
     pub mean_deg: f64,
+    /// Whether the worst place is the method's own doing: within a key's spacing of one
+    /// of its flips ([`MethodKeys::flips_u`]) or where it falls back. No interpolation of
+    /// keys follows a frame that jumps between them.
+    pub at_own_flip: bool,
 }
 
 /// One method's keys, each way.
@@ -241,6 +246,12 @@ pub struct MethodKeys {
     /// Where the exact motion passes within [`NEAR_LOCK_DEG`] of the Euler sequence's gimbal
     /// lock (the closest sample of each pass), `u`.
     pub gimbal_lock_u: Vec<f64>,
+    /// Where the method itself flips ([`crate::flips`], at the default threshold and
+    /// window), `u`.
+    pub flips_u: Vec<f64>,
+    /// How many of the measured samples the method falls back at (its rule undefined
+    /// there).
+    pub fallbacks: usize,
 }
 
 /// Every method's keys compared ([`compare_keys`]).
@@ -258,7 +269,7 @@ pub struct KeyComparison {
 
 /// Each method's keys at `per_segment` a segment, interpolated each way and measured against
 /// the method's exact frames at [`SAMPLES_BETWEEN_KEYS`] places between every two keys (the
-/// methods on threads of their own).
+/// methods on threads of their own), with the method's own flips, which no way can follow.
 #[must_use]
 pub fn compare_keys(
     methods: &EveryMethod,
@@ -266,68 +277,122 @@ pub fn compare_keys(
     sequence: EulerSequence,
 ) -> KeyComparison {
     let path = methods.path();
-    let reports = map_each(methods.orienters(), |orienter| {
-        let keys = Keys::new(orienter, per_segment, sequence);
-        let intervals = keys.len() - 1;
-        let samples = intervals * SAMPLES_BETWEEN_KEYS + 1;
-        let mut worst = [(0.0_f64, 0.0_f64); 4];
-        let mut sums = [0.0_f64; 4];
-        let mut lock_passes = Vec::new();
-        // (u, distance) of the closest sample of the pass under way
-        let mut pass: Option<(f64, f64)> = None;
-        let near = NEAR_LOCK_DEG.to_radians();
-        let mut walk = orienter.walk();
-        let (mut us, mut exact) = (Vec::new(), Vec::new());
-        let batch = 4096;
-        for start in (0..samples).step_by(batch) {
-            us.clear();
-            us.extend(
-                (start..(start + batch).min(samples))
-                    .map(|i| i as f64 / (SAMPLES_BETWEEN_KEYS * keys.per_segment) as f64),
-            );
-            exact.clear();
-            walk.rotations_into(&us, &mut exact);
-            for (&u, &q) in us.iter().zip(&exact) {
-                for (w, way) in Interpolation::ALL.into_iter().enumerate() {
-                    let error = rotation_angle_between(keys.at(way, u), q);
-                    sums[w] += error;
-                    if error > worst[w].0 {
-                        worst[w] = (error, u);
-                    }
-                }
-                let from_lock = sequence.angles(q).from_lock_rad;
-                match (&mut pass, from_lock < near) {
-                    (Some(p), true) if from_lock < p.1 => *p = (u, from_lock),
-                    (None, true) => pass = Some((u, from_lock)),
-                    (Some(p), false) => {
-                        lock_passes.push(p.0);
-                        pass = None;
-                    }
-                    _ => {}
-                }
+    let (flips, measured) = join(
+        || flips::flips(methods, &FlipOptions::default()),
+        || map_each(methods.orienters(), |o| measure(o, per_segment, sequence)),
+    );
+    let spacing = 1.0 / per_segment as f64;
+    let reports = measured
+        .into_iter()
+        .map(|m| {
+            let flips_u: Vec<f64> = flips
+                .iter()
+                .filter(|f| f.method == m.method)
+                .map(|f| f.at.u)
+                .collect();
+            let at_flip = |u: f64| flips_u.iter().any(|&f| (f - u).abs() <= spacing);
+            MethodKeys {
+                method: m.method,
+                ways: Interpolation::ALL
+                    .into_iter()
+                    .enumerate()
+                    .map(|(w, way)| {
+                        let (error, u) = m.worst[w];
+                        WayReport {
+                            way,
+                            max_deg: error.to_degrees(),
+                            max_at: Place::on(path, u),
+                            mean_deg: (m.sums[w] / m.samples as f64).to_degrees(),
+                            at_own_flip: at_flip(u) || m.fallback_u.contains(&u),
+                        }
+                    })
+                    .collect(),
+                gimbal_lock_u: m.lock_passes,
+                flips_u,
+                fallbacks: m.fallbacks,
             }
-        }
-        lock_passes.extend(pass.map(|p| p.0));
-        MethodKeys {
-            method: orienter.method(),
-            ways: Interpolation::ALL
-                .into_iter()
-                .enumerate()
-                .map(|(w, way)| WayReport {
-                    way,
-                    max_deg: worst[w].0.to_degrees(),
-                    max_at: Place::on(path, worst[w].1),
-                    mean_deg: (sums[w] / samples as f64).to_degrees(),
-                })
-                .collect(),
-            gimbal_lock_u: lock_passes,
-        }
-    });
+        })
+        .collect();
     KeyComparison {
         keys_per_segment: per_segment,
         samples_between_keys: SAMPLES_BETWEEN_KEYS,
         euler: sequence.to_string(),
         methods: reports,
+    }
+}
+
+/// One method's keys measured: the worst error (radians) and its `u` and the sum of the
+/// errors each way, the samples, the passes by gimbal lock, and the fallbacks (with the
+/// worst places among them).
+struct Measured {
+    method: Method,
+    worst: [(f64, f64); 4],
+    sums: [f64; 4],
+    samples: usize,
+    lock_passes: Vec<f64>,
+    fallbacks: usize,
+    fallback_u: Vec<f64>,
+}
+
+/// `orienter`'s keys at `per_segment` a segment measured each way ([`compare_keys`]).
+fn measure(orienter: &Orienter, per_segment: usize, sequence: EulerSequence) -> Measured {
+    let keys = Keys::new(orienter, per_segment, sequence);
+    let intervals = keys.len() - 1;
+    let samples = intervals * SAMPLES_BETWEEN_KEYS + 1;
+    let mut worst = [(0.0_f64, 0.0_f64); 4];
+    let mut sums = [0.0_f64; 4];
+    let mut lock_passes = Vec::new();
+    // (u, distance) of the closest sample of the pass under way
+    let mut pass: Option<(f64, f64)> = None;
+    let near = NEAR_LOCK_DEG.to_radians();
+    let (mut fallbacks, mut fallback_u) = (0, Vec::new());
+    let mut walk = orienter.walk();
+    let (mut us, mut exact) = (Vec::new(), Vec::new());
+    let batch = 4096;
+    for start in (0..samples).step_by(batch) {
+        us.clear();
+        us.extend(
+            (start..(start + batch).min(samples))
+                .map(|i| i as f64 / (SAMPLES_BETWEEN_KEYS * keys.per_segment) as f64),
+        );
+        exact.clear();
+        walk.orientations_into(&us, &mut exact);
+        for (&u, o) in us.iter().zip(&exact) {
+            let q = o.rotation;
+            if o.fallback {
+                fallbacks += 1;
+            }
+            for (w, way) in Interpolation::ALL.into_iter().enumerate() {
+                let error = rotation_angle_between(keys.at(way, u), q);
+                sums[w] += error;
+                if error > worst[w].0 {
+                    worst[w] = (error, u);
+                    if o.fallback {
+                        fallback_u.push(u);
+                    }
+                }
+            }
+            let from_lock = sequence.angles(q).from_lock_rad;
+            match (&mut pass, from_lock < near) {
+                (Some(p), true) if from_lock < p.1 => *p = (u, from_lock),
+                (None, true) => pass = Some((u, from_lock)),
+                (Some(p), false) => {
+                    lock_passes.push(p.0);
+                    pass = None;
+                }
+                _ => {}
+            }
+        }
+    }
+    lock_passes.extend(pass.map(|p| p.0));
+    Measured {
+        method: orienter.method(),
+        worst,
+        sums,
+        samples,
+        lock_passes,
+        fallbacks,
+        fallback_u,
     }
 }
 

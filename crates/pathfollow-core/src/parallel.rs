@@ -72,8 +72,11 @@ pub fn in_order<R: Send>(
     })
 }
 
-/// `f` of every item, in order, each item on a thread of its own where there are threads
-/// (through [`in_order`]): a few large, independent jobs (one per orientation method).
+/// `f` of every item, in order: a few large, independent jobs (one per orientation method)
+/// taken one at a time by as many threads as there are cores, each job by the next thread
+/// free, so that no more jobs are under way at once (nor hold their memory) than there are
+/// cores to run them. On the web, and where the system will not start a thread, the caller
+/// does the work itself.
 ///
 /// # Examples
 ///
@@ -83,10 +86,85 @@ pub fn in_order<R: Send>(
 /// assert_eq!(map_each(&[1, 2, 3], |x| x * 10), [10, 20, 30]);
 /// ```
 pub fn map_each<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    in_order(items.len(), items.len(), 2, |range, out| {
-        out.extend(items[range].iter().map(&f));
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    let threads = cores.min(items.len());
+    if threads <= 1 || cfg!(target_arch = "wasm32") {
+        return items.iter().map(f).collect();
+    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    // each thread takes the next job until none is left, keeping what it made by index
+    let take = || {
+        let mut made = Vec::new();
+        loop {
+            let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let Some(item) = items.get(i) else {
+                return made;
+            };
+            made.push((i, f(item)));
+        }
+    };
+    let mut made: Vec<(usize, R)> = std::thread::scope(|scope| {
+        let others: Vec<_> = (1..threads)
+            .filter_map(|_| {
+                std::thread::Builder::new()
+                    .name("pathfollow worker".into())
+                    .spawn_scoped(scope, take)
+                    .ok()
+            })
+            .collect();
+        let mut made = take();
+        for other in others {
+            made.extend(
+                other
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+            );
+        }
+        made
+    });
+    made.sort_unstable_by_key(|(i, _)| *i);
+    made.into_iter().map(|(_, r)| r).collect()
+}
+
+/// `a()` and `b()`, `a` on a thread of its own while the caller does `b`, where there are
+/// cores (one job that keeps a core busy beside another that leaves it idle at times); on
+/// the web, with one core, and where the system will not start a thread, the caller does
+/// both, `a` first.
+///
+/// # Examples
+///
+/// ```
+/// use pathfollow_core::parallel::join;
+///
+/// assert_eq!(join(|| 1 + 1, || "two"), (2, "two"));
+/// ```
+pub fn join<A: Send, B>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B) -> (A, B) {
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    if cores <= 1 || cfg!(target_arch = "wasm32") {
+        let a = a();
+        return (a, b());
+    }
+    // `a` is taken by whoever runs it: the thread, or this one where none would start
+    let a = std::sync::Mutex::new(Some(a));
+    let run_a = || {
+        a.lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .take()
+            .map(|a| a())
+    };
+    std::thread::scope(|scope| {
+        let other = std::thread::Builder::new()
+            .name("pathfollow worker".into())
+            .spawn_scoped(scope, run_a);
+        let b = b();
+        let from_other = other.ok().and_then(|thread| {
+            thread
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+        });
+        match from_other.or_else(run_a) {
+            Some(a) => (a, b),
+            None => unreachable!("`a` runs once, here or on the thread"),
+        }
     })
-    .into_iter()
-    .flatten()
-    .collect()
 }

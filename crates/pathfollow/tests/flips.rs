@@ -112,3 +112,63 @@ fn the_hearts_turn_overs_are_reported_at_the_default() {
         "{table}"
     );
 }
+
+/// A loop in the vertical plane `x = 0`, entered along +Z: over its top the tangent passes
+/// -Z, where axis-angle turns over.
+const VERTICAL_LOOP: &str = "0 0 -6\n0 0 -3\n0 0 0\n0 0.87868 2.12132\n0 3 3\n\
+    0 5.12132 2.12132\n0 6 0\n0 5.12132 -2.12132\n0 3 -3\n0 0.87868 -2.12132\n0 0 0\n\
+    0 0 3\n0 0 6\n";
+
+#[test]
+fn keys_mark_the_rows_where_the_method_itself_flips() {
+    let run = |args: &[&str]| {
+        let o = common::pathfollow_with_stdin(args, VERTICAL_LOOP.as_bytes());
+        assert!(o.status.success(), "{}", common::stderr(&o));
+        stdout(&o)
+    };
+    let keys: serde_json::Value = serde_json::from_str(&run(&[
+        "compare", "--path", "-", "--keys", "4", "--format", "json",
+    ]))
+    .unwrap();
+    let metrics: serde_json::Value =
+        serde_json::from_str(&run(&["compare", "--path", "-", "--format", "json"])).unwrap();
+    let found = flips(&metrics);
+    assert!(found.iter().any(|f| f.0 == "axis-angle"), "{found:?}");
+    for m in keys["methods"].as_array().unwrap() {
+        let name = m["method"].as_str().unwrap();
+        // the keys' flips are compare's
+        let theirs: Vec<f64> = found.iter().filter(|f| f.0 == name).map(|f| f.1).collect();
+        let ours: Vec<f64> = m["flips_u"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|u| u.as_f64().unwrap())
+            .collect();
+        assert_eq!(ours, theirs, "{name}");
+        let marked = m["ways"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|w| w["at_own_flip"].as_bool().unwrap())
+            .count();
+        match name {
+            // nlerp's, slerp's and squad's worst is the jump over the top, not their failing
+            // (Euler's is the gimbal lock on the loop's side)
+            "axis-angle" => assert_eq!(marked, 3, "{m}"),
+            "rmf" => assert_eq!(marked, 0, "{m}"),
+            _ => {}
+        }
+    }
+    let table = run(&["compare", "--path", "-", "--keys", "4"]);
+    let slerp = table
+        .lines()
+        .skip_while(|l| !l.starts_with("axis-angle"))
+        .find(|l| l.trim_start().starts_with("slerp"))
+        .unwrap();
+    assert!(slerp.ends_with('*'), "{table}");
+    assert!(
+        table.contains("the worst place is the method's own doing")
+            && table.contains("axis-angle  itself flips at u 5.000"),
+        "{table}"
+    );
+}

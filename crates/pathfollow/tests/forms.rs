@@ -183,7 +183,9 @@ fn compare_keys_shows_euler_failing_at_gimbal_lock() {
     let csv = stdout(&pathfollow(&[
         "compare", "--path", path, "--keys", "4", "--format", "csv",
     ]));
-    assert!(csv.starts_with("method,way,max_deg,max_u,mean_deg,gimbal_lock_u\n"));
+    assert!(csv.starts_with(
+        "method,way,max_deg,max_u,mean_deg,at_own_flip,gimbal_lock_u,flips_u,fallbacks\n"
+    ));
     assert_eq!(csv.lines().count(), 1 + 5 * 4);
     // slerp's worst error falls about 4x when the keys double (second order)
     let slerp_worst = |k: &str| -> f64 {

@@ -354,12 +354,13 @@ fn keys_table(c: &KeyComparison, name: &str, segments: usize) -> String {
             let method = if i == 0 { m.method.name() } else { "" };
             let _ = writeln!(
                 s,
-                "{:<11} {:<6} {:>10.4}° {:>9.3} {:>10.4}°",
+                "{:<11} {:<6} {:>10.4}° {:>9.3} {:>10.4}°{}",
                 method,
                 w.way.name(),
                 w.max_deg,
                 w.max_at.u,
-                w.mean_deg
+                w.mean_deg,
+                if w.at_own_flip { "  *" } else { "" }
             );
         }
     }
@@ -369,6 +370,36 @@ fn keys_table(c: &KeyComparison, name: &str, segments: usize) -> String {
         "euler: the angles of {} interpolated linearly; nlerp: the quaternions linearly, normalized; slerp: the shortest arc; squad: Shoemake's C1 spherical cubic.",
         c.euler
     );
+    let flipping: Vec<_> = c
+        .methods
+        .iter()
+        .filter(|m| !m.flips_u.is_empty() || m.fallbacks > 0)
+        .collect();
+    if c.methods
+        .iter()
+        .flat_map(|m| &m.ways)
+        .any(|w| w.at_own_flip)
+    {
+        let _ = writeln!(
+            s,
+            "*: the worst place is the method's own doing: it flips within a key of it, or falls back there (the exact frame jumps between two keys, which no way of interpolating follows)."
+        );
+    }
+    for m in flipping {
+        let us: Vec<String> = m.flips_u.iter().map(|u| format!("{u:.3}")).collect();
+        let mut said = Vec::new();
+        if !us.is_empty() {
+            said.push(format!("flips at u {}", us.join(", ")));
+        }
+        if m.fallbacks > 0 {
+            said.push(format!(
+                "falls back at {} of the measured places ({})",
+                m.fallbacks,
+                m.method.breaks_at()
+            ));
+        }
+        let _ = writeln!(s, "  {:<11} itself {}", m.method.name(), said.join("; "));
+    }
     let locked: Vec<_> = c
         .methods
         .iter()
@@ -398,19 +429,25 @@ fn keys_table(c: &KeyComparison, name: &str, segments: usize) -> String {
 
 /// `compare --keys` as CSV: one row per method and way.
 fn keys_csv(c: &KeyComparison) -> String {
-    let mut s = String::from("method,way,max_deg,max_u,mean_deg,gimbal_lock_u\n");
+    let mut s = String::from(
+        "method,way,max_deg,max_u,mean_deg,at_own_flip,gimbal_lock_u,flips_u,fallbacks\n",
+    );
     for m in &c.methods {
         let lock: Vec<String> = m.gimbal_lock_u.iter().map(|&u| number(u)).collect();
+        let flips: Vec<String> = m.flips_u.iter().map(|&u| number(u)).collect();
         for w in &m.ways {
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{}",
                 m.method.name(),
                 w.way.name(),
                 number(w.max_deg),
                 number(w.max_at.u),
                 number(w.mean_deg),
-                lock.join(" ")
+                w.at_own_flip,
+                lock.join(" "),
+                flips.join(" "),
+                m.fallbacks
             );
         }
     }
