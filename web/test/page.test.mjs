@@ -191,9 +191,18 @@ try {
 
   // 4. a file given to the page's file input, then a bad one: the last good scene stays
   const { page } = first;
+  await page.focus("#pathfollow-file");
   await page.setInputFiles("#pathfollow-file", join(fixtures, "loop.txt"));
   const given = await waitStatus(page, /^ready: 6 control points/);
   check(given === "ready: 6 control points, 3 segments, rmf", `a file from the file input loads (${given})`);
+  // the keyboard is the viewer's again once the file is chosen: Tab turns edit mode on, and off
+  const editOn = async () => page.evaluate(() => document.getElementById("pathfollow-status").dataset.edit);
+  for (const want of ["1", "0"]) {
+    await page.keyboard.press("Tab");
+    const start = Date.now();
+    while ((await editOn()) !== want && Date.now() - start < 10000) await page.waitForTimeout(100);
+    check((await editOn()) === want, `Tab after choosing a file turns edit mode ${want === "1" ? "on" : "off"}`);
+  }
   // a .gltf given alone names the .bin it needs; given with it, it loads in its colours
   // (Blender's red back half and blue front half)
   const writers = join(here, "../../crates/pathfollow-io/tests/data/writers");
@@ -289,6 +298,29 @@ try {
   check(moved.length === 6 && [0, 1, 3, 4, 5].every((i) => moved[i].every((v, k) => v === original[i][k]))
     && moved[2].some((v, k) => v !== original[2][k]), `only point 2 moved (${save1.text?.split("\n")[2]})`);
   await until("saved: not dirty", (a) => a.dirty === "0");
+
+  // the keyboard stays with the viewer after the page's own button: Ctrl+Z, save again,
+  // and the file is the original; Ctrl+Shift+Z, Delete and save: the dragged points
+  // without the one selected
+  const numbers = (lines) => JSON.stringify(lines.map((l) => l.map(Number)));
+  await ep.keyboard.press("Control+z");
+  await until("Ctrl+Z after the save button undoes the drag", (a) => a.edits === 0);
+  const undone = await saved(() => ep.click("#pathfollow-save"));
+  check(numbers(undone.lines) === JSON.stringify(original), `the save after Ctrl+Z is the original (${undone.text})`);
+  await ep.keyboard.press("Control+Shift+z");
+  a = await until("Ctrl+Shift+Z after the save button redoes it", (a) => a.edits === 1);
+  const gone = a.selected;
+  await ep.keyboard.press("Delete");
+  await until("Delete deletes the selected point", (a) => a.points.length === 5 && a.edits === 2);
+  const deleted = await saved(() => ep.click("#pathfollow-save"));
+  check(gone.length === 1 && numbers(deleted.lines) === JSON.stringify(moved.filter((_, i) => i !== gone[0])),
+    `the save after Delete is the dragged points without point ${gone} (${deleted.text})`);
+  // a key pressed while the button has the focus goes to the viewer too
+  await ep.focus("#pathfollow-save");
+  await ep.keyboard.press("Control+z");
+  await until("Ctrl+Z with the focus on the button brings the point back", (a) => a.points.length === 6 && a.edits === 1);
+  await saved(() => ep.click("#pathfollow-save"));
+  await until("saved again: not dirty", (a) => a.dirty === "0");
 
   // X pressed while dragging point 4 locks the move to the world's X; Ctrl+S downloads
   a = await attrs();

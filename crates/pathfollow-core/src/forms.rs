@@ -365,6 +365,10 @@ impl FromStr for RotationForm {
 }
 
 impl RotationForm {
+    /// The forms' names as [`RotationForm::from_str`] reads them (`euler:SEQ` stands for
+    /// any sequence).
+    pub const NAMES: [&'static str; 5] = ["quat", "axis-angle", "matrix", "euler", "euler:SEQ"];
+
     /// The most numbers a form writes (the matrix's 9).
     pub const MAX_NUMBERS: usize = 9;
 

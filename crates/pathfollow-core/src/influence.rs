@@ -122,6 +122,25 @@ impl EditedStretch {
             None
         }
     }
+
+    /// The `u` on the curve before that `u_after` corresponds to: [`before_u`](Self::before_u)
+    /// outside the edited stretch, and within it the same fraction of the stretch before (the
+    /// same `u` where the edit only moved points).
+    #[must_use]
+    pub fn corresponding_u(&self, u_after: f64) -> f64 {
+        self.before_u(u_after).unwrap_or_else(|| {
+            let first = self.first_segment as f64;
+            let (after, before) = (
+                self.after_end as f64 - first,
+                self.before_end as f64 - first,
+            );
+            if after > 0.0 {
+                first + (u_after - first) * before / after
+            } else {
+                first
+            }
+        })
+    }
 }
 
 /// What an edit did to one method.
@@ -216,8 +235,9 @@ pub fn flips(methods: &EveryMethod) -> Vec<FlipAt> {
 }
 
 /// `method`'s flips born (`u` after) and gone (`u` before) from the flips `before` to the
-/// flips `after` ([`flips`]) of an edit that changed `stretch`: a flip is the same where it
-/// maps to within [`SAME_FLIP_U`] of one before.
+/// flips `after` ([`flips`]) of an edit that changed `stretch`: a flip is the same where its
+/// place corresponds ([`EditedStretch::corresponding_u`]) to within [`SAME_FLIP_U`] of one
+/// before (a flip that moved a little is one that moved, in the edited stretch too).
 #[must_use]
 pub fn flips_diff(
     method: Method,
@@ -225,7 +245,7 @@ pub fn flips_diff(
     stretch: Option<EditedStretch>,
 ) -> (Vec<f64>, Vec<f64>) {
     let spacing = SAME_FLIP_U;
-    let mapped = |u: f64| stretch.map_or(Some(u), |s| s.before_u(u));
+    let mapped = |u: f64| stretch.map_or(u, |s| s.corresponding_u(u));
     let of = |list: &[FlipAt]| -> Vec<f64> {
         list.iter()
             .filter(|&&(m, _)| m == method)
@@ -236,16 +256,12 @@ pub fn flips_diff(
     let born = after
         .iter()
         .copied()
-        .filter(|&u| !mapped(u).is_some_and(|x| before.iter().any(|&ub| (x - ub).abs() <= spacing)))
+        .filter(|&u| !before.iter().any(|&ub| (mapped(u) - ub).abs() <= spacing))
         .collect();
     let gone = before
         .iter()
         .copied()
-        .filter(|&ub| {
-            !after
-                .iter()
-                .any(|&u| mapped(u).is_some_and(|x| (x - ub).abs() <= spacing))
-        })
+        .filter(|&ub| !after.iter().any(|&u| (mapped(u) - ub).abs() <= spacing))
         .collect();
     (born, gone)
 }

@@ -23,6 +23,9 @@ pub enum Timing {
 }
 
 impl Timing {
+    /// Both timings, in the order the command line lists them.
+    pub const ALL: [Timing; 2] = [Timing::Speed, Timing::Param];
+
     /// The name on the command line.
     #[must_use]
     pub fn name(self) -> &'static str {
@@ -42,11 +45,10 @@ impl fmt::Display for Timing {
 impl FromStr for Timing {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "param" => Ok(Timing::Param),
-            "speed" => Ok(Timing::Speed),
-            _ => Err(format!("unknown timing {s:?}, expected param or speed")),
-        }
+        Timing::ALL
+            .into_iter()
+            .find(|t| t.name() == s)
+            .ok_or_else(|| format!("unknown timing {s:?}, expected speed or param"))
     }
 }
 

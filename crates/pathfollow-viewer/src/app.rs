@@ -35,7 +35,7 @@ impl Viewer {
         if self.session.files.changed(now) {
             if self.session.dirty() {
                 self.session.conflict = true;
-                self.session.files.loaded();
+                self.session.files.loaded(None);
             } else {
                 self.reload();
             }

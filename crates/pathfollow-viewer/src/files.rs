@@ -86,7 +86,11 @@ pub struct Files {
     pub model_color: Option<glam::Vec4>,
     path_text: String,
     model_text: String,
-    stamps: (Option<std::time::SystemTime>, Option<std::time::SystemTime>),
+    /// The files on disk the model named when it was last loaded (an OBJ's `.mtl`
+    /// libraries, a glTF's `.bin` buffers), watched with it.
+    named: Vec<PathBuf>,
+    /// When the path, the model and each of `named` last changed, as of the last load.
+    stamps: Vec<Option<std::time::SystemTime>>,
     last_check: f64,
     delivery: Delivery,
 }
@@ -97,7 +101,8 @@ impl Files {
         Self {
             path_text: text(&path),
             model_text: text(&model),
-            stamps: (None, None),
+            named: Vec::new(),
+            stamps: Vec::new(),
             path,
             closed,
             no_tilt: false,
@@ -172,12 +177,39 @@ impl Files {
         ))
     }
 
-    /// Remembers the files' times after a load, so that only a later change reloads.
-    pub(crate) fn loaded(&mut self) {
-        self.stamps = (
+    /// The files on disk that `model` (the model's bytes as read) names, beside it: what
+    /// [`Files::loaded`] watches with it.
+    pub(crate) fn named_by(&self, model: &NamedBytes) -> Vec<PathBuf> {
+        let Some(Source::File(file)) = &self.model else {
+            return Vec::new();
+        };
+        let folder = file.parent().unwrap_or_else(|| std::path::Path::new(""));
+        pathfollow_io::scene::files_named_by(model)
+            .into_iter()
+            .map(|name| folder.join(name))
+            .collect()
+    }
+
+    /// Remembers the files' times after a load, with the files the model named (`named`,
+    /// [`Files::named_by`]; `None`: the same as before), so that only a later change of any
+    /// of them reloads.
+    pub(crate) fn loaded(&mut self, named: Option<Vec<PathBuf>>) {
+        if let Some(named) = named {
+            self.named = named;
+        }
+        self.stamps = self.stamps_now();
+    }
+
+    /// When each watched file last changed.
+    fn stamps_now(&self) -> Vec<Option<std::time::SystemTime>> {
+        let on_disk = |f: &PathBuf| std::fs::metadata(f).and_then(|m| m.modified()).ok();
+        [
             self.path.as_ref().and_then(Source::modified),
             self.model.as_ref().and_then(Source::modified),
-        );
+        ]
+        .into_iter()
+        .chain(self.named.iter().map(on_disk))
+        .collect()
     }
 
     /// Whether a file changed on disk since it was loaded (checked every half second of
@@ -187,11 +219,7 @@ impl Files {
             return false;
         }
         self.last_check = now;
-        let now_stamps = (
-            self.path.as_ref().and_then(Source::modified),
-            self.model.as_ref().and_then(Source::modified),
-        );
-        now_stamps != self.stamps
+        self.stamps_now() != self.stamps
     }
 
     /// Where the control points come from (`None`: the built-in spiral).
@@ -215,7 +243,7 @@ impl Files {
     pub(crate) fn saved(&mut self, saved: Source) {
         self.path_text = saved.name();
         self.path = Some(saved);
-        self.loaded();
+        self.loaded(None);
     }
 
     /// The names typed or shown for the control points and the model.

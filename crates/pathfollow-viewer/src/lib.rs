@@ -57,7 +57,7 @@ mod native;
 pub mod web;
 
 #[cfg(not(target_arch = "wasm32"))]
-pub use native::{Outcome, STATE_FILE_VARIABLE, display_available, run};
+pub use native::{Outcome, STATE_FILE_VARIABLE, ViewerError, run};
 
 /// This build's platform: the desktop window, or the web page.
 fn this_platform() -> Box<dyn platform::Platform> {

@@ -174,22 +174,46 @@ pub struct Outcome {
     pub drag_seconds: f64,
 }
 
-/// Whether a window can open here (Linux needs an X11 or Wayland display).
-#[must_use]
-pub fn display_available() -> bool {
+/// Whether a display is named here (Linux needs an X11 or Wayland display: `DISPLAY` or
+/// `WAYLAND_DISPLAY` set and not empty). One that is named may still not open
+/// ([`ViewerError::NoDisplay`]).
+fn display_available() -> bool {
     if cfg!(target_os = "linux") {
-        std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some()
+        named_display().is_some()
     } else {
         true
     }
+}
+
+/// The display the environment names, as `NAME=value` (Wayland's first).
+fn named_display() -> Option<String> {
+    ["WAYLAND_DISPLAY", "DISPLAY"].into_iter().find_map(|name| {
+        let value = std::env::var_os(name)?;
+        (!value.is_empty()).then(|| format!("{name}={}", value.to_string_lossy()))
+    })
+}
+
+/// Why the viewer did not run.
+#[derive(Debug, thiserror::Error)]
+pub enum ViewerError {
+    /// No window can open: the display named cannot be reached, or none is named.
+    #[error("no display ({}): no window can open", .0.as_deref().map_or("none is set".to_owned(), |d| format!("{d} cannot be opened")))]
+    NoDisplay(Option<String>),
+    /// The window's graphics could not start.
+    #[error("the viewer's graphics could not start: {0}")]
+    Graphics(String),
 }
 
 /// Opens the window and runs until it is closed.
 ///
 /// # Errors
 ///
-/// Where the window or its graphics cannot start.
-pub fn run(options: ViewerOptions) -> Result<Outcome> {
+/// [`ViewerError::NoDisplay`] where no window can open (no display, or one that cannot be
+/// reached), [`ViewerError::Graphics`] where its graphics cannot start.
+pub fn run(options: ViewerOptions) -> Result<Outcome, ViewerError> {
+    if !display_available() {
+        return Err(ViewerError::NoDisplay(None));
+    }
     let native = eframe::NativeOptions {
         renderer: eframe::Renderer::Wgpu,
         viewport: egui::ViewportBuilder::default()
@@ -214,7 +238,13 @@ pub fn run(options: ViewerOptions) -> Result<Outcome> {
             }))
         }),
     )
-    .map_err(|e| anyhow::anyhow!("the viewer failed: {e}"))?;
+    .map_err(|e| match e {
+        // the windowing library's own words name its source files: say what happened
+        eframe::Error::Winit(_) | eframe::Error::WinitEventLoop(_) => {
+            ViewerError::NoDisplay(named_display())
+        }
+        other => ViewerError::Graphics(other.to_string()),
+    })?;
     let r = report.lock().map(|r| r.clone()).unwrap_or_default();
     Ok(Outcome {
         frames: r.frames,

@@ -5,6 +5,7 @@
 //! was. It owns the editor's document and what the last gesture did; the views and the
 //! panel read what it prepared and prepare nothing themselves.
 
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use anyhow::Result;
@@ -164,10 +165,18 @@ impl Loaded {
     }
 }
 
+/// What a load made: the path, the model's mesh, the notes for the panel and the files on
+/// disk the model named.
+type Made = (Path, Arc<Mesh>, Vec<String>, Vec<PathBuf>);
+
 /// Loads `files` through the same code as the commands (`pathfollow_io::scene`: the same
-/// checks and notes); the path, the model's mesh and the notes for the panel.
-fn load(files: &Files) -> Result<(Path, Arc<Mesh>, Vec<String>)> {
+/// checks and notes).
+fn load(files: &Files) -> Result<Made> {
     let (path_file, model_file) = files.read()?;
+    let named = model_file
+        .as_ref()
+        .map(|m| files.named_by(m))
+        .unwrap_or_default();
     let scene = pathfollow_io::scene::load_scene(&SceneRequest {
         path: PathRequest {
             file: path_file.as_ref(),
@@ -179,27 +188,43 @@ fn load(files: &Files) -> Result<(Path, Arc<Mesh>, Vec<String>)> {
         model_size: Some(DEFAULT_MODEL_SIZE),
         model_color: files.model_color,
     })?;
-    Ok((scene.path.path, Arc::new(scene.mesh), scene.notes))
+    Ok((scene.path.path, Arc::new(scene.mesh), scene.notes, named))
 }
 
-/// Tells the flips born and gone from the flips `before` to `after` of an edit that
-/// changed `stretch`, keeping the last [`ANNOUNCEMENTS`].
-fn announce(
-    announcements: &mut Vec<String>,
-    (before, after): (&[FlipAt], &[FlipAt]),
-    stretch: Option<EditedStretch>,
-) {
-    for method in Method::ALL {
-        let (born, gone) = pathfollow_core::influence::flips_diff(method, (before, after), stretch);
-        for u in born {
-            announcements.push(format!("{}: flip born at u {u:.2}", method.name()));
+/// The gesture under way: the methods before it, with their plots and flips, and how many
+/// of the last announcements are its own.
+struct Gesture {
+    methods: EveryMethod,
+    plots: Plots,
+    flips: Flips,
+    told: usize,
+}
+
+impl Gesture {
+    /// Tells the flips born and gone from the gesture's start to `now` (`after`, an edit of
+    /// its path), in place of what it told before: a flip born and gone again within one
+    /// drag is not told, and no line of a gesture repeats. Keeps the last
+    /// [`ANNOUNCEMENTS`].
+    fn announce(&mut self, announcements: &mut Vec<String>, now: &Path, after: &[FlipAt]) {
+        let told = self.told.min(announcements.len());
+        announcements.truncate(announcements.len() - told);
+        let stretch = EditedStretch::between(self.methods.path(), now);
+        let before = announcements.len();
+        for method in Method::ALL {
+            let (born, gone) =
+                pathfollow_core::influence::flips_diff(method, (&self.flips, after), stretch);
+            for u in born {
+                announcements.push(format!("{}: flip born at u {u:.2}", method.name()));
+            }
+            for u in gone {
+                announcements.push(format!("{}: flip gone (was u {u:.2})", method.name()));
+            }
         }
-        for u in gone {
-            announcements.push(format!("{}: flip gone (was u {u:.2})", method.name()));
-        }
+        self.told = announcements.len() - before;
+        let extra = announcements.len().saturating_sub(ANNOUNCEMENTS);
+        announcements.drain(..extra);
+        self.told = self.told.min(announcements.len());
     }
-    let extra = announcements.len().saturating_sub(ANNOUNCEMENTS);
-    announcements.drain(..extra);
 }
 
 /// The files, what was loaded from them and prepared, and the editor of its path.
@@ -221,8 +246,8 @@ pub(crate) struct Session {
     pub(crate) conflict: bool,
     /// The object's `u` while points are dragged (playback pauses and the path changes).
     held_u: Option<f64>,
-    /// The methods before the gesture under way, with their plots, to tell what it did.
-    gesture_start: Option<(EveryMethod, Plots)>,
+    /// The gesture under way, to tell what it did.
+    gesture: Option<Gesture>,
     /// The path before the last gesture, drawn faint until the next one.
     pub(crate) before_edit: Option<BeforeEdit>,
     /// What the last gesture did to each method.
@@ -246,7 +271,7 @@ impl Session {
             edit_first,
             conflict: false,
             held_u: None,
-            gesture_start: None,
+            gesture: None,
             before_edit: None,
             influence: None,
             announcements: Vec::new(),
@@ -260,15 +285,17 @@ impl Session {
     pub(crate) fn reload(&mut self) {
         self.loads += 1;
         self.generations += 1;
+        let mut named = None;
         match load(&self.files) {
-            Ok((path, mesh, notes)) => {
+            Ok((path, mesh, notes, model_named)) => {
+                named = Some(model_named);
                 match &mut self.editor {
                     Some(e) => e.reset(&path),
                     None => self.editor = Some(Editor::new(&path, self.edit_first)),
                 }
                 self.loaded = Some(Loaded::prepare(path, mesh, self.generations, self.loads));
                 self.held_u = None;
-                self.gesture_start = None;
+                self.gesture = None;
                 self.before_edit = None;
                 self.influence = None;
                 self.announcements.clear();
@@ -278,7 +305,7 @@ impl Session {
             }
             Err(e) => self.error = Some(format!("{e:#}")),
         }
-        self.files.loaded();
+        self.files.loaded(named);
     }
 
     /// Whether there are unsaved edits.
@@ -326,15 +353,18 @@ impl Session {
         self.files.closed = path.curve().is_closed();
         self.generations += 1;
         let new = l.after_edit(path, first, dragging, self.generations);
-        if self.gesture_start.is_none() {
+        let gesture = self.gesture.get_or_insert_with(|| {
             // a new gesture: the last one's before goes
-            self.gesture_start = Some((l.methods.clone(), l.analysis.plots.clone()));
             self.before_edit = None;
-        }
+            Gesture {
+                methods: l.methods.clone(),
+                plots: l.analysis.plots.clone(),
+                flips: l.analysis.flips.clone(),
+                told: 0,
+            }
+        });
         if !new.stale {
-            let stretch = EditedStretch::between(&l.path, &new.path);
-            let flips = (&l.analysis.flips[..], &new.analysis.flips[..]);
-            announce(&mut self.announcements, flips, stretch);
+            gesture.announce(&mut self.announcements, &new.path, &new.analysis.flips);
         }
         let u = u.min(new.path.u_max());
         self.loaded = Some(new);
@@ -354,17 +384,19 @@ impl Session {
             playback.start_at(&l.path, u);
         }
         if l.stale {
-            let old = l.analysis.flips.clone();
             l.analysis = Analysis::of(&l.methods);
             l.stale = false;
-            if let Some((start, _)) = &self.gesture_start {
-                let stretch = EditedStretch::between(start.path(), &l.path);
-                let flips = (&old[..], &l.analysis.flips[..]);
-                announce(&mut self.announcements, flips, stretch);
+            if let Some(gesture) = &mut self.gesture {
+                gesture.announce(&mut self.announcements, &l.path, &l.analysis.flips);
             }
         }
         // the gesture is over: what it did to each method
-        if let Some((start, plots)) = self.gesture_start.take() {
+        if let Some(Gesture {
+            methods: start,
+            plots,
+            ..
+        }) = self.gesture.take()
+        {
             // the frames compared at compare's default sampling, fewer a segment on a long
             // path (at most about 50,000 samples a method)
             let segments = l.path.curve().segment_count();

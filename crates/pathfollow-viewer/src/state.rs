@@ -46,7 +46,8 @@ pub type Flips = Arc<Vec<(Method, f64)>>;
 /// Where the editor stands, and the interpolated keys shown, for tests and tools. As JSON:
 /// `{"points": [[x, y] or null, ...], "selected": [i, ...], "edits": n, "dirty": b,
 /// "edit": b, "keys": {...} or null, "flips": [{"method": M, "u": U}, ...], "influence":
-/// {M: {"from": U, "to": U, "tail_roll_deg": A}, ...} or null}`; each field alone is the
+/// {M: {"from": U, "to": U, "tail_roll_deg": A}, ...} or null, "announcements": [line,
+/// ...]}`; each field alone is the
 /// page's attribute of its name.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct EditState {
@@ -67,6 +68,8 @@ pub struct EditState {
     pub flips: FlipList,
     /// What the last gesture did to each method.
     pub influence: Influence,
+    /// The panel's lines of flips born and gone while editing, newest last.
+    pub announcements: Vec<String>,
 }
 
 /// Control points' places, `[x, y]` in points (the page's CSS pixels) from the window's top
@@ -299,6 +302,7 @@ impl Viewer {
                     .unwrap_or_default(),
             ),
             influence: Influence(influence),
+            announcements: session.announcements.clone(),
         })
     }
 
@@ -364,6 +368,7 @@ mod tests {
                 changed: Some((1.0, 2.0)),
                 tail_roll_deg: None,
             }]),
+            announcements: vec!["frenet: flip born at u 1.60".into()],
         };
         let v: serde_json::Value = serde_json::from_str(&json(&state)).unwrap();
         assert_eq!(v["points"][0][0].as_f64().unwrap() as f32, 12.3);
@@ -383,6 +388,7 @@ mod tests {
         assert_eq!(v["influence"]["rmf"]["from"], 1.0);
         assert!(v["influence"]["rmf"]["tail_roll_deg"].is_null());
         assert_eq!(json(&state.flips), v["flips"].to_string());
+        assert_eq!(v["announcements"][0], "frenet: flip born at u 1.60");
         let empty = EditState::default();
         let v: serde_json::Value = serde_json::from_str(&json(&empty)).unwrap();
         assert!(v["influence"].is_null() && v["keys"].is_null());

@@ -169,6 +169,66 @@ fn wire_file_input(delivery: Delivery) {
     });
     input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
     on_change.forget(); // lives as long as the page
+    keep_keys_with_the_viewer(&input);
+}
+
+/// The page's own control `control` gives the keyboard back to the viewer: once it has done
+/// its job (a click, a file chosen) the canvas has the focus again, and a key pressed while
+/// the control has it goes to the viewer, but for the keys that work the control (Enter and
+/// Space) and that move between controls (Tab).
+fn keep_keys_with_the_viewer(control: &web_sys::HtmlElement) {
+    let back = Closure::<dyn FnMut()>::new(focus_canvas);
+    for event in ["click", "change"] {
+        let _ = control.add_event_listener_with_callback(event, back.as_ref().unchecked_ref());
+    }
+    back.forget();
+    let forward =
+        Closure::<dyn FnMut(web_sys::KeyboardEvent)>::new(move |event: web_sys::KeyboardEvent| {
+            if matches!(event.key().as_str(), "Enter" | " " | "Tab") {
+                return;
+            }
+            let Some(canvas) = canvas() else { return };
+            let init = web_sys::KeyboardEventInit::new();
+            init.set_key(&event.key());
+            init.set_code(&event.code());
+            init.set_ctrl_key(event.ctrl_key());
+            init.set_shift_key(event.shift_key());
+            init.set_alt_key(event.alt_key());
+            init.set_meta_key(event.meta_key());
+            init.set_repeat(event.repeat());
+            init.set_bubbles(true);
+            init.set_cancelable(true);
+            let Ok(again) =
+                web_sys::KeyboardEvent::new_with_keyboard_event_init_dict(&event.type_(), &init)
+            else {
+                return;
+            };
+            event.prevent_default();
+            let _ = canvas.focus();
+            let _ = canvas.dispatch_event(&again);
+        });
+    for event in ["keydown", "keyup"] {
+        let _ = control.add_event_listener_with_callback(event, forward.as_ref().unchecked_ref());
+    }
+    forward.forget();
+}
+
+/// The viewer's canvas (the page's only one).
+fn canvas() -> Option<web_sys::HtmlElement> {
+    web_sys::window()?
+        .document()?
+        .query_selector("canvas")
+        .ok()
+        .flatten()?
+        .dyn_into()
+        .ok()
+}
+
+/// Gives the keyboard to the viewer's canvas.
+fn focus_canvas() {
+    if let Some(canvas) = canvas() {
+        let _ = canvas.focus();
+    }
 }
 
 /// The id of the page's save button: a click downloads the edited control points.
@@ -196,6 +256,7 @@ fn wire_save_and_leave() {
             Closure::<dyn FnMut()>::new(move || SAVE_ASKED.store(true, Ordering::SeqCst));
         button.set_onclick(Some(on_click.as_ref().unchecked_ref()));
         on_click.forget();
+        keep_keys_with_the_viewer(&button);
     }
     let on_leave = Closure::<dyn FnMut(web_sys::BeforeUnloadEvent)>::new(
         move |event: web_sys::BeforeUnloadEvent| {
@@ -214,8 +275,9 @@ fn wire_save_and_leave() {
 /// Sets the status element's editor attributes: `data-points` (every control point's
 /// `[x, y]` in CSS pixels of the page, `null` where not shown), `data-selected`,
 /// `data-edits`, `data-dirty`, `data-edit` (edit mode on), `data-keys` (the interpolated
-/// keys shown, or `null`), `data-flips` (every method's flips, `[{"method", "u"}]`) and
-/// `data-influence` (what the last gesture did to each method).
+/// keys shown, or `null`), `data-flips` (every method's flips, `[{"method", "u"}]`),
+/// `data-influence` (what the last gesture did to each method) and `data-announcements`
+/// (the panel's lines of flips born and gone).
 fn set_edit_attributes(state: &crate::EditState) {
     use crate::state::json;
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
@@ -250,6 +312,7 @@ fn set_edit_attributes(state: &crate::EditState) {
     let _ = e.set_attribute("data-keys", &json(&state.keys));
     let _ = e.set_attribute("data-flips", &json(&state.flips));
     let _ = e.set_attribute("data-influence", &json(&state.influence));
+    let _ = e.set_attribute("data-announcements", &json(&state.announcements));
 }
 
 /// Sets the status element's text.

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use clap::builder::{PossibleValue, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use pathfollow_core::axes::{ModelAxes, SignedAxis};
 use pathfollow_core::compare::Measure;
@@ -152,7 +153,9 @@ With --keys K, each method's orientation at K keys a segment (u = k/K) is interp
 four ways, Euler angles of --euler linearly, nlerp, slerp and squad (Shoemake's C1
 spherical cubic), and measured against the exact frame at 16 places between every two
 keys: the worst angle and where, the mean, and where the motion passes within 1 degree of
-the Euler sequence's gimbal lock, where Euler interpolation fails.
+the Euler sequence's gimbal lock, where Euler interpolation fails. A row is marked * where
+its worst is the method's own doing: the method flips within a key of it (the same flips
+as the metrics report) or falls back there, so its frame jumps between two keys.
 
 With --against OLD_FILE, the path before an edit, it reports what the edit to --path did to
 each method, its frames compared with the ones before at --per-segment samples a segment
@@ -369,11 +372,11 @@ pub(crate) struct SampleArgs {
     #[arg(long, value_name = "U[,U...]", group = "spacing", value_delimiter = ',', value_parser = number_arg, allow_hyphen_values = true)]
     pub at: Vec<f64>,
     /// Orientation method.
-    #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method)]
+    #[arg(long, value_name = "M", default_value = "rmf", value_parser = method_names())]
     pub method: Method,
     /// The form of the rotation's columns: quat, axis-angle, matrix, euler or euler:SEQ
     /// (see below).
-    #[arg(long, value_name = "FORM", default_value = "quat", value_parser = parse_rotation_form)]
+    #[arg(long, value_name = "FORM", default_value = "quat", value_parser = rotation_form_names())]
     pub rotation: RotationForm,
     #[command(flatten)]
     pub axes: AxesArgs,
@@ -442,7 +445,7 @@ pub(crate) struct TiltArgs {
     #[command(flatten)]
     pub path: PathArgs,
     /// The method whose roll rmf with the written tilt follows.
-    #[arg(long, value_name = "M", value_parser = parse_method)]
+    #[arg(long, value_name = "M", value_parser = method_names())]
     pub like: Method,
     #[command(flatten)]
     pub orientation: FrameArgs,
@@ -469,7 +472,7 @@ pub(crate) struct ExportArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     /// Orientation method of the animation (with --all-methods: the one the model rests in).
-    #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method)]
+    #[arg(long, value_name = "M", default_value = "rmf", value_parser = method_names())]
     pub method: Method,
     /// Add one animation clip per orientation method, named after it.
     #[arg(long)]
@@ -483,7 +486,7 @@ pub(crate) struct ExportArgs {
     #[arg(long, value_name = "F", default_value_t = defaults::EXPORT_FPS, value_parser = fps)]
     pub fps: f64,
     /// param: every segment takes the same time (even steps of u); speed: constant speed.
-    #[arg(long, value_name = "T", default_value = "speed", value_parser = parse_timing)]
+    #[arg(long, value_name = "T", default_value = "speed", value_parser = timing_names())]
     pub timing: Timing,
     /// Place keys for this error instead of every 1/fps: the fewest keys of the 1/fps grid
     /// with which glTF's interpolation stays within A degrees of the exact orientation.
@@ -500,9 +503,9 @@ pub(crate) struct ExportArgs {
     /// Add the curve and its tangent segments as lines.
     #[arg(long)]
     pub with_path: bool,
-    /// With --with-path: colour the curve (vertex colours) by ab, twist, step or none, as
-    /// `render --curve-colour` does.
-    #[arg(long = "curve-colour", visible_alias = "curve-color", value_name = "C", default_value = "none", value_parser = parse_curve_color, requires = "with_path")]
+    /// With --with-path: colour the curve (vertex colours) by a measure, as `render
+    /// --curve-colour` does.
+    #[arg(long = "curve-colour", visible_alias = "curve-color", value_name = "C", default_value = "none", value_parser = curve_color_names(), requires = "with_path")]
     pub curve_color: CurveColor,
     /// With --with-path: add the ribbon of the (first) method's frames as a mesh, its up side
     /// light and its underside dark.
@@ -538,7 +541,7 @@ pub(crate) struct ViewArgs {
     #[arg(long)]
     pub no_antialiasing: bool,
     /// The orientation method to start with.
-    #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method)]
+    #[arg(long, value_name = "M", default_value = "rmf", value_parser = method_names())]
     pub method: Method,
     /// Start in compare mode (every method at once).
     #[arg(long)]
@@ -549,8 +552,8 @@ pub(crate) struct ViewArgs {
     /// Start paused with the object at this global parameter.
     #[arg(long, value_name = "U", value_parser = number_arg)]
     pub at: Option<f64>,
-    /// Start with the curve coloured: ab, twist, step or none (see `render --help`).
-    #[arg(long = "curve-colour", visible_alias = "curve-color", value_name = "C", default_value = "none", value_parser = parse_curve_color)]
+    /// Start with the curve coloured by a measure (see `render --help`).
+    #[arg(long = "curve-colour", visible_alias = "curve-color", value_name = "C", default_value = "none", value_parser = curve_color_names())]
     pub curve_color: CurveColor,
     /// Start with the ribbon: a band along the curve across each view's frames.
     #[arg(long)]
@@ -564,7 +567,7 @@ pub(crate) struct ViewArgs {
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=16))]
     pub keys: Option<u32>,
     /// With --keys: how to interpolate, euler, nlerp, slerp or squad.
-    #[arg(long, value_name = "WAY", default_value = "slerp", value_parser = parse_interpolation, requires = "keys")]
+    #[arg(long, value_name = "WAY", default_value = "slerp", value_parser = way_names(), requires = "keys")]
     pub way: Interpolation,
     /// With --quit-after: save a PNG of the window to this file before closing.
     #[arg(long, value_name = "FILE", requires = "quit_after")]
@@ -579,7 +582,7 @@ pub(crate) struct RenderArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     /// Orientation method.
-    #[arg(long, value_name = "M", default_value = "rmf", value_parser = parse_method, conflicts_with = "compare")]
+    #[arg(long, value_name = "M", default_value = "rmf", value_parser = method_names(), conflicts_with = "compare")]
     pub method: Method,
     /// One view per method side by side (of --methods), each labelled in its colour
     /// (axis-angle red, frenet yellow, rmf green, world-up blue, banked violet).
@@ -590,12 +593,12 @@ pub(crate) struct RenderArgs {
     #[arg(long, conflicts_with = "method")]
     pub overlay: bool,
     /// The methods of --compare and --overlay, in order [default: all five].
-    #[arg(long, value_name = "M,M...", value_delimiter = ',', value_parser = parse_method)]
+    #[arg(long, value_name = "M,M...", value_delimiter = ',', value_parser = method_names())]
     pub methods: Option<Vec<Method>>,
-    /// Colour the curve by where the methods part: ab (the angle between A and B), twist
-    /// (each view's method against rmf), step (rotation per unit length), none; with a colour
-    /// bar, and the flips marked with their u.
-    #[arg(long = "curve-colour", visible_alias = "curve-color", value_name = "C", default_value = "none", value_parser = parse_curve_color)]
+    /// Colour the curve by where the methods part (twist and step: each view's own method;
+    /// danger: how near it is to breaking), with a colour bar, and the flips marked with
+    /// their u.
+    #[arg(long = "curve-colour", visible_alias = "curve-color", value_name = "C", default_value = "none", value_parser = curve_color_names())]
     pub curve_color: CurveColor,
     #[command(flatten)]
     pub axes: AxesArgs,
@@ -612,7 +615,7 @@ pub(crate) struct RenderArgs {
     #[arg(long, value_name = "F", default_value_t = defaults::RENDER_FPS, value_parser = fps)]
     pub fps: f64,
     /// param: every segment takes the same time; speed: constant speed along the arc.
-    #[arg(long, value_name = "T", default_value = "speed", value_parser = parse_timing)]
+    #[arg(long, value_name = "T", default_value = "speed", value_parser = timing_names())]
     pub timing: Timing,
     /// Picture size, WIDTHxHEIGHT pixels.
     #[arg(long, value_name = "WxH", default_value = defaults::RENDER_SIZE, value_parser = parse_size)]
@@ -679,6 +682,88 @@ pub(crate) enum InfoFormat {
     Json,
 }
 
+/// A value parser of a closed set of names, made from the code's own lists: `parse` reads
+/// a value, and clap lists `values` (each with what it is, where that helps) in the help.
+#[derive(Clone)]
+struct Named<T> {
+    values: Vec<PossibleValue>,
+    parse: fn(&str) -> Result<T, String>,
+}
+
+impl<T: Clone + Send + Sync + 'static> TypedValueParser for Named<T> {
+    type Value = T;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<T, clap::Error> {
+        self.parse.parse_ref(cmd, arg, value)
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        Some(Box::new(self.values.iter().cloned()))
+    }
+}
+
+/// `--method`'s values: every method, with the assignment's letters for A and B.
+fn method_names() -> Named<Method> {
+    Named {
+        values: Method::ALL
+            .into_iter()
+            .map(|m| {
+                let value = PossibleValue::new(m.name());
+                match m {
+                    Method::AxisAngle => value.help("or A: the assignment's method A (1.4)"),
+                    Method::Frenet => value.help("or B: the assignment's method B (1.6)"),
+                    _ => value,
+                }
+            })
+            .collect(),
+        parse: parse_method,
+    }
+}
+
+/// `--curve-colour`'s values: none, or a measure.
+fn curve_color_names() -> Named<CurveColor> {
+    Named {
+        values: std::iter::once(PossibleValue::new("none"))
+            .chain(Measure::ALL.map(|m| PossibleValue::new(m.name()).help(m.description())))
+            .collect(),
+        parse: parse_curve_color,
+    }
+}
+
+/// `--way`'s values: the ways of interpolating keys.
+fn way_names() -> Named<Interpolation> {
+    Named {
+        values: Interpolation::ALL
+            .map(|w| PossibleValue::new(w.name()))
+            .into(),
+        parse: parse_interpolation,
+    }
+}
+
+/// `--timing`'s values.
+fn timing_names() -> Named<Timing> {
+    Named {
+        values: Timing::ALL.map(|t| PossibleValue::new(t.name())).into(),
+        parse: parse_timing,
+    }
+}
+
+/// `--rotation`'s values: the forms, `euler:SEQ` for any sequence.
+fn rotation_form_names() -> Named<RotationForm> {
+    Named {
+        values: RotationForm::NAMES
+            .iter()
+            .map(|&name| PossibleValue::new(name))
+            .collect(),
+        parse: parse_rotation_form,
+    }
+}
+
 /// What `--curve-colour` asks for: a measure, or none.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct CurveColor(pub(crate) Option<Measure>);
@@ -687,9 +772,10 @@ fn parse_curve_color(s: &str) -> Result<CurveColor, String> {
     if s == "none" {
         return Ok(CurveColor(None));
     }
-    s.parse()
-        .map(|m| CurveColor(Some(m)))
-        .map_err(|_| format!("expected none, ab, twist, step or danger, found {s:?}"))
+    s.parse().map(|m| CurveColor(Some(m))).map_err(|_| {
+        let names: Vec<_> = Measure::ALL.iter().map(|m| m.name()).collect();
+        format!("expected none or one of {}, found {s:?}", names.join(", "))
+    })
 }
 
 fn parse_method(s: &str) -> Result<Method, String> {

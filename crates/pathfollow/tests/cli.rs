@@ -723,13 +723,34 @@ fn compare_reports_in_three_formats() {
 
 #[test]
 fn bare_command_without_a_display_renders_the_default_animation() {
+    without_a_display(None);
+}
+
+#[test]
+fn bare_command_with_an_empty_display_renders_the_default_animation() {
+    without_a_display(Some(""));
+}
+
+#[test]
+fn bare_command_with_a_stale_display_renders_the_default_animation() {
+    // one that names no X server: a stale DISPLAY over SSH, or one a container inherited
+    without_a_display(Some(":nonexistent"));
+}
+
+/// The bare command and `view` where `DISPLAY` is `display` (unset for `None`) and no
+/// Wayland display is named: the bare one renders the default animation, `view` refuses.
+fn without_a_display(display: Option<&str>) {
     let dir = tempfile::tempdir().unwrap();
-    let o = command(&[])
-        .current_dir(dir.path())
-        .env_remove("DISPLAY")
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .unwrap();
+    let run = |args: &[&str]| {
+        let mut c = command(args);
+        c.current_dir(dir.path()).env_remove("WAYLAND_DISPLAY");
+        match display {
+            Some(d) => c.env("DISPLAY", d),
+            None => c.env_remove("DISPLAY"),
+        };
+        c.output().unwrap()
+    };
+    let o = run(&[]);
     let err = stderr(&o);
     if err.contains("no graphics adapter")
         && std::env::var_os("PATHFOLLOW_REQUIRE_RENDERER").is_none()
@@ -737,12 +758,27 @@ fn bare_command_without_a_display_renders_the_default_animation() {
         eprintln!("SKIPPED: no graphics adapter, the headless default animation was not tried");
         return;
     }
-    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert_eq!(o.status.code(), Some(0), "{display:?}: {err}");
     assert_eq!(err.lines().count(), 1, "says so in one line: {err}");
     assert!(err.contains("no display"), "{err}");
+    if display == Some(":nonexistent") {
+        assert!(
+            err.contains("DISPLAY=:nonexistent cannot be opened"),
+            "{err}"
+        );
+    }
+    assert!(!err.contains(".cargo") && !err.contains("src/"), "{err}");
     assert_eq!(stdout(&o), "pathfollow.gif\n", "prints the file's name");
     let bytes = std::fs::read(dir.path().join("pathfollow.gif")).unwrap();
     assert_eq!(&bytes[..6], b"GIF89a");
+
+    // `view` cannot fall back: it says why in one line, as bad input does
+    let o = run(&["view"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{display:?}: {err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.starts_with("pathfollow: no display"), "{err}");
+    assert!(!err.contains(".cargo") && !err.contains("src/"), "{err}");
 }
 
 #[test]
@@ -1102,4 +1138,73 @@ fn base64_decode(text: &str) -> Vec<u8> {
         }
     }
     out
+}
+
+/// The text of `flag`'s entry in `help` (from its line to the next flag's).
+fn flag_help<'a>(help: &'a str, flag: &str) -> &'a str {
+    let start = help
+        .find(&format!("{flag} "))
+        .unwrap_or_else(|| panic!("{flag} is in the help:\n{help}"));
+    let rest = &help[start..];
+    let end = rest[1..]
+        .find("\n  -")
+        .or_else(|| rest[1..].find("\n\n\n"))
+        .map_or(rest.len(), |e| e + 1);
+    &rest[..end]
+}
+
+#[test]
+fn every_flag_help_lists_every_value_the_code_accepts() {
+    use pathfollow_core::Method;
+    use pathfollow_core::compare::Measure;
+    use pathfollow_core::forms::RotationForm;
+    use pathfollow_core::keys::Interpolation;
+    use pathfollow_core::track::Timing;
+
+    let methods: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+    let mut colours: Vec<&str> = Measure::ALL.iter().map(|m| m.name()).collect();
+    colours.push("none");
+    let ways: Vec<&str> = Interpolation::ALL.iter().map(|w| w.name()).collect();
+    let timings: Vec<&str> = Timing::ALL.iter().map(|t| t.name()).collect();
+    let forms: Vec<&str> = RotationForm::NAMES.to_vec();
+    let flags: [(&[&str], &str, &[&str]); 7] = [
+        (
+            &["sample", "export", "view", "render"],
+            "--method",
+            &methods,
+        ),
+        (&["tilt"], "--like", &methods),
+        (&["render"], "--methods", &methods),
+        (&["render", "view", "export"], "--curve-colour", &colours),
+        (&["view"], "--way", &ways),
+        (&["export", "render"], "--timing", &timings),
+        (&["sample"], "--rotation", &forms),
+    ];
+    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
+    for (commands, flag, values) in flags {
+        for command in commands {
+            let help = stdout(&pathfollow(&[command, "--help"]));
+            let entry = flag_help(&help, flag);
+            for value in values {
+                assert!(
+                    entry.contains(value),
+                    "`{command} --help` names {value} for {flag}:\n{entry}"
+                );
+            }
+        }
+        for value in values {
+            assert!(
+                readme.contains(&format!("`{value}`"))
+                    || readme.contains(&format!("{flag} {value}")),
+                "the README names {value} of {flag}"
+            );
+        }
+    }
+    // the assignment's letters name its two methods
+    for (letter, name) in [("A", "axis-angle"), ("b", "frenet")] {
+        let o = pathfollow(&["sample", "--count", "2", "--method", letter]);
+        let same = pathfollow(&["sample", "--count", "2", "--method", name]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert_eq!(stdout(&o), stdout(&same), "--method {letter}");
+    }
 }

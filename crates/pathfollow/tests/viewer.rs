@@ -43,9 +43,9 @@ fn view(display: &str, args: &[&str]) -> std::process::Output {
     o
 }
 
-/// What winit says when the X server refuses the connection: the display's trouble (Xvfb
-/// resetting as its last client leaves), not the viewer's.
-const NO_CONNECTION: &str = "Failed to open connection to X server";
+/// What the viewer says when the X server refuses the connection: the display's trouble
+/// (Xvfb resetting as its last client leaves), not the viewer's.
+const NO_CONNECTION: &str = "cannot be opened";
 
 /// `pathfollow ARGS` on `display`, writing the editor's state to `state_file` if given.
 fn viewer_command(
@@ -127,15 +127,19 @@ fn compare_mode_shows_five_labelled_views() {
 /// Pixels of the viewer's 3D area (left of its panel) in the green of the rmf ribbon's
 /// shades, light or dark.
 fn ribbon_green_pixels(shot: &std::path::Path) -> usize {
+    pixels_where(shot, |[r, g, b]| g > r + 35 && g > b + 15)
+}
+
+/// How many pixels of the views (the left two thirds) of the picture `shot` are `such`
+/// (of their red, green and blue, 0 to 255).
+fn pixels_where(shot: &std::path::Path, such: impl Fn([i32; 3]) -> bool) -> usize {
     let img = image::open(shot).unwrap().to_rgba8();
     let (w, h) = img.dimensions();
     let mut n = 0;
     for y in 0..h {
         for x in 0..w * 2 / 3 {
             let [r, g, b, _] = img.get_pixel(x, y).0.map(i32::from);
-            if g > r + 35 && g > b + 15 {
-                n += 1;
-            }
+            n += usize::from(such([r, g, b]));
         }
     }
     n
@@ -191,6 +195,73 @@ fn the_ribbon_checkbox_draws_the_band() {
     assert!(
         after > 4000 && after > 5 * before.max(1),
         "green pixels: {before} without the ribbon, {after} with it"
+    );
+}
+
+/// Pixels of `shot` that are clearly red (`red`) or clearly green.
+fn model_pixels(shot: &std::path::Path, red: bool) -> usize {
+    pixels_where(shot, |[r, g, b]| {
+        let (this, others) = if red { (r, g.max(b)) } else { (g, r.max(b)) };
+        this > 80 && this > 2 * others
+    })
+}
+
+/// A model's material library changed on disk while the viewer shows it: the model is
+/// loaded again, in its new colour.
+#[test]
+fn a_changed_material_library_reloads_the_model() {
+    let Some(display) = display() else { return };
+    let _turn = POINTER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("box.obj");
+    let library = dir.path().join("box.mtl");
+    std::fs::write(
+        &model,
+        "mtllib box.mtl\nusemtl paint\nv -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\n\
+         v -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\nf 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\n\
+         f 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n",
+    )
+    .unwrap();
+    let paint = |rgb: &str| std::fs::write(&library, format!("newmtl paint\nKd {rgb}\n")).unwrap();
+    let mut shots = Vec::new();
+    for repaint in [false, true] {
+        paint("0.9 0.05 0.05");
+        let shot = dir.path().join(format!("box-{repaint}.png"));
+        let args = [
+            "view",
+            "--model",
+            model.to_str().unwrap(),
+            "--at",
+            "3",
+            "--quit-after",
+            "12",
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ];
+        let (mut child, _window) = spawn_viewer(&display, &args, None);
+        if repaint {
+            // the window drew its first frames meanwhile; the library changes, not the model
+            std::thread::sleep(std::time::Duration::from_secs(5));
+            paint("0.05 0.9 0.05");
+        }
+        assert!(child.0.wait().unwrap().success());
+        shots.push((model_pixels(&shot, true), model_pixels(&shot, false)));
+    }
+    let [(red_before, green_before), (red_after, green_after)] = shots[..] else {
+        unreachable!()
+    };
+    eprintln!(
+        "red, green pixels: {red_before}, {green_before} as loaded; {red_after}, {green_after} after the library changed"
+    );
+    assert!(
+        red_before > 300 && green_before < red_before / 10,
+        "the red box"
+    );
+    assert!(
+        green_after > 300 && red_after < green_after / 10,
+        "the box in its new colour"
     );
 }
 

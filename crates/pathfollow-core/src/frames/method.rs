@@ -136,13 +136,24 @@ impl fmt::Display for Method {
 
 impl FromStr for Method {
     type Err = String;
+
+    /// A method's name ([`Method::name`]), or the assignment's letter for its two methods
+    /// (`A` for axis-angle, 1.4; `B` for frenet, 1.6), in either case.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "A" | "a" => return Ok(Method::AxisAngle),
+            "B" | "b" => return Ok(Method::Frenet),
+            _ => {}
+        }
         Method::ALL
             .into_iter()
             .find(|m| m.name() == s)
             .ok_or_else(|| {
                 let names: Vec<_> = Method::ALL.iter().map(|m| m.name()).collect();
-                format!("unknown method {s:?}, expected one of {}", names.join(", "))
+                format!(
+                    "unknown method {s:?}, expected one of {} (or A, B: the assignment's)",
+                    names.join(", ")
+                )
             })
     }
 }

@@ -54,7 +54,12 @@ impl Editor {
             let moving = matches!(self.gesture, Some(Gesture::Move(_)));
             let (shift, command, alt) = (modifiers.shift, modifiers.command, modifiers.alt);
             match key {
-                egui::Key::Tab => self.toggle_on(),
+                egui::Key::Tab => {
+                    self.toggle_on();
+                    // the Tab is the editor's: egui's focus stays where it is (it would move
+                    // to the panel's first field, which would then keep the keyboard)
+                    ctx.memory_mut(|m| m.move_focus(egui::FocusDirection::None));
+                }
                 egui::Key::Z if command && shift => self.redo(),
                 egui::Key::Z if command => self.undo(),
                 egui::Key::Y if command => self.redo(),

@@ -141,6 +141,28 @@ impl Editor {
         self.selected.iter().copied().collect()
     }
 
+    /// The numbers the selected points share, `x, y, z` and the tilt in degrees: `None`
+    /// where they differ, and all `None` with nothing selected (the panel shows a dash).
+    pub(crate) fn shared_numbers(&self) -> [Option<f64>; 4] {
+        let numbers = |i: usize| {
+            let p = self.polygon.point(i);
+            [p.position.x, p.position.y, p.position.z, p.tilt_deg]
+        };
+        let mut selected = self.selected.iter().map(|&i| numbers(i));
+        let Some(first) = selected.next() else {
+            return [None; 4];
+        };
+        let mut shared = first.map(Some);
+        for other in selected {
+            for (s, v) in shared.iter_mut().zip(other) {
+                if s.is_some_and(|s| s.to_bits() != v.to_bits()) {
+                    *s = None;
+                }
+            }
+        }
+        shared
+    }
+
     /// Whether a gesture moves points now (playback pauses meanwhile).
     pub(crate) fn dragging(&self) -> bool {
         matches!(

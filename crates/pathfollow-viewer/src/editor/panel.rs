@@ -157,7 +157,12 @@ impl Editor {
                     });
             });
     }
+}
 
+/// The names of a point's numbers in the panel ([`Editor::shared_numbers`]'s order).
+const NUMBER_NAMES: [&str; 4] = ["x", "y", "z", "tilt°"];
+
+impl Editor {
     /// The selected point's numbers: typing one is one step.
     fn numbers_ui(&mut self, ui: &mut egui::Ui) {
         // two lines whatever is selected, so that the panel below stays in place
@@ -174,29 +179,43 @@ impl Editor {
                 self.polygon.len()
             ),
         });
-        let index = one.unwrap_or(0);
+        let Some(index) = one else {
+            // nothing to type into: what the selection shares, a dash where it differs
+            let shared = self.shared_numbers();
+            ui.add_enabled_ui(false, |ui| {
+                for row in [[0, 1], [2, 3]] {
+                    ui.horizontal(|ui| {
+                        for k in row {
+                            ui.add_sized([30.0, 18.0], egui::Label::new(NUMBER_NAMES[k]));
+                            let text =
+                                shared[k].map_or_else(|| "—".to_owned(), |v| format!("{v:.2}"));
+                            ui.add_sized([110.0, 18.0], egui::Button::new(text));
+                        }
+                    });
+                }
+            });
+            return;
+        };
         let mut p = self.polygon.point(index);
         let mut active = false;
         let speed = self.grid_step * 0.1;
-        ui.add_enabled_ui(one.is_some(), |ui| {
-            let [x, y, z] = [&mut p.position.x, &mut p.position.y, &mut p.position.z];
-            let rows: [[(&str, &mut f64, f64); 2]; 2] = [
-                [("x", x, speed), ("y", y, speed)],
-                [("z", z, speed), ("tilt°", &mut p.tilt_deg, 0.5)],
-            ];
-            for row in rows {
-                ui.horizontal(|ui| {
-                    for (name, v, speed) in row {
-                        ui.add_sized([30.0, 18.0], egui::Label::new(name));
-                        let value = egui::DragValue::new(v).speed(speed).max_decimals(12);
-                        let r = ui.add_sized([110.0, 18.0], value);
-                        active |= r.has_focus() || r.dragged();
-                    }
-                });
-            }
-        });
-        if one.is_none() {
-            return;
+        let [x, y, z] = [&mut p.position.x, &mut p.position.y, &mut p.position.z];
+        let rows: [[(&str, &mut f64, f64); 2]; 2] = [
+            [(NUMBER_NAMES[0], x, speed), (NUMBER_NAMES[1], y, speed)],
+            [
+                (NUMBER_NAMES[2], z, speed),
+                (NUMBER_NAMES[3], &mut p.tilt_deg, 0.5),
+            ],
+        ];
+        for row in rows {
+            ui.horizontal(|ui| {
+                for (name, v, speed) in row {
+                    ui.add_sized([30.0, 18.0], egui::Label::new(name));
+                    let value = egui::DragValue::new(v).speed(speed).max_decimals(12);
+                    let r = ui.add_sized([110.0, 18.0], value);
+                    active |= r.has_focus() || r.dragged();
+                }
+            });
         }
         self.type_point(index, p);
         if !active {

@@ -329,3 +329,82 @@ fn a_tilt_ring_turn_adds_the_tilt_channel_in_its_one_step() {
         }
     );
 }
+
+#[test]
+fn the_fields_show_what_the_selection_shares_and_nothing_without_one() {
+    let (_path, _methods, mut editor, _view) = setup();
+    assert_eq!(
+        editor.shared_numbers(),
+        [None; 4],
+        "no selection: no numbers"
+    );
+    editor.click(0, handle(&editor, 6), false);
+    let [x, y, _, tilt] = editor.shared_numbers();
+    assert_eq!((x, y, tilt), (Some(6.0), Some(0.0), Some(0.0)));
+    // points 2 and 6 share y and the tilt, not x or z
+    editor.click(0, handle(&editor, 2), true);
+    assert_eq!(editor.selected(), [2, 6]);
+    assert_eq!(editor.shared_numbers(), [None, Some(0.0), None, Some(0.0)]);
+}
+
+#[test]
+fn a_gesture_tells_each_flip_born_or_gone_once() {
+    use crate::files::{Files, Source};
+    use crate::playback::Playback;
+    use crate::session::Session;
+    use pathfollow_io::scene::NamedBytes;
+
+    // a planar S: frenet's frame jumps at its two inflections (u 0.5 and 2.5)
+    let bytes = b"0 0 0\n1 0 0\n2 0 1\n3 0 1\n4 0 0\n5 0 0\n".to_vec();
+    let source = Source::Bytes(NamedBytes {
+        name: "s.txt".into(),
+        bytes,
+    });
+    let mut session = Session::new(Files::new(Some(source), false, None), true);
+    let mut playback = Playback::default();
+    let mut type_point = |session: &mut Session, y: f64, z: f64| {
+        let editor = session.editor.as_mut().unwrap();
+        let mut p = editor.polygon.point(5);
+        (p.position.y, p.position.z) = (y, z);
+        editor.type_point(5, p);
+        session.apply_edit(&mut playback);
+    };
+    // one typing gesture: out of the plane (the flip at 2.5 goes), back into it (it comes
+    // back), then along the plane (the flip moves a little)
+    for (y, z) in [
+        (0.1, 0.0),
+        (0.2, 0.0),
+        (0.1, 0.0),
+        (0.0, 0.0),
+        (0.0, 0.05),
+        (0.0, 0.1),
+    ] {
+        type_point(&mut session, y, z);
+        let lines = &session.announcements;
+        let mut unique = lines.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(unique.len(), lines.len(), "no line repeats: {lines:?}");
+        if y > 0.0 {
+            assert_eq!(lines, &["frenet: flip gone (was u 2.50)"], "at y {y}");
+        }
+    }
+    // the flip that went and came back, and moved, is no news
+    assert!(
+        session.announcements.is_empty(),
+        "{:?}",
+        session.announcements
+    );
+    session.editor.as_mut().unwrap().end_typing();
+    type_point(&mut session, 0.0, 0.1); // no change: ends the gesture
+    assert!(session.announcements.is_empty());
+    // a second gesture: the flip (moved to 2.48) goes, and that is told once
+    type_point(&mut session, 0.3, 0.1);
+    type_point(&mut session, 0.4, 0.1);
+    assert_eq!(
+        session.announcements,
+        ["frenet: flip gone (was u 2.48)"],
+        "{:?}",
+        session.announcements
+    );
+}

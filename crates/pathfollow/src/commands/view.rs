@@ -7,7 +7,8 @@ use anyhow::Result;
 
 use crate::cli::{ViewArgs, defaults};
 use crate::commands::render;
-use pathfollow_viewer::{Source, ViewerOptions, display_available};
+use crate::usage::UsageError;
+use pathfollow_viewer::{Source, ViewerError, ViewerOptions};
 
 use pathfollow_export::output::write_output;
 
@@ -49,12 +50,19 @@ impl From<&ViewArgs> for ViewPlan {
 
 pub(crate) fn run(args: &ViewArgs) -> Result<()> {
     let plan = ViewPlan::from(args);
-    if !display_available() {
-        anyhow::bail!(
-            "no display: set DISPLAY or WAYLAND_DISPLAY to open the viewer, or use `pathfollow render`"
-        );
-    }
-    let png = run_viewer(plan.options)?;
+    let png = match run_viewer(plan.options) {
+        Err(ViewerError::NoDisplay(display)) => {
+            // the environment's doing, like a bad argument: one line and status 2
+            return Err(UsageError(match display {
+                Some(display) => format!(
+                    "no display: {display} cannot be opened; start that display, set DISPLAY to one that runs, or use `pathfollow render`"
+                ),
+                None => "no display: set DISPLAY or WAYLAND_DISPLAY to open the viewer, or use `pathfollow render`".into(),
+            })
+            .into());
+        }
+        other => other?,
+    };
     match (&plan.screenshot, png) {
         (Some(file), Some(png)) => Ok(write_output(Some(file), &[], &png)?),
         (Some(file), None) => Err(anyhow::anyhow!(
@@ -67,7 +75,7 @@ pub(crate) fn run(args: &ViewArgs) -> Result<()> {
 
 /// Runs the viewer and says how many frames it drew; the window's picture where one was
 /// asked for.
-fn run_viewer(options: ViewerOptions) -> Result<Option<Vec<u8>>> {
+fn run_viewer(options: ViewerOptions) -> Result<Option<Vec<u8>>, ViewerError> {
     let outcome = pathfollow_viewer::run(options)?;
     if outcome.frames > 0 {
         eprintln!(
@@ -89,13 +97,21 @@ fn run_viewer(options: ViewerOptions) -> Result<Option<Vec<u8>>> {
     Ok(outcome.screenshot)
 }
 
-/// The bare `pathfollow`: the viewer with the built-in scene; without a display it says so
-/// in one line, renders the default animation to `pathfollow.gif` here and names the file.
+/// The bare `pathfollow`: the viewer with the built-in scene; where no window can open (no
+/// display, or one that cannot be reached) it says why in one line, renders the default
+/// animation to `pathfollow.gif` here and names the file.
 pub(crate) fn bare() -> Result<()> {
-    if display_available() {
-        return run_viewer(ViewerOptions::default()).map(|_| ());
+    match run_viewer(ViewerOptions::default()) {
+        Err(ViewerError::NoDisplay(display)) => match display {
+            Some(display) => eprintln!(
+                "pathfollow: no display ({display} cannot be opened): rendering the default animation instead"
+            ),
+            None => eprintln!(
+                "pathfollow: no display, so no viewer: rendering the default animation instead"
+            ),
+        },
+        other => return Ok(other.map(|_| ())?),
     }
-    eprintln!("pathfollow: no display, so no viewer: rendering the default animation instead");
     render::run(&crate::cli::headless_render())?;
     println!("{}", defaults::HEADLESS_FILE);
     Ok(())
