@@ -489,6 +489,39 @@ try {
   }
   await sp.close();
 
+  // 9. failures in plain words: an address on another site, a missing path, a missing
+  // model: one line starting `error:`, no debug form or stack on the page; bad parameters
+  // are notes, and the page goes on with the defaults
+  const plain = [
+    ["?path=https://example.com/x.txt", "error: path=https://example.com/x.txt: only files of this site can be opened by address; choose the file or drop it on the page"],
+    ["?path=fixtures/missing.txt", "error: cannot fetch fixtures/missing.txt: HTTP 404: not on this site"],
+    ["?model=fixtures/missing.obj", "error: cannot fetch fixtures/missing.obj: HTTP 404: not on this site"],
+  ];
+  for (const [query, said] of plain) {
+    const failed = await open(query);
+    const text = await failed.page.evaluate(() => document.body.innerText);
+    check(failed.status === said, `${query} says so in one line (${failed.status})`);
+    check(!/JsValue|wasm|\bat [^ ]+:\d+/.test(text), `${query}: no debug form or stack on the page`);
+    const box = await failed.page.evaluate(() => {
+      const r = document.getElementById("pathfollow-status").getBoundingClientRect();
+      return { height: r.height, right: r.right };
+    });
+    const open_ = await failed.page.evaluate(() => document.getElementById("pathfollow-open").getBoundingClientRect().left);
+    check(box.height < 20 && box.right <= open_, `${query}: the status is one line beside the file controls (${JSON.stringify(box)})`);
+    await picture(failed.page, `error-${query.replace(/[^a-z]+/g, "-")}`);
+    await failed.page.close();
+  }
+  const noted = await open("?method=nope&u=abc&curve=red&keys=99&way=fast");
+  const notes = JSON.parse(await noted.page.evaluate(() => document.getElementById("pathfollow-status").dataset.notes ?? "[]"));
+  check(noted.status === "ready: 12 control points, 9 segments, rmf", `bad parameters: the defaults (${noted.status})`);
+  for (const [param, what] of [["method=nope", "not a method (axis-angle, frenet, rmf, world-up, banked); showing rmf"],
+    ["u=abc", "not a number"], ["curve=red", "not a curve colour (none, ab, twist, step, danger)"],
+    ["keys=99", "from 1 to 16"], ["way=fast", "not a way (euler, nlerp, slerp, squad)"]]) {
+    check(notes.some((n) => n.startsWith(`${param}: `) && n.includes(what)), `data-notes names ${param} (${JSON.stringify(notes)})`);
+  }
+  await picture(noted.page, "bad-parameters");
+  await noted.page.close();
+
   for (const r of [first, frenet, ribboned, loop, glb, compare, edit, keyed, s]) {
     check(r.errors.length === 0, `no console errors (${r.errors.join(" | ")})`);
   }

@@ -117,7 +117,8 @@ impl Model {
                                 .decode(encoded)
                                 .map_err(|e| format!("buffer {}: bad base64: {e}", b.index()))?
                         }
-                        None => resolve(uri).map_err(|e| format!("buffer {}: {e}", b.index()))?,
+                        None => resolve(&decoded_uri(uri))
+                            .map_err(|e| format!("buffer {}: {e}", b.index()))?,
                     },
                 };
                 if data.len() < b.length() {
@@ -546,4 +547,15 @@ fn le_u16(b: &[u8]) -> u16 {
 
 fn le_u32(b: &[u8]) -> u32 {
     u32::from_le_bytes([b[0], b[1], b[2], b[3]])
+}
+
+/// A glTF buffer's relative address as the file name it stands for: glTF's URIs are
+/// percent-encoded (RFC 3986: `my%20model.bin` is `my model.bin`), so the escapes are
+/// decoded before the file is looked up (and before it is checked to stay in the model's
+/// folder: `%2e%2e/` is `../`). An escape that makes no UTF-8 is left as written.
+#[must_use]
+pub fn decoded_uri(uri: &str) -> String {
+    percent_encoding::percent_decode_str(uri)
+        .decode_utf8()
+        .map_or_else(|_| uri.to_owned(), std::borrow::Cow::into_owned)
 }

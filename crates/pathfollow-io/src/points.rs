@@ -201,6 +201,27 @@ fn plain_point(body: &str, vertex: bool) -> Option<(DVec3, Option<f64>)> {
     fields.next().is_none().then_some((point, Some(tilt)))
 }
 
+/// The first number of `content` written with a decimal comma (digits, a comma, digits:
+/// `3,5`), where blanks separate its fields too (`10 0 3,5`; `10,0,3` is a CSV line).
+fn decimal_comma(content: &str) -> Option<&str> {
+    if !content.trim().contains([' ', '\t']) {
+        return None;
+    }
+    let bytes = content.as_bytes();
+    let comma = (1..bytes.len().saturating_sub(1)).find(|&i| {
+        bytes[i] == b',' && bytes[i - 1].is_ascii_digit() && bytes[i + 1].is_ascii_digit()
+    })?;
+    let start = bytes[..comma]
+        .iter()
+        .rposition(|b| !b.is_ascii_digit())
+        .map_or(0, |i| i + 1);
+    let end = bytes[comma + 1..]
+        .iter()
+        .position(|b| !b.is_ascii_digit())
+        .map_or(bytes.len(), |i| comma + 1 + i);
+    Some(&content[start..end])
+}
+
 /// A line of a control-point file, for [`general_point`] and its messages.
 struct Line<'a> {
     file: &'a str,
@@ -221,9 +242,21 @@ fn general_point(
     tokens: &[&str],
     parsed: &[Option<f64>],
 ) -> Result<(DVec3, Option<f64>), InputError> {
+    // a line whose numbers do not read or count, where a comma stands between two digits and
+    // blanks separate the fields too, may mean decimal commas: say so
+    let hinted = |message: String| {
+        let message = match decimal_comma(line.content) {
+            Some(number) => format!(
+                "{message}; a decimal comma? write {} (numbers use a point; commas separate them)",
+                number.replace(',', ".")
+            ),
+            None => message,
+        };
+        InputError::line(line.file, line.number, message)
+    };
     let error = |message: String| InputError::line(line.file, line.number, message);
     if let Some(bad) = tokens.iter().zip(parsed).find(|(_, p)| p.is_none()) {
-        return Err(error(format!(
+        return Err(hinted(format!(
             "expected a number, found {} in {}",
             quote(bad.0),
             quote(line.content)
@@ -242,7 +275,7 @@ fn general_point(
             (false, Some(n)) => format!("expected {n} numbers"),
             (false, None) => "expected 3 numbers (or 4, with a tilt)".to_owned(),
         };
-        return Err(error(format!(
+        return Err(hinted(format!(
             "{expected}, found {}: {}",
             values.len(),
             quote(line.content)
@@ -299,6 +332,27 @@ mod tests {
         }
         let p = parse("# c\n\n0 10 5\n\n1.5 -2 300").unwrap();
         assert_eq!(p.lines, vec![3, 5]);
+    }
+
+    #[test]
+    fn a_decimal_comma_gets_a_hint_and_a_comma_separated_line_none() {
+        let hint = "a decimal comma? write";
+        let e = parse("1 2 3\n10 0 3,5\n").unwrap_err();
+        assert!(
+            e.ends_with("; a decimal comma? write 3.5 (numbers use a point; commas separate them)"),
+            "{e}"
+        );
+        let e = parse("1 2 3\n0,5 1,5 2,5\n").unwrap_err();
+        assert!(e.contains(&format!("{hint} 0.5 ")), "{e}");
+        // a real CSV line reads, and a bad line without a comma between digits gets no hint
+        assert_eq!(
+            parse("1 2 3\n10,0,3.5\n").unwrap().points[1],
+            DVec3::new(10.0, 0.0, 3.5)
+        );
+        assert!(!parse("1 2 3\n1 abc 3\n").unwrap_err().contains(hint));
+        assert!(!parse("1 2 3\n1,2,3,4,5\n").unwrap_err().contains(hint));
+        assert!(!parse("1,2,3,0\n2,0,0,inf\n").unwrap_err().contains(hint));
+        assert!(!parse("1 2 3\n1, 2\n").unwrap_err().contains(hint));
     }
 
     #[test]

@@ -142,7 +142,28 @@ pub fn load_model(file: Option<&NamedBytes>, at_hand: &[NamedBytes]) -> Result<M
             None => beside(&f.name, uri),
         }
     };
-    // by its name, else by its content (standard input): STL's or a GLB's, else OBJ
+    // by its name, else by its content (standard input): STL's or a GLB's, else OBJ; a
+    // file of another kind, or of control points, is named as such
+    if f.bytes.is_empty() {
+        return Err(InputError::file(
+            &f.name,
+            "an empty file, not a model; pathfollow reads OBJ, STL, glTF and GLB",
+        ));
+    }
+    if matches!(model_format(&f.name), None | Some(ModelFormat::Obj)) {
+        if let Some(kind) = other_kind(&f.bytes) {
+            return Err(InputError::file(
+                &f.name,
+                format!("not a model ({kind}); pathfollow reads OBJ, STL, glTF and GLB"),
+            ));
+        }
+        if holds_control_points(&f.bytes) {
+            return Err(InputError::file(
+                &f.name,
+                "not a model: it holds control points (numbers only, no `v` or `f` lines); give it as the path",
+            ));
+        }
+    }
     match model_format(&f.name) {
         Some(ModelFormat::Stl) => Model::parse_stl_bytes(&f.bytes, &f.name),
         Some(ModelFormat::Gltf) => Model::parse_gltf_bytes(&f.bytes, &f.name, &resolve),
@@ -153,6 +174,45 @@ pub fn load_model(file: Option<&NamedBytes>, at_hand: &[NamedBytes]) -> Result<M
         }
         None => Model::parse_obj_bytes(f.bytes.clone(), &f.name, &crate::model::no_files),
     }
+}
+
+/// What kind of file `bytes` are by their first bytes, where that is one people give as a
+/// model by mistake (a picture, a document, an archive).
+fn other_kind(bytes: &[u8]) -> Option<&'static str> {
+    const KINDS: [(&[u8], &str); 7] = [
+        (b"\x89PNG", "a PNG image"),
+        (b"\xFF\xD8\xFF", "a JPEG image"),
+        (b"GIF8", "a GIF image"),
+        (b"BM", "a BMP image"),
+        (b"%PDF", "a PDF document"),
+        (b"PK\x03\x04", "a ZIP archive"),
+        (b"\x1F\x8B", "a gzip archive"),
+    ];
+    KINDS
+        .iter()
+        .find(|(magic, _)| bytes.starts_with(magic))
+        .map(|(_, kind)| *kind)
+}
+
+/// Whether `bytes` read as a file of control points: text whose every line (but comments and
+/// blank ones) is three or four numbers, at least one such line.
+fn holds_control_points(bytes: &[u8]) -> bool {
+    let Ok(text) = std::str::from_utf8(&bytes[..bytes.len().min(64 * 1024)]) else {
+        return false;
+    };
+    let mut lines = text
+        .lines()
+        .map(|l| l.split('#').next().unwrap_or("").trim())
+        .filter(|l| !l.is_empty())
+        .peekable();
+    lines.peek().is_some()
+        && lines.all(|l| {
+            let fields: Vec<&str> = l
+                .split([' ', '\t', ',', ';'])
+                .filter(|f| !f.is_empty())
+                .collect();
+            (3..=4).contains(&fields.len()) && fields.iter().all(|f| f.parse::<f64>().is_ok())
+        })
 }
 
 /// The relative addresses of the files a model names, for a front end that must fetch them
@@ -177,7 +237,7 @@ pub fn files_named_by(model: &NamedBytes) -> Vec<String> {
                 g.buffers()
                     .filter_map(|b| match b.source() {
                         gltf::buffer::Source::Uri(uri) if !uri.starts_with("data:") => {
-                            Some(uri.to_owned())
+                            Some(crate::gltf_model::decoded_uri(uri))
                         }
                         _ => None,
                     })

@@ -53,21 +53,29 @@ impl Model {
     /// length is not the one its count states, an ASCII file that is not STL's grammar, a
     /// coordinate not a number or too large, no triangle.
     pub fn parse_stl_bytes(bytes: &[u8], file: &str) -> Result<Model, InputError> {
+        // a binary file's header may begin with `solid` too: ASCII is text as well
+        let ascii = starts_with_solid(bytes) && looks_like_text(bytes);
         let model = if binary_count(bytes).is_some() {
             parse_binary(bytes, file)?
-        } else if bytes.len() >= BINARY_HEAD && !starts_with_solid(bytes) {
+        } else if ascii {
+            let text = crate::error::text_from_bytes(bytes.to_vec(), file)?;
+            parse_ascii(&text, file)?
+        } else if bytes.len() >= BINARY_HEAD {
             let count = u32::from_le_bytes(bytes[80..84].try_into().expect("4 bytes"));
+            let needs = BINARY_HEAD as u64 + u64::from(count) * BINARY_RECORD as u64;
             return Err(InputError::file(
                 file,
                 format!(
-                    "not a whole binary STL: its header says {count} triangles, which take {} bytes, but the file has {}",
-                    BINARY_HEAD as u64 + u64::from(count) * BINARY_RECORD as u64,
-                    bytes.len()
+                    "a binary STL of {count} triangle{} needs {needs} bytes; the file has {} ({})",
+                    if count == 1 { "" } else { "s" },
+                    bytes.len(),
+                    if (bytes.len() as u64) < needs {
+                        "cut short"
+                    } else {
+                        "with bytes after its last triangle"
+                    }
                 ),
             ));
-        } else if starts_with_solid(bytes) {
-            let text = crate::error::text_from_bytes(bytes.to_vec(), file)?;
-            parse_ascii(&text, file)?
         } else {
             return Err(InputError::file(
                 file,
@@ -79,6 +87,21 @@ impl Model {
         }
         Ok(model)
     }
+}
+
+/// Whether the file's first kilobyte reads as text (UTF-8, no NUL): an ASCII STL's does, a
+/// binary one's (its counts and floats) does not, whatever word its header begins with.
+fn looks_like_text(bytes: &[u8]) -> bool {
+    let head = &bytes[..bytes.len().min(1024)];
+    let text = match std::str::from_utf8(head) {
+        Ok(text) => text,
+        // a character cut at the kilobyte's end
+        Err(e) if e.error_len().is_none() => {
+            std::str::from_utf8(&head[..e.valid_up_to()]).unwrap_or_default()
+        }
+        Err(_) => return false,
+    };
+    !text.contains('\0')
 }
 
 fn starts_with_solid(bytes: &[u8]) -> bool {
@@ -266,6 +289,28 @@ mod tests {
     }
 
     #[test]
+    fn a_binary_file_headed_solid_that_is_cut_or_padded_says_its_size() {
+        let tris = [[[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]; 5];
+        let whole = binary(&tris, b"solid part exported by a CAD program");
+        assert_eq!(whole.len(), 334);
+        let err = |bytes: &[u8]| {
+            Model::parse_stl_bytes(bytes, "trunc.stl")
+                .unwrap_err()
+                .to_string()
+        };
+        assert_eq!(
+            err(&whole[..184]),
+            "trunc.stl: a binary STL of 5 triangles needs 334 bytes; the file has 184 (cut short)"
+        );
+        let mut padded = whole.clone();
+        padded.extend([0u8; 16]);
+        assert_eq!(
+            err(&padded),
+            "trunc.stl: a binary STL of 5 triangles needs 334 bytes; the file has 350 (with bytes after its last triangle)"
+        );
+    }
+
+    #[test]
     fn ascii_and_binary_give_the_same_triangles() {
         let a = Model::parse_stl_bytes(TETRA.as_bytes(), "t.stl").unwrap();
         let tris = [
@@ -294,7 +339,7 @@ mod tests {
         cut.truncate(cut.len() - 7);
         assert_eq!(
             err(&cut),
-            "m.stl: not a whole binary STL: its header says 1 triangles, which take 134 bytes, but the file has 127"
+            "m.stl: a binary STL of 1 triangle needs 134 bytes; the file has 127 (cut short)"
         );
         let nan = binary(
             &[[[0.0, f32::NAN, 0.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]],

@@ -145,3 +145,33 @@ fn a_gltf_takes_its_bin_from_the_files_at_hand() {
     let err = load_model(Some(&model), &[]).unwrap_err().to_string();
     assert!(err.contains("blender-separate.bin"), "{err}");
 }
+
+/// glTF's URIs are percent-encoded: a buffer `my%20model.bin` is the file `my model.bin`
+/// beside the model, and `%2e%2e/` (`../`) still may not leave the model's folder.
+#[test]
+fn a_gltf_buffer_address_is_percent_decoded() {
+    let dir = tempfile::tempdir().unwrap();
+    let inner = dir.path().join("inner");
+    std::fs::create_dir(&inner).unwrap();
+    let gltf = std::fs::read_to_string(writers().join("blender-separate.gltf")).unwrap();
+    let bin = std::fs::read(writers().join("blender-separate.bin")).unwrap();
+    let with_uri = |uri: &str| {
+        gltf.replace(
+            r#""uri":"blender-separate.bin""#,
+            &format!(r#""uri":"{uri}""#),
+        )
+    };
+    std::fs::write(inner.join("my model.bin"), &bin).unwrap();
+    std::fs::write(dir.path().join("outside.bin"), &bin).unwrap();
+    let load_from = |text: String| {
+        let file = inner.join("model.gltf");
+        std::fs::write(&file, text).unwrap();
+        let model = NamedBytes::read_file(&file).unwrap();
+        load_model(Some(&model), &[]).map_err(|e| e.to_string())
+    };
+    let m = load_from(with_uri("my%20model.bin")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(m.mesh.triangle_count(), expected().triangles);
+    let err = load_from(with_uri("%2e%2e/outside.bin")).unwrap_err();
+    assert!(err.contains("not outside its folder"), "{err}");
+    assert!(!err.contains('\n'), "one line: {err}");
+}

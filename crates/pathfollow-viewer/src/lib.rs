@@ -87,6 +87,9 @@ pub struct ViewerOptions {
     pub model: Option<Source>,
     /// The files the model names, at hand (the page fetches them beside its `model=`).
     pub companions: Vec<pathfollow_io::scene::NamedBytes>,
+    /// What the front end could not take of how it was asked to start (the page's address
+    /// parameters), one line each, shown in the panel.
+    pub notes: Vec<String>,
     /// Draw the model in this one colour (linear RGBA) instead of its own.
     pub model_color: Option<glam::Vec4>,
     /// Ignore the tilts of the control-point file.
@@ -133,6 +136,8 @@ pub struct Viewer {
     /// Seconds a frame, smoothed.
     frame_time: f64,
     report: Arc<Mutex<Report>>,
+    /// [`ViewerOptions::notes`].
+    start_notes: Vec<String>,
 }
 
 impl Viewer {
@@ -173,6 +178,7 @@ impl Viewer {
             started: None,
             frame_time: 0.0,
             report,
+            start_notes: options.notes,
         };
         viewer.publish_status();
         if let Some(u) = options.at {

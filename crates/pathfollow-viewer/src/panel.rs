@@ -72,7 +72,7 @@ impl Viewer {
         {
             ui.colored_label(ERROR_RED, e);
         }
-        for note in &self.session.notes {
+        for note in self.start_notes.iter().chain(&self.session.notes) {
             ui.small(note);
         }
         let Some(l) = &self.session.loaded else {

@@ -654,12 +654,28 @@ fn bad_models() {
         (
             "cut.stl",
             &cut[..120],
-            "cut.stl: not a whole binary STL: its header says 1 triangles, which take 134 bytes, but the file has 120",
+            "cut.stl: a binary STL of 1 triangle needs 134 bytes; the file has 120 (cut short)",
         ),
         (
             "empty.stl",
             b"solid nothing\nendsolid nothing\n",
             "empty.stl: no triangles in this STL file",
+        ),
+        // files that are no models at all say what they are and what is read
+        (
+            "f30.png",
+            b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR",
+            "f30.png: not a model (a PNG image); pathfollow reads OBJ, STL, glTF and GLB",
+        ),
+        (
+            "spiral.txt",
+            b"# x y z\n0 0 0\n10 0 5\n10 10 10\n0 10 15\n",
+            "spiral.txt: not a model: it holds control points (numbers only, no `v` or `f` lines); give it as the path",
+        ),
+        (
+            "nothing.obj",
+            b"",
+            "nothing.obj: an empty file, not a model; pathfollow reads OBJ, STL, glTF and GLB",
         ),
     ];
     for (name, text, message) in cases {
@@ -1206,5 +1222,86 @@ fn every_flag_help_lists_every_value_the_code_accepts() {
         let same = pathfollow(&["sample", "--count", "2", "--method", name]);
         assert!(o.status.success(), "{}", stderr(&o));
         assert_eq!(stdout(&o), stdout(&same), "--method {letter}");
+    }
+}
+
+/// Every kind of failure the binary reports for bad input, read or written, or a bad
+/// combination of arguments: one line, exit status 2, and nothing of the machinery (no
+/// `os error`, no source path, no debug form or Rust type name).
+#[test]
+fn every_failure_is_one_plain_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let file = |name: &str, bytes: &[u8]| {
+        let p = d.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        p.to_str().unwrap().to_owned()
+    };
+    let good = file("good.txt", b"0 0 0\n1 1 0\n2 0 1\n3 1 1\n4 0 0\n");
+    let missing = d.join("missing.txt").to_str().unwrap().to_owned();
+    let folder = d.to_str().unwrap().to_owned();
+    let bad_line = file("bad.txt", b"0 0 0\n1 x 1\n");
+    let too_few = file("few.txt", b"0 0 0\n1 1 1\n");
+    let comma = file("comma.txt", b"0 0 0\n1 1 1\n10 0 3,5\n3 3 3\n");
+    let png = file("picture.png", b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR");
+    let not_obj = file("words.obj", b"this is not a model\n");
+    let bad_json = file("broken.gltf", b"{\"asset\": ");
+    let no_bin = file(
+        "alone.gltf",
+        br#"{"asset":{"version":"2.0"},"buffers":[{"byteLength":4,"uri":"gone.bin"}]}"#,
+    );
+    let outside = file(
+        "outside.gltf",
+        br#"{"asset":{"version":"2.0"},"buffers":[{"byteLength":4,"uri":"%2e%2e/x.bin"}]}"#,
+    );
+    let mut cut = vec![0u8; 84 + 50];
+    cut[..5].copy_from_slice(b"solid");
+    cut[80] = 5;
+    let cut = file("cut.stl", &cut);
+    let into_missing = d
+        .join("no/such/folder/out.csv")
+        .to_str()
+        .unwrap()
+        .to_owned();
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["sample", "--path", &missing],
+        vec!["sample", "--path", &folder],
+        vec!["sample", "--path", &bad_line],
+        vec!["compare", "--path", &too_few],
+        vec!["info", "--path", &comma],
+        vec!["info", "--model", &missing],
+        vec!["info", "--model", &png],
+        vec!["info", "--model", &not_obj],
+        vec!["info", "--model", &bad_json],
+        vec!["info", "--model", &no_bin],
+        vec!["info", "--model", &outside],
+        vec!["info", "--model", &cut],
+        vec!["sample", "--path", &good, "--at", "9"],
+        vec!["compare", "--path", "-", "--against", "-"],
+        vec!["export", "--path", &good, "--out", "-"],
+        vec!["export", "--path", &good, "--out", "x.obj"],
+        vec!["render", "--path", &good, "--out", "x.bmp"],
+        vec!["render", "--path", &good, "--out", "f%q.png"],
+    ];
+    // a write that fails is the machine's trouble, not the input's: status 1 (output.rs)
+    let failed_writes: Vec<Vec<&str>> =
+        vec![vec!["sample", "--path", &good, "--out", &into_missing]];
+    let machinery = [
+        "os error", "src/", ".rs:", ".cargo", "JsValue", "Error {", "Some(", "Os {", "kind:",
+        "panicked", "\\n",
+    ];
+    let expected = cases
+        .into_iter()
+        .map(|c| (c, 2))
+        .chain(failed_writes.into_iter().map(|c| (c, 1)));
+    for (args, status) in expected {
+        let o = pathfollow(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(status), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: one line: {err}");
+        assert!(err.starts_with("pathfollow: "), "{args:?}: {err}");
+        for word in machinery {
+            assert!(!err.contains(word), "{args:?}: {word:?} in {err}");
+        }
     }
 }

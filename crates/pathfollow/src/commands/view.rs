@@ -40,6 +40,8 @@ impl From<&ViewArgs> for ViewPlan {
             model_color: args.model.color,
             // the desktop reads them beside the model
             companions: Vec::new(),
+            // the command line checked every argument already
+            notes: Vec::new(),
         };
         ViewPlan {
             options,
