@@ -76,13 +76,25 @@ pub fn axis_angle(q: DQuat) -> GlRotate {
 
 /// The rotation matrix of `q`, row-major `[m00, m01, m02, m10, .., m22]`: it takes model
 /// coordinates to the world, so its columns are the model's `+X` (left), `+Y` (up) and `+Z`
-/// (nose) in world coordinates. This is the assignment's DCM `R = [w u v]` with its columns
-/// in pathfollow's canonical order (left, up, nose).
+/// (nose) in world coordinates. The assignment's DCM `R = [w u v]` ([`dcm`]) has the same
+/// axes in another order and sign: left = `-v`, up = `u`, nose = `w`.
 #[must_use]
 pub fn matrix(q: DQuat) -> [f64; 9] {
     let m = DMat3::from_quat(q.normalize());
     let (c0, c1, c2) = (m.x_axis, m.y_axis, m.z_axis);
     [c0.x, c1.x, c2.x, c0.y, c1.y, c2.y, c0.z, c1.z, c2.z]
+}
+
+/// The assignment's DCM of `q` (section 1.6), `R = [w u v]` as its three columns one after
+/// the other, `[w_x, w_y, w_z, u_x, u_y, u_z, v_x, v_y, v_z]`: `w` the nose (the tangent,
+/// `q` applied to `+Z`), `u` the up (`+Y`; for the Frenet frame along `p' × p''`) and `v = w
+/// × u` (`-X`, the model's right).
+#[must_use]
+pub fn dcm(q: DQuat) -> [f64; 9] {
+    let q = q.normalize();
+    let (w, u) = (q * DVec3::Z, q * DVec3::Y);
+    let v = w.cross(u);
+    [w.x, w.y, w.z, u.x, u.y, u.z, v.x, v.y, v.z]
 }
 
 /// How close to its singularity the middle Euler angle may come before the angles are
@@ -328,6 +340,8 @@ pub enum RotationForm {
     AxisAngle,
     /// `m00 .. m22`, row-major ([`matrix`]).
     Matrix,
+    /// The assignment's `R = [w u v]`, `w_x .. v_z` column by column ([`dcm`]).
+    Dcm,
     /// The three angles in degrees and `gimbal_lock` (0 or 1) ([`EulerSequence::angles`]).
     Euler(EulerSequence),
 }
@@ -337,7 +351,7 @@ pub enum RotationForm {
 pub enum BadForm {
     /// Not a form's name.
     #[error(
-        "`{0}` is not a rotation form: it takes quat, axis-angle, matrix, euler (yaw, pitch, roll) or euler:SEQ (such as euler:ZYX or euler:zxz)"
+        "`{0}` is not a rotation form: it takes quat, axis-angle, matrix, dcm, euler (yaw, pitch, roll) or euler:SEQ (such as euler:ZYX or euler:zxz)"
     )]
     Name(String),
     /// `euler:` with a bad sequence.
@@ -355,6 +369,7 @@ impl FromStr for RotationForm {
             "quat" => RotationForm::Quaternion,
             "axis-angle" => RotationForm::AxisAngle,
             "matrix" => RotationForm::Matrix,
+            "dcm" => RotationForm::Dcm,
             "euler" => RotationForm::Euler(EulerSequence::YAW_PITCH_ROLL),
             _ => match s.strip_prefix("euler:") {
                 Some(seq) => RotationForm::Euler(seq.parse()?),
@@ -367,7 +382,8 @@ impl FromStr for RotationForm {
 impl RotationForm {
     /// The forms' names as [`RotationForm::from_str`] reads them (`euler:SEQ` stands for
     /// any sequence).
-    pub const NAMES: [&'static str; 5] = ["quat", "axis-angle", "matrix", "euler", "euler:SEQ"];
+    pub const NAMES: [&'static str; 6] =
+        ["quat", "axis-angle", "matrix", "dcm", "euler", "euler:SEQ"];
 
     /// The most numbers a form writes (the matrix's 9).
     pub const MAX_NUMBERS: usize = 9;
@@ -380,6 +396,9 @@ impl RotationForm {
             RotationForm::AxisAngle => &["angle_deg", "ax", "ay", "az"],
             RotationForm::Matrix => &[
                 "m00", "m01", "m02", "m10", "m11", "m12", "m20", "m21", "m22",
+            ],
+            RotationForm::Dcm => &[
+                "w_x", "w_y", "w_z", "u_x", "u_y", "u_z", "v_x", "v_y", "v_z",
             ],
             RotationForm::Euler(seq) => {
                 let mut names = seq.column_names().to_vec();
@@ -409,6 +428,7 @@ impl RotationForm {
                 put(&[a.angle_deg, a.axis.x, a.axis.y, a.axis.z]);
             }
             RotationForm::Matrix => put(&matrix(q)),
+            RotationForm::Dcm => put(&dcm(q)),
             RotationForm::Euler(seq) => {
                 let e = seq.angles(q);
                 let [a, b, c] = e.degrees();

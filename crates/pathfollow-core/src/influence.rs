@@ -74,9 +74,10 @@ impl EditedStretch {
         );
         let (before, after) = (before.curve(), after.curve());
         let (b, a) = (before.control_points(), after.control_points());
-        let same = |i: usize, j: usize| {
-            b[i] == a[j] && before_tilts.map(|t| t[i]) == after_tilts.map(|t| t[j])
-        };
+        // a path without tilts has a tilt of 0 at every point
+        let tilt = |tilts: Option<&[f64]>, i: usize| tilts.map_or(0.0, |t| t[i]);
+        let same =
+            |i: usize, j: usize| b[i] == a[j] && tilt(before_tilts, i) == tilt(after_tilts, j);
         let whole = EditedStretch {
             first_segment: 0,
             before_end: before.segment_count(),

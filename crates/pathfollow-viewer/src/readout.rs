@@ -5,7 +5,7 @@ use eframe::egui;
 use glam::{DQuat, DVec3};
 use pathfollow_core::Path;
 use pathfollow_core::compare::Along;
-use pathfollow_core::forms::{EulerSequence, axis_angle, matrix};
+use pathfollow_core::forms::{EulerSequence, axis_angle, dcm};
 use pathfollow_core::frames::{Frame, Method};
 use pathfollow_render::drawing::method_color;
 
@@ -166,12 +166,13 @@ pub(super) fn readout(ui: &mut egui::Ui, m: &Moment<'_>) {
         let a = axis_angle(q);
         row(ui, "axis-angle", format!("{:.2}°", a.angle_deg));
         row(ui, "  about", v(a.axis));
-        let r = matrix(q);
-        for (i, name) in ["DCM", "", ""].into_iter().enumerate() {
+        // the assignment's R = [w u v]: its row i is (w_i, u_i, v_i)
+        let r = dcm(q);
+        for (i, name) in ["DCM [w u v]", "", ""].into_iter().enumerate() {
             row(
                 ui,
                 name,
-                format!("{:6.3} {:6.3} {:6.3}", r[3 * i], r[3 * i + 1], r[3 * i + 2]),
+                format!("{:6.3} {:6.3} {:6.3}", r[i], r[3 + i], r[6 + i]),
             );
         }
         euler_row(ui, m.sequence, q);

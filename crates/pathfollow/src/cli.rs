@@ -111,7 +111,10 @@ const SAMPLE_HELP: &str = "Columns: segment,t,u,s,x,y,z,dx,dy,dz,ddx,ddy,ddz,qx,
   axis-angle  angle_deg,ax,ay,az: glRotatef's arguments, angle in [0, 180], unit axis
               (+Z, the nose, at the identity)
   matrix      m00..m22 row-major; its columns are the model's +X (left), +Y (up) and
-              +Z (nose) in the world: the assignment's DCM [w u v] in that order
+              +Z (nose) in the world (left = -v, up = u, nose = w of the DCM below)
+  dcm         w_x,w_y,w_z,u_x,u_y,u_z,v_x,v_y,v_z: the assignment's DCM R = [w u v]
+              (section 1.6) column by column: w the nose (the tangent), u the up (with
+              --method frenet, along p' x p''), v = w x u
   euler       yaw_deg,pitch_deg,roll_deg,gimbal_lock: the object's own yaw about up (Y),
               then pitch about its left (X), then roll about its nose (Z), intrinsic
               (SciPy's YXZ); right-handed, so a positive pitch turns the nose down
@@ -374,8 +377,7 @@ pub(crate) struct SampleArgs {
     /// Orientation method.
     #[arg(long, value_name = "M", default_value = "rmf", value_parser = method_names())]
     pub method: Method,
-    /// The form of the rotation's columns: quat, axis-angle, matrix, euler or euler:SEQ
-    /// (see below).
+    /// The form of the rotation's columns (see below).
     #[arg(long, value_name = "FORM", default_value = "quat", value_parser = rotation_form_names())]
     pub rotation: RotationForm,
     #[command(flatten)]

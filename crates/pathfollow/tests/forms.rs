@@ -225,3 +225,33 @@ fn bad_forms_and_keys_are_usage_errors() {
     let err = stderr(&pathfollow(&["sample", "--rotation", "euler:xyzz"]));
     assert!(err.contains("three of X, Y, Z"), "{err}");
 }
+
+/// `--rotation dcm --method frenet` is the assignment's `R = [w u v]` of section 1.6, as a
+/// student computes it from `sample`'s own derivative columns: `w = p'`, `u = p' × p''`,
+/// `v = w × u`, each made unit.
+#[test]
+fn the_dcm_is_w_u_v_as_section_1_6_defines_them() {
+    let o = pathfollow(&["sample", "--rotation", "dcm", "--method", "frenet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = table(&stdout(&o));
+    let col = |name: String| header.iter().position(|h| *h == name).unwrap();
+    let vector =
+        |row: &[f64], [x, y, z]: [String; 3]| DVec3::new(row[col(x)], row[col(y)], row[col(z)]);
+    let named = |name: &str| ["x", "y", "z"].map(|axis| format!("{name}_{axis}"));
+    assert!(rows.len() > 50);
+    for row in &rows {
+        let d1 = vector(row, ["dx", "dy", "dz"].map(String::from));
+        let d2 = vector(row, ["ddx", "ddy", "ddz"].map(String::from));
+        let w = d1.normalize();
+        let u = d1.cross(d2).normalize();
+        let v = w.cross(u);
+        for (name, expected) in [("w", w), ("u", u), ("v", v)] {
+            let got = vector(row, named(name));
+            assert!(
+                (got - expected).length() < 1e-12,
+                "u {}: {name} is {got}, section 1.6 gives {expected}",
+                row[col("u".into())]
+            );
+        }
+    }
+}

@@ -133,3 +133,52 @@ fn a_closed_loop_reports_rmfs_closing_twist() {
         serde_json::from_str(&stdout(&pathfollow(&["compare", "--format", "json"]))).unwrap();
     assert!(open.get("rmf_closing_twist_deg").is_none());
 }
+
+/// A file without tilts is a file of tilts 0: against the same points with a tilt column of
+/// zeros nothing changed, and with one tilt of 30° only the segments that point shapes did.
+#[test]
+fn a_missing_tilt_is_a_tilt_of_zero() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let points: Vec<String> = (0..9)
+        .map(|i| format!("{i} {} {}", i % 2, (i / 2) % 2))
+        .collect();
+    let with = |tilt_of: &dyn Fn(usize) -> u32| {
+        points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| format!("{p} {}\n", tilt_of(i)))
+            .collect::<String>()
+    };
+    let plain = write(d, "plain.txt", points.join("\n").as_bytes());
+    let zeros = write(d, "zeros.txt", with(&|_| 0).as_bytes());
+    let one = write(
+        d,
+        "one.txt",
+        with(&|i| if i == 6 { 30 } else { 0 }).as_bytes(),
+    );
+    let against = |after: &std::path::Path| {
+        let o = pathfollow(&[
+            "compare",
+            "--path",
+            after.to_str().unwrap(),
+            "--against",
+            plain.to_str().unwrap(),
+            "--format",
+            "json",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_str::<serde_json::Value>(&stdout(&o)).unwrap()
+    };
+    assert!(against(&zeros)["stretch"].is_null(), "the same curve");
+    let stretch = &against(&one)["stretch"];
+    // point 6 (0-based) shapes segments 3 to 6
+    assert_eq!(
+        (
+            stretch["first_segment"].as_u64(),
+            stretch["after_end"].as_u64()
+        ),
+        (Some(3), Some(6)),
+        "{stretch}"
+    );
+}

@@ -252,7 +252,20 @@ impl RenderPlan {
         let mut animation = match self.output {
             Output::Gif => Animation::Gif(GifWriter::new(width as u16, height as u16, fps)?),
             Output::Mp4 => Animation::Mp4(Box::new(Mp4Writer::new(width, height, fps)?)),
-            Output::Sequence | Output::Png => Animation::Sequence { pattern: name },
+            Output::Png => Animation::Sequence { pattern: name },
+            Output::Sequence => {
+                // a numbered sequence is a folder's worth of files: its folder is made
+                if let Some(folder) = self.out.parent().filter(|f| !f.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(folder).map_err(|e| {
+                        anyhow::anyhow!(
+                            "{}: cannot make the folder: {}",
+                            folder.display(),
+                            pathfollow_io::plain_cause(&e)
+                        )
+                    })?;
+                }
+                Animation::Sequence { pattern: name }
+            }
         };
         for (k, &u) in us.iter().enumerate() {
             let picture = views.picture_at(renderer, target, u)?;
