@@ -26,7 +26,7 @@ use gltf::accessor::DataType;
 use pathfollow_core::mesh::{Mesh, smooth_normals};
 
 use crate::error::InputError;
-use crate::model::{MAX_MODEL_COORDINATE, Model};
+use crate::model::{Channel, Clip, MAX_MODEL_COORDINATE, Model};
 
 /// The extensions a file may require that are read here.
 const READ_EXTENSIONS: [&str; 1] = ["KHR_mesh_quantization"];
@@ -194,6 +194,8 @@ impl Model {
             file_vertices: vertices,
             objects: primitives,
             notes,
+            clips: clips(&gltf),
+            generator: gltf.as_json().asset.generator.clone(),
         })
     }
 }
@@ -558,4 +560,50 @@ pub fn decoded_uri(uri: &str) -> String {
     percent_encoding::percent_decode_str(uri)
         .decode_utf8()
         .map_or_else(|_| uri.to_owned(), std::borrow::Cow::into_owned)
+}
+
+/// The animations of `gltf`: each channel's node, property, key count and interpolation,
+/// read from the JSON alone (a sampler's input accessor gives its count, and its `max`,
+/// which glTF requires of animation inputs, the time of its last key).
+fn clips(gltf: &gltf::Document) -> Vec<Clip> {
+    use gltf::animation::{Interpolation, Property};
+    gltf.animations()
+        .map(|animation| {
+            let channels: Vec<Channel> = animation
+                .channels()
+                .map(|channel| {
+                    let target = channel.target();
+                    let node = target.node();
+                    let input = channel.sampler().input();
+                    let last_s = input
+                        .max()
+                        .and_then(|max| max.as_array()?.first()?.as_f64())
+                        .unwrap_or(0.0);
+                    Channel {
+                        node: node
+                            .name()
+                            .map_or_else(|| format!("node {}", node.index()), str::to_owned),
+                        property: match target.property() {
+                            Property::Translation => "translation",
+                            Property::Rotation => "rotation",
+                            Property::Scale => "scale",
+                            Property::MorphTargetWeights => "weights",
+                        },
+                        keys: input.count(),
+                        interpolation: match channel.sampler().interpolation() {
+                            Interpolation::Linear => "LINEAR",
+                            Interpolation::Step => "STEP",
+                            Interpolation::CubicSpline => "CUBICSPLINE",
+                        },
+                        last_s,
+                    }
+                })
+                .collect();
+            Clip {
+                name: animation.name().map(str::to_owned),
+                duration_s: channels.iter().map(|c| c.last_s).fold(0.0, f64::max),
+                channels,
+            }
+        })
+        .collect()
 }

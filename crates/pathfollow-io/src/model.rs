@@ -37,6 +37,37 @@ pub struct Model {
     /// Notes for the user (`FILE[:LINE]: note: ...`): what was left out or could not be
     /// had (a material library, glTF points and lines, a skin's animation).
     pub notes: Vec<String>,
+    /// The animations the file holds (glTF's; none in OBJ and STL), which pathfollow does
+    /// not play but `info` lists.
+    pub clips: Vec<Clip>,
+    /// The program that wrote the file, where it says (glTF's `asset.generator`).
+    pub generator: Option<String>,
+}
+
+/// One animation of a file: its name and channels.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Clip {
+    /// Its name, where it has one.
+    pub name: Option<String>,
+    /// What it moves, each channel with its keys.
+    pub channels: Vec<Channel>,
+    /// The time of its last key, seconds (the largest of its channels').
+    pub duration_s: f64,
+}
+
+/// One channel of a [`Clip`]: a property of a node, keyed.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Channel {
+    /// The node's name, or `node N` without one.
+    pub node: String,
+    /// `translation`, `rotation`, `scale` or `weights`.
+    pub property: &'static str,
+    /// Its keys (the sampler's input times).
+    pub keys: usize,
+    /// `LINEAR`, `STEP` or `CUBICSPLINE`.
+    pub interpolation: &'static str,
+    /// The time of its last key, seconds (0 where the file does not say).
+    pub last_s: f64,
 }
 
 /// The largest coordinate a model may have: single precision holds 3.4e38, and centring and

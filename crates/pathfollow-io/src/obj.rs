@@ -77,6 +77,8 @@ impl Model {
             file_vertices: reader.positions.len(),
             objects: reader.objects,
             notes: reader.notes,
+            clips: Vec::new(),
+            generator: None,
         })
     }
 }

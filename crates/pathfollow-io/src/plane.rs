@@ -108,6 +108,8 @@ impl MeshBuilder {
             },
             objects: 1,
             notes: Vec::new(),
+            clips: Vec::new(),
+            generator: None,
         }
     }
 }

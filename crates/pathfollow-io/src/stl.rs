@@ -167,6 +167,8 @@ fn parse_binary(bytes: &[u8], file: &str) -> Result<Model, InputError> {
         file_vertices: 3 * count,
         objects: 1,
         notes: Vec::new(),
+        clips: Vec::new(),
+        generator: None,
     })
 }
 
@@ -263,6 +265,8 @@ fn parse_ascii(text: &str, file: &str) -> Result<Model, InputError> {
         file_vertices: vertices,
         objects: solids,
         notes: Vec::new(),
+        clips: Vec::new(),
+        generator: None,
     })
 }
 

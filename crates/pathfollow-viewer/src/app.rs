@@ -1,6 +1,6 @@
 //! One frame of the app, in order: files changed or dropped, keys, the close dialog,
-//! playback, the interpolated keys, the panel, the views, the edit of this frame made into
-//! the scene, and the report to the platform.
+//! playback, the interpolated keys, the panel, the readout under the views, the views, the
+//! edit of this frame made into the scene, and the report to the platform.
 
 use eframe::egui;
 
@@ -107,6 +107,26 @@ impl eframe::App for Viewer {
             .default_size(340.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
+            });
+        // the readout under the views, where it shows whatever the window's height; on the
+        // page, above the page's own controls along its bottom edge
+        let below = if cfg!(target_arch = "wasm32") { 26 } else { 4 };
+        egui::Panel::bottom("readout")
+            .resizable(false)
+            .frame(
+                egui::Frame::side_top_panel(ui.style()).inner_margin(egui::Margin {
+                    left: 8,
+                    right: 8,
+                    top: 4,
+                    bottom: below,
+                }),
+            )
+            .show(ui, |ui| {
+                // rows close together: the strip takes as little of the views as it can
+                ui.spacing_mut().item_spacing.y = 1.0;
+                ui.spacing_mut().interact_size.y = 16.0;
+                self.readout_ui(ui);
+                self.readout_shown = ui.min_rect().max.y <= ui.ctx().content_rect().max.y;
             });
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)

@@ -138,6 +138,8 @@ pub struct Viewer {
     report: Arc<Mutex<Report>>,
     /// [`ViewerOptions::notes`].
     start_notes: Vec<String>,
+    /// Whether the last frame showed every row of the readout inside the window.
+    readout_shown: bool,
 }
 
 impl Viewer {
@@ -179,6 +181,7 @@ impl Viewer {
             frame_time: 0.0,
             report,
             start_notes: options.notes,
+            readout_shown: false,
         };
         viewer.publish_status();
         if let Some(u) = options.at {

@@ -1,6 +1,7 @@
 //! The side panel: the editor's part (at the top in edit mode), playback, the settings and
 //! keys, the files with their controls (the platform's way of choosing them), errors and
-//! notes, the platform's extras, the readout of the object and the plots.
+//! notes, the platform's extras and the plots; and the readout of the object, the strip
+//! under the views.
 
 use eframe::egui;
 use pathfollow_core::frames::Method;
@@ -44,7 +45,12 @@ impl Viewer {
             self.influence_ui(ui);
             ui.separator();
         }
-        self.playback.ui(ui);
+        let u = self
+            .session
+            .loaded
+            .as_ref()
+            .map(|l| self.session.u(&l.path, &self.playback));
+        self.playback.ui(ui, u);
         ui.separator();
         self.settings.ui(ui);
         self.key_options.ui(ui);
@@ -93,7 +99,7 @@ impl Viewer {
             self.editor_ui(ui);
         }
         ui.separator();
-        self.readout_ui(ui);
+        self.plots_ui(ui);
     }
 
     /// What the last gesture did to each method, and the flips born and gone while editing.
@@ -127,7 +133,8 @@ impl Viewer {
     }
 
     /// Where the object is and how it is turned, then the plots.
-    fn readout_ui(&self, ui: &mut egui::Ui) {
+    /// The readout of the object now (the strip under the views).
+    pub(crate) fn readout_ui(&self, ui: &mut egui::Ui) {
         let Some(l) = &self.session.loaded else {
             return;
         };
@@ -168,7 +175,16 @@ impl Viewer {
                 frame_time: self.frame_time,
             },
         );
-        ui.separator();
+    }
+
+    /// The plots along the path, and the keys' error where they are on.
+    fn plots_ui(&self, ui: &mut egui::Ui) {
+        let Some(l) = &self.session.loaded else {
+            return;
+        };
+        let u = self.session.u(&l.path, &self.playback);
+        let method = self.settings.method;
+        let keyed = self.interpolated.as_ref().filter(|_| self.key_options.on);
         if l.stale {
             ui.small("the plots show the path before this drag: they follow when it ends");
         }

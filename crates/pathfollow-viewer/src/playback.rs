@@ -79,8 +79,8 @@ impl Playback {
         }
     }
 
-    /// Its part of the panel.
-    pub(super) fn ui(&mut self, ui: &mut egui::Ui) {
+    /// Its part of the panel; `u` where the object is now (on a path).
+    pub(super) fn ui(&mut self, ui: &mut egui::Ui, u: Option<f64>) {
         ui.horizontal(|ui| {
             if ui
                 .button(if self.playing { "pause" } else { "play" })
@@ -92,7 +92,17 @@ impl Playback {
             ui.radio_value(&mut self.mode, PlayMode::Loop, "loop");
             ui.radio_value(&mut self.mode, PlayMode::PingPong, "ping-pong");
         });
-        ui.add(egui::Slider::new(&mut self.progress, 0.0..=1.0).text("along the path"));
+        // the slider is the fraction of the run; the label says of what, and the u it is at
+        // (what --at and the page's u= take)
+        let of = match self.timing {
+            Timing::Speed => "of the length",
+            Timing::Param => "of u",
+        };
+        let label = match u {
+            Some(u) => format!("{of}: u {u:.2}"),
+            None => format!("along the path, {of}"),
+        };
+        ui.add(egui::Slider::new(&mut self.progress, 0.0..=1.0).text(label));
         ui.add(egui::Slider::new(&mut self.seconds_per_run, 1.0..=60.0).text("seconds a run"));
         ui.horizontal(|ui| {
             ui.label("timing");

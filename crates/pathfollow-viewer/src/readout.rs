@@ -130,78 +130,91 @@ pub(super) struct Moment<'a> {
     pub(super) frame_time: f64,
 }
 
-/// One row of the readout grid.
+/// One row of the readout grid: its name, and its value in a narrow fixed-width type (the
+/// strip holds three columns of them beside each other).
 fn row(ui: &mut egui::Ui, key: &str, value: String) {
     ui.label(key);
-    ui.monospace(value);
+    ui.label(egui::RichText::new(value).monospace().size(11.5));
     ui.end_row();
 }
 
-/// The readout grid: where the object is, its frame, and its orientation in the
-/// assignment's forms (quaternion, axis-angle, the DCM, Euler angles with their nearness to
-/// gimbal lock).
+/// The readout, in three columns side by side (a strip under the views): where the object
+/// is and its frame; its orientation as a quaternion, an axis-angle and the DCM; the Euler
+/// angles with their nearness to gimbal lock, how near the method is to breaking, the keys,
+/// the fallbacks and the frame time.
 pub(super) fn readout(ui: &mut egui::Ui, m: &Moment<'_>) {
     let at = m.path.locate(m.u);
     let e = m.path.eval(m.u);
     let v = |v: DVec3| format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z);
-    egui::Grid::new("readout").num_columns(2).show(ui, |ui| {
-        row(ui, "segment, t", format!("{}, {:.4}", at.segment, at.t));
-        row(
-            ui,
-            "u, s",
-            format!("{:.4}, {:.3}", m.u, m.path.length_at(m.u)),
-        );
-        row(ui, "position", v(e.position));
-        row(ui, "tangent p'", v(e.d1));
-        row(ui, "forward", v(m.frame.forward));
-        row(ui, "up", v(m.frame.up));
-        row(ui, "left", v(m.frame.left()));
-        // every value as narrow as the position's, so that the panel keeps its width
-        let q = m.rotation;
-        row(
-            ui,
-            "quaternion",
-            format!("({:.3}, {:.3}, {:.3}, {:.3})", q.x, q.y, q.z, q.w),
-        );
-        let a = axis_angle(q);
-        row(ui, "axis-angle", format!("{:.2}°", a.angle_deg));
-        row(ui, "  about", v(a.axis));
-        // the assignment's R = [w u v]: its row i is (w_i, u_i, v_i)
-        let r = dcm(q);
-        for (i, name) in ["DCM [w u v]", "", ""].into_iter().enumerate() {
-            row(
-                ui,
-                name,
-                format!("{:6.3} {:6.3} {:6.3}", r[i], r[3 + i], r[6 + i]),
-            );
-        }
-        euler_row(ui, m.sequence, q);
-        if let Some(tilt) = m.path.tilt() {
-            row(ui, "tilt", format!("{:.2}°", tilt.degrees_at(m.u)));
-        }
-        row(ui, "near its limit", format!("{:.2}", m.danger.0));
-        row(ui, "  what breaks it", m.danger.1.clone());
-        if let Some((way, error)) = m.keyed {
-            row(
-                ui,
-                &format!("{way} keys"),
-                format!("{error:.3}° from the exact frame"),
-            );
-        }
-        row(
-            ui,
-            "fallbacks",
-            format!("{} of {} samples", m.fallbacks, m.samples),
-        );
-        row(
-            ui,
-            "frame time",
-            format!(
-                "{:.1} ms ({:.0} frames/s)",
-                m.frame_time * 1e3,
-                1.0 / m.frame_time.max(1e-9)
-            ),
-        );
+    let q = m.rotation;
+    ui.columns(3, |columns| {
+        egui::Grid::new("readout where")
+            .num_columns(2)
+            .show(&mut columns[0], |ui| {
+                row(ui, "segment, t", format!("{}, {:.4}", at.segment, at.t));
+                row(
+                    ui,
+                    "u, s",
+                    format!("{:.4}, {:.3}", m.u, m.path.length_at(m.u)),
+                );
+                row(ui, "position", v(e.position));
+                row(ui, "tangent p'", v(e.d1));
+                if let Some(tilt) = m.path.tilt() {
+                    row(ui, "tilt", format!("{:.2}°", tilt.degrees_at(m.u)));
+                }
+                row(ui, "forward", v(m.frame.forward));
+                row(ui, "up", v(m.frame.up));
+                row(ui, "left", v(m.frame.left()));
+            });
+        egui::Grid::new("readout forms")
+            .num_columns(2)
+            .show(&mut columns[1], |ui| {
+                row(
+                    ui,
+                    "quaternion",
+                    format!("({:.3}, {:.3}, {:.3}, {:.3})", q.x, q.y, q.z, q.w),
+                );
+                let a = axis_angle(q);
+                row(ui, "axis-angle", format!("{:.2}°", a.angle_deg));
+                row(ui, "  about", v(a.axis));
+                // the assignment's R = [w u v]: its row i is (w_i, u_i, v_i)
+                let r = dcm(q);
+                for (i, name) in ["DCM [w u v]", "", ""].into_iter().enumerate() {
+                    row(
+                        ui,
+                        name,
+                        format!("{:6.3} {:6.3} {:6.3}", r[i], r[3 + i], r[6 + i]),
+                    );
+                }
+            });
+        egui::Grid::new("readout method")
+            .num_columns(2)
+            .show(&mut columns[2], |ui| {
+                euler_row(ui, m.sequence, q);
+                row(ui, "near its limit", format!("{:.2}", m.danger.0));
+                row(ui, "  what breaks it", m.danger.1.clone());
+                if let Some((way, error)) = m.keyed {
+                    row(
+                        ui,
+                        &format!("{way} keys"),
+                        format!("{error:.3}° from the exact frame"),
+                    );
+                }
+                row(
+                    ui,
+                    "fallbacks",
+                    format!("{} of {} samples", m.fallbacks, m.samples),
+                );
+                row(
+                    ui,
+                    "frame time",
+                    format!(
+                        "{:.1} ms ({:.0} frames/s)",
+                        m.frame_time * 1e3,
+                        1.0 / m.frame_time.max(1e-9)
+                    ),
+                );
+            });
     });
 }
 

@@ -47,7 +47,7 @@ pub type Flips = Arc<Vec<(Method, f64)>>;
 /// `{"points": [[x, y] or null, ...], "selected": [i, ...], "edits": n, "dirty": b,
 /// "edit": b, "keys": {...} or null, "flips": [{"method": M, "u": U}, ...], "influence":
 /// {M: {"from": U, "to": U, "tail_roll_deg": A}, ...} or null, "announcements": [line,
-/// ...]}`; each field alone is the
+/// ...], "readout": b}`; each field alone is the
 /// page's attribute of its name.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct EditState {
@@ -70,6 +70,8 @@ pub struct EditState {
     pub influence: Influence,
     /// The panel's lines of flips born and gone while editing, newest last.
     pub announcements: Vec<String>,
+    /// Whether every row of the readout shows inside the window.
+    pub readout: bool,
 }
 
 /// Control points' places, `[x, y]` in points (the page's CSS pixels) from the window's top
@@ -303,6 +305,7 @@ impl Viewer {
             ),
             influence: Influence(influence),
             announcements: session.announcements.clone(),
+            readout: self.readout_shown,
         })
     }
 
@@ -369,6 +372,7 @@ mod tests {
                 tail_roll_deg: None,
             }]),
             announcements: vec!["frenet: flip born at u 1.60".into()],
+            readout: true,
         };
         let v: serde_json::Value = serde_json::from_str(&json(&state)).unwrap();
         assert_eq!(v["points"][0][0].as_f64().unwrap() as f32, 12.3);

@@ -336,8 +336,9 @@ fn wire_save_and_leave() {
 /// `[x, y]` in CSS pixels of the page, `null` where not shown), `data-selected`,
 /// `data-edits`, `data-dirty`, `data-edit` (edit mode on), `data-keys` (the interpolated
 /// keys shown, or `null`), `data-flips` (every method's flips, `[{"method", "u"}]`),
-/// `data-influence` (what the last gesture did to each method) and `data-announcements`
-/// (the panel's lines of flips born and gone).
+/// `data-influence` (what the last gesture did to each method), `data-announcements`
+/// (the panel's lines of flips born and gone) and `data-readout` (1 where every row of the
+/// readout shows).
 fn set_edit_attributes(state: &crate::EditState) {
     use crate::state::json;
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
@@ -373,6 +374,7 @@ fn set_edit_attributes(state: &crate::EditState) {
     let _ = e.set_attribute("data-flips", &json(&state.flips));
     let _ = e.set_attribute("data-influence", &json(&state.influence));
     let _ = e.set_attribute("data-announcements", &json(&state.announcements));
+    let _ = e.set_attribute("data-readout", if state.readout { "1" } else { "0" });
 }
 
 /// Sets the status element's `data-notes`: what was wrong with the address's parameters,

@@ -174,6 +174,10 @@ rotation the orientation, exactly as `pathfollow sample` reports them (linear ke
 to --model-size of the path's size unless --keep-model-size. glTF is +Y up like
 pathfollow; Blender's importer turns it into its Z-up scene by itself.
 
+To check a file: `pathfollow info --model FILE` lists its clips, their channels, key counts
+and durations, and names pathfollow's own exports; the Khronos glTF validator
+(`npx gltf-validator FILE`) checks it against the specification.
+
 Examples:
   pathfollow export --out spiral.glb
   pathfollow export --model f16.obj --path heart.txt --closed --timing speed --out heart.glb

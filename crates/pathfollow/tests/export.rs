@@ -611,3 +611,50 @@ fn a_coloured_model_exports_its_colours_cleanly() {
     }
     assert_validate_cleanly(&files);
 }
+
+/// `info --model` of `export --all-methods` lists the five clips, each with its keys, and
+/// names the file as pathfollow's export.
+#[test]
+fn info_lists_the_clips_of_an_export() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("anim.glb");
+    let o = pathfollow(&[
+        "export",
+        "--all-methods",
+        "--duration",
+        "4",
+        "--fps",
+        "5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let o = pathfollow(&["info", "--model", out.to_str().unwrap(), "--format", "json"]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(doc["generator"].as_str().unwrap().starts_with("pathfollow"));
+    let clips = doc["animations"].as_array().unwrap();
+    let names: Vec<&str> = clips.iter().map(|c| c["name"].as_str().unwrap()).collect();
+    let mut expected: Vec<&str> = pathfollow_core::Method::ALL
+        .iter()
+        .map(|m| m.name())
+        .collect();
+    let mut sorted = names.clone();
+    sorted.sort_unstable();
+    expected.sort_unstable();
+    assert_eq!(sorted, expected);
+    for clip in clips {
+        assert_eq!(clip["duration_s"], 4.0, "{clip}");
+        let channels = clip["channels"].as_array().unwrap();
+        let properties: Vec<&str> = channels
+            .iter()
+            .map(|c| c["property"].as_str().unwrap())
+            .collect();
+        assert_eq!(properties, ["translation", "rotation"], "{clip}");
+        // a key every 1/5 s from 0 to 4 s
+        assert!(channels.iter().all(|c| c["keys"] == 21), "{clip}");
+    }
+    let text =
+        String::from_utf8(pathfollow(&["info", "--model", out.to_str().unwrap()]).stdout).unwrap();
+    assert!(text.contains("5 clips, pathfollow's export"), "{text}");
+}

@@ -206,7 +206,7 @@ fn bad_forms_and_keys_are_usage_errors() {
     for (args, flag) in [
         (&["sample", "--rotation", "euler:xyzz"][..], "--rotation"),
         (&["sample", "--rotation", "euler:XyZ"], "--rotation"),
-        (&["sample", "--rotation", "dcm"], "--rotation"),
+        (&["sample", "--rotation", "dcm:wuv"], "--rotation"),
         (&["compare", "--keys", "0"], "--keys"),
         (&["compare", "--keys", "nan"], "--keys"),
         (&["compare", "--keys", "4", "--euler", "xx"], "--euler"),

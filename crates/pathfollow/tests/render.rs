@@ -289,3 +289,69 @@ fn a_model_is_drawn_in_its_colours_or_the_one_given() {
         "{err}"
     );
 }
+
+/// The model stays readable along the whole path: in a light grey, no face of the plane
+/// (and of the course's F-16, where it is there) is darker than a mid grey at any of several
+/// places on the spiral, however it turns from the light.
+#[test]
+fn no_face_of_the_model_is_darker_than_a_readable_grey() {
+    let dir = tempfile::tempdir().unwrap();
+    let f16 = common::testdata().map(|d| d.join("models/f16.obj"));
+    let mut models = vec![None];
+    models.extend(f16.as_deref().and_then(std::path::Path::to_str).map(Some));
+    for (model, u) in models
+        .into_iter()
+        .flat_map(|m| ["1", "3", "5", "7"].map(|u| (m, u)))
+    {
+        let out = dir.path().join(format!("model-{u}.png"));
+        let mut args = vec!["render"];
+        if let Some(model) = model {
+            args.extend(["--model", model]);
+        }
+        let Some(o) = render(
+            &[
+                &args[..],
+                &[
+                    "--at",
+                    u,
+                    "--size",
+                    "320x240",
+                    "--model-size",
+                    "0.8",
+                    "--model-colour",
+                    "#c0c0c0",
+                    "--no-control-polygon",
+                    "--no-grid",
+                    "--tangents",
+                    "0",
+                    "--out",
+                    out.to_str().unwrap(),
+                ],
+            ]
+            .concat(),
+        ) else {
+            return;
+        };
+        assert!(o.status.success(), "{}", common::stderr(&o));
+        let img = image::open(&out).unwrap().to_rgb8();
+        // the model's pixels: grey, darker than the background
+        let lumas: Vec<f64> = img
+            .pixels()
+            .map(|p| p.0.map(f64::from))
+            .filter(|[r, g, b]| (r - g).abs() < 12.0 && (g - b).abs() < 12.0)
+            .map(|[r, g, b]| 0.2126 * r + 0.7152 * g + 0.0722 * b)
+            .filter(|&l| l < 235.0)
+            .collect();
+        assert!(
+            lumas.len() > 200,
+            "u {u}: the model shows ({} pixels)",
+            lumas.len()
+        );
+        let dark = lumas.iter().filter(|&&l| l < 100.0).count();
+        assert!(
+            dark * 100 <= lumas.len(),
+            "{model:?} u {u}: {dark} of {} model pixels darker than a readable grey",
+            lumas.len()
+        );
+    }
+}

@@ -94,8 +94,8 @@ fn compare_mode_shows_five_labelled_views() {
     );
     let img = image::open(&shot).unwrap().to_rgba8();
     let (w, h) = img.dimensions();
-    // the views fill the window left of the panel: 3 columns and 2 rows, each label in its
-    // cell's top-left corner, in the method's colour
+    // the views fill the window left of the panel and above the readout's strip: 3 columns
+    // and 2 rows, each label in its cell's top-left corner, in the method's colour
     let colors: [(&str, [u8; 3], (u32, u32)); 5] = [
         ("axis-angle", [229, 76, 63], (0, 0)),
         ("frenet", [242, 178, 25], (1, 0)),
@@ -112,7 +112,17 @@ fn compare_mode_shows_five_labelled_views() {
         })
         .unwrap()
         + 1;
-    let (cell_w, cell_h) = (views_width / 3, h / 2);
+    // the strip starts where the scene's light background ends down the first column
+    let views_height = (0..h)
+        .rev()
+        .find(|&y| {
+            let p = img.get_pixel(2, y);
+            p[0] > 230 && p[1] > 230
+        })
+        .unwrap()
+        + 1;
+    assert!(views_height < h, "the readout's strip is under the views");
+    let (cell_w, cell_h) = (views_width / 3, views_height / 2);
     for (method, rgb, (cx, cy)) in colors {
         let found = (0..cell_w / 2).any(|x| {
             (0..cell_h / 8).any(|y| {
@@ -703,4 +713,51 @@ fn interpolated_keys_are_chosen_in_the_panel() {
     assert!(s["keys"]["error_deg"].as_f64().unwrap() < 2.0, "{s}");
     eprintln!("at u 2.2, two keys a segment: slerp {slerp}°, euler {euler}° from the exact frame");
     drop(child);
+}
+
+/// At the window's own size (1280x720) the readout shows whole, its Euler rows included,
+/// in the strip under the views.
+#[test]
+fn the_readout_shows_whole_at_1280_by_720() {
+    let Some(display) = display() else { return };
+    let _turn = POINTER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = tempfile::tempdir().unwrap();
+    let state_file = dir.path().join("state.json");
+    let shot = dir.path().join("window.png");
+    let (mut viewer, _window) = watched_viewer(
+        &display,
+        &[
+            "--at",
+            "3",
+            "--quit-after",
+            "8",
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ],
+        &state_file,
+    );
+    state_when(&state_file, "every row of the readout shows", |s| {
+        s["readout"] == true
+    });
+    assert!(viewer.0.wait().unwrap().success());
+    let img = image::open(&shot).unwrap().to_rgb8();
+    let (w, h) = img.dimensions();
+    assert_eq!((w, h), (1280, 720));
+    // the strip: the panel's dark ground under the views, with the rows' light text
+    let (mut dark, mut text, mut all) = (0, 0, 0);
+    for y in h - 120..h - 10 {
+        for x in 0..w * 2 / 3 {
+            let [r, g, b] = img.get_pixel(x, y).0.map(f64::from);
+            let luma = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+            all += 1;
+            dark += usize::from(luma < 60.0);
+            text += usize::from(luma > 100.0);
+        }
+    }
+    assert!(
+        dark * 10 > all * 7 && text * 100 > all,
+        "the strip under the views: {dark} dark and {text} light of {all} pixels"
+    );
 }

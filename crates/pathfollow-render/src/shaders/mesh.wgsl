@@ -53,6 +53,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let fill = max(dot(n, view), 0.0);
     let h = normalize(key + view);
     let specular = pow(max(dot(n, h), 0.0), 40.0) * 0.25;
-    let light = 0.22 + 0.55 * diffuse + 0.30 * fill;
+    // a key light, a fill from the eye and ambient enough that no face is darker than 0.55
+    // of its colour (the colours are written as they are, without a transfer curve: a face
+    // turned from both lights stays a readable grey), about 1 where both light it
+    let light = 0.55 + 0.30 * diffuse + 0.17 * fill;
     return vec4<f32>(color.rgb * light + vec3<f32>(specular), color.a);
 }

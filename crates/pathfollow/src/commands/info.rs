@@ -121,6 +121,10 @@ struct ModelReport<'a> {
     bbox_max: [f64; 3],
     /// Distinct colours of the model's own (0: one colour, the one it is drawn in).
     colors: usize,
+    /// The program that wrote it, where the file says.
+    generator: Option<&'a str>,
+    /// Its animations (glTF's), each with its channels and their keys.
+    animations: &'a [pathfollow_io::model::Clip],
 }
 
 /// How many distinct colours a mesh has of its own.
@@ -274,6 +278,8 @@ fn model_info(m: &Model, name: &str, format: InfoFormat) -> Result<String> {
             bbox_min: f64x3(lo),
             bbox_max: f64x3(hi),
             colors: distinct_colors(&m.mesh),
+            generator: m.generator.as_deref(),
+            animations: &m.clips,
         });
     }
     let mut s = String::new();
@@ -292,5 +298,49 @@ fn model_info(m: &Model, name: &str, format: InfoFormat) -> Result<String> {
         0 => writeln!(s, "colours:      none of its own (drawn in one colour)"),
         n => writeln!(s, "colours:      {n} of its own"),
     };
+    if let Some(generator) = &m.generator {
+        let _ = writeln!(s, "written by:   {generator}");
+    }
+    if m.clips.is_empty() {
+        return Ok(s);
+    }
+    let ours = m
+        .generator
+        .as_deref()
+        .is_some_and(|g| g.starts_with("pathfollow"));
+    let names: Vec<&str> = m.clips.iter().filter_map(|c| c.name.as_deref()).collect();
+    let _ = writeln!(
+        s,
+        "animations:   {} clip{}{}",
+        m.clips.len(),
+        if m.clips.len() == 1 { "" } else { "s" },
+        if ours {
+            format!(
+                ", pathfollow's export: the object along the path, one clip per method ({})",
+                names.join(", ")
+            )
+        } else {
+            String::new()
+        }
+    );
+    for (k, clip) in m.clips.iter().enumerate() {
+        let name = clip.name.clone().unwrap_or_else(|| format!("clip {k}"));
+        let channels: Vec<String> = clip
+            .channels
+            .iter()
+            .map(|c| {
+                format!(
+                    "{} of {} ({} keys, {})",
+                    c.property, c.node, c.keys, c.interpolation
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            "  {name}: {:.3} s, {}",
+            clip.duration_s,
+            channels.join("; ")
+        );
+    }
     Ok(s)
 }
