@@ -138,9 +138,40 @@ fn frame_benches(c: &mut Criterion) {
     }
 }
 
+/// The control points through 100,000 points (issue 34: under 20 ms), open and closed,
+/// against the points at the knots of as many control points (the reverse, a blend a
+/// point: the floor any solve stands on).
+fn through_benches(c: &mut Criterion) {
+    use pathfollow_core::through::{Ends, control_points_through, points_at_knots};
+    let mut rng = StdRng::seed_from_u64(11);
+    let mut p = DVec3::ZERO;
+    let points: Vec<DVec3> = (0..100_000)
+        .map(|_| {
+            p += DVec3::new(
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+            );
+            p
+        })
+        .collect();
+    let mut g = c.benchmark_group("through_100k");
+    g.throughput(Throughput::Elements(points.len() as u64));
+    for closed in [false, true] {
+        let name = if closed { "solve_closed" } else { "solve_open" };
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(control_points_through(&points, closed, Ends::Natural).unwrap()))
+        });
+    }
+    g.bench_function("knots_reference", |b| {
+        b.iter(|| black_box(points_at_knots(&points, false)))
+    });
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
-    targets = curve_benches, frame_benches
+    targets = curve_benches, frame_benches, through_benches
 }
 criterion_main!(benches);

@@ -59,6 +59,7 @@ pub mod numerics;
 pub mod parallel;
 pub mod path;
 pub mod ribbon;
+pub mod through;
 pub mod tilt;
 pub mod track;
 

@@ -150,6 +150,45 @@ impl ControlPoints {
         out
     }
 
+    /// The control points whose curve passes through these points (at `u = 0, 1, …`, in
+    /// file order; [`pathfollow_core::through`]), with natural ends on an open path, their
+    /// tilts made so that each point's tilt is reached at it; each control point keeps the
+    /// line of the through point it carries, for messages.
+    ///
+    /// # Errors
+    ///
+    /// [`InputError`] naming the file (too few points) or the line (a point the same as
+    /// the one before).
+    pub fn through(&self, closed: bool) -> Result<ControlPoints, InputError> {
+        use pathfollow_core::through::{Ends, ThroughError, control_points_through, tilts_through};
+        let control =
+            control_points_through(&self.points, closed, Ends::Natural).map_err(|e| match e {
+                ThroughError::Repeated { index } | ThroughError::NotFinite { index }
+                    if index < self.lines.len() =>
+                {
+                    InputError::line(&self.file, self.lines[index], e.to_string())
+                }
+                other => InputError::file(&self.file, other.to_string()),
+            })?;
+        let last = self.lines.len().saturating_sub(1);
+        let lines = (0..control.len())
+            .map(|j| {
+                let k = if closed {
+                    j.checked_sub(1).unwrap_or(last)
+                } else {
+                    j.saturating_sub(1).min(last)
+                };
+                self.lines.get(k).copied().unwrap_or(0)
+            })
+            .collect();
+        Ok(ControlPoints {
+            file: self.file.clone(),
+            points: control,
+            lines,
+            tilts: self.tilts.as_deref().map(|t| tilts_through(t, closed)),
+        })
+    }
+
     /// The path through these points, with the file's tilts where it has them and
     /// `with_tilt` (else without), with errors that name the file.
     pub fn to_path(&self, closed: bool, with_tilt: bool) -> Result<Path, InputError> {

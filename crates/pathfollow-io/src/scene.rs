@@ -46,6 +46,10 @@ pub struct LoadedPath {
     pub name: String,
     /// Notes for the user (`FILE:LINE: note: ...`): allowed, but worth knowing.
     pub notes: Vec<String>,
+    /// Where the file's points are through points ([`PathRequest::through`]): the largest
+    /// distance from one to the control point that carries it
+    /// ([`through::largest_excursion`](pathfollow_core::through::largest_excursion)).
+    pub through_excursion: Option<f64>,
 }
 
 /// Which path to load and how: the control-point file (the assignment's spiral for
@@ -58,6 +62,9 @@ pub struct PathRequest<'a> {
     pub closed: bool,
     /// Ignore the file's tilts (a fourth column).
     pub no_tilt: bool,
+    /// The file's points are points the curve passes through, at `u = 0, 1, 2, …`, rather
+    /// than control points ([`pathfollow_core::through`]); the built-in spiral's too.
+    pub through: bool,
 }
 
 /// The path `request` names, with the file's tilts where it has a fourth column (unless
@@ -82,24 +89,46 @@ pub struct PathRequest<'a> {
 /// # Ok::<(), pathfollow_io::InputError>(())
 /// ```
 pub fn load_path(request: &PathRequest<'_>) -> Result<LoadedPath, InputError> {
-    let mut loaded = read_path(request.file, request.closed)?;
+    let mut loaded = read_path(request.file, request.closed, request.through)?;
     if request.no_tilt {
         loaded.path = loaded.path.without_tilt();
     }
     Ok(loaded)
 }
 
-/// The path of `file` as [`load_path`] reads it, with its tilts.
-fn read_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, InputError> {
-    let Some(file) = file else {
-        return Ok(LoadedPath {
-            path: Path::new(builtin::spiral_curve(closed)),
-            points: None,
-            name: "the built-in spiral".to_owned(),
-            notes: Vec::new(),
-        });
+/// The path of `file` as [`load_path`] reads it, with its tilts; its points through points
+/// where `through`.
+fn read_path(
+    file: Option<&NamedBytes>,
+    closed: bool,
+    through: bool,
+) -> Result<LoadedPath, InputError> {
+    let points = match file {
+        Some(file) => ControlPoints::parse_bytes(file.bytes.clone(), &file.name)?,
+        None if through => ControlPoints {
+            file: "the built-in spiral".to_owned(),
+            points: builtin::spiral_curve(closed).control_points().to_vec(),
+            lines: Vec::new(),
+            tilts: None,
+        },
+        None => {
+            return Ok(LoadedPath {
+                path: Path::new(builtin::spiral_curve(closed)),
+                points: None,
+                name: "the built-in spiral".to_owned(),
+                notes: Vec::new(),
+                through_excursion: None,
+            });
+        }
     };
-    let points = ControlPoints::parse_bytes(file.bytes.clone(), &file.name)?;
+    let (points, through_excursion) = if through {
+        let control = points.through(closed)?;
+        let excursion =
+            pathfollow_core::through::largest_excursion(&points.points, &control.points);
+        (control, Some(excursion))
+    } else {
+        (points, None)
+    };
     let path = points.to_path(closed, true)?;
     let notes = points
         .repeated(closed)
@@ -116,6 +145,7 @@ fn read_path(file: Option<&NamedBytes>, closed: bool) -> Result<LoadedPath, Inpu
         name: points.file.clone(),
         points: Some(points),
         notes,
+        through_excursion,
     })
 }
 

@@ -182,6 +182,7 @@ fn load(files: &Files) -> Result<Made> {
             file: path_file.as_ref(),
             closed: files.closed,
             no_tilt: files.no_tilt,
+            through: false,
         },
         model: model_file.as_ref(),
         at_hand: files.companions(),

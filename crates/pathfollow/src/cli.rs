@@ -99,6 +99,9 @@ pub(crate) enum Command {
     /// Write the control points with a tilt column that makes rmf follow another method's roll.
     #[command(after_help = TILT_HELP)]
     Tilt(TiltArgs),
+    /// Convert between points the curve passes through and its control points.
+    #[command(after_help = POINTS_HELP)]
+    Points(PointsArgs),
 }
 
 const SAMPLE_HELP: &str = "Columns: segment,t,u,s,x,y,z,dx,dy,dz,ddx,ddy,ddz,qx,qy,qz,qw
@@ -219,6 +222,18 @@ Examples:
   pathfollow render --frames 120 --out frames/f%04d.png
   pathfollow render --model f16.obj --duration 10 --fps 30 --size 1280x720 --out flight.mp4";
 
+const POINTS_HELP: &str = "The assignment's curve approximates its control points. With --through,
+the file's points are points the curve passes through, one at each knot (u = 0, 1, 2,
+...), and the control points that make it so are solved for (natural ends: no bending at
+the first and last point; a closed loop wraps). The tilts of a fourth column are solved
+the same way, so each point's tilt is reached at it. Every command reads such a file
+directly with --path FILE --through.
+
+Examples:
+  pathfollow points --through hoops.txt --out hoops-control.txt
+  pathfollow points --to-through spiral.txt                  the points the spiral passes through
+  pathfollow sample --path hoops.txt --through --at 0,1,2";
+
 const TILT_HELP: &str =
     "The fourth number of each written line is the point's tilt in degrees: the roll about the
 tangent that every method's frame gets along the path, blended between the points as the
@@ -251,6 +266,10 @@ pub(crate) struct PathArgs {
     /// Ignore the tilts of the control-point file (its fourth column).
     #[arg(long)]
     pub no_tilt: bool,
+    /// The file's points are points the curve passes through (at u = 0, 1, 2, ...), not
+    /// control points: the control points are solved for (natural ends on an open path).
+    #[arg(long)]
+    pub through: bool,
 }
 
 /// `--model`, for the commands that show or export a model.
@@ -441,6 +460,25 @@ pub(crate) struct CompareArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = CompareFormat::Table)]
     pub format: CompareFormat,
+    #[command(flatten)]
+    pub out: TextOutArgs,
+}
+
+/// Arguments of `points`.
+#[derive(Debug, Args)]
+#[group(id = "points_in", required = true, multiple = false)]
+pub(crate) struct PointsArgs {
+    /// A file of points the curve passes through (as `--path` files are written; `-`:
+    /// standard input): write the control points of that curve.
+    #[arg(long, value_name = "FILE", group = "points_in")]
+    pub through: Option<PathBuf>,
+    /// A file of control points: write the points its curve passes through at u = 0, 1,
+    /// 2, ... (the reverse of --through).
+    #[arg(long = "to-through", value_name = "FILE", group = "points_in")]
+    pub to_through: Option<PathBuf>,
+    /// The path is a closed loop.
+    #[arg(long)]
+    pub closed: bool,
     #[command(flatten)]
     pub out: TextOutArgs,
 }

@@ -59,6 +59,7 @@ fn path_request<'a>(args: &PathArgs, file: Option<&'a NamedBytes>) -> PathReques
         file,
         closed: args.closed,
         no_tilt: args.no_tilt,
+        through: args.through,
     }
 }
 
@@ -104,7 +105,7 @@ pub(crate) fn load_scene(
 }
 
 /// The bytes of an input file (standard input for `-`), named as the user named it.
-fn read_input(file: &FilePath) -> Result<NamedBytes> {
+pub(crate) fn read_input(file: &FilePath) -> Result<NamedBytes> {
     if is_standard_stream(file) {
         return Ok(NamedBytes {
             name: STDIN_NAME.to_owned(),

@@ -42,6 +42,7 @@ fn main() -> ExitCode {
         Some(Command::Render(a)) => commands::render::run(a),
         Some(Command::View(a)) => commands::view::run(a),
         Some(Command::Tilt(a)) => commands::tilt::run(a),
+        Some(Command::Points(a)) => commands::points::run(a),
         None => commands::view::bare(),
     };
     match result {

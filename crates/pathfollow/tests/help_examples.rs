@@ -42,6 +42,8 @@ fn every_help_example_runs_as_written() {
     ] {
         std::fs::copy(&from, d.join(name)).unwrap();
     }
+    // the points a plane should fly through, as `points --help` names them
+    std::fs::write(d.join("hoops.txt"), "0 0 0\n4 1 0\n6 5 2\n2 8 3\n-2 6 1\n").unwrap();
     let display = std::env::var("PATHFOLLOW_TEST_DISPLAY").ok();
     let binary = env!("CARGO_BIN_EXE_pathfollow");
     let commands = [
@@ -52,6 +54,7 @@ fn every_help_example_runs_as_written() {
         &["view"],
         &["render"],
         &["tilt"],
+        &["points"],
         &["info"],
     ];
     let mut ran = 0;

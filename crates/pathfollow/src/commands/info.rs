@@ -81,6 +81,17 @@ struct PathReport<'a> {
     /// The smallest and largest tilt of the points, degrees, where the file has tilts.
     #[serde(skip_serializing_if = "Option::is_none")]
     tilt_deg: Option<[f64; 2]>,
+    /// Where the file's points are through points (`--through`): their count and the
+    /// largest distance from one to its control point.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    through: Option<ThroughReport>,
+}
+
+/// The through points of a `--through` path.
+#[derive(Serialize)]
+struct ThroughReport {
+    points: usize,
+    largest_excursion: f64,
 }
 
 /// A degenerate place of a path.
@@ -206,6 +217,10 @@ fn path_info(args: &PathArgs, format: InfoFormat) -> Result<String> {
                 u: weakest_u,
             },
             tilt_deg: tilt,
+            through: loaded.through_excursion.map(|e| ThroughReport {
+                points: through_count(curve),
+                largest_excursion: e,
+            }),
         });
     }
     let mut s = String::new();
@@ -215,6 +230,13 @@ fn path_info(args: &PathArgs, format: InfoFormat) -> Result<String> {
         "open curve"
     };
     let _ = writeln!(s, "path:            {}", loaded.name);
+    if let Some(excursion) = loaded.through_excursion {
+        let _ = writeln!(
+            s,
+            "through points:  {} (the curve passes through them, at u = 0, 1, ...; the control points are solved for, up to {excursion:.6} from them)",
+            through_count(curve)
+        );
+    }
     let _ = writeln!(
         s,
         "control points:  {} ({kind})",
@@ -343,4 +365,11 @@ fn model_info(m: &Model, name: &str, format: InfoFormat) -> Result<String> {
         );
     }
     Ok(s)
+}
+
+/// The through points of a curve whose control points were solved for them: one at each
+/// knot.
+fn through_count(curve: &pathfollow_core::UniformCubicBSpline) -> usize {
+    let n = curve.control_points().len();
+    if curve.is_closed() { n } else { n - 2 }
 }
