@@ -179,9 +179,10 @@ try {
   await picture(glb.page, "loop-glb");
   await glb.page.close();
   // a .gltf and an OBJ by address fetch the .bin and the .mtl they name from beside them,
-  // and are drawn in their materials' colours
+  // and are drawn in their materials' colours (paused at one place: what shows of the red
+  // half should not depend on how far playback got)
   for (const model of ["blender-separate.gltf", "blender.obj"]) {
-    const named = await open(`?path=fixtures/loop.txt&closed=1&model=writers/${model}`);
+    const named = await open(`?path=fixtures/loop.txt&closed=1&model=writers/${model}&u=0.5`);
     check(named.status === "ready: 6 control points, 6 segments, rmf", `model=${model} (${named.status})`);
     const npic = await picture(named.page, `loop-${model}`);
     const red = countWhere(npic, ([r, g, b]) => r > 90 && 3 * g < r && 3 * b < r, views);
@@ -488,6 +489,26 @@ try {
     }
   }
   await sp.close();
+
+  // 8b. the page's own line (status, file input, save button) lies outside the canvas, at
+  // the usual sizes: nothing of the views is covered
+  for (const [width, height] of [[1280, 720], [800, 600]]) {
+    const sized = await browser.newPage({ viewport: { width, height } });
+    await sized.goto(`${base}/?compare=1&curve=danger&u=4.5`);
+    await waitStatus(sized, /^ready/, 120000);
+    const boxes = await sized.evaluate(() =>
+      ["pathfollow-canvas", "pathfollow-status", "pathfollow-open", "pathfollow-save"].map((id) => {
+        const r = document.getElementById(id).getBoundingClientRect();
+        return { id, left: r.left, top: r.top, right: r.right, bottom: r.bottom };
+      }));
+    const [canvas, ...own] = boxes;
+    const overlaps = own.filter((b) => b.left < canvas.right && b.right > canvas.left
+      && b.top < canvas.bottom && b.bottom > canvas.top);
+    check(overlaps.length === 0 && own.every((b) => b.bottom <= height),
+      `${width}x${height}: the page's own line is beside the canvas, not over it (${JSON.stringify(overlaps.map((b) => b.id))})`);
+    await picture(sized, `page-${width}x${height}`);
+    await sized.close();
+  }
 
   // 9. failures in plain words: an address on another site, a missing path, a missing
   // model: one line starting `error:`, no debug form or stack on the page; bad parameters

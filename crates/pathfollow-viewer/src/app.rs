@@ -108,9 +108,7 @@ impl eframe::App for Viewer {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
             });
-        // the readout under the views, where it shows whatever the window's height; on the
-        // page, above the page's own controls along its bottom edge
-        let below = if cfg!(target_arch = "wasm32") { 26 } else { 4 };
+        // the readout under the views, where it shows whatever the window's height
         egui::Panel::bottom("readout")
             .resizable(false)
             .frame(
@@ -118,7 +116,7 @@ impl eframe::App for Viewer {
                     left: 8,
                     right: 8,
                     top: 4,
-                    bottom: below,
+                    bottom: 4,
                 }),
             )
             .show(ui, |ui| {

@@ -146,76 +146,93 @@ pub(super) fn readout(ui: &mut egui::Ui, m: &Moment<'_>) {
     let at = m.path.locate(m.u);
     let e = m.path.eval(m.u);
     let v = |v: DVec3| format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z);
-    let q = m.rotation;
-    ui.columns(3, |columns| {
-        egui::Grid::new("readout where")
-            .num_columns(2)
-            .show(&mut columns[0], |ui| {
-                row(ui, "segment, t", format!("{}, {:.4}", at.segment, at.t));
-                row(
-                    ui,
-                    "u, s",
-                    format!("{:.4}, {:.3}", m.u, m.path.length_at(m.u)),
-                );
-                row(ui, "position", v(e.position));
-                row(ui, "tangent p'", v(e.d1));
-                if let Some(tilt) = m.path.tilt() {
-                    row(ui, "tilt", format!("{:.2}°", tilt.degrees_at(m.u)));
-                }
-                row(ui, "forward", v(m.frame.forward));
-                row(ui, "up", v(m.frame.up));
-                row(ui, "left", v(m.frame.left()));
-            });
-        egui::Grid::new("readout forms")
-            .num_columns(2)
-            .show(&mut columns[1], |ui| {
-                row(
-                    ui,
-                    "quaternion",
-                    format!("({:.3}, {:.3}, {:.3}, {:.3})", q.x, q.y, q.z, q.w),
-                );
-                let a = axis_angle(q);
-                row(ui, "axis-angle", format!("{:.2}°", a.angle_deg));
-                row(ui, "  about", v(a.axis));
-                // the assignment's R = [w u v]: its row i is (w_i, u_i, v_i)
-                let r = dcm(q);
-                for (i, name) in ["DCM [w u v]", "", ""].into_iter().enumerate() {
-                    row(
-                        ui,
-                        name,
-                        format!("{:6.3} {:6.3} {:6.3}", r[i], r[3 + i], r[6 + i]),
-                    );
-                }
-            });
-        egui::Grid::new("readout method")
-            .num_columns(2)
-            .show(&mut columns[2], |ui| {
-                euler_row(ui, m.sequence, q);
-                row(ui, "near its limit", format!("{:.2}", m.danger.0));
-                row(ui, "  what breaks it", m.danger.1.clone());
-                if let Some((way, error)) = m.keyed {
-                    row(
-                        ui,
-                        &format!("{way} keys"),
-                        format!("{error:.3}° from the exact frame"),
-                    );
-                }
-                row(
-                    ui,
-                    "fallbacks",
-                    format!("{} of {} samples", m.fallbacks, m.samples),
-                );
-                row(
-                    ui,
-                    "frame time",
-                    format!(
-                        "{:.1} ms ({:.0} frames/s)",
-                        m.frame_time * 1e3,
-                        1.0 / m.frame_time.max(1e-9)
-                    ),
-                );
-            });
+    // each column as wide as its rows; a window too narrow for the three scrolls sideways
+    egui::ScrollArea::horizontal().show(ui, |ui| {
+        ui.horizontal_top(|ui| {
+            readout_columns(ui, m, &v, &at, &e);
+        });
     });
+}
+
+/// The readout's three grids, side by side in `ui`.
+fn readout_columns(
+    ui: &mut egui::Ui,
+    m: &Moment<'_>,
+    v: &dyn Fn(DVec3) -> String,
+    at: &pathfollow_core::SegmentParam,
+    e: &pathfollow_core::CurvePoint,
+) {
+    let q = m.rotation;
+    let gap = 24.0;
+    egui::Grid::new("readout where")
+        .num_columns(2)
+        .show(ui, |ui| {
+            row(ui, "segment, t", format!("{}, {:.4}", at.segment, at.t));
+            row(
+                ui,
+                "u, s",
+                format!("{:.4}, {:.3}", m.u, m.path.length_at(m.u)),
+            );
+            row(ui, "position", v(e.position));
+            row(ui, "tangent p'", v(e.d1));
+            if let Some(tilt) = m.path.tilt() {
+                row(ui, "tilt", format!("{:.2}°", tilt.degrees_at(m.u)));
+            }
+            row(ui, "forward", v(m.frame.forward));
+            row(ui, "up", v(m.frame.up));
+            row(ui, "left", v(m.frame.left()));
+        });
+    ui.add_space(gap);
+    egui::Grid::new("readout forms")
+        .num_columns(2)
+        .show(ui, |ui| {
+            row(
+                ui,
+                "quaternion",
+                format!("({:.3}, {:.3}, {:.3}, {:.3})", q.x, q.y, q.z, q.w),
+            );
+            let a = axis_angle(q);
+            row(ui, "axis-angle", format!("{:.2}°", a.angle_deg));
+            row(ui, "  about", v(a.axis));
+            // the assignment's R = [w u v]: its row i is (w_i, u_i, v_i)
+            let r = dcm(q);
+            for (i, name) in ["DCM [w u v]", "", ""].into_iter().enumerate() {
+                row(
+                    ui,
+                    name,
+                    format!("{:6.3} {:6.3} {:6.3}", r[i], r[3 + i], r[6 + i]),
+                );
+            }
+        });
+    ui.add_space(gap);
+    egui::Grid::new("readout method")
+        .num_columns(2)
+        .show(ui, |ui| {
+            euler_row(ui, m.sequence, q);
+            row(ui, "near its limit", format!("{:.2}", m.danger.0));
+            row(ui, "  what breaks it", m.danger.1.clone());
+            if let Some((way, error)) = m.keyed {
+                row(
+                    ui,
+                    &format!("{way} keys"),
+                    format!("{error:.3}° from the exact frame"),
+                );
+            }
+            row(
+                ui,
+                "fallbacks",
+                format!("{} of {} samples", m.fallbacks, m.samples),
+            );
+            row(
+                ui,
+                "frame time",
+                format!(
+                    "{:.1} ms ({:.0} frames/s)",
+                    m.frame_time * 1e3,
+                    1.0 / m.frame_time.max(1e-9)
+                ),
+            );
+        });
 }
 
 /// How far from gimbal lock the middle angle may come before the readout warns, degrees:
