@@ -50,9 +50,10 @@ pub struct MethodReport {
     /// Where that one is.
     pub max_speed_u_at: Place,
     /// The rotation along the path outside the flips, degrees: the integral of the angular
-    /// speed, to [`total_tolerance_deg`](Self::total_tolerance_deg).
+    /// speed, its error estimated by [`total_tolerance_deg`](Self::total_tolerance_deg).
     pub total_rotation_deg: f64,
-    /// What the total may be off by, degrees.
+    /// An estimate of the total's error, degrees ([`Turning::total_tolerance_deg`]: of
+    /// the error's size, not a bound).
     pub total_tolerance_deg: f64,
     /// The flips' jumps (and any other jump of the frame), degrees, apart from the total.
     pub flip_rotation_deg: f64,

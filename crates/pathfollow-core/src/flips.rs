@@ -163,7 +163,9 @@ pub struct Turning {
     /// The rotation along the path outside the flips (the integral of the angular
     /// speed), degrees.
     pub total_rotation_deg: f64,
-    /// What the total may be off by, degrees (the sum of the halvings' disagreements).
+    /// An estimate of the total's error, degrees: the sum of the halvings' Richardson
+    /// corrections. It is of the error's size, not a bound on it: on the closed heart rmf's
+    /// total is 1.5° (0.18%) from a sum of 36,000 steps, estimated 1.3°.
     pub total_tolerance_deg: f64,
     /// The flips' jumps, degrees, counted apart from the total.
     pub flip_rotation_deg: f64,

@@ -268,7 +268,7 @@ pub(crate) fn table(c: &Comparison, name: &str, segments: usize, per_segment: u3
     let _ = writeln!(
         s,
         "max speed: the frame's largest rotation per unit of arc length, outside the flips; total rot: \
-         the integral of that speed (to within {:.1e}°); jumps: the flips' and any other jump of the frame, apart.",
+         the integral of that speed (its error estimated at {:.1e}°); jumps: the flips' and any other jump of the frame, apart.",
         c.methods
             .iter()
             .map(|m| m.total_tolerance_deg)
