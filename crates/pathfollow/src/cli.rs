@@ -319,7 +319,8 @@ pub(crate) struct AxesArgs {
         long,
         value_name = "AXIS",
         default_value = "+Z",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = axis_names()
     )]
     pub forward: SignedAxis,
     /// The model's up axis in its own coordinates.
@@ -327,7 +328,8 @@ pub(crate) struct AxesArgs {
         long,
         value_name = "AXIS",
         default_value = "+Y",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = axis_names()
     )]
     pub up: SignedAxis,
 }
@@ -347,7 +349,8 @@ pub(crate) struct FrameArgs {
         long,
         value_name = "AXIS",
         default_value = "+Y",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = axis_names()
     )]
     pub world_up: SignedAxis,
     /// Speed of banked, path units per second [default: the path's length in 10 s].
@@ -776,6 +779,15 @@ fn curve_color_names() -> Named<CurveColor> {
             .chain(Measure::ALL.map(|m| PossibleValue::new(m.name()).help(m.description())))
             .collect(),
         parse: parse_curve_color,
+    }
+}
+
+/// `--forward`'s, `--up`'s and `--world-up`'s values: the six signed axes (a bare `X` is
+/// `+X`, either case).
+fn axis_names() -> Named<SignedAxis> {
+    Named {
+        values: SignedAxis::ALL.map(|a| PossibleValue::new(a.name())).into(),
+        parse: |s| s.parse(),
     }
 }
 

@@ -1183,7 +1183,14 @@ fn every_flag_help_lists_every_value_the_code_accepts() {
     let ways: Vec<&str> = Interpolation::ALL.iter().map(|w| w.name()).collect();
     let timings: Vec<&str> = Timing::ALL.iter().map(|t| t.name()).collect();
     let forms: Vec<&str> = RotationForm::NAMES.to_vec();
-    let flags: [(&[&str], &str, &[&str]); 7] = [
+    let axes: Vec<&str> = pathfollow_core::axes::SignedAxis::ALL
+        .iter()
+        .map(|a| a.name())
+        .collect();
+    let flags: [(&[&str], &str, &[&str]); 10] = [
+        (&["sample", "render", "export"], "--forward", &axes),
+        (&["sample", "render", "export"], "--up", &axes),
+        (&["sample", "compare", "render"], "--world-up", &axes),
         (
             &["sample", "export", "view", "render"],
             "--method",
@@ -1211,7 +1218,8 @@ fn every_flag_help_lists_every_value_the_code_accepts() {
         for value in values {
             assert!(
                 readme.contains(&format!("`{value}`"))
-                    || readme.contains(&format!("{flag} {value}")),
+                    || readme.contains(&format!("{flag} {value}"))
+                    || readme.contains(&values.join(" ")),
                 "the README names {value} of {flag}"
             );
         }
