@@ -120,7 +120,11 @@ pub fn control_points_through(
     Ok(if closed {
         closed_solve(points)
     } else {
-        open_solve(points, ends)
+        let tangents = match ends {
+            Ends::Natural => None,
+            Ends::Tangents { start, end } => Some((start, end)),
+        };
+        open_solve(points, tangents)
     })
 }
 
@@ -132,7 +136,7 @@ pub fn tilts_through(tilts: &[f64], closed: bool) -> Vec<f64> {
     if closed {
         closed_solve(tilts)
     } else {
-        open_solve(tilts, Ends::Natural)
+        open_solve(tilts, None)
     }
 }
 
@@ -168,17 +172,14 @@ pub trait Blend: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<f64, Outpu
 impl<T: Copy + Add<Output = T> + Sub<Output = T> + Mul<f64, Output = T>> Blend for T {}
 
 /// The open solve: `r[1..=m+1]` from the end rows and `[1 4 1] = 6 P[k]` between, then
-/// `r[0]` and `r[m+2]` from the end conditions.
-fn open_solve<T: Blend>(p: &[T], ends: Ends) -> Vec<T>
-where
-    DVec3: IntoBlend<T>,
-{
+/// `r[0]` and `r[m+2]` from the end conditions: natural ends, or the end `tangents`.
+fn open_solve<T: Blend>(p: &[T], tangents: Option<(T, T)>) -> Vec<T> {
     let m = p.len() - 1;
-    let (first, last) = match ends {
-        Ends::Natural => (([1.0, 0.0], p[0]), ([0.0, 1.0], p[m])),
-        Ends::Tangents { start, end } => (
-            ([2.0, 1.0], p[0] * 3.0 + start.into_blend()),
-            ([1.0, 2.0], p[m] * 3.0 - end.into_blend()),
+    let (first, last) = match tangents {
+        None => (([1.0, 0.0], p[0]), ([0.0, 1.0], p[m])),
+        Some((start, end)) => (
+            ([2.0, 1.0], p[0] * 3.0 + start),
+            ([1.0, 2.0], p[m] * 3.0 - end),
         ),
     };
     let rows = m + 1;
@@ -187,14 +188,14 @@ where
     (diag[0], sup[0], rhs[0]) = (first.0[0], first.0[1], first.1);
     (sub[m], diag[m], rhs[m]) = (last.0[0], last.0[1], last.1);
     let inner = thomas(&sub, &diag, &sup, rhs);
-    let (r0, end) = match ends {
-        Ends::Natural => (
+    let (r0, end) = match tangents {
+        None => (
             inner[0] * 2.0 - inner[1.min(m)],
             inner[m] * 2.0 - inner[m.saturating_sub(1)],
         ),
-        Ends::Tangents { start, end } => (
-            inner[1.min(m)] - start.into_blend() * 2.0,
-            inner[m.saturating_sub(1)] + end.into_blend() * 2.0,
+        Some((start, end)) => (
+            inner[1.min(m)] - start * 2.0,
+            inner[m.saturating_sub(1)] + end * 2.0,
         ),
     };
     let mut control = Vec::with_capacity(m + 3);
@@ -244,23 +245,6 @@ fn thomas<T: Blend>(sub: &[f64], diag: &[f64], sup: &[f64], mut rhs: Vec<T>) -> 
         rhs[i] = rhs[i] - rhs[i + 1] * c[i];
     }
     rhs
-}
-
-/// A tangent given as a vector, in the solve's own kind (tilts have no tangents: 0).
-trait IntoBlend<T> {
-    fn into_blend(self) -> T;
-}
-
-impl IntoBlend<DVec3> for DVec3 {
-    fn into_blend(self) -> DVec3 {
-        self
-    }
-}
-
-impl IntoBlend<f64> for DVec3 {
-    fn into_blend(self) -> f64 {
-        0.0
-    }
 }
 
 #[cfg(test)]
