@@ -1,20 +1,47 @@
-// The web page's speed in headless Chromium (SwiftShader WebGL2, --disable-gpu): time from
-// navigation to the first drawn frame, and frames a second at 1280x720 with the spiral
-// over 6 s. Prints one JSON line. Run by bench/web.sh after `bash web/build.sh`.
+// The web page's speed in headless Chromium (SwiftShader WebGL2, --disable-gpu) at
+// 1280x720: for each scene, the time from navigation to the first drawn frame, frames a
+// second over 6 s, and the memory then (the JS heap and the WebAssembly memory), with the
+// time of each of the viewer's frame phases (`window.pathfollowPhases`, milliseconds a
+// frame). Prints one JSON line: { scene: { first_frame_s, fps, js_heap_mb, wasm_mb, phases } }.
+// Run by bench/web.sh after `bash web/build.sh`; PATHFOLLOW_BENCH_DIR is served at /extra/
+// (the made inputs), PATHFOLLOW_SCENES is a JSON object { name: query }.
 import { launch, serve } from "../web/test/serve.mjs";
 
-const { base, server } = await serve();
+const scenes = JSON.parse(process.env.PATHFOLLOW_SCENES ?? '{"spiral": ""}');
+const { base, server } = await serve(process.env.PATHFOLLOW_BENCH_DIR);
 const browser = await launch();
-const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
-const t0 = Date.now();
-await page.goto(`${base}/${process.env.PATHFOLLOW_QUERY ?? ""}`);
-await page.waitForFunction(() => (window.pathfollowFrames ?? 0) >= 1, null, { timeout: 120000, polling: 10 });
-const firstFrame = (Date.now() - t0) / 1000;
-const f0 = await page.evaluate(() => window.pathfollowFrames);
-const s0 = Date.now();
-await page.waitForTimeout(6000);
-const f1 = await page.evaluate(() => window.pathfollowFrames);
-const fps = (f1 - f0) / ((Date.now() - s0) / 1000);
-console.log(JSON.stringify({ first_frame_s: firstFrame, fps }));
+const results = {};
+for (const [name, query] of Object.entries(scenes)) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  const t0 = Date.now();
+  await page.goto(`${base}/${query}`);
+  await page.waitForFunction(() => (window.pathfollowFrames ?? 0) >= 1, null, { timeout: 180000, polling: 10 });
+  const firstFrame = (Date.now() - t0) / 1000;
+  // a second to settle (the first frames make the layers), then 6 s counted
+  await page.waitForTimeout(1000);
+  const before = await page.evaluate(() => ({ frames: window.pathfollowFrames, phases: { ...(window.pathfollowPhases ?? {}) } }));
+  const s0 = Date.now();
+  await page.waitForTimeout(6000);
+  const after = await page.evaluate(() => ({
+    frames: window.pathfollowFrames,
+    phases: { ...(window.pathfollowPhases ?? {}) },
+    js: performance.memory?.usedJSHeapSize ?? 0,
+    wasm: window.pathfollowMemory?.buffer.byteLength ?? 0,
+  }));
+  const frames = after.frames - before.frames;
+  const phases = {};
+  for (const [k, v] of Object.entries(after.phases)) {
+    phases[k] = frames > 0 ? +((v - (before.phases[k] ?? 0)) / frames).toFixed(2) : null;
+  }
+  results[name] = {
+    first_frame_s: firstFrame,
+    fps: frames / ((Date.now() - s0) / 1000),
+    js_heap_mb: after.js / 2 ** 20,
+    wasm_mb: after.wasm / 2 ** 20,
+    phases,
+  };
+  await page.close();
+}
+console.log(JSON.stringify(results));
 await browser.close();
 server.close();

@@ -1,29 +1,64 @@
 #!/usr/bin/env bash
-# The web page against the native viewer, in one run on this machine: the wasm's size
-# gzipped, the time from navigation to the first drawn frame and the frame rate at
-# 1280x720 with the spiral in headless Chromium (SwiftShader), and the native viewer's frame
-# rate at the same size on Mesa (llvmpipe/lavapipe) under Xvfb. Needs `bash web/build.sh`,
-# `npm ci --prefix web`, Debian's chromium and xvfb, and a release build of pathfollow.
+# The web page against the native viewer, in one run on this machine, at 1280x720: the
+# wasm's size gzipped; for each scene (the spiral; the 100,000-point walk playing and
+# paused; a 1,001,112-triangle sphere as .glb) the page's time from navigation to the first
+# drawn frame, its frame rate, its memory and the time of each frame phase in headless
+# Chromium (SwiftShader), and the native viewer's frame rate on Mesa (lavapipe or llvmpipe)
+# under Xvfb. Needs `bash web/build.sh`, `npm ci --prefix web`, Debian's chromium and xvfb.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+work=target/bench-web
+mkdir -p "$work"
+[ -f "$work/walk100k.txt" ] || python3 - "$work/walk100k.txt" <<'PY'
+import random, sys
+rng = random.Random(1)
+x = y = z = 0.0
+with open(sys.argv[1], "w") as f:
+    for _ in range(100_000):
+        x += rng.uniform(-1, 1); y += rng.uniform(-1, 1); z += rng.uniform(-1, 1)
+        f.write(f"{x:.5f} {y:.5f} {z:.5f}\n")
+PY
+[ -f "$work/sphere.glb" ] || python3 bench/sphere.py 708 "$work/sphere.glb"
 wasm=web/dist/pathfollow_web_bg.wasm
 gz=$(gzip -9 -c "$wasm" | wc -c)
 js=$(gzip -9 -c web/dist/pathfollow_web.js | wc -c)
 echo "wasm: $(stat -c %s "$wasm") bytes, $gz gzipped (+ $js of JS gzipped); target at most 4 MB"
+
+export PATHFOLLOW_BENCH_DIR=$PWD/$work
+export PATHFOLLOW_SCENES='{"spiral": "", "walk": "?path=extra/walk100k.txt", "walk paused": "?path=extra/walk100k.txt&u=0.5", "sphere": "?model=extra/sphere.glb"}'
 web=$(node bench/web.mjs)
-echo "web page: $web"
+
 cargo build --release -q -p pathfollow
 Xvfb :78 -screen 0 1600x900x24 -nolisten tcp >/dev/null 2>&1 &
 xvfb=$!
 trap 'kill $xvfb 2>/dev/null || true' EXIT
 sleep 1
-native=$(DISPLAY=:78 target/release/pathfollow view --quit-after 8 2>&1 | grep "drew" || true)
-echo "native viewer: $native"
-python3 - "$web" "$native" <<'PY'
+native() {
+    DISPLAY=:78 target/release/pathfollow view --quit-after 10 "$@" 2>&1 | grep "drew" || true
+}
+native_spiral=$(native)
+native_walk=$(native --path "$work/walk100k.txt")
+native_paused=$(native --path "$work/walk100k.txt" --at 0.5)
+native_sphere=$(native --model "$work/sphere.glb")
+python3 - "$web" "$native_spiral" "$native_walk" "$native_paused" "$native_sphere" <<'PY'
 import json, re, sys
 web = json.loads(sys.argv[1])
-m = re.search(r"\(([\d.]+) frames/s\)", sys.argv[2])
-native = float(m.group(1)) if m else float("nan")
-print(f"first frame {web['first_frame_s']:.2f} s (target 1.5 s); "
-      f"web {web['fps']:.1f} frames/s against native {native:.1f}: {web['fps'] / native:.2f}x (target 0.7x)")
+def rate(line):
+    m = re.search(r"\(([\d.]+) frames/s\)", line)
+    return float(m.group(1)) if m else float("nan")
+native = dict(zip(["spiral", "walk", "walk paused", "sphere"], map(rate, sys.argv[2:])))
+print(f"{'scene':12} {'page':>8} {'desktop':>8} {'page/desk':>9} {'first frame':>11} {'JS heap':>8} {'wasm':>8}")
+for name, w in web.items():
+    n = native[name]
+    print(f"{name:12} {w['fps']:8.2f} {n:8.2f} {w['fps'] / n:8.2f}x {w['first_frame_s']:10.2f}s"
+          f" {w['js_heap_mb']:6.1f}MB {w['wasm_mb']:6.0f}MB")
+s = web["spiral"]["fps"]
+print(f"walk on the page against the page's spiral: playing {web['walk']['fps'] / s:.2f}x, "
+      f"paused {web['walk paused']['fps'] / s:.2f}x (target 0.5x)")
+print(f"sphere against spiral: page {web['sphere']['fps'] / s:.3f}, desktop "
+      f"{native['sphere'] / native['spiral']:.3f} (target: the page's at least the desktop's)")
+print(f"spiral, page against desktop: {s / native['spiral']:.2f}x (target 0.5x)")
+print("the page's frame phases, ms a frame (the GPU's own time is not among them):")
+for name, w in web.items():
+    print(f"  {name:12} " + "  ".join(f"{k} {v:.2f}" for k, v in w["phases"].items()))
 PY

@@ -21,16 +21,21 @@ const types = {
   ".obj": "text/plain",
 };
 
-/// Serves web/dist at /, the fixtures at /fixtures/ and the writers' models at /writers/;
+/// Serves web/dist at /, the fixtures at /fixtures/, the writers' models at /writers/ and,
+/// where `extra` names a folder, that folder at /extra/ (the benchmarks' made inputs);
 /// resolves to the base URL and the server.
-export async function serve() {
+export async function serve(extra) {
+  const roots = [
+    ["/fixtures/", fixtures],
+    ["/writers/", writers],
+    ...(extra ? [["/extra/", extra]] : []),
+  ];
   const server = createServer(async (req, res) => {
     const pathname = new URL(req.url, "http://x").pathname;
-    const [root, file] = pathname.startsWith("/fixtures/")
-      ? [fixtures, pathname.slice("/fixtures".length)]
-      : pathname.startsWith("/writers/")
-        ? [writers, pathname.slice("/writers".length)]
-        : [dist, pathname === "/" ? "/index.html" : pathname];
+    const found = roots.find(([prefix]) => pathname.startsWith(prefix));
+    const [root, file] = found
+      ? [found[1], pathname.slice(found[0].length - 1)]
+      : [dist, pathname === "/" ? "/index.html" : pathname];
     const full = normalize(join(root, file));
     if (!full.startsWith(root)) {
       res.writeHead(403).end();

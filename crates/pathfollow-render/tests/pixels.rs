@@ -259,6 +259,34 @@ fn walk(n: usize) -> Path {
     Path::new(pathfollow_core::UniformCubicBSpline::new(points, false).unwrap())
 }
 
+/// The layer test again on OpenGL (the page's WebGL2 goes the composite's way there), in a
+/// process of its own, since the backend is chosen by the environment (`WGPU_BACKEND`).
+#[test]
+fn a_layer_on_opengl_gives_the_pictures_of_drawing_every_line() {
+    if std::env::var_os("WGPU_BACKEND").is_some() {
+        return; // this is the child, or the whole run is on one backend already
+    }
+    let Some(r) = renderer() else { return };
+    drop(r);
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line",
+            "--nocapture",
+        ])
+        .env("WGPU_BACKEND", "gl")
+        .output()
+        .unwrap();
+    let text =
+        String::from_utf8_lossy(&out.stderr).into_owned() + &String::from_utf8_lossy(&out.stdout);
+    if text.contains("SKIPPED") && std::env::var_os("PATHFOLLOW_REQUIRE_RENDERER").is_none() {
+        eprintln!("SKIPPED: no OpenGL adapter here");
+        return;
+    }
+    assert!(out.status.success(), "on OpenGL:\n{text}");
+    assert!(text.contains("1 passed"), "the test ran on OpenGL:\n{text}");
+}
+
 #[test]
 fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
     let Some(mut layered) = renderer() else {
@@ -285,7 +313,9 @@ fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
         "enough lines for a layer: {}",
         scene.static_lines.len()
     );
-    let can_layer = ["(Vulkan)", "(Metal)", "(Dx12)"]
+    // the copy's way (Vulkan, Metal, DX12) gives the same samples; the composite's (OpenGL,
+    // WebGL2) one depth a pixel, so a mesh behind a line's antialiased edge shows there
+    let copies = ["(Vulkan)", "(Metal)", "(Dx12)"]
         .iter()
         .any(|b| layered.adapter().ends_with(b));
     let mut other = camera;
@@ -310,25 +340,41 @@ fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
         let scene = b.scene_at(u, camera, (w, h));
         layered.draw(&scene, &mut a_target).unwrap();
         let a = a_target.read().unwrap();
-        assert_eq!(a_target.layered(), expect_layer && can_layer, "u {u}");
+        assert_eq!(a_target.layered(), expect_layer, "u {u}");
         layered_frames += usize::from(a_target.layered());
         direct.draw(&scene, &mut d_target).unwrap();
         let d = d_target.read().unwrap();
         assert!(!d_target.layered());
         assert!(model_pixels(&a).2 > 20, "the model shows at u {u}");
-        // equal but where a line and the model meet at exactly the same depth
-        let differing = a
-            .rgba
-            .chunks(4)
-            .zip(d.rgba.chunks(4))
-            .filter(|(p, q)| p != q)
-            .count();
+        // equal but where a line and the model meet at exactly the same depth; and, for the
+        // composite, where the model shows behind a line's edge
+        let differing: Vec<(u32, u32)> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| a.pixel(x, y) != d.pixel(x, y))
+            .collect();
+        // the composite's: at the model or by it, where its edge or the object's own lines
+        // (its tangent) meet a line's edge
+        let reach = if copies { 1 } else { 16 };
+        let near_model = |(x, y): (u32, u32)| {
+            let xs = x.saturating_sub(reach)..(x + reach + 1).min(w);
+            xs.into_iter().any(|i| {
+                (y.saturating_sub(reach)..(y + reach + 1).min(h)).any(|j| is_model(a.pixel(i, j)))
+            })
+        };
+        let off_model = differing.iter().filter(|&&p| !near_model(p)).count();
         assert!(
-            differing <= 8,
-            "u {u}: {differing} pixels differ from drawing every line"
+            off_model <= 8,
+            "u {u}: {off_model} pixels away from the model differ from drawing every line"
+        );
+        let model = model_pixels(&a).2;
+        let allowed = if copies { 8 } else { model / 4 };
+        assert!(
+            differing.len() <= allowed,
+            "u {u}: {} pixels differ from drawing every line ({model} of the model's)",
+            differing.len()
         );
     }
-    assert_eq!(layered_frames, if can_layer { 4 } else { 0 });
+    assert_eq!(layered_frames, 4);
 }
 
 #[test]

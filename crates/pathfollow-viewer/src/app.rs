@@ -4,6 +4,7 @@
 
 use eframe::egui;
 
+use crate::phases::Lap;
 use crate::{Viewer, keyed, views};
 
 impl Viewer {
@@ -48,7 +49,7 @@ impl Viewer {
     }
 
     /// The 3D views of what the session prepared, or a word where nothing is loaded.
-    fn views_ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+    fn views_ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame, lap: &mut Lap) {
         let session = &mut self.session;
         let Some(l) = &session.loaded else {
             ui.centered_and_justified(|ui| ui.label("nothing loaded"));
@@ -69,10 +70,11 @@ impl Viewer {
                 keyed: self.interpolated.as_ref(),
                 before: session.before_edit.as_ref(),
                 dragging,
+                u,
             },
             &mut self.settings,
             session.editor.as_mut(),
-            u,
+            (&mut self.phases, lap),
         );
     }
 }
@@ -80,6 +82,7 @@ impl Viewer {
 impl eframe::App for Viewer {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let (now, dt) = ui.input(|i| (i.time, f64::from(i.unstable_dt).min(0.25)));
+        let mut lap = Lap::start();
         let started = *self.started.get_or_insert(now);
         self.frame_time = if self.frame_time == 0.0 {
             dt
@@ -92,6 +95,7 @@ impl eframe::App for Viewer {
         if !self.session.dragging() {
             self.playback.advance(dt);
         }
+        lap.lap(&mut self.phases, "input");
         // the keys of what is shown, made again when the scene or the choice changes
         self.interpolated = match (&self.session.loaded, self.key_options.on) {
             (Some(l), true) => Some(keyed::Interpolated::update(
@@ -108,6 +112,7 @@ impl eframe::App for Viewer {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
             });
+        lap.lap(&mut self.phases, "panel");
         // the readout under the views, where it shows whatever the window's height
         egui::Panel::bottom("readout")
             .resizable(false)
@@ -126,12 +131,14 @@ impl eframe::App for Viewer {
                 self.readout_ui(ui);
                 self.readout_shown = ui.min_rect().max.y <= ui.ctx().content_rect().max.y;
             });
+        lap.lap(&mut self.phases, "readout");
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
-            .show(ui, |ui| self.views_ui(ui, frame));
+            .show(ui, |ui| self.views_ui(ui, frame, &mut lap));
         if self.session.apply_edit(&mut self.playback) {
             self.publish_status();
         }
+        lap.lap(&mut self.phases, "edit");
         let elapsed = now - started;
         self.report_frame(ui.ctx(), frame, elapsed, dt);
         self.quit_when_due(ui.ctx(), elapsed);

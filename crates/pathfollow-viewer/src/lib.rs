@@ -42,6 +42,7 @@ mod editor;
 pub mod files;
 mod keyed;
 mod panel;
+mod phases;
 mod platform;
 mod playback;
 mod readout;
@@ -74,6 +75,7 @@ use pathfollow_core::compare::Measure;
 use pathfollow_core::frames::Method;
 
 pub use files::Source;
+pub use phases::Phases;
 pub use state::{ChangeShown, EditState, FlipList, Flips, Influence, KeysShown, Points, Report};
 
 /// What to open and how to start.
@@ -140,6 +142,8 @@ pub struct Viewer {
     start_notes: Vec<String>,
     /// Whether the last frame showed every row of the readout inside the window.
     readout_shown: bool,
+    /// Where the frames' time went.
+    phases: Phases,
 }
 
 impl Viewer {
@@ -182,6 +186,7 @@ impl Viewer {
             report,
             start_notes: options.notes,
             readout_shown: false,
+            phases: Phases::default(),
         };
         viewer.publish_status();
         if let Some(u) = options.at {

@@ -37,6 +37,8 @@ pub struct Report {
     pub drag_seconds: f64,
     /// Where the editor stands, for tests and tools (the page's status attributes).
     pub edit: EditState,
+    /// Milliseconds in each phase of the frames so far (`bench/web.sh` reads them).
+    pub phases: crate::Phases,
 }
 
 /// Every method's flips, `u` (shared: a long path has thousands, the same from one frame to
@@ -324,6 +326,7 @@ impl Viewer {
         let dragging = self.session.dragging();
         if let Ok(mut r) = self.report.lock() {
             r.frames += 1;
+            r.phases.clone_from(&self.phases);
             r.seconds = elapsed;
             r.status = status;
             r.title = title;

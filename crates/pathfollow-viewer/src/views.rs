@@ -23,6 +23,7 @@ use super::camera::{OrbitCamera, chase};
 use super::color32;
 use super::editor::{Edited, Editor, ScreenRect, ViewGeometry};
 use super::keyed::Interpolated;
+use super::phases::{Lap, Phases};
 use super::settings::{SceneKey, Settings};
 
 /// The 3D views' resolution as a fraction of the window's pixels on a software rasterizer
@@ -53,6 +54,8 @@ pub(super) struct ViewScene<'a> {
     /// Whether a gesture is moving points: the views then draw only the stretch it
     /// changed again ([`SceneBuilder::edited`]), until it ends.
     pub(super) dragging: bool,
+    /// Where the object is: the global parameter.
+    pub(super) u: f64,
 }
 
 /// One view: its scene builder, the target it is drawn into and the copy's binding of that
@@ -152,7 +155,7 @@ impl Views {
         self.key = Some(key);
     }
 
-    /// Draws the views into the available space at `u`.
+    /// Draws the views into the available space.
     pub(super) fn ui(
         &mut self,
         ui: &mut egui::Ui,
@@ -160,14 +163,15 @@ impl Views {
         scene: ViewScene<'_>,
         settings: &mut Settings,
         mut editor: Option<&mut Editor>,
-        u: f64,
+        (phases, lap): (&mut Phases, &mut Lap),
     ) {
         let Some(render_state) = frame.wgpu_render_state() else {
             ui.label("this viewer needs the wgpu renderer");
             return;
         };
-        let (path, mesh, methods) = (scene.path, scene.mesh, scene.methods);
+        let (path, mesh, methods, u) = (scene.path, scene.mesh, scene.methods, scene.u);
         self.prepare(scene, settings);
+        lap.lap(phases, "views: prepare");
         let resolution = *settings.resolution.get_or_insert_with(|| {
             if is_software(&render_state.adapter.get_info()) {
                 SOFTWARE_RESOLUTION
@@ -222,8 +226,10 @@ impl Views {
                 ghosts: &ghosts,
                 lines: &lines,
             };
+            lap.lap(phases, "views: overlays");
             let mut scene = view.builder.scene_with(u, camera, (w, h), &overlays);
             scene.line_width_scale = resolution;
+            lap.lap(phases, "views: lines");
             let renderer = self.renderer.get_or_insert_with(|| {
                 let info = render_state.adapter.get_info();
                 Renderer::with_device(
@@ -255,6 +261,7 @@ impl Views {
                 self.error = Some(e.to_string());
                 return;
             }
+            lap.lap(phases, "views: draw");
             ui.painter().add(blit.paint(rect, bound));
             let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
             annotate(ui, rect, view.builder.annotations(), &camera, (w, h));
@@ -302,6 +309,7 @@ impl Views {
             }
         }
         ui.allocate_rect(area, egui::Sense::hover());
+        lap.lap(phases, "views: overlays");
         // one camera for all the views: whichever view the pointer moves, all follow
         let orbit = self.orbit.as_mut().expect("set above");
         let editing = editor.as_ref().is_some_and(|e| e.on);

@@ -432,13 +432,26 @@ struct WebApp {
 impl eframe::App for WebApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.viewer.ui(ui, frame);
-        // frames drawn, for benchmarks and tests: `window.pathfollowFrames`
+        // for benchmarks and tests: frames drawn (`window.pathfollowFrames`), milliseconds
+        // in each phase of them (`pathfollowPhases`) and the WebAssembly memory
+        // (`pathfollowMemory`)
         if let (Some(window), Ok(r)) = (web_sys::window(), self.report.lock()) {
-            let _ = js_sys::Reflect::set(
-                &window,
-                &JsValue::from_str("pathfollowFrames"),
-                &JsValue::from_f64(r.frames as f64),
-            );
+            let set = |name: &str, value: &JsValue| {
+                let _ = js_sys::Reflect::set(&window, &JsValue::from_str(name), value);
+            };
+            set("pathfollowFrames", &JsValue::from_f64(r.frames as f64));
+            let phases = js_sys::Object::new();
+            for (name, ms) in &r.phases.0 {
+                let _ = js_sys::Reflect::set(
+                    &phases,
+                    &JsValue::from_str(name),
+                    &JsValue::from_f64(*ms),
+                );
+            }
+            set("pathfollowPhases", &phases);
+            if r.frames == 1 {
+                set("pathfollowMemory", &wasm_bindgen::memory());
+            }
         }
         if let Some(u) = self.start_u.take() {
             self.viewer.set_u(u);

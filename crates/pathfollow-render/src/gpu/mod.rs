@@ -2,8 +2,8 @@
 //! depth buffer, drawing into an offscreen texture that is read back as RGBA8 pixels.
 //!
 //! Frames of one camera over a long path (an animation, the viewer while the camera stands
-//! still) draw the path's many lines once, into a layer, and copy it under each frame
-//! (see [`LAYER_MIN_LINES`]).
+//! still) draw the path's many lines once, into a layer, and put it under each frame
+//! (`layer`; see [`LAYER_MIN_LINES`]).
 //!
 //! It runs wherever wgpu finds an adapter: Vulkan, Metal, DX12 or OpenGL, including Mesa's
 //! software rasterizers (llvmpipe through GL/EGL, lavapipe through Vulkan) on machines with
@@ -18,6 +18,9 @@ use std::sync::{Arc, Weak};
 use pathfollow_core::mesh::Mesh;
 
 use crate::drawing::{Color, Line, Scene};
+
+mod layer;
+use layer::{LayerKey, LayerWay, LineLayer};
 
 /// Multisample count of the colour and depth targets, unless chosen otherwise.
 pub const DEFAULT_SAMPLES: u32 = 4;
@@ -46,11 +49,12 @@ pub enum RenderError {
     Samples(u32, u32),
 }
 
-/// Static lines from which a scene's lines are drawn once into a layer and the layer copied
+/// Static lines from which a scene's lines are drawn once into a layer and the layer put
 /// under each frame, instead of being drawn every frame. The copy moves two multisampled
 /// textures of the picture's size (about 22 MB for the viewer's 940x720 view); on llvmpipe
 /// the viewer's 134,000 lines of a 100,000-point random walk took about 70 ms a frame, so a
-/// few thousand lines cost about what the copy does, and this count leaves a margin.
+/// few thousand lines cost about what the copy does, and this count leaves a margin. (On
+/// the page, SwiftShader drew that walk at 1.0 frame/s without a layer, 11 with one.)
 pub const LAYER_MIN_LINES: usize = 20_000;
 
 #[repr(C)]
@@ -108,38 +112,13 @@ struct FrameBuffers {
     layer_key: LayerKey,
 }
 
-/// The static lines of a scene drawn alone (the background cleared, the lines' depth kept),
-/// for as long as their camera, picture size and line width stay: each frame copies its
-/// colour and depth samples into the frame's targets and draws only what moves (the meshes
-/// and the frame's own lines) over them, from the second frame with the same key on (one
-/// picture alone is drawn directly). The meshes are tested against the lines' depth, so the
-/// picture is the one drawing everything would give: both are opaque (a layer is used only
-/// when every mesh is), and where a line is in front of a mesh it covers it either way. The
-/// one difference: a sample where a line and a mesh have exactly the same depth shows the
-/// mesh here and the line when drawn directly (the later drawing wins a tie); a handful of
-/// samples of a frame, where the curve pierces the model's surface.
-struct LineLayer {
-    key: LayerKey,
-    color: wgpu::Texture,
-    depth: wgpu::Texture,
-}
-
-/// What a layer was drawn from: the lines (held weakly, so that their address stays theirs),
-/// the globals (camera, picture size, line width) and the background.
-#[derive(Clone)]
-struct LayerKey {
-    lines: Weak<Vec<Line>>,
-    globals: Globals,
-    background: Color,
-}
-
-impl LayerKey {
-    fn same(&self, other: &LayerKey) -> bool {
-        self.lines.ptr_eq(&other.lines)
-            && self.lines.strong_count() > 0
-            && self.globals == other.globals
-            && self.background == other.background
-    }
+/// What a frame's pass draws over.
+#[derive(Clone, Copy)]
+enum Under {
+    /// The background, cleared: the frame draws its static lines itself.
+    Clear(Color),
+    /// The target's layer of static lines.
+    Layer,
 }
 
 /// The uploaded static lines of a scene.
@@ -251,11 +230,10 @@ pub struct Renderer {
     /// The GPU buffers of scenes' static lines, while their `Arc` lives: views that share
     /// their lines share one buffer.
     line_cache: Vec<CachedLines>,
-    /// Whether the backend can copy multisampled colour and depth, as a [`LineLayer`] needs
-    /// ([`copies_multisampled_depth`]): only then are the targets made copyable (on OpenGL
-    /// a copyable multisampled texture would need `texStorage2DMultisample`, which WebGL2
-    /// lacks).
-    can_layer: bool,
+    /// How layers reach their frames on this backend: only for the copy are the targets
+    /// made copyable (on OpenGL a copyable multisampled texture would need
+    /// `texStorage2DMultisample`, which WebGL2 lacks).
+    layer_way: LayerWay,
     /// Whether many static lines go through a [`LineLayer`].
     layers: bool,
 }
@@ -363,12 +341,12 @@ impl Renderer {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(label),
                 source: wgpu::ShaderSource::Wgsl(
-                    format!("{}\n{body}", include_str!("shaders/globals.wgsl")).into(),
+                    format!("{}\n{body}", include_str!("../shaders/globals.wgsl")).into(),
                 ),
             })
         };
-        let mesh_module = shader("mesh.wgsl", include_str!("shaders/mesh.wgsl"));
-        let line_module = shader("line.wgsl", include_str!("shaders/line.wgsl"));
+        let mesh_module = shader("mesh.wgsl", include_str!("../shaders/mesh.wgsl"));
+        let line_module = shader("line.wgsl", include_str!("../shaders/line.wgsl"));
         let mesh_buffers = [
             Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<MeshVertex>() as u64,
@@ -429,7 +407,8 @@ impl Renderer {
             };
         let mesh_pipeline = pipeline(&mesh_module, &mesh_buffers, "meshes");
         let line_pipeline = pipeline(&line_module, &line_buffers, "lines");
-        let can_layer = copies_multisampled_depth(&device);
+        let layer_way =
+            LayerWay::for_device(&device, samples, &layout, &line_module, &line_buffers);
         Renderer {
             adapter,
             samples,
@@ -441,17 +420,18 @@ impl Renderer {
             line_pipeline,
             mesh_cache: Vec::new(),
             line_cache: Vec::new(),
-            can_layer,
-            layers: can_layer,
+            layer_way,
+            layers: true,
         }
     }
 
     /// Whether scenes of many static lines are drawn through a layer of those lines, kept
-    /// while the camera stands still (on by default where the backend can, see
-    /// [`LAYER_MIN_LINES`]); off, every frame draws every line. The pictures are the same,
-    /// but for the samples where a line and a mesh have exactly the same depth.
+    /// while the camera stands still (on by default, see [`LAYER_MIN_LINES`]); off, every
+    /// frame draws every line. The pictures are the same, but for the samples where a line
+    /// and a mesh have exactly the same depth, and on OpenGL the edges of lines in front of
+    /// a mesh (the `layer` module's doc).
     pub fn set_line_layers(&mut self, on: bool) {
-        self.layers = on && self.can_layer;
+        self.layers = on;
     }
 
     /// The device and queue this renderer draws with (shared handles), for drawing with wgpu
@@ -501,7 +481,7 @@ impl Renderer {
             })
         };
         let samples = self.samples;
-        let attachment = if self.can_layer {
+        let attachment = if self.layer_way.copies() {
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
         } else {
             wgpu::TextureUsages::RENDER_ATTACHMENT
@@ -578,12 +558,17 @@ impl Renderer {
         target.layered = layered;
         if layered {
             self.record_layer(&mut encoder, target, &buffers, fresh);
-            self.record_pass(&mut encoder, target, None, &buffers);
+            self.record_pass(&mut encoder, target, Under::Layer, &buffers);
         } else {
             if !layerable {
                 target.layer = None;
             }
-            self.record_pass(&mut encoder, target, Some(scene.background), &buffers);
+            self.record_pass(
+                &mut encoder,
+                target,
+                Under::Clear(scene.background),
+                &buffers,
+            );
         }
         target.record_copy_out(&mut encoder);
         self.queue.submit([encoder.finish()]);
@@ -666,74 +651,6 @@ impl Renderer {
             .position(|c| std::ptr::eq(c.mesh.as_ptr(), Arc::as_ptr(mesh)))
     }
 
-    /// Draws the static lines into the target's layer unless it holds them already
-    /// (`fresh`: same lines, camera, size and background), then copies the layer's colour
-    /// and depth samples into the target's textures.
-    fn record_layer(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        targets: &mut RenderTarget,
-        buffers: &FrameBuffers,
-        fresh: bool,
-    ) {
-        let lines = buffers.lines.map(|i| &self.line_cache[i]);
-        let device = &self.device;
-        let color_target = targets.msaa.as_ref().map_or(&targets.resolve, |(t, _)| t);
-        if !fresh {
-            let layer = match targets.layer.take() {
-                Some(layer) => LineLayer {
-                    key: buffers.layer_key.clone(),
-                    ..layer
-                },
-                None => {
-                    let like = |t: &wgpu::Texture, label| {
-                        device.create_texture(&wgpu::TextureDescriptor {
-                            label: Some(label),
-                            size: t.size(),
-                            mip_level_count: 1,
-                            sample_count: t.sample_count(),
-                            dimension: wgpu::TextureDimension::D2,
-                            format: t.format(),
-                            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                                | wgpu::TextureUsages::COPY_SRC,
-                            view_formats: &[],
-                        })
-                    };
-                    LineLayer {
-                        key: buffers.layer_key.clone(),
-                        color: like(color_target, "line layer"),
-                        depth: like(&targets.depth, "line layer depth"),
-                    }
-                }
-            };
-            let color_view = layer.color.create_view(&Default::default());
-            let depth_view = layer.depth.create_view(&Default::default());
-            let [r, g, b, a] = buffers.layer_key.background.map(f64::from);
-            let mut pass = begin_pass(
-                encoder,
-                &color_view,
-                None,
-                &depth_view,
-                Some(wgpu::Color { r, g, b, a }),
-                wgpu::StoreOp::Store,
-            );
-            pass.set_bind_group(0, &self.bind_group, &[]);
-            pass.set_pipeline(&self.line_pipeline);
-            if let Some(lines) = lines {
-                pass.set_vertex_buffer(0, lines.buffer.slice(..));
-                pass.draw(0..QUAD_VERTICES, 0..lines.count);
-            }
-            drop(pass);
-            targets.layer = Some(layer);
-        }
-        let Some(layer) = &targets.layer else {
-            return;
-        };
-        for (from, to) in [(&layer.color, color_target), (&layer.depth, &targets.depth)] {
-            encoder.copy_texture_to_texture(from.as_image_copy(), to.as_image_copy(), from.size());
-        }
-    }
-
     /// The scene's render pass: clear to `background` (or, with `None`, draw over what the
     /// layer copied there), the lit meshes, then the lines (each a screen-space quad of
     /// [`QUAD_VERTICES`] vertices, instanced): the static ones unless the layer has them.
@@ -741,10 +658,16 @@ impl Renderer {
         &self,
         encoder: &mut wgpu::CommandEncoder,
         targets: &RenderTarget,
-        background: Option<Color>,
+        under: Under,
         buffers: &FrameBuffers,
     ) {
-        let clear = background.map(|c| {
+        // the layer's copy is in the targets already; the composite clears them and draws it
+        let clear = match (under, &self.layer_way) {
+            (Under::Clear(c), _) => Some(c),
+            (Under::Layer, LayerWay::Copy) => None,
+            (Under::Layer, LayerWay::Composite(_)) => Some([0.0; 4]),
+        }
+        .map(|c| {
             let [r, g, b, a] = c.map(f64::from);
             wgpu::Color { r, g, b, a }
         });
@@ -764,6 +687,11 @@ impl Renderer {
                 wgpu::StoreOp::Store
             },
         );
+        if let (Under::Layer, LayerWay::Composite(composite), Some(layer)) =
+            (under, &self.layer_way, &targets.layer)
+        {
+            composite.draw_under(&mut pass, layer);
+        }
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_pipeline(&self.mesh_pipeline);
         for (cached, instance) in &buffers.meshes {
@@ -776,7 +704,7 @@ impl Renderer {
         pass.set_pipeline(&self.line_pipeline);
         let cached = buffers
             .lines
-            .filter(|_| clear.is_some())
+            .filter(|_| matches!(under, Under::Clear(_)))
             .map(|i| (&self.line_cache[i].buffer, self.line_cache[i].count));
         for (buffer, count) in cached
             .into_iter()
@@ -947,16 +875,6 @@ fn begin_pass<'a>(
         occlusion_query_set: None,
         multiview_mask: None,
     })
-}
-
-/// Whether the device's backend copies multisampled colour and depth textures, as a layer
-/// needs: Vulkan, Metal and DX12 do; OpenGL (WebGL2 on the web page) cannot copy depth, and
-/// the browser's WebGPU is left out until a test runs there.
-fn copies_multisampled_depth(device: &wgpu::Device) -> bool {
-    matches!(
-        device.adapter_info().backend,
-        wgpu::Backend::Vulkan | wgpu::Backend::Metal | wgpu::Backend::Dx12
-    )
 }
 
 fn to_f32(m: DMat4) -> Mat4 {

@@ -1,0 +1,29 @@
+// The layer of static lines put under a frame (`gpu/layer.rs`, the composite's way): one
+// triangle over the whole picture writes the layer's colour and depth at each pixel into
+// every sample of the frame's targets.
+
+@group(0) @binding(0) var layer_color: texture_2d<f32>;
+// the depth texture read as unfilterable floats: GLSL cannot `textureLoad` a depth texture
+@group(0) @binding(1) var layer_depth: texture_2d<f32>;
+
+@vertex
+fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+    // (-1, 1), (3, 1), (-1, -3): a triangle that covers the picture
+    let x = f32((index & 1u) * 4u) - 1.0;
+    let y = 1.0 - f32((index >> 1u) * 4u);
+    return vec4<f32>(x, y, 0.0, 1.0);
+}
+
+struct Under {
+    @location(0) color: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+};
+
+@fragment
+fn fs_main(@builtin(position) at: vec4<f32>) -> Under {
+    let pixel = vec2<i32>(at.xy);
+    var out: Under;
+    out.color = textureLoad(layer_color, pixel, 0);
+    out.depth = textureLoad(layer_depth, pixel, 0).x;
+    return out;
+}
