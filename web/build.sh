@@ -20,5 +20,5 @@ rm -rf web/dist
 mkdir -p web/dist
 wasm-bindgen --target web --no-typescript --out-dir web/dist \
     "target/$target/web/pathfollow_web.wasm"
-cp web/index.html web/dist/index.html
+cp web/index.html web/analysis.js web/dist/
 echo "web/dist: $(du -sh web/dist | cut -f1), $(gzip -9 -c web/dist/pathfollow_web_bg.wasm | wc -c) bytes of wasm gzipped"

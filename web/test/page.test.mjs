@@ -26,9 +26,29 @@ function check(ok, what) {
   if (!ok) failures += 1;
 }
 
-const { base, server } = await serve();
-const browser = await launch();
 await mkdir(out, { recursive: true });
+// a random walk of 100,000 control points (made here, served from out/ as /extra/)
+{
+  // mulberry32: uniform in [-1, 1)
+  let seed = 1;
+  const next = () => {
+    seed = (seed + 0x6d2b79f5) | 0;
+    let t = Math.imul(seed ^ (seed >>> 15), 1 | seed);
+    t = (t + Math.imul(t ^ (t >>> 7), 61 | t)) ^ t;
+    return (((t ^ (t >>> 14)) >>> 0) / 4294967296) * 2 - 1;
+  };
+  let [x, y, z] = [0, 0, 0];
+  const lines = [];
+  for (let i = 0; i < 100000; i++) {
+    x += next();
+    y += next();
+    z += next();
+    lines.push(`${x.toFixed(5)} ${y.toFixed(5)} ${z.toFixed(5)}`);
+  }
+  await writeFile(join(out, "walk100k.txt"), lines.join("\n") + "\n");
+}
+const { base, server } = await serve(out);
+const browser = await launch();
 
 /// Opens `query` in a new 1280x720 page; the page, its console errors and its status once
 /// it is `ready` or `error` (or the last one after the timeout).
@@ -543,7 +563,25 @@ try {
   await picture(noted.page, "bad-parameters");
   await noted.page.close();
 
-  for (const r of [first, frenet, ribboned, loop, glb, compare, edit, keyed, s]) {
+  // a long path: drawn at once while its analysis is made in a worker, then the plots'
+  // status; every control point projected for programs (data-points)
+  const walk = await open("?path=extra/walk100k.txt&u=0.5");
+  check(walk.status.startsWith("ready: 100000 control points, 99997 segments, rmf"), `the 100k walk loads (${walk.status})`);
+  const wpic = await picture(walk.page, "walk100k");
+  const walkCurve = count(wpic, CURVE, 40, views);
+  check(walkCurve > 2000, `the walk is drawn (${walkCurve} pixels of the curve's colour)`);
+  const analysed = await waitStatus(walk.page, /^ready: 100000 control points, 99997 segments, rmf$/, 120000);
+  check(!analysed.includes("analysing"), `the walk's analysis comes from the worker (${analysed})`);
+  const walkPoints = await walk.page.evaluate(() => JSON.parse(document.getElementById("pathfollow-status").dataset.points ?? "[]"));
+  const shown = walkPoints.filter((p) => p !== null).length;
+  check(walkPoints.length === 100000 && shown > 90000, `data-points has every control point (${walkPoints.length}, ${shown} in the view)`);
+  const flipsShown = await walk.page.evaluate(() => JSON.parse(document.getElementById("pathfollow-status").dataset.flips ?? "[]").length);
+  check(flipsShown > 100, `the walk's flips from the worker (${flipsShown})`);
+  const wpic2 = await picture(walk.page, "walk100k-analysed");
+  check(count(wpic2, CURVE, 40, views) > 2000, "the walk is still drawn after its analysis");
+  await walk.page.close();
+
+  for (const r of [first, frenet, ribboned, loop, glb, compare, edit, keyed, s, walk]) {
     check(r.errors.length === 0, `no console errors (${r.errors.join(" | ")})`);
   }
 } finally {

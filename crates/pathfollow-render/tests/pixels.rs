@@ -320,10 +320,10 @@ fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
         .any(|b| layered.adapter().ends_with(b));
     let mut other = camera;
     other.eye += (other.target - other.eye) * 0.3;
-    // the first picture of a camera is drawn directly, the model then moves over one layer;
-    // the camera moves (drawn directly, then a new layer), and back
+    // the target's first picture makes a layer, the model then moves over it; the camera
+    // moves (drawn directly, then a new layer), and back
     let frames = [
-        (10.0, camera, false),
+        (10.0, camera, true),
         (1500.0, camera, true),
         (2990.0, camera, true),
         (700.0, other, false),
@@ -347,10 +347,14 @@ fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
         assert!(!d_target.layered());
         assert!(model_pixels(&a).2 > 20, "the model shows at u {u}");
         // equal but where a line and the model meet at exactly the same depth; and, for the
-        // composite, where the model shows behind a line's edge
+        // composite, where the model shows behind a line's edge, and but for the edges'
+        // antialiasing (four samples of a 2x2 grid against the multisampled pattern: a
+        // quarter of a line's contrast at most, about)
+        let tolerance = if copies { 0 } else { 64 };
+        let differ = |p: [u8; 4], q: [u8; 4]| (0..3).any(|k| p[k].abs_diff(q[k]) > tolerance);
         let differing: Vec<(u32, u32)> = (0..h)
             .flat_map(|y| (0..w).map(move |x| (x, y)))
-            .filter(|&(x, y)| a.pixel(x, y) != d.pixel(x, y))
+            .filter(|&(x, y)| differ(a.pixel(x, y), d.pixel(x, y)))
             .collect();
         // the composite's: at the model or by it, where its edge or the object's own lines
         // (its tangent) meet a line's edge
@@ -367,14 +371,16 @@ fn a_layer_of_many_lines_gives_the_pictures_of_drawing_every_line() {
             "u {u}: {off_model} pixels away from the model differ from drawing every line"
         );
         let model = model_pixels(&a).2;
-        let allowed = if copies { 8 } else { model / 4 };
+        // the composite's differ only where the model and a line's edge meet: fewer than
+        // the model's own pixels
+        let allowed = if copies { 8 } else { model };
         assert!(
             differing.len() <= allowed,
             "u {u}: {} pixels differ from drawing every line ({model} of the model's)",
             differing.len()
         );
     }
-    assert_eq!(layered_frames, 4);
+    assert_eq!(layered_frames, 5);
 }
 
 #[test]

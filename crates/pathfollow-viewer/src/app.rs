@@ -90,6 +90,9 @@ impl eframe::App for Viewer {
             0.9 * self.frame_time + 0.1 * dt
         };
         self.take_files(ui.ctx(), now);
+        if self.session.take_analysis() {
+            self.publish_status();
+        }
         self.keys(ui.ctx());
         self.close_or_ask(ui.ctx());
         if !self.session.dragging() {
@@ -141,6 +144,7 @@ impl eframe::App for Viewer {
         lap.lap(&mut self.phases, "edit");
         let elapsed = now - started;
         self.report_frame(ui.ctx(), frame, elapsed, dt);
+        lap.lap(&mut self.phases, "report");
         self.quit_when_due(ui.ctx(), elapsed);
         ui.ctx().request_repaint();
     }

@@ -34,6 +34,7 @@
 //! # fn main() {}
 //! ```
 
+mod analysis;
 mod app;
 mod before;
 mod blit;
@@ -59,6 +60,14 @@ pub mod web;
 
 #[cfg(not(target_arch = "wasm32"))]
 pub use native::{Outcome, STATE_FILE_VARIABLE, ViewerError, run};
+
+/// This build's analyst of long paths: threads on the desktop, workers on the page.
+fn this_analyst() -> Box<dyn platform::Analyst> {
+    #[cfg(not(target_arch = "wasm32"))]
+    return Box::new(native::Threads);
+    #[cfg(target_arch = "wasm32")]
+    return Box::new(web::Workers);
+}
 
 /// This build's platform: the desktop window, or the web page.
 fn this_platform() -> Box<dyn platform::Platform> {
@@ -173,7 +182,7 @@ impl Viewer {
                 ..Default::default()
             });
         let mut viewer = Viewer {
-            session: session::Session::new(files, options.edit),
+            session: session::Session::new(files, options.edit, this_analyst()),
             platform: this_platform(),
             playback: playback::Playback::default(),
             settings,

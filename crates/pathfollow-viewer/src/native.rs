@@ -6,8 +6,11 @@ use std::sync::Arc;
 use anyhow::Result;
 use eframe::egui;
 
+use pathfollow_core::EveryMethod;
+
+use crate::analysis::Analysis;
 use crate::files::{Files, Role, Source};
-use crate::platform::{Platform, Save};
+use crate::platform::{self, Platform, Save};
 use crate::{EditState, Report, Viewer, ViewerOptions};
 
 /// The environment variable naming a file where the window writes where its editor stands
@@ -49,6 +52,47 @@ impl eframe::App for DesktopApp {
                 let _ = std::fs::rename(&tmp, file);
             }
             self.written = state;
+        }
+    }
+}
+
+/// The desktop's analyst: a thread a path.
+#[derive(Debug, Default)]
+pub(crate) struct Threads;
+
+impl platform::Analyst for Threads {
+    fn start(&mut self, methods: &EveryMethod) -> Box<dyn platform::Analysing> {
+        let methods = methods.clone();
+        let (send, receive) = std::sync::mpsc::channel();
+        let started = std::thread::Builder::new()
+            .name("analysis".into())
+            .spawn(move || {
+                let _ = send.send(Analysis::of(&methods));
+            });
+        Box::new(Thread {
+            receive,
+            failed: started.err().map(|e| format!("cannot start a thread: {e}")),
+        })
+    }
+}
+
+/// An analysis on its thread.
+struct Thread {
+    receive: std::sync::mpsc::Receiver<Analysis>,
+    failed: Option<String>,
+}
+
+impl platform::Analysing for Thread {
+    fn take(&mut self) -> Option<Result<Analysis, String>> {
+        if let Some(e) = self.failed.take() {
+            return Some(Err(e));
+        }
+        match self.receive.try_recv() {
+            Ok(a) => Some(Ok(a)),
+            Err(std::sync::mpsc::TryRecvError::Empty) => None,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                Some(Err("the analysis stopped".into()))
+            }
         }
     }
 }

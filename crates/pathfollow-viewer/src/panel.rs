@@ -185,8 +185,10 @@ impl Viewer {
         let u = self.session.u(&l.path, &self.playback);
         let method = self.settings.method;
         let keyed = self.interpolated.as_ref().filter(|_| self.key_options.on);
-        if l.stale {
-            ui.small("the plots show the path before this drag: they follow when it ends");
+        if l.stale && l.analysis.samples == 0 {
+            ui.small("analysing the methods along the path: the plots and flips follow");
+        } else if l.stale {
+            ui.small("the plots show the path before this edit: they follow");
         }
         l.analysis.plots.ui(
             ui,

@@ -1,7 +1,8 @@
 //! What differs between the desktop window and the web page, behind one small interface:
-//! how a person chooses files and drops them, and the panel's extras (the page's
-//! downloads). `native.rs` and `web.rs` implement it; only the crate root names them, and
-//! the rest of the viewer sees this trait.
+//! how a person chooses files and drops them, the panel's extras (the page's downloads),
+//! and where a long path's analysis is made off the frame ([`Analyst`]: a thread, a
+//! worker). `native.rs` and `web/` implement them; only the crate root names them, and the
+//! rest of the viewer sees these traits.
 
 use std::sync::Arc;
 
@@ -11,7 +12,23 @@ use pathfollow_core::compare::Measure;
 use pathfollow_core::frames::Method;
 use pathfollow_core::mesh::Mesh;
 
+use pathfollow_core::EveryMethod;
+
+use crate::analysis::Analysis;
 use crate::files::{Files, Source};
+
+/// Where a long path's analysis is made, off the frame so that the views draw meanwhile:
+/// a thread on the desktop, a worker on the page (which has no threads).
+pub(crate) trait Analyst {
+    /// Starts the analysis of `methods` on their path.
+    fn start(&mut self, methods: &EveryMethod) -> Box<dyn Analysing>;
+}
+
+/// An analysis under way.
+pub(crate) trait Analysing {
+    /// The analysis once it is done (handed out once), or why it could not be made.
+    fn take(&mut self) -> Option<Result<Analysis, String>>;
+}
 
 /// A platform's part of the viewer.
 pub(crate) trait Platform {

@@ -19,10 +19,10 @@ const PLOT_POINTS: usize = 2000;
 const FLIP_MARKS: usize = 300;
 
 /// A plot line: `[u, degrees]` points.
-type PlotLine = Vec<[f64; 2]>;
+pub(super) type PlotLine = Vec<[f64; 2]>;
 
 /// The plots' series, thinned to at most [`PLOT_POINTS`] each once per load.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub(super) struct Plots {
     /// Per method: its twist and step lines.
     lines: Vec<(Method, PlotLine, PlotLine)>,
@@ -47,6 +47,16 @@ impl Plots {
                 .map(|s| (s.method, pick(&s.twist_deg), pick(&s.step_deg)))
                 .collect(),
         }
+    }
+
+    /// Plots of these lines: per method, its twist and step lines.
+    pub(super) fn from_lines(lines: Vec<(Method, PlotLine, PlotLine)>) -> Plots {
+        Plots { lines }
+    }
+
+    /// Per method, its twist and step lines.
+    pub(super) fn lines(&self) -> &[(Method, PlotLine, PlotLine)] {
+        &self.lines
     }
 
     /// The two plots, with a line at `u_now`; every method in compare mode, else `method`

@@ -10,30 +10,25 @@ use std::sync::Arc;
 
 use anyhow::Result;
 use pathfollow_core::Path;
-use pathfollow_core::compare::Along;
 use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
 use pathfollow_core::influence::{EditedStretch, FlipAt, Influence};
 use pathfollow_core::mesh::{DEFAULT_MODEL_SIZE, Mesh};
 use pathfollow_io::scene::{PathRequest, SceneRequest};
 
+use crate::analysis::Analysis;
 use crate::before::BeforeEdit;
 use crate::editor::{self, Editor};
 use crate::files::Files;
-use crate::platform::{self, Platform};
+use crate::platform::{self, Analysing, Analyst, Platform};
 use crate::playback::Playback;
 use crate::readout::Plots;
 use crate::state::Flips;
 
-/// Samples a segment of the plots of twist and rotation step, at most.
-const PLOT_SAMPLES_PER_SEGMENT: usize = 24;
-
-/// Samples of the plots in all, about, where the path is long: one per segment at least
-/// (the plots show 2000 of them; what a load costs must not grow 24 times the path).
-const PLOT_SAMPLES: usize = 50_000;
-
-/// Segments up to which the plots follow a drag frame by frame; a longer path's plots
-/// are made again when the drag ends (every method along the whole path after the moved
-/// point: about 0.5 s on a path of 100,000 segments).
+/// Segments up to which the analysis (the plots, the fallbacks, every flip) is made on the
+/// frame: at a load, after an edit and on every frame of a drag. A longer path's is made
+/// off the frame by the platform's [`Analyst`] once a load or a gesture is done (every
+/// method along the whole path: about 6 s on one core for a walk of 100,000 segments), and
+/// shows when it is there; the panel and the status say so meanwhile.
 const LIVE_PLOT_SEGMENTS: usize = 4096;
 
 /// Flip announcements the panel keeps.
@@ -55,90 +50,44 @@ pub(crate) struct Loaded {
     /// Counts up with every load from the files (not with edits): a new load is framed
     /// again, an edit keeps the camera.
     pub(crate) load: u64,
-    /// The analysis is that of the path before a drag that goes on (a long path's is made
+    /// The analysis is not this path's yet: a long path's is made off the frame (the
+    /// analysis before the edit, or none after a load, until it comes). Before: the
+    /// analysis is that of the path before a drag that goes on (a long path's is made
     /// again when the drag ends).
     pub(crate) stale: bool,
-}
-
-/// What the panel shows of the methods on a path, made once per load or edit.
-#[derive(Clone)]
-pub(crate) struct Analysis {
-    pub(crate) plots: Plots,
-    /// Samples of the plots.
-    pub(crate) samples: usize,
-    /// Fallbacks per method at the plot samples.
-    pub(crate) fallbacks: Vec<(Method, usize)>,
-    /// Every method's flips, as `pathfollow compare` reports them (found whatever the
-    /// sampling: [`pathfollow_core::flips`]).
-    pub(crate) flips: Flips,
-    /// The diagonal of the curve's bounding box, the readout's scale of nearness to
-    /// breaking.
-    pub(crate) diagonal: f64,
-}
-
-impl Analysis {
-    /// The plots, fallbacks and flips of `methods`.
-    fn of(methods: &EveryMethod) -> Analysis {
-        let path = methods.path();
-        let segments = path.curve().segment_count();
-        let per_segment = (PLOT_SAMPLES / segments).clamp(1, PLOT_SAMPLES_PER_SEGMENT);
-        let us = path.curve().uniform_params(per_segment);
-        let along = Along::new(methods, &us);
-        let fallbacks = along
-            .series
-            .iter()
-            .map(|s| (s.method, s.fallbacks))
-            .collect();
-        let (lo, hi) = path.curve().bounding_box();
-        Analysis {
-            plots: Plots::new(&along),
-            samples: us.len(),
-            fallbacks,
-            flips: Arc::new(pathfollow_core::influence::flips(methods)),
-            diagonal: (hi - lo).length(),
-        }
-    }
-
-    /// `method`'s fallbacks at the plot samples.
-    pub(crate) fn fallbacks_of(&self, method: Method) -> usize {
-        self.fallbacks
-            .iter()
-            .find(|(m, _)| *m == method)
-            .map_or(0, |f| f.1)
-    }
 }
 
 impl Loaded {
     /// `path` and `mesh` prepared: every method on the path, and their analysis.
     fn prepare(path: Path, mesh: Arc<Mesh>, generation: u64, load: u64) -> Loaded {
         let methods = EveryMethod::new(&path, &FrameOptions::default());
+        let live = path.curve().segment_count() <= LIVE_PLOT_SEGMENTS;
         Loaded {
-            analysis: Analysis::of(&methods),
+            analysis: if live {
+                Analysis::of(&methods)
+            } else {
+                Analysis::none_yet(&path)
+            },
+            stale: !live,
             path,
             mesh,
             methods,
             generation,
             load,
-            stale: false,
         }
     }
 
     /// This scene on `path`, an edit of its path whose first changed control point is
     /// `first_point`: the arc-length table ([`Path::edit_of`]) and the methods
     /// ([`EveryMethod::after_edit`]) take over what they made before the edit; the
-    /// analysis is made again unless a drag goes on over a long path (`dragging`).
-    fn after_edit(
-        &self,
-        path: Path,
-        first_point: usize,
-        dragging: bool,
-        generation: u64,
-    ) -> Loaded {
+    /// analysis is made again on a short path, and a long path keeps the one before (made
+    /// again off the frame, [`LIVE_PLOT_SEGMENTS`]).
+    fn after_edit(&self, path: Path, first_point: usize, generation: u64) -> Loaded {
         let first =
             pathfollow_core::edit::first_changed_segment(first_point, path.curve().is_closed());
         let path = path.edit_of(&self.path, first);
         let methods = self.methods.after_edit(&path, first);
-        let live = !dragging || path.curve().segment_count() <= LIVE_PLOT_SEGMENTS;
+        let live = path.curve().segment_count() <= LIVE_PLOT_SEGMENTS;
         Loaded {
             analysis: if live {
                 Analysis::of(&methods)
@@ -194,6 +143,7 @@ fn load(files: &Files) -> Result<Made> {
 
 /// The gesture under way: the methods before it, with their plots and flips, and how many
 /// of the last announcements are its own.
+#[derive(Clone)]
 struct Gesture {
     methods: EveryMethod,
     plots: Plots,
@@ -255,12 +205,16 @@ pub(crate) struct Session {
     pub(crate) influence: Option<Influence>,
     /// Flips born and gone while editing, newest last (the panel shows the last few).
     pub(crate) announcements: Vec<String>,
+    /// Where long paths are analysed, off the frame.
+    analyst: Box<dyn Analyst>,
+    /// The analysis under way: for which generation, and the gesture whose flips it tells.
+    analysing: Option<(u64, Box<dyn Analysing>, Option<Gesture>)>,
 }
 
 impl Session {
     /// A session of `files`, loaded; its editor in edit mode from the start where
     /// `edit_first`.
-    pub(crate) fn new(files: Files, edit_first: bool) -> Session {
+    pub(crate) fn new(files: Files, edit_first: bool, analyst: Box<dyn Analyst>) -> Session {
         let mut session = Session {
             files,
             loaded: None,
@@ -276,6 +230,8 @@ impl Session {
             before_edit: None,
             influence: None,
             announcements: Vec::new(),
+            analyst,
+            analysing: None,
         };
         session.reload();
         session
@@ -303,6 +259,7 @@ impl Session {
                 self.notes = notes;
                 self.error = None;
                 self.conflict = false;
+                self.analyse_if_stale();
             }
             Err(e) => self.error = Some(format!("{e:#}")),
         }
@@ -353,7 +310,7 @@ impl Session {
         };
         self.files.closed = path.curve().is_closed();
         self.generations += 1;
-        let new = l.after_edit(path, first, dragging, self.generations);
+        let new = l.after_edit(path, first, self.generations);
         let gesture = self.gesture.get_or_insert_with(|| {
             // a new gesture: the last one's before goes
             self.before_edit = None;
@@ -377,6 +334,50 @@ impl Session {
         true
     }
 
+    /// Starts the analysis of a long path off the frame where the one shown is not its
+    /// own, once no drag goes on (and not again while one for this scene is under way).
+    fn analyse_if_stale(&mut self) {
+        let Some(l) = &self.loaded else { return };
+        let under_way = self.analysing.as_ref().is_some_and(|a| a.0 == l.generation);
+        if !l.stale || self.dragging() || under_way {
+            return;
+        }
+        let job = self.analyst.start(&l.methods);
+        self.analysing = Some((l.generation, job, self.gesture.clone()));
+    }
+
+    /// Takes the analysis made off the frame once it is there, if it is still of the path
+    /// shown, and tells what its gesture did to the flips. Whether it came.
+    pub(crate) fn take_analysis(&mut self) -> bool {
+        let Some((generation, job, _)) = &mut self.analysing else {
+            return false;
+        };
+        let Some(done) = job.take() else {
+            return false;
+        };
+        let generation = *generation;
+        let gesture = self.analysing.take().and_then(|a| a.2);
+        let Some(l) = self.loaded.as_mut().filter(|l| l.generation == generation) else {
+            return false;
+        };
+        match done {
+            Ok(analysis) => {
+                l.analysis = analysis;
+                l.stale = false;
+                if let Some(mut gesture) = gesture {
+                    gesture.announce(&mut self.announcements, &l.path, &l.analysis.flips);
+                }
+            }
+            Err(e) => self.notes.push(format!("no plots or flips: {e}")),
+        }
+        true
+    }
+
+    /// Whether a long path's analysis is being made.
+    pub(crate) fn analysing(&self) -> bool {
+        self.analysing.is_some()
+    }
+
     /// Once a drag has ended: playback goes on from the `u` the object kept, a long
     /// path's analysis is made again, and what the gesture did is told.
     fn after_drag(&mut self, playback: &mut Playback) {
@@ -384,13 +385,8 @@ impl Session {
         if let Some(u) = self.held_u.take() {
             playback.start_at(&l.path, u);
         }
-        if l.stale {
-            l.analysis = Analysis::of(&l.methods);
-            l.stale = false;
-            if let Some(gesture) = &mut self.gesture {
-                gesture.announce(&mut self.announcements, &l.path, &l.analysis.flips);
-            }
-        }
+        self.analyse_if_stale();
+        let Some(l) = &mut self.loaded else { return };
         // the gesture is over: what it did to each method
         if let Some(Gesture {
             methods: start,
@@ -448,9 +444,14 @@ impl Session {
         match (&self.error, &self.loaded) {
             (Some(e), _) => format!("error: {e}"),
             (None, Some(l)) => format!(
-                "ready: {} control points, {} segments, {shown}",
+                "ready: {} control points, {} segments, {shown}{}",
                 l.path.curve().control_points().len(),
-                l.path.curve().segment_count()
+                l.path.curve().segment_count(),
+                if self.analysing() {
+                    "; analysing the methods along the path"
+                } else {
+                    ""
+                }
             ),
             (None, None) => "loading".to_owned(),
         }

@@ -12,9 +12,22 @@
 #[wasm_bindgen::prelude::wasm_bindgen(start)]
 pub fn start() {
     console_error_panic_hook::set_once();
+    // in the analysis worker (`analysis.js`) there is no page to start on
+    if web_sys::window().is_none() {
+        return;
+    }
     wasm_bindgen_futures::spawn_local(async {
         if let Err(e) = pathfollow_viewer::web::start("pathfollow-canvas").await {
             web_sys::console::error_1(&e);
         }
     });
+}
+
+/// A long path's analysis, for the page's analysis worker (`web/analysis.js`): the path as
+/// numbers in, the analysis as numbers out (`pathfollow_viewer::web::analyse`).
+#[cfg(target_arch = "wasm32")]
+#[wasm_bindgen::prelude::wasm_bindgen]
+#[must_use]
+pub fn analyse(path: &[f64]) -> Vec<f64> {
+    pathfollow_viewer::web::analyse(path)
 }

@@ -6,18 +6,20 @@
 //! - **Copy** (Vulkan, Metal, DX12): the layer is multisampled colour and depth of the
 //!   frame's own kind, copied sample by sample into the frame's targets. The picture is the
 //!   one drawing everything gives (but for exact ties of a line's and a mesh's depth).
-//! - **Composite** (OpenGL, so WebGL2 on the page, which cannot copy a multisampled texture):
-//!   the layer is the lines' resolved colour and, from a second pass of one sample a pixel,
-//!   their depth, both single-sample textures; a triangle over the whole picture writes that
-//!   colour and depth into every sample of the frame's targets. The meshes are tested
-//!   against the lines' depth as with the copy; where a line only partly covers a pixel
-//!   (its antialiased edge) and a mesh lies behind it, the pixel shows the mesh.
+//! - **Composite** (OpenGL, so WebGL2 on the page, which cannot copy or sample a
+//!   multisampled texture): the lines are drawn once at twice the picture's width and
+//!   height, one sample a pixel, into colour and depth textures; a triangle over the whole
+//!   picture writes each pixel's four colours averaged (the antialiasing) and their nearest
+//!   depth into every sample of the frame's targets. The meshes are tested against that
+//!   depth; where a line only partly covers a pixel (its edge) in front of a mesh, the
+//!   pixel shows the line's edge over the background rather than over the mesh. One pass of
+//!   the lines, not two: on SwiftShader the lines' vertices are most of a layer's cost.
 
 use std::sync::Weak;
 
 use super::{
     COLOR_FORMAT, DEPTH_FORMAT, FrameBuffers, Globals, QUAD_VERTICES, RenderTarget, Renderer,
-    begin_pass,
+    begin_pass, globals_bound,
 };
 use crate::drawing::{Color, Line};
 
@@ -62,13 +64,18 @@ impl LayerWay {
     }
 }
 
-/// The composite's pipelines: the lines' depth alone at one sample a pixel, and the
-/// triangle that puts the layer under a frame.
+/// The composite's pipelines: the lines at one sample a pixel (with globals of their own,
+/// for the doubled picture), and the triangle that puts the layer under a frame.
 pub(super) struct Composite {
-    depth_lines: wgpu::RenderPipeline,
+    lines: wgpu::RenderPipeline,
+    globals: wgpu::Buffer,
+    bound_globals: wgpu::BindGroup,
     under: wgpu::RenderPipeline,
     textures: wgpu::BindGroupLayout,
 }
+
+/// The composite's layer is drawn at this many times the picture's width and height.
+const SUPERSAMPLING: u32 = 2;
 
 impl Composite {
     fn new(
@@ -88,12 +95,12 @@ impl Composite {
             })
         };
         let lines_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("layer depth"),
+            label: Some("layer lines"),
             bind_group_layouts: &[Some(globals)],
             immediate_size: 0,
         });
-        let depth_lines = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("layer depth"),
+        let lines = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("layer lines"),
             layout: Some(&lines_layout),
             vertex: wgpu::VertexState {
                 module: line_module,
@@ -104,10 +111,20 @@ impl Composite {
             primitive: wgpu::PrimitiveState::default(),
             depth_stencil: depth_state(wgpu::CompareFunction::LessEqual),
             multisample: wgpu::MultisampleState::default(),
-            fragment: None,
+            fragment: Some(wgpu::FragmentState {
+                module: line_module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: COLOR_FORMAT,
+                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
             multiview_mask: None,
             cache: None,
         });
+        let (layer_globals, bound_globals) = globals_bound(device, globals, "layer globals");
         let texture_entry = |binding, sample_type| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::FRAGMENT,
@@ -163,7 +180,9 @@ impl Composite {
             cache: None,
         });
         Composite {
-            depth_lines,
+            lines,
+            globals: layer_globals,
+            bound_globals,
             under,
             textures,
         }
@@ -180,8 +199,9 @@ impl Composite {
 }
 
 /// The static lines of a scene drawn alone over the cleared background, for as long as
-/// their camera, picture size and line width stay; used from the second frame with the
-/// same key on (one picture alone is drawn directly).
+/// their camera, picture size and line width stay; used from the first frame of a target
+/// and from the second frame with the same key on (a camera that moves every frame is
+/// drawn directly).
 pub(super) struct LineLayer {
     pub(super) key: LayerKey,
     color: wgpu::Texture,
@@ -221,8 +241,8 @@ impl Renderer {
         fresh: bool,
     ) {
         let lines = buffers.lines.map(|i| &self.line_cache[i]);
-        let draw_lines = |pass: &mut wgpu::RenderPass<'_>, pipeline| {
-            pass.set_bind_group(0, &self.bind_group, &[]);
+        let draw_lines = |pass: &mut wgpu::RenderPass<'_>, pipeline, globals| {
+            pass.set_bind_group(0, globals, &[]);
             pass.set_pipeline(pipeline);
             if let Some(lines) = lines {
                 pass.set_vertex_buffer(0, lines.buffer.slice(..));
@@ -251,41 +271,25 @@ impl Renderer {
                         background,
                         wgpu::StoreOp::Store,
                     );
-                    draw_lines(&mut pass, &self.line_pipeline);
+                    draw_lines(&mut pass, &self.line_pipeline, &self.bind_group);
                 }
                 LayerWay::Composite(composite) => {
-                    // the colour through the target's own samples, resolved into the layer
-                    let (color, resolve) = match &targets.msaa {
-                        Some((_, msaa)) => (msaa, Some(&color_view)),
-                        None => (&color_view, None),
-                    };
+                    // the frame's globals for a picture of twice the width and height
+                    let mut globals = buffers.layer_key.globals;
+                    let [w, h, width_scale, rest] = globals.viewport;
+                    let k = SUPERSAMPLING as f32;
+                    globals.viewport = [w * k, h * k, width_scale * k, rest];
+                    self.queue
+                        .write_buffer(&composite.globals, 0, bytemuck::bytes_of(&globals));
                     let mut pass = begin_pass(
                         encoder,
-                        color,
-                        resolve,
-                        &targets.depth_view,
+                        &color_view,
+                        None,
+                        &depth_view,
                         background,
                         wgpu::StoreOp::Store,
                     );
-                    draw_lines(&mut pass, &self.line_pipeline);
-                    drop(pass);
-                    // the depth at one sample a pixel
-                    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                        label: Some("layer depth"),
-                        color_attachments: &[],
-                        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                            view: &depth_view,
-                            depth_ops: Some(wgpu::Operations {
-                                load: wgpu::LoadOp::Clear(1.0),
-                                store: wgpu::StoreOp::Store,
-                            }),
-                            stencil_ops: None,
-                        }),
-                        timestamp_writes: None,
-                        occlusion_query_set: None,
-                        multiview_mask: None,
-                    });
-                    draw_lines(&mut pass, &composite.depth_lines);
+                    draw_lines(&mut pass, &composite.lines, &composite.bound_globals);
                 }
             }
             targets.layer = Some(layer);
@@ -309,9 +313,14 @@ impl Renderer {
     fn new_layer(&self, targets: &RenderTarget, key: LayerKey) -> LineLayer {
         let device = &self.device;
         let texture = |label, format, samples, usage| {
+            let mut size = targets.depth.size();
+            if samples == 1 && !self.layer_way.copies() {
+                size.width *= SUPERSAMPLING;
+                size.height *= SUPERSAMPLING;
+            }
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
-                size: targets.depth.size(),
+                size,
                 mip_level_count: 1,
                 sample_count: samples,
                 dimension: wgpu::TextureDimension::D2,

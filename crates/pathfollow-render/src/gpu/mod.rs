@@ -257,6 +257,8 @@ pub struct RenderTarget {
     layer: Option<LineLayer>,
     /// What the last frame's layer would have been drawn from, had it had one.
     last_key: Option<LayerKey>,
+    /// Whether nothing was drawn here yet.
+    unused: bool,
     /// Whether the last frame was drawn over the layer.
     layered: bool,
     /// Where a picture to read is copied (rows padded to wgpu's alignment), and that
@@ -305,12 +307,6 @@ impl Renderer {
         samples: u32,
     ) -> Renderer {
         let samples = if samples > 1 { 4 } else { 1 };
-        let globals = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("globals"),
-            size: std::mem::size_of::<Globals>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("globals"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -324,14 +320,7 @@ impl Renderer {
                 count: None,
             }],
         });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("globals"),
-            layout: &layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: globals.as_entire_binding(),
-            }],
-        });
+        let (globals, bind_group) = globals_bound(&device, &layout, "globals");
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("pathfollow"),
             bind_group_layouts: &[Some(&layout)],
@@ -522,6 +511,7 @@ impl Renderer {
             readback,
             layer: None,
             last_key: None,
+            unused: true,
             layered: false,
         })
     }
@@ -553,7 +543,10 @@ impl Renderer {
         // the target's layer holds these very lines, seen from this camera
         let fresh = same(target.layer.as_ref().map(|l| &l.key));
         // a layer pays from the second frame of the same lines and camera on
-        let layered = layerable && (fresh || same(target.last_key.as_ref()));
+        // (and from the first frame of a target: a view's first picture is of a camera
+        // that stays, unless it moves at once)
+        let layered = layerable && (fresh || target.unused || same(target.last_key.as_ref()));
+        target.unused = false;
         target.last_key = layerable.then(|| buffers.layer_key.clone());
         target.layered = layered;
         if layered {
@@ -875,6 +868,29 @@ fn begin_pass<'a>(
         occlusion_query_set: None,
         multiview_mask: None,
     })
+}
+
+/// A buffer of [`Globals`] and its binding to `layout` (group 0 of every shader).
+fn globals_bound(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    label: &str,
+) -> (wgpu::Buffer, wgpu::BindGroup) {
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: std::mem::size_of::<Globals>() as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let bound = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: buffer.as_entire_binding(),
+        }],
+    });
+    (buffer, bound)
 }
 
 fn to_f32(m: DMat4) -> Mat4 {

@@ -1,6 +1,7 @@
-// The layer of static lines put under a frame (`gpu/layer.rs`, the composite's way): one
-// triangle over the whole picture writes the layer's colour and depth at each pixel into
-// every sample of the frame's targets.
+// The layer of static lines put under a frame (`gpu/layer.rs`, the composite's way): the
+// layer was drawn at twice the picture's width and height; one triangle over the whole
+// picture writes, at each pixel, the mean of its four layer pixels' colours and the nearest
+// of their depths into every sample of the frame's targets.
 
 @group(0) @binding(0) var layer_color: texture_2d<f32>;
 // the depth texture read as unfilterable floats: GLSL cannot `textureLoad` a depth texture
@@ -21,9 +22,16 @@ struct Under {
 
 @fragment
 fn fs_main(@builtin(position) at: vec4<f32>) -> Under {
-    let pixel = vec2<i32>(at.xy);
+    let p = vec2<i32>(at.xy) * 2;
+    var color = vec4<f32>(0.0);
+    var depth = 1.0;
+    for (var k = 0; k < 4; k++) {
+        let q = p + vec2<i32>(k & 1, k >> 1u);
+        color += textureLoad(layer_color, q, 0);
+        depth = min(depth, textureLoad(layer_depth, q, 0).x);
+    }
     var out: Under;
-    out.color = textureLoad(layer_color, pixel, 0);
-    out.depth = textureLoad(layer_depth, pixel, 0).x;
+    out.color = color * 0.25;
+    out.depth = depth;
     return out;
 }

@@ -164,7 +164,7 @@ impl Editor {
         let after: Vec<ControlPoint> = indices.iter().map(|&i| self.polygon.point(i)).collect();
         if after == before {
             for e in edits.iter().rev() {
-                e.undo(&mut self.polygon);
+                e.undo(self.polygon.edit());
             }
             return;
         }
@@ -180,7 +180,7 @@ impl Editor {
     pub(super) fn restore(&mut self, indices: &[usize], before: &[ControlPoint], first: &[Edit]) {
         self.write(indices, before);
         for e in first.iter().rev() {
-            let f = e.undo(&mut self.polygon);
+            let f = e.undo(self.polygon.edit());
             self.changed_at(f);
         }
     }
@@ -229,7 +229,7 @@ impl Editor {
             };
             match self.polygon.extrude(from) {
                 Ok((edit, index)) => {
-                    let f = edit.apply(&mut self.polygon);
+                    let f = edit.apply(self.polygon.edit());
                     self.changed_at(f);
                     first.push(edit);
                     self.selected = BTreeSet::from([index]);

@@ -67,7 +67,7 @@ pub(crate) enum Ask {
 pub(crate) struct Editor {
     /// Whether edit mode is on.
     pub(crate) on: bool,
-    polygon: Polygon,
+    polygon: Revised,
     history: History,
     /// The history's state when the file was loaded or last saved.
     saved_state: u64,
@@ -76,8 +76,9 @@ pub(crate) struct Editor {
     gesture: Option<Gesture>,
     /// The view the pointer was last in (G, E and I work there).
     last_view: Option<ViewGeometry>,
-    /// The handles' places in the window, per view, this frame (`None`: behind the camera).
-    projected: Vec<Vec<Option<Vec2>>>,
+    /// The handles' places in the window, per view (`None`: outside it), kept while the
+    /// polygon, the camera and the view stay (a long path's are many).
+    projected: Vec<(Projection, Vec<Option<Vec2>>)>,
     /// The step Ctrl snaps positions to, world units.
     grid_step: f64,
     /// The last message: what a verb could not do (`true`), or a save's outcome.
@@ -90,6 +91,46 @@ pub(crate) struct Editor {
     bank_like: Method,
 }
 
+/// The polygon edited, and a number that changes with every change to it (unique among
+/// every editor's polygons: a load makes a new one).
+#[derive(Debug, Clone)]
+struct Revised {
+    polygon: Polygon,
+    revision: u64,
+}
+
+impl Revised {
+    fn new(polygon: Polygon) -> Revised {
+        Revised {
+            polygon,
+            revision: Revised::next(),
+        }
+    }
+
+    fn next() -> u64 {
+        static REVISIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        REVISIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// The polygon, to change.
+    fn edit(&mut self) -> &mut Polygon {
+        self.revision = Revised::next();
+        &mut self.polygon
+    }
+}
+
+impl std::ops::Deref for Revised {
+    type Target = Polygon;
+
+    fn deref(&self) -> &Polygon {
+        &self.polygon
+    }
+}
+
+/// What a view's projection of the handles was made from: the polygon's revision, the
+/// camera, the view's rectangle and its picture's size.
+type Projection = (u64, pathfollow_render::Camera, ScreenRect, (u32, u32));
+
 impl Editor {
     /// The editor of `path`'s polygon, in edit mode or not.
     pub(crate) fn new(path: &Path, on: bool) -> Editor {
@@ -97,7 +138,7 @@ impl Editor {
         let extent = (size.1 - size.0).max_element().max(1e-9);
         Editor {
             on,
-            polygon: Polygon::of_path(path),
+            polygon: Revised::new(Polygon::of_path(path)),
             history: History::default(),
             saved_state: 0,
             selected: BTreeSet::new(),
@@ -190,15 +231,17 @@ impl Editor {
 
     /// Where the handles show in view `view` (0: the first) this frame.
     pub(crate) fn projected(&self, view: usize) -> &[Option<Vec2>] {
-        self.projected.get(view).map_or(&[], Vec::as_slice)
+        self.projected.get(view).map_or(&[], |p| p.1.as_slice())
     }
 
     /// Projects the handles into view `index` (call once a frame per view, first view
-    /// first).
+    /// first), unless they are projected there already for this polygon and view.
     pub(crate) fn project(&mut self, index: usize, view: &ViewGeometry) {
-        if index == 0 {
-            self.projected.clear();
+        let key = (self.polygon.revision, view.camera, view.rect, view.size);
+        if self.projected.get(index).is_some_and(|p| p.0 == key) {
+            return;
         }
+        self.projected.truncate(index);
         let rect = view.rect;
         let places = self
             .polygon
@@ -206,7 +249,7 @@ impl Editor {
             .iter()
             .map(|&p| view.project(p).filter(|q| rect.contains(*q)))
             .collect();
-        self.projected.push(places);
+        self.projected.push((key, places));
     }
 
     fn changed_at(&mut self, first: usize) {
@@ -222,7 +265,7 @@ impl Editor {
             label: label.into(),
             edits,
         };
-        let first = self.history.push(step, &mut self.polygon);
+        let first = self.history.push(step, self.polygon.edit());
         self.changed_at(first);
     }
 
@@ -242,7 +285,7 @@ impl Editor {
             self.cancel();
             return;
         }
-        if let Some(first) = self.history.undo(&mut self.polygon) {
+        if let Some(first) = self.history.undo(self.polygon.edit()) {
             self.changed_at(first);
         }
     }
@@ -250,7 +293,7 @@ impl Editor {
     /// Redoes the next step.
     pub(crate) fn redo(&mut self) {
         if self.gesture.is_none()
-            && let Some(first) = self.history.redo(&mut self.polygon)
+            && let Some(first) = self.history.redo(self.polygon.edit())
         {
             self.changed_at(first);
         }
@@ -259,7 +302,7 @@ impl Editor {
     /// Goes to the history's state after its first `applied` steps (0: as loaded).
     fn jump(&mut self, applied: usize) {
         self.commit();
-        if let Some(first) = self.history.jump(applied, &mut self.polygon) {
+        if let Some(first) = self.history.jump(applied, self.polygon.edit()) {
             self.changed_at(first);
         }
     }
@@ -276,7 +319,7 @@ impl Editor {
 
     /// Writes points without recording (a gesture's live state).
     fn write(&mut self, indices: &[usize], points: &[ControlPoint]) {
-        self.polygon.write(indices, points);
+        self.polygon.edit().write(indices, points);
         if let Some(&first) = indices.first() {
             self.changed_at(first);
         }
@@ -289,7 +332,7 @@ impl Editor {
             return Vec::new();
         }
         let e = Edit::AddTiltChannel;
-        e.apply(&mut self.polygon);
+        e.apply(self.polygon.edit());
         vec![e]
     }
 

@@ -360,7 +360,11 @@ fn a_gesture_tells_each_flip_born_or_gone_once() {
         name: "s.txt".into(),
         bytes,
     });
-    let mut session = Session::new(Files::new(Some(source), false, None), true);
+    let mut session = Session::new(
+        Files::new(Some(source), false, None),
+        true,
+        crate::this_analyst(),
+    );
     let mut playback = Playback::default();
     let mut type_point = |session: &mut Session, y: f64, z: f64| {
         let editor = session.editor.as_mut().unwrap();
@@ -407,4 +411,64 @@ fn a_gesture_tells_each_flip_born_or_gone_once() {
         "{:?}",
         session.announcements
     );
+}
+
+#[test]
+fn a_long_path_is_analysed_off_the_frame_and_its_edits_after_the_gesture() {
+    use crate::analysis::Analysis;
+    use crate::files::{Files, Source};
+    use crate::playback::Playback;
+    use crate::session::Session;
+    use pathfollow_io::scene::NamedBytes;
+
+    let points = pathfollow_core::builtin::random_walk(6000, 7, 1.0);
+    let text: String = points
+        .iter()
+        .map(|p| format!("{} {} {}\n", p.x, p.y, p.z))
+        .collect();
+    let source = Source::Bytes(NamedBytes {
+        name: "walk.txt".into(),
+        bytes: text.into_bytes(),
+    });
+    let mut session = Session::new(
+        Files::new(Some(source), false, None),
+        false,
+        crate::this_analyst(),
+    );
+    // drawn at once, the analysis under way and said so
+    assert!(session.analysing());
+    assert!(
+        session
+            .status("rmf")
+            .ends_with("; analysing the methods along the path")
+    );
+    let wait = |session: &mut Session| {
+        let start = std::time::Instant::now();
+        while !session.take_analysis() {
+            assert!(start.elapsed().as_secs() < 120, "the analysis comes");
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+    };
+    wait(&mut session);
+    let l = session.loaded.as_ref().unwrap();
+    assert!(!l.stale && !session.analysing());
+    assert_eq!(l.analysis, Analysis::of(&l.methods));
+    assert!(!l.analysis.flips.is_empty(), "a walk's frenet flips");
+    assert!(session.status("rmf").ends_with("rmf"));
+    // an edit keeps the analysis before until the new one comes, which is the edited path's
+    let before = l.analysis.clone();
+    let mut playback = Playback::default();
+    let editor = session.editor.as_mut().unwrap();
+    let mut p = editor.polygon.point(3000);
+    p.position.y += 5.0;
+    editor.type_point(3000, p);
+    editor.end_typing();
+    session.apply_edit(&mut playback);
+    let l = session.loaded.as_ref().unwrap();
+    assert!(l.stale && l.analysis == before && session.analysing());
+    wait(&mut session);
+    let l = session.loaded.as_ref().unwrap();
+    assert!(!l.stale);
+    assert_eq!(l.analysis, Analysis::of(&l.methods));
+    assert_ne!(l.analysis, before);
 }

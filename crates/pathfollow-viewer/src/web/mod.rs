@@ -14,6 +14,10 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
 mod address;
+mod worker;
+
+pub(crate) use worker::Workers;
+pub use worker::analyse;
 
 use address::{fetch, query};
 
