@@ -179,6 +179,96 @@ impl Mesh {
         };
         self.centred_and_scaled(size as f32)
     }
+
+    /// The mesh simplified by vertex clustering (Rossignac and Borrel, "Multi-resolution 3D
+    /// approximations for rendering complex scenes", 1993): its bounding box cut into
+    /// `cells` cubes along its largest extent (as many of the same side along the others),
+    /// the vertices of each cube merged into one at their mean position with their mean
+    /// normal and colour, and the triangles whose corners fall in fewer than three cubes
+    /// dropped, as are repeats of a triangle (the same three cubes in the same turn). Every
+    /// vertex moves at most a cube's diagonal, `√3 · size() / cells`, so a level of detail
+    /// whose cube is at most half a pixel on screen draws within a pixel of the whole mesh.
+    /// Linear in the mesh's size; the order of first use keeps it deterministic.
+    #[must_use]
+    pub fn clustered(&self, cells: u32) -> Mesh {
+        use std::collections::HashMap;
+        use std::collections::hash_map::Entry;
+        let cells = cells.max(1);
+        let (lo, hi) = self.bounding_box();
+        let side = ((hi - lo).max_element() / cells as f32).max(f32::MIN_POSITIVE);
+        let cube = |p: Vec3| {
+            let c = ((p - lo) / side)
+                .floor()
+                .as_uvec3()
+                .min(glam::UVec3::splat(cells - 1));
+            u64::from(c.x) + u64::from(cells) * (u64::from(c.y) + u64::from(cells) * u64::from(c.z))
+        };
+        let colored = !self.colors.is_empty();
+        let mut of_cube: HashMap<u64, u32> = HashMap::new();
+        // per merged vertex: sums of position, normal and colour, and the count
+        let mut sums: Vec<(Vec3, Vec3, Vec4, u32)> = Vec::new();
+        let merged: Vec<u32> = self
+            .positions
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| {
+                let k = match of_cube.entry(cube(p)) {
+                    Entry::Occupied(e) => *e.get(),
+                    Entry::Vacant(e) => {
+                        sums.push((Vec3::ZERO, Vec3::ZERO, Vec4::ZERO, 0));
+                        *e.insert(sums.len() as u32 - 1)
+                    }
+                };
+                let s = &mut sums[k as usize];
+                s.0 += p;
+                s.1 += self.normals.get(i).copied().unwrap_or(Vec3::ZERO);
+                if colored {
+                    s.2 += self.colors[i];
+                }
+                s.3 += 1;
+                k
+            })
+            .collect();
+        let mut seen = std::collections::HashSet::new();
+        let mut indices = Vec::new();
+        for t in self.indices.chunks_exact(3) {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|i| merged[i as usize]);
+            if a == b || b == c || a == c {
+                continue;
+            }
+            // the same turn from its smallest corner
+            let turn = if a < b && a < c {
+                [a, b, c]
+            } else if b < c {
+                [b, c, a]
+            } else {
+                [c, a, b]
+            };
+            if seen.insert(turn) {
+                indices.extend(turn);
+            }
+        }
+        let positions: Vec<Vec3> = sums.iter().map(|s| s.0 / s.3 as f32).collect();
+        let mut normals: Vec<Vec3> = sums.iter().map(|s| s.1.normalize_or_zero()).collect();
+        if normals.contains(&Vec3::ZERO) {
+            let smooth = smooth_normals(&positions, &indices);
+            for (n, s) in normals.iter_mut().zip(smooth) {
+                if *n == Vec3::ZERO {
+                    *n = s;
+                }
+            }
+        }
+        Mesh {
+            colors: if colored {
+                sums.iter().map(|s| s.2 / s.3 as f32).collect()
+            } else {
+                Vec::new()
+            },
+            positions,
+            normals,
+            indices,
+        }
+    }
 }
 
 /// sRGB's transfer function (IEC 61966-2-1) between linear colour components, as a mesh
@@ -249,4 +339,45 @@ pub fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
         }
     }
     sums.into_iter().map(|n| n.normalize_or(Vec3::Y)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clustering_keeps_the_shape_within_a_cube_and_drops_triangles() {
+        let sphere = Mesh::uv_sphere(200).painted(Vec4::new(0.2, 0.4, 0.6, 1.0));
+        let full = sphere.triangle_count();
+        let mut last = 0;
+        for cells in [8, 32, 128] {
+            let c = sphere.clustered(cells);
+            let reach = 3f32.sqrt() * sphere.size() / cells as f32;
+            // on the unit sphere every merged vertex is within a cube of the surface
+            for p in &c.positions {
+                assert!((p.length() - 1.0).abs() <= reach, "{p} at {cells} cells");
+            }
+            for n in &c.normals {
+                assert!((n.length() - 1.0).abs() < 1e-5);
+            }
+            assert_eq!(c.colors.len(), c.positions.len());
+            let paint = Vec4::new(0.2, 0.4, 0.6, 1.0);
+            assert!(
+                c.colors
+                    .iter()
+                    .all(|k| (*k - paint).abs().max_element() < 1e-4)
+            );
+            assert!(c.indices.iter().all(|&i| (i as usize) < c.positions.len()));
+            let n = c.triangle_count();
+            assert!(
+                n > last && n < full,
+                "{n} triangles at {cells} cells ({full} in all)"
+            );
+            last = n;
+        }
+        // fine enough cubes keep every triangle (only the poles' coincident vertices merge)
+        let small = Mesh::uv_sphere(8);
+        let same = small.clustered(1 << 16);
+        assert_eq!(same.triangle_count(), small.triangle_count());
+    }
 }

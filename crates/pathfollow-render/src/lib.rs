@@ -9,6 +9,7 @@
 //! * [`camera`]: the look-at camera and the default one that frames the scene;
 //! * [`lod`]: the path's lines for one camera and picture size: the curve flattened to a
 //!   quarter pixel, what is off screen skipped, what would crowd thinned out;
+//! * [`detail`]: a big model drawn simplified to what its size on screen shows;
 //! * [`gpu`]: the wgpu [`gpu::Renderer`], offscreen, read back as RGBA pixels;
 //! * [`overlay`]: 2D drawing into pictures: text with a bundled font, the colour bar and
 //!   flip labels, the grid of side-by-side views of the methods;
@@ -44,6 +45,7 @@
 //! ```
 
 pub mod camera;
+pub mod detail;
 pub mod drawing;
 pub mod encode;
 pub mod gpu;

@@ -15,6 +15,7 @@ use pathfollow_core::mesh::Mesh;
 use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
 
 use crate::camera::Camera;
+use crate::detail::ModelDetail;
 use crate::drawing::{
     Annotations, Color, ColorBar, Line, Mark, MeshInstance, PathOptions, Scene, color_map, colors,
     method_color, widths,
@@ -141,7 +142,8 @@ pub struct Prepared<'a> {
 /// annotations once, then the scene at any `u` (a function of `u` alone, in any order).
 pub struct SceneBuilder {
     path: Path,
-    mesh: Arc<Mesh>,
+    /// The model's mesh and its levels of detail (shared by the views).
+    model: Arc<ModelDetail>,
     /// The mesh's largest extent.
     model_size: f64,
     options: SceneOptions,
@@ -501,7 +503,7 @@ impl SceneBuilder {
         Self {
             ribbon,
             path: path.clone(),
-            mesh,
+            model: Arc::new(ModelDetail::new(mesh)),
             model_size,
             options,
             orienters,
@@ -550,7 +552,7 @@ impl SceneBuilder {
         let orienters = orienters_of(methods, &self.options.methods);
         Some(SceneBuilder {
             path: path.clone(),
-            mesh: self.mesh.clone(),
+            model: self.model.clone(),
             model_size: self.model_size,
             options: self.options.clone(),
             orienters,
@@ -589,7 +591,7 @@ impl SceneBuilder {
                         orienters,
                         options,
                         path: first.path.clone(),
-                        mesh: first.mesh.clone(),
+                        model: first.model.clone(),
                         model_size: first.model_size,
                         lines: first.lines.clone(),
                         bounds: first.bounds,
@@ -688,23 +690,25 @@ impl SceneBuilder {
             let q = keyed.map_or(exact, |keyed| keyed(method) * to_canonical);
             // a model with colours of its own is drawn in them, in compare mode too (the
             // views' labels name the methods)
-            let color = if !self.mesh.colors.is_empty() {
+            let color = if !self.model.full().colors.is_empty() {
                 colors::WHITE
             } else if compare {
                 method_color(method)
             } else {
                 colors::MODEL
             };
+            let transform = DMat4::from_rotation_translation(q, position);
             meshes.push(MeshInstance {
-                mesh: self.mesh.clone(),
-                transform: DMat4::from_rotation_translation(q, position),
+                mesh: self.model.for_view(&camera, height, &transform),
+                transform,
                 color,
                 back_color: None,
             });
             if keyed.is_some() {
+                let transform = DMat4::from_rotation_translation(exact, position);
                 ghosts.push(MeshInstance {
-                    mesh: self.mesh.clone(),
-                    transform: DMat4::from_rotation_translation(exact, position),
+                    mesh: self.model.for_view(&camera, height, &transform),
+                    transform,
                     color: colors::EXACT_GHOST,
                     back_color: None,
                 });
@@ -724,11 +728,14 @@ impl SceneBuilder {
         if let Some(ribbon) = &self.ribbon {
             meshes.push(ribbon.for_view(&camera, width, height));
         }
-        meshes.extend(overlays.ghosts.iter().map(|&transform| MeshInstance {
-            mesh: self.mesh.clone(),
-            transform: transform * DMat4::from_quat(to_canonical),
-            color: colors::BEFORE_GHOST,
-            back_color: None,
+        meshes.extend(overlays.ghosts.iter().map(|&transform| {
+            let transform = transform * DMat4::from_quat(to_canonical);
+            MeshInstance {
+                mesh: self.model.for_view(&camera, height, &transform),
+                transform,
+                color: colors::BEFORE_GHOST,
+                back_color: None,
+            }
         }));
         lines.extend_from_slice(overlays.lines);
         // translucent, so after everything solid

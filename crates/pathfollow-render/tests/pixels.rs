@@ -13,7 +13,7 @@ use pathfollow_core::mesh::Mesh;
 use pathfollow_core::{Path, builtin};
 use pathfollow_io::Model;
 use pathfollow_render::drawing::{Line, PathOptions, colors};
-use pathfollow_render::{Picture, Prepared, Scene, SceneBuilder, SceneOptions, TargetUse};
+use pathfollow_render::{Camera, Picture, Prepared, Scene, SceneBuilder, SceneOptions, TargetUse};
 
 /// A builder of `path` as a caller makes one: every method prepared once with the default
 /// options, and compare's samples of them where the curve is coloured.
@@ -674,4 +674,47 @@ fn an_edited_stretch_draws_what_a_new_builder_draws() {
     );
     let methods = EveryMethod::new(&path, &FrameOptions::default());
     assert!(coloured.edited(&methods).is_none());
+}
+
+#[test]
+fn a_big_model_is_drawn_simplified_within_a_pixel_of_the_whole() {
+    let Some(mut r) = renderer() else { return };
+    let path = Path::new(builtin::spiral());
+    // 319,200 triangles, big in the picture and small
+    let full = Arc::new(Mesh::uv_sphere(400).centred_and_scaled(3.0));
+    let b = builder(&path, full.clone(), bare(vec![Method::Rmf]));
+    let (w, h) = (400, 300);
+    let far = b.default_camera(w as f64 / h as f64);
+    let target = path.position(4.5);
+    let near = Camera {
+        eye: target + (far.eye - far.target).normalize() * 12.0,
+        target,
+        ..far
+    };
+    let mut drawn = Vec::new();
+    for camera in [far, near] {
+        let scene = b.scene_at(4.5, camera, (w, h));
+        let simplified = scene.meshes[0].mesh.triangle_count();
+        drawn.push(simplified);
+        let mut whole = scene.clone();
+        whole.meshes[0].mesh = full.clone();
+        let (a, d) = (picture(&mut r, &scene, w, h), picture(&mut r, &whole, w, h));
+        let model = model_pixels(&d).2;
+        assert!(model > 50, "the sphere shows ({model} pixels)");
+        // the outline may move a pixel: pixels that differ much lie at the model's edge
+        let differing = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| (0..3).any(|k| a.pixel(x, y)[k].abs_diff(d.pixel(x, y)[k]) > 48))
+            .count();
+        assert!(
+            differing * 20 <= model,
+            "{differing} pixels differ much of the model's {model} ({simplified} triangles)"
+        );
+    }
+    // far away it takes a small part of the triangles; close up more, and fewer than all
+    assert!(drawn[0] * 5 < full.triangle_count(), "{drawn:?}");
+    assert!(
+        drawn[1] > drawn[0] && drawn[1] <= full.triangle_count(),
+        "{drawn:?}"
+    );
 }

@@ -10,13 +10,14 @@
 //! | file | job |
 //! |---|---|
 //! | `session` | load the files, prepare every method once, analyse; again after each edit |
+//! | `analysis` | the plots, fallbacks and flips of the methods on a path, and as numbers for the page's worker |
 //! | `views` | the 3D views (one per method in compare mode, linked cameras), drawn by `pathfollow-render` from what the session prepared |
 //! | `panel` | the side panel: files, playback, `settings`, `keyed` keys, `readout` and plots |
 //! | `editor/` | the path editor: state, verbs and `gesture`s (no egui), `input`, `geometry`, `paint`, `panel` |
-//! | `app` | one frame, in order |
+//! | `app` | one frame, in order (`phases` times each part) |
 //! | `state` | what the viewer reports: the status line, and the editor's state for tests and tools |
 //! | `window` | the title, closing with unsaved edits, a test's screenshot |
-//! | `platform`, `native`, `web` | what differs between the desktop window and the web page |
+//! | `platform`, `native`, `web` | what differs between the desktop window and the web page (`web/worker.rs`: the analysis worker) |
 //!
 //! Each part draws itself (as egui's demo app gives each window a `ui`); what a frame
 //! needs is made once per load, edit or change of settings, never per frame. Controls: left drag orbits, right or middle drag pans, the wheel zooms, a double click

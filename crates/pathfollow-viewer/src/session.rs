@@ -40,6 +40,8 @@ pub(crate) struct Loaded {
     pub(crate) path: Path,
     /// The model's mesh (centred and scaled), shared with the views' renderers.
     pub(crate) mesh: Arc<Mesh>,
+    /// The mesh's largest extent (kept: a big model's takes a pass over its vertices).
+    model_size: f64,
     /// One orienter per method, for the readout, the plots and the views (shared: each
     /// method is prepared on the path once per load).
     pub(crate) methods: EveryMethod,
@@ -70,6 +72,7 @@ impl Loaded {
             },
             stale: !live,
             path,
+            model_size: f64::from(mesh.size()),
             mesh,
             methods,
             generation,
@@ -96,6 +99,7 @@ impl Loaded {
             },
             path,
             mesh: self.mesh.clone(),
+            model_size: self.model_size,
             methods,
             generation,
             load: self.load,
@@ -109,7 +113,7 @@ impl Loaded {
             path: &self.path,
             methods: &self.methods,
             method,
-            model_size: f64::from(self.mesh.size()),
+            model_size: self.model_size,
         }
     }
 }
