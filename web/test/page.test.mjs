@@ -158,6 +158,37 @@ try {
     console.log(`SKIPPED: no ${cli} to compare the CSV with (${e.code ?? e})`);
   }
 
+  // one set of controls, the panel's: its "open control points…" opens the page's own file
+  // input (a real click, the browser's file chooser), its "save (Ctrl+S)" downloads the
+  // points through the page's save path; the input and button are out of sight
+  const chooser = first.page.waitForEvent("filechooser", { timeout: 20000 }).catch(() => null);
+  await first.page.mouse.click(1017, 504);
+  const chosen = await chooser;
+  check(chosen !== null, "the panel's open button opens the file chooser");
+  if (chosen) {
+    await chosen.setFiles(join(fixtures, "s-curve.txt"));
+    const loaded = await waitStatus(first.page, /^ready: 6 control points/);
+    check(loaded.startsWith("ready: 6 control points"), `a file chosen through the panel loads (${loaded})`);
+    const wait = first.page.waitForEvent("download", { timeout: 20000 }).catch(() => null);
+    await first.page.mouse.click(1005, 641);
+    const d = await wait;
+    let text = "no download";
+    if (d) {
+      const file = join(out, "panel-save.txt");
+      await d.saveAs(file);
+      text = (await readFile(file)).toString();
+    }
+    const numbers = (t) => t.split("\n").filter((l) => l.trim() && !l.startsWith("#")).map((l) => l.trim().split(/\s+/).map(Number));
+    const expected = numbers((await readFile(join(fixtures, "s-curve.txt"))).toString());
+    check(d?.suggestedFilename() === "s-curve.txt" && JSON.stringify(numbers(text)) === JSON.stringify(expected),
+      `the panel's save downloads the points (${d?.suggestedFilename()}: ${text.split("\n").length} lines)`);
+  }
+  const quiet = await first.page.evaluate(() => ["pathfollow-open", "pathfollow-save"].map((id) => {
+    const r = document.getElementById(id).getBoundingClientRect();
+    return r.width * r.height;
+  }));
+  check(quiet.every((a) => a <= 1), `the page's input and button are out of sight (${quiet})`);
+
   // 2. another method: another picture at the same u
   const frenet = await open("?u=4.5&method=frenet");
   check(frenet.status === "ready: 12 control points, 9 segments, frenet", `method=frenet (${frenet.status})`);
@@ -313,7 +344,7 @@ try {
   await until("Ctrl+Z undoes it", (a) => a.edits === 0);
   await ep.keyboard.press("Control+Shift+z");
   await until("Ctrl+Shift+Z redoes it", (a) => a.edits === 1);
-  const save1 = await saved(() => ep.click("#pathfollow-save"));
+  const save1 = await saved(() => ep.evaluate(() => document.getElementById("pathfollow-save").click()));
   check(save1.name === "loop.txt", `the save button downloads loop.txt (${save1.name})`);
   const moved = save1.lines.map((l) => l.map(Number));
   check(moved.length === 6 && [0, 1, 3, 4, 5].every((i) => moved[i].every((v, k) => v === original[i][k]))
@@ -326,21 +357,21 @@ try {
   const numbers = (lines) => JSON.stringify(lines.map((l) => l.map(Number)));
   await ep.keyboard.press("Control+z");
   await until("Ctrl+Z after the save button undoes the drag", (a) => a.edits === 0);
-  const undone = await saved(() => ep.click("#pathfollow-save"));
+  const undone = await saved(() => ep.evaluate(() => document.getElementById("pathfollow-save").click()));
   check(numbers(undone.lines) === JSON.stringify(original), `the save after Ctrl+Z is the original (${undone.text})`);
   await ep.keyboard.press("Control+Shift+z");
   a = await until("Ctrl+Shift+Z after the save button redoes it", (a) => a.edits === 1);
   const gone = a.selected;
   await ep.keyboard.press("Delete");
   await until("Delete deletes the selected point", (a) => a.points.length === 5 && a.edits === 2);
-  const deleted = await saved(() => ep.click("#pathfollow-save"));
+  const deleted = await saved(() => ep.evaluate(() => document.getElementById("pathfollow-save").click()));
   check(gone.length === 1 && numbers(deleted.lines) === JSON.stringify(moved.filter((_, i) => i !== gone[0])),
     `the save after Delete is the dragged points without point ${gone} (${deleted.text})`);
   // a key pressed while the button has the focus goes to the viewer too
   await ep.focus("#pathfollow-save");
   await ep.keyboard.press("Control+z");
   await until("Ctrl+Z with the focus on the button brings the point back", (a) => a.points.length === 6 && a.edits === 1);
-  await saved(() => ep.click("#pathfollow-save"));
+  await saved(() => ep.evaluate(() => document.getElementById("pathfollow-save").click()));
   await until("saved again: not dirty", (a) => a.dirty === "0");
 
   // X pressed while dragging point 4 locks the move to the world's X; Ctrl+S downloads
@@ -482,7 +513,7 @@ try {
     (a) => !a.flips.some((f) => f.method === "frenet") && a.influence !== null && a.influence.frenet.from !== null);
   await picture(sp, "edit-flip-gone");
   const wait = sp.waitForEvent("download", { timeout: 20000 }).catch(() => null);
-  await sp.click("#pathfollow-save");
+  await sp.evaluate(() => document.getElementById("pathfollow-save").click());
   const d = await wait;
   check(d !== null, "the save button downloads the S");
   if (d) {
@@ -510,8 +541,8 @@ try {
   }
   await sp.close();
 
-  // 8b. the page's own line (status, file input, save button) lies outside the canvas, at
-  // the usual sizes: nothing of the views is covered
+  // 8b. the page's own elements (the status, the file input and save button the panel
+  // uses) lie outside the canvas, at the usual sizes: nothing of the views is covered
   for (const [width, height] of [[1280, 720], [800, 600]]) {
     const sized = await browser.newPage({ viewport: { width, height } });
     await sized.goto(`${base}/?compare=1&curve=danger&u=4.5`);
@@ -526,7 +557,37 @@ try {
       && b.top < canvas.bottom && b.bottom > canvas.top);
     check(overlaps.length === 0 && own.every((b) => b.bottom <= height),
       `${width}x${height}: the page's own line is beside the canvas, not over it (${JSON.stringify(overlaps.map((b) => b.id))})`);
-    await picture(sized, `page-${width}x${height}`);
+    const spic = await picture(sized, `page-${width}x${height}`);
+    // the views fill their cells: the cells found by their grey borders, the path by its
+    // coloured and dark pixels; each spans 70% of its cell or more, clear of
+    // the method's label (the top 24 points) and the colour bar (the bottom 40)
+    const at = (x, y) => { const i = (y * spic.width + x) * 4; return [spic.data[i], spic.data[i + 1], spic.data[i + 2]]; };
+    const border = ([r, g, b]) => Math.abs(r - 170) <= 4 && Math.abs(g - 170) <= 4 && Math.abs(b - 170) <= 4;
+    const canvasBox = boxes[0];
+    const columns = [0];
+    for (let x = 1; x < width - 400; x++) if ([60, 120, 180].every((y) => border(at(x, y)))) columns.push(x);
+    const rowsAt = [0];
+    for (let y = 1; y < canvasBox.bottom; y++) if ([20, 40, 60].every((x) => border(at(x, y)))) rowsAt.push(y);
+    const cells = [];
+    // the grid is even: the first border gives the cell's size
+    const [cw, ch] = [columns[1] ?? 0, rowsAt[1] ?? 0];
+    for (let r = 0; r < 2; r++) for (let c = 0; c < 3; c++) if (r * 3 + c < 5) cells.push([c * cw, r * ch, (c + 1) * cw, (r + 1) * ch]);
+    // the drawing's own pixels: coloured (the curve, its tangents, the model, the axes) or
+    // darker than the grid (the control polygon), not the light grid or the background
+    const pathColour = ([r, g, b]) => Math.max(r, g, b) - Math.min(r, g, b) >= 50 || Math.max(r, g, b) < 175;
+    const spans = [];
+    for (const [x0, y0, x1, y1] of cells) {
+      if (!(x1 > x0 + 50 && y1 > y0 + 50)) { spans.push(null); continue; }
+      let [lx, hx, ly, hy] = [Infinity, -1, Infinity, -1];
+      for (let y = y0 + 2; y < y1 - 2; y++) for (let x = x0 + 2; x < x1 - 2; x++) {
+        if (y > y1 - 42 && x < x0 + 300) continue; // the colour bar
+        if (y < y0 + 26 && x < x0 + 130) continue; // the method's name
+        if (pathColour(at(x, y))) { lx = Math.min(lx, x); hx = Math.max(hx, x); ly = Math.min(ly, y); hy = Math.max(hy, y); }
+      }
+      spans.push({ fill: Math.max((hx - lx + 1) / (x1 - x0), (hy - ly + 1) / (y1 - y0)), top: ly - y0, bottom: y1 - hy });
+    }
+    check(cells.length === 5 && spans.every((s) => s && s.fill >= 0.7 && s.top >= 24 && s.bottom >= 40),
+      `${width}x${height}: each view's path fills 70% of its cell, clear of its label and bar (${JSON.stringify(spans.map((s) => s && [s.fill.toFixed(2), s.top, s.bottom]))})`);
     await sized.close();
   }
 
@@ -545,10 +606,9 @@ try {
     check(!/JsValue|wasm|\bat [^ ]+:\d+/.test(text), `${query}: no debug form or stack on the page`);
     const box = await failed.page.evaluate(() => {
       const r = document.getElementById("pathfollow-status").getBoundingClientRect();
-      return { height: r.height, right: r.right };
+      return { height: r.height };
     });
-    const open_ = await failed.page.evaluate(() => document.getElementById("pathfollow-open").getBoundingClientRect().left);
-    check(box.height < 20 && box.right <= open_, `${query}: the status is one line beside the file controls (${JSON.stringify(box)})`);
+    check(box.height < 20, `${query}: the status is one line (${JSON.stringify(box)})`);
     await picture(failed.page, `error-${query.replace(/[^a-z]+/g, "-")}`);
     await failed.page.close();
   }

@@ -2,6 +2,18 @@
 
 use glam::{DMat4, DVec3, DVec4};
 
+/// The parts of a view that a framing keeps clear, as fractions of its height (`top`,
+/// `bottom`: a view's label, a colour bar) and of its width (`side`, each side).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Margins {
+    /// Clear at the top, a fraction of the height.
+    pub top: f64,
+    /// Clear at the bottom, a fraction of the height.
+    pub bottom: f64,
+    /// Clear at the left and at the right, a fraction of the width.
+    pub side: f64,
+}
+
 /// A right-handed perspective camera looking from `eye` at `target`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
@@ -54,6 +66,100 @@ impl Camera {
             up,
             fov_y,
         }
+    }
+
+    /// A camera that frames `points` (each grown by `reach` in every direction, for the
+    /// model that rides along them) seen from direction `from` at aspect `width/height`,
+    /// as large as the picture allows but for `margins`: the points' picture fills the
+    /// part of the view the margins leave, in the direction where it is longest relative
+    /// to that part, and is centred in it. Tighter than [`Camera::framing`] of their
+    /// bounding box, whose corners lie well outside a curve. Solved by a few rounds of
+    /// projecting the points, moving the target to centre their picture and the eye to
+    /// scale it, then backing off until every point is inside. A picture of no points
+    /// frames the origin.
+    #[must_use]
+    pub fn framing_points(
+        points: &[DVec3],
+        reach: f64,
+        from: DVec3,
+        aspect: f64,
+        margins: Margins,
+    ) -> Camera {
+        let (lo, hi) = points.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
+        if !(lo.is_finite() && hi.is_finite()) {
+            return Camera::framing(DVec3::splat(-1.0), DVec3::ONE, from, aspect);
+        }
+        let mut camera = Camera::framing(lo - reach, hi + reach, from, aspect);
+        let dir = (camera.eye - camera.target).normalize();
+        let tan_v = (0.5 * camera.fov_y).tan();
+        let tan_h = tan_v * aspect;
+        // the window the points go in, in normalized device coordinates
+        let (x0, x1) = (-1.0 + 2.0 * margins.side, 1.0 - 2.0 * margins.side);
+        let (y0, y1) = (-1.0 + 2.0 * margins.bottom, 1.0 - 2.0 * margins.top);
+        let (cx, cy, hx, hy) = (
+            0.5 * (x0 + x1),
+            0.5 * (y0 + y1),
+            0.5 * (x1 - x0),
+            0.5 * (y1 - y0),
+        );
+        let right = camera.up.cross(dir).normalize();
+        let screen_up = dir.cross(right);
+        // the points' picture: its box in normalized coordinates (grown by the reach)
+        let picture = |c: &Camera| {
+            let (mut ax, mut ay) = (
+                (f64::INFINITY, f64::NEG_INFINITY),
+                (f64::INFINITY, f64::NEG_INFINITY),
+            );
+            let distance = (c.eye - c.target).length();
+            for p in points {
+                let rel = *p - c.target;
+                let depth = distance - rel.dot(dir);
+                if depth <= reach {
+                    return None; // behind or at the eye
+                }
+                let (x, y) = (
+                    rel.dot(right) / (depth * tan_h),
+                    rel.dot(screen_up) / (depth * tan_v),
+                );
+                let (rx, ry) = (reach / (depth * tan_h), reach / (depth * tan_v));
+                ax = (ax.0.min(x - rx), ax.1.max(x + rx));
+                ay = (ay.0.min(y - ry), ay.1.max(y + ry));
+            }
+            Some((ax, ay))
+        };
+        for _ in 0..6 {
+            let Some((ax, ay)) = picture(&camera) else {
+                break;
+            };
+            let distance = (camera.eye - camera.target).length();
+            // centre the picture in the window, then scale it to fill it
+            let shift = right * ((0.5 * (ax.0 + ax.1) - cx) * distance * tan_h)
+                + screen_up * ((0.5 * (ay.0 + ay.1) - cy) * distance * tan_v);
+            let fill = (0.5 * (ax.1 - ax.0) / hx).max(0.5 * (ay.1 - ay.0) / hy);
+            camera.target += shift;
+            camera.eye = camera.target + dir * (distance * fill).max(1e-9);
+        }
+        // back off until every point is inside the window
+        for _ in 0..64 {
+            match picture(&camera) {
+                Some((ax, ay))
+                    if ax.0 >= x0 - 1e-9
+                        && ax.1 <= x1 + 1e-9
+                        && ay.0 >= y0 - 1e-9
+                        && ay.1 <= y1 + 1e-9 =>
+                {
+                    break;
+                }
+                _ => {
+                    let back = (camera.eye - camera.target) * 1.02;
+                    camera.eye = camera.target + back;
+                }
+            }
+        }
+        camera
     }
 
     /// Near and far planes that hold a scene of this radius around the target.

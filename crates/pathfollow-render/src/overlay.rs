@@ -160,7 +160,14 @@ fn draw_color_bar(
             c,
         );
     }
+    // the description fits the bar's width (a compare grid's legend cell is narrow)
     let small = 0.85 * size;
+    let wide = text_width(bar.measure.description(), small);
+    let small = if wide > width {
+        small * width / wide
+    } else {
+        small
+    };
     draw_text(
         picture,
         x,

@@ -14,7 +14,7 @@ use pathfollow_core::influence::FlipAt;
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
 
-use crate::camera::Camera;
+use crate::camera::{Camera, Margins};
 use crate::detail::ModelDetail;
 use crate::drawing::{
     Annotations, Color, ColorBar, Line, Mark, MeshInstance, PathOptions, Scene, color_map, colors,
@@ -58,6 +58,41 @@ impl<K: PartialEq, V: Clone> Kept<K, V> {
 /// model's centre is on the path, so it reaches at most half its size (and a little for a
 /// diagonal) beyond it.
 const MODEL_REACH: f64 = 0.75;
+
+/// The most the model reaches from the curve point it rides on, in model sizes (its
+/// largest extent), but for its diagonal: what the default camera allows for.
+const MODEL_HALF: f64 = 0.5;
+
+/// What the default camera keeps clear of the path: a band at the top for a view's label
+/// (the compare grid's method names: about 1.5 text heights in `render`, 24 points in the
+/// viewer's cells of about 275), a little at the bottom and the sides. The path fills the
+/// rest in its longer direction (85% of the height or 90% of the width).
+pub const FRAMING_MARGINS: Margins = Margins {
+    top: 0.10,
+    bottom: 0.05,
+    side: 0.05,
+};
+
+/// The band kept clear at the bottom where the curve is coloured: the colour bar, its
+/// description and its range, about 3.7 text heights (the overlay's text is a 24th of the
+/// picture's height, 11 pixels at least).
+pub const COLOR_BAR_MARGIN: f64 = 0.17;
+
+/// Points along the curve (a few a segment, about 4096 at least in all) and, where
+/// `polygon` is drawn, the control points: what the default camera frames.
+fn framed_points(path: &Path, polygon: bool) -> Vec<DVec3> {
+    let curve = path.curve();
+    let per_segment = (4096 / curve.segment_count().max(1)).clamp(1, 16);
+    let mut points: Vec<DVec3> = curve
+        .uniform_params(per_segment)
+        .into_iter()
+        .map(|u| path.position(u))
+        .collect();
+    if polygon {
+        points.extend_from_slice(curve.control_points());
+    }
+    points
+}
 
 /// Half the arm of a control point's cross, as a fraction of the scene's diagonal.
 const CONTROL_CROSS: f64 = 0.006;
@@ -150,6 +185,9 @@ pub struct SceneBuilder {
     orienters: Vec<Orienter>,
     lines: Arc<PathLines>,
     bounds: (DVec3, DVec3),
+    /// What the default camera frames: points along the curve and, where the polygon is
+    /// drawn, the control points (shared by the views of one path).
+    framed: Arc<Vec<DVec3>>,
     view_from_shape: DVec3,
     annotations: Annotations,
     ribbon: Option<Ribbon>,
@@ -449,6 +487,8 @@ impl SceneBuilder {
         // room for the model anywhere along the path
         let model_size = f64::from(mesh.size());
         let reach = model_size * MODEL_REACH;
+        let framed = Arc::new(framed_points(path, options.path.control_polygon));
+
         lo -= DVec3::splat(reach);
         hi += DVec3::splat(reach);
         let mut fixed = Vec::new();
@@ -509,6 +549,7 @@ impl SceneBuilder {
             orienters,
             lines,
             bounds: (lo, hi),
+            framed,
             view_from_shape,
             annotations: Annotations { color_bar, marks },
             edit: None,
@@ -558,6 +599,7 @@ impl SceneBuilder {
             orienters,
             lines: before.clone(),
             bounds: self.bounds,
+            framed: self.framed.clone(),
             view_from_shape: self.view_from_shape,
             annotations: self.annotations.clone(),
             ribbon: None,
@@ -595,6 +637,7 @@ impl SceneBuilder {
                         model_size: first.model_size,
                         lines: first.lines.clone(),
                         bounds: first.bounds,
+                        framed: first.framed.clone(),
                         view_from_shape: first.view_from_shape,
                         annotations: first.annotations.clone(),
                         edit: None,
@@ -645,15 +688,22 @@ impl SceneBuilder {
         self.bounds
     }
 
-    /// The default camera for an image of this aspect ratio.
+    /// The default camera for an image of this aspect ratio: the path (the curve, the
+    /// control polygon where it is drawn, room for the model along it) as large as the
+    /// view allows, clear of the view's label at the top and of the colour bar at the
+    /// bottom where the curve is coloured ([`FRAMING_MARGINS`], [`COLOR_BAR_MARGIN`]).
     #[must_use]
     pub fn default_camera(&self, aspect: f64) -> Camera {
-        let (lo, hi) = self.bounds;
-        Camera::framing(
-            lo,
-            hi,
+        let mut margins = FRAMING_MARGINS;
+        if self.annotations.color_bar.is_some() {
+            margins.bottom = COLOR_BAR_MARGIN;
+        }
+        Camera::framing_points(
+            &self.framed,
+            self.model_size * MODEL_HALF,
             self.options.view_from.unwrap_or(self.view_from_shape),
             aspect,
+            margins,
         )
     }
 

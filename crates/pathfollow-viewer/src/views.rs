@@ -80,6 +80,10 @@ pub(super) struct Views {
     /// The copy of the views' pictures into the window.
     blit: Option<Blit>,
     orbit: Option<OrbitCamera>,
+    /// The aspect ratio the orbit was framed for, while it is the default framing (no
+    /// orbit, pan, zoom or focus since): a view of another shape (the window resized, the
+    /// panels laid out after the first frame) is framed again.
+    framed_for: Option<f64>,
     samples: u32,
     /// The last draw error, shown in the panel.
     pub(super) error: Option<String>,
@@ -198,6 +202,15 @@ impl Views {
             ((cell.y * ppp) as u32).max(16),
         );
         let aspect = f64::from(w) / f64::from(h);
+        if self
+            .framed_for
+            .is_some_and(|a| (a - aspect).abs() > 1e-3 * aspect)
+        {
+            self.orbit = None;
+        }
+        if self.orbit.is_none() {
+            self.framed_for = Some(aspect);
+        }
         let orbit = *self.orbit.get_or_insert_with(|| {
             OrbitCamera::from_camera(&self.views[0].builder.default_camera(aspect))
         });
@@ -311,6 +324,7 @@ impl Views {
         ui.allocate_rect(area, egui::Sense::hover());
         lap.lap(phases, "views: overlays");
         // one camera for all the views: whichever view the pointer moves, all follow
+        let before = self.orbit;
         let orbit = self.orbit.as_mut().expect("set above");
         let editing = editor.as_ref().is_some_and(|e| e.on);
         for (i, (response, geometry, shown)) in responses.into_iter().enumerate() {
@@ -337,6 +351,10 @@ impl Views {
                 orbit.target = path.position(u);
                 orbit.distance = f64::from(mesh.size()) * FOCUS_DISTANCE;
             }
+        }
+        // a camera the person moved is theirs: no framing again
+        if self.orbit != before {
+            self.framed_for = None;
         }
     }
 }

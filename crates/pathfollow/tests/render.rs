@@ -355,3 +355,140 @@ fn no_face_of_the_model_is_darker_than_a_readable_grey() {
         );
     }
 }
+
+/// Pixels of the path's own colours (the curve unless it is coloured by a measure, its
+/// tangent segments, the control polygon) in the rectangle `[x0, x1) × [y0, y1)`.
+fn path_pixels(img: &image::RgbaImage, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> Vec<(u32, u32)> {
+    const COLOURS: [[i32; 3]; 3] = [[26, 82, 199], [13, 158, 158], [140, 140, 153]];
+    let mut out = Vec::new();
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let p = img.get_pixel(x, y).0;
+            let near = |c: &[i32; 3]| (0..3).all(|k| (i32::from(p[k]) - c[k]).abs() <= 30);
+            if COLOURS.iter().any(near) {
+                out.push((x, y));
+            }
+        }
+    }
+    out
+}
+
+/// The overlay's text height for a picture (or cell) `h` pixels high.
+fn text_size(h: u32) -> u32 {
+    (h / 24).clamp(11, 22)
+}
+
+#[test]
+fn the_default_framing_fills_each_view_and_keeps_its_label_and_bar_clear() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut paths: Vec<(String, Vec<String>)> = vec![("the built-in spiral".into(), vec![])];
+    if let Some(data) = common::testdata() {
+        for (file, closed) in [
+            ("spiral.txt", false),
+            ("heart.txt", true),
+            ("near-degenerate.txt", false),
+        ] {
+            let mut args = vec![
+                "--path".into(),
+                data.join("paths").join(file).display().to_string(),
+            ];
+            if closed {
+                args.push("--closed".into());
+            }
+            paths.push((file.into(), args));
+        }
+    }
+    for (name, path_args) in &paths {
+        for (layout, size, colour) in [
+            ("single", (640u32, 480u32), false),
+            ("compare", (1200, 700), false),
+            ("compare", (1200, 700), true),
+            ("single", (640, 480), true),
+            ("overlay", (640, 480), false),
+        ] {
+            let out = dir.path().join("f.png");
+            let (w, h) = size;
+            let size_arg = format!("{w}x{h}");
+            let mut args: Vec<&str> = vec!["render", "--at", "1.5", "--size", &size_arg, "--out"];
+            let out_arg = out.display().to_string();
+            args.push(&out_arg);
+            args.extend(path_args.iter().map(String::as_str));
+            if layout != "single" {
+                args.push(if layout == "compare" {
+                    "--compare"
+                } else {
+                    "--overlay"
+                });
+            }
+            if colour {
+                args.extend(["--curve-colour", "danger"]);
+            }
+            let Some(o) = render(&args) else { return };
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            let img = image::open(&out).unwrap().to_rgba8();
+            let cells: Vec<(u32, u32, u32, u32)> = if layout != "compare" {
+                vec![(0, 0, w, h)]
+            } else {
+                // five views in a 3x2 grid, the sixth cell the legend
+                let (cw, ch) = (w / 3, h / 2);
+                (0..5)
+                    .map(|i| ((i % 3) * cw, (i / 3) * ch, cw, ch))
+                    .collect()
+            };
+            for (k, &(x0, y0, cw, ch)) in cells.iter().enumerate() {
+                let what = format!(
+                    "{name}, {layout} view {k}{}",
+                    if colour { ", coloured" } else { "" }
+                );
+                let size = text_size(ch);
+                let bar_band = y0 + ch - size * 37 / 10;
+                let bar_right = x0 + size / 2 + (cw * 35 / 100).clamp(60, 320) + 2;
+                // the colour bar's own colours are the path's where it is coloured, and the
+                // edges of its text grey like the polygon's
+                let grey = |(x, y): (u32, u32)| {
+                    let p = img.get_pixel(x, y).0;
+                    p[0].abs_diff(p[1]) < 20 && p[1].abs_diff(p[2]) < 25
+                };
+                let pixels: Vec<(u32, u32)> =
+                    path_pixels(&img, (x0 + 1, y0 + 1, x0 + cw - 1, y0 + ch - 1))
+                        .into_iter()
+                        .filter(|&p| !(colour && p.1 >= bar_band && (p.0 <= bar_right || grey(p))))
+                        .collect();
+                assert!(
+                    pixels.len() > 100,
+                    "{what}: the path shows ({} pixels)",
+                    pixels.len()
+                );
+                let (lo_x, hi_x) = pixels
+                    .iter()
+                    .fold((u32::MAX, 0), |(a, b), p| (a.min(p.0), b.max(p.0)));
+                let (lo_y, hi_y) = pixels
+                    .iter()
+                    .fold((u32::MAX, 0), |(a, b), p| (a.min(p.1), b.max(p.1)));
+                let fill = (f64::from(hi_x - lo_x + 1) / f64::from(cw))
+                    .max(f64::from(hi_y - lo_y + 1) / f64::from(ch));
+                // a colour bar keeps the bottom sixth clear: the fill is asked without one
+                assert!(
+                    colour || fill >= 0.70,
+                    "{what}: the path spans {:.0}% of the view",
+                    fill * 100.0
+                );
+                if layout == "compare" {
+                    // the method's name in the top-left corner, about 1.3 text heights
+                    let band = y0 + size * 3 / 2;
+                    assert!(
+                        lo_y >= band,
+                        "{what}: the path reaches the label's band (row {lo_y} of {band})"
+                    );
+                }
+                if colour {
+                    // the colour bar, its description and range in the bottom 3.7 text heights
+                    assert!(
+                        hi_y < bar_band,
+                        "{what}: the path reaches the colour bar's band (row {hi_y}, from {bar_band})"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -28,8 +28,45 @@ use crate::{Report, Viewer, ViewerOptions};
 /// The id of the status element the page must hold.
 pub const STATUS_ID: &str = "pathfollow-status";
 
-/// Opens the browser's file picker; the chosen file arrives through `delivery` as `role`.
+/// Opens the browser's file picker through the page's file input (the one way in for
+/// people, programs and assistive technology alike), asking for `role`'s kind of file; the
+/// chosen file arrives through the input's delivery. A page without the input gets a picker
+/// of its own.
 fn pick_file(delivery: Delivery, role: Role) {
+    let input = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.get_element_by_id(FILE_INPUT_ID))
+        .and_then(|e| e.dyn_into::<web_sys::HtmlInputElement>().ok());
+    let Some(input) = input else {
+        pick_file_alone(delivery, role);
+        return;
+    };
+    let (accept, name) = match role {
+        Role::Model => (MODEL_FILES, "model"),
+        _ => (PATH_FILES, "path"),
+    };
+    let _ = input.set_attribute("accept", accept);
+    let _ = input.set_attribute("data-role", name);
+    input.set_value(""); // the same file again is a change
+    // after this frame: the input's click event, dispatched inside eframe's frame, does not
+    // open the browser's chooser (the click still carries the person's activation)
+    let click = Closure::once_into_js(move || input.click());
+    let opened = web_sys::window()
+        .map(|w| w.set_timeout_with_callback_and_timeout_and_arguments_0(click.unchecked_ref(), 0));
+    if !matches!(opened, Some(Ok(_))) {
+        log::warn("cannot open the file chooser");
+    }
+}
+
+/// What the page's file input offers when the panel asks for control points.
+const PATH_FILES: &str = ".txt,.csv,.dat,text/plain";
+
+/// What it offers when the panel asks for a model (with the files a model names).
+const MODEL_FILES: &str = ".obj,.mtl,.stl,.glb,.gltf,.bin";
+
+/// The browser's file picker without the page's input; the chosen file arrives through
+/// `delivery` as `role`.
+fn pick_file_alone(delivery: Delivery, role: Role) {
     wasm_bindgen_futures::spawn_local(async move {
         let mut dialog = rfd::AsyncFileDialog::new();
         if role == Role::Model {
@@ -69,6 +106,13 @@ fn wire_file_input(delivery: Delivery) {
     let target = input.clone();
     let on_change = Closure::<dyn FnMut()>::new(move || {
         let Some(files) = target.files() else { return };
+        // control points asked for by the panel load as such, whatever their name; the rest
+        // by name (a model and the files it names)
+        let role = match target.get_attribute("data-role").as_deref() {
+            Some("path") if files.length() == 1 => Role::Path,
+            _ => Role::ByName,
+        };
+        let _ = target.remove_attribute("data-role");
         for i in 0..files.length() {
             let Some(file) = files.get(i) else { continue };
             let delivery = delivery.clone();
@@ -80,7 +124,7 @@ fn wire_file_input(delivery: Delivery) {
                 let bytes = js_sys::Uint8Array::new(&buffer).to_vec();
                 if let Ok(mut d) = delivery.lock() {
                     d.push((
-                        Role::ByName,
+                        role,
                         NamedBytes {
                             name: file.name(),
                             bytes,
