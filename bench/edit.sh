@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # The editor's frame rate while a control point is dragged, in the native viewer at
 # 1280x720 on Mesa (llvmpipe) under Xvfb, with xdotool's real pointer: the built-in spiral
-# (its 9th point) and the 100,000-point walk of bench/scale.sh (its middle point). The
+# (its 9th point) and the 100,000-point walk of bench/scale.sh (its middle point), each as
+# control points and as through points (`--through`: every drag solves for the control
+# points again, and the path is made again from the first control point that moved). The
 # viewer counts the frames drawn while a gesture moves points; the idle frame rate of the
 # same run is the reference. Needs xvfb, xdotool and a release build of pathfollow;
 # `bash bench/scale.sh` writes the walk (or it is made here).
-# Targets (issue 23): 30 frames/s on the spiral, 10 on the 100,000-point walk.
+# Targets (issue 23): 30 frames/s on the spiral, 10 on the 100,000-point walk; through
+# points (issue 34): 30 frames/s on the spiral, the walk's rate reported.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # PATHFOLLOW_BIN: another binary to measure (an earlier build, for before and after)
@@ -71,3 +74,5 @@ drag "spiral" 8
 # the stretch before the point to the object)
 drag "walk100k, object at u 25000" 50000 --path "$walk" --at 25000
 drag "walk100k, object at u 75000" 50000 --path "$walk" --at 75000
+drag "spiral, through points" 8 --through
+drag "walk100k through points, object at u 25000" 50000 --path "$walk" --through --at 25000

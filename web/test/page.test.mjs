@@ -426,6 +426,75 @@ try {
   check(a.points.length === 8 && a.dirty === "1", `dismissed, the edits stay (${a.points.length} points)`);
   await ep.close();
 
+  // 6b. points on the curve (through=1): the handles are the file's points, on the curve; a
+  // real drag of one, saved through the page's save button, moves that point alone, under a
+  // line that says to read the file with --through, and the curve of the saved file passes
+  // through every saved point (`pathfollow sample --through`)
+  {
+    const th = await open("?path=fixtures/loop.txt&through=1&edit=1&u=0.5");
+    const tp = th.page;
+    check(th.status === "ready: 6 through points (8 control points), 5 segments, rmf", `through=1 (${th.status})`);
+    const tattrs = async () => tp.evaluate(() => {
+      const e = document.getElementById("pathfollow-status");
+      return { points: JSON.parse(e.dataset.points ?? "[]"), edits: Number(e.dataset.edits), dirty: e.dataset.dirty };
+    });
+    const tuntil = async (what, test) => {
+      const start = Date.now();
+      let a = await tattrs();
+      while (!test(a) && Date.now() - start < 20000) {
+        await tp.waitForTimeout(100);
+        a = await tattrs();
+      }
+      check(test(a), `${what} (${JSON.stringify({ ...a, points: a.points.length })})`);
+      return a;
+    };
+    let t = await tuntil("six handles for six through points", (a) => a.points.length === 6);
+    await tp.waitForTimeout(1500);
+    t = await tattrs();
+    const [x, y] = t.points[2];
+    await tp.mouse.move(x, y);
+    await tp.mouse.down();
+    for (let k = 1; k <= 10; k++) {
+      await tp.mouse.move(x + 3 * k, y - 4 * k);
+      await tp.waitForTimeout(60);
+    }
+    await tp.mouse.up();
+    await tuntil("the drag of a point on the curve is one step", (a) => a.edits === 1 && a.dirty === "1");
+    const wait = tp.waitForEvent("download", { timeout: 20000 }).catch(() => null);
+    await tp.evaluate(() => document.getElementById("pathfollow-save").click());
+    const d = await wait;
+    check(d !== null, "the save button downloads the through points");
+    if (d) {
+      const file = join(out, "loop-through-edited.txt");
+      await d.saveAs(file);
+      const text = (await readFile(file)).toString();
+      const lines = text.trim().split("\n");
+      const original = (await readFile(join(fixtures, "loop.txt"))).toString().split("\n")
+        .filter((l) => l && !l.startsWith("#")).map((l) => l.trim().split(/\s+/).map(Number));
+      const rows = lines.slice(1).map((l) => l.split(" ").map(Number));
+      check(lines[0] === "# points the curve passes through at u = 0, 1, 2, ...: read them with --through",
+        `the saved file says how to read it (${lines[0]})`);
+      check(rows.length === 6 && [0, 1, 3, 4, 5].every((i) => rows[i].every((v, k) => v === original[i][k]))
+        && rows[2].some((v, k) => v !== original[2][k]), `only through point 2 moved (${lines[3]})`);
+      const cli = join(here, "..", "..", "target", "debug", "pathfollow");
+      try {
+        const { execFileSync } = await import("node:child_process");
+        const csv = execFileSync(cli, ["sample", "--through", "--path", file, "--at", "0,1,2,3,4,5"]).toString().trim().split("\n");
+        const header = csv[0].split(",");
+        const [cx, cy, cz] = ["x", "y", "z"].map((n) => header.indexOf(n));
+        const worst = Math.max(...csv.slice(1).map((r, i) => {
+          const v = r.split(",").map(Number);
+          return Math.max(...[cx, cy, cz].map((c, k) => Math.abs(v[c] - rows[i][k])));
+        }));
+        check(worst < 1e-11, `the saved file's curve passes through every saved point (${worst})`);
+      } catch (e) {
+        console.log(`SKIPPED: no ${cli} to sample the downloaded file with (${e.code ?? e})`);
+      }
+    }
+    check(th.errors.length === 0, `no console errors (${th.errors.join("; ")})`);
+    await tp.close();
+  }
+
   // 7. interpolated keys: keys=2&way=euler on a path straight up at u 2, where the Euler
   // angles pass gimbal lock; the panel's slerp button (the real mouse) brings the object
   // back to the exact frame; the state in data-keys

@@ -23,11 +23,24 @@
 //!   afterwards, so the shape changes nearby (unlike subdivision).
 //! - [`Polygon::extrude`], [`Polygon::delete`], [`Polygon::reverse`],
 //!   [`Polygon::set_closed`], [`Polygon::set_tilts`] and [`Polygon::moved`] (positions).
+//!
+//! A polygon of *through points* ([`Polygon::through`]) holds points the curve passes
+//! through, at `u = 0, 1, 2, …` ([`crate::through`]), rather than control points: the same
+//! edits apply to them, and [`Polygon::to_path`] solves for the control points. There an
+//! inserted point is the curve's own point at `u`, placed between the through points either
+//! side of it (the curve passes through it and keeps close to its old shape), and
+//! subdivision puts the curve's points at the half knots between the points (the new curve
+//! passes through every old point and the new ones, close to the old curve but not equal to
+//! it). Any change of a through point moves the whole curve a little (the influence falls off
+//! by `2 - √3 ≈ 0.27` a point): [`EditedStretch::between`](crate::influence::EditedStretch::between)
+//! with [`Within::through`](crate::influence::Within::through) says where it moved more than
+//! a tolerance.
 
 use glam::DVec3;
 
 use crate::curve::{CurveError, UniformCubicBSpline};
 use crate::path::Path;
+use crate::through::{Ends, ThroughError, control_points_through, tilts_through};
 use crate::tilt::TiltError;
 
 /// A control point: its position and its tilt in degrees (0 where the polygon has no tilt).
@@ -39,14 +52,17 @@ pub struct ControlPoint {
     pub tilt_deg: f64,
 }
 
-/// The editable shape of a path: control points, their tilts if the path has a tilt
-/// channel, and whether it is closed.
+/// The editable shape of a path: control points (or through points), their tilts if the
+/// path has a tilt channel, and whether it is closed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Polygon {
     points: Vec<DVec3>,
     /// One per point where the path has a tilt channel.
     tilts: Option<Vec<f64>>,
     closed: bool,
+    /// The points are points the curve passes through ([`crate::through`]), not control
+    /// points.
+    through: bool,
 }
 
 /// Why an edit cannot be made; the message is for the person editing.
@@ -67,11 +83,13 @@ pub enum EditError {
         /// Whether the path is closed.
         closed: bool,
     },
-    /// Opening a closed polygon of 3 points.
-    #[error("cannot open a closed path of {points} points: an open path needs 4 at least")]
+    /// Opening a closed polygon of too few points to be open.
+    #[error("cannot open a closed path of {points} points: an open path needs {needed} at least")]
     TooFewToOpen {
         /// Points now.
         points: usize,
+        /// Points an open path needs (4, or 2 through points).
+        needed: usize,
     },
     /// Extruding an open path from a point that is not one of its ends.
     #[error("extrude works from an end point of an open path (the first or the last)")]
@@ -93,6 +111,9 @@ pub enum EditError {
     /// A tilt is not finite.
     #[error(transparent)]
     Tilt(#[from] TiltError),
+    /// No curve passes through the through points (two equal in a row, too few).
+    #[error(transparent)]
+    Through(#[from] ThroughError),
 }
 
 /// One change to a [`Polygon`] that stores what it changed, so that it can be undone
@@ -242,21 +263,55 @@ impl Polygon {
             points: curve.control_points().to_vec(),
             tilts: path.tilt().map(|t| t.degrees().to_vec()),
             closed: curve.is_closed(),
+            through: false,
         }
     }
 
-    /// The path of this polygon.
+    /// A polygon of through points: the curve passes through `points` at `u = 0, 1, 2, …`
+    /// (natural ends where open), with their `tilts` (degrees, one per point) reached there.
+    ///
+    /// # Panics
+    ///
+    /// Where `tilts` is not one per point.
+    #[must_use]
+    pub fn through(points: Vec<DVec3>, tilts: Option<Vec<f64>>, closed: bool) -> Polygon {
+        assert!(tilts.as_ref().is_none_or(|t| t.len() == points.len()));
+        Polygon {
+            points,
+            tilts,
+            closed,
+            through: true,
+        }
+    }
+
+    /// The path of this polygon: of its control points, or of the control points that make
+    /// the curve pass through its through points ([`crate::through`], natural ends).
     ///
     /// # Errors
     ///
     /// [`EditError::Curve`] where the points make no curve (too few, not finite, too
-    /// large), [`EditError::Tilt`] for a tilt that is not finite.
+    /// large), [`EditError::Tilt`] for a tilt that is not finite, [`EditError::Through`]
+    /// for through points no curve passes through.
     pub fn to_path(&self) -> Result<Path, EditError> {
-        let curve = UniformCubicBSpline::new(self.points.clone(), self.closed)?;
-        Ok(match &self.tilts {
-            Some(t) => Path::with_tilt(curve, t.clone())?,
+        let (points, tilts) = if self.through {
+            (
+                control_points_through(&self.points, self.closed, Ends::Natural)?,
+                self.tilts.as_deref().map(|t| tilts_through(t, self.closed)),
+            )
+        } else {
+            (self.points.clone(), self.tilts.clone())
+        };
+        let curve = UniformCubicBSpline::new(points, self.closed)?;
+        Ok(match tilts {
+            Some(t) => Path::with_tilt(curve, t)?,
             None => Path::new(curve),
         })
+    }
+
+    /// Whether the points are through points ([`Polygon::through`]).
+    #[must_use]
+    pub fn is_through(&self) -> bool {
+        self.through
     }
 
     /// The control points.
@@ -289,10 +344,18 @@ impl Polygon {
         self.points.is_empty()
     }
 
-    /// The fewest points a curve needs: 4 open, 3 closed.
+    /// The fewest points a curve needs: 4 open, 3 closed (through points: 2 open).
     #[must_use]
     pub fn min_points(&self) -> usize {
-        if self.closed { 3 } else { 4 }
+        self.min_points_if(self.closed)
+    }
+
+    fn min_points_if(&self, closed: bool) -> usize {
+        match (closed, self.through) {
+            (true, _) => 3,
+            (false, true) => 2,
+            (false, false) => 4,
+        }
     }
 
     /// Point `i` with its tilt.
@@ -435,13 +498,18 @@ impl Polygon {
     }
 
     /// The curve's own point at `u` (and its tilt there) inserted between the two middle
-    /// control points of `u`'s segment; the index the new point has.
+    /// control points of `u`'s segment (through points: between the through points at its
+    /// ends); the index the new point has.
     #[must_use]
     pub fn insert_at(&self, path: &Path, u: f64) -> (Edit, usize) {
         let n = self.points.len();
         let at = path.locate(u);
         let s = at.segment - 1; // 0-based
-        let index = if self.closed { (s + 1) % n + 1 } else { s + 2 };
+        let index = match (self.through, self.closed) {
+            (true, _) => s + 1,
+            (false, true) => (s + 1) % n + 1,
+            (false, false) => s + 2,
+        };
         let point = ControlPoint {
             position: path.position(u),
             tilt_deg: path.tilt().map_or(0.0, |t| t.degrees_at(u)),
@@ -509,10 +577,31 @@ impl Polygon {
     }
 
     /// Every segment halved without changing the curve (see the module's docs): `2n - 3`
-    /// points open, `2n` closed.
-    #[must_use]
-    pub fn subdivide(&self) -> Edit {
+    /// points open, `2n` closed. Through points: the curve's points at the half knots put
+    /// between them (`2n - 1` open, `2n` closed); the curve keeps every old point.
+    ///
+    /// # Errors
+    ///
+    /// What [`Polygon::to_path`] says of through points that make no curve.
+    pub fn subdivide(&self) -> Result<Edit, EditError> {
         let before = self.all();
+        if self.through {
+            let path = self.to_path()?;
+            let n = before.len();
+            let halves = if self.closed { n } else { n - 1 };
+            let mut after = Vec::with_capacity(n + halves);
+            for (k, &p) in before.iter().enumerate() {
+                after.push(p);
+                if k < halves {
+                    let u = k as f64 + 0.5;
+                    after.push(ControlPoint {
+                        position: path.position(u),
+                        tilt_deg: path.tilt().map_or(0.0, |t| t.degrees_at(u)),
+                    });
+                }
+            }
+            return Ok(Edit::Replace { before, after });
+        }
         let n = before.len();
         let at = |i: usize| before[i % n];
         let blend = |a: ControlPoint, b: ControlPoint, c: ControlPoint, w: [f64; 3]| ControlPoint {
@@ -529,7 +618,7 @@ impl Polygon {
                 after.push(vertex(k + 1));
             }
         }
-        Edit::Replace { before, after }
+        Ok(Edit::Replace { before, after })
     }
 
     /// The direction of travel reversed.
@@ -547,8 +636,12 @@ impl Polygon {
         if closed == self.closed {
             return Ok(None);
         }
-        if !closed && self.len() < 4 {
-            return Err(EditError::TooFewToOpen { points: self.len() });
+        let needed = self.min_points_if(false);
+        if !closed && self.len() < needed {
+            return Err(EditError::TooFewToOpen {
+                points: self.len(),
+                needed,
+            });
         }
         Ok(Some(Edit::SetClosed(closed)))
     }
@@ -703,7 +796,7 @@ mod tests {
         for closed in [false, true] {
             let before = spiral(closed);
             let mut after = before.clone();
-            before.subdivide().apply(&mut after);
+            before.subdivide().unwrap().apply(&mut after);
             let n = before.len();
             assert_eq!(after.len(), if closed { 2 * n } else { 2 * n - 3 });
             let (a, b) = (before.to_path().unwrap(), after.to_path().unwrap());
@@ -736,7 +829,7 @@ mod tests {
                         .unwrap(),
                     1 => p.insert_at(&p.to_path().unwrap(), 2.7).0,
                     2 => p.delete(&[0, 2]).unwrap(),
-                    3 => p.subdivide(),
+                    3 => p.subdivide().unwrap(),
                     _ => p.reverse(),
                 };
                 h.push(
@@ -827,7 +920,10 @@ mod tests {
         closed.remove(&[0]);
         assert!(matches!(
             closed.set_closed(false),
-            Err(EditError::TooFewToOpen { points: 3 })
+            Err(EditError::TooFewToOpen {
+                points: 3,
+                needed: 4
+            })
         ));
     }
 
@@ -885,5 +981,129 @@ mod tests {
         let stored: usize = h.steps().iter().map(Step::stored_points).sum();
         assert!(stored <= History::MAX_STORED_POINTS, "{stored}");
         assert_eq!(h.applied_in_all(), 1030);
+    }
+
+    /// The spiral's points as through points, with tilts.
+    fn through_spiral(closed: bool) -> Polygon {
+        let Polygon { points, tilts, .. } = spiral(closed);
+        Polygon::through(points, tilts, closed)
+    }
+
+    /// The largest distance from a through point to the curve at its knot, as a part of
+    /// the points' extent; the same for the tilts, degrees.
+    fn through_error(p: &Polygon) -> (f64, f64) {
+        let path = p.to_path().unwrap();
+        let extent = p
+            .points()
+            .iter()
+            .fold(0.0_f64, |m, q| m.max(q.abs().max_element()));
+        let mut worst = (0.0_f64, 0.0_f64);
+        for (k, q) in p.points().iter().enumerate() {
+            let u = k as f64;
+            worst.0 = worst.0.max(path.position(u).distance(*q) / extent);
+            let tilt = path.tilt().map_or(0.0, |t| t.degrees_at(u));
+            worst.1 = worst.1.max((tilt - p.point(k).tilt_deg).abs());
+        }
+        worst
+    }
+
+    #[test]
+    fn through_points_stay_on_the_curve_through_every_edit_and_undo() {
+        for closed in [false, true] {
+            let mut p = through_spiral(closed);
+            let original = p.clone();
+            assert!(p.is_through() && p.min_points() == if closed { 3 } else { 2 });
+            let mut h = History::default();
+            let path = p.to_path().unwrap();
+            // a move, an insert on the curve, a tilt, an extrude, a delete
+            let moved = p.moved(&[4], &[DVec3::new(3.0, -2.0, 5.0)]).unwrap();
+            h.push(
+                Step {
+                    label: "move".into(),
+                    edits: vec![moved],
+                },
+                &mut p,
+            );
+            let (insert, at) = p.insert_at(&path, 6.25);
+            assert_eq!(at, 7, "between the through points at u 6 and 7");
+            h.push(
+                Step {
+                    label: "insert".into(),
+                    edits: vec![insert],
+                },
+                &mut p,
+            );
+            // the inserted point is the curve's own point at 6.25 of the path before
+            assert_eq!(p.point(7).position, path.position(6.25));
+            let tilt = p.set_tilts(&[2], &[33.0]).unwrap();
+            h.push(
+                Step {
+                    label: "tilt".into(),
+                    edits: tilt,
+                },
+                &mut p,
+            );
+            let (extrude, _) = p.extrude(if closed { 3 } else { 0 }).unwrap();
+            h.push(
+                Step {
+                    label: "extrude".into(),
+                    edits: vec![extrude],
+                },
+                &mut p,
+            );
+            let delete = p.delete(&[1, 5]).unwrap();
+            h.push(
+                Step {
+                    label: "delete".into(),
+                    edits: vec![delete],
+                },
+                &mut p,
+            );
+            let (position, tilt) = through_error(&p);
+            assert!(position < 1e-12 && tilt < 1e-9, "{position:e} {tilt:e}");
+            while h.undo(&mut p).is_some() {}
+            assert_eq!(p, original, "undone to the bit");
+        }
+    }
+
+    #[test]
+    fn subdividing_through_points_keeps_every_one_on_the_curve() {
+        for closed in [false, true] {
+            let before = through_spiral(closed);
+            let mut after = before.clone();
+            before.subdivide().unwrap().apply(&mut after);
+            let n = before.len();
+            assert_eq!(after.len(), if closed { 2 * n } else { 2 * n - 1 });
+            for k in 0..n {
+                assert_eq!(after.point(2 * k), before.point(k), "old point {k} kept");
+            }
+            let (position, _) = through_error(&after);
+            assert!(position < 1e-12, "{position:e}");
+            // the new points are the old curve's at the half knots
+            let old = before.to_path().unwrap();
+            assert_eq!(after.point(1).position, old.position(0.5));
+        }
+    }
+
+    #[test]
+    fn two_through_points_make_an_open_path_and_three_a_closed_one() {
+        let two = Polygon::through(vec![DVec3::ZERO, DVec3::X], None, false);
+        assert_eq!(two.to_path().unwrap().curve().segment_count(), 1);
+        assert_eq!(
+            two.delete(&[0]),
+            Err(EditError::TooFewLeft {
+                deleting: 1,
+                points: 2,
+                needed: 2,
+                closed: false
+            })
+        );
+        let three = Polygon::through(vec![DVec3::ZERO, DVec3::X, DVec3::Y], None, true);
+        assert_eq!(three.set_closed(false), Ok(Some(Edit::SetClosed(false))));
+        let repeated = Polygon::through(vec![DVec3::ZERO, DVec3::ZERO, DVec3::X], None, false);
+        assert!(matches!(
+            repeated.to_path(),
+            Err(EditError::Through(ThroughError::Repeated { index: 1 }))
+        ));
     }
 }

@@ -10,6 +10,13 @@
 //! inserted or deleted). The frames are compared there, at the same place of the same
 //! curve; the segments between are the edited stretch, changed for every method.
 //!
+//! A path through points ([`crate::through`]) is different: moving one through point moves
+//! every control point, by about `0.27^k` of the move `k` points away, so no head or tail
+//! stays the same to the bit. [`Within`] says what counts as unchanged there (control points
+//! that moved less than a length, frames that turned less than an angle), and the edited
+//! stretch is where the control points moved more: the curve moved more than that length
+//! nowhere else (each curve point is a weighted mean of four control points).
+//!
 //! ```
 //! use glam::DVec3;
 //! use pathfollow_core::{EveryMethod, FrameOptions, Method, Path, UniformCubicBSpline};
@@ -41,8 +48,50 @@ pub type FlipAt = (Method, f64);
 /// after).
 pub const SAME_FLIP_U: f64 = 0.25;
 
-/// Frames that differ by less than this (radians) are the same.
+/// Frames that differ by less than this (radians) are the same ([`Within::EXACT`]).
 pub const SAME_RAD: f64 = 1e-9;
+
+/// The part of a path's size by which its curve may move and count as unchanged after an
+/// edit of its through points ([`Within::through`]).
+pub const THROUGH_FRACTION: f64 = 1e-6;
+
+/// What an edit report counts as unchanged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Within {
+    /// Control points that moved this far or less (path units), with tilts that changed
+    /// by [`tilt_deg`](Self::tilt_deg) or less, are the same.
+    pub distance: f64,
+    /// Tilts that changed this much or less (degrees) are the same.
+    pub tilt_deg: f64,
+    /// Frames that differ by this rotation or less (radians) are the same.
+    pub angle_rad: f64,
+}
+
+impl Within {
+    /// Control points the same to the bit, frames to [`SAME_RAD`]: for edits of control
+    /// points, which leave a head and a tail of the curve as they were.
+    pub const EXACT: Within = Within {
+        distance: 0.0,
+        tilt_deg: 0.0,
+        angle_rad: SAME_RAD,
+    };
+
+    /// For edits of through points on a path of `size` (its bounding box's largest
+    /// extent): control points that moved [`THROUGH_FRACTION`] of the size or less, tilts
+    /// that changed that fraction of 360° or less and frames that turned 100 times the
+    /// fraction in radians or less are the same (a curve moved by a fraction of its size
+    /// turns its tangent by about `fraction × size / segment length`, ten to a hundred
+    /// times the fraction on the course's paths).
+    #[must_use]
+    pub fn through(size: f64) -> Within {
+        let fraction = THROUGH_FRACTION;
+        Within {
+            distance: size * fraction,
+            tilt_deg: 360.0 * fraction,
+            angle_rad: (100.0 * fraction).max(SAME_RAD),
+        }
+    }
+}
 
 /// The segments an edit changed, from the control points before and after.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -64,10 +113,15 @@ pub struct EditedStretch {
 
 impl EditedStretch {
     /// The stretch an edit from `before` to `after` changed (their control points and
-    /// tilts compared); `None` where they are the same curve. A closed curve, or one that
-    /// was opened or closed, changed everywhere.
+    /// tilts compared, the same where they differ by no more than `within`); `None` where
+    /// they are the same curve. A closed curve, or one that was opened or closed, changed
+    /// everywhere.
     #[must_use]
-    pub fn between(before: &crate::Path, after: &crate::Path) -> Option<EditedStretch> {
+    pub fn between(
+        before: &crate::Path,
+        after: &crate::Path,
+        within: &Within,
+    ) -> Option<EditedStretch> {
         let (before_tilts, after_tilts) = (
             before.tilt().map(|t| t.degrees()),
             after.tilt().map(|t| t.degrees()),
@@ -76,8 +130,10 @@ impl EditedStretch {
         let (b, a) = (before.control_points(), after.control_points());
         // a path without tilts has a tilt of 0 at every point
         let tilt = |tilts: Option<&[f64]>, i: usize| tilts.map_or(0.0, |t| t[i]);
-        let same =
-            |i: usize, j: usize| b[i] == a[j] && tilt(before_tilts, i) == tilt(after_tilts, j);
+        let same = |i: usize, j: usize| {
+            (b[i] == a[j] || b[i].distance(a[j]) <= within.distance)
+                && (tilt(before_tilts, i) - tilt(after_tilts, j)).abs() <= within.tilt_deg
+        };
         let whole = EditedStretch {
             first_segment: 0,
             before_end: before.segment_count(),
@@ -268,13 +324,19 @@ pub fn flips_diff(
 }
 
 /// What the edit from `before` to `after` did to each method, their frames compared at
-/// `per_segment` samples a segment of the path after, and the flips born and gone
-/// ([`flips`], whatever the sampling).
+/// `per_segment` samples a segment of the path after (the same where they are `within`),
+/// and the flips born and gone ([`flips`], whatever the sampling).
 #[must_use]
-pub fn influence(before: &EveryMethod, after: &EveryMethod, per_segment: usize) -> Influence {
+pub fn influence(
+    before: &EveryMethod,
+    after: &EveryMethod,
+    per_segment: usize,
+    within: &Within,
+) -> Influence {
     let per_segment = per_segment.max(1);
     let (pb, pa) = (before.path(), after.path());
-    let stretch = EditedStretch::between(pb, pa);
+    let stretch = EditedStretch::between(pb, pa, within);
+    let same_rad = within.angle_rad;
     let us = pa.curve().uniform_params(per_segment);
     let (flips_before, flips_after) = (flips(before), flips(after));
     let methods = Method::ALL
@@ -302,7 +364,7 @@ pub fn influence(before: &EveryMethod, after: &EveryMethod, per_segment: usize) 
                 };
                 let (x, y) = (ob.at(ub), oa.at(u));
                 if stretch.head && u <= stretch.first_segment as f64 {
-                    if rotation_angle_between(x.rotation, y.rotation) > SAME_RAD {
+                    if rotation_angle_between(x.rotation, y.rotation) > same_rad {
                         head_changed.push(u);
                     }
                 } else {
@@ -312,7 +374,7 @@ pub fn influence(before: &EveryMethod, after: &EveryMethod, per_segment: usize) 
             let rolls: Vec<(f64, f64, bool)> = tail
                 .iter()
                 .map(|(u, x, y)| {
-                    let differs = rotation_angle_between(x.rotation, y.rotation) > SAME_RAD;
+                    let differs = rotation_angle_between(x.rotation, y.rotation) > same_rad;
                     let roll = signed_angle_about(x.frame.up, y.frame.up, y.frame.forward);
                     (*u, roll, differs)
                 })
@@ -320,13 +382,13 @@ pub fn influence(before: &EveryMethod, after: &EveryMethod, per_segment: usize) 
             let differing: Vec<&(f64, f64, bool)> = rolls.iter().filter(|r| r.2).collect();
             let noses_same = tail
                 .iter()
-                .all(|(_, x, y)| (x.frame.forward - y.frame.forward).length() < 1e-9);
+                .all(|(_, x, y)| (x.frame.forward - y.frame.forward).length() < same_rad.max(1e-9));
             let one_roll = noses_same
                 && !differing.is_empty()
                 && differing.len() == rolls.len()
                 && differing
                     .iter()
-                    .all(|r| wrap_angle(r.1 - differing[0].1).abs() <= SAME_RAD.max(1e-9));
+                    .all(|r| wrap_angle(r.1 - differing[0].1).abs() <= same_rad.max(1e-9));
             let inverted_from = noses_same
                 .then(|| {
                     let first = rolls.iter().position(|r| r.2)?;
@@ -406,7 +468,7 @@ mod tests {
         let mut moved = points();
         moved[0] += DVec3::new(-0.3, 0.4, 0.6);
         let after = everything(moved, &options);
-        let report = influence(&before, &after, 16);
+        let report = influence(&before, &after, 16, &Within::EXACT);
         let stretch = report.stretch.unwrap();
         assert_eq!(
             (stretch.first_segment, stretch.before_end, stretch.after_end),
@@ -463,7 +525,7 @@ mod tests {
             flat.iter().map(|&p| DVec3::from_array(p)).collect(),
             &options,
         );
-        let report = influence(&before, &after, 32);
+        let report = influence(&before, &after, 32, &Within::EXACT);
         let world_up = report.method(Method::WorldUp);
         assert!(world_up.tail_inverted_from.is_some(), "{world_up:?}");
         assert!(
@@ -472,7 +534,7 @@ mod tests {
             world_up.sentence()
         );
         // the same curve is no change at all
-        let same = influence(&before, &before, 8);
+        let same = influence(&before, &before, 8, &Within::EXACT);
         assert!(same.stretch.is_none());
         assert!(same.methods.iter().all(|m| m.changed.is_none()));
     }
@@ -483,10 +545,65 @@ mod tests {
         let mut p = points();
         p.insert(5, DVec3::new(4.5, 1.0, 0.0));
         let a = UniformCubicBSpline::new(p, false).unwrap();
-        let s = EditedStretch::between(&Path::new(b), &Path::new(a)).unwrap();
+        let s = EditedStretch::between(&Path::new(b), &Path::new(a), &Within::EXACT).unwrap();
         assert_eq!((s.first_segment, s.before_end, s.after_end), (2, 5, 6));
         assert_eq!(s.before_u(7.5), Some(6.5));
         assert_eq!(s.before_u(1.0), Some(1.0));
         assert_eq!(s.before_u(4.0), None);
+    }
+
+    #[test]
+    fn a_moved_through_point_changes_a_stretch_within_the_tolerance() {
+        use crate::through::{Ends, control_points_through};
+        let through: Vec<DVec3> = (0..40)
+            .map(|i| {
+                let t = f64::from(i);
+                DVec3::new(t, (0.7 * t).sin() * 3.0, 0.1 * t)
+            })
+            .collect();
+        let path = |points: &[DVec3]| {
+            let control = control_points_through(points, false, Ends::Natural).unwrap();
+            Path::new(UniformCubicBSpline::new(control, false).unwrap())
+        };
+        let before = path(&through);
+        let mut moved = through.clone();
+        moved[20] += DVec3::new(0.0, 1.0, 0.5);
+        let after = path(&moved);
+        let (lo, hi) = before.curve().bounding_box();
+        let size = (hi - lo).max_element();
+        let within = Within::through(size);
+        let s = EditedStretch::between(&before, &after, &within).unwrap();
+        // the move falls off by 2 - sqrt(3) a point: below 1e-6 of the size within about
+        // a dozen points either side
+        assert!(s.head && s.tail, "{s:?}");
+        assert!(s.first_segment >= 5 && s.after_end <= 35, "{s:?}");
+        assert!(s.first_segment <= 19 && s.after_end >= 21, "{s:?}");
+        // outside it the curve moved less than the tolerance
+        for k in 0..=400 {
+            let u = f64::from(k) * 39.0 / 400.0;
+            if u <= s.first_segment as f64 || u >= s.after_end as f64 {
+                let d = before.position(u).distance(after.position(u));
+                assert!(d <= within.distance, "u {u}: {d:e}");
+            }
+        }
+        // to the bit, every control point moved
+        let exact = EditedStretch::between(&before, &after, &Within::EXACT).unwrap();
+        assert!(exact.first_segment < s.first_segment, "{exact:?}");
+        let options = FrameOptions::default();
+        let report = influence(
+            &EveryMethod::new(&before, &options),
+            &EveryMethod::new(&after, &options),
+            8,
+            &within,
+        );
+        // the methods that follow the tangent (and rmf, which transports along it) keep
+        // their frames before the stretch; frenet's normal may turn more than the tolerance
+        // near an inflection however little the curve moved there
+        for method in [Method::AxisAngle, Method::Rmf, Method::WorldUp] {
+            let m = report.method(method);
+            assert!(!m.whole_path, "{}", m.sentence());
+            let (from, _) = m.changed.unwrap();
+            assert!(from >= s.first_segment as f64 - 1e-9, "{}", m.sentence());
+        }
     }
 }

@@ -50,6 +50,9 @@ pub struct LoadedPath {
     /// distance from one to the control point that carries it
     /// ([`through::largest_excursion`](pathfollow_core::through::largest_excursion)).
     pub through_excursion: Option<f64>,
+    /// Where the file's points are through points: those points, as read (with their tilts
+    /// unless the request had `no_tilt`); `points` holds the control points solved for.
+    pub through_points: Option<ControlPoints>,
 }
 
 /// Which path to load and how: the control-point file (the assignment's spiral for
@@ -92,6 +95,9 @@ pub fn load_path(request: &PathRequest<'_>) -> Result<LoadedPath, InputError> {
     let mut loaded = read_path(request.file, request.closed, request.through)?;
     if request.no_tilt {
         loaded.path = loaded.path.without_tilt();
+        if let Some(t) = &mut loaded.through_points {
+            t.tilts = None;
+        }
     }
     Ok(loaded)
 }
@@ -118,16 +124,17 @@ fn read_path(
                 name: "the built-in spiral".to_owned(),
                 notes: Vec::new(),
                 through_excursion: None,
+                through_points: None,
             });
         }
     };
-    let (points, through_excursion) = if through {
+    let (points, through_excursion, through_points) = if through {
         let control = points.through(closed)?;
         let excursion =
             pathfollow_core::through::largest_excursion(&points.points, &control.points);
-        (control, Some(excursion))
+        (control, Some(excursion), Some(points))
     } else {
-        (points, None)
+        (points, None, None)
     };
     let path = points.to_path(closed, true)?;
     let notes = points
@@ -146,6 +153,7 @@ fn read_path(
         points: Some(points),
         notes,
         through_excursion,
+        through_points,
     })
 }
 

@@ -578,7 +578,11 @@ impl SceneBuilder {
             .as_ref()
             .map_or(&self.lines, |e| &e.before)
             .clone();
-        let stretch = pathfollow_core::influence::EditedStretch::between(&before.path, path);
+        let stretch = pathfollow_core::influence::EditedStretch::between(
+            &before.path,
+            path,
+            &pathfollow_core::influence::Within::EXACT,
+        );
         let segments = match stretch {
             Some(s)
                 if s.before_end == s.after_end

@@ -77,6 +77,8 @@ pub struct Files {
     pub closed: bool,
     /// Ignore the tilts of the control-point file (its fourth column).
     pub no_tilt: bool,
+    /// The file's points are through points ([`pathfollow_core::through`]).
+    pub through: bool,
     /// OBJ model; the built-in plane without one.
     model: Option<Source>,
     /// The files a model names (a glTF's `.bin`, an OBJ's `.mtl`) given with it by name
@@ -106,6 +108,7 @@ impl Files {
             path,
             closed,
             no_tilt: false,
+            through: false,
             model,
             companions: Vec::new(),
             model_color: None,

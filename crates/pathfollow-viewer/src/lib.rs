@@ -106,6 +106,9 @@ pub struct ViewerOptions {
     pub model_color: Option<glam::Vec4>,
     /// Ignore the tilts of the control-point file.
     pub no_tilt: bool,
+    /// The file's points are points the curve passes through (at `u = 0, 1, 2, …`), not
+    /// control points: the editor's handles are those points, on the curve.
+    pub through: bool,
     /// The method to start with (the default: `rmf`).
     pub method: Method,
     /// Start in compare mode.
@@ -170,6 +173,7 @@ impl Viewer {
         settings.ribbon = options.ribbon;
         let mut files = files::Files::new(options.path, options.closed, options.model);
         files.no_tilt = options.no_tilt;
+        files.through = options.through;
         files.model_color = options.model_color;
         for c in options.companions {
             files.add_companion(c);

@@ -15,14 +15,43 @@ use crate::{Viewer, color32, readout};
 const ERROR_RED: egui::Color32 = egui::Color32::from_rgb(200, 40, 40);
 
 /// The files' part of the panel, through `platform`'s way of choosing them, and the
-/// options of loading; whether to load again.
-fn files_ui(files: &mut Files, ui: &mut egui::Ui, platform: &mut dyn Platform) -> bool {
+/// options of loading; whether to load again. The options load the file again, so with
+/// edits not saved (`dirty`) they wait (an edit is never lost to a checkbox).
+fn files_ui(
+    files: &mut Files,
+    ui: &mut egui::Ui,
+    platform: &mut dyn Platform,
+    dirty: bool,
+) -> bool {
     let mut reload = platform.files_ui(files, ui);
-    reload |= ui.checkbox(&mut files.closed, "closed loop").changed();
-    reload |= ui
-        .checkbox(&mut files.no_tilt, "ignore the file's tilt")
-        .on_hover_text("a fourth number a line: the point's roll about the tangent, degrees")
-        .changed();
+    let waits = "save or undo your edits first: this loads the file again";
+    let option = |ui: &mut egui::Ui, value: &mut bool, label: &str, hover: &str| {
+        let response = ui.add_enabled(!dirty, egui::Checkbox::new(value, label));
+        let response = if dirty {
+            response.on_disabled_hover_text(waits)
+        } else if hover.is_empty() {
+            response
+        } else {
+            response.on_hover_text(hover)
+        };
+        response.changed()
+    };
+    ui.horizontal(|ui| {
+        reload |= option(ui, &mut files.closed, "closed loop", "");
+        reload |= option(
+            ui,
+            &mut files.through,
+            "points on the curve",
+            "the file's points are points the curve passes through (at u = 0, 1, 2, ...), \
+             not control points; the editor moves them on the curve",
+        );
+    });
+    reload |= option(
+        ui,
+        &mut files.no_tilt,
+        "ignore the file's tilt",
+        "a fourth number a line: the point's roll about the tangent, degrees",
+    );
     reload
 }
 
@@ -55,7 +84,8 @@ impl Viewer {
         self.settings.ui(ui);
         self.key_options.ui(ui);
         ui.separator();
-        if files_ui(&mut self.session.files, ui, &mut *self.platform) {
+        let dirty = self.session.dirty();
+        if files_ui(&mut self.session.files, ui, &mut *self.platform, dirty) {
             self.reload();
         }
         if self.session.conflict {

@@ -10,8 +10,9 @@ use std::sync::Arc;
 
 use anyhow::Result;
 use pathfollow_core::Path;
+use pathfollow_core::edit::Polygon;
 use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
-use pathfollow_core::influence::{EditedStretch, FlipAt, Influence};
+use pathfollow_core::influence::{EditedStretch, FlipAt, Influence, Within};
 use pathfollow_core::mesh::{DEFAULT_MODEL_SIZE, Mesh};
 use pathfollow_io::scene::{PathRequest, SceneRequest};
 
@@ -118,9 +119,10 @@ impl Loaded {
     }
 }
 
-/// What a load made: the path, the model's mesh, the notes for the panel and the files on
+/// What a load made: the path, the polygon the editor edits (its control points, or the
+/// file's through points), the model's mesh, the notes for the panel and the files on
 /// disk the model named.
-type Made = (Path, Arc<Mesh>, Vec<String>, Vec<PathBuf>);
+type Made = (Path, Polygon, Arc<Mesh>, Vec<String>, Vec<PathBuf>);
 
 /// Loads `files` through the same code as the commands (`pathfollow_io::scene`: the same
 /// checks and notes).
@@ -135,14 +137,19 @@ fn load(files: &Files) -> Result<Made> {
             file: path_file.as_ref(),
             closed: files.closed,
             no_tilt: files.no_tilt,
-            through: false,
+            through: files.through,
         },
         model: model_file.as_ref(),
         at_hand: files.companions(),
         model_size: Some(DEFAULT_MODEL_SIZE),
         model_color: files.model_color,
     })?;
-    Ok((scene.path.path, Arc::new(scene.mesh), scene.notes, named))
+    let path = scene.path;
+    let polygon = match path.through_points {
+        Some(t) => Polygon::through(t.points, t.tilts, files.closed),
+        None => Polygon::of_path(&path.path),
+    };
+    Ok((path.path, polygon, Arc::new(scene.mesh), scene.notes, named))
 }
 
 /// The gesture under way: the methods before it, with their plots and flips, and how many
@@ -153,6 +160,35 @@ struct Gesture {
     plots: Plots,
     flips: Flips,
     told: usize,
+    /// What counts as unchanged ([`within`]).
+    within: Within,
+}
+
+/// What an edit's report counts as unchanged on `path`: the control points to the bit, or
+/// where the editor moves `through` points (each move moves the whole curve a little),
+/// what moved by less than a millionth of the path's size.
+fn within(path: &Path, through: bool) -> Within {
+    if through {
+        let (lo, hi) = path.curve().bounding_box();
+        Within::through((hi - lo).max_element())
+    } else {
+        Within::EXACT
+    }
+}
+
+/// The first control point (or tilt) that differs between `before` and `after` (an edit
+/// of it), counting a change of their number: where the path is to be made again from.
+fn first_changed_point(before: &Path, after: &Path) -> usize {
+    let (b, a) = (
+        before.curve().control_points(),
+        after.curve().control_points(),
+    );
+    let tilt = |p: &Path, i: usize| p.tilt().map_or(0.0, |t| t.degrees()[i]);
+    let common = b.len().min(a.len());
+    (0..common)
+        .find(|&i| b[i] != a[i] || tilt(before, i).to_bits() != tilt(after, i).to_bits())
+        .unwrap_or(common)
+        .min(a.len().saturating_sub(1))
 }
 
 impl Gesture {
@@ -163,7 +199,7 @@ impl Gesture {
     fn announce(&mut self, announcements: &mut Vec<String>, now: &Path, after: &[FlipAt]) {
         let told = self.told.min(announcements.len());
         announcements.truncate(announcements.len() - told);
-        let stretch = EditedStretch::between(self.methods.path(), now);
+        let stretch = EditedStretch::between(self.methods.path(), now, &self.within);
         let before = announcements.len();
         for method in Method::ALL {
             let (born, gone) =
@@ -248,11 +284,11 @@ impl Session {
         self.generations += 1;
         let mut named = None;
         match load(&self.files) {
-            Ok((path, mesh, notes, model_named)) => {
+            Ok((path, polygon, mesh, notes, model_named)) => {
                 named = Some(model_named);
                 match &mut self.editor {
-                    Some(e) => e.reset(&path),
-                    None => self.editor = Some(Editor::new(&path, self.edit_first)),
+                    Some(e) => e.reset(polygon),
+                    None => self.editor = Some(Editor::new(polygon, self.edit_first)),
                 }
                 self.loaded = Some(Loaded::prepare(path, mesh, self.generations, self.loads));
                 self.held_u = None;
@@ -305,12 +341,20 @@ impl Session {
             return false;
         };
         let u = self.held_u.unwrap_or_else(|| playback.u(&l.path));
+        let through = editor.polygon().is_through();
         let path = match editor.polygon().to_path() {
             Ok(path) => path,
             Err(e) => {
                 editor.tell(e.to_string(), true);
                 return false;
             }
+        };
+        // a through point moves every control point (by less and less away from it): the
+        // path is made again from the first that differs
+        let first = if through {
+            first_changed_point(&l.path, &path)
+        } else {
+            first
         };
         self.files.closed = path.curve().is_closed();
         self.generations += 1;
@@ -323,6 +367,7 @@ impl Session {
                 plots: l.analysis.plots.clone(),
                 flips: l.analysis.flips.clone(),
                 told: 0,
+                within: within(&l.path, through),
             }
         });
         if !new.stale {
@@ -395,6 +440,7 @@ impl Session {
         if let Some(Gesture {
             methods: start,
             plots,
+            within,
             ..
         }) = self.gesture.take()
         {
@@ -403,7 +449,8 @@ impl Session {
             let segments = l.path.curve().segment_count();
             let per_segment = (50_000 / segments.max(1))
                 .clamp(1, pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT);
-            let influence = pathfollow_core::influence::influence(&start, &l.methods, per_segment);
+            let influence =
+                pathfollow_core::influence::influence(&start, &l.methods, per_segment, &within);
             self.before_edit = Some(BeforeEdit::new(start, plots, &l.methods, &influence));
             self.influence = Some(influence);
         }
@@ -416,8 +463,15 @@ impl Session {
             return;
         };
         let polygon = editor.polygon();
-        let text =
+        let mut text =
             pathfollow_export::points::control_points_text(polygon.points(), polygon.tilts());
+        if polygon.is_through() {
+            // the file says how to read it back to the same curve
+            text.insert_str(
+                0,
+                "# points the curve passes through at u = 0, 1, 2, ...: read them with --through\n",
+            );
+        }
         let request = platform::Save {
             text: &text,
             to: self.files.path_source(),
@@ -428,10 +482,16 @@ impl Session {
                 let name = saved.name();
                 self.files.saved(saved);
                 editor.saved(format!(
-                    "saved {name} ({} points{})",
+                    "saved {name} ({} {}points{}{})",
                     polygon.len(),
+                    if polygon.is_through() { "through " } else { "" },
                     if polygon.is_closed() {
                         "; closed: open it with --closed"
+                    } else {
+                        ""
+                    },
+                    if polygon.is_through() {
+                        "; open it with --through"
                     } else {
                         ""
                     }
@@ -448,8 +508,15 @@ impl Session {
         match (&self.error, &self.loaded) {
             (Some(e), _) => format!("error: {e}"),
             (None, Some(l)) => format!(
-                "ready: {} control points, {} segments, {shown}{}",
-                l.path.curve().control_points().len(),
+                "ready: {}, {} segments, {shown}{}",
+                match self.editor.as_ref().map(Editor::polygon) {
+                    Some(p) if p.is_through() => format!(
+                        "{} through points ({} control points)",
+                        p.len(),
+                        l.path.curve().control_points().len()
+                    ),
+                    _ => format!("{} control points", l.path.curve().control_points().len()),
+                },
                 l.path.curve().segment_count(),
                 if self.analysing() {
                     "; analysing the methods along the path"

@@ -410,13 +410,34 @@ fn file_when_not(file: &std::path::Path, from: &str) -> String {
     }
 }
 
-/// Positions of `pathfollow sample` of `file` at `us`.
-fn positions(file: &std::path::Path, closed: bool, us: &[f64]) -> Vec<[f64; 3]> {
+/// A drag with the real pointer in `window` from `from` by `by` (window points), in ten
+/// moves, `during(k)` before the `k`-th.
+fn drag(display: &str, window: &str, from: (i64, i64), by: (i64, i64), during: &dyn Fn(i64)) {
+    let x = |args: &[&str]| xdotool(display, args);
+    let to = |(px, py): (i64, i64)| {
+        x(&[
+            "mousemove",
+            "--window",
+            window,
+            &px.to_string(),
+            &py.to_string(),
+        ]);
+    };
+    to(from);
+    x(&["mousedown", "1"]);
+    for k in 1..=10 {
+        during(k);
+        to((from.0 + by.0 * k / 10, from.1 + by.1 * k / 10));
+    }
+    x(&["mouseup", "1"]);
+}
+
+/// Positions of `pathfollow sample` of `file` (read with `how`: `--closed`, `--through`)
+/// at `us`.
+fn positions(file: &std::path::Path, how: &[&str], us: &[f64]) -> Vec<[f64; 3]> {
     let at = us.iter().map(f64::to_string).collect::<Vec<_>>().join(",");
     let mut args = vec!["sample", "--path", file.to_str().unwrap(), "--at", &at];
-    if closed {
-        args.push("--closed");
-    }
+    args.extend_from_slice(how);
     let o = command(&args).output().unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
     let text = String::from_utf8(o.stdout).unwrap();
@@ -475,26 +496,7 @@ fn editing_in_the_window_is_saved_and_undone() {
     x(&["windowfocus", &window]);
     let s = state_when(&state_file, "the handles", |_| true);
     let drag = |from: (i64, i64), by: (i64, i64), during: &dyn Fn(i64)| {
-        x(&[
-            "mousemove",
-            "--window",
-            &window,
-            &from.0.to_string(),
-            &from.1.to_string(),
-        ]);
-        x(&["mousedown", "1"]);
-        for k in 1..=10 {
-            during(k);
-            let (px, py) = (from.0 + by.0 * k / 10, from.1 + by.1 * k / 10);
-            x(&[
-                "mousemove",
-                "--window",
-                &window,
-                &px.to_string(),
-                &py.to_string(),
-            ]);
-        }
-        x(&["mouseup", "1"]);
+        drag(&display, &window, from, by, during);
     };
     let lines = |text: &str| text.lines().map(str::to_owned).collect::<Vec<_>>();
 
@@ -597,10 +599,8 @@ fn editing_in_the_window_is_saved_and_undone() {
         let segments = if closed { n } else { n - 3 } as f64;
         let us: Vec<f64> = (0..=40).map(|k| segments * f64::from(k) / 40.0).collect();
         let twice: Vec<f64> = us.iter().map(|u| 2.0 * u).collect();
-        let (a, b) = (
-            positions(&saved, closed, &us),
-            positions(&file, closed, &twice),
-        );
+        let how: &[&str] = if closed { &["--closed"] } else { &[] };
+        let (a, b) = (positions(&saved, how, &us), positions(&file, how, &twice));
         for (p, q) in a.iter().zip(&b) {
             let d = (0..3).map(|k| (p[k] - q[k]).abs()).fold(0.0, f64::max);
             assert!(d < 1e-12, "closed {closed}: {p:?} against {q:?}");
@@ -645,6 +645,80 @@ fn editing_in_the_window_is_saved_and_undone() {
     assert_eq!(after["points"], s["points"], "the edits stay");
     assert_eq!(after["dirty"], true);
     assert_ne!(kept, original);
+}
+
+/// Points on the curve (`--through`) with the real pointer: the handles are the file's
+/// through points, drawn on the curve; a drag of one is saved as that point moved and no
+/// other line changed (under a comment line that says to read it with `--through`), the
+/// curve of the saved file passes through every saved point, and undo gives the original
+/// numbers back.
+#[test]
+fn dragging_a_point_on_the_curve_saves_that_point_and_no_other() {
+    let Some(display) = display() else { return };
+    if !have_xdotool("drag a point on the curve") {
+        return;
+    }
+    let _turn = POINTER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("through.txt");
+    let original = "0 0 0\n2 1 0.5\n4 0 1\n6 -1 0.5\n8 0 0\n";
+    std::fs::write(&file, original).unwrap();
+    let state_file = dir.path().join("state.json");
+    let (_viewer, window) = watched_viewer(
+        &display,
+        &[
+            "--edit",
+            "--through",
+            "--path",
+            file.to_str().unwrap(),
+            "--at",
+            "0.5",
+            "--quit-after",
+            "60",
+        ],
+        &state_file,
+    );
+    let x = |args: &[&str]| xdotool(&display, args);
+    // five handles for five through points (the curve has seven control points)
+    state_when(&state_file, "the handles", |s| {
+        s["edit"] == true && s["points"].as_array().is_some_and(|p| p.len() == 5)
+    });
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    x(&["windowfocus", &window]);
+    let s = state_when(&state_file, "the handles", |_| true);
+    drag(&display, &window, place(&s, 2), (40, -50), &|_| {});
+    state_when(&state_file, "the drag", |s| {
+        s["edits"] == 1 && s["dirty"] == true
+    });
+    x(&["key", "ctrl+s"]);
+    let saved = file_when_not(&file, original);
+    let mut saved_lines = saved.lines();
+    assert_eq!(
+        saved_lines.next(),
+        Some("# points the curve passes through at u = 0, 1, 2, ...: read them with --through")
+    );
+    let (old, new): (Vec<&str>, Vec<&str>) = (original.lines().collect(), saved_lines.collect());
+    assert_eq!(new.len(), 5);
+    for i in [0, 1, 3, 4] {
+        assert_eq!(old[i], new[i], "only point 2 moved");
+    }
+    assert_ne!(old[2], new[2]);
+    // the curve of the saved file, read as through points, passes through each of them
+    let on_curve = positions(&file, &["--through"], &[0.0, 1.0, 2.0, 3.0, 4.0]);
+    for (q, point) in on_curve.iter().zip(&new) {
+        let p: Vec<f64> = point.split(' ').map(|x| x.parse().unwrap()).collect();
+        for k in 0..3 {
+            assert!((q[k] - p[k]).abs() < 1e-12 * 8.0, "{q:?} against {point}");
+        }
+    }
+    // undo: the original numbers, under the comment
+    x(&["key", "ctrl+z"]);
+    state_when(&state_file, "the undo", |s| s["edits"] == 0);
+    x(&["key", "ctrl+s"]);
+    let undone = file_when_not(&file, &saved);
+    assert_eq!(undone.lines().skip(1).collect::<Vec<_>>(), old);
 }
 
 /// A child process killed when the test ends, passed or failed.

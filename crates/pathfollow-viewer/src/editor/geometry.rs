@@ -168,7 +168,8 @@ impl Axis {
     }
 }
 
-/// The tilt ring of a point: a circle about the tangent at the curve point it pulls most.
+/// The tilt ring of a point: a circle about the tangent at the curve point it pulls most
+/// (a through point: the curve point it is).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Ring {
     /// The curve point it is about.
@@ -188,8 +189,11 @@ impl Ring {
     pub(super) fn of(index: usize, polygon: &Polygon, shown: &Edited<'_>) -> Ring {
         let path = shown.path;
         let n = polygon.len();
-        // r_i weighs most (2/3) at the start of the segment it is the second point of
-        let u = if polygon.is_closed() {
+        // r_i weighs most (2/3) at the start of the segment it is the second point of;
+        // through point k is the curve's point at u = k, where its tilt is reached
+        let u = if polygon.is_through() {
+            (index as f64).min(path.u_max())
+        } else if polygon.is_closed() {
             ((index + n - 1) % n) as f64
         } else {
             (index as f64 - 1.0).clamp(0.0, path.u_max())

@@ -132,13 +132,17 @@ impl std::ops::Deref for Revised {
 type Projection = (u64, pathfollow_render::Camera, ScreenRect, (u32, u32));
 
 impl Editor {
-    /// The editor of `path`'s polygon, in edit mode or not.
-    pub(crate) fn new(path: &Path, on: bool) -> Editor {
-        let size = path.curve().bounding_box();
-        let extent = (size.1 - size.0).max_element().max(1e-9);
+    /// The editor of `polygon` (a path's control points, or its through points), in edit
+    /// mode or not.
+    pub(crate) fn new(polygon: Polygon, on: bool) -> Editor {
+        let (lo, hi) = polygon.points().iter().fold(
+            (glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        let extent = (hi - lo).max_element().max(1e-9);
         Editor {
             on,
-            polygon: Revised::new(Polygon::of_path(path)),
+            polygon: Revised::new(polygon),
             history: History::default(),
             saved_state: 0,
             selected: BTreeSet::new(),
@@ -154,11 +158,11 @@ impl Editor {
         }
     }
 
-    /// Starts again on a path loaded from its file (the history and the selection go).
-    pub(crate) fn reset(&mut self, path: &Path) {
+    /// Starts again on a polygon loaded from its file (the history and the selection go).
+    pub(crate) fn reset(&mut self, polygon: Polygon) {
         let on = self.on;
         let bank = self.bank_like;
-        *self = Editor::new(path, on);
+        *self = Editor::new(polygon, on);
         self.bank_like = bank;
     }
 
@@ -359,12 +363,22 @@ impl Editor {
         }
     }
 
-    /// Doubles the segments exactly (the curve does not change).
+    /// Doubles the segments: exactly (the curve does not change), or for through points
+    /// by the curve's points between them (the curve keeps every old point).
     fn subdivide(&mut self) {
         self.commit();
-        let e = self.polygon.subdivide();
-        self.push("subdivide all (exact)", vec![e]);
-        self.selected.clear();
+        match self.polygon.subdivide() {
+            Ok(e) => {
+                let label = if self.polygon.is_through() {
+                    "subdivide all (points at the half knots)"
+                } else {
+                    "subdivide all (exact)"
+                };
+                self.push(label, vec![e]);
+                self.selected.clear();
+            }
+            Err(e) => self.fail(&e),
+        }
     }
 
     /// Closes an open polygon, or opens a closed one.
@@ -422,7 +436,14 @@ impl Editor {
     fn auto_bank(&mut self, path: &Path) {
         let indices = self.selected();
         let fit = fit_like(path, self.bank_like, &FrameOptions::default());
-        let degrees: Vec<f64> = indices.iter().map(|&i| fit.degrees[i]).collect();
+        // the fit is a tilt per control point; a through point takes the fitted channel's
+        // value where it is, at its knot
+        let per_point = if self.polygon.is_through() {
+            pathfollow_core::through::points_at_knots(&fit.degrees, self.polygon.is_closed())
+        } else {
+            fit.degrees
+        };
+        let degrees: Vec<f64> = indices.iter().map(|&i| per_point[i]).collect();
         self.set_tilts(
             &indices,
             &degrees,

@@ -38,7 +38,7 @@ fn view_of(path: &Path, editor: &mut Editor) -> ViewGeometry {
 fn setup() -> (Path, EveryMethod, Editor, ViewGeometry) {
     let path = path();
     let methods = EveryMethod::new(&path, &FrameOptions::default());
-    let mut editor = Editor::new(&path, true);
+    let mut editor = Editor::new(Polygon::of_path(&path), true);
     let view = view_of(&path, &mut editor);
     (path, methods, editor, view)
 }
@@ -84,7 +84,7 @@ fn one_step_undone_after(
 ) {
     let path = path();
     let methods = EveryMethod::new(&path, &FrameOptions::default());
-    let mut editor = Editor::new(&path, true);
+    let mut editor = Editor::new(Polygon::of_path(&path), true);
     view_of(&path, &mut editor);
     editor.selected.insert(3);
     prepare(&mut editor);
@@ -133,7 +133,7 @@ fn every_verb_is_one_step_undone_to_the_bit() {
         e.end_drag(0);
     });
     one_step_undone("extrude", |e, path, _| {
-        let mut end = Editor::new(path, true);
+        let mut end = Editor::new(Polygon::of_path(path), true);
         let view = view_of(path, &mut end);
         e.last_view = Some(view);
         e.selected.clear();
@@ -228,7 +228,7 @@ fn a_box_selects_what_it_holds_and_a_click_selects_one() {
 #[test]
 fn the_selection_follows_insert_and_delete() {
     let path = path();
-    let mut editor = Editor::new(&path, true);
+    let mut editor = Editor::new(Polygon::of_path(&path), true);
     editor.insert_at(&path, 2.5);
     let [inserted] = editor.selected()[..] else {
         panic!(
@@ -268,7 +268,7 @@ fn the_history_forgets_its_oldest_steps_past_its_bound() {
     // a long path: every subdivision stores the points it replaced
     let points = pathfollow_core::builtin::random_walk(300_000, 5, 1.0);
     let path = Path::new(UniformCubicBSpline::new(points, false).unwrap());
-    let mut editor = Editor::new(&path, true);
+    let mut editor = Editor::new(Polygon::of_path(&path), true);
     let first = bits(editor.polygon());
     // 300k + 600k points, then 600k + 1.2M: more than the bound together
     editor.subdivide();

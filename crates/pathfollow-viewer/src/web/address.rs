@@ -20,6 +20,8 @@ pub(super) struct Query {
     pub(super) ribbon: bool,
     /// `tilt=0`: ignore the file's tilts.
     pub(super) no_tilt: bool,
+    /// `through=1`: the file's points are points the curve passes through.
+    pub(super) through: bool,
     /// `aa=0`: start without antialiasing.
     pub(super) no_antialiasing: bool,
     /// `edit=1`: start in edit mode.
@@ -101,6 +103,7 @@ pub(super) fn query() -> Query {
         curve_color,
         ribbon: yes("ribbon"),
         no_tilt: get("tilt").is_some_and(|v| v == "0"),
+        through: yes("through"),
         no_antialiasing: get("aa").is_some_and(|v| v == "0"),
         edit: yes("edit"),
         keys: keys.map(|k| (k, way.unwrap_or(Interpolation::Slerp))),

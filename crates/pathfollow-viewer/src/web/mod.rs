@@ -551,6 +551,7 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
         curve_color: q.curve_color,
         ribbon: q.ribbon,
         no_tilt: q.no_tilt,
+        through: q.through,
         no_antialiasing: q.no_antialiasing,
         edit: q.edit,
         keys: q.keys,

@@ -7,7 +7,7 @@ use anyhow::Result;
 use pathfollow_core::EveryMethod;
 use pathfollow_core::compare::{Comparison, compare};
 use pathfollow_core::flips::{Flip, FlipOptions};
-use pathfollow_core::influence::{Influence, influence};
+use pathfollow_core::influence::{Influence, Within, influence};
 use pathfollow_core::keys::{KeyComparison, compare_keys};
 
 use std::path::PathBuf;
@@ -116,7 +116,15 @@ impl ComparePlan {
                 let old = load_path(before)?;
                 inputs.extend(input_files(before, None));
                 let old_methods = EveryMethod::new(&old.path, &self.frames);
-                let report = influence(&old_methods, &methods, *per_segment);
+                // through points move the whole curve a little: what moved more than a
+                // millionth of the path's size is what changed
+                let within = if loaded.through_points.is_some() {
+                    let (lo, hi) = path.curve().bounding_box();
+                    Within::through((hi - lo).max_element())
+                } else {
+                    Within::EXACT
+                };
+                let report = influence(&old_methods, &methods, *per_segment, &within);
                 match self.format {
                     CompareFormat::Table => influence_table(&report, &old.name, &loaded.name),
                     CompareFormat::Json => json_report(

@@ -34,6 +34,7 @@ impl From<&ViewArgs> for ViewPlan {
             curve_color: args.curve_color.0,
             ribbon: args.ribbon,
             no_tilt: args.path.no_tilt,
+            through: args.path.through,
             screenshot: args.screenshot.is_some(),
             edit: args.edit,
             keys: args.keys.map(|k| (k as usize, args.way)),
