@@ -20,7 +20,7 @@
 //! ```
 //! use glam::DVec3;
 //! use pathfollow_core::{EveryMethod, FrameOptions, Method, Path, UniformCubicBSpline};
-//! use pathfollow_core::influence::influence;
+//! use pathfollow_core::influence::{Within, influence};
 //!
 //! let points: Vec<DVec3> = (0..8).map(|i| DVec3::new(i as f64, (i % 3) as f64, 0.3 * i as f64)).collect();
 //! let before = Path::new(UniformCubicBSpline::new(points.clone(), false).unwrap());
@@ -28,7 +28,7 @@
 //! moved[0] += DVec3::new(0.0, 0.5, -0.4);
 //! let after = Path::new(UniformCubicBSpline::new(moved, false).unwrap());
 //! let options = FrameOptions::default();
-//! let report = influence(&EveryMethod::new(&before, &options), &EveryMethod::new(&after, &options), 10);
+//! let report = influence(&EveryMethod::new(&before, &options), &EveryMethod::new(&after, &options), 10, &Within::EXACT);
 //! let rmf = report.method(Method::Rmf);
 //! // point 0 shapes segment 1 only; past it rmf rolls by one angle
 //! assert!(rmf.tail_roll_deg.is_some());
