@@ -28,42 +28,9 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-import tinyspline as ts
 
-SEGMENTS = 8
-CURVES = 12
-OURS_PER_SEGMENT = 10
-REFERENCE_PER_SEGMENT = 400
-
-m = SEGMENTS + 3
-
-
-def roll(up, normal, tangent):
-    """The signed angle from `normal` to `up` about `tangent`, radians."""
-    return math.atan2(float(np.dot(np.cross(normal, up), tangent)), float(np.dot(normal, up)))
-
-
-def wrap(a):
-    return (a + math.pi) % (2 * math.pi) - math.pi
-
-
-def tinyspline_frames(ctrl, per_segment):
-    s = ts.BSpline(m, 3, 3, ts.BSpline.Opened)
-    s.control_points = ctrl.flatten().tolist()
-    frames = s.compute_rmf(s.uniform_knot_seq(SEGMENTS * per_segment + 1))
-    step = per_segment // OURS_PER_SEGMENT
-    out = []
-    for j in range(0, SEGMENTS * per_segment + 1, step):
-        f = frames.at(j)
-        out.append((np.array([f.tangent.x, f.tangent.y, f.tangent.z]),
-                    np.array([f.normal.x, f.normal.y, f.normal.z])))
-    return out
-
-
-def max_roll_error(ups, reference):
-    rolls = [roll(up, n, t) for up, (t, n) in zip(ups, reference)]
-    assert len(ups) == len(reference) and not any(math.isnan(r) for r in rolls), "NaN frames"
-    return max(abs(wrap(r - rolls[0])) for r in rolls)
+from tinyspline_rmf import (CURVES, DENSITIES, OURS_PER_SEGMENT, REFERENCE_PER_SEGMENT, SEGMENTS,
+                            accuracy, matched_density)
 
 
 def pathfollow_ups(ctrl):
@@ -83,36 +50,15 @@ def pathfollow_ups(ctrl):
     return ups
 
 
-# the densities tried, each dividing the reference's so that their frames fall on its own
-densities = [10, 20, 40, 80, 100, 200]
-reference_check = ours = 0.0
-theirs = {k: 0.0 for k in densities}
-for seed in range(CURVES):
-    ctrl = np.random.default_rng(seed).uniform(-100, 100, size=(m, 3))
-    reference = tinyspline_frames(ctrl, REFERENCE_PER_SEGMENT)
-    half = tinyspline_frames(ctrl, REFERENCE_PER_SEGMENT // 2)
-    reference_check = max(reference_check, max_roll_error([n for _, n in half], reference))
-    ours = max(ours, max_roll_error(pathfollow_ups(ctrl), reference))
-    for k in densities:
-        theirs[k] = max(theirs[k], max_roll_error([n for _, n in tinyspline_frames(ctrl, k)], reference))
-
+reference_check, ours, theirs = accuracy(pathfollow_ups)
 print(f"{CURVES} curves of {SEGMENTS} segments; reference converged: tinyspline at {REFERENCE_PER_SEGMENT // 2} against {REFERENCE_PER_SEGMENT} "
       f"frames a segment differ by {math.degrees(reference_check):.2e} deg")
 print(f"pathfollow, {OURS_PER_SEGMENT} frames a segment: worst roll error {math.degrees(ours):.2e} deg")
-matched = None
-previous = None
-for k in densities:
+for k in DENSITIES:
     print(f"tinyspline, {k:5} frames a segment: worst roll error {math.degrees(theirs[k]):.2e} deg")
-    if matched is None and theirs[k] <= ours:
-        matched = k
-        if previous:
-            # between the two densities the error falls as a power of k: where it equals ours
-            k0, e0 = previous
-            slope = math.log(theirs[k] / e0) / math.log(k / k0)
-            matched = k0 * (ours / e0) ** (1 / slope)
-    previous = (k, theirs[k])
+matched = matched_density(ours, theirs)
 if matched is None:
-    print(f"tinyspline does not reach pathfollow's accuracy at {densities[-1]} frames a segment")
+    print(f"tinyspline does not reach pathfollow's accuracy at {DENSITIES[-1]} frames a segment")
 else:
     print(f"equal accuracy: tinyspline needs {matched:.0f} frames a segment for pathfollow's {OURS_PER_SEGMENT}")
 if matched and len(sys.argv) > 3:

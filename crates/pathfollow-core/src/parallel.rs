@@ -72,6 +72,87 @@ pub fn in_order<R: Send>(
     })
 }
 
+/// Fills `out` in place, `width` values an item: `work(first, part)` fills the values of the
+/// items from `first` on (`part.len() / width` of them), the items cut into `threads` runs
+/// of consecutive ones, each on a thread of its own (the first by the caller). Fewer than
+/// `min_items` items (or one thread) are filled here in one call. Nothing is gathered or
+/// copied afterwards: for results as large as their inputs (a million positions). A thread
+/// the system will not start leaves its run to the caller; a thread that panics passes its
+/// panic on.
+///
+/// # Examples
+///
+/// ```
+/// use pathfollow_core::parallel::in_place;
+///
+/// let mut out = vec![0.0; 2 * 10];
+/// in_place(&mut out, 2, 3, 2, |first, part| {
+///     for (k, pair) in part.chunks_exact_mut(2).enumerate() {
+///         let i = (first + k) as f64;
+///         pair.copy_from_slice(&[i, i * i]);
+///     }
+/// });
+/// assert_eq!(out[14..16], [7.0, 49.0]);
+/// ```
+///
+/// # Panics
+///
+/// Where `out` is not a whole number of items of `width` values.
+pub fn in_place<T: Send>(
+    out: &mut [T],
+    width: usize,
+    threads: usize,
+    min_items: usize,
+    work: impl Fn(usize, &mut [T]) + Sync,
+) {
+    let width = width.max(1);
+    assert_eq!(out.len() % width, 0, "a whole number of items of {width}");
+    let count = out.len() / width;
+    if threads <= 1 || count < min_items.max(2) || cfg!(target_arch = "wasm32") {
+        work(0, out);
+        return;
+    }
+    let share = count.div_ceil(threads);
+    let work = &work;
+    std::thread::scope(|scope| {
+        let mut parts = out
+            .chunks_mut(share * width)
+            .enumerate()
+            .map(|(k, part)| (k * share, part));
+        let (_, first) = parts.next().expect("two items or more");
+        // each thread is given its run once it has started: a run whose thread the system
+        // will not start stays with the caller
+        let mut mine = Vec::new();
+        let mut others = Vec::new();
+        for (start, part) in parts {
+            let (give, take) = std::sync::mpsc::channel::<(usize, &mut [T])>();
+            let thread = std::thread::Builder::new()
+                .name("pathfollow worker".into())
+                .spawn_scoped(scope, move || {
+                    if let Ok((start, part)) = take.recv() {
+                        work(start, part);
+                    }
+                });
+            match thread {
+                Ok(thread) => match give.send((start, part)) {
+                    Ok(()) => others.push(thread),
+                    Err(std::sync::mpsc::SendError(run)) => mine.push(run),
+                },
+                Err(_) => mine.push((start, part)),
+            }
+        }
+        work(0, first);
+        for (start, part) in mine {
+            work(start, part);
+        }
+        for other in others {
+            other
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        }
+    });
+}
+
 /// `f` of every item, in order: a few large, independent jobs (one per orientation method)
 /// taken one at a time by as many threads as there are cores, each job by the next thread
 /// free, so that no more jobs are under way at once (nor hold their memory) than there are
@@ -167,4 +248,34 @@ pub fn join<A: Send, B>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B) -> 
             None => unreachable!("`a` runs once, here or on the thread"),
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn in_place_fills_the_same_values_on_any_number_of_threads() {
+        let fill = |threads: usize, count: usize| {
+            let mut out = vec![u64::MAX; 3 * count];
+            in_place(&mut out, 3, threads, 10, |first, part| {
+                for (k, item) in part.chunks_exact_mut(3).enumerate() {
+                    let i = (first + k) as u64;
+                    item.copy_from_slice(&[i, i * i, i % 7]);
+                }
+            });
+            out
+        };
+        for count in [0, 1, 9, 10, 11, 1000, 1001] {
+            let alone = fill(1, count);
+            assert!(alone.iter().all(|&v| v != u64::MAX));
+            for threads in [2, 3, 8, 2000] {
+                assert_eq!(
+                    fill(threads, count),
+                    alone,
+                    "{count} items, {threads} threads"
+                );
+            }
+        }
+    }
 }
