@@ -107,6 +107,20 @@ class Path:
     def compare_keys(self, keys: int, *, seq: str = "YXZ") -> dict[str, Any]:
         """What ``pathfollow compare --keys K --euler SEQ --format json`` says."""
 
+    def export(
+        self,
+        file: FilePath,
+        *,
+        model: Optional[FilePath] = None,
+        methods: Optional[Sequence[str]] = None,
+        duration: float = 10.0,
+        fps: float = 30.0,
+        with_path: bool = False,
+        tolerance_deg: Optional[float] = None,
+        model_size: float = 0.14,
+    ) -> None:
+        """Writes the animation as glTF 2.0 (.glb or .gltf): ``pathfollow export``'s bytes."""
+
 class Frames:
     """Orientations along a path, in the shape the parameters were asked in."""
 

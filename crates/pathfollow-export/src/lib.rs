@@ -42,6 +42,7 @@
 pub mod keying;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod output;
+pub mod palette;
 pub mod points;
 pub mod samples;
 
@@ -60,6 +61,8 @@ use pathfollow_core::mesh::Mesh;
 use pathfollow_core::numerics::same_hemisphere;
 use pathfollow_core::track::{Timing, key_times, params_at_times};
 use thiserror::Error;
+
+pub use palette::Palette;
 
 /// Straight pieces per segment of the exported curve.
 const EXPORT_CURVE_PIECES: usize = 32;
@@ -100,34 +103,6 @@ pub struct ExportOptions {
     pub tolerance: Option<keying::Tolerance>,
     /// The colours of the ribbon and the coloured curve.
     pub palette: Palette,
-}
-
-/// The colours an export paints with (RGBA, components in `0..=1`, sRGB): a method's (its
-/// ribbon, light above and dark beneath) and a measure's scale at `t` in `[0, 1]` (the
-/// coloured curve). Core gives the numbers and the renderer the colours: pass
-/// `pathfollow_render::drawing`'s `method_color` and `color_map` for the colours of
-/// pathfollow's pictures, as the command line and the viewer do; [`Palette::GREY`], the
-/// default, paints everything a light grey.
-#[derive(Debug, Clone, Copy)]
-pub struct Palette {
-    /// The colour of a method.
-    pub method: fn(Method) -> [f32; 4],
-    /// The colour of `t` on the scale of a measure.
-    pub measure: fn(Measure, f64) -> [f32; 4],
-}
-
-impl Palette {
-    /// Every method and every value light grey.
-    pub const GREY: Palette = Palette {
-        method: |_| [0.8, 0.8, 0.8, 1.0],
-        measure: |_, _| [0.8, 0.8, 0.8, 1.0],
-    };
-}
-
-impl Default for Palette {
-    fn default() -> Self {
-        Palette::GREY
-    }
 }
 
 /// How many keys a channel of the file has, against the uniform ones.

@@ -41,6 +41,18 @@ pub(crate) fn sequence(seq: &str) -> PyResult<EulerSequence> {
     EulerSequence::from_str(seq).map_err(|e| PyValueError::new_err(format!("seq={seq:?}: {e}")))
 }
 
+/// `v` where it is a finite number above 0; else a `ValueError` naming the argument `name`
+/// and what it `takes`.
+pub(crate) fn positive(v: f64, name: &str, takes: &str) -> PyResult<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(PyValueError::new_err(format!(
+            "{name}={v}: it takes {takes}"
+        )))
+    }
+}
+
 /// What the methods share, from the options of `Path.orient` (the binary's `--world-up`,
 /// `--speed`, `--gravity`, `--max-roll`, `--bank-smoothing`).
 pub(crate) fn frame_options(
@@ -50,15 +62,6 @@ pub(crate) fn frame_options(
     max_roll_deg: f64,
     smoothing: f64,
 ) -> PyResult<FrameOptions> {
-    let positive = |v: f64, name: &str, takes: &str| {
-        if v.is_finite() && v > 0.0 {
-            Ok(v)
-        } else {
-            Err(PyValueError::new_err(format!(
-                "{name}={v}: it takes {takes}"
-            )))
-        }
-    };
     let speed = speed
         .map(|s| positive(s, "speed", "a speed above 0, path units per second"))
         .transpose()?;

@@ -6,8 +6,9 @@ use pathfollow_core::flips::FlipOptions;
 use std::sync::{Arc, Mutex};
 
 use pathfollow_core::{EveryMethod, FrameOptions, Method, Orienter, UniformCubicBSpline};
-use pathfollow_io::scene::{NamedBytes, PathRequest, load_path};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pathfollow_export::output::{OutputFile, write_error};
+use pathfollow_io::scene::{NamedBytes, PathRequest, load_model, load_path, sized_mesh};
+use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PySlice;
 
@@ -31,6 +32,8 @@ pub(crate) struct Path {
     path: pathfollow_core::Path,
     /// The file's name, or `points` where it came from an array.
     name: String,
+    /// The file it was read from (an export never writes over it).
+    source: Option<std::path::PathBuf>,
     /// The methods prepared on the path so far, with their options: a second `orient` of
     /// the same method and options takes the first's (a method prepares its grid once).
     orienters: Mutex<Vec<(Method, FrameOptions, Arc<Orienter>)>>,
@@ -41,6 +44,7 @@ impl Path {
         Path {
             path,
             name,
+            source: None,
             orienters: Mutex::new(Vec::new()),
         }
     }
@@ -117,7 +121,10 @@ impl Path {
                 })
             })
             .map_err(|e| crate::input_error(&e))?;
-        Ok(Path::of(loaded.path, loaded.name))
+        Ok(Path {
+            source: Some(file),
+            ..Path::of(loaded.path, loaded.name)
+        })
     }
 
     /// The assignment's spiral (its 12 control points, 9 segments), open or ``closed``:
@@ -410,6 +417,100 @@ impl Path {
         });
         py.import("json")?.call_method1("loads", (text,))
     }
+
+    /// Writes the animation as glTF 2.0 (``.glb`` binary, ``.gltf`` JSON with the buffers
+    /// inside), the bytes ``pathfollow export`` writes with the same options: ``model``
+    /// (a file; pathfollow's plane without one) sized to ``model_size`` of the path's
+    /// diagonal, one animated node a method of ``methods`` (names; the first is the one
+    /// shown), ``duration`` seconds at ``fps`` keys a second at constant speed, the path
+    /// drawn with it where ``with_path``, and with ``tolerance_deg`` the fewest keys that
+    /// keep every frame within that angle. Never writes over the path's or the model's file.
+    ///
+    /// Raises ``InputError`` for a model that cannot be read, ``ValueError`` for a bad
+    /// option, ``OSError`` where the file cannot be written (nothing is left half written).
+    #[pyo3(signature = (file, *, model = None, methods = None, duration = 10.0, fps = 30.0, with_path = false, tolerance_deg = None, model_size = 0.14))]
+    #[allow(clippy::too_many_arguments)]
+    fn export(
+        &self,
+        py: Python<'_>,
+        file: std::path::PathBuf,
+        model: Option<std::path::PathBuf>,
+        methods: Option<Vec<String>>,
+        duration: f64,
+        fps: f64,
+        with_path: bool,
+        tolerance_deg: Option<f64>,
+        model_size: f64,
+    ) -> PyResult<()> {
+        use pathfollow_export::{
+            Container, ExportError, ExportOptions, Palette, keying::Tolerance,
+        };
+        let container = Container::from_file_name(&file).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "file={}: it takes a name ending in .glb (binary) or .gltf (JSON)",
+                file.display()
+            ))
+        })?;
+        let methods = match methods {
+            None => vec![Method::Rmf],
+            Some(names) if names.is_empty() => {
+                return Err(PyValueError::new_err(
+                    "methods takes one method name or more",
+                ));
+            }
+            Some(names) => names
+                .iter()
+                .map(|n| options::method(n))
+                .collect::<PyResult<Vec<_>>>()?,
+        };
+        let positive = options::positive;
+        positive(duration, "duration", "seconds above 0")?;
+        positive(fps, "fps", "keys a second above 0")?;
+        positive(
+            model_size,
+            "model_size",
+            "a part of the path's diagonal above 0",
+        )?;
+        if let Some(t) = tolerance_deg {
+            positive(t, "tolerance_deg", "degrees above 0")?;
+        }
+        let options = ExportOptions {
+            palette: Palette::PATHFOLLOW,
+            methods,
+            duration,
+            fps,
+            with_path,
+            tolerance: tolerance_deg.map(|angle_deg| Tolerance {
+                angle_deg,
+                length: None,
+                cubic: false,
+            }),
+            ..ExportOptions::default()
+        };
+        let path = &self.path;
+        let source = self.source.clone();
+        py.detach(|| -> PyResult<()> {
+            let read = model
+                .as_deref()
+                .map(NamedBytes::read_file)
+                .transpose()
+                .map_err(|e| crate::input_error(&e))?;
+            let loaded = load_model(read.as_ref(), &[]).map_err(|e| crate::input_error(&e))?;
+            let mesh = sized_mesh(loaded, path, Some(model_size));
+            let inputs: Vec<&std::path::Path> = source
+                .iter()
+                .chain(model.iter())
+                .map(|p| p.as_path())
+                .collect();
+            let os = |e: &dyn std::fmt::Display| PyOSError::new_err(e.to_string());
+            let mut out = OutputFile::create(Some(&file), &inputs).map_err(|e| os(&e))?;
+            match pathfollow_export::export(path, &mesh, &options, container, &mut out) {
+                Ok(_) => out.finish().map_err(|e| os(&e)),
+                Err(ExportError::Write(e)) => Err(os(&write_error(&out, &e))),
+                Err(e) => Err(PyValueError::new_err(e.to_string())),
+            }
+        })
+    }
 }
 
 // the defaults of `orient`, written as numbers so that `help()` shows them, are the
@@ -417,6 +518,10 @@ impl Path {
 const _: () = assert!(pathfollow_core::frames::DEFAULT_GRAVITY == 9.81);
 const _: () = assert!(pathfollow_core::frames::DEFAULT_MAX_ROLL_DEG == 60.0);
 const _: () = assert!(pathfollow_core::frames::DEFAULT_SMOOTHING_S == 0.5);
+// and those of `export`, the binary's
+const _: () = assert!(pathfollow_export::DEFAULT_DURATION_S == 10.0);
+const _: () = assert!(pathfollow_export::DEFAULT_KEYS_PER_SECOND == 30.0);
+const _: () = assert!(pathfollow_core::mesh::DEFAULT_MODEL_SIZE == 0.14);
 
 /// `n` as a count of at least 1, for the argument `name`.
 fn at_least_one(n: i64, name: &str) -> PyResult<usize> {

@@ -214,6 +214,28 @@ def test_a_models_arrays_are_what_info_says():
         assert (model["colors"] is None) == (info["colors"] == 0)
 
 
+def test_an_export_is_exports_bytes(tmp_path):
+    file = FIXTURES / "s-curve.txt"
+    path = pathfollow.Path.read(file)
+    others = [m for m in pathfollow.METHODS if m != "frenet"]
+    cases = [
+        ("plain.glb", {}, []),
+        ("model.gltf", {"model": FIXTURES / "dart.obj", "duration": 4.0, "fps": 24.0},
+         ["--model", str(FIXTURES / "dart.obj"), "--duration", "4", "--fps", "24"]),
+        ("all.glb", {"methods": ["frenet", *others], "with_path": True, "tolerance_deg": 1.0},
+         ["--method", "frenet", "--all-methods", "--with-path", "--tolerance-deg", "1"]),
+    ]
+    for name, kwargs, flags in cases:
+        ours, theirs = tmp_path / f"py-{name}", tmp_path / f"cli-{name}"
+        path.export(ours, **kwargs)
+        run("export", "--path", str(file), "--out", str(theirs), *flags)
+        assert ours.read_bytes() == theirs.read_bytes(), name
+    with pytest.raises(ValueError, match="file=.*glb"):
+        path.export(tmp_path / "animation.fbx")
+    with pytest.raises(OSError):
+        path.export(file.with_suffix(".glb").parent / "no-such-folder" / "x.glb")
+
+
 def test_a_path_and_its_frames_are_shared_between_threads():
     path = pathfollow.Path.read(FIXTURES / "s-curve.txt")
     us = path.parameters(per_segment=50)

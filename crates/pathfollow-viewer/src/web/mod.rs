@@ -412,10 +412,7 @@ impl Platform for Page {
                 let options = pathfollow_export::ExportOptions {
                     methods,
                     // the colours of the views
-                    palette: pathfollow_export::Palette {
-                        method: pathfollow_render::drawing::method_color,
-                        measure: pathfollow_render::drawing::color_map,
-                    },
+                    palette: pathfollow_export::Palette::PATHFOLLOW,
                     with_path: true,
                     curve_color: shown.curve_color,
                     ..pathfollow_export::ExportOptions::default()

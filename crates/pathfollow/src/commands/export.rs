@@ -52,10 +52,7 @@ impl TryFrom<&ExportArgs> for ExportPlan {
         }
         let options = ExportOptions {
             // the colours of pathfollow's pictures
-            palette: Palette {
-                method: pathfollow_render::drawing::method_color,
-                measure: pathfollow_render::drawing::color_map,
-            },
+            palette: Palette::PATHFOLLOW,
             methods,
             frames: args.orientation.options(),
             axes: args.axes.model_axes().map_err(UsageError::from)?,
