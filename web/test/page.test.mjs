@@ -710,7 +710,40 @@ try {
   check(count(wpic2, CURVE, 40, views) > 2000, "the walk is still drawn after its analysis");
   await walk.page.close();
 
-  for (const r of [first, frenet, ribboned, loop, glb, compare, edit, keyed, s, walk]) {
+  // the seat camera and a train from the address: the nose fills the bottom middle of the
+  // view; then the panel's camera list, clicked, puts the orbit camera back
+  const seat = await open("?camera=seat&objects=3&u=3");
+  check(seat.status.startsWith("ready: 12 control points"), `camera=seat&objects=3 (${seat.status})`);
+  const seatState = await seat.page.evaluate(() => {
+    const d = document.getElementById("pathfollow-status").dataset;
+    return [d.camera, d.objects];
+  });
+  check(seatState[0] === "seat" && seatState[1] === "3", `data-camera and data-objects (${seatState})`);
+  const seatPic = await picture(seat.page, "seat");
+  const nose = countWhere(seatPic, ([r, g, b]) => r > 120 && r > g + 50 && g > b, [350, 480, 560, 570]);
+  check(nose > 2000, `the nose shows at the bottom middle from the seat (${nose} orange pixels)`);
+  await seat.page.mouse.click(972, 229);
+  await seat.page.waitForTimeout(500);
+  await seat.page.mouse.click(960, 252);
+  await seat.page.waitForTimeout(800);
+  const orbit = await seat.page.evaluate(() => document.getElementById("pathfollow-status").dataset.camera);
+  check(orbit === "orbit", `the panel's camera list chooses the orbit (${orbit})`);
+  const orbitPic = await picture(seat.page, "seat-then-orbit");
+  const after = countWhere(orbitPic, ([r, g, b]) => r > 120 && r > g + 50 && g > b, [350, 480, 560, 570]);
+  check(after < nose / 4, `the orbit camera frames the path again (${after} orange pixels there)`);
+  const dolly = await open("?camera=path:fixtures/s-curve.txt:object");
+  const dollyCamera = await dolly.page.evaluate(() => document.getElementById("pathfollow-status").dataset.camera);
+  check(dolly.status.startsWith("ready: 12 control points") && dollyCamera === "path",
+    `camera=path:FILE fetches its file and rides it (${dolly.status}, ${dollyCamera})`);
+  await picture(dolly.page, "dolly");
+  await dolly.page.close();
+  const badCamera = await open("?camera=seat:x&objects=0");
+  const cameraNotes = JSON.parse(await badCamera.page.evaluate(() => document.getElementById("pathfollow-status").dataset.notes ?? "[]"));
+  check(cameraNotes.some((n) => n.startsWith("camera=seat:x: ")) && cameraNotes.some((n) => n.startsWith("objects=0: ")),
+    `bad camera= and objects= are notes (${JSON.stringify(cameraNotes)})`);
+  await badCamera.page.close();
+
+  for (const r of [first, frenet, ribboned, loop, glb, compare, edit, keyed, s, walk, seat]) {
     check(r.errors.length === 0, `no console errors (${r.errors.join(" | ")})`);
   }
 } finally {

@@ -22,6 +22,7 @@
 //! * [`analysis`]: where a path is degenerate (cusps, straight pieces, inflections);
 //! * [`compare`]: the metrics that compare methods along a path (assignment 3.5);
 //! * [`ribbon`]: the band along the curve across a method's frames (its mesh);
+//! * [`shot`]: a camera on the path or watching the object, and a train of copies of it;
 //! * [`tilt`]: a roll about the tangent per control point, over every method;
 //! * [`track`]: motion over time (even steps of `u`, or constant speed);
 //! * [`numerics`]: the numerics they share (stable quadratic roots, Gauss-Legendre,
@@ -59,6 +60,7 @@ pub mod numerics;
 pub mod parallel;
 pub mod path;
 pub mod ribbon;
+pub mod shot;
 pub mod through;
 pub mod tilt;
 pub mod track;

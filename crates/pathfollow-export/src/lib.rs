@@ -16,6 +16,9 @@
 //!   normals, indices). The model's centring and scaling are in its vertices.
 //! * node `path` (optional): the curve as a line strip and the tangent segments of the
 //!   assignment's 3.3 as lines.
+//! * nodes `car 2` .. `car N` and `camera` (optional, [`shots`]): a train's other cars,
+//!   each with the mesh, and a perspective camera, keyed every `1/fps` in each method's
+//!   clip as that method turns them.
 //!
 //! glTF is `+Y` up and right-handed, as pathfollow's canonical pose, so coordinates are
 //! written as they are. Floats are `f32`, as glTF requires for these accessors.
@@ -45,6 +48,7 @@ pub mod output;
 pub mod palette;
 pub mod points;
 pub mod samples;
+pub mod shots;
 
 use std::cell::Cell;
 use std::collections::BTreeMap;
@@ -63,6 +67,7 @@ use pathfollow_core::track::{Timing, key_times, params_at_times};
 use thiserror::Error;
 
 pub use palette::Palette;
+pub use shots::{ExportCamera, Shots};
 
 /// Straight pieces per segment of the exported curve.
 const EXPORT_CURVE_PIECES: usize = 32;
@@ -103,6 +108,8 @@ pub struct ExportOptions {
     pub tolerance: Option<keying::Tolerance>,
     /// The colours of the ribbon and the coloured curve.
     pub palette: Palette,
+    /// A train's other cars and a camera, keyed with the object ([`shots`]).
+    pub shots: Shots,
 }
 
 /// How many keys a channel of the file has, against the uniform ones.
@@ -234,6 +241,7 @@ impl Default for ExportOptions {
             ribbon_width: None,
             tolerance: None,
             palette: Palette::GREY,
+            shots: Shots::default(),
         }
     }
 }
@@ -346,7 +354,21 @@ pub fn export(
         rotation: Some(json::scene::UnitQuaternion(f32_quat(first_rotation))),
         ..Default::default()
     });
+    let shot_keys = shots::ShotKeys {
+        path,
+        shots: &options.shots,
+        to_canonical,
+        model_size: f64::from(model.size()),
+        times: &times,
+        us: &us,
+        duration: options.duration,
+    };
+    let shot_nodes = shot_keys.any().then(|| {
+        let first = Orienter::new(path, options.methods[0], &options.frames);
+        b.shot_nodes(&shot_keys, &first, mesh)
+    });
     let mut scene_nodes = vec![object];
+    scene_nodes.extend(shot_nodes.iter().flat_map(shots::ShotNodes::all));
     if options.with_path {
         scene_nodes.push(b.path_node(path, options));
         if let Some(width) = options.ribbon_width {
@@ -356,9 +378,10 @@ pub fn export(
         }
     }
 
+    let shots = shot_nodes.as_ref().map(|nodes| (&shot_keys, nodes));
     let counts = match options.tolerance {
-        None => b.uniform_animations(path, options, object, (&times, &us), &rotations_of),
-        Some(tolerance) => b.adaptive_animations(path, options, object, &times, tolerance),
+        None => b.uniform_animations(path, options, object, (&times, &us), &rotations_of, shots),
+        Some(tolerance) => b.adaptive_animations(path, options, object, &times, tolerance, shots),
     };
 
     let scene = b.root.push(json::Scene {
@@ -489,6 +512,7 @@ impl<'a> Builder<'a> {
         object: json::Index<json::Node>,
         (times, us): (&'a [f64], &'a [f64]),
         rotations_of: &impl Fn(usize, Method) -> G,
+        shots: Option<(&shots::ShotKeys<'_>, &shots::ShotNodes)>,
     ) -> Vec<KeyCount>
     where
         R: Iterator<Item = DQuat>,
@@ -517,11 +541,16 @@ impl<'a> Builder<'a> {
             let rotations = move || rotations().map(f32_quat);
             let r_out =
                 self.floats_later(us.len(), rotations, json::accessor::Type::Vec4, None, None);
-            self.root.push(animation(
+            let mut clip = animation(
                 object,
                 method,
                 vec![sampler(input, t_out, linear), sampler(input, r_out, linear)],
-            ));
+            );
+            if let Some((keys, nodes)) = shots {
+                let orienter = Orienter::new(path, method, &options.frames);
+                self.shot_channels(&mut clip, input, keys, &orienter, nodes);
+            }
+            self.root.push(clip);
             counts.push(KeyCount::uniform(method.name(), times.len()));
         }
         counts
@@ -536,6 +565,7 @@ impl<'a> Builder<'a> {
         object: json::Index<json::Node>,
         grid: &[f64],
         tolerance: keying::Tolerance,
+        shots: Option<(&shots::ShotKeys<'_>, &shots::ShotNodes)>,
     ) -> Vec<KeyCount> {
         let (lo, hi) = path.curve().bounding_box();
         let length = tolerance.length.unwrap_or_else(|| {
@@ -570,18 +600,28 @@ impl<'a> Builder<'a> {
                 tolerance.cubic,
             )
         });
+        // what rides with the object is keyed every 1/fps (the grid)
+        let uniform = shots.map(|_| {
+            let grid: Vec<f32> = grid.iter().map(|&t| t as f32).collect();
+            times_of(self, &grid)
+        });
         for (&method, rotation) in options.methods.iter().zip(rotations) {
             let r_in = times_of(self, &rotation.times);
             let count = KeyCount::of(method.name(), &rotation);
             let r_out = self.held_later(rotation.values, json::accessor::Type::Vec4);
-            self.root.push(animation(
+            let mut clip = animation(
                 object,
                 method,
                 vec![
                     sampler(t_in, t_out, translation_interpolation),
                     sampler(r_in, r_out, rotation.interpolation),
                 ],
-            ));
+            );
+            if let (Some((keys, nodes)), Some(input)) = (shots, uniform) {
+                let orienter = Orienter::new(path, method, &options.frames);
+                self.shot_channels(&mut clip, input, keys, &orienter, nodes);
+            }
+            self.root.push(clip);
             counts.push(count);
         }
         counts

@@ -15,6 +15,9 @@ pub const COLUMNS: [&str; 13] = [
     "segment", "t", "u", "s", "x", "y", "z", "dx", "dy", "dz", "ddx", "ddy", "ddz",
 ];
 
+/// The first column of rows of a train's cars ([`Sample::object`]): the car, 1 the first.
+pub const OBJECT_COLUMN: &str = "object";
+
 /// The column of a path's [tilt](pathfollow_core::tilt), degrees, after `s` where the path
 /// has one ([`columns`]).
 pub const TILT_COLUMN: &str = "tilt_deg";
@@ -44,6 +47,9 @@ pub struct Sample {
     pub values: [f64; 14],
     /// The path's tilt at `u`, degrees (after `s` in the rows), where it has one.
     pub tilt_deg: Option<f64>,
+    /// The car of a train this row is of (1 the first), written before `segment` in an
+    /// [`OBJECT_COLUMN`]; `None` for rows of the one object.
+    pub object: Option<u32>,
 }
 
 impl Sample {
@@ -92,6 +98,7 @@ pub fn samples_into(
             Sample {
                 at,
                 u,
+                object: None,
                 tilt_deg: path.tilt().map(|tilt| tilt.degrees_at(u)),
                 values: [
                     s,
@@ -174,6 +181,35 @@ impl Params {
     }
 }
 
+/// The rows of a train's cars at `params` (the first car's places, in order), and the car
+/// of each: at each place car 1 there, then every later car whose place is on the path at
+/// its own `u` ([`Train::cars`](pathfollow_core::shot::Train::cars)).
+#[must_use]
+pub fn train_params(
+    path: &Path,
+    train: &pathfollow_core::shot::Train,
+    params: &Params,
+) -> (Params, Vec<u32>) {
+    let curve = path.curve();
+    let mut list = Vec::with_capacity(params.len(path) * train.count());
+    let mut objects = Vec::with_capacity(list.capacity());
+    let Ok(()) = params.for_each_batch(path, |batch| {
+        for &(at, u) in batch {
+            for (k, car) in train.cars(path, u).into_iter().enumerate() {
+                let Some(car) = car else { continue };
+                list.push(if k == 0 {
+                    (at, u)
+                } else {
+                    (curve.locate(car), car)
+                });
+                objects.push(k as u32 + 1);
+            }
+        }
+        Ok::<(), std::convert::Infallible>(())
+    });
+    (Params::Listed(list), objects)
+}
+
 /// The per-segment parameters of `n` per segment at the indices `range`, appended to `out`.
 fn per_segment_params_into(
     path: &Path,
@@ -215,25 +251,42 @@ pub fn write_csv(
     axes: &ModelAxes,
     params: &Params,
     form: &RotationForm,
+    objects: Option<&[u32]>,
 ) -> std::io::Result<()> {
-    writeln!(out, "{}", columns(path, form).join(","))?;
+    let mut header = columns(path, form);
+    if objects.is_some() {
+        header.insert(0, OBJECT_COLUMN.to_owned());
+    }
+    writeln!(out, "{}", header.join(","))?;
     // the rows of each batch written in one call
     let mut block = Vec::with_capacity(ROWS_AT_ONCE.min(params.len(path)) * 300);
     let mut rows = Vec::with_capacity(ROWS_AT_ONCE);
+    let mut done = 0;
     params.for_each_batch(path, |params| {
         rows.clear();
         samples_into(path, walk, axes, params, &mut rows);
+        if let Some(objects) = objects {
+            for (row, &object) in rows.iter_mut().zip(&objects[done..]) {
+                row.object = Some(object);
+            }
+        }
+        done += params.len();
         block.clear();
         csv_rows(&mut block, &rows, form);
         out.write_all(&block)
     })
 }
 
-/// Appends `samples` as CSV rows, each with its line end.
+/// Appends `samples` as CSV rows, each with its line end (a train's car first where the
+/// rows have one).
 fn csv_rows(out: &mut Vec<u8>, samples: &[Sample], form: &RotationForm) {
     let mut row = RowText::default();
     for sample in samples {
         row.len = 0;
+        if let Some(object) = sample.object {
+            row.push_str(itoa::Buffer::new().format(object));
+            row.push_str(",");
+        }
         row.push_str(itoa::Buffer::new().format(sample.at.segment));
         for v in sample.numbers(form) {
             row.push_str(",");
@@ -264,9 +317,9 @@ struct RowText {
 }
 
 impl RowText {
-    /// Room for the longest row: 23 numbers (the rotation as a matrix) of at most 24
-    /// characters (`segment` at most 20 digits), 22 commas and the line end.
-    const CAPACITY: usize = 23 * 24 + 23;
+    /// Room for the longest row: 24 numbers (a car, then the rotation as a matrix) of at
+    /// most 24 characters (`segment` at most 20 digits), 23 commas and the line end.
+    const CAPACITY: usize = 24 * 24 + 24;
 
     fn as_bytes(&self) -> &[u8] {
         &self.bytes[..self.len]
@@ -586,8 +639,9 @@ mod tests {
                 },
                 u: window[1],
                 values: row,
-                // every other row the longest: with a tilt
+                // every other row the longest: with a tilt, and a car of a train
                 tilt_deg: (i % 2 == 1).then_some(window[15 - i % 16]),
+                object: (i % 2 == 1).then_some(u32::MAX - i as u32),
             });
         }
         let mut out = Vec::new();
@@ -600,7 +654,11 @@ mod tests {
                     .chain(s.tilt_deg)
                     .chain(s.values[1..].iter().copied())
                     .map(number);
-                let fields: Vec<String> = std::iter::once(s.at.segment.to_string())
+                let fields: Vec<String> = s
+                    .object
+                    .map(|o| o.to_string())
+                    .into_iter()
+                    .chain(std::iter::once(s.at.segment.to_string()))
                     .chain(numbers)
                     .collect();
                 fields.join(",") + "\n"
@@ -616,10 +674,15 @@ mod tests {
         let expected: String = samples
             .iter()
             .map(|s| {
-                let fields: Vec<String> = std::iter::once(s.at.segment.to_string())
+                let fields: Vec<String> = s
+                    .object
+                    .map(|o| o.to_string())
+                    .into_iter()
+                    .chain(std::iter::once(s.at.segment.to_string()))
                     .chain(s.numbers(&RotationForm::Matrix).map(number))
                     .collect();
-                assert_eq!(fields.len(), 13 + 9 + usize::from(s.tilt_deg.is_some()));
+                let longest = usize::from(s.tilt_deg.is_some()) + usize::from(s.object.is_some());
+                assert_eq!(fields.len(), 13 + 9 + longest);
                 fields.join(",") + "\n"
             })
             .collect();

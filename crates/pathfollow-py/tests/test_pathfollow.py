@@ -33,8 +33,10 @@ def binary():
     given = os.environ.get("PATHFOLLOW_BIN")
     if given:
         return given
+    # cargo's own target folder, or the one CARGO_TARGET_DIR names
+    target = FilePath(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
     for profile in ("debug", "release"):
-        candidate = ROOT / "target" / profile / "pathfollow"
+        candidate = target / profile / "pathfollow"
         if candidate.exists():
             return str(candidate)
     pytest.fail("no pathfollow binary: run `cargo build` first or set PATHFOLLOW_BIN")

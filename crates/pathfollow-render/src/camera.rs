@@ -1,6 +1,7 @@
 //! A perspective look-at camera, and the default one that frames a scene.
 
 use glam::{DMat4, DVec3, DVec4};
+use pathfollow_core::shot::CameraPose;
 
 /// The parts of a view that a framing keeps clear, as fractions of its height (`top`,
 /// `bottom`: a view's label, a colour bar) and of its width (`side`, each side).
@@ -160,6 +161,21 @@ impl Camera {
             }
         }
         camera
+    }
+
+    /// The camera of a [`CameraPose`] (a rig's: the chase, the seat, a camera on a second
+    /// path, a fixed one) with a vertical field of view of `fov_y` radians, for a scene that
+    /// lies within `reach` of its eye: the target a quarter of it ahead, so that the far
+    /// plane is past the scene and the near one at
+    /// `reach / 400`, close enough for a camera that rides on the object.
+    #[must_use]
+    pub fn of_pose(pose: &CameraPose, fov_y: f64, reach: f64) -> Camera {
+        Camera {
+            eye: pose.eye,
+            target: pose.eye + pose.forward() * (0.25 * reach).max(1e-9),
+            up: pose.up(),
+            fov_y,
+        }
     }
 
     /// Near and far planes that hold a scene of this radius around the target.

@@ -54,6 +54,12 @@ pub const POLYGON_SPACING_PX: f64 = 2.0;
 /// At most one control point mark a square cell of this side, pixels.
 pub const MARK_SPACING_PX: f64 = 8.0;
 
+/// The most a control point's cross reaches from its point on screen, a fraction of the
+/// picture's height (12 pixels in 480): a cross near a camera that rides the path (a seat,
+/// a chase) would otherwise fill the picture. A picture of the whole path, whose diagonal
+/// fits in it, draws its crosses (0.006 of the diagonal) well below this.
+pub const MARK_REACH: f64 = 0.025;
+
 /// At most one tangent segment (by its foot) a square cell of this side, pixels.
 pub const TANGENT_SPACING_PX: f64 = 6.0;
 
@@ -130,6 +136,9 @@ impl SegmentTree {
 pub struct ScreenMap {
     view_proj: DMat4,
     size: DVec2,
+    /// Pixels a world unit across at a depth of one unit (the picture's half height over
+    /// `tan(fov / 2)`).
+    focal_px: f64,
 }
 
 impl ScreenMap {
@@ -140,6 +149,18 @@ impl ScreenMap {
         ScreenMap {
             view_proj: camera.view_projection(w / h),
             size: DVec2::new(w, h),
+            focal_px: 0.5 * h / (0.5 * camera.fov_y).tan(),
+        }
+    }
+
+    /// `half`, or less where a length of `half` at `p`, across the view, would reach more
+    /// than `most_px` pixels on screen (a point behind the camera keeps `half`).
+    fn at_most_px(&self, p: DVec3, half: f64, most_px: f64) -> f64 {
+        let depth = self.clip(p).w;
+        if depth > 0.0 {
+            half.min(most_px * depth / self.focal_px)
+        } else {
+            half
         }
     }
 
@@ -895,7 +916,8 @@ fn control_polygon(
                     _ => continue,
                 }
             }
-            out.extend(Stroke::cross(p, cross_half, Part::ControlPoint));
+            let half = screen.at_most_px(p, cross_half, MARK_REACH * screen.size.y);
+            out.extend(Stroke::cross(p, half, Part::ControlPoint));
         }
     }
 }

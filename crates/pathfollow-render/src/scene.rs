@@ -13,6 +13,7 @@ use pathfollow_core::frames::{EveryMethod, Method, Orienter};
 use pathfollow_core::influence::FlipAt;
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
+use pathfollow_core::shot::Train;
 
 use crate::camera::{Camera, Margins};
 use crate::detail::ModelDetail;
@@ -732,6 +733,15 @@ impl SceneBuilder {
     ) -> Scene {
         let keyed = overlays.keyed;
         let position = self.path.position(u);
+        // the cars behind the first, where they are on the path
+        let cars: Vec<f64> = overlays.train.map_or_else(Vec::new, |train| {
+            train
+                .cars(&self.path, u)
+                .into_iter()
+                .skip(1)
+                .flatten()
+                .collect()
+        });
         let to_canonical = self.options.axes.to_canonical();
         let mut meshes = Vec::new();
         let mut lines = Vec::new();
@@ -758,6 +768,18 @@ impl SceneBuilder {
                 color,
                 back_color: None,
             });
+            for &car in &cars {
+                let transform = DMat4::from_rotation_translation(
+                    o.at(car).rotation * to_canonical,
+                    self.path.position(car),
+                );
+                meshes.push(MeshInstance {
+                    mesh: self.model.for_view(&camera, height, &transform),
+                    transform,
+                    color,
+                    back_color: None,
+                });
+            }
             if keyed.is_some() {
                 let transform = DMat4::from_rotation_translation(exact, position);
                 ghosts.push(MeshInstance {
@@ -837,6 +859,9 @@ pub struct Overlays<'a> {
     pub ghosts: &'a [DMat4],
     /// Lines drawn with the frame's own (the curve before an edit, a changed stretch).
     pub lines: &'a [Line],
+    /// Copies of the model following the object along the path, each at its own `u` and
+    /// turned by the view's methods there ([`Train`]); `None`: the one object.
+    pub train: Option<Train>,
 }
 
 /// The orienters of `shown` (in order) among `methods`: clones of shared handles.

@@ -71,6 +71,7 @@ impl Viewer {
                 before: session.before_edit.as_ref(),
                 dragging,
                 u,
+                fraction: pathfollow_core::shot::fraction_at(&l.path, self.playback.timing, u),
             },
             &mut self.settings,
             session.editor.as_mut(),

@@ -1,7 +1,7 @@
-//! The viewer's cameras: an orbit camera as in common 3D tools, and a chase camera.
+//! The viewer's orbit camera, as in common 3D tools (the cameras that ride with the object
+//! are core's [`CameraRig`](pathfollow_core::shot::CameraRig)s).
 
 use glam::DVec3;
-use pathfollow_core::Frame;
 use pathfollow_render::Camera;
 
 /// Orbits `target` at `distance`, `yaw` about world `+Y` and `pitch` above the horizon.
@@ -62,17 +62,6 @@ impl OrbitCamera {
     /// Wheel: zoom by `steps` (positive: closer).
     pub(super) fn zoom(&mut self, steps: f64) {
         self.distance = (self.distance * (-steps * 0.0015).exp()).max(1e-6);
-    }
-}
-
-/// A camera behind and above the object, looking past it along its nose; `size` is the
-/// model's size.
-pub(super) fn chase(position: DVec3, frame: &Frame, size: f64) -> Camera {
-    Camera {
-        eye: position - frame.forward * (size * 3.0) + frame.up * (size * 1.0),
-        target: position + frame.forward * size,
-        up: frame.up,
-        fov_y: 50f64.to_radians(),
     }
 }
 

@@ -113,8 +113,19 @@ pub struct ViewerOptions {
     pub method: Method,
     /// Start in compare mode.
     pub compare: bool,
-    /// Start with the chase camera.
+    /// Start with the chase camera (as `camera` of a
+    /// [`CameraRig::Chase`](pathfollow_core::shot::CameraRig::Chase) at its default
+    /// distances).
     pub chase: bool,
+    /// Start with this camera (the command line's `--camera`, the page's `camera=`).
+    pub camera: Option<pathfollow_core::shot::CameraRig>,
+    /// The vertical field of view of a camera other than the orbit, degrees; `None`:
+    /// [`DEFAULT_FOV_DEG`](pathfollow_core::shot::DEFAULT_FOV_DEG).
+    pub fov_deg: Option<f64>,
+    /// Start with this many copies of the object on the path (a train; 0 or 1: the object).
+    pub objects: u32,
+    /// Their spacing along the arc, path units; `None`: the model's length plus a tenth.
+    pub spacing: Option<f64>,
     /// Start paused with the object at this global parameter.
     pub at: Option<f64>,
     /// Start with the curve coloured by this measure.
@@ -163,10 +174,25 @@ impl Viewer {
     /// The app for `options`; it reports to `report`.
     #[must_use]
     pub fn new(options: ViewerOptions, report: Arc<Mutex<Report>>) -> Viewer {
+        let camera =
+            options.camera.or(options
+                .chase
+                .then_some(pathfollow_core::shot::CameraRig::Chase {
+                    behind: pathfollow_core::shot::DEFAULT_CHASE_BEHIND,
+                    above: pathfollow_core::shot::DEFAULT_CHASE_ABOVE,
+                }));
+        let shot = settings::Shot::starting(
+            camera,
+            options
+                .fov_deg
+                .unwrap_or(pathfollow_core::shot::DEFAULT_FOV_DEG),
+            options.objects,
+            options.spacing,
+        );
         let mut settings = settings::Settings::new(
             options.method,
             options.compare,
-            options.chase,
+            shot,
             !options.no_antialiasing,
         );
         settings.path.curve_color = options.curve_color;

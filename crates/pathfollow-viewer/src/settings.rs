@@ -8,6 +8,12 @@ use pathfollow_render::SceneOptions;
 use pathfollow_render::drawing::{PathOptions, method_color};
 use pathfollow_render::overlay::Layout;
 
+use glam::DVec3;
+use pathfollow_core::shot::{
+    CameraPath, CameraRig, DEFAULT_CHASE_ABOVE, DEFAULT_CHASE_BEHIND, DEFAULT_FOV_DEG,
+    DEFAULT_SEAT_ABOVE, Train,
+};
+
 use super::color32;
 
 /// What the user chose to see.
@@ -18,7 +24,8 @@ pub(super) struct Settings {
     pub(super) compare: bool,
     /// In compare mode: one view with a ghost copy per method instead.
     pub(super) overlay: bool,
-    pub(super) chase: bool,
+    /// The camera the views are seen by, and the train on the path.
+    pub(super) shot: Shot,
     /// What the static lines show (the curve's colouring among them).
     pub(super) path: PathOptions,
     /// The ribbon of each view's frames along the curve.
@@ -31,12 +38,12 @@ pub(super) struct Settings {
 
 impl Settings {
     /// The settings the viewer starts with.
-    pub(super) fn new(method: Method, compare: bool, chase: bool, antialiasing: bool) -> Self {
+    pub(super) fn new(method: Method, compare: bool, shot: Shot, antialiasing: bool) -> Self {
         Self {
             method,
             compare,
             overlay: false,
-            chase,
+            shot,
             path: PathOptions::default(),
             ribbon: false,
             antialiasing,
@@ -106,7 +113,7 @@ impl Settings {
             });
         ui.checkbox(&mut self.ribbon, "ribbon: each frame's side along the path")
             .on_hover_text("a band across the frames (+X): light on their up side, dark beneath");
-        ui.checkbox(&mut self.chase, "chase camera");
+        self.shot.ui(ui);
         ui.horizontal(|ui| {
             ui.checkbox(&mut path.control_polygon, "control polygon");
             ui.checkbox(&mut path.grid, "grid");
@@ -126,6 +133,220 @@ impl Settings {
         if let Some(r) = &mut self.resolution {
             ui.add(egui::Slider::new(r, 0.25..=1.0).text("3D resolution"));
         }
+    }
+}
+
+/// The cameras the panel offers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum CameraKind {
+    /// Orbit, pan and zoom with the mouse.
+    Orbit,
+    /// Behind and above the object, rolled with it.
+    Chase,
+    /// At the object looking along its nose: the ride's onboard view.
+    Seat,
+    /// On the second path the viewer was started with (`--camera path:FILE`).
+    Path,
+    /// Standing still, turning to keep the object at the centre.
+    Fixed,
+}
+
+impl CameraKind {
+    const ALL: [CameraKind; 5] = [
+        CameraKind::Orbit,
+        CameraKind::Chase,
+        CameraKind::Seat,
+        CameraKind::Path,
+        CameraKind::Fixed,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            CameraKind::Orbit => "orbit",
+            CameraKind::Chase => "chase",
+            CameraKind::Seat => "seat",
+            CameraKind::Path => "path",
+            CameraKind::Fixed => "fixed",
+        }
+    }
+}
+
+/// The camera the views are seen by and the train on the path: the panel's choice, and
+/// what each choice stands for (the chase's and the seat's distances, the second path, the
+/// fixed camera's place).
+#[derive(Debug, Clone)]
+pub(super) struct Shot {
+    pub(super) camera: CameraKind,
+    /// Model sizes behind and above, of the chase.
+    chase: (f64, f64),
+    /// Model sizes above, of the seat.
+    seat: f64,
+    /// The second path, where the viewer was started with one.
+    path: Option<CameraPath>,
+    /// Where the fixed camera stands; `None` until it is chosen, when it takes the orbit's
+    /// eye ([`Shot::fix_at`]).
+    fixed: Option<DVec3>,
+    /// Vertical field of view of every camera but the orbit, degrees.
+    pub(super) fov_deg: f64,
+    /// Copies of the object on the path (1: just the object).
+    pub(super) objects: u32,
+    /// Their spacing along the arc, path units; `None` until the model's length gives the
+    /// default ([`Shot::space_for`]).
+    pub(super) spacing: Option<f64>,
+}
+
+impl Default for Shot {
+    fn default() -> Self {
+        Shot {
+            camera: CameraKind::Orbit,
+            chase: (DEFAULT_CHASE_BEHIND, DEFAULT_CHASE_ABOVE),
+            seat: DEFAULT_SEAT_ABOVE,
+            path: None,
+            fixed: None,
+            fov_deg: DEFAULT_FOV_DEG,
+            objects: 1,
+            spacing: None,
+        }
+    }
+}
+
+impl PartialEq for Shot {
+    fn eq(&self, other: &Shot) -> bool {
+        let same_path = match (&self.path, &other.path) {
+            (Some(a), Some(b)) => std::ptr::eq(a.path(), b.path()),
+            (a, b) => a.is_none() && b.is_none(),
+        };
+        same_path
+            && (self.camera, self.chase, self.seat, self.fixed, self.fov_deg)
+                == (
+                    other.camera,
+                    other.chase,
+                    other.seat,
+                    other.fixed,
+                    other.fov_deg,
+                )
+            && (self.objects, self.spacing) == (other.objects, other.spacing)
+    }
+}
+
+impl Shot {
+    /// The shot a start with `rig` (the command line's `--camera`, the page's `camera=`)
+    /// and a train of `objects`, `spacing` apart, asks for.
+    pub(super) fn starting(
+        rig: Option<CameraRig>,
+        fov_deg: f64,
+        objects: u32,
+        spacing: Option<f64>,
+    ) -> Shot {
+        let mut shot = Shot {
+            fov_deg,
+            objects: objects.max(1),
+            spacing,
+            ..Shot::default()
+        };
+        match rig {
+            None => {}
+            Some(CameraRig::Chase { behind, above }) => {
+                shot.camera = CameraKind::Chase;
+                shot.chase = (behind, above);
+            }
+            Some(CameraRig::Seat { above }) => {
+                shot.camera = CameraKind::Seat;
+                shot.seat = above;
+            }
+            Some(CameraRig::Path(path)) => {
+                shot.camera = CameraKind::Path;
+                shot.path = Some(path);
+            }
+            Some(CameraRig::Fixed(at)) => {
+                shot.camera = CameraKind::Fixed;
+                shot.fixed = Some(at);
+            }
+        }
+        shot
+    }
+
+    /// The rig of the camera chosen; `None` for the orbit (and for a fixed camera not yet
+    /// placed).
+    pub(super) fn rig(&self) -> Option<CameraRig> {
+        match self.camera {
+            CameraKind::Orbit => None,
+            CameraKind::Chase => Some(CameraRig::Chase {
+                behind: self.chase.0,
+                above: self.chase.1,
+            }),
+            CameraKind::Seat => Some(CameraRig::Seat { above: self.seat }),
+            CameraKind::Path => self.path.clone().map(CameraRig::Path),
+            CameraKind::Fixed => self.fixed.map(CameraRig::Fixed),
+        }
+    }
+
+    /// Places a fixed camera that has no place yet at `eye` (the orbit camera's).
+    pub(super) fn fix_at(&mut self, eye: DVec3) {
+        if self.camera == CameraKind::Fixed && self.fixed.is_none() {
+            self.fixed = Some(eye);
+        }
+    }
+
+    /// The train on the path, its spacing `default` where none was chosen; `None` for the
+    /// one object.
+    pub(super) fn train(&mut self, default: impl FnOnce() -> f64) -> Option<Train> {
+        if self.objects <= 1 {
+            return None;
+        }
+        let spacing = *self.spacing.get_or_insert_with(default);
+        Train::new(self.objects as usize, spacing)
+    }
+
+    /// Its part of the panel: the camera and the train in one row (so that the panel keeps
+    /// its rows), the field of view below it for a camera other than the orbit.
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        let before = self.camera;
+        ui.horizontal(|ui| {
+            egui::ComboBox::from_label("camera")
+                .selected_text(self.camera.name())
+                .show_ui(ui, |ui| {
+                    for kind in CameraKind::ALL {
+                        let offered = kind != CameraKind::Path || self.path.is_some();
+                        ui.add_enabled_ui(offered, |ui| {
+                            ui.selectable_value(&mut self.camera, kind, kind.name())
+                                .on_disabled_hover_text("start with --camera path:FILE");
+                        });
+                    }
+                });
+            ui.add(
+                egui::DragValue::new(&mut self.objects)
+                    .range(1..=10_000)
+                    .prefix("objects "),
+            )
+            .on_hover_text("copies of the object one spacing apart along the path");
+            if self.objects > 1
+                && let Some(spacing) = &mut self.spacing
+            {
+                let speed = 0.01 * *spacing;
+                ui.add(
+                    egui::DragValue::new(spacing)
+                        .speed(speed)
+                        .range(1e-6..=f64::MAX)
+                        .prefix("apart "),
+                )
+                .on_hover_text("their spacing along the arc, path units");
+            }
+        });
+        if self.camera == CameraKind::Fixed && before != CameraKind::Fixed {
+            // it stands where the orbit camera is now
+            self.fixed = None;
+        }
+        if self.camera != CameraKind::Orbit {
+            ui.add(
+                egui::Slider::new(&mut self.fov_deg, 10.0..=120.0).text("field of view (degrees)"),
+            );
+        }
+    }
+
+    /// The camera's name in the panel, for tests and tools.
+    pub(super) fn camera_name(&self) -> &'static str {
+        self.camera.name()
     }
 }
 

@@ -49,7 +49,7 @@ pub type Flips = Arc<Vec<(Method, f64)>>;
 /// `{"points": [[x, y] or null, ...], "selected": [i, ...], "edits": n, "dirty": b,
 /// "edit": b, "keys": {...} or null, "flips": [{"method": M, "u": U}, ...], "influence":
 /// {M: {"from": U, "to": U, "tail_roll_deg": A}, ...} or null, "announcements": [line,
-/// ...], "readout": b}`; each field alone is the
+/// ...], "readout": b, "camera": C, "objects": n}`; each field alone is the
 /// page's attribute of its name.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct EditState {
@@ -74,6 +74,10 @@ pub struct EditState {
     pub announcements: Vec<String>,
     /// Whether every row of the readout shows inside the window.
     pub readout: bool,
+    /// The camera the views are seen by: `orbit`, `chase`, `seat`, `path` or `fixed`.
+    pub camera: &'static str,
+    /// The copies of the object on the path (1: the object alone).
+    pub objects: u32,
 }
 
 /// Control points' places, `[x, y]` in points (the page's CSS pixels) from the window's top
@@ -308,6 +312,8 @@ impl Viewer {
             influence: Influence(influence),
             announcements: session.announcements.clone(),
             readout: self.readout_shown,
+            camera: self.settings.shot.camera_name(),
+            objects: self.settings.shot.objects,
         })
     }
 
@@ -376,6 +382,8 @@ mod tests {
             }]),
             announcements: vec!["frenet: flip born at u 1.60".into()],
             readout: true,
+            camera: "seat",
+            objects: 3,
         };
         let v: serde_json::Value = serde_json::from_str(&json(&state)).unwrap();
         assert_eq!(v["points"][0][0].as_f64().unwrap() as f32, 12.3);

@@ -10,6 +10,7 @@ use eframe::egui;
 use pathfollow_core::compare::Along;
 use pathfollow_core::frames::Method;
 use pathfollow_core::mesh::Mesh;
+use pathfollow_core::shot::{CameraRig, Moment, Train};
 use pathfollow_core::{EveryMethod, Path};
 use pathfollow_render::drawing::{Annotations, color_map, colors, method_color};
 use pathfollow_render::overlay::Grid;
@@ -19,7 +20,7 @@ use pathfollow_render::{
 
 use super::before::BeforeEdit;
 use super::blit::Blit;
-use super::camera::{OrbitCamera, chase};
+use super::camera::OrbitCamera;
 use super::color32;
 use super::editor::{Edited, Editor, ScreenRect, ViewGeometry};
 use super::keyed::Interpolated;
@@ -56,6 +57,9 @@ pub(super) struct ViewScene<'a> {
     pub(super) dragging: bool,
     /// Where the object is: the global parameter.
     pub(super) u: f64,
+    /// How far through its run the object is, `0..=1` (a second path's camera is as far
+    /// through its own).
+    pub(super) fraction: f64,
 }
 
 /// One view: its scene builder, the target it is drawn into and the copy's binding of that
@@ -214,15 +218,24 @@ impl Views {
         let orbit = *self.orbit.get_or_insert_with(|| {
             OrbitCamera::from_camera(&self.views[0].builder.default_camera(aspect))
         });
+        // a fixed camera chosen in the panel stands where the orbit is
+        settings.shot.fix_at(orbit.camera().eye);
+        let rig = settings.shot.rig();
+        let train = settings.shot.train(|| {
+            Train::default_spacing(
+                mesh,
+                pathfollow_core::axes::ModelAxes::default().to_canonical(),
+            )
+        });
         let mut responses = Vec::new();
         for (i, view) in self.views.iter_mut().enumerate() {
             let (x0, y0) = grid.origin(i);
             let rect = egui::Rect::from_min_size(area.min + egui::vec2(x0 as f32, y0 as f32), cell);
-            let camera = if settings.chase {
-                let o = view.builder.orientation_at(u);
-                chase(path.position(u), &o.frame, view.builder.model_size())
-            } else {
-                orbit.camera()
+            let camera = match &rig {
+                Some(rig) => {
+                    rig_camera(&view.builder, rig, settings.shot.fov_deg, u, scene.fraction)
+                }
+                None => orbit.camera(),
             };
             let keyed = scene.keyed.map(|keyed| move |method| keyed.at(method, u));
             let view_methods = view.builder.methods();
@@ -238,6 +251,7 @@ impl Views {
                 keyed: keyed.as_ref().map(|k| k as &dyn Fn(Method) -> glam::DQuat),
                 ghosts: &ghosts,
                 lines: &lines,
+                train,
             };
             lap.lap(phases, "views: overlays");
             let mut scene = view.builder.scene_with(u, camera, (w, h), &overlays);
@@ -473,4 +487,30 @@ fn legend(ui: &egui::Ui, rect: egui::Rect, views: &[View], a: &Annotations) {
             bar,
         );
     }
+}
+
+/// The camera of `rig` for `builder`'s view with its object at `u`, `fraction` of the way
+/// through the run: turned by the view's first method, `fov_deg` high, reaching past the
+/// scene.
+fn rig_camera(
+    builder: &SceneBuilder,
+    rig: &CameraRig,
+    fov_deg: f64,
+    u: f64,
+    fraction: f64,
+) -> Camera {
+    let moment = Moment {
+        u,
+        fraction,
+        rotation: builder.orientation_at(u).rotation,
+    };
+    let pose = rig.pose(
+        builder.path(),
+        builder.methods()[0],
+        &moment,
+        builder.model_size(),
+    );
+    let (lo, hi) = builder.bounds();
+    let reach = (hi - lo).length() + pose.eye.distance(0.5 * (lo + hi));
+    Camera::of_pose(&pose, fov_deg.to_radians(), reach)
 }

@@ -9,6 +9,7 @@ use pathfollow_core::compare::Measure;
 use pathfollow_core::forms::{EulerSequence, RotationForm};
 use pathfollow_core::frames::{BankOptions, FrameOptions, Method};
 use pathfollow_core::keys::Interpolation;
+use pathfollow_core::shot::CameraSpec;
 use pathfollow_core::track::Timing;
 
 /// The defaults of an animation's length and rate, per command, side by side: `render`
@@ -29,6 +30,8 @@ pub(crate) mod defaults {
     pub(crate) const HEADLESS_DURATION_S: f64 = 8.0;
     /// The file the bare command writes where there is no display.
     pub(crate) const HEADLESS_FILE: &str = "pathfollow.gif";
+    /// The field of view of `--camera`, degrees.
+    pub(crate) const CAMERA_FOV_DEG: f64 = pathfollow_core::shot::DEFAULT_FOV_DEG;
 }
 
 /// The arguments of `render` that the bare command runs where there is no display: the
@@ -135,7 +138,14 @@ Examples:
   pathfollow sample --at 4.5,0,9 --method world-up   rows at these u, in this order
   pathfollow sample --method banked --speed 12 --format json
   pathfollow sample --rotation euler --method frenet  yaw, pitch and roll, gimbal lock marked
-  pathfollow sample --rotation axis-angle             glRotatef(angle, ax, ay, az)";
+  pathfollow sample --rotation axis-angle             glRotatef(angle, ax, ay, az)
+  pathfollow sample --objects 3 --spacing 5 --at 4.5  a train: each car's row at its own u
+
+With --objects N, each place gives the rows of a train's cars, N copies one --spacing
+apart along the arc (default: pathfollow's plane at its default size, plus a tenth): an
+`object` column first (1 the first car, at the place), then each car's row at its own u,
+the very row `sample --at` that u writes. Cars whose place is before an open path's start
+have no row; on a closed path they wrap round.";
 
 const COMPARE_HELP: &str =
     "For every method: the largest angular speed (degrees per unit of arc length) and where,
@@ -187,6 +197,12 @@ Examples:
   pathfollow export --all-methods --with-path --duration 20 --fps 60 --out compare.gltf
   pathfollow export --fps 60 --tolerance-deg 0.05 --out small.glb    fewest keys for 0.05 degrees
   pathfollow export --fps 60 --tolerance-deg 0.05 --cubic --out smaller.glb
+  pathfollow export --camera seat --objects 4 --all-methods --out ride.glb   the seat and a train
+
+--camera adds a glTF perspective camera node `camera` (--fov, the aspect of render's
+640x480), keyed every 1/fps in each method's clip as that method turns it; --objects N
+adds nodes `car 2` .. `car N` with the model's mesh, each with its own channels (a car
+before an open path's start is scaled to 0, a STEP channel).
 
 --tolerance-deg A [--tolerance-length D] keeps, of the keys every 1/fps, the fewest with
 which glTF's interpolation (slerp for rotations, lerp for translations) stays within A
@@ -199,19 +215,23 @@ const VIEW_HELP: &str =
     "Controls: left drag orbits, right or middle drag pans, the wheel zooms, a double click
 focuses on the object, F frames everything, space plays and pauses. The side panel has
 playback (once, loop, ping-pong; constant speed or even t), the method and compare mode,
-the chase camera, files (or drop them on the window; they reload when they change), the
+the camera (orbit, chase, seat, a second path, fixed) and a train of objects, files (or drop them on the window; they reload when they change), the
 readout and live plots of each method's twist against the RMF and rotation step.
 
 Examples:
   pathfollow view
   pathfollow view --path heart.txt --closed --model f16.obj
-  pathfollow view --quit-after 5";
+  pathfollow view --quit-after 5
+  pathfollow view --camera seat --objects 4";
 
 const RENDER_HELP: &str = "What --out ends in chooses the output: NAME.png is one picture of the object at --at U (the
 global parameter; default the middle of the path); a name with %04d (NAME%04d.png) is a
 numbered sequence, NAME.gif an animated GIF and NAME.mp4 an H.264 video (even width and
 height), all of --frames N pictures or --duration times --fps. The default camera frames the whole path and the object; --view X,Y,Z sets the
-direction it looks from. The same inputs give the same pixels.
+direction it looks from. --camera puts a camera on the path instead: chase, seat (the
+ride's onboard view), path:FILE (a second path at the same timing) or fixed:X,Y,Z, each
+compare view's turned by its own method; --objects N puts a train of N copies on the path.
+The same inputs give the same pixels.
 
 Examples:
   pathfollow render --out spiral.png
@@ -220,7 +240,11 @@ Examples:
   pathfollow render --compare --methods axis-angle,frenet --curve-colour ab --out ab.png
   pathfollow render --overlay --out ghosts.png                          ghost copies in one view
   pathfollow render --frames 120 --out frames/f%04d.png
-  pathfollow render --model f16.obj --duration 10 --fps 30 --size 1280x720 --out flight.mp4";
+  pathfollow render --model f16.obj --duration 10 --fps 30 --size 1280x720 --out flight.mp4
+  pathfollow render --camera seat --method frenet --duration 2 --out seat.gif   the ride from the seat
+  pathfollow render --compare --camera seat --at 6.2 --out seats.png            every method's seat
+  pathfollow render --objects 5 --camera fixed:0,20,30 --at 6 --out train.png
+  pathfollow render --camera path:heart.txt:object --at 4 --out dolly.png";
 
 const POINTS_HELP: &str = "The assignment's curve approximates its control points. With --through,
 the file's points are points the curve passes through, one at each knot (u = 0, 1, 2,
@@ -388,17 +412,17 @@ pub(crate) struct SampleArgs {
     #[command(flatten)]
     pub path: PathArgs,
     /// Samples per segment at t = k/N, k = 0..N-1, plus t = 1 of the last segment.
-    #[arg(long, value_name = "N", group = "spacing", value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
+    #[arg(long, value_name = "N", group = "rows", value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
     pub per_segment: Option<u32>,
     /// N samples equally spaced in arc length from start to end.
-    #[arg(long, value_name = "N", group = "spacing", value_parser = clap::value_parser!(u32).range(1..=100_000_000))]
+    #[arg(long, value_name = "N", group = "rows", value_parser = clap::value_parser!(u32).range(1..=100_000_000))]
     pub count: Option<u32>,
     /// One sample every L units of arc length from the start.
-    #[arg(long, value_name = "L", group = "spacing", value_parser = positive_number)]
+    #[arg(long, value_name = "L", group = "rows", value_parser = positive_number)]
     pub arc_step: Option<f64>,
     /// Samples at these global parameters u, in the order given (repeats allowed), each in
     /// [0, segments].
-    #[arg(long, value_name = "U[,U...]", group = "spacing", value_delimiter = ',', value_parser = number_arg, allow_hyphen_values = true)]
+    #[arg(long, value_name = "U[,U...]", group = "rows", value_delimiter = ',', value_parser = number_arg, allow_hyphen_values = true)]
     pub at: Vec<f64>,
     /// Orientation method.
     #[arg(long, value_name = "M", default_value = "rmf", value_parser = method_names())]
@@ -408,6 +432,8 @@ pub(crate) struct SampleArgs {
     pub rotation: RotationForm,
     #[command(flatten)]
     pub axes: AxesArgs,
+    #[command(flatten)]
+    pub train: TrainArgs,
     #[command(flatten)]
     pub orientation: FrameArgs,
     /// Output format.
@@ -568,10 +594,44 @@ pub(crate) struct ExportArgs {
     #[arg(long)]
     pub keep_model_size: bool,
     #[command(flatten)]
+    pub camera: CameraArgs,
+    #[command(flatten)]
+    pub train: TrainArgs,
+    #[command(flatten)]
     pub orientation: FrameArgs,
     /// The file to write: .glb (one binary file) or .gltf (JSON, buffer embedded).
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
+}
+
+/// `--camera` and `--fov`, for the commands that show or export a camera.
+#[derive(Debug, Args, Clone, Default, PartialEq)]
+pub(crate) struct CameraArgs {
+    /// The camera: `chase[:BEHIND[:ABOVE]]` behind and above the object in its frame (model
+    /// sizes; default 3 and 1); `seat[:ABOVE]` at the object looking along its nose, rolled
+    /// with it (default 0.1 above); `path:FILE[:LOOK]` on a second control-point file at the
+    /// same timing, turned by the method on it, or looking at the object (LOOK = `object`) or
+    /// at the point S ahead of it (`ahead:S`, path units); `fixed:X,Y,Z` standing there,
+    /// keeping the object at the centre. Each compare view's camera uses its method.
+    #[arg(long, value_name = "CAMERA", value_parser = parse_camera)]
+    pub camera: Option<CameraSpec>,
+    /// The camera's vertical field of view, degrees.
+    #[arg(long, value_name = "DEG", default_value_t = defaults::CAMERA_FOV_DEG, value_parser = field_of_view, requires = "camera")]
+    pub fov: f64,
+}
+
+/// `--objects` and `--spacing`: a train of copies of the model on the path.
+#[derive(Debug, Args, Clone, Default, PartialEq)]
+pub(crate) struct TrainArgs {
+    /// N copies of the model follow the path one --spacing apart along the arc, each at its
+    /// own u and turned by the method there (on a closed path they wrap round; on an open one
+    /// a car comes on once its place is on the path).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub objects: Option<u32>,
+    /// The arc length between the cars of --objects, path units [default: the model's
+    /// length plus a tenth].
+    #[arg(long, value_name = "D", value_parser = positive_number, allow_hyphen_values = true, requires = "objects")]
+    pub spacing: Option<f64>,
 }
 
 /// Arguments of `view`.
@@ -616,6 +676,10 @@ pub(crate) struct ViewArgs {
     /// With --keys: how to interpolate, euler, nlerp, slerp or squad.
     #[arg(long, value_name = "WAY", default_value = "slerp", value_parser = way_names(), requires = "keys")]
     pub way: Interpolation,
+    #[command(flatten)]
+    pub camera: CameraArgs,
+    #[command(flatten)]
+    pub train: TrainArgs,
     /// With --quit-after: save a PNG of the window to this file before closing.
     #[arg(long, value_name = "FILE", requires = "quit_after")]
     pub screenshot: Option<PathBuf>,
@@ -669,7 +733,7 @@ pub(crate) struct RenderArgs {
     pub size: (u32, u32),
     /// Direction from the scene's centre to the camera, X,Y,Z; the camera frames the whole
     /// path and the object from there.
-    #[arg(long, visible_alias = "camera", value_name = "X,Y,Z", value_parser = parse_vector, allow_hyphen_values = true)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vector, allow_hyphen_values = true)]
     pub view: Option<[f64; 3]>,
     /// Draw the ribbon: a band along the curve whose width lies along each view's
     /// method's side axis (the frame's +X), light on its up side and dark beneath, so that
@@ -698,6 +762,10 @@ pub(crate) struct RenderArgs {
     /// Model size as a fraction of the diagonal of the path's bounding box.
     #[arg(long, value_name = "F", default_value_t = pathfollow_core::mesh::DEFAULT_MODEL_SIZE, value_parser = positive_number)]
     pub model_size: f64,
+    #[command(flatten)]
+    pub camera: CameraArgs,
+    #[command(flatten)]
+    pub train: TrainArgs,
     #[command(flatten)]
     pub orientation: FrameArgs,
     /// The file to write: .png, NAME%04d.png, .gif or .mp4.
@@ -919,6 +987,23 @@ fn number(s: &str) -> Result<f64, String> {
         Ok(v)
     } else {
         Err(format!("expected a finite number, found {s:?}"))
+    }
+}
+
+/// `--camera`'s value ([`CameraSpec`]'s names).
+fn parse_camera(s: &str) -> Result<CameraSpec, String> {
+    s.parse()
+}
+
+/// A field of view in degrees, above 0 and below 180.
+fn field_of_view(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v > 0.0 && v < 180.0 {
+        Ok(v)
+    } else {
+        Err(format!(
+            "expected degrees above 0 and below 180, found {s:?}"
+        ))
     }
 }
 

@@ -13,6 +13,7 @@
 mod cli;
 mod commands;
 mod input;
+mod shots;
 mod usage;
 
 use std::process::ExitCode;

@@ -5,33 +5,9 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-use common::{pathfollow, root};
+use common::{gltf_validator, pathfollow, root};
 use glam::{DQuat, DVec3};
-
-/// `node tools/validate-gltf.mjs`, when node and the validator (`npm ci --prefix tools`) are
-/// there. CI sets PATHFOLLOW_REQUIRE_GLTF_VALIDATOR=1, so that it cannot be skipped there.
-fn validator() -> Option<Command> {
-    let script = root().join("tools/validate-gltf.mjs");
-    let installed = root().join("tools/node_modules/gltf-validator").is_dir();
-    let node = Command::new("node")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if installed && node {
-        let mut c = Command::new("node");
-        c.arg(script);
-        return Some(c);
-    }
-    if std::env::var_os("PATHFOLLOW_REQUIRE_GLTF_VALIDATOR").is_some() {
-        panic!("the glTF validator is required but missing: run `npm ci --prefix tools`");
-    }
-    eprintln!(
-        "SKIPPED: the Khronos glTF validator is not installed (npm ci --prefix tools); exported files were not validated"
-    );
-    None
-}
 
 /// A model with quads, no normals and a second object, and a loop path: the inputs the
 /// export test varies besides the built-ins.
@@ -88,7 +64,7 @@ fn assert_exports(args: &[String]) {
 
 /// Every file has no validator error and no warning (where the validator is there).
 fn assert_validate_cleanly(files: &[PathBuf]) {
-    let Some(mut validate) = validator() else {
+    let Some(mut validate) = gltf_validator() else {
         return;
     };
     let o = validate.args(files).output().unwrap();
@@ -199,7 +175,7 @@ fn the_validator_catches_a_broken_file() {
     }
     let broken = dir.path().join("broken.gltf");
     std::fs::write(&broken, serde_json::to_vec(&doc).unwrap()).unwrap();
-    let Some(mut validate) = validator() else {
+    let Some(mut validate) = gltf_validator() else {
         return;
     };
     let o = validate.arg(&broken).output().unwrap();

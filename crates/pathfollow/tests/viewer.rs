@@ -290,6 +290,14 @@ fn xdotool(display: &str, args: &[&str]) {
     std::thread::sleep(std::time::Duration::from_millis(150));
 }
 
+/// The left button pressed and let go at `at` in `window`, the pointer moved there first
+/// (as a hand does).
+fn press(display: &str, window: &str, at: (&str, &str)) {
+    xdotool(display, &["mousemove", "--window", window, at.0, at.1]);
+    xdotool(display, &["mousedown", "1"]);
+    xdotool(display, &["mouseup", "1"]);
+}
+
 /// Whether xdotool is there (else the test skips visibly, unless a display is required).
 fn have_xdotool(what: &str) -> bool {
     if std::process::Command::new("xdotool")
@@ -765,11 +773,7 @@ fn interpolated_keys_are_chosen_in_the_panel() {
     state_when(&state_file, "the first frames", |s| s["keys"].is_null());
     std::thread::sleep(std::time::Duration::from_secs(2));
     x(&["windowfocus", &window]);
-    let click = |at: (&str, &str)| {
-        x(&["mousemove", "--window", &window, at.0, at.1]);
-        x(&["mousedown", "1"]);
-        x(&["mouseup", "1"]);
-    };
+    let click = |at: (&str, &str)| press(&display, &window, at);
     // "interpolate keys: ..." below the tangent sliders, then the ways' buttons below it
     click(("1000", "367"));
     let s = state_when(&state_file, "the keys", |s| !s["keys"].is_null());
@@ -833,5 +837,68 @@ fn the_readout_shows_whole_at_1280_by_720() {
     assert!(
         dark * 10 > all * 7 && text * 100 > all,
         "the strip under the views: {dark} dark and {text} light of {all} pixels"
+    );
+}
+
+/// The camera and the train are chosen in the panel with the real pointer and keyboard
+/// (xdotool): "seat" from the camera list puts the view on the object (its nose fills the
+/// bottom of the view, the path runs ahead), and typing 4 into "objects" puts a train of
+/// four on the path; the window's state says both.
+#[test]
+fn the_seat_camera_and_a_train_are_chosen_in_the_panel() {
+    let Some(display) = display() else { return };
+    if !have_xdotool("choose a camera in the viewer") {
+        return;
+    }
+    let _turn = POINTER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = tempfile::tempdir().unwrap();
+    let state_file = dir.path().join("state.json");
+    let shot = dir.path().join("seat.png");
+    let (mut child, window) = watched_viewer(
+        &display,
+        &[
+            "--at",
+            "3",
+            "--quit-after",
+            "30",
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ],
+        &state_file,
+    );
+    let x = |args: &[&str]| xdotool(&display, args);
+    state_when(&state_file, "the first frames", |s| s["camera"] == "orbit");
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    x(&["windowfocus", &window]);
+    let click = |at: (&str, &str)| press(&display, &window, at);
+    // the camera list beside "camera", below the ribbon's checkbox; "seat" is its third
+    click(("972", "229"));
+    click(("960", "295"));
+    state_when(&state_file, "the seat", |s| s["camera"] == "seat");
+    // "objects 1" beside it: a click edits the number
+    click(("1117", "229"));
+    x(&["key", "ctrl+a"]);
+    x(&["type", "4"]);
+    x(&["key", "Return"]);
+    let s = state_when(&state_file, "a train of four", |s| s["objects"] == 4);
+    assert_eq!(s["camera"], "seat");
+    assert!(child.0.wait().unwrap().success());
+    // the model's orange fills the bottom middle of the view: its nose, seen from the seat
+    let img = image::open(&shot).unwrap().to_rgb8();
+    let (w, h) = img.dimensions();
+    let view_width = w * 2 / 3;
+    let mut nose = 0;
+    for y in h * 2 / 3..h * 4 / 5 {
+        for x in view_width * 2 / 5..view_width * 3 / 5 {
+            let [r, g, b] = img.get_pixel(x, y).0.map(i32::from);
+            nose += usize::from(r > 120 && r > g + 50 && g > b);
+        }
+    }
+    let area = (view_width / 5 * (h * 4 / 5 - h * 2 / 3)) as usize;
+    assert!(
+        nose * 8 > area,
+        "{nose} of {area} orange pixels at the bottom middle of the view"
     );
 }

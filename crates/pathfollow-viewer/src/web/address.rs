@@ -28,6 +28,14 @@ pub(super) struct Query {
     pub(super) edit: bool,
     /// `keys=K&way=W`: start with the object at interpolated keys.
     pub(super) keys: Option<(usize, pathfollow_core::keys::Interpolation)>,
+    /// `camera=`: start with this camera (a `path:` one's file fetched from the site).
+    pub(super) camera: Option<pathfollow_core::shot::CameraSpec>,
+    /// `fov=DEG`: its vertical field of view.
+    pub(super) fov_deg: Option<f64>,
+    /// `objects=N`: a train of N copies of the object.
+    pub(super) objects: Option<u32>,
+    /// `spacing=D`: their spacing along the arc, path units.
+    pub(super) spacing: Option<f64>,
     /// What was wrong with the parameters, one line each (the page goes on without them).
     pub(super) notes: Vec<String>,
 }
@@ -93,7 +101,45 @@ pub(super) fn query() -> Query {
         format!("not a way ({}); slerp", names(&way_names)),
     )
     .and_then(|v| way_of(&v));
+    let camera = take(
+        "camera",
+        &|v| {
+            v.parse::<pathfollow_core::shot::CameraSpec>()
+                .ok()
+                .map(drop)
+        },
+        format!(
+            "not a camera ({}); the orbit camera",
+            pathfollow_core::shot::CameraSpec::TAKES
+        ),
+    )
+    .and_then(|v| v.parse().ok());
+    let fov = |v: &str| number(v).filter(|d| *d > 0.0 && *d < 180.0);
+    let fov_deg = take(
+        "fov",
+        &|v| fov(v).map(drop),
+        "not a field of view (degrees above 0 and below 180); 50".into(),
+    )
+    .and_then(|v| fov(&v));
+    let count = |v: &str| v.parse::<u32>().ok().filter(|n| (1..=10_000).contains(n));
+    let objects = take(
+        "objects",
+        &|v| count(v).map(drop),
+        "not a number of objects from 1 to 10000; one object".into(),
+    )
+    .and_then(|v| count(&v));
+    let distance = |v: &str| number(v).filter(|d| *d > 0.0);
+    let spacing = take(
+        "spacing",
+        &|v| distance(v).map(drop),
+        "not a spacing (path units above 0); the model's length plus a tenth".into(),
+    )
+    .and_then(|v| distance(&v));
     Query {
+        camera,
+        fov_deg,
+        objects,
+        spacing,
         path: get("path"),
         model: get("model"),
         closed: yes("closed"),

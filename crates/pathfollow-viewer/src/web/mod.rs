@@ -244,8 +244,9 @@ fn wire_save_and_leave() {
 /// `data-edits`, `data-dirty`, `data-edit` (edit mode on), `data-keys` (the interpolated
 /// keys shown, or `null`), `data-flips` (every method's flips, `[{"method", "u"}]`),
 /// `data-influence` (what the last gesture did to each method), `data-announcements`
-/// (the panel's lines of flips born and gone) and `data-readout` (1 where every row of the
-/// readout shows).
+/// (the panel's lines of flips born and gone), `data-readout` (1 where every row of the
+/// readout shows), `data-camera` (the camera's name) and `data-objects` (the copies of the
+/// object on the path).
 fn set_edit_attributes(state: &crate::EditState) {
     use crate::state::json;
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
@@ -282,6 +283,8 @@ fn set_edit_attributes(state: &crate::EditState) {
     let _ = e.set_attribute("data-influence", &json(&state.influence));
     let _ = e.set_attribute("data-announcements", &json(&state.announcements));
     let _ = e.set_attribute("data-readout", if state.readout { "1" } else { "0" });
+    let _ = e.set_attribute("data-camera", state.camera);
+    let _ = e.set_attribute("data-objects", &state.objects.to_string());
 }
 
 /// Sets the status element's `data-notes`: what was wrong with the address's parameters,
@@ -444,6 +447,7 @@ impl Platform for Page {
                     &Default::default(),
                     &params,
                     &Default::default(),
+                    None,
                 ) {
                     Ok(()) => {
                         let name = format!("pathfollow-{}.csv", shown.method.name());
@@ -553,6 +557,13 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
         edit: q.edit,
         keys: q.keys,
         notes: q.notes.clone(),
+        fov_deg: q.fov_deg,
+        objects: q.objects.unwrap_or(1),
+        spacing: q.spacing,
+        camera: q
+            .camera
+            .as_ref()
+            .and_then(pathfollow_core::shot::CameraSpec::rig),
         ..ViewerOptions::default()
     };
     let mut failed = Vec::new();
@@ -565,6 +576,31 @@ pub async fn start(canvas_id: &str) -> Result<(), JsValue> {
                 Ok(bytes) => *slot = Some(Source::Bytes(bytes)),
                 Err(e) => failed.push(e),
             }
+        }
+    }
+    // a camera on a second path: its file from the site, read as a path file is
+    if let Some(pathfollow_core::shot::CameraSpec::Path { file, look }) = &q.camera {
+        let read = fetch("camera", file).await.and_then(|bytes| {
+            let request = pathfollow_io::scene::PathRequest {
+                file: Some(&bytes),
+                closed: false,
+                no_tilt: false,
+                through: false,
+            };
+            pathfollow_io::scene::load_path(&request).map_err(|e| format!("camera={}: {e}", file))
+        });
+        match read {
+            Ok(loaded) => {
+                options.camera = Some(pathfollow_core::shot::CameraRig::Path(
+                    pathfollow_core::shot::CameraPath::new(
+                        &loaded.path,
+                        &pathfollow_core::FrameOptions::default(),
+                        pathfollow_core::track::Timing::Speed,
+                        *look,
+                    ),
+                ));
+            }
+            Err(e) => failed.push(e),
         }
     }
     // what the model names (a .gltf's .bin, an OBJ's .mtl), from beside it on the site;

@@ -6,12 +6,18 @@ use anyhow::Result;
 use pathfollow_core::frames::Method;
 use pathfollow_export::Palette;
 use pathfollow_export::keying::{SamplerInterpolation, Tolerance};
-use pathfollow_export::{Container, ExportError, ExportOptions, KeyCount, export};
+use pathfollow_export::{
+    Container, ExportCamera, ExportError, ExportOptions, KeyCount, Shots, export,
+};
 
-use crate::cli::{ExportArgs, ModelArgs, PathArgs};
+use crate::cli::{CameraArgs, ExportArgs, ModelArgs, PathArgs, TrainArgs};
 use crate::input::{input_files, load_scene};
+use crate::shots::{camera_rig, train};
 use crate::usage::{OnPath, UsageError, check_on_path, one_standard_input};
 use pathfollow_export::output::{OutputFile, is_standard_stream, write_error};
+
+/// The aspect of the exported camera: `render`'s default picture, 640x480.
+const CAMERA_ASPECT: f64 = 4.0 / 3.0;
 
 /// An `export`, checked: what every argument says, before any file is read.
 #[derive(Debug, Clone)]
@@ -27,6 +33,9 @@ struct ExportPlan {
     out: PathBuf,
     /// What is checked once the path is read: `--tolerance-length`.
     on_path: Vec<OnPath>,
+    /// `--camera`, `--fov`, `--objects`, `--spacing`.
+    camera: CameraArgs,
+    train: TrainArgs,
 }
 
 impl TryFrom<&ExportArgs> for ExportPlan {
@@ -76,6 +85,8 @@ impl TryFrom<&ExportArgs> for ExportPlan {
             options,
             container,
             out: args.out.clone(),
+            camera: args.camera.clone(),
+            train: args.train.clone(),
             on_path: args
                 .tolerance_deg
                 .and(args.tolerance_length)
@@ -97,6 +108,16 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
         })
     });
     check_on_path(&plan.on_path, &loaded.path)?;
+    options.shots = Shots {
+        train: train(&plan.train, &model, options.axes),
+        camera: camera_rig(&plan.camera, &options.frames, options.timing)?.map(|rig| {
+            ExportCamera {
+                rig,
+                fov_y: plan.camera.fov.to_radians(),
+                aspect: CAMERA_ASPECT,
+            }
+        }),
+    };
     let inputs = input_files(&plan.path, plan.model.file.as_deref());
     let mut out = OutputFile::create(Some(&plan.out), &inputs)?;
     match export(&loaded.path, &model, &options, plan.container, &mut out) {

@@ -6,16 +6,19 @@ use anyhow::Result;
 use glam::DVec3;
 use pathfollow_core::compare::Along;
 use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
+use pathfollow_core::shot::{CameraRig, CameraSpec, Moment, Train};
 use pathfollow_core::track::{Timing, key_times, params_at_times};
 use pathfollow_render::drawing::PathOptions;
 use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
 use pathfollow_render::overlay::{Grid, Layout, draw_annotations};
 use pathfollow_render::{
-    Camera, Picture, Prepared, RenderTarget, Renderer, SceneBuilder, SceneOptions, TargetUse,
+    Camera, Overlays, Picture, Prepared, RenderTarget, Renderer, SceneBuilder, SceneOptions,
+    TargetUse,
 };
 
-use crate::cli::{ModelArgs, PathArgs, RenderArgs};
+use crate::cli::{CameraArgs, ModelArgs, PathArgs, RenderArgs, TrainArgs};
 use crate::input::{input_files, load_scene};
+use crate::shots::{camera_rig, train};
 use crate::usage::{OnPath, UsageError, check_on_path, one_standard_input};
 use pathfollow_export::output::{is_standard_stream, write_output};
 
@@ -51,6 +54,10 @@ pub(crate) struct RenderPlan {
     pictures: usize,
     fps: f64,
     timing: Timing,
+    /// `--camera` and `--fov`: the rig each view's camera is, instead of the framing one.
+    camera: CameraArgs,
+    /// `--objects` and `--spacing`.
+    train: TrainArgs,
 }
 
 impl TryFrom<&RenderArgs> for RenderPlan {
@@ -121,6 +128,8 @@ impl TryFrom<&RenderArgs> for RenderPlan {
             pictures,
             fps: args.fps,
             timing: args.timing,
+            camera: args.camera.clone(),
+            train: args.train.clone(),
         })
     }
 }
@@ -201,12 +210,21 @@ impl RenderPlan {
             along: along.as_ref(),
             flips: &flips,
         };
+        let train = train(&self.train, &model, self.base.axes);
+        let base = SceneOptions {
+            // the frame's axes seen from the seat are lines out of the picture's centre
+            frame_axes: !matches!(self.camera.camera, Some(CameraSpec::Seat { .. })),
+            ..self.base.clone()
+        };
+        let rig = camera_rig(&self.camera, &self.frames, self.timing)?;
         let views = Views::new(
             prepared,
             std::sync::Arc::new(model),
-            &self.base,
+            &base,
             &self.layout,
             self.size,
+            rig.map(|rig| (rig, self.camera.fov.to_radians())),
+            train,
         );
         // the one check that needs the path, made before the GPU starts
         check_on_path(&self.on_path, path)?;
@@ -216,7 +234,8 @@ impl RenderPlan {
         let mut target = renderer.target(cell_width, cell_height, TargetUse::Read)?;
         let inputs = input_files(&self.path, self.model.file.as_deref());
         if self.output == Output::Png {
-            let picture = views.picture_at(&mut renderer, &mut target, at)?;
+            let fraction = pathfollow_core::shot::fraction_at(path, self.timing, at);
+            let picture = views.picture_at(&mut renderer, &mut target, at, fraction)?;
             return Ok(write_output(Some(&self.out), &inputs, &png(&picture)?)?);
         }
         self.animate(path, &views, &mut renderer, &mut target, &inputs)
@@ -267,8 +286,9 @@ impl RenderPlan {
                 Animation::Sequence { pattern: name }
             }
         };
-        for (k, &u) in us.iter().enumerate() {
-            let picture = views.picture_at(renderer, target, u)?;
+        for (k, (&u, &t)) in us.iter().zip(&times).enumerate() {
+            let fraction = if span > 0.0 { (t / span).min(1.0) } else { 0.0 };
+            let picture = views.picture_at(renderer, target, u, fraction)?;
             animation.add(k, &picture, inputs)?;
             bar.inc(1);
         }
@@ -284,6 +304,11 @@ impl RenderPlan {
 /// several side by side.
 struct Views {
     builders: Vec<(SceneBuilder, Camera)>,
+    /// A camera that moves with the object, with its vertical field of view (radians),
+    /// instead of each view's framing camera.
+    rig: Option<(CameraRig, f64)>,
+    /// The object's followers.
+    train: Option<Train>,
     grid: Option<Grid>,
     size: (u32, u32),
 }
@@ -295,6 +320,8 @@ impl Views {
         base: &SceneOptions,
         layout: &Layout,
         size: (u32, u32),
+        rig: Option<(CameraRig, f64)>,
+        train: Option<Train>,
     ) -> Views {
         let (width, height) = size;
         let grid = layout.grid(width, height);
@@ -316,6 +343,8 @@ impl Views {
             .collect();
         Views {
             builders,
+            rig,
+            train,
             grid,
             size,
         }
@@ -327,21 +356,31 @@ impl Views {
             .map_or(self.size, |g| (g.cell_width, g.cell_height))
     }
 
-    /// The picture of every view at `u`, each drawn into `target` (of the cell's size) in
-    /// turn: exactly what a single render of each method at the cell's size gives,
-    /// labelled and put side by side in a grid.
+    /// The picture of every view at `u`, `fraction` of the way through the run, each drawn
+    /// into `target` (of the cell's size) in turn: exactly what a single render of each
+    /// method at the cell's size gives, labelled and put side by side in a grid. A rig's
+    /// camera follows each view's first method.
     fn picture_at(
         &self,
         renderer: &mut Renderer,
         target: &mut RenderTarget,
         u: f64,
+        fraction: f64,
     ) -> Result<Picture> {
         let (w, h) = self.cell_size();
         let mut pictures = Vec::with_capacity(self.builders.len());
-        for (builder, camera) in &self.builders {
-            renderer.draw(&builder.scene_at(u, *camera, (w, h)), target)?;
+        for (builder, framing) in &self.builders {
+            let camera = match &self.rig {
+                Some((rig, fov)) => rig_camera(builder, rig, *fov, u, fraction),
+                None => *framing,
+            };
+            let overlays = Overlays {
+                train: self.train,
+                ..Overlays::default()
+            };
+            renderer.draw(&builder.scene_with(u, camera, (w, h), &overlays), target)?;
             let mut picture = target.read()?;
-            draw_annotations(&mut picture, builder.annotations(), camera);
+            draw_annotations(&mut picture, builder.annotations(), &camera);
             pictures.push((builder.methods()[0], picture));
         }
         let Some(grid) = self.grid else {
@@ -350,6 +389,21 @@ impl Views {
         let bar = self.builders[0].0.annotations().color_bar;
         Ok(grid.compose(&pictures, self.size.0, self.size.1, bar.as_ref()))
     }
+}
+
+/// The camera of `rig` for `builder`'s view when its object is at `u`, `fraction` of the
+/// way through the run: turned by the view's first method, reaching past the whole scene.
+fn rig_camera(builder: &SceneBuilder, rig: &CameraRig, fov: f64, u: f64, fraction: f64) -> Camera {
+    let moment = Moment {
+        u,
+        fraction,
+        rotation: builder.orientation_at(u).rotation,
+    };
+    let method = builder.methods()[0];
+    let pose = rig.pose(builder.path(), method, &moment, builder.model_size());
+    let (lo, hi) = builder.bounds();
+    let reach = (hi - lo).length() + pose.eye.distance(0.5 * (lo + hi));
+    Camera::of_pose(&pose, fov, reach)
 }
 
 /// An animation being written: its pictures go into an encoder, or each to its own PNG.

@@ -11,13 +11,14 @@ use pathfollow_core::{FrameOptions, Method, Orienter, SegmentParam};
 use serde::Serialize;
 use serde::ser::{SerializeMap, SerializeSeq, Serializer};
 
-use crate::cli::{PathArgs, SampleArgs, SampleFormat};
+use crate::cli::{PathArgs, SampleArgs, SampleFormat, TrainArgs};
 use crate::input::{input_files, load_path};
 use crate::usage::{OnPath, UsageError, check_on_path};
 use pathfollow_export::output::{OutputFile, write_error};
 
 use pathfollow_export::samples::{
-    Params, ROWS_AT_ONCE, Sample as Row, columns, samples_into, write_csv,
+    OBJECT_COLUMN, Params, ROWS_AT_ONCE, Sample as Row, columns, samples_into, train_params,
+    write_csv,
 };
 
 /// Where `sample` puts its rows, as the arguments say.
@@ -44,6 +45,8 @@ struct SamplePlan {
     orientation: FrameOptions,
     format: SampleFormat,
     out: Option<PathBuf>,
+    /// `--objects` and `--spacing`: the rows of a train's every car.
+    train: TrainArgs,
 }
 
 impl TryFrom<&SampleArgs> for SamplePlan {
@@ -73,6 +76,7 @@ impl TryFrom<&SampleArgs> for SamplePlan {
             orientation: args.orientation.options(),
             format: args.format,
             out: args.out.file.clone(),
+            train: args.train.clone(),
         })
     }
 }
@@ -93,11 +97,29 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
         &Spacing::ArcStep(step) => Params::located(path, path.arc_step_params(step)),
         &Spacing::PerSegment(n) => Params::PerSegment(n),
     };
+    // a train's rows: every car at each place of the first
+    let (params, objects) = match train_of(&plan.train, path) {
+        Some(train) => {
+            let (params, objects) = train_params(path, &train, &params);
+            (params, Some(objects))
+        }
+        None => (params, None),
+    };
+    let objects = objects.as_deref();
     let orienter = Orienter::new(path, plan.method, &plan.orientation);
     // the batches go along the path: rmf's frames are made as they go
     let walk = RefCell::new(orienter.walk());
+    // the JSON's rows come in order: a count of those made gives each its car
+    let done = std::cell::Cell::new(0);
     let rows_into = |params: &[(SegmentParam, f64)], rows: &mut Vec<Row>| {
-        samples_into(path, &mut walk.borrow_mut(), &axes, params, rows)
+        let start = rows.len();
+        samples_into(path, &mut walk.borrow_mut(), &axes, params, rows);
+        if let Some(objects) = objects {
+            for (row, &object) in rows[start..].iter_mut().zip(&objects[done.get()..]) {
+                row.object = Some(object);
+            }
+        }
+        done.set(done.get() + params.len());
     };
     let inputs = input_files(&plan.path, None);
     let mut out = OutputFile::create(plan.out.as_deref(), &inputs)?;
@@ -111,6 +133,7 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
                 &axes,
                 &params,
                 &plan.rotation,
+                objects,
             )
             .map_err(|e| write_error(&out, &e))?;
         }
@@ -124,6 +147,10 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
                     .count();
                 Ok::<(), std::convert::Infallible>(())
             });
+            let mut keys = columns(path, &plan.rotation);
+            if objects.is_some() {
+                keys.insert(0, OBJECT_COLUMN.to_owned());
+            }
             let doc = JsonDocument {
                 path: &loaded.name,
                 closed: plan.path.closed,
@@ -137,7 +164,7 @@ pub(crate) fn run(args: &SampleArgs) -> Result<()> {
                     path,
                     params: &params,
                     form: &plan.rotation,
-                    keys: &columns(path, &plan.rotation),
+                    keys: &keys,
                 },
             };
             // rows are made and written as the document goes: memory does not grow with them
@@ -199,8 +226,12 @@ impl Serialize for JsonRow<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let JsonRow(row, form, keys) = *self;
         let mut object = serializer.serialize_map(Some(keys.len()))?;
-        object.serialize_entry(&keys[0], &row.at.segment)?;
-        for (key, value) in keys[1..].iter().zip(row.numbers(form)) {
+        let mut keys = keys.iter();
+        if let Some(car) = row.object {
+            object.serialize_entry(keys.next().expect("the object column"), &car)?;
+        }
+        object.serialize_entry(keys.next().expect("the segment column"), &row.at.segment)?;
+        for (key, value) in keys.zip(row.numbers(form)) {
             if key == "gimbal_lock" {
                 object.serialize_entry(key, &(value as u8))?;
             } else {
@@ -209,4 +240,19 @@ impl Serialize for JsonRow<'_> {
         }
         object.end()
     }
+}
+
+/// The train of `--objects` on `path`: `--spacing` apart, or as far as the default model
+/// (pathfollow's plane at its default size; `sample` reads no model) is long plus a tenth.
+fn train_of(
+    args: &TrainArgs,
+    path: &pathfollow_core::Path,
+) -> Option<pathfollow_core::shot::Train> {
+    args.objects?;
+    let plane = pathfollow_io::scene::sized_mesh(
+        pathfollow_io::plane::builtin_plane(),
+        path,
+        Some(pathfollow_core::mesh::DEFAULT_MODEL_SIZE),
+    );
+    crate::shots::train(args, &plane, ModelAxes::default())
 }

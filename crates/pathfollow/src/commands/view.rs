@@ -5,9 +5,12 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 
-use crate::cli::{ViewArgs, defaults};
+use crate::cli::{CameraArgs, ViewArgs, defaults};
 use crate::commands::render;
+use crate::shots::camera_rig;
 use crate::usage::UsageError;
+use pathfollow_core::FrameOptions;
+use pathfollow_core::track::Timing;
 use pathfollow_viewer::{Source, ViewerError, ViewerOptions};
 
 use pathfollow_export::output::write_output;
@@ -17,6 +20,8 @@ use pathfollow_export::output::write_output;
 struct ViewPlan {
     options: ViewerOptions,
     screenshot: Option<PathBuf>,
+    /// `--camera` (its second path read when the viewer starts) and `--fov`.
+    camera: CameraArgs,
 }
 
 impl From<&ViewArgs> for ViewPlan {
@@ -30,6 +35,11 @@ impl From<&ViewArgs> for ViewPlan {
             method: args.method,
             compare: args.compare,
             chase: args.chase,
+            // made by `run`: a camera on a second path reads its file
+            camera: None,
+            fov_deg: Some(args.camera.fov),
+            objects: args.train.objects.unwrap_or(1),
+            spacing: args.train.spacing,
             at: args.at,
             curve_color: args.curve_color.0,
             ribbon: args.ribbon,
@@ -47,12 +57,15 @@ impl From<&ViewArgs> for ViewPlan {
         ViewPlan {
             options,
             screenshot: args.screenshot.clone(),
+            camera: args.camera.clone(),
         }
     }
 }
 
 pub(crate) fn run(args: &ViewArgs) -> Result<()> {
-    let plan = ViewPlan::from(args);
+    let mut plan = ViewPlan::from(args);
+    // the viewer plays at constant speed: a camera on a second path keeps its own
+    plan.options.camera = camera_rig(&plan.camera, &FrameOptions::default(), Timing::Speed)?;
     let png = match run_viewer(plan.options) {
         Err(ViewerError::NoDisplay(display)) => {
             // the environment's doing, like a bad argument: one line and status 2

@@ -119,3 +119,26 @@ pub(crate) fn with_renderer(args: &[&str]) -> Option<Output> {
     }
     Some(o)
 }
+
+/// `node tools/validate-gltf.mjs`, when node and the validator (`npm ci --prefix tools`) are
+/// there. CI sets PATHFOLLOW_REQUIRE_GLTF_VALIDATOR=1, so that it cannot be skipped there.
+pub(crate) fn gltf_validator() -> Option<Command> {
+    let script = root().join("tools/validate-gltf.mjs");
+    let installed = root().join("tools/node_modules/gltf-validator").is_dir();
+    let node = Command::new("node")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if installed && node {
+        let mut c = Command::new("node");
+        c.arg(script);
+        return Some(c);
+    }
+    if std::env::var_os("PATHFOLLOW_REQUIRE_GLTF_VALIDATOR").is_some() {
+        panic!("the glTF validator is required but missing: run `npm ci --prefix tools`");
+    }
+    eprintln!(
+        "SKIPPED: the Khronos glTF validator is not installed (npm ci --prefix tools); exported files were not validated"
+    );
+    None
+}
