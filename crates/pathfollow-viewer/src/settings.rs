@@ -149,15 +149,18 @@ pub(super) enum CameraKind {
     Path,
     /// Standing still, turning to keep the object at the centre.
     Fixed,
+    /// The orbit, with a small picture from the seat in a corner of each view.
+    OrbitWithSeat,
 }
 
 impl CameraKind {
-    const ALL: [CameraKind; 5] = [
+    const ALL: [CameraKind; 6] = [
         CameraKind::Orbit,
         CameraKind::Chase,
         CameraKind::Seat,
         CameraKind::Path,
         CameraKind::Fixed,
+        CameraKind::OrbitWithSeat,
     ];
 
     fn name(self) -> &'static str {
@@ -167,6 +170,7 @@ impl CameraKind {
             CameraKind::Seat => "seat",
             CameraKind::Path => "path",
             CameraKind::Fixed => "fixed",
+            CameraKind::OrbitWithSeat => "orbit, seat inset",
         }
     }
 }
@@ -270,7 +274,7 @@ impl Shot {
     /// placed).
     pub(super) fn rig(&self) -> Option<CameraRig> {
         match self.camera {
-            CameraKind::Orbit => None,
+            CameraKind::Orbit | CameraKind::OrbitWithSeat => None,
             CameraKind::Chase => Some(CameraRig::Chase {
                 behind: self.chase.0,
                 above: self.chase.1,
@@ -279,6 +283,12 @@ impl Shot {
             CameraKind::Path => self.path.clone().map(CameraRig::Path),
             CameraKind::Fixed => self.fixed.map(CameraRig::Fixed),
         }
+    }
+
+    /// The rig of the small picture in a corner of each view: the seat's, with the orbit
+    /// camera where it is chosen; else `None`.
+    pub(super) fn inset(&self) -> Option<CameraRig> {
+        (self.camera == CameraKind::OrbitWithSeat).then_some(CameraRig::Seat { above: self.seat })
     }
 
     /// Places a fixed camera that has no place yet at `eye` (the orbit camera's).

@@ -67,6 +67,8 @@ pub(super) struct ViewScene<'a> {
 struct View {
     builder: SceneBuilder,
     drawn: Option<(RenderTarget, eframe::wgpu::BindGroup)>,
+    /// The small picture from the seat in the view's corner, where it is shown.
+    inset: Option<(RenderTarget, eframe::wgpu::BindGroup)>,
 }
 
 /// The views and their shared camera.
@@ -154,7 +156,11 @@ impl Views {
         self.views = SceneBuilder::for_views(prepared, mesh, options)
             .into_iter()
             .zip(drawn)
-            .map(|(builder, drawn)| View { builder, drawn })
+            .map(|(builder, drawn)| View {
+                builder,
+                drawn,
+                inset: None,
+            })
             .collect();
         if self.framed.is_some_and(|f| f != load) {
             self.orbit = None; // a new scene: frame it (an edit keeps the camera)
@@ -178,6 +184,7 @@ impl Views {
             return;
         };
         let (path, mesh, methods, u) = (scene.path, scene.mesh, scene.methods, scene.u);
+        let fraction = scene.fraction;
         self.prepare(scene, settings);
         lap.lap(phases, "views: prepare");
         let resolution = *settings.resolution.get_or_insert_with(|| {
@@ -221,6 +228,7 @@ impl Views {
         // a fixed camera chosen in the panel stands where the orbit is
         settings.shot.fix_at(orbit.camera().eye);
         let rig = settings.shot.rig();
+        let inset = settings.shot.inset();
         let train = settings.shot.train(|| {
             Train::default_spacing(
                 mesh,
@@ -232,9 +240,7 @@ impl Views {
             let (x0, y0) = grid.origin(i);
             let rect = egui::Rect::from_min_size(area.min + egui::vec2(x0 as f32, y0 as f32), cell);
             let camera = match &rig {
-                Some(rig) => {
-                    rig_camera(&view.builder, rig, settings.shot.fov_deg, u, scene.fraction)
-                }
+                Some(rig) => rig_camera(&view.builder, rig, settings.shot.fov_deg, u, fraction),
                 None => orbit.camera(),
             };
             let keyed = scene.keyed.map(|keyed| move |method| keyed.at(method, u));
@@ -290,6 +296,48 @@ impl Views {
             }
             lap.lap(phases, "views: draw");
             ui.painter().add(blit.paint(rect, bound));
+            if let Some(seat) = &inset {
+                // a quarter of the view's width, in its bottom right corner
+                let (iw, ih) = ((w / 4).max(16), (h / 4).max(16));
+                let size = egui::vec2(rect.width() / 4.0, rect.height() / 4.0);
+                let corner =
+                    egui::Rect::from_min_size(rect.max - size - egui::vec2(6.0, 6.0), size);
+                let seen = rig_camera(&view.builder, seat, settings.shot.fov_deg, u, fraction);
+                let mut small = view.builder.scene_with(u, seen, (iw, ih), &overlays);
+                small.line_width_scale = resolution;
+                let drawn = match view.inset.take().filter(|(t, _)| t.size() == (iw, ih)) {
+                    Some(drawn) => drawn,
+                    None => match renderer.target(iw, ih, TargetUse::Show) {
+                        Ok(target) => {
+                            let bound = blit.bind(device, target.view());
+                            (target, bound)
+                        }
+                        Err(e) => {
+                            self.error = Some(e.to_string());
+                            return;
+                        }
+                    },
+                };
+                let (target, bound) = view.inset.insert(drawn);
+                if let Err(e) = renderer.draw(&small, target) {
+                    self.error = Some(e.to_string());
+                    return;
+                }
+                ui.painter().add(blit.paint(corner, bound));
+                ui.painter().rect_stroke(
+                    corner,
+                    0.0,
+                    egui::Stroke::new(1.0, egui::Color32::from_gray(120)),
+                    egui::StrokeKind::Outside,
+                );
+                label(
+                    ui,
+                    corner.min + egui::vec2(4.0, 2.0),
+                    "seat",
+                    egui::Color32::from_gray(60),
+                );
+                lap.lap(phases, "views: inset");
+            }
             let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
             annotate(ui, rect, view.builder.annotations(), &camera, (w, h));
             let screen = ScreenRect {

@@ -902,3 +902,59 @@ fn the_seat_camera_and_a_train_are_chosen_in_the_panel() {
         "{nose} of {area} orange pixels at the bottom middle of the view"
     );
 }
+
+/// "orbit, seat inset", the camera list's last entry, keeps the orbit and adds a small
+/// picture from the seat in the view's bottom right corner: the nose shows at its bottom
+/// middle.
+#[test]
+fn the_seat_inset_shows_the_ride_in_a_corner() {
+    let Some(display) = display() else { return };
+    if !have_xdotool("choose the seat inset in the viewer") {
+        return;
+    }
+    let _turn = POINTER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = tempfile::tempdir().unwrap();
+    let state_file = dir.path().join("state.json");
+    let shot = dir.path().join("inset.png");
+    let (mut child, window) = watched_viewer(
+        &display,
+        &[
+            "--at",
+            "3",
+            "--quit-after",
+            "20",
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ],
+        &state_file,
+    );
+    state_when(&state_file, "the first frames", |s| s["camera"] == "orbit");
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    xdotool(&display, &["windowfocus", &window]);
+    press(&display, &window, ("972", "229"));
+    press(&display, &window, ("960", "362"));
+    state_when(&state_file, "the inset", |s| {
+        s["camera"] == "orbit, seat inset"
+    });
+    assert!(child.0.wait().unwrap().success());
+    // the views take the window but for the panel (about 360 points) and the readout
+    // strip; the inset is a quarter of the view in its bottom right corner, 6 points in
+    let img = image::open(&shot).unwrap().to_rgb8();
+    let orange = |x0: u32, x1: u32, y0: u32, y1: u32| {
+        let mut n = 0;
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let [r, g, b] = img.get_pixel(x, y).0.map(i32::from);
+                n += usize::from(r > 120 && r > g + 50 && g > b);
+            }
+        }
+        n
+    };
+    let nose = orange(740, 850, 530, 571);
+    assert!(
+        nose > 300,
+        "{nose} orange pixels at the bottom middle of the inset"
+    );
+}

@@ -1,6 +1,7 @@
 //! The web page: eframe's web runner on a canvas, the scene from the page's address
 //! (`path=URL`, `model=URL`, fetched from the same site; `closed=1`, `method=M`,
-//! `compare=1`, `u=U`), files from the browser's picker or dropped on the page, downloads
+//! `compare=1`, `u=U`, `camera=C` with a `path:` camera's file fetched too, `objects=N`, and
+//! the others of `address`), files from the browser's picker or dropped on the page, downloads
 //! of the animation (`.glb`) and the samples (`.csv`) computed in the page, and the status
 //! line in the element `pathfollow-status` for people and programs.
 
