@@ -31,7 +31,12 @@ fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
-            let _ = e.print();
+            match one_line(&e) {
+                Some(line) => eprintln!("pathfollow: {line}"),
+                None => {
+                    let _ = e.print();
+                }
+            }
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
@@ -59,6 +64,29 @@ fn main() -> ExitCode {
             ExitCode::from(if bad_input { 2 } else { 1 })
         }
     }
+}
+
+/// A bad value of a flag as one plain line, as every other bad input is said: clap's
+/// message without its `error: ` (`invalid value 'seat:x' for '--camera <CAMERA>': ...`),
+/// the possible values joined to it, not its "For more information" hint. Other errors (a missing argument, an unknown flag)
+/// keep clap's own lines, whose usage and suggestions are the help a person needs there.
+fn one_line(e: &clap::Error) -> Option<String> {
+    use clap::error::ErrorKind;
+    if !matches!(
+        e.kind(),
+        ErrorKind::InvalidValue | ErrorKind::ValueValidation
+    ) {
+        return None;
+    }
+    let text = e.render().to_string();
+    // the message and what it adds before the blank line (the possible values, a tip)
+    let said: Vec<&str> = text
+        .lines()
+        .take_while(|l| !l.trim().is_empty())
+        .map(str::trim)
+        .collect();
+    let line = said.join(" ");
+    Some(line.strip_prefix("error: ").unwrap_or(&line).to_owned())
 }
 
 /// On Linux servers without a display, Mesa's Vulkan drivers probe for Wayland and print

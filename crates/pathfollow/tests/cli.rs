@@ -1313,3 +1313,34 @@ fn every_failure_is_one_plain_line() {
         }
     }
 }
+
+/// A bad value of any flag is one plain line naming the flag and what it takes, with the
+/// possible values where there is a list: no "For more information" hint after it.
+#[test]
+fn bad_values_of_flags_are_one_plain_line() {
+    for (args, says) in [
+        (&["sample", "--method", "spin"][..], "--method <M>"),
+        (&["sample", "--count", "0"], "--count <N>"),
+        (
+            &["sample", "--format", "xml"],
+            "[possible values: csv, json]",
+        ),
+        (
+            &["compare", "--flip-threshold", "500"],
+            "--flip-threshold <DEG>",
+        ),
+        (
+            &["render", "--size", "641", "--out", "x.png"],
+            "expected WIDTHxHEIGHT",
+        ),
+    ] {
+        let o = pathfollow(args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.starts_with("pathfollow: invalid value ") && err.contains(says),
+            "{args:?}: {err}"
+        );
+    }
+}

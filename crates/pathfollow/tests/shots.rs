@@ -469,7 +469,7 @@ fn a_fixed_camera_keeps_the_object_at_the_pictures_centre() {
     }
 }
 
-/// Bad values of the camera and the train: status 2, one line naming the flag.
+/// Bad values of the camera and the train: status 2, one plain line naming the flag.
 #[test]
 fn bad_cameras_and_trains_are_refused_naming_the_flag() {
     for (args, flag) in [
@@ -498,8 +498,11 @@ fn bad_cameras_and_trains_are_refused_naming_the_flag() {
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{err}");
-        let first = err.lines().next().unwrap_or("");
-        assert!(first.contains(flag), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: one line: {err}");
+        assert!(
+            err.starts_with("pathfollow: ") && err.contains(flag),
+            "{args:?}: {err}"
+        );
         assert!(o.stdout.is_empty());
     }
     // a camera path that is not there: the flag, then the file as every input error says it
