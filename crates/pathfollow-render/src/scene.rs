@@ -13,7 +13,7 @@ use pathfollow_core::frames::{EveryMethod, Method, Orienter};
 use pathfollow_core::influence::FlipAt;
 use pathfollow_core::mesh::Mesh;
 use pathfollow_core::path::DEFAULT_SAMPLES_PER_SEGMENT;
-use pathfollow_core::shot::Train;
+use pathfollow_core::shot::{CameraRig, Moment, Train};
 
 use crate::camera::{Camera, Margins};
 use crate::detail::ModelDetail;
@@ -710,6 +710,28 @@ impl SceneBuilder {
             aspect,
             margins,
         )
+    }
+
+    /// The camera of `rig` with the object at `u`, `fraction` of the way through its run
+    /// (`core::shot`'s rigs: a chase, the seat, a second path, a fixed point), turned by the
+    /// first method shown, with a vertical field of view of `fov_y` radians and its far
+    /// plane past the whole scene ([`Camera::of_pose`]).
+    #[must_use]
+    pub fn rig_camera(&self, rig: &CameraRig, fov_y: f64, u: f64, fraction: f64) -> Camera {
+        let moment = Moment {
+            u,
+            fraction,
+            rotation: self.orientation_at(u).rotation,
+        };
+        let pose = rig.pose(
+            &self.path,
+            self.options.methods[0],
+            &moment,
+            self.model_size,
+        );
+        let (lo, hi) = self.bounds;
+        let reach = (hi - lo).length() + pose.eye.distance(0.5 * (lo + hi));
+        Camera::of_pose(&pose, fov_y, reach)
     }
 
     /// The scene with the object at `u`, seen by `camera` in a picture of `size` (width,

@@ -10,7 +10,7 @@ use eframe::egui;
 use pathfollow_core::compare::Along;
 use pathfollow_core::frames::Method;
 use pathfollow_core::mesh::Mesh;
-use pathfollow_core::shot::{CameraRig, Moment, Train};
+use pathfollow_core::shot::Train;
 use pathfollow_core::{EveryMethod, Path};
 use pathfollow_render::drawing::{Annotations, color_map, colors, method_color};
 use pathfollow_render::overlay::Grid;
@@ -66,9 +66,9 @@ pub(super) struct ViewScene<'a> {
 /// target's picture (made together, at the view's size).
 struct View {
     builder: SceneBuilder,
-    drawn: Option<(RenderTarget, eframe::wgpu::BindGroup)>,
+    drawn: Option<Shown>,
     /// The small picture from the seat in the view's corner, where it is shown.
-    inset: Option<(RenderTarget, eframe::wgpu::BindGroup)>,
+    inset: Option<Shown>,
 }
 
 /// The views and their shared camera.
@@ -240,7 +240,10 @@ impl Views {
             let (x0, y0) = grid.origin(i);
             let rect = egui::Rect::from_min_size(area.min + egui::vec2(x0 as f32, y0 as f32), cell);
             let camera = match &rig {
-                Some(rig) => rig_camera(&view.builder, rig, settings.shot.fov_deg, u, fraction),
+                Some(rig) => {
+                    view.builder
+                        .rig_camera(rig, settings.shot.fov_deg.to_radians(), u, fraction)
+                }
                 None => orbit.camera(),
             };
             let keyed = scene.keyed.map(|keyed| move |method| keyed.at(method, u));
@@ -276,24 +279,14 @@ impl Views {
             let blit = self
                 .blit
                 .get_or_insert_with(|| Blit::new(device, render_state.target_format));
-            let drawn = match view.drawn.take().filter(|(t, _)| t.size() == (w, h)) {
-                Some(drawn) => drawn,
-                None => match renderer.target(w, h, TargetUse::Show) {
-                    Ok(target) => {
-                        let bound = blit.bind(device, target.view());
-                        (target, bound)
-                    }
-                    Err(e) => {
-                        self.error = Some(e.to_string());
-                        return;
-                    }
-                },
+            let bound = match draw_shown(&mut view.drawn, (renderer, blit, device), &scene, (w, h))
+            {
+                Ok(bound) => bound,
+                Err(e) => {
+                    self.error = Some(e);
+                    return;
+                }
             };
-            let (target, bound) = view.drawn.insert(drawn);
-            if let Err(e) = renderer.draw(&scene, target) {
-                self.error = Some(e.to_string());
-                return;
-            }
             lap.lap(phases, "views: draw");
             ui.painter().add(blit.paint(rect, bound));
             if let Some(seat) = &inset {
@@ -302,27 +295,19 @@ impl Views {
                 let size = egui::vec2(rect.width() / 4.0, rect.height() / 4.0);
                 let corner =
                     egui::Rect::from_min_size(rect.max - size - egui::vec2(6.0, 6.0), size);
-                let seen = rig_camera(&view.builder, seat, settings.shot.fov_deg, u, fraction);
+                let seen =
+                    view.builder
+                        .rig_camera(seat, settings.shot.fov_deg.to_radians(), u, fraction);
                 let mut small = view.builder.scene_with(u, seen, (iw, ih), &overlays);
                 small.line_width_scale = resolution;
-                let drawn = match view.inset.take().filter(|(t, _)| t.size() == (iw, ih)) {
-                    Some(drawn) => drawn,
-                    None => match renderer.target(iw, ih, TargetUse::Show) {
-                        Ok(target) => {
-                            let bound = blit.bind(device, target.view());
-                            (target, bound)
-                        }
+                let bound =
+                    match draw_shown(&mut view.inset, (renderer, blit, device), &small, (iw, ih)) {
+                        Ok(bound) => bound,
                         Err(e) => {
-                            self.error = Some(e.to_string());
+                            self.error = Some(e);
                             return;
                         }
-                    },
-                };
-                let (target, bound) = view.inset.insert(drawn);
-                if let Err(e) = renderer.draw(&small, target) {
-                    self.error = Some(e.to_string());
-                    return;
-                }
+                    };
                 ui.painter().add(blit.paint(corner, bound));
                 ui.painter().rect_stroke(
                     corner,
@@ -537,28 +522,30 @@ fn legend(ui: &egui::Ui, rect: egui::Rect, views: &[View], a: &Annotations) {
     }
 }
 
-/// The camera of `rig` for `builder`'s view with its object at `u`, `fraction` of the way
-/// through the run: turned by the view's first method, `fov_deg` high, reaching past the
-/// scene.
-fn rig_camera(
-    builder: &SceneBuilder,
-    rig: &CameraRig,
-    fov_deg: f64,
-    u: f64,
-    fraction: f64,
-) -> Camera {
-    let moment = Moment {
-        u,
-        fraction,
-        rotation: builder.orientation_at(u).rotation,
+/// A picture shown in the window: its target, drawn by the renderer, and the blit's binding
+/// of it.
+type Shown = (RenderTarget, eframe::wgpu::BindGroup);
+
+/// Draws `scene` into `shown`'s target, made anew (and bound for the blit) where there is
+/// none of `size` pixels yet; the binding to paint, or what went wrong in words.
+fn draw_shown<'s>(
+    shown: &'s mut Option<Shown>,
+    (renderer, blit, device): (&mut Renderer, &Blit, &eframe::wgpu::Device),
+    scene: &pathfollow_render::Scene,
+    (width, height): (u32, u32),
+) -> Result<&'s eframe::wgpu::BindGroup, String> {
+    let kept = shown.take().filter(|(t, _)| t.size() == (width, height));
+    let drawn = match kept {
+        Some(drawn) => drawn,
+        None => {
+            let target = renderer
+                .target(width, height, TargetUse::Show)
+                .map_err(|e| e.to_string())?;
+            let bound = blit.bind(device, target.view());
+            (target, bound)
+        }
     };
-    let pose = rig.pose(
-        builder.path(),
-        builder.methods()[0],
-        &moment,
-        builder.model_size(),
-    );
-    let (lo, hi) = builder.bounds();
-    let reach = (hi - lo).length() + pose.eye.distance(0.5 * (lo + hi));
-    Camera::of_pose(&pose, fov_deg.to_radians(), reach)
+    let (target, bound) = shown.insert(drawn);
+    renderer.draw(scene, target).map_err(|e| e.to_string())?;
+    Ok(bound)
 }

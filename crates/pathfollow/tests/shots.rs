@@ -187,6 +187,47 @@ fn column_index(header: &[String], name: &str) -> usize {
     header.iter().position(|c| c == name).unwrap()
 }
 
+/// One car of a `sample --objects` row: its number (1 the first), place and turn.
+struct Car {
+    number: u32,
+    place: DVec3,
+    rotation: DQuat,
+}
+
+/// The cars of `sample --count COUNT --method METHOD --objects 3 --spacing SPACING`, a list
+/// a place (a key of an export over the same run): its first car, then the others on the
+/// path.
+fn train_at_keys(count: usize, method: &str, spacing: &str) -> Vec<Vec<Car>> {
+    let count = count.to_string();
+    let args: Vec<String> = [
+        "sample",
+        "--count",
+        &count,
+        "--method",
+        method,
+        "--objects",
+        "3",
+    ]
+    .into_iter()
+    .chain(["--spacing", spacing])
+    .map(String::from)
+    .collect();
+    let (header, rows) = sample_rows(&args);
+    let (x, qx) = (column_index(&header, "x"), column_index(&header, "qx"));
+    let mut places: Vec<Vec<Car>> = Vec::new();
+    for row in &rows {
+        if row[0] == 1.0 {
+            places.push(Vec::new());
+        }
+        places.last_mut().expect("a first car first").push(Car {
+            number: row[0] as u32,
+            place: DVec3::new(row[x], row[x + 1], row[x + 2]),
+            rotation: DQuat::from_xyzw(row[qx], row[qx + 1], row[qx + 2], row[qx + 3]),
+        });
+    }
+    places
+}
+
 /// The export's camera from the seat, in every method's clip, looks along the object's nose
 /// with the object's up, and its cars' poses are `sample --objects`'s, at 100 Hz (each key
 /// read by glTF's rules), to f32 precision. The file validates cleanly.
@@ -231,32 +272,13 @@ fn the_exported_seat_and_cars_are_samples_poses() {
     assert_eq!(clips.len(), 5);
     for (method, clip) in &clips {
         // 201 keys at 100 Hz; the object at constant speed is at `sample --count 201`'s u
-        let args: Vec<String> = [
-            "sample",
-            "--count",
-            "201",
-            "--method",
-            method,
-            "--objects",
-            "3",
-        ]
-        .into_iter()
-        .chain(["--spacing", spacing])
-        .map(String::from)
-        .collect();
-        let (header, rows) = sample_rows(&args);
-        let (x, qx) = (column_index(&header, "x"), column_index(&header, "qx"));
-        // the rows of a place: its first car, then the others on the path
-        let mut key: Option<usize> = None;
-        for row in &rows {
-            if row[0] == 1.0 {
-                key = Some(key.map_or(0, |k| k + 1));
-            }
-            let t = (key.unwrap() as f64 / 100.0) as f32;
-            let position = DVec3::new(row[x], row[x + 1], row[x + 2]);
-            let rotation = DQuat::from_xyzw(row[qx], row[qx + 1], row[qx + 2], row[qx + 3]);
-            match row[0] as u32 {
-                1 => {
+        let places = train_at_keys(201, method, spacing);
+        assert_eq!(places.len(), 201, "{method}: a place a key");
+        for (key, cars) in places.iter().enumerate() {
+            let t = (key as f64 / 100.0) as f32;
+            for car in cars {
+                let (position, rotation) = (car.place, car.rotation);
+                if car.number == 1 {
                     let eye = vec3(clip[&("camera".to_owned(), "translation")].at(t));
                     let pose = quat(clip[&("camera".to_owned(), "rotation")].at(t));
                     let nose = rotation * DVec3::Z;
@@ -274,31 +296,33 @@ fn the_exported_seat_and_cars_are_samples_poses() {
                         "{method}"
                     );
                     assert!(lift.dot(up) > 0.0);
+                    continue;
                 }
-                car => {
-                    let node = format!("car {car}");
-                    let at = vec3(clip[&(node.clone(), "translation")].at(t));
-                    let turned = quat(clip[&(node.clone(), "rotation")].at(t));
-                    let near = 1e-5 * position.length().max(1.0);
-                    assert!(at.distance(position) < near, "{method} {node} at {t}");
-                    assert!(
-                        turned.dot(rotation).abs() > 1.0 - 1e-6,
-                        "{method} {node} at {t}"
+                let node = format!("car {}", car.number);
+                let at = vec3(clip[&(node.clone(), "translation")].at(t));
+                let turned = quat(clip[&(node.clone(), "rotation")].at(t));
+                let near = 1e-5 * position.length().max(1.0);
+                assert!(at.distance(position) < near, "{method} {node} at {t}");
+                assert!(
+                    turned.dot(rotation).abs() > 1.0 - 1e-6,
+                    "{method} {node} at {t}"
+                );
+                if let Some(scale) = clip.get(&(node.clone(), "scale")) {
+                    assert_eq!(
+                        scale.at(t),
+                        [1.0; 3],
+                        "{method} {node} is on the path at {t}"
                     );
-                    if let Some(scale) = clip.get(&(node.clone(), "scale")) {
-                        assert_eq!(
-                            scale.at(t),
-                            [1.0; 3],
-                            "{method} {node} is on the path at {t}"
-                        );
-                    }
                 }
             }
         }
-        assert_eq!(key, Some(200), "{method}: a place a key");
         // a car is hidden (scale 0) exactly while its place is before the path's start
         let hidden = &clip[&("car 3".to_owned(), "scale")];
-        let shown = rows.iter().filter(|r| r[0] == 3.0).count();
+        let shown = places
+            .iter()
+            .flatten()
+            .filter(|car| car.number == 3)
+            .count();
         let zero = hidden.values.iter().filter(|v| v[0] == 0.0).count();
         assert_eq!(zero + shown, 201, "{method}");
     }
@@ -664,40 +688,17 @@ fn three_js_plays_the_camera_and_the_cars_where_sample_puts_them() {
             .collect()
     };
     let column = |m: &[f64], c: usize| DVec3::new(m[4 * c], m[4 * c + 1], m[4 * c + 2]);
-    let args: Vec<String> = [
-        "sample",
-        "--count",
-        "201",
-        "--method",
-        "frenet",
-        "--objects",
-        "3",
-    ]
-    .into_iter()
-    .chain(["--spacing", "6"])
-    .map(String::from)
-    .collect();
-    let (header, rows) = sample_rows(&args);
-    let (x, qx) = (column_index(&header, "x"), column_index(&header, "qx"));
-    // each key's rows: its first car, then the others on the path
-    let mut places: Vec<Vec<&Vec<f64>>> = Vec::new();
-    for row in &rows {
-        if row[0] == 1.0 {
-            places.push(Vec::new());
-        }
-        places.last_mut().unwrap().push(row);
-    }
+    let places = train_at_keys(201, "frenet", "6");
     let mut cars_seen = 0;
     for (i, &k) in keys.iter().enumerate() {
-        for row in &places[k] {
-            let node = match row[0] as u32 {
+        for car in &places[k] {
+            let node = match car.number {
                 1 => "object",
                 2 => "car 2",
                 _ => continue,
             };
             let m = matrix(node, i);
-            let rotation = DQuat::from_xyzw(row[qx], row[qx + 1], row[qx + 2], row[qx + 3]);
-            let place = DVec3::new(row[x], row[x + 1], row[x + 2]);
+            let (place, rotation) = (car.place, car.rotation);
             assert!(
                 column(&m, 3).distance(place) < 1e-5 * place.length().max(1.0),
                 "{node} at key {k}"
@@ -715,6 +716,10 @@ fn three_js_plays_the_camera_and_the_cars_where_sample_puts_them() {
                 assert!(
                     (-column(&camera, 2)).distance(rotation * DVec3::Z) < 1e-5,
                     "the seat at key {k}"
+                );
+                assert!(
+                    column(&camera, 1).distance(rotation * DVec3::Y) < 1e-5,
+                    "the seat's up at key {k}"
                 );
             } else {
                 cars_seen += 1;

@@ -840,6 +840,51 @@ fn the_readout_shows_whole_at_1280_by_720() {
     );
 }
 
+/// A viewer paused at u 3 on `display`, writing its state to `state_file` and its
+/// window's picture to `shot` when it closes after `seconds`, with the camera list's entry
+/// at height `entry` (points from the window's top) chosen with the real pointer once the
+/// first frames are drawn; once the state names the camera `named`.
+fn camera_chosen(
+    display: &str,
+    (state_file, shot): (&std::path::Path, &std::path::Path),
+    seconds: &str,
+    (entry, named): (&str, &str),
+) -> (KillOnDrop, String) {
+    let (child, window) = watched_viewer(
+        display,
+        &[
+            "--at",
+            "3",
+            "--quit-after",
+            seconds,
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ],
+        state_file,
+    );
+    state_when(state_file, "the first frames", |s| s["camera"] == "orbit");
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    xdotool(display, &["windowfocus", &window]);
+    // the camera list beside "camera", below the ribbon's checkbox, then its entry
+    press(display, &window, ("972", "229"));
+    press(display, &window, ("960", entry));
+    state_when(state_file, named, |s| s["camera"] == named);
+    (child, window)
+}
+
+/// The model's orange pixels of `shot` in `[x0, x1) x [y0, y1)`.
+fn orange_pixels(shot: &std::path::Path, (x0, x1): (u32, u32), (y0, y1): (u32, u32)) -> usize {
+    let img = image::open(shot).unwrap().to_rgb8();
+    let mut n = 0;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let [r, g, b] = img.get_pixel(x, y).0.map(i32::from);
+            n += usize::from(r > 120 && r > g + 50 && g > b);
+        }
+    }
+    n
+}
+
 /// The camera and the train are chosen in the panel with the real pointer and keyboard
 /// (xdotool): "seat" from the camera list puts the view on the object (its nose fills the
 /// bottom of the view, the path runs ahead), and typing 4 into "objects" puts a train of
@@ -856,29 +901,11 @@ fn the_seat_camera_and_a_train_are_chosen_in_the_panel() {
     let dir = tempfile::tempdir().unwrap();
     let state_file = dir.path().join("state.json");
     let shot = dir.path().join("seat.png");
-    let (mut child, window) = watched_viewer(
-        &display,
-        &[
-            "--at",
-            "3",
-            "--quit-after",
-            "30",
-            "--screenshot",
-            shot.to_str().unwrap(),
-        ],
-        &state_file,
-    );
+    // "seat" is the list's third entry
+    let (mut child, window) = camera_chosen(&display, (&state_file, &shot), "30", ("295", "seat"));
     let x = |args: &[&str]| xdotool(&display, args);
-    state_when(&state_file, "the first frames", |s| s["camera"] == "orbit");
-    std::thread::sleep(std::time::Duration::from_secs(2));
-    x(&["windowfocus", &window]);
-    let click = |at: (&str, &str)| press(&display, &window, at);
-    // the camera list beside "camera", below the ribbon's checkbox; "seat" is its third
-    click(("972", "229"));
-    click(("960", "295"));
-    state_when(&state_file, "the seat", |s| s["camera"] == "seat");
-    // "objects 1" beside it: a click edits the number
-    click(("1117", "229"));
+    // "objects 1" beside the list: a click edits the number
+    press(&display, &window, ("1117", "229"));
     x(&["key", "ctrl+a"]);
     x(&["type", "4"]);
     x(&["key", "Return"]);
@@ -886,17 +913,14 @@ fn the_seat_camera_and_a_train_are_chosen_in_the_panel() {
     assert_eq!(s["camera"], "seat");
     assert!(child.0.wait().unwrap().success());
     // the model's orange fills the bottom middle of the view: its nose, seen from the seat
-    let img = image::open(&shot).unwrap().to_rgb8();
-    let (w, h) = img.dimensions();
+    let (w, h) = image::image_dimensions(&shot).unwrap();
     let view_width = w * 2 / 3;
-    let mut nose = 0;
-    for y in h * 2 / 3..h * 4 / 5 {
-        for x in view_width * 2 / 5..view_width * 3 / 5 {
-            let [r, g, b] = img.get_pixel(x, y).0.map(i32::from);
-            nose += usize::from(r > 120 && r > g + 50 && g > b);
-        }
-    }
-    let area = (view_width / 5 * (h * 4 / 5 - h * 2 / 3)) as usize;
+    let (xs, ys) = (
+        (view_width * 2 / 5, view_width * 3 / 5),
+        (h * 2 / 3, h * 4 / 5),
+    );
+    let nose = orange_pixels(&shot, xs, ys);
+    let area = ((xs.1 - xs.0) * (ys.1 - ys.0)) as usize;
     assert!(
         nose * 8 > area,
         "{nose} of {area} orange pixels at the bottom middle of the view"
@@ -918,41 +942,16 @@ fn the_seat_inset_shows_the_ride_in_a_corner() {
     let dir = tempfile::tempdir().unwrap();
     let state_file = dir.path().join("state.json");
     let shot = dir.path().join("inset.png");
-    let (mut child, window) = watched_viewer(
+    let (mut child, _window) = camera_chosen(
         &display,
-        &[
-            "--at",
-            "3",
-            "--quit-after",
-            "20",
-            "--screenshot",
-            shot.to_str().unwrap(),
-        ],
-        &state_file,
+        (&state_file, &shot),
+        "20",
+        ("362", "orbit, seat inset"),
     );
-    state_when(&state_file, "the first frames", |s| s["camera"] == "orbit");
-    std::thread::sleep(std::time::Duration::from_secs(2));
-    xdotool(&display, &["windowfocus", &window]);
-    press(&display, &window, ("972", "229"));
-    press(&display, &window, ("960", "362"));
-    state_when(&state_file, "the inset", |s| {
-        s["camera"] == "orbit, seat inset"
-    });
     assert!(child.0.wait().unwrap().success());
     // the views take the window but for the panel (about 360 points) and the readout
     // strip; the inset is a quarter of the view in its bottom right corner, 6 points in
-    let img = image::open(&shot).unwrap().to_rgb8();
-    let orange = |x0: u32, x1: u32, y0: u32, y1: u32| {
-        let mut n = 0;
-        for y in y0..y1 {
-            for x in x0..x1 {
-                let [r, g, b] = img.get_pixel(x, y).0.map(i32::from);
-                n += usize::from(r > 120 && r > g + 50 && g > b);
-            }
-        }
-        n
-    };
-    let nose = orange(740, 850, 530, 571);
+    let nose = orange_pixels(&shot, (740, 850), (530, 571));
     assert!(
         nose > 300,
         "{nose} orange pixels at the bottom middle of the inset"

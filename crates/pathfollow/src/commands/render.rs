@@ -6,7 +6,7 @@ use anyhow::Result;
 use glam::DVec3;
 use pathfollow_core::compare::Along;
 use pathfollow_core::frames::{EveryMethod, FrameOptions, Method};
-use pathfollow_core::shot::{CameraRig, CameraSpec, Moment, Train};
+use pathfollow_core::shot::{CameraRig, CameraSpec, Train};
 use pathfollow_core::track::{Timing, key_times, params_at_times};
 use pathfollow_render::drawing::PathOptions;
 use pathfollow_render::encode::{GifWriter, Mp4Writer, png};
@@ -371,7 +371,7 @@ impl Views {
         let mut pictures = Vec::with_capacity(self.builders.len());
         for (builder, framing) in &self.builders {
             let camera = match &self.rig {
-                Some((rig, fov)) => rig_camera(builder, rig, *fov, u, fraction),
+                Some((rig, fov)) => builder.rig_camera(rig, *fov, u, fraction),
                 None => *framing,
             };
             let overlays = Overlays {
@@ -389,21 +389,6 @@ impl Views {
         let bar = self.builders[0].0.annotations().color_bar;
         Ok(grid.compose(&pictures, self.size.0, self.size.1, bar.as_ref()))
     }
-}
-
-/// The camera of `rig` for `builder`'s view when its object is at `u`, `fraction` of the
-/// way through the run: turned by the view's first method, reaching past the whole scene.
-fn rig_camera(builder: &SceneBuilder, rig: &CameraRig, fov: f64, u: f64, fraction: f64) -> Camera {
-    let moment = Moment {
-        u,
-        fraction,
-        rotation: builder.orientation_at(u).rotation,
-    };
-    let method = builder.methods()[0];
-    let pose = rig.pose(builder.path(), method, &moment, builder.model_size());
-    let (lo, hi) = builder.bounds();
-    let reach = (hi - lo).length() + pose.eye.distance(0.5 * (lo + hi));
-    Camera::of_pose(&pose, fov, reach)
 }
 
 /// An animation being written: its pictures go into an encoder, or each to its own PNG.
