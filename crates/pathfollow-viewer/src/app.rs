@@ -81,6 +81,12 @@ impl Viewer {
 }
 
 impl eframe::App for Viewer {
+    /// The panels' colour: the clear paints their background, and they paint none of their
+    /// own ([`unfilled`]).
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let (now, dt) = ui.input(|i| (i.time, f64::from(i.unstable_dt).min(0.25)));
         let mut lap = Lap::start();
@@ -111,23 +117,29 @@ impl eframe::App for Viewer {
             _ => None,
         };
         egui::Panel::right("controls")
+            .frame(unfilled(egui::Frame::side_top_panel(ui.style())))
             .resizable(true)
             .default_size(340.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
+                // what the panel stands on, for the scroll area's fades at its edges
+                let background = egui::UiStackInfo::new(egui::UiKind::GenericArea)
+                    .with_frame(egui::Frame::NONE.fill(ui.visuals().panel_fill));
+                ui.scope_builder(egui::UiBuilder::new().ui_stack_info(background), |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
+                });
             });
         lap.lap(&mut self.phases, "panel");
         // the readout under the views, where it shows whatever the window's height
         egui::Panel::bottom("readout")
             .resizable(false)
-            .frame(
+            .frame(unfilled(
                 egui::Frame::side_top_panel(ui.style()).inner_margin(egui::Margin {
                     left: 8,
                     right: 8,
                     top: 4,
                     bottom: 4,
                 }),
-            )
+            ))
             .show(ui, |ui| {
                 // rows close together: the strip takes as little of the views as it can
                 ui.spacing_mut().item_spacing.y = 1.0;
@@ -149,4 +161,12 @@ impl eframe::App for Viewer {
         self.quit_when_due(ui.ctx(), elapsed);
         ui.ctx().request_repaint();
     }
+}
+
+/// `frame` without its fill: the window's clear is the panels' colour
+/// ([`eframe::App::clear_color`]), so that a frame does not paint their area twice. On a
+/// software rasterizer every pixel of a fill costs: on the page (SwiftShader) egui's shader
+/// took 18 ms a frame for the side panel's background and 10 ms for the readout's, of 78.
+fn unfilled(frame: egui::Frame) -> egui::Frame {
+    frame.fill(egui::Color32::TRANSPARENT)
 }

@@ -32,6 +32,10 @@ struct DesktopApp {
 const STATE_INTERVAL_S: f64 = 0.1;
 
 impl eframe::App for DesktopApp {
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        eframe::App::clear_color(&self.viewer, visuals)
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.viewer.ui(ui, frame);
         let Some(file) = &self.state_file else { return };

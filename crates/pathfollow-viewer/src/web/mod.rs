@@ -480,6 +480,10 @@ struct WebApp {
 }
 
 impl eframe::App for WebApp {
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        eframe::App::clear_color(&self.viewer, visuals)
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.viewer.ui(ui, frame);
         // for benchmarks and tests: frames drawn (`window.pathfollowFrames`), milliseconds
