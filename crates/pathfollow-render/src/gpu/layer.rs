@@ -18,8 +18,8 @@
 use std::sync::Weak;
 
 use super::{
-    COLOR_FORMAT, DEPTH_FORMAT, FrameBuffers, Globals, QUAD_VERTICES, RenderTarget, Renderer,
-    begin_pass, globals_bound,
+    COLOR_FORMAT, DEPTH_FORMAT, FrameBuffers, Globals, RenderTarget, Renderer, begin_pass,
+    draw_lines, globals_bound,
 };
 use crate::drawing::{Color, Line};
 
@@ -245,8 +245,7 @@ impl Renderer {
             pass.set_bind_group(0, globals, &[]);
             pass.set_pipeline(pipeline);
             if let Some(lines) = lines {
-                pass.set_vertex_buffer(0, lines.buffer.slice(..));
-                pass.draw(0..QUAD_VERTICES, 0..lines.count);
+                draw_lines(pass, self.quad_indices.as_ref(), &lines.buffer, lines.count);
             }
         };
         let [r, g, b, a] = buffers.layer_key.background.map(f64::from);

@@ -128,18 +128,22 @@ struct CachedLines {
     count: u32,
 }
 
-/// A vertex buffer of `lines` (one instance a line) and their count; `None` for none.
+/// A vertex buffer of `lines` ([`LINE_CORNERS`] vertices a line, each with the whole line:
+/// the shader places its corner) and their count; `None` for none.
 fn line_buffer(device: &wgpu::Device, lines: &[Line]) -> Option<(wgpu::Buffer, u32)> {
     if lines.is_empty() {
         return None;
     }
     let raw: Vec<LineRaw> = lines
         .iter()
-        .map(|l| LineRaw {
-            a: l.a.as_vec3().to_array(),
-            b: l.b.as_vec3().to_array(),
-            color: l.color,
-            width: l.width,
+        .flat_map(|l| {
+            let line = LineRaw {
+                a: l.a.as_vec3().to_array(),
+                b: l.b.as_vec3().to_array(),
+                color: l.color,
+                width: l.width,
+            };
+            [line; LINE_CORNERS as usize]
         })
         .collect();
     let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -150,8 +154,64 @@ fn line_buffer(device: &wgpu::Device, lines: &[Line]) -> Option<(wgpu::Buffer, u
     Some((buffer, lines.len() as u32))
 }
 
-/// Vertices of the quad that draws one line (two triangles), see `shaders/line.wgsl`.
-const QUAD_VERTICES: u32 = 6;
+/// Vertices of the quad that draws one line, see `shaders/line.wgsl`.
+///
+/// Lines are plain vertices, not instances: SwiftShader (the page's WebGL2 without a GPU)
+/// pays about 12 µs an instance, so that the page's layer of a 100,000-point walk (86,000
+/// lines) took 1.5 s instanced and a tenth of that as vertices; native drivers draw both at
+/// the same speed.
+const LINE_CORNERS: u32 = 4;
+
+/// The indices of a line's two triangles (corners 0 1 2 and 0 2 3), in the renderer's
+/// shared [`QuadIndices`].
+const LINE_INDICES: u32 = 6;
+
+/// The index buffer that all line buffers share: line `k`'s triangles are `4k, 4k+1, 4k+2`
+/// and `4k, 4k+2, 4k+3`. It covers the longest line buffer drawn so far, and grows by
+/// doubling.
+struct QuadIndices {
+    buffer: wgpu::Buffer,
+    lines: u32,
+}
+
+impl QuadIndices {
+    /// Indices for `lines` lines.
+    fn new(device: &wgpu::Device, lines: u32) -> QuadIndices {
+        let indices: Vec<u32> = (0..lines)
+            .flat_map(|k| {
+                let c = k * LINE_CORNERS;
+                [c, c + 1, c + 2, c, c + 2, c + 3]
+            })
+            .collect();
+        let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("line quads"),
+            contents: bytemuck::cast_slice(&indices),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+        QuadIndices { buffer, lines }
+    }
+
+    /// Makes sure `slot` covers `lines` lines.
+    fn cover(slot: &mut Option<QuadIndices>, device: &wgpu::Device, lines: u32) {
+        if slot.as_ref().is_none_or(|q| q.lines < lines) {
+            let lines = lines.max(slot.as_ref().map_or(0, |q| q.lines * 2));
+            *slot = Some(QuadIndices::new(device, lines));
+        }
+    }
+}
+
+/// Draws `count` lines of `buffer` (a [`line_buffer`]) in `pass`, with the pipeline set.
+fn draw_lines(
+    pass: &mut wgpu::RenderPass<'_>,
+    indices: Option<&QuadIndices>,
+    buffer: &wgpu::Buffer,
+    count: u32,
+) {
+    let Some(indices) = indices else { return };
+    pass.set_vertex_buffer(0, buffer.slice(..));
+    pass.set_index_buffer(indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
+    pass.draw_indexed(0..count.min(indices.lines) * LINE_INDICES, 0, 0..1);
+}
 
 fn upload_mesh(device: &wgpu::Device, mesh: &Arc<Mesh>) -> CachedMesh {
     let white = glam::Vec4::ONE;
@@ -230,6 +290,8 @@ pub struct Renderer {
     /// The GPU buffers of scenes' static lines, while their `Arc` lives: views that share
     /// their lines share one buffer.
     line_cache: Vec<CachedLines>,
+    /// The line buffers' shared indices, once a line is drawn.
+    quad_indices: Option<QuadIndices>,
     /// How layers reach their frames on this backend: only for the copy are the targets
     /// made copyable (on OpenGL a copyable multisampled texture would need
     /// `texStorage2DMultisample`, which WebGL2 lacks).
@@ -350,7 +412,7 @@ impl Renderer {
         ];
         let line_buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: std::mem::size_of::<LineRaw>() as u64,
-            step_mode: wgpu::VertexStepMode::Instance,
+            step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32],
         })];
         let pipeline =
@@ -409,6 +471,7 @@ impl Renderer {
             line_pipeline,
             mesh_cache: Vec::new(),
             line_cache: Vec::new(),
+            quad_indices: None,
             layer_way,
             layers: true,
         }
@@ -622,6 +685,10 @@ impl Renderer {
             });
         }
         let dynamic = line_buffer(device, &scene.lines);
+        let longest = scene.static_lines.len().max(scene.lines.len());
+        if longest > 0 {
+            QuadIndices::cover(&mut self.quad_indices, device, longest as u32);
+        }
         FrameBuffers {
             meshes,
             lines: self.cached_lines(&scene.static_lines),
@@ -646,7 +713,7 @@ impl Renderer {
 
     /// The scene's render pass: clear to `background` (or, with `None`, draw over what the
     /// layer copied there), the lit meshes, then the lines (each a screen-space quad of
-    /// [`QUAD_VERTICES`] vertices, instanced): the static ones unless the layer has them.
+    /// [`LINE_CORNERS`] vertices): the static ones unless the layer has them.
     fn record_pass(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -703,8 +770,7 @@ impl Renderer {
             .into_iter()
             .chain(buffers.dynamic.as_ref().map(|(b, n)| (b, *n)))
         {
-            pass.set_vertex_buffer(0, buffer.slice(..));
-            pass.draw(0..QUAD_VERTICES, 0..count);
+            draw_lines(&mut pass, self.quad_indices.as_ref(), buffer, count);
         }
     }
 }

@@ -17,11 +17,13 @@ struct VertexOut {
 
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32, line: LineIn) -> VertexOut {
-    // two triangles: (0,-) (1,-) (1,+) and (0,-) (1,+) (0,+)
-    var ends = array<f32, 6>(0.0, 1.0, 1.0, 0.0, 1.0, 0.0);
-    var sides = array<f32, 6>(-1.0, -1.0, 1.0, -1.0, 1.0, 1.0);
-    let t = ends[index];
-    let side = sides[index];
+    // each line is four vertices (its corners), drawn as the triangles 0 1 2 and 0 2 3:
+    // (a,-) (b,-) (b,+) and (a,-) (b,+) (a,+)
+    var ends = array<f32, 4>(0.0, 1.0, 1.0, 0.0);
+    var sides = array<f32, 4>(-1.0, -1.0, 1.0, 1.0);
+    let corner = index % 4u;
+    let t = ends[corner];
+    let side = sides[corner];
     var ca = g.view_proj * vec4<f32>(line.a, 1.0);
     var cb = g.view_proj * vec4<f32>(line.b, 1.0);
     var out: VertexOut;
