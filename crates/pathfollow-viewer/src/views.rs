@@ -183,6 +183,14 @@ impl Views {
             ui.label("this viewer needs the wgpu renderer");
             return;
         };
+        // egui lays the panels out on its first frame before it knows their sizes (the
+        // readout's height), so that the views' area changes on the second: they start
+        // there, and a long path's lines and layer are made once, at the size they keep (on
+        // the page the layer of the 100,000-point walk is about 0.1 s of SwiftShader's time)
+        if ui.ctx().cumulative_frame_nr() == 0 {
+            ui.ctx().request_repaint();
+            return;
+        }
         let (path, mesh, methods, u) = (scene.path, scene.mesh, scene.methods, scene.u);
         let fraction = scene.fraction;
         self.prepare(scene, settings);

@@ -22,16 +22,15 @@ struct Under {
 
 @fragment
 fn fs_main(@builtin(position) at: vec4<f32>) -> Under {
+    // the four written out, not a loop: SwiftShader runs a shader's loop for every pixel
     let p = vec2<i32>(at.xy) * 2;
-    var color = vec4<f32>(0.0);
-    var depth = 1.0;
-    for (var k = 0; k < 4; k++) {
-        let q = p + vec2<i32>(k & 1, k >> 1u);
-        color += textureLoad(layer_color, q, 0);
-        depth = min(depth, textureLoad(layer_depth, q, 0).x);
-    }
+    let q = array<vec2<i32>, 4>(p, p + vec2<i32>(1, 0), p + vec2<i32>(0, 1), p + vec2<i32>(1, 1));
     var out: Under;
-    out.color = color * 0.25;
-    out.depth = depth;
+    out.color = 0.25 * (textureLoad(layer_color, q[0], 0) + textureLoad(layer_color, q[1], 0)
+        + textureLoad(layer_color, q[2], 0) + textureLoad(layer_color, q[3], 0));
+    out.depth = min(
+        min(textureLoad(layer_depth, q[0], 0).x, textureLoad(layer_depth, q[1], 0).x),
+        min(textureLoad(layer_depth, q[2], 0).x, textureLoad(layer_depth, q[3], 0).x),
+    );
     return out;
 }
