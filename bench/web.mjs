@@ -4,11 +4,78 @@
 // until a long path's analysis is in (`analysed_s`, off the frame in a worker), then frames
 // a second over 6 s, the memory then (the JS heap and the WebAssembly memory) and the time
 // of each of the viewer's frame phases (`window.pathfollowPhases`, milliseconds a frame).
+// Then, in a page of its own (the waits slow its frames), where SwiftShader's time goes:
+// each draw, clear and blit of WebGL2 timed alone (a one-pixel read before and after it
+// waits for the GPU), summed a frame by what it draws into (`gpu`: "window" is egui's pass
+// over the whole canvas, "present" wgpu's copy of it to the canvas, "WxH" a target of that
+// size: a 3D view, its layer, or the view's copy into the window).
 // Prints one JSON line: { scene: { first_frame_s, first_picture_s, analysed_s, fps,
-// js_heap_mb, wasm_mb, phases } }.
+// js_heap_mb, wasm_mb, phases, gpu } }.
 // Run by bench/web.sh after `bash web/build.sh`; PATHFOLLOW_BENCH_DIR is served at /extra/
 // (the made inputs), PATHFOLLOW_SCENES is a JSON object { name: query }.
 import { launch, serve } from "../web/test/serve.mjs";
+
+/// Milliseconds a frame of the GPU's work, by what it draws into, in a new page of `query`:
+/// 4 s of frames, once a long path's analysis is in, with every WebGL2 draw, clear and blit
+/// waited for and timed.
+async function gpuTimes(query) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  await page.addInitScript(() => {
+    window.pathfollowGpu = { on: false, ms: {}, frames: new Set() };
+    const P = WebGL2RenderingContext.prototype;
+    const pixel = new Uint8Array(4);
+    const wait = (gl) => {
+      const read = gl.getParameter(gl.READ_FRAMEBUFFER_BINDING);
+      const pack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING);
+      gl.bindBuffer(gl.PIXEL_PACK_BUFFER, null);
+      gl.bindFramebuffer(gl.READ_FRAMEBUFFER, null);
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+      gl.bindFramebuffer(gl.READ_FRAMEBUFFER, read);
+      gl.bindBuffer(gl.PIXEL_PACK_BUFFER, pack);
+    };
+    for (const name of ["drawElements", "drawElementsInstanced", "drawArrays", "drawArraysInstanced", "blitFramebuffer", "clear", "clearBufferfv", "clearBufferfi"]) {
+      const original = P[name];
+      P[name] = function (...args) {
+        const g = window.pathfollowGpu;
+        if (!g.on) return original.apply(this, args);
+        wait(this);
+        const t0 = performance.now();
+        const result = original.apply(this, args);
+        wait(this);
+        const ms = performance.now() - t0;
+        const [, , w, h] = this.getParameter(this.VIEWPORT);
+        const canvas = this.getParameter(this.DRAW_FRAMEBUFFER_BINDING) === null;
+        const whole = w === this.drawingBufferWidth && h === this.drawingBufferHeight;
+        const target = name === "blitFramebuffer" && canvas ? "present" : whole ? "window" : `${w}x${h}`;
+        g.ms[target] = (g.ms[target] ?? 0) + ms;
+        g.frames.add(window.pathfollowFrames);
+        return result;
+      };
+    }
+  });
+  await page.goto(`${base}/${query}`);
+  await page.waitForFunction(() => (window.pathfollowFrames ?? 0) >= 2, null, { timeout: 180000, polling: 10 });
+  // after a long path's analysis, as the frame rate is measured (the worker takes a core)
+  await page.waitForFunction(
+    () => !document.getElementById("pathfollow-status").textContent.includes("analysing"),
+    null,
+    { timeout: 180000, polling: 50 },
+  );
+  await page.waitForTimeout(1000);
+  await page.evaluate(() => { window.pathfollowGpu.on = true; });
+  await page.waitForTimeout(4000);
+  const gpu = await page.evaluate(() => {
+    const g = window.pathfollowGpu;
+    g.on = false;
+    return { ms: g.ms, frames: g.frames.size };
+  });
+  await page.close();
+  return Object.fromEntries(
+    Object.entries(gpu.ms)
+      .sort((a, b) => b[1] - a[1])
+      .map(([k, v]) => [k, +(v / Math.max(gpu.frames, 1)).toFixed(2)]),
+  );
+}
 
 const scenes = JSON.parse(process.env.PATHFOLLOW_SCENES ?? '{"spiral": ""}');
 const { base, server } = await serve(process.env.PATHFOLLOW_BENCH_DIR);
@@ -54,6 +121,7 @@ for (const [name, query] of Object.entries(scenes)) {
     phases,
   };
   await page.close();
+  results[name].gpu = await gpuTimes(query);
 }
 console.log(JSON.stringify(results));
 await browser.close();

@@ -2,9 +2,10 @@
 # The web page against the native viewer, in one run on this machine, at 1280x720: the
 # wasm's size gzipped; for each scene (the spiral; the 100,000-point walk playing and
 # paused; a 1,001,112-triangle sphere as .glb) the page's time from navigation to the first
-# drawn frame, its frame rate, its memory and the time of each frame phase in headless
-# Chromium (SwiftShader), and the native viewer's frame rate on Mesa (lavapipe or llvmpipe)
-# under Xvfb. Needs `bash web/build.sh`, `npm ci --prefix web`, Debian's chromium and xvfb.
+# drawn frame, its frame rate, its memory, the time of each frame phase and of the GPU's
+# work by what it draws into in headless Chromium (SwiftShader), and the native viewer's
+# frame rate on Mesa (lavapipe or llvmpipe) under Xvfb. Needs `bash web/build.sh`,
+# `npm ci --prefix web`, Debian's chromium and xvfb.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=target/bench-web
@@ -61,4 +62,7 @@ print(f"spiral, page against desktop: {s / native['spiral']:.2f}x (target 0.5x)"
 print("the page's frame phases, ms a frame (the GPU's own time is not among them):")
 for name, w in web.items():
     print(f"  {name:12} " + "  ".join(f"{k} {v:.2f}" for k, v in w["phases"].items()))
+print("the page's GPU work (SwiftShader), ms a frame by what it draws into, each call waited for:")
+for name, w in web.items():
+    print(f"  {name:12} " + "  ".join(f"{k} {v:.2f}" for k, v in w["gpu"].items()))
 PY
