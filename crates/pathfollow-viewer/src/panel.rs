@@ -78,7 +78,7 @@ impl Viewer {
             .session
             .loaded
             .as_ref()
-            .map(|l| self.session.u(&l.path, &self.playback));
+            .map(|l| (self.session.u(&l.path, &self.playback), l.path.u_max()));
         self.playback.ui(ui, u);
         ui.separator();
         self.settings.ui(ui);

@@ -79,8 +79,9 @@ impl Playback {
         }
     }
 
-    /// Its part of the panel; `u` where the object is now (on a path).
-    pub(super) fn ui(&mut self, ui: &mut egui::Ui, u: Option<f64>) {
+    /// Its part of the panel; `u` where the object is now and the path's largest (on a
+    /// path).
+    pub(super) fn ui(&mut self, ui: &mut egui::Ui, u: Option<(f64, f64)>) {
         ui.horizontal(|ui| {
             if ui
                 .button(if self.playing { "pause" } else { "play" })
@@ -99,8 +100,27 @@ impl Playback {
             Timing::Param => "of u",
         };
         let label = match u {
-            Some(u) => format!("{of}: u {u:.2}"),
-            None => format!("along the path, {of}"),
+            Some((u, u_max)) => {
+                // u in figures of one width, as wide as the path's largest: the panel keeps
+                // its width while u grows (another width is another size for the views, whose
+                // lines and layer are then made again)
+                let figures = format!("{u_max:.2}").len();
+                let mut job = egui::text::LayoutJob::default();
+                let style = ui.style();
+                for text in [
+                    egui::RichText::new(format!("{of}: u ")),
+                    egui::RichText::new(format!("{u:<figures$.2}")).monospace(),
+                ] {
+                    text.append_to(
+                        &mut job,
+                        style,
+                        egui::FontSelection::Default,
+                        egui::Align::Center,
+                    );
+                }
+                egui::WidgetText::from(job)
+            }
+            None => format!("along the path, {of}").into(),
         };
         ui.add(egui::Slider::new(&mut self.progress, 0.0..=1.0).text(label));
         ui.add(egui::Slider::new(&mut self.seconds_per_run, 1.0..=60.0).text("seconds a run"));
