@@ -1,6 +1,7 @@
 // The web page's speed in headless Chromium (SwiftShader WebGL2, --disable-gpu) at
-// 1280x720: for each scene, the time from navigation to the first frame (its `ui` run) and
-// to its picture (the second frame's run, which waits for the first to be drawn), the time
+// 1280x720: for each scene, the time from navigation to the first frame (its `ui` run: the
+// panels; the views start on the second) and to the first picture of the views (the third
+// frame's run, which waits for the second to be drawn and shown), the time
 // until a long path's analysis is in (`analysed_s`, off the frame in a worker), then frames
 // a second over 6 s, the memory then (the JS heap and the WebAssembly memory) and the time
 // of each of the viewer's frame phases (`window.pathfollowPhases`, milliseconds a frame).
@@ -87,7 +88,7 @@ for (const [name, query] of Object.entries(scenes)) {
   await page.goto(`${base}/${query}`);
   await page.waitForFunction(() => (window.pathfollowFrames ?? 0) >= 1, null, { timeout: 180000, polling: 10 });
   const firstFrame = (Date.now() - t0) / 1000;
-  await page.waitForFunction(() => (window.pathfollowFrames ?? 0) >= 2, null, { timeout: 180000, polling: 10 });
+  await page.waitForFunction(() => (window.pathfollowFrames ?? 0) >= 3, null, { timeout: 180000, polling: 10 });
   const firstPicture = (Date.now() - t0) / 1000;
   await page.waitForFunction(
     () => !document.getElementById("pathfollow-status").textContent.includes("analysing"),

@@ -2,7 +2,7 @@
 # The web page against the native viewer, in one run on this machine, at 1280x720: the
 # wasm's size gzipped; for each scene (the spiral; the 100,000-point walk playing and
 # paused; a 1,001,112-triangle sphere as .glb) the page's time from navigation to the first
-# drawn frame, its frame rate, its memory, the time of each frame phase and of the GPU's
+# picture of its views, its frame rate, its memory, the time of each frame phase and of the GPU's
 # work by what it draws into in headless Chromium (SwiftShader), and the native viewer's
 # frame rate on Mesa (lavapipe or llvmpipe) under Xvfb. Needs `bash web/build.sh`,
 # `npm ci --prefix web`, Debian's chromium and xvfb.
@@ -48,10 +48,10 @@ def rate(line):
     m = re.search(r"\(([\d.]+) frames/s\)", line)
     return float(m.group(1)) if m else float("nan")
 native = dict(zip(["spiral", "walk", "walk paused", "sphere"], map(rate, sys.argv[2:])))
-print(f"{'scene':12} {'page':>8} {'desktop':>8} {'page/desk':>9} {'first frame':>11} {'JS heap':>8} {'wasm':>8}")
+print(f"{'scene':12} {'page':>8} {'desktop':>8} {'page/desk':>9} {'1st picture':>11} {'JS heap':>8} {'wasm':>8}")
 for name, w in web.items():
     n = native[name]
-    print(f"{name:12} {w['fps']:8.2f} {n:8.2f} {w['fps'] / n:8.2f}x {w['first_frame_s']:10.2f}s"
+    print(f"{name:12} {w['fps']:8.2f} {n:8.2f} {w['fps'] / n:8.2f}x {w['first_picture_s']:10.2f}s"
           f" {w['js_heap_mb']:6.1f}MB {w['wasm_mb']:6.0f}MB")
 s = web["spiral"]["fps"]
 print(f"walk on the page against the page's spiral: playing {web['walk']['fps'] / s:.2f}x, "
