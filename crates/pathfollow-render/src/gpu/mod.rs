@@ -54,7 +54,8 @@ pub enum RenderError {
 /// textures of the picture's size (about 22 MB for the viewer's 940x720 view); on llvmpipe
 /// the viewer's 134,000 lines of a 100,000-point random walk took about 70 ms a frame, so a
 /// few thousand lines cost about what the copy does, and this count leaves a margin. (On
-/// the page, SwiftShader drew that walk at 1.0 frame/s without a layer, 11 with one.)
+/// the page, SwiftShader takes about 0.1 s for that walk's 75,000 lines, the layer's own
+/// draw, and 5 to 8 ms a frame to put the layer under.)
 pub const LAYER_MIN_LINES: usize = 20_000;
 
 #[repr(C)]
@@ -158,8 +159,8 @@ fn line_buffer(device: &wgpu::Device, lines: &[Line]) -> Option<(wgpu::Buffer, u
 ///
 /// Lines are plain vertices, not instances: SwiftShader (the page's WebGL2 without a GPU)
 /// pays about 12 µs an instance, so that the page's layer of a 100,000-point walk (86,000
-/// lines) took 1.5 s instanced and a tenth of that as vertices; native drivers draw both at
-/// the same speed.
+/// lines) took 1.5 s instanced and a tenth of that as vertices. llvmpipe gains too: the
+/// desktop viewer's spiral (212 lines a frame) went from 37 to 41-45 frames/s.
 const LINE_CORNERS: u32 = 4;
 
 /// The indices of a line's two triangles (corners 0 1 2 and 0 2 3), in the renderer's
