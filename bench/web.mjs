@@ -1,10 +1,12 @@
 // The web page's speed in headless Chromium (SwiftShader WebGL2, --disable-gpu) at
 // 1280x720: for each scene, the time from navigation to the first frame (its `ui` run: the
 // panels; the views start on the second) and to the first picture of the views (the third
-// frame's run, which waits for the second to be drawn and shown), the time
-// until a long path's analysis is in (`analysed_s`, off the frame in a worker), then frames
-// a second over 6 s, the memory then (the JS heap and the WebAssembly memory) and the time
-// of each of the viewer's frame phases (`window.pathfollowPhases`, milliseconds a frame).
+// frame's run, which waits for the second to be drawn and shown), the time until a long
+// path's analysis is in (`analysed_s`, off the frame in a worker), then frames a second over
+// 10 s (one whole run of the object at the viewer's default speed, as the desktop's count:
+// a big model's cost changes along the run), the memory then (the JS heap and the
+// WebAssembly memory) and the time of each of the viewer's frame phases
+// (`window.pathfollowPhases`, milliseconds a frame).
 // Then, in a page of its own (the waits slow its frames), where SwiftShader's time goes:
 // each draw, clear and blit of WebGL2 timed alone (a one-pixel read before and after it
 // waits for the GPU), summed a frame by what it draws into (`gpu`: "window" is egui's pass
@@ -96,11 +98,11 @@ for (const [name, query] of Object.entries(scenes)) {
     { timeout: 180000, polling: 50 },
   );
   const analysed = (Date.now() - t0) / 1000;
-  // a second to settle, then 6 s counted
+  // a second to settle, then a whole run counted
   await page.waitForTimeout(1000);
   const before = await page.evaluate(() => ({ frames: window.pathfollowFrames, phases: { ...(window.pathfollowPhases ?? {}) } }));
   const s0 = Date.now();
-  await page.waitForTimeout(6000);
+  await page.waitForTimeout(10000);
   const after = await page.evaluate(() => ({
     frames: window.pathfollowFrames,
     phases: { ...(window.pathfollowPhases ?? {}) },
