@@ -82,7 +82,7 @@ impl Viewer {
 
 impl eframe::App for Viewer {
     /// The panels' colour: the clear paints their background, and they paint none of their
-    /// own ([`unfilled`]).
+    /// own (`unfilled`).
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
         visuals.panel_fill.to_normalized_gamma_f32()
     }
