@@ -19,7 +19,7 @@ use std::sync::Weak;
 
 use super::{
     COLOR_FORMAT, DEPTH_FORMAT, FrameBuffers, Globals, RenderTarget, Renderer, begin_pass,
-    draw_lines, globals_bound,
+    globals_bound, lines::draw_lines,
 };
 use crate::drawing::{Color, Line};
 

@@ -20,7 +20,9 @@ use pathfollow_core::mesh::Mesh;
 use crate::drawing::{Color, Line, Scene};
 
 mod layer;
+mod lines;
 use layer::{LayerKey, LayerWay, LineLayer};
+use lines::{CachedLines, QuadIndices, draw_lines, line_buffer};
 
 /// Multisample count of the colour and depth targets, unless chosen otherwise.
 pub const DEFAULT_SAMPLES: u32 = 4;
@@ -84,15 +86,6 @@ struct MeshInstanceRaw {
     back_color: Color,
 }
 
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct LineRaw {
-    a: [f32; 3],
-    b: [f32; 3],
-    color: Color,
-    width: f32,
-}
-
 /// The GPU buffers of one shared mesh, kept while the mesh lives.
 struct CachedMesh {
     mesh: Weak<Mesh>,
@@ -120,98 +113,6 @@ enum Under {
     Clear(Color),
     /// The target's layer of static lines.
     Layer,
-}
-
-/// The uploaded static lines of a scene.
-struct CachedLines {
-    lines: std::sync::Weak<Vec<Line>>,
-    buffer: wgpu::Buffer,
-    count: u32,
-}
-
-/// A vertex buffer of `lines` ([`LINE_CORNERS`] vertices a line, each with the whole line:
-/// the shader places its corner) and their count; `None` for none.
-fn line_buffer(device: &wgpu::Device, lines: &[Line]) -> Option<(wgpu::Buffer, u32)> {
-    if lines.is_empty() {
-        return None;
-    }
-    let raw: Vec<LineRaw> = lines
-        .iter()
-        .flat_map(|l| {
-            let line = LineRaw {
-                a: l.a.as_vec3().to_array(),
-                b: l.b.as_vec3().to_array(),
-                color: l.color,
-                width: l.width,
-            };
-            [line; LINE_CORNERS as usize]
-        })
-        .collect();
-    let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("lines"),
-        contents: bytemuck::cast_slice(&raw),
-        usage: wgpu::BufferUsages::VERTEX,
-    });
-    Some((buffer, lines.len() as u32))
-}
-
-/// Vertices of the quad that draws one line, see `shaders/line.wgsl`.
-///
-/// Lines are plain vertices, not instances: SwiftShader (the page's WebGL2 without a GPU)
-/// pays about 12 µs an instance, so that the page's layer of a 100,000-point walk (86,000
-/// lines) took 1.5 s instanced and a tenth of that as vertices. llvmpipe gains too: the
-/// desktop viewer's spiral (212 lines a frame) went from 37 to 41-45 frames/s.
-const LINE_CORNERS: u32 = 4;
-
-/// The indices of a line's two triangles (corners 0 1 2 and 0 2 3), in the renderer's
-/// shared [`QuadIndices`].
-const LINE_INDICES: u32 = 6;
-
-/// The index buffer that all line buffers share: line `k`'s triangles are `4k, 4k+1, 4k+2`
-/// and `4k, 4k+2, 4k+3`. It covers the longest line buffer drawn so far, and grows by
-/// doubling.
-struct QuadIndices {
-    buffer: wgpu::Buffer,
-    lines: u32,
-}
-
-impl QuadIndices {
-    /// Indices for `lines` lines.
-    fn new(device: &wgpu::Device, lines: u32) -> QuadIndices {
-        let indices: Vec<u32> = (0..lines)
-            .flat_map(|k| {
-                let c = k * LINE_CORNERS;
-                [c, c + 1, c + 2, c, c + 2, c + 3]
-            })
-            .collect();
-        let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("line quads"),
-            contents: bytemuck::cast_slice(&indices),
-            usage: wgpu::BufferUsages::INDEX,
-        });
-        QuadIndices { buffer, lines }
-    }
-
-    /// Makes sure `slot` covers `lines` lines.
-    fn cover(slot: &mut Option<QuadIndices>, device: &wgpu::Device, lines: u32) {
-        if slot.as_ref().is_none_or(|q| q.lines < lines) {
-            let lines = lines.max(slot.as_ref().map_or(0, |q| q.lines * 2));
-            *slot = Some(QuadIndices::new(device, lines));
-        }
-    }
-}
-
-/// Draws `count` lines of `buffer` (a [`line_buffer`]) in `pass`, with the pipeline set.
-fn draw_lines(
-    pass: &mut wgpu::RenderPass<'_>,
-    indices: Option<&QuadIndices>,
-    buffer: &wgpu::Buffer,
-    count: u32,
-) {
-    let Some(indices) = indices else { return };
-    pass.set_vertex_buffer(0, buffer.slice(..));
-    pass.set_index_buffer(indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
-    pass.draw_indexed(0..count.min(indices.lines) * LINE_INDICES, 0, 0..1);
 }
 
 fn upload_mesh(device: &wgpu::Device, mesh: &Arc<Mesh>) -> CachedMesh {
@@ -411,11 +312,7 @@ impl Renderer {
                 attributes: &wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4],
             }),
         ];
-        let line_buffers = [Some(wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<LineRaw>() as u64,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32],
-        })];
+        let line_buffers = [Some(lines::vertex_layout())];
         let pipeline =
             |module: &wgpu::ShaderModule, buffers: &[Option<wgpu::VertexBufferLayout>], label| {
                 device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
