@@ -40,6 +40,18 @@ fn length(path: &[String]) -> f64 {
     doc["length"].as_f64().unwrap()
 }
 
+/// Runs `pathfollow export ARGS --out OUT`, which must succeed, and gives back OUT.
+fn exported(out: &Path, args: &[&str]) -> PathBuf {
+    let out_arg = out.to_str().unwrap();
+    let all: Vec<&str> = std::iter::once("export")
+        .chain(args.iter().copied())
+        .chain(["--out", out_arg])
+        .collect();
+    let o = pathfollow(&all);
+    assert!(o.status.success(), "{}", stderr(&o));
+    out.to_path_buf()
+}
+
 /// The train's rows: consecutive cars one spacing apart along the arc (wrapping on a
 /// closed path, to 1e-9 of its length), and every car's row the very row `sample --at` its
 /// own `u` writes (the first car's the plain sample's).
@@ -234,25 +246,23 @@ fn train_at_keys(count: usize, method: &str, spacing: &str) -> Vec<Vec<Car>> {
 #[test]
 fn the_exported_seat_and_cars_are_samples_poses() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("ride.gltf");
     let spacing = "6";
-    let o = pathfollow(&[
-        "export",
-        "--camera",
-        "seat",
-        "--objects",
-        "3",
-        "--spacing",
-        spacing,
-        "--all-methods",
-        "--fps",
-        "100",
-        "--duration",
-        "2",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let out = exported(
+        &dir.path().join("ride.gltf"),
+        &[
+            "--camera",
+            "seat",
+            "--objects",
+            "3",
+            "--spacing",
+            spacing,
+            "--all-methods",
+            "--fps",
+            "100",
+            "--duration",
+            "2",
+        ],
+    );
     if let Some(mut validate) = common::gltf_validator() {
         let report = validate.arg(&out).output().unwrap();
         assert!(
@@ -342,18 +352,10 @@ fn a_path_camera_follows_its_file_exactly() {
     let out = dir.path().join("dolly.glb");
     for look in ["", ":object", ":ahead:5"] {
         let camera = format!("path:{}{look}", camera_path.display());
-        let o = pathfollow(&[
-            "export",
-            "--camera",
-            &camera,
-            "--fps",
-            "50",
-            "--duration",
-            "2",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert!(o.status.success(), "{}", stderr(&o));
+        exported(
+            &out,
+            &["--camera", &camera, "--fps", "50", "--duration", "2"],
+        );
         let clips = clips(&out);
         let keys = &clips["rmf"][&("camera".to_owned(), "translation")];
         assert_eq!(keys.times.len(), 101);
@@ -558,21 +560,19 @@ fn blender_sees_the_seat_camera_where_sample_puts_it() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let glb = dir.path().join("seat.glb");
-    let o = pathfollow(&[
-        "export",
-        "--camera",
-        "seat",
-        "--method",
-        "frenet",
-        "--fps",
-        "24",
-        "--duration",
-        "2",
-        "--out",
-        glb.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let glb = exported(
+        &dir.path().join("seat.glb"),
+        &[
+            "--camera",
+            "seat",
+            "--method",
+            "frenet",
+            "--fps",
+            "24",
+            "--duration",
+            "2",
+        ],
+    );
     let json = dir.path().join("poses.json");
     let script =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/camera_poses.py");
@@ -643,25 +643,23 @@ fn three_js_plays_the_camera_and_the_cars_where_sample_puts_them() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let glb = dir.path().join("train.glb");
-    let o = pathfollow(&[
-        "export",
-        "--camera",
-        "seat",
-        "--objects",
-        "3",
-        "--spacing",
-        "6",
-        "--method",
-        "frenet",
-        "--fps",
-        "100",
-        "--duration",
-        "2",
-        "--out",
-        glb.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let glb = exported(
+        &dir.path().join("train.glb"),
+        &[
+            "--camera",
+            "seat",
+            "--objects",
+            "3",
+            "--spacing",
+            "6",
+            "--method",
+            "frenet",
+            "--fps",
+            "100",
+            "--duration",
+            "2",
+        ],
+    );
     let keys: Vec<usize> = (0..=200).step_by(10).collect();
     let times: Vec<String> = keys
         .iter()
