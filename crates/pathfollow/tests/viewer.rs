@@ -26,9 +26,7 @@ fn display() -> Option<String> {
 /// Runs `pathfollow view ARGS` on `display`; what it printed. A viewer that could not reach
 /// the display at all is started once more (see [`spawn_viewer`]).
 fn view(display: &str, args: &[&str]) -> std::process::Output {
-    let _turn = POINTER
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let _turn = pointer_turn();
     let mut all = vec!["view"];
     all.extend_from_slice(args);
     let started = std::time::Instant::now();
@@ -160,9 +158,7 @@ fn pixels_where(shot: &std::path::Path, such: impl Fn([i32; 3]) -> bool) -> usiz
 #[test]
 fn the_ribbon_checkbox_draws_the_band() {
     let Some(display) = display() else { return };
-    let _turn = POINTER
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let _turn = pointer_turn();
     if !have_xdotool("click in the viewer") {
         return;
     }
@@ -221,9 +217,7 @@ fn model_pixels(shot: &std::path::Path, red: bool) -> usize {
 #[test]
 fn a_changed_material_library_reloads_the_model() {
     let Some(display) = display() else { return };
-    let _turn = POINTER
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let _turn = pointer_turn();
     let dir = tempfile::tempdir().unwrap();
     let model = dir.path().join("box.obj");
     let library = dir.path().join("box.mtl");
@@ -278,6 +272,14 @@ fn a_changed_material_library_reloads_the_model() {
 /// The viewer tests take turns (`view` takes it too): their windows open at the same place
 /// on the display, and one pointer and one keyboard serve them all.
 static POINTER: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// This test's turn with the display's pointer and windows ([`POINTER`]); a test that
+/// panicked in its turn does not take the others' away.
+fn pointer_turn() -> std::sync::MutexGuard<'static, ()> {
+    POINTER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
 
 /// Runs `xdotool ARGS` on `display`, then lets a few frames pass, as a hand does.
 fn xdotool(display: &str, args: &[&str]) {
@@ -472,9 +474,7 @@ fn editing_in_the_window_is_saved_and_undone() {
     if !have_xdotool("edit in the viewer") {
         return;
     }
-    let _turn = POINTER
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let _turn = pointer_turn();
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("points.txt");
     let original = "0 0 0\n1 0 0\n2 1 0.5\n3 1 1\n4 0 1\n5 0 0.25\n";
@@ -666,9 +666,7 @@ fn dragging_a_point_on_the_curve_saves_that_point_and_no_other() {
     if !have_xdotool("drag a point on the curve") {
         return;
     }
-    let _turn = POINTER
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let _turn = pointer_turn();
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("through.txt");
     let original = "0 0 0\n2 1 0.5\n4 0 1\n6 -1 0.5\n8 0 0\n";
@@ -749,9 +747,7 @@ fn interpolated_keys_are_chosen_in_the_panel() {
     if !have_xdotool("choose interpolated keys in the viewer") {
         return;
     }
-    let _turn = POINTER
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let _turn = pointer_turn();
     let dir = tempfile::tempdir().unwrap();
     // a loop whose tangent passes straight up (gimbal lock of yaw, pitch, roll) at u = 2
     let file = dir.path().join("loop.txt");
@@ -798,9 +794,7 @@ fn interpolated_keys_are_chosen_in_the_panel() {
 #[test]
 fn the_readout_shows_whole_at_1280_by_720() {
     let Some(display) = display() else { return };
-    let _turn = POINTER
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let _turn = pointer_turn();
     let dir = tempfile::tempdir().unwrap();
     let state_file = dir.path().join("state.json");
     let shot = dir.path().join("window.png");
@@ -895,9 +889,7 @@ fn the_seat_camera_and_a_train_are_chosen_in_the_panel() {
     if !have_xdotool("choose a camera in the viewer") {
         return;
     }
-    let _turn = POINTER
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let _turn = pointer_turn();
     let dir = tempfile::tempdir().unwrap();
     let state_file = dir.path().join("state.json");
     let shot = dir.path().join("seat.png");
@@ -936,9 +928,7 @@ fn the_seat_inset_shows_the_ride_in_a_corner() {
     if !have_xdotool("choose the seat inset in the viewer") {
         return;
     }
-    let _turn = POINTER
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let _turn = pointer_turn();
     let dir = tempfile::tempdir().unwrap();
     let state_file = dir.path().join("state.json");
     let shot = dir.path().join("inset.png");
