@@ -46,6 +46,7 @@
 pub mod analysis;
 pub mod axes;
 pub mod builtin;
+pub mod clustering;
 pub mod compare;
 pub mod curve;
 pub mod edit;

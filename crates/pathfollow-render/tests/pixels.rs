@@ -711,10 +711,11 @@ fn a_big_model_is_drawn_simplified_within_a_pixel_of_the_whole() {
             "{differing} pixels differ much of the model's {model} ({simplified} triangles)"
         );
     }
-    // far away it takes a small part of the triangles; close up more, and fewer than all
-    assert!(drawn[0] * 5 < full.triangle_count(), "{drawn:?}");
+    // far away it takes a small part of the triangles; close up more, and still a small
+    // part: a smooth surface's vertices may slide along it by more than half a pixel
+    assert!(drawn[0] * 20 < full.triangle_count(), "{drawn:?}");
     assert!(
-        drawn[1] > drawn[0] && drawn[1] <= full.triangle_count(),
+        drawn[1] > drawn[0] && drawn[1] * 5 < full.triangle_count(),
         "{drawn:?}"
     );
 }
