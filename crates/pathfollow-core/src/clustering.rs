@@ -9,9 +9,10 @@
 //! same turn). Every vertex moves at most a cube's diagonal, `√3 · size / cells`: the bound
 //! that holds for any mesh. A smooth surface moves much less than that, because a vertex
 //! that slides along it changes no silhouette, so each [`Level`] also measures
-//! ([`LevelError`]) how far its vertices moved off the surface (along their normals; the
-//! whole move for a vertex on the mesh's open boundary), and how far the normals and the
-//! colours merged in one cube spread.
+//! ([`LevelError`]) how far the whole mesh's vertices stand off the level's surface (from
+//! the planes of the triangles around their merged vertex; the whole move for a vertex on
+//! the mesh's open boundary), and how far the normals and the colours merged in one cube
+//! spread.
 //!
 //! Linear in the mesh's size (the open boundary, found once, is `O(n log n)`); the order of
 //! first use keeps a level deterministic.
@@ -64,8 +65,10 @@ pub struct Level {
 pub struct LevelError {
     /// A cube's side.
     pub cube: f32,
-    /// The farthest a vertex moved off the surface: its move along its own normal, or the
-    /// whole move for a vertex on the open boundary (where a slide shrinks the surface).
+    /// The farthest a vertex of the whole mesh stands off the level's surface: its distance
+    /// to the nearest plane of the level's triangles around its merged vertex (to the
+    /// merged vertex itself where no triangle is left there), or its whole move for a vertex
+    /// on the open boundary (where a slide within the surface shrinks it).
     pub off_surface: f32,
     /// The largest angle between a vertex's normal and its merged vertex's, radians (`π`
     /// for a vertex without a normal).
@@ -179,6 +182,7 @@ impl Clustering {
     fn measure(&self, merged: &[u32], level: &Mesh, cube: f32) -> LevelError {
         let full = &*self.mesh;
         let open = self.open.get_or_init(|| open_boundary(full));
+        let fans = Fans::of(level);
         let mut error = LevelError {
             cube,
             off_surface: 0.0,
@@ -188,12 +192,15 @@ impl Clustering {
         for (i, (&p, &k)) in full.positions.iter().zip(merged).enumerate() {
             let k = k as usize;
             let moved = level.positions[k] - p;
-            let normal = full.normals.get(i).copied().unwrap_or(Vec3::ZERO);
             let off = if open[i] {
                 moved.length()
             } else {
-                moved.dot(normal).abs()
+                fans.planes(k)
+                    .map(|n| moved.dot(n).abs())
+                    .reduce(f32::min)
+                    .unwrap_or_else(|| moved.length())
             };
+            let normal = full.normals.get(i).copied().unwrap_or(Vec3::ZERO);
             let spread = if normal == Vec3::ZERO {
                 std::f32::consts::PI
             } else {
@@ -206,6 +213,54 @@ impl Clustering {
             }
         }
         error
+    }
+}
+
+/// The unit normals of the triangles around each vertex of a mesh (degenerate triangles
+/// left out), in one array a vertex after another.
+struct Fans {
+    /// `normals[starts[v]..starts[v + 1]]` are vertex `v`'s.
+    starts: Vec<u32>,
+    normals: Vec<Vec3>,
+}
+
+impl Fans {
+    fn of(mesh: &Mesh) -> Fans {
+        let faces: Vec<([u32; 3], Vec3)> = mesh
+            .indices
+            .chunks_exact(3)
+            .filter_map(|t| {
+                let [a, b, c] = [t[0], t[1], t[2]];
+                let [pa, pb, pc] = [a, b, c].map(|i| mesh.positions[i as usize]);
+                let n = (pb - pa).cross(pc - pa).try_normalize()?;
+                Some(([a, b, c], n))
+            })
+            .collect();
+        let mut starts = vec![0u32; mesh.positions.len() + 1];
+        for (corners, _) in &faces {
+            for &v in corners {
+                starts[v as usize + 1] += 1;
+            }
+        }
+        for v in 0..mesh.positions.len() {
+            starts[v + 1] += starts[v];
+        }
+        let mut filled = starts.clone();
+        let mut normals = vec![Vec3::ZERO; faces.len() * 3];
+        for (corners, n) in &faces {
+            for &v in corners {
+                normals[filled[v as usize] as usize] = *n;
+                filled[v as usize] += 1;
+            }
+        }
+        Fans { starts, normals }
+    }
+
+    /// The normals of the triangles around vertex `v`.
+    fn planes(&self, v: usize) -> impl Iterator<Item = Vec3> + '_ {
+        self.normals[self.starts[v] as usize..self.starts[v + 1] as usize]
+            .iter()
+            .copied()
     }
 }
 

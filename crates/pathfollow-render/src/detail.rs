@@ -30,8 +30,11 @@ pub const DETAIL_MIN_TRIANGLES: usize = 50_000;
 /// this.
 pub const CUBE_PX: f64 = 0.5;
 
-/// The largest side of a smooth level's cube on screen, pixels.
-pub const SMOOTH_CUBE_PX: f64 = 4.0;
+/// The largest side of a smooth level's cube on screen, pixels. The mesh shader lights
+/// each fragment from the interpolated normals, so a triangle this large, on a surface
+/// whose normals turn by less than [`SMOOTH_NORMAL_SPREAD_DEGREES`] within a cube, shades
+/// as the smaller ones it stands for would.
+pub const SMOOTH_CUBE_PX: f64 = 8.0;
 
 /// The farthest a smooth level's vertex may have moved off the surface on screen, pixels.
 pub const SURFACE_PX: f64 = 0.5;
