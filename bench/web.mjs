@@ -15,7 +15,8 @@
 // Prints one JSON line: { scene: { first_frame_s, first_picture_s, analysed_s, fps,
 // js_heap_mb, wasm_mb, phases, gpu } }.
 // Run by bench/web.sh after `bash web/build.sh`; PATHFOLLOW_BENCH_DIR is served at /extra/
-// (the made inputs), PATHFOLLOW_SCENES is a JSON object { name: query }.
+// (the made inputs), PATHFOLLOW_SCENES is a JSON object { name: query }; with
+// PATHFOLLOW_BENCH_GPU=0 the GPU's timing is left out (`gpu` is empty).
 import { launch, serve } from "../web/test/serve.mjs";
 
 /// Milliseconds a frame of the GPU's work, by what it draws into, in a new page of `query`:
@@ -124,7 +125,7 @@ for (const [name, query] of Object.entries(scenes)) {
     phases,
   };
   await page.close();
-  results[name].gpu = await gpuTimes(query);
+  results[name].gpu = process.env.PATHFOLLOW_BENCH_GPU === "0" ? {} : await gpuTimes(query);
 }
 console.log(JSON.stringify(results));
 await browser.close();

@@ -4,7 +4,10 @@
 # paused; a 1,001,112-triangle sphere as .glb) the page's time from navigation to the first
 # picture of its views, its frame rate, its memory, the time of each frame phase and of the GPU's
 # work by what it draws into in headless Chromium (SwiftShader), and the native viewer's
-# frame rate on Mesa (lavapipe or llvmpipe) under Xvfb. Needs `bash web/build.sh`,
+# frame rate on Mesa (lavapipe or llvmpipe) under Xvfb. Frame rates and first pictures
+# are the medians of PATHFOLLOW_BENCH_RUNS runs (default 3; one run's page or desktop
+# varies by up to a tenth), each run the page's scenes then the desktop's; the phases,
+# memory and GPU times are the first run's. Needs `bash web/build.sh`,
 # `npm ci --prefix web`, Debian's chromium and xvfb.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,27 +30,44 @@ echo "wasm: $(stat -c %s "$wasm") bytes, $gz gzipped (+ $js of JS gzipped); targ
 
 export PATHFOLLOW_BENCH_DIR=$PWD/$work
 export PATHFOLLOW_SCENES='{"spiral": "", "walk": "?path=extra/walk100k.txt", "walk paused": "?path=extra/walk100k.txt&u=0.5", "sphere": "?model=extra/sphere.glb"}'
-web=$(node bench/web.mjs)
-
+runs=${PATHFOLLOW_BENCH_RUNS:-3}
 cargo build --release -q -p pathfollow
 Xvfb :78 -screen 0 1600x900x24 -nolisten tcp >/dev/null 2>&1 &
 xvfb=$!
-trap 'kill $xvfb 2>/dev/null || true' EXIT
+results=$(mktemp)
+trap 'kill $xvfb 2>/dev/null || true; rm -f "$results"' EXIT
 sleep 1
 native() {
     DISPLAY=:78 target/release/pathfollow view --quit-after 10 "$@" 2>&1 | grep "drew" || true
 }
-native_spiral=$(native)
-native_walk=$(native --path "$work/walk100k.txt")
-native_paused=$(native --path "$work/walk100k.txt" --at 0.5)
-native_sphere=$(native --model "$work/sphere.glb")
-python3 - "$web" "$native_spiral" "$native_walk" "$native_paused" "$native_sphere" <<'PY'
-import json, re, sys
-web = json.loads(sys.argv[1])
-def rate(line):
-    m = re.search(r"\(([\d.]+) frames/s\)", line)
-    return float(m.group(1)) if m else float("nan")
-native = dict(zip(["spiral", "walk", "walk paused", "sphere"], map(rate, sys.argv[2:])))
+for run in $(seq "$runs"); do
+    # the GPU's timing once: it takes as long as the rest and does not vary with the run
+    gpu=$([ "$run" = 1 ] && echo 1 || echo 0)
+    page=$(PATHFOLLOW_BENCH_GPU=$gpu node bench/web.mjs)
+    desktop=$(printf '%s\n' "$(native)" "$(native --path "$work/walk100k.txt")" \
+        "$(native --path "$work/walk100k.txt" --at 0.5)" "$(native --model "$work/sphere.glb")" |
+        python3 -c 'import json, re, sys; print(json.dumps([float(m.group(1)) if (m := re.search(r"\(([\d.]+) frames/s\)", l)) else float("nan") for l in sys.stdin]))')
+    echo "{\"page\": $page, \"desktop\": $desktop}" >>"$results"
+done
+python3 - "$results" <<'PY'
+import json, statistics, sys
+runs = [json.loads(line) for line in open(sys.argv[1])]
+names = ["spiral", "walk", "walk paused", "sphere"]
+web = runs[0]["page"]
+def median(f):
+    return statistics.median(f(r) for r in runs)
+for name in web:
+    web[name]["fps"] = median(lambda r: r["page"][name]["fps"])
+    web[name]["first_picture_s"] = median(lambda r: r["page"][name]["first_picture_s"])
+native = {name: median(lambda r: r["desktop"][i]) for i, name in enumerate(names)}
+print(f"{len(runs)} runs; frames a second, page then desktop, each run:")
+for name in names:
+    rates = "  ".join(f"{r['page'][name]['fps']:5.2f}/{r['desktop'][names.index(name)]:5.2f}" for r in runs)
+    print(f"  {name:12} {rates}")
+for i, r in enumerate(runs):
+    p, d = r["page"], r["desktop"]
+    print(f"  run {i + 1}: sphere against spiral, page {p['sphere']['fps'] / p['spiral']['fps']:.3f} and "
+          f"desktop {d[3] / d[0]:.3f}; spiral, page against desktop {p['spiral']['fps'] / d[0]:.2f}x")
 print(f"{'scene':12} {'page':>8} {'desktop':>8} {'page/desk':>9} {'1st picture':>11} {'JS heap':>8} {'wasm':>8}")
 for name, w in web.items():
     n = native[name]
