@@ -14,7 +14,7 @@
 //! the mesh's open boundary), and how far the normals and the colours merged in one cube
 //! spread.
 //!
-//! Linear in the mesh's size (the open boundary, found once, is `O(n log n)`); the order of
+//! Linear in the mesh's size (the vertices' places, found once, are `O(n log n)`); the order of
 //! first use keeps a level deterministic.
 
 use std::collections::HashMap;
@@ -44,9 +44,9 @@ use crate::mesh::{Mesh, smooth_normals};
 #[derive(Debug, Clone)]
 pub struct Clustering {
     mesh: Arc<Mesh>,
-    /// Whether each vertex lies on an edge that one triangle alone uses (vertices at the
-    /// same place counted as one, see [`open_boundary`]); made with the first level.
-    open: OnceLock<Vec<bool>>,
+    /// Which vertices lie on an open edge, and what every level changes at least; made
+    /// with the first level.
+    places: OnceLock<Places>,
 }
 
 /// A simplified mesh and what it changed.
@@ -84,7 +84,7 @@ impl Clustering {
     pub fn new(mesh: Arc<Mesh>) -> Clustering {
         Clustering {
             mesh,
-            open: OnceLock::new(),
+            places: OnceLock::new(),
         }
     }
 
@@ -92,6 +92,20 @@ impl Clustering {
     #[must_use]
     pub fn mesh(&self) -> &Arc<Mesh> {
         &self.mesh
+    }
+
+    /// What every level changes at least, whatever its cubes (`cube` and `off_surface`
+    /// 0): vertices at one place always merge, so each level's normals spread by at least
+    /// half the largest angle between the normals of two vertices at one place (a crease,
+    /// a flat-shaded facet's edge), and its colours by half their largest difference there.
+    /// Made with the first level if not before.
+    #[must_use]
+    pub fn least_error(&self) -> LevelError {
+        self.places().least
+    }
+
+    fn places(&self) -> &Places {
+        self.places.get_or_init(|| Places::of(&self.mesh))
     }
 
     /// The mesh simplified into `cells` cubes along its largest extent (at least one).
@@ -181,7 +195,7 @@ impl Clustering {
     /// What merging vertex `i` of the whole mesh into `level`'s vertex `merged[i]` changed.
     fn measure(&self, merged: &[u32], level: &Mesh, cube: f32) -> LevelError {
         let full = &*self.mesh;
-        let open = self.open.get_or_init(|| open_boundary(full));
+        let open = &self.places().open;
         let fans = Fans::of(level);
         let mut error = LevelError {
             cube,
@@ -264,62 +278,96 @@ impl Fans {
     }
 }
 
-/// Whether each vertex of `mesh` lies on an edge that one triangle alone uses, vertices
-/// within a millionth of the mesh's size of each other counted as one (a seam of split
-/// normals or colours, a pole made of many vertices, is not an edge of the surface).
-///
-/// Where the surface closes around a vertex, the far ends of the edges that leave it (`v`
-/// to `x` in a triangle's turn) are the far ends of the edges that reach it (`y` to `v`),
-/// one each; at an open edge, or where neighbouring triangles turn opposite ways, they are
-/// not. So each vertex sums a hash of each end both ways (wrapping) and is open where the
-/// sums differ: linear in the mesh, and a vertex wrongly taken for closed would need two
-/// sums of 64-bit hashes to agree by chance. Welding sorts the positions, `O(n log n)`.
-fn open_boundary(mesh: &Mesh) -> Vec<bool> {
-    let n = mesh.positions.len();
-    // positions rounded to a grid of a millionth of the size: a point made twice in single
-    // precision (a pole, a seam) lands on the same grid point
-    let (lo, hi) = mesh.bounding_box();
-    let step = f64::from((hi - lo).max_element()).max(f64::from(f32::MIN_POSITIVE))
-        / f64::from(1u32 << 20);
-    let mut keyed: Vec<([i64; 3], u32)> = mesh
-        .positions
-        .iter()
-        .zip(0..)
-        .map(|(p, i)| {
-            (
-                p.to_array().map(|c| (f64::from(c) / step).round() as i64),
-                i,
-            )
-        })
-        .collect();
-    keyed.sort_unstable();
-    let mut weld = vec![0u32; n];
-    for run in keyed.chunk_by(|a, b| a.0 == b.0) {
-        for &(_, i) in run {
-            weld[i as usize] = run[0].1;
-        }
-    }
-    // SplitMix64's finalizer: neighbouring numbers get unrelated hashes
-    let hash = |x: u32| {
-        let mut z = u64::from(x).wrapping_add(0x9e37_79b9_7f4a_7c15);
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    };
-    let mut leaving = vec![0u64; n];
-    let mut reaching = vec![0u64; n];
-    for t in mesh.indices.chunks_exact(3) {
-        let [a, b, c] = [t[0], t[1], t[2]].map(|i| weld[i as usize]);
-        for (from, to) in [(a, b), (b, c), (c, a)] {
-            if from != to {
-                leaving[from as usize] = leaving[from as usize].wrapping_add(hash(to));
-                reaching[to as usize] = reaching[to as usize].wrapping_add(hash(from));
+/// What the places of a mesh's vertices say: vertices within a millionth of the mesh's size
+/// of each other are at one place (a seam of split normals or colours, a pole made of many
+/// vertices, is not an edge of the surface).
+#[derive(Debug, Clone)]
+struct Places {
+    /// Whether each vertex lies on an edge that one triangle alone uses.
+    open: Vec<bool>,
+    /// See [`Clustering::least_error`].
+    least: LevelError,
+}
+
+impl Places {
+    /// Where the surface closes around a vertex, the far ends of the edges that leave it
+    /// (`v` to `x` in a triangle's turn) are the far ends of the edges that reach it (`y`
+    /// to `v`), one each; at an open edge, or where neighbouring triangles turn opposite
+    /// ways, they are not. So each place sums a hash of each end both ways (wrapping) and
+    /// is open where the sums differ: linear in the mesh, and a vertex wrongly taken for
+    /// closed would need two sums of 64-bit hashes to agree by chance. Finding the places
+    /// sorts the positions, `O(n log n)`.
+    fn of(mesh: &Mesh) -> Places {
+        let n = mesh.positions.len();
+        // positions rounded to a grid of a millionth of the size: a point made twice in
+        // single precision (a pole, a seam) lands on the same grid point
+        let (lo, hi) = mesh.bounding_box();
+        let step = f64::from((hi - lo).max_element()).max(f64::from(f32::MIN_POSITIVE))
+            / f64::from(1u32 << 20);
+        let mut keyed: Vec<([i64; 3], u32)> = mesh
+            .positions
+            .iter()
+            .zip(0..)
+            .map(|(p, i)| {
+                (
+                    p.to_array().map(|c| (f64::from(c) / step).round() as i64),
+                    i,
+                )
+            })
+            .collect();
+        keyed.sort_unstable();
+        let mut place = vec![0u32; n];
+        let mut least = LevelError {
+            cube: 0.0,
+            off_surface: 0.0,
+            normal_spread: 0.0,
+            color_spread: 0.0,
+        };
+        let normal = |i: u32| mesh.normals.get(i as usize).copied().unwrap_or(Vec3::ZERO);
+        for run in keyed.chunk_by(|a, b| a.0 == b.0) {
+            let first = run[0].1;
+            for &(_, i) in run {
+                place[i as usize] = first;
+                // for any merged normal m, angle(a, b) <= angle(a, m) + angle(m, b)
+                let (a, b) = (normal(first), normal(i));
+                let spread = if a == Vec3::ZERO || b == Vec3::ZERO {
+                    std::f32::consts::PI
+                } else {
+                    0.5 * a.angle_between(b)
+                };
+                least.normal_spread = least.normal_spread.max(spread);
+                if let (Some(a), Some(b)) =
+                    (mesh.colors.get(first as usize), mesh.colors.get(i as usize))
+                {
+                    least.color_spread =
+                        least.color_spread.max(0.5 * (*a - *b).abs().max_element());
+                }
             }
         }
+        // SplitMix64's finalizer: neighbouring numbers get unrelated hashes
+        let hash = |x: u32| {
+            let mut z = u64::from(x).wrapping_add(0x9e37_79b9_7f4a_7c15);
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        };
+        let mut leaving = vec![0u64; n];
+        let mut reaching = vec![0u64; n];
+        for t in mesh.indices.chunks_exact(3) {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|i| place[i as usize]);
+            for (from, to) in [(a, b), (b, c), (c, a)] {
+                if from != to {
+                    leaving[from as usize] = leaving[from as usize].wrapping_add(hash(to));
+                    reaching[to as usize] = reaching[to as usize].wrapping_add(hash(from));
+                }
+            }
+        }
+        let open = place
+            .iter()
+            .map(|&w| leaving[w as usize] != reaching[w as usize])
+            .collect();
+        Places { open, least }
     }
-    weld.iter()
-        .map(|&w| leaving[w as usize] != reaching[w as usize])
-        .collect()
 }
 
 #[cfg(test)]
@@ -425,7 +473,7 @@ mod tests {
         // closed into a thin box would be; here the same sheet is cut in two halves whose
         // touching vertices are repeated, and the seam's vertices must not count as open
         let whole = sheet(4);
-        let open = open_boundary(&whole);
+        let open = Places::of(&whole).open;
         let inner = (0..whole.positions.len())
             .filter(|&i| {
                 let p = whole.positions[i];
@@ -455,7 +503,7 @@ mod tests {
                 }
             }
         }
-        let open = open_boundary(&split);
+        let open = Places::of(&split).open;
         let seam_open = column
             .iter()
             .chain(column.iter().map(|i| &twin[i]))
@@ -498,8 +546,18 @@ mod tests {
             indices,
             colors: Vec::new(),
         };
-        let e = level(cube, 2).error;
+        let clustering = Clustering::new(Arc::new(cube));
+        let e = clustering.level(2).error;
         assert_eq!(e.cube, 1.0);
         assert!(e.normal_spread >= 45f32.to_radians(), "{e:?}");
+        // every level: the corners' three normals at right angles always merge
+        let least = clustering.least_error().normal_spread;
+        assert!((least - 45f32.to_radians()).abs() < 1e-5, "{least}");
+        for cells in [1, 8, 1 << 12] {
+            assert!(clustering.level(cells).error.normal_spread >= least);
+        }
+        // a smooth sphere has no such places
+        let sphere = Clustering::new(Arc::new(Mesh::uv_sphere(50)));
+        assert!(sphere.least_error().normal_spread < 1f32.to_radians());
     }
 }

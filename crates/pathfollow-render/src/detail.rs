@@ -12,7 +12,9 @@
 //!   flat within a cube, which moves no silhouette, and the light on it changes by what the
 //!   spread of its normals allows, over a few pixels.
 //!
-//! Levels are made on first use and kept while the model lives. Models under
+//! A model whose vertices at one place turn their normals apart (a crease, a coarse
+//! flat-shaded facet's edge: [`Clustering::least_error`]) has no smooth level, and goes
+//! straight to the first kind. Levels are made on first use and kept while the model lives. Models under
 //! [`DETAIL_MIN_TRIANGLES`], and a model reaching behind the camera, are drawn whole.
 
 use std::sync::{Arc, Mutex};
@@ -73,11 +75,15 @@ impl Kept {
     /// `pixels_per_unit` pixels across.
     fn smooth_enough(&self, pixels_per_unit: f64) -> bool {
         self.error.is_none_or(|e| {
-            e.normal_spread <= SMOOTH_NORMAL_SPREAD_DEGREES.to_radians()
-                && e.color_spread <= SMOOTH_COLOR_SPREAD
-                && f64::from(e.off_surface) * pixels_per_unit <= SURFACE_PX
+            spreads_smooth(&e) && f64::from(e.off_surface) * pixels_per_unit <= SURFACE_PX
         })
     }
+}
+
+/// Whether a level's normals and colours spread little enough for a smooth level.
+fn spreads_smooth(e: &LevelError) -> bool {
+    e.normal_spread <= SMOOTH_NORMAL_SPREAD_DEGREES.to_radians()
+        && e.color_spread <= SMOOTH_COLOR_SPREAD
 }
 
 impl ModelDetail {
@@ -109,7 +115,13 @@ impl ModelDetail {
         let Ok(mut levels) = self.levels.lock() else {
             return full.clone();
         };
-        let mut cubes = cubes_at_most(extent_px, SMOOTH_CUBE_PX).unwrap_or(fine);
+        // a crease or a flat-shaded facet's edge spreads every level's normals: no level
+        // of such a model is smooth, and none is made to find that out
+        let mut cubes = if spreads_smooth(&self.clustering.least_error()) {
+            cubes_at_most(extent_px, SMOOTH_CUBE_PX).unwrap_or(fine)
+        } else {
+            fine
+        };
         while cubes < fine {
             let level = self.level(&mut levels, cubes);
             if level.smooth_enough(pixels_per_unit) {
@@ -215,6 +227,20 @@ mod tests {
         mesh
     }
 
+    /// `mesh` with three vertices of its own a triangle, each with the triangle's normal.
+    fn flat_shaded(mesh: &Mesh) -> Mesh {
+        let mut flat = Mesh::default();
+        for t in mesh.indices.chunks_exact(3) {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|i| mesh.positions[i as usize]);
+            let n = (b - a).cross(c - a).normalize_or(Vec3::Y);
+            let base = flat.positions.len() as u32;
+            flat.positions.extend([a, b, c]);
+            flat.normals.extend([n; 3]);
+            flat.indices.extend([base, base + 1, base + 2]);
+        }
+        flat
+    }
+
     #[test]
     fn a_creased_model_keeps_half_pixel_cubes_where_a_smooth_one_takes_larger() {
         let sphere = Arc::new(Mesh::uv_sphere(400));
@@ -234,7 +260,18 @@ mod tests {
         assert!(fine >= 64, "{fine} cubes");
         // the box's edges merge normals at right angles: the level of half-pixel cubes
         let half_pixel = Clustering::new(tiled.clone()).level(fine).mesh;
-        assert_eq!(drawn(&tiled).indices, half_pixel.indices);
+        let boxed = ModelDetail::new(tiled.clone());
+        let shown = boxed.for_view(&camera, height, &DMat4::IDENTITY);
+        assert_eq!(shown.indices, half_pixel.indices);
+        // and no coarser level was made to find that out
+        let made: Vec<u32> = boxed
+            .levels
+            .lock()
+            .expect("levels")
+            .iter()
+            .map(|k| k.cubes)
+            .collect();
+        assert_eq!(made, [fine]);
         // the sphere's normals turn little within a cube: larger cubes, fewer triangles,
         // and the surface still within half a pixel
         let smooth = drawn(&sphere);
@@ -243,6 +280,16 @@ mod tests {
             smooth.triangle_count() * 4 <= sphere_half_pixel.triangle_count(),
             "{} against {}",
             smooth.triangle_count(),
+            sphere_half_pixel.triangle_count()
+        );
+        // flat-shaded (as STL files are: three vertices and the facet's normal a
+        // triangle), the facets of a fine sphere meet at small angles: smooth too
+        let flat = Arc::new(flat_shaded(&sphere));
+        let flat_drawn = drawn(&flat);
+        assert!(
+            flat_drawn.triangle_count() * 4 <= sphere_half_pixel.triangle_count(),
+            "{} against {}",
+            flat_drawn.triangle_count(),
             sphere_half_pixel.triangle_count()
         );
         let off_px = smooth
