@@ -122,7 +122,13 @@ impl Playback {
             }
             None => format!("along the path, {of}").into(),
         };
-        ui.add(egui::Slider::new(&mut self.progress, 0.0..=1.0).text(label));
+        // the fraction in four decimals whatever its value (as many as it needs would be a
+        // wider number at 0.00001 than at 0.5, and so a wider panel)
+        ui.add(
+            egui::Slider::new(&mut self.progress, 0.0..=1.0)
+                .fixed_decimals(4)
+                .text(label),
+        );
         ui.add(egui::Slider::new(&mut self.seconds_per_run, 1.0..=60.0).text("seconds a run"));
         ui.horizontal(|ui| {
             ui.label("timing");
