@@ -137,3 +137,44 @@ impl Playback {
         });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The width the playback's rows take at `progress` on a path whose largest u is
+    /// `u_max`, laid out as the side panel lays them out.
+    fn width_at(progress: f64, u_max: f64) -> f32 {
+        let ctx = egui::Context::default();
+        let mut width = 0.0;
+        let output = ctx.run_ui(egui::RawInput::default(), |ui| {
+            ui.scope(|ui| {
+                let mut playback = Playback {
+                    progress,
+                    ..Playback::default()
+                };
+                playback.ui(ui, Some((progress * u_max, u_max)));
+                width = ui.min_rect().width();
+            });
+        });
+        output.drop_without_applying_deltas();
+        width
+    }
+
+    #[test]
+    fn the_rows_keep_their_width_along_the_run() {
+        // a new width would widen the side panel, and the views would be made anew
+        for u_max in [9.0, 99_997.0] {
+            let widths: Vec<f32> = [0.0, 0.000_005, 0.00001, 0.1858, 0.5, 0.999_99, 1.0]
+                .iter()
+                .map(|&p| width_at(p, u_max))
+                .collect();
+            assert!(
+                widths
+                    .iter()
+                    .all(|w| (w - widths[0]).abs() < 0.01 && *w > 100.0),
+                "{u_max}: {widths:?}"
+            );
+        }
+    }
+}
